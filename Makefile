@@ -1,0 +1,69 @@
+# The one entry point: setup, build, run, test, bench, demo.
+# Every target works on a fresh machine: it installs only what is missing.
+SHELL := /bin/bash
+ROOT := $(abspath .)
+BUILD := $(ROOT)/build
+BUILD_ASAN := $(ROOT)/build-asan
+CMAKE_GEN := $(shell command -v ninja >/dev/null 2>&1 && echo "-G Ninja")
+JOBS := $(shell nproc)
+
+# Debian packages the project needs (build, runtime, tests, benchmarks).
+DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
+  luajit libluajit-5.1-dev libexpat1-dev chromium rt-tests valgrind can-utils
+
+.PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
+  test-asan test-ts test-e2e bench demo clean catalog
+
+setup:
+	@bash scripts/setup.sh $(DEB_PACKAGES)
+
+build: setup build-runtime build-ts
+
+build-runtime:
+	@if [ ! -f $(BUILD)/build.ninja ] && [ ! -f $(BUILD)/Makefile ]; then \
+	  cmake -S runtime -B $(BUILD) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null; fi
+	cmake --build $(BUILD) -j $(JOBS)
+
+build-asan:
+	@if [ ! -f $(BUILD_ASAN)/build.ninja ] && [ ! -f $(BUILD_ASAN)/Makefile ]; then \
+	  cmake -S runtime -B $(BUILD_ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DUBX_SANITIZE=ON >/dev/null; fi
+	cmake --build $(BUILD_ASAN) -j $(JOBS)
+
+build-ts:
+	npm run build --workspace @usc/shared-schema
+	npm run build --workspace @usc/editor
+
+run: build
+	@echo "usc editor: http://localhost:5173"
+	npm run dev --workspace @usc/editor
+
+test: build build-asan
+	@status=0; \
+	$(MAKE) --no-print-directory test-runtime || status=1; \
+	$(MAKE) --no-print-directory test-asan || status=1; \
+	$(MAKE) --no-print-directory test-ts || status=1; \
+	$(MAKE) --no-print-directory test-e2e || status=1; \
+	exit $$status
+
+test-runtime:
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-asan:
+	cd $(BUILD_ASAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS) -LE no-sanitize
+
+test-ts:
+	npm run test --workspace @usc/shared-schema
+	npm run test --workspace @usc/editor
+
+test-e2e:
+	UBX_BUILD=$(BUILD) npm run test --workspace @usc/e2e
+
+bench: build
+	@bash bench/run.sh $(BUILD)
+
+demo: build
+	$(BUILD)/bin/ubx-launch -t 3 -c examples/flat/pid/system.usc,examples/flat/pid/deploy.usc
+
+clean:
+	rm -rf $(BUILD) $(BUILD_ASAN) shared-schema/dist editor/dist

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Runs every benchmark and writes bench/results.json: a JSON list of
+# {"bench","metric","value","unit"}. A benchmark is an executable
+# bench/cases/*.sh that prints one such JSON object per line on stdout; it is
+# given the build directory as its first argument. Figures are ratios against
+# a baseline measured in the same run wherever a case has one.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+build="${1:-$here/../build}"
+out="$here/results.json"
+tmp="$(mktemp)"
+trap 'rm -f "$tmp"' EXIT
+
+shopt -s nullglob
+for case in "$here"/cases/*.sh; do
+  echo "bench: $(basename "$case")" >&2
+  if ! bash "$case" "$build" >>"$tmp"; then
+    echo "bench: $(basename "$case") failed" >&2
+    exit 1
+  fi
+done
+
+node -e '
+const fs = require("fs");
+const lines = fs.readFileSync(process.argv[1], "utf8").split("\n").filter((l) => l.trim() !== "");
+const rows = lines.map((l, i) => {
+  const r = JSON.parse(l);
+  for (const k of ["bench", "metric", "value", "unit"]) {
+    if (!(k in r)) throw new Error(`bench row ${i + 1}: missing "${k}": ${l}`);
+  }
+  return r;
+});
+fs.writeFileSync(process.argv[2], JSON.stringify(rows, null, 2) + "\n");
+for (const r of rows) console.log(`${r.bench}  ${r.metric} = ${r.value} ${r.unit}`);
+' "$tmp" "$out"
+echo "bench: wrote $out" >&2

@@ -1,0 +1,15 @@
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import react from '@vitejs/plugin-react';
+import { defineConfig } from 'vitest/config';
+import { examplesPlugin } from './examples-plugin.ts';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+
+export default defineConfig({
+  plugins: [react(), examplesPlugin(path.resolve(here, '../examples'))],
+  server: { port: 5173, strictPort: true, host: '127.0.0.1' },
+  preview: { port: 5173, strictPort: true, host: '127.0.0.1' },
+  build: { outDir: 'dist', emptyOutDir: true },
+  test: { include: ['src/**/*.test.ts', 'src/**/*.test.tsx', '*.test.ts'] },
+});

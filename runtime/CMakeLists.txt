@@ -1,0 +1,58 @@
+# The usc runtime: C11 core library (libubx), standard block modules,
+# the LuaJIT launcher and tools. Binaries land in <build>/bin, modules and
+# libraries in <build>/lib, so the build tree is itself a usable install.
+cmake_minimum_required(VERSION 3.20)
+project(ubx_runtime VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(UBX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Where the output goes: bin/ for programs, lib/ for modules and libubx.
+set(UBX_OUTPUT_DIR "${CMAKE_BINARY_DIR}" CACHE PATH "Root of bin/ and lib/")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${UBX_OUTPUT_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${UBX_OUTPUT_DIR}/lib")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${UBX_OUTPUT_DIR}/lib")
+set(UBX_MODULE_DIR "${UBX_OUTPUT_DIR}/lib/ubx/modules")
+set(UBX_LUA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/lua")
+set(UBX_INSTALL_MODULE_DIR "${CMAKE_INSTALL_PREFIX}/lib/ubx/modules")
+
+# A strict warning set, errors on any warning; the same flags for gcc and clang.
+add_compile_options(
+  -Wall -Wextra -Werror -Wshadow -Wmissing-prototypes -Wstrict-prototypes
+  -Wpointer-arith -Wcast-align -Wwrite-strings -Wundef -Wformat=2
+  -Wold-style-definition -Wvla -Wno-unused-parameter)
+add_compile_definitions(_GNU_SOURCE)
+
+if(UBX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUAJIT REQUIRED IMPORTED_TARGET luajit)
+find_package(Threads REQUIRED)
+
+enable_testing()
+
+# One CMakeLists.txt per part; each standard block lives in blocks/<name>/.
+foreach(part src launcher tools tests)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
+    add_subdirectory(${part})
+  endif()
+endforeach()
+file(GLOB UBX_BLOCK_DIRS LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/blocks/*")
+list(SORT UBX_BLOCK_DIRS)
+foreach(dir ${UBX_BLOCK_DIRS})
+  if(EXISTS "${dir}/CMakeLists.txt")
+    add_subdirectory(${dir})
+  endif()
+endforeach()
