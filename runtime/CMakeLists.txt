@@ -42,15 +42,27 @@ pkg_check_modules(LUAJIT REQUIRED IMPORTED_TARGET luajit)
 find_package(Threads REQUIRED)
 
 enable_testing()
+include(cmake/UbxModule.cmake)
+
+# UBX_BLOCKS: the block folders to build (default: every folder under
+# blocks/). Setting it lets one part be built while another is in progress.
+set(UBX_BLOCKS "" CACHE STRING "Block folders to build (empty: all)")
 
 # One CMakeLists.txt per part; each standard block lives in blocks/<name>/.
-foreach(part src launcher tools tests)
+foreach(part src lua launcher tools tests)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()
 endforeach()
-file(GLOB UBX_BLOCK_DIRS LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/blocks/*")
-list(SORT UBX_BLOCK_DIRS)
+if(UBX_BLOCKS)
+  set(UBX_BLOCK_DIRS "")
+  foreach(b ${UBX_BLOCKS})
+    list(APPEND UBX_BLOCK_DIRS "${CMAKE_CURRENT_SOURCE_DIR}/blocks/${b}")
+  endforeach()
+else()
+  file(GLOB UBX_BLOCK_DIRS LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/blocks/*")
+  list(SORT UBX_BLOCK_DIRS)
+endif()
 foreach(dir ${UBX_BLOCK_DIRS})
   if(EXISTS "${dir}/CMakeLists.txt")
     add_subdirectory(${dir})

@@ -1,0 +1,34 @@
+# Helpers every part of the runtime uses, so that modules and tests are built
+# the same way everywhere.
+#
+#   ubx_add_module(NAME SOURCES a.c b.c [LIBS x y])
+#       builds NAME.so into ${UBX_MODULE_DIR} (the import name is NAME:
+#       `imports = { "NAME" }`), linked against libubx.
+#   ubx_add_c_test(NAME SOURCES t.c [LIBS x] [LABELS l] [ENV K=V ...])
+#       builds a test program and registers it with CTest; UBX_MODULES points
+#       at the build tree's module directory.
+
+function(ubx_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${name} MODULE ${M_SOURCES})
+  set_target_properties(${name} PROPERTIES
+    PREFIX ""
+    LIBRARY_OUTPUT_DIRECTORY "${UBX_MODULE_DIR}"
+    C_VISIBILITY_PRESET hidden)
+  target_link_libraries(${name} PRIVATE ubx ${M_LIBS})
+  install(TARGETS ${name} LIBRARY DESTINATION lib/ubx/modules)
+endfunction()
+
+function(ubx_add_c_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+  target_link_libraries(${name} PRIVATE ubx ${T_LIBS})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR};${T_ENV}"
+    TIMEOUT 120)
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()

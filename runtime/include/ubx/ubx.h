@@ -1,0 +1,404 @@
+/* ubx.h: the public API of the runtime core (libubx).
+ *
+ * This header is the contract between the core, the block modules and the
+ * LuaJIT language layer. It is FFI-clean: the build runs it through the C
+ * preprocessor with UBX_FFI defined (system headers skipped) and hands the
+ * result to ffi.cdef, so the Lua layer binds the real declarations. Keep it
+ * that way: system #includes and function bodies only inside
+ * `#ifndef UBX_FFI`, no bit-fields, no variadic macros in declarations.
+ *
+ * Conventions:
+ *  - functions returning int return 0 (UBX_OK) or a negative ubx_err;
+ *  - functions returning a pointer return NULL on failure and, where they
+ *    take `int *err`, store the reason there (err may be NULL);
+ *  - on failure no operation is performed (nothing is half-created);
+ *  - lengths of ports and configs count elements of their type, not bytes.
+ *  - Only ubx_port_read/ubx_port_write, ubx_cblock_step, ubx_log and
+ *    ubx_gettime may be called on the step path: they never allocate, lock
+ *    or make a system call.
+ */
+#ifndef UBX_UBX_H
+#define UBX_UBX_H
+
+#ifndef UBX_FFI
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#endif
+
+#include "errors.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- errors ------------------------------------------------------------ */
+
+#define UBX_ERR_ENUM_ENTRY(sym, msg) UBX_##sym,
+enum ubx_err {
+	UBX_OK = 0,
+	UBX__ERR_FIRST = -1000, /* codes count up from -999 */
+	UBX_ERROR_TABLE(UBX_ERR_ENUM_ENTRY)
+	UBX__ERR_END
+};
+#undef UBX_ERR_ENUM_ENTRY
+
+/* Message of an error code ("invalid state for this operation"); never NULL,
+ * "unknown error" for a code that is not in the table. */
+const char *ubx_strerror(int err);
+
+/* ---- forward declarations ---------------------------------------------- */
+
+typedef struct ubx_node ubx_node_t; /* opaque */
+typedef struct ubx_module ubx_module_t; /* opaque */
+typedef struct ubx_block ubx_block_t;
+typedef struct ubx_type ubx_type_t;
+typedef struct ubx_port ubx_port_t;
+typedef struct ubx_config ubx_config_t;
+
+/* ---- types --------------------------------------------------------------- */
+
+enum ubx_type_class {
+	UBX_TYPE_BASIC = 1,  /* int, double, uint32_t, char, ... */
+	UBX_TYPE_STRUCT = 2, /* a C struct with field reflection */
+};
+
+/* One field of a struct type: enough for the Lua layer to check a table
+ * against the struct and write it in, and to read a value back. */
+typedef struct ubx_field {
+	const char *name;
+	const char *type_name; /* a registered type: "double", "struct foo" */
+	size_t offset;         /* offsetof() in the struct */
+	size_t len;            /* array length; 1 for a scalar field */
+} ubx_field_t;
+
+/* A type as a module declares it (static storage, never copied). */
+struct ubx_type {
+	const char *name; /* "double", "struct random_config" */
+	int type_class;   /* enum ubx_type_class */
+	size_t size;      /* sizeof */
+	const char *doc;
+	const ubx_field_t *fields; /* struct: num_fields entries; basic: NULL */
+	size_t num_fields;
+};
+
+/* ---- blocks: prototypes (what a module registers) ------------------------ */
+
+enum ubx_block_kind {
+	UBX_BLOCK_CBLOCK = 1, /* computation: init/start/step/stop/cleanup */
+	UBX_BLOCK_IBLOCK = 2, /* interaction: a connection's buffer, read/write */
+};
+
+enum ubx_block_attr {
+	UBX_BLOCK_ATTR_TRIGGER = 1 << 0, /* steps other blocks (trig, ptrig) */
+	UBX_BLOCK_ATTR_ACTIVE = 1 << 1,  /* owns a thread (ptrig) */
+};
+
+enum ubx_block_state {
+	UBX_STATE_PREINIT = 0,
+	UBX_STATE_INACTIVE = 1,
+	UBX_STATE_ACTIVE = 2,
+};
+
+enum ubx_config_attr {
+	UBX_CONFIG_CONST = 1 << 0, /* refused while the block is active */
+};
+
+/* A port of a prototype. A port with in_type_name is an input, with
+ * out_type_name an output; both makes it in/out. */
+typedef struct ubx_proto_port {
+	const char *name;
+	const char *doc;
+	const char *in_type_name;
+	size_t in_len;
+	const char *out_type_name;
+	size_t out_len;
+} ubx_proto_port_t;
+
+/* A config of a prototype. min/max bound the array length of the value:
+ * min 1 makes it required (init fails while unset), max 0 is unbounded. */
+typedef struct ubx_proto_config {
+	const char *name;
+	const char *doc;
+	const char *type_name;
+	uint32_t min;
+	uint32_t max;
+	uint32_t attrs; /* enum ubx_config_attr */
+} ubx_proto_config_t;
+
+/* The data a port carries or an iblock buffers: `len` elements of `type`. */
+typedef struct ubx_data {
+	const ubx_type_t *type;
+	size_t len;
+	void *ptr;
+} ubx_data_t;
+
+/* A block prototype, registered by a module (static storage).
+ * Hooks may be NULL. `ports` and `configs` end with an entry whose name is
+ * NULL. on_config runs after every successful ubx_config_set while the
+ * block is preinit: it is where a block adds its dynamic ports and configs
+ * (trig's chain1..N after num_chains, cconst's `value` and `out` after
+ * type_name and data_len); an error there makes the config set fail. */
+typedef struct ubx_proto {
+	const char *name; /* the block type: "ubx/trig" */
+	const char *doc;
+	const char *license;
+	int kind;       /* enum ubx_block_kind */
+	uint32_t attrs; /* enum ubx_block_attr */
+	const ubx_proto_port_t *ports;
+	const ubx_proto_config_t *configs;
+
+	int (*on_config)(ubx_block_t *b, const char *config_name);
+	int (*init)(ubx_block_t *b);
+	int (*start)(ubx_block_t *b);
+	void (*stop)(ubx_block_t *b);
+	void (*cleanup)(ubx_block_t *b);
+
+	/* cblocks */
+	void (*step)(ubx_block_t *b);
+
+	/* iblocks: read fills at most d->len elements into d->ptr and returns
+	 * how many it filled (> 0), 0 when there is no new data, or a negative
+	 * ubx_err; write copies d->len elements from d->ptr. */
+	long (*read)(ubx_block_t *i, ubx_data_t *d);
+	void (*write)(ubx_block_t *i, const ubx_data_t *d);
+} ubx_proto_t;
+
+/* ---- blocks: instances ---------------------------------------------------- */
+
+struct ubx_port {
+	char *name;
+	char *doc;
+	ubx_block_t *block;
+	const ubx_type_t *in_type; /* NULL: not an input */
+	size_t in_len;
+	const ubx_type_t *out_type; /* NULL: not an output */
+	size_t out_len;
+	/* connections: the iblocks a read takes from (first with data wins) and
+	 * the iblocks a write copies into. Arrays change only while the owning
+	 * block is not active. */
+	ubx_block_t **in_iblocks;
+	size_t num_in_iblocks;
+	ubx_block_t **out_iblocks;
+	size_t num_out_iblocks;
+	unsigned long stat_reads;
+	unsigned long stat_writes;
+};
+
+struct ubx_config {
+	char *name;
+	char *doc;
+	ubx_block_t *block;
+	const ubx_type_t *type;
+	uint32_t min;
+	uint32_t max;
+	uint32_t attrs;
+	ubx_data_t value; /* owned by the core; len 0: unset */
+	int dynamic;      /* added by the block, not its prototype */
+};
+
+struct ubx_block {
+	char *name;
+	const ubx_proto_t *proto;
+	ubx_node_t *node;
+	int kind;
+	uint32_t attrs;
+	int state; /* enum ubx_block_state */
+	ubx_port_t **ports;
+	size_t num_ports;
+	ubx_config_t **configs;
+	size_t num_configs;
+	void *private_data; /* the block's own */
+	unsigned long stat_num_steps;
+	int loglevel; /* messages above this level are dropped */
+};
+
+/* ---- node ------------------------------------------------------------------ */
+
+/* A node with the given name. Module path: UBX_MODULES (colon-separated)
+ * first, then the build tree, then the install prefix. Returns NULL and sets
+ * *err on failure. */
+ubx_node_t *ubx_node_create(const char *name, int *err);
+
+/* Stops active blocks, then the rest, cleans up and removes every block,
+ * unloads the modules and frees the node. NULL is ignored. */
+void ubx_node_destroy(ubx_node_t *nd);
+
+const char *ubx_node_name(const ubx_node_t *nd);
+
+/* Prepends a directory to the module path. */
+int ubx_node_add_module_dir(ubx_node_t *nd, const char *dir);
+
+/* Number of directories on the module path and the i-th of them. */
+size_t ubx_node_num_module_dirs(const ubx_node_t *nd);
+const char *ubx_node_module_dir(const ubx_node_t *nd, size_t i);
+
+/* ---- modules ---------------------------------------------------------------- */
+
+/* A module is a shared object exporting
+ *   int ubx_module_init(ubx_node_t *nd);     registers types and prototypes
+ *   void ubx_module_cleanup(ubx_node_t *nd);  optional
+ * Loads `import_name` ("random": random.so on the module path; a name with a
+ * '/' is taken as a file path). Loading a module twice is a no-op returning
+ * 0. On failure the module is unloaded and whatever it registered removed. */
+int ubx_module_load(ubx_node_t *nd, const char *import_name);
+
+/* Resolves an import name to the file that would be loaded, without loading
+ * it: writes at most size bytes (NUL-terminated) to path. */
+int ubx_module_find(const ubx_node_t *nd, const char *import_name, char *path, size_t size);
+
+size_t ubx_num_modules(const ubx_node_t *nd);
+const char *ubx_module_name(const ubx_node_t *nd, size_t i);
+
+/* Called by a module's init: registers a type or a prototype under the module
+ * being loaded. A type's field types must already be registered. */
+int ubx_type_register(ubx_node_t *nd, const ubx_type_t *type);
+int ubx_proto_register(ubx_node_t *nd, const ubx_proto_t *proto);
+
+/* ---- reflection: types and prototypes --------------------------------------- */
+
+const ubx_type_t *ubx_type_get(const ubx_node_t *nd, const char *name);
+size_t ubx_num_types(const ubx_node_t *nd);
+const ubx_type_t *ubx_type_at(const ubx_node_t *nd, size_t i);
+/* Name of the module that registered a type or prototype ("" when none). */
+const char *ubx_type_module(const ubx_node_t *nd, const ubx_type_t *type);
+
+const ubx_proto_t *ubx_proto_get(const ubx_node_t *nd, const char *type_name);
+size_t ubx_num_protos(const ubx_node_t *nd);
+const ubx_proto_t *ubx_proto_at(const ubx_node_t *nd, size_t i);
+const char *ubx_proto_module(const ubx_node_t *nd, const ubx_proto_t *proto);
+
+/* ---- block life cycle -------------------------------------------------------- */
+
+/* A new block of prototype `type_name` named `name`, in state preinit, with
+ * the prototype's ports and configs (configs unset). */
+ubx_block_t *ubx_block_create(ubx_node_t *nd, const char *type_name, const char *name, int *err);
+
+/* Removes a preinit block (and frees it). UBX_EINVALID_STATE otherwise. */
+int ubx_block_rm(ubx_node_t *nd, const char *name);
+
+ubx_block_t *ubx_block_get(const ubx_node_t *nd, const char *name);
+size_t ubx_num_blocks(const ubx_node_t *nd);
+ubx_block_t *ubx_block_at(const ubx_node_t *nd, size_t i);
+
+/* Transitions, each checking the current state first:
+ *   init:    preinit  -> inactive  (checks required configs and their bounds)
+ *   start:   inactive -> active
+ *   stop:    active   -> inactive
+ *   cleanup: inactive -> preinit
+ * A wrong transition returns UBX_EINVALID_STATE and changes nothing; a hook
+ * that fails leaves the block in its previous state. */
+int ubx_block_init(ubx_block_t *b);
+int ubx_block_start(ubx_block_t *b);
+int ubx_block_stop(ubx_block_t *b);
+int ubx_block_cleanup(ubx_block_t *b);
+
+const char *ubx_block_state_name(int state);
+
+/* Steps an active cblock once. Returns UBX_EINVALID_STATE when it is not
+ * active, UBX_EWRONG_KIND for an iblock. Step path safe. */
+int ubx_cblock_step(ubx_block_t *b);
+
+/* ---- configs ------------------------------------------------------------------- */
+
+ubx_config_t *ubx_config_get(const ubx_block_t *b, const char *name);
+
+/* Copies `len` elements from `data` into the config (replacing the value).
+ * Checks min/max, and const configs against the active state. In preinit,
+ * runs the prototype's on_config hook afterwards. */
+int ubx_config_set(ubx_block_t *b, const char *name, const void *data, size_t len);
+
+/* The value of a config: stores a pointer to its data in *ptr and returns its
+ * length (0: unset), or a negative ubx_err (UBX_ENOCONFIG; UBX_EINVALID_TYPE
+ * when type_name is not NULL and differs from the config's type). */
+long ubx_config_data(const ubx_block_t *b, const char *name, const char *type_name, const void **ptr);
+
+/* Adds or removes a config of the block's own (from on_config or init). */
+int ubx_config_add(ubx_block_t *b, const char *name, const char *doc, const char *type_name,
+		   uint32_t min, uint32_t max, uint32_t attrs);
+int ubx_config_rm(ubx_block_t *b, const char *name);
+
+/* ---- ports and connections --------------------------------------------------- */
+
+ubx_port_t *ubx_port_get(const ubx_block_t *b, const char *name);
+
+/* Adds or removes a port of the block's own (from on_config or init). */
+int ubx_port_add(ubx_block_t *b, const char *name, const char *doc, const char *in_type_name,
+		 size_t in_len, const char *out_type_name, size_t out_len);
+int ubx_port_rm(ubx_block_t *b, const char *name);
+
+/* Connects an output port to an iblock (writes go into it) / an iblock to an
+ * input port (reads come from it). Refused while the port's block is active.
+ * Connecting the same pair twice is UBX_EEXIST. */
+int ubx_port_connect_out(ubx_port_t *p, ubx_block_t *iblock);
+int ubx_port_connect_in(ubx_port_t *p, ubx_block_t *iblock);
+int ubx_port_disconnect_out(ubx_port_t *p, ubx_block_t *iblock);
+int ubx_port_disconnect_in(ubx_port_t *p, ubx_block_t *iblock);
+
+/* out -> iblock -> in, checking that types and lengths agree. */
+int ubx_ports_connect(ubx_port_t *out, ubx_port_t *in, ubx_block_t *iblock);
+
+/* Step path: reads at most len elements of the port's input type into buf
+ * from the first connected iblock that has data. Returns the number of
+ * elements read, 0 when none had data, or a negative ubx_err. */
+long ubx_port_read(ubx_port_t *p, void *buf, size_t len);
+
+/* Step path: copies len elements of the port's output type into every
+ * connected iblock. */
+void ubx_port_write(ubx_port_t *p, const void *buf, size_t len);
+
+/* ---- time ------------------------------------------------------------------------ */
+
+struct ubx_timespec {
+	int64_t sec;
+	int64_t nsec;
+};
+
+/* CLOCK_MONOTONIC (vDSO: no system call). Step path safe. */
+int ubx_gettime(struct ubx_timespec *ts);
+int64_t ubx_ts_to_ns(const struct ubx_timespec *ts);
+
+/* Timing statistics of a trigger: step durations of a block or a whole chain. */
+struct ubx_tstat {
+	char id[64];
+	uint64_t cnt;
+	int64_t min_ns;
+	int64_t max_ns;
+	int64_t sum_ns;
+};
+
+/* ---- logging ----------------------------------------------------------------------- */
+
+enum ubx_loglevel {
+	UBX_LOGLEVEL_EMERG = 0,
+	UBX_LOGLEVEL_ALERT = 1,
+	UBX_LOGLEVEL_CRIT = 2,
+	UBX_LOGLEVEL_ERR = 3,
+	UBX_LOGLEVEL_WARN = 4,
+	UBX_LOGLEVEL_NOTICE = 5,
+	UBX_LOGLEVEL_INFO = 6,
+	UBX_LOGLEVEL_DEBUG = 7,
+};
+
+/* Real-time safe: formats into a fixed slot of the node's lock-free log ring
+ * (shared memory, drained by ubx-log and by ubx-launch -s); never blocks,
+ * allocates or makes a system call. `src` names the origin (a block name). */
+void ubx_log(const ubx_node_t *nd, int level, const char *src, const char *fmt, ...)
+	__attribute__((format(printf, 4, 5)));
+
+/* Messages above this level are dropped before formatting. */
+void ubx_node_set_loglevel(ubx_node_t *nd, int level);
+int ubx_node_loglevel(const ubx_node_t *nd);
+
+/* Drains the ring: calls fn for every message written since the last drain
+ * (not step path: the launcher's drainer thread and ubx-log call it). */
+typedef void (*ubx_log_sink_fn)(void *ctx, int level, const char *src, const char *msg,
+				const struct ubx_timespec *ts);
+size_t ubx_log_drain(ubx_node_t *nd, ubx_log_sink_fn fn, void *ctx);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
