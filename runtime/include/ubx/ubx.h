@@ -105,8 +105,23 @@ enum ubx_config_attr {
 	UBX_CONFIG_CONST = 1 << 0, /* refused while the block is active */
 };
 
+enum ubx_port_flag {
+	/* The port exists only once its type_config (or, without one, its
+	 * len_config) is set: cconst's `out` after `type_name`. */
+	UBX_PORT_DYN = 1 << 0,
+};
+
 /* A port of a prototype. A port with in_type_name is an input, with
- * out_type_name an output; both makes it in/out. */
+ * out_type_name an output; both makes it in/out.
+ *
+ * Ports whose shape depends on configs say so declaratively, so that the
+ * core applies it and the block catalog (ubx-modinfo) can tell the editor
+ * and `-validate` without running the block:
+ *   type_config: a config of type char whose value names the port's type
+ *                (the *_type_name fields are then the default, may be NULL);
+ *   len_config:  a config of an integer type whose value is the port's
+ *                array length (in_len/out_len are then the default).
+ * The core resolves both when such a config is set in preinit. */
 typedef struct ubx_proto_port {
 	const char *name;
 	const char *doc;
@@ -114,10 +129,21 @@ typedef struct ubx_proto_port {
 	size_t in_len;
 	const char *out_type_name;
 	size_t out_len;
+	const char *type_config;
+	const char *len_config;
+	uint32_t flags; /* enum ubx_port_flag */
 } ubx_proto_port_t;
 
 /* A config of a prototype. min/max bound the array length of the value:
- * min 1 makes it required (init fails while unset), max 0 is unbounded. */
+ * min 1 makes it required (init fails while unset), max 0 is unbounded.
+ *
+ * Declarative dynamics, applied by the core and exported in the catalog:
+ *   type_config:  the value's type is named by that (char) config; the
+ *                 config exists only once it is set (cconst's `value`);
+ *   len_config:   the value's max length is that integer config's value;
+ *   count_config: the config is repeated as NAME0..NAME(n-1), n being that
+ *                 integer config's value (default 1); `name` is then the stem
+ *                 ("chain" gives trig's chain0, chain1, ...). */
 typedef struct ubx_proto_config {
 	const char *name;
 	const char *doc;
@@ -125,6 +151,9 @@ typedef struct ubx_proto_config {
 	uint32_t min;
 	uint32_t max;
 	uint32_t attrs; /* enum ubx_config_attr */
+	const char *type_config;
+	const char *len_config;
+	const char *count_config;
 } ubx_proto_config_t;
 
 /* The data a port carries or an iblock buffers: `len` elements of `type`. */
@@ -137,9 +166,9 @@ typedef struct ubx_data {
 /* A block prototype, registered by a module (static storage).
  * Hooks may be NULL. `ports` and `configs` end with an entry whose name is
  * NULL. on_config runs after every successful ubx_config_set while the
- * block is preinit: it is where a block adds its dynamic ports and configs
- * (trig's chain1..N after num_chains, cconst's `value` and `out` after
- * type_name and data_len); an error there makes the config set fail. */
+ * block is preinit (after the core has applied the declarative dynamics
+ * above): for anything those cannot express; an error there makes the
+ * config set fail and restores the previous value. */
 typedef struct ubx_proto {
 	const char *name; /* the block type: "ubx/trig" */
 	const char *doc;
