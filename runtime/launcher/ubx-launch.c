@@ -1,0 +1,244 @@
+/* ubx-launch.c: the launcher's C host: embeds LuaJIT, runs ubx/launcher.lua
+ * and gives it what Lua cannot do safely itself (signals, sleeping, draining
+ * the log ring).
+ *
+ * Everything about models, options and instantiation lives in Lua
+ * (runtime/lua/ubx/); this file only finds that code and the FFI-clean
+ * header, installs the signal handlers and offers a small `host` table:
+ *   host.wait(seconds, node, drain) -> "signal" | "timeout"
+ *   host.drain(node)                -> number of log messages written
+ *   host.signalled()                -> true once SIGINT/SIGTERM arrived
+ * `node` is the node's address as a number (tonumber(ffi.cast("uintptr_t",
+ * nd))) or nil; seconds < 0 waits for a signal only. */
+#include <errno.h>
+#include <lauxlib.h>
+#include <lua.h>
+#include <lualib.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "ubx/ubx.h"
+
+/* Set by the handler, read by host.wait: the handler does nothing else. */
+static volatile sig_atomic_t launch_signalled;
+
+static void launch_on_signal(int sig)
+{
+	launch_signalled = sig;
+}
+
+/* Installs the SIGINT/SIGTERM handler. Returns -1 (errno set) on failure. */
+static int launch_signals_install(void)
+{
+	struct sigaction sa;
+
+	memset(&sa, 0, sizeof(sa));
+	sa.sa_handler = launch_on_signal;
+	sigemptyset(&sa.sa_mask);
+	/* No SA_RESTART: a signal cuts the sleep in host.wait short. */
+	if (sigaction(SIGINT, &sa, NULL) < 0 || sigaction(SIGTERM, &sa, NULL) < 0)
+		return -1;
+	return 0;
+}
+
+static const char *const launch_level_names[] = { "EMERG", "ALERT", "CRIT", "ERR",
+						  "WARN",  "NOTICE", "INFO", "DEBUG" };
+
+/* Log sink of -s: one line per message on stderr. Never fails. */
+static void launch_log_sink(void *ctx, int level, const char *src, const char *msg,
+			    const struct ubx_timespec *ts)
+{
+	const char *lname = (level >= 0 && level <= UBX_LOGLEVEL_DEBUG) ? launch_level_names[level] : "?";
+
+	(void)ctx;
+	fprintf(stderr, "[%lld.%06lld] %s %s: %s\n", (long long)ts->sec, (long long)(ts->nsec / 1000),
+		lname, src ? src : "", msg);
+}
+
+/* The node argument of the host functions: NULL when nil or 0. */
+static ubx_node_t *launch_node_arg(lua_State *L, int idx)
+{
+	if (lua_isnoneornil(L, idx))
+		return NULL;
+	return (ubx_node_t *)(uintptr_t)luaL_checknumber(L, idx);
+}
+
+/* host.drain(node): drains the node's log ring to stderr. */
+static int launch_host_drain(lua_State *L)
+{
+	ubx_node_t *nd = launch_node_arg(L, 1);
+	size_t n = nd ? ubx_log_drain(nd, launch_log_sink, NULL) : 0;
+
+	lua_pushnumber(L, (lua_Number)n);
+	return 1;
+}
+
+/* host.signalled(): whether SIGINT or SIGTERM has arrived. */
+static int launch_host_signalled(lua_State *L)
+{
+	lua_pushboolean(L, launch_signalled != 0);
+	return 1;
+}
+
+/* host.wait(seconds, node, drain): sleeps in short slices until a signal
+ * arrives or `seconds` have passed (never, when negative), draining the log
+ * ring between slices when `drain` is true. A timeout of 0 returns at once. */
+static int launch_host_wait(lua_State *L)
+{
+	double seconds = luaL_checknumber(L, 1);
+	ubx_node_t *nd = launch_node_arg(L, 2);
+	int drain = lua_toboolean(L, 3);
+	struct timespec now, end;
+
+	clock_gettime(CLOCK_MONOTONIC, &now);
+	end = now;
+	if (seconds > 0) {
+		end.tv_sec += (time_t)seconds;
+		end.tv_nsec += (long)((seconds - (double)(time_t)seconds) * 1e9);
+		if (end.tv_nsec >= 1000000000L) {
+			end.tv_sec++;
+			end.tv_nsec -= 1000000000L;
+		}
+	}
+	for (;;) {
+		struct timespec slice = { 0, 20 * 1000 * 1000 };
+
+		if (drain && nd)
+			ubx_log_drain(nd, launch_log_sink, NULL);
+		if (launch_signalled) {
+			lua_pushstring(L, "signal");
+			return 1;
+		}
+		clock_gettime(CLOCK_MONOTONIC, &now);
+		if (seconds >= 0 && (now.tv_sec > end.tv_sec ||
+				     (now.tv_sec == end.tv_sec && now.tv_nsec >= end.tv_nsec))) {
+			lua_pushstring(L, "timeout");
+			return 1;
+		}
+		/* EINTR (a signal) just ends this slice early. */
+		nanosleep(&slice, NULL);
+	}
+}
+
+/* The first existing path of the environment variable `env`, the build tree
+ * path and the install path, tested with `probe` appended. NULL if none. */
+static const char *launch_find(const char *env, const char *build, const char *install, const char *probe)
+{
+	const char *cands[3] = { getenv(env), build, install };
+	char buf[4096];
+
+	for (size_t i = 0; i < 3; i++) {
+		if (!cands[i] || !cands[i][0])
+			continue;
+		snprintf(buf, sizeof(buf), "%s%s", cands[i], probe);
+		if (access(buf, R_OK) == 0)
+			return cands[i];
+	}
+	return NULL;
+}
+
+/* Puts the host table, with paths and functions, in the global `ubx_launch_host`. */
+static void launch_host_push(lua_State *L, const char *lua_dir, const char *cdef)
+{
+	lua_newtable(L);
+	lua_pushstring(L, lua_dir);
+	lua_setfield(L, -2, "lua_dir");
+	lua_pushstring(L, cdef);
+	lua_setfield(L, -2, "cdef");
+	lua_pushstring(L, UBX_LAUNCH_VERSION);
+	lua_setfield(L, -2, "version");
+	lua_pushcfunction(L, launch_host_wait);
+	lua_setfield(L, -2, "wait");
+	lua_pushcfunction(L, launch_host_drain);
+	lua_setfield(L, -2, "drain");
+	lua_pushcfunction(L, launch_host_signalled);
+	lua_setfield(L, -2, "signalled");
+	lua_setglobal(L, "ubx_launch_host");
+}
+
+/* Error handler of the protected call: appends a traceback to the message. */
+static int launch_traceback(lua_State *L)
+{
+	const char *msg = lua_tostring(L, 1);
+
+	luaL_traceback(L, L, msg ? msg : "(error object is not a string)", 1);
+	return 1;
+}
+
+/* Runs require("ubx.launcher").main(arg) and returns its exit code; any
+ * uncaught Lua error is printed and gives 1. */
+static int launch_run(lua_State *L, int argc, char **argv)
+{
+	int status;
+
+	lua_pushcfunction(L, launch_traceback);
+	lua_getglobal(L, "require");
+	lua_pushstring(L, "ubx.launcher");
+	if (lua_pcall(L, 1, 1, 1) != 0) {
+		fprintf(stderr, "ubx-launch: %s\n", lua_tostring(L, -1));
+		return 1;
+	}
+	lua_getfield(L, -1, "main");
+	lua_newtable(L);
+	for (int i = 1; i < argc; i++) {
+		lua_pushstring(L, argv[i]);
+		lua_rawseti(L, -2, i);
+	}
+	if (lua_pcall(L, 1, 1, 1) != 0) {
+		fprintf(stderr, "ubx-launch: internal error: %s\n", lua_tostring(L, -1));
+		return 1;
+	}
+	status = lua_isnumber(L, -1) ? (int)lua_tointeger(L, -1) : 1;
+	return status;
+}
+
+int main(int argc, char **argv)
+{
+	const char *lua_dir, *cdef_dir;
+	char cdef[4096], path[8192];
+	lua_State *L;
+	int status;
+
+	lua_dir = launch_find("UBX_LUA_DIR", UBX_LAUNCH_BUILD_LUA_DIR, UBX_LAUNCH_INSTALL_LUA_DIR,
+			      "/ubx/launcher.lua");
+	if (!lua_dir) {
+		fprintf(stderr, "ubx-launch: Lua code not found (ubx/launcher.lua under $UBX_LUA_DIR, %s or %s)\n",
+			UBX_LAUNCH_BUILD_LUA_DIR, UBX_LAUNCH_INSTALL_LUA_DIR);
+		return 1;
+	}
+	/* The cdef candidates are files; probe them with an empty suffix. */
+	cdef_dir = launch_find("UBX_CDEF", UBX_LAUNCH_BUILD_CDEF, UBX_LAUNCH_INSTALL_CDEF, "");
+	if (!cdef_dir) {
+		fprintf(stderr, "ubx-launch: ubx_cdef.h not found ($UBX_CDEF, %s or %s)\n",
+			UBX_LAUNCH_BUILD_CDEF, UBX_LAUNCH_INSTALL_CDEF);
+		return 1;
+	}
+	snprintf(cdef, sizeof(cdef), "%s", cdef_dir);
+	if (launch_signals_install() < 0) {
+		perror("ubx-launch: sigaction");
+		return 1;
+	}
+	L = luaL_newstate();
+	if (!L) {
+		fprintf(stderr, "ubx-launch: cannot create the Lua state (out of memory)\n");
+		return 1;
+	}
+	luaL_openlibs(L);
+	/* Our directory first, so that `require "blockdiagram"` is ours. */
+	lua_getglobal(L, "package");
+	lua_getfield(L, -1, "path");
+	snprintf(path, sizeof(path), "%s/?.lua;%s/?/init.lua;%s", lua_dir, lua_dir, lua_tostring(L, -1));
+	lua_pop(L, 1);
+	lua_pushstring(L, path);
+	lua_setfield(L, -2, "path");
+	lua_pop(L, 1);
+	launch_host_push(L, lua_dir, cdef);
+	status = launch_run(L, argc, argv);
+	lua_close(L);
+	return status;
+}

@@ -1,0 +1,316 @@
+-- ubx/launcher.lua: ubx-launch's logic: options, loading and checking the
+-- model (blockdiagram), instantiating it (ubx.system), running it until a
+-- signal or the -t timeout, and stopping it again. main(args) returns the
+-- process exit code; the C host (runtime/launcher/ubx-launch.c) provides
+-- the global `ubx_launch_host` (wait, drain, signalled, version).
+local M = {}
+
+local USAGE = [[
+usage: ubx-launch -c FILE[,FILE...] [options]
+  -c FILE[,FILE...]  the system files (.usc or .json), merged left to right
+                     (later files win); may be given more than once
+  -a SPEC            add an active block, e.g.
+                     'name=p1,type=ubx/ptrig,tgt=trig,config={period={sec=0,usec=1000}}'
+                     (triggers tgt: chain0 = { { b = "#tgt" } }), merged like a later -c file
+  -validate          check everything knowable without starting (exit 0: valid)
+  -flatten           print the checked flat model as canonical JSON and exit
+  -nostart           create, configure and init, but do not start
+  -t SECONDS         run for SECONDS, then stop (default: until SIGINT/SIGTERM)
+  -loglevel N        the node's log level (0 EMERG .. 7 DEBUG; default 6)
+  -s                 copy the log to stderr
+  -werror            treat warnings as errors
+  -check LIST        extra checks: unconn_inports,unconn_outports,composable
+  -h                 this help
+  -version           the version
+]]
+
+local CHECKS = { unconn_inports = true, unconn_outports = true, composable = true }
+
+local function eprint(s)
+  io.stderr:write(s, "\n")
+end
+
+local function split_commas(s)
+  local out = {}
+  for part in s:gmatch("[^,]+") do out[#out + 1] = part end
+  return out
+end
+
+-- Splits a -a SPEC at the commas outside braces and quotes.
+local function split_spec(spec)
+  local parts, depth, quote, cur = {}, 0, nil, {}
+  for ch in spec:gmatch(".") do
+    if quote then
+      if ch == quote then quote = nil end
+    elseif ch == '"' or ch == "'" then
+      quote = ch
+    elseif ch == "{" then
+      depth = depth + 1
+    elseif ch == "}" then
+      depth = depth - 1
+    end
+    if ch == "," and depth == 0 and not quote then
+      parts[#parts + 1] = table.concat(cur)
+      cur = {}
+    else
+      cur[#cur + 1] = ch
+    end
+  end
+  parts[#parts + 1] = table.concat(cur)
+  return parts
+end
+
+-- Turns a -a SPEC into a system table. Returns nil and a message when the
+-- spec is malformed.
+function M.parse_active(spec)
+  local f = {}
+  for _, part in ipairs(split_spec(spec)) do
+    local k, v = part:match("^%s*([%a_][%w_]*)%s*=(.*)$")
+    if not k then return nil, string.format("-a: '%s' is not KEY=VALUE", part) end
+    if k ~= "name" and k ~= "type" and k ~= "tgt" and k ~= "config" then
+      return nil, string.format("-a: unknown key '%s' (name, type, tgt, config)", k)
+    end
+    f[k] = v
+  end
+  if not f.name or not f.type then return nil, "-a: name= and type= are required" end
+  local config = {}
+  if f.config then
+    local chunk, err = loadstring("return " .. f.config, "=-a")
+    if not chunk then return nil, "-a: config: " .. err end
+    setfenv(chunk, {})
+    local ok, val = pcall(chunk)
+    if not ok then return nil, "-a: config: " .. tostring(val) end
+    if type(val) ~= "table" then return nil, "-a: config must be a table" end
+    config = val
+  end
+  if f.tgt then config.chain0 = config.chain0 or { { b = "#" .. f.tgt } } end
+  local system = {
+    imports = { (f.type:match("([^/]+)$")) },
+    blocks = { { name = f.name, type = f.type } },
+  }
+  if next(config) ~= nil then system.configurations = { { name = f.name, config = config } } end
+  return system
+end
+
+-- Parses the arguments. Returns the options or nil and a message.
+function M.parse_args(args)
+  local o = { files = {}, extra = {}, checks = {}, t = -1, loglevel = nil }
+  local i = 1
+  local function value(flag)
+    i = i + 1
+    if args[i] == nil then error({ usage = flag .. " needs a value" }, 0) end
+    return args[i]
+  end
+  local ok, err = pcall(function()
+    while i <= #args do
+      local a = args[i]
+      if a == "-c" then
+        for _, f in ipairs(split_commas(value(a))) do o.files[#o.files + 1] = f end
+      elseif a == "-a" then
+        local sys, perr = M.parse_active(value(a))
+        if not sys then error({ usage = perr }, 0) end
+        o.extra[#o.extra + 1] = sys
+      elseif a == "-validate" then o.validate = true
+      elseif a == "-flatten" then o.flatten = true
+      elseif a == "-nostart" then o.nostart = true
+      elseif a == "-s" then o.drain = true
+      elseif a == "-werror" then o.werror = true
+      elseif a == "-h" or a == "--help" or a == "-help" then o.help = true
+      elseif a == "-version" or a == "--version" then o.version = true
+      elseif a == "-t" then
+        local s = value(a)
+        o.t = tonumber(s)
+        if not o.t or o.t < 0 then error({ usage = "-t: a number of seconds >= 0 expected, got '" .. s .. "'" }, 0) end
+      elseif a == "-loglevel" then
+        local s = value(a)
+        o.loglevel = tonumber(s)
+        if not o.loglevel or o.loglevel < 0 or o.loglevel > 7 or o.loglevel % 1 ~= 0 then
+          error({ usage = "-loglevel: 0..7 expected, got '" .. s .. "'" }, 0)
+        end
+      elseif a == "-check" then
+        for _, c in ipairs(split_commas(value(a))) do
+          if not CHECKS[c] then error({ usage = "-check: unknown check '" .. c .. "' (unconn_inports, unconn_outports, composable)" }, 0) end
+          o.checks[c] = true
+        end
+      else
+        error({ usage = "unknown option '" .. a .. "'" }, 0)
+      end
+      i = i + 1
+    end
+  end)
+  if not ok then
+    if type(err) == "table" then return nil, err.usage end
+    error(err, 0)
+  end
+  if not o.help and not o.version and #o.files == 0 and #o.extra == 0 then
+    return nil, "no system given (-c FILE)"
+  end
+  return o
+end
+
+-- A diagnostic as a line and whether it is an error. bd gives either
+-- "FILE:LINE: message" strings or { level, file, line, msg|message } tables.
+local function diag_line(d)
+  if type(d) == "table" then
+    local msg = d.msg or d.message or ""
+    local place = d.where or (d.file and (d.line and (d.file .. ":" .. d.line) or d.file))
+    local text = d.text or (place and (place .. ": " .. msg) or msg)
+    return text, d.level ~= "warning" and d.severity ~= "warning"
+  end
+  local s = tostring(d)
+  return s, not s:match("^[^:]*:[^:]*: warning: ")
+end
+
+-- Prints the diagnostics; returns the number of errors (warnings count
+-- with -werror).
+local function report(diags, werror)
+  local errors = 0
+  for _, d in ipairs(diags or {}) do
+    local text, is_error = diag_line(d)
+    eprint(text)
+    if is_error or werror then errors = errors + 1 end
+  end
+  return errors
+end
+
+-- Where an element of the flat model was declared: bd.locate when the
+-- composition layer offers it, else the pinned rule applied to the
+-- command-line files: the first line holding the identifying string as a
+-- quoted literal, else the first `bd.system` line, else line 1.
+local function make_locate(bd, flat, files)
+  local texts = {}
+  local function text_of(f)
+    if texts[f] == nil then
+      local h = io.open(f, "r")
+      texts[f] = h and h:read("*a") or false
+      if h then h:close() end
+    end
+    return texts[f]
+  end
+  local function find_line(f, needle)
+    local text = text_of(f)
+    if not text then return nil end
+    local n = 0
+    for line in (text .. "\n"):gmatch("([^\n]*)\n") do
+      n = n + 1
+      if needle == nil then
+        if line:find("bd.system", 1, true) then return n end
+      elseif line:find('"' .. needle .. '"', 1, true) or line:find("'" .. needle .. "'", 1, true) then
+        return n
+      end
+    end
+  end
+  return function(kind, name, key)
+    if bd.locate then
+      local ok, w = pcall(bd.locate, flat, kind, name, key)
+      if ok and w then return w end
+    end
+    local f0 = files[1] or "-a"
+    if not name then return f0 .. ":1" end
+    local leaf = name:match("([^/]+)$")
+    for _, needle in ipairs({ name, leaf }) do
+      for _, f in ipairs(files) do
+        local line = find_line(f, needle)
+        if line then return f .. ":" .. line end
+      end
+    end
+    return f0 .. ":" .. (find_line(f0, nil) or 1)
+  end
+end
+
+-- Decodes the catalog JSON with the composition layer's decoder.
+local function decode_json(bd, text)
+  local decode = bd.from_json or bd.json_decode or (bd.json and bd.json.decode)
+  if not decode then return nil, "blockdiagram offers no JSON decoder (bd.from_json)" end
+  local ok, v, err = pcall(decode, text)
+  if not ok then return nil, tostring(v) end
+  if v == nil then return nil, tostring(err) end
+  return v
+end
+
+-- Runs fn(...) and turns a user error into (false, message); internal
+-- errors propagate.
+local function guard(system, fn, ...)
+  local ok, err = pcall(fn, ...)
+  if ok then return true end
+  local is_user, msg = system.is_error(err)
+  if is_user then return false, msg end
+  error(err, 0)
+end
+
+function M.main(args)
+  local host = rawget(_G, "ubx_launch_host") or {}
+  local o, perr = M.parse_args(args)
+  if not o then
+    eprint("ubx-launch: " .. perr)
+    io.stderr:write(USAGE)
+    return 1
+  end
+  if o.help then io.stdout:write(USAGE) return 0 end
+  if o.version then print("ubx-launch " .. tostring(host.version or "?")) return 0 end
+
+  local bd = require("blockdiagram")
+  local flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror })
+  if report(diags, o.werror) > 0 or not flat then return 1 end
+
+  local core = require("ubx.core")
+  local system = require("ubx.system")
+  local C = core.C
+  local nd, nerr = core.node_create("ubx-launch")
+  if not nd then eprint("ubx-launch: cannot create the node: " .. nerr) return 1 end
+  if o.loglevel then C.ubx_node_set_loglevel(nd, o.loglevel) end
+  local addr = core.addr(nd)
+  local function drain()
+    if o.drain and host.drain then host.drain(addr) end
+  end
+  local function finish(code, msg)
+    if msg then eprint(msg) end
+    drain()
+    C.ubx_node_destroy(nd)
+    return code
+  end
+
+  local sys = system.new(nd, flat, { locate = make_locate(bd, flat, o.files) })
+  local ok, msg = guard(system, system.import, sys)
+  if not ok then return finish(1, msg) end
+
+  local cat_text, cerr = core.catalog_json(nd)
+  if not cat_text then return finish(1, "ubx-launch: " .. cerr) end
+  local catalog, jerr = decode_json(bd, cat_text)
+  if not catalog then return finish(1, "ubx-launch: block catalog: " .. jerr) end
+  local cdiags = bd.check(flat, catalog, { werror = o.werror, checks = o.checks })
+  if report(cdiags, o.werror) > 0 then return finish(1) end
+
+  if o.flatten then
+    io.stdout:write(bd.to_json(flat))
+    return finish(0)
+  end
+
+  -- Blocks, configs, connections: all in preinit, so that -validate sees
+  -- every error the core would give without running any hook but on_config.
+  ok, msg = guard(system, function()
+    system.create(sys)
+    system.configure(sys)
+    system.connect(sys)
+    if o.validate then system.check_required(sys) end
+  end)
+  if not ok then return finish(1, msg) end
+  drain()
+  if o.validate then
+    print(string.format("%s: valid", table.concat(o.files, ",")))
+    return finish(0)
+  end
+
+  ok, msg = guard(system, system.init, sys)
+  if not ok then return finish(1, msg) end
+  if not o.nostart then
+    ok, msg = guard(system, system.start, sys)
+    if not ok then return finish(1, msg) end
+  end
+  drain()
+  if host.wait then host.wait(o.t, addr, o.drain) end
+  system.stop(sys)
+  return finish(0)
+end
+
+return M

@@ -1,0 +1,422 @@
+-- ubx/system.lua: the instantiation layer: turns a checked flat model
+-- (composition.md section 6) into blocks of a node: imports, creation,
+-- configuration, connections, then init/start/stop in life-cycle order.
+--
+-- Every user-facing failure raises error({ ubx_error = "FILE:LINE: msg" }, 0)
+-- (see S.is_error); the caller destroys the node, which stops and removes
+-- whatever exists, so nothing is left half-started.
+local ffi = require("ffi")
+local core = require("ubx.core")
+local value = require("ubx.value")
+local C = core.C
+
+local S = {}
+
+local UBX_BLOCK_IBLOCK = 2
+local UBX_BLOCK_ATTR_ACTIVE = 2
+local DEFAULT_CONNECTION = "ubx/lfds_cyclic"
+
+-- Raises a user error located at `where` ("FILE:LINE").
+local function raise(where, fmt, ...)
+  error({ ubx_error = where .. ": " .. string.format(fmt, ...) }, 0)
+end
+
+-- Whether err (from pcall) is a user error; returns its message.
+function S.is_error(err)
+  return type(err) == "table" and err.ubx_error ~= nil, type(err) == "table" and err.ubx_error
+end
+
+local function sorted_keys(t)
+  local keys = {}
+  for k in pairs(t) do keys[#keys + 1] = k end
+  table.sort(keys)
+  return keys
+end
+
+local function cstr(p)
+  return p ~= nil and ffi.string(p) or nil
+end
+
+-- A new instantiation of `flat` into node `nd`.
+-- opts.locate(kind, name, key) -> "FILE:LINE" places a flat element
+-- (kind: "import", "block", "configuration", "connection", "node_configuration").
+function S.new(nd, flat, opts)
+  local sys = {
+    node = nd, flat = flat, locate = opts.locate,
+    blocks = {},     -- fqn -> ubx_block_t*
+    where = {},      -- fqn -> "FILE:LINE" of its declaration
+    created = {},    -- every block this instantiation made, in creation order
+    started = {},    -- blocks started, in start order
+    protos = {},     -- block type -> { deps = { config name -> true } }
+  }
+  sys.ctx = {
+    node = nd, types = {},
+    resolve_block = function(fqn) return sys.blocks[fqn] or C.ubx_block_get(nd, fqn) end,
+  }
+  return sys
+end
+
+-- The module directories, for error messages.
+local function module_path(nd)
+  local dirs = {}
+  for i = 0, tonumber(C.ubx_node_num_module_dirs(nd)) - 1 do
+    dirs[#dirs + 1] = ffi.string(C.ubx_node_module_dir(nd, i))
+  end
+  return table.concat(dirs, ":")
+end
+
+local function module_exists(nd, name)
+  local buf = ffi.new("char[4096]")
+  return C.ubx_module_find(nd, name, buf, 4096) == 0
+end
+
+local function load_module(sys, name, where)
+  local rc = C.ubx_module_load(sys.node, name)
+  if rc == C.UBX_EMODULE_NOTFOUND then
+    raise(where, "unknown module '%s' (module path: %s)", name, module_path(sys.node))
+  elseif rc ~= 0 then
+    raise(where, "module '%s' failed to load: %s", name, core.strerror(rc))
+  end
+end
+
+-- Loads the modules: "stdtypes" first (other modules' types build on it),
+-- then the flat model's imports in order, then, for a connection whose
+-- iblock type no import provides, the module named like the type's last
+-- path component (so the default ubx/lfds_cyclic needs no import).
+function S.import(sys)
+  local imports = sys.flat.imports or {}
+  local nd = sys.node
+  local listed = {}
+  for _, name in ipairs(imports) do listed[name] = true end
+  if listed.stdtypes or module_exists(nd, "stdtypes") then
+    load_module(sys, "stdtypes", sys.locate("import", "stdtypes"))
+  end
+  for _, name in ipairs(imports) do
+    if name ~= "stdtypes" then load_module(sys, name, sys.locate("import", name)) end
+  end
+  for _, c in ipairs(sys.flat.connections or {}) do
+    local t = c.type
+    if t and C.ubx_proto_get(nd, t) == nil then
+      local mod = t:match("([^/]+)$")
+      if module_exists(nd, mod) then load_module(sys, mod, sys.locate("connection", c.src or c.tgt)) end
+    end
+  end
+end
+
+-- Names of the prototype's configs other configs or ports depend on
+-- (type_config, len_config, count_config): these are set first.
+local function proto_deps(sys, b)
+  local pname = ffi.string(b.proto.name)
+  local info = sys.protos[pname]
+  if info then return info end
+  info = { deps = {} }
+  local function dep(p)
+    if p ~= nil then info.deps[ffi.string(p)] = true end
+  end
+  local cfgs = b.proto.configs
+  local i = 0
+  while cfgs ~= nil and cfgs[i].name ~= nil do
+    dep(cfgs[i].type_config); dep(cfgs[i].len_config); dep(cfgs[i].count_config)
+    i = i + 1
+  end
+  local ports = b.proto.ports
+  i = 0
+  while ports ~= nil and ports[i].name ~= nil do
+    dep(ports[i].type_config); dep(ports[i].len_config)
+    i = i + 1
+  end
+  sys.protos[pname] = info
+  return info
+end
+
+local function block_type(b)
+  return ffi.string(b.proto.name)
+end
+
+local function config_names(b)
+  local names = {}
+  for i = 0, tonumber(b.num_configs) - 1 do names[#names + 1] = ffi.string(b.configs[i].name) end
+  table.sort(names)
+  return table.concat(names, ", ")
+end
+
+local function port_names(b)
+  local names = {}
+  for i = 0, tonumber(b.num_ports) - 1 do names[#names + 1] = ffi.string(b.ports[i].name) end
+  table.sort(names)
+  return table.concat(names, ", ")
+end
+
+-- Creates block `name` of `type_name`; raises at `where` on failure.
+local function create_block(sys, type_name, name, where)
+  local err = ffi.new("int[1]")
+  local b = C.ubx_block_create(sys.node, type_name, name, err)
+  if b == nil then
+    if err[0] == C.UBX_ENOPROTO then
+      raise(where, "block '%s': unknown block type '%s' (is its module imported?)", name, type_name)
+    end
+    raise(where, "block '%s' (%s): cannot create: %s", name, type_name, core.strerror(err[0]))
+  end
+  sys.blocks[name] = b
+  sys.where[name] = where
+  sys.created[#sys.created + 1] = b
+  return b
+end
+
+-- Creates every block of the model, in preinit.
+function S.create(sys)
+  for _, blk in ipairs(sys.flat.blocks or {}) do
+    create_block(sys, blk.type, blk.name, sys.locate("block", blk.name))
+  end
+end
+
+-- Resolves a top-level "&name" node configuration reference for config
+-- `cfg`; returns the value to write.
+local function resolve_nodecfg(sys, v, cfg, label, key, where)
+  if type(v) ~= "string" or v:sub(1, 1) ~= "&" then return v end
+  local ref = v:sub(2)
+  local nc = (sys.flat.node_configurations or {})[ref]
+  if not nc then raise(where, "%s: config %s: unresolved node configuration reference '%s'", label, key, v) end
+  local want = ffi.string(cfg.type.name)
+  if nc.type ~= want then
+    raise(where, "%s: config %s: node configuration '%s' has type '%s', the config expects '%s'",
+          label, key, ref, tostring(nc.type), want)
+  end
+  return nc.config
+end
+
+-- Sets one existing config from a Lua value, checking it against the
+-- config's type and bounds first.
+local function set_config(sys, b, cfg, key, v, label, where)
+  v = resolve_nodecfg(sys, v, cfg, label, key, where)
+  local ok, buf, len = pcall(value.encode, sys.ctx, ffi.string(cfg.type.name), v, key)
+  if not ok then
+    if type(buf) == "table" and buf.value_error then
+      raise(where, "%s: config %s", label, buf.value_error)
+    end
+    error(buf, 0)
+  end
+  if len == 0 then return end
+  local min, max = tonumber(cfg.min), tonumber(cfg.max)
+  if len < min or (max ~= 0 and len > max) then
+    raise(where, "%s: config %s: %d value%s given, allowed %d..%s", label, key, len, len == 1 and "" or "s",
+          min, max == 0 and "any" or tostring(max))
+  end
+  local rc = C.ubx_config_set(b, key, buf, len)
+  if rc ~= 0 then raise(where, "%s: config %s: %s", label, key, core.strerror(rc)) end
+end
+
+-- Applies a config table to block b: first the configs others depend on
+-- (num_chains, type_name, data_len ...), then the rest by name; a config
+-- that does not exist yet is retried after the others, since setting them
+-- may create it (chain1 after num_chains). `where(key)` places a key.
+local function apply_configs(sys, b, label, config, where)
+  local deps = proto_deps(sys, b).deps
+  local first, rest = {}, {}
+  for _, k in ipairs(sorted_keys(config)) do
+    if deps[k] then first[#first + 1] = k else rest[#rest + 1] = k end
+  end
+  for _, k in ipairs(rest) do first[#first + 1] = k end
+  local pending = first
+  while #pending > 0 do
+    local later = {}
+    for _, k in ipairs(pending) do
+      local cfg = C.ubx_config_get(b, k)
+      if cfg == nil then
+        later[#later + 1] = k
+      else
+        set_config(sys, b, cfg, k, config[k], label, where(k))
+      end
+    end
+    if #later == #pending then
+      local k = later[1]
+      raise(where(k), "%s: no config '%s' (configs: %s)", label, tostring(k), config_names(b))
+    end
+    pending = later
+  end
+end
+
+local function label_of(b)
+  return string.format("block '%s' (%s)", ffi.string(b.name), block_type(b))
+end
+
+-- Applies every configuration entry of the model.
+function S.configure(sys)
+  for _, entry in ipairs(sys.flat.configurations or {}) do
+    local b = sys.blocks[entry.name]
+    if not b then
+      raise(sys.locate("configuration", entry.name), "configuration of unknown block '%s'", entry.name)
+    end
+    apply_configs(sys, b, label_of(b), entry.config or {}, function(key)
+      return sys.locate("configuration", entry.name, key)
+    end)
+  end
+end
+
+-- Splits "block.port" (names hold no dots) into block and port; a bare
+-- name is an iblock's.
+local function split_endpoint(ep)
+  if ep == nil then return nil, nil end
+  local b, p = ep:match("^(.*)%.([^%.]+)$")
+  if b then return b, p end
+  return ep, nil
+end
+
+local function port_type(p, dir)
+  if dir == "out" then return cstr(p.out_type ~= nil and p.out_type.name or nil), tonumber(p.out_len) end
+  return cstr(p.in_type ~= nil and p.in_type.name or nil), tonumber(p.in_len)
+end
+
+-- The port `pname` of block `bname` with direction dir ("out"/"in").
+local function get_port(sys, bname, pname, dir, where)
+  local b = sys.blocks[bname] or C.ubx_block_get(sys.node, bname)
+  if b == nil then raise(where, "connection: no block '%s'", bname) end
+  local p = C.ubx_port_get(b, pname)
+  if p == nil then raise(where, "connection: %s has no port '%s' (ports: %s)", label_of(b), pname, port_names(b)) end
+  if (dir == "out" and p.out_type == nil) or (dir == "in" and p.in_type == nil) then
+    raise(where, "connection: port '%s.%s' is not an %sput", bname, pname, dir)
+  end
+  return p
+end
+
+-- Creates and configures the iblock of a connection; `defaults` are the
+-- configs derived from the port (type_name, data_len, ...), used where the
+-- connection's own config and the block's proto leave them open.
+local function connection_iblock(sys, c, name, port, dir, endpoint, where)
+  local ib = create_block(sys, c.type or DEFAULT_CONNECTION, name, where)
+  if ib.kind ~= UBX_BLOCK_IBLOCK then
+    raise(where, "connection: block type '%s' is not an iblock", c.type)
+  end
+  local tname, len = port_type(port, dir)
+  local config = {}
+  for k, v in pairs(c.config or {}) do config[k] = v end
+  local function default(key, v)
+    if config[key] == nil and C.ubx_config_get(ib, key) ~= nil then config[key] = v end
+  end
+  default("type_name", tname)
+  default("data_len", len)
+  -- ubx/mqueue escapes the id into the queue name, so "sub/b.out" is fine.
+  default("mq_id", endpoint)
+  local bl = C.ubx_config_get(ib, "buffer_len")
+  if bl ~= nil and bl.min >= 1 then default("buffer_len", 1) end
+  apply_configs(sys, ib, "connection " .. name, config, function() return where end)
+  return ib
+end
+
+local function check_rc(rc, where, what)
+  if rc ~= 0 then raise(where, "%s: %s", what, core.strerror(rc)) end
+end
+
+-- Makes every connection of the model.
+function S.connect(sys)
+  for _, c in ipairs(sys.flat.connections or {}) do
+    local where = sys.locate("connection", c.src or c.tgt, c.tgt)
+    local sb, sp = split_endpoint(c.src)
+    local tb, tp = split_endpoint(c.tgt)
+    local what = string.format("connection %s -> %s", tostring(c.src), tostring(c.tgt))
+    if sp and tp then
+      local out = get_port(sys, sb, sp, "out", where)
+      local inp = get_port(sys, tb, tp, "in", where)
+      local ot, ol = port_type(out, "out")
+      local it, il = port_type(inp, "in")
+      if ot ~= it or ol ~= il then
+        raise(where, "%s: port types differ: %s[%d] -> %s[%d]", what, ot, ol, it, il)
+      end
+      local ib = connection_iblock(sys, c, c.src .. "->" .. c.tgt, out, "out", c.src, where)
+      check_rc(C.ubx_ports_connect(out, inp, ib), where, what)
+    elseif sp then
+      local out = get_port(sys, sb, sp, "out", where)
+      local ib
+      if c.tgt then
+        ib = sys.blocks[tb] or raise(where, "%s: no iblock '%s'", what, tb)
+      elseif c.type then
+        ib = connection_iblock(sys, c, c.src .. "->" .. c.type, out, "out", c.src, where)
+      else
+        raise(where, "%s: a connection to no port needs an iblock `type`", what)
+      end
+      check_rc(C.ubx_port_connect_out(out, ib), where, what)
+    elseif tp then
+      local inp = get_port(sys, tb, tp, "in", where)
+      local ib
+      if c.src then
+        ib = sys.blocks[sb] or raise(where, "%s: no iblock '%s'", what, sb)
+      elseif c.type then
+        ib = connection_iblock(sys, c, c.type .. "->" .. c.tgt, inp, "in", c.tgt, where)
+      else
+        raise(where, "%s: a connection from no port needs an iblock `type`", what)
+      end
+      check_rc(C.ubx_port_connect_in(inp, ib), where, what)
+    else
+      raise(where, "%s: at least one end must be a port (block.port)", what)
+    end
+  end
+end
+
+-- Where a block was declared (a connection's iblock: the connection).
+local function block_where(sys, b)
+  return sys.where[ffi.string(b.name)]
+end
+
+-- Checks that every required config (min >= 1) of every block is set:
+-- -validate does not init, so this is where a missing one shows.
+function S.check_required(sys)
+  for _, b in ipairs(sys.created) do
+    for i = 0, tonumber(b.num_configs) - 1 do
+      local cfg = b.configs[i]
+      if cfg.min >= 1 and cfg.value.len == 0 then
+        raise(block_where(sys, b), "%s: required config '%s' is not set", label_of(b), ffi.string(cfg.name))
+      end
+    end
+  end
+end
+
+local function is_active(b)
+  return bit.band(b.attrs, UBX_BLOCK_ATTR_ACTIVE) ~= 0
+end
+
+-- The blocks in start order: iblocks, passive cblocks, active cblocks;
+-- each group in creation order.
+local function start_order(sys)
+  local groups = { {}, {}, {} }
+  for _, b in ipairs(sys.created) do
+    local g = (b.kind == UBX_BLOCK_IBLOCK) and 1 or (is_active(b) and 3 or 2)
+    groups[g][#groups[g] + 1] = b
+  end
+  local order = {}
+  for _, g in ipairs(groups) do
+    for _, b in ipairs(g) do order[#order + 1] = b end
+  end
+  return order
+end
+
+-- Initialises every block (iblocks first).
+function S.init(sys)
+  S.check_required(sys)
+  for _, b in ipairs(start_order(sys)) do
+    local rc = C.ubx_block_init(b)
+    if rc ~= 0 then raise(block_where(sys, b), "%s: init failed: %s", label_of(b), core.strerror(rc)) end
+  end
+end
+
+-- Stops the started blocks, the last started (the active ones) first.
+function S.stop(sys)
+  for i = #sys.started, 1, -1 do
+    C.ubx_block_stop(sys.started[i])
+  end
+  sys.started = {}
+end
+
+-- Starts passive blocks first, active ones last. If one fails, the blocks
+-- already started are stopped again before the error is raised.
+function S.start(sys)
+  for _, b in ipairs(start_order(sys)) do
+    local rc = C.ubx_block_start(b)
+    if rc ~= 0 then
+      S.stop(sys)
+      raise(block_where(sys, b), "%s: start failed: %s", label_of(b), core.strerror(rc))
+    end
+    sys.started[#sys.started + 1] = b
+  end
+end
+
+return S
