@@ -2,3 +2,41 @@
 # beside the code they test (src/, blocks/<name>/).
 add_executable(test_toolchain test_toolchain.c)
 add_test(NAME toolchain COMMAND test_toolchain)
+
+# The launcher tests are shell scripts driving the real ubx-launch, modules,
+# threads and message queues (runtime/tests/launcher/*.sh).
+if(TARGET ubx-launch)
+  get_filename_component(UBX_REPO_ROOT "${CMAKE_SOURCE_DIR}/.." ABSOLUTE)
+  set(UBX_LAUNCH_TEST_ENV
+    "UBX_BUILD=${UBX_OUTPUT_DIR}" "UBX_ROOT=${UBX_REPO_ROOT}" "UBX_MODULES=${UBX_MODULE_DIR}")
+  set(UBX_LAUNCH_TESTS bad lifecycle validate)
+  if(EXISTS "${UBX_REPO_ROOT}/shared-schema/vectors")
+    list(APPEND UBX_LAUNCH_TESTS vectors)
+  endif()
+  # The examples need every block they use, and ubx-mq to read them back.
+  if(NOT UBX_BLOCKS AND TARGET ubx-mq)
+    list(APPEND UBX_LAUNCH_TESTS examples)
+  endif()
+  foreach(t ${UBX_LAUNCH_TESTS})
+    add_test(NAME launch_${t}
+      COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/launcher/${t}.sh")
+    set_tests_properties(launch_${t} PROPERTIES
+      ENVIRONMENT "${UBX_LAUNCH_TEST_ENV}"
+      TIMEOUT 300
+      # The examples' queue names are fixed: one test at a time uses them.
+      RESOURCE_LOCK ubx_example_mqueues)
+  endforeach()
+
+  # examples/catalog.json is generated from every module; only a full build
+  # has them all.
+  if(NOT UBX_BLOCKS AND TARGET ubx-modinfo)
+    add_custom_target(catalog
+      COMMAND ${CMAKE_COMMAND} -E env ${UBX_LAUNCH_TEST_ENV}
+        bash "${CMAKE_CURRENT_SOURCE_DIR}/launcher/catalog.sh" write "${UBX_REPO_ROOT}/examples/catalog.json"
+      COMMENT "Writing examples/catalog.json"
+      VERBATIM)
+    add_test(NAME catalog_fresh
+      COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/launcher/catalog.sh" check "${UBX_REPO_ROOT}/examples/catalog.json")
+    set_tests_properties(catalog_fresh PROPERTIES ENVIRONMENT "${UBX_LAUNCH_TEST_ENV}" TIMEOUT 60)
+  endif()
+endif()

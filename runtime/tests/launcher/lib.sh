@@ -1,0 +1,51 @@
+# lib.sh: helpers shared by the launcher tests (sourced, not run).
+# CTest sets UBX_BUILD (the build tree), UBX_ROOT (the repository) and
+# UBX_MODULES; every test runs ubx-launch from the build tree.
+set -u
+LAUNCH="$UBX_BUILD/bin/ubx-launch"
+MQ="$UBX_BUILD/bin/ubx-mq"
+EXAMPLES="$UBX_ROOT/examples/flat"
+TMP="$(mktemp -d)"
+trap 'rm -rf "$TMP"' EXIT
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# Runs ubx-launch with a guard timeout; sets RC, OUT (stdout) and ERR (stderr).
+launch() {
+  set +e
+  timeout -k 5 60 "$LAUNCH" "$@" >"$TMP/out" 2>"$TMP/err"
+  RC=$?
+  set -e
+  OUT="$(cat "$TMP/out")"
+  ERR="$(cat "$TMP/err")"
+}
+
+expect_rc() {
+  local want="$1"
+  shift
+  [ "$RC" -eq "$want" ] || fail "$* exited $RC, expected $want; stderr:
+$ERR"
+}
+
+# POSIX message queues are files under /dev/mqueue: mount it if the
+# container has not (we are root).
+ensure_mqueue_fs() {
+  if ! mountpoint -q /dev/mqueue 2>/dev/null; then
+    mkdir -p /dev/mqueue
+    mount -t mqueue none /dev/mqueue || fail "cannot mount /dev/mqueue"
+  fi
+}
+
+# Waits (at most ~10 s) until a file matching the glob exists.
+wait_for() {
+  local glob="$1" i
+  for i in $(seq 1 200); do
+    # shellcheck disable=SC2086
+    if compgen -G "$glob" >/dev/null; then return 0; fi
+    sleep 0.05
+  done
+  return 1
+}

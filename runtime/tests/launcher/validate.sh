@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# validate.sh: -validate accepts the examples (with and without their
+# deployment), starts nothing, and checks dynamic configs for real (blocks
+# are created in preinit and configured, so chain1 exists only after
+# num_chains = 2, and cconst's value must match its type_name).
+set -euo pipefail
+. "$(dirname "$0")/lib.sh"
+ensure_mqueue_fs
+for ex in pid random; do
+  for files in "$EXAMPLES/$ex/system.usc" "$EXAMPLES/$ex/system.usc,$EXAMPLES/$ex/deploy.usc"; do
+    launch -validate -c "$files"
+    expect_rc 0 "-validate $files"
+    [ "$OUT" = "$files: valid" ] || fail "-validate $files printed '$OUT'"
+  done
+done
+# Nothing was initialised: ubx/mqueue creates its queue only in init.
+if compgen -G "/dev/mqueue/ubx:*:plant.out" >/dev/null; then fail "-validate created a queue"; fi
+
+cd "$TMP"
+dyn() {
+  cat >"$1.usc" <<USC
+local bd = require("blockdiagram")
+return bd.system {
+  imports = { "stdtypes", "trig", "cconst", "random" },
+  blocks = { { name = "trig", type = "ubx/trig" }, { name = "k", type = "ubx/cconst" },
+             { name = "rnd", type = "ubx/random" } },
+  configurations = {
+    { name = "rnd", config = { min_max_config = { min = 1, max = 2 } } },
+    { name = "k", config = $2 },
+    { name = "trig", config = $3 },
+  },
+}
+USC
+}
+dyn good '{ type_name = "double", data_len = 2, value = { 1.5, 2 } }' \
+  '{ num_chains = 2, chain0 = { { b = "#k" } }, chain1 = { { b = "#rnd", every = 2, measure = 1 } } }'
+launch -validate -c good.usc
+expect_rc 0 "dynamic configs"
+
+dyn nochain '{ type_name = "double", value = 1 }' '{ chain1 = { { b = "#k" } } }'
+launch -validate -c nochain.usc
+expect_rc 1 "chain1 without num_chains"
+case "$ERR" in *chain1*) ;; *) fail "chain1 without num_chains: $ERR" ;; esac
+
+dyn badvalue '{ type_name = "int", value = 1.5 }' '{ chain0 = { { b = "#k" } } }'
+launch -validate -c badvalue.usc
+expect_rc 1 "cconst int value 1.5"
+case "$ERR" in *value*) ;; *) fail "cconst int value 1.5: $ERR" ;; esac
+
+dyn toolong '{ type_name = "double", data_len = 1, value = { 1, 2 } }' '{ chain0 = { { b = "#k" } } }'
+launch -validate -c toolong.usc
+expect_rc 1 "cconst value longer than data_len"
+echo "validate ok"
