@@ -1,0 +1,753 @@
+-- Flattening a tree of systems into the flat model: unnamed merge,
+-- command-line merge, mounting, removal, configurations, node
+-- configurations, catalog-free checks and schedules, in the order of
+-- docs/composition-rules.md section 4. Everything is indexed by name, so
+-- the work grows linearly with the number of elements (times the depth).
+local diag = require("blockdiagram.diag")
+local json_write = require("blockdiagram.json_write")
+local loader = require("blockdiagram.loader")
+local schedule = require("blockdiagram.schedule")
+local system = require("blockdiagram.system")
+
+local M = {}
+
+local join = system.join
+local null = json_write.null
+
+-- Hidden source positions of flat model elements (not serialized).
+M.positions = setmetatable({}, { __mode = "k" })
+
+local function depth(path)
+	if path == "" then return 0 end
+	local n = 1
+	for _ in path:gmatch("/") do n = n + 1 end
+	return n
+end
+
+local function parent(path)
+	return path:match("^(.*)/[^/]*$") or ""
+end
+
+local function at_or_below(from, p)
+	return p == "" or from == p or from:sub(1, #p + 1) == p .. "/"
+end
+
+local function conn_key(src, tgt)
+	return (src or "\0") .. "\1" .. (tgt or "\0")
+end
+
+local function end_text(e)
+	return e == nil and "nil" or e
+end
+
+-- 4.1 / 4.2: merge(W, L) of two normalized systems at the same path.
+local function merge(W, L)
+	local R = { file = W.file, imports = {}, blocks = {}, node_configs = {}, configs = {},
+		connections = {}, named = {}, unnamed = {}, removes = { blocks = {}, connections = {},
+		configurations = {} }, schedules = {}, dups = {} }
+	local function append(dst, src)
+		for _, v in ipairs(src) do dst[#dst + 1] = v end
+	end
+	local function by(key, field, keep_w)
+		local seen = {}
+		for _, v in ipairs(W[field]) do seen[key(v)] = true; R[field][#R[field] + 1] = v end
+		for _, v in ipairs(L[field]) do
+			if not seen[key(v)] then R[field][#R[field] + 1] = v end
+		end
+	end
+	append(R.imports, W.imports)
+	append(R.imports, L.imports)
+	append(R.dups, W.dups)
+	append(R.dups, L.dups)
+	by(function(b) return b.name end, "blocks")
+	by(function(c) return conn_key(c.src, c.tgt) end, "connections")
+	by(function(n) return n.name end, "node_configs")
+	by(function(m) return m.name end, "named")
+	by(function(s) return s.trig end, "schedules")
+	-- configurations: L loses every key W sets for the same reference
+	local wkeys = {}
+	for _, c in ipairs(W.configs) do
+		R.configs[#R.configs + 1] = c
+		wkeys[c.ref] = wkeys[c.ref] or {}
+		for k in pairs(c.values) do wkeys[c.ref][k] = true end
+	end
+	for _, c in ipairs(L.configs) do
+		local taken = wkeys[c.ref]
+		if not taken then
+			R.configs[#R.configs + 1] = c
+		else
+			local values, any = {}, false
+			for k, v in pairs(c.values) do
+				if not taken[k] then values[k] = v; any = true end
+			end
+			if any then R.configs[#R.configs + 1] = { ref = c.ref, values = values, pos = c.pos } end
+		end
+	end
+	-- removes: union, each identical entry once
+	local function union(field, key)
+		local seen = {}
+		for _, side in ipairs({ W, L }) do
+			for _, r in ipairs(side.removes[field]) do
+				local k = key(r)
+				if not seen[k] then seen[k] = true; R.removes[field][#R.removes[field] + 1] = r end
+			end
+		end
+	end
+	union("blocks", function(r) return r.ref end)
+	union("connections", function(r) return conn_key(r.src, r.tgt) end)
+	union("configurations", function(r)
+		if not r.keys then return r.ref .. "\1*" end
+		local ks = {}
+		for i, k in ipairs(r.keys) do ks[i] = k end
+		table.sort(ks)
+		return r.ref .. "\1" .. table.concat(ks, "\1")
+	end)
+	return R
+end
+
+-- 4.1: the system with its unnamed mounts merged in (earlier ones win).
+local function reduce(S)
+	local R = S
+	if #S.unnamed > 0 then
+		R = merge(S, { imports = {}, blocks = {}, node_configs = {}, configs = {}, connections = {},
+			named = {}, removes = { blocks = {}, connections = {}, configurations = {} },
+			schedules = {}, dups = {} })
+		for _, U in ipairs(S.unnamed) do R = merge(R, reduce(U)) end
+	end
+	return R
+end
+
+-- The flattening state.
+local function new_state(opts)
+	return {
+		opts = opts, warnings = {},
+		imports = {},
+		blocks = {}, block_list = {},
+		cfgs = {}, cfgs_by_block = {},
+		conns = {}, conns_by_key = {}, conns_by_src = {},
+		refs = {}, hashes = {},
+		ncs = {},
+		removes = {}, scheds = {},
+		seq = 0,
+	}
+end
+
+local function warn(st, pos, msg)
+	st.warnings[#st.warnings + 1] = diag.make("warning", pos, msg)
+end
+
+local function add_ref(st, target, ref)
+	local l = st.refs[target]
+	if not l then l = {}; st.refs[target] = l end
+	l[#l + 1] = ref
+end
+
+-- Copies a config value declared at path p, rewriting "#ref" strings to
+-- "#fqn" and recording each (with its chain-entry context) for removal
+-- and checks. owner: the configuration entry or node configuration.
+local function rewrite(st, v, p, owner, pos, list, elem)
+	if type(v) == "string" then
+		if v:sub(1, 1) ~= "#" then return v end
+		local fqn = join(p, v:sub(2))
+		local h = { target = fqn, owner = owner, pos = diag.pos(pos.file, v, pos.jpath) }
+		st.hashes[#st.hashes + 1] = h
+		add_ref(st, fqn, { kind = "hash", rec = h })
+		return "#" .. fqn, h
+	end
+	if type(v) ~= "table" then return v end
+	local copy = {}
+	if json_write.table_kind(v) == "array" then
+		for i = 1, #v do copy[i] = rewrite(st, v[i], p, owner, pos, copy, nil) end
+		return copy
+	end
+	local keys = {}
+	for k in pairs(v) do keys[#keys + 1] = k end
+	table.sort(keys)
+	for _, k in ipairs(keys) do
+		local x, h = rewrite(st, v[k], p, owner, pos)
+		copy[k] = x
+		if h and k == "b" and list then h.list, h.elem = list, copy end
+	end
+	return copy
+end
+
+local function rewrite_end(p, e)
+	if e == nil then return nil end
+	local b, port = system.split_end(e)
+	if port then return join(p, b) .. "." .. port, join(p, b) end
+	return join(p, b), join(p, b)
+end
+
+-- 4.3: records the reduced system S mounted at p (then its named mounts).
+local function collect(st, S, p)
+	local d = depth(p)
+	for _, dup in ipairs(S.dups) do
+		warn(st, dup.pos, "configuration key '" .. dup.key .. "' of block '" .. join(p, dup.ref)
+			.. "' is set twice in one system; the first wins")
+	end
+	for _, i in ipairs(S.imports) do st.imports[i.name] = true end
+	for _, b in ipairs(S.blocks) do
+		local rec = { fqn = join(p, b.name), type = b.type, from = p, pos = b.pos }
+		st.blocks[rec.fqn] = rec
+		st.block_list[#st.block_list + 1] = rec
+	end
+	for _, n in ipairs(S.node_configs) do
+		local rec = { name = n.name, type = n.type, from = p, depth = d, pos = n.pos }
+		rec.config = rewrite(st, n.config, p, rec, n.pos)
+		st.ncs[#st.ncs + 1] = rec
+	end
+	for _, c in ipairs(S.configs) do
+		local rec = { target = join(p, c.ref), values = {}, from = p, depth = d, pos = c.pos }
+		for k, v in pairs(c.values) do rec.values[k] = v end
+		local keys = {}
+		for k in pairs(rec.values) do keys[#keys + 1] = k end
+		table.sort(keys)
+		for _, k in ipairs(keys) do rec.values[k] = rewrite(st, rec.values[k], p, rec, c.pos) end
+		st.cfgs[#st.cfgs + 1] = rec
+		local l = st.cfgs_by_block[rec.target]
+		if not l then l = {}; st.cfgs_by_block[rec.target] = l end
+		l[#l + 1] = rec
+		add_ref(st, rec.target, { kind = "config", rec = rec })
+	end
+	for _, c in ipairs(S.connections) do
+		local rec = { from = p, depth = d, pos = c.pos, type = c.type }
+		rec.src, rec.src_block = rewrite_end(p, c.src)
+		rec.tgt, rec.tgt_block = rewrite_end(p, c.tgt)
+		rec.ports = c.src ~= nil and c.tgt ~= nil and rec.src ~= rec.src_block and rec.tgt ~= rec.tgt_block
+		rec.config = rewrite(st, c.config or {}, p, rec, c.pos)
+		rec.key = conn_key(rec.src, rec.tgt)
+		st.conns[#st.conns + 1] = rec
+		local l = st.conns_by_key[rec.key]
+		if not l then l = {}; st.conns_by_key[rec.key] = l end
+		l[#l + 1] = rec
+		if rec.src_block then
+			add_ref(st, rec.src_block, { kind = "conn", rec = rec })
+			local s = st.conns_by_src[rec.src_block]
+			if not s then s = {}; st.conns_by_src[rec.src_block] = s end
+			s[#s + 1] = rec
+		end
+		if rec.tgt_block and rec.tgt_block ~= rec.src_block then
+			add_ref(st, rec.tgt_block, { kind = "conn", rec = rec })
+		end
+	end
+	local seq = #st.removes
+	for _, kind in ipairs({ "blocks", "connections", "configurations" }) do
+		for _, r in ipairs(S.removes[kind]) do
+			seq = seq + 1
+			st.removes[#st.removes + 1] = { kind = kind, from = p, depth = d, seq = seq, entry = r }
+		end
+	end
+	for _, s in ipairs(S.schedules) do
+		st.seq = st.seq + 1
+		local rec = { trig = join(p, s.trig), plugin = s.plugin, from = p, depth = d, pos = s.pos,
+			seq = st.seq }
+		if s.blocks then
+			rec.blocks = {}
+			for i, b in ipairs(s.blocks) do
+				rec.blocks[i] = join(p, b)
+				add_ref(st, rec.blocks[i], { kind = "sched_block", rec = rec, target = rec.blocks[i] })
+			end
+		end
+		if s.options then rec.options = rewrite(st, s.options, p, rec, s.pos) end
+		add_ref(st, rec.trig, { kind = "sched_trig", rec = rec })
+		st.scheds[#st.scheds + 1] = rec
+	end
+	for _, m in ipairs(S.named) do
+		collect(st, reduce(m.sys), join(p, m.name))
+	end
+end
+
+-- 4.4 ordering: deeper declaring path first, then byte order, then seq.
+local function by_depth_then_path(a, b)
+	if a.depth ~= b.depth then return a.depth > b.depth end
+	if a.from ~= b.from then return a.from < b.from end
+	return a.seq < b.seq
+end
+
+local function live(ref)
+	local r = ref.rec
+	if ref.kind == "hash" then return not r.dead and not r.owner.deleted end
+	if ref.kind == "sched_block" then
+		if r.deleted then return false end
+		for _, b in ipairs(r.blocks) do
+			if b == ref.target then return true end
+		end
+		return false
+	end
+	return not r.deleted
+end
+
+local function ref_from(ref)
+	if ref.kind == "hash" then return ref.rec.owner.from end
+	return ref.rec.from
+end
+
+local function remove_from_list(list, x)
+	for i = #list, 1, -1 do
+		if list[i] == x then table.remove(list, i) end
+	end
+end
+
+local function remove_block(st, r)
+	local p, e = r.from, r.entry
+	local x = join(p, e.ref)
+	local b = st.blocks[x]
+	if not b or b.deleted or not at_or_below(b.from, p) then
+		diag.raise(e.pos, "remove: no block '" .. x .. "' at or below this system")
+	end
+	b.deleted = true
+	for _, ref in ipairs(st.refs[x] or {}) do
+		if live(ref) then
+			local kept = not at_or_below(ref_from(ref), p)
+			if ref.kind == "hash" then
+				if kept or not ref.rec.list then kept = true
+				else
+					remove_from_list(ref.rec.list, ref.rec.elem)
+					ref.rec.dead = true
+				end
+			elseif not kept then
+				if ref.kind == "sched_block" then remove_from_list(ref.rec.blocks, x)
+				else ref.rec.deleted = true end
+			end
+			if kept then
+				diag.raise(ref.kind == "hash" and ref.rec.pos or ref.rec.pos, "block '" .. x
+					.. "' was removed at " .. diag.where(e.pos) .. " but is still referenced here")
+			end
+		end
+	end
+end
+
+local function remove_connection(st, r)
+	local p, e = r.from, r.entry
+	local src = rewrite_end(p, e.src)
+	local tgt = rewrite_end(p, e.tgt)
+	for _, c in ipairs(st.conns_by_key[conn_key(src, tgt)] or {}) do
+		if not c.deleted and at_or_below(c.from, p) then
+			c.deleted = true
+			return
+		end
+	end
+	diag.raise(e.pos, "remove: no connection '" .. end_text(src) .. "' -> '" .. end_text(tgt)
+		.. "' at or below this system")
+end
+
+local function remove_configuration(st, r)
+	local p, e = r.from, r.entry
+	local x = join(p, e.ref)
+	local entries = {}
+	for _, c in ipairs(st.cfgs_by_block[x] or {}) do
+		if not c.deleted and at_or_below(c.from, p) then entries[#entries + 1] = c end
+	end
+	if not e.keys then
+		local any = false
+		for _, c in ipairs(entries) do
+			if next(c.values) ~= nil then any = true end
+			c.deleted = true
+		end
+		if not any then
+			diag.raise(e.pos, "remove: block '" .. x .. "' has no configuration at or below this system")
+		end
+		return
+	end
+	for _, k in ipairs(e.keys) do
+		local any = false
+		for _, c in ipairs(entries) do
+			if c.values[k] ~= nil then c.values[k] = nil; any = true end
+		end
+		if not any then
+			diag.raise(e.pos, "remove: block '" .. x .. "' has no configuration key '" .. k
+				.. "' at or below this system")
+		end
+	end
+end
+
+local function apply_removes(st)
+	table.sort(st.removes, by_depth_then_path)
+	for _, r in ipairs(st.removes) do
+		if r.kind == "blocks" then remove_block(st, r)
+		elseif r.kind == "connections" then remove_connection(st, r)
+		else remove_configuration(st, r) end
+	end
+end
+
+local function block_live(st, x)
+	local b = st.blocks[x]
+	return b ~= nil and not b.deleted
+end
+
+-- 4.5: per block and key, the value declared closest to the root.
+local function resolve_configs(st)
+	st.resolved = {}
+	for _, c in ipairs(st.cfgs) do
+		if not c.deleted then
+			if not block_live(st, c.target) then
+				diag.raise(c.pos, "configuration of unknown block '" .. c.target .. "'")
+			end
+			local r = st.resolved[c.target]
+			if not r then r = { values = {}, from = {}, depth = {}, pos = {} }; st.resolved[c.target] = r end
+			for k, v in pairs(c.values) do
+				if r.depth[k] == nil or c.depth < r.depth[k] then
+					r.values[k], r.from[k], r.depth[k], r.pos[k] = v, c.from, c.depth, c.pos
+				end
+			end
+		end
+	end
+end
+
+-- 4.6: global node configurations, closest to the root wins.
+local function resolve_node_configs(st)
+	st.node_configs = {}
+	for _, n in ipairs(st.ncs) do
+		local cur = st.node_configs[n.name]
+		local wins = not cur or n.depth < cur.depth or (n.depth == cur.depth and n.from < cur.from)
+		local loser, winner = n, cur
+		if wins then loser, winner = cur, n; st.node_configs[n.name] = n end
+		if loser and loser.depth == winner.depth and loser.from ~= winner.from
+			and json_write.encode({ loser.type, loser.config }) ~= json_write.encode({ winner.type, winner.config }) then
+			warn(st, loser.pos, "node configuration '" .. n.name .. "' is also declared in '" .. loser.from
+				.. "'; the one from '" .. winner.from .. "' wins")
+		end
+	end
+end
+
+-- 4.8: catalog-free checks.
+local function check_refs(st)
+	for _, c in ipairs(st.conns) do
+		if not c.deleted then
+			for _, e in ipairs({ { c.src, c.src_block }, { c.tgt, c.tgt_block } }) do
+				if e[1] and not block_live(st, e[2]) then
+					diag.raise(c.pos, "connection end '" .. e[1] .. "': unknown block '" .. e[2] .. "'")
+				end
+			end
+		end
+	end
+	for _, h in ipairs(st.hashes) do
+		if not h.dead and not h.owner.deleted and not block_live(st, h.target) then
+			diag.raise(h.pos, "reference '#" .. h.target .. "': unknown block '" .. h.target .. "'")
+		end
+	end
+	local seen = {}
+	for _, c in ipairs(st.conns) do
+		if not c.deleted then
+			local first = seen[c.key]
+			if first then
+				diag.raise(c.pos, "duplicate connection '" .. end_text(c.src) .. "' -> '" .. end_text(c.tgt)
+					.. "' (also declared at " .. diag.where(first.pos) .. ")")
+			end
+			seen[c.key] = c
+		end
+	end
+	local function node_ref(v, pos)
+		if type(v) == "string" and v:sub(1, 1) == "&" and not st.node_configs[v:sub(2)] then
+			diag.raise(diag.pos(pos.file, v, pos.jpath), "unknown node configuration '" .. v .. "'")
+		end
+	end
+	for _, c in ipairs(st.cfgs) do
+		if not c.deleted then
+			local keys = {}
+			for k in pairs(c.values) do keys[#keys + 1] = k end
+			table.sort(keys)
+			for _, k in ipairs(keys) do node_ref(c.values[k], c.pos) end
+		end
+	end
+	for _, c in ipairs(st.conns) do
+		if not c.deleted then
+			for _, v in pairs(c.config) do node_ref(v, c.pos) end
+		end
+	end
+end
+
+-- Kind and attributes of a block type: from the catalog, else the
+-- built-in table of the standard blocks.
+local BUILTIN = {
+	["ubx/trig"] = { kind = "cblock", trigger = true },
+	["ubx/ptrig"] = { kind = "cblock", trigger = true, active = true },
+	["ubx/lfds_cyclic"] = { kind = "iblock" }, ["ubx/mqueue"] = { kind = "iblock" },
+	["ubx/iconst"] = { kind = "iblock" }, ["ubx/hexdump"] = { kind = "iblock" },
+}
+
+function M.classify(catalog, typ)
+	if catalog then
+		local b = catalog.by_type and catalog.by_type[typ]
+		if b then
+			local r = { kind = b.kind }
+			for _, a in ipairs(b.attrs or {}) do
+				if a == "TRIGGER" or a == "trigger" then r.trigger = true end
+				if a == "ACTIVE" or a == "active" then r.active = true end
+			end
+			return r
+		end
+	end
+	return BUILTIN[typ] or { kind = "cblock" }
+end
+
+-- The flat model (a Lua table) of the current state.
+local function build_flat(st)
+	local flat = { version = 1, imports = {}, blocks = {}, configurations = {}, connections = {},
+		node_configurations = {} }
+	for name in pairs(st.imports) do flat.imports[#flat.imports + 1] = name end
+	table.sort(flat.imports)
+	local live_blocks = {}
+	for _, b in ipairs(st.block_list) do
+		if not b.deleted then live_blocks[#live_blocks + 1] = b end
+	end
+	table.sort(live_blocks, function(a, b) return a.fqn < b.fqn end)
+	for _, b in ipairs(live_blocks) do
+		local e = { name = b.fqn, type = b.type, from = b.from }
+		M.positions[e] = b.pos
+		flat.blocks[#flat.blocks + 1] = e
+		local r = st.resolved[b.fqn]
+		if r and next(r.values) ~= nil then
+			local c = { name = b.fqn, config = {}, from = {} }
+			for k, v in pairs(r.values) do c.config[k], c.from[k] = v, r.from[k] end
+			M.positions[c] = r.pos
+			flat.configurations[#flat.configurations + 1] = c
+		end
+	end
+	local conns = {}
+	for _, c in ipairs(st.conns) do
+		if not c.deleted then conns[#conns + 1] = c end
+	end
+	local function lt(a, b)
+		if a == b then return false end
+		if a == nil then return true end
+		if b == nil then return false end
+		return a < b
+	end
+	table.sort(conns, function(a, b)
+		if a.src ~= b.src then return lt(a.src, b.src) end
+		return lt(a.tgt, b.tgt)
+	end)
+	for _, c in ipairs(conns) do
+		local e = { src = c.src == nil and null or c.src, tgt = c.tgt == nil and null or c.tgt,
+			type = c.type or (c.ports and "ubx/lfds_cyclic" or nil), config = c.config, from = c.from }
+		M.positions[e] = c.pos
+		flat.connections[#flat.connections + 1] = e
+	end
+	for name, n in pairs(st.node_configs) do
+		local e = { type = n.type, config = n.config, from = n.from }
+		M.positions[e] = n.pos
+		flat.node_configurations[name] = e
+	end
+	return flat
+end
+
+-- The nodes and edges of a schedule entry (4.7).
+local function schedule_graph(st, s, catalog)
+	local p = s.trig_from
+	local nodes, is_node = {}, {}
+	local function add(x)
+		if not is_node[x] then is_node[x] = true; nodes[#nodes + 1] = x end
+	end
+	if s.blocks then
+		for _, x in ipairs(s.blocks) do
+			if not block_live(st, x) then diag.raise(s.pos, "schedule of '" .. s.trig .. "': unknown block '" .. x .. "'") end
+			add(x)
+		end
+	else
+		for _, b in ipairs(st.by_from[p] or {}) do
+			local k = M.classify(catalog, b.type)
+			if k.kind == "cblock" and not k.trigger and not k.active then add(b.fqn) end
+		end
+		local mounts = {}
+		for m in pairs(st.children[p] or {}) do mounts[#mounts + 1] = m end
+		table.sort(mounts)
+		for _, m in ipairs(mounts) do
+			local trigs = {}
+			for _, b in ipairs(st.by_from[m] or {}) do
+				if b.type == "ubx/trig" then trigs[#trigs + 1] = b.fqn end
+			end
+			if #trigs ~= 1 then
+				diag.raise(s.pos, "schedule of '" .. s.trig .. "': subsystem '" .. m .. "' has "
+					.. (#trigs == 0 and "no" or "several") .. " ubx/trig at its top level; list the blocks to schedule in 'blocks'")
+			end
+			add(trigs[1])
+		end
+	end
+	local by_path = {}
+	for _, x in ipairs(nodes) do
+		local f = st.blocks[x].from
+		by_path[f] = by_path[f] or {}
+		table.insert(by_path[f], x)
+	end
+	local owners = {}
+	local function owner(x)
+		if is_node[x] then return x end
+		local o = owners[x]
+		if o ~= nil then return o or nil end
+		local b = st.blocks[x]
+		o = false
+		if b and b.from ~= p and at_or_below(b.from, p) then
+			local a = b.from
+			while a ~= p do
+				local c = by_path[a]
+				if c then
+					if #c == 1 then o = c[1] end
+					break
+				end
+				a = parent(a)
+			end
+		end
+		owners[x] = o
+		return o or nil
+	end
+	local edges, seen = {}, {}
+	-- only blocks at or below the declaring path can be owned by a node
+	local stack = { p }
+	local visited = {}
+	while #stack > 0 do
+		local path = table.remove(stack)
+		if not visited[path] then
+			visited[path] = true
+			for _, b in ipairs(st.by_from[path] or {}) do
+				for _, c in ipairs(st.conns_by_src[b.fqn] or {}) do
+					if not c.deleted and c.src and c.tgt then
+						local a, t = owner(c.src_block), owner(c.tgt_block)
+						if a and t and a ~= t then
+							local k = a .. "\1" .. t
+							if not seen[k] then seen[k] = true; edges[#edges + 1] = { a, t } end
+						end
+					end
+				end
+			end
+			for m in pairs(st.children[path] or {}) do stack[#stack + 1] = m end
+		end
+	end
+	-- nodes listed explicitly may sit outside the declaring path
+	for _, x in ipairs(nodes) do
+		if not at_or_below(st.blocks[x].from, p) then
+			for _, c in ipairs(st.conns_by_src[x] or {}) do
+				if not c.deleted and c.tgt then
+					local t = owner(c.tgt_block)
+					if t and t ~= x and not seen[x .. "\1" .. t] then
+						seen[x .. "\1" .. t] = true
+						edges[#edges + 1] = { x, t }
+					end
+				end
+			end
+		end
+	end
+	return nodes, edges
+end
+
+local function plugin_dirs(opts)
+	local dirs = {}
+	for _, d in ipairs(opts.plugin_path or {}) do dirs[#dirs + 1] = d end
+	for d in (os.getenv("UBX_PLUGIN_PATH") or ""):gmatch("[^:]+") do dirs[#dirs + 1] = d end
+	return dirs
+end
+
+-- 4.7: computes every schedule and turns it into configurations.
+local function run_schedules(st)
+	if #st.scheds == 0 then return end
+	local opts, catalog = st.opts, st.opts.catalog
+	st.by_from, st.children = {}, {}
+	for _, b in ipairs(st.block_list) do
+		if not b.deleted then
+			local l = st.by_from[b.from]
+			if not l then l = {}; st.by_from[b.from] = l end
+			l[#l + 1] = b
+			local a = b.from
+			while a ~= "" do
+				local pa = parent(a)
+				st.children[pa] = st.children[pa] or {}
+				if st.children[pa][a] then break end
+				st.children[pa][a] = true
+				a = pa
+			end
+		end
+	end
+	local flat
+	table.sort(st.scheds, by_depth_then_path)
+	for _, s in ipairs(st.scheds) do
+		if not s.deleted then
+			if not block_live(st, s.trig) then
+				diag.raise(s.pos, "schedule: unknown trig block '" .. s.trig .. "'")
+			end
+			s.trig_from = s.from
+			local result
+			if s.plugin == "dataflow" then
+				local nodes, edges = schedule_graph(st, s, catalog)
+				result = { chain0 = schedule.dataflow(nodes, edges, function(a, b)
+					warn(st, s.pos, "schedule of '" .. s.trig .. "': cycle: ignoring edge '" .. a .. "' -> '" .. b .. "'")
+				end) }
+			else
+				local dirs = plugin_dirs(opts)
+				local kind, path = schedule.find(s.plugin, dirs)
+				if not kind then
+					diag.raise(s.pos, "schedule plugin '" .. s.plugin .. "' not found (plugin path: "
+						.. table.concat(dirs, ":") .. ")")
+				end
+				flat = flat or build_flat(st)
+				local request = { trig = s.trig, plugin = s.plugin, from = s.from, blocks = s.blocks,
+					options = s.options }
+				local ans, err = schedule.run(s.plugin, kind, path, request, flat, opts.plugin_timeout or 10)
+				if not ans then diag.raise(s.pos, err) end
+				local bad = schedule.check_answer(ans, function(x) return block_live(st, x) end)
+				if bad then
+					diag.raise(s.pos, "schedule plugin '" .. s.plugin .. "' answered an invalid schedule: " .. bad)
+				end
+				result = ans
+			end
+			local r = st.resolved[s.trig]
+			if not r then r = { values = {}, from = {}, depth = {}, pos = {} }; st.resolved[s.trig] = r end
+			local keys = {}
+			for k in pairs(result) do keys[#keys + 1] = k end
+			table.sort(keys)
+			for _, k in ipairs(keys) do
+				if r.depth[k] ~= nil and r.from[k] == s.from then
+					warn(st, s.pos, "configuration key '" .. k .. "' of block '" .. s.trig
+						.. "' is set twice in one system; the first wins")
+				elseif r.depth[k] == nil or s.depth < r.depth[k] then
+					r.values[k], r.from[k], r.depth[k], r.pos[k] = result[k], s.from, s.depth, s.pos
+				end
+			end
+		end
+	end
+end
+
+local function system_ctx(raw)
+	local info = system.info(raw)
+	return { file = info.file, json = info.json, jbase = info.jbase or "$", lbase = "" }
+end
+
+-- Flattens the files (a list of paths, or one comma-separated string).
+-- Returns flat, diagnostics; flat is nil when there is an error (then the
+-- last diagnostic is that error).
+function M.flatten(files, opts)
+	opts = opts or {}
+	if type(files) == "string" then
+		local list = {}
+		for f in files:gmatch("[^,]+") do list[#list + 1] = f end
+		files = list
+	end
+	diag.reset()
+	loader.usc_path = opts.usc_path or {}
+	local st = new_state(opts)
+	local ok, res = pcall(function()
+		local merged
+		for _, f in ipairs(files) do
+			local raw = loader.load_root(f)
+			local R = reduce(system.normalize(raw, system_ctx(raw)))
+			merged = merged and merge(R, merged) or R
+		end
+		if not merged then diag.raise(nil, "no usc file given") end
+		collect(st, merged, "")
+		apply_removes(st)
+		resolve_configs(st)
+		resolve_node_configs(st)
+		check_refs(st)
+		run_schedules(st)
+		return build_flat(st)
+	end)
+	local diags = st.warnings
+	if opts.werror then diag.promote(diags) end
+	if not ok then
+		diags[#diags + 1] = diag.from_error(res)
+		return nil, diags
+	end
+	if opts.werror and diag.has_errors(diags) then return nil, diags end
+	return res, diags
+end
+
+return M

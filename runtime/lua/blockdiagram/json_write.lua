@@ -1,0 +1,167 @@
+-- Canonical JSON writer: sorted keys, numbers as JavaScript's String(n),
+-- strings as JSON.stringify, no whitespace (composition.md section 6).
+local M = {}
+
+-- The JSON null value (Lua has no nil inside tables). Shared with json_read.
+M.null = setmetatable({}, { __tostring = function() return "null" end })
+
+local floor, huge = math.floor, math.huge
+local sfmt, byte, concat = string.format, string.byte, table.concat
+
+-- Digits and decimal exponent of the shortest decimal that reads back as x
+-- (x finite, > 0): x = 0.DIGITS * 10^n. Tries 1..17 significant digits;
+-- %.Ne is correctly rounded, so the first that round-trips is the shortest.
+local function shortest(x)
+	for prec = 0, 16 do
+		local s = sfmt("%." .. prec .. "e", x)
+		if tonumber(s) == x or prec == 16 then
+			local mant, exp = s:match("^([%d%.]+)e([-+]%d+)$")
+			local digits = mant:gsub("%.", ""):gsub("0+$", "")
+			if digits == "" then digits = "0" end
+			return digits, tonumber(exp) + 1
+		end
+	end
+end
+
+-- Formats a number as JavaScript's Number.prototype.toString does.
+-- Raises an error for NaN and infinities (they have no JSON form).
+function M.number(x)
+	if x ~= x or x == huge or x == -huge then
+		error("invalid number (NaN or infinity)", 0)
+	end
+	if x == 0 then return "0" end
+	local sign = ""
+	if x < 0 then sign, x = "-", -x end
+	if x == floor(x) and x < 2 ^ 53 then -- exact: plain digits
+		return sign .. sfmt("%.0f", x)
+	end
+	local d, n = shortest(x)
+	local k = #d
+	if k <= n and n <= 21 then
+		return sign .. d .. string.rep("0", n - k)
+	elseif 0 < n and n <= 21 then
+		return sign .. d:sub(1, n) .. "." .. d:sub(n + 1)
+	elseif -6 < n and n <= 0 then
+		return sign .. "0." .. string.rep("0", -n) .. d
+	end
+	local e = n - 1
+	local es = e < 0 and ("-" .. -e) or ("+" .. e)
+	if k == 1 then return sign .. d .. "e" .. es end
+	return sign .. d:sub(1, 1) .. "." .. d:sub(2) .. "e" .. es
+end
+
+local escapes = { ['"'] = '\\"', ["\\"] = "\\\\", ["\b"] = "\\b",
+	["\f"] = "\\f", ["\n"] = "\\n", ["\r"] = "\\r", ["\t"] = "\\t" }
+
+local function escape_char(c)
+	return escapes[c] or sfmt("\\u%04x", byte(c))
+end
+
+-- True when s is well-formed UTF-8 (no surrogates, no overlongs).
+function M.valid_utf8(s)
+	if not s:find("[\128-\255]") then return true end
+	local i, n = 1, #s
+	while i <= n do
+		local c = byte(s, i)
+		local len, min
+		if c < 0x80 then len, min = 1, 0
+		elseif c >= 0xC2 and c <= 0xDF then len, min = 2, 0x80
+		elseif c >= 0xE0 and c <= 0xEF then len, min = 3, 0x800
+		elseif c >= 0xF0 and c <= 0xF4 then len, min = 4, 0x10000
+		else return false end
+		local cp = len == 1 and c or (c % (2 ^ (7 - len)))
+		for j = i + 1, i + len - 1 do
+			local cc = byte(s, j)
+			if not cc or cc < 0x80 or cc > 0xBF then return false end
+			cp = cp * 64 + (cc - 0x80)
+		end
+		if cp < min or cp > 0x10FFFF or (cp >= 0xD800 and cp <= 0xDFFF) then
+			return false
+		end
+		i = i + len
+	end
+	return true
+end
+
+-- Quotes a string as JSON.stringify does. Raises on invalid UTF-8.
+function M.string(s)
+	if not M.valid_utf8(s) then error("invalid UTF-8 in string", 0) end
+	return '"' .. s:gsub('[%c"\\]', function(c)
+		if byte(c) == 127 then return c end
+		return escape_char(c)
+	end) .. '"'
+end
+
+-- How a Lua table maps to JSON: "array" (keys exactly 1..n, n >= 1),
+-- "object" (only string keys, or empty), or nil (anything else).
+function M.table_kind(t)
+	local n, strings, count = #t, true, 0
+	for k in pairs(t) do
+		count = count + 1
+		if type(k) ~= "string" then strings = false end
+	end
+	if count == 0 or strings then return "object" end
+	if n == count then
+		for i = 1, n do
+			if t[i] == nil then return nil end
+		end
+		return "array"
+	end
+	return nil
+end
+
+-- Appends the encoding of v to buf; path names v in error messages.
+local function encode(v, buf, path)
+	local t = type(v)
+	if t == "string" then
+		local ok, s = pcall(M.string, v)
+		if not ok then error(path .. ": " .. s, 0) end
+		buf[#buf + 1] = s
+	elseif t == "number" then
+		local ok, s = pcall(M.number, v)
+		if not ok then error(path .. ": " .. s, 0) end
+		buf[#buf + 1] = s
+	elseif t == "boolean" then
+		buf[#buf + 1] = v and "true" or "false"
+	elseif v == M.null then
+		buf[#buf + 1] = "null"
+	elseif t == "table" then
+		local kind = M.table_kind(v)
+		if kind == "array" then
+			buf[#buf + 1] = "["
+			for i = 1, #v do
+				if i > 1 then buf[#buf + 1] = "," end
+				encode(v[i], buf, path .. "[" .. i .. "]")
+			end
+			buf[#buf + 1] = "]"
+		elseif kind == "object" then
+			local keys = {}
+			for k in pairs(v) do keys[#keys + 1] = k end
+			table.sort(keys)
+			buf[#buf + 1] = "{"
+			for i, k in ipairs(keys) do
+				if i > 1 then buf[#buf + 1] = "," end
+				local ok, s = pcall(M.string, k)
+				if not ok then error(path .. ": " .. s, 0) end
+				buf[#buf + 1] = s
+				buf[#buf + 1] = ":"
+				encode(v[k], buf, path .. "." .. k)
+			end
+			buf[#buf + 1] = "}"
+		else
+			error(path .. ": invalid value: a table must be a list (keys 1..n) or have only string keys", 0)
+		end
+	else
+		error(path .. ": invalid value of type " .. t, 0)
+	end
+end
+
+-- Canonical JSON of v (no final newline). Raises "PATH: problem" on a value
+-- that has no JSON form; PATH starts with `root` (default "$").
+function M.encode(v, root)
+	local buf = {}
+	encode(v, buf, root or "$")
+	return concat(buf)
+end
+
+return M

@@ -1,0 +1,240 @@
+-- Loading usc files: path resolution (relative to the calling file, then
+-- UBX_USC_PATH), include-cycle detection, the restricted environment of
+-- Lua usc files and the reading of .json models (rules section 1).
+local diag = require("blockdiagram.diag")
+local json_read = require("blockdiagram.json_read")
+local json_write = require("blockdiagram.json_write")
+local system = require("blockdiagram.system")
+
+local M = {}
+
+local stack = {}      -- normalized paths of the files being loaded
+M.usc_path = {}       -- extra directories (opts.usc_path), before UBX_USC_PATH
+M.module = nil        -- the blockdiagram module, set by blockdiagram.lua
+
+-- The file being executed (innermost), or nil outside any load.
+function M.current_file()
+	return stack[#stack]
+end
+
+-- Normalizes a "/"-separated path: drops empty and "." segments, resolves
+-- ".." against the previous segment when there is one.
+function M.normalize(p)
+	local abs = p:sub(1, 1) == "/"
+	local out = {}
+	for seg in p:gmatch("[^/]+") do
+		if seg == ".." and #out > 0 and out[#out] ~= ".." then
+			out[#out] = nil
+		elseif seg ~= "." and seg ~= "" then
+			out[#out + 1] = seg
+		end
+	end
+	return (abs and "/" or "") .. table.concat(out, "/")
+end
+
+function M.dir(f)
+	return f:match("^(.*)/[^/]*$") or ""
+end
+
+local function resolve(d, p)
+	if d == "" then return M.normalize(p) end
+	return M.normalize(d .. "/" .. p)
+end
+
+local function readable(f)
+	local h = io.open(f, "rb")
+	if h then h:close() return true end
+	return false
+end
+
+-- The candidates for bd.load(path) called from the file `caller`.
+function M.candidates(path, caller)
+	if path:sub(1, 1) == "/" then return { M.normalize(path) } end
+	local c = { resolve(caller and M.dir(caller) or "", path) }
+	local dirs = {}
+	for _, d in ipairs(M.usc_path) do dirs[#dirs + 1] = d end
+	for d in (os.getenv("UBX_USC_PATH") or ""):gmatch("[^:]+") do dirs[#dirs + 1] = d end
+	for _, d in ipairs(dirs) do c[#c + 1] = resolve(d, path) end
+	return c
+end
+
+local function find(path, caller)
+	local c = M.candidates(path, caller)
+	for _, f in ipairs(c) do
+		if readable(f) then return f end
+	end
+	return nil, "cannot find usc file '" .. path .. "' (tried: " .. table.concat(c, ", ") .. ")"
+end
+
+local function cycle(f)
+	for i, g in ipairs(stack) do
+		if g == f then
+			local chain = {}
+			for j = 1, #stack do chain[j] = stack[j] end
+			chain[#chain + 1] = f
+			return "include cycle: " .. table.concat(chain, " -> ")
+		end
+	end
+	return nil
+end
+
+local utils = require("utils")
+
+-- A fresh environment for one Lua usc file.
+local function environment()
+	local env = {}
+	for _, k in ipairs({ "assert", "error", "ipairs", "next", "pairs", "pcall", "select",
+		"tonumber", "tostring", "type", "unpack", "xpcall", "setmetatable", "getmetatable",
+		"rawequal", "rawget", "rawset" }) do
+		env[k] = _G[k]
+	end
+	for _, lib in ipairs({ "string", "table", "math" }) do
+		local copy = {}
+		for k, v in pairs(_G[lib]) do copy[k] = v end
+		env[lib] = copy
+	end
+	env.print = function(...)
+		local parts = {}
+		for i = 1, select("#", ...) do parts[i] = tostring((select(i, ...))) end
+		io.stderr:write(table.concat(parts, "\t"), "\n")
+	end
+	env.bd = M.module
+	env.require = function(name)
+		if name == "blockdiagram" then return M.module end
+		if name == "utils" then return utils end
+		error("module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 2)
+	end
+	return env
+end
+
+local run_json, run_json_inline
+
+-- Executes the Lua usc file f (already on the stack); returns its system.
+local function run_lua(f)
+	local h = assert(io.open(f, "rb"))
+	local text = h:read("*a")
+	h:close()
+	local chunk, err = loadstring(text, "@" .. f)
+	if not chunk then error(err, 0) end
+	setfenv(chunk, environment())
+	local t = chunk()
+	if type(t) ~= "table" or not system.info(t) then
+		diag.raise(diag.pos(f, nil), "the file does not return a system (return bd.system { ... })")
+	end
+	return t
+end
+
+-- Loads the file f (normalized, readable): pushes it on the loading
+-- stack, runs it, pops it. Errors propagate (the stack is unwound).
+local function run(f)
+	stack[#stack + 1] = f
+	local ok, res = pcall(f:match("%.json$") and run_json or run_lua, f)
+	stack[#stack] = nil
+	if not ok then error(res, 0) end
+	return res
+end
+
+-- Mounts of a JSON system (object or array form) turned into the Lua form
+-- (string keys named, integer keys unnamed); `load` entries are loaded.
+local function json_mounts(f, subs, jpath, info)
+	local out = {}
+	info.mount_jpaths = {}
+	local function mount(key, v, mp, allowed)
+		if type(v) ~= "table" or v == json_write.null then
+			diag.raise(diag.pos(f, nil, mp), "expected a system, got " .. (v == json_write.null and "null" or type(v)))
+		end
+		local sys
+		if v.load ~= nil or allowed == "array" then
+			for k in pairs(v) do
+				local ok = k == "load" or (allowed == "array" and (k == "name" or k == "system"))
+				if not ok then diag.raise(diag.pos(f, nil, mp .. "." .. tostring(k)), "unknown key '" .. tostring(k) .. "'") end
+			end
+			if v.load ~= nil and v.system ~= nil then
+				diag.raise(diag.pos(f, nil, mp), "a mount needs exactly one of 'load' or 'system'")
+			end
+			if v.load ~= nil then
+				if type(v.load) ~= "string" then
+					diag.raise(diag.pos(f, nil, mp .. ".load"), "expected a string, got " .. type(v.load))
+				end
+				local lf, err = find(v.load, f)
+				if not lf then diag.raise(diag.pos(f, nil, mp .. ".load"), err) end
+				local c = cycle(lf)
+				if c then diag.raise(diag.pos(f, nil, mp .. ".load"), c) end
+				sys = run(lf)
+			elseif v.system ~= nil then
+				sys = run_json_inline(f, v.system, mp .. ".system")
+			else
+				diag.raise(diag.pos(f, nil, mp), "a mount needs exactly one of 'load' or 'system'")
+			end
+		else
+			sys = run_json_inline(f, v, mp)
+		end
+		out[key] = sys
+	end
+	if type(subs) ~= "table" or subs == json_write.null then return subs end
+	if json_write.table_kind(subs) == "array" then
+		local n = 0
+		for i, m in ipairs(subs) do
+			local mp = jpath .. "[" .. (i - 1) .. "]"
+			if type(m) == "table" and m.name ~= nil then
+				if type(m.name) ~= "string" then
+					diag.raise(diag.pos(f, nil, mp .. ".name"), "expected a string, got " .. type(m.name))
+				end
+				info.mount_jpaths[m.name] = mp
+				mount(m.name, m, mp, "array")
+			else
+				n = n + 1
+				info.mount_jpaths[n] = mp
+				mount(n, m, mp, "array")
+			end
+		end
+	else
+		for k, v in pairs(subs) do
+			info.mount_jpaths[k] = jpath .. "." .. k
+			mount(k, v, jpath .. "." .. k, "object")
+		end
+	end
+	return out
+end
+
+-- An inline JSON system at jpath of file f, marked as such.
+run_json_inline = function(f, t, jpath)
+	if type(t) ~= "table" or t == json_write.null then
+		diag.raise(diag.pos(f, nil, jpath), "expected a system, got " .. (t == json_write.null and "null" or type(t)))
+	end
+	local info = { file = f, json = true, jbase = jpath }
+	local copy = {}
+	for k, v in pairs(t) do copy[k] = v end
+	if t.subsystems ~= nil then
+		copy.subsystems = json_mounts(f, t.subsystems, jpath .. ".subsystems", info)
+	end
+	system.mark(copy, info)
+	system.normalize(copy, { file = f, json = true, jbase = jpath, lbase = "", shallow = true })
+	return copy
+end
+
+run_json = function(f)
+	local v, err = json_read.read_file(f)
+	if err then diag.raise(nil, err) end
+	return run_json_inline(f, v, "$")
+end
+
+-- bd.load(path): loads relative to the calling file, then the usc path.
+-- Raises "cannot find ..." / "include cycle: ..." at the caller's line.
+function M.load(path)
+	if type(path) ~= "string" then error("bd.load: expected a file name, got " .. type(path), 2) end
+	local f, err = find(path, M.current_file())
+	if not f then error(err, 2) end
+	local c = cycle(f)
+	if c then error(c, 2) end
+	return run(f)
+end
+
+-- Loads a file named on the command line (path as given, normalized).
+function M.load_root(path)
+	local f = M.normalize(path)
+	if not readable(f) then diag.raise(nil, "cannot find usc file '" .. path .. "'") end
+	return run(f)
+end
+
+return M

@@ -1,0 +1,398 @@
+-- Validation of one system table (Lua or JSON origin) and its normalized
+-- form: the records flattening works on (composition-rules.md section 2).
+local diag = require("blockdiagram.diag")
+local json_write = require("blockdiagram.json_write")
+
+local M = {}
+
+M.NAME = "^[A-Za-z_][A-Za-z0-9_-]*$"
+
+local SYSTEM_KEYS = { imports = true, subsystems = true, blocks = true,
+	node_configurations = true, configurations = true, connections = true,
+	remove = true, schedules = true }
+
+-- The hidden description of a system made by bd.system / bd.load: stored in
+-- its metatable so that utils.deepcopy keeps it.
+function M.info(t)
+	local mt = getmetatable(t)
+	return type(mt) == "table" and rawget(mt, "__usc") or nil
+end
+
+function M.mark(t, info)
+	return setmetatable(t, { __usc = info })
+end
+
+-- True when r is a valid block reference: names joined by "/".
+function M.valid_ref(r)
+	if type(r) ~= "string" or r == "" then return false end
+	for part in (r .. "/"):gmatch("(.-)/") do
+		if not part:match(M.NAME) then return false end
+	end
+	return true
+end
+
+-- Splits a port reference "B.p" into B, p; an iblock end "B" gives B, nil.
+-- Returns nil when invalid.
+function M.split_end(r)
+	if type(r) ~= "string" then return nil end
+	local b, p = r:match("^([^.]*)%.(.*)$")
+	if not b then b = r end
+	if not M.valid_ref(b) then return nil end
+	if p and not p:match(M.NAME) then return nil end
+	return b, p
+end
+
+function M.join(path, name)
+	if path == "" then return name end
+	return path .. "/" .. name
+end
+
+local function typename(v)
+	if v == json_write.null then return "null" end
+	return type(v)
+end
+
+-- Context of one validation: ctx.file, ctx.json (bool), ctx.jbase.
+-- Item paths are strings: Lua style "blocks[2].typ" (1-based) or JSON
+-- "$.blocks[1].typ" (0-based).
+local function key_path(ctx, path, k)
+	if type(k) == "number" then
+		return path .. "[" .. (ctx.json and k - 1 or k) .. "]"
+	end
+	if path == "" then return k end
+	return path .. "." .. k
+end
+
+local function fail(ctx, anchor, path, problem)
+	if ctx.json then diag.raise(diag.pos(ctx.file, nil, path), problem) end
+	diag.raise(diag.pos(ctx.file, anchor), path .. ": " .. problem)
+end
+
+local function is_list(v)
+	return type(v) == "table" and json_write.table_kind(v) ~= nil
+		and (next(v) == nil or json_write.table_kind(v) == "array")
+end
+
+local function expect(ctx, anchor, path, v, what)
+	local ok
+	if what == "a string" then ok = type(v) == "string"
+	elseif what == "a table" then ok = type(v) == "table" and v ~= json_write.null
+	elseif what == "a list" then ok = v ~= json_write.null and is_list(v)
+	elseif what == "a number" then ok = type(v) == "number" end
+	if not ok then
+		fail(ctx, anchor, path, "expected " .. what .. ", got " .. typename(v))
+	end
+end
+
+local function check_keys(ctx, anchor, path, t, allowed)
+	local bad = {}
+	for k in pairs(t) do
+		if not allowed[k] then bad[#bad + 1] = tostring(k) end
+	end
+	if #bad > 0 then
+		table.sort(bad)
+		fail(ctx, anchor, key_path(ctx, path, bad[1]), "unknown key '" .. bad[1] .. "'")
+	end
+end
+
+local function require_key(ctx, anchor, path, t, k)
+	if t[k] == nil then fail(ctx, anchor, path, "missing key '" .. k .. "'") end
+end
+
+-- Checks a config value (and everything inside it): strings, booleans,
+-- finite numbers, list or string-keyed tables. Also checks the syntax of
+-- "#ref" strings.
+local function check_value(ctx, anchor, path, v)
+	local t = typename(v)
+	if t == "string" then
+		if v:sub(1, 1) == "#" and not M.valid_ref(v:sub(2)) then
+			fail(ctx, anchor, path, "invalid block reference '" .. v .. "'")
+		end
+	elseif t == "number" then
+		if v ~= v or v == math.huge or v == -math.huge then
+			fail(ctx, anchor, path, "invalid number (NaN or infinity)")
+		end
+	elseif t == "table" then
+		local kind = json_write.table_kind(v)
+		if not kind then
+			fail(ctx, anchor, path, "invalid value: a table must be a list (keys 1..n) or have only string keys")
+		end
+		if kind == "array" then
+			for i = 1, #v do check_value(ctx, anchor, key_path(ctx, path, i), v[i]) end
+		else
+			local keys = {}
+			for k in pairs(v) do keys[#keys + 1] = k end
+			table.sort(keys)
+			for _, k in ipairs(keys) do check_value(ctx, anchor, key_path(ctx, path, k), v[k]) end
+		end
+	elseif t ~= "boolean" then
+		fail(ctx, anchor, path, "invalid value of type " .. t)
+	end
+end
+
+local function check_config_table(ctx, anchor, path, v)
+	expect(ctx, anchor, path, v, "a table")
+	check_value(ctx, anchor, path, v)
+	if json_write.table_kind(v) ~= "object" then
+		fail(ctx, anchor, path, "expected a table with string keys, got a list")
+	end
+end
+
+local function sorted_keys(t)
+	local keys = {}
+	for k in pairs(t) do keys[#keys + 1] = k end
+	table.sort(keys)
+	return keys
+end
+
+local function list_of_strings(ctx, anchor, path, v, check)
+	expect(ctx, anchor, path, v, "a list")
+	for i = 1, #v do
+		local p = key_path(ctx, path, i)
+		expect(ctx, type(v[i]) == "string" and v[i] or anchor, p, v[i], "a string")
+		if check then check(v[i], p) end
+	end
+end
+
+-- Normalizes the system table t declared in ctx.file (validating it).
+-- ctx: { file, json, jbase ("$" or "$.subsystems.x"), lbase ("" or
+-- "subsystems.x"), shallow (don't descend into marked subsystems) }.
+-- Returns the record used by flattening; raises an error diagnostic.
+function M.normalize(t, ctx)
+	local base = ctx.json and ctx.jbase or ctx.lbase
+	local function pos(anchor, jpath)
+		return diag.pos(ctx.file, anchor, ctx.json and jpath or nil)
+	end
+	local function ref_check(anchor, p, r)
+		if not M.valid_ref(r) then fail(ctx, anchor, p, "invalid block reference '" .. r .. "'") end
+	end
+	local function end_check(anchor, p, r)
+		expect(ctx, anchor, p, r, "a string")
+		if not M.split_end(r) then
+			fail(ctx, anchor, p, "invalid port reference '" .. r .. "' (expected BLOCK.PORT or BLOCK)")
+		end
+	end
+
+	if type(t) ~= "table" or t == json_write.null then
+		fail(ctx, nil, base == "" and "system" or base, "expected a system, got " .. typename(t))
+	end
+	check_keys(ctx, nil, base, t, SYSTEM_KEYS)
+	local S = { file = ctx.file, imports = {}, blocks = {}, node_configs = {}, configs = {},
+		connections = {}, named = {}, unnamed = {}, removes = { blocks = {}, connections = {},
+		configurations = {} }, schedules = {}, dups = {} }
+
+	if t.imports ~= nil then
+		local p = key_path(ctx, base, "imports")
+		list_of_strings(ctx, nil, p, t.imports)
+		for i, v in ipairs(t.imports) do
+			S.imports[i] = { name = v, pos = pos(v, key_path(ctx, p, i)) }
+		end
+	end
+
+	if t.blocks ~= nil then
+		local p = key_path(ctx, base, "blocks")
+		expect(ctx, nil, p, t.blocks, "a list")
+		local seen = {}
+		for i, b in ipairs(t.blocks) do
+			local bp = key_path(ctx, p, i)
+			local anchor = type(b) == "table" and type(b.name) == "string" and b.name or nil
+			expect(ctx, anchor, bp, b, "a table")
+			check_keys(ctx, anchor, bp, b, { name = true, type = true })
+			require_key(ctx, anchor, bp, b, "name")
+			require_key(ctx, anchor, bp, b, "type")
+			expect(ctx, anchor, key_path(ctx, bp, "name"), b.name, "a string")
+			expect(ctx, anchor, key_path(ctx, bp, "type"), b.type, "a string")
+			if not b.name:match(M.NAME) then
+				fail(ctx, anchor, key_path(ctx, bp, "name"), "invalid name '" .. b.name .. "' (expected [A-Za-z_][A-Za-z0-9_-]*)")
+			end
+			if seen[b.name] then fail(ctx, anchor, bp, "duplicate block '" .. b.name .. "'") end
+			seen[b.name] = true
+			S.blocks[i] = { name = b.name, type = b.type, pos = pos(b.name, key_path(ctx, bp, "name")) }
+		end
+	end
+
+	if t.node_configurations ~= nil then
+		local p = key_path(ctx, base, "node_configurations")
+		expect(ctx, nil, p, t.node_configurations, "a table")
+		if json_write.table_kind(t.node_configurations) ~= "object" then
+			fail(ctx, nil, p, "expected a table with string keys, got a list")
+		end
+		for _, name in ipairs(sorted_keys(t.node_configurations)) do
+			local nc = t.node_configurations[name]
+			local np = key_path(ctx, p, name)
+			if not name:match(M.NAME) then
+				fail(ctx, name, np, "invalid name '" .. name .. "' (expected [A-Za-z_][A-Za-z0-9_-]*)")
+			end
+			expect(ctx, name, np, nc, "a table")
+			check_keys(ctx, name, np, nc, { type = true, config = true })
+			require_key(ctx, name, np, nc, "type")
+			require_key(ctx, name, np, nc, "config")
+			expect(ctx, name, key_path(ctx, np, "type"), nc.type, "a string")
+			check_value(ctx, name, key_path(ctx, np, "config"), nc.config)
+			S.node_configs[#S.node_configs + 1] = { name = name, type = nc.type, config = nc.config,
+				pos = pos(name, np) }
+		end
+	end
+
+	if t.configurations ~= nil then
+		local p = key_path(ctx, base, "configurations")
+		expect(ctx, nil, p, t.configurations, "a list")
+		local seen = {}
+		for i, c in ipairs(t.configurations) do
+			local cp = key_path(ctx, p, i)
+			local anchor = type(c) == "table" and type(c.name) == "string" and c.name or nil
+			expect(ctx, anchor, cp, c, "a table")
+			check_keys(ctx, anchor, cp, c, { name = true, config = true })
+			require_key(ctx, anchor, cp, c, "name")
+			require_key(ctx, anchor, cp, c, "config")
+			expect(ctx, anchor, key_path(ctx, cp, "name"), c.name, "a string")
+			ref_check(anchor, key_path(ctx, cp, "name"), c.name)
+			check_config_table(ctx, anchor, key_path(ctx, cp, "config"), c.config)
+			local entry = { ref = c.name, values = {}, pos = pos(c.name, key_path(ctx, cp, "name")) }
+			seen[c.name] = seen[c.name] or {}
+			for _, k in ipairs(sorted_keys(c.config)) do
+				if seen[c.name][k] then
+					S.dups[#S.dups + 1] = { ref = c.name, key = k, pos = entry.pos }
+				else
+					seen[c.name][k] = true
+					entry.values[k] = c.config[k]
+				end
+			end
+			S.configs[#S.configs + 1] = entry
+		end
+	end
+
+	if t.connections ~= nil then
+		local p = key_path(ctx, base, "connections")
+		expect(ctx, nil, p, t.connections, "a list")
+		for i, c in ipairs(t.connections) do
+			local cp = key_path(ctx, p, i)
+			local anchor = type(c) == "table" and (type(c.src) == "string" and c.src
+				or type(c.tgt) == "string" and c.tgt) or nil
+			expect(ctx, anchor, cp, c, "a table")
+			check_keys(ctx, anchor, cp, c, { src = true, tgt = true, type = true, config = true })
+			if c.src == nil and c.tgt == nil then fail(ctx, anchor, cp, "a connection needs 'src' or 'tgt'") end
+			if c.src ~= nil then end_check(anchor, key_path(ctx, cp, "src"), c.src) end
+			if c.tgt ~= nil then end_check(anchor, key_path(ctx, cp, "tgt"), c.tgt) end
+			if c.type ~= nil then expect(ctx, anchor, key_path(ctx, cp, "type"), c.type, "a string") end
+			if (c.src == nil or c.tgt == nil) and c.type == nil then
+				fail(ctx, anchor, cp, "a connection with one end needs a 'type'")
+			end
+			if c.config ~= nil then check_config_table(ctx, anchor, key_path(ctx, cp, "config"), c.config) end
+			S.connections[i] = { src = c.src, tgt = c.tgt, type = c.type, config = c.config,
+				pos = pos(anchor, key_path(ctx, cp, c.src ~= nil and "src" or "tgt")) }
+		end
+	end
+
+	if t.remove ~= nil then
+		local p = key_path(ctx, base, "remove")
+		expect(ctx, nil, p, t.remove, "a table")
+		check_keys(ctx, nil, p, t.remove, { blocks = true, connections = true, configurations = true })
+		local r = t.remove
+		if r.blocks ~= nil then
+			local bp = key_path(ctx, p, "blocks")
+			list_of_strings(ctx, nil, bp, r.blocks, function(v, ip) ref_check(v, ip, v) end)
+			for i, v in ipairs(r.blocks) do
+				S.removes.blocks[i] = { ref = v, pos = pos(v, key_path(ctx, bp, i)) }
+			end
+		end
+		if r.connections ~= nil then
+			local cp0 = key_path(ctx, p, "connections")
+			expect(ctx, nil, cp0, r.connections, "a list")
+			for i, c in ipairs(r.connections) do
+				local cp = key_path(ctx, cp0, i)
+				local anchor = type(c) == "table" and (type(c.src) == "string" and c.src
+					or type(c.tgt) == "string" and c.tgt) or nil
+				expect(ctx, anchor, cp, c, "a table")
+				check_keys(ctx, anchor, cp, c, { src = true, tgt = true })
+				if c.src == nil and c.tgt == nil then fail(ctx, anchor, cp, "a connection needs 'src' or 'tgt'") end
+				if c.src ~= nil then end_check(anchor, key_path(ctx, cp, "src"), c.src) end
+				if c.tgt ~= nil then end_check(anchor, key_path(ctx, cp, "tgt"), c.tgt) end
+				S.removes.connections[i] = { src = c.src, tgt = c.tgt,
+					pos = pos(anchor, key_path(ctx, cp, c.src ~= nil and "src" or "tgt")) }
+			end
+		end
+		if r.configurations ~= nil then
+			local cp0 = key_path(ctx, p, "configurations")
+			expect(ctx, nil, cp0, r.configurations, "a list")
+			for i, c in ipairs(r.configurations) do
+				local cp = key_path(ctx, cp0, i)
+				local anchor = type(c) == "table" and type(c.name) == "string" and c.name or nil
+				expect(ctx, anchor, cp, c, "a table")
+				check_keys(ctx, anchor, cp, c, { name = true, keys = true })
+				require_key(ctx, anchor, cp, c, "name")
+				expect(ctx, anchor, key_path(ctx, cp, "name"), c.name, "a string")
+				ref_check(anchor, key_path(ctx, cp, "name"), c.name)
+				if c.keys ~= nil then list_of_strings(ctx, anchor, key_path(ctx, cp, "keys"), c.keys) end
+				S.removes.configurations[i] = { ref = c.name, keys = c.keys,
+					pos = pos(c.name, key_path(ctx, cp, "name")) }
+			end
+		end
+	end
+
+	if t.schedules ~= nil then
+		local p = key_path(ctx, base, "schedules")
+		expect(ctx, nil, p, t.schedules, "a list")
+		for i, s in ipairs(t.schedules) do
+			local sp = key_path(ctx, p, i)
+			local anchor = type(s) == "table" and type(s.trig) == "string" and s.trig or nil
+			expect(ctx, anchor, sp, s, "a table")
+			check_keys(ctx, anchor, sp, s, { trig = true, plugin = true, blocks = true, options = true })
+			require_key(ctx, anchor, sp, s, "trig")
+			require_key(ctx, anchor, sp, s, "plugin")
+			expect(ctx, anchor, key_path(ctx, sp, "trig"), s.trig, "a string")
+			ref_check(anchor, key_path(ctx, sp, "trig"), s.trig)
+			expect(ctx, anchor, key_path(ctx, sp, "plugin"), s.plugin, "a string")
+			if s.blocks ~= nil then
+				list_of_strings(ctx, anchor, key_path(ctx, sp, "blocks"), s.blocks,
+					function(v, ip) ref_check(anchor, ip, v) end)
+			end
+			if s.options ~= nil then check_config_table(ctx, anchor, key_path(ctx, sp, "options"), s.options) end
+			S.schedules[i] = { trig = s.trig, plugin = s.plugin, blocks = s.blocks, options = s.options,
+				pos = pos(s.trig, key_path(ctx, sp, "trig")) }
+		end
+	end
+
+	if t.subsystems ~= nil then
+		local p = key_path(ctx, base, "subsystems")
+		expect(ctx, nil, p, t.subsystems, "a table")
+		local info = M.info(t)
+		local mount_jpaths = info and info.mount_jpaths or {}
+		local keys, ints = {}, {}
+		for k in pairs(t.subsystems) do
+			if type(k) == "number" then ints[#ints + 1] = k
+			elseif type(k) == "string" then keys[#keys + 1] = k
+			else fail(ctx, nil, p, "invalid value: a table must be a list (keys 1..n) or have only string keys") end
+		end
+		table.sort(keys)
+		table.sort(ints)
+		local function sub(k, anchor)
+			local v = t.subsystems[k]
+			local sp = mount_jpaths[k] or key_path(ctx, p, k)
+			local sinfo = type(v) == "table" and M.info(v)
+			if sinfo then
+				if ctx.shallow then return nil end
+				return M.normalize(v, { file = sinfo.file, json = sinfo.json, jbase = sinfo.jbase or "$",
+					lbase = "", shallow = ctx.shallow })
+			end
+			if type(v) ~= "table" or v == json_write.null then
+				fail(ctx, anchor, sp, "expected a system, got " .. typename(v))
+			end
+			return M.normalize(v, { file = ctx.file, json = ctx.json, jbase = sp, lbase = sp,
+				shallow = ctx.shallow })
+		end
+		for _, k in ipairs(keys) do
+			local sp = mount_jpaths[k] or key_path(ctx, p, k)
+			if not k:match(M.NAME) then
+				fail(ctx, k, sp, "invalid name '" .. k .. "' (expected [A-Za-z_][A-Za-z0-9_-]*)")
+			end
+			S.named[#S.named + 1] = { name = k, sys = sub(k, k), pos = pos(k, sp) }
+		end
+		for _, k in ipairs(ints) do
+			S.unnamed[#S.unnamed + 1] = sub(k, nil)
+		end
+	end
+	return S
+end
+
+return M
