@@ -174,31 +174,20 @@ local function report(diags, werror)
 end
 
 -- Where an element of the flat model was declared: bd.locate when the
--- composition layer offers it, else the pinned rule applied to the
--- command-line files: the first line holding the identifying string as a
--- quoted literal, else the first `bd.system` line, else line 1.
+-- composition layer offers it, else the pinned line rule (blockdiagram.diag)
+-- applied to the first command-line file that quotes the element's anchor
+-- (its fqn, else its last name component); else the first file.
 local function make_locate(bd, flat, files)
+  local diag = require("blockdiagram.diag")
   local texts = {}
-  local function text_of(f)
+  local function quotes(f, anchor)
     if texts[f] == nil then
       local h = io.open(f, "r")
       texts[f] = h and h:read("*a") or false
       if h then h:close() end
     end
-    return texts[f]
-  end
-  local function find_line(f, needle)
-    local text = text_of(f)
-    if not text then return nil end
-    local n = 0
-    for line in (text .. "\n"):gmatch("([^\n]*)\n") do
-      n = n + 1
-      if needle == nil then
-        if line:find("bd.system", 1, true) then return n end
-      elseif line:find('"' .. needle .. '"', 1, true) or line:find("'" .. needle .. "'", 1, true) then
-        return n
-      end
-    end
+    local text = texts[f]
+    return text and (text:find('"' .. anchor .. '"', 1, true) or text:find("'" .. anchor .. "'", 1, true))
   end
   return function(kind, name, key)
     if bd.locate then
@@ -206,26 +195,41 @@ local function make_locate(bd, flat, files)
       if ok and w then return w end
     end
     local f0 = files[1] or "-a"
-    if not name then return f0 .. ":1" end
-    local leaf = name:match("([^/]+)$")
-    for _, needle in ipairs({ name, leaf }) do
-      for _, f in ipairs(files) do
-        local line = find_line(f, needle)
-        if line then return f .. ":" .. line end
+    if name then
+      for _, anchor in ipairs({ name, (name:match("([^/]+)$")) }) do
+        for _, f in ipairs(files) do
+          if quotes(f, anchor) then return f .. ":" .. diag.line_of(f, anchor) end
+        end
       end
     end
-    return f0 .. ":" .. (find_line(f0, nil) or 1)
+    return f0 .. ":" .. diag.line_of(f0, nil)
   end
 end
 
 -- Decodes the catalog JSON with the composition layer's decoder.
 local function decode_json(bd, text)
-  local decode = bd.from_json or bd.json_decode or (bd.json and bd.json.decode)
-  if not decode then return nil, "blockdiagram offers no JSON decoder (bd.from_json)" end
+  local decode = bd.from_json or require("blockdiagram.json_read").decode
   local ok, v, err = pcall(decode, text)
   if not ok then return nil, tostring(v) end
   if v == nil then return nil, tostring(err) end
   return v
+end
+
+local function has_error(diags, werror)
+  for _, d in ipairs(diags or {}) do
+    local _, is_error = diag_line(d)
+    if is_error or werror then return true end
+  end
+  return false
+end
+
+-- Whether the flat model has a block type outside ubx/*, whose kind only
+-- the catalog knows.
+local function needs_catalog(flat)
+  for _, b in ipairs(flat.blocks or {}) do
+    if b.type:sub(1, 4) ~= "ubx/" then return true end
+  end
+  return false
 end
 
 -- Runs fn(...) and turns a user error into (false, message); internal
@@ -251,7 +255,11 @@ function M.main(args)
 
   local bd = require("blockdiagram")
   local flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror })
-  if report(diags, o.werror) > 0 or not flat then return 1 end
+  -- Warnings are printed once, from the flatten that counts.
+  local fatal = (not flat) or has_error(diags, o.werror)
+  if fatal or not needs_catalog(flat) then
+    if report(diags, o.werror) > 0 or not flat then return 1 end
+  end
 
   local core = require("ubx.core")
   local system = require("ubx.system")
@@ -278,6 +286,14 @@ function M.main(args)
   if not cat_text then return finish(1, "ubx-launch: " .. cerr) end
   local catalog, jerr = decode_json(bd, cat_text)
   if not catalog then return finish(1, "ubx-launch: block catalog: " .. jerr) end
+  -- Schedules take block kinds from the catalog, which needs the imports,
+  -- which need a flat model: flatten again with the catalog when the model
+  -- has types outside the standard set bd knows without one.
+  if needs_catalog(flat) then
+    flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror, catalog = catalog })
+    if report(diags, o.werror) > 0 or not flat then return finish(1) end
+    sys.flat = flat
+  end
   local cdiags = bd.check(flat, catalog, { werror = o.werror, checks = o.checks })
   if report(cdiags, o.werror) > 0 then return finish(1) end
 

@@ -73,7 +73,7 @@ end
 local function load_module(sys, name, where)
   local rc = C.ubx_module_load(sys.node, name)
   if rc == C.UBX_EMODULE_NOTFOUND then
-    raise(where, "unknown module '%s' (module path: %s)", name, module_path(sys.node))
+    raise(where, "unknown module '%s'\n  module path: %s", name, module_path(sys.node))
   elseif rc ~= 0 then
     raise(where, "module '%s' failed to load: %s", name, core.strerror(rc))
   end
@@ -176,10 +176,10 @@ local function resolve_nodecfg(sys, v, cfg, label, key, where)
   if type(v) ~= "string" or v:sub(1, 1) ~= "&" then return v end
   local ref = v:sub(2)
   local nc = (sys.flat.node_configurations or {})[ref]
-  if not nc then raise(where, "%s: config %s: unresolved node configuration reference '%s'", label, key, v) end
+  if not nc then raise(where, "%s: config '%s': unknown node configuration '%s'", label, key, v) end
   local want = ffi.string(cfg.type.name)
   if nc.type ~= want then
-    raise(where, "%s: config %s: node configuration '%s' has type '%s', the config expects '%s'",
+    raise(where, "%s: config '%s': node configuration '%s' has type '%s', the config expects '%s'",
           label, key, ref, tostring(nc.type), want)
   end
   return nc.config
@@ -192,18 +192,21 @@ local function set_config(sys, b, cfg, key, v, label, where)
   local ok, buf, len = pcall(value.encode, sys.ctx, ffi.string(cfg.type.name), v, key)
   if not ok then
     if type(buf) == "table" and buf.value_error then
-      raise(where, "%s: config %s", label, buf.value_error)
+      -- "KEY: problem" for the value itself, "at KEY.f[2]: problem" inside it
+      local msg = buf.value_error
+      if msg:sub(1, #key + 2) == key .. ": " then msg = msg:sub(#key + 3) else msg = "at " .. msg end
+      raise(where, "%s: config '%s': %s", label, key, msg)
     end
     error(buf, 0)
   end
   if len == 0 then return end
   local min, max = tonumber(cfg.min), tonumber(cfg.max)
   if len < min or (max ~= 0 and len > max) then
-    raise(where, "%s: config %s: %d value%s given, allowed %d..%s", label, key, len, len == 1 and "" or "s",
-          min, max == 0 and "any" or tostring(max))
+    if len < min then raise(where, "%s: config '%s': at least %d values, got %d", label, key, min, len) end
+    raise(where, "%s: config '%s': at most %d values, got %d", label, key, max, len)
   end
   local rc = C.ubx_config_set(b, key, buf, len)
-  if rc ~= 0 then raise(where, "%s: config %s: %s", label, key, core.strerror(rc)) end
+  if rc ~= 0 then raise(where, "%s: config '%s': %s", label, key, core.strerror(rc)) end
 end
 
 -- Applies a config table to block b: first the configs others depend on
@@ -230,7 +233,7 @@ local function apply_configs(sys, b, label, config, where)
     end
     if #later == #pending then
       local k = later[1]
-      raise(where(k), "%s: no config '%s' (configs: %s)", label, tostring(k), config_names(b))
+      raise(where(k), "%s: unknown config '%s' (configs: %s)", label, tostring(k), config_names(b))
     end
     pending = later
   end
@@ -267,16 +270,25 @@ local function port_type(p, dir)
   return cstr(p.in_type ~= nil and p.in_type.name or nil), tonumber(p.in_len)
 end
 
--- The port `pname` of block `bname` with direction dir ("out"/"in").
-local function get_port(sys, bname, pname, dir, where)
+-- The port `pname` of block `bname` with direction dir ("out"/"in");
+-- `what` names the connection in errors.
+local function get_port(sys, bname, pname, dir, where, what)
   local b = sys.blocks[bname] or C.ubx_block_get(sys.node, bname)
-  if b == nil then raise(where, "connection: no block '%s'", bname) end
+  if b == nil then raise(where, "%s: unknown block '%s'", what, bname) end
   local p = C.ubx_port_get(b, pname)
-  if p == nil then raise(where, "connection: %s has no port '%s' (ports: %s)", label_of(b), pname, port_names(b)) end
+  if p == nil then raise(where, "%s: %s has no port '%s' (ports: %s)", what, label_of(b), pname, port_names(b)) end
   if (dir == "out" and p.out_type == nil) or (dir == "in" and p.in_type == nil) then
-    raise(where, "connection: port '%s.%s' is not an %sput", bname, pname, dir)
+    raise(where, "%s: port '%s.%s' is not an %s", what, bname, pname, dir == "out" and "output" or "input")
   end
   return p
+end
+
+-- The existing iblock `name` as a connection end.
+local function get_iblock(sys, name, where, what)
+  local ib = sys.blocks[name] or C.ubx_block_get(sys.node, name)
+  if ib == nil then raise(where, "%s: unknown block '%s'", what, name) end
+  if ib.kind ~= UBX_BLOCK_IBLOCK then raise(where, "%s: %s is not an iblock", what, label_of(ib)) end
+  return ib
 end
 
 -- Creates and configures the iblock of a connection; `defaults` are the
@@ -284,9 +296,7 @@ end
 -- connection's own config and the block's proto leave them open.
 local function connection_iblock(sys, c, name, port, dir, endpoint, where)
   local ib = create_block(sys, c.type or DEFAULT_CONNECTION, name, where)
-  if ib.kind ~= UBX_BLOCK_IBLOCK then
-    raise(where, "connection: block type '%s' is not an iblock", c.type)
-  end
+  if ib.kind ~= UBX_BLOCK_IBLOCK then raise(where, "connection: %s is not an iblock", label_of(ib)) end
   local tname, len = port_type(port, dir)
   local config = {}
   for k, v in pairs(c.config or {}) do config[k] = v end
@@ -313,22 +323,23 @@ function S.connect(sys)
     local where = sys.locate("connection", c.src or c.tgt, c.tgt)
     local sb, sp = split_endpoint(c.src)
     local tb, tp = split_endpoint(c.tgt)
-    local what = string.format("connection %s -> %s", tostring(c.src), tostring(c.tgt))
+    local function quoted(e) return e and ("'" .. e .. "'") or "nil" end
+    local what = string.format("connection %s -> %s", quoted(c.src), quoted(c.tgt))
     if sp and tp then
-      local out = get_port(sys, sb, sp, "out", where)
-      local inp = get_port(sys, tb, tp, "in", where)
+      local out = get_port(sys, sb, sp, "out", where, what)
+      local inp = get_port(sys, tb, tp, "in", where, what)
       local ot, ol = port_type(out, "out")
       local it, il = port_type(inp, "in")
       if ot ~= it or ol ~= il then
-        raise(where, "%s: port types differ: %s[%d] -> %s[%d]", what, ot, ol, it, il)
+        raise(where, "%s: '%s' is %s[%d] but '%s' is %s[%d]", what, c.src, ot, ol, c.tgt, it, il)
       end
       local ib = connection_iblock(sys, c, c.src .. "->" .. c.tgt, out, "out", c.src, where)
       check_rc(C.ubx_ports_connect(out, inp, ib), where, what)
     elseif sp then
-      local out = get_port(sys, sb, sp, "out", where)
+      local out = get_port(sys, sb, sp, "out", where, what)
       local ib
       if c.tgt then
-        ib = sys.blocks[tb] or raise(where, "%s: no iblock '%s'", what, tb)
+        ib = get_iblock(sys, tb, where, what)
       elseif c.type then
         ib = connection_iblock(sys, c, c.src .. "->" .. c.type, out, "out", c.src, where)
       else
@@ -336,10 +347,10 @@ function S.connect(sys)
       end
       check_rc(C.ubx_port_connect_out(out, ib), where, what)
     elseif tp then
-      local inp = get_port(sys, tb, tp, "in", where)
+      local inp = get_port(sys, tb, tp, "in", where, what)
       local ib
       if c.src then
-        ib = sys.blocks[sb] or raise(where, "%s: no iblock '%s'", what, sb)
+        ib = get_iblock(sys, sb, where, what)
       elseif c.type then
         ib = connection_iblock(sys, c, c.type .. "->" .. c.tgt, inp, "in", c.tgt, where)
       else
