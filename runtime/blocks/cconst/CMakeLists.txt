@@ -1,0 +1,4 @@
+# ubx/cconst (module cconst). blkcfg.c (config accessors) and blocktest.c
+# (test helpers) live here and are shared by the other standard blocks.
+ubx_add_module(cconst SOURCES cconst.c blkcfg.c)
+ubx_add_c_test(test_cconst SOURCES test_cconst.c blocktest.c)

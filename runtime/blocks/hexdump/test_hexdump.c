@@ -1,0 +1,48 @@
+/* test_hexdump.c: ubx/hexdump prints what a real port writes into it, captured from stderr. */
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "../cconst/blocktest.h"
+
+static const char *const modules[] = { "cconst", "hexdump", NULL };
+
+int main(void)
+{
+	/* 5 ints = 20 bytes: one full row and a partial one */
+	static const int v[] = { 0x41424344, 1, -1, 0, 0x7e };
+	ubx_node_t *nd = bt_node(modules);
+	ubx_block_t *c = bt_block(nd, "ubx/cconst", "c");
+	ubx_block_t *h = bt_block(nd, "ubx/hexdump", "dump");
+	FILE *cap = tmpfile();
+	char text[1024];
+	size_t n;
+	int saved;
+
+	BT_CHECK(cap);
+	bt_run(h);
+	bt_set_str(c, "type_name", "int");
+	bt_set_int(c, "data_len", 5);
+	BT_OK(ubx_config_set(c, "value", v, 5));
+	bt_connect(c, "out", h);
+	bt_run(c);
+
+	fflush(stderr);
+	saved = dup(2);
+	BT_CHECK(saved >= 0 && dup2(fileno(cap), 2) == 2);
+	BT_OK(ubx_cblock_step(c));
+	fflush(stderr);
+	BT_CHECK(dup2(saved, 2) == 2);
+	close(saved);
+
+	rewind(cap);
+	n = fread(text, 1, sizeof(text) - 1, cap);
+	text[n] = '\0';
+	fclose(cap);
+	fputs(text, stderr);
+	BT_CHECK(strstr(text, "dump: 5 x int (20 bytes)\n"));
+	BT_CHECK(strstr(text, "00000000  44 43 42 41 01 00 00 00 ff ff ff ff 00 00 00 00  |DCBA............|\n"));
+	BT_CHECK(strstr(text, "00000010  7e 00 00 00                                      |~...|\n"));
+	ubx_node_destroy(nd);
+	return 0;
+}

@@ -1,0 +1,127 @@
+/* test_math_double.c: ubx/math_double computes mul*func(x)+add for known values between real buffers. */
+#include <math.h>
+#include <stdio.h>
+
+#include "../cconst/blocktest.h"
+
+static const char *const modules[] = { "math_double", NULL };
+
+/* A started math block `func` over n elements, with its in and out buffers. */
+static ubx_block_t *math_rig(ubx_node_t *nd, const char *func, long n, const double *mul,
+			     const double *add, ubx_block_t **in, ubx_block_t **out)
+{
+	char name[64];
+	ubx_block_t *m;
+
+	snprintf(name, sizeof(name), "m_%s", func);
+	m = bt_block(nd, "ubx/math_double", name);
+	snprintf(name, sizeof(name), "in_%s", func);
+	*in = bt_buffer(nd, name, "double", n, 2);
+	snprintf(name, sizeof(name), "out_%s", func);
+	*out = bt_buffer(nd, name, "double", n, 2);
+	bt_set_str(m, "func", func);
+	bt_set_int(m, "data_len", n);
+	if (mul)
+		bt_set_doubles(m, "mul", mul, 1);
+	if (add)
+		bt_set_doubles(m, "add", add, 1);
+	bt_connect(m, "x", *in);
+	bt_connect(m, "y", *out);
+	bt_run(m);
+	return m;
+}
+
+/* func over three inputs against the expected outputs. */
+static void check_func(ubx_node_t *nd, const char *func, const double *mul, const double *add,
+		       const double x[3], const double expect[3])
+{
+	ubx_block_t *in, *out;
+	ubx_block_t *m = math_rig(nd, func, 3, mul, add, &in, &out);
+	double y[3];
+
+	bt_buffer_write(in, "double", x, 3);
+	BT_OK(ubx_cblock_step(m));
+	BT_CHECK(bt_buffer_read(out, "double", y, 3) == 3);
+	for (int i = 0; i < 3; i++) {
+		if (fabs(y[i] - expect[i]) > 1e-12)
+			bt_fail(__FILE__, __LINE__, "%s(%g): got %.17g, expected %.17g", func, x[i], y[i],
+				expect[i]);
+	}
+}
+
+static void test_known_values(ubx_node_t *nd)
+{
+	static const double two = 2.0, one = 1.0, minus = -1.0;
+	const double pi = acos(-1.0);
+
+	check_func(nd, "sin", &two, &one, (const double[]){ 0.0, pi / 2, pi / 6 },
+		   (const double[]){ 1.0, 3.0, 2.0 });
+	check_func(nd, "cos", NULL, NULL, (const double[]){ 0.0, pi, pi / 3 },
+		   (const double[]){ 1.0, -1.0, 0.5 });
+	check_func(nd, "sqrt", NULL, &minus, (const double[]){ 4.0, 9.0, 0.25 },
+		   (const double[]){ 1.0, 2.0, -0.5 });
+	check_func(nd, "exp", NULL, NULL, (const double[]){ 0.0, 1.0, log(5.0) },
+		   (const double[]){ 1.0, exp(1.0), 5.0 });
+	check_func(nd, "log", NULL, NULL, (const double[]){ 1.0, exp(2.0), 0.5 },
+		   (const double[]){ 0.0, 2.0, -log(2.0) });
+	check_func(nd, "abs", NULL, NULL, (const double[]){ -3.5, 0.0, 2.0 },
+		   (const double[]){ 3.5, 0.0, 2.0 });
+	check_func(nd, "floor", NULL, NULL, (const double[]){ -1.5, 1.5, 2.0 },
+		   (const double[]){ -2.0, 1.0, 2.0 });
+	check_func(nd, "ceil", NULL, NULL, (const double[]){ -1.5, 1.5, 2.0 },
+		   (const double[]){ -1.0, 2.0, 2.0 });
+	check_func(nd, "tan", NULL, NULL, (const double[]){ 0.0, pi / 4, -pi / 4 },
+		   (const double[]){ 0.0, 1.0, -1.0 });
+	check_func(nd, "lgamma", NULL, NULL, (const double[]){ 1.0, 2.0, 4.0 },
+		   (const double[]){ 0.0, 0.0, log(6.0) });
+}
+
+/* Per-element mul/add and no output without new input. */
+static void test_vectors(ubx_node_t *nd)
+{
+	static const double mul[] = { 1.0, -1.0 }, add[] = { 0.5, 10.0 }, x[] = { 4.0, 16.0 };
+	ubx_block_t *m = bt_block(nd, "ubx/math_double", "m_vec");
+	ubx_block_t *in = bt_buffer(nd, "in_vec", "double", 2, 2);
+	ubx_block_t *out = bt_buffer(nd, "out_vec", "double", 2, 2);
+	double y[2];
+
+	bt_set_str(m, "func", "sqrt");
+	bt_set_int(m, "data_len", 2);
+	bt_set_doubles(m, "mul", mul, 2);
+	bt_set_doubles(m, "add", add, 2);
+	bt_connect(m, "x", in);
+	bt_connect(m, "y", out);
+	bt_run(m);
+	bt_buffer_write(in, "double", x, 2);
+	BT_OK(ubx_cblock_step(m));
+	BT_CHECK(bt_buffer_read(out, "double", y, 2) == 2 && y[0] == 2.5 && y[1] == 6.0);
+	BT_OK(ubx_cblock_step(m));
+	BT_CHECK(bt_buffer_read(out, "double", y, 2) == 0);
+}
+
+static void test_config_errors(ubx_node_t *nd)
+{
+	static const double three[] = { 1, 2, 3 };
+	ubx_block_t *m = bt_block(nd, "ubx/math_double", "m_err");
+
+	BT_CHECK(ubx_block_init(m) != 0); /* func is required */
+	bt_set_str(m, "func", "sine");
+	BT_ERR(ubx_block_init(m), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "unknown function 'sine'"));
+	bt_set_str(m, "func", "sin");
+	bt_set_int(m, "data_len", 4);
+	bt_set_doubles(m, "mul", three, 3);
+	BT_ERR(ubx_block_init(m), UBX_ECONFIG_LEN);
+	BT_CHECK(m->state == UBX_STATE_PREINIT);
+}
+
+int main(void)
+{
+	ubx_node_t *nd = bt_node(modules);
+
+	test_known_values(nd);
+	test_vectors(nd);
+	test_config_errors(nd);
+	ubx_node_destroy(nd);
+	return 0;
+}

@@ -1,0 +1,28 @@
+/* mq_name.h: the queue names of ubx/mqueue, which carry type name, data_len and mq_id (docs/mqueue.md).
+ *
+ *   /ubx:<type>:<data_len>:<mq_id>     e.g. /ubx:unsigned+int:1:rnd.rnd
+ *
+ * <type> and <mq_id> are escaped: letters, digits and "_.-" stay, a space
+ * becomes '+', every other byte %XX (two upper-case hex digits). So the
+ * separator ':' and the '/' POSIX forbids never appear inside a field. Used
+ * by the mqueue block and by ubx-mq, so both agree by construction. */
+#ifndef UBX_MQ_NAME_H
+#define UBX_MQ_NAME_H
+
+#include <stddef.h>
+
+/* The prefix of our queues, without the leading '/' (as in /dev/mqueue). */
+#define MQ_NAME_PREFIX "ubx:"
+
+/* Writes the queue name (with the leading '/') to buf. Returns 0, or -1 when
+ * it needs more than size bytes or more than NAME_MAX characters after the
+ * '/' (the limit of mq_open). */
+int mq_name_format(char *buf, size_t size, const char *type_name, long data_len, const char *mq_id);
+
+/* Splits a queue name (with or without the leading '/') into its unescaped
+ * type name and mq_id and its data_len. Returns 0, or -1 for a name that is
+ * not ours or does not fit the buffers (outputs are then undefined). */
+int mq_name_parse(const char *name, char *type_name, size_t type_size, long *data_len, char *mq_id,
+		  size_t id_size);
+
+#endif

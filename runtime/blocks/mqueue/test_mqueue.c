@@ -1,0 +1,163 @@
+/* test_mqueue.c: ubx/mqueue round trip through a real POSIX queue, its naming, limits and config errors. */
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <mqueue.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "../cconst/blocktest.h"
+#include "mq_name.h"
+
+static const char *const modules[] = { "mqueue", "cconst", NULL };
+
+/* Queue names are global: ids carry the pid so that concurrent runs of this
+ * test (build/ and build-asan/) do not meet. */
+static char rt_id[32], rt_name[64], rt_file[96], st_id[32], st_file[96];
+
+/* An mqueue block for mq_id/type/len; buffer_len and unlink as given. */
+static ubx_block_t *mq_block(ubx_node_t *nd, const char *name, const char *mq_id, const char *type,
+			     long len, long buffer_len, int unlink_on_cleanup)
+{
+	ubx_block_t *b = bt_block(nd, "ubx/mqueue", name);
+
+	bt_set_str(b, "mq_id", mq_id);
+	bt_set_str(b, "type_name", type);
+	bt_set_int(b, "data_len", len);
+	bt_set_int(b, "buffer_len", buffer_len);
+	bt_set_int(b, "unlink", unlink_on_cleanup);
+	return b;
+}
+
+static void test_names(void)
+{
+	char buf[NAME_MAX + 2], type[64], id[64];
+	char longid[300];
+	long len;
+
+	BT_OK(mq_name_format(buf, sizeof(buf), "unsigned int", 1, "rnd.rnd"));
+	BT_CHECK(strcmp(buf, "/ubx:unsigned+int:1:rnd.rnd") == 0);
+	BT_OK(mq_name_format(buf, sizeof(buf), "struct random_config", 12, "sub/blk.out:x"));
+	BT_CHECK(strcmp(buf, "/ubx:struct+random_config:12:sub%2Fblk.out%3Ax") == 0);
+	BT_OK(mq_name_parse(buf, type, sizeof(type), &len, id, sizeof(id)));
+	BT_CHECK(strcmp(type, "struct random_config") == 0 && len == 12 && strcmp(id, "sub/blk.out:x") == 0);
+	BT_OK(mq_name_parse("ubx:double:3:a", type, sizeof(type), &len, id, sizeof(id)));
+	BT_CHECK(strcmp(type, "double") == 0 && len == 3 && strcmp(id, "a") == 0);
+	/* not ours, malformed, too long */
+	BT_CHECK(mq_name_parse("/other", type, sizeof(type), &len, id, sizeof(id)) == -1);
+	BT_CHECK(mq_name_parse("/ubx:double:x:a", type, sizeof(type), &len, id, sizeof(id)) == -1);
+	BT_CHECK(mq_name_parse("/ubx:double:0:a", type, sizeof(type), &len, id, sizeof(id)) == -1);
+	BT_CHECK(mq_name_parse("/ubx:dou%2:1:a", type, sizeof(type), &len, id, sizeof(id)) == -1);
+	memset(longid, 'a', sizeof(longid) - 1);
+	longid[sizeof(longid) - 1] = '\0';
+	BT_CHECK(mq_name_format(buf, sizeof(buf), "double", 1, longid) == -1);
+}
+
+/* cconst -> writer mqueue -> POSIX queue -> reader mqueue (another block
+ * opening the same queue, as another process would). */
+static void test_round_trip(ubx_node_t *nd)
+{
+	static const double v[] = { 1.0, -2.5, 1e300 };
+	ubx_block_t *c = bt_block(nd, "ubx/cconst", "c");
+	ubx_block_t *w = mq_block(nd, "mq_w", rt_id, "double", 3, 2, 1);
+	ubx_block_t *r = mq_block(nd, "mq_r", rt_id, "double", 3, 2, 0);
+	double out[3] = { 0 };
+	int i;
+	mqd_t q;
+
+	bt_run(w);
+	bt_run(r);
+	/* the name carries type and length; ubx-mq lists it */
+	BT_CHECK(access(rt_file, F_OK) == 0);
+	q = mq_open(rt_name, O_RDONLY);
+	BT_CHECK(q != (mqd_t)-1);
+	mq_close(q);
+
+	bt_set_str(c, "type_name", "double");
+	bt_set_int(c, "data_len", 3);
+	bt_set_doubles(c, "value", v, 3);
+	bt_connect(c, "out", w);
+	bt_run(c);
+
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 0); /* empty: no blocking */
+	BT_OK(ubx_cblock_step(c));
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 3);
+	BT_CHECK(out[0] == 1.0 && out[1] == -2.5 && out[2] == 1e300);
+
+	/* buffer_len 2: the third write is dropped, not waited for */
+	for (int k = 0; k < 3; k++)
+		BT_OK(ubx_cblock_step(c));
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 3);
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 3);
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 0);
+	BT_OK(ubx_block_stop(w));
+	BT_CHECK(bt_log_contains(nd, "1 writes dropped"));
+
+	/* a reader asking for fewer elements gets the first ones; another type is refused */
+	BT_OK(ubx_block_start(w));
+	BT_OK(ubx_cblock_step(c));
+	BT_CHECK(bt_buffer_read(r, "double", out, 1) == 1 && out[0] == 1.0);
+	BT_CHECK(bt_buffer_read(r, "int", &i, 1) == UBX_EINVALID_TYPE);
+
+	/* cleanup of the writer (unlink 1) removes the queue */
+	BT_OK(ubx_block_stop(c));
+	BT_OK(ubx_block_stop(w));
+	BT_OK(ubx_block_cleanup(w));
+	errno = 0;
+	BT_CHECK(mq_open(rt_name, O_RDONLY) == (mqd_t)-1 && errno == ENOENT);
+}
+
+/* A struct type goes through whole. */
+static void test_struct(ubx_node_t *nd)
+{
+	struct { int min, max; } mm = { 3, 9 }, got = { 0, 0 };
+	ubx_block_t *w = mq_block(nd, "mq_sw", st_id, "struct random_config", 1, 4, 1);
+
+	bt_run(w);
+	BT_CHECK(access(st_file, F_OK) == 0);
+	bt_buffer_write(w, "struct random_config", &mm, 1);
+	BT_CHECK(bt_buffer_read(w, "struct random_config", &got, 1) == 1);
+	BT_CHECK(got.min == 3 && got.max == 9);
+	BT_OK(ubx_block_stop(w));
+	BT_OK(ubx_block_cleanup(w));
+}
+
+static void test_config_errors(ubx_node_t *nd)
+{
+	ubx_block_t *b = bt_block(nd, "ubx/mqueue", "mq_err");
+
+	BT_CHECK(ubx_block_init(b) != 0); /* mq_id and type_name are required */
+	bt_set_str(b, "mq_id", rt_id);
+	bt_set_str(b, "type_name", "no such type");
+	BT_ERR(ubx_block_init(b), UBX_ENOTYPE);
+	BT_CHECK(bt_log_contains(nd, "unknown type 'no such type'"));
+	bt_set_str(b, "type_name", "double");
+	bt_set_int(b, "blocking", 2);
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+	bt_set_int(b, "blocking", 0);
+	bt_set_int(b, "buffer_len", 1L << 40); /* beyond any queue limit */
+	BT_ERR(ubx_block_init(b), UBX_ESYSTEM);
+	BT_CHECK(bt_log_contains(nd, "mq_open /ubx:double:1:rt"));
+	BT_CHECK(b->state == UBX_STATE_PREINIT);
+}
+
+int main(void)
+{
+	ubx_node_t *nd;
+
+	bt_mqueue_mount();
+	snprintf(rt_id, sizeof(rt_id), "rt%d.out", (int)getpid());
+	snprintf(rt_name, sizeof(rt_name), "/ubx:double:3:%s", rt_id);
+	snprintf(rt_file, sizeof(rt_file), "/dev/mqueue%s", rt_name);
+	snprintf(st_id, sizeof(st_id), "cfg%d", (int)getpid());
+	snprintf(st_file, sizeof(st_file), "/dev/mqueue/ubx:struct+random_config:1:%s", st_id);
+	nd = bt_node(modules);
+	BT_OK(ubx_module_load(nd, "random")); /* for struct random_config */
+	test_names();
+	test_round_trip(nd);
+	test_struct(nd);
+	test_config_errors(nd);
+	ubx_node_destroy(nd);
+	return 0;
+}

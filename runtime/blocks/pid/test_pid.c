@@ -1,0 +1,117 @@
+/* test_pid.c: ubx/pid against hand-computed values between real buffers; anti-windup; config errors. */
+#include <stdio.h>
+
+#include "../cconst/blocktest.h"
+
+static const char *const modules[] = { "pid", NULL };
+
+struct pid_rig {
+	ubx_block_t *pid, *msr, *des, *out;
+};
+
+static struct pid_rig pid_rig(ubx_node_t *nd, const char *name, long len)
+{
+	char n[64];
+	struct pid_rig r;
+
+	r.pid = bt_block(nd, "ubx/pid", name);
+	snprintf(n, sizeof(n), "%s_msr", name);
+	r.msr = bt_buffer(nd, n, "double", len, 4);
+	snprintf(n, sizeof(n), "%s_des", name);
+	r.des = bt_buffer(nd, n, "double", len, 4);
+	snprintf(n, sizeof(n), "%s_out", name);
+	r.out = bt_buffer(nd, n, "double", len, 4);
+	bt_set_int(r.pid, "data_len", len);
+	bt_connect(r.pid, "msr", r.msr);
+	bt_connect(r.pid, "des", r.des);
+	bt_connect(r.pid, "out", r.out);
+	return r;
+}
+
+/* Writes msr and des, steps once and returns how many outputs came out. */
+static long pid_cycle(struct pid_rig *r, const double *msr, const double *des, double *out, size_t len)
+{
+	bt_buffer_write(r->msr, "double", msr, len);
+	bt_buffer_write(r->des, "double", des, len);
+	BT_OK(ubx_cblock_step(r->pid));
+	return bt_buffer_read(r->out, "double", out, len);
+}
+
+/* Two channels, per-channel Kp, shared Ki and Kd; values worked out by hand
+ * from out = Kp*e + Ki*sum(e) + Kd*(e - e_prev). */
+static void test_known_values(ubx_node_t *nd)
+{
+	static const double kp[] = { 2.0, 1.0 }, ki = 0.5, kd = 1.0;
+	static const double des[] = { 1.0, -2.0 };
+	static const double msr[3][2] = { { 0.0, 0.0 }, { 0.5, 0.0 }, { 1.0, 0.0 } };
+	static const double expect[3][2] = { { 2.5, -3.0 }, { 1.25, -4.0 }, { 0.25, -5.0 } };
+	struct pid_rig r = pid_rig(nd, "pid", 2);
+	double out[2];
+
+	bt_set_doubles(r.pid, "Kp", kp, 2);
+	bt_set_doubles(r.pid, "Ki", &ki, 1);
+	bt_set_doubles(r.pid, "Kd", &kd, 1);
+	bt_run(r.pid);
+	for (int k = 0; k < 3; k++) {
+		BT_CHECK(pid_cycle(&r, msr[k], des, out, 2) == 2);
+		BT_NEAR(out[0], expect[k][0], 1e-12);
+		BT_NEAR(out[1], expect[k][1], 1e-12);
+	}
+	/* only one input new: no output */
+	bt_buffer_write(r.msr, "double", msr[0], 2);
+	BT_OK(ubx_cblock_step(r.pid));
+	BT_CHECK(bt_buffer_read(r.out, "double", out, 2) == 0);
+	/* a restart forgets the integral and the previous error */
+	BT_OK(ubx_block_stop(r.pid));
+	BT_OK(ubx_block_start(r.pid));
+	BT_CHECK(pid_cycle(&r, msr[0], des, out, 2) == 2);
+	BT_NEAR(out[0], expect[0][0], 1e-12);
+	BT_NEAR(out[1], expect[0][1], 1e-12);
+}
+
+/* Pure I controller, e = 1, limited to 2: the integral stops at 2, so one
+ * step of e = -1 brings the output down to 1 at once. */
+static void test_antiwindup(ubx_node_t *nd)
+{
+	static const double ki = 1.0, hi = 2.0, lo = -2.0, zero = 0.0, one = 1.0, two = 2.0;
+	struct pid_rig r = pid_rig(nd, "pid_aw", 1);
+	double out;
+
+	bt_set_doubles(r.pid, "Ki", &ki, 1);
+	bt_set_doubles(r.pid, "out_min", &lo, 1);
+	bt_set_doubles(r.pid, "out_max", &hi, 1);
+	bt_run(r.pid);
+	for (int k = 1; k <= 5; k++) {
+		BT_CHECK(pid_cycle(&r, &zero, &one, &out, 1) == 1);
+		BT_NEAR(out, k < 2 ? k : 2.0, 0.0);
+	}
+	BT_CHECK(pid_cycle(&r, &two, &one, &out, 1) == 1);
+	BT_NEAR(out, 1.0, 0.0);
+}
+
+static void test_config_errors(ubx_node_t *nd)
+{
+	static const double three[] = { 1, 2, 3 }, lo = 1.0, hi = -1.0;
+	ubx_block_t *p = bt_block(nd, "ubx/pid", "pid_err");
+
+	bt_set_int(p, "data_len", 3);
+	bt_set_doubles(p, "Kp", three, 2);
+	BT_ERR(ubx_block_init(p), UBX_ECONFIG_LEN);
+	BT_CHECK(bt_log_contains(nd, "Kp: 2 values, expected 1 or data_len (3)"));
+	bt_set_doubles(p, "Kp", three, 3);
+	bt_set_doubles(p, "out_min", &lo, 1);
+	bt_set_doubles(p, "out_max", &hi, 1);
+	BT_ERR(ubx_block_init(p), UBX_ECONFIG_VALUE);
+	BT_CHECK(p->state == UBX_STATE_PREINIT);
+}
+
+int main(void)
+{
+	ubx_node_t *nd = bt_node(modules);
+
+	test_known_values(nd);
+	test_antiwindup(nd);
+	test_config_errors(nd);
+	ubx_node_destroy(nd);
+	return 0;
+}

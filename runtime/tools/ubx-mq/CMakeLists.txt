@@ -1,0 +1,13 @@
+# ubx-mq: read and write the POSIX message queues of ubx/mqueue from a shell.
+# The queue-name convention is compiled in from the mqueue block, so the two
+# cannot disagree.
+add_executable(ubx-mq main.c mq_find.c json_parse.c json_print.c value_json.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/../../blocks/mqueue/mq_name.c)
+target_link_libraries(ubx-mq PRIVATE ubx m rt)
+install(TARGETS ubx-mq RUNTIME DESTINATION bin)
+
+# The tool against real queues held by ubx/mqueue blocks of the test itself
+# (needs the mqueue, cconst and random modules).
+ubx_add_c_test(test_ubx_mq SOURCES test_ubx_mq.c ../../blocks/cconst/blocktest.c LIBS rt LABELS mqueue)
+target_compile_definitions(test_ubx_mq PRIVATE UBX_MQ_BIN="$<TARGET_FILE:ubx-mq>")
+add_dependencies(test_ubx_mq ubx-mq)
