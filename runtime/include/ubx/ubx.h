@@ -256,6 +256,12 @@ void ubx_node_destroy(ubx_node_t *nd);
 
 const char *ubx_node_name(const ubx_node_t *nd);
 
+/* Detail of the last failure of a call on this node ("blk1: required config
+ * 'period' (struct ptrig_period) is not set"), "" before any. Each failing
+ * core call that names a block, config, port or module records it here (and
+ * logs it as an error). */
+const char *ubx_node_last_error(const ubx_node_t *nd);
+
 /* Prepends a directory to the module path. */
 int ubx_node_add_module_dir(ubx_node_t *nd, const char *dir);
 
@@ -284,6 +290,13 @@ const char *ubx_module_name(const ubx_node_t *nd, size_t i);
  * being loaded. A type's field types must already be registered. */
 int ubx_type_register(ubx_node_t *nd, const ubx_type_t *type);
 int ubx_proto_register(ubx_node_t *nd, const ubx_proto_t *proto);
+
+/* ---- block catalog ------------------------------------------------------------ */
+
+/* The block catalog (docs/catalog.md) of every loaded module as JSON: types
+ * sorted by name, blocks by type. Returns a string the caller frees with
+ * free(), or NULL on ENOMEM. */
+char *ubx_node_catalog_json(const ubx_node_t *nd);
 
 /* ---- reflection: types and prototypes --------------------------------------- */
 
@@ -416,6 +429,12 @@ enum ubx_loglevel {
 void ubx_log(const ubx_node_t *nd, int level, const char *src, const char *fmt, ...)
 	__attribute__((format(printf, 4, 5)));
 
+#ifndef UBX_FFI
+/* ubx_log taking a va_list, for wrappers (block.h's ubx_block_log). */
+void ubx_vlog(const ubx_node_t *nd, int level, const char *src, const char *fmt, va_list ap)
+	__attribute__((format(printf, 4, 0)));
+#endif
+
 /* Messages above this level are dropped before formatting. */
 void ubx_node_set_loglevel(ubx_node_t *nd, int level);
 int ubx_node_loglevel(const ubx_node_t *nd);
@@ -425,6 +444,29 @@ int ubx_node_loglevel(const ubx_node_t *nd);
 typedef void (*ubx_log_sink_fn)(void *ctx, int level, const char *src, const char *msg,
 				const struct ubx_timespec *ts);
 size_t ubx_log_drain(ubx_node_t *nd, ubx_log_sink_fn fn, void *ctx);
+
+/* Messages ubx_log_drain has missed: writers lapped it (the ring holds the
+ * last 1024), or a writer found its slot still busy and gave up. */
+unsigned long ubx_log_dropped(const ubx_node_t *nd);
+
+/* The shared memory object of the node's log ring ("/ubx-log-NODE", or
+ * "/ubx-log-NODE-PID" when a live process had that name already); "" when
+ * the ring is private because shared memory was unavailable. */
+const char *ubx_node_log_shm(const ubx_node_t *nd);
+
+/* Reading another process's log ring (ubx-log). `name` is a shm name
+ * ("/ubx-log-robot") or a node name ("robot"). A reader starts at the oldest
+ * message the ring holds and keeps its own position. Open returns NULL and
+ * sets *err: UBX_ENOENT (no such ring), UBX_EINVALID_TYPE (not a log ring
+ * of this version), UBX_ESYSTEM, UBX_ENOMEM. */
+typedef struct ubx_log_ring ubx_log_ring_t; /* opaque */
+ubx_log_ring_t *ubx_log_ring_open(const char *name, int *err);
+size_t ubx_log_ring_drain(ubx_log_ring_t *r, ubx_log_sink_fn fn, void *ctx);
+unsigned long ubx_log_ring_dropped(const ubx_log_ring_t *r);
+const char *ubx_log_ring_node(const ubx_log_ring_t *r);
+/* Whether the process that created the ring still runs. */
+int ubx_log_ring_alive(const ubx_log_ring_t *r);
+void ubx_log_ring_close(ubx_log_ring_t *r);
 
 #ifdef __cplusplus
 }
