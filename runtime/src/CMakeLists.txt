@@ -1,0 +1,51 @@
+# libubx, the runtime core: one .c per concept. Unit tests (test_*.c) sit
+# beside the code; testmod/ holds modules built only for them.
+set(UBX_CORE_SOURCES
+  array.c error.c node.c module.c type.c proto.c block.c config.c
+  dynamics.c port.c time.c log.c catalog.c)
+
+add_library(ubx SHARED ${UBX_CORE_SOURCES})
+target_include_directories(ubx PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/../include")
+target_compile_definitions(ubx PRIVATE
+  UBX_MODULE_DIR="${UBX_MODULE_DIR}"
+  UBX_INSTALL_MODULE_DIR="${UBX_INSTALL_MODULE_DIR}")
+target_link_libraries(ubx PUBLIC Threads::Threads dl rt)
+set_target_properties(ubx PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+install(TARGETS ubx LIBRARY DESTINATION lib)
+install(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/../include/ubx" DESTINATION include)
+
+# The LuaJIT FFI declarations: ubx.h through the preprocessor with UBX_FFI
+# (no system headers, no macros left), for the Lua layer's ffi.cdef.
+set(UBX_HEADER "${CMAKE_CURRENT_SOURCE_DIR}/../include/ubx/ubx.h")
+set(UBX_CDEF "${UBX_OUTPUT_DIR}/lib/ubx/ubx_cdef.h")
+add_custom_command(OUTPUT "${UBX_CDEF}"
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${UBX_OUTPUT_DIR}/lib/ubx"
+  COMMAND ${CMAKE_C_COMPILER} -E -P -DUBX_FFI -x c "${UBX_HEADER}" -o "${UBX_CDEF}"
+  DEPENDS "${UBX_HEADER}" "${CMAKE_CURRENT_SOURCE_DIR}/../include/ubx/errors.h"
+  COMMENT "Generating the LuaJIT FFI header ubx_cdef.h")
+add_custom_target(ubx_cdef DEPENDS "${UBX_CDEF}")
+add_dependencies(ubx ubx_cdef)
+install(FILES "${UBX_CDEF}" DESTINATION lib/ubx)
+
+# The FFI header must parse in LuaJIT and give C's struct layouts.
+add_executable(ffi_layout ffi_layout.c)
+target_link_libraries(ffi_layout PRIVATE ubx)
+set_target_properties(ffi_layout PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+find_program(LUAJIT_EXECUTABLE luajit REQUIRED)
+add_test(NAME ubx_cdef_ffi
+  COMMAND ${LUAJIT_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/ffi_layout_check.lua" "${UBX_CDEF}" $<TARGET_FILE:ffi_layout>)
+# ASan's runtime must come first in a process; luajit is not built with it.
+set_tests_properties(ubx_cdef_ffi PROPERTIES LABELS no-sanitize)
+
+add_subdirectory(testmod)
+
+file(GLOB UBX_CORE_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
+list(SORT UBX_CORE_TESTS)
+foreach(src ${UBX_CORE_TESTS})
+  get_filename_component(name "${src}" NAME_WE)
+  ubx_add_c_test(${name} SOURCES "${src}" testutil.c)
+  target_compile_definitions(${name} PRIVATE
+    UBX_TESTMOD_DIR="${UBX_TESTMOD_DIR}"
+    UBX_TEST_SRC_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_dependencies(${name} ubx_testmods)
+endforeach()

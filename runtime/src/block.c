@@ -1,0 +1,235 @@
+/* block.c: block instances and their life cycle preinit -> inactive ->
+ * active, each transition checking the current state first. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+static void block_free(ubx_block_t *b)
+{
+	while (b->num_ports > 0)
+		ubx__port_detach(b, b->num_ports - 1);
+	while (b->num_configs > 0)
+		ubx__config_detach(b, b->num_configs - 1);
+	free(b->name);
+	free(b);
+}
+
+/* Failures (nothing created): UBX_EINVALID_ARG (empty name), UBX_ENOPROTO,
+ * UBX_EEXIST (name taken), UBX_ENOTYPE (a port or config of a type not
+ * registered), UBX_ENOMEM. */
+ubx_block_t *ubx_block_create(ubx_node_t *nd, const char *type_name, const char *name, int *err)
+{
+	const ubx_proto_t *proto;
+	ubx_block_t *b = NULL;
+	int ret;
+
+	if (!nd || !type_name || !name || !*name) {
+		ret = UBX_EINVALID_ARG;
+		goto fail;
+	}
+	proto = ubx_proto_get(nd, type_name);
+	if (!proto) {
+		ret = ubx__fail(nd, name, UBX_ENOPROTO, "unknown block type '%s' (is its module imported?)", type_name);
+		goto fail;
+	}
+	if (ubx_block_get(nd, name)) {
+		ret = ubx__fail(nd, name, UBX_EEXIST, "a block of this name exists already");
+		goto fail;
+	}
+	b = calloc(1, sizeof(*b));
+	if (!b || !(b->name = strdup(name))) {
+		ret = UBX_ENOMEM;
+		goto fail;
+	}
+	b->proto = proto;
+	b->node = nd;
+	b->kind = proto->kind;
+	b->attrs = proto->attrs;
+	b->state = UBX_STATE_PREINIT;
+	b->loglevel = ubx_node_loglevel(nd);
+	ret = ubx__block_shape(b);
+	if (!ret)
+		ret = ubx__array_push(&nd->blocks, &nd->num_blocks, sizeof(b), &b);
+	if (ret)
+		goto fail;
+	if (err)
+		*err = UBX_OK;
+	return b;
+fail:
+	if (b)
+		block_free(b);
+	if (err)
+		*err = ret;
+	return NULL;
+}
+
+/* UBX_ENOBLOCK, UBX_EINVALID_STATE (not preinit), UBX_EBUSY (an iblock
+ * connected to a port of an active block). The iblock is disconnected from
+ * every port first, so no port keeps a pointer to freed memory. */
+int ubx_block_rm(ubx_node_t *nd, const char *name)
+{
+	ubx_block_t *b = ubx_block_get(nd, name);
+	size_t i, idx = 0;
+
+	if (!b)
+		return ubx__fail(nd, name, UBX_ENOBLOCK, "no such block");
+	if (b->state != UBX_STATE_PREINIT)
+		return ubx__fail(nd, name, UBX_EINVALID_STATE, "cannot remove a block in state %s (clean it up first)",
+				 ubx_block_state_name(b->state));
+	for (i = 0; i < nd->num_blocks; i++) {
+		const ubx_block_t *o = nd->blocks[i];
+		size_t j;
+
+		if (o == b)
+			idx = i;
+		for (j = 0; b->kind == UBX_BLOCK_IBLOCK && o->state == UBX_STATE_ACTIVE && j < o->num_ports; j++) {
+			const ubx_port_t *p = o->ports[j];
+			size_t k;
+
+			for (k = 0; k < p->num_in_iblocks + p->num_out_iblocks; k++)
+				if ((k < p->num_in_iblocks ? p->in_iblocks[k]
+							   : p->out_iblocks[k - p->num_in_iblocks]) == b)
+					return ubx__fail(nd, name, UBX_EBUSY, "connected to %s.%s, which is active",
+							 o->name, p->name);
+		}
+	}
+	for (i = 0; b->kind == UBX_BLOCK_IBLOCK && i < nd->num_blocks; i++)
+		ubx__port_forget_iblock(nd->blocks[i], b);
+	ubx__array_remove(&nd->blocks, &nd->num_blocks, sizeof(b), idx);
+	block_free(b);
+	return UBX_OK;
+}
+
+/* NULL when there is none. */
+ubx_block_t *ubx_block_get(const ubx_node_t *nd, const char *name)
+{
+	size_t i;
+
+	for (i = 0; nd && name && i < nd->num_blocks; i++)
+		if (strcmp(nd->blocks[i]->name, name) == 0)
+			return nd->blocks[i];
+	return NULL;
+}
+
+size_t ubx_num_blocks(const ubx_node_t *nd)
+{
+	return nd->num_blocks;
+}
+
+/* NULL when i is out of range. */
+ubx_block_t *ubx_block_at(const ubx_node_t *nd, size_t i)
+{
+	return i < nd->num_blocks ? nd->blocks[i] : NULL;
+}
+
+const char *ubx_block_state_name(int state)
+{
+	switch (state) {
+	case UBX_STATE_PREINIT: return "preinit";
+	case UBX_STATE_INACTIVE: return "inactive";
+	case UBX_STATE_ACTIVE: return "active";
+	default: return "unknown";
+	}
+}
+
+/* Every transition starts here: UBX_EINVALID_STATE, naming both states,
+ * unless the block is in state `from`. */
+static int block_expect(ubx_block_t *b, int from, const char *op)
+{
+	if (!b)
+		return UBX_EINVALID_ARG;
+	if (b->state == from)
+		return UBX_OK;
+	return ubx__fail(b->node, b->name, UBX_EINVALID_STATE, "cannot %s in state %s (needs %s)", op,
+			 ubx_block_state_name(b->state), ubx_block_state_name(from));
+}
+
+/* Every config within its bounds: required ones (min >= 1) set, none longer
+ * than its max (a len_config may have lowered it after the value was set). */
+static int block_check_configs(ubx_block_t *b)
+{
+	size_t i;
+
+	for (i = 0; i < b->num_configs; i++) {
+		const ubx_config_t *c = b->configs[i];
+
+		if (c->value.len == 0 && c->min > 0)
+			return ubx__fail(b->node, b->name, UBX_ECONFIG_UNSET, "required config '%s' (%s) is not set",
+					 c->name, c->type->name);
+		if (ubx__config_check_len(c, c->value.len))
+			return UBX_ECONFIG_LEN;
+	}
+	return UBX_OK;
+}
+
+/* preinit -> inactive. UBX_EINVALID_STATE, UBX_ECONFIG_UNSET,
+ * UBX_ECONFIG_LEN, UBX_EBLOCK_INIT (the hook failed; its reason is in
+ * ubx_node_last_error). */
+int ubx_block_init(ubx_block_t *b)
+{
+	int ret = block_expect(b, UBX_STATE_PREINIT, "init");
+
+	if (!ret)
+		ret = block_check_configs(b);
+	if (ret)
+		return ret;
+	if (b->proto->init && (ret = b->proto->init(b)) != 0)
+		return ubx__fail(b->node, b->name, UBX_EBLOCK_INIT, "init failed: %s", ubx_strerror(ret));
+	b->state = UBX_STATE_INACTIVE;
+	return UBX_OK;
+}
+
+/* inactive -> active. UBX_EINVALID_STATE, UBX_EBLOCK_START. */
+int ubx_block_start(ubx_block_t *b)
+{
+	int ret = block_expect(b, UBX_STATE_INACTIVE, "start");
+
+	if (ret)
+		return ret;
+	if (b->proto->start && (ret = b->proto->start(b)) != 0)
+		return ubx__fail(b->node, b->name, UBX_EBLOCK_START, "start failed: %s", ubx_strerror(ret));
+	b->state = UBX_STATE_ACTIVE;
+	return UBX_OK;
+}
+
+/* active -> inactive. UBX_EINVALID_STATE. */
+int ubx_block_stop(ubx_block_t *b)
+{
+	int ret = block_expect(b, UBX_STATE_ACTIVE, "stop");
+
+	if (ret)
+		return ret;
+	if (b->proto->stop)
+		b->proto->stop(b);
+	b->state = UBX_STATE_INACTIVE;
+	return UBX_OK;
+}
+
+/* inactive -> preinit. UBX_EINVALID_STATE. */
+int ubx_block_cleanup(ubx_block_t *b)
+{
+	int ret = block_expect(b, UBX_STATE_INACTIVE, "cleanup");
+
+	if (ret)
+		return ret;
+	if (b->proto->cleanup)
+		b->proto->cleanup(b);
+	b->state = UBX_STATE_PREINIT;
+	return UBX_OK;
+}
+
+/* Step path: the checks are two compares, no logging (which would format). */
+int ubx_cblock_step(ubx_block_t *b)
+{
+	if (!b)
+		return UBX_EINVALID_ARG;
+	if (b->kind != UBX_BLOCK_CBLOCK)
+		return UBX_EWRONG_KIND;
+	if (b->state != UBX_STATE_ACTIVE)
+		return UBX_EINVALID_STATE;
+	if (b->proto->step)
+		b->proto->step(b);
+	b->stat_num_steps++;
+	return UBX_OK;
+}

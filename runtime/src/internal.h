@@ -1,0 +1,150 @@
+/* internal.h: what the core's files share (the node's layout, the registries
+ * and the helpers between files); nothing here is part of the public API. */
+#ifndef UBX_INTERNAL_H
+#define UBX_INTERNAL_H
+
+#include <stdatomic.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <ubx/ubx.h>
+
+/* A registered type or prototype and the module that registered it (NULL:
+ * registered by the application itself, outside any module init). */
+struct ubx_reg_type {
+	const ubx_type_t *type;
+	ubx_module_t *owner;
+};
+
+struct ubx_reg_proto {
+	const ubx_proto_t *proto;
+	ubx_module_t *owner;
+};
+
+struct ubx_module {
+	char *name; /* the import name it was loaded by */
+	char *path; /* the file dlopen()ed (realpath) */
+	void *handle;
+	void (*cleanup)(ubx_node_t *nd);
+};
+
+struct ubx_log_ring; /* log.c */
+
+struct ubx_node {
+	char *name;
+	char **module_dirs; /* searched in order */
+	size_t num_module_dirs;
+	ubx_module_t **modules; /* in load order */
+	size_t num_modules;
+	ubx_module_t *loading; /* the module whose init is running */
+	struct ubx_reg_type *types;
+	size_t num_types;
+	struct ubx_reg_proto *protos;
+	size_t num_protos;
+	ubx_block_t **blocks;
+	size_t num_blocks;
+	atomic_int loglevel; /* read by every logging thread */
+	struct ubx_log_ring *log;
+	char errmsg[256]; /* detail of the last failure (ubx_node_last_error) */
+};
+
+/* A port or config and the prototype entry it comes from (NULL: added by the
+ * block itself). The public struct comes first, so a pointer to it is a
+ * pointer to the whole. */
+struct ubx_port_impl {
+	ubx_port_t pub;
+	const ubx_proto_port_t *proto;
+};
+
+struct ubx_config_impl {
+	ubx_config_t pub;
+	const ubx_proto_config_t *proto;
+	size_t count_index; /* NAME<i> of a count_config config */
+};
+
+/* ---- array.c ---- */
+
+/* Appends elem (elem_size bytes) to *arr of *num elements. Returns
+ * UBX_ENOMEM and leaves the array unchanged when it cannot grow. */
+int ubx__array_push(void *arr, size_t *num, size_t elem_size, const void *elem);
+/* Removes element i, keeping the order of the rest. Never fails. */
+void ubx__array_remove(void *arr, size_t *num, size_t elem_size, size_t i);
+/* strdup that returns NULL for NULL. */
+char *ubx__strdup(const char *s);
+
+/* ---- node.c ---- */
+
+/* Records the detail of a failure (ubx_node_last_error), logs it as an error
+ * with src as origin, and returns code. nd may be NULL (then only returns). */
+int ubx__fail(ubx_node_t *nd, const char *src, int code, const char *fmt, ...)
+	__attribute__((format(printf, 4, 5)));
+
+/* ---- proto.c ---- */
+
+/* The directions of a prototype port: input when it names an input type
+ * or, having a type_config, an input length; likewise output. */
+bool ubx__proto_port_is_in(const ubx_proto_port_t *pp);
+bool ubx__proto_port_is_out(const ubx_proto_port_t *pp);
+
+/* ---- module.c ---- */
+
+/* Runs the module's cleanup, drops what it registered, unloads and frees it. */
+void ubx__module_unload(ubx_node_t *nd, ubx_module_t *m);
+
+/* ---- type.c ---- */
+
+/* The type named by the first n bytes of name (a config value need not be
+ * NUL-terminated); NULL when unknown. */
+const ubx_type_t *ubx__type_get_n(const ubx_node_t *nd, const char *name, size_t n);
+/* Whether a type name is one of the integer types ubx__int_value reads. */
+bool ubx__is_int_type_name(const char *name);
+/* Reads element 0 of an integer-typed value. UBX_EINVALID_TYPE for a
+ * non-integer type, UBX_EOVERFLOW for an unsigned value above LLONG_MAX. */
+int ubx__int_value(const ubx_type_t *type, const void *ptr, long long *out);
+/* Removes every type and prototype registered by owner. */
+void ubx__registry_drop(ubx_node_t *nd, const ubx_module_t *owner);
+
+/* ---- port.c / config.c ---- */
+
+/* A new port/config of block b (not yet attached); NULL on ENOMEM. */
+struct ubx_port_impl *ubx__port_new(ubx_block_t *b, const char *name, const char *doc);
+void ubx__port_free(ubx_port_t *p);
+/* Appends a new port/config to b. Returns it, NULL on ENOMEM. */
+struct ubx_port_impl *ubx__port_attach(ubx_block_t *b, const char *name, const char *doc);
+struct ubx_config_impl *ubx__config_attach(ubx_block_t *b, const char *name, const char *doc);
+/* Detaches and frees port/config i of b. */
+void ubx__port_detach(ubx_block_t *b, size_t i);
+void ubx__config_detach(ubx_block_t *b, size_t i);
+/* UBX_ECONFIG_LEN (logged) unless len lies within the config's min..max. */
+int ubx__config_check_len(const ubx_config_t *c, size_t len);
+/* Frees the value of a config (it becomes unset). */
+void ubx__config_clear(ubx_config_t *c);
+/* Removes iblock from every connection of every port of b. */
+void ubx__port_forget_iblock(ubx_block_t *b, const ubx_block_t *iblock);
+bool ubx__port_connected(const ubx_port_t *p);
+
+/* ---- dynamics.c ---- */
+
+/* Brings b's prototype-derived ports and configs in line with its prototype
+ * and the current values of the configs they depend on (type_config,
+ * len_config, count_config). Checks everything before changing anything:
+ * on failure (UBX_ENOTYPE, UBX_ECONFIG_VALUE, UBX_EBUSY for a connected port
+ * that would change) b is unchanged, except on UBX_ENOMEM. */
+int ubx__block_shape(ubx_block_t *b);
+/* Whether another port or config of b's prototype depends on config name. */
+bool ubx__config_shapes(const ubx_block_t *b, const char *name);
+
+/* ---- log.c ---- */
+
+/* Creates the node's log ring (POSIX shared memory /ubx-log-<node>, or a
+ * private mapping when shared memory is unavailable). UBX_ESYSTEM or
+ * UBX_ENOMEM on failure. */
+int ubx__log_open(ubx_node_t *nd);
+/* Unmaps and unlinks the ring. */
+void ubx__log_close(ubx_node_t *nd);
+/* Writes a message into the ring without level filtering. Step path safe. */
+void ubx__log_write(const ubx_node_t *nd, int level, const char *src, const char *fmt, va_list ap)
+	__attribute__((format(printf, 4, 0)));
+
+#endif
