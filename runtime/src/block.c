@@ -163,9 +163,16 @@ static int block_check_configs(ubx_block_t *b)
 	return UBX_OK;
 }
 
+/* A failing hook's code is passed on when it is a ubx_err (the block knows
+ * best what was wrong: UBX_ECONFIG_VALUE, ...), else `fallback`. */
+static int block_hook_error(int ret, int fallback)
+{
+	return (ret > UBX__ERR_FIRST && ret < UBX__ERR_END) ? ret : fallback;
+}
+
 /* preinit -> inactive. UBX_EINVALID_STATE, UBX_ECONFIG_UNSET,
- * UBX_ECONFIG_LEN, UBX_EBLOCK_INIT (the hook failed; its reason is in
- * ubx_node_last_error). */
+ * UBX_ECONFIG_LEN, or the init hook's error (UBX_EBLOCK_INIT when it is not
+ * a ubx_err); the detail is in ubx_node_last_error. */
 int ubx_block_init(ubx_block_t *b)
 {
 	int ret = block_expect(b, UBX_STATE_PREINIT, "init");
@@ -175,12 +182,14 @@ int ubx_block_init(ubx_block_t *b)
 	if (ret)
 		return ret;
 	if (b->proto->init && (ret = b->proto->init(b)) != 0)
-		return ubx__fail(b->node, b->name, UBX_EBLOCK_INIT, "init failed: %s", ubx_strerror(ret));
+		return ubx__fail(b->node, b->name, block_hook_error(ret, UBX_EBLOCK_INIT), "init failed: %s",
+				 ubx_strerror(ret));
 	b->state = UBX_STATE_INACTIVE;
 	return UBX_OK;
 }
 
-/* inactive -> active. UBX_EINVALID_STATE, UBX_EBLOCK_START. */
+/* inactive -> active. UBX_EINVALID_STATE, the start hook's error
+ * (UBX_EBLOCK_START when it is not a ubx_err). */
 int ubx_block_start(ubx_block_t *b)
 {
 	int ret = block_expect(b, UBX_STATE_INACTIVE, "start");
@@ -188,7 +197,8 @@ int ubx_block_start(ubx_block_t *b)
 	if (ret)
 		return ret;
 	if (b->proto->start && (ret = b->proto->start(b)) != 0)
-		return ubx__fail(b->node, b->name, UBX_EBLOCK_START, "start failed: %s", ubx_strerror(ret));
+		return ubx__fail(b->node, b->name, block_hook_error(ret, UBX_EBLOCK_START), "start failed: %s",
+				 ubx_strerror(ret));
 	b->state = UBX_STATE_ACTIVE;
 	return UBX_OK;
 }
