@@ -1,85 +1,81 @@
 /* blkcfg.c: config accessors shared by the standard blocks. */
 #include "blkcfg.h"
 
-#include <stdint.h>
 #include <string.h>
 
-long blkcfg_string(ubx_block_t *b, const char *name, char *buf, size_t size)
+long blkcfg_string(const ubx_block_t *b, const char *name, char *buf, size_t size)
 {
-	const void *ptr;
-	long len = ubx_config_data(b, name, "char", &ptr);
+	const char *s;
+	long len = ubx_config_get_char(b, name, &s);
 	size_t n;
 
 	if (len < 0) {
-		blkcfg_err(b, "config %s: %s", name, ubx_strerror((int)len));
+		ubx_err(b, "config %s: %s", name, ubx_strerror((int)len));
 		return len;
 	}
-	/* a value set from Lua may or may not include the terminating NUL */
-	n = strnlen((const char *)ptr, (size_t)len);
+	n = len > 0 ? strlen(s) : 0;
 	if (n >= size) {
-		blkcfg_err(b, "config %s: longer than %zu characters", name, size - 1);
+		ubx_err(b, "config %s: longer than %zu characters", name, size - 1);
 		return UBX_EOVERFLOW;
 	}
-	memcpy(buf, ptr, n);
-	buf[n] = '\0';
+	memcpy(buf, len > 0 ? s : "", n + 1);
 	return (long)n;
 }
 
-int blkcfg_count(ubx_block_t *b, const char *name, long def, size_t *out)
+int blkcfg_count(const ubx_block_t *b, const char *name, long def, size_t *out)
 {
-	const void *ptr;
-	long len = ubx_config_data(b, name, "long", &ptr);
-	long v;
+	const long *v;
+	long len = ubx_config_get_long(b, name, &v);
+	long n;
 
 	if (len < 0) {
-		blkcfg_err(b, "config %s: %s", name, ubx_strerror((int)len));
+		ubx_err(b, "config %s: %s", name, ubx_strerror((int)len));
 		return (int)len;
 	}
-	v = len > 0 ? *(const long *)ptr : def;
-	if (v < 1) {
-		blkcfg_err(b, "config %s: %ld, expected a value >= 1", name, v);
+	n = len > 0 ? *v : def;
+	if (n < 1) {
+		ubx_err(b, "config %s: %ld, expected a value >= 1", name, n);
 		return UBX_ECONFIG_VALUE;
 	}
-	*out = (size_t)v;
+	*out = (size_t)n;
 	return UBX_OK;
 }
 
-int blkcfg_flag(ubx_block_t *b, const char *name, int def, int *out)
+int blkcfg_flag(const ubx_block_t *b, const char *name, int def, int *out)
 {
-	const void *ptr;
-	long len = ubx_config_data(b, name, "uint32_t", &ptr);
-	uint32_t v;
+	const uint32_t *v;
+	long len = ubx_config_get_uint32(b, name, &v);
+	uint32_t f;
 
 	if (len < 0) {
-		blkcfg_err(b, "config %s: %s", name, ubx_strerror((int)len));
+		ubx_err(b, "config %s: %s", name, ubx_strerror((int)len));
 		return (int)len;
 	}
-	v = len > 0 ? *(const uint32_t *)ptr : (uint32_t)def;
-	if (v > 1) {
-		blkcfg_err(b, "config %s: %u, expected 0 or 1", name, v);
+	f = len > 0 ? *v : (uint32_t)def;
+	if (f > 1) {
+		ubx_err(b, "config %s: %u, expected 0 or 1", name, f);
 		return UBX_ECONFIG_VALUE;
 	}
-	*out = (int)v;
+	*out = (int)f;
 	return UBX_OK;
 }
 
-int blkcfg_dvec(ubx_block_t *b, const char *name, double def, int required, double *out,
+int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required, double *out,
 		size_t len)
 {
-	const void *ptr;
-	long n = ubx_config_data(b, name, "double", &ptr);
-	const double *v = ptr;
+	const double *v;
+	long n = ubx_config_get_double(b, name, &v);
 
 	if (n < 0) {
-		blkcfg_err(b, "config %s: %s", name, ubx_strerror((int)n));
+		ubx_err(b, "config %s: %s", name, ubx_strerror((int)n));
 		return (int)n;
 	}
 	if (n == 0 && required) {
-		blkcfg_err(b, "config %s: required, not set", name);
+		ubx_err(b, "config %s: required, not set", name);
 		return UBX_ECONFIG_UNSET;
 	}
 	if (n > 1 && (size_t)n != len) {
-		blkcfg_err(b, "config %s: %ld values, expected 1 or data_len (%zu)", name, n, len);
+		ubx_err(b, "config %s: %ld values, expected 1 or data_len (%zu)", name, n, len);
 		return UBX_ECONFIG_LEN;
 	}
 	for (size_t i = 0; i < len; i++)

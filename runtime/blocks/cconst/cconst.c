@@ -1,7 +1,7 @@
 /* cconst.c: ubx/cconst, a cblock that writes a constant value of any registered type each step. */
 #include <stdlib.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 #include "blkcfg.h"
 
@@ -42,11 +42,11 @@ static int cconst_init(ubx_block_t *b)
 		return ret;
 	n = ubx_config_data(b, "value", NULL, &ptr);
 	if (n < 0) {
-		blkcfg_err(b, "config value: %s (is type_name set?)", ubx_strerror((int)n));
+		ubx_err(b, "config value: %s (is type_name set?)", ubx_strerror((int)n));
 		return (int)n;
 	}
 	if ((size_t)n != len) {
-		blkcfg_err(b, "config value: %ld elements, expected data_len (%zu)", n, len);
+		ubx_err(b, "config value: %ld elements, expected data_len (%zu)", n, len);
 		return UBX_ECONFIG_LEN;
 	}
 	inf = calloc(1, sizeof(*inf));
@@ -65,7 +65,7 @@ static int cconst_start(ubx_block_t *b)
 
 	inf->out = ubx_port_get(b, "out");
 	if (n < 0 || (size_t)n != inf->len || !inf->out) {
-		blkcfg_err(b, "start: value or port out changed since init");
+		ubx_err(b, "start: value or port out changed since init");
 		return UBX_EINVALID_STATE;
 	}
 	return UBX_OK;
@@ -97,9 +97,7 @@ static const ubx_proto_t cconst_proto = {
 	.cleanup = cconst_cleanup,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	return ubx_proto_register(nd, &cconst_proto);
 }

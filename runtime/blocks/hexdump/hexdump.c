@@ -5,7 +5,7 @@
 #include <ctype.h>
 #include <stdio.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 enum { HEXDUMP_COLS = 16 };
 
@@ -48,9 +48,7 @@ static const ubx_proto_t hexdump_proto = {
 	.write = hexdump_write,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	return ubx_proto_register(nd, &hexdump_proto);
 }

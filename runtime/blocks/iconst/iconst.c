@@ -2,7 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 #include "../cconst/blkcfg.h"
 
@@ -36,11 +36,11 @@ static int iconst_init(ubx_block_t *b)
 	if (ret)
 		return ret;
 	if (!c) {
-		blkcfg_err(b, "config value: missing (is type_name set?)");
+		ubx_err(b, "config value: missing (is type_name set?)");
 		return UBX_ENOCONFIG;
 	}
 	if (c->value.len != len) {
-		blkcfg_err(b, "config value: %zu elements, expected data_len (%zu)", c->value.len, len);
+		ubx_err(b, "config value: %zu elements, expected data_len (%zu)", c->value.len, len);
 		return UBX_ECONFIG_LEN;
 	}
 	inf = malloc(sizeof(*inf) + len * c->type->size);
@@ -85,9 +85,7 @@ static const ubx_proto_t iconst_proto = {
 	.read = iconst_read,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	return ubx_proto_register(nd, &iconst_proto);
 }

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 #include "../cconst/blkcfg.h"
 
@@ -68,7 +68,7 @@ static const ubx_proto_port_t math_ports[] = {
 /* The function called `name`, NULL when there is none. */
 static math_fn math_fn_lookup(const char *name)
 {
-	for (size_t i = 0; i < sizeof(math_funcs) / sizeof(math_funcs[0]); i++) {
+	for (size_t i = 0; i < UBX_ARRAY_LEN(math_funcs); i++) {
 		if (strcmp(math_funcs[i].name, name) == 0)
 			return math_funcs[i].fn;
 	}
@@ -91,7 +91,7 @@ static int math_init(ubx_block_t *b)
 		return (int)n;
 	fn = math_fn_lookup(func);
 	if (!fn) {
-		blkcfg_err(b, "config func: unknown function '%s' (expected sin, cos, tan, exp, log, "
+		ubx_err(b, "config func: unknown function '%s' (expected sin, cos, tan, exp, log, "
 			      "sqrt, abs, floor, ceil, ... see docs/std-blocks-notes.md)",
 			   func);
 		return UBX_ECONFIG_VALUE;
@@ -151,9 +151,7 @@ static const ubx_proto_t math_proto = {
 	.cleanup = math_cleanup,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	return ubx_proto_register(nd, &math_proto);
 }

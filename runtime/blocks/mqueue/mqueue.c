@@ -13,7 +13,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 #include "../cconst/blkcfg.h"
 #include "mq_name.h"
@@ -79,7 +79,7 @@ static int mqueue_init(ubx_block_t *b)
 		return ret;
 	type = ubx_type_get(b->node, type_name);
 	if (!type) {
-		blkcfg_err(b, "config type_name: unknown type '%s' (is its module imported?)", type_name);
+		ubx_err(b, "config type_name: unknown type '%s' (is its module imported?)", type_name);
 		return UBX_ENOTYPE;
 	}
 	inf = calloc(1, sizeof(*inf) + data_len * type->size);
@@ -90,7 +90,7 @@ static int mqueue_init(ubx_block_t *b)
 	inf->msg_size = data_len * type->size;
 	inf->unlink = do_unlink;
 	if (mq_name_format(inf->name, sizeof(inf->name), type_name, (long)data_len, mq_id)) {
-		blkcfg_err(b, "config mq_id: queue name for '%s' longer than %d characters", mq_id,
+		ubx_err(b, "config mq_id: queue name for '%s' longer than %d characters", mq_id,
 			   NAME_MAX);
 		free(inf);
 		return UBX_EOVERFLOW;
@@ -101,7 +101,7 @@ static int mqueue_init(ubx_block_t *b)
 	if (inf->mq == (mqd_t)-1) {
 		int e = errno;
 
-		blkcfg_err(b, "mq_open %s (buffer_len %zu, %zu-byte messages): %s%s", inf->name, buffer_len,
+		ubx_err(b, "mq_open %s (buffer_len %zu, %zu-byte messages): %s%s", inf->name, buffer_len,
 			   inf->msg_size, strerror(e),
 			   e == EINVAL || e == EMFILE
 				   ? " (limits: /proc/sys/fs/mqueue/msg_max, msgsize_max, ulimit -q)"
@@ -110,7 +110,7 @@ static int mqueue_init(ubx_block_t *b)
 		return UBX_ESYSTEM;
 	}
 	if (mq_getattr(inf->mq, &attr) || (size_t)attr.mq_msgsize != inf->msg_size) {
-		blkcfg_err(b, "queue %s exists with %ld-byte messages, expected %zu", inf->name,
+		ubx_err(b, "queue %s exists with %ld-byte messages, expected %zu", inf->name,
 			   attr.mq_msgsize, inf->msg_size);
 		mq_close(inf->mq);
 		free(inf);
@@ -136,7 +136,7 @@ static void mqueue_stop(ubx_block_t *b)
 	struct mqueue_info *inf = b->private_data;
 
 	if (inf->dropped || inf->errors)
-		ubx_log(b->node, UBX_LOGLEVEL_WARN, b->name, "%s: %lu writes dropped, %lu reads failed",
+		ubx_warn(b, "%s: %lu writes dropped, %lu reads failed",
 			inf->name, inf->dropped, inf->errors);
 }
 
@@ -206,9 +206,7 @@ static const ubx_proto_t mqueue_proto = {
 	.write = mqueue_write,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	return ubx_proto_register(nd, &mqueue_proto);
 }

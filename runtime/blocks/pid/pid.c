@@ -10,7 +10,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 #include "../cconst/blkcfg.h"
 
@@ -90,7 +90,7 @@ static int pid_init(ubx_block_t *b)
 		ret = blkcfg_dvec(b, "out_max", INFINITY, 0, inf->hi, len);
 	for (size_t i = 0; !ret && i < len; i++) {
 		if (inf->lo[i] > inf->hi[i]) {
-			blkcfg_err(b, "config out_min[%zu] (%g) > out_max[%zu] (%g)", i, inf->lo[i], i,
+			ubx_err(b, "config out_min[%zu] (%g) > out_max[%zu] (%g)", i, inf->lo[i], i,
 				   inf->hi[i]);
 			ret = UBX_ECONFIG_VALUE;
 		}
@@ -129,8 +129,7 @@ static void pid_step(ubx_block_t *b)
 		return;
 	if ((size_t)nm != inf->len || (size_t)nd != inf->len) {
 		if (!inf->warned_len)
-			ubx_log(b->node, UBX_LOGLEVEL_WARN, b->name,
-				"msr has %ld, des %ld values, expected data_len (%zu): step skipped", nm, nd,
+			ubx_warn(b, "msr has %ld, des %ld values, expected data_len (%zu): step skipped", nm, nd,
 				inf->len);
 		inf->warned_len = 1;
 		return;
@@ -178,9 +177,7 @@ static const ubx_proto_t pid_proto = {
 	.cleanup = pid_cleanup,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	return ubx_proto_register(nd, &pid_proto);
 }

@@ -1,7 +1,7 @@
 /* ramp_double.c: ubx/ramp_double, a cblock writing start, start+slope, start+2*slope, ... to out. */
 #include <stdlib.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 #include "../cconst/blkcfg.h"
 
@@ -95,9 +95,7 @@ static const ubx_proto_t ramp_proto = {
 	.cleanup = ramp_cleanup,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	return ubx_proto_register(nd, &ramp_proto);
 }

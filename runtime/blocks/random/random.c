@@ -9,7 +9,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 #include "../cconst/blkcfg.h"
 
@@ -31,18 +31,13 @@ struct random_info {
 };
 
 static const ubx_field_t random_config_fields[] = {
-	{ .name = "min", .type_name = "int", .offset = offsetof(struct random_config, min), .len = 1 },
-	{ .name = "max", .type_name = "int", .offset = offsetof(struct random_config, max), .len = 1 },
+	UBX_FIELD(struct random_config, min, "int"),
+	UBX_FIELD(struct random_config, max, "int"),
 };
 
-static const ubx_type_t random_config_type = {
-	.name = "struct random_config",
-	.type_class = UBX_TYPE_STRUCT,
-	.size = sizeof(struct random_config),
-	.doc = "inclusive bounds of ubx/random's output, 0 <= min <= max",
-	.fields = random_config_fields,
-	.num_fields = sizeof(random_config_fields) / sizeof(random_config_fields[0]),
-};
+static const ubx_type_t random_config_type =
+	UBX_STRUCT_TYPE(struct random_config, "struct random_config", random_config_fields,
+			"inclusive bounds of ubx/random's output, 0 <= min <= max");
 
 static const ubx_proto_config_t random_configs[] = {
 	{ .name = "min_max_config", .doc = "inclusive bounds { min, max } of rnd (required)",
@@ -100,7 +95,7 @@ static uint32_t random_below(struct random_info *inf, uint32_t range)
 	return (uint32_t)(m >> 32);
 }
 
-/* Checks the bounds and applies loglevel. Fails with UBX_ECONFIG_VALUE
+/* Checks the bounds (the core applies loglevel). Fails with UBX_ECONFIG_VALUE
  * (logged) unless 0 <= min <= max, or UBX_ENOMEM. */
 static int random_init(ubx_block_t *b)
 {
@@ -110,17 +105,15 @@ static int random_init(ubx_block_t *b)
 	long n = ubx_config_data(b, "min_max_config", "struct random_config", &ptr);
 
 	if (n != 1) {
-		blkcfg_err(b, "config min_max_config: required, not set");
+		ubx_err(b, "config min_max_config: required, not set");
 		return n < 0 ? (int)n : UBX_ECONFIG_UNSET;
 	}
 	mm = ptr;
 	if (mm->min < 0 || mm->min > mm->max) {
-		blkcfg_err(b, "config min_max_config: { min = %d, max = %d }, expected 0 <= min <= max",
+		ubx_err(b, "config min_max_config: { min = %d, max = %d }, expected 0 <= min <= max",
 			   mm->min, mm->max);
 		return UBX_ECONFIG_VALUE;
 	}
-	if (ubx_config_data(b, "loglevel", "int", &ptr) == 1)
-		b->loglevel = *(const int *)ptr;
 	inf = calloc(1, sizeof(*inf));
 	if (!inf)
 		return UBX_ENOMEM;
@@ -163,11 +156,9 @@ static const ubx_proto_t random_proto = {
 	.cleanup = random_cleanup,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
 /* Registers struct random_config (stdtypes must be loaded for its int
  * fields), then the block. */
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	int ret = ubx_type_register(nd, &random_config_type);
 

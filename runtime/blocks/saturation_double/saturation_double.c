@@ -1,7 +1,7 @@
 /* saturation_double.c: ubx/saturation_double, a cblock clamping each element of in to [lower, upper]. */
 #include <stdlib.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 #include "../cconst/blkcfg.h"
 
@@ -53,7 +53,7 @@ static int sat_init(ubx_block_t *b)
 		ret = blkcfg_dvec(b, "upper_limits", 0.0, 1, inf->upper, len);
 	for (size_t i = 0; !ret && i < len; i++) {
 		if (inf->lower[i] > inf->upper[i]) {
-			blkcfg_err(b, "config lower_limits[%zu] (%g) > upper_limits[%zu] (%g)", i,
+			ubx_err(b, "config lower_limits[%zu] (%g) > upper_limits[%zu] (%g)", i,
 				   inf->lower[i], i, inf->upper[i]);
 			ret = UBX_ECONFIG_VALUE;
 		}
@@ -103,9 +103,7 @@ static const ubx_proto_t sat_proto = {
 	.cleanup = sat_cleanup,
 };
 
-int ubx_module_init(ubx_node_t *nd);
-
-__attribute__((visibility("default"))) int ubx_module_init(ubx_node_t *nd)
+UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
 {
 	return ubx_proto_register(nd, &sat_proto);
 }
