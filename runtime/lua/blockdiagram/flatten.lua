@@ -3,6 +3,7 @@
 -- configurations, catalog-free checks and schedules, in the order of
 -- docs/composition-rules.md section 4. Everything is indexed by name, so
 -- the work grows linearly with the number of elements (times the depth).
+local check = require("blockdiagram.check")
 local diag = require("blockdiagram.diag")
 local json_write = require("blockdiagram.json_write")
 local loader = require("blockdiagram.loader")
@@ -467,18 +468,7 @@ local BUILTIN = {
 }
 
 function M.classify(catalog, typ)
-	if catalog then
-		local b = catalog.by_type and catalog.by_type[typ]
-		if b then
-			local r = { kind = b.kind }
-			for _, a in ipairs(b.attrs or {}) do
-				if a == "TRIGGER" or a == "trigger" then r.trigger = true end
-				if a == "ACTIVE" or a == "active" then r.active = true end
-			end
-			return r
-		end
-	end
-	return BUILTIN[typ] or { kind = "cblock" }
+	return catalog and check.classify(catalog, typ) or BUILTIN[typ] or { kind = "cblock" }
 end
 
 -- The flat model (a Lua table) of the current state.
@@ -729,6 +719,10 @@ function M.flatten(files, opts)
 		for _, f in ipairs(files) do
 			local raw = loader.load_root(f)
 			local R = reduce(system.normalize(raw, system_ctx(raw)))
+			merged = merged and merge(R, merged) or R
+		end
+		for _, t in ipairs(opts.extra or {}) do
+			local R = reduce(system.normalize(t, { file = "-a", json = false, lbase = "" }))
 			merged = merged and merge(R, merged) or R
 		end
 		if not merged then diag.raise(nil, "no usc file given") end

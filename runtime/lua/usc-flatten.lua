@@ -1,0 +1,49 @@
+-- usc-flatten: prints the canonical flat model of usc files, or their
+-- diagnostics (errors first, then warnings) and exits 1 on error.
+--   luajit usc-flatten.lua [--catalog FILE] [--werror] [--plugin-path DIR]... FILE[,FILE...]
+local here = (arg and arg[0] or ""):match("^(.*)/[^/]*$") or "."
+package.path = here .. "/?.lua;" .. package.path
+
+local bd = require("blockdiagram")
+
+local function usage()
+	io.stderr:write("usage: luajit usc-flatten.lua [--catalog FILE] [--werror] [--plugin-path DIR]... FILE[,FILE...]\n")
+	os.exit(2)
+end
+
+local files, opts, catalog_path = {}, { plugin_path = {} }, nil
+local i = 1
+while i <= #arg do
+	local a = arg[i]
+	if a == "--catalog" then i = i + 1; catalog_path = arg[i] or usage()
+	elseif a == "--werror" then opts.werror = true
+	elseif a == "--plugin-path" then i = i + 1; opts.plugin_path[#opts.plugin_path + 1] = arg[i] or usage()
+	elseif a:sub(1, 2) == "--" then usage()
+	else
+		for f in a:gmatch("[^,]+") do files[#files + 1] = f end
+	end
+	i = i + 1
+end
+if #files == 0 then usage() end
+
+if catalog_path then
+	local cat, err = bd.read_catalog(catalog_path)
+	if not cat then
+		io.stderr:write("usc-flatten: ", err, "\n")
+		os.exit(1)
+	end
+	opts.catalog = cat
+end
+
+local flat, diags = bd.flatten(files, opts)
+if flat and opts.catalog then
+	for _, d in ipairs(bd.check(flat, opts.catalog, opts)) do diags[#diags + 1] = d end
+end
+local failed = not flat or bd.has_errors(diags)
+for _, level in ipairs({ "error", "warning" }) do
+	for _, d in ipairs(diags) do
+		if d.level == level then io.stderr:write(d.text, "\n") end
+	end
+end
+if failed then os.exit(1) end
+io.stdout:write(bd.to_json(flat))
