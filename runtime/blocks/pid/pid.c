@@ -3,7 +3,10 @@
  * Per channel, with e = des - msr at step k (docs/std-blocks-notes.md):
  *   I_k = I_(k-1) + e_k,   D_k = e_k - e_(k-1) (0 on the first step after start)
  *   out = Kp*e_k + Ki*I_k + Kd*D_k
- * Gains are per step (a step is one sample), as in microblx. With out_min and
+ * Gains are per step (a step is one sample), as in microblx. Inputs are
+ * sampled and held: a step without new data on msr or des uses the last
+ * value (0 before the first), so a loop that feeds back its own output
+ * starts. With out_min and
  * out_max set, out is clamped to them and I is not accumulated while the
  * output is saturated in the direction of e (conditional-integration
  * anti-windup). */
@@ -19,10 +22,9 @@ struct pid_info {
 	ubx_port_t *des_port;
 	ubx_port_t *out_port;
 	size_t len;
-	int have_prev;   /* e_(k-1) is valid */
-	int warned_len;  /* a short input was logged once since start */
+	int have_prev; /* e_(k-1) is valid */
 	double *kp, *ki, *kd, *lo, *hi; /* len each, one allocation */
-	double *msr, *des, *out, *integ, *prev_err;
+	double *msr, *des, *out, *integ, *prev_err; /* msr, des: the held inputs */
 };
 
 enum { PID_NUM_VECS = 10 };
@@ -106,34 +108,29 @@ static int pid_init(ubx_block_t *b)
 	return UBX_OK;
 }
 
-/* Every start begins with an empty integral and no previous error. */
+/* Every start begins with an empty integral, no previous error and held
+ * inputs of 0. */
 static int pid_start(ubx_block_t *b)
 {
 	struct pid_info *inf = b->private_data;
 
-	for (size_t i = 0; i < inf->len; i++)
+	for (size_t i = 0; i < inf->len; i++) {
 		inf->integ[i] = 0.0;
+		inf->msr[i] = 0.0;
+		inf->des[i] = 0.0;
+	}
 	inf->have_prev = 0;
-	inf->warned_len = 0;
 	return UBX_OK;
 }
 
-/* Computes only when both inputs delivered data_len new values. */
+/* Reads replace the held inputs (a short read its first elements); then
+ * one controller sample, written every step. */
 static void pid_step(ubx_block_t *b)
 {
 	struct pid_info *inf = b->private_data;
-	long nm = ubx_port_read(inf->msr_port, inf->msr, inf->len);
-	long nd = ubx_port_read(inf->des_port, inf->des, inf->len);
 
-	if (nm <= 0 || nd <= 0)
-		return;
-	if ((size_t)nm != inf->len || (size_t)nd != inf->len) {
-		if (!inf->warned_len)
-			ubx_warn(b, "msr has %ld, des %ld values, expected data_len (%zu): step skipped", nm, nd,
-				inf->len);
-		inf->warned_len = 1;
-		return;
-	}
+	ubx_port_read(inf->msr_port, inf->msr, inf->len);
+	ubx_port_read(inf->des_port, inf->des, inf->len);
 	for (size_t i = 0; i < inf->len; i++) {
 		double e = inf->des[i] - inf->msr[i];
 		double d = inf->have_prev ? e - inf->prev_err[i] : 0.0;

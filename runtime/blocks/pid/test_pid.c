@@ -57,10 +57,12 @@ static void test_known_values(ubx_node_t *nd)
 		BT_NEAR(out[0], expect[k][0], 1e-12);
 		BT_NEAR(out[1], expect[k][1], 1e-12);
 	}
-	/* only one input new: no output */
+	/* only msr new: des is held (e = 1 and -2 again) */
 	bt_buffer_write(r.msr, "double", msr[0], 2);
 	BT_OK(ubx_cblock_step(r.pid));
-	BT_CHECK(bt_buffer_read(r.out, "double", out, 2) == 0);
+	BT_CHECK(bt_buffer_read(r.out, "double", out, 2) == 2);
+	BT_NEAR(out[0], 2.0 * 1 + 0.5 * 2.5 + 1.0 * 1, 1e-12);
+	BT_NEAR(out[1], -2.0 - 0.5 * 8, 1e-12);
 	/* a restart forgets the integral and the previous error */
 	BT_OK(ubx_block_stop(r.pid));
 	BT_OK(ubx_block_start(r.pid));
@@ -89,6 +91,33 @@ static void test_antiwindup(ubx_node_t *nd)
 	BT_NEAR(out, 1.0, 0.0);
 }
 
+/* The plant of examples/flat/pid: Ki = a, out fed back to msr through a
+ * buffer; starts although msr has no data in the first step, and follows
+ * y_k = 1 - (1 - a)^k for des = 1. */
+static void test_feedback(ubx_node_t *nd)
+{
+	static const double ki = 0.2, one = 1.0;
+	ubx_block_t *p = bt_block(nd, "ubx/pid", "plant");
+	ubx_block_t *des = bt_buffer(nd, "plant_des", "double", 1, 1);
+	ubx_block_t *fb = bt_buffer(nd, "plant_fb", "double", 1, 1);
+	ubx_block_t *obs = bt_buffer(nd, "plant_obs", "double", 1, 1);
+	double y, expect = 1.0;
+
+	bt_set_doubles(p, "Ki", &ki, 1);
+	bt_connect(p, "des", des);
+	bt_connect(p, "msr", fb);
+	bt_connect(p, "out", fb);
+	bt_connect(p, "out", obs);
+	bt_run(p);
+	for (int k = 1; k <= 10; k++) {
+		bt_buffer_write(des, "double", &one, 1);
+		BT_OK(ubx_cblock_step(p));
+		BT_CHECK(bt_buffer_read(obs, "double", &y, 1) == 1);
+		expect *= 0.8;
+		BT_NEAR(y, 1.0 - expect, 1e-12);
+	}
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	static const double three[] = { 1, 2, 3 }, lo = 1.0, hi = -1.0;
@@ -111,6 +140,7 @@ int main(void)
 
 	test_known_values(nd);
 	test_antiwindup(nd);
+	test_feedback(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;
