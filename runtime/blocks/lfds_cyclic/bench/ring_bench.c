@@ -1,0 +1,182 @@
+/* ring_bench.c: ubx/lfds_cyclic throughput beside memcpy of the same bytes (for bench/cases/runtime-ring.sh).
+ *
+ * Usage: lfds_ring_bench SAMPLE_BYTES BUFFER_LEN SAMPLES
+ * Prints lines "NAME VALUE" (M samples/s):
+ *   memcpy     the baseline: each sample copied into a slot of a ring-sized
+ *              array and out again (the two copies any write+read makes),
+ *   one_thread write then read of each sample in one thread,
+ *   two_threads a producer thread (CPU 0) writing and a consumer (CPU 1)
+ *              reading; the rate of samples delivered, and `dropped`, the
+ *              fraction the consumer did not get (overwritten while full).
+ * Samples are uint8_t arrays, written and read through the iblock's hooks
+ * exactly as ubx_port_write/ubx_port_read call them.
+ */
+#include <pthread.h>
+#include <sched.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <ubx/ubx.h>
+
+#define die(...)                              \
+	do {                                  \
+		fprintf(stderr, __VA_ARGS__); \
+		fputc('\n', stderr);          \
+		exit(1);                      \
+	} while (0)
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec / 1e9;
+}
+
+static ubx_block_t *ring_new(ubx_node_t *nd, const char *name, long bytes, long buffer_len)
+{
+	int err = 0;
+	ubx_block_t *q = ubx_block_create(nd, "ubx/lfds_cyclic", name, &err);
+
+	if (!q)
+		die("ubx_block_create: %s", ubx_strerror(err));
+	if (ubx_config_set(q, "type_name", "uint8_t", 8) || ubx_config_set(q, "data_len", &bytes, 1) ||
+	    ubx_config_set(q, "buffer_len", &buffer_len, 1) || ubx_block_init(q) || ubx_block_start(q))
+		die("lfds_cyclic set-up failed");
+	return q;
+}
+
+/* Keeps the compiler from dropping copies nobody reads. */
+static volatile uint8_t sink;
+
+static double bench_memcpy(size_t bytes, size_t slots, long samples)
+{
+	uint8_t *in = calloc(1, bytes), *out = calloc(1, bytes), *ring = calloc(slots, bytes);
+	double t0;
+
+	if (!in || !out || !ring)
+		die("out of memory");
+	t0 = now_s();
+	for (long i = 0; i < samples; i++) {
+		uint8_t *slot = ring + (size_t)i % slots * bytes;
+		in[0] = (uint8_t)i;
+		memcpy(slot, in, bytes);
+		__asm__ volatile("" ::: "memory");
+		memcpy(out, slot, bytes);
+		sink = out[0];
+	}
+	t0 = now_s() - t0;
+	free(in);
+	free(out);
+	free(ring);
+	return (double)samples / t0 / 1e6;
+}
+
+static double bench_one_thread(ubx_block_t *q, size_t bytes, long samples)
+{
+	uint8_t *in = calloc(1, bytes), *out = calloc(1, bytes);
+	ubx_data_t din = { ubx_type_get(q->node, "uint8_t"), bytes, in };
+	ubx_data_t dout = { din.type, bytes, out };
+	double t0;
+
+	if (!in || !out)
+		die("out of memory");
+	t0 = now_s();
+	for (long i = 0; i < samples; i++) {
+		in[0] = (uint8_t)i;
+		q->proto->write(q, &din);
+		if (q->proto->read(q, &dout) != (long)bytes)
+			die("one_thread: sample %ld not read back", i);
+		sink = out[0];
+	}
+	t0 = now_s() - t0;
+	free(in);
+	free(out);
+	return (double)samples / t0 / 1e6;
+}
+
+struct producer {
+	ubx_block_t *q;
+	size_t bytes;
+	long samples;
+	atomic_int go, done;
+};
+
+static void pin(int cpu)
+{
+	cpu_set_t s;
+	CPU_ZERO(&s);
+	CPU_SET(cpu, &s);
+	pthread_setaffinity_np(pthread_self(), sizeof(s), &s);
+}
+
+static void *producer_run(void *arg)
+{
+	struct producer *p = arg;
+	uint64_t *in = calloc(1, p->bytes < 8 ? 8 : p->bytes);
+	ubx_data_t d = { ubx_type_get(p->q->node, "uint8_t"), p->bytes, in };
+
+	pin(0);
+	while (!atomic_load(&p->go))
+		;
+	for (long i = 0; i < p->samples; i++) {
+		in[0] = (uint64_t)i;
+		p->q->proto->write(p->q, &d);
+	}
+	atomic_store(&p->done, 1);
+	free(in);
+	return NULL;
+}
+
+/* Delivered M samples/s; *dropped: the fraction not delivered. */
+static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, double *dropped)
+{
+	struct producer p = { q, bytes, samples, 0, 0 };
+	uint64_t *out = calloc(1, bytes < 8 ? 8 : bytes);
+	ubx_data_t d = { ubx_type_get(q->node, "uint8_t"), bytes, out };
+	long received = 0;
+	pthread_t th;
+	double t0;
+
+	if (pthread_create(&th, NULL, producer_run, &p) != 0)
+		die("pthread_create failed");
+	pin(1);
+	t0 = now_s();
+	atomic_store(&p.go, 1);
+	for (;;) {
+		int done = atomic_load_explicit(&p.done, memory_order_acquire);
+		if (q->proto->read(q, &d) > 0)
+			received++;
+		else if (done)
+			break;
+	}
+	t0 = now_s() - t0;
+	pthread_join(th, NULL);
+	free(out);
+	*dropped = 1.0 - (double)received / (double)samples;
+	return (double)received / t0 / 1e6;
+}
+
+int main(int argc, char **argv)
+{
+	long bytes = argc > 3 ? atol(argv[1]) : 8, buffer_len = argc > 3 ? atol(argv[2]) : 1024;
+	long samples = argc > 3 ? atol(argv[3]) : 1000000;
+	int err = 0;
+	ubx_node_t *nd = ubx_node_create("bench", &err);
+	double dropped, rate;
+
+	if (!nd)
+		die("ubx_node_create: %s", ubx_strerror(err));
+	if (ubx_module_load(nd, "stdtypes") || ubx_module_load(nd, "lfds_cyclic"))
+		die("module load failed");
+	printf("memcpy %.3f\n", bench_memcpy((size_t)bytes, (size_t)buffer_len, samples));
+	printf("one_thread %.3f\n", bench_one_thread(ring_new(nd, "q1", bytes, buffer_len), (size_t)bytes, samples));
+	rate = bench_two_threads(ring_new(nd, "q2", bytes, buffer_len), (size_t)bytes, samples, &dropped);
+	printf("two_threads %.3f\n", rate);
+	printf("dropped %.4f\n", dropped);
+	ubx_node_destroy(nd);
+	return 0;
+}

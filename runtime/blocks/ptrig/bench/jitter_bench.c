@@ -1,0 +1,107 @@
+/* jitter_bench.c: wake-up lateness of a ubx/ptrig thread (for bench/cases/runtime-jitter.sh).
+ *
+ * Usage: ptrig_jitter_bench PERIOD_US CYCLES PRIORITY CPU
+ * A SCHED_FIFO ptrig steps bench/stamp every period, CYCLES times
+ * (autostop_steps). The lateness of cycle k is its step time minus its
+ * release time, t0 + k x period, where t0 is the first step (which runs
+ * right after the thread reads the clock for its first release). Prints
+ * "p50_us V", "p99_us V", "max_us V" and "cycles N".
+ */
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <ubx/ubx.h>
+
+#include "ptrig.h"
+#include "stamp.h"
+#include "trig_chain.h"
+
+#define die(...)                              \
+	do {                                  \
+		fprintf(stderr, __VA_ARGS__); \
+		fputc('\n', stderr);          \
+		exit(1);                      \
+	} while (0)
+
+static ubx_block_t *block_new(ubx_node_t *nd, const char *type, const char *name)
+{
+	int err = 0;
+	ubx_block_t *b = ubx_block_create(nd, type, name, &err);
+
+	if (!b)
+		die("ubx_block_create(%s): %s", type, ubx_strerror(err));
+	return b;
+}
+
+static void must(int r, const char *what)
+{
+	if (r != 0)
+		die("%s: %s", what, ubx_strerror(r));
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+	int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+	return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv)
+{
+	long period_us = argc > 4 ? atol(argv[1]) : 1000, cycles = argc > 4 ? atol(argv[2]) : 1000;
+	int prio = argc > 4 ? atoi(argv[3]) : 80, cpu = argc > 4 ? atoi(argv[4]) : 0;
+	struct ptrig_period per = { period_us / 1000000, period_us % 1000000 };
+	struct timespec pause = { 0, 10 * 1000000L };
+	int err = 0;
+	ubx_node_t *nd = ubx_node_create("bench", &err);
+	ubx_block_t *s, *pt;
+	struct stamp_log *log;
+	int64_t *late;
+	long n;
+	void *h;
+
+	if (!nd)
+		die("ubx_node_create: %s", ubx_strerror(err));
+	if (cycles < 2 || cycles > STAMP_MAX)
+		die("cycles: 2..%d expected", STAMP_MAX);
+	if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+		perror("mlockall (continuing)");
+	must(ubx_module_load(nd, "stdtypes"), "load stdtypes");
+	must(ubx_module_load(nd, "ptrig"), "load ptrig");
+	must(ubx_module_load(nd, STAMP_PATH), "load stamp");
+	h = dlopen(STAMP_PATH, RTLD_NOW | RTLD_NOLOAD);
+	if (!h || !(log = dlsym(h, STAMP_LOG_SYMBOL)))
+		die("stamp module: no %s", STAMP_LOG_SYMBOL);
+	s = block_new(nd, "bench/stamp", "stamp");
+	pt = block_new(nd, "ubx/ptrig", "ptrig");
+	struct ubx_triggee chain[] = { { s, 1, 0 } };
+	must(ubx_config_set(pt, "chain0", chain, 1), "chain0");
+	must(ubx_config_set(pt, "period", &per, 1), "period");
+	must(ubx_config_set(pt, "sched_policy", "SCHED_FIFO", 11), "sched_policy");
+	must(ubx_config_set(pt, "sched_priority", &prio, 1), "sched_priority");
+	must(ubx_config_set(pt, "affinity", &cpu, 1), "affinity");
+	must(ubx_config_set(pt, "autostop_steps", &cycles, 1), "autostop_steps");
+	must(ubx_block_init(s), "stamp init");
+	must(ubx_block_start(s), "stamp start");
+	must(ubx_block_init(pt), "ptrig init");
+	must(ubx_block_start(pt), "ptrig start");
+	while (atomic_load(&log->count) < cycles)
+		nanosleep(&pause, NULL);
+	must(ubx_block_stop(pt), "ptrig stop");
+
+	n = cycles - 1;
+	if (!(late = malloc((size_t)n * sizeof(*late))))
+		die("out of memory");
+	for (long k = 1; k <= n; k++)
+		late[k - 1] = log->t_ns[k] - (log->t_ns[0] + k * period_us * 1000);
+	qsort(late, (size_t)n, sizeof(*late), cmp_i64);
+	printf("p50_us %.3f\n", (double)late[n / 2] / 1e3);
+	printf("p99_us %.3f\n", (double)late[(n * 99) / 100] / 1e3);
+	printf("max_us %.3f\n", (double)late[n - 1] / 1e3);
+	printf("cycles %ld\n", cycles);
+	free(late);
+	ubx_node_destroy(nd);
+	return 0;
+}

@@ -1,0 +1,11 @@
+/* ptrig.h: the period type of ubx/ptrig (struct ptrig_period, registered by module ptrig). */
+#ifndef UBX_PTRIG_H
+#define UBX_PTRIG_H
+
+/* The thread's period: sec seconds plus usec microseconds (> 0 in all). */
+struct ptrig_period {
+	long sec;
+	long usec;
+};
+
+#endif

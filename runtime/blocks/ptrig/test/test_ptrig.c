@@ -1,0 +1,233 @@
+/* test_ptrig.c: ubx/ptrig runs a real thread with the configured policy, priority, affinity and name. */
+#include <sched.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "ptrig.h"
+#include "test_util.h"
+#include "trig_chain.h"
+
+static const char *const modules[] = { "ptrig", "lfds_cyclic", NULL };
+
+static void sleep_ms(long ms)
+{
+	struct timespec ts = { ms / 1000, (ms % 1000) * 1000000L };
+	nanosleep(&ts, NULL);
+}
+
+/* Waits (at most 10 s) until the journal has n records. */
+static void wait_records(const struct probe_journal *j, long n)
+{
+	for (int i = 0; i < 10000 && atomic_load(&j->count) < n; i++)
+		sleep_ms(1);
+	CHECK(atomic_load(&j->count) >= n);
+}
+
+/* A ptrig "pt" stepping one probe, with the given period in microseconds. */
+static ubx_block_t *ptrig_new(ubx_node_t *nd, const char *name, long usec, ubx_block_t **probe)
+{
+	ubx_block_t *pt = tu_block(nd, "ubx/ptrig", name);
+	struct ptrig_period per = { usec / 1000000, usec % 1000000 };
+
+	*probe = tu_probe(nd, "p", 7);
+	struct ubx_triggee c0[] = { { *probe, 1, 0 } };
+	CHECK_OK(ubx_config_set(pt, "chain0", c0, 1));
+	CHECK_OK(ubx_config_set(pt, "period", &per, 1));
+	CHECK_OK(ubx_block_init(*probe));
+	CHECK_OK(ubx_block_start(*probe));
+	return pt;
+}
+
+/* Every record was made by the thread as configured, in time order. */
+static void check_records(const struct probe_journal *j, long n, int policy, int prio,
+			  uint64_t cpus, const char *thread)
+{
+	for (long i = 0; i < n; i++) {
+		const struct probe_record *r = &j->rec[i];
+		if (r->policy != policy || r->priority != prio || r->cpus != cpus ||
+		    strcmp(r->thread, thread) != 0) {
+			fprintf(stderr,
+				"record %ld: policy %d prio %d cpus %#llx thread \"%s\", expected "
+				"%d %d %#llx \"%s\"\n",
+				i, r->policy, r->priority, (unsigned long long)r->cpus, r->thread,
+				policy, prio, (unsigned long long)cpus, thread);
+			exit(1);
+		}
+		CHECK(r->id == 7);
+		CHECK(i == 0 || r->t_ns > j->rec[i - 1].t_ns);
+	}
+}
+
+/* The CPUs this process may run on (what a thread without affinity gets). */
+static uint64_t own_cpus(void)
+{
+	cpu_set_t s;
+	uint64_t m = 0;
+
+	CHECK(sched_getaffinity(0, sizeof(s), &s) == 0);
+	for (int c = 0; c < 64; c++)
+		if (CPU_ISSET(c, &s))
+			m |= 1ull << c;
+	return m;
+}
+
+/* SCHED_FIFO, priority, affinity to the last CPU, a thread name and
+ * autostop: exactly autostop_steps cycles, all in that thread. */
+static void test_fifo(void)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p, *pt = ptrig_new(nd, "pt", 1000, &p);
+	int prio = 10, cpu = (int)sysconf(_SC_NPROCESSORS_ONLN) - 1;
+	long autostop = 40;
+	struct probe_journal *j;
+
+	tu_set_str(pt, "sched_policy", "SCHED_FIFO");
+	CHECK_OK(ubx_config_set(pt, "sched_priority", &prio, 1));
+	CHECK_OK(ubx_config_set(pt, "affinity", &cpu, 1));
+	tu_set_str(pt, "thread_name", "ptrig_fifo");
+	CHECK_OK(ubx_config_set(pt, "autostop_steps", &autostop, 1));
+	CHECK_OK(ubx_block_init(pt));
+	j = tu_journal_reset();
+	CHECK_OK(ubx_block_start(pt));
+	CHECK(pt->state == UBX_STATE_ACTIVE);
+	wait_records(j, autostop);
+	sleep_ms(20); /* 20 more periods: autostop holds */
+	CHECK_OK(ubx_block_stop(pt));
+	CHECK(atomic_load(&j->count) == autostop);
+	check_records(j, autostop, SCHED_FIFO, prio, 1ull << cpu, "ptrig_fifo");
+	printf("fifo: %ld cycles over %.3f ms\n", autostop,
+	       (double)(j->rec[autostop - 1].t_ns - j->rec[0].t_ns) / 1e6);
+	tu_log_has(nd, NULL);
+	ubx_node_destroy(nd);
+}
+
+/* SCHED_RR on CPU 0, default thread name (the block's, cut to 15
+ * characters), own stack size; a non-zero value on port shutdown stops
+ * stepping; the block can be started again. */
+static void test_rr_shutdown_restart(void)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p, *pt = ptrig_new(nd, "ptrig_with_a_long_name", 500, &p);
+	ubx_block_t *src = tu_probe(nd, "src", 1);
+	ubx_block_t *q = tu_block(nd, "ubx/lfds_cyclic", "q");
+	int prio = 5, cpu = 0, one = 1;
+	long stack = 256 * 1024, n;
+	struct probe_journal *j;
+
+	tu_set_str(pt, "sched_policy", "SCHED_RR");
+	CHECK_OK(ubx_config_set(pt, "sched_priority", &prio, 1));
+	CHECK_OK(ubx_config_set(pt, "affinity", &cpu, 1));
+	CHECK_OK(ubx_config_set(pt, "stacksize", &stack, 1));
+	tu_set_str(q, "type_name", "int");
+	CHECK_OK(ubx_block_init(q));
+	CHECK_OK(ubx_block_start(q));
+	CHECK_OK(ubx_ports_connect(ubx_port_get(src, "out"), ubx_port_get(pt, "shutdown"), q));
+	CHECK_OK(ubx_block_init(pt));
+	j = tu_journal_reset();
+	CHECK_OK(ubx_block_start(pt));
+	wait_records(j, 10);
+	ubx_port_write(ubx_port_get(src, "out"), &one, 1);
+	sleep_ms(20);
+	n = atomic_load(&j->count);
+	sleep_ms(20);
+	CHECK(atomic_load(&j->count) == n); /* no more steps after shutdown */
+	CHECK(pt->state == UBX_STATE_ACTIVE);
+	CHECK_OK(ubx_block_stop(pt));
+	check_records(j, n, SCHED_RR, prio, 1ull << cpu, "ptrig_with_a_lo");
+	CHECK(tu_log_has(nd, "shutdown requested"));
+
+	j = tu_journal_reset();
+	CHECK_OK(ubx_block_start(pt));
+	wait_records(j, 5);
+	CHECK_OK(ubx_block_stop(pt));
+	ubx_node_destroy(nd);
+}
+
+/* Defaults: SCHED_OTHER, any CPU. A long period does not delay stop; the
+ * first cycle runs at once. Statistics are written on stop. */
+static void test_other_stop_tstats(const char *dir)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p, *pt = ptrig_new(nd, "pt", 30 * 1000000L, &p);
+	int mode = 1;
+	char path[512], line[256];
+	struct probe_journal *j;
+	FILE *f;
+
+	CHECK_OK(ubx_config_set(pt, "tstats_mode", &mode, 1));
+	tu_set_str(pt, "tstats_profile_path", dir);
+	CHECK_OK(ubx_block_init(pt));
+	j = tu_journal_reset();
+	CHECK_OK(ubx_block_start(pt));
+	wait_records(j, 1);
+	CHECK_OK(ubx_block_stop(pt)); /* cancels the 30 s sleep */
+	CHECK(atomic_load(&j->count) == 1);
+	check_records(j, 1, SCHED_OTHER, 0, own_cpus(), "pt");
+	snprintf(path, sizeof(path), "%s/pt.tstats", dir);
+	CHECK((f = fopen(path, "r")) != NULL);
+	CHECK(fgets(line, sizeof(line), f) && strcmp(line, "block, cnt, min_us, max_us, avg_us\n") == 0);
+	CHECK(fgets(line, sizeof(line), f) && strncmp(line, "pt, 1, ", 7) == 0);
+	fclose(f);
+	ubx_node_destroy(nd);
+}
+
+/* A start that the settings make fail: an error naming the config, the
+ * block stays inactive and nothing was stepped. */
+static void expect_start_error(const char *policy, int prio, int cpu, long usec, long stack,
+			       const char *thread, const char *msg)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p, *pt = ptrig_new(nd, "pt", usec, &p);
+	struct probe_journal *j;
+
+	if (policy)
+		tu_set_str(pt, "sched_policy", policy);
+	CHECK_OK(ubx_config_set(pt, "sched_priority", &prio, 1));
+	if (cpu >= 0)
+		CHECK_OK(ubx_config_set(pt, "affinity", &cpu, 1));
+	CHECK_OK(ubx_config_set(pt, "stacksize", &stack, 1));
+	if (thread)
+		tu_set_str(pt, "thread_name", thread);
+	CHECK_OK(ubx_block_init(pt));
+	j = tu_journal_reset();
+	CHECK(ubx_block_start(pt) != 0);
+	CHECK(pt->state == UBX_STATE_INACTIVE);
+	sleep_ms(5);
+	CHECK(atomic_load(&j->count) == 0);
+	if (!tu_log_has(nd, msg)) {
+		fprintf(stderr, "log has no \"%s\"\n", msg);
+		exit(1);
+	}
+	ubx_node_destroy(nd);
+}
+
+static void test_start_errors(void)
+{
+	expect_start_error("SCHED_BOGUS", 0, -1, 1000, 0, NULL, "config sched_policy: \"SCHED_BOGUS\"");
+	expect_start_error("SCHED_FIFO", 100, -1, 1000, 0, NULL, "config sched_priority: 100 (1..99");
+	expect_start_error("SCHED_FIFO", 0, -1, 1000, 0, NULL, "config sched_priority: 0 (1..99");
+	expect_start_error(NULL, 5, -1, 1000, 0, NULL, "config sched_priority: 5 (0..0 expected for SCHED_OTHER)");
+	expect_start_error(NULL, 0, 4096, 1000, 0, NULL, "config affinity[0]: CPU 4096");
+	expect_start_error(NULL, 0, -1, 0, 0, NULL, "config period");
+	expect_start_error(NULL, 0, -1, 1000, 100, NULL, "config stacksize: 100");
+	expect_start_error(NULL, 0, -1, 1000, 0, "a_thread_name_too_long", "thread_name");
+}
+
+int main(void)
+{
+	char dir[] = "/tmp/test_ptrig_XXXXXX";
+	char cmd[64];
+
+	CHECK(mkdtemp(dir) != NULL);
+	test_fifo();
+	test_rr_shutdown_restart();
+	test_other_stop_tstats(dir);
+	test_start_errors();
+	snprintf(cmd, sizeof(cmd), "rm -rf %s", dir);
+	CHECK(system(cmd) == 0);
+	printf("test_ptrig: ok\n");
+	return 0;
+}
