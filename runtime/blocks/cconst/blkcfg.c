@@ -1,6 +1,8 @@
 /* blkcfg.c: config accessors shared by the standard blocks. */
 #include "blkcfg.h"
 
+#include <stdalign.h>
+#include <stdlib.h>
 #include <string.h>
 
 long blkcfg_string(const ubx_block_t *b, const char *name, char *buf, size_t size)
@@ -81,4 +83,28 @@ int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required
 	for (size_t i = 0; i < len; i++)
 		out[i] = n == 0 ? def : n == 1 ? v[0] : v[i];
 	return UBX_OK;
+}
+
+void *blkcfg_alloc_dvecs(const ubx_block_t *b, size_t head, size_t num_vecs, size_t *len, double **vecs,
+			 int *err)
+{
+	size_t off = (head + alignof(double) - 1) / alignof(double) * alignof(double);
+	unsigned char *p;
+
+	*err = blkcfg_count(b, "data_len", 1, len);
+	if (*err)
+		return NULL;
+	p = calloc(1, off + num_vecs * *len * sizeof(double));
+	if (!p) {
+		*err = UBX_ENOMEM;
+		return NULL;
+	}
+	*vecs = (double *)(void *)(p + off);
+	return p;
+}
+
+void blkcfg_free_private(ubx_block_t *b)
+{
+	free(b->private_data);
+	b->private_data = NULL;
 }

@@ -27,4 +27,16 @@ int blkcfg_flag(const ubx_block_t *b, const char *name, int def, int *out);
 int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required, double *out,
 		size_t len);
 
+/* The private data of a *_double block: reads data_len (as blkcfg_count,
+ * default 1) into *len, then makes one zeroed allocation of `head` bytes
+ * (its info struct) followed by num_vecs arrays of *len doubles, the first
+ * stored in *vecs. Returns NULL with *err set (the logged config error, or
+ * UBX_ENOMEM). Freed by blkcfg_free_private. */
+void *blkcfg_alloc_dvecs(const ubx_block_t *b, size_t head, size_t num_vecs, size_t *len, double **vecs,
+			 int *err);
+
+/* The cleanup hook of blocks whose private data is one allocation: frees
+ * it. */
+void blkcfg_free_private(ubx_block_t *b);
+
 #endif

@@ -78,12 +78,6 @@ static void cconst_step(ubx_block_t *b)
 	ubx_port_write(inf->out, inf->value, inf->len);
 }
 
-static void cconst_cleanup(ubx_block_t *b)
-{
-	free(b->private_data);
-	b->private_data = NULL;
-}
-
 static const ubx_proto_t cconst_proto = {
 	.name = "ubx/cconst",
 	.doc = "writes the constant `value` (type_name x data_len) to port out on every step",
@@ -94,7 +88,7 @@ static const ubx_proto_t cconst_proto = {
 	.init = cconst_init,
 	.start = cconst_start,
 	.step = cconst_step,
-	.cleanup = cconst_cleanup,
+	.cleanup = blkcfg_free_private,
 };
 
 UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)

@@ -68,12 +68,6 @@ static long iconst_read(ubx_block_t *i, ubx_data_t *d)
 	return (long)n;
 }
 
-static void iconst_cleanup(ubx_block_t *b)
-{
-	free(b->private_data);
-	b->private_data = NULL;
-}
-
 static const ubx_proto_t iconst_proto = {
 	.name = "ubx/iconst",
 	.doc = "every read returns the constant `value` (type_name x data_len)",
@@ -81,7 +75,7 @@ static const ubx_proto_t iconst_proto = {
 	.kind = UBX_BLOCK_IBLOCK,
 	.configs = iconst_configs,
 	.init = iconst_init,
-	.cleanup = iconst_cleanup,
+	.cleanup = blkcfg_free_private,
 	.read = iconst_read,
 };
 

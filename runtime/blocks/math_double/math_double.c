@@ -81,6 +81,7 @@ static math_fn math_fn_lookup(const char *name)
 static int math_init(ubx_block_t *b)
 {
 	struct math_info *inf;
+	double *v;
 	char func[32];
 	math_fn fn;
 	size_t len;
@@ -96,15 +97,12 @@ static int math_init(ubx_block_t *b)
 			   func);
 		return UBX_ECONFIG_VALUE;
 	}
-	ret = blkcfg_count(b, "data_len", 1, &len);
-	if (ret)
-		return ret;
-	inf = calloc(1, sizeof(*inf) + 3 * len * sizeof(double));
+	inf = blkcfg_alloc_dvecs(b, sizeof(*inf), 3, &len, &v, &ret);
 	if (!inf)
-		return UBX_ENOMEM;
+		return ret;
 	inf->fn = fn;
 	inf->len = len;
-	inf->mul = (double *)(inf + 1);
+	inf->mul = v;
 	inf->add = inf->mul + len;
 	inf->buf = inf->add + len;
 	ret = blkcfg_dvec(b, "mul", 1.0, 0, inf->mul, len);
@@ -133,12 +131,6 @@ static void math_step(ubx_block_t *b)
 	ubx_port_write(inf->y_port, inf->buf, (size_t)n);
 }
 
-static void math_cleanup(ubx_block_t *b)
-{
-	free(b->private_data);
-	b->private_data = NULL;
-}
-
 static const ubx_proto_t math_proto = {
 	.name = "ubx/math_double",
 	.doc = "y = mul * func(x) + add, element-wise, func a one-argument math.h function",
@@ -148,7 +140,7 @@ static const ubx_proto_t math_proto = {
 	.configs = math_configs,
 	.init = math_init,
 	.step = math_step,
-	.cleanup = math_cleanup,
+	.cleanup = blkcfg_free_private,
 };
 
 UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)

@@ -62,15 +62,12 @@ static int pid_init(ubx_block_t *b)
 	struct pid_info *inf;
 	double *v;
 	size_t len;
-	int ret = blkcfg_count(b, "data_len", 1, &len);
+	int ret;
 
-	if (ret)
-		return ret;
-	inf = calloc(1, sizeof(*inf) + PID_NUM_VECS * len * sizeof(double));
+	inf = blkcfg_alloc_dvecs(b, sizeof(*inf), PID_NUM_VECS, &len, &v, &ret);
 	if (!inf)
-		return UBX_ENOMEM;
+		return ret;
 	inf->len = len;
-	v = (double *)(inf + 1);
 	inf->kp = v;
 	inf->ki = v + len;
 	inf->kd = v + 2 * len;
@@ -155,12 +152,6 @@ static void pid_step(ubx_block_t *b)
 	ubx_port_write(inf->out_port, inf->out, inf->len);
 }
 
-static void pid_cleanup(ubx_block_t *b)
-{
-	free(b->private_data);
-	b->private_data = NULL;
-}
-
 static const ubx_proto_t pid_proto = {
 	.name = "ubx/pid",
 	.doc = "discrete PID controller, one sample per step: out = Kp*e + Ki*sum(e) + Kd*(e - e_prev)",
@@ -171,7 +162,7 @@ static const ubx_proto_t pid_proto = {
 	.init = pid_init,
 	.start = pid_start,
 	.step = pid_step,
-	.cleanup = pid_cleanup,
+	.cleanup = blkcfg_free_private,
 };
 
 UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)

@@ -33,16 +33,15 @@ static const ubx_proto_port_t ramp_ports[] = {
 static int ramp_init(ubx_block_t *b)
 {
 	struct ramp_info *inf;
+	double *v;
 	size_t len;
-	int ret = blkcfg_count(b, "data_len", 1, &len);
+	int ret;
 
-	if (ret)
-		return ret;
-	inf = calloc(1, sizeof(*inf) + 3 * len * sizeof(double));
+	inf = blkcfg_alloc_dvecs(b, sizeof(*inf), 3, &len, &v, &ret);
 	if (!inf)
-		return UBX_ENOMEM;
+		return ret;
 	inf->len = len;
-	inf->start = (double *)(inf + 1);
+	inf->start = v;
 	inf->slope = inf->start + len;
 	inf->cur = inf->slope + len;
 	ret = blkcfg_dvec(b, "start", 0.0, 0, inf->start, len);
@@ -76,12 +75,6 @@ static void ramp_step(ubx_block_t *b)
 		inf->cur[i] += inf->slope[i];
 }
 
-static void ramp_cleanup(ubx_block_t *b)
-{
-	free(b->private_data);
-	b->private_data = NULL;
-}
-
 static const ubx_proto_t ramp_proto = {
 	.name = "ubx/ramp_double",
 	.doc = "ramp generator: writes start + k*slope on its k-th step after start",
@@ -92,7 +85,7 @@ static const ubx_proto_t ramp_proto = {
 	.init = ramp_init,
 	.start = ramp_start,
 	.step = ramp_step,
-	.cleanup = ramp_cleanup,
+	.cleanup = blkcfg_free_private,
 };
 
 UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)

@@ -138,12 +138,6 @@ static void random_step(ubx_block_t *b)
 	ubx_port_write(inf->rnd_port, &rnd, 1);
 }
 
-static void random_cleanup(ubx_block_t *b)
-{
-	free(b->private_data);
-	b->private_data = NULL;
-}
-
 static const ubx_proto_t random_proto = {
 	.name = "ubx/random",
 	.doc = "writes a uniform random number in [min, max] to rnd on every step; seed reseeds it",
@@ -153,7 +147,7 @@ static const ubx_proto_t random_proto = {
 	.configs = random_configs,
 	.init = random_init,
 	.step = random_step,
-	.cleanup = random_cleanup,
+	.cleanup = blkcfg_free_private,
 };
 
 /* Registers struct random_config (stdtypes must be loaded for its int

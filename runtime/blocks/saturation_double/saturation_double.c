@@ -36,16 +36,15 @@ static const ubx_proto_port_t sat_ports[] = {
 static int sat_init(ubx_block_t *b)
 {
 	struct sat_info *inf;
+	double *v;
 	size_t len;
-	int ret = blkcfg_count(b, "data_len", 1, &len);
+	int ret;
 
-	if (ret)
-		return ret;
-	inf = calloc(1, sizeof(*inf) + 3 * len * sizeof(double));
+	inf = blkcfg_alloc_dvecs(b, sizeof(*inf), 3, &len, &v, &ret);
 	if (!inf)
-		return UBX_ENOMEM;
+		return ret;
 	inf->len = len;
-	inf->lower = (double *)(inf + 1);
+	inf->lower = v;
 	inf->upper = inf->lower + len;
 	inf->buf = inf->upper + len;
 	ret = blkcfg_dvec(b, "lower_limits", 0.0, 1, inf->lower, len);
@@ -85,12 +84,6 @@ static void sat_step(ubx_block_t *b)
 	ubx_port_write(inf->out, inf->buf, (size_t)n);
 }
 
-static void sat_cleanup(ubx_block_t *b)
-{
-	free(b->private_data);
-	b->private_data = NULL;
-}
-
 static const ubx_proto_t sat_proto = {
 	.name = "ubx/saturation_double",
 	.doc = "clamps each element of in to [lower_limits, upper_limits] and writes it to out",
@@ -100,7 +93,7 @@ static const ubx_proto_t sat_proto = {
 	.configs = sat_configs,
 	.init = sat_init,
 	.step = sat_step,
-	.cleanup = sat_cleanup,
+	.cleanup = blkcfg_free_private,
 };
 
 UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)
