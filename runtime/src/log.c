@@ -85,8 +85,9 @@ static bool log_pid_alive(pid_t pid)
 	return pid > 0 && (kill(pid, 0) == 0 || errno == EPERM);
 }
 
-/* Node names may hold characters shm names may not ('/'): those become '_'. */
-static void log_shm_name(char *dst, size_t size, const char *node, pid_t suffix_pid)
+/* Node names may hold characters shm names may not ('/'): those become '_'.
+ * attempt 0 is "/ubx-log-NODE", 1 adds "-PID", further ones "-PID-N". */
+static void log_shm_name(char *dst, size_t size, const char *node, int attempt)
 {
 	size_t i, n = (size_t)snprintf(dst, size, "%s", LOG_SHM_PREFIX);
 
@@ -96,43 +97,46 @@ static void log_shm_name(char *dst, size_t size, const char *node, pid_t suffix_
 		dst[n] = (c == '/' || c == ' ' || c == '\\') ? '_' : c;
 	}
 	dst[n] = '\0';
-	if (suffix_pid > 0)
-		snprintf(dst + n, size - n, "-%d", (int)suffix_pid);
+	if (attempt == 1)
+		snprintf(dst + n, size - n, "-%d", (int)getpid());
+	else if (attempt > 1)
+		snprintf(dst + n, size - n, "-%d-%d", (int)getpid(), attempt);
 }
 
-/* The pid recorded in an existing ring, 0 if it cannot be read. */
-static pid_t log_shm_owner(const char *name)
+/* Whether an existing ring may still be in use: its creator runs, or its
+ * header is not complete yet (another process is creating it right now). */
+static bool log_shm_in_use(const char *name)
 {
 	struct log_header hdr;
 	int fd = shm_open(name, O_RDONLY, 0);
 	ssize_t n;
 
 	if (fd < 0)
-		return 0;
+		return false;
 	n = read(fd, &hdr, sizeof(hdr));
 	close(fd);
-	return (n == (ssize_t)sizeof(hdr) && hdr.magic == LOG_MAGIC) ? hdr.pid : 0;
+	return n != (ssize_t)sizeof(hdr) || hdr.magic != LOG_MAGIC || log_pid_alive(hdr.pid);
 }
 
-/* Creates the shm object exclusively; a stale one (creator gone) is
- * replaced; a live one (another process with a node of this name) makes us
- * take a pid-suffixed name instead. Returns the fd or -1 (errno set). */
+/* Creates the shm object exclusively. A stale one (its creator gone) is
+ * replaced; a live one (a node of this name, here or in another process)
+ * is left alone and the next name tried. Returns the fd or -1 (errno). */
 static int log_shm_create(struct ubx_log_ring *r, const char *node)
 {
-	int attempt;
+	int attempt, retried = 0;
 
-	log_shm_name(r->shm_name, sizeof(r->shm_name), node, 0);
-	for (attempt = 0; attempt < 3; attempt++) {
-		int fd = shm_open(r->shm_name, O_CREAT | O_EXCL | O_RDWR, 0644);
-		pid_t owner;
+	for (attempt = 0; attempt < 8; attempt++) {
+		int fd;
 
+		log_shm_name(r->shm_name, sizeof(r->shm_name), node, attempt);
+		fd = shm_open(r->shm_name, O_CREAT | O_EXCL | O_RDWR, 0644);
 		if (fd >= 0 || errno != EEXIST)
 			return fd;
-		owner = log_shm_owner(r->shm_name);
-		if (log_pid_alive(owner) && owner != getpid() && attempt == 0)
-			log_shm_name(r->shm_name, sizeof(r->shm_name), node, getpid());
-		else
+		if (!log_shm_in_use(r->shm_name) && !retried) {
 			shm_unlink(r->shm_name);
+			retried = 1;
+			attempt--;
+		}
 	}
 	errno = EEXIST;
 	return -1;

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 /* Fails the test (exit 1) with file, line and the expression. */
 #define CHECK(cond)                                                                          \

@@ -1,0 +1,106 @@
+/* test_lifecycle.c: every life-cycle transition of a real block, the right
+ * ones and every wrong one, and hooks that fail. */
+#include <string.h>
+
+#include "testutil.h"
+
+/* All four transitions from the block's current state: those not listed
+ * in `ok` (words separated by spaces) must fail and change nothing. */
+static void check_refused_except(ubx_node_t *nd, ubx_block_t *b, const char *ok)
+{
+	int state = b->state;
+
+	if (!strstr(ok, "init"))
+		CHECK_RET(nd, ubx_block_init(b), UBX_EINVALID_STATE);
+	if (!strstr(ok, "start"))
+		CHECK_RET(nd, ubx_block_start(b), UBX_EINVALID_STATE);
+	if (!strstr(ok, "stop"))
+		CHECK_RET(nd, ubx_block_stop(b), UBX_EINVALID_STATE);
+	if (!strstr(ok, "cleanup"))
+		CHECK_RET(nd, ubx_block_cleanup(b), UBX_EINVALID_STATE);
+	CHECK(b->state == state);
+}
+
+int main(void)
+{
+	ubx_node_t *nd = test_node("lifecycle", 1);
+	const double gain = 2.0;
+	const int fail_init = 1, fail_start = 2, no_fail = 0;
+	ubx_block_t *b, *buf;
+	int err;
+
+	CHECK(ubx_block_create(nd, "test/nope", "x", &err) == NULL && err == UBX_ENOPROTO);
+	CHECK(ubx_block_create(nd, "test/cblock", "", &err) == NULL && err == UBX_EINVALID_ARG);
+	b = ubx_block_create(nd, "test/cblock", "c", &err);
+	CHECK(b && err == UBX_OK && b->state == UBX_STATE_PREINIT && b->kind == UBX_BLOCK_CBLOCK);
+	CHECK(ubx_block_create(nd, "test/cblock", "c", &err) == NULL && err == UBX_EEXIST);
+	CHECK(ubx_block_get(nd, "c") == b && ubx_num_blocks(nd) == 1 && ubx_block_at(nd, 0) == b);
+
+	/* preinit: only init; and init needs the required config gain. */
+	check_refused_except(nd, b, "init");
+	CHECK_RET(nd, ubx_cblock_step(b), UBX_EINVALID_STATE);
+	CHECK_RET(nd, ubx_block_init(b), UBX_ECONFIG_UNSET);
+	CHECK(strstr(ubx_node_last_error(nd), "c: required config 'gain' (double) is not set") != NULL);
+	CHECK(b->state == UBX_STATE_PREINIT);
+	CHECK_RET(nd, ubx_config_set(b, "gain", &gain, 1), UBX_OK);
+
+	/* A failing init hook: its ubx_err comes back, the block stays preinit. */
+	CHECK_RET(nd, ubx_config_set(b, "fail", &fail_init, 1), UBX_OK);
+	CHECK_RET(nd, ubx_block_init(b), UBX_EINVALID_ARG);
+	CHECK(b->state == UBX_STATE_PREINIT);
+	CHECK(strstr(ubx_node_last_error(nd), "init failed") != NULL);
+	CHECK_RET(nd, ubx_config_set(b, "fail", &fail_start, 1), UBX_OK);
+	CHECK(test_log_contains(nd, "hook init"));
+
+	CHECK_RET(nd, ubx_block_init(b), UBX_OK);
+	CHECK(b->state == UBX_STATE_INACTIVE);
+	check_refused_except(nd, b, "start cleanup");
+	CHECK_RET(nd, ubx_cblock_step(b), UBX_EINVALID_STATE);
+	CHECK_RET(nd, ubx_block_rm(nd, "c"), UBX_EINVALID_STATE);
+
+	/* A failing start hook leaves it inactive. */
+	CHECK_RET(nd, ubx_block_start(b), UBX_EINVALID_ARG);
+	CHECK(b->state == UBX_STATE_INACTIVE);
+	CHECK_RET(nd, ubx_config_set(b, "fail", &no_fail, 1), UBX_OK);
+	CHECK_RET(nd, ubx_block_start(b), UBX_OK);
+	CHECK(b->state == UBX_STATE_ACTIVE);
+	check_refused_except(nd, b, "stop");
+	CHECK_RET(nd, ubx_block_rm(nd, "c"), UBX_EINVALID_STATE);
+	CHECK_RET(nd, ubx_cblock_step(b), UBX_OK);
+	CHECK_RET(nd, ubx_cblock_step(b), UBX_OK);
+	CHECK(b->stat_num_steps == 2);
+	CHECK(test_log_contains(nd, "hook start"));
+
+	CHECK_RET(nd, ubx_block_stop(b), UBX_OK);
+	CHECK(b->state == UBX_STATE_INACTIVE && test_log_contains(nd, "hook stop"));
+	CHECK_RET(nd, ubx_block_start(b), UBX_OK); /* restart after stop */
+	CHECK_RET(nd, ubx_block_stop(b), UBX_OK);
+	CHECK_RET(nd, ubx_block_cleanup(b), UBX_OK);
+	CHECK(b->state == UBX_STATE_PREINIT && test_log_contains(nd, "hook cleanup"));
+	check_refused_except(nd, b, "init");
+	CHECK_RET(nd, ubx_block_rm(nd, "c"), UBX_OK);
+	CHECK(ubx_block_get(nd, "c") == NULL && ubx_num_blocks(nd) == 0);
+	CHECK_RET(nd, ubx_block_rm(nd, "c"), UBX_ENOBLOCK);
+
+	/* iblocks have the same life cycle but cannot be stepped. */
+	buf = ubx_block_create(nd, "test/buffer", "buf", &err);
+	CHECK(buf && buf->kind == UBX_BLOCK_IBLOCK);
+	CHECK_RET(nd, ubx_config_set(buf, "type_name", "double", strlen("double")), UBX_OK);
+	CHECK_RET(nd, ubx_block_init(buf), UBX_OK);
+	CHECK_RET(nd, ubx_block_start(buf), UBX_OK);
+	CHECK_RET(nd, ubx_cblock_step(buf), UBX_EWRONG_KIND);
+
+	CHECK(strcmp(ubx_block_state_name(UBX_STATE_PREINIT), "preinit") == 0);
+	CHECK(strcmp(ubx_block_state_name(UBX_STATE_INACTIVE), "inactive") == 0);
+	CHECK(strcmp(ubx_block_state_name(UBX_STATE_ACTIVE), "active") == 0);
+	CHECK(strcmp(ubx_block_state_name(42), "unknown") == 0);
+
+	/* Destroying a node with an active block stops and cleans it up
+	 * (buf's cleanup frees its buffer: ASan's leak check sees it). */
+	b = ubx_block_create(nd, "test/cblock", "c2", &err);
+	CHECK_RET(nd, ubx_config_set(b, "gain", &gain, 1), UBX_OK);
+	CHECK_RET(nd, ubx_block_init(b), UBX_OK);
+	CHECK_RET(nd, ubx_block_start(b), UBX_OK);
+	ubx_node_destroy(nd);
+	return 0;
+}
