@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <mqueue.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -123,6 +124,43 @@ static void test_struct(ubx_node_t *nd)
 	BT_OK(ubx_block_cleanup(w));
 }
 
+struct blocking_read {
+	ubx_block_t *r;
+	double v;
+	long n;
+};
+
+static void *blocking_reader(void *arg)
+{
+	struct blocking_read *br = arg;
+
+	br->n = bt_buffer_read(br->r, "double", &br->v, 1);
+	return NULL;
+}
+
+/* blocking = 1: a read on the empty queue waits (in its own thread) for the
+ * message written afterwards, instead of returning 0. */
+static void test_blocking(ubx_node_t *nd)
+{
+	ubx_block_t *w = mq_block(nd, "mq_bw", st_id, "double", 1, 2, 1);
+	ubx_block_t *r = mq_block(nd, "mq_br", st_id, "double", 1, 2, 0);
+	struct blocking_read br = { .r = r, .n = -100 };
+	static const double v = 42.0;
+	pthread_t th;
+
+	bt_set_int(r, "blocking", 1);
+	bt_run(w);
+	bt_run(r);
+	BT_CHECK(pthread_create(&th, NULL, blocking_reader, &br) == 0);
+	bt_buffer_write(w, "double", &v, 1);
+	BT_CHECK(pthread_join(th, NULL) == 0);
+	BT_CHECK(br.n == 1 && br.v == 42.0);
+	BT_OK(ubx_block_stop(r));
+	BT_OK(ubx_block_cleanup(r));
+	BT_OK(ubx_block_stop(w));
+	BT_OK(ubx_block_cleanup(w));
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	ubx_block_t *b = bt_block(nd, "ubx/mqueue", "mq_err");
@@ -157,6 +195,7 @@ int main(void)
 	test_names();
 	test_round_trip(nd);
 	test_struct(nd);
+	test_blocking(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;
