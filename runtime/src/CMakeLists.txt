@@ -49,3 +49,12 @@ foreach(src ${UBX_CORE_TESTS})
     UBX_TEST_SRC_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_dependencies(${name} ubx_testmods)
 endforeach()
+
+# The catalog is written as JSON.stringify(catalog, null, 2) + "\n" writes
+# it: checked on the golden file by JavaScript itself.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE)
+  add_test(NAME catalog_json_stringify
+    COMMAND ${NODE_EXECUTABLE} -e "const s=require('fs').readFileSync(process.argv[1],'utf8');if(JSON.stringify(JSON.parse(s),null,2)+'\\n'!==s){console.error(process.argv[1]+': not in JSON.stringify(x, null, 2) form');process.exit(1)}"
+      "${CMAKE_CURRENT_SOURCE_DIR}/testmod/catalog.golden.json")
+endif()

@@ -175,7 +175,7 @@ static const ubx_proto_t test_protos[] = {
 	{ .name = "test/buffer", .doc = "holds the last write; a read takes it once", .license = "MIT",
 	  .kind = UBX_BLOCK_IBLOCK, .configs = buffer_configs, .init = buffer_init, .cleanup = buffer_cleanup,
 	  .read = buffer_read, .write = buffer_write },
-	{ .name = "test/trigger", .doc = "attributes only", .kind = UBX_BLOCK_CBLOCK,
+	{ .name = "test/trigger", .doc = "attributes only; escapes: \"q\" \\ \t\n\x01 é", .kind = UBX_BLOCK_CBLOCK,
 	  .attrs = UBX_BLOCK_ATTR_TRIGGER | UBX_BLOCK_ATTR_ACTIVE },
 };
 
