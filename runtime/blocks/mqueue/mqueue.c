@@ -3,8 +3,9 @@
  * One message is one write: at most data_len elements of type_name. The
  * queue is named after type, length and mq_id (mq_name.h, docs/mqueue.md) so
  * that ubx-mq can decode it without being told. Reads and writes are one
- * mq_receive/mq_send each: a system call, but without O_NONBLOCK only when
- * `blocking` is set. */
+ * mq_receive/mq_send each: a system call that does not wait, or with
+ * `blocking` waits at most MQUEUE_WAIT_NS, so that a trigger thread stuck
+ * on a silent queue still sees its stop. */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -12,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include <ubx/block.h>
 
@@ -20,12 +22,16 @@
 
 enum { MQUEUE_DEFAULT_BUFFER_LEN = 10 }; /* Linux's default fs.mqueue.msg_max */
 
+/* The longest a blocking read or write waits (docs/mqueue.md). */
+#define MQUEUE_WAIT_NS 100000000L
+
 struct mqueue_info {
 	mqd_t mq;
 	const ubx_type_t *type;
 	size_t data_len;
 	size_t msg_size;      /* data_len * type->size bytes */
 	int unlink;
+	int blocking;
 	unsigned long dropped; /* writes lost to a full queue or a wrong type */
 	unsigned long errors;  /* reads that failed */
 	char name[NAME_MAX + 2];
@@ -41,7 +47,7 @@ static const ubx_proto_config_t mqueue_configs[] = {
 	  .attrs = UBX_CONFIG_CONST },
 	{ .name = "buffer_len", .doc = "messages the queue holds (default 10)", .type_name = "long",
 	  .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "blocking", .doc = "1: reads wait for a message, writes for room (default 0)",
+	{ .name = "blocking", .doc = "1: reads wait for a message, writes for room, up to 100 ms (default 0)",
 	  .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST },
 	{ .name = "unlink", .doc = "1: remove the queue on cleanup (default 1)", .type_name = "uint32_t",
 	  .max = 1, .attrs = UBX_CONFIG_CONST },
@@ -89,6 +95,7 @@ static int mqueue_init(ubx_block_t *b)
 	inf->data_len = data_len;
 	inf->msg_size = data_len * type->size;
 	inf->unlink = do_unlink;
+	inf->blocking = blocking;
 	if (mq_name_format(inf->name, sizeof(inf->name), type_name, (long)data_len, mq_id)) {
 		ubx_err(b, "config mq_id: queue name for '%s' longer than %d characters", mq_id,
 			   NAME_MAX);
@@ -151,8 +158,24 @@ static void mqueue_cleanup(ubx_block_t *b)
 	b->private_data = NULL;
 }
 
+/* The deadline of a blocking call: MQUEUE_WAIT_NS from now, on the clock
+ * mq_timed* use. */
+static struct timespec mqueue_deadline(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_REALTIME, &ts);
+	ts.tv_nsec += MQUEUE_WAIT_NS;
+	if (ts.tv_nsec >= 1000000000L) {
+		ts.tv_sec++;
+		ts.tv_nsec -= 1000000000L;
+	}
+	return ts;
+}
+
 /* One message per read: UBX_EINVALID_TYPE for a reader of another type,
- * UBX_ESYSTEM when mq_receive fails for another reason than an empty queue. */
+ * UBX_ESYSTEM when mq_receive fails for another reason than an empty queue
+ * (or, blocking, one that stayed empty for MQUEUE_WAIT_NS). */
 static long mqueue_read(ubx_block_t *i, ubx_data_t *d)
 {
 	struct mqueue_info *inf = i->private_data;
@@ -163,9 +186,15 @@ static long mqueue_read(ubx_block_t *i, ubx_data_t *d)
 		return 0;
 	if (d->type != inf->type)
 		return UBX_EINVALID_TYPE;
-	n = mq_receive(inf->mq, (char *)inf->buf, inf->msg_size, NULL);
+	if (inf->blocking) {
+		struct timespec ts = mqueue_deadline();
+
+		n = mq_timedreceive(inf->mq, (char *)inf->buf, inf->msg_size, NULL, &ts);
+	} else {
+		n = mq_receive(inf->mq, (char *)inf->buf, inf->msg_size, NULL);
+	}
 	if (n < 0) {
-		if (errno == EAGAIN)
+		if (errno == EAGAIN || errno == ETIMEDOUT || errno == EINTR)
 			return 0;
 		inf->errors++;
 		return UBX_ESYSTEM;
@@ -177,17 +206,32 @@ static long mqueue_read(ubx_block_t *i, ubx_data_t *d)
 	return (long)elems;
 }
 
-/* One message per write (at most data_len elements); a full queue or a
- * writer of another type drops the write and counts it. */
+/* One message per write (at most data_len elements); a full queue (for
+ * MQUEUE_WAIT_NS when blocking) or a writer of another type drops the
+ * write and counts it. */
 static void mqueue_write(ubx_block_t *i, const ubx_data_t *d)
 {
 	struct mqueue_info *inf = i->private_data;
 	size_t size;
+	int ret;
 
 	if (!inf)
 		return;
+	if (d->type != inf->type) {
+		inf->dropped++;
+		return;
+	}
 	size = d->len * inf->type->size;
-	if (d->type != inf->type || mq_send(inf->mq, d->ptr, size < inf->msg_size ? size : inf->msg_size, 0))
+	if (size > inf->msg_size)
+		size = inf->msg_size;
+	if (inf->blocking) {
+		struct timespec ts = mqueue_deadline();
+
+		ret = mq_timedsend(inf->mq, d->ptr, size, 0, &ts);
+	} else {
+		ret = mq_send(inf->mq, d->ptr, size, 0);
+	}
+	if (ret)
 		inf->dropped++;
 }
 

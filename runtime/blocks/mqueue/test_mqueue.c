@@ -134,12 +134,16 @@ static void *blocking_reader(void *arg)
 {
 	struct blocking_read *br = arg;
 
-	br->n = bt_buffer_read(br->r, "double", &br->v, 1);
+	/* each empty read waits up to 100 ms, then reports no data: the loop
+	 * keeps the test independent of how fast the writer comes */
+	do
+		br->n = bt_buffer_read(br->r, "double", &br->v, 1);
+	while (br->n == 0);
 	return NULL;
 }
 
-/* blocking = 1: a read on the empty queue waits (in its own thread) for the
- * message written afterwards, instead of returning 0. */
+/* blocking = 1: a reader thread waiting on the empty queue gets the message
+ * written afterwards; an empty read times out instead of hanging. */
 static void test_blocking(ubx_node_t *nd)
 {
 	ubx_block_t *w = mq_block(nd, "mq_bw", st_id, "double", 1, 2, 1);
@@ -151,6 +155,7 @@ static void test_blocking(ubx_node_t *nd)
 	bt_set_int(r, "blocking", 1);
 	bt_run(w);
 	bt_run(r);
+	BT_CHECK(bt_buffer_read(r, "double", &br.v, 1) == 0);
 	BT_CHECK(pthread_create(&th, NULL, blocking_reader, &br) == 0);
 	bt_buffer_write(w, "double", &v, 1);
 	BT_CHECK(pthread_join(th, NULL) == 0);
