@@ -11,3 +11,5 @@ install(TARGETS ubx-mq RUNTIME DESTINATION bin)
 ubx_add_c_test(test_ubx_mq SOURCES test_ubx_mq.c ../../blocks/cconst/blocktest.c LIBS rt LABELS mqueue)
 target_compile_definitions(test_ubx_mq PRIVATE UBX_MQ_BIN="$<TARGET_FILE:ubx-mq>")
 add_dependencies(test_ubx_mq ubx-mq)
+
+ubx_add_c_test(test_json SOURCES test_json.c json_parse.c json_print.c ../../blocks/cconst/blocktest.c LIBS m)

@@ -127,6 +127,21 @@ static void test_uint(ubx_node_t *nd, int pid)
 	BT_CHECK(run("read %s -n 1", id) == 0 && strcmp(out, "123\n") == 0);
 }
 
+/* char arrays travel as JSON strings. */
+static void test_string(ubx_node_t *nd, int pid)
+{
+	char got[16] = "", id[64];
+	ubx_block_t *q;
+
+	snprintf(id, sizeof(id), "cli%d.str", pid);
+	q = mq_block(nd, "q_str", id, "char", 16);
+	BT_CHECK(run("write %s '\"hi \\\"there\\\"\"'", id) == 0);
+	BT_CHECK(bt_buffer_read(q, "char", got, 16) == 11 && strcmp(got, "hi \"there\"") == 0);
+	bt_buffer_write(q, "char", "abc", 4);
+	BT_CHECK(run("read %s -n 1", id) == 0 && strcmp(out, "\"abc\"\n") == 0);
+	BT_CHECK(run("write %s '\"0123456789abcdefX\"'", id) == 1 && strstr(out, "room for 16"));
+}
+
 static void test_lookup_errors(int pid)
 {
 	BT_CHECK(run("read nosuch%d -n 1", pid) == 1 && strstr(out, "no such queue"));
@@ -151,6 +166,7 @@ int main(void)
 	test_doubles(nd, pid);
 	test_struct(nd, pid);
 	test_uint(nd, pid);
+	test_string(nd, pid);
 	test_lookup_errors(pid);
 	ubx_node_destroy(nd); /* unlinks the queues (unlink defaults to 1) */
 	return 0;
