@@ -42,6 +42,22 @@ int ubx_module_find(const ubx_node_t *nd, const char *import_name, char *path, s
 	return UBX_EMODULE_NOTFOUND;
 }
 
+/* A module loaded by path is named by its file ("dir/random.so" is
+ * "random"), so the catalog does not depend on where it was built. */
+static char *module_name_of(const char *import_name)
+{
+	const char *base = strrchr(import_name, '/');
+	size_t n;
+
+	if (!base)
+		return strdup(import_name);
+	base++;
+	n = strlen(base);
+	if (n > 3 && strcmp(base + n - 3, ".so") == 0)
+		n -= 3;
+	return strndup(base, n);
+}
+
 static ubx_module_t *module_by_name_or_path(const ubx_node_t *nd, const char *name, const char *path)
 {
 	size_t i;
@@ -78,7 +94,8 @@ void ubx__module_unload(ubx_node_t *nd, ubx_module_t *m)
 	module_free(m);
 }
 
-/* On failure (UBX_EMODULE_NOTFOUND, UBX_EMODULE_LOAD, UBX_EMODULE_INIT,
+/* A name with a '/' loads that file, named by its basename without ".so".
+ * On failure (UBX_EMODULE_NOTFOUND, UBX_EMODULE_LOAD, UBX_EMODULE_INIT,
  * UBX_ENOMEM) the module is unloaded and nothing it registered remains;
  * the reason is in ubx_node_last_error. */
 int ubx_module_load(ubx_node_t *nd, const char *import_name)
@@ -105,7 +122,7 @@ int ubx_module_load(ubx_node_t *nd, const char *import_name)
 		return UBX_OK;
 
 	m = calloc(1, sizeof(*m));
-	if (!m || !(m->name = strdup(import_name)) || !(m->path = strdup(real))) {
+	if (!m || !(m->name = module_name_of(import_name)) || !(m->path = strdup(real))) {
 		if (m)
 			module_free(m);
 		return ubx__fail(nd, NULL, UBX_ENOMEM, "module '%s': out of memory", import_name);

@@ -1,7 +1,6 @@
 # Modules for the core's own tests only; they land outside the module
 # directory so that ubx-modinfo and the catalog never see them.
-set(UBX_TESTMOD_DIR "${CMAKE_BINARY_DIR}/tests/modules")
-set(UBX_TESTMOD_DIR "${UBX_TESTMOD_DIR}" PARENT_SCOPE)
+set(UBX_TESTMOD_DIR "${CMAKE_BINARY_DIR}/tests/modules" CACHE INTERNAL "Modules built for tests only")
 add_custom_target(ubx_testmods)
 foreach(mod testmod failmod noinit)
   add_library(${mod} MODULE ${mod}.c)
