@@ -13,6 +13,10 @@
 --   bd.read_catalog(path)     -> catalog, or nil and message
 --   bd.has_errors(diags)      -> boolean
 --   bd.position(flat_element) -> { file, anchor, jpath } or nil
+--   bd.locate(flat, kind, name, key) -> "FILE:LINE" (or "FILE: JPATH") of
+--       an element of a flat model from bd.flatten, or nil; kind "import",
+--       "block", "configuration" (key: a config key), "connection" (name:
+--       src or tgt, key: tgt)
 --
 -- A diagnostic is { level = "error"|"warning", file, line (or jpath), msg,
 -- text = "FILE:LINE: msg" }.
@@ -53,6 +57,48 @@ end
 
 function bd.position(e)
 	return flatten.positions[e]
+end
+
+local located = setmetatable({}, { __mode = "k" })
+
+-- Index of a flat model's elements by name, for bd.locate.
+local function locate_index(flat)
+	local idx = located[flat]
+	if idx then return idx end
+	idx = { block = {}, configuration = {}, connection = {} }
+	for _, b in ipairs(flat.blocks or {}) do idx.block[b.name] = b end
+	for _, c in ipairs(flat.configurations or {}) do idx.configuration[c.name] = c end
+	for _, c in ipairs(flat.connections or {}) do
+		local src = c.src ~= json_write.null and c.src or nil
+		local tgt = c.tgt ~= json_write.null and c.tgt or nil
+		idx.connection[(src or "") .. "\1" .. (tgt or "")] = c
+		if src == nil then idx.connection[tgt .. "\1" .. tgt] = c end
+	end
+	located[flat] = idx
+	return idx
+end
+
+function bd.locate(flat, kind, name, key)
+	local pos
+	if kind == "import" then
+		local p = flatten.positions[flat.imports]
+		pos = p and p[name]
+	elseif kind == "connection" then
+		local c = locate_index(flat).connection[(name or "") .. "\1" .. (key or "")]
+		pos = c and flatten.positions[c]
+	elseif kind == "configuration" then
+		local c = locate_index(flat).configuration[name]
+		local p = c and flatten.positions[c]
+		pos = p and (p[key] or p[next(p)])
+		if not pos then
+			local b = locate_index(flat).block[name]
+			pos = b and flatten.positions[b]
+		end
+	elseif kind == "block" then
+		local b = locate_index(flat).block[name]
+		pos = b and flatten.positions[b]
+	end
+	return pos and diag.where(pos) or nil
 end
 
 loader.module = bd

@@ -186,7 +186,9 @@ local function collect(st, S, p)
 		warn(st, dup.pos, "configuration key '" .. dup.key .. "' of block '" .. join(p, dup.ref)
 			.. "' is set twice in one system; the first wins")
 	end
-	for _, i in ipairs(S.imports) do st.imports[i.name] = true end
+	for _, i in ipairs(S.imports) do
+		if not st.imports[i.name] then st.imports[i.name] = i.pos end
+	end
 	for _, b in ipairs(S.blocks) do
 		local rec = { fqn = join(p, b.name), type = b.type, from = p, pos = b.pos }
 		st.blocks[rec.fqn] = rec
@@ -477,6 +479,7 @@ local function build_flat(st)
 		node_configurations = {} }
 	for name in pairs(st.imports) do flat.imports[#flat.imports + 1] = name end
 	table.sort(flat.imports)
+	M.positions[flat.imports] = st.imports
 	local live_blocks = {}
 	for _, b in ipairs(st.block_list) do
 		if not b.deleted then live_blocks[#live_blocks + 1] = b end

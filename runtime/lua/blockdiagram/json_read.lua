@@ -39,11 +39,12 @@ function M.decode(s)
 	local value
 
 	local function str()
+		local start = pos
 		pos = pos + 1
 		local parts = {}
 		while true do
 			local i = find(s, '["\\%c]', pos)
-			if not i then fail("unterminated string") end
+			if not i then pos = start; fail("unterminated string") end
 			parts[#parts + 1] = sub(s, pos, i - 1)
 			local c = sub(s, i, i)
 			pos = i + 1

@@ -9,16 +9,35 @@ local floor, huge = math.floor, math.huge
 local sfmt, byte, concat = string.format, string.byte, table.concat
 
 -- Digits and decimal exponent of the shortest decimal that reads back as x
--- (x finite, > 0): x = 0.DIGITS * 10^n. Tries 1..17 significant digits;
--- %.Ne is correctly rounded, so the first that round-trips is the shortest.
+-- (x finite, > 0): x = 0.DIGITS * 10^n. The digits are rounded here,
+-- half to even, from the exact expansion (%.40e is exact in both Lua 5.1
+-- and LuaJIT, but their own rounding of ties differs): the nearest
+-- k-digit decimal for the smallest k that round-trips, as ECMAScript's
+-- Number::toString requires.
 local function shortest(x)
-	for prec = 0, 16 do
-		local s = sfmt("%." .. prec .. "e", x)
-		if tonumber(s) == x or prec == 16 then
-			local mant, exp = s:match("^([%d%.]+)e([-+]%d+)$")
-			local digits = mant:gsub("%.", ""):gsub("0+$", "")
-			if digits == "" then digits = "0" end
-			return digits, tonumber(exp) + 1
+	local mant, exp = sfmt("%.40e", x):match("^([%d%.]+)e([-+]%d+)$")
+	local all = mant:gsub("%.", "")
+	exp = tonumber(exp)
+	for k = 1, 17 do
+		local head = all:sub(1, k)
+		local next_digit = tonumber(all:sub(k + 1, k + 1))
+		local up = next_digit > 5 or (next_digit == 5 and (all:sub(k + 2):find("[1-9]")
+			or tonumber(head:sub(-1)) % 2 == 1))
+		local e = exp
+		if up then
+			-- increment the decimal string head, carrying
+			local digits, i, carry = {}, k, 1
+			for j = 1, k do digits[j] = byte(head, j) - 48 end
+			while carry == 1 and i >= 1 do
+				digits[i] = digits[i] + 1
+				if digits[i] == 10 then digits[i] = 0; i = i - 1 else carry = 0 end
+			end
+			if carry == 1 then table.insert(digits, 1, 1); digits[#digits] = nil; e = e + 1 end
+			head = concat(digits)
+		end
+		if tonumber(head:sub(1, 1) .. "." .. head:sub(2) .. "e" .. e) == x or k == 17 then
+			local digits = head:gsub("0+$", "")
+			return digits, e + 1
 		end
 	end
 end

@@ -106,7 +106,7 @@ local function check_value(ctx, anchor, path, v)
 	local t = typename(v)
 	if t == "string" then
 		if v:sub(1, 1) == "#" and not M.valid_ref(v:sub(2)) then
-			fail(ctx, anchor, path, "invalid block reference '" .. v .. "'")
+			fail(ctx, v, path, "invalid block reference '" .. v .. "'")
 		end
 	elseif t == "number" then
 		if v ~= v or v == math.huge or v == -math.huge then

@@ -161,23 +161,43 @@ local function diag_line(d)
   return s, not s:match("^[^:]*:[^:]*: warning: ")
 end
 
--- Prints the diagnostics; returns the number of errors (warnings count
--- with -werror).
+-- Prints the diagnostics, errors first, then warnings (each in the order
+-- found, as usc-flatten does); returns the number of errors (warnings
+-- count with -werror).
 local function report(diags, werror)
-  local errors = 0
+  local errors, warnings = {}, {}
   for _, d in ipairs(diags or {}) do
     local text, is_error = diag_line(d)
-    eprint(text)
-    if is_error or werror then errors = errors + 1 end
+    if is_error then errors[#errors + 1] = text else warnings[#warnings + 1] = text end
   end
-  return errors
+  for _, t in ipairs(errors) do eprint(t) end
+  for _, t in ipairs(warnings) do eprint(t) end
+  return #errors + (werror and #warnings or 0)
 end
 
--- Where an element of the flat model was declared: bd.locate when the
--- composition layer offers it, else the pinned line rule (blockdiagram.diag)
--- applied to the first command-line file that quotes the element's anchor
--- (its fqn, else its last name component); else the first file.
-local function make_locate(bd, flat, files)
+-- Writes each -a system to a temporary .json model, so that blockdiagram
+-- merges it exactly like one more -c file. Returns the paths.
+local function extra_files(extra)
+  local json_write = require("blockdiagram.json_write")
+  local paths = {}
+  for _, system in ipairs(extra) do
+    local base = os.tmpname()
+    os.remove(base)
+    local path = base .. "-a.json"
+    local f = assert(io.open(path, "w"))
+    f:write(json_write.encode(system), "\n")
+    f:close()
+    paths[#paths + 1] = path
+  end
+  return paths
+end
+
+-- Where an element of the flat model was declared: the position
+-- blockdiagram recorded for it (bd.position; per key for configurations),
+-- else the pinned line rule (blockdiagram.diag) over the command-line
+-- files: the first that quotes the anchor (the fqn, else its last name
+-- component); else the first file's bd.system line.
+local function make_locate(bd, files)
   local diag = require("blockdiagram.diag")
   local texts = {}
   local function quotes(f, anchor)
@@ -189,16 +209,16 @@ local function make_locate(bd, flat, files)
     local text = texts[f]
     return text and (text:find('"' .. anchor .. '"', 1, true) or text:find("'" .. anchor .. "'", 1, true))
   end
-  return function(kind, name, key)
-    if bd.locate then
-      local ok, w = pcall(bd.locate, flat, kind, name, key)
-      if ok and w then return w end
-    end
-    local f0 = files[1] or "-a"
-    if name then
-      for _, anchor in ipairs({ name, (name:match("([^/]+)$")) }) do
+  return function(element, anchor, key)
+    local pos = element and bd.position and bd.position(element)
+    if pos and not pos.file and key then pos = pos[key] end
+    local where = pos and pos.file and diag.where(pos)
+    if where then return where end
+    local f0 = files[1]
+    if anchor then
+      for _, a in ipairs({ anchor, (anchor:match("([^/]+)$")) }) do
         for _, f in ipairs(files) do
-          if quotes(f, anchor) then return f .. ":" .. diag.line_of(f, anchor) end
+          if quotes(f, a) then return f .. ":" .. diag.line_of(f, a) end
         end
       end
     end
@@ -242,19 +262,31 @@ local function guard(system, fn, ...)
   error(err, 0)
 end
 
+local run
+
 function M.main(args)
-  local host = rawget(_G, "ubx_launch_host") or {}
   local o, perr = M.parse_args(args)
   if not o then
     eprint("ubx-launch: " .. perr)
     io.stderr:write(USAGE)
     return 1
   end
+  o.given = table.concat(o.files, ",")
+  local tmp = extra_files(o.extra)
+  for _, f in ipairs(tmp) do o.files[#o.files + 1] = f end
+  local ok, code = pcall(run, o)
+  for _, f in ipairs(tmp) do os.remove(f) end
+  if not ok then error(code, 0) end
+  return code
+end
+
+run = function(o)
+  local host = rawget(_G, "ubx_launch_host") or {}
   if o.help then io.stdout:write(USAGE) return 0 end
   if o.version then print("ubx-launch " .. tostring(host.version or "?")) return 0 end
 
   local bd = require("blockdiagram")
-  local flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror })
+  local flat, diags = bd.flatten(o.files, { werror = o.werror })
   -- Warnings are printed once, from the flatten that counts.
   local fatal = (not flat) or has_error(diags, o.werror)
   if fatal or not needs_catalog(flat) then
@@ -278,7 +310,7 @@ function M.main(args)
     return code
   end
 
-  local sys = system.new(nd, flat, { locate = make_locate(bd, flat, o.files) })
+  local sys = system.new(nd, flat, { locate = make_locate(bd, o.files), null = bd.null })
   local ok, msg = guard(system, system.import, sys)
   if not ok then return finish(1, msg) end
 
@@ -290,7 +322,7 @@ function M.main(args)
   -- which need a flat model: flatten again with the catalog when the model
   -- has types outside the standard set bd knows without one.
   if needs_catalog(flat) then
-    flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror, catalog = catalog })
+    flat, diags = bd.flatten(o.files, { werror = o.werror, catalog = catalog })
     if report(diags, o.werror) > 0 or not flat then return finish(1) end
     sys.flat = flat
   end
@@ -313,7 +345,7 @@ function M.main(args)
   if not ok then return finish(1, msg) end
   drain()
   if o.validate then
-    print(string.format("%s: valid", table.concat(o.files, ",")))
+    print(o.given .. ": valid")
     return finish(0)
   end
 

@@ -38,11 +38,12 @@ local function cstr(p)
 end
 
 -- A new instantiation of `flat` into node `nd`.
--- opts.locate(kind, name, key) -> "FILE:LINE" places a flat element
--- (kind: "import", "block", "configuration", "connection", "node_configuration").
+-- opts.locate(element, anchor, key) -> "FILE:LINE" places a flat element
+-- (nil for an import), `anchor` its identifying string, `key` a config key.
+-- opts.null is the JSON null of the flat model (an absent connection end).
 function S.new(nd, flat, opts)
   local sys = {
-    node = nd, flat = flat, locate = opts.locate,
+    node = nd, flat = flat, locate = opts.locate, null = opts.null,
     blocks = {},     -- fqn -> ubx_block_t*
     where = {},      -- fqn -> "FILE:LINE" of its declaration
     created = {},    -- every block this instantiation made, in creation order
@@ -89,16 +90,16 @@ function S.import(sys)
   local listed = {}
   for _, name in ipairs(imports) do listed[name] = true end
   if listed.stdtypes or module_exists(nd, "stdtypes") then
-    load_module(sys, "stdtypes", sys.locate("import", "stdtypes"))
+    load_module(sys, "stdtypes", sys.locate(nil, "stdtypes"))
   end
   for _, name in ipairs(imports) do
-    if name ~= "stdtypes" then load_module(sys, name, sys.locate("import", name)) end
+    if name ~= "stdtypes" then load_module(sys, name, sys.locate(nil, name)) end
   end
   for _, c in ipairs(sys.flat.connections or {}) do
     local t = c.type
     if t and C.ubx_proto_get(nd, t) == nil then
       local mod = t:match("([^/]+)$")
-      if module_exists(nd, mod) then load_module(sys, mod, sys.locate("connection", c.src or c.tgt)) end
+      if module_exists(nd, mod) then load_module(sys, mod, sys.locate(c, c.src or c.tgt)) end
     end
   end
 end
@@ -166,7 +167,7 @@ end
 -- Creates every block of the model, in preinit.
 function S.create(sys)
   for _, blk in ipairs(sys.flat.blocks or {}) do
-    create_block(sys, blk.type, blk.name, sys.locate("block", blk.name))
+    create_block(sys, blk.type, blk.name, sys.locate(blk, blk.name))
   end
 end
 
@@ -248,10 +249,10 @@ function S.configure(sys)
   for _, entry in ipairs(sys.flat.configurations or {}) do
     local b = sys.blocks[entry.name]
     if not b then
-      raise(sys.locate("configuration", entry.name), "configuration of unknown block '%s'", entry.name)
+      raise(sys.locate(entry, entry.name), "configuration of unknown block '%s'", entry.name)
     end
     apply_configs(sys, b, label_of(b), entry.config or {}, function(key)
-      return sys.locate("configuration", entry.name, key)
+      return sys.locate(entry, entry.name, key)
     end)
   end
 end
@@ -320,9 +321,12 @@ end
 -- Makes every connection of the model.
 function S.connect(sys)
   for _, c in ipairs(sys.flat.connections or {}) do
-    local where = sys.locate("connection", c.src or c.tgt, c.tgt)
-    local sb, sp = split_endpoint(c.src)
-    local tb, tp = split_endpoint(c.tgt)
+    local src = c.src ~= sys.null and c.src or nil
+    local tgt = c.tgt ~= sys.null and c.tgt or nil
+    c = { src = src, tgt = tgt, type = c.type, config = c.config, flat = c }
+    local where = sys.locate(c.flat, src or tgt)
+    local sb, sp = split_endpoint(src)
+    local tb, tp = split_endpoint(tgt)
     local function quoted(e) return e and ("'" .. e .. "'") or "nil" end
     local what = string.format("connection %s -> %s", quoted(c.src), quoted(c.tgt))
     if sp and tp then

@@ -1,0 +1,118 @@
+-- Runs every conformance vector (shared-schema/vectors/NAME/) through
+-- usc-flatten.lua, with the vector directory as working directory, and
+-- compares the flat model, the first error line and the sorted warnings
+-- (docs/composition-rules.md section 10). --update rewrites the expected
+-- files instead (review the diff!).
+--   luajit run_vectors.lua [--update] [VECTORS_DIR] [NAME...]
+local here = arg[0]:match("^(.*)/[^/]*$") or "."
+local function abs(p)
+	if p:sub(1, 1) == "/" then return p end
+	local h = io.popen("pwd")
+	local cwd = h:read("*l")
+	h:close()
+	return cwd .. "/" .. p
+end
+local lua_dir = abs(here .. "/..")
+local repo = lua_dir .. "/../.."
+local update = false
+local dir = repo .. "/shared-schema/vectors"
+local only = {}
+for _, a in ipairs(arg) do
+	if a == "--update" then update = true
+	elseif a:find("/") then dir = abs(a)
+	else only[a] = true end
+end
+local luajit = os.getenv("LUAJIT") or "luajit"
+
+local function read(p)
+	local f = io.open(p, "rb")
+	if not f then return nil end
+	local s = f:read("*a")
+	f:close()
+	return s
+end
+
+local function write(p, s)
+	local f = assert(io.open(p, "wb"))
+	f:write(s)
+	f:close()
+end
+
+local function q(s) return "'" .. s:gsub("'", "'\\''") .. "'" end
+
+local function catalog_for(vdir)
+	local c = read(vdir .. "/catalog")
+	if c then return vdir .. "/" .. c:match("^%s*(.-)%s*$") end
+	local real = repo .. "/examples/catalog.json"
+	if read(real) then return real end
+	return lua_dir .. "/tests/fixtures/catalog.json"
+end
+
+local names = {}
+local h = io.popen("ls " .. q(dir))
+for n in h:lines() do
+	if next(only) == nil or only[n] then names[#names + 1] = n end
+end
+h:close()
+
+local failures, count = 0, 0
+for _, name in ipairs(names) do
+	local vdir = dir .. "/" .. name
+	local args = read(vdir .. "/args")
+	args = args and args:match("^%s*(.-)%s*$") or "system.usc"
+	local out, err = os.tmpname(), os.tmpname()
+	local cmd = "cd " .. q(vdir) .. " && env -u UBX_PLUGIN_PATH -u UBX_USC_PATH " .. luajit .. " "
+		.. q(lua_dir .. "/usc-flatten.lua") .. " --catalog " .. q(catalog_for(vdir)) .. " " .. q(args)
+		.. " >" .. q(out) .. " 2>" .. q(err)
+	os.execute(cmd)
+	local stdout, stderr = read(out), read(err)
+	os.remove(out)
+	os.remove(err)
+	local errors, warnings = {}, {}
+	for line in stderr:gmatch("[^\n]+") do
+		if line:find(": warning: ", 1, true) or line:find("^warning: ") then
+			warnings[#warnings + 1] = line
+		else
+			errors[#errors + 1] = line
+		end
+	end
+	table.sort(warnings)
+	local wtext = #warnings > 0 and (table.concat(warnings, "\n") .. "\n") or nil
+	count = count + 1
+	if update then
+		os.remove(vdir .. "/expected.json")
+		os.remove(vdir .. "/expected-error.txt")
+		os.remove(vdir .. "/expected-warnings.txt")
+		if #errors > 0 then write(vdir .. "/expected-error.txt", errors[1] .. "\n")
+		else write(vdir .. "/expected.json", stdout) end
+		if wtext then write(vdir .. "/expected-warnings.txt", wtext) end
+		print("updated " .. name .. (#errors > 0 and (": " .. errors[1]) or ""))
+	else
+		local problems = {}
+		local exp_err = read(vdir .. "/expected-error.txt")
+		if exp_err then
+			if errors[1] ~= exp_err:match("^[^\n]*") then
+				problems[#problems + 1] = "first error\n  expected: " .. exp_err:match("^[^\n]*")
+					.. "\n  got:      " .. tostring(errors[1])
+			end
+		else
+			local exp = read(vdir .. "/expected.json")
+			if not exp then problems[#problems + 1] = "no expected.json or expected-error.txt"
+			elseif #errors > 0 then problems[#problems + 1] = "unexpected error: " .. errors[1]
+			elseif stdout ~= exp then problems[#problems + 1] = "flat model differs:\n  expected: " .. exp .. "  got:      " .. stdout end
+		end
+		if wtext ~= read(vdir .. "/expected-warnings.txt") then
+			problems[#problems + 1] = "warnings differ:\n  expected: " .. tostring(read(vdir .. "/expected-warnings.txt"))
+				.. "\n  got:      " .. tostring(wtext)
+		end
+		if #problems > 0 then
+			failures = failures + 1
+			print("FAIL " .. name .. ": " .. table.concat(problems, "\n"))
+		else
+			print("ok   " .. name)
+		end
+	end
+end
+if count == 0 then print("no vectors found in " .. dir); os.exit(1) end
+print(string.format("%d vectors, %d failed", count, failures))
+os.exit(failures == 0 and 0 or 1)
