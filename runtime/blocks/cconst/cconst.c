@@ -71,6 +71,7 @@ static int cconst_start(ubx_block_t *b)
 	return UBX_OK;
 }
 
+/* Step path: one port write. */
 static void cconst_step(ubx_block_t *b)
 {
 	struct cconst_info *inf = b->private_data;

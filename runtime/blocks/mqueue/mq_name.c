@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Characters that stand for themselves in an escaped field. */
 static int mq_name_plain(char c)
 {
 	return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
@@ -54,6 +55,7 @@ int mq_name_format(char *buf, size_t size, const char *type_name, long data_len,
 	return pos - 1 > NAME_MAX ? -1 : 0;
 }
 
+/* The value of an upper-case hex digit, -1 for anything else. */
 static int mq_name_hexval(char c)
 {
 	if (c >= '0' && c <= '9')

@@ -147,6 +147,7 @@ static void mqueue_stop(ubx_block_t *b)
 			inf->name, inf->dropped, inf->errors);
 }
 
+/* Closes the queue and, with unlink, removes it (errors are moot here). */
 static void mqueue_cleanup(ubx_block_t *b)
 {
 	struct mqueue_info *inf = b->private_data;

@@ -66,6 +66,7 @@ static int ramp_start(ubx_block_t *b)
 	return UBX_OK;
 }
 
+/* Step path: writes the current value, then advances it. */
 static void ramp_step(ubx_block_t *b)
 {
 	struct ramp_info *inf = b->private_data;

@@ -55,6 +55,7 @@ static const ubx_proto_port_t random_ports[] = {
 	{ 0 },
 };
 
+/* Spreads seed over the 64-bit state (splitmix64 finaliser); never zero. */
 static void random_seed(struct random_info *inf, uint32_t seed)
 {
 	uint64_t z = (uint64_t)seed + 0x9e3779b97f4a7c15ull;
@@ -65,6 +66,7 @@ static void random_seed(struct random_info *inf, uint32_t seed)
 	inf->state = z ? z : 0x9e3779b97f4a7c15ull; /* xorshift needs a non-zero state */
 }
 
+/* One xorshift64* step: the high 32 bits of the scrambled state. */
 static uint32_t random_next(struct random_info *inf)
 {
 	uint64_t x = inf->state;
@@ -126,6 +128,7 @@ static int random_init(ubx_block_t *b)
 	return UBX_OK;
 }
 
+/* Step path: reseeds when a seed arrived, then writes one number. */
 static void random_step(ubx_block_t *b)
 {
 	struct random_info *inf = b->private_data;

@@ -36,6 +36,7 @@ static int json_fail(struct json_parser *p, const char *fmt, ...)
 	return -1;
 }
 
+/* Skips JSON white space (space, tab, CR, LF). */
 static void json_skip_ws(struct json_parser *p)
 {
 	while (strchr(" \t\r\n", p->s[p->pos]) && p->s[p->pos])
@@ -62,6 +63,7 @@ static struct json *json_push(struct json_parser *p, struct json *v, size_t *cap
 	return &v->items[v->num_items++];
 }
 
+/* Four hex digits of a \\u escape; -1 (error recorded) on anything else. */
 static int json_hex4(struct json_parser *p, unsigned *out)
 {
 	unsigned u = 0;
@@ -262,6 +264,7 @@ static int json_parse_container(struct json_parser *p, struct json *v, int depth
 	}
 }
 
+/* One of the literals true, false, null; -1 (error recorded) otherwise. */
 static int json_parse_word(struct json_parser *p, struct json *v, const char *word, enum json_kind kind)
 {
 	size_t n = strlen(word);
@@ -273,6 +276,7 @@ static int json_parse_word(struct json_parser *p, struct json *v, const char *wo
 	return 0;
 }
 
+/* Any value into v; -1 with the error recorded in p. */
 static int json_parse_value(struct json_parser *p, struct json *v, int depth)
 {
 	if (depth > JSON_MAX_DEPTH)

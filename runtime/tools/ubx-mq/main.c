@@ -23,11 +23,13 @@
 
 static volatile sig_atomic_t mq_interrupted;
 
+/* Only sets the flag: read ends after the interrupted mq_receive. */
 static void mq_on_signal(int sig)
 {
 	mq_interrupted = 1;
 }
 
+/* Prints the usage; returns the exit status 1. */
 static int mq_usage(void)
 {
 	fputs("usage: ubx-mq list\n"
@@ -51,6 +53,7 @@ static int mq_fail(const char *fmt, ...)
 	return 1;
 }
 
+/* `list`: exit status 0, or 1 (printed) when the file system is missing. */
 static int mq_cmd_list(void)
 {
 	struct mq_entry *all;
@@ -114,6 +117,8 @@ static int mq_open_typed(const char *arg, int oflag, struct mq_entry *e, mqd_t *
 	return ret;
 }
 
+/* `read`: prints count messages (count < 0: until a signal). Exit status 0,
+ * or 1 after printing the error. */
 static int mq_cmd_read(const char *arg, long count)
 {
 	struct sigaction sa = { .sa_handler = mq_on_signal };
@@ -156,6 +161,8 @@ static int mq_cmd_read(const char *arg, long count)
 	return ret;
 }
 
+/* `write`: sends one message without waiting. Exit status 0, or 1 after
+ * printing the error (bad JSON, value does not fit, queue full). */
 static int mq_cmd_write(const char *arg, const char *text)
 {
 	const ubx_type_t *t;

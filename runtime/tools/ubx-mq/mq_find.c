@@ -27,6 +27,7 @@ int mq_find_mounted(void)
 	return statfs(mq_find_dir(), &st) == 0 && st.f_type == MQ_FIND_MQUEUE_MAGIC;
 }
 
+/* qsort order of entries: by queue name. */
 static int mq_find_cmp(const void *a, const void *b)
 {
 	return strcmp(((const struct mq_entry *)a)->name, ((const struct mq_entry *)b)->name);

@@ -52,6 +52,7 @@ static int vj_kind_of(const ubx_type_t *t)
 	return -1;
 }
 
+/* A signed integer of 1, 2, 4 or 8 bytes at p (any alignment). */
 static int64_t vj_load_signed(const void *p, size_t size)
 {
 	int8_t i8;
@@ -67,6 +68,7 @@ static int64_t vj_load_signed(const void *p, size_t size)
 	}
 }
 
+/* An unsigned integer of 1, 2, 4 or 8 bytes at p (any alignment). */
 static uint64_t vj_load_unsigned(const void *p, size_t size)
 {
 	uint8_t u8;
