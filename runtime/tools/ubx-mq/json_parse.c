@@ -63,7 +63,7 @@ static struct json *json_push(struct json_parser *p, struct json *v, size_t *cap
 	return &v->items[v->num_items++];
 }
 
-/* Four hex digits of a \\u escape; -1 (error recorded) on anything else. */
+/* Four hex digits of a \u escape; -1 (error recorded) on anything else. */
 static int json_hex4(struct json_parser *p, unsigned *out)
 {
 	unsigned u = 0;
