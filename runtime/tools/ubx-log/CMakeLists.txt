@@ -1,0 +1,8 @@
+# ubx-log: follow a node's real-time log ring from a shell.
+add_executable(ubx-log ubx-log.c)
+target_link_libraries(ubx-log PRIVATE ubx)
+install(TARGETS ubx-log RUNTIME DESTINATION bin)
+
+ubx_add_c_test(test_ubx_log SOURCES test_ubx_log.c)
+target_compile_definitions(test_ubx_log PRIVATE UBX_LOG_BIN="$<TARGET_FILE:ubx-log>")
+add_dependencies(test_ubx_log ubx-log)

@@ -1,0 +1,94 @@
+/* test_ubx_log.c: ubx-log against the real log ring of a node in this
+ * process: dump, follow (new messages appear), clean exit on SIGINT, and
+ * an unknown node refused. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <ubx/ubx.h>
+
+#define CHECK(cond)                                                                          \
+	do {                                                                                 \
+		if (!(cond)) {                                                               \
+			fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
+			exit(1);                                                             \
+		}                                                                            \
+	} while (0)
+
+/* Reads lines from f until one contains needle; 0 at EOF. */
+static int wait_line(FILE *f, const char *needle)
+{
+	char line[1024];
+
+	while (fgets(line, sizeof(line), f))
+		if (strstr(line, needle))
+			return 1;
+	return 0;
+}
+
+static void test_dump(const char *node)
+{
+	char cmd[512];
+	FILE *p;
+
+	snprintf(cmd, sizeof(cmd), "%s -d %s", UBX_LOG_BIN, node);
+	p = popen(cmd, "r");
+	CHECK(p);
+	CHECK(wait_line(p, "ERR    blk: first message 1"));
+	CHECK(wait_line(p, "WARN   blk: second message 2"));
+	CHECK(pclose(p) == 0);
+	snprintf(cmd, sizeof(cmd), "%s -d no-such-node-%d 2>/dev/null", UBX_LOG_BIN, (int)getpid());
+	p = popen(cmd, "r");
+	CHECK(p && !wait_line(p, "message"));
+	CHECK(WEXITSTATUS(pclose(p)) == 1);
+}
+
+static void test_follow_and_sigint(ubx_node_t *nd)
+{
+	int out[2], status;
+	pid_t pid;
+	FILE *f;
+
+	CHECK(pipe(out) == 0);
+	pid = fork();
+	CHECK(pid >= 0);
+	if (pid == 0) {
+		dup2(out[1], STDOUT_FILENO);
+		close(out[0]);
+		close(out[1]);
+		execl(UBX_LOG_BIN, UBX_LOG_BIN, ubx_node_name(nd), (char *)NULL);
+		_exit(127);
+	}
+	close(out[1]);
+	f = fdopen(out[0], "r");
+	CHECK(f);
+	CHECK(wait_line(f, "second message 2")); /* the history first */
+	ubx_log(nd, UBX_LOGLEVEL_NOTICE, "blk", "while following %d", 3);
+	CHECK(wait_line(f, "NOTICE blk: while following 3"));
+	CHECK(kill(pid, SIGINT) == 0);
+	CHECK(waitpid(pid, &status, 0) == pid);
+	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+	fclose(f);
+}
+
+int main(void)
+{
+	char name[64];
+	ubx_node_t *nd;
+	int err;
+
+	alarm(60); /* a hung ubx-log fails the test instead of blocking it */
+	snprintf(name, sizeof(name), "ubxlogtest-%d", (int)getpid());
+	nd = ubx_node_create(name, &err);
+	CHECK(nd);
+	CHECK(strcmp(ubx_node_log_shm(nd), "") != 0);
+	ubx_log(nd, UBX_LOGLEVEL_ERR, "blk", "first message %d", 1);
+	ubx_log(nd, UBX_LOGLEVEL_WARN, "blk", "second message %d", 2);
+	test_dump(name);
+	test_follow_and_sigint(nd);
+	ubx_node_destroy(nd);
+	return 0;
+}
