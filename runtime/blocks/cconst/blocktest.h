@@ -4,7 +4,7 @@
 
 #include <stddef.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 /* Each check that fails prints FILE:LINE and what failed, then exits 1. */
 #define BT_CHECK(cond)                                                   \
