@@ -3,6 +3,11 @@
 local M = { failed = 0, passed = 0 }
 
 local here = arg[0]:match("^(.*)/[^/]*$") or "."
+if here:sub(1, 1) ~= "/" then
+	local h = io.popen("pwd")
+	here = h:read("*l") .. "/" .. here
+	h:close()
+end
 M.lua_dir = here .. "/.."
 M.fixtures = here .. "/fixtures"
 package.path = M.lua_dir .. "/?.lua;" .. package.path

@@ -1,0 +1,279 @@
+-- Tests of the blockdiagram API beyond the conformance vectors: entry
+-- points, options, plugins (Lua and executable), the usc path, positions.
+local t = dofile((arg[0]:match("^(.*)/[^/]*$") or ".") .. "/harness.lua")
+local bd = require("blockdiagram")
+local loader = require("blockdiagram.loader")
+local schedule = require("blockdiagram.schedule")
+
+local catalog = assert(bd.read_catalog(t.fixtures .. "/catalog.json"))
+
+local STAGE = [[
+local bd = require("blockdiagram")
+return bd.system {
+  imports = { "stdtypes", "math_double", "trig" },
+  blocks = {
+    { name = "f", type = "ubx/math_double" },
+    { name = "g", type = "ubx/math_double" },
+    { name = "trig", type = "ubx/trig" },
+  },
+  configurations = { { name = "f", config = { func = "sin" } }, { name = "g", config = { func = "cos" } } },
+  connections = { { src = "g.y", tgt = "f.x" } },
+  schedules = { { trig = "trig", plugin = "PLUGIN", options = { reverse = true } } },
+}
+]]
+
+-- Flattens files inside dir (paths relative to it); returns flat, diags.
+local function flatten_in(dir, files, opts)
+	local list = {}
+	for i, f in ipairs(files) do list[i] = dir .. "/" .. f end
+	return bd.flatten(list, opts)
+end
+
+local function first_error(diags)
+	for _, d in ipairs(diags) do
+		if d.level == "error" then return d.text end
+	end
+end
+
+local function config_of(flat, name)
+	for _, c in ipairs(flat.configurations) do
+		if c.name == name then return c end
+	end
+end
+
+local function chain_names(chain)
+	local r = {}
+	for i, e in ipairs(chain) do r[i] = e.b end
+	return table.concat(r, ",")
+end
+
+t.case("path normalization", function()
+	t.eq(loader.normalize("./a/../b//c"), "b/c")
+	t.eq(loader.normalize("../x/./y"), "../x/y")
+	t.eq(loader.normalize("a/../../y"), "../y")
+	t.eq(loader.normalize("/a/./b/"), "/a/b")
+	t.eq(loader.dir("x.usc"), "")
+	t.eq(loader.dir("d/e/x.usc"), "d/e")
+end)
+
+t.case("files as a list or a comma-separated string give the same model", function()
+	local d = t.tree({ ["a.usc"] = "return bd.system { imports = { 'x' } }",
+		["b.usc"] = "return bd.system { imports = { 'y' } }" })
+	local f1 = assert(bd.flatten({ d .. "/a.usc", d .. "/b.usc" }))
+	local f2 = assert(bd.flatten(d .. "/a.usc," .. d .. "/b.usc"))
+	t.eq(bd.to_json(f1), bd.to_json(f2))
+	t.eq(bd.to_json(f1), '{"blocks":{},"configurations":{},"connections":{},"imports":["x","y"],"node_configurations":{},"version":1}\n')
+	t.rmtree(d)
+end)
+
+t.case("opts.extra systems merge after the files and win", function()
+	local d = t.tree({ ["s.usc"] = [[return bd.system {
+  blocks = { { name = "trig", type = "ubx/trig" } },
+  configurations = { { name = "trig", config = { num_chains = 1 } } } }]] })
+	local flat = assert(flatten_in(d, { "s.usc" }, { extra = { {
+		imports = { "ptrig" },
+		blocks = { { name = "p1", type = "ubx/ptrig" } },
+		configurations = { { name = "p1", config = { chain0 = { { b = "#trig" } } } },
+			{ name = "trig", config = { num_chains = 2 } } } } } }))
+	t.eq(config_of(flat, "trig").config.num_chains, 2)
+	t.eq(config_of(flat, "p1").config.chain0[1].b, "#trig")
+	t.rmtree(d)
+end)
+
+t.case("the same system table mounted twice gives independent copies", function()
+	local d = t.tree({ ["s.usc"] = [[
+local leaf = bd.system { blocks = { { name = "t", type = "ubx/trig" } },
+  configurations = { { name = "t", config = { chain0 = { { b = "#t" } } } } } }
+return bd.system { subsystems = { a = leaf, b = leaf } }]] })
+	local flat = assert(flatten_in(d, { "s.usc" }))
+	t.eq(config_of(flat, "a/t").config.chain0[1].b, "#a/t")
+	t.eq(config_of(flat, "b/t").config.chain0[1].b, "#b/t")
+	t.rmtree(d)
+end)
+
+t.case("bd.load finds files along opts.usc_path and UBX_USC_PATH", function()
+	local d = t.tree({ ["main/s.usc"] = "return bd.system { subsystems = { x = bd.load('lib.usc') } }",
+		["libdir/lib.usc"] = "return bd.system { blocks = { { name = 't', type = 'ubx/trig' } } }" })
+	local flat = assert(bd.flatten({ d .. "/main/s.usc" }, { usc_path = { d .. "/libdir" } }))
+	t.eq(flat.blocks[1].name, "x/t")
+	local _, diags = bd.flatten({ d .. "/main/s.usc" })
+	t.eq(first_error(diags), d .. "/main/s.usc:1: cannot find usc file 'lib.usc' (tried: " .. d .. "/main/lib.usc)")
+	local h = io.popen("cd '" .. d .. "' && UBX_USC_PATH=/nonexistent:libdir luajit '" .. t.lua_dir
+		.. "/usc-flatten.lua' main/s.usc 2>&1")
+	local out = h:read("*a")
+	h:close()
+	t.eq(out, '{"blocks":[{"from":"x","name":"x/t","type":"ubx/trig"}],"configurations":{},"connections":{},"imports":{},"node_configurations":{},"version":1}\n')
+	t.rmtree(d)
+end)
+
+t.case("bd.system raises FILE:LINE errors at once", function()
+	local ok, err = pcall(bd.system, { blocks = { { name = "x", type = "ubx/trig", typo = 1 } } })
+	t.eq(ok, false)
+	t.truthy(err.text:match("blocks%[1%]%.typo: unknown key 'typo'$"), err.text)
+end)
+
+t.case("werror turns warnings into errors", function()
+	local d = t.tree({ ["s.usc"] = [[return bd.system {
+  blocks = { { name = "f", type = "ubx/math_double" } },
+  configurations = { { name = "f", config = { func = "sin" } }, { name = "f", config = { func = "cos" } } } }]] })
+	local flat, diags = flatten_in(d, { "s.usc" })
+	t.truthy(flat, "flat without werror")
+	t.eq(diags[1].level, "warning")
+	flat, diags = flatten_in(d, { "s.usc" }, { werror = true })
+	t.eq(flat, nil)
+	t.eq(diags[1].level, "error")
+	t.eq(diags[1].text, d .. "/s.usc:2: configuration key 'func' of block 'f' is set twice in one system; the first wins")
+	t.rmtree(d)
+end)
+
+t.case("positions and bd.locate name the declaring file and line", function()
+	local d = t.tree({ ["sub.usc"] = "return bd.system {\n  imports = { 'math_double' },\n  blocks = {\n    { name = 'f', type = 'ubx/math_double' } },\n  configurations = { { name = 'f', config = { func = 'sin' } } },\n  connections = { { src = 'f.y', tgt = 'f.x' } } }\n",
+		["s.usc"] = "return bd.system {\n subsystems = { s = bd.load('sub.usc') },\n configurations = {\n  { name = 's/f', config = { mul = 2 } } } }\n" })
+	local flat = assert(flatten_in(d, { "s.usc" }))
+	t.eq(bd.locate(flat, "block", "s/f"), d .. "/sub.usc:4")
+	t.eq(bd.locate(flat, "configuration", "s/f", "mul"), d .. "/s.usc:4")
+	t.eq(bd.locate(flat, "configuration", "s/f", "func"), d .. "/sub.usc:4")
+	t.eq(bd.locate(flat, "connection", "s/f.y", "s/f.x"), d .. "/sub.usc:6")
+	t.eq(bd.locate(flat, "import", "math_double"), d .. "/sub.usc:2")
+	t.eq(bd.locate(flat, "block", "nope"), nil)
+	t.eq(bd.position(flat.blocks[1]).file, d .. "/sub.usc")
+	t.rmtree(d)
+end)
+
+t.case("removal: a remaining #ref that is not a chain entry is an error", function()
+	local d = t.tree({ ["s.usc"] = [[return bd.system {
+  blocks = { { name = "a", type = "ubx/trig" }, { name = "b", type = "ubx/trig" } },
+  configurations = { { name = "a", config = { tstats_profile_path = "#b" } } },
+  remove = { blocks = { "b" } } }]] })
+	local _, diags = flatten_in(d, { "s.usc" })
+	t.eq(first_error(diags), d .. "/s.usc:3: block 'b' was removed at " .. d .. "/s.usc:2 but is still referenced here")
+	t.rmtree(d)
+end)
+
+t.case("schedules: an explicit chain0 at the same level wins, with a warning", function()
+	local d = t.tree({ ["s.usc"] = (STAGE:gsub("PLUGIN", "dataflow"):gsub('{ name = "g", config = { func = "cos" } } }',
+		'{ name = "g", config = { func = "cos" } }, { name = "trig", config = { chain0 = { { b = "#f" } } } } }')) })
+	local flat, diags = flatten_in(d, { "s.usc" })
+	t.eq(chain_names(config_of(flat, "trig").config.chain0), "#f")
+	t.eq(diags[1].msg, "configuration key 'chain0' of block 'trig' is set twice in one system; the first wins")
+	t.rmtree(d)
+end)
+
+t.case("schedules: a subsystem with several trigs must be listed", function()
+	local d = t.tree({ ["sub.usc"] = "return bd.system { blocks = { { name = 't1', type = 'ubx/trig' }, { name = 't2', type = 'ubx/trig' } } }",
+		["s.usc"] = "return bd.system { subsystems = { s = bd.load('sub.usc') }, blocks = { { name = 'trig', type = 'ubx/trig' } },\n schedules = { { trig = 'trig', plugin = 'dataflow' } } }" })
+	local _, diags = flatten_in(d, { "s.usc" })
+	t.eq(first_error(diags), d .. "/s.usc:1: schedule of 'trig': subsystem 's' has several ubx/trig at its top level; list the blocks to schedule in 'blocks'")
+	t.rmtree(d)
+end)
+
+t.case("dataflow: Kahn order, byte-order ties, cycles broken with warnings", function()
+	local warned = {}
+	local chain = schedule.dataflow({ "b", "a", "c", "B" }, { { "c", "a" }, { "a", "b" }, { "b", "a" } },
+		function(x, y) warned[#warned + 1] = x .. "->" .. y end)
+	t.eq(chain_names(chain), "#B,#c,#a,#b")
+	t.eq(table.concat(warned, ","), "b->a")
+	t.eq(chain[1].num_steps, 1)
+	t.eq(#schedule.dataflow({}, {}, error), 0)
+end)
+
+t.case("a Lua plugin on the plugin path gets the flat model and the request", function()
+	local d = t.tree({ ["s.usc"] = STAGE:gsub("PLUGIN", "revplan"),
+		["plugins/revplan.lua"] = [[
+return { schedule = function(system, request)
+  assert(request.trig == "trig" and request.options.reverse == true and request.from == "")
+  local chain = {}
+  for i = #system.blocks, 1, -1 do
+    local b = system.blocks[i]
+    if b.type ~= "ubx/trig" then chain[#chain + 1] = { b = "#" .. b.name, num_steps = 1 } end
+  end
+  return { chain0 = chain }
+end }]] })
+	local flat, diags = flatten_in(d, { "s.usc" }, { plugin_path = { d .. "/plugins" } })
+	t.truthy(flat, diags[1] and diags[1].text)
+	t.eq(chain_names(config_of(flat, "trig").config.chain0), "#g,#f")
+	t.rmtree(d)
+end)
+
+-- An executable plugin whose body is `script` (a shell script).
+local function exec_plugin(script, opts)
+	local d = t.tree({ ["s.usc"] = STAGE:gsub("PLUGIN", "extplan"), ["plugins/extplan"] = "#!/bin/sh\n" .. script })
+	os.execute("chmod +x '" .. d .. "/plugins/extplan'")
+	opts = opts or {}
+	opts.plugin_path = { d .. "/plugins" }
+	local flat, diags = flatten_in(d, { "s.usc" }, opts)
+	t.rmtree(d)
+	return flat, diags, d
+end
+
+t.case("an executable plugin speaks JSON on stdin and stdout", function()
+	local flat, diags = exec_plugin([[
+input=$(cat)
+case "$input" in
+  *'"request":{"from":"","options":{"reverse":true},"plugin":"extplan","trig":"trig"}'*) ;;
+  *) exit 7 ;;
+esac
+case "$input" in *'"system":{"blocks":['*) ;; *) exit 8 ;; esac
+echo '{ "chain0": [ { "b": "#f", "num_steps": 2 }, { "b": "#g" } ] }'
+]])
+	t.truthy(flat, diags[1] and diags[1].text)
+	t.eq(bd.to_json(config_of(flat, "trig").config), '{"chain0":[{"b":"#f","num_steps":2},{"b":"#g"}]}\n')
+end)
+
+t.case("executable plugin failures name the plugin", function()
+	local cases = {
+		{ "cat >/dev/null; echo 'not json'", "schedule plugin 'extplan' answered invalid JSON: line 1 column 1: unexpected character" },
+		{ "cat >/dev/null; exit 3", "schedule plugin 'extplan' failed (exit status 3)" },
+		{ "cat >/dev/null; echo '{\"chain0\":[{\"b\":\"#zz\"}]}'", "schedule plugin 'extplan' answered an invalid schedule: chain0[0].b: unknown block 'zz'" },
+		{ "cat >/dev/null; echo '{\"plan\":[]}'", "schedule plugin 'extplan' answered an invalid schedule: unexpected key 'plan'" },
+		{ "cat >/dev/null; echo '[1]'", "schedule plugin 'extplan' answered an invalid schedule: expected an object of chains" },
+		{ "exec sleep 5", "schedule plugin 'extplan' timed out after 1 s", { plugin_timeout = 1 } },
+	}
+	for _, c in ipairs(cases) do
+		local flat, diags = exec_plugin(c[1], c[3])
+		t.eq(flat, nil, c[1])
+		t.eq(diags[#diags].msg, c[2], c[1])
+	end
+end)
+
+t.case("a missing plugin lists the plugin path", function()
+	local d = t.tree({ ["s.usc"] = STAGE:gsub("PLUGIN", "nowhere") })
+	local _, diags = flatten_in(d, { "s.usc" }, { plugin_path = { "/p1", "/p2" } })
+	t.truthy(diags[#diags].msg:match("^schedule plugin 'nowhere' not found %(plugin path: /p1:/p2"), diags[#diags].msg)
+	t.rmtree(d)
+end)
+
+t.case("bd.check: unconnected ports on request, werror", function()
+	local d = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "math_double" },
+  blocks = { { name = "f", type = "ubx/math_double" } },
+  configurations = { { name = "f", config = { func = "sin" } } } }]] })
+	local flat = assert(flatten_in(d, { "s.usc" }))
+	t.eq(#bd.check(flat, catalog), 0)
+	local diags = bd.check(flat, catalog, { checks = { unconn_inports = true, unconn_outports = true } })
+	t.eq(#diags, 2)
+	t.eq(diags[1].text, d .. "/s.usc:2: warning: block 'f' (ubx/math_double): input port 'x' is not connected")
+	t.eq(diags[2].msg, "block 'f' (ubx/math_double): output port 'y' is not connected")
+	diags = bd.check(flat, catalog, { werror = true, checks = { unconn_inports = true } })
+	t.eq(diags[1].level, "error")
+	t.rmtree(d)
+end)
+
+t.case("bd.check: node configuration types, lengths, required configs", function()
+	local d = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "random", "pid" },
+  blocks = { { name = "r", type = "ubx/random" }, { name = "p", type = "ubx/pid" }, { name = "q", type = "ubx/random" } },
+  node_configurations = { lim = { type = "struct ptrig_period", config = { sec = 1 } } },
+  configurations = { { name = "r", config = { min_max_config = "&lim" } },
+    { name = "p", config = { data_len = 2, Kp = { 1, 2, 3 } } } } }]] })
+	local flat = assert(flatten_in(d, { "s.usc" }))
+	local diags = bd.check(flat, catalog)
+	local msgs = {}
+	for i, x in ipairs(diags) do msgs[i] = x.msg end
+	t.eq(table.concat(msgs, "\n"), table.concat({
+		"block 'p' (ubx/pid): config 'Kp': at most 2 values, got 3",
+		"block 'q' (ubx/random): required config 'min_max_config' is not set",
+		"block 'r' (ubx/random): config 'min_max_config': node configuration '&lim' is of type 'struct ptrig_period', expected 'struct random_config'",
+	}, "\n"))
+	t.rmtree(d)
+end)
+
+t.finish()
