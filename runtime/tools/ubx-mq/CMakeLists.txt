@@ -13,3 +13,11 @@ target_compile_definitions(test_ubx_mq PRIVATE UBX_MQ_BIN="$<TARGET_FILE:ubx-mq>
 add_dependencies(test_ubx_mq ubx-mq)
 
 ubx_add_c_test(test_json SOURCES test_json.c json_parse.c json_print.c ../../blocks/cconst/blocktest.c LIBS m)
+
+# ubx-mq against a running ubx-launch (imported and exported queues).
+if(TARGET ubx-launch)
+  add_test(NAME test_ubx_mq_launch
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_launch.sh" $<TARGET_FILE:ubx-launch> $<TARGET_FILE:ubx-mq>)
+  set_tests_properties(test_ubx_mq_launch PROPERTIES
+    ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}" TIMEOUT 120 LABELS mqueue)
+endif()

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# test_launch.sh: ubx-mq against a system run by ubx-launch: a value written
+# into an imported queue comes back saturated from an exported one.
+#   test_launch.sh UBX_LAUNCH UBX_MQ
+# The queue ids carry this shell's pid, so that concurrent runs (build/ and
+# build-asan/) do not meet. Waits are bounded loops on readiness, not timing
+# assertions.
+set -u
+launch=$1 mq=$2
+id_in="lt$$.in" id_out="lt$$.out"
+dir=$(mktemp -d)
+trap 'kill "$lpid" 2>/dev/null; wait "$lpid" 2>/dev/null; rm -rf "$dir"' EXIT
+
+fail() { echo "test_launch.sh: $*" >&2; exit 1; }
+
+# the mqueue file system, for `ubx-mq list` and mq_id lookup (we are root)
+if ! grep -q " /dev/mqueue mqueue " /proc/mounts; then
+  mkdir -p /dev/mqueue && mount -t mqueue none /dev/mqueue || fail "cannot mount /dev/mqueue"
+  echo "test set-up: mounted the mqueue file system at /dev/mqueue" >&2
+fi
+
+cat > "$dir/system.usc" <<USC
+local bd = require("blockdiagram")
+return bd.system {
+  imports = { "stdtypes", "ptrig", "mqueue", "saturation_double" },
+  blocks = {
+    { name = "sat", type = "ubx/saturation_double" },
+    { name = "ptrig", type = "ubx/ptrig" },
+  },
+  configurations = {
+    { name = "sat", config = { data_len = 2, lower_limits = -1, upper_limits = 1 } },
+    { name = "ptrig", config = { period = { sec = 0, usec = 10000 }, chain0 = { { b = "#sat" } } } },
+  },
+  connections = {
+    { tgt = "sat.in", type = "ubx/mqueue", config = { mq_id = "$id_in" } },
+    { src = "sat.out", type = "ubx/mqueue", config = { mq_id = "$id_out" } },
+  },
+}
+USC
+
+"$launch" -t 30 -c "$dir/system.usc" > "$dir/launch.log" 2>&1 &
+lpid=$!
+
+# ready when both queues exist (at most 20 s)
+for _ in $(seq 200); do
+  "$mq" list 2>/dev/null | grep -q "/ubx:double:2:$id_out" &&
+    "$mq" list 2>/dev/null | grep -q "/ubx:double:2:$id_in" && break
+  kill -0 "$lpid" 2>/dev/null || { cat "$dir/launch.log" >&2; fail "ubx-launch exited early"; }
+  sleep 0.1
+done
+"$mq" list | grep -q "/ubx:double:2:$id_in" || { cat "$dir/launch.log" >&2; fail "queues never appeared"; }
+
+"$mq" write "$id_in" '[3.5, -0.25]' || fail "write failed"
+got=$(timeout 20 "$mq" read "$id_out" -n 1) || fail "read failed"
+[ "$got" = "[1,-0.25]" ] || fail "expected [1,-0.25], got '$got'"
+
+# a wrong value is refused, naming the queue
+err=$("$mq" write "$id_in" '{"x": 1}' 2>&1) && fail "write of an object into doubles succeeded"
+case $err in *"/ubx:double:2:$id_in"*) ;; *) fail "error does not name the queue: $err" ;; esac
+echo "ok"
