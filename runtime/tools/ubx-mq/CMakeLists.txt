@@ -14,8 +14,18 @@ add_dependencies(test_ubx_mq ubx-mq)
 
 ubx_add_c_test(test_json SOURCES test_json.c json_parse.c json_print.c ../../blocks/cconst/blocktest.c LIBS m)
 
-# ubx-mq against a running ubx-launch (imported and exported queues).
-if(TARGET ubx-launch)
+# ubx-mq against a running ubx-launch (imported and exported queues); needs
+# these block folders built (UBX_BLOCKS may leave some out).
+set(UBX_MQ_LAUNCH_BLOCKS stdtypes ptrig mqueue saturation_double)
+set(UBX_MQ_LAUNCH_OK TRUE)
+if(UBX_BLOCKS)
+  foreach(b ${UBX_MQ_LAUNCH_BLOCKS})
+    if(NOT b IN_LIST UBX_BLOCKS)
+      set(UBX_MQ_LAUNCH_OK FALSE)
+    endif()
+  endforeach()
+endif()
+if(TARGET ubx-launch AND UBX_MQ_LAUNCH_OK)
   add_test(NAME test_ubx_mq_launch
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_launch.sh" $<TARGET_FILE:ubx-launch> $<TARGET_FILE:ubx-mq>)
   set_tests_properties(test_ubx_mq_launch PROPERTIES
