@@ -455,7 +455,10 @@ local function check_refs(st)
 	end
 	for _, c in ipairs(st.conns) do
 		if not c.deleted then
-			for _, v in pairs(c.config) do node_ref(v, c.pos) end
+			local keys = {}
+			for k in pairs(c.config) do keys[#keys + 1] = k end
+			table.sort(keys)
+			for _, k in ipairs(keys) do node_ref(c.config[k], c.pos) end
 		end
 	end
 end
@@ -585,7 +588,8 @@ local function schedule_graph(st, s, catalog)
 		return o or nil
 	end
 	local edges, seen = {}, {}
-	-- only blocks at or below the declaring path can be owned by a node
+	-- only blocks at or below the declaring path can have an owner, so the
+	-- connections from the mount tree below it are all the edges
 	local stack = { p }
 	local visited = {}
 	while #stack > 0 do
@@ -604,20 +608,6 @@ local function schedule_graph(st, s, catalog)
 				end
 			end
 			for m in pairs(st.children[path] or {}) do stack[#stack + 1] = m end
-		end
-	end
-	-- nodes listed explicitly may sit outside the declaring path
-	for _, x in ipairs(nodes) do
-		if not at_or_below(st.blocks[x].from, p) then
-			for _, c in ipairs(st.conns_by_src[x] or {}) do
-				if not c.deleted and c.tgt then
-					local t = owner(c.tgt_block)
-					if t and t ~= x and not seen[x .. "\1" .. t] then
-						seen[x .. "\1" .. t] = true
-						edges[#edges + 1] = { x, t }
-					end
-				end
-			end
 		end
 	end
 	return nodes, edges
