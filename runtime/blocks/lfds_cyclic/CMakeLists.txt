@@ -2,6 +2,8 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/../trig/trig_chain.cmake)
 add_library(spsc_ring STATIC spsc_ring.c)
 target_include_directories(spsc_ring PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Hidden: calls from the module stay direct (no PLT) on the step path.
+set_target_properties(spsc_ring PROPERTIES C_VISIBILITY_PRESET hidden)
 ubx_add_module(lfds_cyclic SOURCES lfds_cyclic.c LIBS spsc_ring)
 
 ubx_add_c_test(test_lfds_cyclic SOURCES test/test_lfds_cyclic.c LIBS trig_test_util Threads::Threads)

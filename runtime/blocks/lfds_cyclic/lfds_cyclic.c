@@ -16,13 +16,13 @@ static const ubx_proto_config_t lfds_configs[] = {
 	{ .name = "allow_partial", .type_name = "int", .max = 1,
 	  .doc = "1: accept writes and reads of fewer than data_len elements (default 0: refuse)" },
 	{ .name = "loglevel_overruns", .type_name = "int", .max = 1,
-	  .doc = "log level of the message for each dropped sample (default 7, debug)" },
+	  .doc = "log level of the message for dropped samples (default 7, debug)" },
 	{ .name = NULL },
 };
 
 static const ubx_proto_port_t lfds_ports[] = {
 	{ .name = "overruns", .out_type_name = "unsigned long", .out_len = 1,
-	  .doc = "samples dropped so far, written on every drop" },
+	  .doc = "samples dropped so far (overwritten unread, or refused), written when it grows" },
 	{ .name = NULL },
 };
 
@@ -121,12 +121,12 @@ fail:
 	return r;
 }
 
-/* Reports the number of samples that never reach a reader (dropped by the
- * ring or refused) on port overruns, and logs why. Producer side. */
-static void lfds_overrun(ubx_block_t *b, struct lfds_info *inf, const char *why)
+/* Reports the number of samples that never reach a reader (refused, or
+ * passed by the reader) on port overruns. Producer side: the port has one
+ * writer, like every port. */
+static void lfds_overruns_report(struct lfds_info *inf)
 {
 	inf->overruns = inf->overruns_refused + (unsigned long)spsc_ring_dropped(&inf->ring);
-	ubx_block_log(b, inf->loglevel_overruns, "%s (%lu samples dropped)", why, inf->overruns);
 	if (inf->p_overruns)
 		ubx_port_write(inf->p_overruns, &inf->overruns, 1);
 }
@@ -153,17 +153,18 @@ static void lfds_write(ubx_block_t *b, const ubx_data_t *d)
 		if (inf->overruns_refused++ == 0)
 			ubx_err(b, "write of %zu x %s refused (%zu x %s expected)", d->len,
 				 d->type ? d->type->name : "?", inf->data_len, inf->type->name);
-		lfds_overrun(b, inf, "write refused");
+		lfds_overruns_report(inf);
 		return;
 	}
 	if (spsc_ring_write(&inf->ring, d->ptr, d->len * inf->type->size))
-		lfds_overrun(b, inf, "buffer full or reader lapped: samples dropped");
+		lfds_overruns_report(inf);
 }
 
 static long lfds_read(ubx_block_t *b, ubx_data_t *d)
 {
 	struct lfds_info *inf = b->private_data;
 	size_t size = inf->type->size;
+	uint64_t dropped;
 	long n;
 
 	if (d->type != inf->type || !read_len_ok(inf, d->len)) {
@@ -172,7 +173,10 @@ static long lfds_read(ubx_block_t *b, ubx_data_t *d)
 				 d->type ? d->type->name : "?", inf->data_len, inf->type->name);
 		return d->type != inf->type ? UBX_EINVALID_TYPE : UBX_EPORT_LEN;
 	}
-	n = spsc_ring_read(&inf->ring, d->ptr, d->len * size);
+	n = spsc_ring_read(&inf->ring, d->ptr, d->len * size, &dropped);
+	if (dropped)
+		ubx_block_log(b, inf->loglevel_overruns, "%llu samples overwritten before they were read",
+			      (unsigned long long)dropped);
 	if (n < 0)
 		return 0;
 	n /= (long)size;
@@ -186,7 +190,7 @@ static void lfds_stop(ubx_block_t *b)
 	struct lfds_info *inf = b->private_data;
 
 	if (spsc_ring_sync_dropped(&inf->ring))
-		lfds_overrun(b, inf, "reader dropped samples after the last write");
+		lfds_overruns_report(inf);
 	if (inf->overruns || inf->refused_reads)
 		ubx_info(b, "%lu samples dropped (%lu writes refused), %lu reads refused", inf->overruns,
 			inf->overruns_refused, inf->refused_reads);

@@ -1,30 +1,32 @@
 /* spsc_ring.h: a lock-free single-producer single-consumer ring that overwrites its oldest sample.
  *
- * Layout. The ring has `cap` positions; each holds a 64-bit atomic entry
- * naming a buffer and the sequence number of the sample in it (or "empty").
- * There are cap + 2 buffers: one per position, one owned by the producer
- * (filled before it is published) and one owned by the consumer (emptied
- * after it was taken). Buffers change hands only through the entries, so
- * no buffer is ever read and written at the same time: a sample is copied
- * exactly once in and once out, and never torn.
+ * Layout. `cap` slots side by side, each a sequence word, the sample's
+ * length and its bytes (small samples share cache lines, so a line moving
+ * between the two cores carries several of them). The producer's position
+ * `head` and the consumer's state lie on cache lines of their own.
  *
- *   write: copy into the producer's buffer; exchange it into the entry of
- *          position head; the buffer that comes back is the producer's next
- *          one. If it still held an unread sample, that sample is dropped
- *          (counted: the producer is the only one who can know).
- *   read:  position tail; if its entry holds sample `tail`, swap the
- *          consumer's buffer in (compare-and-swap, so an overwrite in between
- *          is noticed) and copy out. If the producer lapped the consumer,
- *          the consumer resynchronises half a ring behind the producer:
- *          the overwritten samples were counted by the producer, the unread
- *          ones it passes it takes out of the ring and counts itself
- *          (restarting at the oldest, which the producer is about to
- *          overwrite next, would lose the race to it again and again).
+ *   write: position p goes to slot p % cap, overwriting whatever is there
+ *          (the producer never waits and never looks at the consumer):
+ *          seq = 2p + 1 (writing), the bytes, seq = 2p + 2 (holds p,
+ *          release), head = p + 1 (release).
+ *   read:  position c: seq must be 2c + 2 before and after copying the
+ *          bytes out (a sequence lock: if the producer overwrote the slot
+ *          meanwhile, the copy is thrown away). A sample the consumer has
+ *          to pass (overwritten, or it was lapped: it continues at the
+ *          oldest sample, head - cap) counts as dropped.
  *
- * Every sample written is therefore either read, in order, exactly once, or
- * counted once as dropped. Shared state: `head` (written by the producer),
- * the entries (exchanged by both) and nothing else; the producer's and the
- * consumer's private state lie on their own cache lines.
+ * The consumer alone decides what it read, so counting is exact without
+ * any read-modify-write: every sample written is either read, in order,
+ * exactly once, or counted once as dropped when the consumer passes it;
+ * the samples it has not reached yet are still readable. The count lives
+ * on the consumer's side; the producer picks it up (spsc_ring_write's
+ * return value), for the iblock's `overruns` port, written by the producer.
+ *
+ * A note on C11: the consumer's copy of the bytes can overlap the
+ * producer's overwrite of them; that copy is detected by the sequence word
+ * and discarded, never returned (the sequence-lock pattern of Linux's
+ * seqcount). The bytes are copied with memcpy, not as atomics, so that a
+ * 1 KiB sample costs a memcpy.
  */
 #ifndef UBX_SPSC_RING_H
 #define UBX_SPSC_RING_H
@@ -34,69 +36,75 @@
 #include <stdint.h>
 
 #define SPSC_CACHE_LINE 64
-#define SPSC_MAX_CAP ((1ul << 24) - 3) /* buffer index: 24 bits of an entry */
+#define SPSC_MAX_CAP (1ul << 30)
 
 struct spsc_ring {
 	/* Set in spsc_ring_init, read-only afterwards. */
-	size_t cap;        /* positions */
-	size_t sample_max; /* bytes per buffer */
-	size_t stride;     /* bytes between buffers (cache-line multiple) */
-	unsigned char *bufs;
-	_Atomic uint64_t *entries;
+	size_t cap;        /* slots */
+	size_t sample_max; /* bytes per sample */
+	size_t stride;     /* bytes between slots (a multiple of 8) */
+	unsigned char *slots;
 
 	/* Producer: the next position to write, published for the consumer. */
 	_Alignas(SPSC_CACHE_LINE) _Atomic uint64_t head;
 
 	_Alignas(SPSC_CACHE_LINE) struct {
-		uint64_t pos;    /* == head, without the atomic load */
-		size_t idx;      /* pos % cap */
-		uint32_t buf;    /* the buffer it fills next */
-		uint64_t dropped; /* samples it overwrote before they were read */
-		uint64_t cons_dropped_seen; /* the consumer's count when last looked at */
+		uint64_t pos;          /* == head, without the atomic load */
+		size_t idx;            /* pos % cap */
+		uint64_t dropped_seen; /* the consumer's count when last looked at */
 	} prod;
 
 	_Alignas(SPSC_CACHE_LINE) struct {
 		uint64_t pos;       /* the next position to read */
 		size_t idx;         /* pos % cap */
-		uint32_t buf;       /* the buffer it gives back next */
 		uint64_t seen_head; /* the last head it loaded */
+		unsigned char *staging; /* sample_max bytes: a copy checked before it is handed out */
 	} cons;
 
-	/* Samples the consumer took out unread while resynchronising. */
-	_Alignas(SPSC_CACHE_LINE) _Atomic uint64_t cons_dropped;
+	/* Samples the consumer passed without reading them. */
+	_Alignas(SPSC_CACHE_LINE) _Atomic uint64_t dropped;
 };
 
 /* Prepares r for cap samples of at most sample_max bytes (allocates).
- * Returns 0, -1 for a cap of 0 or above SPSC_MAX_CAP, -2 when out of
- * memory (r is then empty). */
+ * Returns 0, -1 for a cap of 0 or above SPSC_MAX_CAP or a size that does not
+ * fit, -2 when out of memory (r is then empty). */
 int spsc_ring_init(struct spsc_ring *r, size_t cap, size_t sample_max);
 
 /* Frees what init allocated. */
 void spsc_ring_release(struct spsc_ring *r);
 
-/* Producer side, step path (no lock, allocation or system call; wait-free):
- * appends a sample of len bytes (len <= sample_max), overwriting the oldest
- * unread sample when the ring is full. Returns 1 when spsc_ring_dropped()
- * changed (this write overwrote a sample, or the consumer dropped some
- * since the last write), else 0. */
-unsigned int spsc_ring_write(struct spsc_ring *r, const void *data, size_t len);
+/* Producer side, step path (no lock, allocation, system call or
+ * read-modify-write; wait-free): appends a sample of len bytes
+ * (len <= sample_max), overwriting the oldest when the ring is full.
+ * Returns 1 when spsc_ring_dropped() changed since the last write. */
+int spsc_ring_write(struct spsc_ring *r, const void *data, size_t len);
 
 /* Consumer side, step path: takes the oldest unread sample, copying at most
  * size bytes of it to out. Returns its length in bytes (which may exceed
- * size: the rest is cut off), or -1 when there is none. A consumer lapped
- * over and over by a producer gives up after a few attempts and returns -1
- * rather than spinning (bounded time). */
-long spsc_ring_read(struct spsc_ring *r, void *out, size_t size);
+ * size: the rest is cut off), or -1 when there is none. *dropped is set to
+ * the number of samples it had to pass. A consumer lapped over and over by
+ * a faster producer gives up after a few attempts and returns -1 rather
+ * than spinning (bounded time). */
+long spsc_ring_read(struct spsc_ring *r, void *out, size_t size, uint64_t *dropped);
 
-/* Samples dropped so far, as the producer's side knows it (exact once both
- * sides are idle and spsc_ring_sync_dropped ran). */
+/* Samples dropped so far, as the producer side last saw the count (exact
+ * once both sides are idle and spsc_ring_sync_dropped ran). */
 static inline uint64_t spsc_ring_dropped(const struct spsc_ring *r)
 {
-	return r->prod.dropped + r->prod.cons_dropped_seen;
+	return r->prod.dropped_seen;
 }
 
 /* Producer side, or with both sides idle: takes in the consumer's count.
  * Returns 1 when spsc_ring_dropped() changed. */
-int spsc_ring_sync_dropped(struct spsc_ring *r);
+static inline int spsc_ring_sync_dropped(struct spsc_ring *r)
+{
+	/* Relaxed: a count that orders nothing; its line changes only on drops. */
+	uint64_t d = atomic_load_explicit(&r->dropped, memory_order_relaxed);
+
+	if (d == r->prod.dropped_seen)
+		return 0;
+	r->prod.dropped_seen = d;
+	return 1;
+}
 
 #endif

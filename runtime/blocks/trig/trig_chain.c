@@ -86,6 +86,28 @@ static struct ubx_tstat *tstat_row(struct trig_chains *tc, const ubx_block_t *t)
 	return &tc->tstats[tc->num_tstats++];
 }
 
+/* The hook of a cblock without one: stepping it only counts the step. */
+static void step_none(ubx_block_t *b)
+{
+}
+
+/* Sets `run` of each entry that starts a row of plain entries, walking
+ * backwards so that each run's length is known at its first entry. */
+static void chain_mark_runs(struct trig_chain *ch)
+{
+	unsigned int run = 0;
+
+	for (size_t i = ch->num_entries; i-- > 0;) {
+		struct trig_entry *e = &ch->entries[i];
+		run = (e->num_steps == 1 && e->every == 1) ? run + 1 : 0;
+		e->run = run;
+	}
+	/* Only a run's first entry keeps its length: the loop jumps over the rest. */
+	for (size_t i = 0; i < ch->num_entries; i += ch->entries[i].run ? ch->entries[i].run : 1)
+		for (size_t k = 1; k < ch->entries[i].run; k++)
+			ch->entries[i + k].run = 0;
+}
+
 /* Reads config chainC into chain c. Returns 0 or a negative ubx_err (logged). */
 static int chain_configure(struct trig_chains *tc, size_t c)
 {
@@ -118,11 +140,13 @@ static int chain_configure(struct trig_chains *tc, size_t c)
 			continue;
 		e = &ch->entries[ch->num_entries++];
 		e->b = t[i].b;
+		e->step = e->b->proto->step ? e->b->proto->step : step_none;
 		e->num_steps = t[i].num_steps > 1 ? (unsigned int)t[i].num_steps : 1;
 		e->every = t[i].every > 1 ? (unsigned int)t[i].every : 1;
 		if (tc->tstats_mode == TRIG_TSTATS_BLOCK)
 			e->tstat = tstat_row(tc, e->b);
 	}
+	chain_mark_runs(ch);
 	return 0;
 }
 
@@ -246,30 +270,67 @@ static void chain_switch(struct trig_chains *tc)
 	tc->active = (size_t)idx;
 }
 
-/* Steps the entries of chain ch that are due this cycle. `timed`: account
- * each block's steps in its row (t0: the cycle's start time). The hot loop
- * of every trigger: keep it small. */
-static inline void chain_run(struct trig_chain *ch, int timed, int64_t t0)
+/* Steps the block of e once, as ubx_cblock_step does (an inactive block is
+ * not stepped; each step is counted), without its argument checks (done
+ * once in configure) and with the hook resolved: this is the innermost
+ * loop of every trigger. */
+static inline void entry_step(const struct trig_entry *e)
+{
+	ubx_block_t *b = e->b;
+
+	if (b->state != UBX_STATE_ACTIVE)
+		return;
+	e->step(b);
+	b->stat_num_steps++;
+}
+
+/* Is entry e due this cycle (every)? Counts its cycles down. */
+static inline int entry_due(struct trig_entry *e)
+{
+	if (e->every > 1) {
+		if (e->countdown) {
+			e->countdown--;
+			return 0;
+		}
+		e->countdown = e->every - 1;
+	}
+	return 1;
+}
+
+/* Steps the entries of chain ch that are due this cycle. */
+static void chain_run(struct trig_chain *ch)
+{
+	struct trig_entry *e = ch->entries, *end = ch->entries + ch->num_entries;
+
+	while (e < end) {
+		if (e->run) {
+			struct trig_entry *run_end = e + e->run;
+			for (; e < run_end; e++)
+				entry_step(e);
+			continue;
+		}
+		if (entry_due(e))
+			for (unsigned int n = 0; n < e->num_steps; n++)
+				entry_step(e);
+		e++;
+	}
+}
+
+/* chain_run, accounting each entry's steps in its block's row (t0: the
+ * cycle's start time). */
+static void chain_run_timed(struct trig_chain *ch, int64_t t0)
 {
 	struct trig_entry *e = ch->entries, *end = ch->entries + ch->num_entries;
 
 	for (; e < end; e++) {
-		if (e->every > 1) {
-			if (e->countdown) {
-				e->countdown--;
-				continue;
-			}
-			e->countdown = e->every - 1;
-		}
-		unsigned int n = e->num_steps;
-		do
-			ubx_cblock_step(e->b);
-		while (--n);
-		if (timed) {
-			int64_t t1 = now_ns();
-			trig_tstat_add(e->tstat, t1 - t0);
-			t0 = t1;
-		}
+		int64_t t1;
+		if (!entry_due(e))
+			continue;
+		for (unsigned int n = 0; n < e->num_steps; n++)
+			entry_step(e);
+		t1 = now_ns();
+		trig_tstat_add(e->tstat, t1 - t0);
+		t0 = t1;
 	}
 }
 
@@ -289,15 +350,15 @@ void trig_chains_step(struct trig_chains *tc)
 	chain_switch(tc);
 	ch = &tc->chains[tc->active];
 	if (tc->tstats_mode == TRIG_TSTATS_OFF) {
-		chain_run(ch, 0, 0);
+		chain_run(ch);
 		return;
 	}
 	counted = tc->cycles++ >= tc->skip_first;
 	t0 = now_ns();
 	if (tc->tstats_mode == TRIG_TSTATS_BLOCK && counted)
-		chain_run(ch, 1, t0);
+		chain_run_timed(ch, t0);
 	else
-		chain_run(ch, 0, 0);
+		chain_run(ch);
 	t1 = now_ns();
 	if (counted)
 		trig_tstat_add(&tc->tstats[tc->num_tstats - 1], t1 - t0);

@@ -57,12 +57,17 @@ enum trig_tstats_mode {
 	  .doc = "timing statistics, every tstats_output_rate seconds" }
 
 /* A chain entry as the step path uses it: disabled entries are gone, the
- * defaults resolved. */
+ * defaults resolved, the block's step hook looked up once. `run` > 0 marks
+ * the first of `run` consecutive plain entries (num_steps 1, every 1),
+ * which the step path steps in a tight loop without looking at their
+ * num_steps and every. */
 struct trig_entry {
 	ubx_block_t *b;
+	void (*step)(ubx_block_t *b); /* b's hook (a no-op when it has none) */
 	unsigned int num_steps;  /* >= 1 */
 	unsigned int every;      /* >= 1 */
 	unsigned int countdown;  /* cycles to skip before the next step */
+	unsigned int run;
 	struct ubx_tstat *tstat; /* this block's statistics (mode 2) or NULL */
 };
 

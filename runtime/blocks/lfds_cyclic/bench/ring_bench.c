@@ -1,13 +1,18 @@
 /* ring_bench.c: ubx/lfds_cyclic throughput beside memcpy of the same bytes (for bench/cases/runtime-ring.sh).
  *
- * Usage: lfds_ring_bench SAMPLE_BYTES BUFFER_LEN SAMPLES
+ * Usage: lfds_ring_bench SAMPLE_BYTES BUFFER_LEN SAMPLES [WHAT]
+ * WHAT (default all): memcpy, one_thread, two_threads or two_threads_free.
  * Prints lines "NAME VALUE" (M samples/s):
  *   memcpy     the baseline: each sample copied into a slot of a ring-sized
  *              array and out again (the two copies any write+read makes),
  *   one_thread write then read of each sample in one thread,
  *   two_threads a producer thread (CPU 0) writing and a consumer (CPU 1)
- *              reading; the rate of samples delivered, and `dropped`, the
- *              fraction the consumer did not get (overwritten while full).
+ *              reading, lossless: the producer never runs more than
+ *              BUFFER_LEN samples ahead of what the consumer has received
+ *              (as a bounded queue would pace it), so nothing is dropped;
+ *   two_threads_free the same with the producer free-running: the rate of
+ *              samples delivered, and `dropped`, the fraction overwritten
+ *              before the consumer got them.
  * Samples are uint8_t arrays, written and read through the iblock's hooks
  * exactly as ubx_port_write/ubx_port_read call them.
  */
@@ -102,7 +107,9 @@ struct producer {
 	ubx_block_t *q;
 	size_t bytes;
 	long samples;
+	long window; /* > 0: stay at most this many samples ahead of `received` */
 	atomic_int go, done;
+	_Alignas(64) atomic_long received; /* by the consumer */
 };
 
 static void pin(int cpu)
@@ -122,8 +129,13 @@ static void *producer_run(void *arg)
 	pin(0);
 	while (!atomic_load(&p->go))
 		;
+	long seen = 0; /* `received` as last loaded: reloaded only when the window looks full */
+
 	for (long i = 0; i < p->samples; i++) {
 		in[0] = (uint64_t)i;
+		if (p->window)
+			while (i - seen >= p->window)
+				seen = atomic_load_explicit(&p->received, memory_order_acquire);
 		p->q->proto->write(p->q, &d);
 	}
 	atomic_store(&p->done, 1);
@@ -131,10 +143,12 @@ static void *producer_run(void *arg)
 	return NULL;
 }
 
-/* Delivered M samples/s; *dropped: the fraction not delivered. */
-static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, double *dropped)
+/* Delivered M samples/s; *dropped: the fraction not delivered. window: see
+ * struct producer. */
+static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, long window,
+				double *dropped)
 {
-	struct producer p = { q, bytes, samples, 0, 0 };
+	struct producer p = { q, bytes, samples, window, 0, 0, 0 };
 	uint64_t *out = calloc(1, bytes < 8 ? 8 : bytes);
 	ubx_data_t d = { ubx_type_get(q->node, "uint8_t"), bytes, out };
 	long received = 0;
@@ -149,7 +163,7 @@ static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, doub
 	for (;;) {
 		int done = atomic_load_explicit(&p.done, memory_order_acquire);
 		if (q->proto->read(q, &d) > 0)
-			received++;
+			atomic_store_explicit(&p.received, ++received, memory_order_release);
 		else if (done)
 			break;
 	}
@@ -164,6 +178,7 @@ int main(int argc, char **argv)
 {
 	long bytes = argc > 3 ? atol(argv[1]) : 8, buffer_len = argc > 3 ? atol(argv[2]) : 1024;
 	long samples = argc > 3 ? atol(argv[3]) : 1000000;
+	const char *what = argc > 4 ? argv[4] : "all";
 	int err = 0;
 	ubx_node_t *nd = ubx_node_create("bench", &err);
 	double dropped, rate;
@@ -172,11 +187,25 @@ int main(int argc, char **argv)
 		die("ubx_node_create: %s", ubx_strerror(err));
 	if (ubx_module_load(nd, "stdtypes") || ubx_module_load(nd, "lfds_cyclic"))
 		die("module load failed");
-	printf("memcpy %.3f\n", bench_memcpy((size_t)bytes, (size_t)buffer_len, samples));
-	printf("one_thread %.3f\n", bench_one_thread(ring_new(nd, "q1", bytes, buffer_len), (size_t)bytes, samples));
-	rate = bench_two_threads(ring_new(nd, "q2", bytes, buffer_len), (size_t)bytes, samples, &dropped);
-	printf("two_threads %.3f\n", rate);
-	printf("dropped %.4f\n", dropped);
+#define WANT(name) (strcmp(what, "all") == 0 || strcmp(what, name) == 0)
+	if (WANT("memcpy"))
+		printf("memcpy %.3f\n", bench_memcpy((size_t)bytes, (size_t)buffer_len, samples));
+	if (WANT("one_thread"))
+		printf("one_thread %.3f\n", bench_one_thread(ring_new(nd, "q1", bytes, buffer_len),
+							     (size_t)bytes, samples));
+	if (WANT("two_threads")) {
+		rate = bench_two_threads(ring_new(nd, "q2", bytes, buffer_len), (size_t)bytes,
+					 samples, buffer_len > 1 ? buffer_len / 2 : 1, &dropped);
+		if (dropped != 0.0)
+			die("two_threads: %.4f of the samples dropped, none expected", dropped);
+		printf("two_threads %.3f\n", rate);
+	}
+	if (WANT("two_threads_free")) {
+		rate = bench_two_threads(ring_new(nd, "q3", bytes, buffer_len), (size_t)bytes,
+					 samples, 0, &dropped);
+		printf("two_threads_free %.3f\n", rate);
+		printf("dropped %.4f\n", dropped);
+	}
 	ubx_node_destroy(nd);
 	return 0;
 }

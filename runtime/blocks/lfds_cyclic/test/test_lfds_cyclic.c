@@ -53,14 +53,24 @@ static ubx_block_t *overruns_sink(ubx_node_t *nd, ubx_block_t *q)
 	return s;
 }
 
+/* The latest value on port overruns (0 when none was written). */
 static unsigned long overruns(ubx_block_t *sink)
 {
 	unsigned long v = 0;
 	return ring_read(sink, "unsigned long", &v, 1) == 1 ? v : 0;
 }
 
-/* Reads are in write order; a full ring overwrites its oldest sample and
- * counts it; an empty ring reads 0. */
+/* The reader counts the samples it passes; the count reaches port overruns
+ * with the next write, or on stop: stop and start q, then look. */
+static unsigned long overruns_synced(ubx_block_t *q, ubx_block_t *sink)
+{
+	CHECK_OK(ubx_block_stop(q));
+	CHECK_OK(ubx_block_start(q));
+	return overruns(sink);
+}
+
+/* Reads are in write order; a full ring overwrites its oldest sample, the
+ * reader counts what it missed; an empty ring reads 0. */
 static void test_fill_overflow(void)
 {
 	ubx_node_t *nd = tu_node(modules);
@@ -80,22 +90,25 @@ static void test_fill_overflow(void)
 
 	for (int i = 1; i <= 6; i++)
 		ring_write(q, "int", &i, 1);
-	CHECK(overruns(sink) == 2);
 	for (int i = 3; i <= 6; i++) {
 		CHECK(ring_read(q, "int", &v, 1) == 1);
 		CHECK(v == i);
 	}
 	CHECK(ring_read(q, "int", &v, 1) == 0);
+	CHECK(overruns_synced(q, sink) == 2);
 
-	/* Lapped several times: the last 4 remain. */
+	/* Lapped several times: the last 4 remain; the count reaches the
+	 * port with the next write. */
 	for (int i = 1; i <= 21; i++)
 		ring_write(q, "int", &i, 1);
-	CHECK(overruns(sink) == 2 + 17);
 	for (int i = 18; i <= 21; i++) {
 		CHECK(ring_read(q, "int", &v, 1) == 1);
 		CHECK(v == i);
 	}
 	CHECK(ring_read(q, "int", &v, 1) == 0);
+	v = 22;
+	ring_write(q, "int", &v, 1);
+	CHECK(overruns(sink) == 2 + 17);
 	ubx_node_destroy(nd);
 }
 
@@ -117,7 +130,7 @@ static void test_latest_value(void)
 	}
 	CHECK(ring_read(q, "double", &v, 1) == 1 && v == 1.5);
 	CHECK(ring_read(q, "double", &v, 1) == 0);
-	CHECK(overruns(sink) == 2);
+	CHECK(overruns_synced(q, sink) == 2);
 	ubx_node_destroy(nd);
 }
 
@@ -205,7 +218,9 @@ static void test_ports(void)
 
 struct stress {
 	ubx_block_t *q;
+	long window; /* > 0: the producer stays at most this far ahead of the reader */
 	atomic_int done;
+	atomic_long received;
 };
 
 static void *stress_producer(void *arg)
@@ -214,6 +229,8 @@ static void *stress_producer(void *arg)
 	uint64_t v[STRESS_LEN];
 
 	for (uint64_t seq = 0; seq < STRESS_SAMPLES; seq++) {
+		while (s->window && (long)seq - atomic_load(&s->received) >= s->window)
+			;
 		for (int i = 0; i < STRESS_LEN; i++)
 			v[i] = seq;
 		ring_write(s->q, "uint64_t", v, STRESS_LEN);
@@ -223,11 +240,12 @@ static void *stress_producer(void *arg)
 }
 
 /* Two threads: every sample arrives whole and in order, or is counted as
- * dropped, exactly. */
-static void stress(long buffer_len)
+ * dropped, exactly. Paced (the producer never a ring ahead): none dropped. */
+static void stress(long buffer_len, int paced)
 {
 	ubx_node_t *nd = tu_node(modules);
-	struct stress s = { ring_new(nd, "q", "uint64_t", STRESS_LEN, buffer_len, 0), 0 };
+	struct stress s = { ring_new(nd, "q", "uint64_t", STRESS_LEN, buffer_len, 0),
+			    paced ? buffer_len : 0, 0, 0 };
 	ubx_block_t *sink = overruns_sink(nd, s.q);
 	uint64_t v[STRESS_LEN], received = 0, gaps = 0;
 	int64_t last = -1;
@@ -248,14 +266,16 @@ static void stress(long buffer_len)
 		CHECK((int64_t)v[0] > last);
 		gaps += v[0] - (uint64_t)(last + 1);
 		last = (int64_t)v[0];
-		received++;
+		atomic_store(&s.received, (long)++received);
 	}
 	CHECK(pthread_join(th, NULL) == 0);
 	gaps += STRESS_SAMPLES - (uint64_t)(last + 1);
 	CHECK_OK(ubx_block_stop(s.q)); /* reports the reader's last drops */
 	unsigned long dropped = overruns(sink);
-	printf("stress buffer_len %ld: %llu received, %lu dropped\n", buffer_len,
-	       (unsigned long long)received, dropped);
+	printf("stress buffer_len %ld%s: %llu received, %lu dropped\n", buffer_len,
+	       paced ? " paced" : "", (unsigned long long)received, dropped);
+	if (paced)
+		CHECK(dropped == 0);
 	CHECK(received > 0);
 	CHECK(last == STRESS_SAMPLES - 1); /* the newest sample is never lost */
 	CHECK(gaps == dropped);
@@ -270,8 +290,9 @@ int main(void)
 	test_partial();
 	test_config_errors();
 	test_ports();
-	stress(64);
-	stress(1);
+	stress(64, 1);
+	stress(64, 0);
+	stress(1, 0);
 	printf("test_lfds_cyclic: ok\n");
 	return 0;
 }

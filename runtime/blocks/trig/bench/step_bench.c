@@ -1,7 +1,8 @@
 /* step_bench.c: cost of ubx/trig stepping N ubx/cconst blocks (for bench/cases/runtime-step.sh).
  *
  * Usage: trig_step_bench NUM_BLOCKS NUM_CYCLES
- * Prints "ns_per_cycle VALUE". All stepping happens inside bench_cycles(),
+ * Prints "ns_per_cycle VALUE" and "cycles_total N" (the cycles bench_cycles
+ * ran, warm-up included). All stepping happens inside bench_cycles(),
  * so that callgrind can count only it (--toggle-collect=bench_cycles): the
  * difference between a run with N blocks and one with 0 blocks, divided by
  * N x cycles, is the cost of one block step (trig's loop, the core's
@@ -81,6 +82,7 @@ int main(int argc, char **argv)
 	clock_gettime(CLOCK_MONOTONIC, &t0);
 	bench_cycles(t, cycles);
 	clock_gettime(CLOCK_MONOTONIC, &t1);
+	printf("cycles_total %ld\n", cycles + cycles / 10 + 1);
 	printf("ns_per_cycle %.3f\n",
 	       ((double)(t1.tv_sec - t0.tv_sec) * 1e9 + (double)(t1.tv_nsec - t0.tv_nsec)) /
 		       (double)cycles);
