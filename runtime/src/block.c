@@ -64,6 +64,14 @@ fail:
 	return NULL;
 }
 
+void ubx__blocks_free_all(ubx_node_t *nd)
+{
+	while (nd->num_blocks > 0)
+		block_free(nd->blocks[--nd->num_blocks]);
+	free(nd->blocks);
+	nd->blocks = NULL;
+}
+
 /* UBX_ENOBLOCK, UBX_EINVALID_STATE (not preinit), UBX_EBUSY (an iblock
  * connected to a port of an active block). The iblock is disconnected from
  * every port first, so no port keeps a pointer to freed memory. */

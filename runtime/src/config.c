@@ -152,9 +152,9 @@ int ubx_config_set(ubx_block_t *b, const char *name, const void *data, size_t le
 	} else {
 		int ret;
 
-		value = config_copy_value(c, data, len);
-		if (!value)
-			return UBX_ENOMEM;
+		value = len ? config_copy_value(c, data, len) : NULL; /* len 0: unset */
+		if (len && !value)
+			return ubx__fail(b->node, b->name, UBX_ENOMEM, "config '%s': out of memory", name);
 		ret = config_replace(b, c, value, len);
 		if (ret)
 			return ret;

@@ -105,6 +105,12 @@ int ubx__int_value(const ubx_type_t *type, const void *ptr, long long *out);
 /* Removes every type and prototype registered by owner. */
 void ubx__registry_drop(ubx_node_t *nd, const ubx_module_t *owner);
 
+/* ---- block.c ---- */
+
+/* Frees every block of nd whatever its state (node teardown, after the
+ * blocks were stopped and cleaned up). */
+void ubx__blocks_free_all(ubx_node_t *nd);
+
 /* ---- port.c / config.c ---- */
 
 /* A new port/config of block b (not yet attached); NULL on ENOMEM. */

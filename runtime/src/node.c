@@ -106,8 +106,7 @@ void ubx_node_destroy(ubx_node_t *nd)
 	for (i = 0; i < nd->num_blocks; i++)
 		if (nd->blocks[i]->state == UBX_STATE_INACTIVE)
 			ubx_block_cleanup(nd->blocks[i]);
-	while (nd->num_blocks > 0)
-		ubx_block_rm(nd, nd->blocks[nd->num_blocks - 1]->name);
+	ubx__blocks_free_all(nd); /* no checks: every block goes, connections with them */
 	while (nd->num_modules > 0) {
 		ubx_module_t *m = nd->modules[nd->num_modules - 1];
 

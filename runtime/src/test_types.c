@@ -1,5 +1,5 @@
 /* test_types.c: the type registry and struct reflection, with stdtypes and
- * testmod loaded for real. */
+ * testmod loaded for real (stdtypes' own types: blocks/stdtypes). */
 #include <string.h>
 
 #include <ubx/block.h>
@@ -28,24 +28,6 @@ int main(void)
 	static const ubx_type_t bad = UBX_STRUCT_TYPE(struct pair, "struct bad", bad_fields, "");
 	static const ubx_type_t dup = UBX_BASIC_TYPE(int, "int", "");
 	size_t i, n;
-
-	/* Every basic type under its C name, with the C size. */
-#define CHECK_BASIC(suffix, ctype, tname)                                  \
-	t = ubx_type_get(nd, tname);                                       \
-	CHECK(t && t->size == sizeof(ctype) && t->type_class == UBX_TYPE_BASIC); \
-	CHECK(strcmp(ubx_type_module(nd, t), "stdtypes") == 0);
-	UBX_BASIC_TYPES(CHECK_BASIC)
-#undef CHECK_BASIC
-	t = ubx_type_get(nd, "ubx_block_t*");
-	CHECK(t && t->size == sizeof(void *));
-
-	/* struct ubx_tstat reflects its fields with offsets and lengths. */
-	t = ubx_type_get(nd, "struct ubx_tstat");
-	CHECK(t && t->type_class == UBX_TYPE_STRUCT && t->size == sizeof(struct ubx_tstat));
-	CHECK(t->num_fields == 5);
-	CHECK(strcmp(t->fields[0].name, "id") == 0 && strcmp(t->fields[0].type_name, "char") == 0 &&
-	      t->fields[0].len == 64);
-	CHECK(strcmp(t->fields[4].name, "sum_ns") == 0 && t->fields[4].offset == offsetof(struct ubx_tstat, sum_ns));
 
 	/* Registering: a struct of registered types works, outside a module. */
 	CHECK_RET(nd, ubx_type_register(nd, &pair), UBX_OK);

@@ -8,15 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <ubx/ubx.h>
-
-#define CHECK(cond)                                                                          \
-	do {                                                                                 \
-		if (!(cond)) {                                                               \
-			fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-			exit(1);                                                             \
-		}                                                                            \
-	} while (0)
+#include "testutil.h"
 
 /* Reads lines from f until one contains needle; 0 at EOF. */
 static int wait_line(FILE *f, const char *needle)
