@@ -212,6 +212,8 @@ void ubx__log_close(ubx_node_t *nd)
 	nd->log = NULL;
 }
 
+/* Never fails visibly: without a ring, or when the slot is taken, the
+ * message is dropped (and counted by readers). */
 void ubx__log_write(const ubx_node_t *nd, int level, const char *src, const char *fmt, va_list ap)
 {
 	struct ubx_log_ring *r = nd ? nd->log : NULL;
@@ -242,6 +244,7 @@ void ubx__log_write(const ubx_node_t *nd, int level, const char *src, const char
 	atomic_store_explicit(&s->seq, 2 * t + 2, memory_order_release);
 }
 
+/* Step path safe; drops what is above the node's level or cannot be placed. */
 void ubx_vlog(const ubx_node_t *nd, int level, const char *src, const char *fmt, va_list ap)
 {
 	if (nd && level <= ubx_node_loglevel(nd))
@@ -312,6 +315,7 @@ static size_t log_ring_drain(struct ubx_log_ring *r, ubx_log_sink_fn fn, void *c
 	return delivered;
 }
 
+/* Returns the number of messages delivered; 0 for a NULL node. */
 size_t ubx_log_drain(ubx_node_t *nd, ubx_log_sink_fn fn, void *ctx)
 {
 	return nd && nd->log ? log_ring_drain(nd->log, fn, ctx) : 0;
@@ -327,7 +331,8 @@ const char *ubx_node_log_shm(const ubx_node_t *nd)
 	return nd->log ? nd->log->shm_name : "";
 }
 
-/* UBX_ENOENT (no such ring), UBX_EINVALID_TYPE (not a ring of this
+/* Attaches read-only to a ring. On failure returns NULL with *err set:
+ * UBX_ENOENT (no such ring), UBX_EINVALID_TYPE (not a ring of this
  * format), UBX_ESYSTEM, UBX_ENOMEM. */
 ubx_log_ring_t *ubx_log_ring_open(const char *name, int *err)
 {
@@ -379,6 +384,7 @@ fail:
 	return NULL;
 }
 
+/* As ubx_log_drain, with the reader's own position. Never fails. */
 size_t ubx_log_ring_drain(ubx_log_ring_t *r, ubx_log_sink_fn fn, void *ctx)
 {
 	return log_ring_drain(r, fn, ctx);
@@ -394,6 +400,7 @@ const char *ubx_log_ring_node(const ubx_log_ring_t *r)
 	return r->hdr->node;
 }
 
+/* 1 while the ring's creator process runs (kill(pid, 0)), else 0. */
 int ubx_log_ring_alive(const ubx_log_ring_t *r)
 {
 	return log_pid_alive(r->hdr->pid);
