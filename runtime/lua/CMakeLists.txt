@@ -5,7 +5,7 @@
 find_program(UBX_LUAJIT luajit REQUIRED)
 find_program(UBX_LUA51 lua5.1)
 
-set(UBX_LUA_TESTS test_json test_utils test_compose)
+set(UBX_LUA_TESTS test_json test_utils test_compose check_examples)
 
 foreach(t ${UBX_LUA_TESTS})
   add_test(NAME lua_${t} COMMAND ${UBX_LUAJIT} ${CMAKE_CURRENT_SOURCE_DIR}/tests/${t}.lua)
