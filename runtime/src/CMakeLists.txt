@@ -34,8 +34,13 @@ set_target_properties(ffi_layout PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BI
 find_program(LUAJIT_EXECUTABLE luajit REQUIRED)
 add_test(NAME ubx_cdef_ffi
   COMMAND ${LUAJIT_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/ffi_layout_check.lua" "${UBX_CDEF}" $<TARGET_FILE:ffi_layout>)
-# ASan's runtime must come first in a process; luajit is not built with it.
-set_tests_properties(ubx_cdef_ffi PROPERTIES LABELS no-sanitize)
+
+# The same, calling into libubx from LuaJIT (not under ASan: luajit would
+# have to load the sanitizer runtime first).
+add_test(NAME ubx_ffi_calls
+  COMMAND ${LUAJIT_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/ffi_layout_check.lua" "${UBX_CDEF}"
+    $<TARGET_FILE:ffi_layout> $<TARGET_FILE:ubx>)
+set_tests_properties(ubx_ffi_calls PROPERTIES LABELS no-sanitize ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}")
 
 add_subdirectory(testmod)
 
