@@ -13,7 +13,7 @@ static const ubx_proto_config_t lfds_configs[] = {
 	  .doc = "elements per sample (default 1)" },
 	{ .name = "buffer_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST,
 	  .doc = "samples the ring holds (default 1); when full, a write overwrites the oldest" },
-	{ .name = "allow_partial", .type_name = "int", .max = 1,
+	{ .name = "allow_partial", .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST,
 	  .doc = "1: accept writes and reads of fewer than data_len elements (default 0: refuse)" },
 	{ .name = "loglevel_overruns", .type_name = "int", .max = 1,
 	  .doc = "log level of the message for dropped samples (default 7, debug)" },
@@ -106,7 +106,8 @@ static int lfds_init(ubx_block_t *b)
 	    (r = config_int(b, "loglevel_overruns", UBX_LOGLEVEL_DEBUG, &inf->loglevel_overruns)) < 0)
 		goto fail;
 	inf->data_len = (size_t)data_len;
-	r = spsc_ring_init(&inf->ring, (size_t)buffer_len, inf->data_len * inf->type->size);
+	r = spsc_ring_init(&inf->ring, (size_t)buffer_len, inf->data_len * inf->type->size,
+			   inf->allow_partial);
 	if (r < 0) {
 		ubx_err(b, "cannot allocate %ld samples of %zu x %s", buffer_len, inf->data_len,
 			 type_name);

@@ -4,12 +4,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A slot: the sequence word, the sample's length, its bytes. seq is 2p + 2
- * when the slot holds position p, odd while the producer writes it, 0 when
- * it was never written. */
+/* A slot: the sequence word, the sample's length (only in a ring of
+ * variable-length samples), its bytes. seq is 2p + 2 when the slot holds
+ * position p, odd while the producer writes it, 0 when it was never
+ * written. */
 #define SLOT_SEQ 0
 #define SLOT_LEN 8
-#define SLOT_DATA 16
 
 static inline unsigned char *slot_at(const struct spsc_ring *r, size_t idx)
 {
@@ -21,7 +21,7 @@ static inline _Atomic uint64_t *slot_seq(unsigned char *slot)
 	return (_Atomic uint64_t *)(void *)(slot + SLOT_SEQ);
 }
 
-int spsc_ring_init(struct spsc_ring *r, size_t cap, size_t sample_max)
+int spsc_ring_init(struct spsc_ring *r, size_t cap, size_t sample_max, int variable_len)
 {
 	size_t bytes;
 
@@ -30,7 +30,8 @@ int spsc_ring_init(struct spsc_ring *r, size_t cap, size_t sample_max)
 		return -1;
 	r->cap = cap;
 	r->sample_max = sample_max;
-	r->stride = (SLOT_DATA + sample_max + 7) & ~(size_t)7;
+	r->data_off = variable_len ? SLOT_LEN + sizeof(size_t) : SLOT_LEN;
+	r->stride = (r->data_off + sample_max + 7) & ~(size_t)7;
 	bytes = (cap * r->stride + SPSC_CACHE_LINE - 1) & ~(size_t)(SPSC_CACHE_LINE - 1);
 	/* The consumer's staging copy follows the slots, on its own lines. */
 	r->slots = aligned_alloc(SPSC_CACHE_LINE,
@@ -61,8 +62,9 @@ int spsc_ring_write(struct spsc_ring *r, const void *data, size_t len)
 	 * sees seq changed when it looks again. */
 	atomic_store_explicit(slot_seq(slot), 2 * p + 1, memory_order_relaxed);
 	atomic_thread_fence(memory_order_release);
-	memcpy(slot + SLOT_LEN, &len, sizeof(len));
-	memcpy(slot + SLOT_DATA, data, len);
+	if (r->data_off > SLOT_LEN)
+		memcpy(slot + SLOT_LEN, &len, sizeof(len));
+	memcpy(slot + r->data_off, data, len);
 	atomic_store_explicit(slot_seq(slot), 2 * p + 2, memory_order_release);
 	r->prod.pos = p + 1;
 	if (++r->prod.idx == r->cap)
@@ -93,7 +95,6 @@ static uint64_t cons_skip(struct spsc_ring *r, int racing)
 	uint64_t head = atomic_load_explicit(&r->head, memory_order_acquire);
 	uint64_t from = r->cons.pos, to = from + 1;
 
-	r->cons.seen_head = head;
 	if (head - from > r->cap)
 		to = head - (racing ? r->cap / 2 : r->cap);
 	if (to > head)
@@ -114,27 +115,24 @@ long spsc_ring_read(struct spsc_ring *r, void *out, size_t size, uint64_t *dropp
 		uint64_t want, seq;
 		size_t len;
 
-		/* head is loaded only when the last load says we caught up: the
-		 * producer's line is not pulled over for every sample. */
-		if (r->cons.pos == r->cons.seen_head) {
-			r->cons.seen_head = atomic_load_explicit(&r->head, memory_order_acquire);
-			if (r->cons.pos == r->cons.seen_head)
-				break;
-		}
-		if (r->cons.seen_head - r->cons.pos > r->cap) { /* lapped */
-			lost += r->cons.seen_head - r->cap - r->cons.pos;
-			cons_seek(r, r->cons.seen_head - r->cap);
-		}
+		/* The slot's own sequence word says whether it holds the next
+		 * sample: head is not needed (nor its cache line pulled over)
+		 * until the consumer has been lapped. */
 		slot = slot_at(r, r->cons.idx);
 		want = 2 * r->cons.pos + 2;
 		seq = atomic_load_explicit(slot_seq(slot), memory_order_acquire);
+		if (seq != want && (seq == 0 || (seq - 1) / 2 <= r->cons.pos))
+			break; /* not written yet, or being written: nothing new */
 		if (seq == want) {
-			memcpy(&len, slot + SLOT_LEN, sizeof(len));
-			if (len > r->sample_max) /* torn: checked below */
-				len = r->sample_max;
+			len = r->sample_max;
+			if (r->data_off > SLOT_LEN) {
+				memcpy(&len, slot + SLOT_LEN, sizeof(len));
+				if (len > r->sample_max) /* torn: checked below */
+					len = r->sample_max;
+			}
 			/* Into staging, not out: a copy that turns out torn must not
 			 * have touched the caller's buffer (it may hold a sample). */
-			memcpy(r->cons.staging, slot + SLOT_DATA, len);
+			memcpy(r->cons.staging, slot + r->data_off, len);
 			atomic_thread_fence(memory_order_acquire);
 			if (atomic_load_explicit(slot_seq(slot), memory_order_relaxed) == want) {
 				memcpy(out, r->cons.staging, len < size ? len : size);

@@ -1,7 +1,7 @@
 /* spsc_ring.h: a lock-free single-producer single-consumer ring that overwrites its oldest sample.
  *
  * Layout. `cap` slots side by side, each a sequence word, the sample's
- * length and its bytes (small samples share cache lines, so a line moving
+ * length (when samples may be shorter than sample_max) and its bytes (small samples share cache lines, so a line moving
  * between the two cores carries several of them). The producer's position
  * `head` and the consumer's state lie on cache lines of their own.
  *
@@ -11,9 +11,10 @@
  *          release), head = p + 1 (release).
  *   read:  position c: seq must be 2c + 2 before and after copying the
  *          bytes out (a sequence lock: if the producer overwrote the slot
- *          meanwhile, the copy is thrown away). A sample the consumer has
- *          to pass (overwritten, or it was lapped: it continues at the
- *          oldest sample, head - cap) counts as dropped.
+ *          meanwhile, the copy is thrown away); a smaller seq means
+ *          nothing new (the consumer never needs head for that). A sample
+ *          the consumer has to pass (overwritten; if it was lapped, it
+ *          continues at the oldest sample, head - cap) counts as dropped.
  *
  * The consumer alone decides what it read, so counting is exact without
  * any read-modify-write: every sample written is either read, in order,
@@ -43,6 +44,7 @@ struct spsc_ring {
 	size_t cap;        /* slots */
 	size_t sample_max; /* bytes per sample */
 	size_t stride;     /* bytes between slots (a multiple of 8) */
+	size_t data_off;   /* of the bytes in a slot */
 	unsigned char *slots;
 
 	/* Producer: the next position to write, published for the consumer. */
@@ -57,7 +59,6 @@ struct spsc_ring {
 	_Alignas(SPSC_CACHE_LINE) struct {
 		uint64_t pos;       /* the next position to read */
 		size_t idx;         /* pos % cap */
-		uint64_t seen_head; /* the last head it loaded */
 		unsigned char *staging; /* sample_max bytes: a copy checked before it is handed out */
 	} cons;
 
@@ -65,10 +66,11 @@ struct spsc_ring {
 	_Alignas(SPSC_CACHE_LINE) _Atomic uint64_t dropped;
 };
 
-/* Prepares r for cap samples of at most sample_max bytes (allocates).
- * Returns 0, -1 for a cap of 0 or above SPSC_MAX_CAP or a size that does not
+/* Prepares r for cap samples of sample_max bytes (allocates);
+ * variable_len: or fewer (each write says how many; without, every write
+ * must be of sample_max bytes). Returns 0, -1 for a cap of 0 or above SPSC_MAX_CAP or a size that does not
  * fit, -2 when out of memory (r is then empty). */
-int spsc_ring_init(struct spsc_ring *r, size_t cap, size_t sample_max);
+int spsc_ring_init(struct spsc_ring *r, size_t cap, size_t sample_max, int variable_len);
 
 /* Frees what init allocated. */
 void spsc_ring_release(struct spsc_ring *r);
