@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Flattening time and peak memory (bd.flatten, LuaJIT) for generated
+# compositions of about 100, 1,000 and 10,000 blocks with about as many
+# connections, nested 3 and 8 levels deep, with dataflow schedules at every
+# level; and the time per block at 10,000 relative to 100 (near 1 or below
+# means linear growth). Prints JSON lines {"bench","metric","value","unit"}.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+lua_dir="$here/../../runtime/lua"
+luajit="${LUAJIT:-luajit}"
+
+for depth in 3 8; do
+  declare -A per_block=()
+  for n in 100 1000 10000; do
+    runs=5
+    [ "$n" -ge 10000 ] && runs=3
+    read -r ms blocks conns peak < <("$luajit" "$here/compose-flatten.lua" "$lua_dir" "$n" "$depth" "$runs")
+    printf '{"bench":"compose-flatten","metric":"flatten_%s_blocks_depth%s","value":%s,"unit":"ms"}\n' "$n" "$depth" "$ms"
+    printf '{"bench":"compose-flatten","metric":"peak_rss_%s_blocks_depth%s","value":%s,"unit":"kB"}\n' "$n" "$depth" "$peak"
+    printf '{"bench":"compose-flatten","metric":"size_%s_blocks_depth%s","value":%s,"unit":"blocks (%s connections)"}\n' "$n" "$depth" "$blocks" "$conns"
+    per_block[$n]="$(awk -v ms="$ms" -v b="$blocks" 'BEGIN { printf "%.6f", ms / b }')"
+  done
+  ratio="$(awk -v a="${per_block[10000]}" -v b="${per_block[100]}" 'BEGIN { printf "%.3f", a / b }')"
+  printf '{"bench":"compose-flatten","metric":"time_per_block_10000_vs_100_depth%s","value":%s,"unit":"ratio"}\n' "$depth" "$ratio"
+  unset per_block
+done
