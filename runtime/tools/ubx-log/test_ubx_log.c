@@ -36,6 +36,11 @@ static void test_dump(const char *node)
 	p = popen(cmd, "r");
 	CHECK(p && !wait_line(p, "message"));
 	CHECK(WEXITSTATUS(pclose(p)) == 1);
+	/* Without a node: the list, which has ours as running. */
+	snprintf(cmd, sizeof(cmd), "%s", UBX_LOG_BIN);
+	p = popen(cmd, "r");
+	CHECK(p && wait_line(p, node));
+	CHECK(pclose(p) == 0);
 }
 
 static void test_follow_and_sigint(ubx_node_t *nd)
@@ -66,6 +71,33 @@ static void test_follow_and_sigint(ubx_node_t *nd)
 	fclose(f);
 }
 
+/* A process that dies without destroying its node leaves a stale ring:
+ * listed as exited, removed by -clean. */
+static void test_clean(void)
+{
+	char name[64], shm[128], cmd[512];
+	ubx_log_ring_t *r;
+	int status, err;
+	pid_t pid;
+	FILE *p;
+
+	snprintf(name, sizeof(name), "ubxlogstale-%d", (int)getpid());
+	pid = fork();
+	CHECK(pid >= 0);
+	if (pid == 0)
+		_exit(ubx_node_create(name, &err) ? 0 : 1); /* no destroy: the ring stays */
+	CHECK(waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0);
+	snprintf(shm, sizeof(shm), "/ubx-log-%s", name);
+	r = ubx_log_ring_open(shm, &err);
+	CHECK(r && !ubx_log_ring_alive(r));
+	ubx_log_ring_close(r);
+	snprintf(cmd, sizeof(cmd), "%s -clean", UBX_LOG_BIN);
+	p = popen(cmd, "r");
+	CHECK(p && wait_line(p, shm));
+	CHECK(pclose(p) == 0);
+	CHECK(ubx_log_ring_open(shm, &err) == NULL && err == UBX_ENOENT);
+}
+
 int main(void)
 {
 	char name[64];
@@ -81,6 +113,7 @@ int main(void)
 	ubx_log(nd, UBX_LOGLEVEL_WARN, "blk", "second message %d", 2);
 	test_dump(name);
 	test_follow_and_sigint(nd);
+	test_clean();
 	ubx_node_destroy(nd);
 	return 0;
 }

@@ -1,12 +1,15 @@
 /* ubx-log.c: follows the log ring of a running node (POSIX shared memory
- * /ubx-log-NODE). Without NODE, or when NODE matches several live rings,
- * lists the rings there are. Stops on SIGINT/SIGTERM, or when the node's
- * process has exited and its last messages are printed. */
+ * /ubx-log-NODE). Without NODE it lists the rings there are; when NODE
+ * matches several live rings it lists those and fails. Stops on
+ * SIGINT/SIGTERM, or when the node's process has exited and its last
+ * messages are printed. */
 #include <dirent.h>
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #include <ubx/ubx.h>
@@ -26,10 +29,11 @@ static void on_signal(int sig)
 
 static void usage(FILE *out)
 {
-	fprintf(out, "usage: ubx-log [-d] [NODE]\n"
+	fprintf(out, "usage: ubx-log [-d] [NODE] | ubx-log -clean\n"
 		     "  Follows the log of node NODE (a node name or a shm name like\n"
-		     "  /ubx-log-robot). Without NODE: the only live node, else a list.\n"
-		     "  -d  print what the ring holds and exit, do not follow\n");
+		     "  /ubx-log-robot). Without NODE: lists the log rings.\n"
+		     "  -d      print what the ring holds and exit, do not follow\n"
+		     "  -clean  remove the rings of nodes whose process has exited\n");
 }
 
 static const char *level_name(int level)
@@ -98,8 +102,28 @@ static void print_rings(FILE *out, const struct ring_entry *rings, size_t n)
 		fprintf(out, "%-32s %-24s %s\n", rings[i].node, rings[i].shm, rings[i].alive ? "running" : "exited");
 }
 
-/* The one ring to follow for `want` (NULL: any), preferring live ones.
- * Prints the list and returns NULL when there is none or several. */
+/* Unlinks every ring whose creator has exited (a crashed process leaves
+ * its ring behind). Returns 1 if one could not be removed. */
+static int clean_rings(struct ring_entry *rings, size_t max)
+{
+	size_t n = list_rings(NULL, rings, max), i;
+	int status = 0;
+
+	for (i = 0; i < n; i++) {
+		if (rings[i].alive)
+			continue;
+		if (shm_unlink(rings[i].shm) == 0) {
+			printf("removed %s (node %s)\n", rings[i].shm, rings[i].node);
+		} else {
+			fprintf(stderr, "ubx-log: %s: %s\n", rings[i].shm, strerror(errno));
+			status = 1;
+		}
+	}
+	return status;
+}
+
+/* The one ring to follow for node `want`, preferring live ones. Prints
+ * the rings there are and returns NULL when there is none or several. */
 static const struct ring_entry *pick_ring(const char *want, struct ring_entry *rings, size_t max)
 {
 	size_t n = list_rings(want, rings, max), i, live = 0, pick = 0;
@@ -114,7 +138,7 @@ static const struct ring_entry *pick_ring(const char *want, struct ring_entry *r
 	if (live == 1)
 		return &rings[pick];
 	if (n == 0) {
-		fprintf(stderr, "ubx-log: no log ring%s%s in " SHM_DIR "\n", want ? " of node " : "", want ? want : "");
+		fprintf(stderr, "ubx-log: no log ring of node %s in " SHM_DIR "\n", want);
 		n = list_rings(NULL, rings, max);
 		if (n > 0)
 			print_rings(stderr, rings, n);
@@ -155,7 +179,7 @@ static void follow(ubx_log_ring_t *r, int once)
 int main(int argc, char **argv)
 {
 	static struct ring_entry rings[256];
-	const struct ring_entry *ring = NULL;
+	const struct ring_entry *ring;
 	const char *want = NULL;
 	struct sigaction sa;
 	ubx_log_ring_t *r;
@@ -164,6 +188,8 @@ int main(int argc, char **argv)
 	for (i = 1; i < argc; i++) {
 		if (strcmp(argv[i], "-d") == 0) {
 			once = 1;
+		} else if (strcmp(argv[i], "-clean") == 0) {
+			return clean_rings(rings, sizeof(rings) / sizeof(rings[0]));
 		} else if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
 			usage(stdout);
 			return 0;
@@ -175,7 +201,16 @@ int main(int argc, char **argv)
 			want = argv[i];
 		}
 	}
-	if (want && want[0] == '/') {
+	if (!want) {
+		size_t n = list_rings(NULL, rings, sizeof(rings) / sizeof(rings[0]));
+
+		if (n == 0)
+			printf("ubx-log: no log rings in " SHM_DIR "\n");
+		else
+			print_rings(stdout, rings, n);
+		return 0;
+	}
+	if (want[0] == '/') {
 		r = ubx_log_ring_open(want, &err);
 	} else {
 		ring = pick_ring(want, rings, sizeof(rings) / sizeof(rings[0]));
@@ -184,7 +219,7 @@ int main(int argc, char **argv)
 		r = ubx_log_ring_open(ring->shm, &err);
 	}
 	if (!r) {
-		fprintf(stderr, "ubx-log: %s: %s\n", want ? want : ring->shm, ubx_strerror(err));
+		fprintf(stderr, "ubx-log: %s: %s\n", want, ubx_strerror(err));
 		return 1;
 	}
 	memset(&sa, 0, sizeof(sa));
