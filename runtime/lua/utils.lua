@@ -17,6 +17,14 @@ function M.deepcopy(v, seen)
 	return setmetatable(copy, getmetatable(v))
 end
 
+-- The keys of t, sorted (all of one comparable type: strings or numbers).
+function M.sorted_keys(t)
+	local keys = {}
+	for k in pairs(t) do keys[#keys + 1] = k end
+	table.sort(keys)
+	return keys
+end
+
 -- A shallow copy of a with every key of b set over it.
 function M.table_merge(a, b)
 	local r = {}

@@ -6,6 +6,7 @@
 local diag = require("blockdiagram.diag")
 local json_read = require("blockdiagram.json_read")
 local json_write = require("blockdiagram.json_write")
+local sorted_keys = require("utils").sorted_keys
 
 local M = {}
 
@@ -93,10 +94,7 @@ local function check_elem(idx, v, tname, path, flen)
 		for _, f in pairs(t.fields) do
 			if f.type:sub(-1) == "*" then has_ptr = true end
 		end
-		local keys = {}
-		for k in pairs(v) do keys[#keys + 1] = k end
-		table.sort(keys)
-		for _, k in ipairs(keys) do
+		for _, k in ipairs(sorted_keys(v)) do
 			local f = t.fields[k]
 			local fp = path == "" and k or (path .. "." .. k)
 			if not f then
@@ -256,10 +254,7 @@ function M.check(flat, catalog, opts)
 			if proto.module and not imports[proto.module] then
 				add("error", pos, where .. "module '" .. proto.module .. "' is not imported")
 			end
-			local keys = {}
-			for k in pairs(cfg) do keys[#keys + 1] = k end
-			table.sort(keys)
-			for _, k in ipairs(keys) do
+			for _, k in ipairs(sorted_keys(cfg)) do
 				local kpos = cfg_pos[b.name][k] or pos
 				local c = find_config(proto, k, cfg)
 				if not c then
@@ -331,10 +326,7 @@ function M.check(flat, catalog, opts)
 			if not ib or ib.kind ~= "iblock" then
 				add("error", pos, where .. "unknown iblock type '" .. c.type .. "'")
 			else
-				local keys = {}
-				for k in pairs(c.config or {}) do keys[#keys + 1] = k end
-				table.sort(keys)
-				for _, k in ipairs(keys) do
+				for _, k in ipairs(sorted_keys(c.config or {})) do
 					local cc = find_config(ib, k, c.config)
 					if not cc then
 						add("error", pos, where .. "iblock type '" .. c.type .. "': unknown config '" .. k .. "'")

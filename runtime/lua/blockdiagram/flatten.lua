@@ -9,6 +9,7 @@ local json_write = require("blockdiagram.json_write")
 local loader = require("blockdiagram.loader")
 local schedule = require("blockdiagram.schedule")
 local system = require("blockdiagram.system")
+local sorted_keys = require("utils").sorted_keys
 
 local M = {}
 
@@ -161,10 +162,7 @@ local function rewrite(st, v, p, owner, pos, list, elem)
 		for i = 1, #v do copy[i] = rewrite(st, v[i], p, owner, pos, copy, nil) end
 		return copy
 	end
-	local keys = {}
-	for k in pairs(v) do keys[#keys + 1] = k end
-	table.sort(keys)
-	for _, k in ipairs(keys) do
+	for _, k in ipairs(sorted_keys(v)) do
 		local x, h = rewrite(st, v[k], p, owner, pos)
 		copy[k] = x
 		if h and k == "b" and list then h.list, h.elem = list, copy end
@@ -201,11 +199,7 @@ local function collect(st, S, p)
 	end
 	for _, c in ipairs(S.configs) do
 		local rec = { target = join(p, c.ref), values = {}, from = p, depth = d, pos = c.pos }
-		for k, v in pairs(c.values) do rec.values[k] = v end
-		local keys = {}
-		for k in pairs(rec.values) do keys[#keys + 1] = k end
-		table.sort(keys)
-		for _, k in ipairs(keys) do rec.values[k] = rewrite(st, rec.values[k], p, rec, c.pos) end
+		for _, k in ipairs(sorted_keys(c.values)) do rec.values[k] = rewrite(st, c.values[k], p, rec, c.pos) end
 		st.cfgs[#st.cfgs + 1] = rec
 		local l = st.cfgs_by_block[rec.target]
 		if not l then l = {}; st.cfgs_by_block[rec.target] = l end
@@ -445,20 +439,11 @@ local function check_refs(st)
 			diag.raise(diag.pos(pos.file, v, pos.jpath), "unknown node configuration '" .. v .. "'")
 		end
 	end
-	for _, c in ipairs(st.cfgs) do
-		if not c.deleted then
-			local keys = {}
-			for k in pairs(c.values) do keys[#keys + 1] = k end
-			table.sort(keys)
-			for _, k in ipairs(keys) do node_ref(c.values[k], c.pos) end
-		end
-	end
-	for _, c in ipairs(st.conns) do
-		if not c.deleted then
-			local keys = {}
-			for k in pairs(c.config) do keys[#keys + 1] = k end
-			table.sort(keys)
-			for _, k in ipairs(keys) do node_ref(c.config[k], c.pos) end
+	for _, list in ipairs({ { st.cfgs, "values" }, { st.conns, "config" } }) do
+		for _, c in ipairs(list[1]) do
+			if not c.deleted then
+				for _, k in ipairs(sorted_keys(c[list[2]])) do node_ref(c[list[2]][k], c.pos) end
+			end
 		end
 	end
 end
@@ -545,10 +530,7 @@ local function schedule_graph(st, s, catalog)
 			local k = M.classify(catalog, b.type)
 			if k.kind == "cblock" and not k.trigger and not k.active then add(b.fqn) end
 		end
-		local mounts = {}
-		for m in pairs(st.children[p] or {}) do mounts[#mounts + 1] = m end
-		table.sort(mounts)
-		for _, m in ipairs(mounts) do
+		for _, m in ipairs(sorted_keys(st.children[p] or {})) do
 			local trigs = {}
 			for _, b in ipairs(st.by_from[m] or {}) do
 				if b.type == "ubx/trig" then trigs[#trigs + 1] = b.fqn end
@@ -674,10 +656,7 @@ local function run_schedules(st)
 			end
 			local r = st.resolved[s.trig]
 			if not r then r = { values = {}, from = {}, depth = {}, pos = {} }; st.resolved[s.trig] = r end
-			local keys = {}
-			for k in pairs(result) do keys[#keys + 1] = k end
-			table.sort(keys)
-			for _, k in ipairs(keys) do
+			for _, k in ipairs(sorted_keys(result)) do
 				if r.depth[k] ~= nil and r.from[k] == s.from then
 					warn(st, s.pos, "configuration key '" .. k .. "' of block '" .. s.trig
 						.. "' is set twice in one system; the first wins")

@@ -1,5 +1,7 @@
 -- Canonical JSON writer: sorted keys, numbers as JavaScript's String(n),
 -- strings as JSON.stringify, no whitespace (composition.md section 6).
+local sorted_keys = require("utils").sorted_keys
+
 local M = {}
 
 -- The JSON null value (Lua has no nil inside tables). Shared with json_read.
@@ -154,11 +156,8 @@ local function encode(v, buf, path)
 			end
 			buf[#buf + 1] = "]"
 		elseif kind == "object" then
-			local keys = {}
-			for k in pairs(v) do keys[#keys + 1] = k end
-			table.sort(keys)
 			buf[#buf + 1] = "{"
-			for i, k in ipairs(keys) do
+			for i, k in ipairs(sorted_keys(v)) do
 				if i > 1 then buf[#buf + 1] = "," end
 				local ok, s = pcall(M.string, k)
 				if not ok then error(path .. ": " .. s, 0) end

@@ -4,6 +4,8 @@
 local json_read = require("blockdiagram.json_read")
 local json_write = require("blockdiagram.json_write")
 
+local sorted_keys = require("utils").sorted_keys
+
 local M = {}
 
 -- A binary min-heap of strings (byte order).
@@ -120,10 +122,7 @@ function M.check_answer(ans, block_exists)
 	if type(ans) ~= "table" or ans == json_write.null or json_write.table_kind(ans) ~= "object" then
 		return "expected an object of chains"
 	end
-	local keys = {}
-	for k in pairs(ans) do keys[#keys + 1] = k end
-	table.sort(keys)
-	for _, k in ipairs(keys) do
+	for _, k in ipairs(sorted_keys(ans)) do
 		local chain = ans[k]
 		if not k:match("^chain%d+$") then return "unexpected key '" .. k .. "'" end
 		if type(chain) ~= "table" or chain == json_write.null or json_write.table_kind(chain) == nil

@@ -2,6 +2,7 @@
 -- form: the records flattening works on (composition-rules.md section 2).
 local diag = require("blockdiagram.diag")
 local json_write = require("blockdiagram.json_write")
+local sorted_keys = require("utils").sorted_keys
 
 local M = {}
 
@@ -95,8 +96,14 @@ local function check_keys(ctx, anchor, path, t, allowed)
 	end
 end
 
-local function require_key(ctx, anchor, path, t, k)
-	if t[k] == nil then fail(ctx, anchor, path, "missing key '" .. k .. "'") end
+-- Checks that element v at path is a table with only the allowed keys
+-- and every key of the list `required`.
+local function element(ctx, anchor, path, v, allowed, required)
+	expect(ctx, anchor, path, v, "a table")
+	check_keys(ctx, anchor, path, v, allowed)
+	for _, k in ipairs(required) do
+		if v[k] == nil then fail(ctx, anchor, path, "missing key '" .. k .. "'") end
+	end
 end
 
 -- Checks a config value (and everything inside it): strings, booleans,
@@ -120,10 +127,7 @@ local function check_value(ctx, anchor, path, v)
 		if kind == "array" then
 			for i = 1, #v do check_value(ctx, anchor, key_path(ctx, path, i), v[i]) end
 		else
-			local keys = {}
-			for k in pairs(v) do keys[#keys + 1] = k end
-			table.sort(keys)
-			for _, k in ipairs(keys) do check_value(ctx, anchor, key_path(ctx, path, k), v[k]) end
+			for _, k in ipairs(sorted_keys(v)) do check_value(ctx, anchor, key_path(ctx, path, k), v[k]) end
 		end
 	elseif t ~= "boolean" then
 		fail(ctx, anchor, path, "invalid value of type " .. t)
@@ -136,13 +140,6 @@ local function check_config_table(ctx, anchor, path, v)
 	if json_write.table_kind(v) ~= "object" then
 		fail(ctx, anchor, path, "expected a table with string keys, got a list")
 	end
-end
-
-local function sorted_keys(t)
-	local keys = {}
-	for k in pairs(t) do keys[#keys + 1] = k end
-	table.sort(keys)
-	return keys
 end
 
 local function list_of_strings(ctx, anchor, path, v, check)
@@ -196,10 +193,7 @@ function M.normalize(t, ctx)
 		for i, b in ipairs(t.blocks) do
 			local bp = key_path(ctx, p, i)
 			local anchor = type(b) == "table" and type(b.name) == "string" and b.name or nil
-			expect(ctx, anchor, bp, b, "a table")
-			check_keys(ctx, anchor, bp, b, { name = true, type = true })
-			require_key(ctx, anchor, bp, b, "name")
-			require_key(ctx, anchor, bp, b, "type")
+			element(ctx, anchor, bp, b, { name = true, type = true }, { "name", "type" })
 			expect(ctx, anchor, key_path(ctx, bp, "name"), b.name, "a string")
 			expect(ctx, anchor, key_path(ctx, bp, "type"), b.type, "a string")
 			if not b.name:match(M.NAME) then
@@ -223,10 +217,7 @@ function M.normalize(t, ctx)
 			if not name:match(M.NAME) then
 				fail(ctx, name, np, "invalid name '" .. name .. "' (expected [A-Za-z_][A-Za-z0-9_-]*)")
 			end
-			expect(ctx, name, np, nc, "a table")
-			check_keys(ctx, name, np, nc, { type = true, config = true })
-			require_key(ctx, name, np, nc, "type")
-			require_key(ctx, name, np, nc, "config")
+			element(ctx, name, np, nc, { type = true, config = true }, { "type", "config" })
 			expect(ctx, name, key_path(ctx, np, "type"), nc.type, "a string")
 			check_value(ctx, name, key_path(ctx, np, "config"), nc.config)
 			S.node_configs[#S.node_configs + 1] = { name = name, type = nc.type, config = nc.config,
@@ -241,10 +232,7 @@ function M.normalize(t, ctx)
 		for i, c in ipairs(t.configurations) do
 			local cp = key_path(ctx, p, i)
 			local anchor = type(c) == "table" and type(c.name) == "string" and c.name or nil
-			expect(ctx, anchor, cp, c, "a table")
-			check_keys(ctx, anchor, cp, c, { name = true, config = true })
-			require_key(ctx, anchor, cp, c, "name")
-			require_key(ctx, anchor, cp, c, "config")
+			element(ctx, anchor, cp, c, { name = true, config = true }, { "name", "config" })
 			expect(ctx, anchor, key_path(ctx, cp, "name"), c.name, "a string")
 			ref_check(anchor, key_path(ctx, cp, "name"), c.name)
 			check_config_table(ctx, anchor, key_path(ctx, cp, "config"), c.config)
@@ -269,8 +257,7 @@ function M.normalize(t, ctx)
 			local cp = key_path(ctx, p, i)
 			local anchor = type(c) == "table" and (type(c.src) == "string" and c.src
 				or type(c.tgt) == "string" and c.tgt) or nil
-			expect(ctx, anchor, cp, c, "a table")
-			check_keys(ctx, anchor, cp, c, { src = true, tgt = true, type = true, config = true })
+			element(ctx, anchor, cp, c, { src = true, tgt = true, type = true, config = true }, {})
 			if c.src == nil and c.tgt == nil then fail(ctx, anchor, cp, "a connection needs 'src' or 'tgt'") end
 			if c.src ~= nil then end_check(anchor, key_path(ctx, cp, "src"), c.src) end
 			if c.tgt ~= nil then end_check(anchor, key_path(ctx, cp, "tgt"), c.tgt) end
@@ -303,8 +290,7 @@ function M.normalize(t, ctx)
 				local cp = key_path(ctx, cp0, i)
 				local anchor = type(c) == "table" and (type(c.src) == "string" and c.src
 					or type(c.tgt) == "string" and c.tgt) or nil
-				expect(ctx, anchor, cp, c, "a table")
-				check_keys(ctx, anchor, cp, c, { src = true, tgt = true })
+				element(ctx, anchor, cp, c, { src = true, tgt = true }, {})
 				if c.src == nil and c.tgt == nil then fail(ctx, anchor, cp, "a connection needs 'src' or 'tgt'") end
 				if c.src ~= nil then end_check(anchor, key_path(ctx, cp, "src"), c.src) end
 				if c.tgt ~= nil then end_check(anchor, key_path(ctx, cp, "tgt"), c.tgt) end
@@ -318,9 +304,7 @@ function M.normalize(t, ctx)
 			for i, c in ipairs(r.configurations) do
 				local cp = key_path(ctx, cp0, i)
 				local anchor = type(c) == "table" and type(c.name) == "string" and c.name or nil
-				expect(ctx, anchor, cp, c, "a table")
-				check_keys(ctx, anchor, cp, c, { name = true, keys = true })
-				require_key(ctx, anchor, cp, c, "name")
+				element(ctx, anchor, cp, c, { name = true, keys = true }, { "name" })
 				expect(ctx, anchor, key_path(ctx, cp, "name"), c.name, "a string")
 				ref_check(anchor, key_path(ctx, cp, "name"), c.name)
 				if c.keys ~= nil then list_of_strings(ctx, anchor, key_path(ctx, cp, "keys"), c.keys) end
@@ -336,10 +320,8 @@ function M.normalize(t, ctx)
 		for i, s in ipairs(t.schedules) do
 			local sp = key_path(ctx, p, i)
 			local anchor = type(s) == "table" and type(s.trig) == "string" and s.trig or nil
-			expect(ctx, anchor, sp, s, "a table")
-			check_keys(ctx, anchor, sp, s, { trig = true, plugin = true, blocks = true, options = true })
-			require_key(ctx, anchor, sp, s, "trig")
-			require_key(ctx, anchor, sp, s, "plugin")
+			element(ctx, anchor, sp, s, { trig = true, plugin = true, blocks = true, options = true },
+				{ "trig", "plugin" })
 			expect(ctx, anchor, key_path(ctx, sp, "trig"), s.trig, "a string")
 			ref_check(anchor, key_path(ctx, sp, "trig"), s.trig)
 			expect(ctx, anchor, key_path(ctx, sp, "plugin"), s.plugin, "a string")
