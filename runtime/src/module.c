@@ -150,14 +150,18 @@ int ubx_module_load(ubx_node_t *nd, const char *import_name)
 		module_free(m);
 		return ubx__fail(nd, NULL, UBX_ENOMEM, "module '%s': out of memory", import_name);
 	}
+	nd->errmsg[0] = '\0';
 	nd->loading = m;
 	ret = init(nd);
 	nd->loading = NULL;
 	if (ret) {
+		char why[sizeof(nd->errmsg)];
+
+		/* What the init tripped over (a type it could not register, ...). */
+		snprintf(why, sizeof(why), "%s", nd->errmsg[0] ? nd->errmsg : ubx_strerror(ret));
 		m->cleanup = NULL; /* its init did not complete: nothing to clean up */
 		ubx__module_unload(nd, m);
-		return ubx__fail(nd, NULL, UBX_EMODULE_INIT, "module '%s': init failed: %s", import_name,
-				 ubx_strerror(ret));
+		return ubx__fail(nd, NULL, UBX_EMODULE_INIT, "module '%s': init failed: %s", import_name, why);
 	}
 	return UBX_OK;
 }

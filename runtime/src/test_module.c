@@ -58,6 +58,8 @@ int main(void)
 	CHECK(bare);
 	CHECK_RET(bare, ubx_node_add_module_dir(bare, UBX_TESTMOD_DIR), UBX_OK);
 	CHECK_RET(bare, ubx_module_load(bare, "testmod"), UBX_EMODULE_INIT);
+	CHECK(strstr(ubx_node_last_error(bare), "module 'testmod': init failed: type 'struct test_point': field 'x' "
+						"has unregistered type 'double'") != NULL);
 	CHECK(ubx_num_types(bare) == 0 && ubx_num_protos(bare) == 0 && ubx_num_modules(bare) == 0);
 	/* Nodes are independent: the same module loads in both. */
 	CHECK_RET(bare, ubx_module_load(bare, "stdtypes"), UBX_OK);
