@@ -3,6 +3,7 @@
 # 10 s (SCHED_FIFO priority 80, CPU 1, memory locked), beside cyclictest
 # (rt-tests) with the same period, policy, priority and CPU, run right
 # after it in the same run (one thread, clock_nanosleep, 10,000 loops).
+# Both hold /dev/cpu_dma_latency at 0 while they run.
 # Lateness of cycle k = its step time - (first step + k x period), in µs.
 # Reports p50/p99/max of both and p99 / p99_cyclictest. Needs root (or
 # CAP_SYS_NICE) for SCHED_FIFO. Prints JSON lines; takes the build dir as $1.
@@ -24,7 +25,7 @@ command -v cyclictest >/dev/null || { echo "runtime-jitter: cyclictest (rt-tests
   { echo "runtime-jitter: ptrig run failed:" >&2; cat "$tmp/err" >&2; exit 1; }
 
 # Histogram in 1 µs buckets up to 10 ms; p50/p99 from it, max as reported.
-cyclictest -q -m -n -p "$prio" --policy=fifo -a "$cpu" -t 1 -i "$period_us" -l "$loops" -h 10000 \
+cyclictest -q -m -p "$prio" --policy=fifo -a "$cpu" -t 1 -i "$period_us" -l "$loops" -h 10000 \
   >"$tmp/ct" 2>"$tmp/err" ||
   { echo "runtime-jitter: cyclictest failed:" >&2; cat "$tmp/err" >&2; exit 1; }
 read -r ct_p50 ct_p99 ct_max < <(awk '

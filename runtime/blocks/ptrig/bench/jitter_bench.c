@@ -6,12 +6,17 @@
  * release time, t0 + k x period, where t0 is the first step (which runs
  * right after the thread reads the clock for its first release). Prints
  * "p50_us V", "p99_us V", "max_us V" and "cycles N".
+ * Like cyclictest, it holds /dev/cpu_dma_latency at 0 while it runs (no
+ * deep CPU idle states), so that both measure the same machine set-up.
  */
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <ubx/ubx.h>
 
@@ -68,6 +73,10 @@ int main(int argc, char **argv)
 		die("cycles: 2..%d expected", STAMP_MAX);
 	if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
 		perror("mlockall (continuing)");
+	int dma_fd = open("/dev/cpu_dma_latency", O_WRONLY);
+	int32_t zero = 0;
+	if (dma_fd < 0 || write(dma_fd, &zero, sizeof(zero)) != sizeof(zero))
+		perror("/dev/cpu_dma_latency (continuing)");
 	must(ubx_module_load(nd, "stdtypes"), "load stdtypes");
 	must(ubx_module_load(nd, "ptrig"), "load ptrig");
 	must(ubx_module_load(nd, STAMP_PATH), "load stamp");
@@ -96,12 +105,18 @@ int main(int argc, char **argv)
 		die("out of memory");
 	for (long k = 1; k <= n; k++)
 		late[k - 1] = log->t_ns[k] - (log->t_ns[0] + k * period_us * 1000);
+	if (getenv("JITTER_DEBUG"))
+		for (long k = 0; k < n; k++)
+			if (late[k] > 1000000)
+				fprintf(stderr, "cycle %ld: %.3f us late\n", k + 1, (double)late[k] / 1e3);
 	qsort(late, (size_t)n, sizeof(*late), cmp_i64);
 	printf("p50_us %.3f\n", (double)late[n / 2] / 1e3);
 	printf("p99_us %.3f\n", (double)late[(n * 99) / 100] / 1e3);
 	printf("max_us %.3f\n", (double)late[n - 1] / 1e3);
 	printf("cycles %ld\n", cycles);
 	free(late);
+	if (dma_fd >= 0)
+		close(dma_fd);
 	ubx_node_destroy(nd);
 	return 0;
 }
