@@ -181,10 +181,15 @@ local function find_config(proto, k, cfg)
 	return nil
 end
 
+-- A type_config value counts as set when it is a non-empty string.
+local function type_set(v)
+	return type(v) == "string" and v ~= ""
+end
+
 -- Effective type and max length of config c in configuration cfg.
 local function config_shape(c, cfg)
 	local tname = c.type
-	if c.type_config and type(cfg[c.type_config]) == "string" then tname = cfg[c.type_config] end
+	if c.type_config and type_set(cfg[c.type_config]) then tname = cfg[c.type_config] end
 	local max = c.max
 	if c.len_config and type(cfg[c.len_config]) == "number" then max = cfg[c.len_config] end
 	return tname, c.min, max
@@ -195,15 +200,26 @@ end
 local function port_shape(p, dir, cfg)
 	local d = p[dir]
 	local tname, len = d.type, d.len or 1
-	if p.type_config and type(cfg[p.type_config]) == "string" then tname = cfg[p.type_config] end
+	if p.type_config and type_set(cfg[p.type_config]) then tname = cfg[p.type_config] end
 	if p.len_config and type(cfg[p.len_config]) == "number" then len = cfg[p.len_config] end
 	return tname, len
 end
 
+-- Whether port p exists on a block with configuration cfg (docs/catalog.md).
 local function port_exists(p, cfg)
-	if not p.dynamic then return true end
-	if p.type_config then return cfg[p.type_config] ~= nil end
-	if p.len_config then return cfg[p.len_config] ~= nil end
+	if p.dynamic then
+		if p.type_config then
+			if not type_set(cfg[p.type_config]) then return false end
+		elseif p.len_config and cfg[p.len_config] == nil then
+			return false
+		end
+	end
+	for _, dir in ipairs({ "in", "out" }) do
+		local d = p[dir]
+		if d and d.type == json_write.null and not (p.type_config and type_set(cfg[p.type_config])) then
+			return false
+		end
+	end
 	return true
 end
 
@@ -259,7 +275,7 @@ function M.check(flat, catalog, opts)
 				local c = find_config(proto, k, cfg)
 				if not c then
 					add("error", kpos, where .. "unknown config '" .. k .. "'")
-				elseif c.type_config and cfg[c.type_config] == nil then
+				elseif c.type_config and not type_set(cfg[c.type_config]) then
 					add("error", kpos, where .. "config '" .. k .. "' needs '" .. c.type_config .. "' to be set")
 				else
 					check_config_value(where, kpos, cfg, c, k, cfg[k])
