@@ -275,8 +275,10 @@ const char *ubx_node_module_dir(const ubx_node_t *nd, size_t i);
  *   int ubx_module_init(ubx_node_t *nd);     registers types and prototypes
  *   void ubx_module_cleanup(ubx_node_t *nd);  optional
  * Loads `import_name` ("random": random.so on the module path; a name with a
- * '/' is taken as a file path). Loading a module twice is a no-op returning
- * 0. On failure the module is unloaded and whatever it registered removed. */
+ * '/' is taken as a file path, and the module is named by the file without
+ * ".so"). Loading a module twice is a no-op returning 0. On failure the
+ * module is unloaded and whatever it registered removed; the reason is in
+ * ubx_node_last_error. */
 int ubx_module_load(ubx_node_t *nd, const char *import_name);
 
 /* Resolves an import name to the file that would be loaded, without loading
