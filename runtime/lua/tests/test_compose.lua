@@ -258,6 +258,18 @@ t.case("bd.check: unconnected ports on request, werror", function()
 	t.rmtree(d)
 end)
 
+t.case("bd.check: a block type of a module that is not imported (full catalog only)", function()
+	local d = t.tree({ ["s.usc"] = [[return bd.system {
+  imports = { "stdtypes" },
+  blocks = { { name = "f", type = "ubx/math_double" } },
+  configurations = { { name = "f", config = { func = "sin" } } } }]] })
+	local flat = assert(flatten_in(d, { "s.usc" }))
+	local diags = bd.check(flat, catalog)
+	t.eq(#diags, 1)
+	t.eq(diags[1].text, d .. "/s.usc:3: block 'f' (ubx/math_double): module 'math_double' is not imported")
+	t.rmtree(d)
+end)
+
 t.case("bd.check: node configuration types, lengths, required configs", function()
 	local d = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "random", "pid" },
   blocks = { { name = "r", type = "ubx/random" }, { name = "p", type = "ubx/pid" }, { name = "q", type = "ubx/random" } },
