@@ -5,6 +5,7 @@
 #include <ubx/block.h>
 
 #include "spsc_ring.h"
+#include "trig_config.h"
 
 static const ubx_proto_config_t lfds_configs[] = {
 	{ .name = "type_name", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST,
@@ -39,39 +40,19 @@ struct lfds_info {
 };
 
 /* Integer config `name` of type long into *out (def when unset), at least
- * 1 and at most max. Fails with UBX_ECONFIG_VALUE (logged). */
+ * 1 and at most max. Fails with UBX_ECONFIG_VALUE or the config's error
+ * (logged). */
 static int config_count(ubx_block_t *b, const char *name, long def, long max, long *out)
 {
-	const void *ptr;
-	long len = ubx_config_data(b, name, "long", &ptr);
+	int r;
 
 	*out = def;
-	if (len < 0) {
-		ubx_err(b, "config %s (long expected): %s", name, ubx_strerror((int)len));
-		return (int)len;
-	}
-	if (len > 0)
-		memcpy(out, ptr, sizeof(long));
+	if ((r = trig_config_scalar(b, name, "long", out, sizeof(*out))) < 0)
+		return r;
 	if (*out < 1 || *out > max) {
 		ubx_err(b, "config %s: %ld (1..%ld expected)", name, *out, max);
 		return UBX_ECONFIG_VALUE;
 	}
-	return 0;
-}
-
-/* Int config `name` into *out, def when unset. Fails with its ubx_err (logged). */
-static int config_int(ubx_block_t *b, const char *name, int def, int *out)
-{
-	const void *ptr;
-	long len = ubx_config_data(b, name, "int", &ptr);
-
-	*out = def;
-	if (len < 0) {
-		ubx_err(b, "config %s (int expected): %s", name, ubx_strerror((int)len));
-		return (int)len;
-	}
-	if (len > 0)
-		memcpy(out, ptr, sizeof(int));
 	return 0;
 }
 
@@ -80,21 +61,18 @@ static int config_int(ubx_block_t *b, const char *name, int def, int *out)
 static int lfds_init(ubx_block_t *b)
 {
 	struct lfds_info *inf;
-	const void *ptr;
 	char type_name[256];
-	long len = ubx_config_data(b, "type_name", "char", &ptr);
+	long len = trig_config_string(b, "type_name", type_name, sizeof(type_name));
 	long data_len, buffer_len;
 	int r;
 
-	if (len <= 0 || (size_t)len >= sizeof(type_name)) {
+	if (len <= 0) {
 		ubx_err(b, "config type_name: a registered type name expected");
 		return len < 0 ? (int)len : UBX_ECONFIG_UNSET;
 	}
-	len = (long)strnlen(ptr, (size_t)len);
-	memcpy(type_name, ptr, (size_t)len);
-	type_name[len] = '\0';
 	if (!(inf = calloc(1, sizeof(*inf))))
 		return UBX_ENOMEM;
+	inf->loglevel_overruns = UBX_LOGLEVEL_DEBUG;
 	r = UBX_ENOTYPE;
 	if (!(inf->type = ubx_type_get(b->node, type_name))) {
 		ubx_err(b, "config type_name: type \"%s\" is not registered", type_name);
@@ -102,8 +80,9 @@ static int lfds_init(ubx_block_t *b)
 	}
 	if ((r = config_count(b, "data_len", 1, (long)(SIZE_MAX / 4 / inf->type->size), &data_len)) < 0 ||
 	    (r = config_count(b, "buffer_len", 1, (long)SPSC_MAX_CAP, &buffer_len)) < 0 ||
-	    (r = config_int(b, "allow_partial", 0, &inf->allow_partial)) < 0 ||
-	    (r = config_int(b, "loglevel_overruns", UBX_LOGLEVEL_DEBUG, &inf->loglevel_overruns)) < 0)
+	    (r = trig_config_scalar(b, "allow_partial", "int", &inf->allow_partial, sizeof(int))) < 0 ||
+	    (r = trig_config_scalar(b, "loglevel_overruns", "int", &inf->loglevel_overruns,
+				    sizeof(int))) < 0)
 		goto fail;
 	inf->data_len = (size_t)data_len;
 	r = spsc_ring_init(&inf->ring, (size_t)buffer_len, inf->data_len * inf->type->size,

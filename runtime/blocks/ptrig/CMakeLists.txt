@@ -14,7 +14,7 @@ set_target_properties(bench_stamp PROPERTIES PREFIX ""
 target_link_libraries(bench_stamp PRIVATE ubx)
 add_executable(ptrig_jitter_bench bench/jitter_bench.c)
 target_include_directories(ptrig_jitter_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/bench)
-target_link_libraries(ptrig_jitter_bench PRIVATE ubx_trig_chain ${CMAKE_DL_LIBS})
+target_link_libraries(ptrig_jitter_bench PRIVATE trig_bench_util ${CMAKE_DL_LIBS})
 target_compile_definitions(ptrig_jitter_bench PRIVATE STAMP_PATH="$<TARGET_FILE:bench_stamp>")
 add_dependencies(ptrig_jitter_bench bench_stamp)
 set_target_properties(ptrig_jitter_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")

@@ -1,6 +1,8 @@
-# The trigger library (chains, stepping, statistics) that ubx/trig and
-# ubx/ptrig link, and the test-only probe module and helpers their tests and
-# lfds_cyclic's share. Included by each of those folders; defined once.
+# The trigger library (chains, stepping, statistics, config reading) that
+# ubx/trig and ubx/ptrig link (lfds_cyclic uses its config reading), the
+# test-only probe module and helpers the tests of all three share, and the
+# benchmark programs' helpers. Included by each of those folders; defined
+# once.
 if(NOT TARGET ubx_trig_chain)
   set(_trig_dir "${CMAKE_CURRENT_LIST_DIR}")
   add_library(ubx_trig_chain STATIC
@@ -22,4 +24,8 @@ if(NOT TARGET ubx_trig_chain)
   target_link_libraries(trig_test_util PUBLIC ubx ${CMAKE_DL_LIBS})
   target_compile_definitions(trig_test_util PRIVATE PROBE_PATH="$<TARGET_FILE:test_probe>")
   add_dependencies(trig_test_util test_probe)
+
+  add_library(trig_bench_util STATIC ${_trig_dir}/bench/bench_util.c)
+  target_include_directories(trig_bench_util PUBLIC ${_trig_dir}/bench ${_trig_dir})
+  target_link_libraries(trig_bench_util PUBLIC ubx)
 endif()

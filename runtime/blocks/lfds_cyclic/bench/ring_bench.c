@@ -27,12 +27,7 @@
 
 #include <ubx/ubx.h>
 
-#define die(...)                              \
-	do {                                  \
-		fprintf(stderr, __VA_ARGS__); \
-		fputc('\n', stderr);          \
-		exit(1);                      \
-	} while (0)
+#include "bench_util.h"
 
 static double now_s(void)
 {
@@ -43,14 +38,11 @@ static double now_s(void)
 
 static ubx_block_t *ring_new(ubx_node_t *nd, const char *name, long bytes, long buffer_len)
 {
-	int err = 0;
-	ubx_block_t *q = ubx_block_create(nd, "ubx/lfds_cyclic", name, &err);
+	ubx_block_t *q = bench_block(nd, "ubx/lfds_cyclic", name);
 
-	if (!q)
-		die("ubx_block_create: %s", ubx_strerror(err));
 	if (ubx_config_set(q, "type_name", "uint8_t", 8) || ubx_config_set(q, "data_len", &bytes, 1) ||
 	    ubx_config_set(q, "buffer_len", &buffer_len, 1) || ubx_block_init(q) || ubx_block_start(q))
-		die("lfds_cyclic set-up failed");
+		bench_die("lfds_cyclic set-up failed");
 	return q;
 }
 
@@ -63,7 +55,7 @@ static double bench_memcpy(size_t bytes, size_t slots, long samples)
 	double t0;
 
 	if (!in || !out || !ring)
-		die("out of memory");
+		bench_die("out of memory");
 	t0 = now_s();
 	for (long i = 0; i < samples; i++) {
 		uint8_t *slot = ring + (size_t)i % slots * bytes;
@@ -88,13 +80,13 @@ static double bench_one_thread(ubx_block_t *q, size_t bytes, long samples)
 	double t0;
 
 	if (!in || !out)
-		die("out of memory");
+		bench_die("out of memory");
 	t0 = now_s();
 	for (long i = 0; i < samples; i++) {
 		in[0] = (uint8_t)i;
 		q->proto->write(q, &din);
 		if (q->proto->read(q, &dout) != (long)bytes)
-			die("one_thread: sample %ld not read back", i);
+			bench_die("one_thread: sample %ld not read back", i);
 		sink = out[0];
 	}
 	t0 = now_s() - t0;
@@ -156,7 +148,7 @@ static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, long
 	double t0;
 
 	if (pthread_create(&th, NULL, producer_run, &p) != 0)
-		die("pthread_create failed");
+		bench_die("pthread_create failed");
 	pin(1);
 	t0 = now_s();
 	atomic_store(&p.go, 1);
@@ -179,14 +171,9 @@ int main(int argc, char **argv)
 	long bytes = argc > 3 ? atol(argv[1]) : 8, buffer_len = argc > 3 ? atol(argv[2]) : 1024;
 	long samples = argc > 3 ? atol(argv[3]) : 1000000;
 	const char *what = argc > 4 ? argv[4] : "all";
-	int err = 0;
-	ubx_node_t *nd = ubx_node_create("bench", &err);
+	static const char *const modules[] = { "stdtypes", "lfds_cyclic", NULL };
+	ubx_node_t *nd = bench_node(modules);
 	double dropped, rate;
-
-	if (!nd)
-		die("ubx_node_create: %s", ubx_strerror(err));
-	if (ubx_module_load(nd, "stdtypes") || ubx_module_load(nd, "lfds_cyclic"))
-		die("module load failed");
 #define WANT(name) (strcmp(what, "all") == 0 || strcmp(what, name) == 0)
 	if (WANT("memcpy"))
 		printf("memcpy %.3f\n", bench_memcpy((size_t)bytes, (size_t)buffer_len, samples));
@@ -197,7 +184,7 @@ int main(int argc, char **argv)
 		rate = bench_two_threads(ring_new(nd, "q2", bytes, buffer_len), (size_t)bytes,
 					 samples, buffer_len > 1 ? buffer_len / 2 : 1, &dropped);
 		if (dropped != 0.0)
-			die("two_threads: %.4f of the samples dropped, none expected", dropped);
+			bench_die("two_threads: %.4f of the samples dropped, none expected", dropped);
 		printf("two_threads %.3f\n", rate);
 	}
 	if (WANT("two_threads_free")) {

@@ -20,32 +20,11 @@
 
 #include <ubx/ubx.h>
 
+#include "bench_util.h"
+
 #include "ptrig.h"
 #include "stamp.h"
 #include "trig_chain.h"
-
-#define die(...)                              \
-	do {                                  \
-		fprintf(stderr, __VA_ARGS__); \
-		fputc('\n', stderr);          \
-		exit(1);                      \
-	} while (0)
-
-static ubx_block_t *block_new(ubx_node_t *nd, const char *type, const char *name)
-{
-	int err = 0;
-	ubx_block_t *b = ubx_block_create(nd, type, name, &err);
-
-	if (!b)
-		die("ubx_block_create(%s): %s", type, ubx_strerror(err));
-	return b;
-}
-
-static void must(int r, const char *what)
-{
-	if (r != 0)
-		die("%s: %s", what, ubx_strerror(r));
-}
 
 static int cmp_i64(const void *a, const void *b)
 {
@@ -59,50 +38,46 @@ int main(int argc, char **argv)
 	int prio = argc > 4 ? atoi(argv[3]) : 80, cpu = argc > 4 ? atoi(argv[4]) : 0;
 	struct ptrig_period per = { period_us / 1000000, period_us % 1000000 };
 	struct timespec pause = { 0, 10 * 1000000L };
-	int err = 0;
-	ubx_node_t *nd = ubx_node_create("bench", &err);
+	static const char *const modules[] = { "stdtypes", "ptrig", STAMP_PATH, NULL };
+	ubx_node_t *nd;
 	ubx_block_t *s, *pt;
 	struct stamp_log *log;
 	int64_t *late;
 	long n;
 	void *h;
 
-	if (!nd)
-		die("ubx_node_create: %s", ubx_strerror(err));
 	if (cycles < 2 || cycles > STAMP_MAX)
-		die("cycles: 2..%d expected", STAMP_MAX);
+		bench_die("cycles: 2..%d expected", STAMP_MAX);
 	if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
 		perror("mlockall (continuing)");
 	int dma_fd = open("/dev/cpu_dma_latency", O_WRONLY);
 	int32_t zero = 0;
 	if (dma_fd < 0 || write(dma_fd, &zero, sizeof(zero)) != sizeof(zero))
 		perror("/dev/cpu_dma_latency (continuing)");
-	must(ubx_module_load(nd, "stdtypes"), "load stdtypes");
-	must(ubx_module_load(nd, "ptrig"), "load ptrig");
-	must(ubx_module_load(nd, STAMP_PATH), "load stamp");
+	nd = bench_node(modules);
 	h = dlopen(STAMP_PATH, RTLD_NOW | RTLD_NOLOAD);
 	if (!h || !(log = dlsym(h, STAMP_LOG_SYMBOL)))
-		die("stamp module: no %s", STAMP_LOG_SYMBOL);
-	s = block_new(nd, "bench/stamp", "stamp");
-	pt = block_new(nd, "ubx/ptrig", "ptrig");
+		bench_die("stamp module: no %s", STAMP_LOG_SYMBOL);
+	s = bench_block(nd, "bench/stamp", "stamp");
+	pt = bench_block(nd, "ubx/ptrig", "ptrig");
 	struct ubx_triggee chain[] = { { s, 1, 0 } };
-	must(ubx_config_set(pt, "chain0", chain, 1), "chain0");
-	must(ubx_config_set(pt, "period", &per, 1), "period");
-	must(ubx_config_set(pt, "sched_policy", "SCHED_FIFO", 11), "sched_policy");
-	must(ubx_config_set(pt, "sched_priority", &prio, 1), "sched_priority");
-	must(ubx_config_set(pt, "affinity", &cpu, 1), "affinity");
-	must(ubx_config_set(pt, "autostop_steps", &cycles, 1), "autostop_steps");
-	must(ubx_block_init(s), "stamp init");
-	must(ubx_block_start(s), "stamp start");
-	must(ubx_block_init(pt), "ptrig init");
-	must(ubx_block_start(pt), "ptrig start");
+	bench_must(ubx_config_set(pt, "chain0", chain, 1), "chain0");
+	bench_must(ubx_config_set(pt, "period", &per, 1), "period");
+	bench_must(ubx_config_set(pt, "sched_policy", "SCHED_FIFO", 11), "sched_policy");
+	bench_must(ubx_config_set(pt, "sched_priority", &prio, 1), "sched_priority");
+	bench_must(ubx_config_set(pt, "affinity", &cpu, 1), "affinity");
+	bench_must(ubx_config_set(pt, "autostop_steps", &cycles, 1), "autostop_steps");
+	bench_must(ubx_block_init(s), "stamp init");
+	bench_must(ubx_block_start(s), "stamp start");
+	bench_must(ubx_block_init(pt), "ptrig init");
+	bench_must(ubx_block_start(pt), "ptrig start");
 	while (atomic_load(&log->count) < cycles)
 		nanosleep(&pause, NULL);
-	must(ubx_block_stop(pt), "ptrig stop");
+	bench_must(ubx_block_stop(pt), "ptrig stop");
 
 	n = cycles - 1;
 	if (!(late = malloc((size_t)n * sizeof(*late))))
-		die("out of memory");
+		bench_die("out of memory");
 	for (long k = 1; k <= n; k++)
 		late[k - 1] = log->t_ns[k] - (log->t_ns[0] + k * period_us * 1000);
 	if (getenv("JITTER_DEBUG"))

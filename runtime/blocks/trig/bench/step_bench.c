@@ -14,30 +14,9 @@
 
 #include <ubx/ubx.h>
 
+#include "bench_util.h"
+
 #include "trig_chain.h"
-
-#define die(...)                              \
-	do {                                  \
-		fprintf(stderr, __VA_ARGS__); \
-		fputc('\n', stderr);          \
-		exit(1);                      \
-	} while (0)
-
-static ubx_block_t *block_new(ubx_node_t *nd, const char *type, const char *name)
-{
-	int err = 0;
-	ubx_block_t *b = ubx_block_create(nd, type, name, &err);
-
-	if (!b)
-		die("ubx_block_create(%s): %s", type, ubx_strerror(err));
-	return b;
-}
-
-static void must(int r, const char *what)
-{
-	if (r != 0)
-		die("%s: %s", what, ubx_strerror(r));
-}
 
 __attribute__((noinline)) void bench_cycles(ubx_block_t *t, long cycles);
 __attribute__((noinline)) void bench_cycles(ubx_block_t *t, long cycles)
@@ -52,31 +31,28 @@ int main(int argc, char **argv)
 	struct ubx_triggee *chain = calloc((size_t)n + 1, sizeof(*chain));
 	struct timespec t0, t1;
 	double value = 1.0;
-	int err = 0;
-	ubx_node_t *nd = ubx_node_create("bench", &err);
+	static const char *const modules[] = { "stdtypes", "cconst", "trig", NULL };
+	ubx_node_t *nd = bench_node(modules);
 	ubx_block_t *t;
 
-	if (!nd || !chain)
-		die("ubx_node_create: %s", ubx_strerror(err));
-	must(ubx_module_load(nd, "stdtypes"), "load stdtypes");
-	must(ubx_module_load(nd, "cconst"), "load cconst");
-	must(ubx_module_load(nd, "trig"), "load trig");
+	if (!chain)
+		bench_die("out of memory");
 	for (long i = 0; i < n; i++) {
 		char name[32];
 		ubx_block_t *c;
 		snprintf(name, sizeof(name), "c%ld", i);
-		c = block_new(nd, "ubx/cconst", name);
-		must(ubx_config_set(c, "type_name", "double", 7), "cconst type_name");
-		must(ubx_config_set(c, "value", &value, 1), "cconst value");
-		must(ubx_block_init(c), "cconst init");
-		must(ubx_block_start(c), "cconst start");
+		c = bench_block(nd, "ubx/cconst", name);
+		bench_must(ubx_config_set(c, "type_name", "double", 7), "cconst type_name");
+		bench_must(ubx_config_set(c, "value", &value, 1), "cconst value");
+		bench_must(ubx_block_init(c), "cconst init");
+		bench_must(ubx_block_start(c), "cconst start");
 		chain[i] = (struct ubx_triggee){ c, 1, 0 };
 	}
-	t = block_new(nd, "ubx/trig", "trig");
+	t = bench_block(nd, "ubx/trig", "trig");
 	if (n > 0)
-		must(ubx_config_set(t, "chain0", chain, (size_t)n), "trig chain0");
-	must(ubx_block_init(t), "trig init");
-	must(ubx_block_start(t), "trig start");
+		bench_must(ubx_config_set(t, "chain0", chain, (size_t)n), "trig chain0");
+	bench_must(ubx_block_init(t), "trig init");
+	bench_must(ubx_block_start(t), "trig start");
 
 	bench_cycles(t, cycles / 10 + 1); /* warm up */
 	clock_gettime(CLOCK_MONOTONIC, &t0);
