@@ -80,7 +80,8 @@ local function check_elem(idx, v, tname, path, flen)
 	local at = path ~= "" and ("at " .. path .. ": ") or ""
 	if tname:sub(-1) == "*" then
 		if type(v) ~= "string" or v:sub(1, 1) ~= "#" then
-			return at .. "expected a block reference \"#name\", got " .. typename(v)
+			local got = type(v) == "string" and ("'" .. v .. "'") or typename(v)
+			return at .. "expected a block reference \"#name\", got " .. got
 		end
 		return nil
 	end
