@@ -19,6 +19,7 @@
  */
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -71,8 +72,12 @@ struct ubx_log_ring {
 	struct log_slot *slots;
 	size_t map_size;
 	char shm_name[LOG_NODE_LEN + 32]; /* "" for a private mapping */
+	/* The reader side: position and drop count, behind a mutex so that a
+	 * drainer thread and a final drain at shutdown cannot interleave (drains
+	 * are never on the step path; writers take no lock). */
+	pthread_mutex_t reader_lock;
 	uint64_t tail;    /* this reader's next ticket */
-	uint64_t dropped; /* messages this reader missed */
+	atomic_ulong dropped; /* messages this reader missed (read without the lock) */
 };
 
 static size_t log_map_size(void)
@@ -168,9 +173,20 @@ static int log_map(struct ubx_log_ring *r, const char *node)
 	return UBX_OK;
 }
 
-int ubx__log_open(ubx_node_t *nd)
+static struct ubx_log_ring *log_ring_new(void)
 {
 	struct ubx_log_ring *r = calloc(1, sizeof(*r));
+
+	if (r && pthread_mutex_init(&r->reader_lock, NULL) != 0) {
+		free(r);
+		return NULL;
+	}
+	return r;
+}
+
+int ubx__log_open(ubx_node_t *nd)
+{
+	struct ubx_log_ring *r = log_ring_new();
 	int ret;
 
 	if (!r)
@@ -197,6 +213,7 @@ static void log_ring_unmap(struct ubx_log_ring *r)
 {
 	if (r->hdr)
 		munmap(r->hdr, r->map_size);
+	pthread_mutex_destroy(&r->reader_lock);
 	free(r);
 }
 
@@ -277,11 +294,15 @@ void ubx_block_log(const ubx_block_t *b, int level, const char *fmt, ...)
  * entry, in ticket order; stops early at a message still being written. */
 static size_t log_ring_drain(struct ubx_log_ring *r, ubx_log_sink_fn fn, void *ctx)
 {
-	uint64_t head = atomic_load_explicit(&r->hdr->head, memory_order_acquire);
+	uint64_t head;
 	size_t delivered = 0;
 
+	pthread_mutex_lock(&r->reader_lock);
+	head = atomic_load_explicit(&r->hdr->head, memory_order_acquire);
+
 	if (head - r->tail > LOG_NUM_SLOTS) {
-		r->dropped += head - LOG_NUM_SLOTS - r->tail;
+		atomic_fetch_add_explicit(&r->dropped, (unsigned long)(head - LOG_NUM_SLOTS - r->tail),
+					  memory_order_relaxed);
 		r->tail = head - LOG_NUM_SLOTS;
 	}
 	while (r->tail < head) {
@@ -302,16 +323,17 @@ static size_t log_ring_drain(struct ubx_log_ring *r, ubx_log_sink_fn fn, void *c
 					fn(ctx, copy.level, copy.src, copy.msg, &ts);
 				delivered++;
 			} else {
-				r->dropped++;
+				atomic_fetch_add_explicit(&r->dropped, 1, memory_order_relaxed);
 			}
 		} else if (seq > done ||
 			   atomic_load_explicit(&s->abandoned, memory_order_acquire) == t + 1) {
-			r->dropped++;
+			atomic_fetch_add_explicit(&r->dropped, 1, memory_order_relaxed);
 		} else {
 			break; /* ticket t is still being written */
 		}
 		r->tail++;
 	}
+	pthread_mutex_unlock(&r->reader_lock);
 	return delivered;
 }
 
@@ -323,7 +345,7 @@ size_t ubx_log_drain(ubx_node_t *nd, ubx_log_sink_fn fn, void *ctx)
 
 unsigned long ubx_log_dropped(const ubx_node_t *nd)
 {
-	return nd && nd->log ? (unsigned long)nd->log->dropped : 0;
+	return nd && nd->log ? atomic_load_explicit(&nd->log->dropped, memory_order_relaxed) : 0;
 }
 
 const char *ubx_node_log_shm(const ubx_node_t *nd)
@@ -336,7 +358,7 @@ const char *ubx_node_log_shm(const ubx_node_t *nd)
  * format), UBX_ESYSTEM, UBX_ENOMEM. */
 ubx_log_ring_t *ubx_log_ring_open(const char *name, int *err)
 {
-	struct ubx_log_ring *r = calloc(1, sizeof(*r));
+	struct ubx_log_ring *r = log_ring_new();
 	struct stat st;
 	int ret = UBX_ENOMEM, fd;
 	void *map;
@@ -392,7 +414,7 @@ size_t ubx_log_ring_drain(ubx_log_ring_t *r, ubx_log_sink_fn fn, void *ctx)
 
 unsigned long ubx_log_ring_dropped(const ubx_log_ring_t *r)
 {
-	return (unsigned long)r->dropped;
+	return atomic_load_explicit(&r->dropped, memory_order_relaxed);
 }
 
 const char *ubx_log_ring_node(const ubx_log_ring_t *r)

@@ -130,18 +130,21 @@ static void *reader_main(void *arg)
 	return c;
 }
 
+/* Writers against two drainer threads sharing the node's reader position:
+ * each message reaches exactly one of them, in order per writer. */
 static void test_threads(void)
 {
 	ubx_node_t *nd = test_node("log-threads", 0);
-	pthread_t writers[NUM_WRITERS], reader;
+	pthread_t writers[NUM_WRITERS], readers[2];
 	struct writer w[NUM_WRITERS];
-	struct seq_check *c;
+	size_t delivered = 0;
 	void *res;
 	int i;
 
 	test_log_contains(nd, "");
 	atomic_store(&writers_done, 0);
-	CHECK(pthread_create(&reader, NULL, reader_main, nd) == 0);
+	for (i = 0; i < 2; i++)
+		CHECK(pthread_create(&readers[i], NULL, reader_main, nd) == 0);
 	for (i = 0; i < NUM_WRITERS; i++) {
 		w[i].nd = nd;
 		w[i].id = i;
@@ -150,14 +153,19 @@ static void test_threads(void)
 	for (i = 0; i < NUM_WRITERS; i++)
 		CHECK(pthread_join(writers[i], NULL) == 0);
 	atomic_store(&writers_done, 1);
-	CHECK(pthread_join(reader, &res) == 0);
-	c = res;
-	printf("threads: %zu delivered, %lu dropped of %d\n", c->count, ubx_log_dropped(nd),
+	for (i = 0; i < 2; i++) {
+		struct seq_check *c;
+
+		CHECK(pthread_join(readers[i], &res) == 0);
+		c = res;
+		CHECK(c->bad == 0);
+		delivered += c->count;
+		free(c);
+	}
+	printf("threads: %zu delivered, %lu dropped of %d\n", delivered, ubx_log_dropped(nd),
 	       NUM_WRITERS * PER_WRITER);
-	CHECK(c->bad == 0);
-	CHECK(c->count + ubx_log_dropped(nd) == (size_t)NUM_WRITERS * PER_WRITER);
-	CHECK(c->count >= RING_SLOTS / 2); /* the final drain alone finds most of a ring-full */
-	free(c);
+	CHECK(delivered + ubx_log_dropped(nd) == (size_t)NUM_WRITERS * PER_WRITER);
+	CHECK(delivered >= RING_SLOTS / 2); /* the final drains alone find most of a ring-full */
 	ubx_node_destroy(nd);
 }
 
