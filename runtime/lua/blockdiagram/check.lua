@@ -256,6 +256,10 @@ function M.check(flat, catalog, opts)
 			end
 			v = nc.config
 		end
+		if c.type_config and not idx.types[tname] then
+			add("error", pos, where .. "config '" .. k .. "': unknown type '" .. tname .. "' (from '" .. c.type_config .. "')")
+			return
+		end
 		local p = check_value(idx, v, tname, min, max, "")
 		if p then add("error", pos, where .. "config '" .. k .. "': " .. p) end
 	end

@@ -342,7 +342,7 @@ function M.normalize(t, ctx)
 		local mount_jpaths = info and info.mount_jpaths or {}
 		local keys, ints = {}, {}
 		for k in pairs(t.subsystems) do
-			if type(k) == "number" then ints[#ints + 1] = k
+			if type(k) == "number" and k == math.floor(k) then ints[#ints + 1] = k
 			elseif type(k) == "string" then keys[#keys + 1] = k
 			else fail(ctx, nil, p, "invalid value: a table must be a list (keys 1..n) or have only string keys") end
 		end
