@@ -19,9 +19,9 @@ end
 
 -- The keys of t, sorted (all of one comparable type: strings or numbers).
 function M.sorted_keys(t)
-	local keys = {}
-	for k in pairs(t) do keys[#keys + 1] = k end
-	table.sort(keys)
+	local keys, n = {}, 0
+	for k in pairs(t) do n = n + 1; keys[n] = k end
+	if n > 1 then table.sort(keys) end
 	return keys
 end
 

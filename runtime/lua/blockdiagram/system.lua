@@ -23,13 +23,11 @@ function M.mark(t, info)
 	return setmetatable(t, { __usc = info })
 end
 
--- True when r is a valid block reference: names joined by "/".
+-- True when r is a valid block reference: names joined by "/" (each name
+-- starts with a letter or "_"; no empty name).
 function M.valid_ref(r)
-	if type(r) ~= "string" or r == "" then return false end
-	for part in (r .. "/"):gmatch("(.-)/") do
-		if not part:match(M.NAME) then return false end
-	end
-	return true
+	return type(r) == "string" and r:find("^[A-Za-z_][A-Za-z0-9_/-]*$") ~= nil
+		and not r:find("/[^A-Za-z_]") and r:sub(-1) ~= "/"
 end
 
 -- Splits a port reference "B.p" into B, p; an iblock end "B" gives B, nil.
