@@ -10,7 +10,9 @@ target_compile_definitions(ubx PRIVATE
   UBX_MODULE_DIR="${UBX_MODULE_DIR}"
   UBX_INSTALL_MODULE_DIR="${UBX_INSTALL_MODULE_DIR}")
 target_link_libraries(ubx PUBLIC Threads::Threads dl rt)
-set_target_properties(ubx PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(ubx PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+  LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/libubx.map")
+target_link_options(ubx PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libubx.map")
 install(TARGETS ubx LIBRARY DESTINATION lib)
 install(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/../include/ubx" DESTINATION include)
 
