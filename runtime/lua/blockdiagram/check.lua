@@ -56,11 +56,13 @@ function M.classify(catalog, typ)
 	return { kind = b.kind, trigger = b.trigger, active = b.active }
 end
 
+-- A value's type name in messages ("null" for JSON null).
 local function typename(v)
 	if v == json_write.null then return "null" end
 	return type(v)
 end
 
+-- How values of the basic type `name` are checked.
 local function num_class(name)
 	if name == "float" or name == "double" then return "float" end
 	if name == "bool" or name == "_Bool" then return "bool" end
@@ -69,6 +71,7 @@ local function num_class(name)
 	return "signed"
 end
 
+-- Whether v is a non-empty list.
 local function is_list(v)
 	return type(v) == "table" and json_write.table_kind(v) == "array"
 end

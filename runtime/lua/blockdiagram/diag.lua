@@ -5,6 +5,7 @@ local M = {}
 
 local sources = {} -- file path -> contents (false: unreadable)
 
+-- The contents of file (cached), or false when it cannot be read.
 local function source(file)
 	local s = sources[file]
 	if s == nil then
@@ -21,6 +22,7 @@ function M.reset()
 	sources = {}
 end
 
+-- The 1-based line of byte offset in s.
 local function line_at(s, offset)
 	local line = 1
 	for _ in s:sub(1, offset - 1):gmatch("\n") do line = line + 1 end

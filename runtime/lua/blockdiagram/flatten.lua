@@ -19,6 +19,7 @@ local null = json_write.null
 -- Hidden source positions of flat model elements (not serialized).
 M.positions = setmetatable({}, { __mode = "k" })
 
+-- Number of "/"-separated segments of a mount path ("" has 0).
 local function depth(path)
 	if path == "" then return 0 end
 	local n = 1
@@ -26,18 +27,22 @@ local function depth(path)
 	return n
 end
 
+-- The mount path one level up ("" for a top-level one).
 local function parent(path)
 	return path:match("^(.*)/[^/]*$") or ""
 end
 
+-- Whether the declaring path `from` is p or below it.
 local function at_or_below(from, p)
 	return p == "" or from == p or from:sub(1, #p + 1) == p .. "/"
 end
 
+-- Identity of a connection by its two ends (nil for an absent end).
 local function conn_key(src, tgt)
 	return (src or "\0") .. "\1" .. (tgt or "\0")
 end
 
+-- A connection end in messages ("nil" when absent).
 local function end_text(e)
 	return e == nil and "nil" or e
 end
@@ -138,6 +143,7 @@ local function warn(st, pos, msg)
 	st.warnings[#st.warnings + 1] = diag.make("warning", pos, msg)
 end
 
+-- Records that `ref` refers to the block fqn `target` (for removal).
 local function add_ref(st, target, ref)
 	local l = st.refs[target]
 	if not l then l = {}; st.refs[target] = l end
@@ -170,6 +176,7 @@ local function rewrite(st, v, p, owner, pos, list, elem)
 	return copy
 end
 
+-- A connection end declared at p as an fqn reference, and its block.
 local function rewrite_end(p, e)
 	if e == nil then return nil end
 	local b, port = system.split_end(e)
@@ -261,6 +268,7 @@ local function by_depth_then_path(a, b)
 	return a.seq < b.seq
 end
 
+-- Whether a recorded reference still exists (not deleted by a removal).
 local function live(ref)
 	local r = ref.rec
 	if ref.kind == "hash" then return not r.dead and not r.owner.deleted end
@@ -274,6 +282,7 @@ local function live(ref)
 	return not r.deleted
 end
 
+-- The declaring path of a reference.
 local function ref_from(ref)
 	if ref.kind == "hash" then return ref.rec.owner.from end
 	return ref.rec.from
@@ -285,6 +294,7 @@ local function remove_from_list(list, x)
 	end
 end
 
+-- 4.4 remove.blocks; raises when the block is missing or still referenced.
 local function remove_block(st, r)
 	local p, e = r.from, r.entry
 	local x = join(p, e.ref)
@@ -307,13 +317,14 @@ local function remove_block(st, r)
 				else ref.rec.deleted = true end
 			end
 			if kept then
-				diag.raise(ref.kind == "hash" and ref.rec.pos or ref.rec.pos, "block '" .. x
+				diag.raise(ref.rec.pos, "block '" .. x
 					.. "' was removed at " .. diag.where(e.pos) .. " but is still referenced here")
 			end
 		end
 	end
 end
 
+-- 4.4 remove.connections; raises when no such connection is at or below.
 local function remove_connection(st, r)
 	local p, e = r.from, r.entry
 	local src = rewrite_end(p, e.src)
@@ -328,6 +339,7 @@ local function remove_connection(st, r)
 		.. "' at or below this system")
 end
 
+-- 4.4 remove.configurations; raises when nothing is there to remove.
 local function remove_configuration(st, r)
 	local p, e = r.from, r.entry
 	local x = join(p, e.ref)
@@ -367,6 +379,7 @@ local function apply_removes(st)
 	end
 end
 
+-- Whether the block fqn x exists (and was not removed).
 local function block_live(st, x)
 	local b = st.blocks[x]
 	return b ~= nil and not b.deleted
@@ -457,6 +470,7 @@ local BUILTIN = {
 	["ubx/iconst"] = { kind = "iblock" }, ["ubx/hexdump"] = { kind = "iblock" },
 }
 
+-- Kind and attributes of block type typ; never fails.
 function M.classify(catalog, typ)
 	return catalog and check.classify(catalog, typ) or BUILTIN[typ] or { kind = "cblock" }
 end
@@ -595,6 +609,7 @@ local function schedule_graph(st, s, catalog)
 	return nodes, edges
 end
 
+-- The plugin path: opts.plugin_path, then UBX_PLUGIN_PATH.
 local function plugin_dirs(opts)
 	local dirs = {}
 	for _, d in ipairs(opts.plugin_path or {}) do dirs[#dirs + 1] = d end
@@ -668,6 +683,7 @@ local function run_schedules(st)
 	end
 end
 
+-- The validation context of a loaded (marked) system table.
 local function system_ctx(raw)
 	local info = system.info(raw)
 	return { file = info.file, json = info.json, jbase = info.jbase or "$", lbase = "" }

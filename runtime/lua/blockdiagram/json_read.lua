@@ -7,6 +7,7 @@ local M = {}
 
 local byte, sub, char, find = string.byte, string.sub, string.char, string.find
 
+-- The UTF-8 encoding of code point cp (a lone surrogate is encoded as is).
 local function utf8_char(cp)
 	if cp < 0x80 then return char(cp) end
 	if cp < 0x800 then

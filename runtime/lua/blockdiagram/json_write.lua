@@ -74,6 +74,7 @@ end
 local escapes = { ['"'] = '\\"', ["\\"] = "\\\\", ["\b"] = "\\b",
 	["\f"] = "\\f", ["\n"] = "\\n", ["\r"] = "\\r", ["\t"] = "\\t" }
 
+-- The JSON.stringify escape of one character.
 local function escape_char(c)
 	return escapes[c] or sfmt("\\u%04x", byte(c))
 end

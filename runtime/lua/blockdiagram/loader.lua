@@ -5,6 +5,7 @@ local diag = require("blockdiagram.diag")
 local json_read = require("blockdiagram.json_read")
 local json_write = require("blockdiagram.json_write")
 local system = require("blockdiagram.system")
+local utils = require("utils")
 
 local M = {}
 
@@ -32,15 +33,18 @@ function M.normalize(p)
 	return (abs and "/" or "") .. table.concat(out, "/")
 end
 
+-- The directory part of a path ("" when it has none).
 function M.dir(f)
 	return f:match("^(.*)/[^/]*$") or ""
 end
 
+-- p relative to directory d, normalized.
 local function resolve(d, p)
 	if d == "" then return M.normalize(p) end
 	return M.normalize(d .. "/" .. p)
 end
 
+-- Whether the file f can be opened for reading.
 local function readable(f)
 	local h = io.open(f, "rb")
 	if h then h:close() return true end
@@ -58,6 +62,7 @@ function M.candidates(path, caller)
 	return c
 end
 
+-- The first readable candidate, or nil and the "cannot find" message.
 local function find(path, caller)
 	local c = M.candidates(path, caller)
 	for _, f in ipairs(c) do
@@ -66,6 +71,7 @@ local function find(path, caller)
 	return nil, "cannot find usc file '" .. path .. "' (tried: " .. table.concat(c, ", ") .. ")"
 end
 
+-- The "include cycle" message when f is being loaded already, else nil.
 local function cycle(f)
 	for i, g in ipairs(stack) do
 		if g == f then
@@ -77,8 +83,6 @@ local function cycle(f)
 	end
 	return nil
 end
-
-local utils = require("utils")
 
 -- A fresh environment for one Lua usc file.
 local function environment()

@@ -41,11 +41,13 @@ function M.split_end(r)
 	return b, p
 end
 
+-- The fqn of `name` declared at mount path `path`.
 function M.join(path, name)
 	if path == "" then return name end
 	return path .. "/" .. name
 end
 
+-- A value's type name in messages ("null" for JSON null).
 local function typename(v)
 	if v == json_write.null then return "null" end
 	return type(v)
@@ -62,16 +64,19 @@ local function key_path(ctx, path, k)
 	return path .. "." .. k
 end
 
+-- Raises the validation error `problem` at item `path` (rules section 2).
 local function fail(ctx, anchor, path, problem)
 	if ctx.json then diag.raise(diag.pos(ctx.file, nil, path), problem) end
 	diag.raise(diag.pos(ctx.file, anchor), path .. ": " .. problem)
 end
 
+-- Whether v is a list (keys 1..n) or empty.
 local function is_list(v)
 	return type(v) == "table" and json_write.table_kind(v) ~= nil
 		and (next(v) == nil or json_write.table_kind(v) == "array")
 end
 
+-- Raises "expected WHAT, got T" unless v is `what`.
 local function expect(ctx, anchor, path, v, what)
 	local ok
 	if what == "a string" then ok = type(v) == "string"
@@ -83,6 +88,7 @@ local function expect(ctx, anchor, path, v, what)
 	end
 end
 
+-- Raises "unknown key" for the first key (byte order) not in `allowed`.
 local function check_keys(ctx, anchor, path, t, allowed)
 	local bad = {}
 	for k in pairs(t) do
@@ -132,6 +138,7 @@ local function check_value(ctx, anchor, path, v)
 	end
 end
 
+-- Checks a config/options table: valid values, string keys only.
 local function check_config_table(ctx, anchor, path, v)
 	expect(ctx, anchor, path, v, "a table")
 	check_value(ctx, anchor, path, v)
@@ -140,6 +147,7 @@ local function check_config_table(ctx, anchor, path, v)
 	end
 end
 
+-- Checks a list of strings, calling check(s, path) on each when given.
 local function list_of_strings(ctx, anchor, path, v, check)
 	expect(ctx, anchor, path, v, "a list")
 	for i = 1, #v do

@@ -52,6 +52,21 @@ function M.strerror(code)
   return ffi.string(C.ubx_strerror(code))
 end
 
+-- The node's detail of its last failure ("" before any).
+function M.last_error(nd)
+  local p = C.ubx_node_last_error(nd)
+  return p ~= nil and ffi.string(p) or ""
+end
+
+-- The text of a failed core call on node nd: the node's detail of the
+-- failure when the call recorded a new one (`before`: M.last_error taken
+-- just before the call), else the error code's text.
+function M.why(nd, code, before)
+  local detail = M.last_error(nd)
+  if detail ~= "" and detail ~= before then return detail end
+  return M.strerror(code)
+end
+
 -- A C string as a Lua string; nil for NULL.
 function M.str(p)
   if p == nil then return nil end

@@ -303,9 +303,11 @@ run = function(o)
   local function drain()
     if o.drain and host.drain then host.drain(addr) end
   end
+  -- After an error the log follows it (even without -s): a block's hook
+  -- logs the reason it failed.
   local function finish(code, msg)
     if msg then eprint(msg) end
-    drain()
+    if host.drain and (o.drain or code ~= 0) then host.drain(addr) end
     C.ubx_node_destroy(nd)
     return code
   end

@@ -72,11 +72,12 @@ local function module_exists(nd, name)
 end
 
 local function load_module(sys, name, where)
+  local before = core.last_error(sys.node)
   local rc = C.ubx_module_load(sys.node, name)
   if rc == C.UBX_EMODULE_NOTFOUND then
     raise(where, "unknown module '%s'\n  module path: %s", name, module_path(sys.node))
   elseif rc ~= 0 then
-    raise(where, "module '%s' failed to load: %s", name, core.strerror(rc))
+    raise(where, "module '%s' failed to load: %s", name, core.why(sys.node, rc, before))
   end
 end
 
@@ -151,12 +152,13 @@ end
 -- Creates block `name` of `type_name`; raises at `where` on failure.
 local function create_block(sys, type_name, name, where)
   local err = ffi.new("int[1]")
+  local before = core.last_error(sys.node)
   local b = C.ubx_block_create(sys.node, type_name, name, err)
   if b == nil then
     if err[0] == C.UBX_ENOPROTO then
       raise(where, "block '%s': unknown block type '%s' (is its module imported?)", name, type_name)
     end
-    raise(where, "block '%s' (%s): cannot create: %s", name, type_name, core.strerror(err[0]))
+    raise(where, "block '%s' (%s): cannot create: %s", name, type_name, core.why(sys.node, err[0], before))
   end
   sys.blocks[name] = b
   sys.where[name] = where
@@ -206,8 +208,9 @@ local function set_config(sys, b, cfg, key, v, label, where)
     if len < min then raise(where, "%s: config '%s': at least %d values, got %d", label, key, min, len) end
     raise(where, "%s: config '%s': at most %d values, got %d", label, key, max, len)
   end
+  local before = core.last_error(sys.node)
   local rc = C.ubx_config_set(b, key, buf, len)
-  if rc ~= 0 then raise(where, "%s: config '%s': %s", label, key, core.strerror(rc)) end
+  if rc ~= 0 then raise(where, "%s: config '%s': %s", label, key, core.why(sys.node, rc, before)) end
 end
 
 -- Applies a config table to block b: first the configs others depend on
@@ -314,8 +317,11 @@ local function connection_iblock(sys, c, name, port, dir, endpoint, where)
   return ib
 end
 
-local function check_rc(rc, where, what)
-  if rc ~= 0 then raise(where, "%s: %s", what, core.strerror(rc)) end
+-- Runs a core connect call; raises its failure as the connection's.
+local function connect(sys, where, what, fn, ...)
+  local before = core.last_error(sys.node)
+  local rc = fn(...)
+  if rc ~= 0 then raise(where, "%s: %s", what, core.why(sys.node, rc, before)) end
 end
 
 -- Makes every connection of the model.
@@ -338,7 +344,7 @@ function S.connect(sys)
         raise(where, "%s: '%s' is %s[%d] but '%s' is %s[%d]", what, c.src, ot, ol, c.tgt, it, il)
       end
       local ib = connection_iblock(sys, c, c.src .. "->" .. c.tgt, out, "out", c.src, where)
-      check_rc(C.ubx_ports_connect(out, inp, ib), where, what)
+      connect(sys, where, what, C.ubx_ports_connect, out, inp, ib)
     elseif sp then
       local out = get_port(sys, sb, sp, "out", where, what)
       local ib
@@ -349,7 +355,7 @@ function S.connect(sys)
       else
         raise(where, "%s: a connection to no port needs an iblock `type`", what)
       end
-      check_rc(C.ubx_port_connect_out(out, ib), where, what)
+      connect(sys, where, what, C.ubx_port_connect_out, out, ib)
     elseif tp then
       local inp = get_port(sys, tb, tp, "in", where, what)
       local ib
@@ -360,7 +366,7 @@ function S.connect(sys)
       else
         raise(where, "%s: a connection from no port needs an iblock `type`", what)
       end
-      check_rc(C.ubx_port_connect_in(inp, ib), where, what)
+      connect(sys, where, what, C.ubx_port_connect_in, inp, ib)
     else
       raise(where, "%s: at least one end must be a port (block.port)", what)
     end
@@ -408,6 +414,7 @@ end
 function S.init(sys)
   S.check_required(sys)
   for _, b in ipairs(start_order(sys)) do
+    -- The hook's reason is in the block's log (printed after the error).
     local rc = C.ubx_block_init(b)
     if rc ~= 0 then raise(block_where(sys, b), "%s: init failed: %s", label_of(b), core.strerror(rc)) end
   end
