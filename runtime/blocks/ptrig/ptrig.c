@@ -52,7 +52,7 @@ static const ubx_proto_port_t ptrig_ports[] = {
 
 /* The thread's settings, read and checked in start. */
 struct ptrig_attr {
-	struct timespec period;
+	int64_t period_ns;
 	int policy;
 	int priority;
 	cpu_set_t cpus;
@@ -70,6 +70,7 @@ struct ptrig_info {
 	int running;           /* a thread was created and is not yet joined */
 	atomic_int stop_req;   /* stop asks the thread to leave its loop */
 	atomic_long cycles;    /* cycles stepped in this run */
+	atomic_long skipped;   /* releases missed in this run (overruns) */
 };
 
 static const struct {
@@ -159,8 +160,7 @@ static int attr_read(ubx_block_t *b, struct ptrig_attr *attr)
 			  p.sec, p.usec);
 		return UBX_ECONFIG_VALUE;
 	}
-	attr->period.tv_sec = p.sec + p.usec / 1000000;
-	attr->period.tv_nsec = (p.usec % 1000000) * 1000;
+	attr->period_ns = (int64_t)p.sec * 1000000000 + (int64_t)p.usec * 1000;
 	if ((r = attr_sched(b, attr)) < 0 || (r = attr_affinity(b, attr)) < 0)
 		return (int)r;
 	if ((r = trig_config_string(b, "thread_name", attr->thread_name, sizeof(attr->thread_name))) ==
@@ -189,14 +189,27 @@ static int attr_read(ubx_block_t *b, struct ptrig_attr *attr)
 	return 0;
 }
 
-static void timespec_add(struct timespec *t, const struct timespec *d)
+static int64_t mono_ns(void)
 {
-	t->tv_sec += d->tv_sec;
-	t->tv_nsec += d->tv_nsec;
-	if (t->tv_nsec >= 1000000000L) {
-		t->tv_nsec -= 1000000000L;
-		t->tv_sec++;
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
+}
+
+/* The release after `prev` for a thread that is done at `now`: the next
+ * period boundary, or, after an overrun, the first boundary still ahead
+ * (keeping the phase; missed releases are skipped, not run in a burst).
+ * Adds the number skipped to *skipped. */
+static int64_t release_next(int64_t prev, int64_t period, int64_t now, long *skipped)
+{
+	int64_t next = prev + period;
+
+	if (next <= now) {
+		int64_t missed = (now - next) / period + 1;
+		*skipped += (long)missed;
+		next += missed * period;
 	}
+	return next;
 }
 
 /* Reads port shutdown: does it ask to stop? */
@@ -214,15 +227,15 @@ static void *ptrig_thread(void *arg)
 {
 	ubx_block_t *b = arg;
 	struct ptrig_info *inf = b->private_data;
-	struct timespec next;
-	long cycles = 0;
+	int64_t next;
+	long cycles = 0, skipped = 0;
 	int e;
 
 	pthread_setcancelstate(PTHREAD_CANCEL_DISABLE, NULL);
 	/* Named by itself before its first step (start checked the length). */
 	if ((e = pthread_setname_np(pthread_self(), inf->attr.thread_name)) != 0)
 		ubx_warn(b, "thread_name \"%s\" not set: %s", inf->attr.thread_name, strerror(e));
-	clock_gettime(CLOCK_MONOTONIC, &next);
+	next = mono_ns();
 	while (!atomic_load_explicit(&inf->stop_req, memory_order_relaxed)) {
 		trig_chains_step(&inf->chains);
 		atomic_store_explicit(&inf->cycles, ++cycles, memory_order_relaxed);
@@ -234,9 +247,17 @@ static void *ptrig_thread(void *arg)
 			ubx_info(b, "shutdown requested after %ld cycles: stepping stopped", cycles);
 			break;
 		}
-		timespec_add(&next, &inf->attr.period);
+		long before = skipped;
+		next = release_next(next, inf->attr.period_ns, mono_ns(), &skipped);
+		if (skipped != before) {
+			atomic_store_explicit(&inf->skipped, skipped, memory_order_relaxed);
+			if (before == 0) /* once per run: the total comes on stop */
+				ubx_warn(b, "overrun in cycle %ld: %ld releases skipped", cycles,
+					 skipped - before);
+		}
+		struct timespec ts = { (time_t)(next / 1000000000), (long)(next % 1000000000) };
 		pthread_setcancelstate(PTHREAD_CANCEL_ENABLE, NULL);
-		while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR)
+		while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR)
 			;
 		pthread_setcancelstate(PTHREAD_CANCEL_DISABLE, NULL);
 	}
@@ -307,6 +328,7 @@ static int ptrig_start(ubx_block_t *b)
 	trig_chains_reset(&inf->chains);
 	atomic_store(&inf->stop_req, 0);
 	atomic_store(&inf->cycles, 0);
+	atomic_store(&inf->skipped, 0);
 	if ((r = thread_create(b, inf)) < 0)
 		return r;
 	inf->running = 1;
@@ -325,8 +347,11 @@ static void ptrig_stop(ubx_block_t *b)
 		pthread_join(inf->thread, NULL);
 		inf->running = 0;
 	}
-	ubx_debug(b, "stopped after %ld cycles",
-		atomic_load(&inf->cycles));
+	if (atomic_load(&inf->skipped))
+		ubx_warn(b, "stopped after %ld cycles; %ld releases skipped by overruns",
+			 atomic_load(&inf->cycles), atomic_load(&inf->skipped));
+	else
+		ubx_debug(b, "stopped after %ld cycles", atomic_load(&inf->cycles));
 	trig_chains_write_tstats(&inf->chains);
 }
 

@@ -2,9 +2,11 @@
  *
  * Usage: ptrig_jitter_bench PERIOD_US CYCLES PRIORITY CPU
  * A SCHED_FIFO ptrig steps bench/stamp every period, CYCLES times
- * (autostop_steps). The lateness of cycle k is its step time minus its
- * release time, t0 + k x period, where t0 is the first step (which runs
- * right after the thread reads the clock for its first release). Prints
+ * (autostop_steps). The lateness of a cycle is its step time minus its
+ * release time. Releases are t0 + k x period, t0 being the first step
+ * (which runs right after the thread reads the clock for its first
+ * release); after an overrun ptrig skips to the first release still ahead,
+ * and so does this reconstruction (as cyclictest does for itself). Prints
  * "p50_us V", "p99_us V", "max_us V" and "cycles N".
  * Like cyclictest, it holds /dev/cpu_dma_latency at 0 while it runs (no
  * deep CPU idle states), so that both measure the same machine set-up.
@@ -78,8 +80,13 @@ int main(int argc, char **argv)
 	n = cycles - 1;
 	if (!(late = malloc((size_t)n * sizeof(*late))))
 		bench_die("out of memory");
-	for (long k = 1; k <= n; k++)
-		late[k - 1] = log->t_ns[k] - (log->t_ns[0] + k * period_us * 1000);
+	int64_t release = log->t_ns[0], period = period_us * 1000;
+	for (long k = 1; k <= n; k++) {
+		release += period;
+		if (release <= log->t_ns[k - 1]) /* ptrig skipped the missed ones */
+			release += ((log->t_ns[k - 1] - release) / period + 1) * period;
+		late[k - 1] = log->t_ns[k] - release;
+	}
 	if (getenv("JITTER_DEBUG"))
 		for (long k = 0; k < n; k++)
 			if (late[k] > 1000000)

@@ -174,6 +174,29 @@ static void test_other_stop_tstats(const char *dir)
 	ubx_node_destroy(nd);
 }
 
+/* A chain slower than the period: the missed releases are skipped (and
+ * reported), not run in a burst afterwards. */
+static void test_overrun(void)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p, *pt = ptrig_new(nd, "pt", 1000, &p);
+	int sleep_us = 3000;
+	long autostop = 5;
+	struct probe_journal *j;
+
+	CHECK_OK(ubx_block_stop(p));
+	CHECK_OK(ubx_config_set(p, "sleep_us", &sleep_us, 1));
+	CHECK_OK(ubx_block_start(p));
+	CHECK_OK(ubx_config_set(pt, "autostop_steps", &autostop, 1));
+	CHECK_OK(ubx_block_init(pt));
+	j = tu_journal_reset();
+	CHECK_OK(ubx_block_start(pt));
+	wait_records(j, autostop);
+	CHECK_OK(ubx_block_stop(pt));
+	CHECK(tu_log_has(nd, "releases skipped"));
+	ubx_node_destroy(nd);
+}
+
 /* A start that the settings make fail: an error naming the config, the
  * block stays inactive and nothing was stepped. */
 static void expect_start_error(const char *policy, int prio, int cpu, long usec, long stack,
@@ -225,6 +248,7 @@ int main(void)
 	test_fifo();
 	test_rr_shutdown_restart();
 	test_other_stop_tstats(dir);
+	test_overrun();
 	test_start_errors();
 	snprintf(cmd, sizeof(cmd), "rm -rf %s", dir);
 	CHECK(system(cmd) == 0);

@@ -9,6 +9,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <string.h>
+#include <time.h>
 
 #include <ubx/block.h>
 
@@ -18,6 +19,8 @@ __attribute__((visibility("default"))) struct probe_journal probe_journal;
 
 static const ubx_proto_config_t probe_configs[] = {
 	{ .name = "id", .type_name = "int", .max = 1, .doc = "written into each record" },
+	{ .name = "sleep_us", .type_name = "int", .max = 1,
+	  .doc = "sleeps this long in each step (an overrunning block)" },
 	{ .name = NULL },
 };
 
@@ -56,6 +59,12 @@ static void probe_step(ubx_block_t *b)
 		if (CPU_ISSET(c, &cpus))
 			r->cpus |= 1ull << c;
 	pthread_getname_np(pthread_self(), r->thread, sizeof(r->thread));
+	if (ubx_config_data(b, "sleep_us", "int", &ptr) == 1) {
+		int us;
+		memcpy(&us, ptr, sizeof(us));
+		struct timespec pause = { us / 1000000, (us % 1000000) * 1000L };
+		nanosleep(&pause, NULL);
+	}
 }
 
 static const ubx_proto_t probe_proto = {
