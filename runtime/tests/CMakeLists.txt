@@ -22,9 +22,7 @@ if(TARGET ubx-launch)
       COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/launcher/${t}.sh")
     set_tests_properties(launch_${t} PROPERTIES
       ENVIRONMENT "${UBX_LAUNCH_TEST_ENV}"
-      TIMEOUT 300
-      # The examples' queue names are fixed: one test at a time uses them.
-      RESOURCE_LOCK ubx_example_mqueues)
+      TIMEOUT 300)
   endforeach()
 
   # examples/catalog.json is generated from every module; only a full build

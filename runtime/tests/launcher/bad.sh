@@ -8,7 +8,6 @@
 # directory is the working directory.
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
-ensure_mqueue_fs
 corpus="$UBX_ROOT/runtime/tests/bad"
 failures=0
 count=0

@@ -2,6 +2,18 @@
 # CTest sets UBX_BUILD (the build tree), UBX_ROOT (the repository) and
 # UBX_MODULES; every test runs ubx-launch from the build tree.
 set -u
+
+# Every launcher test runs in its own PID, IPC and mount namespaces (we are
+# root): its message queues (/dev/mqueue, mounted fresh) cannot clash with
+# another test or a running system, and when the test ends the kernel ends
+# every process it left, so nothing outlives it.
+if [ -z "${UBX_TEST_ISOLATED:-}" ]; then
+  exec unshare --ipc --mount --pid --fork --propagation private \
+    env UBX_TEST_ISOLATED=1 bash "$0" "$@"
+fi
+mkdir -p /dev/mqueue
+mount -t mqueue none /dev/mqueue || { echo "FAIL: cannot mount /dev/mqueue" >&2; exit 1; }
+
 LAUNCH="$UBX_BUILD/bin/ubx-launch"
 MQ="$UBX_BUILD/bin/ubx-mq"
 EXAMPLES="$UBX_ROOT/examples/flat"
@@ -28,15 +40,6 @@ expect_rc() {
   shift
   [ "$RC" -eq "$want" ] || fail "$* exited $RC, expected $want; stderr:
 $ERR"
-}
-
-# POSIX message queues are files under /dev/mqueue: mount it if the
-# container has not (we are root).
-ensure_mqueue_fs() {
-  if ! mountpoint -q /dev/mqueue 2>/dev/null; then
-    mkdir -p /dev/mqueue
-    mount -t mqueue none /dev/mqueue || fail "cannot mount /dev/mqueue"
-  fi
 }
 
 # Waits (at most ~10 s) until a file matching the glob exists.

@@ -6,7 +6,6 @@
 # their QSIZE is 0 until a started block writes.
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
-ensure_mqueue_fs
 pid_sys="$EXAMPLES/pid/system.usc"
 pid_dep="$EXAMPLES/pid/deploy.usc"
 plant_q="/dev/mqueue/ubx:double:1:plant.out"
@@ -105,12 +104,21 @@ expect_rc 1 "start failure"
 case "$ERR" in *"block 'ptrig' (ubx/ptrig): start failed"*) ;; *) fail "start failure: $ERR" ;; esac
 no_queues_left "start failure"
 
-# -s copies the log ring to stderr: the block's own message shows.
+# -s copies the log ring to stderr: ubx/mqueue reports its dropped writes
+# (nobody reads the queues) when it stops; without -s stderr stays empty.
+launch -s -t 0.5 -c "$pid_sys,$pid_dep"
+expect_rc 0 "-s"
+case "$ERR" in *"WARN setpoint.out->ubx/mqueue: "*"writes dropped"*) ;; *) fail "-s: no log lines: $ERR" ;; esac
+launch -t 0.5 -c "$pid_sys,$pid_dep"
+expect_rc 0 "without -s"
+[ -z "$ERR" ] || fail "without -s, stderr: $ERR"
+
+# After an error the log follows the error line: the block's own reason.
 cd "$UBX_ROOT/runtime/tests/bad/init_fails"
-launch -s -t 0 -c system.usc
+launch -t 0 -c system.usc
 cd - >/dev/null
-expect_rc 1 "-s"
-case "$ERR" in *no_such_function*no_such_function*) ;; *) fail "-s: no log line of the block: $ERR" ;; esac
+expect_rc 1 "init failure"
+case "$ERR" in *"ERR f: config func: unknown function 'no_such_function'"*) ;; *) fail "init failure: no log: $ERR" ;; esac
 
 # -flatten prints the canonical flat model: one line of JSON.
 launch -flatten -c "$pid_sys,$pid_dep"

@@ -5,7 +5,6 @@
 # num_chains = 2, and cconst's value must match its type_name).
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
-ensure_mqueue_fs
 for ex in pid random; do
   for files in "$EXAMPLES/$ex/system.usc" "$EXAMPLES/$ex/system.usc,$EXAMPLES/$ex/deploy.usc"; do
     launch -validate -c "$files"
