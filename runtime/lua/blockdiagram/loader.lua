@@ -184,6 +184,9 @@ local function json_mounts(f, subs, jpath, info)
 				if type(m.name) ~= "string" then
 					diag.raise(diag.pos(f, nil, mp .. ".name"), "expected a string, got " .. type(m.name))
 				end
+				if info.mount_jpaths[m.name] then
+					diag.raise(diag.pos(f, nil, mp .. ".name"), "duplicate mount '" .. m.name .. "'")
+				end
 				info.mount_jpaths[m.name] = mp
 				mount(m.name, m, mp, "array")
 			else
