@@ -171,11 +171,26 @@ static int block_check_configs(ubx_block_t *b)
 	return UBX_OK;
 }
 
-/* A failing hook's code is passed on when it is a ubx_err (the block knows
- * best what was wrong: UBX_ECONFIG_VALUE, ...), else `fallback`. */
-static int block_hook_error(int ret, int fallback)
+/* Runs an init or start hook, noting the first error the block logs. */
+static int block_run_hook(ubx_block_t *b, int (*hook)(ubx_block_t *))
 {
-	return (ret > UBX__ERR_FIRST && ret < UBX__ERR_END) ? ret : fallback;
+	int ret;
+
+	ubx__hook_begin(b);
+	ret = hook(b);
+	ubx__hook_end(b);
+	return ret;
+}
+
+/* A failing hook's code is passed on when it is a ubx_err (the block knows
+ * best what was wrong: UBX_ECONFIG_VALUE, ...), else `fallback`. The detail
+ * is the first error the block logged in the hook, else the code's text. */
+static int block_hook_failed(ubx_block_t *b, const char *op, int ret, int fallback)
+{
+	const char *why = b->node->hook_msg[0] ? b->node->hook_msg : ubx_strerror(ret);
+
+	return ubx__fail(b->node, b->name, (ret > UBX__ERR_FIRST && ret < UBX__ERR_END) ? ret : fallback,
+			 "%s failed: %s", op, why);
 }
 
 /* preinit -> inactive. UBX_EINVALID_STATE, UBX_ECONFIG_UNSET,
@@ -189,9 +204,8 @@ int ubx_block_init(ubx_block_t *b)
 		ret = block_check_configs(b);
 	if (ret)
 		return ret;
-	if (b->proto->init && (ret = b->proto->init(b)) != 0)
-		return ubx__fail(b->node, b->name, block_hook_error(ret, UBX_EBLOCK_INIT), "init failed: %s",
-				 ubx_strerror(ret));
+	if (b->proto->init && (ret = block_run_hook(b, b->proto->init)) != 0)
+		return block_hook_failed(b, "init", ret, UBX_EBLOCK_INIT);
 	b->state = UBX_STATE_INACTIVE;
 	return UBX_OK;
 }
@@ -204,9 +218,8 @@ int ubx_block_start(ubx_block_t *b)
 
 	if (ret)
 		return ret;
-	if (b->proto->start && (ret = b->proto->start(b)) != 0)
-		return ubx__fail(b->node, b->name, block_hook_error(ret, UBX_EBLOCK_START), "start failed: %s",
-				 ubx_strerror(ret));
+	if (b->proto->start && (ret = block_run_hook(b, b->proto->start)) != 0)
+		return block_hook_failed(b, "start", ret, UBX_EBLOCK_START);
 	b->state = UBX_STATE_ACTIVE;
 	return UBX_OK;
 }

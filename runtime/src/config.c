@@ -107,10 +107,13 @@ static int config_replace(ubx_block_t *b, ubx_config_t *c, void *value, size_t l
 	if (shapes)
 		ret = ubx__block_shape(b);
 	if (!ret && b->state == UBX_STATE_PREINIT && b->proto->on_config) {
+		ubx__hook_begin(b);
 		ret = b->proto->on_config(b, c->name);
+		ubx__hook_end(b);
 		if (ret)
 			ret = ubx__fail(b->node, b->name, ret < 0 ? ret : UBX_ECONFIG_VALUE,
-					"config '%s': refused by the block: %s", c->name, ubx_strerror(ret));
+					"config '%s': refused by the block: %s", c->name,
+					b->node->hook_msg[0] ? b->node->hook_msg : ubx_strerror(ret));
 	}
 	if (ret) {
 		c->value = old;

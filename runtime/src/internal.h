@@ -3,6 +3,7 @@
 #ifndef UBX_INTERNAL_H
 #define UBX_INTERNAL_H
 
+#include <pthread.h>
 #include <stdatomic.h>
 #include <stdbool.h>
 #include <stddef.h>
@@ -47,6 +48,12 @@ struct ubx_node {
 	atomic_int loglevel; /* read by every logging thread */
 	struct ubx_log_ring *log;
 	char errmsg[256]; /* detail of the last failure (ubx_node_last_error) */
+	/* While the control thread runs a block's init/start/on_config hook:
+	 * that block and thread, and the first error the block logs there,
+	 * which becomes the detail of the hook's failure. */
+	_Atomic(const ubx_block_t *) hook_block;
+	pthread_t hook_thread;
+	char hook_msg[200];
 };
 
 /* A port or config and the prototype entry it comes from (NULL: added by the
@@ -142,6 +149,11 @@ int ubx__block_shape(ubx_block_t *b);
 bool ubx__config_shapes(const ubx_block_t *b, const char *name);
 
 /* ---- log.c ---- */
+
+/* Brackets a hook call of b (see ubx_node.hook_block); afterwards
+ * nd->hook_msg holds the first error b logged meanwhile ("" when none). */
+void ubx__hook_begin(ubx_block_t *b);
+void ubx__hook_end(ubx_block_t *b);
 
 /* Creates the node's log ring (POSIX shared memory /ubx-log-<node>, or a
  * private mapping when shared memory is unavailable). UBX_ESYSTEM or

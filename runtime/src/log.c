@@ -279,13 +279,47 @@ void ubx_log(const ubx_node_t *nd, int level, const char *src, const char *fmt, 
 	va_end(ap);
 }
 
+void ubx__hook_begin(ubx_block_t *b)
+{
+	ubx_node_t *nd = b->node;
+
+	nd->hook_msg[0] = '\0';
+	nd->hook_thread = pthread_self();
+	atomic_store_explicit(&nd->hook_block, b, memory_order_release);
+}
+
+void ubx__hook_end(ubx_block_t *b)
+{
+	atomic_store_explicit(&b->node->hook_block, NULL, memory_order_relaxed);
+}
+
+/* Keeps the first error a block logs from its own hook in the control
+ * thread: the reason its init/start failed, in its own words. Other
+ * threads (a trigger's, stepping) never touch hook_msg. */
+static void log_note_hook_error(const ubx_block_t *b, const char *fmt, va_list ap)
+	__attribute__((format(printf, 2, 0)));
+
+static void log_note_hook_error(const ubx_block_t *b, const char *fmt, va_list ap)
+{
+	ubx_node_t *nd = b->node;
+
+	if (atomic_load_explicit(&nd->hook_block, memory_order_acquire) == b &&
+	    pthread_equal(nd->hook_thread, pthread_self()) && nd->hook_msg[0] == '\0')
+		vsnprintf(nd->hook_msg, sizeof(nd->hook_msg), fmt, ap);
+}
+
 void ubx_block_log(const ubx_block_t *b, int level, const char *fmt, ...)
 {
-	va_list ap;
+	va_list ap, note;
 
 	if (!b || level > b->loglevel)
 		return;
 	va_start(ap, fmt);
+	if (level <= UBX_LOGLEVEL_ERR) {
+		va_copy(note, ap);
+		log_note_hook_error(b, fmt, note);
+		va_end(note);
+	}
 	ubx__log_write(b->node, level, b->name, fmt, ap);
 	va_end(ap);
 }

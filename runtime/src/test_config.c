@@ -174,7 +174,7 @@ static void test_on_config(ubx_node_t *nd)
 	set_int(nd, b, "reject", 5, UBX_OK);
 	CHECK(test_log_contains(nd, "hook on_config reject"));
 	set_int(nd, b, "reject", 13, UBX_ECONFIG_VALUE);
-	CHECK(strstr(ubx_node_last_error(nd), "hooked: config 'reject': refused by the block") != NULL);
+	CHECK(strcmp(ubx_node_last_error(nd), "hooked: config 'reject': refused by the block: reject: 13 is refused") == 0);
 	CHECK(ubx_config_get_int(b, "reject", &pv) == 1 && *pv == 5);
 	CHECK_RET(nd, ubx_block_rm(nd, "hooked"), UBX_OK);
 }

@@ -48,7 +48,8 @@ int main(void)
 	CHECK_RET(nd, ubx_config_set(b, "fail", &fail_init, 1), UBX_OK);
 	CHECK_RET(nd, ubx_block_init(b), UBX_EINVALID_ARG);
 	CHECK(b->state == UBX_STATE_PREINIT);
-	CHECK(strstr(ubx_node_last_error(nd), "init failed") != NULL);
+	/* The detail is the block's own first error. */
+	CHECK(strcmp(ubx_node_last_error(nd), "c: init failed: init asked to fail (fail = 1)") == 0);
 	CHECK_RET(nd, ubx_config_set(b, "fail", &fail_start, 1), UBX_OK);
 	CHECK(test_log_contains(nd, "hook init"));
 
@@ -61,6 +62,7 @@ int main(void)
 	/* A failing start hook leaves it inactive. */
 	CHECK_RET(nd, ubx_block_start(b), UBX_EINVALID_ARG);
 	CHECK(b->state == UBX_STATE_INACTIVE);
+	CHECK(strcmp(ubx_node_last_error(nd), "c: start failed: invalid argument") == 0);
 	CHECK_RET(nd, ubx_config_set(b, "fail", &no_fail, 1), UBX_OK);
 	CHECK_RET(nd, ubx_block_start(b), UBX_OK);
 	CHECK(b->state == UBX_STATE_ACTIVE);

@@ -60,15 +60,21 @@ static int config_int(const ubx_block_t *b, const char *name)
 static int cblock_on_config(ubx_block_t *b, const char *name)
 {
 	ubx_info(b, "hook on_config %s", name);
-	if (strcmp(name, "reject") == 0 && config_int(b, "reject") == 13)
+	if (strcmp(name, "reject") == 0 && config_int(b, "reject") == 13) {
+		ubx_err(b, "reject: 13 is refused");
 		return UBX_ECONFIG_VALUE;
+	}
 	return UBX_OK;
 }
 
 static int cblock_init(ubx_block_t *b)
 {
 	ubx_info(b, "hook init");
-	return config_int(b, "fail") == 1 ? UBX_EINVALID_ARG : UBX_OK;
+	if (config_int(b, "fail") != 1)
+		return UBX_OK;
+	ubx_err(b, "init asked to fail (fail = %d)", 1);
+	ubx_err(b, "a second error, not the cause");
+	return UBX_EINVALID_ARG;
 }
 
 static int cblock_start(ubx_block_t *b)
