@@ -63,11 +63,13 @@ for _, name in ipairs(names) do
 	local out, err = os.tmpname(), os.tmpname()
 	local cmd = "cd " .. q(vdir) .. " && env -u UBX_PLUGIN_PATH -u UBX_USC_PATH " .. luajit .. " "
 		.. q(lua_dir .. "/usc-flatten.lua") .. " --catalog " .. q(catalog_for(vdir)) .. " " .. q(args)
-		.. " >" .. q(out) .. " 2>" .. q(err)
+		.. " >" .. q(out) .. " 2>" .. q(err) .. "; echo $? >" .. q(out .. ".rc")
 	os.execute(cmd)
 	local stdout, stderr = read(out), read(err)
+	local rc = tonumber(read(out .. ".rc"))
 	os.remove(out)
 	os.remove(err)
+	os.remove(out .. ".rc")
 	local errors, warnings = {}, {}
 	for line in stderr:gmatch("[^\n]+") do
 		if line:find(": warning: ", 1, true) or line:find("^warning: ") then
@@ -90,6 +92,9 @@ for _, name in ipairs(names) do
 	else
 		local problems = {}
 		local exp_err = read(vdir .. "/expected-error.txt")
+		if rc ~= (exp_err and 1 or 0) then
+			problems[#problems + 1] = "exit status " .. tostring(rc) .. ", expected " .. (exp_err and 1 or 0)
+		end
 		if exp_err then
 			if errors[1] ~= exp_err:match("^[^\n]*") then
 				problems[#problems + 1] = "first error\n  expected: " .. exp_err:match("^[^\n]*")
