@@ -102,7 +102,7 @@ int ubx_module_load(ubx_node_t *nd, const char *import_name)
 {
 	char found[PATH_MAX], real[PATH_MAX];
 	ubx_module_init_fn init;
-	ubx_module_t *m;
+	ubx_module_t *m, *outer;
 	void *sym;
 	int ret;
 
@@ -151,9 +151,10 @@ int ubx_module_load(ubx_node_t *nd, const char *import_name)
 		return ubx__fail(nd, NULL, UBX_ENOMEM, "module '%s': out of memory", import_name);
 	}
 	nd->errmsg[0] = '\0';
+	outer = nd->loading; /* an init may load the modules it needs */
 	nd->loading = m;
 	ret = init(nd);
-	nd->loading = NULL;
+	nd->loading = outer;
 	if (ret) {
 		char why[sizeof(nd->errmsg)];
 

@@ -66,6 +66,17 @@ int main(void)
 	CHECK_RET(bare, ubx_module_load(bare, "testmod"), UBX_OK);
 	ubx_node_destroy(bare);
 
+	/* A module may load what it needs from its init; what it registers
+	 * after that is still its own. */
+	bare = ubx_node_create("module-dep", &err);
+	CHECK(bare);
+	CHECK_RET(bare, ubx_node_add_module_dir(bare, UBX_TESTMOD_DIR), UBX_OK);
+	CHECK_RET(bare, ubx_module_load(bare, "depmod"), UBX_OK);
+	CHECK(ubx_num_modules(bare) == 2 && strcmp(ubx_module_name(bare, 0), "depmod") == 0);
+	CHECK(strcmp(ubx_type_module(bare, ubx_type_get(bare, "struct dep_pair")), "depmod") == 0);
+	CHECK(strcmp(ubx_type_module(bare, ubx_type_get(bare, "int")), "stdtypes") == 0);
+	ubx_node_destroy(bare);
+
 	CHECK(ubx_node_create("", &err) == NULL && err == UBX_EINVALID_ARG);
 	CHECK(strcmp(ubx_node_name(nd), "") != 0);
 	ubx_node_destroy(nd);
