@@ -58,12 +58,12 @@ function M.last_error(nd)
   return p ~= nil and ffi.string(p) or ""
 end
 
--- The text of a failed core call on node nd: the node's detail of the
--- failure when the call recorded a new one (`before`: M.last_error taken
--- just before the call), else the error code's text.
-function M.why(nd, code, before)
+-- The text of a failed core call on node nd: the node's detail of its last
+-- failure (every failing core call that names a block, config, port or
+-- module records one; lookups record nothing), else the code's text.
+function M.why(nd, code)
   local detail = M.last_error(nd)
-  if detail ~= "" and detail ~= before then return detail end
+  if detail ~= "" then return detail end
   return M.strerror(code)
 end
 

@@ -16,8 +16,10 @@ local UBX_BLOCK_IBLOCK = 2
 local UBX_BLOCK_ATTR_ACTIVE = 2
 local DEFAULT_CONNECTION = "ubx/lfds_cyclic"
 
--- Raises a user error located at `where` ("FILE:LINE").
+-- Raises a user error located at `where`: "FILE:LINE", or a function
+-- giving it (locations are searched only when an error needs one).
 local function raise(where, fmt, ...)
+  if type(where) == "function" then where = where() end
   error({ ubx_error = where .. ": " .. string.format(fmt, ...) }, 0)
 end
 
@@ -43,9 +45,12 @@ end
 -- opts.null is the JSON null of the flat model (an absent connection end).
 function S.new(nd, flat, opts)
   local sys = {
-    node = nd, flat = flat, locate = opts.locate, null = opts.null,
+    node = nd, flat = flat, null = opts.null,
+    locate = function(e, anchor, key)
+      return function() return opts.locate(e, anchor, key) end
+    end,
     blocks = {},     -- fqn -> ubx_block_t*
-    where = {},      -- fqn -> "FILE:LINE" of its declaration
+    where = {},      -- fqn -> its declaration's location (see raise)
     created = {},    -- every block this instantiation made, in creation order
     started = {},    -- blocks started, in start order
     protos = {},     -- block type -> { deps = { config name -> true } }
@@ -72,12 +77,11 @@ local function module_exists(nd, name)
 end
 
 local function load_module(sys, name, where)
-  local before = core.last_error(sys.node)
   local rc = C.ubx_module_load(sys.node, name)
   if rc == C.UBX_EMODULE_NOTFOUND then
     raise(where, "unknown module '%s'\n  module path: %s", name, module_path(sys.node))
   elseif rc ~= 0 then
-    raise(where, "module '%s' failed to load: %s", name, core.why(sys.node, rc, before))
+    raise(where, "module '%s' failed to load: %s", name, core.why(sys.node, rc))
   end
 end
 
@@ -96,12 +100,14 @@ function S.import(sys)
   for _, name in ipairs(imports) do
     if name ~= "stdtypes" then load_module(sys, name, sys.locate(nil, name)) end
   end
+  local seen = {}
   for _, c in ipairs(sys.flat.connections or {}) do
     local t = c.type
-    if t and C.ubx_proto_get(nd, t) == nil then
+    if t and not seen[t] and C.ubx_proto_get(nd, t) == nil then
       local mod = t:match("([^/]+)$")
       if module_exists(nd, mod) then load_module(sys, mod, sys.locate(c, c.src or c.tgt)) end
     end
+    if t then seen[t] = true end
   end
 end
 
@@ -152,13 +158,12 @@ end
 -- Creates block `name` of `type_name`; raises at `where` on failure.
 local function create_block(sys, type_name, name, where)
   local err = ffi.new("int[1]")
-  local before = core.last_error(sys.node)
   local b = C.ubx_block_create(sys.node, type_name, name, err)
   if b == nil then
     if err[0] == C.UBX_ENOPROTO then
       raise(where, "block '%s': unknown block type '%s' (is its module imported?)", name, type_name)
     end
-    raise(where, "block '%s' (%s): cannot create: %s", name, type_name, core.why(sys.node, err[0], before))
+    raise(where, "block '%s' (%s): cannot create: %s", name, type_name, core.why(sys.node, err[0]))
   end
   sys.blocks[name] = b
   sys.where[name] = where
@@ -208,9 +213,8 @@ local function set_config(sys, b, cfg, key, v, label, where)
     if len < min then raise(where, "%s: config '%s': at least %d values, got %d", label, key, min, len) end
     raise(where, "%s: config '%s': at most %d values, got %d", label, key, max, len)
   end
-  local before = core.last_error(sys.node)
   local rc = C.ubx_config_set(b, key, buf, len)
-  if rc ~= 0 then raise(where, "%s: config '%s': %s", label, key, core.why(sys.node, rc, before)) end
+  if rc ~= 0 then raise(where, "%s: config '%s': %s", label, key, core.why(sys.node, rc)) end
 end
 
 -- Applies a config table to block b: first the configs others depend on
@@ -319,9 +323,8 @@ end
 
 -- Runs a core connect call; raises its failure as the connection's.
 local function connect(sys, where, what, fn, ...)
-  local before = core.last_error(sys.node)
   local rc = fn(...)
-  if rc ~= 0 then raise(where, "%s: %s", what, core.why(sys.node, rc, before)) end
+  if rc ~= 0 then raise(where, "%s: %s", what, core.why(sys.node, rc)) end
 end
 
 -- Makes every connection of the model.

@@ -20,7 +20,7 @@ case "$mode" in
   check)
     if ! cmp -s "$TMP/catalog.json" "$file"; then
       diff "$file" "$TMP/catalog.json" | head -20 >&2 || true
-      fail "$file is stale: regenerate it with 'cmake --build build --target catalog' (or 'make catalog') and commit it"
+      fail "$file is stale: regenerate it with 'cmake --build build --target catalog' and commit it"
     fi
     echo "catalog: $file is up to date (${#mods[@]} modules)" ;;
   *) fail "usage: catalog.sh write|check FILE" ;;
