@@ -1,7 +1,7 @@
 # libubx, the runtime core: one .c per concept. Unit tests (test_*.c) sit
 # beside the code; testmod/ holds modules built only for them.
 set(UBX_CORE_SOURCES
-  array.c error.c node.c module.c type.c proto.c block.c config.c
+  array.c error.c node.c module.c registry.c type.c proto.c block.c config.c
   dynamics.c port.c time.c log.c catalog.c)
 
 add_library(ubx SHARED ${UBX_CORE_SOURCES})

@@ -284,9 +284,9 @@ char *ubx_node_catalog_json(const ubx_node_t *nd)
 		goto out;
 	}
 	for (i = 0; i < nd->num_types; i++)
-		types[i] = nd->types[i].type;
+		types[i] = nd->types[i].item;
 	for (i = 0; i < nd->num_protos; i++)
-		protos[i] = nd->protos[i].proto;
+		protos[i] = nd->protos[i].item;
 	qsort(types, nd->num_types, sizeof(*types), cmp_type);
 	qsort(protos, nd->num_protos, sizeof(*protos), cmp_proto);
 

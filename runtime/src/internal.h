@@ -13,13 +13,8 @@
 
 /* A registered type or prototype and the module that registered it (NULL:
  * registered by the application itself, outside any module init). */
-struct ubx_reg_type {
-	const ubx_type_t *type;
-	ubx_module_t *owner;
-};
-
-struct ubx_reg_proto {
-	const ubx_proto_t *proto;
+struct ubx_reg {
+	const void *item; /* const ubx_type_t * or const ubx_proto_t * */
 	ubx_module_t *owner;
 };
 
@@ -39,9 +34,9 @@ struct ubx_node {
 	ubx_module_t **modules; /* in load order */
 	size_t num_modules;
 	ubx_module_t *loading; /* the module whose init is running */
-	struct ubx_reg_type *types;
+	struct ubx_reg *types; /* items: const ubx_type_t * */
 	size_t num_types;
-	struct ubx_reg_proto *protos;
+	struct ubx_reg *protos; /* items: const ubx_proto_t * */
 	size_t num_protos;
 	ubx_block_t **blocks;
 	size_t num_blocks;
@@ -87,6 +82,15 @@ char *ubx__strdup(const char *s);
 int ubx__fail(ubx_node_t *nd, const char *src, int code, const char *fmt, ...)
 	__attribute__((format(printf, 4, 5)));
 
+/* ---- registry.c ---- */
+
+/* Appends item, owned by the module being loaded. UBX_ENOMEM. */
+int ubx__reg_add(ubx_node_t *nd, struct ubx_reg **regs, size_t *num, const void *item);
+/* Name of the module that registered item; "" for none or unknown. */
+const char *ubx__reg_module(const struct ubx_reg *regs, size_t num, const void *item);
+/* Removes every type and prototype registered by owner. */
+void ubx__registry_drop(ubx_node_t *nd, const ubx_module_t *owner);
+
 /* ---- proto.c ---- */
 
 /* The directions of a prototype port: input when it names an input type
@@ -109,8 +113,7 @@ bool ubx__is_int_type_name(const char *name);
 /* Reads element 0 of an integer-typed value. UBX_EINVALID_TYPE for a
  * non-integer type, UBX_EOVERFLOW for an unsigned value above LLONG_MAX. */
 int ubx__int_value(const ubx_type_t *type, const void *ptr, long long *out);
-/* Removes every type and prototype registered by owner. */
-void ubx__registry_drop(ubx_node_t *nd, const ubx_module_t *owner);
+
 
 /* ---- block.c ---- */
 

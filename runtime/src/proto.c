@@ -112,7 +112,6 @@ static int proto_check_configs(ubx_node_t *nd, const ubx_proto_t *p)
  * when a block is created, so modules need not be loaded in type order. */
 int ubx_proto_register(ubx_node_t *nd, const ubx_proto_t *proto)
 {
-	struct ubx_reg_proto reg;
 	int ret;
 
 	if (!nd || !proto || !proto->name || !*proto->name)
@@ -127,9 +126,7 @@ int ubx_proto_register(ubx_node_t *nd, const ubx_proto_t *proto)
 		ret = proto_check_ports(nd, proto);
 	if (ret)
 		return ret;
-	reg.proto = proto;
-	reg.owner = nd->loading;
-	return ubx__array_push(&nd->protos, &nd->num_protos, sizeof(reg), &reg);
+	return ubx__reg_add(nd, &nd->protos, &nd->num_protos, proto);
 }
 
 /* NULL when unknown. */
@@ -137,9 +134,12 @@ const ubx_proto_t *ubx_proto_get(const ubx_node_t *nd, const char *type_name)
 {
 	size_t i;
 
-	for (i = 0; type_name && i < nd->num_protos; i++)
-		if (strcmp(nd->protos[i].proto->name, type_name) == 0)
-			return nd->protos[i].proto;
+	for (i = 0; type_name && i < nd->num_protos; i++) {
+		const ubx_proto_t *p = nd->protos[i].item;
+
+		if (strcmp(p->name, type_name) == 0)
+			return p;
+	}
 	return NULL;
 }
 
@@ -151,15 +151,10 @@ size_t ubx_num_protos(const ubx_node_t *nd)
 /* NULL when i is out of range. */
 const ubx_proto_t *ubx_proto_at(const ubx_node_t *nd, size_t i)
 {
-	return i < nd->num_protos ? nd->protos[i].proto : NULL;
+	return i < nd->num_protos ? nd->protos[i].item : NULL;
 }
 
 const char *ubx_proto_module(const ubx_node_t *nd, const ubx_proto_t *proto)
 {
-	size_t i;
-
-	for (i = 0; i < nd->num_protos; i++)
-		if (nd->protos[i].proto == proto)
-			return nd->protos[i].owner ? nd->protos[i].owner->name : "";
-	return "";
+	return ubx__reg_module(nd->protos, nd->num_protos, proto);
 }

@@ -99,7 +99,6 @@ static int type_check_fields(ubx_node_t *nd, const ubx_type_t *t)
  * (field of an unregistered type), UBX_ENOMEM; nothing registered then. */
 int ubx_type_register(ubx_node_t *nd, const ubx_type_t *type)
 {
-	struct ubx_reg_type reg;
 	int ret;
 
 	if (!nd || !type || !type->name || !*type->name || type->size == 0 ||
@@ -112,9 +111,7 @@ int ubx_type_register(ubx_node_t *nd, const ubx_type_t *type)
 	ret = type_check_fields(nd, type);
 	if (ret)
 		return ret;
-	reg.type = type;
-	reg.owner = nd->loading;
-	return ubx__array_push(&nd->types, &nd->num_types, sizeof(reg), &reg);
+	return ubx__reg_add(nd, &nd->types, &nd->num_types, type);
 }
 
 const ubx_type_t *ubx__type_get_n(const ubx_node_t *nd, const char *name, size_t n)
@@ -122,10 +119,10 @@ const ubx_type_t *ubx__type_get_n(const ubx_node_t *nd, const char *name, size_t
 	size_t i;
 
 	for (i = 0; i < nd->num_types; i++) {
-		const char *tn = nd->types[i].type->name;
+		const ubx_type_t *t = nd->types[i].item;
 
-		if (strncmp(tn, name, n) == 0 && tn[n] == '\0')
-			return nd->types[i].type;
+		if (strncmp(t->name, name, n) == 0 && t->name[n] == '\0')
+			return t;
 	}
 	return NULL;
 }
@@ -144,28 +141,10 @@ size_t ubx_num_types(const ubx_node_t *nd)
 /* NULL when i is out of range. */
 const ubx_type_t *ubx_type_at(const ubx_node_t *nd, size_t i)
 {
-	return i < nd->num_types ? nd->types[i].type : NULL;
+	return i < nd->num_types ? nd->types[i].item : NULL;
 }
 
 const char *ubx_type_module(const ubx_node_t *nd, const ubx_type_t *type)
 {
-	size_t i;
-
-	for (i = 0; i < nd->num_types; i++)
-		if (nd->types[i].type == type)
-			return nd->types[i].owner ? nd->types[i].owner->name : "";
-	return "";
-}
-
-void ubx__registry_drop(ubx_node_t *nd, const ubx_module_t *owner)
-{
-	size_t i = nd->num_protos;
-
-	while (i-- > 0)
-		if (nd->protos[i].owner == owner)
-			ubx__array_remove(&nd->protos, &nd->num_protos, sizeof(nd->protos[0]), i);
-	i = nd->num_types;
-	while (i-- > 0)
-		if (nd->types[i].owner == owner)
-			ubx__array_remove(&nd->types, &nd->num_types, sizeof(nd->types[0]), i);
+	return ubx__reg_module(nd->types, nd->num_types, type);
 }
