@@ -10,16 +10,43 @@ M.null = setmetatable({}, { __tostring = function() return "null" end })
 local floor, huge = math.floor, math.huge
 local sfmt, byte, concat = string.format, string.byte, table.concat
 
+-- The decimal digit string d plus delta (+1 or -1) in its last place, and
+-- the exponent shift (1 when a carry adds a digit); nil when a borrow
+-- would leave a leading zero.
+local function step_digits(d, delta)
+	local digits = {}
+	for j = 1, #d do digits[j] = byte(d, j) - 48 end
+	local i = #d
+	while i >= 1 do
+		digits[i] = digits[i] + delta
+		if digits[i] == 10 then digits[i] = 0; i = i - 1
+		elseif digits[i] == -1 then digits[i] = 9; i = i - 1
+		else break end
+	end
+	if i == 0 then
+		if delta < 0 then return nil end
+		table.insert(digits, 1, 1)
+		digits[#digits] = nil
+		return concat(digits), 1
+	end
+	if digits[1] == 0 then return nil end
+	return concat(digits), 0
+end
+
 -- Digits and decimal exponent of the shortest decimal that reads back as x
--- (x finite, > 0): x = 0.DIGITS * 10^n. The digits are rounded here,
--- half to even, from the exact expansion (%.40e is exact in both Lua 5.1
--- and LuaJIT, but their own rounding of ties differs): the nearest
--- k-digit decimal for the smallest k that round-trips, as ECMAScript's
--- Number::toString requires.
+-- (x finite, > 0): x = 0.DIGITS * 10^n, as ECMAScript's Number::toString
+-- requires: the fewest digits k, then the k-digit decimal nearest to x,
+-- ties to an even digit. The rounding is done here from the exact expansion
+-- (%.40e is exact in Lua 5.1 and LuaJIT, but they round ties differently);
+-- when the nearest k-digit decimal does not read back (the rounding
+-- interval of a power of two is narrower below), its neighbour may.
 local function shortest(x)
 	local mant, exp = sfmt("%.40e", x):match("^([%d%.]+)e([-+]%d+)$")
 	local all = mant:gsub("%.", "")
 	exp = tonumber(exp)
+	local function reads_back(d, e)
+		return tonumber(d:sub(1, 1) .. "." .. d:sub(2) .. "e" .. e) == x
+	end
 	for k = 1, 17 do
 		local head = all:sub(1, k)
 		local next_digit = tonumber(all:sub(k + 1, k + 1))
@@ -27,19 +54,18 @@ local function shortest(x)
 			or tonumber(head:sub(-1)) % 2 == 1))
 		local e = exp
 		if up then
-			-- increment the decimal string head, carrying
-			local digits, i, carry = {}, k, 1
-			for j = 1, k do digits[j] = byte(head, j) - 48 end
-			while carry == 1 and i >= 1 do
-				digits[i] = digits[i] + 1
-				if digits[i] == 10 then digits[i] = 0; i = i - 1 else carry = 0 end
-			end
-			if carry == 1 then table.insert(digits, 1, 1); digits[#digits] = nil; e = e + 1 end
-			head = concat(digits)
+			local shift
+			head, shift = step_digits(head, 1)
+			e = e + shift
 		end
-		if tonumber(head:sub(1, 1) .. "." .. head:sub(2) .. "e" .. e) == x or k == 17 then
-			local digits = head:gsub("0+$", "")
-			return digits, e + 1
+		if reads_back(head, e) or k == 17 then
+			return (head:gsub("0+$", "")), e + 1
+		end
+		for _, delta in ipairs({ up and -1 or 1, up and 1 or -1 }) do
+			local d, shift = step_digits(head, delta)
+			if d and #d == k and reads_back(d, e + shift) then
+				return (d:gsub("0+$", "")), e + shift + 1
+			end
 		end
 	end
 end

@@ -1,4 +1,6 @@
--- Unit tests of the canonical JSON writer and the JSON reader.
+-- Unit tests of the canonical JSON writer and the JSON reader. The number
+-- fixture (node: x.toPrecision(17) and String(x)) holds edge cases, random
+-- values, every power of two and random bit patterns.
 local t = dofile((arg[0]:match("^(.*)/[^/]*$") or ".") .. "/harness.lua")
 local w = require("blockdiagram.json_write")
 local r = require("blockdiagram.json_read")
@@ -10,7 +12,7 @@ t.case("numbers as JavaScript String(n) (fixture made with node)", function()
 		t.eq(w.number(tonumber(x)), js, x)
 		n = n + 1
 	end
-	t.truthy(n > 800, "fixture read")
+	t.truthy(n > 5000, "fixture read")
 end)
 
 t.case("negative zero, NaN and infinities", function()
