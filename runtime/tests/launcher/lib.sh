@@ -6,9 +6,10 @@ set -u
 # Every launcher test runs in its own PID, IPC and mount namespaces (we are
 # root): its message queues (/dev/mqueue, mounted fresh) cannot clash with
 # another test or a running system, and when the test ends the kernel ends
-# every process it left, so nothing outlives it.
+# every process it left, so nothing outlives it. /proc is the namespace's own
+# (LeakSanitizer reads it).
 if [ -z "${UBX_TEST_ISOLATED:-}" ]; then
-  exec unshare --ipc --mount --pid --fork --propagation private \
+  exec unshare --ipc --mount --pid --fork --mount-proc --propagation private \
     env UBX_TEST_ISOLATED=1 bash "$0" "$@"
 fi
 mkdir -p /dev/mqueue
