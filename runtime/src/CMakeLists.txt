@@ -48,6 +48,11 @@ add_subdirectory(testmod)
 
 file(GLOB UBX_CORE_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
 list(SORT UBX_CORE_TESTS)
+# test_steppath replaces malloc to count allocations: not with the
+# sanitizers, which replace it themselves.
+if(UBX_SANITIZE)
+  list(REMOVE_ITEM UBX_CORE_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_steppath.c")
+endif()
 foreach(src ${UBX_CORE_TESTS})
   get_filename_component(name "${src}" NAME_WE)
   ubx_add_c_test(${name} SOURCES "${src}" testutil.c)
@@ -64,4 +69,7 @@ if(NODE_EXECUTABLE)
   add_test(NAME catalog_json_stringify
     COMMAND ${NODE_EXECUTABLE} -e "const s=require('fs').readFileSync(process.argv[1],'utf8');if(JSON.stringify(JSON.parse(s),null,2)+'\\n'!==s){console.error(process.argv[1]+': not in JSON.stringify(x, null, 2) form');process.exit(1)}"
       "${CMAKE_CURRENT_SOURCE_DIR}/testmod/catalog.golden.json")
+endif()
+if(TARGET test_steppath)
+  set_tests_properties(test_steppath PROPERTIES LABELS no-sanitize)
 endif()
