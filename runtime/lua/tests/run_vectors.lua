@@ -49,7 +49,7 @@ local function catalog_for(vdir)
 end
 
 local names = {}
-local h = io.popen("ls " .. q(dir))
+local h = io.popen("cd " .. q(dir) .. " && ls -d */ | tr -d /")
 for n in h:lines() do
 	if next(only) == nil or only[n] then names[#names + 1] = n end
 end
