@@ -71,6 +71,53 @@ static void test_follow_and_sigint(ubx_node_t *nd)
 	fclose(f);
 }
 
+/* Following a node whose process then exits: its messages, then a note,
+ * then ubx-log exits 0 by itself. */
+static void test_node_exit(void)
+{
+	int to_child[2], from_child[2], out[2], status;
+	char shm[128] = { 0 }, go;
+	pid_t node_pid, log_pid;
+	FILE *f;
+
+	CHECK(pipe(to_child) == 0 && pipe(from_child) == 0 && pipe(out) == 0);
+	node_pid = fork();
+	CHECK(node_pid >= 0);
+	if (node_pid == 0) {
+		char name[64];
+		ubx_node_t *nd;
+		int err;
+
+		snprintf(name, sizeof(name), "ubxlogexit-%d", (int)getpid());
+		nd = ubx_node_create(name, &err);
+		if (!nd)
+			_exit(1);
+		ubx_log(nd, UBX_LOGLEVEL_ERR, "child", "last words");
+		if (write(from_child[1], ubx_node_log_shm(nd), strlen(ubx_node_log_shm(nd))) < 0 ||
+		    read(to_child[0], &go, 1) != 1)
+			_exit(1);
+		ubx_node_destroy(nd);
+		_exit(0);
+	}
+	CHECK(read(from_child[0], shm, sizeof(shm) - 1) > 0);
+	log_pid = fork();
+	CHECK(log_pid >= 0);
+	if (log_pid == 0) {
+		dup2(out[1], STDOUT_FILENO);
+		close(out[0]);
+		execl(UBX_LOG_BIN, UBX_LOG_BIN, shm, (char *)NULL);
+		_exit(127);
+	}
+	close(out[1]);
+	f = fdopen(out[0], "r");
+	CHECK(f && wait_line(f, "child: last words"));
+	CHECK(write(to_child[1], "x", 1) == 1);
+	CHECK(waitpid(node_pid, &status, 0) == node_pid && WIFEXITED(status) && WEXITSTATUS(status) == 0);
+	CHECK(wait_line(f, "has exited"));
+	CHECK(waitpid(log_pid, &status, 0) == log_pid && WIFEXITED(status) && WEXITSTATUS(status) == 0);
+	fclose(f);
+}
+
 /* A process that dies without destroying its node leaves a stale ring:
  * listed as exited, removed by -clean. */
 static void test_clean(void)
@@ -114,6 +161,7 @@ int main(void)
 	test_dump(name);
 	test_follow_and_sigint(nd);
 	test_clean();
+	test_node_exit();
 	ubx_node_destroy(nd);
 	return 0;
 }
