@@ -56,6 +56,22 @@ t.case("path normalization", function()
 	t.eq(loader.dir("d/e/x.usc"), "d/e")
 end)
 
+t.case("usc files run without io, os, load or debug; globals stay per file", function()
+	for _, name in ipairs({ "io", "os", "loadstring", "dofile", "debug", "package", "load" }) do
+		local d = t.tree({ ["s.usc"] = "x = " .. name .. "\nassert(x == nil, '" .. name .. " is there')\nreturn bd.system {}" })
+		local flat, diags = flatten_in(d, { "s.usc" })
+		t.truthy(flat, diags[1] and diags[1].text)
+		t.rmtree(d)
+	end
+	local d = t.tree({ ["s.usc"] = "shared = 1\nlocal sub = bd.load('sub.usc')\nassert(other == nil)\n"
+		.. "assert(string.rep('a', 2) == 'aa' and table.concat and math.floor and require('utils').deepcopy)\n"
+		.. "return bd.system { subsystems = { s = sub } }",
+		["sub.usc"] = "assert(shared == nil, 'globals leak between files')\nother = 2\nreturn bd.system {}" })
+	local flat, diags = flatten_in(d, { "s.usc" })
+	t.truthy(flat, diags[1] and diags[1].text)
+	t.rmtree(d)
+end)
+
 t.case("files as a list or a comma-separated string give the same model", function()
 	local d = t.tree({ ["a.usc"] = "return bd.system { imports = { 'x' } }",
 		["b.usc"] = "return bd.system { imports = { 'y' } }" })
