@@ -175,23 +175,6 @@ local function report(diags, werror)
   return #errors + (werror and #warnings or 0)
 end
 
--- Writes each -a system to a temporary .json model, so that blockdiagram
--- merges it exactly like one more -c file. Returns the paths.
-local function extra_files(extra)
-  local json_write = require("blockdiagram.json_write")
-  local paths = {}
-  for _, system in ipairs(extra) do
-    local base = os.tmpname()
-    os.remove(base)
-    local path = base .. "-a.json"
-    local f = assert(io.open(path, "w"))
-    f:write(json_write.encode(system), "\n")
-    f:close()
-    paths[#paths + 1] = path
-  end
-  return paths
-end
-
 -- Where an element of the flat model was declared: the position
 -- blockdiagram recorded for it (bd.position; per key for configurations),
 -- else the pinned line rule (blockdiagram.diag) over the command-line
@@ -214,7 +197,7 @@ local function make_locate(bd, files)
     if pos and not pos.file and key then pos = pos[key] end
     local where = pos and pos.file and diag.where(pos)
     if where then return where end
-    local f0 = files[1]
+    local f0 = files[1] or "-a"
     if anchor then
       for _, a in ipairs({ anchor, (anchor:match("([^/]+)$")) }) do
         for _, f in ipairs(files) do
@@ -262,8 +245,6 @@ local function guard(system, fn, ...)
   error(err, 0)
 end
 
-local run
-
 function M.main(args)
   local o, perr = M.parse_args(args)
   if not o then
@@ -271,22 +252,12 @@ function M.main(args)
     io.stderr:write(USAGE)
     return 1
   end
-  o.given = table.concat(o.files, ",")
-  local tmp = extra_files(o.extra)
-  for _, f in ipairs(tmp) do o.files[#o.files + 1] = f end
-  local ok, code = pcall(run, o)
-  for _, f in ipairs(tmp) do os.remove(f) end
-  if not ok then error(code, 0) end
-  return code
-end
-
-run = function(o)
   local host = rawget(_G, "ubx_launch_host") or {}
   if o.help then io.stdout:write(USAGE) return 0 end
   if o.version then print("ubx-launch " .. tostring(host.version or "?")) return 0 end
 
   local bd = require("blockdiagram")
-  local flat, diags = bd.flatten(o.files, { werror = o.werror })
+  local flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror })
   -- Warnings are printed once, from the flatten that counts.
   local fatal = (not flat) or has_error(diags, o.werror)
   if fatal or not needs_catalog(flat) then
@@ -324,7 +295,7 @@ run = function(o)
   -- which need a flat model: flatten again with the catalog when the model
   -- has types outside the standard set bd knows without one.
   if needs_catalog(flat) then
-    flat, diags = bd.flatten(o.files, { werror = o.werror, catalog = catalog })
+    flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror, catalog = catalog })
     if report(diags, o.werror) > 0 or not flat then return finish(1) end
     sys.flat = flat
   end
@@ -347,7 +318,7 @@ run = function(o)
   if not ok then return finish(1, msg) end
   drain()
   if o.validate then
-    print(o.given .. ": valid")
+    print(table.concat(o.files, ",") .. ": valid")
     return finish(0)
   end
 

@@ -413,13 +413,22 @@ local function start_order(sys)
   return order
 end
 
+-- Why the init or start of b failed: the node's detail (the first error
+-- the block logged in its hook) without its "NAME: PHASE failed: " lead.
+local function hook_why(sys, b, rc, phase)
+  local why = core.why(sys.node, rc)
+  local lead = ffi.string(b.name) .. ": " .. phase .. " failed: "
+  if why:sub(1, #lead) == lead then why = why:sub(#lead + 1) end
+  return why
+end
+
 -- Initialises every block (iblocks first).
 function S.init(sys)
   S.check_required(sys)
   for _, b in ipairs(start_order(sys)) do
     -- The hook's reason is in the block's log (printed after the error).
     local rc = C.ubx_block_init(b)
-    if rc ~= 0 then raise(block_where(sys, b), "%s: init failed: %s", label_of(b), core.strerror(rc)) end
+    if rc ~= 0 then raise(block_where(sys, b), "%s: init failed: %s", label_of(b), hook_why(sys, b, rc, "init")) end
   end
 end
 
@@ -438,7 +447,7 @@ function S.start(sys)
     local rc = C.ubx_block_start(b)
     if rc ~= 0 then
       S.stop(sys)
-      raise(block_where(sys, b), "%s: start failed: %s", label_of(b), core.strerror(rc))
+      raise(block_where(sys, b), "%s: start failed: %s", label_of(b), hook_why(sys, b, rc, "start"))
     end
     sys.started[#sys.started + 1] = b
   end
