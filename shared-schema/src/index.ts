@@ -1,2 +1,11 @@
 // Public surface of @usc/shared-schema: one export line per concept module.
 export * from './names.js';
+export * from './canonical.js';
+export * from './diagnostics.js';
+export * from './paths.js';
+export * from './system.js';
+export * from './flat.js';
+export * from './catalog.js';
+export * from './plugin.js';
+export * from './validate.js';
+export * from './usc-reader.js';

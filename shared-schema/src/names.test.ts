@@ -16,3 +16,24 @@ describe('names', () => {
     expect(joinFqn('sub11/sub21', 'rnd')).toBe('sub11/sub21/rnd');
   });
 });
+
+import { isAtOrBelow, isBlockRef, parsePortRef, pathDepth } from './names.js';
+
+describe('references', () => {
+  it('parses block and port references', () => {
+    expect(isBlockRef('basic/kin')).toBe(true);
+    expect(isBlockRef('basic//kin')).toBe(false);
+    expect(parsePortRef('basic/kin.cmd_vel')).toEqual({ block: 'basic/kin', port: 'cmd_vel' });
+    expect(parsePortRef('fifo')).toEqual({ block: 'fifo', port: undefined });
+    expect(parsePortRef('a.b.c')).toBeUndefined();
+    expect(parsePortRef('a.')).toBeUndefined();
+  });
+
+  it('measures mount paths', () => {
+    expect(pathDepth('')).toBe(0);
+    expect(pathDepth('a/b')).toBe(2);
+    expect(isAtOrBelow('a/b', 'a')).toBe(true);
+    expect(isAtOrBelow('ab', 'a')).toBe(false);
+    expect(isAtOrBelow('x', '')).toBe(true);
+  });
+});

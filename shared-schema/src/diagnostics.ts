@@ -1,0 +1,154 @@
+// Errors and warnings as data (never thrown): a stable code, the path of the
+// element in the model, the message, and where it was declared, formatted
+// as the runtime prints them (composition pins point 2).
+
+/**
+ * Every code, with its severity. Codes are stable: the editor and tests key
+ * on them; messages may improve. docs/shared-schema.md lists them.
+ */
+export const DIAGNOSTIC_CODES = {
+  // reading files (rule book sections 1, 2b)
+  'file-not-found': 'error',
+  'include-cycle': 'error',
+  'unknown-module': 'error',
+  'lua-error': 'error',
+  'lua-limit': 'error',
+  'json-syntax': 'error',
+  'not-a-system': 'error',
+  // shape of one system (section 2)
+  'unknown-key': 'error',
+  'missing-key': 'error',
+  'bad-type': 'error',
+  'bad-name': 'error',
+  'bad-block-ref': 'error',
+  'bad-port-ref': 'error',
+  'duplicate-block': 'error',
+  'duplicate-mount': 'error',
+  'connection-ends': 'error',
+  'connection-type': 'error',
+  'bad-value': 'error',
+  'bad-table': 'error',
+  'bad-number': 'error',
+  // flattening (section 4)
+  'remove-missing': 'error',
+  'removed-ref': 'error',
+  'duplicate-config-key': 'warning',
+  'unknown-config-block': 'error',
+  'node-config-clash': 'warning',
+  'unknown-node-config': 'error',
+  'unknown-block': 'error',
+  'duplicate-connection': 'error',
+  'schedule-trig': 'error',
+  'schedule-block': 'error',
+  'schedule-subsystem': 'error',
+  'schedule-cycle': 'warning',
+  'schedule-plugin': 'error',
+  // catalog checks (section 9)
+  'unknown-block-type': 'error',
+  'module-not-imported': 'error',
+  'unknown-config': 'error',
+  'required-config': 'error',
+  'config-value': 'error',
+  'unknown-port': 'error',
+  'port-direction': 'error',
+  'port-mismatch': 'error',
+  'not-an-iblock': 'error',
+  'unknown-iblock-type': 'error',
+  'active-in-subsystem': 'warning',
+} as const;
+
+export type DiagnosticCode = keyof typeof DIAGNOSTIC_CODES;
+export type Severity = 'error' | 'warning';
+
+export interface Diagnostic {
+  code: DiagnosticCode;
+  severity: Severity;
+  /** Path of the offending item in its system, 0-based: `configurations[2].config.min_max_config`. */
+  path: string;
+  /** The rule book's message, without location. */
+  message: string;
+  /** The declaring file, as given or as bd.load resolved it. */
+  file?: string | undefined;
+  /** Line in a .usc file (pins point 2). */
+  line?: number | undefined;
+  /** JSON path in a .json file: `$.blocks[2].type`. */
+  jsonPath?: string | undefined;
+  /** Validation errors in a .usc file name the item by its 1-based Lua path: `blocks[2].typ`. */
+  luaPath?: string | undefined;
+}
+
+export interface Where {
+  file?: string | undefined;
+  line?: number | undefined;
+  jsonPath?: string | undefined;
+  luaPath?: string | undefined;
+}
+
+export function diagnostic(code: DiagnosticCode, path: string, message: string, where: Where = {}): Diagnostic {
+  const d: Diagnostic = { code, severity: DIAGNOSTIC_CODES[code], path, message };
+  if (where.file !== undefined) d.file = where.file;
+  if (where.line !== undefined) d.line = where.line;
+  if (where.jsonPath !== undefined) d.jsonPath = where.jsonPath;
+  if (where.luaPath !== undefined) d.luaPath = where.luaPath;
+  return d;
+}
+
+/** `FILE:LINE` or `FILE: JPATH` of a diagnostic (a position other messages cite). */
+export function formatPosition(w: Where): string {
+  if (w.jsonPath !== undefined) return `${w.file ?? ''}: ${w.jsonPath}`;
+  return `${w.file ?? ''}:${w.line ?? 1}`;
+}
+
+/**
+ * One line as the runtime prints it (rule book section 0):
+ * `FILE:LINE: [warning: ][P: ]message` for a .usc file,
+ * `FILE: JPATH: [warning: ]message` for a .json file, the message alone
+ * without a file. `werror` prints warnings as errors.
+ */
+export function formatDiagnostic(d: Diagnostic, werror = false): string {
+  const level = d.severity === 'warning' && !werror ? 'warning: ' : '';
+  const msg = `${level}${d.luaPath !== undefined && d.jsonPath === undefined ? `${d.luaPath}: ` : ''}${d.message}`;
+  if (d.file === undefined) return msg;
+  return `${formatPosition(d)}: ${msg}`;
+}
+
+export function hasErrors(ds: readonly Diagnostic[]): boolean {
+  return ds.some((d) => d.severity === 'error');
+}
+
+/** `a.b[2].c` from a path of keys and 0-based indices; `base` 1 writes Lua indices. */
+export function pathString(parts: readonly (string | number)[], base = 0): string {
+  let s = '';
+  for (const p of parts) {
+    if (typeof p === 'number') s += `[${p + base}]`;
+    else s += s === '' ? p : `.${p}`;
+  }
+  return s;
+}
+
+/** `$.a.b[2]` for a .json file. */
+export function jsonPathString(parts: readonly (string | number)[]): string {
+  const s = pathString(parts);
+  return s === '' ? '$' : s.startsWith('[') ? `$${s}` : `$.${s}`;
+}
+
+function lineAt(text: string, index: number): number {
+  let line = 1;
+  for (let i = text.indexOf('\n'); i !== -1 && i < index; i = text.indexOf('\n', i + 1)) line++;
+  return line;
+}
+
+/**
+ * The line of an element in a .usc file (rule book section 0, the line
+ * rule): the first line containing `"anchor"`, else `'anchor'`, else the
+ * first line containing `bd.system`, else 1.
+ */
+export function uscLine(text: string, anchor: string | undefined): number {
+  if (anchor !== undefined) {
+    let at = text.indexOf(`"${anchor}"`);
+    if (at === -1) at = text.indexOf(`'${anchor}'`);
+    if (at !== -1) return lineAt(text, at);
+  }
+  const sys = text.indexOf('bd.system');
+  return sys === -1 ? 1 : lineAt(text, sys);
+}

@@ -1,0 +1,285 @@
+// The Lua side of the sandboxed usc reader (see usc-reader.ts): the
+// environment a .usc file runs in, `bd` and `utils`, and the serializer that
+// hands the returned system to JavaScript as JSON. Kept to what Lua 5.1,
+// LuaJIT and Lua 5.4 share, plus 5.4's `math.type` where present.
+export const USC_PRELUDE = String.raw`
+local host_resolve, host_text, host_print, host_system, host_json =
+  HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON
+HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON = nil, nil, nil, nil, nil
+local type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget =
+  type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget
+local load, xpcall, getinfo, collect = load, xpcall, debug.getinfo, collectgarbage
+local sformat, sbyte, sgsub, sfind, ssub, sgmatch = string.format, string.byte, string.gsub, string.find, string.sub, string.gmatch
+local tconcat, mtype, huge = table.concat, math.type, math.huge
+string.dump = nil
+
+local function copy(t)
+  local c = {}
+  for k, v in pairs(t) do c[k] = v end
+  return c
+end
+
+-- Tables made by bd.system, and bd.load results -> { load = path as written }.
+local systems = setmetatable({}, { __mode = "k" })
+local loaded = setmetatable({}, { __mode = "k" })
+local stack = {}
+local results, order = {}, {}
+local ser
+
+local utils = {}
+function utils.deepcopy(v, seen)
+  if type(v) ~= "table" then return v end
+  seen = seen or {}
+  if seen[v] then return seen[v] end
+  local c = {}
+  seen[v] = c
+  for k, x in pairs(v) do c[utils.deepcopy(k, seen)] = utils.deepcopy(x, seen) end
+  if systems[v] then systems[c] = true end
+  return setmetatable(c, getmetatable(v))
+end
+function utils.table_merge(a, b)
+  local r = copy(a)
+  for k, v in pairs(b) do r[k] = v end
+  return r
+end
+function utils.map(f, t)
+  local r = {}
+  for k, v in pairs(t) do r[k] = f(v, k) end
+  return r
+end
+function utils.filter(f, t)
+  local r = {}
+  for k, v in pairs(t) do if f(v, k) then r[#r + 1] = v end end
+  return r
+end
+function utils.foldr(f, acc, t)
+  for _, v in pairs(t) do acc = f(acc, v) end
+  return acc
+end
+function utils.split(s, sep)
+  local r = {}
+  for part in sgmatch(s, "([^" .. (sep or ",") .. "]+)") do r[#r + 1] = part end
+  return r
+end
+function utils.strip(s) return (sgsub(s, "^%s*(.-)%s*$", "%1")) end
+function utils.tab2str(t)
+  if type(t) ~= "table" then return tostring(t) end
+  local parts = {}
+  for k, v in pairs(t) do parts[#parts + 1] = tostring(k) .. "=" .. utils.tab2str(v) end
+  return "{" .. tconcat(parts, ",") .. "}"
+end
+
+local bd = {}
+local make_env
+
+local function serialize(t)
+  local out = {}
+  ser(t, out, {}, true)
+  return tconcat(out)
+end
+
+function bd.system(t)
+  local problem = host_system(serialize(t), stack[#stack])
+  if problem then error(problem, 0) end
+  systems[t] = true
+  return t
+end
+
+local function evaluate(file, text)
+  local chunk, err = load(text, "@" .. file, "t", make_env())
+  if not chunk then error(err, 0) end
+  stack[#stack + 1] = file
+  local result = chunk()
+  if type(result) ~= "table" or not systems[result] then
+    error(host_system(nil, file), 0)
+  end
+  stack[#stack] = nil
+  if results[file] == nil then
+    results[file] = result
+    order[#order + 1] = file
+  end
+  return result
+end
+
+-- Loads PATH for the file on top of the stack. Errors carry POS ("FILE:LINE: "
+-- of the calling Lua line, or "FILE: JPATH: " of a .json mount).
+local load_file
+load_file = function(path, pos)
+  local answer = host_resolve(path, stack[#stack])
+  if ssub(answer, 1, 1) == "E" then error(pos .. ssub(answer, 2), 0) end
+  local resolved = ssub(answer, 2)
+  for i = 1, #stack do
+    if stack[i] == resolved then
+      local chain = {}
+      for j = 1, #stack do chain[#chain + 1] = stack[j] end
+      chain[#chain + 1] = resolved
+      error(pos .. "include cycle: " .. tconcat(chain, " -> "), 0)
+    end
+  end
+  local result
+  if sfind(resolved, "%.json$") then
+    local mounts = host_json(resolved)
+    if ssub(mounts, 1, 1) == "E" then error(ssub(mounts, 2), 0) end
+    stack[#stack + 1] = resolved
+    for entry in sgmatch(ssub(mounts, 2), "([^\n]+)") do
+      local p, jpath = entry:match("^(.-)\t(.*)$")
+      load_file(p, resolved .. ": " .. jpath .. ": ")
+    end
+    stack[#stack] = nil
+    result = {}
+    systems[result] = true
+  else
+    result = evaluate(resolved, host_text(resolved))
+  end
+  loaded[result] = path
+  return result
+end
+
+local function position()
+  local info = getinfo(3, "Sl")
+  if info and info.currentline and info.currentline > 0 then
+    return ssub(info.source, 2) .. ":" .. info.currentline .. ": "
+  end
+  return ""
+end
+
+function bd.load(path)
+  if type(path) ~= "string" then error("bd.load: expected a file name, got " .. type(path), 2) end
+  return load_file(path, position())
+end
+
+local function require_(name)
+  if name == "blockdiagram" then return bd end
+  if name == "utils" then return utils end
+  error("module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 2)
+end
+
+local function print_(...)
+  local parts = {}
+  for i = 1, select("#", ...) do parts[i] = tostring((select(i, ...))) end
+  host_print(tconcat(parts, "\t"))
+end
+
+local safe_string, safe_table, safe_math = copy(string), copy(table), copy(math)
+local base = {
+  assert = assert, error = error, ipairs = ipairs, next = next, pairs = pairs, pcall = pcall,
+  print = print_, select = select, tonumber = tonumber, tostring = tostring, type = type,
+  unpack = table.unpack or unpack, xpcall = xpcall, setmetatable = setmetatable,
+  getmetatable = getmetatable, rawequal = rawequal, rawget = rawget, rawset = rawset,
+  bd = bd, require = require_,
+}
+make_env = function()
+  local env = copy(base)
+  env.string, env.table, env.math = copy(safe_string), copy(safe_table), copy(safe_math)
+  return env
+end
+
+-- Serializer: JSON text of a Lua value. Sequences 1..n are arrays, tables
+-- with string keys objects; anything else is passed on tagged ($mixed,
+-- $number, $type, $load) for JavaScript to accept or report by path.
+local escapes = { ['"'] = '\\"', ["\\"] = "\\\\", ["\n"] = "\\n", ["\r"] = "\\r", ["\t"] = "\\t" }
+local function esc(s)
+  return '"' .. sgsub(s, '[%c"\\]', function(c) return escapes[c] or sformat("\\u%04x", sbyte(c)) end) .. '"'
+end
+
+ser = function(v, out, visiting, top)
+  local tv = type(v)
+  if tv == "string" then
+    out[#out + 1] = esc(v)
+  elseif tv == "number" then
+    if v ~= v then out[#out + 1] = '{"$number":"NaN"}'
+    elseif v == huge then out[#out + 1] = '{"$number":"Infinity"}'
+    elseif v == -huge then out[#out + 1] = '{"$number":"-Infinity"}'
+    elseif mtype and mtype(v) == "integer" then out[#out + 1] = sformat("%d", v)
+    else out[#out + 1] = sformat("%.17g", v) end
+  elseif tv == "boolean" then
+    out[#out + 1] = v and "true" or "false"
+  elseif tv == "table" then
+    local l = not top and loaded[v]
+    if l then
+      out[#out + 1] = '{"$load":' .. esc(l) .. "}"
+      return
+    end
+    if visiting[v] then out[#out + 1] = '{"$type":"cycle"}' return end
+    visiting[v] = true
+    local n, count, strings = #v, 0, true
+    for k in next, v do
+      count = count + 1
+      if type(k) ~= "string" then strings = false end
+    end
+    if count == 0 then
+      out[#out + 1] = "{}"
+    elseif n == count and rawget(v, 1) ~= nil then
+      out[#out + 1] = "["
+      for i = 1, n do
+        if i > 1 then out[#out + 1] = "," end
+        ser(v[i], out, visiting)
+      end
+      out[#out + 1] = "]"
+    elseif strings then
+      out[#out + 1] = "{"
+      local first = true
+      for k, x in next, v do
+        if not first then out[#out + 1] = "," end
+        first = false
+        out[#out + 1] = esc(k) .. ":"
+        ser(x, out, visiting)
+      end
+      out[#out + 1] = "}"
+    else
+      out[#out + 1] = '{"$mixed":['
+      local first = true
+      for k, x in next, v do
+        if not first then out[#out + 1] = "," end
+        first = false
+        out[#out + 1] = "["
+        if type(k) == "string" or type(k) == "number" then ser(k, out, visiting)
+        else out[#out + 1] = '{"$type":' .. esc(type(k)) .. "}" end
+        out[#out + 1] = ","
+        ser(x, out, visiting)
+        out[#out + 1] = "]"
+      end
+      out[#out + 1] = "]}"
+    end
+    visiting[v] = nil
+  else
+    out[#out + 1] = '{"$type":' .. esc(tv) .. "}"
+  end
+end
+
+-- Message handler: give errors without a position (error({}), errors from
+-- C code) the file and line of the innermost usc code.
+local function where(msg)
+  if type(msg) ~= "string" then msg = "error object is a " .. type(msg) .. " value" end
+  if sfind(msg, "^[^\n]-:%d+: ") or sfind(msg, "^[^\n]-: %$[^\n]-: ") then return msg end
+  for level = 2, 50 do
+    local info = getinfo(level, "Sl")
+    if not info then break end
+    if info.currentline and info.currentline > 0 and ssub(info.source, 1, 1) == "@" then
+      return ssub(info.source, 2) .. ":" .. info.currentline .. ": " .. msg
+    end
+  end
+  return msg
+end
+
+-- Runs the root file; "J" .. JSON { file = system, ... } in load order, or
+-- "E" .. the error line, or "M" .. the file that ran out of memory.
+function usc_read(root)
+  local ok, err = xpcall(function() evaluate(root, host_text(root)) end, where)
+  if not ok then
+    local file = stack[#stack] or root
+    stack = {}
+    collect()
+    if err == "not enough memory" then return "M" .. file end
+    return "E" .. tostring(err)
+  end
+  local out = { "{" }
+  for i, file in ipairs(order) do
+    if i > 1 then out[#out + 1] = "," end
+    out[#out + 1] = esc(file) .. ":"
+    ser(results[file], out, {}, true)
+  end
+  out[#out + 1] = "}"
+  return "J" .. tconcat(out)
+end
+`;

@@ -1,0 +1,124 @@
+import { describe, expect, it } from 'vitest';
+import { formatDiagnostic } from './diagnostics.js';
+import { memoryFiles } from './paths.js';
+import { readModel } from './usc-reader.js';
+
+const read = (files: Record<string, string>, roots = ['system.usc'], options = {}) =>
+  readModel(roots, memoryFiles(files), options);
+const firstError = async (files: Record<string, string>, options = {}): Promise<string> => {
+  const r = await read(files, ['system.usc'], options);
+  expect(r.diagnostics.length).toBeGreaterThan(0);
+  return formatDiagnostic(r.diagnostics[0]!);
+};
+
+describe('usc reader', () => {
+  it('reads a system and the files it loads', async () => {
+    const r = await read({
+      'system.usc': `local bd = require("blockdiagram")
+return bd.system {
+  imports = { "stdtypes" },
+  subsystems = { sub = bd.load("lib/sub.usc"), bd.load("lib/common.json") },
+  blocks = { { name = "a", type = "ubx/random" } },
+  configurations = { { name = "a", config = { min_max_config = { min = 1, max = 0.5 }, list = { 1, 2 }, e = {} } } },
+}`,
+      'lib/sub.usc': `return bd.system { blocks = { { name = "b", type = "ubx/trig" } } }`,
+      'lib/common.json': `{ "blocks": [ { "name": "c", "type": "ubx/trig" } ] }`,
+    });
+    expect(r.diagnostics).toEqual([]);
+    expect(r.roots).toEqual(['system.usc']);
+    expect(Object.keys(r.files).sort()).toEqual(['lib/common.json', 'lib/sub.usc', 'system.usc']);
+    const sys = r.files['system.usc']!;
+    expect(sys.system.subsystems).toEqual([{ load: 'lib/common.json' }, { name: 'sub', load: 'lib/sub.usc' }]);
+    expect(sys.loads).toEqual({ 'lib/sub.usc': 'lib/sub.usc', 'lib/common.json': 'lib/common.json' });
+    expect(sys.system.configurations?.[0]?.config).toEqual({ min_max_config: { min: 1, max: 0.5 }, list: [1, 2], e: {} });
+    expect(r.files['lib/sub.usc']!.system.blocks).toEqual([{ name: 'b', type: 'ubx/trig' }]);
+  });
+
+  it('reports validation errors at the element line with the Lua path', async () => {
+    expect(
+      await firstError({
+        'system.usc': `return bd.system {\n  blocks = {\n    { name = "a", type = "t" },\n    { name = "b", typ = "t" },\n  },\n}`,
+      }),
+    ).toBe("system.usc:4: blocks[2].typ: unknown key 'typ'");
+  });
+
+  it('keeps Lua syntax and runtime errors with their file and line', async () => {
+    expect(await firstError({ 'system.usc': 'return bd.system {\n  blocks = { x = = 1 },\n}' })).toMatch(/^system\.usc:2: /);
+    expect(await firstError({ 'system.usc': 'local x = nil\nreturn x.y' })).toMatch(/^system\.usc:2: attempt to index/);
+    expect(await firstError({ 'system.usc': 'error({})' })).toBe('system.usc:1: error object is a table value');
+  });
+
+  it('raises bd.load and require errors at the calling line', async () => {
+    expect(await firstError({ 'system.usc': '\nlocal s = bd.load("nope.usc")' })).toBe(
+      "system.usc:2: cannot find usc file 'nope.usc' (tried: nope.usc)",
+    );
+    expect(await firstError({ 'system.usc': 'local io = require("io")' })).toBe(
+      "system.usc:1: module 'io' is not available in usc files (only 'blockdiagram' and 'utils')",
+    );
+    expect(
+      await firstError({
+        'system.usc': 'return bd.system { subsystems = { a = bd.load("a.usc") } }',
+        'a.usc': 'return bd.system { subsystems = { b = bd.load("system.usc") } }',
+      }),
+    ).toBe('a.usc:1: include cycle: system.usc -> a.usc -> system.usc');
+  });
+
+  it('refuses a file that returns no system', async () => {
+    expect(await firstError({ 'system.usc': '-- none\nlocal t = bd.system {}\nreturn 1' })).toBe(
+      'system.usc:2: the file does not return a system (return bd.system { ... })',
+    );
+  });
+
+  it('offers no io, os, debug, load or bytecode', async () => {
+    for (const name of ['io', 'os', 'debug', 'load', 'loadstring', 'dofile', 'package', 'collectgarbage']) {
+      const r = await read({ 'system.usc': `assert(${name} == nil, "${name} is there")\nreturn bd.system {}` });
+      expect(r.diagnostics.map((d) => formatDiagnostic(d))).toEqual([]);
+    }
+    expect(await firstError({ 'system.usc': 'return string.dump(print)' })).toMatch(/attempt to call a nil value/);
+  });
+
+  it('stops endless loops and runaway memory with an error', async () => {
+    expect(await firstError({ 'system.usc': 'local x = 0\nwhile true do x = x + 1 end' }, { maxSteps: 100_000 })).toMatch(
+      /^system\.usc:2: step limit exceeded \(100000 instructions\)$/,
+    );
+    expect(
+      await firstError(
+        { 'system.usc': 'local t = {}\nfor i = 1, 1e9 do t[i] = string.rep("x", 1000) .. i end' },
+        { maxMemory: 8 * 1024 * 1024 },
+      ),
+    ).toMatch(/^system\.usc:1: memory limit exceeded/);
+  });
+
+  it('gives utils.deepcopy and keeps copied systems systems', async () => {
+    const r = await read({
+      'system.usc': `local utils = require("utils")
+local base = bd.system { blocks = { { name = "a", type = "t" } } }
+local copy = utils.deepcopy(base)
+copy.blocks[1].name = "b"
+return bd.system { subsystems = { x = base, y = copy } }`,
+    });
+    expect(r.diagnostics).toEqual([]);
+    expect(r.files['system.usc']!.system.subsystems).toEqual({
+      x: { blocks: [{ name: 'a', type: 't' }] },
+      y: { blocks: [{ name: 'b', type: 't' }] },
+    });
+  });
+
+  it('reads .json roots and their usc mounts', async () => {
+    const r = await read(
+      {
+        'm.json': '{ "subsystems": [ { "name": "s", "load": "s.usc" } ] }',
+        's.usc': 'return bd.system { blocks = { { name = "a", type = "t" } } }',
+      },
+      ['./m.json'],
+    );
+    expect(r.diagnostics).toEqual([]);
+    expect(r.roots).toEqual(['m.json']);
+    expect(r.files['s.usc']!.system.blocks).toEqual([{ name: 'a', type: 't' }]);
+  });
+
+  it('reports JSON errors by JSON path', async () => {
+    const r = await read({ 'm.json': '{ "blocks": [ { "name": "a", "type": null } ] }' }, ['m.json']);
+    expect(formatDiagnostic(r.diagnostics[0]!)).toBe('m.json: $.blocks[0].type: expected a string, got null');
+  });
+});

@@ -1,0 +1,309 @@
+// The usc reader: runs .usc files in a sandboxed Lua VM (wasmoon: Lua 5.4
+// compiled to WebAssembly, the same in the browser and in Node) and reads
+// .json models, giving every file's system as data. See README.md for why
+// wasmoon and what the sandbox allows.
+import { LuaFactory, type LuaEngine } from 'wasmoon';
+import { diagnostic, formatDiagnostic, jsonPathString, uscLine, type Diagnostic } from './diagnostics.js';
+import { normalizePath, resolveLoad, joinPath, dirName, type FileProvider } from './paths.js';
+import { systemMounts, type System } from './system.js';
+import { USC_PRELUDE } from './usc-prelude.lua.js';
+import { validateShape, type SourceContext } from './validate.js';
+
+/** One file of a model as read: its text (for lines) and its system. */
+export interface ModelFile {
+  /** As given or as bd.load resolved it. */
+  path: string;
+  kind: 'usc' | 'json';
+  text: string;
+  system: System;
+  /** For each `load` path written in this file: the file it resolved to. */
+  loads: Record<string, string>;
+}
+
+/** Every file of a model, by path. */
+export type ModelFiles = Record<string, ModelFile>;
+
+export interface ReadOptions {
+  /** UBX_USC_PATH entries, searched after the loading file's directory. */
+  searchPath?: readonly string[] | undefined;
+  /** Lua instructions a read may execute (all files together). Default 20,000,000. */
+  maxSteps?: number | undefined;
+  /** Bytes the Lua VM may allocate. Default 64 MiB. */
+  maxMemory?: number | undefined;
+  /** Where `print` in a usc file goes (the runtime writes to stderr). Default: dropped. */
+  print?: ((line: string) => void) | undefined;
+  /** URL or path of wasmoon's glue.wasm; a bundler gives it (`wasmoon/dist/glue.wasm?url`). */
+  wasmUri?: string | undefined;
+}
+
+export interface ReadResult {
+  /** The root files, normalized, in the order given. */
+  roots: string[];
+  files: ModelFiles;
+  /** The first error (reading stops there); empty when every file was read. */
+  diagnostics: Diagnostic[];
+}
+
+export const DEFAULT_MAX_STEPS = 20_000_000;
+export const DEFAULT_MAX_MEMORY = 64 * 1024 * 1024;
+const HOOK_EVERY = 1000;
+const LUA_MASKCOUNT = 8;
+
+let factory: { uri: string | undefined; factory: LuaFactory } | undefined;
+
+function luaFactory(wasmUri: string | undefined): LuaFactory {
+  if (factory === undefined || factory.uri !== wasmUri) factory = { uri: wasmUri, factory: new LuaFactory(wasmUri) };
+  return factory.factory;
+}
+
+function kindOf(path: string): 'usc' | 'json' {
+  return path.endsWith('.json') ? 'json' : 'usc';
+}
+
+/** Splits Lua's `FILE:LINE: message` (or the JSON form `FILE: JPATH: message`). */
+function parseErrorLine(text: string): { file?: string; line?: number; jsonPath?: string; message: string } {
+  const lua = /^([^\n]*?):(\d+): ([\s\S]*)$/.exec(text);
+  if (lua) return { file: lua[1] as string, line: Number(lua[2]), message: lua[3] as string };
+  const json = /^([^\n]*?): (\$[^\n:]*): ([\s\S]*)$/.exec(text);
+  if (json) return { file: json[1] as string, jsonPath: json[2] as string, message: json[3] as string };
+  return { message: text };
+}
+
+function codeOf(message: string): Diagnostic['code'] {
+  if (message.startsWith('cannot find usc file')) return 'file-not-found';
+  if (message.startsWith('include cycle')) return 'include-cycle';
+  if (message.startsWith('module ')) return 'unknown-module';
+  if (message.startsWith('step limit exceeded') || message.startsWith('memory limit exceeded')) return 'lua-limit';
+  if (message.startsWith('the file does not return a system')) return 'not-a-system';
+  return 'lua-error';
+}
+
+/** The diagnostic of a formatted error line, with the code a validation diagnostic had. */
+function lineDiagnostic(text: string, known: Diagnostic | undefined): Diagnostic {
+  if (known !== undefined && formatDiagnostic(known) === text) return known;
+  const p = parseErrorLine(text);
+  return diagnostic(codeOf(p.message), '', p.message, p);
+}
+
+/** Reads and validates a .json model file; mounts are left for the caller to load. */
+function readJson(path: string, text: string): { system?: System; diagnostics: Diagnostic[] } {
+  let raw: unknown;
+  try {
+    raw = JSON.parse(text);
+  } catch (e) {
+    const reason = e instanceof Error ? e.message : String(e);
+    return { diagnostics: [diagnostic('json-syntax', '', `invalid JSON: ${reason}`, { file: path, jsonPath: '$' })] };
+  }
+  const shape = validateShape(raw, { mode: 'json', file: path, text });
+  return shape.system === undefined ? { diagnostics: shape.diagnostics } : { system: shape.system, diagnostics: [] };
+}
+
+/** `load` paths of a system and its inline subsystems with their JSON paths, in load order. */
+function jsonLoads(system: System, prefix: (string | number)[]): [string, string][] {
+  const out: [string, string][] = [];
+  const subs = system.subsystems;
+  if (subs === undefined) return out;
+  const arrayForm = Array.isArray(subs);
+  systemMounts(system).forEach((m, i) => {
+    const at = arrayForm ? [...prefix, 'subsystems', i] : [...prefix, 'subsystems', m.name as string];
+    if (m.load !== undefined) out.push([m.load, jsonPathString([...at, 'load'])]);
+    else if (m.system !== undefined) out.push(...jsonLoads(m.system, arrayForm ? [...at, 'system'] : at));
+  });
+  return out;
+}
+
+/** Everything one read shares: the provider, the files read so far, the VM. */
+class Reading {
+  readonly files: ModelFiles = {};
+  readonly texts = new Map<string, string>();
+  lastProblem: Diagnostic | undefined;
+  steps = 0;
+
+  constructor(
+    readonly provider: FileProvider,
+    readonly options: ReadOptions,
+  ) {}
+
+  text(path: string): string {
+    const t = this.texts.get(path) ?? this.provider.read(path);
+    if (t === undefined) throw new Error(`usc reader: ${path} vanished while reading`);
+    this.texts.set(path, t);
+    return t;
+  }
+
+  resolve(path: string, fromFile: string | undefined): { path: string } | { message: string } {
+    if (fromFile === undefined) {
+      const p = normalizePath(path);
+      return this.provider.read(p) === undefined ? { message: `cannot find usc file '${path}' (tried: ${p})` } : { path: p };
+    }
+    const search = this.options.searchPath ?? [];
+    const found = resolveLoad(path, fromFile, { read: (p) => this.texts.get(p) ?? this.provider.read(p) }, search);
+    if (found !== undefined) {
+      this.texts.set(found.path, found.text);
+      this.pendingLoads(fromFile)[path] = found.path;
+      return { path: found.path };
+    }
+    const tried = [joinPath(dirName(fromFile), path)];
+    if (!path.startsWith('/')) for (const d of search) if (d !== '') tried.push(joinPath(d, path));
+    return { message: `cannot find usc file '${path}' (tried: ${tried.join(', ')})` };
+  }
+
+  private readonly loadsOf = new Map<string, Record<string, string>>();
+  pendingLoads(file: string): Record<string, string> {
+    let l = this.loadsOf.get(file);
+    if (l === undefined) this.loadsOf.set(file, (l = {}));
+    return l;
+  }
+
+  addFile(path: string, kind: 'usc' | 'json', system: System): void {
+    if (this.files[path] !== undefined) return;
+    this.files[path] = { path, kind, text: this.text(path), system, loads: this.pendingLoads(path) };
+  }
+}
+
+/** Creates the sandboxed VM for one read: prelude, host functions, limits. */
+async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: () => void }> {
+  const engine = await luaFactory(reading.options.wasmUri).createEngine({
+    traceAllocations: true,
+    injectObjects: false,
+    enableProxy: false,
+  });
+  const g = engine.global;
+  const lua = g.lua;
+  g.set('HOST_TEXT', (path: string) => reading.text(path));
+  g.set('HOST_PRINT', (line: string) => {
+    reading.options.print?.(line);
+  });
+  g.set('HOST_RESOLVE', (path: string, from: string | null) => {
+    const r = reading.resolve(path, from ?? undefined);
+    return 'path' in r ? `P${r.path}` : `E${r.message}`;
+  });
+  g.set('HOST_SYSTEM', (json: string | null, file: string) => {
+    const text = reading.text(file);
+    if (json === null) {
+      const d = diagnostic('not-a-system', '', 'the file does not return a system (return bd.system { ... })', {
+        file,
+        line: uscLine(text, undefined),
+      });
+      reading.lastProblem = d;
+      return formatDiagnostic(d);
+    }
+    const ctx: SourceContext = { mode: 'lua', file, text };
+    const shape = validateShape(JSON.parse(json), ctx);
+    const first = shape.diagnostics[0];
+    if (first === undefined) return undefined;
+    reading.lastProblem = first;
+    return formatDiagnostic(first);
+  });
+  g.set('HOST_JSON', (path: string) => {
+    const r = readJson(path, reading.text(path));
+    if (r.system === undefined) {
+      reading.lastProblem = r.diagnostics[0];
+      return `E${formatDiagnostic(r.diagnostics[0] as Diagnostic)}`;
+    }
+    reading.addFile(path, 'json', r.system);
+    return `M${jsonLoads(r.system, [])
+      .map(([p, jp]) => `${p}\t${jp}`)
+      .join('\n')}`;
+  });
+  g.setMemoryMax(reading.options.maxMemory ?? DEFAULT_MAX_MEMORY);
+  const maxSteps = reading.options.maxSteps ?? DEFAULT_MAX_STEPS;
+  const hook = lua.module.addFunction((L: number) => {
+    reading.steps += HOOK_EVERY;
+    if (reading.steps > maxSteps) {
+      lua.luaL_where(L, 0);
+      lua.lua_pushstring(L, `step limit exceeded (${maxSteps} instructions)`);
+      lua.lua_concat(L, 2);
+      lua.lua_error(L);
+    }
+  }, 'vii');
+  lua.lua_sethook(g.address, hook, LUA_MASKCOUNT, HOOK_EVERY);
+  engine.doStringSync(USC_PRELUDE);
+  return {
+    engine,
+    close: () => {
+      lua.lua_sethook(g.address, null, 0, 0);
+      lua.module.removeFunction(hook);
+      g.close();
+    },
+  };
+}
+
+/** Runs one root .usc file; its files (and those it loads) land in reading.files. */
+function readUscRoot(vm: LuaEngine, reading: Reading, root: string): Diagnostic | undefined {
+  reading.lastProblem = undefined;
+  let answer: string;
+  try {
+    // A chunk run from the main thread: its coroutine inherits the count hook
+    // (wasmoon's function wrappers run on a thread made before the hook).
+    vm.global.set('USC_ROOT', root);
+    answer = vm.doStringSync('return usc_read(USC_ROOT)') as string;
+  } catch {
+    answer = `M${root}`;
+  }
+  if (answer.startsWith('M')) {
+    const limit = reading.options.maxMemory ?? DEFAULT_MAX_MEMORY;
+    return diagnostic('lua-limit', '', `memory limit exceeded (${limit} bytes)`, { file: answer.slice(1), line: 1 });
+  }
+  if (answer.startsWith('E')) return lineDiagnostic(answer.slice(1), reading.lastProblem);
+  const results = JSON.parse(answer.slice(1)) as Record<string, unknown>;
+  for (const [file, raw] of Object.entries(results)) {
+    const shape = validateShape(raw, { mode: 'lua', file, text: reading.text(file) });
+    if (shape.system === undefined) return shape.diagnostics[0];
+    reading.addFile(file, 'usc', shape.system);
+  }
+  return undefined;
+}
+
+/** Reads a root .json model and everything it loads (usc files through the VM). */
+function readJsonRoot(vmFor: () => Promise<LuaEngine>, reading: Reading, root: string): Promise<Diagnostic | undefined> {
+  const visit = async (path: string, chain: string[]): Promise<Diagnostic | undefined> => {
+    const r = readJson(path, reading.text(path));
+    if (r.system === undefined) return r.diagnostics[0];
+    reading.addFile(path, 'json', r.system);
+    for (const [p, jp] of jsonLoads(r.system, [])) {
+      const found = reading.resolve(p, path);
+      if ('message' in found) return diagnostic('file-not-found', '', found.message, { file: path, jsonPath: jp });
+      if (chain.includes(found.path)) {
+        const msg = `include cycle: ${[...chain, path, found.path].join(' -> ')}`;
+        return diagnostic('include-cycle', '', msg, { file: path, jsonPath: jp });
+      }
+      const d =
+        kindOf(found.path) === 'json'
+          ? await visit(found.path, [...chain, path])
+          : readUscRoot(await vmFor(), reading, found.path);
+      if (d !== undefined) return d;
+    }
+    return undefined;
+  };
+  return visit(root, []);
+}
+
+/**
+ * Reads the model rooted at `paths` (the `-c a.usc,b.usc` list): every .usc
+ * file runs in one sandboxed VM with the step and memory limits, .json
+ * files are parsed; `bd.load` and JSON `load` mounts are resolved through
+ * `provider` (relative to the loading file, then `searchPath`). Stops at the
+ * first error, which is the one diagnostic returned. Never throws for bad
+ * input.
+ */
+export async function readModel(paths: readonly string[], provider: FileProvider, options: ReadOptions = {}): Promise<ReadResult> {
+  const reading = new Reading(provider, options);
+  let vm: { engine: LuaEngine; close: () => void } | undefined;
+  const vmFor = async (): Promise<LuaEngine> => (vm ??= await createVm(reading)).engine;
+  const roots: string[] = [];
+  try {
+    for (const given of paths) {
+      const r = reading.resolve(given, undefined);
+      if ('message' in r) return { roots, files: reading.files, diagnostics: [diagnostic('file-not-found', '', r.message)] };
+      roots.push(r.path);
+      reading.text(r.path);
+      const d =
+        kindOf(r.path) === 'json' ? await readJsonRoot(vmFor, reading, r.path) : readUscRoot(await vmFor(), reading, r.path);
+      if (d !== undefined) return { roots, files: reading.files, diagnostics: [d] };
+    }
+    return { roots, files: reading.files, diagnostics: [] };
+  } finally {
+    vm?.close();
+  }
+}
