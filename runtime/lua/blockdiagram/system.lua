@@ -192,24 +192,46 @@ function M.normalize(t, ctx)
 		end
 	end
 
-	if t.blocks ~= nil then
-		local p = key_path(ctx, base, "blocks")
-		expect(ctx, nil, p, t.blocks, "a list")
-		local seen = {}
-		for i, b in ipairs(t.blocks) do
-			local bp = key_path(ctx, p, i)
-			local anchor = type(b) == "table" and type(b.name) == "string" and b.name or nil
-			element(ctx, anchor, bp, b, { name = true, type = true }, { "name", "type" })
+	local NAME_ERR = "' (expected [A-Za-z_][A-Za-z0-9_-]*)"
+
+	-- Calls fn(element, path, anchor, index) for each element of the list
+	-- at key `key` of table `tbl` (item path `at`), once it is checked to be
+	-- a table with only `allowed` keys and the `required` ones.
+	local function each_element(tbl, at, key, anchor_of, allowed, required, fn)
+		if tbl[key] == nil then return end
+		local p = key_path(ctx, at, key)
+		expect(ctx, nil, p, tbl[key], "a list")
+		for i, e in ipairs(tbl[key]) do
+			local ep = key_path(ctx, p, i)
+			local anchor = type(e) == "table" and anchor_of(e) or nil
+			element(ctx, anchor, ep, e, allowed, required)
+			fn(e, ep, anchor, i)
+		end
+	end
+	local function by_name(e) return type(e.name) == "string" and e.name or nil end
+	local function by_ends(e)
+		return type(e.src) == "string" and e.src or type(e.tgt) == "string" and e.tgt or nil
+	end
+	-- The ends of a connection (declared or to remove); returns its position.
+	local function check_ends(c, cp, anchor)
+		if c.src == nil and c.tgt == nil then fail(ctx, anchor, cp, "a connection needs 'src' or 'tgt'") end
+		if c.src ~= nil then end_check(anchor, key_path(ctx, cp, "src"), c.src) end
+		if c.tgt ~= nil then end_check(anchor, key_path(ctx, cp, "tgt"), c.tgt) end
+		return pos(anchor, key_path(ctx, cp, c.src ~= nil and "src" or "tgt"))
+	end
+
+	local seen_blocks = {}
+	each_element(t, base, "blocks", by_name, { name = true, type = true }, { "name", "type" },
+		function(b, bp, anchor, i)
 			expect(ctx, anchor, key_path(ctx, bp, "name"), b.name, "a string")
 			expect(ctx, anchor, key_path(ctx, bp, "type"), b.type, "a string")
 			if not b.name:match(M.NAME) then
-				fail(ctx, anchor, key_path(ctx, bp, "name"), "invalid name '" .. b.name .. "' (expected [A-Za-z_][A-Za-z0-9_-]*)")
+				fail(ctx, anchor, key_path(ctx, bp, "name"), "invalid name '" .. b.name .. NAME_ERR)
 			end
-			if seen[b.name] then fail(ctx, anchor, bp, "duplicate block '" .. b.name .. "'") end
-			seen[b.name] = true
+			if seen_blocks[b.name] then fail(ctx, anchor, bp, "duplicate block '" .. b.name .. "'") end
+			seen_blocks[b.name] = true
 			S.blocks[i] = { name = b.name, type = b.type, pos = pos(b.name, key_path(ctx, bp, "name")) }
-		end
-	end
+		end)
 
 	if t.node_configurations ~= nil then
 		local p = key_path(ctx, base, "node_configurations")
@@ -221,7 +243,7 @@ function M.normalize(t, ctx)
 			local nc = t.node_configurations[name]
 			local np = key_path(ctx, p, name)
 			if not name:match(M.NAME) then
-				fail(ctx, name, np, "invalid name '" .. name .. "' (expected [A-Za-z_][A-Za-z0-9_-]*)")
+				fail(ctx, name, np, "invalid name '" .. name .. NAME_ERR)
 			end
 			element(ctx, name, np, nc, { type = true, config = true }, { "type", "config" })
 			expect(ctx, name, key_path(ctx, np, "type"), nc.type, "a string")
@@ -231,51 +253,35 @@ function M.normalize(t, ctx)
 		end
 	end
 
-	if t.configurations ~= nil then
-		local p = key_path(ctx, base, "configurations")
-		expect(ctx, nil, p, t.configurations, "a list")
-		local seen = {}
-		for i, c in ipairs(t.configurations) do
-			local cp = key_path(ctx, p, i)
-			local anchor = type(c) == "table" and type(c.name) == "string" and c.name or nil
-			element(ctx, anchor, cp, c, { name = true, config = true }, { "name", "config" })
+	local seen_keys = {}
+	each_element(t, base, "configurations", by_name, { name = true, config = true }, { "name", "config" },
+		function(c, cp, anchor)
 			expect(ctx, anchor, key_path(ctx, cp, "name"), c.name, "a string")
 			ref_check(anchor, key_path(ctx, cp, "name"), c.name)
 			check_config_table(ctx, anchor, key_path(ctx, cp, "config"), c.config)
 			local entry = { ref = c.name, values = {}, pos = pos(c.name, key_path(ctx, cp, "name")) }
-			seen[c.name] = seen[c.name] or {}
+			seen_keys[c.name] = seen_keys[c.name] or {}
 			for _, k in ipairs(sorted_keys(c.config)) do
-				if seen[c.name][k] then
+				if seen_keys[c.name][k] then
 					S.dups[#S.dups + 1] = { ref = c.name, key = k, pos = entry.pos }
 				else
-					seen[c.name][k] = true
+					seen_keys[c.name][k] = true
 					entry.values[k] = c.config[k]
 				end
 			end
 			S.configs[#S.configs + 1] = entry
-		end
-	end
+		end)
 
-	if t.connections ~= nil then
-		local p = key_path(ctx, base, "connections")
-		expect(ctx, nil, p, t.connections, "a list")
-		for i, c in ipairs(t.connections) do
-			local cp = key_path(ctx, p, i)
-			local anchor = type(c) == "table" and (type(c.src) == "string" and c.src
-				or type(c.tgt) == "string" and c.tgt) or nil
-			element(ctx, anchor, cp, c, { src = true, tgt = true, type = true, config = true }, {})
-			if c.src == nil and c.tgt == nil then fail(ctx, anchor, cp, "a connection needs 'src' or 'tgt'") end
-			if c.src ~= nil then end_check(anchor, key_path(ctx, cp, "src"), c.src) end
-			if c.tgt ~= nil then end_check(anchor, key_path(ctx, cp, "tgt"), c.tgt) end
+	each_element(t, base, "connections", by_ends, { src = true, tgt = true, type = true, config = true }, {},
+		function(c, cp, anchor, i)
+			local at = check_ends(c, cp, anchor)
 			if c.type ~= nil then expect(ctx, anchor, key_path(ctx, cp, "type"), c.type, "a string") end
 			if (c.src == nil or c.tgt == nil) and c.type == nil then
 				fail(ctx, anchor, cp, "a connection with one end needs a 'type'")
 			end
 			if c.config ~= nil then check_config_table(ctx, anchor, key_path(ctx, cp, "config"), c.config) end
-			S.connections[i] = { src = c.src, tgt = c.tgt, type = c.type, config = c.config,
-				pos = pos(anchor, key_path(ctx, cp, c.src ~= nil and "src" or "tgt")) }
-		end
-	end
+			S.connections[i] = { src = c.src, tgt = c.tgt, type = c.type, config = c.config, pos = at }
+		end)
 
 	if t.remove ~= nil then
 		local p = key_path(ctx, base, "remove")
@@ -289,57 +295,33 @@ function M.normalize(t, ctx)
 				S.removes.blocks[i] = { ref = v, pos = pos(v, key_path(ctx, bp, i)) }
 			end
 		end
-		if r.connections ~= nil then
-			local cp0 = key_path(ctx, p, "connections")
-			expect(ctx, nil, cp0, r.connections, "a list")
-			for i, c in ipairs(r.connections) do
-				local cp = key_path(ctx, cp0, i)
-				local anchor = type(c) == "table" and (type(c.src) == "string" and c.src
-					or type(c.tgt) == "string" and c.tgt) or nil
-				element(ctx, anchor, cp, c, { src = true, tgt = true }, {})
-				if c.src == nil and c.tgt == nil then fail(ctx, anchor, cp, "a connection needs 'src' or 'tgt'") end
-				if c.src ~= nil then end_check(anchor, key_path(ctx, cp, "src"), c.src) end
-				if c.tgt ~= nil then end_check(anchor, key_path(ctx, cp, "tgt"), c.tgt) end
-				S.removes.connections[i] = { src = c.src, tgt = c.tgt,
-					pos = pos(anchor, key_path(ctx, cp, c.src ~= nil and "src" or "tgt")) }
-			end
-		end
-		if r.configurations ~= nil then
-			local cp0 = key_path(ctx, p, "configurations")
-			expect(ctx, nil, cp0, r.configurations, "a list")
-			for i, c in ipairs(r.configurations) do
-				local cp = key_path(ctx, cp0, i)
-				local anchor = type(c) == "table" and type(c.name) == "string" and c.name or nil
-				element(ctx, anchor, cp, c, { name = true, keys = true }, { "name" })
+		each_element(r, p, "connections", by_ends, { src = true, tgt = true }, {}, function(c, cp, anchor, i)
+			S.removes.connections[i] = { src = c.src, tgt = c.tgt, pos = check_ends(c, cp, anchor) }
+		end)
+		each_element(r, p, "configurations", by_name, { name = true, keys = true }, { "name" },
+			function(c, cp, anchor, i)
 				expect(ctx, anchor, key_path(ctx, cp, "name"), c.name, "a string")
 				ref_check(anchor, key_path(ctx, cp, "name"), c.name)
 				if c.keys ~= nil then list_of_strings(ctx, anchor, key_path(ctx, cp, "keys"), c.keys) end
 				S.removes.configurations[i] = { ref = c.name, keys = c.keys,
 					pos = pos(c.name, key_path(ctx, cp, "name")) }
-			end
-		end
+			end)
 	end
 
-	if t.schedules ~= nil then
-		local p = key_path(ctx, base, "schedules")
-		expect(ctx, nil, p, t.schedules, "a list")
-		for i, s in ipairs(t.schedules) do
-			local sp = key_path(ctx, p, i)
-			local anchor = type(s) == "table" and type(s.trig) == "string" and s.trig or nil
-			element(ctx, anchor, sp, s, { trig = true, plugin = true, blocks = true, options = true },
-				{ "trig", "plugin" })
-			expect(ctx, anchor, key_path(ctx, sp, "trig"), s.trig, "a string")
-			ref_check(anchor, key_path(ctx, sp, "trig"), s.trig)
-			expect(ctx, anchor, key_path(ctx, sp, "plugin"), s.plugin, "a string")
-			if s.blocks ~= nil then
-				list_of_strings(ctx, anchor, key_path(ctx, sp, "blocks"), s.blocks,
+	each_element(t, base, "schedules", function(e) return type(e.trig) == "string" and e.trig or nil end,
+		{ trig = true, plugin = true, blocks = true, options = true }, { "trig", "plugin" },
+		function(sc, sp, anchor, i)
+			expect(ctx, anchor, key_path(ctx, sp, "trig"), sc.trig, "a string")
+			ref_check(anchor, key_path(ctx, sp, "trig"), sc.trig)
+			expect(ctx, anchor, key_path(ctx, sp, "plugin"), sc.plugin, "a string")
+			if sc.blocks ~= nil then
+				list_of_strings(ctx, anchor, key_path(ctx, sp, "blocks"), sc.blocks,
 					function(v, ip) ref_check(anchor, ip, v) end)
 			end
-			if s.options ~= nil then check_config_table(ctx, anchor, key_path(ctx, sp, "options"), s.options) end
-			S.schedules[i] = { trig = s.trig, plugin = s.plugin, blocks = s.blocks, options = s.options,
-				pos = pos(s.trig, key_path(ctx, sp, "trig")) }
-		end
-	end
+			if sc.options ~= nil then check_config_table(ctx, anchor, key_path(ctx, sp, "options"), sc.options) end
+			S.schedules[i] = { trig = sc.trig, plugin = sc.plugin, blocks = sc.blocks, options = sc.options,
+				pos = pos(sc.trig, key_path(ctx, sp, "trig")) }
+		end)
 
 	if t.subsystems ~= nil then
 		local p = key_path(ctx, base, "subsystems")
@@ -372,7 +354,7 @@ function M.normalize(t, ctx)
 		for _, k in ipairs(keys) do
 			local sp = mount_jpaths[k] or key_path(ctx, p, k)
 			if not k:match(M.NAME) then
-				fail(ctx, k, sp, "invalid name '" .. k .. "' (expected [A-Za-z_][A-Za-z0-9_-]*)")
+				fail(ctx, k, sp, "invalid name '" .. k .. NAME_ERR)
 			end
 			S.named[#S.named + 1] = { name = k, sys = sub(k, k), pos = pos(k, sp) }
 		end
