@@ -20,11 +20,11 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
-#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <time.h>
@@ -60,7 +60,7 @@ struct log_header {
 	uint32_t version;
 	uint32_t slot_size;
 	uint32_t num_slots;
-	int32_t pid; /* the creating process: readers tell live rings from stale */
+	int32_t pid; /* the creating process, for people (liveness is the lock) */
 	uint32_t reserved;
 	char node[LOG_NODE_LEN];
 	_Alignas(64) _Atomic uint64_t head; /* its own cache line: every writer hits it */
@@ -68,6 +68,10 @@ struct log_header {
 };
 
 struct ubx_log_ring {
+	/* The shm object stays open: its creator holds flock(LOCK_EX) on it for
+	 * the node's life, so a ring is live exactly while that lock is held,
+	 * whatever PID namespace either side runs in; -1 for a private ring. */
+	int fd;
 	struct log_header *hdr;
 	struct log_slot *slots;
 	size_t map_size;
@@ -85,9 +89,14 @@ static size_t log_map_size(void)
 	return sizeof(struct log_header) + (size_t)LOG_NUM_SLOTS * sizeof(struct log_slot);
 }
 
-static bool log_pid_alive(pid_t pid)
+/* Whether someone (the creating node) holds the ring's lock. */
+static bool log_fd_locked(int fd)
 {
-	return pid > 0 && (kill(pid, 0) == 0 || errno == EPERM);
+	if (flock(fd, LOCK_SH | LOCK_NB) == 0) {
+		flock(fd, LOCK_UN);
+		return false;
+	}
+	return errno == EWOULDBLOCK;
 }
 
 /* Node names may hold characters shm names may not ('/'): those become '_'.
@@ -108,19 +117,21 @@ static void log_shm_name(char *dst, size_t size, const char *node, int attempt)
 		snprintf(dst + n, size - n, "-%d-%d", (int)getpid(), attempt);
 }
 
-/* Whether an existing ring may still be in use: its creator runs, or its
- * header is not complete yet (another process is creating it right now). */
+/* Whether an existing ring may still be in use: its node holds the lock,
+ * or its header is not complete (someone is creating it right now). */
 static bool log_shm_in_use(const char *name)
 {
 	struct log_header hdr;
 	int fd = shm_open(name, O_RDONLY, 0);
+	bool locked;
 	ssize_t n;
 
 	if (fd < 0)
 		return false;
+	locked = log_fd_locked(fd);
 	n = read(fd, &hdr, sizeof(hdr));
 	close(fd);
-	return n != (ssize_t)sizeof(hdr) || hdr.magic != LOG_MAGIC || log_pid_alive(hdr.pid);
+	return locked || n != (ssize_t)sizeof(hdr) || hdr.magic != LOG_MAGIC;
 }
 
 /* Creates the shm object exclusively. A stale one (its creator gone) is
@@ -135,6 +146,8 @@ static int log_shm_create(struct ubx_log_ring *r, const char *node)
 
 		log_shm_name(r->shm_name, sizeof(r->shm_name), node, attempt);
 		fd = shm_open(r->shm_name, O_CREAT | O_EXCL | O_RDWR, 0644);
+		if (fd >= 0)
+			flock(fd, LOCK_EX | LOCK_NB); /* new and ours: cannot be held */
 		if (fd >= 0 || errno != EEXIST)
 			return fd;
 		if (!log_shm_in_use(r->shm_name) && !retried) {
@@ -156,9 +169,12 @@ static int log_map(struct ubx_log_ring *r, const char *node)
 	if (fd >= 0) {
 		if (ftruncate(fd, (off_t)r->map_size) == 0)
 			map = mmap(NULL, r->map_size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
-		close(fd);
-		if (map == MAP_FAILED)
+		if (map == MAP_FAILED) {
+			close(fd);
 			shm_unlink(r->shm_name);
+		} else {
+			r->fd = fd;
+		}
 	}
 	if (map == MAP_FAILED) {
 		/* No shared memory (a sandbox without /dev/shm): the node still
@@ -181,6 +197,8 @@ static struct ubx_log_ring *log_ring_new(void)
 		free(r);
 		return NULL;
 	}
+	if (r)
+		r->fd = -1;
 	return r;
 }
 
@@ -213,6 +231,8 @@ static void log_ring_unmap(struct ubx_log_ring *r)
 {
 	if (r->hdr)
 		munmap(r->hdr, r->map_size);
+	if (r->fd >= 0)
+		close(r->fd);
 	pthread_mutex_destroy(&r->reader_lock);
 	free(r);
 }
@@ -407,14 +427,13 @@ ubx_log_ring_t *ubx_log_ring_open(const char *name, int *err)
 	ret = fd < 0 ? (errno == ENOENT ? UBX_ENOENT : UBX_ESYSTEM) : UBX_OK;
 	if (ret)
 		goto fail;
+	r->fd = fd; /* kept: ubx_log_ring_alive tests its lock */
 	if (fstat(fd, &st) != 0 || (size_t)st.st_size < sizeof(struct log_header)) {
-		close(fd);
 		ret = UBX_EINVALID_TYPE;
 		goto fail;
 	}
 	r->map_size = (size_t)st.st_size;
 	map = mmap(NULL, r->map_size, PROT_READ, MAP_SHARED, fd, 0);
-	close(fd);
 	if (map == MAP_FAILED) {
 		ret = UBX_ESYSTEM;
 		goto fail;
@@ -456,10 +475,10 @@ const char *ubx_log_ring_node(const ubx_log_ring_t *r)
 	return r->hdr->node;
 }
 
-/* 1 while the ring's creator process runs (kill(pid, 0)), else 0. */
+/* 1 while the ring's node exists (it holds the ring's lock), else 0. */
 int ubx_log_ring_alive(const ubx_log_ring_t *r)
 {
-	return log_pid_alive(r->hdr->pid);
+	return r->fd >= 0 && log_fd_locked(r->fd);
 }
 
 void ubx_log_ring_close(ubx_log_ring_t *r)
