@@ -466,7 +466,8 @@ ubx_log_ring_t *ubx_log_ring_open(const char *name, int *err);
 size_t ubx_log_ring_drain(ubx_log_ring_t *r, ubx_log_sink_fn fn, void *ctx);
 unsigned long ubx_log_ring_dropped(const ubx_log_ring_t *r);
 const char *ubx_log_ring_node(const ubx_log_ring_t *r);
-/* Whether the process that created the ring still runs. */
+/* Whether the ring's node still exists (it holds a lock on the ring for
+ * its life, so this holds across PID namespaces). */
 int ubx_log_ring_alive(const ubx_log_ring_t *r);
 void ubx_log_ring_close(ubx_log_ring_t *r);
 
