@@ -25,6 +25,20 @@ if(TARGET ubx-launch)
       TIMEOUT 300)
   endforeach()
 
+  # The instantiation layer on its own, without blockdiagram's checks in
+  # front: plain luajit with libubx loaded through the FFI. Under ASan the
+  # sanitizer runtime would have to come first in the luajit process, which
+  # the uninstrumented luajit binary cannot do, hence no-sanitize; the
+  # shell tests above run the same code inside ubx-launch under ASan.
+  find_program(UBX_LUAJIT luajit)
+  if(UBX_LUAJIT)
+    add_test(NAME launch_instantiate
+      COMMAND ${UBX_LUAJIT} "${CMAKE_CURRENT_SOURCE_DIR}/launcher/test_instantiate.lua" "${UBX_LUA_DIR}")
+    set_tests_properties(launch_instantiate PROPERTIES
+      ENVIRONMENT "UBX_CDEF=${UBX_OUTPUT_DIR}/lib/ubx/ubx_cdef.h;UBX_LIB=$<TARGET_FILE:ubx>;UBX_MODULES=${UBX_MODULE_DIR}"
+      LABELS no-sanitize TIMEOUT 60)
+  endif()
+
   # examples/catalog.json is generated from every module; only a full build
   # has them all.
   if(NOT UBX_BLOCKS AND TARGET ubx-modinfo)

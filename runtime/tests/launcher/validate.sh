@@ -49,4 +49,12 @@ case "$ERR" in *value*) ;; *) fail "cconst int value 1.5: $ERR" ;; esac
 dyn toolong '{ type_name = "double", data_len = 1, value = { 1, 2 } }' '{ chain0 = { { b = "#k" } } }'
 launch -validate -c toolong.usc
 expect_rc 1 "cconst value longer than data_len"
+# -check passes extra checks to bd.check: unconnected ports are warnings,
+# errors with -werror.
+launch -validate -check unconn_inports,unconn_outports -c "$EXAMPLES/pid/system.usc"
+expect_rc 0 "-check unconn_*"
+case "$ERR" in *"warning: block 'trig' (ubx/trig): output port 'tstats' is not connected"*) ;;
+  *) fail "-check unconn_outports: $ERR" ;; esac
+launch -validate -werror -check unconn_outports -c "$EXAMPLES/pid/system.usc"
+expect_rc 1 "-check unconn_outports -werror"
 echo "validate ok"
