@@ -5,7 +5,7 @@
 find_program(UBX_LUAJIT luajit REQUIRED)
 find_program(UBX_LUA51 lua5.1)
 
-set(UBX_LUA_TESTS test_json test_utils test_compose check_examples)
+set(UBX_LUA_TESTS test_json test_utils test_compose check_examples test_robustness)
 set(UBX_LUA_VMS "lua=${UBX_LUAJIT}")
 if(UBX_LUA51)
   list(APPEND UBX_LUA_VMS "lua51=${UBX_LUA51}")

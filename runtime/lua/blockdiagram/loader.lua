@@ -44,11 +44,15 @@ local function resolve(d, p)
 	return M.normalize(d .. "/" .. p)
 end
 
--- Whether the file f can be opened for reading.
+-- Whether f is a file that can be opened for reading (not a directory:
+-- only a directory opens with a trailing "/").
 local function readable(f)
 	local h = io.open(f, "rb")
-	if h then h:close() return true end
-	return false
+	if not h then return false end
+	h:close()
+	local d = io.open(f .. "/", "rb")
+	if d then d:close() return false end
+	return true
 end
 
 -- The candidates for bd.load(path) called from the file `caller`.

@@ -16,10 +16,11 @@ local UBX_BLOCK_IBLOCK = 2
 local UBX_BLOCK_ATTR_ACTIVE = 2
 local DEFAULT_CONNECTION = "ubx/lfds_cyclic"
 
--- Raises a user error located at `where`: "FILE:LINE", or a function
--- giving it (locations are searched only when an error needs one).
+-- Raises a user error located at `where`: "FILE:LINE", or a place made by
+-- sys.locate (its FILE:LINE is searched only when an error needs it). No
+-- closures on the paths run per element: they keep LuaJIT from compiling.
 local function raise(where, fmt, ...)
-  if type(where) == "function" then where = where() end
+  if type(where) == "table" then where = where[1](where[2], where[3], where[4]) end
   error({ ubx_error = where .. ": " .. string.format(fmt, ...) }, 0)
 end
 
@@ -46,9 +47,7 @@ end
 function S.new(nd, flat, opts)
   local sys = {
     node = nd, flat = flat, null = opts.null,
-    locate = function(e, anchor, key)
-      return function() return opts.locate(e, anchor, key) end
-    end,
+    locate = function(e, anchor, key) return { opts.locate, e, anchor, key } end,
     blocks = {},     -- fqn -> ubx_block_t*
     where = {},      -- fqn -> its declaration's location (see raise)
     created = {},    -- every block this instantiation made, in creation order
@@ -118,20 +117,24 @@ local function proto_deps(sys, b)
   local info = sys.protos[pname]
   if info then return info end
   info = { deps = {} }
-  local function dep(p)
-    if p ~= nil then info.deps[ffi.string(p)] = true end
-  end
+  local names = {}
   local cfgs = b.proto.configs
   local i = 0
   while cfgs ~= nil and cfgs[i].name ~= nil do
-    dep(cfgs[i].type_config); dep(cfgs[i].len_config); dep(cfgs[i].count_config)
+    names[#names + 1] = cfgs[i].type_config
+    names[#names + 1] = cfgs[i].len_config
+    names[#names + 1] = cfgs[i].count_config
     i = i + 1
   end
   local ports = b.proto.ports
   i = 0
   while ports ~= nil and ports[i].name ~= nil do
-    dep(ports[i].type_config); dep(ports[i].len_config)
+    names[#names + 1] = ports[i].type_config
+    names[#names + 1] = ports[i].len_config
     i = i + 1
+  end
+  for _, p in ipairs(names) do
+    if p ~= nil then info.deps[ffi.string(p)] = true end
   end
   sys.protos[pname] = info
   return info
@@ -220,8 +223,9 @@ end
 -- Applies a config table to block b: first the configs others depend on
 -- (num_chains, type_name, data_len ...), then the rest by name; a config
 -- that does not exist yet is retried after the others, since setting them
--- may create it (chain1 after num_chains). `where(key)` places a key.
-local function apply_configs(sys, b, label, config, where)
+-- may create it (chain1 after num_chains). Errors are placed at flat
+-- element e (anchor), per key when `keyed`.
+local function apply_configs(sys, b, label, config, e, anchor, keyed)
   local deps = proto_deps(sys, b).deps
   local first, rest = {}, {}
   for _, k in ipairs(sorted_keys(config)) do
@@ -236,12 +240,13 @@ local function apply_configs(sys, b, label, config, where)
       if cfg == nil then
         later[#later + 1] = k
       else
-        set_config(sys, b, cfg, k, config[k], label, where(k))
+        set_config(sys, b, cfg, k, config[k], label, sys.locate(e, anchor, keyed and k or nil))
       end
     end
     if #later == #pending then
       local k = later[1]
-      raise(where(k), "%s: unknown config '%s' (configs: %s)", label, tostring(k), config_names(b))
+      raise(sys.locate(e, anchor, keyed and k or nil), "%s: unknown config '%s' (configs: %s)", label,
+            tostring(k), config_names(b))
     end
     pending = later
   end
@@ -258,10 +263,12 @@ function S.configure(sys)
     if not b then
       raise(sys.locate(entry, entry.name), "configuration of unknown block '%s'", entry.name)
     end
-    apply_configs(sys, b, label_of(b), entry.config or {}, function(key)
-      return sys.locate(entry, entry.name, key)
-    end)
+    apply_configs(sys, b, label_of(b), entry.config or {}, entry, entry.name, true)
   end
+end
+
+local function quoted(e)
+  return e and ("'" .. e .. "'") or "nil"
 end
 
 -- Splits "block.port" (names hold no dots) into block and port; a bare
@@ -299,6 +306,11 @@ local function get_iblock(sys, name, where, what)
   return ib
 end
 
+-- config[key] = v unless the connection sets key or the iblock lacks it.
+local function set_default(config, ib, key, v)
+  if config[key] == nil and C.ubx_config_get(ib, key) ~= nil then config[key] = v end
+end
+
 -- Creates and configures the iblock of a connection; `defaults` are the
 -- configs derived from the port (type_name, data_len, ...), used where the
 -- connection's own config and the block's proto leave them open.
@@ -308,16 +320,13 @@ local function connection_iblock(sys, c, name, port, dir, endpoint, where)
   local tname, len = port_type(port, dir)
   local config = {}
   for k, v in pairs(c.config or {}) do config[k] = v end
-  local function default(key, v)
-    if config[key] == nil and C.ubx_config_get(ib, key) ~= nil then config[key] = v end
-  end
-  default("type_name", tname)
-  default("data_len", len)
   -- ubx/mqueue escapes the id into the queue name, so "sub/b.out" is fine.
-  default("mq_id", endpoint)
+  set_default(config, ib, "type_name", tname)
+  set_default(config, ib, "data_len", len)
+  set_default(config, ib, "mq_id", endpoint)
   local bl = C.ubx_config_get(ib, "buffer_len")
-  if bl ~= nil and bl.min >= 1 then default("buffer_len", 1) end
-  apply_configs(sys, ib, "connection " .. name, config, function() return where end)
+  if bl ~= nil and bl.min >= 1 then set_default(config, ib, "buffer_len", 1) end
+  apply_configs(sys, ib, "connection " .. name, config, c.flat, c.src or c.tgt, false)
   return ib
 end
 
@@ -336,7 +345,6 @@ function S.connect(sys)
     local where = sys.locate(c.flat, src or tgt)
     local sb, sp = split_endpoint(src)
     local tb, tp = split_endpoint(tgt)
-    local function quoted(e) return e and ("'" .. e .. "'") or "nil" end
     local what = string.format("connection %s -> %s", quoted(c.src), quoted(c.tgt))
     if sp and tp then
       local out = get_port(sys, sb, sp, "out", where, what)
