@@ -1,6 +1,7 @@
 -- Robustness: mutants of every vector's system.usc / system.json (each
 -- string literal in turn replaced by a number, a table, a reference, nil
--- or null) must give diagnostics, never an internal error of the
+-- or null; each table key renamed) must give diagnostics, never an
+-- internal error of the
 -- flattener or the checker.
 local t = dofile((arg[0]:match("^(.*)/[^/]*$") or ".") .. "/harness.lua")
 local bd = require("blockdiagram")
@@ -36,15 +37,19 @@ for _, name in ipairs(names) do
 		if f then
 			local text = f:read("*a")
 			f:close()
+			-- string literals, then (usc) table keys `name =`, each mutated in turn
 			local literals = {}
 			for a, b in text:gmatch('()"[^"\n]*"()') do literals[#literals + 1] = { a, b } end
+			if kind == "usc" then
+				for a, b in text:gmatch("()[%a_][%w_]*() = ") do literals[#literals + 1] = { a, b, key = true } end
+			end
 			t.case(name, function()
 				local dir = os.tmpname()
 				os.remove(dir)
 				os.execute("cp -r '" .. src .. "' '" .. dir .. "'")
 				local reps = REPLACEMENTS[kind]
 				for i, lit in ipairs(literals) do
-					local rep = reps[(i % #reps) + 1]
+					local rep = lit.key and (text:sub(lit[1], lit[2] - 1) .. "_x") or reps[(i % #reps) + 1]
 					local out = assert(io.open(dir .. "/" .. file, "w"))
 					out:write(text:sub(1, lit[1] - 1), rep, text:sub(lit[2]))
 					out:close()
