@@ -1,8 +1,7 @@
 -- Robustness: mutants of every vector's system.usc / system.json (each
 -- string literal in turn replaced by a number, a table, a reference, nil
 -- or null; each table key renamed) must give diagnostics, never an
--- internal error of the
--- flattener or the checker.
+-- internal error of the flattener or the checker.
 local t = dofile((arg[0]:match("^(.*)/[^/]*$") or ".") .. "/harness.lua")
 local bd = require("blockdiagram")
 
