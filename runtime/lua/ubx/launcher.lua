@@ -175,11 +175,10 @@ local function report(diags, werror)
   return #errors + (werror and #warnings or 0)
 end
 
--- Where an element of the flat model was declared: the position
--- blockdiagram recorded for it (bd.position; per key for configurations),
--- else the pinned line rule (blockdiagram.diag) over the command-line
--- files: the first that quotes the anchor (the fqn, else its last name
--- component); else the first file's bd.system line.
+-- Where an element of the flat model was declared: bd.locate (the position
+-- blockdiagram recorded), else the pinned line rule (blockdiagram.diag) over
+-- the command-line files: the first that quotes the name (the fqn, else its
+-- last component); else the first file's bd.system line.
 local function make_locate(bd, files)
   local diag = require("blockdiagram.diag")
   local texts = {}
@@ -192,14 +191,12 @@ local function make_locate(bd, files)
     local text = texts[f]
     return text and (text:find('"' .. anchor .. '"', 1, true) or text:find("'" .. anchor .. "'", 1, true))
   end
-  return function(element, anchor, key)
-    local pos = element and bd.position and bd.position(element)
-    if pos and not pos.file and key then pos = pos[key] end
-    local where = pos and pos.file and diag.where(pos)
+  return function(flat, kind, name, key)
+    local where = bd.locate and bd.locate(flat, kind, name, key)
     if where then return where end
     local f0 = files[1] or "-a"
-    if anchor then
-      for _, a in ipairs({ anchor, (anchor:match("([^/]+)$")) }) do
+    if name then
+      for _, a in ipairs({ name, (name:match("([^/]+)$")) }) do
         for _, f in ipairs(files) do
           if quotes(f, a) then return f .. ":" .. diag.line_of(f, a) end
         end

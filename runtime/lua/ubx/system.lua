@@ -20,7 +20,7 @@ local DEFAULT_CONNECTION = "ubx/lfds_cyclic"
 -- sys.locate (its FILE:LINE is searched only when an error needs it). No
 -- closures on the paths run per element: they keep LuaJIT from compiling.
 local function raise(where, fmt, ...)
-  if type(where) == "table" then where = where[1](where[2], where[3], where[4]) end
+  if type(where) == "table" then where = where[1](where[2].flat, where[3], where[4], where[5]) end
   error({ ubx_error = where .. ": " .. string.format(fmt, ...) }, 0)
 end
 
@@ -41,24 +41,32 @@ local function cstr(p)
 end
 
 -- A new instantiation of `flat` into node `nd`.
--- opts.locate(element, anchor, key) -> "FILE:LINE" places a flat element
--- (nil for an import), `anchor` its identifying string, `key` a config key.
+-- opts.locate(flat, kind, name, key) -> "FILE:LINE" places an element of
+-- the flat model, as bd.locate: kind "import", "block", "configuration"
+-- (key: a config key) or "connection" (name: src or tgt, key: tgt).
 -- opts.null is the JSON null of the flat model (an absent connection end).
 function S.new(nd, flat, opts)
   local sys = {
     node = nd, flat = flat, null = opts.null,
-    locate = function(e, anchor, key) return { opts.locate, e, anchor, key } end,
     blocks = {},     -- fqn -> ubx_block_t*
     where = {},      -- fqn -> its declaration's location (see raise)
     created = {},    -- every block this instantiation made, in creation order
     started = {},    -- blocks started, in start order
     protos = {},     -- block type -> { deps = { config name -> true } }
   }
+  -- A place to report: searched only when an error is raised (see raise).
+  sys.locate = function(kind, name, key) return { opts.locate, sys, kind, name, key } end
   sys.ctx = {
     node = nd, types = {},
     resolve_block = function(fqn) return sys.blocks[fqn] or C.ubx_block_get(nd, fqn) end,
   }
   return sys
+end
+
+-- A connection end of the flat model: nil when absent (JSON null).
+local function endpoint_name(sys, e)
+  if e == sys.null then return nil end
+  return e
 end
 
 -- The module directories, for error messages.
@@ -94,17 +102,17 @@ function S.import(sys)
   local listed = {}
   for _, name in ipairs(imports) do listed[name] = true end
   if listed.stdtypes or module_exists(nd, "stdtypes") then
-    load_module(sys, "stdtypes", sys.locate(nil, "stdtypes"))
+    load_module(sys, "stdtypes", sys.locate("import", "stdtypes"))
   end
   for _, name in ipairs(imports) do
-    if name ~= "stdtypes" then load_module(sys, name, sys.locate(nil, name)) end
+    if name ~= "stdtypes" then load_module(sys, name, sys.locate("import", name)) end
   end
   local seen = {}
   for _, c in ipairs(sys.flat.connections or {}) do
     local t = c.type
     if t and not seen[t] and C.ubx_proto_get(nd, t) == nil then
       local mod = t:match("([^/]+)$")
-      if module_exists(nd, mod) then load_module(sys, mod, sys.locate(c, c.src or c.tgt)) end
+      if module_exists(nd, mod) then load_module(sys, mod, sys.locate("connection", endpoint_name(sys, c.src) or endpoint_name(sys, c.tgt), endpoint_name(sys, c.tgt))) end
     end
     if t then seen[t] = true end
   end
@@ -177,7 +185,7 @@ end
 -- Creates every block of the model, in preinit.
 function S.create(sys)
   for _, blk in ipairs(sys.flat.blocks or {}) do
-    create_block(sys, blk.type, blk.name, sys.locate(blk, blk.name))
+    create_block(sys, blk.type, blk.name, sys.locate("block", blk.name))
   end
 end
 
@@ -223,9 +231,9 @@ end
 -- Applies a config table to block b: first the configs others depend on
 -- (num_chains, type_name, data_len ...), then the rest by name; a config
 -- that does not exist yet is retried after the others, since setting them
--- may create it (chain1 after num_chains). Errors are placed at flat
--- element e (anchor), per key when `keyed`.
-local function apply_configs(sys, b, label, config, e, anchor, keyed)
+-- may create it (chain1 after num_chains). Errors are placed with
+-- sys.locate(kind, name, key); a configuration's key is the config key.
+local function apply_configs(sys, b, label, config, kind, name, key)
   local deps = proto_deps(sys, b).deps
   local first, rest = {}, {}
   for _, k in ipairs(sorted_keys(config)) do
@@ -240,12 +248,12 @@ local function apply_configs(sys, b, label, config, e, anchor, keyed)
       if cfg == nil then
         later[#later + 1] = k
       else
-        set_config(sys, b, cfg, k, config[k], label, sys.locate(e, anchor, keyed and k or nil))
+        set_config(sys, b, cfg, k, config[k], label, sys.locate(kind, name, kind == "configuration" and k or key))
       end
     end
     if #later == #pending then
       local k = later[1]
-      raise(sys.locate(e, anchor, keyed and k or nil), "%s: unknown config '%s' (configs: %s)", label,
+      raise(sys.locate(kind, name, kind == "configuration" and k or key), "%s: unknown config '%s' (configs: %s)", label,
             tostring(k), config_names(b))
     end
     pending = later
@@ -261,9 +269,9 @@ function S.configure(sys)
   for _, entry in ipairs(sys.flat.configurations or {}) do
     local b = sys.blocks[entry.name]
     if not b then
-      raise(sys.locate(entry, entry.name), "configuration of unknown block '%s'", entry.name)
+      raise(sys.locate("configuration", entry.name), "configuration of unknown block '%s'", entry.name)
     end
-    apply_configs(sys, b, label_of(b), entry.config or {}, entry, entry.name, true)
+    apply_configs(sys, b, label_of(b), entry.config or {}, "configuration", entry.name)
   end
 end
 
@@ -326,7 +334,7 @@ local function connection_iblock(sys, c, name, port, dir, endpoint, where)
   set_default(config, ib, "mq_id", endpoint)
   local bl = C.ubx_config_get(ib, "buffer_len")
   if bl ~= nil and bl.min >= 1 then set_default(config, ib, "buffer_len", 1) end
-  apply_configs(sys, ib, "connection " .. name, config, c.flat, c.src or c.tgt, false)
+  apply_configs(sys, ib, "connection " .. name, config, "connection", c.src or c.tgt, c.tgt)
   return ib
 end
 
@@ -339,10 +347,9 @@ end
 -- Makes every connection of the model.
 function S.connect(sys)
   for _, c in ipairs(sys.flat.connections or {}) do
-    local src = c.src ~= sys.null and c.src or nil
-    local tgt = c.tgt ~= sys.null and c.tgt or nil
-    c = { src = src, tgt = tgt, type = c.type, config = c.config, flat = c }
-    local where = sys.locate(c.flat, src or tgt)
+    local src, tgt = endpoint_name(sys, c.src), endpoint_name(sys, c.tgt)
+    c = { src = src, tgt = tgt, type = c.type, config = c.config }
+    local where = sys.locate("connection", src or tgt, tgt)
     local sb, sp = split_endpoint(src)
     local tb, tp = split_endpoint(tgt)
     local what = string.format("connection %s -> %s", quoted(c.src), quoted(c.tgt))

@@ -27,7 +27,7 @@ end
 local function fresh(flat)
   local nd = assert(core.node_create("test_instantiate"))
   local sys = system.new(nd, flat, {
-    locate = function(_, anchor, key) return "L:" .. tostring(anchor) .. (key and ("/" .. key) or "") end,
+    locate = function(_, _, name, key) return "L:" .. tostring(name) .. (key and ("/" .. key) or "") end,
     null = NULL,
   })
   return nd, sys
