@@ -26,10 +26,13 @@ for depth in 3 8; do
     read -r blocks conns < <(luajit "$here/gen-launch-system.lua" "$n" "$depth" "$dir")
     best_ms="" best_kb=""
     for _ in 1 2 3; do
-      /usr/bin/time -f "%e %M" -o "$tmp/time" "$launch" -t 0 -c "$dir/level1.usc" >/dev/null 2>"$tmp/err" ||
+      # wall time in ns around the whole process; peak RSS from time(1)
+      t0="$(date +%s%N)"
+      /usr/bin/time -f "%M" -o "$tmp/time" "$launch" -t 0 -c "$dir/level1.usc" >/dev/null 2>"$tmp/err" ||
         { echo "launch-time: ubx-launch failed on $n blocks, depth $depth:" >&2; cat "$tmp/err" >&2; exit 1; }
-      read -r secs kb <"$tmp/time"
-      ms="$(awk -v s="$secs" 'BEGIN { printf "%.0f", s * 1000 }')"
+      t1="$(date +%s%N)"
+      read -r kb <"$tmp/time"
+      ms="$(( (t1 - t0) / 1000000 ))"
       if [ -z "$best_ms" ] || [ "$ms" -lt "$best_ms" ]; then best_ms="$ms"; fi
       if [ -z "$best_kb" ] || [ "$kb" -lt "$best_kb" ]; then best_kb="$kb"; fi
     done
