@@ -23,3 +23,16 @@ foreach(vm ${UBX_LUA_VMS})
   add_test(NAME ${prefix}_vectors COMMAND ${UBX_LUAJIT} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_vectors.lua)
   set_tests_properties(${prefix}_vectors PROPERTIES LABELS "no-sanitize" ENVIRONMENT "LUAJIT=${interpreter}")
 endforeach()
+
+# The composition examples in the real runtime: registered at the end of the
+# top-level directory, once ubx-launch, ubx-mq and the blocks exist.
+function(ubx_lua_register_run_examples)
+  if(TARGET ubx-launch AND TARGET ubx-mq AND NOT UBX_BLOCKS)
+    add_test(NAME lua_composition_examples_run
+      COMMAND bash "${UBX_LUA_DIR}/tests/run_examples.sh")
+    set_tests_properties(lua_composition_examples_run PROPERTIES
+      ENVIRONMENT "UBX_LAUNCH=$<TARGET_FILE:ubx-launch>;UBX_MQ=$<TARGET_FILE:ubx-mq>;UBX_MODULES=${UBX_MODULE_DIR}"
+      LABELS mqueue TIMEOUT 120)
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL ubx_lua_register_run_examples)
