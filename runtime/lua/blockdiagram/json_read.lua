@@ -80,37 +80,30 @@ function M.decode(s)
 	function value()
 		skip()
 		local c = sub(s, pos, pos)
-		if c == "{" then
+		if c == "{" or c == "[" then
+			-- members or elements up to the closing bracket, comma-separated
+			local close = c == "{" and "}" or "]"
+			local t = {}
 			pos = pos + 1
-			local obj = {}
 			skip()
-			if sub(s, pos, pos) == "}" then pos = pos + 1; return obj end
+			if sub(s, pos, pos) == close then pos = pos + 1; return t end
 			while true do
-				skip()
-				if sub(s, pos, pos) ~= '"' then fail("expected a string key") end
-				local k = str()
-				skip()
-				if sub(s, pos, pos) ~= ":" then fail("expected ':'") end
-				pos = pos + 1
-				obj[k] = value()
+				if close == "}" then
+					skip()
+					if sub(s, pos, pos) ~= '"' then fail("expected a string key") end
+					local k = str()
+					skip()
+					if sub(s, pos, pos) ~= ":" then fail("expected ':'") end
+					pos = pos + 1
+					t[k] = value()
+				else
+					t[#t + 1] = value()
+				end
 				skip()
 				c = sub(s, pos, pos)
 				pos = pos + 1
-				if c == "}" then return obj end
-				if c ~= "," then pos = pos - 1; fail("expected ',' or '}'") end
-			end
-		elseif c == "[" then
-			pos = pos + 1
-			local arr = {}
-			skip()
-			if sub(s, pos, pos) == "]" then pos = pos + 1; return arr end
-			while true do
-				arr[#arr + 1] = value()
-				skip()
-				c = sub(s, pos, pos)
-				pos = pos + 1
-				if c == "]" then return arr end
-				if c ~= "," then pos = pos - 1; fail("expected ',' or ']'") end
+				if c == close then return t end
+				if c ~= "," then pos = pos - 1; fail("expected ',' or '" .. close .. "'") end
 			end
 		elseif c == '"' then
 			return str()
