@@ -125,6 +125,13 @@ static int launch_host_wait(lua_State *L)
 	}
 }
 
+static const luaL_Reg launch_host_funcs[] = {
+	{ "wait", launch_host_wait },
+	{ "drain", launch_host_drain },
+	{ "signalled", launch_host_signalled },
+	{ NULL, NULL },
+};
+
 /* The first existing path of the environment variable `env`, the build tree
  * path and the install path, tested with `probe` appended. NULL if none. */
 static const char *launch_find(const char *env, const char *build, const char *install, const char *probe)
@@ -152,12 +159,7 @@ static void launch_host_push(lua_State *L, const char *lua_dir, const char *cdef
 	lua_setfield(L, -2, "cdef");
 	lua_pushstring(L, UBX_LAUNCH_VERSION);
 	lua_setfield(L, -2, "version");
-	lua_pushcfunction(L, launch_host_wait);
-	lua_setfield(L, -2, "wait");
-	lua_pushcfunction(L, launch_host_drain);
-	lua_setfield(L, -2, "drain");
-	lua_pushcfunction(L, launch_host_signalled);
-	lua_setfield(L, -2, "signalled");
+	luaL_register(L, NULL, launch_host_funcs);
 	lua_setglobal(L, "ubx_launch_host");
 }
 

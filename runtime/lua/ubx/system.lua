@@ -344,6 +344,23 @@ local function connect(sys, where, what, fn, ...)
   if rc ~= 0 then raise(where, "%s: %s", what, core.why(sys.node, rc)) end
 end
 
+-- A connection with one port end (block bname, port pname, direction dir,
+-- written `endpoint`): the other end is the existing iblock `other`, or
+-- without one a new iblock of the connection's type.
+local function connect_one(sys, c, bname, pname, dir, endpoint, other, where, what)
+  local p = get_port(sys, bname, pname, dir, where, what)
+  local ib
+  if other then
+    ib = get_iblock(sys, other, where, what)
+  elseif c.type then
+    local name = dir == "out" and (endpoint .. "->" .. c.type) or (c.type .. "->" .. endpoint)
+    ib = connection_iblock(sys, c, name, p, dir, endpoint, where)
+  else
+    raise(where, "%s: a connection with one end needs an iblock `type`", what)
+  end
+  connect(sys, where, what, dir == "out" and C.ubx_port_connect_out or C.ubx_port_connect_in, p, ib)
+end
+
 -- Makes every connection of the model.
 function S.connect(sys)
   for _, c in ipairs(sys.flat.connections or {}) do
@@ -364,27 +381,9 @@ function S.connect(sys)
       local ib = connection_iblock(sys, c, c.src .. "->" .. c.tgt, out, "out", c.src, where)
       connect(sys, where, what, C.ubx_ports_connect, out, inp, ib)
     elseif sp then
-      local out = get_port(sys, sb, sp, "out", where, what)
-      local ib
-      if c.tgt then
-        ib = get_iblock(sys, tb, where, what)
-      elseif c.type then
-        ib = connection_iblock(sys, c, c.src .. "->" .. c.type, out, "out", c.src, where)
-      else
-        raise(where, "%s: a connection to no port needs an iblock `type`", what)
-      end
-      connect(sys, where, what, C.ubx_port_connect_out, out, ib)
+      connect_one(sys, c, sb, sp, "out", c.src, tb, where, what)
     elseif tp then
-      local inp = get_port(sys, tb, tp, "in", where, what)
-      local ib
-      if c.src then
-        ib = get_iblock(sys, sb, where, what)
-      elseif c.type then
-        ib = connection_iblock(sys, c, c.type .. "->" .. c.tgt, inp, "in", c.tgt, where)
-      else
-        raise(where, "%s: a connection from no port needs an iblock `type`", what)
-      end
-      connect(sys, where, what, C.ubx_port_connect_in, inp, ib)
+      connect_one(sys, c, tb, tp, "in", c.tgt, sb, where, what)
     else
       raise(where, "%s: at least one end must be a port (block.port)", what)
     end

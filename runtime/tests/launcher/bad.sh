@@ -13,8 +13,7 @@ failures=0
 count=0
 for dir in "$corpus"/*/; do
   name="$(basename "$dir")"
-  args="system.usc"
-  [ -f "$dir/args" ] && args="$(head -n1 "$dir/args")"
+  args="$(case_args "$dir")"
   flags=""
   [ -f "$dir/flags" ] && flags="$(head -n1 "$dir/flags")"
   want="$(head -n1 "$dir/expected.txt")"

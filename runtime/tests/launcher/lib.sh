@@ -36,6 +36,11 @@ launch() {
   ERR="$(cat "$TMP/err")"
 }
 
+# The -c list of a case or vector directory: its `args` file, else system.usc.
+case_args() {
+  if [ -f "$1/args" ]; then head -n1 "$1/args"; else echo system.usc; fi
+}
+
 expect_rc() {
   local want="$1"
   shift

@@ -11,8 +11,7 @@ failures=0
 count=0
 for dir in "$vectors"/*/; do
   name="$(basename "$dir")"
-  args="system.usc"
-  [ -f "$dir/args" ] && args="$(head -n1 "$dir/args")"
+  args="$(case_args "$dir")"
   # A vector checked against a catalog of its own (not the runtime's) is
   # for compose() alone: the launcher always uses the real modules.
   if [ -f "$dir/catalog" ] && [ "$(head -n1 "$dir/catalog")" != "../../../examples/catalog.json" ]; then
