@@ -2,8 +2,10 @@
 # Flattening time and peak memory (bd.flatten, LuaJIT) for generated
 # compositions of about 100, 1,000 and 10,000 blocks with about as many
 # connections, nested 3 and 8 levels deep, with dataflow schedules at every
-# level; and the time per block at 10,000 relative to 100 (near 1 or below
-# means linear growth). Prints JSON lines {"bench","metric","value","unit"}.
+# level; and the time per block at 10,000 relative to 100 and to 1,000
+# (1 is linear growth; the small cases also fit in the CPU caches, which
+# the 10,000-block heap of ~40 MB live does not). Prints JSON lines
+# {"bench","metric","value","unit"}.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 lua_dir="$here/../../runtime/lua"
@@ -20,7 +22,9 @@ for depth in 3 8; do
     printf '{"bench":"compose-flatten","metric":"size_%s_blocks_depth%s","value":%s,"unit":"blocks (%s connections)"}\n' "$n" "$depth" "$blocks" "$conns"
     per_block[$n]="$(awk -v ms="$ms" -v b="$blocks" 'BEGIN { printf "%.6f", ms / b }')"
   done
-  ratio="$(awk -v a="${per_block[10000]}" -v b="${per_block[100]}" 'BEGIN { printf "%.3f", a / b }')"
-  printf '{"bench":"compose-flatten","metric":"time_per_block_10000_vs_100_depth%s","value":%s,"unit":"ratio"}\n' "$depth" "$ratio"
+  for base in 100 1000; do
+    ratio="$(awk -v a="${per_block[10000]}" -v b="${per_block[$base]}" 'BEGIN { printf "%.3f", a / b }')"
+    printf '{"bench":"compose-flatten","metric":"time_per_block_10000_vs_%s_depth%s","value":%s,"unit":"ratio"}\n' "$base" "$depth" "$ratio"
+  done
   unset per_block
 done
