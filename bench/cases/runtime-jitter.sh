@@ -21,11 +21,11 @@ field() { awk -v k="$1" '$1 == k { print $2 }' "$2"; }
 
 command -v cyclictest >/dev/null || { echo "runtime-jitter: cyclictest (rt-tests) not installed" >&2; exit 1; }
 
-"$bin" "$period_us" "$loops" "$prio" "$cpu" >"$tmp/ptrig" 2>"$tmp/err" ||
+timeout 60 "$bin" "$period_us" "$loops" "$prio" "$cpu" >"$tmp/ptrig" 2>"$tmp/err" ||
   { echo "runtime-jitter: ptrig run failed:" >&2; cat "$tmp/err" >&2; exit 1; }
 
 # Histogram in 1 µs buckets up to 10 ms; p50/p99 from it, max as reported.
-cyclictest -q -m -p "$prio" --policy=fifo -a "$cpu" -t 1 -i "$period_us" -l "$loops" -h 10000 \
+timeout 60 cyclictest -q -m -p "$prio" --policy=fifo -a "$cpu" -t 1 -i "$period_us" -l "$loops" -h 10000 \
   >"$tmp/ct" 2>"$tmp/err" ||
   { echo "runtime-jitter: cyclictest failed:" >&2; cat "$tmp/err" >&2; exit 1; }
 read -r ct_p50 ct_p99 ct_max < <(awk '

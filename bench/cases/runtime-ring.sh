@@ -5,7 +5,9 @@
 # ring ahead at most; and free-running, with the fraction dropped). The
 # baseline, measured in the same run, is a memcpy loop moving the same bytes
 # the same way (into a slot of a ring-sized array and out again); ratios are
-# ring / memcpy. Each figure is the best of 3 runs (the machine is shared).
+# ring / memcpy. Each figure is the best of 3 runs (the machine is shared);
+# the program runs its threads SCHED_FIFO 1 (pinned to CPUs 1 and 0) where
+# allowed, so that other tasks do not preempt a spinning pair.
 # Prints JSON lines; takes the build directory as $1.
 set -euo pipefail
 build="$(cd "${1:-$(dirname "$0")/../../build}" && pwd)"
@@ -24,7 +26,7 @@ for spec in "8B 8 4000000" "1KiB 1024 500000"; do
   read -r label bytes samples <<<"$spec"
   rm -f "$tmp"/run.*
   for i in 1 2 3; do
-    "$bin" "$bytes" 1024 "$samples" >"$tmp/run.$i" 2>"$tmp/err" ||
+    timeout 120 "$bin" "$bytes" 1024 "$samples" >"$tmp/run.$i" 2>"$tmp/err" ||
       { echo "runtime-ring: $label run failed:" >&2; cat "$tmp/err" >&2; exit 1; }
   done
   memcpy="$(best memcpy)"

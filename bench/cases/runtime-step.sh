@@ -21,7 +21,7 @@ field() { awk -v k="$1" '$1 == k { print $2 }' "$2"; }
 # Instructions inside bench_cycles for n blocks, and the cycles it ran.
 instr() {
   local n="$1" out="$tmp/cg.$1"
-  valgrind --tool=callgrind --toggle-collect=bench_cycles --callgrind-out-file="$out" \
+  timeout 300 valgrind --tool=callgrind --toggle-collect=bench_cycles --callgrind-out-file="$out" \
     "$bin" "$n" 2000 >"$tmp/run.$n" 2>"$tmp/vg.$n" ||
     { echo "runtime-step: valgrind run with $n blocks failed:" >&2; cat "$tmp/vg.$n" >&2; exit 1; }
   echo "$(awk '/^(summary|totals):/ { print $2; exit }' "$out") $(field cycles_total "$tmp/run.$n")"
@@ -31,7 +31,7 @@ instr() {
 ns_cycle() {
   local n="$1" best=""
   for _ in 1 2 3; do
-    "$bin" "$n" 200000 >"$tmp/nat.$n" 2>"$tmp/err.$n" ||
+    timeout 120 "$bin" "$n" 200000 >"$tmp/nat.$n" 2>"$tmp/err.$n" ||
       { echo "runtime-step: run with $n blocks failed:" >&2; cat "$tmp/err.$n" >&2; exit 1; }
     v="$(field ns_per_cycle "$tmp/nat.$n")"
     best="$(awk -v a="$v" -v b="$best" 'BEGIN { print (b == "" || a < b) ? a : b }')"

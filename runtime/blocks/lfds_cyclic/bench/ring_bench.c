@@ -14,7 +14,8 @@
  *              samples delivered, and `dropped`, the fraction overwritten
  *              before the consumer got them.
  * Samples are uint8_t arrays, written and read through the iblock's hooks
- * exactly as ubx_port_write/ubx_port_read call them.
+ * exactly as ubx_port_write/ubx_port_read call them. The threads run
+ * SCHED_FIFO 1 where allowed (see pin()).
  */
 #include <pthread.h>
 #include <sched.h>
@@ -104,12 +105,18 @@ struct producer {
 	_Alignas(64) atomic_long received; /* by the consumer */
 };
 
+/* Pins the calling thread to cpu and, where allowed, runs it SCHED_FIFO 1:
+ * on a shared machine an ordinary task taking one of the two CPUs would
+ * otherwise leave the other thread spinning (the runs are short). */
 static void pin(int cpu)
 {
 	cpu_set_t s;
+	struct sched_param sp = { .sched_priority = 1 };
+
 	CPU_ZERO(&s);
 	CPU_SET(cpu, &s);
 	pthread_setaffinity_np(pthread_self(), sizeof(s), &s);
+	pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
 }
 
 static void *producer_run(void *arg)
@@ -118,7 +125,7 @@ static void *producer_run(void *arg)
 	uint64_t *in = calloc(1, p->bytes < 8 ? 8 : p->bytes);
 	ubx_data_t d = { ubx_type_get(p->q->node, "uint8_t"), p->bytes, in };
 
-	pin(0);
+	pin(0); /* already there (see bench_two_threads); SCHED_FIFO too */
 	while (!atomic_load(&p->go))
 		;
 	long seen = 0; /* `received` as last loaded: reloaded only when the window looks full */
@@ -143,13 +150,21 @@ static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, long
 	struct producer p = { q, bytes, samples, window, 0, 0, 0 };
 	uint64_t *out = calloc(1, bytes < 8 ? 8 : bytes);
 	ubx_data_t d = { ubx_type_get(q->node, "uint8_t"), bytes, out };
-	long received = 0;
+	long received = 0, idle = 0;
 	pthread_t th;
 	double t0;
 
-	if (pthread_create(&th, NULL, producer_run, &p) != 0)
+	pthread_attr_t pa;
+	cpu_set_t cpu0;
+
+	/* Created on CPU 0 already: on CPU 1, where this thread spins at
+	 * SCHED_FIFO, it would never get to run. */
+	CPU_ZERO(&cpu0);
+	CPU_SET(0, &cpu0);
+	if (pthread_attr_init(&pa) != 0 || pthread_attr_setaffinity_np(&pa, sizeof(cpu0), &cpu0) != 0 ||
+	    pthread_create(&th, &pa, producer_run, &p) != 0)
 		bench_die("pthread_create failed");
-	pin(1);
+	pthread_attr_destroy(&pa);
 	t0 = now_s();
 	atomic_store(&p.go, 1);
 	for (;;) {
@@ -158,6 +173,8 @@ static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, long
 			atomic_store_explicit(&p.received, ++received, memory_order_release);
 		else if (done)
 			break;
+		else if ((++idle & 0xffff) == 0 && now_s() - t0 > 20.0)
+			bench_die("two_threads: no progress after 20 s");
 	}
 	t0 = now_s() - t0;
 	pthread_join(th, NULL);
@@ -174,6 +191,8 @@ int main(int argc, char **argv)
 	static const char *const modules[] = { "stdtypes", "lfds_cyclic", NULL };
 	ubx_node_t *nd = bench_node(modules);
 	double dropped, rate;
+
+	pin(1); /* every measurement runs here; the producer thread on CPU 0 */
 #define WANT(name) (strcmp(what, "all") == 0 || strcmp(what, name) == 0)
 	if (WANT("memcpy"))
 		printf("memcpy %.3f\n", bench_memcpy((size_t)bytes, (size_t)buffer_len, samples));
