@@ -9,3 +9,7 @@ export * from './catalog.js';
 export * from './plugin.js';
 export * from './validate.js';
 export * from './usc-reader.js';
+export * from './schedule.js';
+export * from './compose.js';
+export * from './check.js';
+export * from './flatten.js';

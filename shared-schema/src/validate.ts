@@ -2,7 +2,7 @@
 // references of what a .usc or .json file declares, reported as data with
 // the exact messages the runtime's bd.system raises. Also the catalog
 // checks that one system allows on its own (validate()).
-import type { JsonValue } from './canonical.js';
+import { compareBytes, type JsonValue } from './canonical.js';
 import { findBlockType, type Catalog, configNames } from './catalog.js';
 import {
   diagnostic,
@@ -160,7 +160,14 @@ function name(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): string
 
 /** A config value (section 2): strings, booleans, finite numbers, lists and string-keyed tables. */
 function value(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): JsonValue | undefined {
-  if (typeof v === 'string' || typeof v === 'boolean') return v;
+  if (typeof v === 'string') {
+    if (v.startsWith('#') && !isBlockRef(v.slice(1))) {
+      report(w, 'bad-block-ref', parts, v, `invalid block reference '${v}'`);
+      return undefined;
+    }
+    return v;
+  }
+  if (typeof v === 'boolean') return v;
   if (typeof v === 'number') {
     if (Number.isFinite(v)) return v;
     report(w, 'bad-number', parts, anchor, 'invalid number (NaN or infinity)');
@@ -202,6 +209,10 @@ function configMap(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string
 }
 
 function configTable(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): ConfigMap | undefined {
+  if (Array.isArray(v) && v.length > 0) {
+    report(w, 'bad-type', parts, anchor, 'expected a table with string keys, got a list');
+    return undefined;
+  }
   const t = asTable(w, v, parts, anchor);
   return t === undefined ? undefined : configMap(w, t, parts, anchor);
 }
@@ -294,11 +305,15 @@ function connection(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: strin
 }
 
 function nodeConfigurations(w: Walk, v: Raw, parts: Parts): Record<string, NodeConfiguration> | undefined {
+  if (Array.isArray(v) && v.length > 0) {
+    report(w, 'bad-type', parts, undefined, 'expected a table with string keys, got a list');
+    return undefined;
+  }
   const t = asTable(w, v, parts, undefined);
   if (t === undefined) return undefined;
   const out: Record<string, NodeConfiguration> = {};
   let ok = true;
-  for (const k of Object.keys(t)) {
+  for (const k of Object.keys(t).sort(compareBytes)) {
     const p = [...parts, k];
     if (!isValidName(k)) {
       report(w, 'bad-name', p, k, `invalid name '${k}' ${NAME_HINT}`);
@@ -427,14 +442,14 @@ function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undef
           return;
         }
         if (seen.has(n)) {
-          report(w, 'duplicate-mount', p, anchor, `duplicate subsystem '${n}'`);
+          report(w, 'duplicate-mount', [...p, 'name'], anchor, `duplicate mount '${n}'`);
           ok = false;
           return;
         }
         seen.add(n);
       }
       if ((t['load'] === undefined) === (t['system'] === undefined)) {
-        report(w, 'missing-key', p, anchor, "missing key 'load'");
+        report(w, 'missing-key', p, anchor, "a mount needs exactly one of 'load' or 'system'");
         ok = false;
         return;
       }
@@ -469,14 +484,9 @@ function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undef
     report(w, 'bad-type', parts, undefined, `expected a table, got ${luaType(w, v)}`);
     return undefined;
   }
-  named.sort((a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : 0));
+  named.sort((a, b) => compareBytes(a[0], b[0]));
   let ok = true;
   const out: ArrayMount[] = [];
-  for (const [k, x] of unnamed) {
-    const m = mount(w, x, [...parts, k - 1], undefined);
-    if (m === undefined) ok = false;
-    else out.push('load' in m && typeof m.load === 'string' ? { load: m.load } : { system: m as System });
-  }
   const obj: Record<string, Mount> = {};
   for (const [k, x] of named) {
     const p = [...parts, k];
@@ -492,8 +502,14 @@ function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undef
       out.push('load' in m && typeof m.load === 'string' ? { name: k, load: m.load } : { name: k, system: m as System });
     }
   }
+  const unnamedOut: ArrayMount[] = [];
+  for (const [k, x] of unnamed) {
+    const m = mount(w, x, [...parts, k - 1], undefined);
+    if (m === undefined) ok = false;
+    else unnamedOut.push('load' in m && typeof m.load === 'string' ? { load: m.load } : { system: m as System });
+  }
   if (!ok) return undefined;
-  return unnamed.length === 0 ? obj : out;
+  return unnamed.length === 0 ? obj : [...unnamedOut, ...out];
 }
 
 function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
@@ -508,7 +524,6 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
     else out[k] = r;
   };
   if (t['imports'] !== undefined) set('imports', strings(w, t['imports'], at('imports'), asString));
-  if (t['subsystems'] !== undefined) set('subsystems', subsystems(w, t['subsystems'], at('subsystems')));
   if (t['blocks'] !== undefined) {
     const blocks = elements(w, t['blocks'], at('blocks'), (e) => e['name'], (e, p, a) => block(w, e, p, a));
     if (blocks !== undefined) {
@@ -530,6 +545,7 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
   if (t['connections'] !== undefined) set('connections', elements(w, t['connections'], at('connections'), srcOrTgt, (e, p, a) => connection(w, e, p, a)));
   if (t['remove'] !== undefined) set('remove', remove(w, t['remove'], at('remove')));
   if (t['schedules'] !== undefined) set('schedules', elements(w, t['schedules'], at('schedules'), (e) => e['trig'], (e, p, a) => schedule(w, e, p, a)));
+  if (t['subsystems'] !== undefined) set('subsystems', subsystems(w, t['subsystems'], at('subsystems')));
   return ok ? out : undefined;
 }
 

@@ -1,0 +1,72 @@
+// Every conformance vector of shared-schema/vectors (rule book section 11),
+// run with the vector directory as the working directory.
+import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { CatalogSchema, type Catalog } from './catalog.js';
+import { formatDiagnostic } from './diagnostics.js';
+import { flatToJson } from './flat.js';
+import { flattenFiles } from './flatten.js';
+import { nodeFiles } from './node/files.js';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const vectorsDir = resolve(here, '../vectors');
+const repo = resolve(here, '../..');
+
+const catalogs = new Map<string, Catalog>();
+function catalogAt(path: string): Catalog | undefined {
+  if (!existsSync(path)) return undefined;
+  let c = catalogs.get(path);
+  if (c === undefined) catalogs.set(path, (c = CatalogSchema.parse(JSON.parse(readFileSync(path, 'utf8')))));
+  return c;
+}
+
+/** What a harness computes for one vector: the flat bytes or the first error line, and the warnings. */
+export async function runVector(dir: string): Promise<{ output: string; error: boolean; warnings: string[] }> {
+  const read = (f: string): string | undefined => (existsSync(join(dir, f)) ? readFileSync(join(dir, f), 'utf8') : undefined);
+  const args = (read('args') ?? 'system.usc').trim().split(',');
+  const catalogFile = read('catalog')?.trim();
+  const catalog =
+    catalogFile !== undefined
+      ? catalogAt(resolve(dir, catalogFile))
+      : (catalogAt(join(repo, 'examples/catalog.json')) ?? catalogAt(join(repo, 'runtime/lua/tests/fixtures/catalog.json')));
+  const r = await flattenFiles(args, nodeFiles(dir), { catalog });
+  const warnings = r.diagnostics.filter((d) => d.severity === 'warning').map((d) => formatDiagnostic(d)).sort();
+  const firstError = r.diagnostics.find((d) => d.severity === 'error');
+  if (firstError !== undefined || r.flat === undefined) {
+    return { output: firstError === undefined ? '(no flat model)' : formatDiagnostic(firstError), error: true, warnings };
+  }
+  return { output: flatToJson(r.flat), error: false, warnings };
+}
+
+const vectors = existsSync(vectorsDir)
+  ? readdirSync(vectorsDir)
+      .filter((n) => statSync(join(vectorsDir, n)).isDirectory())
+      .sort()
+  : [];
+
+describe('conformance vectors', () => {
+  it('finds the vectors', () => {
+    expect(vectors.length).toBeGreaterThan(0);
+  });
+
+  for (const name of vectors) {
+    it(name, async () => {
+      const dir = join(vectorsDir, name);
+      const r = await runVector(dir);
+      const expectedJson = join(dir, 'expected.json');
+      if (existsSync(expectedJson)) {
+        expect(r.output).toBe(readFileSync(expectedJson, 'utf8'));
+      } else {
+        const expected = readFileSync(join(dir, 'expected-error.txt'), 'utf8').split('\n')[0];
+        expect(r.output).toBe(expected);
+      }
+      const warningsFile = join(dir, 'expected-warnings.txt');
+      const expectedWarnings = existsSync(warningsFile)
+        ? readFileSync(warningsFile, 'utf8').split('\n').filter((l) => l !== '').sort()
+        : [];
+      expect(r.warnings).toEqual(expectedWarnings);
+    });
+  }
+});
