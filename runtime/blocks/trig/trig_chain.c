@@ -304,9 +304,15 @@ static void chain_run(struct trig_chain *ch)
 
 	while (e < end) {
 		if (e->run) {
-			struct trig_entry *run_end = e + e->run;
-			for (; e < run_end; e++)
+			struct trig_entry *run_end = e + e->run, *run_last = run_end - 1;
+			/* Two per iteration: the loop's own cost is a fifth of a
+			 * block step, halving it is worth the lines. */
+			for (; e < run_last; e += 2) {
 				entry_step(e);
+				entry_step(e + 1);
+			}
+			if (e < run_end)
+				entry_step(e++);
 			continue;
 		}
 		if (entry_due(e))

@@ -76,6 +76,38 @@ static void test_chain_semantics(void)
 	ubx_node_destroy(nd);
 }
 
+/* Rows of plain entries (stepped two at a time) of odd and even length
+ * between other entries; an inactive block is passed over. */
+static void test_plain_runs(void)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p[6];
+	ubx_block_t *t = tu_block(nd, "ubx/trig", "t");
+	struct probe_journal *j;
+
+	for (int i = 1; i <= 5; i++) {
+		char name[8];
+		snprintf(name, sizeof(name), "p%d", i);
+		p[i] = tu_probe(nd, name, i);
+	}
+	struct ubx_triggee chain[] = {
+		{ p[1], 1, 0 }, { p[2], 0, 1 }, { p[3], 1, 0 }, { p[4], 1, 0 }, { p[5], 1, 0 },
+		{ p[1], 2, 0 }, { p[2], 1, 0 }, { p[3], 1, 0 }, { p[4], -1, 0 }, { p[5], 1, 0 },
+	};
+	CHECK_OK(ubx_config_set(t, "chain0", chain, 10));
+	start_all(&p[1], 5);
+	start_all(&t, 1);
+	j = tu_journal_reset();
+	CHECK_OK(ubx_cblock_step(t));
+	CHECK_JOURNAL(j, "1 2 3 4 5 1 1 2 3 5");
+	CHECK_OK(ubx_block_stop(p[3]));
+	j = tu_journal_reset();
+	CHECK_OK(ubx_cblock_step(t));
+	CHECK_JOURNAL(j, "1 2 4 5 1 1 2 5");
+	CHECK(p[3]->stat_num_steps == 2 && p[1]->stat_num_steps == 6);
+	ubx_node_destroy(nd);
+}
+
 /* Port active_chain switches from the next cycle on; a bad index is ignored
  * with a warning. */
 static void test_chain_switch(void)
@@ -295,6 +327,7 @@ int main(void)
 
 	CHECK(mkdtemp(dir) != NULL);
 	test_chain_semantics();
+	test_plain_runs();
 	test_chain_switch();
 	test_tstats_blocks(dir);
 	test_tstats_chain(dir);
