@@ -159,7 +159,10 @@ static long lfds_read(ubx_block_t *b, ubx_data_t *d)
 			      (unsigned long long)dropped);
 	if (n < 0)
 		return 0;
-	n /= (long)size;
+	if ((size_t)n != inf->data_len * size) /* a partial sample: divide only then */
+		n /= (long)size;
+	else
+		n = (long)inf->data_len;
 	return n < (long)d->len ? n : (long)d->len;
 }
 

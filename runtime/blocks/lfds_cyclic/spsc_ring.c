@@ -11,6 +11,27 @@
 #define SLOT_SEQ 0
 #define SLOT_LEN 8
 
+/* memcpy, with the small sizes of scalar samples (up to 16 bytes) done
+ * inline: a call into libc would cost more than the copy. */
+static inline void copy_bytes(void *dst, const void *src, size_t n)
+{
+	unsigned char *d = dst;
+	const unsigned char *s = src;
+
+	if (n > 16) {
+		memcpy(d, s, n);
+	} else if (n >= 8) { /* two overlapping 8-byte moves */
+		memcpy(d, s, 8);
+		memcpy(d + n - 8, s + n - 8, 8);
+	} else if (n >= 4) {
+		memcpy(d, s, 4);
+		memcpy(d + n - 4, s + n - 4, 4);
+	} else {
+		for (size_t i = 0; i < n; i++)
+			d[i] = s[i];
+	}
+}
+
 static inline unsigned char *slot_at(const struct spsc_ring *r, size_t idx)
 {
 	return r->slots + idx * r->stride;
@@ -64,7 +85,7 @@ int spsc_ring_write(struct spsc_ring *r, const void *data, size_t len)
 	atomic_thread_fence(memory_order_release);
 	if (r->data_off > SLOT_LEN)
 		memcpy(slot + SLOT_LEN, &len, sizeof(len));
-	memcpy(slot + r->data_off, data, len);
+	copy_bytes(slot + r->data_off, data, len);
 	atomic_store_explicit(slot_seq(slot), 2 * p + 2, memory_order_release);
 	r->prod.pos = p + 1;
 	if (++r->prod.idx == r->cap)
@@ -132,10 +153,10 @@ long spsc_ring_read(struct spsc_ring *r, void *out, size_t size, uint64_t *dropp
 			}
 			/* Into staging, not out: a copy that turns out torn must not
 			 * have touched the caller's buffer (it may hold a sample). */
-			memcpy(r->cons.staging, slot + r->data_off, len);
+			copy_bytes(r->cons.staging, slot + r->data_off, len);
 			atomic_thread_fence(memory_order_acquire);
 			if (atomic_load_explicit(slot_seq(slot), memory_order_relaxed) == want) {
-				memcpy(out, r->cons.staging, len < size ? len : size);
+				copy_bytes(out, r->cons.staging, len < size ? len : size);
 				cons_seek(r, r->cons.pos + 1);
 				ret = (long)len;
 				break;
