@@ -13,3 +13,4 @@ export * from './schedule.js';
 export * from './compose.js';
 export * from './check.js';
 export * from './flatten.js';
+export * from './usc-writer.js';

@@ -2,7 +2,7 @@
 // returns, as a strict Zod schema. Unknown keys are refused everywhere.
 import { z } from 'zod';
 import { NAME_PATTERN } from './names.js';
-import type { JsonValue } from './canonical.js';
+import { compareBytes, type JsonValue } from './canonical.js';
 
 /** A config value: what a Lua table or JSON value can hold (no null). */
 export const ConfigValueSchema: z.ZodType<JsonValue> = z.lazy(() =>
@@ -131,9 +131,27 @@ export function systemMounts(system: System): MountEntry[] {
     return subs.map((m) => ('load' in m ? { name: m.name, load: m.load } : { name: m.name, system: m.system }));
   }
   return Object.keys(subs)
-    .sort()
+    .sort(compareBytes)
     .map((name) => {
       const m = subs[name] as Mount;
       return 'load' in m && typeof m.load === 'string' ? { name, load: m.load } : { name, system: m as System };
     });
+}
+
+/**
+ * A system with its mounts in one canonical form (the array form: unnamed
+ * mounts in order, then named ones in byte order, inline systems likewise),
+ * so that the same system written in either form compares equal.
+ */
+export function normalizeSystem(system: System): System {
+  if (system.subsystems === undefined) return system;
+  const mounts = systemMounts(system);
+  const norm = (m: MountEntry): ArrayMount => {
+    const base = m.name === undefined ? {} : { name: m.name };
+    return m.load !== undefined ? { ...base, load: m.load } : { ...base, system: normalizeSystem(m.system as System) };
+  };
+  return {
+    ...system,
+    subsystems: [...mounts.filter((m) => m.name === undefined), ...mounts.filter((m) => m.name !== undefined).sort((a, b) => compareBytes(a.name as string, b.name as string))].map(norm),
+  };
 }
