@@ -6,7 +6,8 @@
  * (runtime/lua/ubx/); this file only finds that code and the FFI-clean
  * header, installs the signal handlers and offers a small `host` table:
  *   host.wait(seconds, node, drain) -> "signal" | "timeout"
- *   host.drain(node)                -> number of log messages written
+ *   host.drain(node[, maxlevel])    -> number of log messages drained
+ *                                      (those above maxlevel are dropped)
  *   host.signalled()                -> true once SIGINT/SIGTERM arrived
  * `node` is the node's address as a number (tonumber(ffi.cast("uintptr_t",
  * nd))) or nil; seconds < 0 waits for a signal only. */
@@ -49,13 +50,15 @@ static int launch_signals_install(void)
 static const char *const launch_level_names[] = { "EMERG", "ALERT", "CRIT", "ERR",
 						  "WARN",  "NOTICE", "INFO", "DEBUG" };
 
-/* Log sink of -s: one line per message on stderr. Never fails. */
+/* Log sink: one line per message on stderr, unless the message's level is
+ * above *ctx (an int, the highest level printed). Never fails. */
 static void launch_log_sink(void *ctx, int level, const char *src, const char *msg,
 			    const struct ubx_timespec *ts)
 {
 	const char *lname = (level >= 0 && level <= UBX_LOGLEVEL_DEBUG) ? launch_level_names[level] : "?";
 
-	(void)ctx;
+	if (level > *(const int *)ctx)
+		return;
 	fprintf(stderr, "[%lld.%06lld] %s %s: %s\n", (long long)ts->sec, (long long)(ts->nsec / 1000),
 		lname, src ? src : "", msg);
 }
@@ -68,11 +71,15 @@ static ubx_node_t *launch_node_arg(lua_State *L, int idx)
 	return (ubx_node_t *)(uintptr_t)luaL_checknumber(L, idx);
 }
 
-/* host.drain(node): drains the node's log ring to stderr. */
+static int launch_all_levels = UBX_LOGLEVEL_DEBUG;
+
+/* host.drain(node[, maxlevel]): drains the node's log ring to stderr,
+ * printing the messages up to maxlevel (default: all). */
 static int launch_host_drain(lua_State *L)
 {
 	ubx_node_t *nd = launch_node_arg(L, 1);
-	size_t n = nd ? ubx_log_drain(nd, launch_log_sink, NULL) : 0;
+	int maxlevel = (int)luaL_optinteger(L, 2, UBX_LOGLEVEL_DEBUG);
+	size_t n = nd ? ubx_log_drain(nd, launch_log_sink, &maxlevel) : 0;
 
 	lua_pushnumber(L, (lua_Number)n);
 	return 1;
@@ -109,7 +116,7 @@ static int launch_host_wait(lua_State *L)
 		struct timespec slice = { 0, 20 * 1000 * 1000 };
 
 		if (drain && nd)
-			ubx_log_drain(nd, launch_log_sink, NULL);
+			ubx_log_drain(nd, launch_log_sink, &launch_all_levels);
 		if (launch_signalled) {
 			lua_pushstring(L, "signal");
 			return 1;

@@ -148,27 +148,14 @@ function M.parse_args(args)
   return o
 end
 
--- A diagnostic as a line and whether it is an error. bd gives either
--- "FILE:LINE: message" strings or { level, file, line, msg|message } tables.
-local function diag_line(d)
-  if type(d) == "table" then
-    local msg = d.msg or d.message or ""
-    local place = d.where or (d.file and (d.line and (d.file .. ":" .. d.line) or d.file))
-    local text = d.text or (place and (place .. ": " .. msg) or msg)
-    return text, d.level ~= "warning" and d.severity ~= "warning"
-  end
-  local s = tostring(d)
-  return s, not s:match("^[^:]*:[^:]*: warning: ")
-end
-
 -- Prints the diagnostics, errors first, then warnings (each in the order
 -- found, as usc-flatten does); returns the number of errors (warnings
 -- count with -werror).
 local function report(diags, werror)
   local errors, warnings = {}, {}
   for _, d in ipairs(diags or {}) do
-    local text, is_error = diag_line(d)
-    if is_error then errors[#errors + 1] = text else warnings[#warnings + 1] = text end
+    -- a diagnostic is { level = "error"|"warning", text = "FILE:LINE: msg", ... }
+    if d.level == "error" then errors[#errors + 1] = d.text else warnings[#warnings + 1] = d.text end
   end
   for _, t in ipairs(errors) do eprint(t) end
   for _, t in ipairs(warnings) do eprint(t) end
@@ -206,19 +193,9 @@ local function make_locate(bd, files)
   end
 end
 
--- Decodes the catalog JSON with the composition layer's decoder.
-local function decode_json(bd, text)
-  local decode = bd.from_json or require("blockdiagram.json_read").decode
-  local ok, v, err = pcall(decode, text)
-  if not ok then return nil, tostring(v) end
-  if v == nil then return nil, tostring(err) end
-  return v
-end
-
 local function has_error(diags, werror)
   for _, d in ipairs(diags or {}) do
-    local _, is_error = diag_line(d)
-    if is_error or werror then return true end
+    if d.level == "error" or werror then return true end
   end
   return false
 end
@@ -271,11 +248,15 @@ function M.main(args)
   local function drain()
     if o.drain and host.drain then host.drain(addr) end
   end
-  -- After an error the log follows it (even without -s): a block's hook
-  -- logs the reason it failed.
+  -- After an error its warnings and errors in the log follow it (even
+  -- without -s): a block's hook logs the reason it failed.
   local function finish(code, msg)
     if msg then eprint(msg) end
-    if host.drain and (o.drain or code ~= 0) then host.drain(addr) end
+    if host.drain and o.drain then
+      host.drain(addr)
+    elseif host.drain and code ~= 0 then
+      host.drain(addr, C.UBX_LOGLEVEL_WARN)
+    end
     C.ubx_node_destroy(nd)
     return code
   end
@@ -286,7 +267,8 @@ function M.main(args)
 
   local cat_text, cerr = core.catalog_json(nd)
   if not cat_text then return finish(1, "ubx-launch: " .. cerr) end
-  local catalog, jerr = decode_json(bd, cat_text)
+  -- decoded with the composition layer's own reader
+  local catalog, jerr = require("blockdiagram.json_read").decode(cat_text)
   if not catalog then return finish(1, "ubx-launch: block catalog: " .. jerr) end
   -- Schedules take block kinds from the catalog, which needs the imports,
   -- which need a flat model: flatten again with the catalog when the model
