@@ -91,21 +91,30 @@ static void step_none(ubx_block_t *b)
 {
 }
 
-/* Sets `run` of each entry that starts a row of plain entries, walking
- * backwards so that each run's length is known at its first entry. */
+/* Sets `run` of the first entry of each row of plain entries (num_steps
+ * 1, every 1) to the row's length; every other entry's run is 0. */
 static void chain_mark_runs(struct trig_chain *ch)
 {
-	unsigned int run = 0;
+	size_t i = 0;
 
-	for (size_t i = ch->num_entries; i-- > 0;) {
-		struct trig_entry *e = &ch->entries[i];
-		run = (e->num_steps == 1 && e->every == 1) ? run + 1 : 0;
-		e->run = run;
+	while (i < ch->num_entries) {
+		size_t j = i;
+		while (j < ch->num_entries && ch->entries[j].num_steps == 1 && ch->entries[j].every == 1)
+			ch->entries[j++].run = 0;
+		if (j == i)
+			ch->entries[j++].run = 0;
+		else
+			ch->entries[i].run = (unsigned int)(j - i);
+		i = j;
 	}
-	/* Only a run's first entry keeps its length: the loop jumps over the rest. */
-	for (size_t i = 0; i < ch->num_entries; i += ch->entries[i].run ? ch->entries[i].run : 1)
-		for (size_t k = 1; k < ch->entries[i].run; k++)
-			ch->entries[i + k].run = 0;
+}
+
+/* The value of config chainC: its length (0: unset) or a negative ubx_err;
+ * *name receives the config's name. */
+static long chain_config(const ubx_block_t *b, size_t c, char name[32], const void **ptr)
+{
+	snprintf(name, 32, "chain%zu", c);
+	return ubx_config_data(b, name, TRIG_TRIGGEE_TYPE, ptr);
 }
 
 /* Reads config chainC into chain c. Returns 0 or a negative ubx_err (logged). */
@@ -118,8 +127,7 @@ static int chain_configure(struct trig_chains *tc, size_t c)
 	const struct ubx_triggee *t;
 	long len;
 
-	snprintf(name, sizeof(name), "chain%zu", c);
-	len = ubx_config_data(b, name, TRIG_TRIGGEE_TYPE, &ptr);
+	len = chain_config(b, c, name, &ptr);
 	if (len < 0) {
 		ubx_err(b, "config %s (%s expected): %s", name, TRIG_TRIGGEE_TYPE,
 			 ubx_strerror((int)len));
@@ -212,9 +220,7 @@ int trig_chains_configure(struct trig_chains *tc, ubx_block_t *b)
 	for (size_t c = 0; c < tc->num_chains; c++) {
 		char name[32];
 		const void *ptr;
-		long len;
-		snprintf(name, sizeof(name), "chain%zu", c);
-		len = ubx_config_data(b, name, TRIG_TRIGGEE_TYPE, &ptr);
+		long len = chain_config(b, c, name, &ptr);
 		if (len > 0)
 			max_rows += (size_t)len;
 	}
