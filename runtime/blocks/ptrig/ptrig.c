@@ -204,7 +204,7 @@ static int64_t release_next(int64_t prev, int64_t period, int64_t now, long *ski
 {
 	int64_t next = prev + period;
 
-	if (next <= now) {
+	if (next < now) {
 		int64_t missed = (now - next) / period + 1;
 		*skipped += (long)missed;
 		next += missed * period;

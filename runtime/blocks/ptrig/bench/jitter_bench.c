@@ -83,7 +83,7 @@ int main(int argc, char **argv)
 	int64_t release = log->t_ns[0], period = period_us * 1000;
 	for (long k = 1; k <= n; k++) {
 		release += period;
-		if (release <= log->t_ns[k - 1]) /* ptrig skipped the missed ones */
+		if (release < log->t_ns[k - 1]) /* ptrig skipped the missed ones */
 			release += ((log->t_ns[k - 1] - release) / period + 1) * period;
 		late[k - 1] = log->t_ns[k] - release;
 	}
