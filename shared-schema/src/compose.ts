@@ -48,6 +48,15 @@ export interface ComposeResult {
   /** The first error (last), after the warnings found before it; or all warnings. */
   diagnostics: Diagnostic[];
   positions: FlatPositions;
+  /** The computed schedules, in the order they ran: the trig, its level, and the answer. */
+  schedules: ComputedSchedule[];
+}
+
+export interface ComputedSchedule {
+  trig: string;
+  from: string;
+  plugin: string;
+  chains: Record<string, JsonValue>;
 }
 
 /* ---- the tree, reduced (4.1) -------------------------------------------- */
@@ -442,11 +451,12 @@ export function compose(roots: string | readonly string[], files: ModelFiles, op
       return x === undefined ? undefined : originWhere(x.o);
     },
   };
+  const schedules: ComputedSchedule[] = [];
   const finish = (error: Diagnostic | undefined, flat?: FlatModel): ComposeResult => {
     let warnings = c.warnings;
     if (options.werror === true) warnings = warnings.map((w) => ({ ...w, severity: 'error' }));
-    if (error !== undefined) return { flat: undefined, diagnostics: [...warnings, error], positions };
-    return { flat: options.werror === true && warnings.length > 0 ? undefined : flat, diagnostics: warnings, positions };
+    if (error !== undefined) return { flat: undefined, diagnostics: [...warnings, error], positions, schedules };
+    return { flat: options.werror === true && warnings.length > 0 ? undefined : flat, diagnostics: warnings, positions, schedules };
   };
   try {
     let root: Reduced | undefined;
@@ -463,7 +473,7 @@ export function compose(roots: string | readonly string[], files: ModelFiles, op
     const nodeWinners = resolveNodes(c);
     checkCatalogFree(c, nodeWinners);
     const flat = (): FlatModel => buildFlat(c, resolved, nodeWinners);
-    runSchedules(c, resolved, flat(), options);
+    runSchedules(c, resolved, flat(), options, schedules);
     return finish(undefined, flat());
   } catch (e) {
     if (e instanceof Stop) return finish(e.diag);
@@ -705,6 +715,7 @@ function runSchedules(
   resolved: Map<string, Map<string, { value: JsonValue; from: string; o: Origin }>>,
   flat: FlatModel,
   options: ComposeOptions,
+  computed: ComputedSchedule[],
 ): void {
   const liveBlocks = c.blocks.filter((b) => b.live);
   const byName = new Map(liveBlocks.map((b) => [b.fqn, b]));
@@ -774,6 +785,7 @@ function runSchedules(
     } else {
       answer = callPlugin(s, flat, options, at, byName);
     }
+    computed.push({ trig: s.trig, from: p, plugin: s.plugin, chains: answer });
     let m = resolved.get(s.trig);
     if (m === undefined) resolved.set(s.trig, (m = new Map()));
     for (const key of Object.keys(answer).sort(compareBytes)) {
