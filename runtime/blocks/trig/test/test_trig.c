@@ -40,6 +40,16 @@ static void start_all(ubx_block_t **bs, size_t n)
 	}
 }
 
+/* Probes p1..p5 (ids 1..5) into p[1..5]. */
+static void probes_new(ubx_node_t *nd, ubx_block_t *p[6])
+{
+	for (int i = 1; i <= 5; i++) {
+		char name[8];
+		snprintf(name, sizeof(name), "p%d", i);
+		p[i] = tu_probe(nd, name, i);
+	}
+}
+
 /* Entries step in order; num_steps 0/1 once, N times, -1 never; every N
  * from the first cycle on, every N-th. */
 static void test_chain_semantics(void)
@@ -49,11 +59,7 @@ static void test_chain_semantics(void)
 	ubx_block_t *t = tu_block(nd, "ubx/trig", "t");
 	struct probe_journal *j;
 
-	for (int i = 1; i <= 5; i++) {
-		char name[8];
-		snprintf(name, sizeof(name), "p%d", i);
-		p[i] = tu_probe(nd, name, i);
-	}
+	probes_new(nd, p);
 	struct ubx_triggee chain[] = {
 		{ p[1], 0, 0 }, { p[2], 3, 1 }, { p[3], 1, 2 }, { p[4], -1, 0 }, { p[5], 1, 3 },
 	};
@@ -85,11 +91,7 @@ static void test_plain_runs(void)
 	ubx_block_t *t = tu_block(nd, "ubx/trig", "t");
 	struct probe_journal *j;
 
-	for (int i = 1; i <= 5; i++) {
-		char name[8];
-		snprintf(name, sizeof(name), "p%d", i);
-		p[i] = tu_probe(nd, name, i);
-	}
+	probes_new(nd, p);
 	struct ubx_triggee chain[] = {
 		{ p[1], 1, 0 }, { p[2], 0, 1 }, { p[3], 1, 0 }, { p[4], 1, 0 }, { p[5], 1, 0 },
 		{ p[1], 2, 0 }, { p[2], 1, 0 }, { p[3], 1, 0 }, { p[4], -1, 0 }, { p[5], 1, 0 },
