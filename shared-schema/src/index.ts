@@ -14,3 +14,4 @@ export * from './compose.js';
 export * from './check.js';
 export * from './flatten.js';
 export * from './usc-writer.js';
+export * from './json-schema.js';

@@ -1,0 +1,102 @@
+import { describe, expect, it } from 'vitest';
+import { compose } from './compose.js';
+import { formatDiagnostic } from './diagnostics.js';
+import { flatToJson } from './flat.js';
+import type { ModelFile, ModelFiles } from './usc-reader.js';
+import type { System } from './system.js';
+
+/** Model files made directly from systems, as the editor's document holds them. */
+function files(systems: Record<string, System>): ModelFiles {
+  const out: ModelFiles = {};
+  for (const [path, system] of Object.entries(systems)) {
+    const loads: Record<string, string> = {};
+    const file: ModelFile = { path, kind: 'json', text: JSON.stringify(system), system, loads };
+    for (const m of Array.isArray(system.subsystems) ? system.subsystems : Object.values(system.subsystems ?? {})) {
+      if ('load' in m && typeof m.load === 'string') loads[m.load] = m.load;
+    }
+    out[path] = file;
+  }
+  return out;
+}
+
+const stage: System = {
+  blocks: [
+    { name: 'f', type: 'ubx/math_double' },
+    { name: 'g', type: 'ubx/math_double' },
+    { name: 'trig', type: 'ubx/trig' },
+  ],
+  connections: [{ src: 'g.y', tgt: 'f.x' }],
+  schedules: [{ trig: 'trig', plugin: 'mine', options: { who: '#f' } }],
+};
+
+describe('compose', () => {
+  it('flattens systems held in memory (no files read)', () => {
+    const r = compose('root.json', files({ 'root.json': { subsystems: { s: { load: 'stage.json' } } }, 'stage.json': { ...stage, schedules: [] } }));
+    expect(r.diagnostics).toEqual([]);
+    expect(r.flat?.blocks.map((b) => `${b.name}@${b.from}`)).toEqual(['s/f@s', 's/g@s', 's/trig@s']);
+    expect(r.flat?.connections[0]).toEqual({ src: 's/g.y', tgt: 's/f.x', type: 'ubx/lfds_cyclic', config: {}, from: 's' });
+    expect(flatToJson(r.flat!)).toMatch(/\n$/);
+  });
+
+  it('runs an injected schedule plugin with the request and the flat model', () => {
+    const seen: unknown[] = [];
+    const r = compose('stage.json', files({ 'stage.json': stage }), {
+      plugins: {
+        mine: (input) => {
+          seen.push(input.request);
+          expect(input.system.blocks).toHaveLength(3);
+          return { chain0: [{ b: '#f', num_steps: 2 }], chain1: [] };
+        },
+      },
+    });
+    expect(r.diagnostics).toEqual([]);
+    expect(seen).toEqual([{ trig: 'trig', plugin: 'mine', from: '', options: { who: '#f' } }]);
+    expect(r.flat?.configurations.find((c) => c.name === 'trig')?.config).toEqual({ chain0: [{ b: '#f', num_steps: 2 }], chain1: [] });
+    expect(r.schedules).toEqual([{ trig: 'trig', from: '', plugin: 'mine', chains: { chain0: [{ b: '#f', num_steps: 2 }], chain1: [] } }]);
+  });
+
+  it('reports a plugin answer that is not a schedule, naming the plugin', () => {
+    const texts = (answer: unknown): string[] =>
+      compose('stage.json', files({ 'stage.json': stage }), { plugins: { mine: () => answer } }).diagnostics.map((d) => formatDiagnostic(d));
+    expect(texts({ chain0: [{ b: '#nope' }] })).toEqual([
+      "stage.json: $.schedules[0].trig: schedule plugin 'mine' answered an invalid schedule: chain0[0].b: unknown block 'nope'",
+    ]);
+    expect(texts([])[0]).toMatch(/expected an object of chains$/);
+    expect(texts({ order: [] })[0]).toMatch(/unexpected key 'order'$/);
+    expect(
+      compose('stage.json', files({ 'stage.json': stage }), {
+        plugins: {
+          mine: () => {
+            throw new Error('boom');
+          },
+        },
+      }).diagnostics.map((d) => d.message),
+    ).toEqual(["schedule plugin 'mine' failed: boom"]);
+  });
+
+  it('turns warnings into errors with werror', () => {
+    const sys: System = {
+      blocks: [{ name: 'f', type: 'ubx/math_double' }],
+      configurations: [
+        { name: 'f', config: { func: 'sin' } },
+        { name: 'f', config: { func: 'cos' } },
+      ],
+    };
+    const plain = compose('a.json', files({ 'a.json': sys }));
+    expect(plain.flat).toBeDefined();
+    expect(plain.diagnostics.map((d) => d.severity)).toEqual(['warning']);
+    const strict = compose('a.json', files({ 'a.json': sys }), { werror: true });
+    expect(strict.flat).toBeUndefined();
+    expect(formatDiagnostic(strict.diagnostics[0]!, true)).toBe(
+      "a.json: $.configurations[1].name: configuration key 'func' of block 'f' is set twice in one system; the first wins",
+    );
+  });
+
+  it('merges command-line files strongly, later files winning', () => {
+    const a: System = { blocks: [{ name: 'p', type: 'ubx/trig' }], configurations: [{ name: 'p', config: { x: 1, y: 1 } }] };
+    const b: System = { blocks: [{ name: 'p', type: 'ubx/ptrig' }], configurations: [{ name: 'p', config: { x: 2 } }] };
+    const r = compose(['a.json', 'b.json'], files({ 'a.json': a, 'b.json': b }));
+    expect(r.flat?.blocks).toEqual([{ name: 'p', type: 'ubx/ptrig', from: '' }]);
+    expect(r.flat?.configurations[0]?.config).toEqual({ x: 2, y: 1 });
+  });
+});
