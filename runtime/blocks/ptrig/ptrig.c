@@ -4,6 +4,7 @@
 #include <limits.h>
 #include <pthread.h>
 #include <sched.h>
+#include <semaphore.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -69,6 +70,7 @@ struct ptrig_info {
 	pthread_t thread;
 	int running;           /* a thread was created and is not yet joined */
 	atomic_int stop_req;   /* stop asks the thread to leave its loop */
+	sem_t wake;            /* posted by stop: ends the thread's sleep at once */
 	atomic_long cycles;    /* cycles stepped in this run */
 	atomic_long skipped;   /* releases missed in this run (overruns) */
 };
@@ -220,9 +222,11 @@ static int shutdown_requested(struct ptrig_info *inf)
 }
 
 /* The thread: steps the chain, then sleeps until the next absolute release
- * time (so the period does not drift with the step's duration). stop()
- * cancels it; cancellation is enabled only while it sleeps, so a step is
- * never interrupted. */
+ * time (so the period does not drift with the step's duration). The sleep
+ * is a wait on the `wake` semaphore until that time: stop() posts it, so the
+ * thread leaves at once even in a long period and always by returning,
+ * never by cancellation (a cancelled thread unwinds past frames that
+ * sanitizers and cleanup code still consider live). */
 static void *ptrig_thread(void *arg)
 {
 	ubx_block_t *b = arg;
@@ -231,7 +235,6 @@ static void *ptrig_thread(void *arg)
 	long cycles = 0, skipped = 0;
 	int e;
 
-	pthread_setcancelstate(PTHREAD_CANCEL_DISABLE, NULL);
 	/* Named by itself before its first step (start checked the length). */
 	if ((e = pthread_setname_np(pthread_self(), inf->attr.thread_name)) != 0)
 		ubx_warn(b, "thread_name \"%s\" not set: %s", inf->attr.thread_name, strerror(e));
@@ -256,10 +259,8 @@ static void *ptrig_thread(void *arg)
 					 skipped - before);
 		}
 		struct timespec ts = { (time_t)(next / 1000000000), (long)(next % 1000000000) };
-		pthread_setcancelstate(PTHREAD_CANCEL_ENABLE, NULL);
-		while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR)
+		while (sem_clockwait(&inf->wake, CLOCK_MONOTONIC, &ts) != 0 && errno == EINTR)
 			;
-		pthread_setcancelstate(PTHREAD_CANCEL_DISABLE, NULL);
 	}
 	return NULL;
 }
@@ -329,8 +330,14 @@ static int ptrig_start(ubx_block_t *b)
 	atomic_store(&inf->stop_req, 0);
 	atomic_store(&inf->cycles, 0);
 	atomic_store(&inf->skipped, 0);
-	if ((r = thread_create(b, inf)) < 0)
+	if (sem_init(&inf->wake, 0, 0) != 0) {
+		ubx_err(b, "start: sem_init: %s", strerror(errno));
+		return UBX_ESYSTEM;
+	}
+	if ((r = thread_create(b, inf)) < 0) {
+		sem_destroy(&inf->wake);
 		return r;
+	}
 	inf->running = 1;
 	return 0;
 }
@@ -343,8 +350,9 @@ static void ptrig_stop(ubx_block_t *b)
 
 	if (inf->running) {
 		atomic_store(&inf->stop_req, 1);
-		pthread_cancel(inf->thread);
+		sem_post(&inf->wake);
 		pthread_join(inf->thread, NULL);
+		sem_destroy(&inf->wake);
 		inf->running = 0;
 	}
 	if (atomic_load(&inf->skipped))

@@ -163,7 +163,7 @@ static void test_other_stop_tstats(const char *dir)
 	j = tu_journal_reset();
 	CHECK_OK(ubx_block_start(pt));
 	wait_records(j, 1);
-	CHECK_OK(ubx_block_stop(pt)); /* cancels the 30 s sleep */
+	CHECK_OK(ubx_block_stop(pt)); /* wakes the thread out of its 30 s sleep */
 	CHECK(atomic_load(&j->count) == 1);
 	check_records(j, 1, SCHED_OTHER, 0, own_cpus(), "pt");
 	snprintf(path, sizeof(path), "%s/pt.tstats", dir);
