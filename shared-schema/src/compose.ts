@@ -266,6 +266,9 @@ interface CConf extends Live {
 interface CConn extends Live {
   src: string | null;
   tgt: string | null;
+  /** The blocks of the ends (the part before the port). */
+  srcBlock: string | null;
+  tgtBlock: string | null;
   type: string | undefined;
   config: ConfigMap;
   bothPorts: boolean;
@@ -299,16 +302,39 @@ interface Collected {
   scheds: CSched[];
   warnings: Diagnostic[];
   seq: number;
+  /** Every element with a config value, in collection order. */
+  valued: (CConf | CConn | CNode | CSched)[];
 }
 
-/** `#R` strings anywhere in a value, rewritten to `#join(P, R)`. */
+/**
+ * `#R` strings anywhere in a value, rewritten to `#join(P, R)`. Parts
+ * without such strings are returned as they are (shared with the file's
+ * system: callers copy before they change a value).
+ */
 function rewriteRefs<T extends JsonValue>(v: T, p: string): T {
+  if (p === '') return v;
   if (typeof v === 'string') return (v.startsWith('#') ? `#${joinFqn(p, v.slice(1))}` : v) as T;
-  if (Array.isArray(v)) return v.map((x) => rewriteRefs(x, p)) as T;
+  if (Array.isArray(v)) {
+    let out: JsonValue[] | undefined;
+    for (let i = 0; i < v.length; i++) {
+      const x = v[i] as JsonValue;
+      const y = rewriteRefs(x, p);
+      if (y !== x && out === undefined) out = v.slice(0, i);
+      if (out !== undefined) out.push(y);
+    }
+    return (out ?? v) as T;
+  }
   if (typeof v === 'object' && v !== null) {
-    const out: Record<string, JsonValue> = {};
-    for (const k of Object.keys(v)) out[k] = rewriteRefs((v as Record<string, JsonValue>)[k] as JsonValue, p);
-    return out as T;
+    let out: Record<string, JsonValue> | undefined;
+    for (const k in v) {
+      const x = (v as Record<string, JsonValue>)[k] as JsonValue;
+      const y = rewriteRefs(x, p);
+      if (y !== x) {
+        out ??= { ...(v as Record<string, JsonValue>) };
+        out[k] = y;
+      }
+    }
+    return (out ?? v) as T;
   }
   return v;
 }
@@ -321,7 +347,6 @@ function rewriteEnd(end: string | undefined, p: string): string | null {
 }
 
 function collect(r: Reduced, p: string, files: ModelFiles, c: Collected): void {
-  const live = (o: Origin): Live => ({ seq: c.seq++, from: p, o, live: true });
   for (const w of r.pending) {
     c.warnings.push(
       diagnostic(
@@ -333,37 +358,67 @@ function collect(r: Reduced, p: string, files: ModelFiles, c: Collected): void {
     );
   }
   for (const i of r.imports) c.imports.add(i.v);
-  for (const b of r.blocks) c.blocks.push({ ...live(b.o), fqn: joinFqn(p, b.v.name), type: b.v.type });
-  for (const n of [...r.nodeConfs].sort((a, b) => compareBytes(a.v.name, b.v.name))) {
-    c.nodes.push({ ...live(n.o), name: n.v.name, type: n.v.type, config: rewriteRefs(n.v.config, p) });
+  for (const b of r.blocks) c.blocks.push({ seq: c.seq++, from: p, o: b.o, live: true, fqn: joinFqn(p, b.v.name), type: b.v.type });
+  const nodes = r.nodeConfs.length > 1 ? [...r.nodeConfs].sort((a, b) => compareBytes(a.v.name, b.v.name)) : r.nodeConfs;
+  for (const n of nodes) {
+    const node: CNode = { seq: c.seq++, from: p, o: n.o, live: true, name: n.v.name, type: n.v.type, config: rewriteRefs(n.v.config, p) };
+    c.nodes.push(node);
+    c.valued.push(node);
   }
-  for (const x of r.configurations) c.confs.push({ ...live(x.o), block: joinFqn(p, x.v.name), config: rewriteRefs(x.v.config, p) });
+  for (const x of r.configurations) {
+    const conf: CConf = { seq: c.seq++, from: p, o: x.o, live: true, block: joinFqn(p, x.v.name), config: rewriteRefs(x.v.config, p) };
+    c.confs.push(conf);
+    c.valued.push(conf);
+  }
   for (const x of r.connections) {
     const src = rewriteEnd(x.v.src, p);
     const tgt = rewriteEnd(x.v.tgt, p);
-    const bothPorts = x.v.src?.includes('.') === true && x.v.tgt?.includes('.') === true;
-    c.conns.push({ ...live(x.o), src, tgt, type: x.v.type, config: rewriteRefs(x.v.config ?? {}, p), bothPorts });
+    const conn: CConn = {
+      seq: c.seq++,
+      from: p,
+      o: x.o,
+      live: true,
+      src,
+      tgt,
+      srcBlock: blockOfEnd(src),
+      tgtBlock: blockOfEnd(tgt),
+      type: x.v.type,
+      config: rewriteRefs(x.v.config ?? {}, p),
+      bothPorts: x.v.src?.includes('.') === true && x.v.tgt?.includes('.') === true,
+    };
+    c.conns.push(conn);
+    c.valued.push(conn);
   }
-  for (const x of r.removeBlocks) c.removes.push({ ...live(x.o), kind: 'blocks', block: joinFqn(p, x.v) });
-  for (const x of r.removeConns) c.removes.push({ ...live(x.o), kind: 'connections', src: rewriteEnd(x.v.src, p), tgt: rewriteEnd(x.v.tgt, p) });
-  for (const x of r.removeConfs) c.removes.push({ ...live(x.o), kind: 'configurations', block: joinFqn(p, x.v.name), keys: x.v.keys });
+  const removal = (o: Origin): Live => ({ seq: c.seq++, from: p, o, live: true });
+  for (const x of r.removeBlocks) c.removes.push({ ...removal(x.o), kind: 'blocks', block: joinFqn(p, x.v) });
+  for (const x of r.removeConns) c.removes.push({ ...removal(x.o), kind: 'connections', src: rewriteEnd(x.v.src, p), tgt: rewriteEnd(x.v.tgt, p) });
+  for (const x of r.removeConfs) c.removes.push({ ...removal(x.o), kind: 'configurations', block: joinFqn(p, x.v.name), keys: x.v.keys });
   for (const x of r.schedules) {
-    c.scheds.push({
-      ...live(x.o),
+    const sched: CSched = {
+      seq: c.seq++,
+      from: p,
+      o: x.o,
+      live: true,
       trig: joinFqn(p, x.v.trig),
       plugin: x.v.plugin,
       blocks: x.v.blocks?.map((b) => joinFqn(p, b)),
       options: x.v.options === undefined ? undefined : rewriteRefs(x.v.options, p),
-    });
+    };
+    c.scheds.push(sched);
+    c.valued.push(sched);
   }
-  for (const m of [...r.mounts].sort((a, b) => compareBytes(a.v.name, b.v.name))) {
-    collect(reduce(m.v.decl, files), joinFqn(p, m.v.name), files, c);
-  }
+  const mounts = r.mounts.length > 1 ? [...r.mounts].sort((a, b) => compareBytes(a.v.name, b.v.name)) : r.mounts;
+  for (const m of mounts) collect(reduce(m.v.decl, files), joinFqn(p, m.v.name), files, c);
 }
 
 /* ---- references inside values ---------------------------------------------- */
 
-const blockOfEnd = (end: string | null): string | null => (end === null ? null : (parsePortRef(end)?.block ?? end.split('.')[0] ?? end));
+/** The block of a rewritten connection end: the part before the first `.`. */
+function blockOfEnd(end: string | null): string | null {
+  if (end === null) return null;
+  const dot = end.indexOf('.');
+  return dot === -1 ? end : end.slice(0, dot);
+}
 
 /** Visits every `#X` string of a value: `inChain` when it is the `b` of a table that is a list element. */
 function hashRefs(v: JsonValue, visit: (ref: string, inChain: boolean) => void, chainB = false): void {
@@ -435,7 +490,7 @@ const endText = (e: string | null): string => (e === null ? 'nil' : e);
  */
 export function compose(roots: string | readonly string[], files: ModelFiles, options: ComposeOptions = {}): ComposeResult {
   const list = typeof roots === 'string' ? [roots] : roots;
-  const c: Collected = { imports: new Set(), blocks: [], confs: [], conns: [], nodes: [], removes: [], scheds: [], warnings: [], seq: 0 };
+  const c: Collected = { imports: new Set(), blocks: [], confs: [], conns: [], nodes: [], removes: [], scheds: [], warnings: [], seq: 0, valued: [] };
   const resolved = new Map<string, Map<string, { value: JsonValue; from: string; o: Origin }>>();
   const positions: FlatPositions = {
     block: (name) => {
@@ -509,6 +564,7 @@ function applyRemovals(c: Collected): void {
           for (const k of entries) {
             if (key in k.config) {
               had = true;
+              k.config = { ...k.config };
               delete k.config[key];
             }
           }
@@ -551,7 +607,7 @@ function removeBlock(c: Collected, x: string, p: string, at: Where): void {
   }
   for (const k of c.conns) {
     if (!k.live) continue;
-    if (blockOfEnd(k.src) === x || blockOfEnd(k.tgt) === x) {
+    if (k.srcBlock === x || k.tgtBlock === x) {
       refs.push({ seq: k.seq, act: () => (below(k) ? (k.live = false) : fail('removed-ref', originWhere(k.o), stillHere)) });
     } else valueRefs(k, () => k.config, (v) => (k.config = v as ConfigMap));
   }
@@ -627,14 +683,16 @@ function checkCatalogFree(c: Collected, nodes: Map<string, CNode>): void {
   const blocks = new Set(c.blocks.filter((b) => b.live).map((b) => b.fqn));
   const conns = c.conns.filter((k) => k.live);
   for (const k of conns) {
-    for (const end of [k.src, k.tgt]) {
-      const b = blockOfEnd(end);
+    for (const [end, b] of [
+      [k.src, k.srcBlock],
+      [k.tgt, k.tgtBlock],
+    ] as const) {
       if (b !== null && !blocks.has(b)) fail('unknown-block', originWhere(k.o), `connection end '${end}': unknown block '${b}'`);
     }
   }
-  const owners: Live[] = [...c.confs, ...c.conns, ...c.nodes, ...c.scheds].filter((o) => o.live).sort((a, b) => a.seq - b.seq);
-  for (const owner of owners) {
-    const v = 'config' in owner ? (owner as CConf).config : ((owner as CSched).options ?? {});
+  for (const owner of c.valued) {
+    if (!owner.live) continue;
+    const v = 'config' in owner ? owner.config : (owner.options ?? {});
     hashRefs(v as JsonValue, (ref) => {
       if (!blocks.has(ref)) {
         fail('unknown-block', originWhere(owner.o, writtenRef(owner.o, ref, owner.from)), `reference '#${ref}': unknown block '${ref}'`);
@@ -719,6 +777,50 @@ function runSchedules(
 ): void {
   const liveBlocks = c.blocks.filter((b) => b.live);
   const byName = new Map(liveBlocks.map((b) => [b.fqn, b]));
+  const parentOf = (a: string): string => (a.includes('/') ? a.slice(0, a.lastIndexOf('/')) : '');
+  // Indexes built once: blocks by declaring path, the child mounts of each
+  // path, and for each path the connections whose two ends are both at or
+  // below it (filed under the common ancestor of the ends and its ancestors).
+  const byFrom = new Map<string, CBlock[]>();
+  const children = new Map<string, Set<string>>();
+  for (const b of liveBlocks) {
+    const here = byFrom.get(b.from);
+    if (here === undefined) byFrom.set(b.from, [b]);
+    else here.push(b);
+  }
+  for (const f of byFrom.keys()) {
+    for (let child = f; child !== ''; child = parentOf(child)) {
+      const parent = parentOf(child);
+      let set = children.get(parent);
+      if (set === undefined) children.set(parent, (set = new Set()));
+      if (set.has(child)) break;
+      set.add(child);
+    }
+  }
+  const common = (a: string, b: string): string => {
+    while (!isAtOrBelow(b, a)) a = parentOf(a);
+    return a;
+  };
+  const connsAt = new Map<string, CConn[]>();
+  for (const k of c.conns) {
+    if (!k.live || k.srcBlock === null || k.tgtBlock === null) continue;
+    const a = byName.get(k.srcBlock);
+    const b = byName.get(k.tgtBlock);
+    if (a === undefined || b === undefined) continue;
+    for (let p = common(a.from, b.from); ; p = parentOf(p)) {
+      const list = connsAt.get(p);
+      if (list === undefined) connsAt.set(p, [k]);
+      else list.push(k);
+      if (p === '') break;
+    }
+  }
+  const confsOf = new Map<string, CConf[]>();
+  for (const k of c.confs) {
+    if (!k.live) continue;
+    const list = confsOf.get(k.block);
+    if (list === undefined) confsOf.set(k.block, [k]);
+    else list.push(k);
+  }
   for (const s of [...c.scheds].filter((x) => x.live).sort(byDepthThenPath)) {
     const at = originWhere(s.o);
     const p = s.from;
@@ -729,21 +831,14 @@ function runSchedules(
       nodes = [...new Set(s.blocks)];
       for (const n of nodes) if (!byName.has(n)) fail('schedule-block', at, `${prefix}unknown block '${n}'`);
     } else {
-      nodes = liveBlocks
+      nodes = (byFrom.get(p) ?? [])
         .filter((b) => {
-          if (b.from !== p) return false;
           const k = kindOf(b.type, options.catalog);
           return !k.iblock && !k.attrs.includes('trigger') && !k.attrs.includes('active');
         })
         .map((b) => b.fqn);
-      const mounts = new Set<string>();
-      for (const b of liveBlocks) {
-        if (b.from === p || !isAtOrBelow(b.from, p)) continue;
-        const rest = p === '' ? b.from : b.from.slice(p.length + 1);
-        mounts.add(joinFqn(p, rest.split('/')[0] as string));
-      }
-      for (const m of [...mounts].sort(compareBytes)) {
-        const trigs = liveBlocks.filter((b) => b.from === m && b.type === 'ubx/trig');
+      for (const m of [...(children.get(p) ?? [])].sort(compareBytes)) {
+        const trigs = (byFrom.get(m) ?? []).filter((b) => b.type === 'ubx/trig');
         if (trigs.length !== 1) {
           const how = trigs.length === 0 ? 'no' : 'several';
           fail('schedule-subsystem', at, `${prefix}subsystem '${m}' has ${how} ubx/trig at its top level; list the blocks to schedule in 'blocks'`);
@@ -757,22 +852,20 @@ function runSchedules(
       const f = (byName.get(n) as CBlock).from;
       nodeFroms.set(f, [...(nodeFroms.get(f) ?? []), n]);
     }
-    const owner = (x: string | null): string | undefined => {
-      if (x === null) return undefined;
+    const owner = (x: string): string | undefined => {
       if (nodeSet.has(x)) return x;
       const b = byName.get(x);
       if (b === undefined || b.from === p || !isAtOrBelow(b.from, p)) return undefined;
-      for (let a = b.from; a !== p && a !== ''; a = a.includes('/') ? a.slice(0, a.lastIndexOf('/')) : '') {
+      for (let a = b.from; a !== p && a !== ''; a = parentOf(a)) {
         const here = nodeFroms.get(a);
         if (here !== undefined) return here.length === 1 ? here[0] : undefined;
       }
       return undefined;
     };
     const edges: [string, string][] = [];
-    for (const k of c.conns) {
-      if (!k.live || k.src === null || k.tgt === null) continue;
-      const a = owner(blockOfEnd(k.src));
-      const b = owner(blockOfEnd(k.tgt));
+    for (const k of connsAt.get(p) ?? []) {
+      const a = owner(k.srcBlock as string);
+      const b = owner(k.tgtBlock as string);
       if (a !== undefined && b !== undefined && a !== b) edges.push([a, b]);
     }
     let answer: Record<string, JsonValue>;
@@ -789,7 +882,7 @@ function runSchedules(
     let m = resolved.get(s.trig);
     if (m === undefined) resolved.set(s.trig, (m = new Map()));
     for (const key of Object.keys(answer).sort(compareBytes)) {
-      const explicit = c.confs.some((k) => k.live && k.block === s.trig && k.from === p && key in k.config);
+      const explicit = (confsOf.get(s.trig) ?? []).some((k) => k.from === p && key in k.config);
       if (explicit) {
         c.warnings.push(
           diagnostic('duplicate-config-key', '', `configuration key '${key}' of block '${s.trig}' is set twice in one system; the first wins`, at),
