@@ -700,6 +700,7 @@ function M.flatten(files, opts)
 		files = list
 	end
 	diag.reset()
+	loader.reset()
 	loader.usc_path = opts.usc_path or {}
 	local st = new_state(opts)
 	local ok, res = pcall(function()

@@ -88,31 +88,79 @@ local function cycle(f)
 	return nil
 end
 
--- A fresh environment for one Lua usc file.
+-- The names a usc file sees, and the libraries it gets a copy of.
+local GLOBALS = { "assert", "error", "ipairs", "next", "pairs", "pcall", "select",
+	"tonumber", "tostring", "type", "unpack", "xpcall", "setmetatable", "getmetatable",
+	"rawequal", "rawget", "rawset" }
+local LIBS = { "string", "table", "math" }
+
+-- table.new(narray, nhash) of LuaJIT (a table made at its final size, not
+-- grown by rehashing), or a plain table under Lua 5.1.
+local ok_new, new_table = pcall(require, "table.new")
+if not ok_new then new_table = function() return {} end end
+
+local function usc_print(...)
+	local parts = {}
+	for i = 1, select("#", ...) do parts[i] = tostring((select(i, ...))) end
+	io.stderr:write(table.concat(parts, "\t"), "\n")
+end
+
+local function usc_require(name)
+	if name == "blockdiagram" then return M.module end
+	if name == "utils" then return utils end
+	error("module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 2)
+end
+
+-- A fresh environment for one Lua usc file: every file gets its own copies
+-- of the libraries, so what one file changes no other file sees.
 local function environment()
-	local env = {}
-	for _, k in ipairs({ "assert", "error", "ipairs", "next", "pairs", "pcall", "select",
-		"tonumber", "tostring", "type", "unpack", "xpcall", "setmetatable", "getmetatable",
-		"rawequal", "rawget", "rawset" }) do
+	local env = new_table(0, #GLOBALS + #LIBS + 3)
+	for i = 1, #GLOBALS do
+		local k = GLOBALS[i]
 		env[k] = _G[k]
 	end
-	for _, lib in ipairs({ "string", "table", "math" }) do
-		local copy = {}
-		for k, v in pairs(_G[lib]) do copy[k] = v end
-		env[lib] = copy
+	for i = 1, #LIBS do
+		local lib = _G[LIBS[i]]
+		local n = 0
+		for _ in pairs(lib) do n = n + 1 end
+		local copy = new_table(0, n)
+		for k, v in pairs(lib) do copy[k] = v end
+		env[LIBS[i]] = copy
 	end
-	env.print = function(...)
-		local parts = {}
-		for i = 1, select("#", ...) do parts[i] = tostring((select(i, ...))) end
-		io.stderr:write(table.concat(parts, "\t"), "\n")
-	end
+	env.print = usc_print
 	env.bd = M.module
-	env.require = function(name)
-		if name == "blockdiagram" then return M.module end
-		if name == "utils" then return utils end
-		error("module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 2)
-	end
+	env.require = usc_require
 	return env
+end
+
+-- Compiled Lua usc files: path -> { text, make } where make() returns a new
+-- closure of the file's main chunk. A file mounted many times is parsed
+-- twice (once as itself, once as a function body), not once per mount; a
+-- changed text is compiled again. Cleared by M.reset.
+local compiled = {}
+
+-- Forgets the compiled files (bd.flatten calls it: files may change).
+function M.reset()
+	compiled = {}
+end
+
+-- A new function of the main chunk of file f with contents text. Raises
+-- the compiler's message for a file that does not compile.
+local function chunk_of(f, text)
+	local c = compiled[f]
+	if c and c.text == text then
+		if not c.make then
+			-- The same block as the body of a vararg function, on the same
+			-- lines (the head has no newline): it compiles exactly when the
+			-- chunk does, and behaves the same. The "\n" ends a final comment.
+			c.make = assert(loadstring("return function(...) " .. text .. "\nend", "@" .. f))
+		end
+		return c.make()
+	end
+	local chunk, err = loadstring(text, "@" .. f)
+	if not chunk then error(err, 0) end
+	compiled[f] = { text = text }
+	return chunk
 end
 
 local run_json, run_json_inline
@@ -122,8 +170,7 @@ local function run_lua(f)
 	local h = assert(io.open(f, "rb"))
 	local text = h:read("*a")
 	h:close()
-	local chunk, err = loadstring(text, "@" .. f)
-	if not chunk then error(err, 0) end
+	local chunk = chunk_of(f, text)
 	setfenv(chunk, environment())
 	local t = chunk()
 	if type(t) ~= "table" or not system.info(t) then
