@@ -55,7 +55,10 @@ end
 
 -- Context of one validation: ctx.file, ctx.json (bool), ctx.jbase.
 -- Item paths are strings: Lua style "blocks[2].typ" (1-based) or JSON
--- "$.blocks[1].typ" (0-based).
+-- "$.blocks[1].typ" (0-based). Validation runs twice per element (when a
+-- file is loaded and when it is flattened) and almost never fails, so a
+-- path is passed as its parts (a base string and up to three keys) and
+-- joined only for an error message or the position of a JSON element.
 local function key_path(ctx, path, k)
 	if type(k) == "number" then
 		return path .. "[" .. (ctx.json and k - 1 or k) .. "]"
@@ -64,10 +67,32 @@ local function key_path(ctx, path, k)
 	return path .. "." .. k
 end
 
+-- The item path of base followed by the keys k1, k2, k3 (nil: no key).
+local function path_of(ctx, base, k1, k2, k3)
+	local p = base
+	if k1 ~= nil then p = key_path(ctx, p, k1) end
+	if k2 ~= nil then p = key_path(ctx, p, k2) end
+	if k3 ~= nil then p = key_path(ctx, p, k3) end
+	return p
+end
+
+-- The parts of a path with key k appended.
+local function append(ctx, base, k1, k2, k3, k)
+	if k1 == nil then return base, k end
+	if k2 == nil then return base, k1, k end
+	if k3 == nil then return base, k1, k2, k end
+	return path_of(ctx, base, k1, k2, k3), k
+end
+
 -- Raises the validation error `problem` at item `path` (rules section 2).
 local function fail(ctx, anchor, path, problem)
 	if ctx.json then diag.raise(diag.pos(ctx.file, nil, path), problem) end
 	diag.raise(diag.pos(ctx.file, anchor), path .. ": " .. problem)
+end
+
+-- The position of an element at base.k1.k2.k3 (its item path only in JSON).
+local function position(ctx, anchor, base, k1, k2, k3)
+	return diag.pos(ctx.file, anchor, ctx.json and path_of(ctx, base, k1, k2, k3) or nil)
 end
 
 -- Whether v is a list (keys 1..n) or empty.
@@ -76,258 +101,331 @@ local function is_list(v)
 		and (next(v) == nil or json_write.table_kind(v) == "array")
 end
 
--- Raises "expected WHAT, got T" unless v is `what`.
-local function expect(ctx, anchor, path, v, what)
+-- Raises "expected WHAT, got T" at base.k1.k2.k3 unless v is `what`.
+local function expect(ctx, anchor, v, what, base, k1, k2, k3)
 	local ok
 	if what == "a string" then ok = type(v) == "string"
 	elseif what == "a table" then ok = type(v) == "table" and v ~= json_write.null
 	elseif what == "a list" then ok = v ~= json_write.null and is_list(v)
 	elseif what == "a number" then ok = type(v) == "number" end
 	if not ok then
-		fail(ctx, anchor, path, "expected " .. what .. ", got " .. typename(v))
+		fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "expected " .. what .. ", got " .. typename(v))
 	end
 end
 
--- Raises "unknown key" for the first key (byte order) not in `allowed`.
-local function check_keys(ctx, anchor, path, t, allowed)
-	local bad = {}
+-- Raises "unknown key" for the first key (byte order) of t not in
+-- `allowed`; t is at base.k1.k2.
+local function check_keys(ctx, anchor, t, allowed, base, k1, k2)
+	local bad
 	for k in pairs(t) do
-		if not allowed[k] then bad[#bad + 1] = tostring(k) end
+		if not allowed[k] then bad = bad or {}; bad[#bad + 1] = tostring(k) end
 	end
-	if #bad > 0 then
+	if bad then
 		table.sort(bad)
-		fail(ctx, anchor, key_path(ctx, path, bad[1]), "unknown key '" .. bad[1] .. "'")
+		fail(ctx, anchor, key_path(ctx, path_of(ctx, base, k1, k2), bad[1]), "unknown key '" .. bad[1] .. "'")
 	end
 end
 
--- Checks that element v at path is a table with only the allowed keys
--- and every key of the list `required`.
-local function element(ctx, anchor, path, v, allowed, required)
-	expect(ctx, anchor, path, v, "a table")
-	check_keys(ctx, anchor, path, v, allowed)
+-- Checks that element v at base.k1.k2 is a table with only the allowed
+-- keys and every key of the list `required`.
+local function element(ctx, anchor, v, allowed, required, base, k1, k2)
+	expect(ctx, anchor, v, "a table", base, k1, k2)
+	check_keys(ctx, anchor, v, allowed, base, k1, k2)
 	for _, k in ipairs(required) do
-		if v[k] == nil then fail(ctx, anchor, path, "missing key '" .. k .. "'") end
+		if v[k] == nil then fail(ctx, anchor, path_of(ctx, base, k1, k2), "missing key '" .. k .. "'") end
 	end
 end
 
--- Checks a config value (and everything inside it): strings, booleans,
--- finite numbers, list or string-keyed tables. Also checks the syntax of
--- "#ref" strings.
-local function check_value(ctx, anchor, path, v)
+-- Checks a config value at base.k1.k2.k3 (and everything inside it):
+-- strings, booleans, finite numbers, list or string-keyed tables. Also
+-- checks the syntax of "#ref" strings.
+local function check_value(ctx, anchor, v, base, k1, k2, k3)
 	local t = typename(v)
 	if t == "string" then
 		if v:sub(1, 1) == "#" and not M.valid_ref(v:sub(2)) then
-			fail(ctx, v, path, "invalid block reference '" .. v .. "'")
+			fail(ctx, v, path_of(ctx, base, k1, k2, k3), "invalid block reference '" .. v .. "'")
 		end
 	elseif t == "number" then
 		if v ~= v or v == math.huge or v == -math.huge then
-			fail(ctx, anchor, path, "invalid number (NaN or infinity)")
+			fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "invalid number (NaN or infinity)")
 		end
 	elseif t == "table" then
 		local kind = json_write.table_kind(v)
 		if not kind then
-			fail(ctx, anchor, path, "invalid value: a table must be a list (keys 1..n) or have only string keys")
+			fail(ctx, anchor, path_of(ctx, base, k1, k2, k3),
+				"invalid value: a table must be a list (keys 1..n) or have only string keys")
 		end
 		if kind == "array" then
-			for i = 1, #v do check_value(ctx, anchor, key_path(ctx, path, i), v[i]) end
+			for i = 1, #v do check_value(ctx, anchor, v[i], append(ctx, base, k1, k2, k3, i)) end
 		else
-			for _, k in ipairs(sorted_keys(v)) do check_value(ctx, anchor, key_path(ctx, path, k), v[k]) end
+			for _, k in ipairs(sorted_keys(v)) do check_value(ctx, anchor, v[k], append(ctx, base, k1, k2, k3, k)) end
 		end
 	elseif t ~= "boolean" then
-		fail(ctx, anchor, path, "invalid value of type " .. t)
+		fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "invalid value of type " .. t)
 	end
 end
 
--- Checks a config/options table: valid values, string keys only.
-local function check_config_table(ctx, anchor, path, v)
-	expect(ctx, anchor, path, v, "a table")
-	check_value(ctx, anchor, path, v)
+-- Checks a config/options table at base.k1.k2: valid values, string keys only.
+local function check_config_table(ctx, anchor, v, base, k1, k2)
+	expect(ctx, anchor, v, "a table", base, k1, k2)
+	check_value(ctx, anchor, v, base, k1, k2)
 	if json_write.table_kind(v) ~= "object" then
-		fail(ctx, anchor, path, "expected a table with string keys, got a list")
+		fail(ctx, anchor, path_of(ctx, base, k1, k2), "expected a table with string keys, got a list")
 	end
 end
 
--- Checks a list of strings, calling check(s, path) on each when given.
-local function list_of_strings(ctx, anchor, path, v, check)
-	expect(ctx, anchor, path, v, "a list")
+-- Checks a list of strings at base.k1.k2, calling check(ctx, s, anchor,
+-- base, k1, k2, i) on each when given.
+local function list_of_strings(ctx, anchor, v, check, base, k1, k2)
+	expect(ctx, anchor, v, "a list", base, k1, k2)
 	for i = 1, #v do
-		local p = key_path(ctx, path, i)
-		expect(ctx, type(v[i]) == "string" and v[i] or anchor, p, v[i], "a string")
-		if check then check(v[i], p) end
+		local s = v[i]
+		if type(s) ~= "string" then
+			expect(ctx, anchor, s, "a string", append(ctx, base, k1, k2, nil, i))
+		end
+		if check then check(ctx, s, anchor, append(ctx, base, k1, k2, nil, i)) end
 	end
+end
+
+-- Raises unless r (at base.k1.k2.k3) is a valid block reference.
+local function ref_check(ctx, r, anchor, base, k1, k2, k3)
+	if not M.valid_ref(r) then
+		fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "invalid block reference '" .. r .. "'")
+	end
+end
+
+-- ref_check with the reference as its own anchor (a list of references).
+local function self_ref_check(ctx, r, _, base, k1, k2, k3)
+	ref_check(ctx, r, r, base, k1, k2, k3)
+end
+
+-- Raises unless r (at base.k1.k2.k3) is a connection end (string).
+local function end_check(ctx, r, anchor, base, k1, k2, k3)
+	expect(ctx, anchor, r, "a string", base, k1, k2, k3)
+	if not M.split_end(r) then
+		fail(ctx, anchor, path_of(ctx, base, k1, k2, k3),
+			"invalid port reference '" .. r .. "' (expected BLOCK.PORT or BLOCK)")
+	end
+end
+
+local NAME_ERR = "' (expected [A-Za-z_][A-Za-z0-9_-]*)"
+
+-- The anchors of list elements (their first line with it is their line).
+local function by_name(e) return type(e.name) == "string" and e.name or nil end
+local function by_trig(e) return type(e.trig) == "string" and e.trig or nil end
+local function by_ends(e)
+	return type(e.src) == "string" and e.src or type(e.tgt) == "string" and e.tgt or nil
+end
+
+-- Calls fn(ctx, S, element, anchor, p, i) for each element of the list at
+-- key `key` of table `tbl` (tbl at base.k1), once it is checked to be a
+-- table with only `allowed` keys and the `required` ones; p is the list's
+-- path (S is nil when only validating).
+local function each_element(ctx, S, tbl, key, anchor_of, allowed, required, fn, base, k1)
+	local list = tbl[key]
+	if list == nil then return end
+	local p = path_of(ctx, base, k1, key)
+	expect(ctx, nil, list, "a list", p)
+	for i, e in ipairs(list) do
+		local anchor = type(e) == "table" and anchor_of(e) or nil
+		element(ctx, anchor, e, allowed, required, p, i)
+		fn(ctx, S, e, anchor, p, i)
+	end
+end
+
+-- The ends of a connection (declared or to remove) at p[i]; returns its position.
+local function check_ends(ctx, c, anchor, p, i)
+	if c.src == nil and c.tgt == nil then
+		fail(ctx, anchor, key_path(ctx, p, i), "a connection needs 'src' or 'tgt'")
+	end
+	if c.src ~= nil then end_check(ctx, c.src, anchor, p, i, "src") end
+	if c.tgt ~= nil then end_check(ctx, c.tgt, anchor, p, i, "tgt") end
+	return position(ctx, anchor, p, i, c.src ~= nil and "src" or "tgt")
+end
+
+local BLOCK_KEYS = { name = true, type = true }
+local BLOCK_REQUIRED = { "name", "type" }
+
+local function block_element(ctx, S, b, anchor, p, i)
+	expect(ctx, anchor, b.name, "a string", p, i, "name")
+	expect(ctx, anchor, b.type, "a string", p, i, "type")
+	if not b.name:match(M.NAME) then
+		fail(ctx, anchor, path_of(ctx, p, i, "name"), "invalid name '" .. b.name .. NAME_ERR)
+	end
+	if ctx.seen_blocks[b.name] then fail(ctx, anchor, key_path(ctx, p, i), "duplicate block '" .. b.name .. "'") end
+	ctx.seen_blocks[b.name] = true
+	if S then S.blocks[i] = { name = b.name, type = b.type, pos = position(ctx, b.name, p, i, "name") } end
+end
+
+local CONFIG_KEYS = { name = true, config = true }
+local CONFIG_REQUIRED = { "name", "config" }
+
+local function config_element(ctx, S, c, anchor, p, i)
+	expect(ctx, anchor, c.name, "a string", p, i, "name")
+	ref_check(ctx, c.name, anchor, p, i, "name")
+	check_config_table(ctx, anchor, c.config, p, i, "config")
+	if not S then return end
+	local entry = { ref = c.name, values = {}, pos = position(ctx, c.name, p, i, "name") }
+	local seen = ctx.seen_keys[c.name]
+	if not seen then seen = {}; ctx.seen_keys[c.name] = seen end
+	for _, k in ipairs(sorted_keys(c.config)) do
+		if seen[k] then
+			S.dups[#S.dups + 1] = { ref = c.name, key = k, pos = entry.pos }
+		else
+			seen[k] = true
+			entry.values[k] = c.config[k]
+		end
+	end
+	S.configs[#S.configs + 1] = entry
+end
+
+local CONNECTION_KEYS = { src = true, tgt = true, type = true, config = true }
+local NONE = {}
+
+local function connection_element(ctx, S, c, anchor, p, i)
+	local at = check_ends(ctx, c, anchor, p, i)
+	if c.type ~= nil then expect(ctx, anchor, c.type, "a string", p, i, "type") end
+	if (c.src == nil or c.tgt == nil) and c.type == nil then
+		fail(ctx, anchor, key_path(ctx, p, i), "a connection with one end needs a 'type'")
+	end
+	if c.config ~= nil then check_config_table(ctx, anchor, c.config, p, i, "config") end
+	if S then S.connections[i] = { src = c.src, tgt = c.tgt, type = c.type, config = c.config, pos = at } end
+end
+
+local REMOVE_KEYS = { blocks = true, connections = true, configurations = true }
+local REMOVE_CONNECTION_KEYS = { src = true, tgt = true }
+
+local function remove_connection_element(ctx, S, c, anchor, p, i)
+	local at = check_ends(ctx, c, anchor, p, i)
+	if S then S.removes.connections[i] = { src = c.src, tgt = c.tgt, pos = at } end
+end
+
+local REMOVE_CONFIG_KEYS = { name = true, keys = true }
+local NAME_REQUIRED = { "name" }
+
+local function remove_config_element(ctx, S, c, anchor, p, i)
+	expect(ctx, anchor, c.name, "a string", p, i, "name")
+	ref_check(ctx, c.name, anchor, p, i, "name")
+	if c.keys ~= nil then list_of_strings(ctx, anchor, c.keys, nil, p, i, "keys") end
+	if S then
+		S.removes.configurations[i] = { ref = c.name, keys = c.keys, pos = position(ctx, c.name, p, i, "name") }
+	end
+end
+
+local SCHEDULE_KEYS = { trig = true, plugin = true, blocks = true, options = true }
+local SCHEDULE_REQUIRED = { "trig", "plugin" }
+
+local function schedule_element(ctx, S, sc, anchor, p, i)
+	expect(ctx, anchor, sc.trig, "a string", p, i, "trig")
+	ref_check(ctx, sc.trig, anchor, p, i, "trig")
+	expect(ctx, anchor, sc.plugin, "a string", p, i, "plugin")
+	if sc.blocks ~= nil then list_of_strings(ctx, anchor, sc.blocks, ref_check, p, i, "blocks") end
+	if sc.options ~= nil then check_config_table(ctx, anchor, sc.options, p, i, "options") end
+	if S then
+		S.schedules[i] = { trig = sc.trig, plugin = sc.plugin, blocks = sc.blocks, options = sc.options,
+			pos = position(ctx, sc.trig, p, i, "trig") }
+	end
+end
+
+-- The normalized form of subsystem k of t (nil when only validating a
+-- marked one: it was validated when it was made).
+local function subsystem(ctx, t, p, mount_jpaths, k, anchor)
+	local v = t.subsystems[k]
+	local sinfo = type(v) == "table" and M.info(v)
+	if sinfo then
+		if ctx.shallow then return nil end
+		return M.normalize(v, { file = sinfo.file, json = sinfo.json, jbase = sinfo.jbase or "$",
+			lbase = "", shallow = ctx.shallow })
+	end
+	local sp = mount_jpaths[k] or key_path(ctx, p, k)
+	if type(v) ~= "table" or v == json_write.null then
+		fail(ctx, anchor, sp, "expected a system, got " .. typename(v))
+	end
+	return M.normalize(v, { file = ctx.file, json = ctx.json, jbase = sp, lbase = sp,
+		shallow = ctx.shallow })
 end
 
 -- Normalizes the system table t declared in ctx.file (validating it).
 -- ctx: { file, json, jbase ("$" or "$.subsystems.x"), lbase ("" or
--- "subsystems.x"), shallow (don't descend into marked subsystems) }.
--- Returns the record used by flattening; raises an error diagnostic.
+-- "subsystems.x"), shallow (only validate, and don't descend into marked
+-- subsystems) }. Returns the record used by flattening (nil when
+-- shallow); raises an error diagnostic.
 function M.normalize(t, ctx)
 	local base = ctx.json and ctx.jbase or ctx.lbase
-	local function pos(anchor, jpath)
-		return diag.pos(ctx.file, anchor, ctx.json and jpath or nil)
-	end
-	local function ref_check(anchor, p, r)
-		if not M.valid_ref(r) then fail(ctx, anchor, p, "invalid block reference '" .. r .. "'") end
-	end
-	local function end_check(anchor, p, r)
-		expect(ctx, anchor, p, r, "a string")
-		if not M.split_end(r) then
-			fail(ctx, anchor, p, "invalid port reference '" .. r .. "' (expected BLOCK.PORT or BLOCK)")
-		end
-	end
 
 	if type(t) ~= "table" or t == json_write.null then
 		fail(ctx, nil, base == "" and "system" or base, "expected a system, got " .. typename(t))
 	end
-	check_keys(ctx, nil, base, t, SYSTEM_KEYS)
-	local S = { file = ctx.file, imports = {}, blocks = {}, node_configs = {}, configs = {},
-		connections = {}, named = {}, unnamed = {}, removes = { blocks = {}, connections = {},
-		configurations = {} }, schedules = {}, dups = {} }
+	check_keys(ctx, nil, t, SYSTEM_KEYS, base)
+	local S
+	if not ctx.shallow then
+		S = { file = ctx.file, imports = {}, blocks = {}, node_configs = {}, configs = {},
+			connections = {}, named = {}, unnamed = {}, removes = { blocks = {}, connections = {},
+			configurations = {} }, schedules = {}, dups = {} }
+	end
+	ctx.seen_blocks, ctx.seen_keys = {}, {}
 
 	if t.imports ~= nil then
-		local p = key_path(ctx, base, "imports")
-		list_of_strings(ctx, nil, p, t.imports)
-		for i, v in ipairs(t.imports) do
-			S.imports[i] = { name = v, pos = pos(v, key_path(ctx, p, i)) }
-		end
-	end
-
-	local NAME_ERR = "' (expected [A-Za-z_][A-Za-z0-9_-]*)"
-
-	-- Calls fn(element, path, anchor, index) for each element of the list
-	-- at key `key` of table `tbl` (item path `at`), once it is checked to be
-	-- a table with only `allowed` keys and the `required` ones.
-	local function each_element(tbl, at, key, anchor_of, allowed, required, fn)
-		if tbl[key] == nil then return end
-		local p = key_path(ctx, at, key)
-		expect(ctx, nil, p, tbl[key], "a list")
-		for i, e in ipairs(tbl[key]) do
-			local ep = key_path(ctx, p, i)
-			local anchor = type(e) == "table" and anchor_of(e) or nil
-			element(ctx, anchor, ep, e, allowed, required)
-			fn(e, ep, anchor, i)
-		end
-	end
-	local function by_name(e) return type(e.name) == "string" and e.name or nil end
-	local function by_ends(e)
-		return type(e.src) == "string" and e.src or type(e.tgt) == "string" and e.tgt or nil
-	end
-	-- The ends of a connection (declared or to remove); returns its position.
-	local function check_ends(c, cp, anchor)
-		if c.src == nil and c.tgt == nil then fail(ctx, anchor, cp, "a connection needs 'src' or 'tgt'") end
-		if c.src ~= nil then end_check(anchor, key_path(ctx, cp, "src"), c.src) end
-		if c.tgt ~= nil then end_check(anchor, key_path(ctx, cp, "tgt"), c.tgt) end
-		return pos(anchor, key_path(ctx, cp, c.src ~= nil and "src" or "tgt"))
-	end
-
-	local seen_blocks = {}
-	each_element(t, base, "blocks", by_name, { name = true, type = true }, { "name", "type" },
-		function(b, bp, anchor, i)
-			expect(ctx, anchor, key_path(ctx, bp, "name"), b.name, "a string")
-			expect(ctx, anchor, key_path(ctx, bp, "type"), b.type, "a string")
-			if not b.name:match(M.NAME) then
-				fail(ctx, anchor, key_path(ctx, bp, "name"), "invalid name '" .. b.name .. NAME_ERR)
+		list_of_strings(ctx, nil, t.imports, nil, base, "imports")
+		if S then
+			for i, v in ipairs(t.imports) do
+				S.imports[i] = { name = v, pos = position(ctx, v, base, "imports", i) }
 			end
-			if seen_blocks[b.name] then fail(ctx, anchor, bp, "duplicate block '" .. b.name .. "'") end
-			seen_blocks[b.name] = true
-			S.blocks[i] = { name = b.name, type = b.type, pos = pos(b.name, key_path(ctx, bp, "name")) }
-		end)
+		end
+	end
+
+	each_element(ctx, S, t, "blocks", by_name, BLOCK_KEYS, BLOCK_REQUIRED, block_element, base)
 
 	if t.node_configurations ~= nil then
 		local p = key_path(ctx, base, "node_configurations")
-		expect(ctx, nil, p, t.node_configurations, "a table")
+		expect(ctx, nil, t.node_configurations, "a table", p)
 		if json_write.table_kind(t.node_configurations) ~= "object" then
 			fail(ctx, nil, p, "expected a table with string keys, got a list")
 		end
 		for _, name in ipairs(sorted_keys(t.node_configurations)) do
 			local nc = t.node_configurations[name]
-			local np = key_path(ctx, p, name)
 			if not name:match(M.NAME) then
-				fail(ctx, name, np, "invalid name '" .. name .. NAME_ERR)
+				fail(ctx, name, key_path(ctx, p, name), "invalid name '" .. name .. NAME_ERR)
 			end
-			element(ctx, name, np, nc, { type = true, config = true }, { "type", "config" })
-			expect(ctx, name, key_path(ctx, np, "type"), nc.type, "a string")
-			check_value(ctx, name, key_path(ctx, np, "config"), nc.config)
-			S.node_configs[#S.node_configs + 1] = { name = name, type = nc.type, config = nc.config,
-				pos = pos(name, np) }
+			element(ctx, name, nc, { type = true, config = true }, { "type", "config" }, p, name)
+			expect(ctx, name, nc.type, "a string", p, name, "type")
+			check_value(ctx, name, nc.config, p, name, "config")
+			if S then
+				S.node_configs[#S.node_configs + 1] = { name = name, type = nc.type, config = nc.config,
+					pos = position(ctx, name, p, name) }
+			end
 		end
 	end
 
-	local seen_keys = {}
-	each_element(t, base, "configurations", by_name, { name = true, config = true }, { "name", "config" },
-		function(c, cp, anchor)
-			expect(ctx, anchor, key_path(ctx, cp, "name"), c.name, "a string")
-			ref_check(anchor, key_path(ctx, cp, "name"), c.name)
-			check_config_table(ctx, anchor, key_path(ctx, cp, "config"), c.config)
-			local entry = { ref = c.name, values = {}, pos = pos(c.name, key_path(ctx, cp, "name")) }
-			seen_keys[c.name] = seen_keys[c.name] or {}
-			for _, k in ipairs(sorted_keys(c.config)) do
-				if seen_keys[c.name][k] then
-					S.dups[#S.dups + 1] = { ref = c.name, key = k, pos = entry.pos }
-				else
-					seen_keys[c.name][k] = true
-					entry.values[k] = c.config[k]
-				end
-			end
-			S.configs[#S.configs + 1] = entry
-		end)
-
-	each_element(t, base, "connections", by_ends, { src = true, tgt = true, type = true, config = true }, {},
-		function(c, cp, anchor, i)
-			local at = check_ends(c, cp, anchor)
-			if c.type ~= nil then expect(ctx, anchor, key_path(ctx, cp, "type"), c.type, "a string") end
-			if (c.src == nil or c.tgt == nil) and c.type == nil then
-				fail(ctx, anchor, cp, "a connection with one end needs a 'type'")
-			end
-			if c.config ~= nil then check_config_table(ctx, anchor, key_path(ctx, cp, "config"), c.config) end
-			S.connections[i] = { src = c.src, tgt = c.tgt, type = c.type, config = c.config, pos = at }
-		end)
+	each_element(ctx, S, t, "configurations", by_name, CONFIG_KEYS, CONFIG_REQUIRED, config_element, base)
+	each_element(ctx, S, t, "connections", by_ends, CONNECTION_KEYS, NONE, connection_element, base)
 
 	if t.remove ~= nil then
 		local p = key_path(ctx, base, "remove")
-		expect(ctx, nil, p, t.remove, "a table")
-		check_keys(ctx, nil, p, t.remove, { blocks = true, connections = true, configurations = true })
+		expect(ctx, nil, t.remove, "a table", p)
+		check_keys(ctx, nil, t.remove, REMOVE_KEYS, p)
 		local r = t.remove
 		if r.blocks ~= nil then
-			local bp = key_path(ctx, p, "blocks")
-			list_of_strings(ctx, nil, bp, r.blocks, function(v, ip) ref_check(v, ip, v) end)
-			for i, v in ipairs(r.blocks) do
-				S.removes.blocks[i] = { ref = v, pos = pos(v, key_path(ctx, bp, i)) }
+			list_of_strings(ctx, nil, r.blocks, self_ref_check, p, "blocks")
+			if S then
+				for i, v in ipairs(r.blocks) do
+					S.removes.blocks[i] = { ref = v, pos = position(ctx, v, p, "blocks", i) }
+				end
 			end
 		end
-		each_element(r, p, "connections", by_ends, { src = true, tgt = true }, {}, function(c, cp, anchor, i)
-			S.removes.connections[i] = { src = c.src, tgt = c.tgt, pos = check_ends(c, cp, anchor) }
-		end)
-		each_element(r, p, "configurations", by_name, { name = true, keys = true }, { "name" },
-			function(c, cp, anchor, i)
-				expect(ctx, anchor, key_path(ctx, cp, "name"), c.name, "a string")
-				ref_check(anchor, key_path(ctx, cp, "name"), c.name)
-				if c.keys ~= nil then list_of_strings(ctx, anchor, key_path(ctx, cp, "keys"), c.keys) end
-				S.removes.configurations[i] = { ref = c.name, keys = c.keys,
-					pos = pos(c.name, key_path(ctx, cp, "name")) }
-			end)
+		each_element(ctx, S, r, "connections", by_ends, REMOVE_CONNECTION_KEYS, NONE,
+			remove_connection_element, p)
+		each_element(ctx, S, r, "configurations", by_name, REMOVE_CONFIG_KEYS, NAME_REQUIRED,
+			remove_config_element, p)
 	end
 
-	each_element(t, base, "schedules", function(e) return type(e.trig) == "string" and e.trig or nil end,
-		{ trig = true, plugin = true, blocks = true, options = true }, { "trig", "plugin" },
-		function(sc, sp, anchor, i)
-			expect(ctx, anchor, key_path(ctx, sp, "trig"), sc.trig, "a string")
-			ref_check(anchor, key_path(ctx, sp, "trig"), sc.trig)
-			expect(ctx, anchor, key_path(ctx, sp, "plugin"), sc.plugin, "a string")
-			if sc.blocks ~= nil then
-				list_of_strings(ctx, anchor, key_path(ctx, sp, "blocks"), sc.blocks,
-					function(v, ip) ref_check(anchor, ip, v) end)
-			end
-			if sc.options ~= nil then check_config_table(ctx, anchor, key_path(ctx, sp, "options"), sc.options) end
-			S.schedules[i] = { trig = sc.trig, plugin = sc.plugin, blocks = sc.blocks, options = sc.options,
-				pos = pos(sc.trig, key_path(ctx, sp, "trig")) }
-		end)
+	each_element(ctx, S, t, "schedules", by_trig, SCHEDULE_KEYS, SCHEDULE_REQUIRED, schedule_element, base)
 
 	if t.subsystems ~= nil then
 		local p = key_path(ctx, base, "subsystems")
-		expect(ctx, nil, p, t.subsystems, "a table")
+		expect(ctx, nil, t.subsystems, "a table", p)
 		local info = M.info(t)
-		local mount_jpaths = info and info.mount_jpaths or {}
+		local mount_jpaths = info and info.mount_jpaths or NONE
 		local keys, ints = {}, {}
 		for k in pairs(t.subsystems) do
 			if type(k) == "number" and k == math.floor(k) then ints[#ints + 1] = k
@@ -336,30 +434,19 @@ function M.normalize(t, ctx)
 		end
 		table.sort(keys)
 		table.sort(ints)
-		local function sub(k, anchor)
-			local v = t.subsystems[k]
-			local sp = mount_jpaths[k] or key_path(ctx, p, k)
-			local sinfo = type(v) == "table" and M.info(v)
-			if sinfo then
-				if ctx.shallow then return nil end
-				return M.normalize(v, { file = sinfo.file, json = sinfo.json, jbase = sinfo.jbase or "$",
-					lbase = "", shallow = ctx.shallow })
-			end
-			if type(v) ~= "table" or v == json_write.null then
-				fail(ctx, anchor, sp, "expected a system, got " .. typename(v))
-			end
-			return M.normalize(v, { file = ctx.file, json = ctx.json, jbase = sp, lbase = sp,
-				shallow = ctx.shallow })
-		end
 		for _, k in ipairs(keys) do
-			local sp = mount_jpaths[k] or key_path(ctx, p, k)
 			if not k:match(M.NAME) then
-				fail(ctx, k, sp, "invalid name '" .. k .. NAME_ERR)
+				fail(ctx, k, mount_jpaths[k] or key_path(ctx, p, k), "invalid name '" .. k .. NAME_ERR)
 			end
-			S.named[#S.named + 1] = { name = k, sys = sub(k, k), pos = pos(k, sp) }
+			local sys = subsystem(ctx, t, p, mount_jpaths, k, k)
+			if S then
+				local at = ctx.json and (mount_jpaths[k] or key_path(ctx, p, k)) or nil
+				S.named[#S.named + 1] = { name = k, sys = sys, pos = diag.pos(ctx.file, k, at) }
+			end
 		end
 		for _, k in ipairs(ints) do
-			S.unnamed[#S.unnamed + 1] = sub(k, nil)
+			local sys = subsystem(ctx, t, p, mount_jpaths, k, nil)
+			if S then S.unnamed[#S.unnamed + 1] = sys end
 		end
 	end
 	return S
