@@ -109,6 +109,7 @@ export function formatDiagnostic(d: Diagnostic, werror = false): string {
   const level = d.severity === 'warning' && !werror ? 'warning: ' : '';
   const msg = `${level}${d.luaPath !== undefined && d.jsonPath === undefined ? `${d.luaPath}: ` : ''}${d.message}`;
   if (d.file === undefined) return msg;
+  if (d.line === undefined && d.jsonPath === undefined) return `${d.file}: ${msg}`;
   return `${formatPosition(d)}: ${msg}`;
 }
 

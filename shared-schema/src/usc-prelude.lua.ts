@@ -19,6 +19,18 @@ local function copy(t)
   return c
 end
 
+-- tostring as Lua 5.1 and LuaJIT write numbers ("%.14g": 5 not 5.0), so
+-- names a file builds with tostring() match the runtime's. (The ..
+-- operator still writes Lua 5.4 floats as 5.0: see README.md.)
+local raw_tostring = tostring
+local function tostring51(v)
+  if type(v) ~= "number" then return raw_tostring(v) end
+  if v ~= v then return "nan" end
+  if v == huge then return "inf" end
+  if v == -huge then return "-inf" end
+  return sformat("%.14g", v)
+end
+
 -- Tables made by bd.system, and bd.load results -> { load = path as written }.
 local systems = setmetatable({}, { __mode = "k" })
 local loaded = setmetatable({}, { __mode = "k" })
@@ -37,36 +49,59 @@ function utils.deepcopy(v, seen)
   if systems[v] then systems[c] = true end
   return setmetatable(c, getmetatable(v))
 end
+function utils.sorted_keys(t)
+  local keys = {}
+  for k in pairs(t) do keys[#keys + 1] = k end
+  table.sort(keys)
+  return keys
+end
 function utils.table_merge(a, b)
   local r = copy(a)
-  for k, v in pairs(b) do r[k] = v end
+  for k, v in pairs(b or {}) do r[k] = v end
   return r
 end
+-- map, filter and foldr walk the list part, as the runtime's utils do.
 function utils.map(f, t)
   local r = {}
-  for k, v in pairs(t) do r[k] = f(v, k) end
+  for i, v in ipairs(t) do r[i] = f(v, i) end
   return r
 end
 function utils.filter(f, t)
   local r = {}
-  for k, v in pairs(t) do if f(v, k) then r[#r + 1] = v end end
+  for _, v in ipairs(t) do if f(v) then r[#r + 1] = v end end
   return r
 end
 function utils.foldr(f, acc, t)
-  for _, v in pairs(t) do acc = f(acc, v) end
+  for i = #t, 1, -1 do acc = f(t[i], acc) end
   return acc
 end
+-- Pieces between occurrences of a plain (not pattern) separator.
 function utils.split(s, sep)
-  local r = {}
-  for part in sgmatch(s, "([^" .. (sep or ",") .. "]+)") do r[#r + 1] = part end
+  local r, from = {}, 1
+  repeat
+    local i, j = sfind(s, sep, from, true)
+    r[#r + 1] = ssub(s, from, (i or 0) - 1)
+    from = (j or #s) + 1
+  until not i
   return r
 end
-function utils.strip(s) return (sgsub(s, "^%s*(.-)%s*$", "%1")) end
-function utils.tab2str(t)
-  if type(t) ~= "table" then return tostring(t) end
+function utils.strip(s) return (sgsub(sgsub(s, "^%s+", ""), "%s+$", "")) end
+function utils.tab2str(v)
+  if type(v) == "string" then return sformat("%q", v) end
+  if type(v) ~= "table" then return tostring(v) end
+  local keys = {}
+  for k in pairs(v) do keys[#keys + 1] = k end
+  table.sort(keys, function(a, b)
+    local ta, tb = type(a), type(b)
+    if ta == tb and (ta == "number" or ta == "string") then return a < b end
+    return ta < tb
+  end)
   local parts = {}
-  for k, v in pairs(t) do parts[#parts + 1] = tostring(k) .. "=" .. utils.tab2str(v) end
-  return "{" .. tconcat(parts, ",") .. "}"
+  for i, k in ipairs(keys) do
+    local name = type(k) == "string" and sfind(k, "^[%a_][%w_]*$") and k or "[" .. utils.tab2str(k) .. "]"
+    parts[i] = name .. "=" .. utils.tab2str(v[k])
+  end
+  return "{" .. tconcat(parts, ", ") .. "}"
 end
 
 local bd = {}
@@ -156,14 +191,14 @@ end
 
 local function print_(...)
   local parts = {}
-  for i = 1, select("#", ...) do parts[i] = tostring((select(i, ...))) end
+  for i = 1, select("#", ...) do parts[i] = tostring51((select(i, ...))) end
   host_print(tconcat(parts, "\t"))
 end
 
 local safe_string, safe_table, safe_math = copy(string), copy(table), copy(math)
 local base = {
   assert = assert, error = error, ipairs = ipairs, next = next, pairs = pairs, pcall = pcall,
-  print = print_, select = select, tonumber = tonumber, tostring = tostring, type = type,
+  print = print_, select = select, tonumber = tonumber, tostring = tostring51, type = type,
   unpack = table.unpack or unpack, xpcall = xpcall, setmetatable = setmetatable,
   getmetatable = getmetatable, rawequal = rawequal, rawget = rawget, rawset = rawset,
   bd = bd, require = require_,

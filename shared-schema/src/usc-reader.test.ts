@@ -122,3 +122,29 @@ return bd.system { subsystems = { x = base, y = copy } }`,
     expect(formatDiagnostic(r.diagnostics[0]!)).toBe('m.json: $.blocks[0].type: expected a string, got null');
   });
 });
+
+describe('usc reader compatibility helpers', () => {
+  it('writes numbers with tostring as Lua 5.1 does and offers the runtime utils', async () => {
+    const r = await read({
+      'system.usc': `local utils = require("utils")
+local names = utils.map(function(v) return "b" .. tostring(v / 2) end, { 2, 4 })
+local parts = utils.split("a,,b", ",")
+assert(#parts == 3 and parts[2] == "", "split keeps empty pieces")
+assert(utils.foldr(function(v, acc) return acc .. v end, "", { "x", "y" }) == "yx")
+assert(utils.strip("  s ") == "s")
+assert(utils.tab2str({ b = 1, a = "x" }) == '{a="x", b=1}')
+assert(utils.sorted_keys({ b = 1, a = 2 })[1] == "a")
+assert(utils.table_merge({ a = 1 }, { b = 2 }).b == 2)
+return bd.system { blocks = { { name = names[1], type = "t" }, { name = names[2], type = "t" } } }`,
+    });
+    expect(r.diagnostics).toEqual([]);
+    expect(r.files['system.usc']!.system.blocks?.map((b) => b.name)).toEqual(['b1', 'b2']);
+  });
+});
+
+describe('JSON syntax errors', () => {
+  it('name the line and column', async () => {
+    const r = await read({ 'm.json': '{\n  "blocks": [ }' }, ['m.json']);
+    expect(formatDiagnostic(r.diagnostics[0]!)).toBe('m.json: invalid JSON: line 2 column 15: unexpected character');
+  });
+});

@@ -85,14 +85,99 @@ function lineDiagnostic(text: string, known: Diagnostic | undefined): Diagnostic
   return diagnostic(codeOf(p.message), '', p.message, p);
 }
 
+/**
+ * Where JSON text first goes wrong: a small recursive-descent scan (JSON.parse
+ * does not say where in every engine). Returns the offset and the reason.
+ */
+function jsonErrorAt(text: string): { at: number; reason: string } {
+  let i = 0;
+  const ws = (): void => {
+    while (i < text.length && ' \t\n\r'.includes(text[i] as string)) i++;
+  };
+  const fail = (reason: string): never => {
+    throw { at: i, reason };
+  };
+  const lit = (word: string): void => {
+    if (text.startsWith(word, i)) i += word.length;
+    else fail('unexpected character');
+  };
+  const str = (): void => {
+    i++;
+    while (i < text.length && text[i] !== '"') {
+      if (text.charCodeAt(i) < 0x20) fail('control character in string');
+      i += text[i] === '\\' ? 2 : 1;
+    }
+    if (i >= text.length) fail('unterminated string');
+    i++;
+  };
+  const value = (): void => {
+    ws();
+    const c = text[i];
+    if (c === '{') {
+      i++;
+      ws();
+      if (text[i] === '}') return void i++;
+      for (;;) {
+        ws();
+        if (text[i] !== '"') fail('expected a string key');
+        str();
+        ws();
+        if (text[i] !== ':') fail("expected ':'");
+        i++;
+        value();
+        ws();
+        if (text[i] === ',') i++;
+        else if (text[i] === '}') return void i++;
+        else fail("expected ',' or '}'");
+      }
+    }
+    if (c === '[') {
+      i++;
+      ws();
+      if (text[i] === ']') return void i++;
+      for (;;) {
+        value();
+        ws();
+        if (text[i] === ',') i++;
+        else if (text[i] === ']') return void i++;
+        else fail("expected ',' or ']'");
+      }
+    }
+    if (c === '"') return str();
+    if (c === 't') return lit('true');
+    if (c === 'f') return lit('false');
+    if (c === 'n') return lit('null');
+    const m = /^-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?/.exec(text.slice(i, i + 400));
+    if (m === null || m[0] === '') fail(i >= text.length ? 'unexpected end of input' : 'unexpected character');
+    i += (m as RegExpExecArray)[0].length;
+  };
+  try {
+    value();
+    ws();
+    if (i < text.length) fail('unexpected text after the value');
+  } catch (e) {
+    if (typeof e === 'object' && e !== null && 'at' in e) return e as { at: number; reason: string };
+    throw e;
+  }
+  return { at: text.length, reason: 'invalid JSON' };
+}
+
+/** `invalid JSON: line L column C: REASON` (rule book 2b), L and C 1-based. */
+export function jsonSyntaxMessage(text: string): string {
+  const { at, reason } = jsonErrorAt(text);
+  const before = text.slice(0, at);
+  const line = before.split('\n').length;
+  const column = at - before.lastIndexOf('\n');
+  return `invalid JSON: line ${line} column ${column}: ${reason}`;
+}
+
 /** Reads and validates a .json model file; mounts are left for the caller to load. */
 function readJson(path: string, text: string): { system?: System; diagnostics: Diagnostic[] } {
   let raw: unknown;
   try {
     raw = JSON.parse(text);
-  } catch (e) {
-    const reason = e instanceof Error ? e.message : String(e);
-    return { diagnostics: [diagnostic('json-syntax', '', `invalid JSON: ${reason}`, { file: path, jsonPath: '$' })] };
+  } catch {
+    return { diagnostics: [diagnostic('json-syntax', '', jsonSyntaxMessage(text), { file: path })] };
   }
   const shape = validateShape(raw, { mode: 'json', file: path, text });
   return shape.system === undefined ? { diagnostics: shape.diagnostics } : { system: shape.system, diagnostics: [] };
