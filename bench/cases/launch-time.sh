@@ -6,6 +6,8 @@
 # connections, each a ubx/lfds_cyclic iblock). Prints JSON lines; the
 # baseline is the 100-block run of the same depth in this run:
 # ratio_per_block_10000_vs_100 = (t10000 / b10000) / (t100 / b100).
+# time_flatten_only is `ubx-launch -flatten` (load, flatten, modules, check,
+# JSON out): the part of the launch that is the composition layer's.
 # Each figure is the best of 3 runs (the machine is shared).
 set -euo pipefail
 build="${1:-$(dirname "$0")/../../build}"
@@ -36,7 +38,19 @@ for depth in 3 8; do
       if [ -z "$best_ms" ] || [ "$ms" -lt "$best_ms" ]; then best_ms="$ms"; fi
       if [ -z "$best_kb" ] || [ "$kb" -lt "$best_kb" ]; then best_kb="$kb"; fi
     done
+    # the same load, flatten and check without instantiating (-flatten):
+    # what the composition layer costs, apart from the core and launcher
+    best_flat=""
+    for _ in 1 2 3; do
+      t0="$(date +%s%N)"
+      "$launch" -flatten -c "$dir/level1.usc" >/dev/null 2>"$tmp/err" ||
+        { echo "launch-time: -flatten failed on $n blocks, depth $depth:" >&2; cat "$tmp/err" >&2; exit 1; }
+      t1="$(date +%s%N)"
+      ms_flat="$(( (t1 - t0) / 1000000 ))"
+      if [ -z "$best_flat" ] || [ "$ms_flat" -lt "$best_flat" ]; then best_flat="$ms_flat"; fi
+    done
     row "time_${n}_depth${depth}" "$best_ms" "ms"
+    row "time_flatten_only_${n}_depth${depth}" "$best_flat" "ms"
     row "peak_rss_${n}_depth${depth}" "$(awk -v k="$best_kb" 'BEGIN { printf "%.1f", k / 1024 }')" "MB"
     row "blocks_${n}_depth${depth}" "$blocks" "blocks"
     row "connections_${n}_depth${depth}" "$conns" "connections"
