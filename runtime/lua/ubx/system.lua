@@ -12,8 +12,9 @@ local C = core.C
 
 local S = {}
 
-local UBX_BLOCK_IBLOCK = 2
-local UBX_BLOCK_ATTR_ACTIVE = 2
+local sorted_keys = require("utils").sorted_keys
+local UBX_BLOCK_IBLOCK = C.UBX_BLOCK_IBLOCK
+local UBX_BLOCK_ATTR_ACTIVE = C.UBX_BLOCK_ATTR_ACTIVE
 local DEFAULT_CONNECTION = "ubx/lfds_cyclic"
 
 -- Raises a user error located at `where`: "FILE:LINE", or a place made by
@@ -27,13 +28,6 @@ end
 -- Whether err (from pcall) is a user error; returns its message.
 function S.is_error(err)
   return type(err) == "table" and err.ubx_error ~= nil, type(err) == "table" and err.ubx_error
-end
-
-local function sorted_keys(t)
-  local keys = {}
-  for k in pairs(t) do keys[#keys + 1] = k end
-  table.sort(keys)
-  return keys
 end
 
 local function cstr(p)
@@ -112,7 +106,10 @@ function S.import(sys)
     local t = c.type
     if t and not seen[t] and C.ubx_proto_get(nd, t) == nil then
       local mod = t:match("([^/]+)$")
-      if module_exists(nd, mod) then load_module(sys, mod, sys.locate("connection", endpoint_name(sys, c.src) or endpoint_name(sys, c.tgt), endpoint_name(sys, c.tgt))) end
+      if module_exists(nd, mod) then
+        local src, tgt = endpoint_name(sys, c.src), endpoint_name(sys, c.tgt)
+        load_module(sys, mod, sys.locate("connection", src or tgt, tgt))
+      end
     end
     if t then seen[t] = true end
   end
