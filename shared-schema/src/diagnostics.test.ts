@@ -181,3 +181,10 @@ describe('formatting', () => {
     expect(uscLine(`'b'\n"c"`, 'b')).toBe(1);
   });
 });
+
+describe('the code table in docs/shared-schema.md', () => {
+  it('lists every code', () => {
+    const doc = readFileSync(join(dirname(fileURLToPath(import.meta.url)), '../../docs/shared-schema.md'), 'utf8');
+    for (const [code, severity] of Object.entries(DIAGNOSTIC_CODES)) expect(doc).toContain(`| \`${code}\` | ${severity} |`);
+  });
+});
