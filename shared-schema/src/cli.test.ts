@@ -1,0 +1,52 @@
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { main } from './cli.js';
+
+const vectors = resolve(dirname(fileURLToPath(import.meta.url)), '../vectors');
+
+async function usc(cwd: string, ...argv: string[]): Promise<{ code: number; out: string; err: string }> {
+  let out = '';
+  let err = '';
+  const code = await main(argv, { out: (t) => (out += t), err: (t) => (err += t), cwd, env: {} });
+  return { code, out, err };
+}
+
+describe('usc CLI', () => {
+  it('flattens to canonical JSON', async () => {
+    const r = await usc(join(vectors, 'named-mount'), 'flatten', 'system.usc');
+    expect(r.code).toBe(0);
+    expect(r.out).toMatch(/^\{"blocks":\[\{"from":"gen","name":"gen\/rnd"/);
+    expect(r.out.endsWith('\n')).toBe(true);
+  });
+
+  it('merges files as ubx-launch -c a,b', async () => {
+    const dir = join(vectors, 'cmdline-merge-strong');
+    const r = await usc(dir, 'flatten', ...(await import('node:fs')).readFileSync(join(dir, 'args'), 'utf8').trim().split(','));
+    expect(r.out).toBe((await import('node:fs')).readFileSync(join(dir, 'expected.json'), 'utf8'));
+  });
+
+  it('exits 1 with FILE:LINE: message on bad input', async () => {
+    const r = await usc(join(vectors, 'unknown-key-block'), 'validate', 'system.usc');
+    expect(r.code).toBe(1);
+    expect(r.err).toMatch(/^system\.usc:\d+: blocks\[\d\]\.\w+: unknown key/);
+    const cat = await usc(join(vectors, 'catalog-required'), 'validate', '--catalog', '../../../examples/catalog.json', 'system.usc');
+    expect(cat.err).toBe("system.usc:4: block 'rnd' (ubx/random): required config 'min_max_config' is not set\n");
+  });
+
+  it('validates good files, converts and prints schedules', async () => {
+    expect((await usc(join(vectors, 'basic-flat'), 'validate', 'system.usc')).out).toBe('system.usc: ok\n');
+    const lua = await usc(join(vectors, 'json-model'), 'convert', 'system.json', '--to', 'usc');
+    expect(lua.out).toMatch(/^local bd = require\("blockdiagram"\)\n\nreturn bd\.system \{\n/);
+    const json = await usc(join(vectors, 'named-mount'), 'convert', 'sub.usc', '--to', 'json');
+    expect(JSON.parse(json.out).blocks[0]).toEqual({ name: 'rnd', type: 'ubx/random' });
+    const s = await usc(join(vectors, 'schedule-dataflow'), 'schedule', 'system.usc');
+    expect(s.out).toContain("trig.chain0 (dataflow, from ''): #a/trig #b/trig #src\n");
+  });
+
+  it('refuses bad usage with status 2', async () => {
+    expect((await usc(vectors, 'frobnicate', 'x')).code).toBe(2);
+    expect((await usc(vectors, 'flatten')).code).toBe(2);
+    expect((await usc(vectors, 'convert', 'x.usc')).code).toBe(2);
+  });
+});
