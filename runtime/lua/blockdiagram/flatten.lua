@@ -689,6 +689,31 @@ local function system_ctx(raw)
 	return { file = info.file, json = info.json, jbase = info.jbase or "$", lbase = "" }
 end
 
+-- The flat model of the files and the extra systems; raises an error
+-- diagnostic. A plain function, not a closure over the state: a compiled
+-- trace may keep the functions it runs alive, and a closure would keep the
+-- whole state (every record of the flattening) alive with it.
+local function flatten_state(st, files, extra)
+	local merged
+	for _, f in ipairs(files) do
+		local raw = loader.load_root(f)
+		local R = reduce(system.normalize(raw, system_ctx(raw)))
+		merged = merged and merge(R, merged) or R
+	end
+	for _, t in ipairs(extra) do
+		local R = reduce(system.normalize(t, { file = "-a", json = false, lbase = "" }))
+		merged = merged and merge(R, merged) or R
+	end
+	if not merged then diag.raise(nil, "no usc file given") end
+	collect(st, merged, "")
+	apply_removes(st)
+	resolve_configs(st)
+	resolve_node_configs(st)
+	check_refs(st)
+	run_schedules(st)
+	return build_flat(st)
+end
+
 -- Flattens the files (a list of paths, or one comma-separated string).
 -- Returns flat, diagnostics; flat is nil when there is an error (then the
 -- last diagnostic is that error).
@@ -703,27 +728,11 @@ function M.flatten(files, opts)
 	loader.reset()
 	loader.usc_path = opts.usc_path or {}
 	local st = new_state(opts)
-	local ok, res = pcall(function()
-		local merged
-		for _, f in ipairs(files) do
-			local raw = loader.load_root(f)
-			local R = reduce(system.normalize(raw, system_ctx(raw)))
-			merged = merged and merge(R, merged) or R
-		end
-		for _, t in ipairs(opts.extra or {}) do
-			local R = reduce(system.normalize(t, { file = "-a", json = false, lbase = "" }))
-			merged = merged and merge(R, merged) or R
-		end
-		if not merged then diag.raise(nil, "no usc file given") end
-		collect(st, merged, "")
-		apply_removes(st)
-		resolve_configs(st)
-		resolve_node_configs(st)
-		check_refs(st)
-		run_schedules(st)
-		return build_flat(st)
-	end)
+	local ok, res = pcall(flatten_state, st, files, opts.extra or {})
 	local diags = st.warnings
+	-- Compiled traces may keep the state itself alive (LuaJIT 2.1 was seen
+	-- to); its records must not live on with it.
+	for k in pairs(st) do st[k] = nil end
 	if opts.werror then diag.promote(diags) end
 	if not ok then
 		diags[#diags + 1] = diag.from_error(res)
