@@ -2,21 +2,12 @@ import { describe, expect, it } from 'vitest';
 import { compose } from './compose.js';
 import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
-import type { ModelFile, ModelFiles } from './usc-reader.js';
+import { modelFilesFrom, type ModelFiles } from './usc-reader.js';
 import type { System } from './system.js';
 
 /** Model files made directly from systems, as the editor's document holds them. */
 function files(systems: Record<string, System>): ModelFiles {
-  const out: ModelFiles = {};
-  for (const [path, system] of Object.entries(systems)) {
-    const loads: Record<string, string> = {};
-    const file: ModelFile = { path, kind: 'json', text: JSON.stringify(system), system, loads };
-    for (const m of Array.isArray(system.subsystems) ? system.subsystems : Object.values(system.subsystems ?? {})) {
-      if ('load' in m && typeof m.load === 'string') loads[m.load] = m.load;
-    }
-    out[path] = file;
-  }
-  return out;
+  return modelFilesFrom(Object.fromEntries(Object.entries(systems).map(([p, system]) => [p, { system }])));
 }
 
 const stage: System = {
@@ -90,6 +81,11 @@ describe('compose', () => {
     expect(formatDiagnostic(strict.diagnostics[0]!, true)).toBe(
       "a.json: $.configurations[1].name: configuration key 'func' of block 'f' is set twice in one system; the first wins",
     );
+  });
+
+  it('resolves loads of in-memory files relative to the loading file', () => {
+    const f = modelFilesFrom({ 'top/root.json': { system: { subsystems: { s: { load: '../lib/s.json' } } } }, 'lib/s.json': { system: stage } });
+    expect(f['top/root.json']!.loads).toEqual({ '../lib/s.json': 'lib/s.json' });
   });
 
   it('merges command-line files strongly, later files winning', () => {

@@ -10,6 +10,7 @@ export * from './plugin.js';
 export * from './validate.js';
 export * from './usc-reader.js';
 export * from './schedule.js';
+export * as schedule from './schedule.js';
 export * from './compose.js';
 export * from './check.js';
 export * from './flatten.js';

@@ -392,3 +392,35 @@ export async function readModel(paths: readonly string[], provider: FileProvider
     vm?.close();
   }
 }
+
+/** `load` paths a system and its inline subsystems name, in order. */
+function loadPaths(system: System): string[] {
+  return systemMounts(system).flatMap((m) => (m.load !== undefined ? [m.load] : m.system !== undefined ? loadPaths(m.system) : []));
+}
+
+/**
+ * ModelFiles from systems held in memory (the editor's document) instead
+ * of files read: each entry's `load` paths are resolved among the given
+ * paths as bd.load would (relative to the file, then `searchPath`). `text`
+ * gives lines for diagnostics (else the JSON of the system is used, and
+ * positions are JSON paths).
+ */
+export function modelFilesFrom(
+  entries: Readonly<Record<string, { system: System; text?: string | undefined; kind?: 'usc' | 'json' | undefined }>>,
+  searchPath: readonly string[] = [],
+): ModelFiles {
+  const paths = new Set(Object.keys(entries).map(normalizePath));
+  const exists: FileProvider = { read: (p) => (paths.has(p) ? '' : undefined) };
+  const out: ModelFiles = {};
+  for (const [given, e] of Object.entries(entries)) {
+    const path = normalizePath(given);
+    const loads: Record<string, string> = {};
+    for (const l of loadPaths(e.system)) {
+      const found = resolveLoad(l, path, exists, searchPath);
+      if (found !== undefined) loads[l] = found.path;
+    }
+    const kind = e.kind ?? (e.text !== undefined ? kindOf(path) : 'json');
+    out[path] = { path, kind, text: e.text ?? JSON.stringify(e.system, null, 2), system: e.system, loads };
+  }
+  return out;
+}
