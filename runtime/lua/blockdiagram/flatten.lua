@@ -19,14 +19,6 @@ local null = json_write.null
 -- Hidden source positions of flat model elements (not serialized).
 M.positions = setmetatable({}, { __mode = "k" })
 
--- Number of "/"-separated segments of a mount path ("" has 0).
-local function depth(path)
-	if path == "" then return 0 end
-	local n = 1
-	for _ in path:gmatch("/") do n = n + 1 end
-	return n
-end
-
 -- The mount path one level up ("" for a top-level one).
 local function parent(path)
 	return path:match("^(.*)/[^/]*$") or ""
@@ -124,19 +116,52 @@ local function reduce(S)
 	return R
 end
 
--- The flattening state.
+-- The flattening state. The indexes only some steps need (by
+-- connection key, by configured block, by source block) are made by
+-- `indexed` when first used; refs (what refers to a block) is kept only
+-- when some system removes blocks (track_refs).
 local function new_state(opts)
 	return {
 		opts = opts, warnings = {},
 		imports = {},
 		blocks = {}, block_list = {},
-		cfgs = {}, cfgs_by_block = {},
-		conns = {}, conns_by_key = {}, conns_by_src = {},
+		cfgs = {},
+		conns = {},
 		refs = {}, hashes = {},
 		ncs = {},
 		removes = {}, scheds = {},
 		seq = 0,
 	}
+end
+
+-- st[name], made when first asked for: the records of st[list] grouped by
+-- their `field` (records without one left out), in declaration order.
+local function indexed(st, name, list, field)
+	local idx = st[name]
+	if idx then return idx end
+	idx = {}
+	for _, rec in ipairs(st[list]) do
+		local k = rec[field]
+		if k ~= nil then
+			local l = idx[k]
+			if not l then l = {}; idx[k] = l end
+			l[#l + 1] = rec
+		end
+	end
+	st[name] = idx
+	return idx
+end
+
+-- Whether S or a system mounted in it (named or unnamed) removes blocks.
+local function removes_blocks(S)
+	if #S.removes.blocks > 0 then return true end
+	for _, m in ipairs(S.named) do
+		if removes_blocks(m.sys) then return true end
+	end
+	for _, U in ipairs(S.unnamed) do
+		if removes_blocks(U) then return true end
+	end
+	return false
 end
 
 local function warn(st, pos, msg)
@@ -145,6 +170,7 @@ end
 
 -- Records that `ref` refers to the block fqn `target` (for removal).
 local function add_ref(st, target, ref)
+	if not st.track_refs then return end
 	local l = st.refs[target]
 	if not l then l = {}; st.refs[target] = l end
 	l[#l + 1] = ref
@@ -153,7 +179,9 @@ end
 -- Copies a config value declared at path p, rewriting "#ref" strings to
 -- "#fqn" and recording each (with its chain-entry context) for removal
 -- and checks. owner: the configuration entry or node configuration.
-local function rewrite(st, v, p, owner, pos, list, elem)
+local rewrite_field
+
+local function rewrite(st, v, p, owner, pos, list)
 	if type(v) == "string" then
 		if v:sub(1, 1) ~= "#" then return v end
 		local fqn = join(p, v:sub(2))
@@ -168,25 +196,36 @@ local function rewrite(st, v, p, owner, pos, list, elem)
 		for i = 1, #v do copy[i] = rewrite(st, v[i], p, owner, pos, copy, nil) end
 		return copy
 	end
-	for _, k in ipairs(sorted_keys(v)) do
-		local x, h = rewrite(st, v[k], p, owner, pos)
-		copy[k] = x
-		if h and k == "b" and list then h.list, h.elem = list, copy end
+	local k1 = next(v)
+	if k1 ~= nil and next(v, k1) == nil then
+		-- one key (the usual case): no order to keep, no list of keys
+		rewrite_field(st, copy, v, k1, p, owner, pos, list)
+		return copy
 	end
+	for _, k in ipairs(sorted_keys(v)) do rewrite_field(st, copy, v, k, p, owner, pos, list) end
 	return copy
 end
 
--- A connection end declared at p as an fqn reference, and its block.
+-- Rewrites field k of the object v into copy (a chain entry's "#ref" in
+-- field b remembers its list and entry, for removal).
+function rewrite_field(st, copy, v, k, p, owner, pos, list)
+	local x, h = rewrite(st, v[k], p, owner, pos)
+	copy[k] = x
+	if h and k == "b" and list then h.list, h.elem = list, copy end
+end
+
+-- A connection end e (valid: BLOCK or BLOCK.PORT) declared at p as an fqn
+-- reference, and its block.
 local function rewrite_end(p, e)
 	if e == nil then return nil end
-	local b, port = system.split_end(e)
-	if port then return join(p, b) .. "." .. port, join(p, b) end
-	return join(p, b), join(p, b)
+	local dot = e:find(".", 1, true)
+	local fqn = join(p, e)
+	if dot then return fqn, join(p, e:sub(1, dot - 1)) end
+	return fqn, fqn
 end
 
 -- 4.3: records the reduced system S mounted at p (then its named mounts).
-local function collect(st, S, p)
-	local d = depth(p)
+local function collect(st, S, p, d)
 	for _, dup in ipairs(S.dups) do
 		warn(st, dup.pos, "configuration key '" .. dup.key .. "' of block '" .. join(p, dup.ref)
 			.. "' is set twice in one system; the first wins")
@@ -208,9 +247,6 @@ local function collect(st, S, p)
 		local rec = { target = join(p, c.ref), values = {}, from = p, depth = d, pos = c.pos }
 		for _, k in ipairs(sorted_keys(c.values)) do rec.values[k] = rewrite(st, c.values[k], p, rec, c.pos) end
 		st.cfgs[#st.cfgs + 1] = rec
-		local l = st.cfgs_by_block[rec.target]
-		if not l then l = {}; st.cfgs_by_block[rec.target] = l end
-		l[#l + 1] = rec
 		add_ref(st, rec.target, { kind = "config", rec = rec })
 	end
 	for _, c in ipairs(S.connections) do
@@ -221,15 +257,7 @@ local function collect(st, S, p)
 		rec.config = rewrite(st, c.config or {}, p, rec, c.pos)
 		rec.key = conn_key(rec.src, rec.tgt)
 		st.conns[#st.conns + 1] = rec
-		local l = st.conns_by_key[rec.key]
-		if not l then l = {}; st.conns_by_key[rec.key] = l end
-		l[#l + 1] = rec
-		if rec.src_block then
-			add_ref(st, rec.src_block, { kind = "conn", rec = rec })
-			local s = st.conns_by_src[rec.src_block]
-			if not s then s = {}; st.conns_by_src[rec.src_block] = s end
-			s[#s + 1] = rec
-		end
+		if rec.src_block then add_ref(st, rec.src_block, { kind = "conn", rec = rec }) end
 		if rec.tgt_block and rec.tgt_block ~= rec.src_block then
 			add_ref(st, rec.tgt_block, { kind = "conn", rec = rec })
 		end
@@ -257,7 +285,7 @@ local function collect(st, S, p)
 		st.scheds[#st.scheds + 1] = rec
 	end
 	for _, m in ipairs(S.named) do
-		collect(st, reduce(m.sys), join(p, m.name))
+		collect(st, reduce(m.sys), join(p, m.name), d + 1)
 	end
 end
 
@@ -329,7 +357,7 @@ local function remove_connection(st, r)
 	local p, e = r.from, r.entry
 	local src = rewrite_end(p, e.src)
 	local tgt = rewrite_end(p, e.tgt)
-	for _, c in ipairs(st.conns_by_key[conn_key(src, tgt)] or {}) do
+	for _, c in ipairs(indexed(st, "conns_by_key", "conns", "key")[conn_key(src, tgt)] or {}) do
 		if not c.deleted and at_or_below(c.from, p) then
 			c.deleted = true
 			return
@@ -344,7 +372,7 @@ local function remove_configuration(st, r)
 	local p, e = r.from, r.entry
 	local x = join(p, e.ref)
 	local entries = {}
-	for _, c in ipairs(st.cfgs_by_block[x] or {}) do
+	for _, c in ipairs(indexed(st, "cfgs_by_block", "cfgs", "target")[x] or {}) do
 		if not c.deleted and at_or_below(c.from, p) then entries[#entries + 1] = c end
 	end
 	if not e.keys then
@@ -584,6 +612,7 @@ local function schedule_graph(st, s, catalog)
 		return o or nil
 	end
 	local edges, seen = {}, {}
+	local conns_by_src = indexed(st, "conns_by_src", "conns", "src_block")
 	-- only blocks at or below the declaring path can have an owner, so the
 	-- connections from the mount tree below it are all the edges
 	local stack = { p }
@@ -593,7 +622,7 @@ local function schedule_graph(st, s, catalog)
 		if not visited[path] then
 			visited[path] = true
 			for _, b in ipairs(st.by_from[path] or {}) do
-				for _, c in ipairs(st.conns_by_src[b.fqn] or {}) do
+				for _, c in ipairs(conns_by_src[b.fqn] or {}) do
 					if not c.deleted and c.src and c.tgt then
 						local a, t = owner(c.src_block), owner(c.tgt_block)
 						if a and t and a ~= t then
@@ -705,7 +734,8 @@ local function flatten_state(st, files, extra)
 		merged = merged and merge(R, merged) or R
 	end
 	if not merged then diag.raise(nil, "no usc file given") end
-	collect(st, merged, "")
+	st.track_refs = removes_blocks(merged)
+	collect(st, merged, "", 0)
 	apply_removes(st)
 	resolve_configs(st)
 	resolve_node_configs(st)
