@@ -3,7 +3,9 @@
 // the same Lua code through `luajit runtime/lua/usc-flatten.lua` (what
 // ubx-launch runs), else skipped with a message saying so.
 import { spawnSync } from 'node:child_process';
-import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import fc from 'fast-check';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
@@ -12,6 +14,9 @@ import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
 import { nodeFiles } from './node/files.js';
+import type { JsonValue } from './canonical.js';
+import type { System } from './system.js';
+import { writeUsc } from './usc-writer.js';
 
 const repo = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 const launcher = process.env['UBX_LAUNCH'] ?? join(repo, 'build/bin/ubx-launch');
@@ -97,4 +102,90 @@ describe('compose() against the runtime flattener', () => {
       expect(mine).toEqual(theirs);
     });
   }
+});
+
+/* Differential test: random three-file models, written as usc, flattened by both. */
+
+const blockName = fc.constantFrom('a', 'b', 'c', 'trig');
+const typeOf: Record<string, string> = { a: 'ubx/math_double', b: 'ubx/math_double', c: 'ubx/random', trig: 'ubx/trig' };
+const where = fc.constantFrom('', 's/', 'u/', 's/l/');
+const ref = fc.tuple(where, blockName).map(([w, n]) => `${w}${n}`);
+const portOf = (b: string, dir: 'out' | 'in'): string => (b.endsWith('c') ? (dir === 'out' ? 'rnd' : 'seed') : dir === 'out' ? 'y' : 'x');
+
+/** One level: all four blocks with their required configs, then random extras (refs may point down). */
+function level(refPrefixes: readonly string[]): fc.Arbitrary<System> {
+  const localRef = fc.tuple(fc.constantFrom(...refPrefixes), blockName).map(([w, n]) => `${w}${n}`);
+  const base = [
+    { name: 'a', config: { func: 'sin' } },
+    { name: 'b', config: { func: 'cos' } },
+    { name: 'c', config: { min_max_config: { min: 0, max: 5 }, loglevel: 6 } },
+    { name: 'trig', config: { loglevel: 6 } },
+  ];
+  return fc.record({
+    imports: fc.constant(['stdtypes', 'math_double', 'random', 'trig']),
+    blocks: fc.constant(['a', 'b', 'c', 'trig'].map((n) => ({ name: n, type: typeOf[n] as string }))),
+    configurations: fc
+      .array(
+        fc.tuple(fc.constantFrom(...refPrefixes), blockName).chain(([w, n]) => {
+          const configs: Record<string, fc.Arbitrary<Record<string, JsonValue>>> = {
+            a: fc.oneof(fc.record({ func: fc.constantFrom('sin', 'cos', 'exp') }), fc.record({ mul: fc.double({ min: -3, max: 3, noNaN: true }) })),
+            c: fc.record({ min_max_config: fc.record({ min: fc.constant(0), max: fc.integer({ min: 1, max: 9 }) }) }),
+            trig: fc.record({ chain0: fc.array(fc.record({ b: localRef.map((r) => `#${r}`), num_steps: fc.constant(1) }), { maxLength: 2 }) }),
+          };
+          return fc.record({ name: fc.constant(`${w}${n}`), config: configs[n === 'b' ? 'a' : n] as fc.Arbitrary<Record<string, JsonValue>> });
+        }),
+        { maxLength: 4 },
+      )
+      .map((extra) => [...base, ...extra]),
+    connections: fc.array(
+      fc
+        .tuple(fc.constantFrom(...refPrefixes), fc.constantFrom('a', 'b'), fc.constantFrom(...refPrefixes), fc.constantFrom('a', 'b'))
+        .map(([w1, x, w2, y]) => ({ src: `${w1}${x}.y`, tgt: `${w2}${y}.x` })),
+      { maxLength: 2 },
+    ),
+    remove: fc.oneof(
+      { weight: 10, arbitrary: fc.constant({}) },
+      { weight: 1, arbitrary: fc.record({ blocks: fc.tuple(localRef).map((r) => r) }) },
+      { weight: 1, arbitrary: fc.record({ configurations: fc.tuple(fc.record({ name: fc.constantFrom(...refPrefixes).map((w) => `${w}trig`), keys: fc.constant(['loglevel']) }, { requiredKeys: ['name'] })).map((r) => r) }) },
+    ),
+    schedules: fc.array(fc.record({ trig: fc.constant('trig'), plugin: fc.constant('dataflow') }), { maxLength: 1 }),
+  }) as fc.Arbitrary<System>;
+}
+
+const model = fc.record({
+  root: level(['', '', 's/', 's/l/']),
+  mid: level(['', '', 'l/']),
+  leaf: level(['']),
+  unnamed: fc.boolean(),
+});
+
+describe('compose() and the runtime flattener on random models', () => {
+  if (rt === undefined) {
+    it.skip('needs the runtime flattener: skipped', () => {});
+    return;
+  }
+  it('agree byte for byte or on the first error line', async () => {
+    const outcomes: boolean[] = [];
+    const dir = mkdtempSync(join(tmpdir(), 'usc-diff-'));
+    try {
+      await fc.assert(
+        fc.asyncProperty(model, async (m) => {
+          const root: System = { ...m.root, subsystems: m.unnamed ? [{ name: 's', load: 'mid.usc' }, { load: 'leaf.usc' }] : { s: { load: 'mid.usc' } } };
+          writeFileSync(join(dir, 'system.usc'), writeUsc(root));
+          writeFileSync(join(dir, 'mid.usc'), writeUsc({ ...m.mid, subsystems: { l: { load: 'leaf.usc' } } }));
+          writeFileSync(join(dir, 'leaf.usc'), writeUsc(m.leaf));
+          const theirs = rt.run(dir, ['system.usc']);
+          const mine = await ours(dir, ['system.usc']);
+          expect(mine).toEqual(theirs);
+          outcomes.push(theirs.ok);
+        }),
+        { numRuns: 200, seed: 20261212 },
+      );
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
+    const flat = outcomes.filter((ok) => ok).length;
+    console.log(`random models: ${flat} flat models and ${outcomes.length - flat} first errors agree`);
+    expect(flat).toBeGreaterThan(outcomes.length / 4);
+  });
 });
