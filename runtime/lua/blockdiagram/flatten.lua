@@ -448,15 +448,42 @@ local function resolve_node_configs(st)
 	end
 end
 
+-- Raises unless the connection end e (of c, block x) is absent or its
+-- block exists.
+local function check_end(st, c, e, x)
+	if e and not block_live(st, x) then
+		diag.raise(c.pos, "connection end '" .. e .. "': unknown block '" .. x .. "'")
+	end
+end
+
+-- Whether v names a node configuration ("&name") that does not exist.
+local function unknown_node_ref(st, v)
+	return type(v) == "string" and v:sub(1, 1) == "&" and not st.node_configs[v:sub(2)]
+end
+
+-- Raises for the first value (keys in byte order) of the config values
+-- that names an unknown node configuration. The keys are only sorted when
+-- there is one (almost never).
+local function check_node_refs(st, values, pos)
+	local any = false
+	for _, v in pairs(values) do
+		if unknown_node_ref(st, v) then any = true; break end
+	end
+	if not any then return end
+	for _, k in ipairs(sorted_keys(values)) do
+		local v = values[k]
+		if unknown_node_ref(st, v) then
+			diag.raise(diag.pos(pos.file, v, pos.jpath), "unknown node configuration '" .. v .. "'")
+		end
+	end
+end
+
 -- 4.8: catalog-free checks.
 local function check_refs(st)
 	for _, c in ipairs(st.conns) do
 		if not c.deleted then
-			for _, e in ipairs({ { c.src, c.src_block }, { c.tgt, c.tgt_block } }) do
-				if e[1] and not block_live(st, e[2]) then
-					diag.raise(c.pos, "connection end '" .. e[1] .. "': unknown block '" .. e[2] .. "'")
-				end
-			end
+			check_end(st, c, c.src, c.src_block)
+			check_end(st, c, c.tgt, c.tgt_block)
 		end
 	end
 	for _, h in ipairs(st.hashes) do
@@ -475,17 +502,11 @@ local function check_refs(st)
 			seen[c.key] = c
 		end
 	end
-	local function node_ref(v, pos)
-		if type(v) == "string" and v:sub(1, 1) == "&" and not st.node_configs[v:sub(2)] then
-			diag.raise(diag.pos(pos.file, v, pos.jpath), "unknown node configuration '" .. v .. "'")
-		end
+	for _, c in ipairs(st.cfgs) do
+		if not c.deleted then check_node_refs(st, c.values, c.pos) end
 	end
-	for _, list in ipairs({ { st.cfgs, "values" }, { st.conns, "config" } }) do
-		for _, c in ipairs(list[1]) do
-			if not c.deleted then
-				for _, k in ipairs(sorted_keys(c[list[2]])) do node_ref(c[list[2]][k], c.pos) end
-			end
-		end
+	for _, c in ipairs(st.conns) do
+		if not c.deleted then check_node_refs(st, c.config, c.pos) end
 	end
 end
 
@@ -510,12 +531,14 @@ local function build_flat(st)
 	for name in pairs(st.imports) do flat.imports[#flat.imports + 1] = name end
 	table.sort(flat.imports)
 	M.positions[flat.imports] = st.imports
-	local live_blocks = {}
+	-- Sorted as strings (fqns are unique): no Lua comparison function.
+	local fqns = {}
 	for _, b in ipairs(st.block_list) do
-		if not b.deleted then live_blocks[#live_blocks + 1] = b end
+		if not b.deleted then fqns[#fqns + 1] = b.fqn end
 	end
-	table.sort(live_blocks, function(a, b) return a.fqn < b.fqn end)
-	for _, b in ipairs(live_blocks) do
+	table.sort(fqns)
+	for _, fqn in ipairs(fqns) do
+		local b = st.blocks[fqn]
 		local e = { name = b.fqn, type = b.type, from = b.from }
 		M.positions[e] = b.pos
 		flat.blocks[#flat.blocks + 1] = e
@@ -527,21 +550,17 @@ local function build_flat(st)
 			flat.configurations[#flat.configurations + 1] = c
 		end
 	end
-	local conns = {}
+	-- By source, then target, an absent end first: the order of their keys
+	-- (src or "\0") .. "\1" .. (tgt or "\0"), as no character of a
+	-- reference sorts before "\1"; the keys of the live connections are
+	-- unique (check_refs).
+	local keys, by_key = {}, {}
 	for _, c in ipairs(st.conns) do
-		if not c.deleted then conns[#conns + 1] = c end
+		if not c.deleted then keys[#keys + 1] = c.key; by_key[c.key] = c end
 	end
-	local function lt(a, b)
-		if a == b then return false end
-		if a == nil then return true end
-		if b == nil then return false end
-		return a < b
-	end
-	table.sort(conns, function(a, b)
-		if a.src ~= b.src then return lt(a.src, b.src) end
-		return lt(a.tgt, b.tgt)
-	end)
-	for _, c in ipairs(conns) do
+	table.sort(keys)
+	for _, key in ipairs(keys) do
+		local c = by_key[key]
 		local e = { src = c.src == nil and null or c.src, tgt = c.tgt == nil and null or c.tgt,
 			type = c.type or (c.ports and "ubx/lfds_cyclic" or nil), config = c.config, from = c.from }
 		M.positions[e] = c.pos
