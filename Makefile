@@ -9,7 +9,8 @@ JOBS := $(shell nproc)
 
 # Debian packages the project needs (build, runtime, tests, benchmarks).
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
-  luajit libluajit-5.1-dev libexpat1-dev chromium rt-tests valgrind can-utils
+  luajit libluajit-5.1-dev libexpat1-dev chromium rt-tests valgrind can-utils \
+  clang libclang-rt-14-dev lua5.1
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
   test-asan test-ts test-e2e bench demo clean catalog
@@ -24,9 +25,11 @@ build-runtime:
 	  cmake -S runtime -B $(BUILD) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null; fi
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The sanitizer build uses clang, the main build gcc: every test runs with
+# both compilers' warnings as errors, and once under ASan+UBSan.
 build-asan:
 	@if [ ! -f $(BUILD_ASAN)/build.ninja ] && [ ! -f $(BUILD_ASAN)/Makefile ]; then \
-	  cmake -S runtime -B $(BUILD_ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DUBX_SANITIZE=ON >/dev/null; fi
+	  CC=clang cmake -S runtime -B $(BUILD_ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DUBX_SANITIZE=ON >/dev/null; fi
 	cmake --build $(BUILD_ASAN) -j $(JOBS)
 
 build-ts:
