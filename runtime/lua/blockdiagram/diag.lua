@@ -17,9 +17,11 @@ local function source(file)
 	return s
 end
 
--- Forgets cached file contents (files may change between two flattens).
+-- Forgets cached file contents (files may change between two flattens)
+-- and the positions made so far.
 function M.reset()
 	sources = {}
+	interned = {}
 end
 
 -- The 1-based line of byte offset in s.
@@ -42,9 +44,23 @@ function M.line_of(file, anchor)
 	return i and line_at(s, i) or 1
 end
 
+-- Positions in Lua files: file -> anchor -> position. A position is never
+-- changed once made, and a file mounted many times declares the same
+-- elements again and again: one table per place, not one per mount.
+local interned = {}
+local NO_ANCHOR = {}
+
 -- A position: { file, anchor } for Lua files, { file, jpath } for JSON.
 function M.pos(file, anchor, jpath)
-	return { file = file, anchor = anchor, jpath = jpath }
+	if jpath ~= nil or file == nil or (anchor ~= nil and type(anchor) ~= "string") then
+		return { file = file, anchor = anchor, jpath = jpath }
+	end
+	local in_file = interned[file]
+	if not in_file then in_file = {}; interned[file] = in_file end
+	local key = anchor == nil and NO_ANCHOR or anchor
+	local p = in_file[key]
+	if not p then p = { file = file, anchor = anchor }; in_file[key] = p end
+	return p
 end
 
 -- "FILE:LINE" or "FILE: JPATH" (or nil) for a position.
