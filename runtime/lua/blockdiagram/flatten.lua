@@ -196,10 +196,10 @@ local function rewrite(st, v, p, owner, pos, list)
 		for i = 1, #v do copy[i] = rewrite(st, v[i], p, owner, pos, copy, nil) end
 		return copy
 	end
-	local k1 = next(v)
-	if k1 ~= nil and next(v, k1) == nil then
+	local only = system.single_key(v)
+	if only ~= nil then
 		-- one key (the usual case): no order to keep, no list of keys
-		rewrite_field(st, copy, v, k1, p, owner, pos, list)
+		rewrite_field(st, copy, v, only, p, owner, pos, list)
 		return copy
 	end
 	for _, k in ipairs(sorted_keys(v)) do rewrite_field(st, copy, v, k, p, owner, pos, list) end
@@ -245,7 +245,12 @@ local function collect(st, S, p, d)
 	end
 	for _, c in ipairs(S.configs) do
 		local rec = { target = join(p, c.ref), values = {}, from = p, depth = d, pos = c.pos }
-		for _, k in ipairs(sorted_keys(c.values)) do rec.values[k] = rewrite(st, c.values[k], p, rec, c.pos) end
+		local only = system.single_key(c.values)
+		if only ~= nil then
+			rec.values[only] = rewrite(st, c.values[only], p, rec, c.pos)
+		else
+			for _, k in ipairs(sorted_keys(c.values)) do rec.values[k] = rewrite(st, c.values[k], p, rec, c.pos) end
+		end
 		st.cfgs[#st.cfgs + 1] = rec
 		add_ref(st, rec.target, { kind = "config", rec = rec })
 	end

@@ -138,7 +138,7 @@ end
 
 -- Checks a config value at base.k1.k2.k3 (and everything inside it):
 -- strings, booleans, finite numbers, list or string-keyed tables. Also
--- checks the syntax of "#ref" strings.
+-- checks the syntax of "#ref" strings. Returns the table kind of a table.
 local function check_value(ctx, anchor, v, base, k1, k2, k3)
 	local t = typename(v)
 	if t == "string" then
@@ -157,9 +157,15 @@ local function check_value(ctx, anchor, v, base, k1, k2, k3)
 		end
 		if kind == "array" then
 			for i = 1, #v do check_value(ctx, anchor, v[i], append(ctx, base, k1, k2, k3, i)) end
+			return kind
+		end
+		local only = M.single_key(v)
+		if only ~= nil then
+			check_value(ctx, anchor, v[only], append(ctx, base, k1, k2, k3, only))
 		else
 			for _, k in ipairs(sorted_keys(v)) do check_value(ctx, anchor, v[k], append(ctx, base, k1, k2, k3, k)) end
 		end
+		return kind
 	elseif t ~= "boolean" then
 		fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "invalid value of type " .. t)
 	end
@@ -168,8 +174,7 @@ end
 -- Checks a config/options table at base.k1.k2: valid values, string keys only.
 local function check_config_table(ctx, anchor, v, base, k1, k2)
 	expect(ctx, anchor, v, "a table", base, k1, k2)
-	check_value(ctx, anchor, v, base, k1, k2)
-	if json_write.table_kind(v) ~= "object" then
+	if check_value(ctx, anchor, v, base, k1, k2) ~= "object" then
 		fail(ctx, anchor, path_of(ctx, base, k1, k2), "expected a table with string keys, got a list")
 	end
 end
@@ -260,14 +265,36 @@ end
 local CONFIG_KEYS = { name = true, config = true }
 local CONFIG_REQUIRED = { "name", "config" }
 
+-- The only key of t, or nil when t has none or several.
+function M.single_key(t)
+	local k = next(t)
+	if k ~= nil and next(t, k) == nil then return k end
+	return nil
+end
+
 local function config_element(ctx, S, c, anchor, p, i)
 	expect(ctx, anchor, c.name, "a string", p, i, "name")
 	ref_check(ctx, c.name, anchor, p, i, "name")
 	check_config_table(ctx, anchor, c.config, p, i, "config")
 	if not S then return end
 	local entry = { ref = c.name, values = {}, pos = position(ctx, c.name, p, i, "name") }
+	S.configs[#S.configs + 1] = entry
+	-- The keys set for a block so far in this system: the first
+	-- configuration's table itself, a set of keys once there is a second.
+	local first = ctx.first_config[c.name]
+	if first == nil then
+		ctx.first_config[c.name] = c.config
+		local k = M.single_key(c.config)
+		if k ~= nil then entry.values[k] = c.config[k]; return end
+		for _, key in ipairs(sorted_keys(c.config)) do entry.values[key] = c.config[key] end
+		return
+	end
 	local seen = ctx.seen_keys[c.name]
-	if not seen then seen = {}; ctx.seen_keys[c.name] = seen end
+	if not seen then
+		seen = {}
+		for k in pairs(first) do seen[k] = true end
+		ctx.seen_keys[c.name] = seen
+	end
 	for _, k in ipairs(sorted_keys(c.config)) do
 		if seen[k] then
 			S.dups[#S.dups + 1] = { ref = c.name, key = k, pos = entry.pos }
@@ -276,7 +303,6 @@ local function config_element(ctx, S, c, anchor, p, i)
 			entry.values[k] = c.config[k]
 		end
 	end
-	S.configs[#S.configs + 1] = entry
 end
 
 local CONNECTION_KEYS = { src = true, tgt = true, type = true, config = true }
@@ -363,7 +389,7 @@ function M.normalize(t, ctx)
 			connections = {}, named = {}, unnamed = {}, removes = { blocks = {}, connections = {},
 			configurations = {} }, schedules = {}, dups = {} }
 	end
-	ctx.seen_blocks, ctx.seen_keys = {}, {}
+	ctx.seen_blocks, ctx.first_config, ctx.seen_keys = {}, {}, {}
 
 	if t.imports ~= nil then
 		list_of_strings(ctx, nil, t.imports, nil, base, "imports")
