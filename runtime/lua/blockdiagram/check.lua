@@ -227,170 +227,232 @@ local function port_exists(p, cfg)
 	return true
 end
 
+-- The recorded position of a flat model element (blockdiagram.flatten
+-- requires this module, so it is looked up when first needed).
+local positions
+local function positions_of(e)
+	positions = positions or require("blockdiagram.flatten").positions
+	return positions[e]
+end
+
+-- The check of one flat model: cx = { flat, idx, diags, imports (set),
+-- cfgs (block -> config), cfg_pos (block -> key -> position), blocks
+-- (name -> flat block), connected (set of "BLOCK.PORT.DIR", only kept
+-- when an unconn_* check needs it) }. Everything is a plain function of
+-- cx (no closures per model), and the text naming an element ("block 'x'
+-- (type): ") is only built for a diagnostic.
+local function add(cx, level, pos, msg)
+	cx.diags[#cx.diags + 1] = diag.make(level, pos, msg)
+end
+
+-- "block 'NAME' (TYPE): ", the start of a block's diagnostics.
+local function block_where(b)
+	return "block '" .. b.name .. "' (" .. b.type .. "): "
+end
+
+-- An end of a flat connection, nil when absent (JSON null).
+local function end_of(e)
+	if e == json_write.null then return nil end
+	return e
+end
+
+-- "connection 'SRC' -> 'TGT': ", the start of a connection's diagnostics.
+local function conn_where(c)
+	return "connection '" .. (end_of(c.src) or "nil") .. "' -> '" .. (end_of(c.tgt) or "nil") .. "': "
+end
+
+-- Checks value v of config k (prototype c) of an element (where(el) names
+-- it) with configuration cfg.
+local function check_config_value(cx, where, el, pos, cfg, c, k, v)
+	local tname, min, max = config_shape(c, cfg)
+	if type(tname) ~= "string" then return end -- its type_config has a bad value, reported there
+	if type(v) == "string" and v:sub(1, 1) == "&" then
+		local ncs = cx.flat.node_configurations
+		local nc = ncs and ncs[v:sub(2)]
+		if not nc then return end -- flatten reports it
+		if nc.type ~= tname then
+			add(cx, "error", pos, where(el) .. "config '" .. k .. "': node configuration '" .. v .. "' is of type '"
+				.. nc.type .. "', expected '" .. tname .. "'")
+			return
+		end
+		v = nc.config
+	end
+	if c.type_config and not cx.idx.types[tname] then
+		add(cx, "error", pos, where(el) .. "config '" .. k .. "': unknown type '" .. tname .. "' (from '" .. c.type_config .. "')")
+		return
+	end
+	local p = check_value(cx.idx, v, tname, min, max, "")
+	if p then add(cx, "error", pos, where(el) .. "config '" .. k .. "': " .. p) end
+end
+
+-- The required configs of a block type (min >= 1, a fixed type), sorted;
+-- cached in its index entry.
+local function required_configs(proto)
+	local req = proto.required
+	if req then return req end
+	req = {}
+	for name, c in pairs(proto.configs) do
+		if (c.min or 0) >= 1 and not c.type_config then req[#req + 1] = name end
+	end
+	table.sort(req)
+	proto.required = req
+	return req
+end
+
+local NO_CONFIG = {}
+
+-- Checks config key k of block b (prototype proto) with configuration cfg.
+local function check_block_config(cx, b, proto, pos, cfg, k)
+	local kpos = cx.cfg_pos[b.name][k] or pos
+	local c = find_config(proto, k, cfg)
+	if not c then
+		add(cx, "error", kpos, block_where(b) .. "unknown config '" .. k .. "'")
+	elseif c.type_config and not type_set(cfg[c.type_config]) then
+		add(cx, "error", kpos, block_where(b) .. "config '" .. k .. "' needs '" .. c.type_config .. "' to be set")
+	else
+		check_config_value(cx, block_where, b, kpos, cfg, c, k, cfg[k])
+	end
+end
+
+-- Checks block b: its type, module import, configs, required configs.
+local function check_block(cx, b)
+	local pos = positions_of(b)
+	local proto = cx.idx.blocks[b.type]
+	local cfg = cx.cfgs[b.name] or NO_CONFIG
+	if not proto then
+		add(cx, "error", pos, "block '" .. b.name .. "': unknown block type '" .. b.type .. "'")
+		return
+	end
+	if proto.module and not cx.imports[proto.module] then
+		add(cx, "error", pos, block_where(b) .. "module '" .. proto.module .. "' is not imported")
+	end
+	local only = next(cfg)
+	if only ~= nil and next(cfg, only) == nil then
+		check_block_config(cx, b, proto, pos, cfg, only)
+	else
+		for _, k in ipairs(sorted_keys(cfg)) do check_block_config(cx, b, proto, pos, cfg, k) end
+	end
+	for _, name in ipairs(required_configs(proto)) do
+		if cfg[name] == nil then
+			add(cx, "error", pos, block_where(b) .. "required config '" .. name .. "' is not set")
+		end
+	end
+end
+
+-- Checks the end ref (direction dir, "an output"/"an input": what) of
+-- connection c; returns false after an error, else true and the port's
+-- type and length (nil when ref is absent or not a port of a known block).
+local function check_conn_end(cx, c, pos, ref, dir, what)
+	if not ref then return true end
+	local dot = ref:find(".", 1, true)
+	local bname = dot and ref:sub(1, dot - 1) or ref
+	local pname = dot and ref:sub(dot + 1) or nil
+	local b = cx.blocks[bname]
+	local proto = b and cx.idx.blocks[b.type]
+	if not proto then return true end
+	local cfg = cx.cfgs[bname] or NO_CONFIG
+	if pname then
+		local p = proto.ports[pname]
+		if not p or not port_exists(p, cfg) then
+			add(cx, "error", pos, conn_where(c) .. "block '" .. bname .. "' (" .. b.type .. ") has no port '" .. pname .. "'")
+			return false
+		elseif not p[dir] then
+			add(cx, "error", pos, conn_where(c) .. "port '" .. ref .. "' is not " .. what)
+			return false
+		end
+		if cx.connected then cx.connected[bname .. "." .. pname .. "." .. dir] = true end
+		return true, port_shape(p, dir, cfg)
+	elseif proto.kind ~= "iblock" then
+		add(cx, "error", pos, conn_where(c) .. "block '" .. bname .. "' (" .. b.type .. ") is not an iblock")
+		return false
+	end
+	return true
+end
+
+-- Checks connection c: both ends, their types and lengths, its iblock type
+-- and config.
+local function check_connection(cx, c)
+	local pos = positions_of(c)
+	local src, tgt = end_of(c.src), end_of(c.tgt)
+	local ok, stype, slen = check_conn_end(cx, c, pos, src, "out", "an output")
+	if not ok then return end
+	local tok, ttype, tlen = check_conn_end(cx, c, pos, tgt, "in", "an input")
+	if not tok then return end
+	if slen ~= nil and tlen ~= nil then
+		if tostring(stype) ~= tostring(ttype) or slen ~= tlen then
+			stype, ttype = tostring(stype), tostring(ttype)
+		end
+		if stype ~= ttype or slen ~= tlen then
+			add(cx, "error", pos, conn_where(c) .. "'" .. src .. "' is " .. stype .. "[" .. slen
+				.. "] but '" .. tgt .. "' is " .. ttype .. "[" .. tlen .. "]")
+			return
+		end
+	end
+	if c.type then
+		local ib = cx.idx.blocks[c.type]
+		if not ib or ib.kind ~= "iblock" then
+			add(cx, "error", pos, conn_where(c) .. "unknown iblock type '" .. c.type .. "'")
+		else
+			for _, k in ipairs(sorted_keys(c.config or NO_CONFIG)) do
+				local cc = find_config(ib, k, c.config)
+				if not cc then
+					add(cx, "error", pos, conn_where(c) .. "iblock type '" .. c.type .. "': unknown config '" .. k .. "'")
+				else
+					check_config_value(cx, conn_where, c, pos, c.config, cc, k, c.config[k])
+				end
+			end
+		end
+	end
+end
+
+-- Warns about the unconnected ports of block b the checks ask for.
+local function check_unconnected(cx, b, checks)
+	local proto = cx.idx.blocks[b.type]
+	if not (proto and proto.kind == "cblock") then return end
+	local cfg = cx.cfgs[b.name] or NO_CONFIG
+	for _, p in ipairs(proto.proto.ports or {}) do
+		if port_exists(p, cfg) then
+			for _, d in ipairs({ { "in", "unconn_inports", "input" }, { "out", "unconn_outports", "output" } }) do
+				if p[d[1]] and checks[d[2]] and not cx.connected[b.name .. "." .. p.name .. "." .. d[1]] then
+					add(cx, "warning", positions_of(b), "block '" .. b.name .. "' (" .. b.type .. "): " .. d[3]
+						.. " port '" .. p.name .. "' is not connected")
+				end
+			end
+		end
+	end
+end
+
 -- Checks the flat model against the catalog. opts: werror, checks (a set:
 -- unconn_inports, unconn_outports). Returns the diagnostics.
 function M.check(flat, catalog, opts)
 	opts = opts or {}
-	local flatten = require("blockdiagram.flatten")
-	local positions = flatten.positions
-	local idx = M.index(catalog)
-	local diags = {}
-	local function add(level, pos, msg) diags[#diags + 1] = diag.make(level, pos, msg) end
-	local imports = {}
-	for _, i in ipairs(flat.imports or {}) do imports[i] = true end
-	local cfgs, cfg_pos = {}, {}
+	local checks = opts.checks or {}
+	local unconn = checks.unconn_inports or checks.unconn_outports
+	local cx = { flat = flat, idx = M.index(catalog), diags = {}, imports = {}, cfgs = {}, cfg_pos = {},
+		blocks = {}, connected = unconn and {} or nil }
+	for _, i in ipairs(flat.imports or {}) do cx.imports[i] = true end
 	for _, c in ipairs(flat.configurations or {}) do
-		cfgs[c.name] = c.config
-		cfg_pos[c.name] = positions[c] or {}
+		cx.cfgs[c.name] = c.config
+		cx.cfg_pos[c.name] = positions_of(c) or {}
 	end
-	local blocks = {}
-	for _, b in ipairs(flat.blocks or {}) do blocks[b.name] = b end
+	for _, b in ipairs(flat.blocks or {}) do cx.blocks[b.name] = b end
 
-	local function check_config_value(where, pos, cfg, c, k, v)
-		local tname, min, max = config_shape(c, cfg)
-		if type(tname) ~= "string" then return end -- its type_config has a bad value, reported there
-		if type(v) == "string" and v:sub(1, 1) == "&" then
-			local nc = flat.node_configurations and flat.node_configurations[v:sub(2)]
-			if not nc then return end -- flatten reports it
-			if nc.type ~= tname then
-				add("error", pos, where .. "config '" .. k .. "': node configuration '" .. v .. "' is of type '"
-					.. nc.type .. "', expected '" .. tname .. "'")
-				return
-			end
-			v = nc.config
-		end
-		if c.type_config and not idx.types[tname] then
-			add("error", pos, where .. "config '" .. k .. "': unknown type '" .. tname .. "' (from '" .. c.type_config .. "')")
-			return
-		end
-		local p = check_value(idx, v, tname, min, max, "")
-		if p then add("error", pos, where .. "config '" .. k .. "': " .. p) end
-	end
+	for _, b in ipairs(flat.blocks or {}) do check_block(cx, b) end
+	for _, c in ipairs(flat.connections or {}) do check_connection(cx, c) end
 
 	for _, b in ipairs(flat.blocks or {}) do
-		local pos = positions[b]
-		local proto = idx.blocks[b.type]
-		local cfg = cfgs[b.name] or {}
-		if not proto then
-			add("error", pos, "block '" .. b.name .. "': unknown block type '" .. b.type .. "'")
-		else
-			local where = "block '" .. b.name .. "' (" .. b.type .. "): "
-			if proto.module and not imports[proto.module] then
-				add("error", pos, where .. "module '" .. proto.module .. "' is not imported")
-			end
-			for _, k in ipairs(sorted_keys(cfg)) do
-				local kpos = cfg_pos[b.name][k] or pos
-				local c = find_config(proto, k, cfg)
-				if not c then
-					add("error", kpos, where .. "unknown config '" .. k .. "'")
-				elseif c.type_config and not type_set(cfg[c.type_config]) then
-					add("error", kpos, where .. "config '" .. k .. "' needs '" .. c.type_config .. "' to be set")
-				else
-					check_config_value(where, kpos, cfg, c, k, cfg[k])
-				end
-			end
-			local req = {}
-			for name, c in pairs(proto.configs) do
-				if (c.min or 0) >= 1 and not c.type_config and cfg[name] == nil then req[#req + 1] = name end
-			end
-			table.sort(req)
-			for _, name in ipairs(req) do
-				add("error", pos, where .. "required config '" .. name .. "' is not set")
-			end
-		end
-	end
-
-	local connected = {}
-	for _, c in ipairs(flat.connections or {}) do
-		local pos = positions[c]
-		local src = c.src ~= json_write.null and c.src or nil
-		local tgt = c.tgt ~= json_write.null and c.tgt or nil
-		local where = "connection '" .. (src or "nil") .. "' -> '" .. (tgt or "nil") .. "': "
-		local shapes = {}
-		local ok = true
-		for _, e in ipairs({ { src, "out", "an output" }, { tgt, "in", "an input" } }) do
-			local ref, dir = e[1], e[2]
-			if ref and ok then
-				local bname, pname = ref:match("^([^.]*)%.(.*)$")
-				bname = bname or ref
-				local b = blocks[bname]
-				local proto = b and idx.blocks[b.type]
-				if proto then
-					local cfg = cfgs[bname] or {}
-					if pname then
-						local p = proto.ports[pname]
-						if not p or not port_exists(p, cfg) then
-							add("error", pos, where .. "block '" .. bname .. "' (" .. b.type .. ") has no port '" .. pname .. "'")
-							ok = false
-						elseif not p[dir] then
-							add("error", pos, where .. "port '" .. ref .. "' is not " .. e[3])
-							ok = false
-						else
-							local tname, len = port_shape(p, dir, cfg)
-							shapes[#shapes + 1] = { ref = ref, type = tname, len = len }
-							connected[bname .. "." .. pname .. "." .. dir] = true
-						end
-					elseif proto.kind ~= "iblock" then
-						add("error", pos, where .. "block '" .. bname .. "' (" .. b.type .. ") is not an iblock")
-						ok = false
-					end
-				end
-			end
-		end
-		if ok and #shapes == 2 and (tostring(shapes[1].type) ~= tostring(shapes[2].type) or shapes[1].len ~= shapes[2].len) then
-			shapes[1].type, shapes[2].type = tostring(shapes[1].type), tostring(shapes[2].type)
-		end
-		if ok and #shapes == 2 and (shapes[1].type ~= shapes[2].type or shapes[1].len ~= shapes[2].len) then
-			add("error", pos, where .. "'" .. shapes[1].ref .. "' is " .. shapes[1].type .. "[" .. shapes[1].len
-				.. "] but '" .. shapes[2].ref .. "' is " .. shapes[2].type .. "[" .. shapes[2].len .. "]")
-			ok = false
-		end
-		if ok and c.type then
-			local ib = idx.blocks[c.type]
-			if not ib or ib.kind ~= "iblock" then
-				add("error", pos, where .. "unknown iblock type '" .. c.type .. "'")
-			else
-				for _, k in ipairs(sorted_keys(c.config or {})) do
-					local cc = find_config(ib, k, c.config)
-					if not cc then
-						add("error", pos, where .. "iblock type '" .. c.type .. "': unknown config '" .. k .. "'")
-					else
-						check_config_value(where, pos, c.config, cc, k, c.config[k])
-					end
-				end
-			end
-		end
-	end
-
-	for _, b in ipairs(flat.blocks or {}) do
-		local proto = idx.blocks[b.type]
+		local proto = cx.idx.blocks[b.type]
 		if proto and proto.active and b.from ~= "" then
-			add("warning", positions[b], "block '" .. b.name .. "' (" .. b.type .. ") is active but declared in subsystem '"
+			add(cx, "warning", positions_of(b), "block '" .. b.name .. "' (" .. b.type .. ") is active but declared in subsystem '"
 				.. b.from .. "'; active blocks belong to deploy-time files")
 		end
 	end
 
-	local checks = opts.checks or {}
-	if checks.unconn_inports or checks.unconn_outports then
-		for _, b in ipairs(flat.blocks or {}) do
-			local proto = idx.blocks[b.type]
-			if proto and proto.kind == "cblock" then
-				local cfg = cfgs[b.name] or {}
-				for _, p in ipairs(proto.proto.ports or {}) do
-					if port_exists(p, cfg) then
-						for _, d in ipairs({ { "in", "unconn_inports", "input" }, { "out", "unconn_outports", "output" } }) do
-							if p[d[1]] and checks[d[2]] and not connected[b.name .. "." .. p.name .. "." .. d[1]] then
-								add("warning", positions[b], "block '" .. b.name .. "' (" .. b.type .. "): " .. d[3]
-									.. " port '" .. p.name .. "' is not connected")
-							end
-						end
-					end
-				end
-			end
-		end
+	if unconn then
+		for _, b in ipairs(flat.blocks or {}) do check_unconnected(cx, b, checks) end
 	end
-	if opts.werror then diag.promote(diags) end
-	return diags
+	if opts.werror then diag.promote(cx.diags) end
+	return cx.diags
 end
 
 return M
