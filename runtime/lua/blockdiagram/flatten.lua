@@ -779,10 +779,11 @@ function M.flatten(files, opts)
 		files = list
 	end
 	diag.reset()
-	loader.reset()
 	loader.usc_path = opts.usc_path or {}
 	local st = new_state(opts)
+	loader.begin()
 	local ok, res = pcall(flatten_state, st, files, opts.extra or {})
+	loader.finish()
 	local diags = st.warnings
 	-- Compiled traces may keep the state itself alive (LuaJIT 2.1 was seen
 	-- to); its records must not live on with it.

@@ -44,15 +44,44 @@ local function resolve(d, p)
 	return M.normalize(d .. "/" .. p)
 end
 
+-- While bd.flatten loads its files, what is known about each: path ->
+-- { readable = bool, text = contents, make = chunk maker (see chunk_of) }.
+-- usc files cannot write files, so none changes while they are loaded; a
+-- file mounted many times is looked up, read and compiled once. nil
+-- outside a flatten (then every bd.load looks again).
+local known = nil
+
+-- Starts (bd.flatten) and ends remembering files.
+function M.begin()
+	known = {}
+end
+
+function M.finish()
+	known = nil
+end
+
+-- What is known about file f (nil outside a flatten).
+local function known_file(f)
+	if not known then return nil end
+	local k = known[f]
+	if not k then k = {}; known[f] = k end
+	return k
+end
+
 -- Whether f is a file that can be opened for reading (not a directory:
 -- only a directory opens with a trailing "/").
 local function readable(f)
+	local k = known_file(f)
+	if k and k.readable ~= nil then return k.readable end
+	local ok = false
 	local h = io.open(f, "rb")
-	if not h then return false end
-	h:close()
-	local d = io.open(f .. "/", "rb")
-	if d then d:close() return false end
-	return true
+	if h then
+		h:close()
+		local d = io.open(f .. "/", "rb")
+		if d then d:close() else ok = true end
+	end
+	if k then k.readable = ok end
+	return ok
 end
 
 -- The candidates for bd.load(path) called from the file `caller`.
@@ -133,22 +162,25 @@ local function environment()
 	return env
 end
 
--- Compiled Lua usc files: path -> { text, make } where make() returns a new
--- closure of the file's main chunk. A file mounted many times is parsed
--- twice (once as itself, once as a function body), not once per mount; a
--- changed text is compiled again. Cleared by M.reset.
-local compiled = {}
-
--- Forgets the compiled files (bd.flatten calls it: files may change).
-function M.reset()
-	compiled = {}
+-- The contents of the Lua usc file f (readable).
+local function read_text(f)
+	local k = known_file(f)
+	if k and k.text then return k.text end
+	local h = assert(io.open(f, "rb"))
+	local text = h:read("*a")
+	h:close()
+	if k then k.text = text end
+	return text
 end
 
 -- A new function of the main chunk of file f with contents text. Raises
--- the compiler's message for a file that does not compile.
+-- the compiler's message for a file that does not compile. In a flatten,
+-- a file loaded again is not parsed again: make() gives a new closure of
+-- its chunk, so it is parsed twice (once as itself, once as a function
+-- body), not once per mount.
 local function chunk_of(f, text)
-	local c = compiled[f]
-	if c and c.text == text then
+	local c = known_file(f)
+	if c and c.compiled then
 		if not c.make then
 			-- The same block as the body of a vararg function, on the same
 			-- lines (the head has no newline): it compiles exactly when the
@@ -159,7 +191,7 @@ local function chunk_of(f, text)
 	end
 	local chunk, err = loadstring(text, "@" .. f)
 	if not chunk then error(err, 0) end
-	compiled[f] = { text = text }
+	if c then c.compiled = true end
 	return chunk
 end
 
@@ -167,9 +199,7 @@ local run_json, run_json_inline
 
 -- Executes the Lua usc file f (already on the stack); returns its system.
 local function run_lua(f)
-	local h = assert(io.open(f, "rb"))
-	local text = h:read("*a")
-	h:close()
+	local text = read_text(f)
 	local chunk = chunk_of(f, text)
 	setfenv(chunk, environment())
 	local t = chunk()
