@@ -3,9 +3,9 @@
 // hands the returned system to JavaScript as JSON. Kept to what Lua 5.1,
 // LuaJIT and Lua 5.4 share, plus 5.4's `math.type` where present.
 export const USC_PRELUDE = String.raw`
-local host_resolve, host_text, host_print, host_system, host_json =
-  HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON
-HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON = nil, nil, nil, nil, nil
+local host_resolve, host_text, host_print, host_system, host_json, host_limited =
+  HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED
+HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED = nil, nil, nil, nil, nil, nil
 local type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget =
   type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget
 local load, xpcall, getinfo, collect = load, xpcall, debug.getinfo, collectgarbage
@@ -35,6 +35,19 @@ end
 local systems = setmetatable({}, { __mode = "k" })
 local loaded = setmetatable({}, { __mode = "k" })
 local stack = {}
+
+-- "FILE:LINE: " of the innermost usc code on the call stack from LEVEL on;
+-- after a tail call there may be none: then the file being run, line 1.
+local function usc_position(level)
+  for l = level + 1, 60 do
+    local info = getinfo(l, "Sl")
+    if not info then break end
+    if ssub(info.source, 1, 1) == "@" and info.currentline > 0 then
+      return ssub(info.source, 2) .. ":" .. info.currentline .. ": "
+    end
+  end
+  return stack[#stack] and stack[#stack] .. ":1: " or ""
+end
 local results, order = {}, {}
 local ser
 
@@ -196,8 +209,34 @@ local function print_(...)
 end
 
 local safe_string, safe_table, safe_math = copy(string), copy(table), copy(math)
+-- Pattern matching runs in C, where the step limit cannot count: refuse
+-- subjects and patterns whose backtracking could run for minutes (about
+-- #s ^ (repetitions + 1) steps). Set on the string table itself, which is
+-- also what s:find(...) reaches through the string metatable.
+for _, name in ipairs({ "find", "match", "gmatch", "gsub" }) do
+  local f = string[name]
+  string[name] = function(s, pattern, init, plain)
+    if type(s) == "string" and type(pattern) == "string" and not (name == "find" and plain) then
+      local _, repetitions = sgsub(sgsub(pattern, "%%.", ""), "[%*%+%-%?]", "")
+      if #s > 1 and (#s) ^ (repetitions + 1) > 1e9 then
+        error(usc_position(1) .. "string." .. name .. ": pattern too costly for the usc sandbox (" .. #s .. " bytes, " .. repetitions .. " repetitions)", 0)
+      end
+    end
+    return f(s, pattern, init, plain)
+  end
+end
+-- pcall and xpcall for usc code: errors of the sandbox's limits are passed
+-- on, so that a loop around pcall cannot outlive them.
+local raw_pcall, raw_xpcall, pack, unpack_ = pcall, xpcall, table.pack, table.unpack
+local function pass_limits(r)
+  if not r[1] and (r[2] == "not enough memory" or host_limited()) then error(r[2], 0) end
+  return unpack_(r, 1, r.n)
+end
+local function pcall_(f, ...) return pass_limits(pack(raw_pcall(f, ...))) end
+local function xpcall_(f, handler, ...) return pass_limits(pack(raw_xpcall(f, handler, ...))) end
+
 local base = {
-  assert = assert, error = error, ipairs = ipairs, next = next, pairs = pairs, pcall = pcall,
+  assert = assert, error = error, ipairs = ipairs, next = next, pairs = pairs, pcall = pcall_,
   print = print_, select = select, tonumber = tonumber, tostring = tostring51, type = type,
   unpack = table.unpack or unpack, xpcall = xpcall, setmetatable = setmetatable,
   getmetatable = getmetatable, rawequal = rawequal, rawget = rawget, rawset = rawset,
@@ -287,14 +326,7 @@ end
 local function where(msg)
   if type(msg) ~= "string" then msg = "error object is a " .. type(msg) .. " value" end
   if sfind(msg, "^[^\n]-:%d+: ") or sfind(msg, "^[^\n]-: %$[^\n]-: ") then return msg end
-  for level = 2, 50 do
-    local info = getinfo(level, "Sl")
-    if not info then break end
-    if info.currentline and info.currentline > 0 and ssub(info.source, 1, 1) == "@" then
-      return ssub(info.source, 2) .. ":" .. info.currentline .. ": " .. msg
-    end
-  end
-  return msg
+  return usc_position(1) .. msg
 end
 
 -- Runs the root file; "J" .. JSON { file = system, ... } in load order, or

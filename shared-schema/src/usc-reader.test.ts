@@ -148,3 +148,21 @@ describe('JSON syntax errors', () => {
     expect(formatDiagnostic(r.diagnostics[0]!)).toBe('m.json: invalid JSON: line 2 column 15: unexpected character');
   });
 });
+
+describe('sandbox limits cannot be caught away', () => {
+  it('stops a loop that catches the step limit with pcall', async () => {
+    expect(
+      await firstError({ 'system.usc': 'while true do pcall(function() while true do end end) end' }, { maxSteps: 50_000 }),
+    ).toMatch(/^system\.usc:1: step limit exceeded/);
+  });
+
+  it('refuses pattern matching that would run in C for too long', async () => {
+    expect(await firstError({ 'system.usc': 'local s = string.rep("a", 1000)\nlocal r = s:find(".-.-.-.-.-b")' })).toMatch(
+      /^system\.usc:2: string\.find: pattern too costly/,
+    );
+    // After a tail call no frame of the file is left: the file, line 1.
+    expect(await firstError({ 'system.usc': 'return string.rep("a", 1000):match(".-.-.-b")' })).toMatch(/^system\.usc:1: string\.match: /);
+    const ok = await read({ 'system.usc': 'assert(("a.b"):find(".", 1, true) == 2)\nassert(("sub/x"):match("^(.-)/") == "sub")\nreturn bd.system {}' });
+    expect(ok.diagnostics).toEqual([]);
+  });
+});

@@ -203,6 +203,8 @@ class Reading {
   readonly texts = new Map<string, string>();
   lastProblem: Diagnostic | undefined;
   steps = 0;
+  /** Set once the step limit is hit: the sandbox's pcall then passes every error on. */
+  limited = false;
 
   constructor(
     readonly provider: FileProvider,
@@ -256,6 +258,7 @@ async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: (
   const g = engine.global;
   const lua = g.lua;
   g.set('HOST_TEXT', (path: string) => reading.text(path));
+  g.set('HOST_LIMITED', () => reading.limited);
   g.set('HOST_PRINT', (line: string) => {
     reading.options.print?.(line);
   });
@@ -296,6 +299,7 @@ async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: (
   const hook = lua.module.addFunction((L: number) => {
     reading.steps += HOOK_EVERY;
     if (reading.steps > maxSteps) {
+      reading.limited = true;
       lua.luaL_where(L, 0);
       lua.lua_pushstring(L, `step limit exceeded (${maxSteps} instructions)`);
       lua.lua_concat(L, 2);
