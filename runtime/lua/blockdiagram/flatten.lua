@@ -579,6 +579,41 @@ local function build_flat(st)
 	return flat
 end
 
+-- The deepest mount path at or above both mount paths a and b.
+local function junction(a, b)
+	if a == b then return a end
+	local n = math.min(#a, #b)
+	local last, i = 0, 1 -- last: the end of the last common whole segment
+	while i <= n and a:byte(i) == b:byte(i) do
+		if a:byte(i) == 47 then last = i - 1 end -- "/"
+		i = i + 1
+	end
+	if i > n then
+		-- one is a prefix of the other: the shorter one, if a segment ends there
+		local longer = #a > #b and a or b
+		if longer:byte(n + 1) == 47 then return longer:sub(1, n) end
+	end
+	return a:sub(1, last)
+end
+
+-- st.conns_by_junction, made when first asked for: the live connections
+-- with both ends, by the junction of the mount paths declaring their ends.
+local function conns_by_junction(st)
+	local idx = st.conns_by_junction
+	if idx then return idx end
+	idx = {}
+	for _, c in ipairs(st.conns) do
+		if not c.deleted and c.src and c.tgt then
+			local j = junction(st.blocks[c.src_block].from, st.blocks[c.tgt_block].from)
+			local l = idx[j]
+			if not l then l = {}; idx[j] = l end
+			l[#l + 1] = c
+		end
+	end
+	st.conns_by_junction = idx
+	return idx
+end
+
 -- The nodes and edges of a schedule entry (4.7).
 local function schedule_graph(st, s, catalog)
 	local p = s.trig_from
@@ -636,9 +671,26 @@ local function schedule_graph(st, s, catalog)
 		return o or nil
 	end
 	local edges, seen = {}, {}
+	local function edge(c)
+		if not c.deleted and c.src and c.tgt then
+			local a, t = owner(c.src_block), owner(c.tgt_block)
+			if a and t and a ~= t then
+				local k = a .. "\1" .. t
+				if not seen[k] then seen[k] = true; edges[#edges + 1] = { a, t } end
+			end
+		end
+	end
+	if not s.blocks then
+		-- The nodes are blocks of p and one trig per mount of p, so the two
+		-- ends of an edge have different owners only when their mount
+		-- paths part at p (the order of the edges does not matter).
+		for _, c in ipairs(conns_by_junction(st)[p] or {}) do edge(c) end
+		return nodes, edges
+	end
+	-- Listed nodes may be anywhere below p; only blocks at or below the
+	-- declaring path can have an owner, so the connections from the mount
+	-- tree below it are all the edges.
 	local conns_by_src = indexed(st, "conns_by_src", "conns", "src_block")
-	-- only blocks at or below the declaring path can have an owner, so the
-	-- connections from the mount tree below it are all the edges
 	local stack = { p }
 	local visited = {}
 	while #stack > 0 do
@@ -646,15 +698,7 @@ local function schedule_graph(st, s, catalog)
 		if not visited[path] then
 			visited[path] = true
 			for _, b in ipairs(st.by_from[path] or {}) do
-				for _, c in ipairs(conns_by_src[b.fqn] or {}) do
-					if not c.deleted and c.src and c.tgt then
-						local a, t = owner(c.src_block), owner(c.tgt_block)
-						if a and t and a ~= t then
-							local k = a .. "\1" .. t
-							if not seen[k] then seen[k] = true; edges[#edges + 1] = { a, t } end
-						end
-					end
-				end
+				for _, c in ipairs(conns_by_src[b.fqn] or {}) do edge(c) end
 			end
 			for m in pairs(st.children[path] or {}) do stack[#stack + 1] = m end
 		end

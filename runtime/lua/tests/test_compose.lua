@@ -193,6 +193,48 @@ t.case("dataflow: Kahn order, byte-order ties, cycles broken with warnings", fun
 	t.eq(#schedule.dataflow({}, {}, error), 0)
 end)
 
+t.case("dataflow across mounts: an edge counts where the mount paths of its ends part", function()
+	local leaf = [[
+local bd = require("blockdiagram")
+return bd.system {
+  blocks = { { name = "f", type = "ubx/math_double" }, { name = "g", type = "ubx/math_double" },
+    { name = "trig", type = "ubx/trig" } },
+  connections = { { src = "g.y", tgt = "f.x" } },
+  schedules = { { trig = "trig", plugin = "dataflow" } },
+}
+]]
+	local mid = [[
+local bd = require("blockdiagram")
+return bd.system {
+  subsystems = { x = bd.load("leaf.usc"), x1 = bd.load("leaf.usc") },
+  blocks = { { name = "h", type = "ubx/math_double" }, { name = "trig", type = "ubx/trig" } },
+  connections = { { src = "x1/f.y", tgt = "x/g.x" } },
+  schedules = { { trig = "trig", plugin = "dataflow" } },
+}
+]]
+	-- m/x/f -> m/h is declared at the root but orders m's schedule; m1/x
+	-- and m/x1 part at the root ("m" is a prefix of "m1", not its parent).
+	local root = [[
+local bd = require("blockdiagram")
+return bd.system {
+  subsystems = { m = bd.load("mid.usc"), m1 = bd.load("mid.usc") },
+  blocks = { { name = "r", type = "ubx/math_double" }, { name = "trig", type = "ubx/trig" } },
+  connections = { { src = "m1/x/f.y", tgt = "m/x1/g.x" }, { src = "r.y", tgt = "m1/h.x" },
+    { src = "m/x/f.y", tgt = "m/h.x" } },
+  schedules = { { trig = "trig", plugin = "dataflow" } },
+}
+]]
+	local dir = t.tree({ ["leaf.usc"] = leaf, ["mid.usc"] = mid, ["root.usc"] = root })
+	local flat, diags = flatten_in(dir, { "root.usc" })
+	t.rmtree(dir)
+	t.truthy(flat, first_error(diags))
+	local function chain(name) return chain_names(config_of(flat, name).config.chain0) end
+	t.eq(chain("trig"), "#r,#m1/trig,#m/trig")
+	t.eq(chain("m/trig"), "#m/x1/trig,#m/x/trig,#m/h")
+	t.eq(chain("m1/trig"), "#m1/h,#m1/x1/trig,#m1/x/trig")
+	t.eq(chain("m/x1/trig"), "#m/x1/g,#m/x1/f")
+end)
+
 t.case("a Lua plugin on the plugin path gets the flat model and the request", function()
 	local d = t.tree({ ["s.usc"] = STAGE:gsub("PLUGIN", "revplan"),
 		["plugins/revplan.lua"] = [[
