@@ -121,7 +121,6 @@ end
 local GLOBALS = { "assert", "error", "ipairs", "next", "pairs", "pcall", "select",
 	"tonumber", "tostring", "type", "unpack", "xpcall", "setmetatable", "getmetatable",
 	"rawequal", "rawget", "rawset" }
-local LIBS = { "string", "table", "math" }
 
 -- table.new(narray, nhash) of LuaJIT (a table made at its final size, not
 -- grown by rehashing), or a plain table under Lua 5.1.
@@ -140,26 +139,57 @@ local function usc_require(name)
 	error("module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 2)
 end
 
--- A fresh environment for one Lua usc file: every file gets its own copies
--- of the libraries, so what one file changes no other file sees.
+-- A copy of the library `name` (made at its final size).
+local function copy_lib(name)
+	local lib = _G[name]
+	local n = 0
+	for _ in pairs(lib) do n = n + 1 end
+	local copy = new_table(0, n)
+	for k, v in pairs(lib) do copy[k] = v end
+	return copy
+end
+
+-- Every usc file gets its own copies of the libraries, so what one file
+-- changes no other file sees. Most files never name one, so a copy is
+-- made when the file first reads `string`, `table` or `math`, unless it
+-- assigned that global before. The environment table itself cannot be
+-- reached from a usc file (no _G, getfenv or debug), so this is not
+-- observable. DONE is the hidden key of an environment's set of library
+-- names copied or assigned.
+local IS_LIB = { string = true, table = true, math = true }
+local DONE = {}
+
+local function done_set(env)
+	local done = rawget(env, DONE)
+	if not done then done = {}; rawset(env, DONE, done) end
+	return done
+end
+
+local LAZY_LIBS = {
+	__index = function(env, k)
+		if not IS_LIB[k] or done_set(env)[k] then return nil end
+		done_set(env)[k] = true
+		local copy = copy_lib(k)
+		rawset(env, k, copy)
+		return copy
+	end,
+	__newindex = function(env, k, v)
+		if IS_LIB[k] then done_set(env)[k] = true end
+		rawset(env, k, v)
+	end,
+}
+
+-- A fresh environment for one Lua usc file.
 local function environment()
-	local env = new_table(0, #GLOBALS + #LIBS + 3)
+	local env = new_table(0, #GLOBALS + 3)
 	for i = 1, #GLOBALS do
 		local k = GLOBALS[i]
 		env[k] = _G[k]
 	end
-	for i = 1, #LIBS do
-		local lib = _G[LIBS[i]]
-		local n = 0
-		for _ in pairs(lib) do n = n + 1 end
-		local copy = new_table(0, n)
-		for k, v in pairs(lib) do copy[k] = v end
-		env[LIBS[i]] = copy
-	end
 	env.print = usc_print
 	env.bd = M.module
 	env.require = usc_require
-	return env
+	return setmetatable(env, LAZY_LIBS)
 end
 
 -- The contents of the Lua usc file f (readable).

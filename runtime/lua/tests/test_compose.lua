@@ -72,6 +72,22 @@ t.case("usc files run without io, os, load or debug; globals stay per file", fun
 	t.rmtree(d)
 end)
 
+t.case("each file has its own string, table and math, made when first named", function()
+	local d = t.tree({
+		["s.usc"] = "string.mine = 1\nlocal n = 0\nfor _ in pairs(math) do n = n + 1 end\n"
+			.. "assert(n > 20 and rawequal(math.floor, math.floor))\n"
+			.. "local sub = bd.load('sub.usc')\nassert(string.mine == 1)\n"
+			.. "table = nil\nassert(table == nil, 'table comes back')\n"
+			.. "return bd.system { subsystems = { s = sub, t = bd.load('gone.usc') } }",
+		["sub.usc"] = "assert(string.mine == nil, 'libraries leak between files')\n"
+			.. "string.mine = 2\nreturn bd.system {}",
+		["gone.usc"] = "math = nil\nassert(math == nil, 'math comes back')\nmath = 3\nassert(math == 3)\n"
+			.. "return bd.system {}" })
+	local flat, diags = flatten_in(d, { "s.usc" })
+	t.truthy(flat, diags[#diags] and diags[#diags].text)
+	t.rmtree(d)
+end)
+
 t.case("files as a list or a comma-separated string give the same model", function()
 	local d = t.tree({ ["a.usc"] = "return bd.system { imports = { 'x' } }",
 		["b.usc"] = "return bd.system { imports = { 'y' } }" })
