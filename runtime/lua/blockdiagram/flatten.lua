@@ -104,13 +104,17 @@ local function merge(W, L)
 	return R
 end
 
+-- A normalized system that declares nothing.
+local EMPTY = system.EMPTY
+local NOTHING = { imports = EMPTY, blocks = EMPTY, node_configs = EMPTY, configs = EMPTY,
+	connections = EMPTY, named = EMPTY, unnamed = EMPTY, schedules = EMPTY, dups = EMPTY,
+	removes = { blocks = EMPTY, connections = EMPTY, configurations = EMPTY } }
+
 -- 4.1: the system with its unnamed mounts merged in (earlier ones win).
 local function reduce(S)
 	local R = S
 	if #S.unnamed > 0 then
-		R = merge(S, { imports = {}, blocks = {}, node_configs = {}, configs = {}, connections = {},
-			named = {}, removes = { blocks = {}, connections = {}, configurations = {} },
-			schedules = {}, dups = {} })
+		R = merge(S, NOTHING)
 		for _, U in ipairs(S.unnamed) do R = merge(R, reduce(U)) end
 	end
 	return R

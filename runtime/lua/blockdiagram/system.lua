@@ -297,6 +297,7 @@ local function config_element(ctx, S, c, anchor, p, i)
 	end
 	for _, k in ipairs(sorted_keys(c.config)) do
 		if seen[k] then
+			if S.dups == M.EMPTY then S.dups = {} end
 			S.dups[#S.dups + 1] = { ref = c.name, key = k, pos = entry.pos }
 		else
 			seen[k] = true
@@ -371,6 +372,20 @@ local function subsystem(ctx, t, p, mount_jpaths, k, anchor)
 		shallow = ctx.shallow })
 end
 
+-- The list no normalized system adds to: what an absent key becomes (most
+-- systems remove nothing, schedule nothing and declare no node
+-- configurations). Writing to it is an internal error.
+M.EMPTY = setmetatable({}, { __newindex = function()
+	error("internal error: the shared empty list was written to", 2)
+end })
+local NO_REMOVES = { blocks = M.EMPTY, connections = M.EMPTY, configurations = M.EMPTY }
+
+-- A new list for the elements of source key value v, M.EMPTY when absent.
+local function list_for(v)
+	if v == nil then return M.EMPTY end
+	return {}
+end
+
 -- Normalizes the system table t declared in ctx.file (validating it).
 -- ctx: { file, json, jbase ("$" or "$.subsystems.x"), lbase ("" or
 -- "subsystems.x"), shallow (only validate, and don't descend into marked
@@ -385,9 +400,16 @@ function M.normalize(t, ctx)
 	check_keys(ctx, nil, t, SYSTEM_KEYS, base)
 	local S
 	if not ctx.shallow then
-		S = { file = ctx.file, imports = {}, blocks = {}, node_configs = {}, configs = {},
-			connections = {}, named = {}, unnamed = {}, removes = { blocks = {}, connections = {},
-			configurations = {} }, schedules = {}, dups = {} }
+		local r = t.remove
+		local removes = NO_REMOVES
+		if type(r) == "table" then
+			removes = { blocks = list_for(r.blocks), connections = list_for(r.connections),
+				configurations = list_for(r.configurations) }
+		end
+		S = { file = ctx.file, imports = list_for(t.imports), blocks = list_for(t.blocks),
+			node_configs = list_for(t.node_configurations), configs = list_for(t.configurations),
+			connections = list_for(t.connections), named = list_for(t.subsystems), unnamed = M.EMPTY,
+			removes = removes, schedules = list_for(t.schedules), dups = M.EMPTY }
 	end
 	ctx.seen_blocks, ctx.first_config, ctx.seen_keys = {}, {}, {}
 
@@ -472,7 +494,10 @@ function M.normalize(t, ctx)
 		end
 		for _, k in ipairs(ints) do
 			local sys = subsystem(ctx, t, p, mount_jpaths, k, nil)
-			if S then S.unnamed[#S.unnamed + 1] = sys end
+			if S then
+				if S.unnamed == M.EMPTY then S.unnamed = {} end
+				S.unnamed[#S.unnamed + 1] = sys
+			end
 		end
 	end
 	return S
