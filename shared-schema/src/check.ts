@@ -129,9 +129,7 @@ class ValueChecker {
           if (utf8Length(fv) + 1 > len) return at(fp, `string longer than ${len - 1} characters`);
           continue;
         }
-        const ft = this.types.get(f.type);
-        if (ft === undefined) continue;
-        const problem = len > 1 ? this.value(fv, f.type, 0, len, fp) : this.element(fv, ft, fp);
+        const problem = this.value(fv, f.type, 0, len, fp);
         if (problem !== undefined) return problem;
       }
       return undefined;

@@ -826,6 +826,9 @@ function runSchedules(
     const p = s.from;
     if (!byName.has(s.trig)) fail('schedule-trig', at, `schedule: unknown trig block '${s.trig}'`);
     const prefix = `schedule of '${s.trig}': `;
+    if (s.plugin !== 'dataflow' && options.plugins?.[s.plugin] === undefined) {
+      fail('schedule-plugin', at, `schedule plugin '${s.plugin}' not found (plugin path: )`);
+    }
     let nodes: string[];
     if (s.blocks !== undefined) {
       nodes = [...new Set(s.blocks)];
@@ -896,8 +899,7 @@ function runSchedules(
 }
 
 function callPlugin(s: CSched, flat: FlatModel, options: ComposeOptions, at: Where, blocks: Map<string, CBlock>): Record<string, JsonValue> {
-  const plugin = options.plugins?.[s.plugin];
-  if (plugin === undefined) fail('schedule-plugin', at, `schedule plugin '${s.plugin}' not found (plugin path: )`);
+  const plugin = options.plugins?.[s.plugin] as SchedulePlugin;
   const request: Record<string, JsonValue> = { trig: s.trig, plugin: s.plugin, from: s.from };
   if (s.blocks !== undefined) request['blocks'] = s.blocks;
   if (s.options !== undefined) request['options'] = s.options;

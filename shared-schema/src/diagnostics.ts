@@ -127,10 +127,11 @@ export function pathString(parts: readonly (string | number)[], base = 0): strin
   return s;
 }
 
-/** `$.a.b[2]` for a .json file. */
+/** `$.a.b[2]` for a .json file: `.key` for every object member, whatever characters the key has. */
 export function jsonPathString(parts: readonly (string | number)[]): string {
-  const s = pathString(parts);
-  return s === '' ? '$' : s.startsWith('[') ? `$${s}` : `$.${s}`;
+  let s = '$';
+  for (const p of parts) s += typeof p === 'number' ? `[${p}]` : `.${p}`;
+  return s;
 }
 
 function lineAt(text: string, index: number): number {

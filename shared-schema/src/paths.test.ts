@@ -10,6 +10,7 @@ describe('paths', () => {
     expect(dirName('a/b.usc')).toBe('a');
     expect(dirName('b.usc')).toBe('');
     expect(joinPath('lib', '../x.usc')).toBe('x.usc');
+    expect(normalizePath('./')).toBe('');
   });
 
   it('resolves bd.load relative to the caller, then along the search path', () => {

@@ -6,7 +6,7 @@ export interface FileProvider {
   read(path: string): string | undefined;
 }
 
-/** Collapses `.` and `x/..` segments and repeated slashes; keeps leading `..` of relative paths. */
+/** Collapses `.` and `x/..` segments and repeated slashes; keeps leading `..` of relative paths (rule book section 1; `./` is ``). */
 export function normalizePath(path: string): string {
   const abs = path.startsWith('/');
   const out: string[] = [];
@@ -17,7 +17,7 @@ export function normalizePath(path: string): string {
     else out.push(seg);
   }
   const s = out.join('/');
-  return abs ? `/${s}` : s === '' ? '.' : s;
+  return abs ? `/${s}` : s;
 }
 
 /** The directory of a file path ("" for a file in the current directory). */

@@ -49,6 +49,8 @@ interface Walk {
 }
 
 const NAME_HINT = '(expected [A-Za-z_][A-Za-z0-9_-]*)';
+/** An element without a string anchor: its items fall back to the bd.system line, not to their own text. */
+const NO_ANCHOR = '\u0000';
 
 function isObj(v: Raw): v is Record<string, Raw> {
   return typeof v === 'object' && v !== null && !Array.isArray(v);
@@ -93,10 +95,17 @@ function asList(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): Raw[
   return undefined;
 }
 
-/** A table with string keys (an element, a config map); an empty list is an empty table. */
+/**
+ * A table where an element or a system belongs; an empty list is an empty
+ * table. A list or a mixed Lua table is taken with its keys as Lua writes
+ * them ("1"), so that they are reported as unknown keys, as the runtime does.
+ */
 function asTable(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): Record<string, Raw> | undefined {
-  if (Array.isArray(v) && v.length === 0) return {};
+  if (Array.isArray(v)) return Object.fromEntries(v.map((x, i) => [String(i + 1), x]));
   if (isObj(v) && tag(w, v) === undefined) return v;
+  if (tag(w, v) === '$mixed') {
+    return Object.fromEntries((v as { $mixed: [Raw, Raw][] }).$mixed.map(([k, x]) => [typeof k === 'string' ? k : String(k), x]));
+  }
   if (tag(w, v) === '$mixed' || Array.isArray(v)) {
     report(w, 'bad-table', parts, anchor, 'invalid value: a table must be a list (keys 1..n) or have only string keys');
     return undefined;
@@ -213,17 +222,22 @@ function configTable(w: Walk, v: Raw, parts: Parts, anchor: string | undefined):
     report(w, 'bad-type', parts, anchor, 'expected a table with string keys, got a list');
     return undefined;
   }
+  if (tag(w, v) === '$mixed') {
+    report(w, 'bad-table', parts, anchor, 'invalid value: a table must be a list (keys 1..n) or have only string keys');
+    return undefined;
+  }
   const t = asTable(w, v, parts, anchor);
   return t === undefined ? undefined : configMap(w, t, parts, anchor);
 }
 
-function strings(w: Walk, v: Raw, parts: Parts, check: typeof blockRef | typeof asString): string[] | undefined {
-  const list = asList(w, v, parts, undefined);
+/** A list of strings; `anchor` undefined: each string is its own anchor (imports, remove.blocks). */
+function strings(w: Walk, v: Raw, parts: Parts, check: typeof blockRef | typeof asString, elementAnchor?: string): string[] | undefined {
+  const list = asList(w, v, parts, elementAnchor);
   if (list === undefined) return undefined;
   const out: string[] = [];
   let ok = true;
   list.forEach((x, i) => {
-    const anchor = typeof x === 'string' ? x : undefined;
+    const anchor = elementAnchor ?? (typeof x === 'string' ? x : undefined);
     const s = check(w, x, [...parts, i], anchor);
     if (s === undefined) ok = false;
     else out.push(s);
@@ -254,14 +268,19 @@ function elements<T>(
   return ok ? out : undefined;
 }
 
-const srcOrTgt = (t: Record<string, Raw>): Raw => t['src'] ?? t['tgt'];
+const srcOrTgt = (t: Record<string, Raw>): Raw => (typeof t['src'] === 'string' ? t['src'] : t['tgt']);
 
 function block(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string | undefined): Block | undefined {
   unknownKeys(w, t, ['name', 'type'], parts, anchor);
   if (!required(w, t, ['name', 'type'], parts, anchor)) return undefined;
-  const n = name(w, t['name'], [...parts, 'name'], anchor);
+  const n = asString(w, t['name'], [...parts, 'name'], anchor);
   const ty = asString(w, t['type'], [...parts, 'type'], anchor);
-  return n === undefined || ty === undefined ? undefined : { name: n, type: ty };
+  if (n === undefined || ty === undefined) return undefined;
+  if (!isValidName(n)) {
+    report(w, 'bad-name', [...parts, 'name'], anchor, `invalid name '${n}' ${NAME_HINT}`);
+    return undefined;
+  }
+  return { name: n, type: ty };
 }
 
 function configuration(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string | undefined): Configuration | undefined {
@@ -272,34 +291,39 @@ function configuration(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: st
   return n === undefined || c === undefined ? undefined : { name: n, config: c };
 }
 
-function connection(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string | undefined): Connection | undefined {
-  unknownKeys(w, t, ['src', 'tgt', 'type', 'config'], parts, anchor);
-  const out: Connection = {};
-  let ok = true;
-  for (const k of ['src', 'tgt'] as const) {
-    if (t[k] === undefined) continue;
-    const r = portRef(w, t[k], [...parts, k], anchor);
-    if (r === undefined) ok = false;
-    else out[k] = r;
-  }
-  if (t['type'] !== undefined) {
-    const r = asString(w, t['type'], [...parts, 'type'], anchor);
-    if (r === undefined) ok = false;
-    else out.type = r;
-  }
-  if (t['config'] !== undefined) {
-    const r = configTable(w, t['config'], [...parts, 'config'], anchor);
-    if (r === undefined) ok = false;
-    else out.config = r;
-  }
-  if (!ok) return undefined;
+/** The ends of a connection (declared or to remove), checked in the runtime's order. */
+function ends(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string | undefined): { src?: string; tgt?: string } | undefined {
   if (t['src'] === undefined && t['tgt'] === undefined) {
     report(w, 'connection-ends', parts, anchor, "a connection needs 'src' or 'tgt'");
     return undefined;
   }
+  const out: { src?: string; tgt?: string } = {};
+  for (const k of ['src', 'tgt'] as const) {
+    if (t[k] === undefined) continue;
+    const r = portRef(w, t[k], [...parts, k], anchor);
+    if (r === undefined) return undefined;
+    out[k] = r;
+  }
+  return out;
+}
+
+function connection(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string | undefined): Connection | undefined {
+  unknownKeys(w, t, ['src', 'tgt', 'type', 'config'], parts, anchor);
+  const out: Connection | undefined = ends(w, t, parts, anchor);
+  if (out === undefined) return undefined;
+  if (t['type'] !== undefined) {
+    const r = asString(w, t['type'], [...parts, 'type'], anchor);
+    if (r === undefined) return undefined;
+    out.type = r;
+  }
   if ((t['src'] === undefined || t['tgt'] === undefined) && t['type'] === undefined) {
     report(w, 'connection-type', parts, anchor, "a connection with one end needs a 'type'");
     return undefined;
+  }
+  if (t['config'] !== undefined) {
+    const r = configTable(w, t['config'], [...parts, 'config'], anchor);
+    if (r === undefined) return undefined;
+    out.config = r;
   }
   return out;
 }
@@ -352,19 +376,7 @@ function remove(w: Walk, v: Raw, parts: Parts): Remove | undefined {
   if (t['connections'] !== undefined) {
     const r = elements(w, t['connections'], [...parts, 'connections'], srcOrTgt, (e, p, anchor) => {
       unknownKeys(w, e, ['src', 'tgt'], p, anchor);
-      const c: { src?: string; tgt?: string } = {};
-      let good = true;
-      for (const k of ['src', 'tgt'] as const) {
-        if (e[k] === undefined) continue;
-        const s = portRef(w, e[k], [...p, k], anchor);
-        if (s === undefined) good = false;
-        else c[k] = s;
-      }
-      if (good && e['src'] === undefined && e['tgt'] === undefined) {
-        report(w, 'connection-ends', p, anchor, "a connection needs 'src' or 'tgt'");
-        good = false;
-      }
-      return good ? c : undefined;
+      return ends(w, e, p, anchor);
     });
     if (r === undefined) ok = false;
     else out.connections = r;
@@ -376,7 +388,7 @@ function remove(w: Walk, v: Raw, parts: Parts): Remove | undefined {
       const n = blockRef(w, e['name'], [...p, 'name'], anchor);
       if (n === undefined) return undefined;
       if (e['keys'] === undefined) return { name: n };
-      const keys = strings(w, e['keys'], [...p, 'keys'], asString);
+      const keys = strings(w, e['keys'], [...p, 'keys'], asString, anchor ?? NO_ANCHOR);
       return keys === undefined ? undefined : { name: n, keys };
     });
     if (r === undefined) ok = false;
@@ -393,7 +405,7 @@ function schedule(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string 
   if (trig === undefined || plugin === undefined) return undefined;
   const out: Schedule = { trig, plugin };
   if (t['blocks'] !== undefined) {
-    const r = strings(w, t['blocks'], [...parts, 'blocks'], blockRef);
+    const r = strings(w, t['blocks'], [...parts, 'blocks'], blockRef, anchor ?? NO_ANCHOR);
     if (r === undefined) return undefined;
     out.blocks = r;
   }
@@ -422,48 +434,52 @@ function mount(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): Mount
 
 function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undefined {
   if (w.ctx.mode === 'json' && Array.isArray(v)) {
+    // The runtime's order: per mount its name (a string, not a duplicate),
+    // then its keys and body; the name grammar after all mounts.
     const out: ArrayMount[] = [];
     const seen = new Set<string>();
-    let ok = true;
-    v.forEach((x, i) => {
+    const names: [string, Parts, string][] = [];
+    for (const [i, x] of v.entries()) {
       const p = [...parts, i];
       const anchor = isObj(x) && typeof x['name'] === 'string' ? x['name'] : undefined;
-      const t = asTable(w, x, p, anchor);
-      if (t === undefined) {
-        ok = false;
-        return;
-      }
-      unknownKeys(w, t, ['name', 'load', 'system'], p, anchor);
-      let n: string | undefined;
-      if (t['name'] !== undefined) {
-        n = name(w, t['name'], [...p, 'name'], anchor);
-        if (n === undefined) {
-          ok = false;
-          return;
-        }
+      if (isObj(x) && x['name'] !== undefined) {
+        const n = asString(w, x['name'], [...p, 'name'], anchor);
+        if (n === undefined) return undefined;
         if (seen.has(n)) {
           report(w, 'duplicate-mount', [...p, 'name'], anchor, `duplicate mount '${n}'`);
-          ok = false;
-          return;
+          return undefined;
         }
         seen.add(n);
+        names.push([n, p, n]);
       }
-      if ((t['load'] === undefined) === (t['system'] === undefined)) {
+      if (!isObj(x)) {
+        report(w, 'bad-type', p, anchor, `expected a system, got ${luaType(w, x)}`);
+        return undefined;
+      }
+      unknownKeys(w, x, ['name', 'load', 'system'], p, anchor);
+      if (w.diags.length > 0) return undefined;
+      if ((x['load'] === undefined) === (x['system'] === undefined)) {
         report(w, 'missing-key', p, anchor, "a mount needs exactly one of 'load' or 'system'");
-        ok = false;
-        return;
+        return undefined;
       }
-      if (t['load'] !== undefined) {
-        const s = asString(w, t['load'], [...p, 'load'], anchor);
-        if (s === undefined) ok = false;
-        else out.push(n === undefined ? { load: s } : { name: n, load: s });
+      const n = typeof x['name'] === 'string' ? x['name'] : undefined;
+      if (x['load'] !== undefined) {
+        const s = asString(w, x['load'], [...p, 'load'], anchor);
+        if (s === undefined) return undefined;
+        out.push(n === undefined ? { load: s } : { name: n, load: s });
       } else {
-        const s = mount(w, t['system'], [...p, 'system'], anchor);
-        if (s === undefined || 'load' in s) ok = false;
-        else out.push(n === undefined ? { system: s as System } : { name: n, system: s as System });
+        const s = mount(w, x['system'], [...p, 'system'], anchor);
+        if (s === undefined || 'load' in s) return undefined;
+        out.push(n === undefined ? { system: s as System } : { name: n, system: s as System });
       }
-    });
-    return ok ? out : undefined;
+    }
+    for (const [n, p, anchor] of names.sort((a, b) => compareBytes(a[0], b[0]))) {
+      if (!isValidName(n)) {
+        report(w, 'bad-name', p, anchor, `invalid name '${n}' ${NAME_HINT}`);
+        return undefined;
+      }
+    }
+    return out;
   }
   // Lua tables: string keys are named mounts, integer keys unnamed ones.
   let named: [string, Raw][] = [];
