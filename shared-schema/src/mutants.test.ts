@@ -1,5 +1,6 @@
-// Mutants of every vector (each string literal replaced in turn, each
-// table key renamed, as runtime/lua/tests/test_robustness.lua makes them),
+// Mutants of every input file of every vector (each string literal
+// replaced in turn, each table key renamed, as
+// runtime/lua/tests/test_robustness.lua makes them),
 // flattened by compose() and by the runtime's Lua flattener (one luajit
 // process for all): the same flat bytes or the same first error line.
 import { spawnSync } from 'node:child_process';
@@ -38,9 +39,9 @@ function mutants(work: string): (Mutant & { name: string })[] {
     const src = join(vectors, name);
     if (!statSync(src).isDirectory()) continue;
     const args = existsSync(join(src, 'args')) ? readFileSync(join(src, 'args'), 'utf8').trim().split(',') : ['system.usc'];
-    for (const kind of ['usc', 'json'] as const) {
-      const file = `system.${kind}`;
-      if (!existsSync(join(src, file))) continue;
+    const inputs = readdirSync(src).filter((f) => (f.endsWith('.usc') || f.endsWith('.json')) && f !== 'expected.json');
+    for (const file of inputs.sort()) {
+      const kind = file.endsWith('.json') ? 'json' : 'usc';
       const text = readFileSync(join(src, file), 'utf8');
       const spots: { a: number; b: number; key: boolean }[] = [];
       for (const m of text.matchAll(/"[^"\n]*"/g)) spots.push({ a: m.index, b: m.index + m[0].length, key: false });
@@ -51,7 +52,7 @@ function mutants(work: string): (Mutant & { name: string })[] {
         const dir = join(work, String(out.length));
         cpSync(src, dir, { recursive: true });
         writeFileSync(join(dir, file), text.slice(0, s.a) + rep + text.slice(s.b));
-        out.push({ dir, files: args, name: `${name} ${kind} #${i}: ${rep}` });
+        out.push({ dir, files: args, name: `${name} ${file} #${i}: ${rep}` });
       });
     }
   }
@@ -99,7 +100,7 @@ describe('mutants of the vectors', () => {
       if (process.env['USC_MUTANTS_REPORT'] !== undefined) writeFileSync(process.env['USC_MUTANTS_REPORT'], `${all.length} mutants\n${differ.join('\n')}\n`);
       if (knownDeviations > 0) console.log(`mutants: ${knownDeviations} of ${all.length} differ only by the known JSON null deviation`);
       expect(differ.slice(0, 10).join('\n')).toBe('');
-      expect(all.length).toBeGreaterThan(500);
+      expect(all.length).toBeGreaterThan(2000);
     } finally {
       rmSync(work, { recursive: true, force: true });
     }
