@@ -259,12 +259,13 @@ local function collect(st, S, p, d)
 		add_ref(st, rec.target, { kind = "config", rec = rec })
 	end
 	for _, c in ipairs(S.connections) do
-		local rec = { from = p, depth = d, pos = c.pos, type = c.type }
-		rec.src, rec.src_block = rewrite_end(p, c.src)
-		rec.tgt, rec.tgt_block = rewrite_end(p, c.tgt)
-		rec.ports = c.src ~= nil and c.tgt ~= nil and rec.src ~= rec.src_block and rec.tgt ~= rec.tgt_block
-		rec.config = rewrite(st, c.config or {}, p, rec, c.pos)
-		rec.key = conn_key(rec.src, rec.tgt)
+		local src, src_block = rewrite_end(p, c.src)
+		local tgt, tgt_block = rewrite_end(p, c.tgt)
+		-- made with all its fields at once (no growing); config needs rec
+		local rec = { from = p, depth = d, pos = c.pos, type = c.type, src = src, src_block = src_block,
+			tgt = tgt, tgt_block = tgt_block, key = conn_key(src, tgt), config = false,
+			ports = c.src ~= nil and c.tgt ~= nil and src ~= src_block and tgt ~= tgt_block }
+		rec.config = c.config == nil and {} or rewrite(st, c.config, p, rec, c.pos)
 		st.conns[#st.conns + 1] = rec
 		if rec.src_block then add_ref(st, rec.src_block, { kind = "conn", rec = rec }) end
 		if rec.tgt_block and rec.tgt_block ~= rec.src_block then
@@ -422,6 +423,15 @@ local function block_live(st, x)
 	return b ~= nil and not b.deleted
 end
 
+-- The resolved configuration of block x: values (key -> value) and win
+-- (key -> the record that set it: a configuration or a schedule, with its
+-- from, depth and pos).
+local function resolved(st, x)
+	local r = st.resolved[x]
+	if not r then r = { values = {}, win = {} }; st.resolved[x] = r end
+	return r
+end
+
 -- 4.5: per block and key, the value declared closest to the root.
 local function resolve_configs(st)
 	st.resolved = {}
@@ -430,12 +440,10 @@ local function resolve_configs(st)
 			if not block_live(st, c.target) then
 				diag.raise(c.pos, "configuration of unknown block '" .. c.target .. "'")
 			end
-			local r = st.resolved[c.target]
-			if not r then r = { values = {}, from = {}, depth = {}, pos = {} }; st.resolved[c.target] = r end
+			local r = resolved(st, c.target)
 			for k, v in pairs(c.values) do
-				if r.depth[k] == nil or c.depth < r.depth[k] then
-					r.values[k], r.from[k], r.depth[k], r.pos[k] = v, c.from, c.depth, c.pos
-				end
+				local w = r.win[k]
+				if w == nil or c.depth < w.depth then r.values[k], r.win[k] = v, c end
 			end
 		end
 	end
@@ -533,8 +541,10 @@ function M.classify(catalog, typ)
 	return catalog and check.classify(catalog, typ) or BUILTIN[typ] or { kind = "cblock" }
 end
 
--- The flat model (a Lua table) of the current state.
-local function build_flat(st)
+-- The flat model (a Lua table) of the current state. The final one takes
+-- the resolved config tables as they are; one made for a schedule plugin
+-- copies them (later schedules still add to them).
+local function build_flat(st, final)
 	local flat = { version = 1, imports = {}, blocks = {}, configurations = {}, connections = {},
 		node_configurations = {} }
 	for name in pairs(st.imports) do flat.imports[#flat.imports + 1] = name end
@@ -553,9 +563,13 @@ local function build_flat(st)
 		flat.blocks[#flat.blocks + 1] = e
 		local r = st.resolved[b.fqn]
 		if r and next(r.values) ~= nil then
-			local c = { name = b.fqn, config = {}, from = {} }
-			for k, v in pairs(r.values) do c.config[k], c.from[k] = v, r.from[k] end
-			M.positions[c] = r.pos
+			local c = { name = b.fqn, config = final and r.values or {}, from = {} }
+			local pos = {}
+			for k, v in pairs(r.values) do
+				local w = r.win[k]
+				c.config[k], c.from[k], pos[k] = v, w.from, w.pos
+			end
+			M.positions[c] = pos
 			flat.configurations[#flat.configurations + 1] = c
 		end
 	end
@@ -770,14 +784,14 @@ local function run_schedules(st)
 				end
 				result = ans
 			end
-			local r = st.resolved[s.trig]
-			if not r then r = { values = {}, from = {}, depth = {}, pos = {} }; st.resolved[s.trig] = r end
+			local r = resolved(st, s.trig)
 			for _, k in ipairs(sorted_keys(result)) do
-				if r.depth[k] ~= nil and r.from[k] == s.from then
+				local w = r.win[k]
+				if w ~= nil and w.from == s.from then
 					warn(st, s.pos, "configuration key '" .. k .. "' of block '" .. s.trig
 						.. "' is set twice in one system; the first wins")
-				elseif r.depth[k] == nil or s.depth < r.depth[k] then
-					r.values[k], r.from[k], r.depth[k], r.pos[k] = result[k], s.from, s.depth, s.pos
+				elseif w == nil or s.depth < w.depth then
+					r.values[k], r.win[k] = result[k], s
 				end
 			end
 		end
@@ -813,7 +827,7 @@ local function flatten_state(st, files, extra)
 	resolve_node_configs(st)
 	check_refs(st)
 	run_schedules(st)
-	return build_flat(st)
+	return build_flat(st, true)
 end
 
 -- Flattens the files (a list of paths, or one comma-separated string).

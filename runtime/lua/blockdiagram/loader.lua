@@ -50,14 +50,15 @@ end
 -- file mounted many times is looked up, read and compiled once. nil
 -- outside a flatten (then every bd.load looks again).
 local known = nil
+local found = nil -- caller -> path -> the file bd.load(path) found from there
 
 -- Starts (bd.flatten) and ends remembering files.
 function M.begin()
-	known = {}
+	known, found = {}, {}
 end
 
 function M.finish()
-	known = nil
+	known, found = nil, nil
 end
 
 -- What is known about file f (nil outside a flatten).
@@ -97,9 +98,17 @@ end
 
 -- The first readable candidate, or nil and the "cannot find" message.
 local function find(path, caller)
+	local by_caller = found and found[caller or ""]
+	if by_caller and by_caller[path] then return by_caller[path] end
 	local c = M.candidates(path, caller)
 	for _, f in ipairs(c) do
-		if readable(f) then return f end
+		if readable(f) then
+			if found then
+				if not by_caller then by_caller = {}; found[caller or ""] = by_caller end
+				by_caller[path] = f
+			end
+			return f
+		end
 	end
 	return nil, "cannot find usc file '" .. path .. "' (tried: " .. table.concat(c, ", ") .. ")"
 end

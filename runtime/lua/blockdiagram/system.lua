@@ -289,6 +289,7 @@ local function config_element(ctx, S, c, anchor, p, i)
 		for _, key in ipairs(sorted_keys(c.config)) do entry.values[key] = c.config[key] end
 		return
 	end
+	ctx.seen_keys = ctx.seen_keys or {}
 	local seen = ctx.seen_keys[c.name]
 	if not seen then
 		seen = {}
@@ -411,7 +412,9 @@ function M.normalize(t, ctx)
 			connections = list_for(t.connections), named = list_for(t.subsystems), unnamed = M.EMPTY,
 			removes = removes, schedules = list_for(t.schedules), dups = M.EMPTY }
 	end
-	ctx.seen_blocks, ctx.first_config, ctx.seen_keys = {}, {}, {}
+	-- what was declared so far (configurations: only when normalizing, key
+	-- sets only for a block configured twice)
+	ctx.seen_blocks, ctx.first_config, ctx.seen_keys = {}, S and {} or nil, nil
 
 	if t.imports ~= nil then
 		list_of_strings(ctx, nil, t.imports, nil, base, "imports")
