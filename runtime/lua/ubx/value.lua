@@ -28,6 +28,7 @@ local INT_RANGES = {
   ["size_t"] = { 0, 2 ^ 64 }, ["ssize_t"] = { -2 ^ 63, 2 ^ 63 },
 }
 local FLOAT_TYPES = { ["float"] = true, ["double"] = true }
+local FLT_MAX = 3.4028234663852886e38
 local BLOCK_PTR = "ubx_block_t*"
 
 local function fail(fmt, ...)
@@ -107,6 +108,9 @@ local function put_basic(ti, p, v, path)
     fail("%s: number expected for type '%s', got %s", path, name, describe(v))
   elseif v ~= v or v == math.huge or v == -math.huge then
     fail("%s: finite number expected, got %s", path, tostring(v))
+  end
+  if name == "float" and (v > FLT_MAX or v < -FLT_MAX) then
+    fail("%s: %s out of range of type 'float'", path, tostring(v))
   end
   local range = INT_RANGES[name] or (name == "char" and { -128, 255 })
   if range then
