@@ -277,18 +277,19 @@ local function config_element(ctx, S, c, anchor, p, i)
 	ref_check(ctx, c.name, anchor, p, i, "name")
 	check_config_table(ctx, anchor, c.config, p, i, "config")
 	if not S then return end
-	local entry = { ref = c.name, values = {}, pos = position(ctx, c.name, p, i, "name") }
-	S.configs[#S.configs + 1] = entry
+	local pos = position(ctx, c.name, p, i, "name")
 	-- The keys set for a block so far in this system: the first
 	-- configuration's table itself, a set of keys once there is a second.
 	local first = ctx.first_config[c.name]
 	if first == nil then
+		-- no key of it is a duplicate: its values are the table itself
+		-- (flattening only reads them)
 		ctx.first_config[c.name] = c.config
-		local k = M.single_key(c.config)
-		if k ~= nil then entry.values[k] = c.config[k]; return end
-		for _, key in ipairs(sorted_keys(c.config)) do entry.values[key] = c.config[key] end
+		S.configs[#S.configs + 1] = { ref = c.name, values = c.config, pos = pos }
 		return
 	end
+	local entry = { ref = c.name, values = {}, pos = pos }
+	S.configs[#S.configs + 1] = entry
 	ctx.seen_keys = ctx.seen_keys or {}
 	local seen = ctx.seen_keys[c.name]
 	if not seen then
