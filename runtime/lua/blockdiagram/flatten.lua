@@ -34,6 +34,11 @@ local function conn_key(src, tgt)
 	return (src or "\0") .. "\1" .. (tgt or "\0")
 end
 
+-- The keys records are indexed by (see indexed).
+local function key_of_conn(c) return conn_key(c.src, c.tgt) end
+local function target_of(c) return c.target end
+local function src_block_of(c) return c.src_block end
+
 -- A connection end in messages ("nil" when absent).
 local function end_text(e)
 	return e == nil and "nil" or e
@@ -139,13 +144,13 @@ local function new_state(opts)
 end
 
 -- st[name], made when first asked for: the records of st[list] grouped by
--- their `field` (records without one left out), in declaration order.
-local function indexed(st, name, list, field)
+-- key_of(record) (records without one left out), in declaration order.
+local function indexed(st, name, list, key_of)
 	local idx = st[name]
 	if idx then return idx end
 	idx = {}
 	for _, rec in ipairs(st[list]) do
-		local k = rec[field]
+		local k = key_of(rec)
 		if k ~= nil then
 			local l = idx[k]
 			if not l then l = {}; idx[k] = l end
@@ -261,10 +266,9 @@ local function collect(st, S, p, d)
 	for _, c in ipairs(S.connections) do
 		local src, src_block = rewrite_end(p, c.src)
 		local tgt, tgt_block = rewrite_end(p, c.tgt)
-		-- made with all its fields at once (no growing); config needs rec
-		local rec = { from = p, depth = d, pos = c.pos, type = c.type, src = src, src_block = src_block,
-			tgt = tgt, tgt_block = tgt_block, key = conn_key(src, tgt), config = false,
-			ports = c.src ~= nil and c.tgt ~= nil and src ~= src_block and tgt ~= tgt_block }
+		-- made with all its (eight) fields at once; config needs rec
+		local rec = { from = p, pos = c.pos, type = c.type, src = src, src_block = src_block,
+			tgt = tgt, tgt_block = tgt_block, config = false }
 		rec.config = c.config == nil and {} or rewrite(st, c.config, p, rec, c.pos)
 		st.conns[#st.conns + 1] = rec
 		if rec.src_block then add_ref(st, rec.src_block, { kind = "conn", rec = rec }) end
@@ -367,7 +371,7 @@ local function remove_connection(st, r)
 	local p, e = r.from, r.entry
 	local src = rewrite_end(p, e.src)
 	local tgt = rewrite_end(p, e.tgt)
-	for _, c in ipairs(indexed(st, "conns_by_key", "conns", "key")[conn_key(src, tgt)] or {}) do
+	for _, c in ipairs(indexed(st, "conns_by_key", "conns", key_of_conn)[conn_key(src, tgt)] or {}) do
 		if not c.deleted and at_or_below(c.from, p) then
 			c.deleted = true
 			return
@@ -382,7 +386,7 @@ local function remove_configuration(st, r)
 	local p, e = r.from, r.entry
 	local x = join(p, e.ref)
 	local entries = {}
-	for _, c in ipairs(indexed(st, "cfgs_by_block", "cfgs", "target")[x] or {}) do
+	for _, c in ipairs(indexed(st, "cfgs_by_block", "cfgs", target_of)[x] or {}) do
 		if not c.deleted and at_or_below(c.from, p) then entries[#entries + 1] = c end
 	end
 	if not e.keys then
@@ -511,12 +515,13 @@ local function check_refs(st)
 	local seen = {}
 	for _, c in ipairs(st.conns) do
 		if not c.deleted then
-			local first = seen[c.key]
+			local key = conn_key(c.src, c.tgt)
+			local first = seen[key]
 			if first then
 				diag.raise(c.pos, "duplicate connection '" .. end_text(c.src) .. "' -> '" .. end_text(c.tgt)
 					.. "' (also declared at " .. diag.where(first.pos) .. ")")
 			end
-			seen[c.key] = c
+			seen[key] = c
 		end
 	end
 	for _, c in ipairs(st.cfgs) do
@@ -579,13 +584,18 @@ local function build_flat(st, final)
 	-- unique (check_refs).
 	local keys, by_key = {}, {}
 	for _, c in ipairs(st.conns) do
-		if not c.deleted then keys[#keys + 1] = c.key; by_key[c.key] = c end
+		if not c.deleted then
+			local key = conn_key(c.src, c.tgt)
+			keys[#keys + 1] = key; by_key[key] = c
+		end
 	end
 	table.sort(keys)
 	for _, key in ipairs(keys) do
 		local c = by_key[key]
+		-- port to port: the default iblock type
+		local ports = c.src ~= nil and c.tgt ~= nil and c.src ~= c.src_block and c.tgt ~= c.tgt_block
 		local e = { src = c.src == nil and null or c.src, tgt = c.tgt == nil and null or c.tgt,
-			type = c.type or (c.ports and "ubx/lfds_cyclic" or nil), config = c.config, from = c.from }
+			type = c.type or (ports and "ubx/lfds_cyclic" or nil), config = c.config, from = c.from }
 		M.positions[e] = c.pos
 		flat.connections[#flat.connections + 1] = e
 	end
@@ -708,7 +718,7 @@ local function schedule_graph(st, s, catalog)
 	-- Listed nodes may be anywhere below p; only blocks at or below the
 	-- declaring path can have an owner, so the connections from the mount
 	-- tree below it are all the edges.
-	local conns_by_src = indexed(st, "conns_by_src", "conns", "src_block")
+	local conns_by_src = indexed(st, "conns_by_src", "conns", src_block_of)
 	local stack = { p }
 	local visited = {}
 	while #stack > 0 do
