@@ -166,14 +166,10 @@ load_file = function(path, pos)
   end
   local result
   if sfind(resolved, "%.json$") then
-    local mounts = host_json(resolved)
-    if ssub(mounts, 1, 1) == "E" then error(ssub(mounts, 2), 0) end
-    stack[#stack + 1] = resolved
-    for entry in sgmatch(ssub(mounts, 2), "([^\n]+)") do
-      local p, jpath = entry:match("^(.-)\t(.*)$")
-      load_file(p, resolved .. ": " .. jpath .. ": ")
-    end
-    stack[#stack] = nil
+    -- The JSON model and its mounts are read on the JavaScript side (which
+    -- calls back into usc_read for .usc mounts), with this loading stack.
+    local problem = host_json(resolved, tconcat(stack, "\n"))
+    if problem then error(problem, 0) end
     result = {}
     systems[result] = true
   else
@@ -329,15 +325,20 @@ local function where(msg)
   return usc_position(1) .. msg
 end
 
--- Runs the root file; "J" .. JSON { file = system, ... } in load order, or
--- "E" .. the error line, or "M" .. the file that ran out of memory.
-function usc_read(root)
+-- Runs the file ROOT with CHAIN (the files loading it, newline-separated,
+-- outermost first) as the loading stack; "J" .. JSON { file = system, ... }
+-- of every file run so far, or "E" .. the error line, or "M" .. the file
+-- that ran out of memory. Re-entered for .usc mounts of JSON models.
+function usc_read(root, chain)
+  local outer = stack
+  stack = {}
+  for f in sgmatch(chain or "", "[^\n]+") do stack[#stack + 1] = f end
   local ok, err = xpcall(function() evaluate(root, host_text(root)) end, where)
+  local failed_in = stack[#stack] or root
+  stack = outer
   if not ok then
-    local file = stack[#stack] or root
-    stack = {}
     collect()
-    if err == "not enough memory" then return "M" .. file end
+    if err == "not enough memory" then return "M" .. failed_in end
     return "E" .. tostring(err)
   end
   local out = { "{" }

@@ -166,3 +166,41 @@ describe('sandbox limits cannot be caught away', () => {
     expect(ok.diagnostics).toEqual([]);
   });
 });
+
+describe('JSON models in the runtime order', () => {
+  it('load each mount as it comes, before the rest of the system is checked', async () => {
+    const r = await read(
+      {
+        'm.json': '{ "blocks": [ { "name": "a" } ], "subsystems": { "s": { "load": "s.usc" } } }',
+        's.usc': 'return bd.system { blokcs = {} }',
+      },
+      ['m.json'],
+    );
+    expect(formatDiagnostic(r.diagnostics[0]!)).toBe("s.usc:1: blokcs: unknown key 'blokcs'");
+  });
+
+  it('find include cycles through .json and .usc files', async () => {
+    const r = await read(
+      {
+        'system.usc': 'return bd.system { subsystems = { m = bd.load("m.json") } }',
+        'm.json': '{ "subsystems": [ { "name": "x", "load": "system.usc" } ] }',
+      },
+      ['system.usc'],
+    );
+    expect(formatDiagnostic(r.diagnostics[0]!)).toBe('m.json: $.subsystems[0].load: include cycle: system.usc -> m.json -> system.usc');
+  });
+
+  it('read .usc mounts of .json mounts of .usc files', async () => {
+    const r = await read(
+      {
+        'system.usc': 'return bd.system { subsystems = { m = bd.load("lib/m.json") } }',
+        'lib/m.json': '{ "subsystems": { "leaf": { "load": "leaf.usc" } } }',
+        'lib/leaf.usc': 'return bd.system { blocks = { { name = "b", type = "ubx/trig" } } }',
+      },
+      ['system.usc'],
+    );
+    expect(r.diagnostics).toEqual([]);
+    expect(Object.keys(r.files).sort()).toEqual(['lib/leaf.usc', 'lib/m.json', 'system.usc']);
+    expect(r.files['lib/m.json']!.loads).toEqual({ 'leaf.usc': 'lib/leaf.usc' });
+  });
+});

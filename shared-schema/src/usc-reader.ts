@@ -3,7 +3,7 @@
 // .json models, giving every file's system as data. See README.md for why
 // wasmoon and what the sandbox allows.
 import { LuaFactory, type LuaEngine } from 'wasmoon';
-import { diagnostic, formatDiagnostic, jsonPathString, uscLine, type Diagnostic } from './diagnostics.js';
+import { diagnostic, formatDiagnostic, uscLine, type Diagnostic } from './diagnostics.js';
 import { normalizePath, resolveLoad, joinPath, dirName, type FileProvider } from './paths.js';
 import { systemMounts, type System } from './system.js';
 import { USC_PRELUDE } from './usc-prelude.lua.js';
@@ -171,32 +171,6 @@ export function jsonSyntaxMessage(text: string): string {
   return `invalid JSON: line ${line} column ${column}: ${reason}`;
 }
 
-/** Reads and validates a .json model file; mounts are left for the caller to load. */
-function readJson(path: string, text: string): { system?: System; diagnostics: Diagnostic[] } {
-  let raw: unknown;
-  try {
-    raw = JSON.parse(text);
-  } catch {
-    return { diagnostics: [diagnostic('json-syntax', '', jsonSyntaxMessage(text), { file: path })] };
-  }
-  const shape = validateShape(raw, { mode: 'json', file: path, text });
-  return shape.system === undefined ? { diagnostics: shape.diagnostics } : { system: shape.system, diagnostics: [] };
-}
-
-/** `load` paths of a system and its inline subsystems with their JSON paths, in load order. */
-function jsonLoads(system: System, prefix: (string | number)[]): [string, string][] {
-  const out: [string, string][] = [];
-  const subs = system.subsystems;
-  if (subs === undefined) return out;
-  const arrayForm = Array.isArray(subs);
-  systemMounts(system).forEach((m, i) => {
-    const at = arrayForm ? [...prefix, 'subsystems', i] : [...prefix, 'subsystems', m.name as string];
-    if (m.load !== undefined) out.push([m.load, jsonPathString([...at, 'load'])]);
-    else if (m.system !== undefined) out.push(...jsonLoads(m.system, arrayForm ? [...at, 'system'] : at));
-  });
-  return out;
-}
-
 /** Everything one read shares: the provider, the files read so far, the VM. */
 class Reading {
   readonly files: ModelFiles = {};
@@ -246,6 +220,73 @@ class Reading {
     if (this.files[path] !== undefined) return;
     this.files[path] = { path, kind, text: this.text(path), system, loads: this.pendingLoads(path) };
   }
+
+  /** The sandboxed VM, made by readModel() before anything is read. */
+  vm: LuaEngine | undefined;
+
+  /** Reads any model file; `chain` is the loading stack above it (outermost first). */
+  read(path: string, chain: readonly string[]): Diagnostic | undefined {
+    return kindOf(path) === 'json' ? this.readJson(path, chain) : this.readUsc(path, chain);
+  }
+
+  /**
+   * Reads a .json model as the runtime does: each system's mounts first, each
+   * `load` loaded when it comes (through loadFrom), then the other keys.
+   */
+  readJson(path: string, chain: readonly string[]): Diagnostic | undefined {
+    const text = this.text(path);
+    let raw: unknown;
+    try {
+      raw = JSON.parse(text);
+    } catch {
+      return diagnostic('json-syntax', '', jsonSyntaxMessage(text), { file: path });
+    }
+    const onLoad = (load: string, jsonPath: string): Diagnostic | undefined => this.loadFrom(path, load, jsonPath, [...chain, path]);
+    const shape = validateShape(raw, { mode: 'json', file: path, text, onLoad });
+    if (shape.system === undefined) return shape.diagnostics[0];
+    this.addFile(path, 'json', shape.system);
+    return undefined;
+  }
+
+  /** A `load` of a .json model: found, not on the loading stack, then read. */
+  private loadFrom(from: string, load: string, jsonPath: string, chain: readonly string[]): Diagnostic | undefined {
+    const found = this.resolve(load, from);
+    if ('message' in found) return diagnostic('file-not-found', '', found.message, { file: from, jsonPath });
+    if (chain.includes(found.path)) {
+      return diagnostic('include-cycle', '', `include cycle: ${[...chain, found.path].join(' -> ')}`, { file: from, jsonPath });
+    }
+    return this.read(found.path, chain);
+  }
+
+  /** Runs a .usc file (and what it loads) in the VM; the files land in this.files. */
+  readUsc(path: string, chain: readonly string[]): Diagnostic | undefined {
+    const vm = this.vm as LuaEngine;
+    const outer = this.lastProblem;
+    this.lastProblem = undefined;
+    let answer: string;
+    try {
+      // A chunk run from the main thread: its coroutine inherits the count
+      // hook (wasmoon's function wrappers run on a thread made before it).
+      vm.global.set('USC_ROOT', path);
+      vm.global.set('USC_CHAIN', chain.join('\n'));
+      answer = vm.doStringSync('return usc_read(USC_ROOT, USC_CHAIN)') as string;
+    } catch {
+      answer = `M${path}`;
+    }
+    if (answer.startsWith('M')) {
+      const limit = this.options.maxMemory ?? DEFAULT_MAX_MEMORY;
+      return diagnostic('lua-limit', '', `memory limit exceeded (${limit} bytes)`, { file: answer.slice(1), line: 1 });
+    }
+    if (answer.startsWith('E')) return lineDiagnostic(answer.slice(1), this.lastProblem ?? outer);
+    const results = JSON.parse(answer.slice(1)) as Record<string, unknown>;
+    for (const [file, raw] of Object.entries(results)) {
+      if (this.files[file] !== undefined) continue;
+      const shape = validateShape(raw, { mode: 'lua', file, text: this.text(file) });
+      if (shape.system === undefined) return shape.diagnostics[0];
+      this.addFile(file, 'usc', shape.system);
+    }
+    return undefined;
+  }
 }
 
 /** Creates the sandboxed VM for one read: prelude, host functions, limits. */
@@ -283,16 +324,11 @@ async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: (
     reading.lastProblem = first;
     return formatDiagnostic(first);
   });
-  g.set('HOST_JSON', (path: string) => {
-    const r = readJson(path, reading.text(path));
-    if (r.system === undefined) {
-      reading.lastProblem = r.diagnostics[0];
-      return `E${formatDiagnostic(r.diagnostics[0] as Diagnostic)}`;
-    }
-    reading.addFile(path, 'json', r.system);
-    return `M${jsonLoads(r.system, [])
-      .map(([p, jp]) => `${p}\t${jp}`)
-      .join('\n')}`;
+  g.set('HOST_JSON', (path: string, chain: string) => {
+    const d = reading.readJson(path, chain === '' ? [] : chain.split('\n'));
+    if (d === undefined) return undefined;
+    reading.lastProblem = d;
+    return formatDiagnostic(d);
   });
   g.setMemoryMax(reading.options.maxMemory ?? DEFAULT_MAX_MEMORY);
   const maxSteps = reading.options.maxSteps ?? DEFAULT_MAX_STEPS;
@@ -318,56 +354,6 @@ async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: (
   };
 }
 
-/** Runs one root .usc file; its files (and those it loads) land in reading.files. */
-function readUscRoot(vm: LuaEngine, reading: Reading, root: string): Diagnostic | undefined {
-  reading.lastProblem = undefined;
-  let answer: string;
-  try {
-    // A chunk run from the main thread: its coroutine inherits the count hook
-    // (wasmoon's function wrappers run on a thread made before the hook).
-    vm.global.set('USC_ROOT', root);
-    answer = vm.doStringSync('return usc_read(USC_ROOT)') as string;
-  } catch {
-    answer = `M${root}`;
-  }
-  if (answer.startsWith('M')) {
-    const limit = reading.options.maxMemory ?? DEFAULT_MAX_MEMORY;
-    return diagnostic('lua-limit', '', `memory limit exceeded (${limit} bytes)`, { file: answer.slice(1), line: 1 });
-  }
-  if (answer.startsWith('E')) return lineDiagnostic(answer.slice(1), reading.lastProblem);
-  const results = JSON.parse(answer.slice(1)) as Record<string, unknown>;
-  for (const [file, raw] of Object.entries(results)) {
-    const shape = validateShape(raw, { mode: 'lua', file, text: reading.text(file) });
-    if (shape.system === undefined) return shape.diagnostics[0];
-    reading.addFile(file, 'usc', shape.system);
-  }
-  return undefined;
-}
-
-/** Reads a root .json model and everything it loads (usc files through the VM). */
-function readJsonRoot(vmFor: () => Promise<LuaEngine>, reading: Reading, root: string): Promise<Diagnostic | undefined> {
-  const visit = async (path: string, chain: string[]): Promise<Diagnostic | undefined> => {
-    const r = readJson(path, reading.text(path));
-    if (r.system === undefined) return r.diagnostics[0];
-    reading.addFile(path, 'json', r.system);
-    for (const [p, jp] of jsonLoads(r.system, [])) {
-      const found = reading.resolve(p, path);
-      if ('message' in found) return diagnostic('file-not-found', '', found.message, { file: path, jsonPath: jp });
-      if (chain.includes(found.path)) {
-        const msg = `include cycle: ${[...chain, path, found.path].join(' -> ')}`;
-        return diagnostic('include-cycle', '', msg, { file: path, jsonPath: jp });
-      }
-      const d =
-        kindOf(found.path) === 'json'
-          ? await visit(found.path, [...chain, path])
-          : readUscRoot(await vmFor(), reading, found.path);
-      if (d !== undefined) return d;
-    }
-    return undefined;
-  };
-  return visit(root, []);
-}
-
 /**
  * Reads the model rooted at `paths` (the `-c a.usc,b.usc` list): every .usc
  * file runs in one sandboxed VM with the step and memory limits, .json
@@ -378,8 +364,8 @@ function readJsonRoot(vmFor: () => Promise<LuaEngine>, reading: Reading, root: s
  */
 export async function readModel(paths: readonly string[], provider: FileProvider, options: ReadOptions = {}): Promise<ReadResult> {
   const reading = new Reading(provider, options);
-  let vm: { engine: LuaEngine; close: () => void } | undefined;
-  const vmFor = async (): Promise<LuaEngine> => (vm ??= await createVm(reading)).engine;
+  const vm = await createVm(reading);
+  reading.vm = vm.engine;
   const roots: string[] = [];
   try {
     for (const given of paths) {
@@ -387,13 +373,12 @@ export async function readModel(paths: readonly string[], provider: FileProvider
       if ('message' in r) return { roots, files: reading.files, diagnostics: [diagnostic('file-not-found', '', r.message)] };
       roots.push(r.path);
       reading.text(r.path);
-      const d =
-        kindOf(r.path) === 'json' ? await readJsonRoot(vmFor, reading, r.path) : readUscRoot(await vmFor(), reading, r.path);
+      const d = reading.read(r.path, []);
       if (d !== undefined) return { roots, files: reading.files, diagnostics: [d] };
     }
     return { roots, files: reading.files, diagnostics: [] };
   } finally {
-    vm?.close();
+    vm.close();
   }
 }
 

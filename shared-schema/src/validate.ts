@@ -38,6 +38,13 @@ export interface SourceContext {
   text?: string | undefined;
   /** JSON path of the validated value inside its file (an inline subsystem). */
   jsonPrefix?: readonly (string | number)[] | undefined;
+  /**
+   * JSON models as the runtime reads them: each system's mounts first, in
+   * order, every `load` handed to onLoad as it comes (the reader loads the
+   * file there; a diagnostic it returns stops validation), then the other
+   * keys, then the mount names' grammar.
+   */
+  onLoad?: ((load: string, jsonPath: string) => Diagnostic | undefined) | undefined;
 }
 
 type Parts = (string | number)[];
@@ -422,8 +429,9 @@ function mount(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): Mount
   if (tag(w, v) === '$load') return { load: String((v as Record<string, Raw>)['$load']) };
   if (w.ctx.mode === 'json' && isObj(v) && 'load' in v) {
     unknownKeys(w, v, ['load'], parts, anchor);
+    if (w.diags.length > 0) return undefined;
     const s = asString(w, v['load'], [...parts, 'load'], anchor);
-    return s === undefined || Object.keys(v).length !== 1 ? undefined : { load: s };
+    return s === undefined || !loaded(w, s, [...parts, 'load']) ? undefined : { load: s };
   }
   if (!isObj(v) && !Array.isArray(v)) {
     report(w, 'bad-type', parts, anchor, `expected a system, got ${luaType(w, v)}`);
@@ -432,13 +440,38 @@ function mount(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): Mount
   return systemAt(w, v, parts);
 }
 
-function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undefined {
+/** Hands a JSON `load` to ctx.onLoad; false (with its diagnostic reported) when loading failed. */
+function loaded(w: Walk, load: string, parts: Parts): boolean {
+  const d = w.ctx.onLoad?.(load, jsonPathString([...(w.ctx.jsonPrefix ?? []), ...parts]));
+  if (d === undefined) return true;
+  w.diags.push(d);
+  return false;
+}
+
+type NameCheck = [name: string, parts: Parts, anchor: string | undefined];
+
+/** Reports the first mount name (in byte order) that breaks the name grammar. */
+function checkNames(w: Walk, names: NameCheck[]): boolean {
+  for (const [n, p, anchor] of names.sort((a, b) => compareBytes(a[0], b[0]))) {
+    if (!isValidName(n)) {
+      report(w, 'bad-name', p, anchor, `invalid name '${n}' ${NAME_HINT}`);
+      return false;
+    }
+  }
+  return true;
+}
+
+/**
+ * Mounts of a system. With `deferred`, the names' grammar is left to the
+ * caller (collected there); else it is checked here.
+ */
+function subsystems(w: Walk, v: Raw, parts: Parts, deferred?: NameCheck[]): System['subsystems'] | undefined {
   if (w.ctx.mode === 'json' && Array.isArray(v)) {
     // The runtime's order: per mount its name (a string, not a duplicate),
     // then its keys and body; the name grammar after all mounts.
     const out: ArrayMount[] = [];
     const seen = new Set<string>();
-    const names: [string, Parts, string][] = [];
+    const names: NameCheck[] = deferred ?? [];
     for (const [i, x] of v.entries()) {
       const p = [...parts, i];
       const anchor = isObj(x) && typeof x['name'] === 'string' ? x['name'] : undefined;
@@ -465,7 +498,7 @@ function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undef
       const n = typeof x['name'] === 'string' ? x['name'] : undefined;
       if (x['load'] !== undefined) {
         const s = asString(w, x['load'], [...p, 'load'], anchor);
-        if (s === undefined) return undefined;
+        if (s === undefined || !loaded(w, s, [...p, 'load'])) return undefined;
         out.push(n === undefined ? { load: s } : { name: n, load: s });
       } else {
         const s = mount(w, x['system'], [...p, 'system'], anchor);
@@ -473,12 +506,7 @@ function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undef
         out.push(n === undefined ? { system: s as System } : { name: n, system: s as System });
       }
     }
-    for (const [n, p, anchor] of names.sort((a, b) => compareBytes(a[0], b[0]))) {
-      if (!isValidName(n)) {
-        report(w, 'bad-name', p, anchor, `invalid name '${n}' ${NAME_HINT}`);
-        return undefined;
-      }
-    }
+    if (deferred === undefined && !checkNames(w, names)) return undefined;
     return out;
   }
   // Lua tables: string keys are named mounts, integer keys unnamed ones.
@@ -506,12 +534,14 @@ function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undef
   const obj: Record<string, Mount> = {};
   for (const [k, x] of named) {
     const p = [...parts, k];
-    if (!isValidName(k)) {
+    if (deferred !== undefined) deferred.push([k, p, k]);
+    else if (!isValidName(k)) {
       report(w, 'bad-name', p, k, `invalid name '${k}' ${NAME_HINT}`);
       ok = false;
       continue;
     }
     const m = mount(w, x, p, k);
+    if (w.ctx.onLoad !== undefined && m === undefined) return undefined;
     if (m === undefined) ok = false;
     else {
       obj[k] = m;
@@ -531,7 +561,6 @@ function subsystems(w: Walk, v: Raw, parts: Parts): System['subsystems'] | undef
 function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
   const t = asTable(w, v, parts, undefined);
   if (t === undefined) return undefined;
-  unknownKeys(w, t, SYSTEM_KEYS, parts, undefined);
   const out: System = {};
   let ok = true;
   const at = (k: string): Parts => [...parts, k];
@@ -539,6 +568,15 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
     if (r === undefined) ok = false;
     else out[k] = r;
   };
+  const mountsFirst = w.ctx.mode === 'json' && w.ctx.onLoad !== undefined;
+  const names: NameCheck[] = [];
+  const subs = t['subsystems'];
+  const mountsNow = mountsFirst && typeof subs === 'object' && subs !== null;
+  if (mountsNow) {
+    set('subsystems', subsystems(w, t['subsystems'], at('subsystems'), names));
+    if (!ok) return undefined;
+  }
+  unknownKeys(w, t, SYSTEM_KEYS, parts, undefined);
   if (t['imports'] !== undefined) set('imports', strings(w, t['imports'], at('imports'), asString));
   if (t['blocks'] !== undefined) {
     const blocks = elements(w, t['blocks'], at('blocks'), (e) => e['name'], (e, p, a) => block(w, e, p, a));
@@ -561,7 +599,8 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
   if (t['connections'] !== undefined) set('connections', elements(w, t['connections'], at('connections'), srcOrTgt, (e, p, a) => connection(w, e, p, a)));
   if (t['remove'] !== undefined) set('remove', remove(w, t['remove'], at('remove')));
   if (t['schedules'] !== undefined) set('schedules', elements(w, t['schedules'], at('schedules'), (e) => e['trig'], (e, p, a) => schedule(w, e, p, a)));
-  if (t['subsystems'] !== undefined) set('subsystems', subsystems(w, t['subsystems'], at('subsystems')));
+  if (!mountsNow && subs !== undefined) set('subsystems', subsystems(w, subs, at('subsystems')));
+  if (ok && !checkNames(w, names)) ok = false;
   return ok ? out : undefined;
 }
 
