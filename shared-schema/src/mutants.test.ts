@@ -46,14 +46,28 @@ function mutants(work: string): (Mutant & { name: string })[] {
       const spots: { a: number; b: number; key: boolean }[] = [];
       for (const m of text.matchAll(/"[^"\n]*"/g)) spots.push({ a: m.index, b: m.index + m[0].length, key: false });
       if (kind === 'usc') for (const m of text.matchAll(/[A-Za-z_][A-Za-z0-9_]*(?= = )/g)) spots.push({ a: m.index, b: m.index + m[0].length, key: true });
-      spots.forEach((s, i) => {
-        const reps = REPLACEMENTS[kind];
-        const rep = s.key ? `${text.slice(s.a, s.b)}_x` : (reps[(i + 1) % reps.length] as string);
+      const reps = REPLACEMENTS[kind];
+      const replacement = (i: number): string => {
+        const s = spots[i] as (typeof spots)[number];
+        return s.key ? `${text.slice(s.a, s.b)}_x` : (reps[(i + 1) % reps.length] as string);
+      };
+      const write = (chosen: number[], label: string): void => {
+        let mutated = text;
+        for (const i of [...chosen].sort((x, y) => (spots[y] as (typeof spots)[number]).a - (spots[x] as (typeof spots)[number]).a)) {
+          const s = spots[i] as (typeof spots)[number];
+          mutated = mutated.slice(0, s.a) + replacement(i) + mutated.slice(s.b);
+        }
         const dir = join(work, String(out.length));
         cpSync(src, dir, { recursive: true });
-        writeFileSync(join(dir, file), text.slice(0, s.a) + rep + text.slice(s.b));
-        out.push({ dir, files: args, name: `${name} ${file} #${i}: ${rep}` });
-      });
+        writeFileSync(join(dir, file), mutated);
+        out.push({ dir, files: args, name: `${name} ${file} ${label}` });
+      };
+      spots.forEach((_, i) => write([i], `#${i}: ${replacement(i)}`));
+      // Pairs far apart in the file: which error comes first.
+      for (let i = 0; i + 5 < spots.length; i += 3) {
+        const j = spots.length - 1 - (i % 7);
+        if (j > i && (spots[j] as (typeof spots)[number]).a > (spots[i] as (typeof spots)[number]).b) write([i, j], `#${i}+#${j}`);
+      }
     }
   }
   return out;
