@@ -46,9 +46,11 @@ export function examplesPlugin(examplesDir: string): Plugin {
   const middleware = (req: { url?: string }, res: { setHeader(k: string, v: string): void; end(b: string): void; statusCode: number }, next: () => void): void => {
     if (!req.url?.startsWith('/examples/')) return next();
     void serve(req.url).then((found) => {
-      if (!found) return next();
-      res.setHeader('Content-Type', found.type);
-      res.end(found.body);
+      // A missing example is a 404, not the page's SPA fallback: the editor's
+      // reader takes a 404 as "file does not exist" (bd.load's file-not-found).
+      res.statusCode = found ? 200 : 404;
+      res.setHeader('Content-Type', found ? found.type : 'text/plain');
+      res.end(found ? found.body : `no example file ${req.url}\n`);
     });
   };
   return {

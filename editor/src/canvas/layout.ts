@@ -1,0 +1,255 @@
+// The flat model as React Flow nodes and edges: one node per block (its
+// ports from the catalog), a small node per iblock end a connection declares
+// by type (an mqueue), one group node per named subsystem (by mount path,
+// nested), one edge per connection. The layout is deterministic: inside each
+// group its items (blocks, end nodes, child groups) are put in layers by
+// dataflow, left to right, ordered by shared-schema's dataflow scheduler
+// (byte order ties, cycles broken as the schedules break them).
+import { dataflow, findBlockType, parsePortRef, portShape, type Catalog, type CatalogBlock, type ConfigMap, type FlatModel } from '@usc/shared-schema';
+import type { Edge, Node } from '@xyflow/react';
+
+/** One port as the canvas shows it; `type` null: the catalog does not know it. */
+export interface PortView {
+  name: string;
+  type: string | null;
+  len: number;
+}
+
+export type BlockNodeData = {
+  /** Full name (fqn). */
+  name: string;
+  label: string;
+  type: string;
+  /** Mount path of the declaring system ("" is the root). */
+  from: string;
+  kind: 'cblock' | 'iblock' | 'unknown';
+  inputs: PortView[];
+  outputs: PortView[];
+  /** Connections attach to the block itself (an iblock end): handles `in` and `out`. */
+  blockHandles: boolean;
+};
+export type GroupNodeData = { path: string; label: string };
+export type EndNodeData = { type: string; label: string };
+
+export type BlockNode = Node<BlockNodeData, 'block'>;
+export type GroupNode = Node<GroupNodeData, 'subsystem'>;
+export type EndNode = Node<EndNodeData, 'end'>;
+export type CanvasNode = BlockNode | GroupNode | EndNode;
+export type CanvasEdge = Edge<{ src: string | null; tgt: string | null; type: string | undefined }>;
+
+// Geometry shared with the node components (they draw handles at these rows).
+export const BLOCK_WIDTH = 200;
+export const BLOCK_HEADER = 58;
+export const PORT_ROW = 18;
+export const SMALL_WIDTH = 130;
+export const SMALL_HEIGHT = 44;
+const GROUP_PAD = 20;
+const GROUP_HEADER = 30;
+const LAYER_GAP = 70;
+const ROW_GAP = 24;
+
+export const blockNodeId = (name: string): string => `block:${name}`;
+export const groupNodeId = (path: string): string => `group:${path}`;
+export const inHandle = (port: string): string => `in:${port}`;
+export const outHandle = (port: string): string => `out:${port}`;
+export const BLOCK_IN = 'in';
+export const BLOCK_OUT = 'out';
+
+/** Where a port row's centre is, from the top of its block node. */
+export function portRowY(index: number): number {
+  return BLOCK_HEADER + index * PORT_ROW + PORT_ROW / 2;
+}
+
+function mountOf(name: string): string {
+  const i = name.lastIndexOf('/');
+  return i === -1 ? '' : name.slice(0, i);
+}
+
+function leafOf(name: string): string {
+  return name.slice(name.lastIndexOf('/') + 1);
+}
+
+/** The catalog's ports of a block type, with the shape its configuration gives them. */
+function catalogPorts(block: CatalogBlock | undefined, config: ConfigMap | undefined, dir: 'in' | 'out'): PortView[] {
+  const out: PortView[] = [];
+  for (const p of block?.ports ?? []) {
+    const shape = portShape(p, dir, config);
+    if (shape !== undefined) out.push({ name: p.name, type: shape.type, len: shape.len });
+  }
+  return out;
+}
+
+interface Item {
+  id: string;
+  width: number;
+  height: number;
+  /** For a group: its own items, laid out inside it. */
+  group?: Level;
+}
+
+interface Level {
+  path: string;
+  items: Item[];
+}
+
+export interface CanvasGraph {
+  nodes: CanvasNode[];
+  edges: CanvasEdge[];
+}
+
+/** Nodes and edges of `flat`; `catalog` gives ports and block kinds (without it blocks show no ports). Pure. */
+export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined): CanvasGraph {
+  const configs = new Map(flat.configurations.map((c) => [c.name, c.config]));
+  const blocks = new Map<string, BlockNodeData>();
+  for (const b of flat.blocks) {
+    const cat = catalog && findBlockType(catalog, b.type);
+    const config = configs.get(b.name);
+    blocks.set(b.name, {
+      name: b.name,
+      label: leafOf(b.name),
+      type: b.type,
+      from: b.from,
+      kind: cat?.kind ?? 'unknown',
+      inputs: catalogPorts(cat, config, 'in'),
+      outputs: catalogPorts(cat, config, 'out'),
+      blockHandles: cat?.kind === 'iblock',
+    });
+  }
+
+  // Node ids per element, the mount path each lives at, and the edges.
+  const mountOfNode = new Map<string, string>();
+  for (const name of blocks.keys()) mountOfNode.set(blockNodeId(name), mountOf(name));
+  const ends: EndNode[] = [];
+  const edges: CanvasEdge[] = [];
+  /** The node and handle of a connection end, adding a port the catalog lacks (shown untyped). */
+  const attach = (ref: string, dir: 'in' | 'out'): { node: string; handle: string } | undefined => {
+    const parsed = parsePortRef(ref);
+    const block = parsed && blocks.get(parsed.block);
+    if (parsed === undefined || block === undefined) return undefined;
+    if (parsed.port === undefined) {
+      block.blockHandles = true;
+      return { node: blockNodeId(parsed.block), handle: dir === 'in' ? BLOCK_IN : BLOCK_OUT };
+    }
+    const ports = dir === 'in' ? block.inputs : block.outputs;
+    if (!ports.some((p) => p.name === parsed.port)) ports.push({ name: parsed.port, type: null, len: 1 });
+    return { node: blockNodeId(parsed.block), handle: dir === 'in' ? inHandle(parsed.port) : outHandle(parsed.port) };
+  };
+  /** A small node for a connection's missing end (its iblock, e.g. an mqueue), beside the block of the other end. */
+  const endNode = (i: number, type: string, beside: string, dir: 'in' | 'out'): { node: string; handle: string } => {
+    const id = `end:${i}`;
+    ends.push({ id, type: 'end', position: { x: 0, y: 0 }, data: { type, label: leafOf(type) }, width: SMALL_WIDTH, height: SMALL_HEIGHT });
+    mountOfNode.set(id, mountOfNode.get(beside) ?? '');
+    return { node: id, handle: dir === 'in' ? BLOCK_IN : BLOCK_OUT };
+  };
+  flat.connections.forEach((c, i) => {
+    const declared = { src: c.src === null ? undefined : attach(c.src, 'out'), tgt: c.tgt === null ? undefined : attach(c.tgt, 'in') };
+    if ((c.src !== null && declared.src === undefined) || (c.tgt !== null && declared.tgt === undefined)) return;
+    const other = declared.src ?? declared.tgt;
+    if (other === undefined) return;
+    const type = c.type ?? 'iblock';
+    const src = declared.src ?? endNode(i, type, other.node, 'out');
+    const tgt = declared.tgt ?? endNode(i, type, other.node, 'in');
+    edges.push({
+      id: `edge:${i}`,
+      source: src.node,
+      sourceHandle: src.handle,
+      target: tgt.node,
+      targetHandle: tgt.handle,
+      data: { src: c.src, tgt: c.tgt, type: c.type },
+    });
+  });
+
+  const sizeOf = (id: string): { width: number; height: number } => {
+    const b = id.startsWith('block:') ? blocks.get(id.slice('block:'.length)) : undefined;
+    if (b === undefined || (b.kind === 'iblock' && b.inputs.length + b.outputs.length === 0)) return { width: SMALL_WIDTH, height: SMALL_HEIGHT };
+    return { width: BLOCK_WIDTH, height: portRowY(Math.max(b.inputs.length, b.outputs.length, 1)) + PORT_ROW / 2 + 6 };
+  };
+
+  // The tree of mount paths, each level with its direct items.
+  const levels = new Map<string, Level>();
+  const levelOf = (path: string): Level => {
+    let l = levels.get(path);
+    if (l === undefined) {
+      l = { path, items: [] };
+      levels.set(path, l);
+      if (path !== '') levelOf(mountOf(path)).items.push({ id: groupNodeId(path), width: 0, height: 0, group: l });
+    }
+    return l;
+  };
+  levelOf('');
+  for (const [id, path] of mountOfNode) levelOf(path).items.push({ id, ...sizeOf(id) });
+
+  /** The item of `level` that holds node `id` (itself, or the group of the subsystem it lives in). */
+  const itemAt = (level: Level, id: string): string | undefined => {
+    const path = mountOfNode.get(id) ?? '';
+    if (path === level.path) return id;
+    const prefix = level.path === '' ? '' : `${level.path}/`;
+    if (!path.startsWith(prefix)) return undefined;
+    const child = path.slice(prefix.length).split('/')[0] as string;
+    return groupNodeId(prefix + child);
+  };
+
+  const positions = new Map<string, { x: number; y: number }>();
+  /** Lays out a level's items from (x0, y0); returns the extent they take. */
+  const place = (level: Level, x0: number, y0: number): { width: number; height: number } => {
+    for (const it of level.items) {
+      if (it.group === undefined) continue;
+      const inner = place(it.group, GROUP_PAD, GROUP_HEADER + GROUP_PAD / 2);
+      it.width = inner.width + 2 * GROUP_PAD;
+      it.height = inner.height + GROUP_HEADER + GROUP_PAD;
+    }
+    const flows: [string, string][] = [];
+    for (const e of edges) {
+      const a = itemAt(level, e.source);
+      const b = itemAt(level, e.target);
+      if (a !== undefined && b !== undefined && a !== b) flows.push([a, b]);
+    }
+    const order = dataflow(level.items.map((i) => i.id), flows).chain0.map((c) => c.b.slice(1));
+    const rank = new Map(order.map((id, i) => [id, i]));
+    const layer = new Map<string, number>();
+    for (const id of order) {
+      let l = 0;
+      for (const [a, b] of flows) if (b === id && (rank.get(a) ?? 0) < (rank.get(id) ?? 0)) l = Math.max(l, (layer.get(a) ?? 0) + 1);
+      layer.set(id, l);
+    }
+    const byId = new Map(level.items.map((i) => [i.id, i]));
+    const columns: Item[][] = [];
+    for (const id of order) (columns[layer.get(id) ?? 0] ??= []).push(byId.get(id) as Item);
+    let x = x0;
+    let height = 0;
+    for (const column of columns) {
+      if (column === undefined) continue;
+      let y = y0;
+      for (const it of column) {
+        positions.set(it.id, { x, y });
+        y += it.height + ROW_GAP;
+      }
+      height = Math.max(height, y - ROW_GAP - y0);
+      x += Math.max(...column.map((i) => i.width)) + LAYER_GAP;
+    }
+    return { width: Math.max(0, x - LAYER_GAP - x0), height };
+  };
+  place(levelOf(''), 0, 0);
+
+  // Parents before their children, as React Flow wants them.
+  const nodes: CanvasNode[] = [];
+  const endById = new Map(ends.map((e) => [e.id, e]));
+  const emit = (level: Level): void => {
+    const parentId = level.path === '' ? undefined : groupNodeId(level.path);
+    const sorted = [...level.items].sort((a, b) => (a.id < b.id ? -1 : a.id > b.id ? 1 : 0));
+    for (const it of sorted) {
+      const position = positions.get(it.id) ?? { x: 0, y: 0 };
+      const parent = parentId === undefined ? {} : { parentId, extent: 'parent' as const };
+      if (it.group !== undefined) {
+        nodes.push({ id: it.id, type: 'subsystem', position, ...parent, data: { path: it.group.path, label: leafOf(it.group.path) }, width: it.width, height: it.height, style: { width: it.width, height: it.height } });
+        emit(it.group);
+      } else if (it.id.startsWith('block:')) {
+        nodes.push({ id: it.id, type: 'block', position, ...parent, data: blocks.get(it.id.slice('block:'.length)) as BlockNodeData, width: it.width, height: it.height });
+      } else {
+        nodes.push({ ...(endById.get(it.id) as EndNode), position, ...parent });
+      }
+    }
+  };
+  emit(levelOf(''));
+  return { nodes, edges };
+}

@@ -1,0 +1,146 @@
+// The document store: the opened model (its root file and every file it
+// loads), its flattening by shared-schema's compose(), the catalog checks
+// and the selection, held outside React. Components subscribe to it
+// (useSyncExternalStore); later, edits become commands on it.
+import {
+  CatalogSchema,
+  check,
+  compose,
+  formatDiagnostic,
+  hasErrors,
+  type Catalog,
+  type Diagnostic,
+  type FlatModel,
+  type FlatPositions,
+  type ModelFiles,
+} from '@usc/shared-schema';
+import { FetchedFiles, type FetchText } from './readFetched';
+
+/** One line of the problems panel: the runtime's `FILE:LINE: message` form. */
+export interface Problem {
+  severity: 'error' | 'warning';
+  text: string;
+}
+
+export interface DocumentState {
+  /** empty: nothing opened; loading: reading; ready: `flat` is set; failed: read or compose failed. */
+  status: 'empty' | 'loading' | 'ready' | 'failed';
+  /** The opened root file (path under the served root). */
+  root: string | undefined;
+  /** Every file of the opened model as read (the root and what it loads). */
+  files: ModelFiles;
+  flat: FlatModel | undefined;
+  /** Where each flat element was declared (file and line). */
+  positions: FlatPositions | undefined;
+  /** Read, compose and catalog-check diagnostics, errors first. */
+  problems: Problem[];
+  catalog: Catalog | undefined;
+  /** Full name of the selected block. */
+  selected: string | undefined;
+}
+
+export interface DocumentStoreOptions {
+  fetchText: FetchText;
+  /** The catalog file's path under the served root; omitted: no catalog. */
+  catalogPath?: string | undefined;
+  /** wasmoon's glue.wasm URL (the bundler gives it); Node needs none. */
+  wasmUri?: string | undefined;
+}
+
+export interface DocumentStore {
+  getState(): DocumentState;
+  subscribe(listener: () => void): () => void;
+  /** Reads and composes `root`; resolves when the state is ready or failed. Never rejects. */
+  open(root: string): Promise<void>;
+  /** Selects a block of the flat model by full name (undefined: none); an unknown name selects none. */
+  select(name: string | undefined): void;
+}
+
+const EMPTY: DocumentState = {
+  status: 'empty',
+  root: undefined,
+  files: {},
+  flat: undefined,
+  positions: undefined,
+  problems: [],
+  catalog: undefined,
+  selected: undefined,
+};
+
+function problemOf(d: Diagnostic): Problem {
+  return { severity: d.severity, text: formatDiagnostic(d) };
+}
+
+function byErrorsFirst(ps: Problem[]): Problem[] {
+  return [...ps.filter((p) => p.severity === 'error'), ...ps.filter((p) => p.severity !== 'error')];
+}
+
+export function createDocumentStore(options: DocumentStoreOptions): DocumentStore {
+  let state: DocumentState = EMPTY;
+  const listeners = new Set<() => void>();
+  let opening = 0;
+  let catalog: Promise<{ catalog: Catalog | undefined; problems: Problem[] }> | undefined;
+
+  const set = (next: Partial<DocumentState>): void => {
+    state = { ...state, ...next };
+    for (const l of listeners) l();
+  };
+
+  const loadCatalog = async (): Promise<{ catalog: Catalog | undefined; problems: Problem[] }> => {
+    const path = options.catalogPath;
+    if (path === undefined) return { catalog: undefined, problems: [] };
+    const warn = (why: string) => ({ catalog: undefined, problems: [{ severity: 'warning' as const, text: `${path}: ${why}; ports are not shown` }] });
+    try {
+      const text = await options.fetchText(path);
+      if (text === undefined) return warn('not found');
+      const parsed = CatalogSchema.safeParse(JSON.parse(text));
+      return parsed.success ? { catalog: parsed.data, problems: [] } : warn(`not a block catalog: ${parsed.error.issues[0]?.message ?? ''}`);
+    } catch (e) {
+      return warn(String(e instanceof Error ? e.message : e));
+    }
+  };
+
+  const open = async (root: string): Promise<void> => {
+    const mine = ++opening;
+    set({ ...EMPTY, status: 'loading', root, catalog: state.catalog });
+    catalog ??= loadCatalog();
+    const cat = await catalog;
+    const done = (next: Partial<DocumentState>): void => {
+      if (mine === opening) set({ catalog: cat.catalog, ...next });
+    };
+    let read;
+    try {
+      read = await new FetchedFiles(options.fetchText).read([root], { wasmUri: options.wasmUri });
+    } catch (e) {
+      done({ status: 'failed', problems: [{ severity: 'error', text: `${root}: cannot fetch: ${e instanceof Error ? e.message : String(e)}` }] });
+      return;
+    }
+    if (read.diagnostics.length > 0) {
+      done({ status: 'failed', files: read.files, problems: [...read.diagnostics.map(problemOf), ...cat.problems] });
+      return;
+    }
+    const composed = compose(read.roots, read.files, { catalog: cat.catalog });
+    const checked = composed.flat !== undefined && cat.catalog !== undefined ? check(composed.flat, cat.catalog, { positions: composed.positions }) : [];
+    const problems = byErrorsFirst([...[...composed.diagnostics, ...checked].map(problemOf), ...cat.problems]);
+    done({
+      status: composed.flat === undefined || hasErrors(composed.diagnostics) ? 'failed' : 'ready',
+      files: read.files,
+      flat: composed.flat,
+      positions: composed.positions,
+      problems,
+    });
+  };
+
+  return {
+    getState: () => state,
+    subscribe(listener) {
+      listeners.add(listener);
+      return () => listeners.delete(listener);
+    },
+    open,
+    select(name) {
+      const known = name !== undefined && state.flat?.blocks.some((b) => b.name === name) === true;
+      if ((known ? name : undefined) !== state.selected) set({ selected: known ? name : undefined });
+    },
+  };
+}

@@ -1,0 +1,63 @@
+// Reads a usc model whose files live behind an asynchronous fetch (the
+// browser), with shared-schema's reader, whose file provider is synchronous
+// by design: each pass reads with the files fetched so far and notes the
+// paths the reader asked for but did not have; those are fetched and the read
+// runs again, until a pass asks for nothing new. A bd.load computed at run
+// time is found the same way as a literal one.
+import { normalizePath, readModel, type ReadOptions, type ReadResult } from '@usc/shared-schema';
+
+/** A file's text by its path under the served root; undefined when it does not exist. */
+export type FetchText = (path: string) => Promise<string | undefined>;
+
+/** The files a model is read from: fetched once each, kept for later reads. */
+export class FetchedFiles {
+  private readonly texts = new Map<string, string | undefined>();
+
+  constructor(private readonly fetchText: FetchText) {}
+
+  /** Every fetched file that exists, by normalized path. */
+  existing(): Record<string, string> {
+    const out: Record<string, string> = {};
+    for (const [path, text] of this.texts) if (text !== undefined) out[path] = text;
+    return out;
+  }
+
+  /**
+   * Reads the model rooted at `roots`, fetching what it loads. Fails only
+   * when fetchText rejects (a network error); a missing file is the reader's
+   * `file-not-found` diagnostic.
+   */
+  async read(roots: readonly string[], options: ReadOptions = {}): Promise<ReadResult> {
+    await this.fetchAll(roots.map(normalizePath));
+    for (;;) {
+      const asked = new Set<string>();
+      const provider = {
+        read: (path: string): string | undefined => {
+          const p = normalizePath(path);
+          if (!this.texts.has(p)) asked.add(p);
+          return this.texts.get(p);
+        },
+      };
+      const result = await readModel(roots, provider, options);
+      if (asked.size === 0) return result;
+      await this.fetchAll([...asked]);
+    }
+  }
+
+  private async fetchAll(paths: readonly string[]): Promise<void> {
+    const fresh = paths.filter((p) => !this.texts.has(p));
+    const texts = await Promise.all(fresh.map((p) => this.fetchText(p)));
+    fresh.forEach((p, i) => this.texts.set(p, texts[i]));
+  }
+}
+
+/** fetchText over HTTP below `base` (e.g. `/examples/`): 404 is "does not exist", other failures reject. */
+export function httpFetchText(base: string, fetchImpl: typeof fetch = fetch): FetchText {
+  return async (path) => {
+    if (path.startsWith('/') || path.split('/').includes('..')) return undefined;
+    const res = await fetchImpl(`${base}${path.split('/').map(encodeURIComponent).join('/')}`);
+    if (res.status === 404) return undefined;
+    if (!res.ok) throw new Error(`GET ${base}${path}: HTTP ${res.status}`);
+    return res.text();
+  };
+}
