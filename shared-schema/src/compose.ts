@@ -6,7 +6,7 @@ import type { Catalog } from './catalog.js';
 import { diagnostic, formatPosition, jsonPathString, uscLine, type Diagnostic, type DiagnosticCode, type Where } from './diagnostics.js';
 import type { FlatConnection, FlatModel } from './flat.js';
 import { isAtOrBelow, joinFqn, parsePortRef, pathDepth } from './names.js';
-import type { SchedulePlugin } from './plugin.js';
+import type { SchedulePlugin, ScheduleRequest } from './plugin.js';
 import { dataflow } from './schedule.js';
 import type { ModelFile, ModelFiles } from './usc-reader.js';
 import type { Block, ConfigMap, Connection, Schedule, System } from './system.js';
@@ -900,12 +900,12 @@ function runSchedules(
 
 function callPlugin(s: CSched, flat: FlatModel, options: ComposeOptions, at: Where, blocks: Map<string, CBlock>): Record<string, JsonValue> {
   const plugin = options.plugins?.[s.plugin] as SchedulePlugin;
-  const request: Record<string, JsonValue> = { trig: s.trig, plugin: s.plugin, from: s.from };
-  if (s.blocks !== undefined) request['blocks'] = s.blocks;
-  if (s.options !== undefined) request['options'] = s.options;
+  const request: ScheduleRequest = { trig: s.trig, plugin: s.plugin, from: s.from };
+  if (s.blocks !== undefined) request.blocks = s.blocks;
+  if (s.options !== undefined) request.options = s.options;
   let answer: unknown;
   try {
-    answer = plugin({ system: flat, request: request as never });
+    answer = plugin({ system: flat, request });
   } catch (e) {
     fail('schedule-plugin', at, `schedule plugin '${s.plugin}' failed: ${e instanceof Error ? e.message : String(e)}`);
   }

@@ -7,20 +7,23 @@ import { ScheduleSchema } from './system.js';
 /** One trigger chain entry: `{ b = "#name", num_steps = 1 }`. */
 export const ChainEntrySchema = z.strictObject({
   b: z.string().regex(/^#.+/, 'expected "#" and a block name'),
-  num_steps: z.number().int(),
-  every: z.number().int().optional(),
+  num_steps: z.number().optional(),
+  every: z.number().optional(),
 });
 export type ChainEntry = z.infer<typeof ChainEntrySchema>;
 
+/** The request (rule book section 5): the schedules entry with fqns, and its level. */
+export const ScheduleRequestSchema = ScheduleSchema.extend({ from: z.string() });
+export type ScheduleRequest = z.infer<typeof ScheduleRequestSchema>;
+
 export const PluginRequestSchema = z.strictObject({
   system: FlatModelSchema,
-  request: ScheduleSchema,
+  request: ScheduleRequestSchema,
 });
 export type PluginRequest = z.infer<typeof PluginRequestSchema>;
 
-export const PluginResponseSchema = z.strictObject({
-  chain0: z.array(ChainEntrySchema),
-});
+/** The answer: chains by name (`chain0`, `chain1`, ...). */
+export const PluginResponseSchema = z.record(z.string().regex(/^chain[0-9]+$/), z.array(ChainEntrySchema));
 export type PluginResponse = z.infer<typeof PluginResponseSchema>;
 
 /**
