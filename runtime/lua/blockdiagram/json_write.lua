@@ -8,7 +8,7 @@ local M = {}
 M.null = setmetatable({}, { __tostring = function() return "null" end })
 
 local floor, huge = math.floor, math.huge
-local sfmt, byte, concat = string.format, string.byte, table.concat
+local sfmt, byte, concat, find, gsub = string.format, string.byte, table.concat, string.find, string.gsub
 
 -- The decimal digit string d plus delta (+1 or -1) in its last place, and
 -- the exponent shift (1 when a carry adds a digit); nil when a borrow
@@ -131,13 +131,24 @@ function M.valid_utf8(s)
 	return true
 end
 
+-- The escape of one character matched by NEEDS_ESCAPE (DEL stays).
+local function escape_match(c)
+	if byte(c) == 127 then return c end
+	return escape_char(c)
+end
+
+local NEEDS_ESCAPE = '[%c"\\]'
+
+-- The JSON.stringify quoting of s (valid UTF-8), without its quotes.
+local function quoted_body(s)
+	if not find(s, NEEDS_ESCAPE) then return s end
+	return (gsub(s, NEEDS_ESCAPE, escape_match))
+end
+
 -- Quotes a string as JSON.stringify does. Raises on invalid UTF-8.
 function M.string(s)
 	if not M.valid_utf8(s) then error("invalid UTF-8 in string", 0) end
-	return '"' .. s:gsub('[%c"\\]', function(c)
-		if byte(c) == 127 then return c end
-		return escape_char(c)
-	end) .. '"'
+	return '"' .. quoted_body(s) .. '"'
 end
 
 -- How a Lua table maps to JSON: "array" (keys exactly 1..n, n >= 1),
@@ -158,55 +169,99 @@ function M.table_kind(t)
 	return nil
 end
 
--- Appends the encoding of v to buf; path names v in error messages.
-local function encode(v, buf, path)
+-- The encoding state: buf (the pieces of the text), n (their number),
+-- root and keys[1..depth], the item path of the value being encoded
+-- (array indexes as "[i]", object keys as ".k"), which is only put
+-- together for an error message.
+local function fail(cx, problem)
+	local parts = { cx.root }
+	for i = 1, cx.depth do
+		local k = cx.keys[i]
+		parts[#parts + 1] = type(k) == "number" and ("[" .. k .. "]") or ("." .. k)
+	end
+	error(concat(parts) .. ": " .. problem, 0)
+end
+
+-- Appends the quoted string s; raises on invalid UTF-8. The quotes and
+-- the text go in as pieces of their own (no new string for most).
+local function put_string(cx, s)
+	-- plain ASCII without anything to escape (nearly all) is taken as is
+	if find(s, '[%c"\\\128-\255]') then
+		if not M.valid_utf8(s) then fail(cx, "invalid UTF-8 in string") end
+		s = quoted_body(s)
+	end
+	local buf, n = cx.buf, cx.n
+	buf[n + 1], buf[n + 2], buf[n + 3] = '"', s, '"'
+	cx.n = n + 3
+end
+
+local function put(cx, piece)
+	local n = cx.n + 1
+	cx.buf[n] = piece
+	cx.n = n
+end
+
+local encode
+
+-- Appends member k of the object v (after a comma unless first).
+local function put_member(cx, v, k, first, depth)
+	if not first then put(cx, ",") end
+	cx.depth = depth - 1 -- a bad key is reported at its object
+	put_string(cx, k)
+	put(cx, ":")
+	cx.depth = depth
+	cx.keys[depth] = k
+	encode(v[k], cx)
+end
+
+-- Appends the encoding of v.
+function encode(v, cx)
 	local t = type(v)
 	if t == "string" then
-		local ok, s = pcall(M.string, v)
-		if not ok then error(path .. ": " .. s, 0) end
-		buf[#buf + 1] = s
+		put_string(cx, v)
 	elseif t == "number" then
-		local ok, s = pcall(M.number, v)
-		if not ok then error(path .. ": " .. s, 0) end
-		buf[#buf + 1] = s
+		if v ~= v or v == huge or v == -huge then fail(cx, "invalid number (NaN or infinity)") end
+		put(cx, M.number(v))
 	elseif t == "boolean" then
-		buf[#buf + 1] = v and "true" or "false"
+		put(cx, v and "true" or "false")
 	elseif v == M.null then
-		buf[#buf + 1] = "null"
+		put(cx, "null")
 	elseif t == "table" then
 		local kind = M.table_kind(v)
+		local depth = cx.depth + 1
 		if kind == "array" then
-			buf[#buf + 1] = "["
+			put(cx, "[")
 			for i = 1, #v do
-				if i > 1 then buf[#buf + 1] = "," end
-				encode(v[i], buf, path .. "[" .. i .. "]")
+				if i > 1 then put(cx, ",") end
+				cx.depth = depth
+				cx.keys[depth] = i
+				encode(v[i], cx)
 			end
-			buf[#buf + 1] = "]"
+			put(cx, "]")
 		elseif kind == "object" then
-			buf[#buf + 1] = "{"
-			for i, k in ipairs(sorted_keys(v)) do
-				if i > 1 then buf[#buf + 1] = "," end
-				local ok, s = pcall(M.string, k)
-				if not ok then error(path .. ": " .. s, 0) end
-				buf[#buf + 1] = s
-				buf[#buf + 1] = ":"
-				encode(v[k], buf, path .. "." .. k)
+			put(cx, "{")
+			local k1 = next(v)
+			if k1 ~= nil and next(v, k1) == nil then
+				put_member(cx, v, k1, true, depth)
+			else
+				for i, k in ipairs(sorted_keys(v)) do put_member(cx, v, k, i == 1, depth) end
 			end
-			buf[#buf + 1] = "}"
+			put(cx, "}")
 		else
-			error(path .. ": invalid value: a table must be a list (keys 1..n) or have only string keys", 0)
+			fail(cx, "invalid value: a table must be a list (keys 1..n) or have only string keys")
 		end
+		cx.depth = depth - 1
 	else
-		error(path .. ": invalid value of type " .. t, 0)
+		fail(cx, "invalid value of type " .. t)
 	end
 end
 
 -- Canonical JSON of v (no final newline). Raises "PATH: problem" on a value
 -- that has no JSON form; PATH starts with `root` (default "$").
 function M.encode(v, root)
-	local buf = {}
-	encode(v, buf, root or "$")
-	return concat(buf)
+	local cx = { buf = {}, n = 0, root = root or "$", keys = {}, depth = 0 }
+	encode(v, cx)
+	return concat(cx.buf, "", 1, cx.n)
 end
 
 return M
