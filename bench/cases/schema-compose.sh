@@ -64,10 +64,15 @@ function measure(k, m, runs) {
   return { blocks, ms: times[Math.floor(times.length / 2)], heap };
 }
 
+// Warm up the JIT on a mid-size model so that the first size is not penalized.
+{
+  const warm = model(5, 39);
+  for (let i = 0; i < 20; i++) compose('root.json', warm);
+}
 const sizes = [
-  { label: '100', k: 3, m: 10, runs: 40 },
-  { label: '1000', k: 5, m: 39, runs: 15 },
-  { label: '10000', k: 10, m: 98, runs: 5 },
+  { label: '100', k: 3, m: 10, runs: 200 },
+  { label: '1000', k: 5, m: 39, runs: 40 },
+  { label: '10000', k: 10, m: 98, runs: 9 },
 ];
 const perBlock = {};
 for (const s of sizes) {
