@@ -5,7 +5,9 @@
 # level; and the time per block at 10,000 relative to 100 and to 1,000
 # (1 is linear growth; the small cases also fit in the CPU caches, which
 # the 10,000-block heap of ~40 MB live does not). Prints JSON lines
-# {"bench","metric","value","unit"}.
+# {"bench","metric","value","unit"}. Also per size: the first flatten of the
+# process (what a launch pays), the bytes one flatten allocates, and
+# bd.check (test catalog) and bd.to_json of the flat model.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 lua_dir="$here/../../runtime/lua"
@@ -16,9 +18,13 @@ for depth in 3 8; do
   for n in 100 1000 10000; do
     runs=5
     [ "$n" -ge 10000 ] && runs=3
-    read -r ms blocks conns peak < <("$luajit" "$here/compose-flatten.lua" "$lua_dir" "$n" "$depth" "$runs")
+    read -r ms first blocks conns peak alloc check json < <("$luajit" "$here/compose-flatten.lua" "$lua_dir" "$n" "$depth" "$runs")
     printf '{"bench":"compose-flatten","metric":"flatten_%s_blocks_depth%s","value":%s,"unit":"ms"}\n' "$n" "$depth" "$ms"
+    printf '{"bench":"compose-flatten","metric":"flatten_first_%s_blocks_depth%s","value":%s,"unit":"ms"}\n' "$n" "$depth" "$first"
     printf '{"bench":"compose-flatten","metric":"peak_rss_%s_blocks_depth%s","value":%s,"unit":"kB"}\n' "$n" "$depth" "$peak"
+    printf '{"bench":"compose-flatten","metric":"allocated_%s_blocks_depth%s","value":%s,"unit":"kB"}\n' "$n" "$depth" "$alloc"
+    printf '{"bench":"compose-flatten","metric":"check_%s_blocks_depth%s","value":%s,"unit":"ms"}\n' "$n" "$depth" "$check"
+    printf '{"bench":"compose-flatten","metric":"to_json_%s_blocks_depth%s","value":%s,"unit":"ms"}\n' "$n" "$depth" "$json"
     printf '{"bench":"compose-flatten","metric":"size_%s_blocks_depth%s","value":%s,"unit":"blocks (%s connections)"}\n' "$n" "$depth" "$blocks" "$conns"
     per_block[$n]="$(awk -v ms="$ms" -v b="$blocks" 'BEGIN { printf "%.6f", ms / b }')"
   done
