@@ -1,14 +1,47 @@
-// Page object for the editor's shell: what the tests look at and click.
-import type { Locator, Page } from '@playwright/test';
+// Page object for the editor: what the tests look at and click.
+import { expect, type Locator, type Page } from '@playwright/test';
 
 export class EditorPage {
   readonly exampleList: Locator;
+  readonly status: Locator;
+  readonly problems: Locator;
+  readonly inspector: Locator;
+  readonly blocks: Locator;
+  readonly edges: Locator;
+  readonly groups: Locator;
+  readonly ends: Locator;
 
   constructor(readonly page: Page) {
     this.exampleList = page.getByTestId('example-list');
+    this.status = page.getByTestId('status');
+    this.problems = page.getByTestId('problems');
+    this.inspector = page.getByTestId('inspector');
+    this.blocks = page.getByTestId('block-node');
+    this.edges = page.locator('.react-flow__edge');
+    this.groups = page.getByTestId('subsystem-node');
+    this.ends = page.getByTestId('end-node');
   }
 
   async open(): Promise<void> {
     await this.page.goto('/');
+  }
+
+  /** Clicks an example in the sidebar and waits until it is read (composed or failed). */
+  async openExample(name: string): Promise<void> {
+    await this.exampleList.locator(`[data-name="${name}"]`).click();
+    await expect(this.status).toHaveAttribute('data-status', /^(ready|failed)$/);
+    await expect(this.status).toContainText(name);
+  }
+
+  block(name: string): Locator {
+    return this.page.locator(`[data-testid="block-node"][data-name="${name}"]`);
+  }
+
+  group(path: string): Locator {
+    return this.page.locator(`[data-testid="subsystem-node"][data-path="${path}"]`);
+  }
+
+  configRow(key: string): Locator {
+    return this.inspector.locator(`[data-testid="config-row"][data-key="${key}"]`);
   }
 }

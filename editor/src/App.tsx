@@ -1,33 +1,50 @@
-import { Background, Controls, ReactFlow } from '@xyflow/react';
-import { useEffect, useState } from 'react';
-import { fetchExampleList } from './exampleList';
+// The editor's shell: the example list, the canvas of the opened document,
+// the inspector and the problems panel, all reading one document store.
+import wasmUri from 'wasmoon/dist/glue.wasm?url';
+import { Canvas } from './components/Canvas/Canvas';
+import { ExampleList } from './components/ExampleList/ExampleList';
+import { Inspector } from './components/Inspector/Inspector';
+import { ProblemsPanel } from './components/ProblemsPanel/ProblemsPanel';
+import { useDocument } from './hooks/useDocument';
+import { createDocumentStore } from './store/documentStore';
+import { httpFetchText } from './store/readFetched';
+
+const store = createDocumentStore({
+  fetchText: httpFetchText(`${import.meta.env.BASE_URL}examples/`),
+  catalogPath: 'catalog.json',
+  wasmUri,
+});
+
+const STATUS_TEXT = { empty: 'no system opened', loading: 'reading…', ready: 'composed', failed: 'failed' } as const;
 
 export function App() {
-  const [examples, setExamples] = useState<string[]>([]);
-  const [error, setError] = useState<string | null>(null);
-
-  useEffect(() => {
-    fetchExampleList().then(setExamples, (e: unknown) => setError(String(e)));
-  }, []);
-
+  const doc = useDocument(store);
   return (
     <div className="app">
-      <header>usc editor</header>
-      <aside>
-        <h2>Examples</h2>
-        {error && <p role="alert">{error}</p>}
-        <ul data-testid="example-list">
-          {examples.map((name) => (
-            <li key={name}>{name}</li>
-          ))}
-        </ul>
+      <header>
+        <span>usc editor</span>
+        <span className="doc-title" data-testid="status" data-status={doc.status}>
+          {doc.root ?? ''} <em>{STATUS_TEXT[doc.status]}</em>
+          {doc.flat && ` · ${doc.flat.blocks.length} blocks, ${doc.flat.connections.length} connections`}
+        </span>
+      </header>
+      <aside className="sidebar">
+        <ExampleList opened={doc.root} onOpen={(name) => void store.open(name)} />
       </aside>
       <main>
-        <ReactFlow nodes={[]} edges={[]} fitView>
-          <Background />
-          <Controls />
-        </ReactFlow>
+        <div className="canvas">
+          <Canvas doc={doc} store={store} />
+          {doc.status === 'failed' && (
+            <div className="canvas-message" data-testid="canvas-failed">
+              {doc.root} could not be opened: see the problems below.
+            </div>
+          )}
+        </div>
+        <ProblemsPanel problems={doc.problems} />
       </main>
+      <aside className="side-panel">
+        <Inspector doc={doc} />
+      </aside>
     </div>
   );
 }

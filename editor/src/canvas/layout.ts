@@ -70,7 +70,7 @@ function leafOf(name: string): string {
 }
 
 /** The catalog's ports of a block type, with the shape its configuration gives them. */
-function catalogPorts(block: CatalogBlock | undefined, config: ConfigMap | undefined, dir: 'in' | 'out'): PortView[] {
+export function catalogPorts(block: CatalogBlock | undefined, config: ConfigMap | undefined, dir: 'in' | 'out'): PortView[] {
   const out: PortView[] = [];
   for (const p of block?.ports ?? []) {
     const shape = portShape(p, dir, config);

@@ -1,0 +1,78 @@
+// The read-only viewer: examples open from the sidebar, their flattened
+// system is drawn, a block shows its configuration, failures are shown.
+import { expect, test } from '@playwright/test';
+import { EditorPage } from '../pages/EditorPage';
+
+test('the PID example shows its blocks and its connections', async ({ page }) => {
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('flat/pid/system.usc');
+  await expect(editor.status).toHaveAttribute('data-status', 'ready');
+  await expect(editor.blocks).toHaveCount(6);
+  for (const name of ['setpoint', 'controller', 'actuator', 'plant', 'trig', 'y0']) await expect(editor.block(name)).toBeVisible();
+  await expect(editor.block('controller')).toContainText('ubx/pid');
+  await expect(editor.block('controller').locator('[data-port="in:msr"]')).toBeVisible();
+  await expect(editor.block('controller').locator('[data-port="out:out"]')).toBeVisible();
+  await expect(editor.ends).toHaveCount(3);
+  await expect(editor.edges).toHaveCount(10);
+  await expect(page.locator('.react-flow__edge[data-id="edge:2"]')).toBeVisible();
+  await expect(editor.problems).toHaveCount(0);
+});
+
+test('a composition example shows its subsystems as groups and inherited blocks', async ({ page }) => {
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('composition/deep_composition.usc');
+  await expect(editor.status).toHaveAttribute('data-status', 'ready');
+  await expect(editor.groups).toHaveCount(6);
+  await expect(editor.group('left')).toContainText('left');
+  await expect(editor.group('left/a')).toBeVisible();
+  const inherited = editor.block('left/a/rnd');
+  await expect(inherited).toHaveAttribute('data-from', 'left/a');
+  await expect(inherited).toContainText('from left/a');
+  // The block is drawn inside its subsystem's group node.
+  await expect(page.locator('.react-flow__node[data-id="block:left/a/rnd"]')).toBeVisible();
+  const group = await page.locator('.react-flow__node[data-id="group:left/a"]').boundingBox();
+  const block = await page.locator('.react-flow__node[data-id="block:left/a/rnd"]').boundingBox();
+  expect(group && block && block.x >= group.x && block.y >= group.y && block.x + block.width <= group.x + group.width + 1).toBe(true);
+});
+
+test('clicking a block shows its type, configuration values and where they were set', async ({ page }) => {
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('composition/deep_composition.usc');
+  await editor.block('left/b/rnd').click();
+  await expect(editor.inspector).toHaveAttribute('data-block', 'left/b/rnd');
+  await expect(editor.inspector.getByTestId('inspector-type')).toContainText('ubx/random');
+  await expect(editor.inspector.getByTestId('inspector-from')).toContainText('subsystem left/b (inherited)');
+  const minMax = editor.configRow('min_max_config');
+  await expect(minMax.getByTestId('config-value')).toHaveText('{"max":199,"min":100}');
+  await expect(minMax.getByTestId('config-from')).toHaveText('set in root (override)');
+  await expect(editor.inspector.locator('[data-testid="port-row"][data-port="in:seed"]')).toContainText('unsigned int');
+
+  await editor.block('left/a/rnd').click();
+  await expect(editor.configRow('min_max_config').getByTestId('config-from')).toHaveText('set in left/a');
+});
+
+test('a file that fails to read shows FILE:LINE: message in the problems panel', async ({ page }) => {
+  await page.route('**/examples/flat/pid/system.usc', (route) =>
+    route.fulfill({ status: 200, contentType: 'text/plain', body: 'local bd = require("blockdiagram")\nreturn bd.system {\n  blocks = { { name = "a" type = "x" } },\n}\n' }),
+  );
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('flat/pid/system.usc');
+  await expect(editor.status).toHaveAttribute('data-status', 'failed');
+  await expect(editor.problems).toBeVisible();
+  await expect(editor.problems.getByTestId('problem').first()).toContainText(/flat\/pid\/system\.usc:3: /);
+  await expect(page.getByTestId('canvas-failed')).toBeVisible();
+  await expect(editor.blocks).toHaveCount(0);
+});
+
+test('a bd.load of a missing file names the loading file and line', async ({ page }) => {
+  await page.route('**/examples/composition/deep_mid.usc', (route) => route.fulfill({ status: 404, body: 'gone' }));
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('composition/deep_composition.usc');
+  await expect(editor.status).toHaveAttribute('data-status', 'failed');
+  await expect(editor.problems.getByTestId('problem').first()).toContainText(/^error composition\/deep_composition\.usc:\d+: cannot find usc file 'deep_mid\.usc'/);
+});

@@ -1,0 +1,34 @@
+// The canvas: the flat model of the opened document, laid out by
+// canvas/layout.ts, read-only (nothing is dragged or connected yet).
+// Clicking a block selects it in the store.
+import { Background, Controls, MiniMap, ReactFlow } from '@xyflow/react';
+import { useMemo } from 'react';
+import { blockNodeId, layoutFlat } from '../../canvas/layout';
+import type { DocumentState, DocumentStore } from '../../store/documentStore';
+import { nodeTypes } from './nodes';
+
+export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStore }) {
+  const graph = useMemo(() => (doc.flat === undefined ? { nodes: [], edges: [] } : layoutFlat(doc.flat, doc.catalog)), [doc.flat, doc.catalog]);
+  const selectedId = doc.selected === undefined ? undefined : blockNodeId(doc.selected);
+  const nodes = useMemo(() => graph.nodes.map((n) => (n.id === selectedId ? { ...n, selected: true } : n)), [graph, selectedId]);
+  return (
+    <ReactFlow
+      key={`${doc.root ?? ''}:${doc.status}`}
+      nodes={nodes}
+      edges={graph.edges}
+      nodeTypes={nodeTypes}
+      nodesDraggable={false}
+      nodesConnectable={false}
+      edgesFocusable={false}
+      elementsSelectable
+      onNodeClick={(_, node) => store.select(node.type === 'block' ? node.data.name : undefined)}
+      onPaneClick={() => store.select(undefined)}
+      fitView
+      minZoom={0.1}
+    >
+      <Background />
+      <Controls showInteractive={false} />
+      <MiniMap pannable zoomable />
+    </ReactFlow>
+  );
+}

@@ -1,0 +1,82 @@
+// The canvas's node components: a block (name, type, where it comes from,
+// input ports left and output ports right as handles), a subsystem group
+// (its mount path as label) and the small node of a connection's iblock end.
+import { Handle, Position, type NodeProps } from '@xyflow/react';
+import { BLOCK_IN, BLOCK_OUT, inHandle, outHandle, portRowY, type BlockNode as BlockNodeType, type EndNode as EndNodeType, type GroupNode as GroupNodeType, type PortView } from '../../canvas/layout';
+
+function portTitle(p: PortView): string {
+  return p.type === null ? `${p.name}: not in the catalog` : `${p.name}: ${p.type}${p.len === 1 ? '' : `[${p.len}]`}`;
+}
+
+function PortRow({ port, index, side }: { port: PortView; index: number; side: 'in' | 'out' }) {
+  const top = portRowY(index);
+  return (
+    <>
+      <Handle
+        type={side === 'in' ? 'target' : 'source'}
+        position={side === 'in' ? Position.Left : Position.Right}
+        id={side === 'in' ? inHandle(port.name) : outHandle(port.name)}
+        style={{ top }}
+        isConnectable={false}
+      />
+      <span className={`port port-${side}${port.type === null ? ' untyped' : ''}`} style={{ top }} title={portTitle(port)} data-testid="port" data-port={`${side}:${port.name}`}>
+        {port.name}
+      </span>
+    </>
+  );
+}
+
+/** Handles on the block itself, for connections whose end is the block (an iblock). */
+function BlockHandles() {
+  return (
+    <>
+      <Handle type="target" position={Position.Left} id={BLOCK_IN} isConnectable={false} className="block-handle" />
+      <Handle type="source" position={Position.Right} id={BLOCK_OUT} isConnectable={false} className="block-handle" />
+    </>
+  );
+}
+
+export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
+  const small = data.kind === 'iblock' && data.inputs.length + data.outputs.length === 0;
+  return (
+    <div
+      className={`block-node kind-${data.kind}${small ? ' small' : ''}${data.from === '' ? '' : ' inherited'}${selected ? ' selected' : ''}`}
+      data-testid="block-node"
+      data-name={data.name}
+      data-from={data.from}
+    >
+      <div className="block-title">{data.label}</div>
+      <div className="block-type">{data.type}</div>
+      {!small && <div className="block-from">{data.from === '' ? 'root' : `from ${data.from}`}</div>}
+      {data.inputs.map((p, i) => (
+        <PortRow key={`in:${p.name}`} port={p} index={i} side="in" />
+      ))}
+      {data.outputs.map((p, i) => (
+        <PortRow key={`out:${p.name}`} port={p} index={i} side="out" />
+      ))}
+      {data.blockHandles && <BlockHandles />}
+    </div>
+  );
+}
+
+export function GroupNode({ data }: NodeProps<GroupNodeType>) {
+  return (
+    <div className="group-node" data-testid="subsystem-node" data-path={data.path}>
+      <div className="group-label" title={`subsystem mounted at ${data.path}`}>
+        {data.path}
+      </div>
+    </div>
+  );
+}
+
+export function EndNode({ data }: NodeProps<EndNodeType>) {
+  return (
+    <div className="end-node" data-testid="end-node" title={data.type}>
+      <div className="block-title">{data.label}</div>
+      <div className="block-type">{data.type}</div>
+      <BlockHandles />
+    </div>
+  );
+}
+
+export const nodeTypes = { block: BlockNode, subsystem: GroupNode, end: EndNode };

@@ -1,0 +1,89 @@
+// The inspector: the selected block's type, where it was declared, its
+// configuration values with the system each value was set in (inherited or
+// overridden), the catalog's configs left at their defaults, and its ports.
+import { canonicalJson, configNames, findBlockType, formatPosition, type ConfigValue } from '@usc/shared-schema';
+import { catalogPorts } from '../../canvas/layout';
+import type { DocumentState } from '../../store/documentStore';
+
+/** "root" for the root system, else the mount path. */
+export function systemLabel(from: string): string {
+  return from === '' ? 'root' : from;
+}
+
+function valueText(v: ConfigValue): string {
+  return typeof v === 'string' ? v : canonicalJson(v);
+}
+
+export function Inspector({ doc }: { doc: DocumentState }) {
+  const block = doc.selected === undefined ? undefined : doc.flat?.blocks.find((b) => b.name === doc.selected);
+  if (block === undefined) {
+    return (
+      <section className="inspector" data-testid="inspector">
+        <h2>Inspector</h2>
+        <p className="hint">{doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports.'}</p>
+      </section>
+    );
+  }
+  const configuration = doc.flat?.configurations.find((c) => c.name === block.name);
+  const config = configuration?.config ?? {};
+  const cat = doc.catalog && findBlockType(doc.catalog, block.type);
+  const declared = doc.positions?.block(block.name);
+  const defaults = cat === undefined ? [] : [...configNames(cat, config)].filter((k) => !(k in config)).sort();
+  const ports = (['in', 'out'] as const).flatMap((dir) => catalogPorts(cat, config, dir).map((port) => ({ dir, port })));
+  return (
+    <section className="inspector" data-testid="inspector" data-block={block.name}>
+      <h2>Inspector</h2>
+      <h3 data-testid="inspector-name">{block.name}</h3>
+      <dl>
+        <dt>type</dt>
+        <dd data-testid="inspector-type">{block.type}{cat ? ` (${cat.kind})` : ' (not in the catalog)'}</dd>
+        <dt>declared in</dt>
+        <dd data-testid="inspector-from">
+          {block.from === '' ? 'root' : `subsystem ${block.from} (inherited)`}
+          {declared && <div className="where">{formatPosition(declared)}</div>}
+        </dd>
+      </dl>
+      {cat?.doc && <p className="doc">{cat.doc}</p>}
+      <h4>Configuration</h4>
+      {Object.keys(config).length === 0 && defaults.length === 0 && <p className="hint">no configuration</p>}
+      <table className="configs">
+        <tbody>
+          {Object.keys(config).sort().map((key) => {
+            const from = configuration?.from[key] ?? '';
+            const override = from !== block.from;
+            return (
+              <tr key={key} data-testid="config-row" data-key={key}>
+                <th>{key}</th>
+                <td className="value" data-testid="config-value">{valueText(config[key] as ConfigValue)}</td>
+                <td className={`provenance${override ? ' override' : ''}`} data-testid="config-from">
+                  set in {systemLabel(from)}{override ? ' (override)' : ''}
+                </td>
+              </tr>
+            );
+          })}
+          {defaults.map((key) => (
+            <tr key={key} className="default" data-testid="config-row" data-key={key}>
+              <th>{key}</th>
+              <td className="value">default</td>
+              <td className="provenance">not set</td>
+            </tr>
+          ))}
+        </tbody>
+      </table>
+      <h4>Ports</h4>
+      {ports.length === 0 && <p className="hint">{cat ? 'no ports' : 'unknown to the catalog'}</p>}
+      <table className="ports">
+        <tbody>
+          {ports.map(({ dir, port }) => (
+            <tr key={`${dir}:${port.name}`} data-testid="port-row" data-port={`${dir}:${port.name}`}>
+              <th>{port.name}</th>
+              <td>{dir === 'in' ? 'input' : 'output'}</td>
+              <td>{port.type ?? '?'}</td>
+              <td>len {port.len}</td>
+            </tr>
+          ))}
+        </tbody>
+      </table>
+    </section>
+  );
+}
