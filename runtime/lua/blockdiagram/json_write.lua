@@ -70,18 +70,10 @@ local function shortest(x)
 	end
 end
 
--- Formats a number as JavaScript's Number.prototype.toString does.
--- Raises an error for NaN and infinities (they have no JSON form).
-function M.number(x)
-	if x ~= x or x == huge or x == -huge then
-		error("invalid number (NaN or infinity)", 0)
-	end
-	if x == 0 then return "0" end
+-- The text of a finite, non-integer (or huge) x, as M.number.
+local function shortest_text(x)
 	local sign = ""
 	if x < 0 then sign, x = "-", -x end
-	if x == floor(x) and x < 2 ^ 53 then -- exact: plain digits
-		return sign .. sfmt("%.0f", x)
-	end
 	local d, n = shortest(x)
 	local k = #d
 	if k <= n and n <= 21 then
@@ -95,6 +87,31 @@ function M.number(x)
 	local es = e < 0 and ("-" .. -e) or ("+" .. e)
 	if k == 1 then return sign .. d .. "e" .. es end
 	return sign .. d:sub(1, 1) .. "." .. d:sub(2) .. "e" .. es
+end
+
+
+-- Texts of non-integral numbers already formatted, and their number.
+local formatted, n_formatted = {}, 0
+
+-- Formats a number as JavaScript's Number.prototype.toString does.
+-- Raises an error for NaN and infinities (they have no JSON form).
+function M.number(x)
+	if x ~= x or x == huge or x == -huge then
+		error("invalid number (NaN or infinity)", 0)
+	end
+	if x == 0 then return "0" end
+	if x == floor(x) and x < 2 ^ 53 and x > -2 ^ 53 then -- exact: plain digits
+		return sfmt("%.0f", x)
+	end
+	local text = formatted[x]
+	if not text then
+		-- the same values come back again and again (a file mounted many
+		-- times): the digit search is done once per value, up to a bound
+		if n_formatted >= 4096 then formatted, n_formatted = {}, 0 end
+		text = shortest_text(x)
+		formatted[x], n_formatted = text, n_formatted + 1
+	end
+	return text
 end
 
 local escapes = { ['"'] = '\\"', ["\\"] = "\\\\", ["\b"] = "\\b",
