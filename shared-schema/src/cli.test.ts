@@ -50,3 +50,31 @@ describe('usc CLI', () => {
     expect((await usc(vectors, 'convert', 'x.usc')).code).toBe(2);
   });
 });
+
+describe('usc CLI with executable schedule plugins', () => {
+  it('runs them as the runtime does and reports their failures', async () => {
+    const { mkdtempSync, writeFileSync, chmodSync, rmSync } = await import('node:fs');
+    const { tmpdir } = await import('node:os');
+    const dir = mkdtempSync(join(tmpdir(), 'usc-plugins-'));
+    try {
+      const plugin = (name: string, body: string): void => {
+        writeFileSync(join(dir, name), `#!/bin/sh\ncat >/dev/null\n${body}\n`);
+        chmodSync(join(dir, name), 0o755);
+      };
+      plugin('fixed', `echo '{"chain0":[{"b":"#f","num_steps":2}]}'`);
+      plugin('broken', 'exit 3');
+      plugin('chatty', 'echo "not json"');
+      const sys = (p: string): string =>
+        `return bd.system {\n  imports = { "stdtypes", "math_double", "trig" },\n  blocks = { { name = "f", type = "ubx/math_double" }, { name = "t", type = "ubx/trig" } },\n  configurations = { { name = "f", config = { func = "sin" } } },\n  schedules = { { trig = "t", plugin = "${p}" } },\n}\n`;
+      for (const p of ['fixed', 'broken', 'chatty', 'missing']) writeFileSync(join(dir, `${p}.usc`), sys(p));
+      const ok = await usc(dir, 'flatten', '--plugin-path', '.', 'fixed.usc');
+      expect(ok.err).toBe('');
+      expect(ok.out).toContain('"config":{"chain0":[{"b":"#f","num_steps":2}]},"from":{"chain0":""},"name":"t"');
+      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'broken.usc')).err).toBe("broken.usc:3: schedule plugin 'broken' failed (exit status 3)\n");
+      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'chatty.usc')).err).toMatch(/^chatty\.usc:3: schedule plugin 'chatty' answered invalid JSON: line 1 column 1: /);
+      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'missing.usc')).err).toBe("missing.usc:3: schedule plugin 'missing' not found (plugin path: .)\n");
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
+  });
+});

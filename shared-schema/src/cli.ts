@@ -7,7 +7,9 @@ import { compose } from './compose.js';
 import { formatDiagnostic, hasErrors, type Diagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
+import { isAbsolute, join } from 'node:path';
 import { nodeFiles } from './node/files.js';
+import { executablePlugins } from './node/plugins.js';
 import { readModel } from './usc-reader.js';
 import { writeJsonModel, writeUsc } from './usc-writer.js';
 
@@ -23,7 +25,8 @@ const USAGE = `usage: usc COMMAND [OPTIONS] FILE...
   usc flatten  [--catalog FILE] [--werror] FILE...   the flat model of FILE... merged as ubx-launch -c a,b
   usc convert  FILE --to usc|json                     write FILE's system in the other format
   usc schedule [--catalog FILE] FILE...               print the computed trigger chains
-options: --usc-path DIR (repeatable; then UBX_USC_PATH)`;
+options: --usc-path DIR (repeatable; then UBX_USC_PATH),
+         --plugin-path DIR (repeatable; then UBX_PLUGIN_PATH): executable schedule plugins`;
 
 interface Args {
   files: string[];
@@ -31,19 +34,20 @@ interface Args {
   werror: boolean;
   to: string | undefined;
   uscPath: string[];
+  pluginPath: string[];
 }
 
 function parseArgs(argv: readonly string[]): Args | string {
-  const a: Args = { files: [], catalog: undefined, werror: false, to: undefined, uscPath: [] };
+  const a: Args = { files: [], catalog: undefined, werror: false, to: undefined, uscPath: [], pluginPath: [] };
   for (let i = 0; i < argv.length; i++) {
     const x = argv[i] as string;
     const next = (): string | undefined => argv[++i];
     if (x === '--catalog') a.catalog = next();
     else if (x === '--werror' || x === '-werror') a.werror = true;
     else if (x === '--to') a.to = next();
-    else if (x === '--usc-path') {
+    else if (x === '--usc-path' || x === '--plugin-path') {
       const d = next();
-      if (d !== undefined) a.uscPath.push(d);
+      if (d !== undefined) (x === '--usc-path' ? a.uscPath : a.pluginPath).push(d);
     } else if (x.startsWith('-')) return `unknown option '${x}'`;
     else a.files.push(...x.split(',').filter((f) => f !== ''));
   }
@@ -94,7 +98,17 @@ export async function main(argv: readonly string[], io: CliIo): Promise<number> 
   }
   const searchPath = [...args.uscPath, ...(io.env['UBX_USC_PATH'] ?? '').split(':').filter((d) => d !== '')];
   const provider = nodeFiles(io.cwd);
-  const options = { catalog, werror: args.werror, searchPath, print: (l: string) => io.err(`${l}\n`) };
+  const pluginPath = [...args.pluginPath, ...(io.env['UBX_PLUGIN_PATH'] ?? '').split(':').filter((d) => d !== '')].map((d) =>
+    isAbsolute(d) ? d : join(io.cwd, d),
+  );
+  const options = {
+    catalog,
+    werror: args.werror,
+    searchPath,
+    print: (l: string) => io.err(`${l}\n`),
+    plugins: executablePlugins(pluginPath),
+    pluginPath: [...args.pluginPath, ...(io.env['UBX_PLUGIN_PATH'] ?? '').split(':').filter((d) => d !== '')],
+  };
   switch (command) {
     case 'validate': {
       let bad = false;

@@ -6,7 +6,7 @@ import type { Catalog } from './catalog.js';
 import { diagnostic, formatPosition, jsonPathString, uscLine, type Diagnostic, type DiagnosticCode, type Where } from './diagnostics.js';
 import type { FlatConnection, FlatModel } from './flat.js';
 import { isAtOrBelow, joinFqn, parsePortRef, pathDepth } from './names.js';
-import type { SchedulePlugin, ScheduleRequest } from './plugin.js';
+import { SchedulePluginError, type SchedulePlugin, type ScheduleRequest } from './plugin.js';
 import { dataflow } from './schedule.js';
 import type { ModelFile, ModelFiles } from './usc-reader.js';
 import type { Block, ConfigMap, Connection, Schedule, System } from './system.js';
@@ -32,6 +32,8 @@ export interface ComposeOptions {
   plugins?: Readonly<Record<string, SchedulePlugin>> | undefined;
   /** Every warning becomes an error. */
   werror?: boolean | undefined;
+  /** The plugin path, only for the message of a plugin that is not found (`D1:D2`). */
+  pluginPath?: readonly string[] | undefined;
 }
 
 /** Positions of the flat model's elements, for messages about them (the catalog checks). */
@@ -827,7 +829,7 @@ function runSchedules(
     if (!byName.has(s.trig)) fail('schedule-trig', at, `schedule: unknown trig block '${s.trig}'`);
     const prefix = `schedule of '${s.trig}': `;
     if (s.plugin !== 'dataflow' && options.plugins?.[s.plugin] === undefined) {
-      fail('schedule-plugin', at, `schedule plugin '${s.plugin}' not found (plugin path: )`);
+      fail('schedule-plugin', at, `schedule plugin '${s.plugin}' not found (plugin path: ${(options.pluginPath ?? []).join(':')})`);
     }
     let nodes: string[];
     if (s.blocks !== undefined) {
@@ -907,6 +909,7 @@ function callPlugin(s: CSched, flat: FlatModel, options: ComposeOptions, at: Whe
   try {
     answer = plugin({ system: flat, request });
   } catch (e) {
+    if (e instanceof SchedulePluginError) fail('schedule-plugin', at, `schedule plugin '${s.plugin}' ${e.message}`);
     fail('schedule-plugin', at, `schedule plugin '${s.plugin}' failed: ${e instanceof Error ? e.message : String(e)}`);
   }
   const problem = scheduleProblem(answer, blocks);

@@ -33,3 +33,12 @@ export type PluginResponse = z.infer<typeof PluginResponseSchema>;
  * PluginResponseSchema and reports anything else as an error naming it.
  */
 export type SchedulePlugin = (input: PluginRequest) => unknown;
+
+/**
+ * Thrown by a plugin function for a failure the runtime words itself (an
+ * executable's exit status, time-out, invalid JSON): compose() reports
+ * `schedule plugin 'NAME' ` followed by this message, as it is.
+ */
+export class SchedulePluginError extends Error {
+  override name = 'SchedulePluginError';
+}
