@@ -1,10 +1,17 @@
+import { cpSync, existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import type { JsonValue } from './canonical.js';
 import { memoryFiles } from './paths.js';
 import { normalizeSystem, SystemSchema, type System } from './system.js';
 import { readModel } from './usc-reader.js';
-import { luaString, writeUsc } from './usc-writer.js';
+import { flatToJson } from './flat.js';
+import { flattenFiles } from './flatten.js';
+import { nodeFiles } from './node/files.js';
+import { luaString, writeJsonModel, writeUsc } from './usc-writer.js';
 import { validateShape } from './validate.js';
 
 async function readBack(text: string): Promise<System> {
@@ -117,3 +124,31 @@ const systemArb: fc.Arbitrary<System> = fc.letrec<{ s: System }>((tie) => ({
     { requiredKeys: [] },
   ),
 })).s;
+
+describe('usc writer on the vectors', () => {
+  it('rewrites every input file of every vector without changing the flat model', async () => {
+    const vectors = resolve(dirname(fileURLToPath(import.meta.url)), '../vectors');
+    const work = mkdtempSync(join(tmpdir(), 'usc-rewrite-'));
+    let checked = 0;
+    try {
+      for (const name of readdirSync(vectors).sort()) {
+        const src = join(vectors, name);
+        if (!statSync(src).isDirectory() || !existsSync(join(src, 'expected.json'))) continue;
+        const dir = join(work, name);
+        cpSync(src, dir, { recursive: true });
+        const args = existsSync(join(src, 'args')) ? readFileSync(join(src, 'args'), 'utf8').trim().split(',') : ['system.usc'];
+        const read = await readModel(args, nodeFiles(dir));
+        expect(read.diagnostics).toEqual([]);
+        for (const f of Object.values(read.files)) {
+          writeFileSync(join(dir, f.path), f.kind === 'usc' ? writeUsc(f.system) : writeJsonModel(f.system));
+        }
+        const r = await flattenFiles(args, nodeFiles(dir));
+        expect(r.flat === undefined ? r.diagnostics : flatToJson(r.flat), name).toEqual(readFileSync(join(src, 'expected.json'), 'utf8'));
+        checked++;
+      }
+    } finally {
+      rmSync(work, { recursive: true, force: true });
+    }
+    expect(checked).toBeGreaterThan(20);
+  });
+});
