@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { fetchExampleList } from './exampleList';
+import { examplesByFolder, fetchExampleList } from './exampleList';
 
 const respond = (status: number, body: unknown): typeof fetch =>
   (async () => new Response(JSON.stringify(body), { status })) as typeof fetch;
@@ -13,5 +13,15 @@ describe('fetchExampleList', () => {
   });
   it('reports an HTTP error with its status', async () => {
     await expect(fetchExampleList(respond(404, []))).rejects.toThrow(/HTTP 404/);
+  });
+});
+
+describe('examplesByFolder', () => {
+  it('groups systems by folder in list order, leaving out the block catalog and other files', () => {
+    expect(examplesByFolder(['catalog.json', 'a/x.usc', 'a/y.json', 'b/c/z.usc', 'top.usc', 'a/README.md'])).toEqual([
+      ['a', ['a/x.usc', 'a/y.json']],
+      ['b/c', ['b/c/z.usc']],
+      ['', ['top.usc']],
+    ]);
   });
 });

@@ -3,7 +3,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { CatalogSchema, compose, readModel, type FlatModel } from '@usc/shared-schema';
 import { describe, expect, it } from 'vitest';
-import { BLOCK_IN, BLOCK_OUT, inHandle, layoutFlat, outHandle, type BlockNodeData, type CanvasGraph, type CanvasNode } from './layout';
+import { BLOCK_IN, BLOCK_OUT, inHandle, layerColumns, layoutFlat, outHandle, type BlockNodeData, type CanvasGraph, type CanvasNode } from './layout';
 
 const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
 const catalog = CatalogSchema.parse(JSON.parse(readFileSync(path.join(examples, 'catalog.json'), 'utf8')));
@@ -36,6 +36,26 @@ const handles = (n: CanvasNode): Set<string> => {
   const d = n.data as BlockNodeData;
   return new Set([...d.inputs.map((p) => inHandle(p.name)), ...d.outputs.map((p) => outHandle(p.name)), ...(d.blockHandles ? [BLOCK_IN, BLOCK_OUT] : [])]);
 };
+
+const ids = (cols: { id: string }[][]) => cols.map((c) => c.map((i) => i.id));
+const items = (...names: string[]) => names.map((id) => ({ id }));
+
+describe('layerColumns', () => {
+  it('puts each item one column past what feeds it, independent items in the first column', () => {
+    expect(ids(layerColumns(items('c', 'b', 'a', 'z'), [['a', 'b'], ['b', 'c'], ['a', 'c']]))).toEqual([['a', 'z'], ['b'], ['c']]);
+  });
+  it('breaks a feedback loop on its input side: the item fed from outside the loop comes first', () => {
+    const flows: [string, string][] = [['setpoint', 'controller'], ['controller', 'actuator'], ['actuator', 'plant'], ['plant', 'controller'], ['plant', 'plant']];
+    expect(ids(layerColumns(items('actuator', 'controller', 'plant', 'setpoint'), flows))).toEqual([['setpoint'], ['controller'], ['actuator'], ['plant']]);
+  });
+  it('orders a column by the rows that feed it', () => {
+    const flows: [string, string][] = [['a', 'y'], ['b', 'x']];
+    expect(ids(layerColumns(items('a', 'b', 'x', 'y'), flows))).toEqual([['a', 'b'], ['y', 'x']]);
+  });
+  it('ignores flows to unknown items and repeated flows', () => {
+    expect(ids(layerColumns(items('a', 'b'), [['a', 'b'], ['a', 'b'], ['a', 'ghost']]))).toEqual([['a'], ['b']]);
+  });
+});
 
 describe('layoutFlat', () => {
   it('draws the PID loop: a node per block, its catalog ports, a small node per mqueue end, an edge per connection', async () => {

@@ -3,9 +3,8 @@
 // by type (an mqueue), one group node per named subsystem (by mount path,
 // nested), one edge per connection. The layout is deterministic: inside each
 // group its items (blocks, end nodes, child groups) are put in layers by
-// dataflow, left to right, ordered by shared-schema's dataflow scheduler
-// (byte order ties, cycles broken as the schedules break them).
-import { dataflow, findBlockType, parsePortRef, portShape, type Catalog, type CatalogBlock, type ConfigMap, type FlatModel } from '@usc/shared-schema';
+// dataflow, left to right (see layerColumns), each group sized to hold them.
+import { compareBytes, findBlockType, parsePortRef, portShape, type Catalog, type CatalogBlock, type ConfigMap, type FlatModel } from '@usc/shared-schema';
 import type { Edge, Node } from '@xyflow/react';
 
 /** One port as the canvas shows it; `type` null: the catalog does not know it. */
@@ -90,6 +89,71 @@ interface Item {
 interface Level {
   path: string;
   items: Item[];
+}
+
+/**
+ * Columns of items, left to right: each item after the items that feed it.
+ * Items are taken as in Kahn's algorithm, the ready one first in byte order;
+ * in a cycle, the item fed by the most items already taken goes first (so a
+ * feedback loop reads from its input side), its other inputs count as back
+ * edges. An item's column is one past the furthest column feeding it
+ * forward; within a column, items are ordered by the mean row of what feeds
+ * them (fewer crossings), then by the order taken.
+ */
+export function layerColumns<T extends { id: string }>(items: readonly T[], flows: readonly (readonly [string, string])[]): T[][] {
+  const ids = items.map((i) => i.id).sort(compareBytes);
+  const preds = new Map<string, Set<string>>(ids.map((id) => [id, new Set()]));
+  const succs = new Map<string, Set<string>>(ids.map((id) => [id, new Set()]));
+  for (const [a, b] of flows) {
+    if (a === b || !preds.has(a) || !preds.has(b)) continue;
+    preds.get(b)?.add(a);
+    succs.get(a)?.add(b);
+  }
+  const rank = new Map<string, number>();
+  const waiting = new Map(ids.map((id) => [id, preds.get(id)?.size ?? 0]));
+  const ready = ids.filter((id) => waiting.get(id) === 0);
+  while (rank.size < ids.length) {
+    let next = ready.shift();
+    if (next === undefined) {
+      let best = -1;
+      for (const id of ids) {
+        if (rank.has(id)) continue;
+        const fed = [...(preds.get(id) ?? [])].filter((p) => rank.has(p)).length;
+        if (fed > best) [best, next] = [fed, id];
+      }
+    }
+    const id = next as string;
+    if (rank.has(id)) continue;
+    rank.set(id, rank.size);
+    for (const s of succs.get(id) ?? []) {
+      const left = (waiting.get(s) ?? 0) - 1;
+      waiting.set(s, left);
+      if (left === 0 && !rank.has(s)) {
+        const at = ready.findIndex((r) => compareBytes(s, r) < 0);
+        ready.splice(at === -1 ? ready.length : at, 0, s);
+      }
+    }
+  }
+  const order = [...ids].sort((a, b) => (rank.get(a) ?? 0) - (rank.get(b) ?? 0));
+  const column = new Map<string, number>();
+  for (const id of order) {
+    let c = 0;
+    for (const p of preds.get(id) ?? []) if ((rank.get(p) ?? 0) < (rank.get(id) ?? 0)) c = Math.max(c, (column.get(p) ?? 0) + 1);
+    column.set(id, c);
+  }
+  const byId = new Map(items.map((i) => [i.id, i]));
+  const columns: T[][] = [];
+  for (const id of order) (columns[column.get(id) ?? 0] ??= []).push(byId.get(id) as T);
+  const row = new Map<string, number>();
+  return columns.filter((c) => c !== undefined).map((col) => {
+    const key = new Map(col.map((it, i) => {
+      const fed = [...(preds.get(it.id) ?? [])].filter((p) => row.has(p)).map((p) => row.get(p) as number);
+      return [it.id, fed.length === 0 ? i : fed.reduce((a, b) => a + b, 0) / fed.length];
+    }));
+    const sorted = [...col].sort((a, b) => (key.get(a.id) as number) - (key.get(b.id) as number) || (rank.get(a.id) as number) - (rank.get(b.id) as number));
+    sorted.forEach((it, i) => row.set(it.id, i));
+    return sorted;
+  });
 }
 
 export interface CanvasGraph {
@@ -204,21 +268,10 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined): Canva
       const b = itemAt(level, e.target);
       if (a !== undefined && b !== undefined && a !== b) flows.push([a, b]);
     }
-    const order = dataflow(level.items.map((i) => i.id), flows).chain0.map((c) => c.b.slice(1));
-    const rank = new Map(order.map((id, i) => [id, i]));
-    const layer = new Map<string, number>();
-    for (const id of order) {
-      let l = 0;
-      for (const [a, b] of flows) if (b === id && (rank.get(a) ?? 0) < (rank.get(id) ?? 0)) l = Math.max(l, (layer.get(a) ?? 0) + 1);
-      layer.set(id, l);
-    }
-    const byId = new Map(level.items.map((i) => [i.id, i]));
-    const columns: Item[][] = [];
-    for (const id of order) (columns[layer.get(id) ?? 0] ??= []).push(byId.get(id) as Item);
+    const columns = layerColumns(level.items, flows);
     let x = x0;
     let height = 0;
     for (const column of columns) {
-      if (column === undefined) continue;
       let y = y0;
       for (const it of column) {
         positions.set(it.id, { x, y });

@@ -23,13 +23,23 @@ describe('FetchedFiles', () => {
     expect(read.diagnostics).toEqual([]);
     expect(Object.keys(read.files).sort()).toEqual(['a/root.usc', 'a/sub/leaf.usc', 'b.usc']);
     expect(asked).toEqual(['a/root.usc', 'a/sub/leaf.usc', 'b.usc']);
-    expect(Object.keys(files.existing()).sort()).toEqual(['a/root.usc', 'a/sub/leaf.usc', 'b.usc']);
   });
 
   it('stops when a missing file stays missing', async () => {
     const files = new FetchedFiles(async (p) => (p === 'r.usc' ? 'local bd = require("blockdiagram")\nreturn bd.system { subsystems = { x = bd.load("gone.usc") } }\n' : undefined));
     const read = await files.read(['r.usc']);
     expect(read.diagnostics[0]?.code).toBe('file-not-found');
+  });
+
+  it('fetches a file once across reads', async () => {
+    const asked: string[] = [];
+    const files = new FetchedFiles(async (p) => {
+      asked.push(p);
+      return 'local bd = require("blockdiagram")\nreturn bd.system {}\n';
+    });
+    await files.read(['r.usc']);
+    await files.read(['./r.usc']);
+    expect(asked).toEqual(['r.usc']);
   });
 });
 

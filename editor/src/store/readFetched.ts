@@ -15,13 +15,6 @@ export class FetchedFiles {
 
   constructor(private readonly fetchText: FetchText) {}
 
-  /** Every fetched file that exists, by normalized path. */
-  existing(): Record<string, string> {
-    const out: Record<string, string> = {};
-    for (const [path, text] of this.texts) if (text !== undefined) out[path] = text;
-    return out;
-  }
-
   /**
    * Reads the model rooted at `roots`, fetching what it loads. Fails only
    * when fetchText rejects (a network error); a missing file is the reader's

@@ -54,9 +54,11 @@ export function Inspector({ doc }: { doc: DocumentState }) {
             return (
               <tr key={key} data-testid="config-row" data-key={key}>
                 <th>{key}</th>
-                <td className="value" data-testid="config-value">{valueText(config[key] as ConfigValue)}</td>
-                <td className={`provenance${override ? ' override' : ''}`} data-testid="config-from">
-                  set in {systemLabel(from)}{override ? ' (override)' : ''}
+                <td>
+                  <div className="value" data-testid="config-value">{valueText(config[key] as ConfigValue)}</div>
+                  <div className={`provenance${override ? ' override' : ''}`} data-testid="config-from">
+                    set in {systemLabel(from)}{override ? ' (override)' : ''}
+                  </div>
                 </td>
               </tr>
             );
@@ -64,8 +66,10 @@ export function Inspector({ doc }: { doc: DocumentState }) {
           {defaults.map((key) => (
             <tr key={key} className="default" data-testid="config-row" data-key={key}>
               <th>{key}</th>
-              <td className="value">default</td>
-              <td className="provenance">not set</td>
+              <td>
+                <div className="value">default</div>
+                <div className="provenance">not set</div>
+              </td>
             </tr>
           ))}
         </tbody>
