@@ -298,9 +298,21 @@ local function collect(st, S, p, d)
 		add_ref(st, rec.trig, { kind = "sched_trig", rec = rec })
 		st.scheds[#st.scheds + 1] = rec
 	end
-	for _, m in ipairs(S.named) do
+	-- each mount is let go of once recorded: what is recorded is all the
+	-- later steps need, and the garbage can go while the rest is collected
+	local named = S.named
+	for i = 1, #named do
+		local m = named[i]
+		named[i] = false
 		collect(st, reduce(m.sys), join(p, m.name), d + 1)
 	end
+end
+
+-- collect of the merged root system st.root, which st lets go of.
+local function collect_root(st)
+	local root = st.root
+	st.root = nil
+	collect(st, root, "", 0)
 end
 
 -- 4.4 ordering: deeper declaring path first, then byte order, then seq.
@@ -823,6 +835,7 @@ local function flatten_state(st, files, extra)
 	for _, f in ipairs(files) do
 		local raw = loader.load_root(f)
 		local R = reduce(system.normalize(raw, system_ctx(raw)))
+		raw = nil -- (a dead local still holds its value) the normalized form is all that is needed
 		merged = merged and merge(R, merged) or R
 	end
 	for _, t in ipairs(extra) do
@@ -831,7 +844,8 @@ local function flatten_state(st, files, extra)
 	end
 	if not merged then diag.raise(nil, "no usc file given") end
 	st.track_refs = removes_blocks(merged)
-	collect(st, merged, "", 0)
+	st.root, merged = merged, nil
+	collect_root(st)
 	apply_removes(st)
 	resolve_configs(st)
 	resolve_node_configs(st)
