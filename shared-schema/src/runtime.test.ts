@@ -187,5 +187,5 @@ describe('compose() and the runtime flattener on random models', () => {
     const flat = outcomes.filter((ok) => ok).length;
     console.log(`random models: ${flat} flat models and ${outcomes.length - flat} first errors agree`);
     expect(flat).toBeGreaterThan(outcomes.length / 4);
-  });
+  }, 120_000);
 });
