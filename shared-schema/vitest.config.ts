@@ -3,5 +3,8 @@ import { defineConfig } from 'vitest/config';
 export default defineConfig({
   test: {
     include: ['src/**/*.test.ts'],
+    // The reader starts a WebAssembly Lua VM per read and the differential
+    // tests run the runtime's flattener: generous on a loaded 2-core machine.
+    testTimeout: 30_000,
   },
 });
