@@ -144,13 +144,13 @@ local function new_state(opts)
 end
 
 -- st[name], made when first asked for: the records of st[list] grouped by
--- key_of(record) (records without one left out), in declaration order.
+-- key_of(record, st) (records without one left out), in declaration order.
 local function indexed(st, name, list, key_of)
 	local idx = st[name]
 	if idx then return idx end
 	idx = {}
 	for _, rec in ipairs(st[list]) do
-		local k = key_of(rec)
+		local k = key_of(rec, st)
 		if k ~= nil then
 			local l = idx[k]
 			if not l then l = {}; idx[k] = l end
@@ -636,22 +636,11 @@ local function junction(a, b)
 	return a:sub(1, last)
 end
 
--- st.conns_by_junction, made when first asked for: the live connections
--- with both ends, by the junction of the mount paths declaring their ends.
-local function conns_by_junction(st)
-	local idx = st.conns_by_junction
-	if idx then return idx end
-	idx = {}
-	for _, c in ipairs(st.conns) do
-		if not c.deleted and c.src and c.tgt then
-			local j = junction(st.blocks[c.src_block].from, st.blocks[c.tgt_block].from)
-			local l = idx[j]
-			if not l then l = {}; idx[j] = l end
-			l[#l + 1] = c
-		end
-	end
-	st.conns_by_junction = idx
-	return idx
+-- The junction of the mount paths declaring the ends of connection c;
+-- nil unless it is live and has both ends (the key of conns_by_junction).
+local function junction_of(c, st)
+	if c.deleted or not (c.src and c.tgt) then return nil end
+	return junction(st.blocks[c.src_block].from, st.blocks[c.tgt_block].from)
 end
 
 -- The nodes and edges of a schedule entry (4.7).
@@ -724,7 +713,7 @@ local function schedule_graph(st, s, catalog)
 		-- The nodes are blocks of p and one trig per mount of p, so the two
 		-- ends of an edge have different owners only when their mount
 		-- paths part at p (the order of the edges does not matter).
-		for _, c in ipairs(conns_by_junction(st)[p] or {}) do edge(c) end
+		for _, c in ipairs(indexed(st, "conns_by_junction", "conns", junction_of)[p] or {}) do edge(c) end
 		return nodes, edges
 	end
 	-- Listed nodes may be anywhere below p; only blocks at or below the
