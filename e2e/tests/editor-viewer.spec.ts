@@ -76,3 +76,27 @@ test('a bd.load of a missing file names the loading file and line', async ({ pag
   await expect(editor.status).toHaveAttribute('data-status', 'failed');
   await expect(editor.problems.getByTestId('problem').first()).toContainText(/^error composition\/deep_composition\.usc:\d+: cannot find usc file 'deep_mid\.usc'/);
 });
+
+test('every example opens; all but the deploy-time files compose; the canvas reports nothing', async ({ page }) => {
+  const complaints: string[] = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error' || m.type() === 'warning') complaints.push(`${m.type()}: ${m.text()}`);
+  });
+  page.on('pageerror', (e) => complaints.push(`pageerror: ${e.message}`));
+  const editor = new EditorPage(page);
+  await editor.open();
+  const names = await editor.exampleList.getByTestId('example-item').evaluateAll((els) => els.map((e) => e.getAttribute('data-name') ?? ''));
+  expect(names).toContain('composition/rndchain.usc');
+  expect(names).not.toContain('catalog.json');
+  for (const name of names) {
+    await editor.openExample(name);
+    // deploy.usc binds an activity to a system (`-c system.usc,deploy.usc`): alone, its trig reference is unknown.
+    if (name.endsWith('/deploy.usc')) {
+      await expect(editor.problems.getByTestId('problem').first()).toContainText(`${name}:`);
+    } else {
+      await expect(editor.status, name).toHaveAttribute('data-status', 'ready');
+      await expect(editor.blocks.first(), name).toBeVisible();
+    }
+  }
+  expect(complaints).toEqual([]);
+});

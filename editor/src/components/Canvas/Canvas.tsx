@@ -7,6 +7,11 @@ import { blockNodeId, layoutFlat } from '../../canvas/layout';
 import type { DocumentState, DocumentStore } from '../../store/documentStore';
 import { nodeTypes } from './nodes';
 
+/** React Flow's own problems (an edge to a handle that is not drawn, ...): logged in every build, not only in development, so the e2e tests see them. */
+function reportCanvasError(code: string, message: string): void {
+  console.warn(`canvas: React Flow error ${code}: ${message}`);
+}
+
 export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStore }) {
   const graph = useMemo(() => (doc.flat === undefined ? { nodes: [], edges: [] } : layoutFlat(doc.flat, doc.catalog)), [doc.flat, doc.catalog]);
   const selectedId = doc.selected === undefined ? undefined : blockNodeId(doc.selected);
@@ -23,6 +28,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
       elementsSelectable
       onNodeClick={(_, node) => store.select(node.type === 'block' ? node.data.name : undefined)}
       onPaneClick={() => store.select(undefined)}
+      onError={reportCanvasError}
       fitView
       minZoom={0.1}
     >
