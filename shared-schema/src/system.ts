@@ -13,9 +13,17 @@ export type ConfigValue = JsonValue;
 /** A block or subsystem name (no path). */
 export const NameSchema = z.string().regex(NAME_PATTERN, 'expected a name matching [A-Za-z_][A-Za-z0-9_-]*');
 
+const NAME_SRC = NAME_PATTERN.source.slice(1, -1);
+/** A block reference: names joined by `/`. */
+export const BlockRefSchema = z.string().regex(new RegExp(`^${NAME_SRC}(/${NAME_SRC})*$`), 'expected a block reference (names joined by /)');
+/** A connection end: `BLOCKREF.PORT` or a bare `BLOCKREF` (an iblock). */
+export const PortRefSchema = z
+  .string()
+  .regex(new RegExp(`^${NAME_SRC}(/${NAME_SRC})*(\\.${NAME_SRC})?$`), 'expected BLOCK.PORT or BLOCK');
+
 export const BlockSchema = z.strictObject({
   name: NameSchema,
-  type: z.string().min(1),
+  type: z.string(),
 });
 export type Block = z.infer<typeof BlockSchema>;
 
@@ -24,46 +32,42 @@ export const ConfigMapSchema = z.record(z.string(), ConfigValueSchema);
 export type ConfigMap = z.infer<typeof ConfigMapSchema>;
 
 export const ConfigurationSchema = z.strictObject({
-  name: z.string().min(1),
+  name: BlockRefSchema,
   config: ConfigMapSchema,
 });
 export type Configuration = z.infer<typeof ConfigurationSchema>;
 
 export const NodeConfigurationSchema = z.strictObject({
-  type: z.string().min(1),
+  type: z.string(),
   config: ConfigValueSchema,
 });
 export type NodeConfiguration = z.infer<typeof NodeConfigurationSchema>;
 
 export const ConnectionSchema = z.strictObject({
-  src: z.string().min(1).optional(),
-  tgt: z.string().min(1).optional(),
-  type: z.string().min(1).optional(),
+  src: PortRefSchema.optional(),
+  tgt: PortRefSchema.optional(),
+  type: z.string().optional(),
   config: ConfigMapSchema.optional(),
 });
 export type Connection = z.infer<typeof ConnectionSchema>;
 
 export const RemoveSchema = z.strictObject({
-  blocks: z.array(z.string().min(1)).optional(),
-  connections: z
-    .array(z.strictObject({ src: z.string().min(1).optional(), tgt: z.string().min(1).optional() }))
-    .optional(),
-  configurations: z
-    .array(z.strictObject({ name: z.string().min(1), keys: z.array(z.string().min(1)).optional() }))
-    .optional(),
+  blocks: z.array(BlockRefSchema).optional(),
+  connections: z.array(z.strictObject({ src: PortRefSchema.optional(), tgt: PortRefSchema.optional() })).optional(),
+  configurations: z.array(z.strictObject({ name: BlockRefSchema, keys: z.array(z.string()).optional() })).optional(),
 });
 export type Remove = z.infer<typeof RemoveSchema>;
 
 export const ScheduleSchema = z.strictObject({
-  trig: z.string().min(1),
-  plugin: z.string().min(1),
-  blocks: z.array(z.string().min(1)).optional(),
+  trig: BlockRefSchema,
+  plugin: z.string(),
+  blocks: z.array(BlockRefSchema).optional(),
   options: z.record(z.string(), ConfigValueSchema).optional(),
 });
 export type Schedule = z.infer<typeof ScheduleSchema>;
 
 /** A subsystem by file: resolved like bd.load (relative to the declaring file, then UBX_USC_PATH). */
-export const LoadMountSchema = z.strictObject({ load: z.string().min(1) });
+export const LoadMountSchema = z.strictObject({ load: z.string() });
 
 export interface System {
   imports?: string[] | undefined;
@@ -82,7 +86,7 @@ export type ArrayMount = { name?: string | undefined; load: string } | { name?: 
 
 export const SystemSchema: z.ZodType<System> = z.lazy(() =>
   z.strictObject({
-    imports: z.array(z.string().min(1)).optional(),
+    imports: z.array(z.string()).optional(),
     subsystems: z.union([z.record(NameSchema, MountSchema), z.array(ArrayMountSchema)]).optional(),
     blocks: z.array(BlockSchema).optional(),
     node_configurations: z.record(NameSchema, NodeConfigurationSchema).optional(),
@@ -99,7 +103,7 @@ const MountSchema: z.ZodType<Mount> = z.lazy(() =>
 
 const ArrayMountSchema: z.ZodType<ArrayMount> = z.lazy(() =>
   z.union([
-    z.strictObject({ name: NameSchema.optional(), load: z.string().min(1) }),
+    z.strictObject({ name: NameSchema.optional(), load: z.string() }),
     z.strictObject({ name: NameSchema.optional(), system: SystemSchema }),
   ]),
 );
