@@ -149,18 +149,20 @@ local function block_type(b)
   return ffi.string(b.proto.name)
 end
 
-local function config_names(b)
+-- "a, b, c": the sorted names of n C objects (configs or ports) of a block.
+local function names_of(objs, n)
   local names = {}
-  for i = 0, tonumber(b.num_configs) - 1 do names[#names + 1] = ffi.string(b.configs[i].name) end
+  for i = 0, tonumber(n) - 1 do names[#names + 1] = ffi.string(objs[i].name) end
   table.sort(names)
   return table.concat(names, ", ")
 end
 
+local function config_names(b)
+  return names_of(b.configs, b.num_configs)
+end
+
 local function port_names(b)
-  local names = {}
-  for i = 0, tonumber(b.num_ports) - 1 do names[#names + 1] = ffi.string(b.ports[i].name) end
-  table.sort(names)
-  return table.concat(names, ", ")
+  return names_of(b.ports, b.num_ports)
 end
 
 -- Creates block `name` of `type_name`; raises at `where` on failure.
