@@ -109,6 +109,12 @@ no_queues_left "start failure"
 launch -s -t 0.5 -c "$pid_sys,$pid_dep"
 expect_rc 0 "-s"
 case "$ERR" in *"WARN setpoint.out->ubx/mqueue: "*"writes dropped"*) ;; *) fail "-s: no log lines: $ERR" ;; esac
+# -loglevel 3 (ERR) drops that warning before it reaches the ring.
+launch -s -loglevel 3 -t 0.5 -c "$pid_sys,$pid_dep"
+expect_rc 0 "-s -loglevel 3"
+case "$ERR" in *"writes dropped"*) fail "-loglevel 3 still logs warnings: $ERR" ;; esac
+launch -loglevel 8 -c "$pid_sys"
+expect_rc 1 "-loglevel 8"
 launch -t 0.5 -c "$pid_sys,$pid_dep"
 expect_rc 0 "without -s"
 [ -z "$ERR" ] || fail "without -s, stderr: $ERR"
