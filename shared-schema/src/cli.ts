@@ -1,6 +1,5 @@
 // The `usc` command line: validate, flatten, convert and schedule usc
 // systems with the same rules as the runtime (Node only).
-import { readFileSync } from 'node:fs';
 import { CatalogSchema, type Catalog } from './catalog.js';
 import type { JsonValue } from './canonical.js';
 import { compose } from './compose.js';

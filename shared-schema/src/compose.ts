@@ -104,8 +104,6 @@ function fail(code: DiagnosticCode, where: Where, message: string, path = ''): n
   throw new Stop(diagnostic(code, path, message, where));
 }
 
-const anchorOf = (v: unknown): string | undefined => (typeof v === 'string' ? v : undefined);
-
 function connAnchor(c: { src?: string | undefined; tgt?: string | undefined }, prefix: (string | number)[], i: number, list: string) {
   return {
     anchor: c.src ?? c.tgt,
@@ -452,8 +450,8 @@ function dropChainEntries(v: JsonValue, x: string): JsonValue {
   return v;
 }
 
-/** The `#X` strings a value holds as written in its file (for the anchor), by rewritten X. */
-function writtenRef(o: Origin, fqn: string, from: string): string {
+/** A `#X` string as its file wrote it (the anchor of a reference), from its fqn and the declaring path. */
+function writtenRef(fqn: string, from: string): string {
   return `#${from === '' ? fqn : fqn.startsWith(`${from}/`) ? fqn.slice(from.length + 1) : fqn}`;
 }
 
@@ -597,7 +595,7 @@ function removeBlock(c: Collected, x: string, p: string, at: Where): void {
     refs.push({
       seq: owner.seq,
       act: () => {
-        if (other) fail('removed-ref', originWhere(owner.o, writtenRef(owner.o, x, owner.from)), stillHere);
+        if (other) fail('removed-ref', originWhere(owner.o, writtenRef(x, owner.from)), stillHere);
         set(dropChainEntries(get(), x));
       },
     });
@@ -697,7 +695,7 @@ function checkCatalogFree(c: Collected, nodes: Map<string, CNode>): void {
     const v = 'config' in owner ? owner.config : (owner.options ?? {});
     hashRefs(v as JsonValue, (ref) => {
       if (!blocks.has(ref)) {
-        fail('unknown-block', originWhere(owner.o, writtenRef(owner.o, ref, owner.from)), `reference '#${ref}': unknown block '${ref}'`);
+        fail('unknown-block', originWhere(owner.o, writtenRef(ref, owner.from)), `reference '#${ref}': unknown block '${ref}'`);
       }
     });
   }

@@ -108,9 +108,6 @@ describe('compose() against the runtime flattener', () => {
 
 const blockName = fc.constantFrom('a', 'b', 'c', 'trig');
 const typeOf: Record<string, string> = { a: 'ubx/math_double', b: 'ubx/math_double', c: 'ubx/random', trig: 'ubx/trig' };
-const where = fc.constantFrom('', 's/', 'u/', 's/l/');
-const ref = fc.tuple(where, blockName).map(([w, n]) => `${w}${n}`);
-const portOf = (b: string, dir: 'out' | 'in'): string => (b.endsWith('c') ? (dir === 'out' ? 'rnd' : 'seed') : dir === 'out' ? 'y' : 'x');
 
 /** One level: all four blocks with their required configs, then random extras (refs may point down). */
 function level(refPrefixes: readonly string[]): fc.Arbitrary<System> {

@@ -164,15 +164,6 @@ function portRef(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): str
   return s;
 }
 
-function name(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): string | undefined {
-  const s = asString(w, v, parts, anchor);
-  if (s === undefined) return undefined;
-  if (!isValidName(s)) {
-    report(w, 'bad-name', parts, anchor, `invalid name '${s}' ${NAME_HINT}`);
-    return undefined;
-  }
-  return s;
-}
 
 /** A config value (section 2): strings, booleans, finite numbers, lists and string-keyed tables. */
 function value(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): JsonValue | undefined {
