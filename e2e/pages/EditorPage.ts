@@ -22,8 +22,10 @@ export class EditorPage {
     this.ends = page.getByTestId('end-node');
   }
 
+  /** Loads the editor and waits for the example list. */
   async open(): Promise<void> {
     await this.page.goto('/');
+    await expect(this.exampleList.getByTestId('example-item').first()).toBeVisible();
   }
 
   /** Clicks an example in the sidebar and waits until it is read (composed or failed). */
@@ -39,6 +41,11 @@ export class EditorPage {
 
   group(path: string): Locator {
     return this.page.locator(`[data-testid="subsystem-node"][data-path="${path}"]`);
+  }
+
+  /** Collapses or expands the subsystem at `path`. */
+  async toggle(path: string): Promise<void> {
+    await this.group(path).getByTestId('subsystem-toggle').first().click();
   }
 
   configRow(key: string): Locator {

@@ -100,3 +100,22 @@ test('every example opens; all but the deploy-time files compose; the canvas rep
   }
   expect(complaints).toEqual([]);
 });
+
+test('a subsystem collapses into one node and expands again', async ({ page }) => {
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('composition/deep_composition.usc');
+  await expect(editor.edges).toHaveCount(3);
+  await editor.toggle('right');
+  await expect(editor.group('right')).toHaveAttribute('data-collapsed', 'true');
+  await expect(editor.group('right')).toContainText('4 blocks');
+  await expect(editor.block('right/a/rnd')).toHaveCount(0);
+  await expect(editor.group('right/a')).toHaveCount(0);
+  // rnd -> right/rnd now ends at the collapsed group; right/rnd -> right/a/rnd is inside it.
+  await expect(editor.edges).toHaveCount(2);
+  await expect(editor.blocks).toHaveCount(6);
+  await editor.toggle('right');
+  await expect(editor.group('right')).toHaveAttribute('data-collapsed', 'false');
+  await expect(editor.block('right/a/rnd')).toBeVisible();
+  await expect(editor.edges).toHaveCount(3);
+});

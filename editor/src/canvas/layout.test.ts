@@ -31,7 +31,7 @@ const absolute = (g: CanvasGraph, n: CanvasNode): { x: number; y: number } => {
 
 /** Every handle a node offers, as React Flow looks them up by id. */
 const handles = (n: CanvasNode): Set<string> => {
-  if (n.type === 'end') return new Set([BLOCK_IN, BLOCK_OUT]);
+  if (n.type === 'end' || (n.type === 'subsystem' && n.data.collapsed)) return new Set([BLOCK_IN, BLOCK_OUT]);
   if (n.type !== 'block') return new Set();
   const d = n.data as BlockNodeData;
   return new Set([...d.inputs.map((p) => inHandle(p.name)), ...d.outputs.map((p) => outHandle(p.name)), ...(d.blockHandles ? [BLOCK_IN, BLOCK_OUT] : [])]);
@@ -100,12 +100,12 @@ describe('layoutFlat', () => {
     const g = layoutFlat(await flatOf('composition/deep_composition.usc'), catalog);
     const groups = g.nodes.filter((n) => n.type === 'subsystem');
     expect(groups.map((n) => [n.id, n.parentId, n.data])).toEqual([
-      ['group:left', undefined, { path: 'left', label: 'left' }],
-      ['group:left/a', 'group:left', { path: 'left/a', label: 'a' }],
-      ['group:left/b', 'group:left', { path: 'left/b', label: 'b' }],
-      ['group:right', undefined, { path: 'right', label: 'right' }],
-      ['group:right/a', 'group:right', { path: 'right/a', label: 'a' }],
-      ['group:right/b', 'group:right', { path: 'right/b', label: 'b' }],
+      ['group:left', undefined, { path: 'left', label: 'left', collapsed: false, blocks: 0 }],
+      ['group:left/a', 'group:left', { path: 'left/a', label: 'a', collapsed: false, blocks: 0 }],
+      ['group:left/b', 'group:left', { path: 'left/b', label: 'b', collapsed: false, blocks: 0 }],
+      ['group:right', undefined, { path: 'right', label: 'right', collapsed: false, blocks: 0 }],
+      ['group:right/a', 'group:right', { path: 'right/a', label: 'a', collapsed: false, blocks: 0 }],
+      ['group:right/b', 'group:right', { path: 'right/b', label: 'b', collapsed: false, blocks: 0 }],
     ]);
     const leaf = node(g, 'block:left/a/rnd');
     expect(leaf.parentId).toBe('group:left/a');
@@ -120,6 +120,25 @@ describe('layoutFlat', () => {
       expect(n.position.y).toBeGreaterThan(0);
       expect(n.position.x + (n.width as number)).toBeLessThanOrEqual(p.width as number);
       expect(n.position.y + (n.height as number)).toBeLessThanOrEqual(p.height as number);
+    }
+  });
+
+  it('draws a collapsed subsystem as one node: what it holds hidden, edges into it at its handles, edges inside it dropped', async () => {
+    const g = layoutFlat(await flatOf('composition/deep_composition.usc'), catalog, { collapsed: ['right', 'right/a', 'left/a'] });
+    expect(g.nodes.filter((n) => n.type === 'subsystem').map((n) => [n.id, n.data])).toEqual([
+      ['group:left', { path: 'left', label: 'left', collapsed: false, blocks: 0 }],
+      ['group:left/a', { path: 'left/a', label: 'a', collapsed: true, blocks: 1 }],
+      ['group:left/b', { path: 'left/b', label: 'b', collapsed: false, blocks: 0 }],
+      ['group:right', { path: 'right', label: 'right', collapsed: true, blocks: 4 }],
+    ]);
+    expect(g.nodes.some((n) => n.id.startsWith('block:right/') || n.id === 'block:left/a/rnd')).toBe(false);
+    expect(g.edges.map((e) => [e.source, e.sourceHandle, e.target, e.targetHandle])).toEqual([
+      ['block:left/rnd', 'out:rnd', 'group:left/a', BLOCK_IN],
+      ['block:rnd', 'out:rnd', 'group:right', BLOCK_IN],
+    ]);
+    for (const e of g.edges) {
+      expect(handles(node(g, e.source)).has(e.sourceHandle as string)).toBe(true);
+      expect(handles(node(g, e.target)).has(e.targetHandle as string)).toBe(true);
     }
   });
 

@@ -27,7 +27,8 @@ export type BlockNodeData = {
   /** Connections attach to the block itself (an iblock end): handles `in` and `out`. */
   blockHandles: boolean;
 };
-export type GroupNodeData = { path: string; label: string };
+/** A subsystem: expanded, it holds its nodes; collapsed, it stands for them (`blocks` of them) with one handle each side. */
+export type GroupNodeData = { path: string; label: string; collapsed: boolean; blocks: number };
 export type EndNodeData = { type: string; label: string };
 
 export type BlockNode = Node<BlockNodeData, 'block'>;
@@ -82,8 +83,10 @@ interface Item {
   id: string;
   width: number;
   height: number;
-  /** For a group: its own items, laid out inside it. */
+  /** For an expanded group: its own items, laid out inside it. */
   group?: Level;
+  /** For a collapsed group: its mount path. */
+  collapsed?: string;
 }
 
 interface Level {
@@ -161,8 +164,13 @@ export interface CanvasGraph {
   edges: CanvasEdge[];
 }
 
+export interface LayoutOptions {
+  /** Mount paths of the subsystems drawn collapsed. */
+  collapsed?: readonly string[] | undefined;
+}
+
 /** Nodes and edges of `flat`; `catalog` gives ports and block kinds (without it blocks show no ports). Pure. */
-export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined): CanvasGraph {
+export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, options: LayoutOptions = {}): CanvasGraph {
   const configs = new Map(flat.configurations.map((c) => [c.name, c.config]));
   const blocks = new Map<string, BlockNodeData>();
   for (const b of flat.blocks) {
@@ -241,7 +249,29 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined): Canva
     return l;
   };
   levelOf('');
-  for (const [id, path] of mountOfNode) levelOf(path).items.push({ id, ...sizeOf(id) });
+  const collapsed = new Set(options.collapsed ?? []);
+  /** The outermost collapsed subsystem at or above `path`. */
+  const collapsedAt = (path: string): string | undefined => {
+    for (let i = path.indexOf('/'); ; i = path.indexOf('/', i + 1)) {
+      const prefix = i === -1 ? path : path.slice(0, i);
+      if (collapsed.has(prefix)) return prefix;
+      if (i === -1) return undefined;
+    }
+  };
+  /** The node that shows node `id`: itself, or the collapsed subsystem it is hidden in. */
+  const shownAs = new Map<string, string>();
+  const hiddenBlocks = new Map<string, number>();
+  for (const [id, path] of mountOfNode) {
+    const c = path === '' ? undefined : collapsedAt(path);
+    if (c === undefined) {
+      levelOf(path).items.push({ id, ...sizeOf(id) });
+      continue;
+    }
+    const gid = groupNodeId(c);
+    shownAs.set(id, gid);
+    if (!hiddenBlocks.has(c)) levelOf(mountOf(c)).items.push({ id: gid, width: BLOCK_WIDTH, height: SMALL_HEIGHT + 8, collapsed: c });
+    hiddenBlocks.set(c, (hiddenBlocks.get(c) ?? 0) + (id.startsWith('block:') ? 1 : 0));
+  }
 
   /** The item of `level` that holds node `id` (itself, or the group of the subsystem it lives in). */
   const itemAt = (level: Level, id: string): string | undefined => {
@@ -293,9 +323,11 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined): Canva
     for (const it of sorted) {
       const position = positions.get(it.id) ?? { x: 0, y: 0 };
       const parent = parentId === undefined ? {} : { parentId, extent: 'parent' as const };
-      if (it.group !== undefined) {
-        nodes.push({ id: it.id, type: 'subsystem', position, ...parent, data: { path: it.group.path, label: leafOf(it.group.path) }, width: it.width, height: it.height, style: { width: it.width, height: it.height } });
-        emit(it.group);
+      if (it.group !== undefined || it.collapsed !== undefined) {
+        const path = it.group?.path ?? (it.collapsed as string);
+        const data = { path, label: leafOf(path), collapsed: it.group === undefined, blocks: it.group === undefined ? (hiddenBlocks.get(path) ?? 0) : 0 };
+        nodes.push({ id: it.id, type: 'subsystem', position, ...parent, data, width: it.width, height: it.height, style: { width: it.width, height: it.height } });
+        if (it.group !== undefined) emit(it.group);
       } else if (it.id.startsWith('block:')) {
         nodes.push({ id: it.id, type: 'block', position, ...parent, data: blocks.get(it.id.slice('block:'.length)) as BlockNodeData, width: it.width, height: it.height });
       } else {
@@ -304,5 +336,18 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined): Canva
     }
   };
   emit(levelOf(''));
-  return { nodes, edges };
+  // Edges into a collapsed subsystem end at its handles; edges inside one are not drawn.
+  const shown: CanvasEdge[] = [];
+  for (const e of edges) {
+    const source = shownAs.get(e.source);
+    const target = shownAs.get(e.target);
+    if (source === undefined && target === undefined) shown.push(e);
+    else if (source !== target)
+      shown.push({
+        ...e,
+        ...(source === undefined ? {} : { source, sourceHandle: BLOCK_OUT }),
+        ...(target === undefined ? {} : { target, targetHandle: BLOCK_IN }),
+      });
+  }
+  return { nodes, edges: shown };
 }

@@ -131,4 +131,22 @@ describe('document store', () => {
     await s.open('flat/pid/system.usc');
     expect(s.getState().selected).toBeUndefined();
   });
+
+  it('collapses and expands subsystems, refusing paths that are none, dropping a selection it hides', async () => {
+    const s = store(files());
+    await s.open('composition/deep_composition.usc');
+    s.select('left/a/rnd');
+    s.toggleCollapsed('right');
+    s.toggleCollapsed('left/a');
+    expect(s.getState().collapsed).toEqual(['left/a', 'right']);
+    expect(s.getState().selected).toBeUndefined();
+    s.toggleCollapsed('rnd');
+    s.toggleCollapsed('');
+    s.toggleCollapsed('lef');
+    expect(s.getState().collapsed).toEqual(['left/a', 'right']);
+    s.toggleCollapsed('right');
+    expect(s.getState().collapsed).toEqual(['left/a']);
+    await s.open('composition/deep_composition.usc');
+    expect(s.getState().collapsed).toEqual([]);
+  });
 });

@@ -37,6 +37,8 @@ export interface DocumentState {
   catalog: Catalog | undefined;
   /** Full name of the selected block. */
   selected: string | undefined;
+  /** Mount paths of the subsystems drawn collapsed, sorted (a view setting of this document). */
+  collapsed: readonly string[];
 }
 
 export interface DocumentStoreOptions {
@@ -54,6 +56,8 @@ export interface DocumentStore {
   open(root: string): Promise<void>;
   /** Selects a block of the flat model by full name (undefined: none); an unknown name selects none. */
   select(name: string | undefined): void;
+  /** Collapses an expanded subsystem, expands a collapsed one; a path that is no subsystem of the flat model changes nothing. */
+  toggleCollapsed(path: string): void;
 }
 
 const EMPTY: DocumentState = {
@@ -65,6 +69,7 @@ const EMPTY: DocumentState = {
   problems: [],
   catalog: undefined,
   selected: undefined,
+  collapsed: [],
 };
 
 function problemOf(d: Diagnostic): Problem {
@@ -138,6 +143,13 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       return () => listeners.delete(listener);
     },
     open,
+    toggleCollapsed(path) {
+      const isMount = path !== '' && state.flat?.blocks.some((b) => b.name.startsWith(`${path}/`)) === true;
+      if (!isMount) return;
+      const collapsed = state.collapsed.includes(path) ? state.collapsed.filter((p) => p !== path) : [...state.collapsed, path].sort();
+      const selected = state.selected !== undefined && collapsed.some((p) => state.selected?.startsWith(`${p}/`)) ? undefined : state.selected;
+      set({ collapsed, selected });
+    },
     select(name) {
       const known = name !== undefined && state.flat?.blocks.some((b) => b.name === name) === true;
       if ((known ? name : undefined) !== state.selected) set({ selected: known ? name : undefined });

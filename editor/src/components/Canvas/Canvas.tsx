@@ -1,6 +1,6 @@
 // The canvas: the flat model of the opened document, laid out by
 // canvas/layout.ts, read-only (nothing is dragged or connected yet).
-// Clicking a block selects it in the store.
+// Clicking a block selects it in the store; a subsystem's toggle collapses it.
 import { Background, Controls, MiniMap, ReactFlow } from '@xyflow/react';
 import { useMemo } from 'react';
 import { blockNodeId, layoutFlat } from '../../canvas/layout';
@@ -13,7 +13,10 @@ function reportCanvasError(code: string, message: string): void {
 }
 
 export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStore }) {
-  const graph = useMemo(() => (doc.flat === undefined ? { nodes: [], edges: [] } : layoutFlat(doc.flat, doc.catalog)), [doc.flat, doc.catalog]);
+  const graph = useMemo(
+    () => (doc.flat === undefined ? { nodes: [], edges: [] } : layoutFlat(doc.flat, doc.catalog, { collapsed: doc.collapsed })),
+    [doc.flat, doc.catalog, doc.collapsed],
+  );
   const selectedId = doc.selected === undefined ? undefined : blockNodeId(doc.selected);
   const nodes = useMemo(() => graph.nodes.map((n) => (n.id === selectedId ? { ...n, selected: true } : n)), [graph, selectedId]);
   return (
@@ -26,7 +29,10 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
       nodesConnectable={false}
       edgesFocusable={false}
       elementsSelectable
-      onNodeClick={(_, node) => store.select(node.type === 'block' ? node.data.name : undefined)}
+      onNodeClick={(event, node) => {
+        if (node.type === 'subsystem' && event.target instanceof Element && event.target.closest('.group-toggle') !== null) store.toggleCollapsed(node.data.path);
+        else store.select(node.type === 'block' ? node.data.name : undefined);
+      }}
       onPaneClick={() => store.select(undefined)}
       onError={reportCanvasError}
       fitView

@@ -59,12 +59,22 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
   );
 }
 
+/** A subsystem; its label's toggle (handled by the canvas's node click) collapses and expands it. */
 export function GroupNode({ data }: NodeProps<GroupNodeType>) {
   return (
-    <div className="group-node" data-testid="subsystem-node" data-path={data.path}>
+    <div className={`group-node${data.collapsed ? ' collapsed' : ''}`} data-testid="subsystem-node" data-path={data.path} data-collapsed={data.collapsed}>
       <div className="group-label" title={`subsystem mounted at ${data.path}`}>
+        <button type="button" className="group-toggle" data-testid="subsystem-toggle" aria-expanded={!data.collapsed} aria-label={`${data.collapsed ? 'expand' : 'collapse'} ${data.path}`}>
+          {data.collapsed ? '▸' : '▾'}
+        </button>
         {data.path}
       </div>
+      {data.collapsed && (
+        <>
+          <div className="group-summary">{data.blocks === 1 ? '1 block' : `${data.blocks} blocks`}</div>
+          <BlockHandles />
+        </>
+      )}
     </div>
   );
 }
