@@ -23,12 +23,34 @@ function M.mark(t, info)
 	return setmetatable(t, { __usc = info })
 end
 
+-- The predicate pred over strings, its answers remembered (up to a bound):
+-- validation asks about the same few names and references again and again
+-- (a file mounted many times is validated at load and at flatten time).
+local function remembered(pred)
+	local known, n = {}, 0
+	return function(s)
+		if type(s) ~= "string" then return pred(s) end
+		local v = known[s]
+		if v == nil then
+			if n >= 8192 then known, n = {}, 0 end
+			v = pred(s)
+			known[s], n = v, n + 1
+		end
+		return v
+	end
+end
+
 -- True when r is a valid block reference: names joined by "/" (each name
 -- starts with a letter or "_"; no empty name).
-function M.valid_ref(r)
+M.valid_ref = remembered(function(r)
 	return type(r) == "string" and r:find("^[A-Za-z_][A-Za-z0-9_/-]*$") ~= nil
 		and not r:find("/[^A-Za-z_]") and r:sub(-1) ~= "/"
-end
+end)
+
+-- True when s is a valid name (M.NAME).
+M.valid_name = remembered(function(s)
+	return s:match(M.NAME) ~= nil
+end)
 
 -- Splits a port reference "B.p" into B, p; an iblock end "B" gives B, nil.
 -- Returns nil when invalid.
@@ -37,9 +59,14 @@ function M.split_end(r)
 	local b, p = r:match("^([^.]*)%.(.*)$")
 	if not b then b = r end
 	if not M.valid_ref(b) then return nil end
-	if p and not p:match(M.NAME) then return nil end
+	if p and not M.valid_name(p) then return nil end
 	return b, p
 end
+
+-- True when r is a valid connection end (BLOCK.PORT or BLOCK).
+M.valid_end = remembered(function(r)
+	return M.split_end(r) ~= nil
+end)
 
 -- The fqn of `name` declared at mount path `path`.
 function M.join(path, name)
@@ -207,7 +234,7 @@ end
 -- Raises unless r (at base.k1.k2.k3) is a connection end (string).
 local function end_check(ctx, r, anchor, base, k1, k2, k3)
 	expect(ctx, anchor, r, "a string", base, k1, k2, k3)
-	if not M.split_end(r) then
+	if not M.valid_end(r) then
 		fail(ctx, anchor, path_of(ctx, base, k1, k2, k3),
 			"invalid port reference '" .. r .. "' (expected BLOCK.PORT or BLOCK)")
 	end
@@ -254,7 +281,7 @@ local BLOCK_REQUIRED = { "name", "type" }
 local function block_element(ctx, S, b, anchor, p, i)
 	expect(ctx, anchor, b.name, "a string", p, i, "name")
 	expect(ctx, anchor, b.type, "a string", p, i, "type")
-	if not b.name:match(M.NAME) then
+	if not M.valid_name(b.name) then
 		fail(ctx, anchor, path_of(ctx, p, i, "name"), "invalid name '" .. b.name .. NAME_ERR)
 	end
 	if ctx.seen_blocks[b.name] then fail(ctx, anchor, key_path(ctx, p, i), "duplicate block '" .. b.name .. "'") end
@@ -436,7 +463,7 @@ function M.normalize(t, ctx)
 		end
 		for _, name in ipairs(sorted_keys(t.node_configurations)) do
 			local nc = t.node_configurations[name]
-			if not name:match(M.NAME) then
+			if not M.valid_name(name) then
 				fail(ctx, name, key_path(ctx, p, name), "invalid name '" .. name .. NAME_ERR)
 			end
 			element(ctx, name, nc, { type = true, config = true }, { "type", "config" }, p, name)
@@ -487,7 +514,7 @@ function M.normalize(t, ctx)
 		table.sort(keys)
 		table.sort(ints)
 		for _, k in ipairs(keys) do
-			if not k:match(M.NAME) then
+			if not M.valid_name(k) then
 				fail(ctx, k, mount_jpaths[k] or key_path(ctx, p, k), "invalid name '" .. k .. NAME_ERR)
 			end
 			local sys = subsystem(ctx, t, p, mount_jpaths, k, k)
