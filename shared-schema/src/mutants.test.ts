@@ -4,16 +4,19 @@
 // flattened by compose() and by the runtime's Lua flattener (one luajit
 // process for all): the same flat bytes or the same first error line.
 import { spawnSync } from 'node:child_process';
-import { cpSync, existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { cpSync, existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
-import { CatalogSchema } from './catalog.js';
+import type { JsonValue } from './canonical.js';
+import { CatalogSchema, type Catalog } from './catalog.js';
 import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
 import { nodeFiles } from './node/files.js';
+import type { System } from './system.js';
+import { writeUsc } from './usc-writer.js';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const repo = resolve(here, '../..');
@@ -31,10 +34,11 @@ const REPLACEMENTS = {
 interface Mutant {
   dir: string;
   files: string[];
+  name: string;
 }
 
-function mutants(work: string): (Mutant & { name: string })[] {
-  const out: (Mutant & { name: string })[] = [];
+function mutants(work: string): Mutant[] {
+  const out: Mutant[] = [];
   for (const name of readdirSync(vectors).sort()) {
     const src = join(vectors, name);
     if (!statSync(src).isDirectory()) continue;
@@ -73,8 +77,45 @@ function mutants(work: string): (Mutant & { name: string })[] {
   return out;
 }
 
+/** The runtime's answers for many models, one luajit process (test-support/flatten-many.lua). */
+function runtimeAnswers(work: string, models: readonly Mutant[]): string[] {
+  const list = join(work, 'list');
+  writeFileSync(list, `${models.map((m) => m.files.map((f) => join(m.dir, f)).join(',')).join('\n')}\n`);
+  const r = spawnSync('luajit', [driver, luaDir, catalogPath, list], { encoding: 'utf8', maxBuffer: 1 << 28 });
+  expect(r.status, r.stderr).toBe(0);
+  const answers = r.stdout.split('--end--\n').slice(0, -1);
+  expect(answers).toHaveLength(models.length);
+  // Paths are given to the runtime absolute: make them relative as ours are.
+  return answers.map((a, i) => a.split(`${(models[i] as Mutant).dir}/`).join('').split((models[i] as Mutant).dir).join(''));
+}
+
+/** Our answer in the driver's form, normalized where the VMs may differ. */
+async function ourAnswer(m: Mutant, catalog: Catalog): Promise<{ answer: string; luaError: boolean }> {
+  const mine = await flattenFiles(m.files, nodeFiles(m.dir), { catalog });
+  const first = mine.diagnostics.find((d) => d.severity === 'error');
+  const answer = first === undefined && mine.flat !== undefined ? `OK\n${flatToJson(mine.flat)}` : `ERR\n${first === undefined ? '' : formatDiagnostic(first)}\n`;
+  return { answer, luaError: first?.code === 'lua-error' };
+}
+
+/**
+ * Compares both answers: table addresses differ between VMs, and Lua's own
+ * errors differ in wording between Lua 5.4 and LuaJIT (the rule book
+ * compares their FILE:LINE only). Returns 'same', 'known' (the known
+ * runtime deviation of docs/composition-open-questions.md, 9) or 'differ'.
+ */
+function compare(ours: { answer: string; luaError: boolean }, theirs: string): 'same' | 'known' | 'differ' {
+  const tables = (t: string): string => t.replace(/table: 0x[0-9a-f]+/g, 'table: 0x');
+  let a = tables(ours.answer);
+  let b = tables(theirs);
+  if (ours.luaError) [a, b] = [a.replace(/^(ERR\n[^:]*:\d+:).*$/s, '$1'), b.replace(/^(ERR\n[^:]*:\d+:).*$/s, '$1')];
+  if (a === b) return 'same';
+  return a.replace(/got null\n$/, 'got table\n') === b ? 'known' : 'differ';
+}
+
+const catalog = runnable ? CatalogSchema.parse(JSON.parse(readFileSync(catalogPath, 'utf8'))) : undefined;
+
 describe('mutants of the vectors', () => {
-  if (!runnable) {
+  if (!runnable || catalog === undefined) {
     it.skip('needs luajit, runtime/lua and examples/catalog.json: skipped', () => {});
     return;
   }
@@ -83,40 +124,91 @@ describe('mutants of the vectors', () => {
     const work = mkdtempSync(join(tmpdir(), 'm-'));
     try {
       const all = mutants(work);
-      const list = join(work, 'list');
-      writeFileSync(list, `${all.map((m) => m.files.map((f) => join(m.dir, f)).join(',')).join('\n')}\n`);
-      const r = spawnSync('luajit', [driver, luaDir, catalogPath, list], { encoding: 'utf8', maxBuffer: 1 << 28 });
-      expect(r.status, r.stderr).toBe(0);
-      const theirs = r.stdout.split('--end--\n').slice(0, -1);
-      expect(theirs).toHaveLength(all.length);
-      const catalog = CatalogSchema.parse(JSON.parse(readFileSync(catalogPath, 'utf8')));
+      const theirs = runtimeAnswers(work, all);
       const differ: string[] = [];
-      let knownDeviations = 0;
+      let known = 0;
       for (const [i, m] of all.entries()) {
-        const mine = await flattenFiles(m.files, nodeFiles(m.dir), { catalog });
-        const first = mine.diagnostics.find((d) => d.severity === 'error');
-        let ours = first === undefined && mine.flat !== undefined ? `OK\n${flatToJson(mine.flat)}` : `ERR\n${first === undefined ? '' : formatDiagnostic(first)}\n`;
-        let expected = (theirs[i] as string).split(`${m.dir}/`).join('').split(m.dir).join('');
-        // Table addresses differ between VMs; Lua's own errors differ in
-        // wording between Lua 5.4 and LuaJIT (the rule book compares their
-        // FILE:LINE only).
-        const tables = (t: string): string => t.replace(/table: 0x[0-9a-f]+/g, 'table: 0x');
-        [ours, expected] = [tables(ours), tables(expected)];
-        if (first?.code === 'lua-error') [ours, expected] = [ours.replace(/^(ERR\n[^:]*:\d+:).*$/s, '$1'), expected.replace(/^(ERR\n[^:]*:\d+:).*$/s, '$1')];
-        // Known runtime deviation (docs/composition-open-questions.md, 9):
-        // the runtime's JSON mount names say `got table` for JSON null.
-        if (ours !== expected && ours.replace(/got null\n$/, 'got table\n') === expected) {
-          knownDeviations++;
-          continue;
-        }
-        if (ours !== expected) differ.push(`${m.name}: runtime ${JSON.stringify(expected.trim().slice(0, 300))} ours ${JSON.stringify(ours.trim().slice(0, 300))}`);
+        const ours = await ourAnswer(m, catalog);
+        const c = compare(ours, theirs[i] as string);
+        if (c === 'known') known++;
+        if (c === 'differ') differ.push(`${m.name}: runtime ${JSON.stringify((theirs[i] as string).trim().slice(0, 300))} ours ${JSON.stringify(ours.answer.trim().slice(0, 300))}`);
       }
       if (process.env['USC_MUTANTS_REPORT'] !== undefined) writeFileSync(process.env['USC_MUTANTS_REPORT'], `${all.length} mutants\n${differ.join('\n')}\n`);
-      if (knownDeviations > 0) console.log(`mutants: ${knownDeviations} of ${all.length} differ only by the known JSON null deviation`);
+      if (known > 0) console.log(`mutants: ${known} of ${all.length} differ only by the known JSON null deviation`);
       expect(differ.slice(0, 10).join('\n')).toBe('');
       expect(all.length).toBeGreaterThan(2000);
     } finally {
       rmSync(work, { recursive: true, force: true });
     }
   }, 120_000);
+
+  it('agree on the catalog checks of random config values', async () => {
+    const work = mkdtempSync(join(tmpdir(), 'c-'));
+    try {
+      const models = configModels(work, 400);
+      const theirs = runtimeAnswers(work, models);
+      const differ: string[] = [];
+      let flat = 0;
+      for (const [i, m] of models.entries()) {
+        const ours = await ourAnswer(m, catalog);
+        if (ours.answer.startsWith('OK')) flat++;
+        if (compare(ours, theirs[i] as string) === 'differ') {
+          differ.push(`${m.name}: runtime ${JSON.stringify((theirs[i] as string).trim().slice(0, 200))} ours ${JSON.stringify(ours.answer.trim().slice(0, 200))}`);
+        }
+      }
+      console.log(`config values: ${models.length} models, ${flat} flat, the rest the same first error`);
+      expect(differ.slice(0, 10).join('\n')).toBe('');
+    } finally {
+      rmSync(work, { recursive: true, force: true });
+    }
+  }, 120_000);
 });
+
+/** Models with one block of each of some types, random config values (a fixed seed). */
+function configModels(work: string, n: number): Mutant[] {
+  const values: JsonValue[] = [
+    0, 1, -1, 3, 0.5, -2.5, 2 ** 31, 2 ** 32, 2 ** 40, 2 ** 63, 1e300, 'sin', '', 'SCHED_FIFO', 'x'.repeat(70), true, false,
+    [1, 2, 3], [0.5], ['a'], {}, { min: 0, max: 5 }, { min: -1, mx: 2 }, { sec: 1, usec: 0.5 }, { sec: 1, usec: 2 },
+    [{ b: '#f' }], [{ b: '#f', num_steps: 1, every: 2 }], [{ b: 'f' }], [{ b: '#f', measure: 1 }], [{ b: '#f', x: 1 }], '#f', '&lim', '&per', [1, 'a'],
+  ];
+  const types = ['ubx/random', 'ubx/ptrig', 'ubx/trig', 'ubx/math_double', 'ubx/cconst', 'ubx/pid', 'ubx/ramp_double', 'ubx/saturation_double', 'ubx/mqueue'];
+  const protos = new Map((catalog?.blocks ?? []).map((b) => [b.type, b]));
+  let seed = 12345;
+  const rnd = (k: number): number => {
+    seed = (seed * 1103515245 + 12345) % 2 ** 31;
+    return seed % k;
+  };
+  const pick = <T,>(xs: readonly T[]): T => xs[rnd(xs.length)] as T;
+  const out: Mutant[] = [];
+  for (let i = 0; i < n; i++) {
+    const type = pick(types);
+    const proto = protos.get(type);
+    const names = (proto?.configs ?? []).map((c) => (c.count_config !== undefined ? `${c.name}${rnd(2)}` : c.name));
+    const config: Record<string, JsonValue> = {};
+    for (let k = 0, m = 1 + rnd(3); k < m; k++) config[rnd(10) === 0 ? 'nope' : pick(names)] = pick(values);
+    if (type === 'ubx/cconst' && rnd(2) === 0) config['type_name'] = pick(['double', 'int', 'doubel', 'struct random_config', 'char']);
+    const system: System = {
+      imports: ['stdtypes', 'random', 'ptrig', 'trig', 'math_double', 'cconst', 'pid', 'ramp_double', 'saturation_double', 'mqueue', 'lfds_cyclic'],
+      blocks: [
+        { name: 'b', type },
+        { name: 'f', type: 'ubx/math_double' },
+        { name: 'g', type: 'ubx/math_double' },
+      ],
+      node_configurations: {
+        lim: { type: 'struct random_config', config: pick<JsonValue>([{ min: 0, max: 1 }, { min: 0.5 }, 3]) },
+        per: { type: 'struct ptrig_period', config: { sec: 1, usec: 0 } },
+      },
+      configurations: [
+        { name: 'b', config },
+        { name: 'f', config: { func: 'sin' } },
+        { name: 'g', config: { func: 'cos' } },
+      ],
+      connections: [{ src: 'f.y', tgt: 'g.x', config: rnd(2) === 0 ? {} : { [pick(['buffer_len', 'type_name', 'data_len', 'allow_partial', 'nope'])]: pick(values) } }],
+    };
+    const dir = join(work, String(i));
+    mkdirSync(dir);
+    writeFileSync(join(dir, 'system.usc'), writeUsc(system));
+    out.push({ dir, files: ['system.usc'], name: `config model ${i} (${type} ${JSON.stringify(config).slice(0, 80)})` });
+  }
+  return out;
+}
