@@ -38,15 +38,15 @@ export type CanvasNode = BlockNode | GroupNode | EndNode;
 export type CanvasEdge = Edge<{ src: string | null; tgt: string | null; type: string | undefined }>;
 
 // Geometry shared with the node components (they draw handles at these rows).
-export const BLOCK_WIDTH = 200;
+export const BLOCK_WIDTH = 170;
 export const BLOCK_HEADER = 58;
 export const PORT_ROW = 18;
 export const SMALL_WIDTH = 130;
 export const SMALL_HEIGHT = 44;
-const GROUP_PAD = 20;
+const GROUP_PAD = 14;
 const GROUP_HEADER = 30;
-const LAYER_GAP = 70;
-const ROW_GAP = 24;
+const LAYER_GAP = 56;
+const ROW_GAP = 18;
 
 export const blockNodeId = (name: string): string => `block:${name}`;
 export const groupNodeId = (path: string): string => `group:${path}`;

@@ -36,11 +36,12 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
       onPaneClick={() => store.select(undefined)}
       onError={reportCanvasError}
       fitView
+      fitViewOptions={{ padding: 0.05 }}
       minZoom={0.1}
     >
       <Background />
       <Controls showInteractive={false} />
-      <MiniMap pannable zoomable />
+      <MiniMap pannable zoomable style={{ width: 160, height: 100 }} />
     </ReactFlow>
   );
 }
