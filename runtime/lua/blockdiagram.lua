@@ -52,7 +52,7 @@ bd.has_errors = diag.has_errors
 bd.null = json_write.null
 
 function bd.to_json(flat)
-	return json_write.encode(flat) .. "\n"
+	return json_write.encode(flat, nil, "\n")
 end
 
 function bd.position(e)

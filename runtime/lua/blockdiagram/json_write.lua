@@ -1,6 +1,5 @@
 -- Canonical JSON writer: sorted keys, numbers as JavaScript's String(n),
 -- strings as JSON.stringify, no whitespace (composition.md section 6).
-local sorted_keys = require("utils").sorted_keys
 
 local M = {}
 
@@ -169,14 +168,16 @@ function M.string(s)
 end
 
 -- How a Lua table maps to JSON: "array" (keys exactly 1..n, n >= 1),
--- "object" (only string keys, or empty), or nil (anything else).
-function M.table_kind(t)
+-- "object" (only string keys, or empty), or nil (anything else). When
+-- keys is given, an object's keys are put in keys[1..count] (unsorted) and
+-- count is returned too.
+local function classify(t, keys)
 	local n, strings, count = #t, true, 0
 	for k in pairs(t) do
 		count = count + 1
-		if type(k) ~= "string" then strings = false end
+		if type(k) ~= "string" then strings = false elseif keys then keys[count] = k end
 	end
-	if count == 0 or strings then return "object" end
+	if count == 0 or strings then return "object", count end
 	if n == count then
 		for i = 1, n do
 			if t[i] == nil then return nil end
@@ -186,7 +187,14 @@ function M.table_kind(t)
 	return nil
 end
 
--- The encoding state: buf (the pieces of the text), n (their number),
+function M.table_kind(t)
+	return (classify(t, nil))
+end
+
+-- The encoding state: buf (the pieces of the text not yet joined), n
+-- (their number), chunks (the text so far, joined a few thousand pieces at
+-- a time: a buffer of every piece of a large model would be several times
+-- its size),
 -- root and keys[1..depth], the item path of the value being encoded
 -- (array indexes as "[i]", object keys as ".k"), which is only put
 -- together for an error message.
@@ -201,6 +209,12 @@ end
 
 -- Appends the quoted string s; raises on invalid UTF-8. The quotes and
 -- the text go in as pieces of their own (no new string for most).
+-- Joins the pieces in buf into one chunk.
+local function flush(cx)
+	cx.chunks[#cx.chunks + 1] = concat(cx.buf, "", 1, cx.n)
+	cx.n = 0
+end
+
 local function put_string(cx, s)
 	-- plain ASCII without anything to escape (nearly all) is taken as is
 	if find(s, '[%c"\\\128-\255]') then
@@ -210,12 +224,14 @@ local function put_string(cx, s)
 	local buf, n = cx.buf, cx.n
 	buf[n + 1], buf[n + 2], buf[n + 3] = '"', s, '"'
 	cx.n = n + 3
+	if n > 4096 then flush(cx) end
 end
 
 local function put(cx, piece)
 	local n = cx.n + 1
 	cx.buf[n] = piece
 	cx.n = n
+	if n > 4096 then flush(cx) end
 end
 
 local encode
@@ -244,8 +260,11 @@ function encode(v, cx)
 	elseif v == M.null then
 		put(cx, "null")
 	elseif t == "table" then
-		local kind = M.table_kind(v)
 		local depth = cx.depth + 1
+		-- one list of keys per depth, reused: no new table per object
+		local keys = cx.scratch[depth]
+		if not keys then keys = {}; cx.scratch[depth] = keys end
+		local kind, count = classify(v, keys)
 		if kind == "array" then
 			put(cx, "[")
 			for i = 1, #v do
@@ -257,12 +276,9 @@ function encode(v, cx)
 			put(cx, "]")
 		elseif kind == "object" then
 			put(cx, "{")
-			local k1 = next(v)
-			if k1 ~= nil and next(v, k1) == nil then
-				put_member(cx, v, k1, true, depth)
-			else
-				for i, k in ipairs(sorted_keys(v)) do put_member(cx, v, k, i == 1, depth) end
-			end
+			for i = #keys, count + 1, -1 do keys[i] = nil end
+			if count > 1 then table.sort(keys) end
+			for i = 1, count do put_member(cx, v, keys[i], i == 1, depth) end
 			put(cx, "}")
 		else
 			fail(cx, "invalid value: a table must be a list (keys 1..n) or have only string keys")
@@ -273,12 +289,16 @@ function encode(v, cx)
 	end
 end
 
--- Canonical JSON of v (no final newline). Raises "PATH: problem" on a value
--- that has no JSON form; PATH starts with `root` (default "$").
-function M.encode(v, root)
-	local cx = { buf = {}, n = 0, root = root or "$", keys = {}, depth = 0 }
+-- Canonical JSON of v (no final newline), then the text tail if given.
+-- Raises "PATH: problem" on a value that has no JSON form; PATH starts
+-- with `root` (default "$").
+function M.encode(v, root, tail)
+	local cx = { buf = {}, n = 0, chunks = {}, root = root or "$", keys = {}, depth = 0, scratch = {} }
 	encode(v, cx)
-	return concat(cx.buf, "", 1, cx.n)
+	if tail then put(cx, tail) end
+	if #cx.chunks == 0 then return concat(cx.buf, "", 1, cx.n) end
+	flush(cx)
+	return concat(cx.chunks)
 end
 
 return M
