@@ -27,6 +27,9 @@ describe('compose', () => {
     expect(r.flat?.blocks.map((b) => `${b.name}@${b.from}`)).toEqual(['s/f@s', 's/g@s', 's/trig@s']);
     expect(r.flat?.connections[0]).toEqual({ src: 's/g.y', tgt: 's/f.x', type: 'ubx/lfds_cyclic', config: {}, from: 's' });
     expect(flatToJson(r.flat!)).toMatch(/\n$/);
+    expect(r.positions.block('s/f')).toEqual({ file: 'stage.json', jsonPath: '$.blocks[0].name' });
+    expect(r.positions.connection('s/g.y', 's/f.x')).toEqual({ file: 'stage.json', jsonPath: '$.connections[0].src' });
+    expect(r.positions.block('nope')).toBeUndefined();
   });
 
   it('runs an injected schedule plugin with the request and the flat model', () => {
@@ -91,8 +94,11 @@ describe('compose', () => {
   it('merges command-line files strongly, later files winning', () => {
     const a: System = { blocks: [{ name: 'p', type: 'ubx/trig' }], configurations: [{ name: 'p', config: { x: 1, y: 1 } }] };
     const b: System = { blocks: [{ name: 'p', type: 'ubx/ptrig' }], configurations: [{ name: 'p', config: { x: 2 } }] };
-    const r = compose(['a.json', 'b.json'], files({ 'a.json': a, 'b.json': b }));
+    const r = compose(['a.json', 'b.json'], files({ 'a.json': { ...a, imports: ['trig'], node_configurations: { n: { type: 'int', config: 1 } } }, 'b.json': b }));
     expect(r.flat?.blocks).toEqual([{ name: 'p', type: 'ubx/ptrig', from: '' }]);
+    expect(r.positions.import('trig')).toEqual({ file: 'a.json', jsonPath: '$.imports[0]' });
+    expect(r.positions.nodeConfiguration('n')).toEqual({ file: 'a.json', jsonPath: '$.node_configurations.n' });
+    expect(r.positions.configuration('p', 'y')).toEqual({ file: 'a.json', jsonPath: '$.configurations[0].name' });
     expect(r.flat?.configurations[0]?.config).toEqual({ x: 2, y: 1 });
   });
 });

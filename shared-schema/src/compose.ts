@@ -42,6 +42,10 @@ export interface FlatPositions {
   /** The entry whose value of `key` won. */
   configuration(name: string, key: string): Where | undefined;
   connection(src: string | null, tgt: string | null): Where | undefined;
+  /** The first system (in collection order) that imports it. */
+  import(name: string): Where | undefined;
+  /** The node configuration that won. */
+  nodeConfiguration(name: string): Where | undefined;
 }
 
 export interface ComposeResult {
@@ -293,7 +297,8 @@ interface CSched extends Live {
 }
 
 interface Collected {
-  imports: Set<string>;
+  /** Each import with the first place that names it. */
+  imports: Map<string, Origin>;
   blocks: CBlock[];
   confs: CConf[];
   conns: CConn[];
@@ -357,7 +362,7 @@ function collect(r: Reduced, p: string, files: ModelFiles, c: Collected): void {
       ),
     );
   }
-  for (const i of r.imports) c.imports.add(i.v);
+  for (const i of r.imports) if (!c.imports.has(i.v)) c.imports.set(i.v, i.o);
   for (const b of r.blocks) c.blocks.push({ seq: c.seq++, from: p, o: b.o, live: true, fqn: joinFqn(p, b.v.name), type: b.v.type });
   const nodes = r.nodeConfs.length > 1 ? [...r.nodeConfs].sort((a, b) => compareBytes(a.v.name, b.v.name)) : r.nodeConfs;
   for (const n of nodes) {
@@ -490,8 +495,9 @@ const endText = (e: string | null): string => (e === null ? 'nil' : e);
  */
 export function compose(roots: string | readonly string[], files: ModelFiles, options: ComposeOptions = {}): ComposeResult {
   const list = typeof roots === 'string' ? [roots] : roots;
-  const c: Collected = { imports: new Set(), blocks: [], confs: [], conns: [], nodes: [], removes: [], scheds: [], warnings: [], seq: 0, valued: [] };
+  const c: Collected = { imports: new Map(), blocks: [], confs: [], conns: [], nodes: [], removes: [], scheds: [], warnings: [], seq: 0, valued: [] };
   const resolved = new Map<string, Map<string, { value: JsonValue; from: string; o: Origin }>>();
+  let winners = new Map<string, CNode>();
   const positions: FlatPositions = {
     block: (name) => {
       const b = c.blocks.find((x) => x.live && x.fqn === name);
@@ -504,6 +510,14 @@ export function compose(roots: string | readonly string[], files: ModelFiles, op
     connection: (src, tgt) => {
       const x = c.conns.find((k) => k.live && k.src === src && k.tgt === tgt);
       return x === undefined ? undefined : originWhere(x.o);
+    },
+    import: (name) => {
+      const o = c.imports.get(name);
+      return o === undefined ? undefined : originWhere(o);
+    },
+    nodeConfiguration: (name) => {
+      const n = winners.get(name);
+      return n === undefined ? undefined : originWhere(n.o);
     },
   };
   const schedules: ComputedSchedule[] = [];
@@ -526,6 +540,7 @@ export function compose(roots: string | readonly string[], files: ModelFiles, op
     checkConfigTargets(c);
     resolveConfigs(c, resolved);
     const nodeWinners = resolveNodes(c);
+    winners = nodeWinners;
     checkCatalogFree(c, nodeWinners);
     const flat = (): FlatModel => buildFlat(c, resolved, nodeWinners);
     runSchedules(c, resolved, flat(), options, schedules);
@@ -759,7 +774,7 @@ function buildFlat(
   }
   return {
     version: 1,
-    imports: [...c.imports].sort(compareBytes),
+    imports: [...c.imports.keys()].sort(compareBytes),
     blocks: blocks.map((b) => ({ name: b.fqn, type: b.type, from: b.from })),
     node_configurations,
     configurations,
