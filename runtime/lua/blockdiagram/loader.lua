@@ -159,13 +159,16 @@ local function copy_lib(name)
 end
 
 -- Every usc file gets its own copies of the libraries, so what one file
--- changes no other file sees. Most files never name one, so a copy is
--- made when the file first reads `string`, `table` or `math`, unless it
--- assigned that global before. The environment table itself cannot be
--- reached from a usc file (no _G, getfenv or debug), so this is not
--- observable. DONE is the hidden key of an environment's set of library
--- names copied or assigned.
+-- changes no other file sees, and the GLOBALS as they are in _G. Both
+-- are looked up when the file names them (most files name few or none): a
+-- library is copied when the file first reads `string`, `table` or
+-- `math`, and a global is read from _G, unless the file assigned that
+-- name before. The environment table itself cannot be reached from a usc
+-- file (no _G, getfenv or debug), so this is not observable. DONE is the
+-- hidden key of an environment's set of these names copied or assigned.
 local IS_LIB = { string = true, table = true, math = true }
+local IS_GLOBAL = {}
+for _, k in ipairs(GLOBALS) do IS_GLOBAL[k] = true end
 local DONE = {}
 
 local function done_set(env)
@@ -176,6 +179,11 @@ end
 
 local LAZY_LIBS = {
 	__index = function(env, k)
+		if IS_GLOBAL[k] then
+			local done = rawget(env, DONE)
+			if done and done[k] then return nil end
+			return _G[k]
+		end
 		if not IS_LIB[k] or done_set(env)[k] then return nil end
 		done_set(env)[k] = true
 		local copy = copy_lib(k)
@@ -183,18 +191,14 @@ local LAZY_LIBS = {
 		return copy
 	end,
 	__newindex = function(env, k, v)
-		if IS_LIB[k] then done_set(env)[k] = true end
+		if IS_LIB[k] or IS_GLOBAL[k] then done_set(env)[k] = true end
 		rawset(env, k, v)
 	end,
 }
 
 -- A fresh environment for one Lua usc file.
 local function environment()
-	local env = new_table(0, #GLOBALS + 3)
-	for i = 1, #GLOBALS do
-		local k = GLOBALS[i]
-		env[k] = _G[k]
-	end
+	local env = new_table(0, 4)
 	env.print = usc_print
 	env.bd = M.module
 	env.require = usc_require

@@ -72,7 +72,7 @@ t.case("usc files run without io, os, load or debug; globals stay per file", fun
 	t.rmtree(d)
 end)
 
-t.case("each file has its own string, table and math, made when first named", function()
+t.case("each file has its own string, table and math and its own globals, made when first named", function()
 	local d = t.tree({
 		["s.usc"] = "string.mine = 1\nlocal n = 0\nfor _ in pairs(math) do n = n + 1 end\n"
 			.. "assert(n > 20 and rawequal(math.floor, math.floor))\n"
@@ -82,6 +82,8 @@ t.case("each file has its own string, table and math, made when first named", fu
 		["sub.usc"] = "assert(string.mine == nil, 'libraries leak between files')\n"
 			.. "string.mine = 2\nreturn bd.system {}",
 		["gone.usc"] = "math = nil\nassert(math == nil, 'math comes back')\nmath = 3\nassert(math == 3)\n"
+			.. "ipairs = nil\nassert(ipairs == nil, 'ipairs comes back')\nlocal p = pairs\npairs = 1\n"
+			.. "assert(pairs == 1 and type(p) == 'function')\n"
 			.. "return bd.system {}" })
 	local flat, diags = flatten_in(d, { "s.usc" })
 	t.truthy(flat, diags[#diags] and diags[#diags].text)
