@@ -204,3 +204,14 @@ describe('JSON models in the runtime order', () => {
     expect(r.files['lib/m.json']!.loads).toEqual({ 'leaf.usc': 'lib/leaf.usc' });
   });
 });
+
+describe('deep nesting', () => {
+  it('is an error, not an exception', async () => {
+    const deepJson = `{ "configurations": [ { "name": "a", "config": { "x": ${'['.repeat(200000)}${']'.repeat(200000)} } } ] }`;
+    const r = await read({ 'm.json': deepJson }, ['m.json']);
+    expect(r.diagnostics.length).toBe(1);
+    const deepLua = `return bd.system { configurations = { { name = "a", config = { x = ${'{'.repeat(300)}${'}'.repeat(300)} } } } }`;
+    const l = await read({ 'system.usc': deepLua });
+    expect(l.diagnostics.length).toBe(1);
+  });
+});

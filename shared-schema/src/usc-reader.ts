@@ -238,11 +238,19 @@ class Reading {
     let raw: unknown;
     try {
       raw = JSON.parse(text);
-    } catch {
-      return diagnostic('json-syntax', '', jsonSyntaxMessage(text), { file: path });
+    } catch (e) {
+      const message = e instanceof RangeError ? 'invalid JSON: nested too deeply' : jsonSyntaxMessage(text);
+      return diagnostic('json-syntax', '', message, { file: path });
     }
     const onLoad = (load: string, jsonPath: string): Diagnostic | undefined => this.loadFrom(path, load, jsonPath, [...chain, path]);
-    const shape = validateShape(raw, { mode: 'json', file: path, text, onLoad });
+    let shape: ReturnType<typeof validateShape>;
+    try {
+      shape = validateShape(raw, { mode: 'json', file: path, text, onLoad });
+    } catch (e) {
+      // Only a value nested deeper than the JavaScript stack gets here.
+      if (!(e instanceof RangeError)) throw e;
+      return diagnostic('bad-value', '', 'invalid value: nested too deeply', { file: path, jsonPath: '$' });
+    }
     if (shape.system === undefined) return shape.diagnostics[0];
     this.addFile(path, 'json', shape.system);
     return undefined;
