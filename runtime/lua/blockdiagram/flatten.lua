@@ -140,6 +140,9 @@ local function new_state(opts)
 		ncs = {},
 		removes = {}, scheds = {},
 		seq = 0,
+		-- declared block or connection -> its position (see system.normalize);
+		-- weak: what has been recorded can go
+		pos_of = setmetatable({}, { __mode = "k" }),
 	}
 end
 
@@ -243,7 +246,7 @@ local function collect(st, S, p, d)
 		if not st.imports[i.name] then st.imports[i.name] = i.pos end
 	end
 	for _, b in ipairs(S.blocks) do
-		local rec = { fqn = join(p, b.name), type = b.type, from = p, pos = b.pos }
+		local rec = { fqn = join(p, b.name), type = b.type, from = p, pos = st.pos_of[b] }
 		st.blocks[rec.fqn] = rec
 		st.block_list[#st.block_list + 1] = rec
 	end
@@ -267,9 +270,10 @@ local function collect(st, S, p, d)
 		local src, src_block = rewrite_end(p, c.src)
 		local tgt, tgt_block = rewrite_end(p, c.tgt)
 		-- made with all its (eight) fields at once; config needs rec
-		local rec = { from = p, pos = c.pos, type = c.type, src = src, src_block = src_block,
+		local pos = st.pos_of[c]
+		local rec = { from = p, pos = pos, type = c.type, src = src, src_block = src_block,
 			tgt = tgt, tgt_block = tgt_block, config = false }
-		rec.config = c.config == nil and {} or rewrite(st, c.config, p, rec, c.pos)
+		rec.config = c.config == nil and {} or rewrite(st, c.config, p, rec, pos)
 		st.conns[#st.conns + 1] = rec
 		if rec.src_block then add_ref(st, rec.src_block, { kind = "conn", rec = rec }) end
 		if rec.tgt_block and rec.tgt_block ~= rec.src_block then
@@ -810,9 +814,9 @@ local function run_schedules(st)
 end
 
 -- The validation context of a loaded (marked) system table.
-local function system_ctx(raw)
+local function system_ctx(raw, st)
 	local info = system.info(raw)
-	return { file = info.file, json = info.json, jbase = info.jbase or "$", lbase = "" }
+	return { file = info.file, json = info.json, jbase = info.jbase or "$", lbase = "", pos_of = st.pos_of }
 end
 
 -- The flat model of the files and the extra systems; raises an error
@@ -823,12 +827,12 @@ local function flatten_state(st, files, extra)
 	local merged
 	for _, f in ipairs(files) do
 		local raw = loader.load_root(f)
-		local R = reduce(system.normalize(raw, system_ctx(raw)))
+		local R = reduce(system.normalize(raw, system_ctx(raw, st)))
 		raw = nil -- (a dead local still holds its value) the normalized form is all that is needed
 		merged = merged and merge(R, merged) or R
 	end
 	for _, t in ipairs(extra) do
-		local R = reduce(system.normalize(t, { file = "-a", json = false, lbase = "" }))
+		local R = reduce(system.normalize(t, { file = "-a", json = false, lbase = "", pos_of = st.pos_of }))
 		merged = merged and merge(R, merged) or R
 	end
 	if not merged then diag.raise(nil, "no usc file given") end

@@ -286,7 +286,7 @@ local function block_element(ctx, S, b, anchor, p, i)
 	end
 	if ctx.seen_blocks[b.name] then fail(ctx, anchor, key_path(ctx, p, i), "duplicate block '" .. b.name .. "'") end
 	ctx.seen_blocks[b.name] = true
-	if S then S.blocks[i] = { name = b.name, type = b.type, pos = position(ctx, b.name, p, i, "name") } end
+	if S then ctx.pos_of[b] = position(ctx, b.name, p, i, "name") end
 end
 
 local CONFIG_KEYS = { name = true, config = true }
@@ -345,7 +345,7 @@ local function connection_element(ctx, S, c, anchor, p, i)
 		fail(ctx, anchor, key_path(ctx, p, i), "a connection with one end needs a 'type'")
 	end
 	if c.config ~= nil then check_config_table(ctx, anchor, c.config, p, i, "config") end
-	if S then S.connections[i] = { src = c.src, tgt = c.tgt, type = c.type, config = c.config, pos = at } end
+	if S then ctx.pos_of[c] = at end
 end
 
 local REMOVE_KEYS = { blocks = true, connections = true, configurations = true }
@@ -391,14 +391,14 @@ local function subsystem(ctx, t, p, mount_jpaths, k, anchor)
 	if sinfo then
 		if ctx.shallow then return nil end
 		return M.normalize(v, { file = sinfo.file, json = sinfo.json, jbase = sinfo.jbase or "$",
-			lbase = "", shallow = ctx.shallow })
+			lbase = "", shallow = ctx.shallow, pos_of = ctx.pos_of })
 	end
 	local sp = mount_jpaths[k] or key_path(ctx, p, k)
 	if type(v) ~= "table" or v == json_write.null then
 		fail(ctx, anchor, sp, "expected a system, got " .. typename(v))
 	end
 	return M.normalize(v, { file = ctx.file, json = ctx.json, jbase = sp, lbase = sp,
-		shallow = ctx.shallow })
+		shallow = ctx.shallow, pos_of = ctx.pos_of })
 end
 
 -- The list no normalized system adds to: what an absent key becomes (most
@@ -418,7 +418,8 @@ end
 -- Normalizes the system table t declared in ctx.file (validating it).
 -- ctx: { file, json, jbase ("$" or "$.subsystems.x"), lbase ("" or
 -- "subsystems.x"), shallow (only validate, and don't descend into marked
--- subsystems) }. Returns the record used by flattening (nil when
+-- subsystems), pos_of (unless shallow: a table that gets the position of
+-- every declared block and connection) }. Returns the record used by flattening (nil when
 -- shallow); raises an error diagnostic.
 function M.normalize(t, ctx)
 	local base = ctx.json and ctx.jbase or ctx.lbase
@@ -435,9 +436,11 @@ function M.normalize(t, ctx)
 			removes = { blocks = list_for(r.blocks), connections = list_for(r.connections),
 				configurations = list_for(r.configurations) }
 		end
-		S = { file = ctx.file, imports = list_for(t.imports), blocks = list_for(t.blocks),
+		-- blocks and connections are the declared elements themselves (they
+		-- have the fields flattening reads), their positions in ctx.pos_of
+		S = { file = ctx.file, imports = list_for(t.imports), blocks = t.blocks or M.EMPTY,
 			node_configs = list_for(t.node_configurations), configs = list_for(t.configurations),
-			connections = list_for(t.connections), named = list_for(t.subsystems), unnamed = M.EMPTY,
+			connections = t.connections or M.EMPTY, named = list_for(t.subsystems), unnamed = M.EMPTY,
 			removes = removes, schedules = list_for(t.schedules), dups = M.EMPTY }
 	end
 	-- what was declared so far (configurations: only when normalizing, key
