@@ -39,6 +39,11 @@ export class EditorPage {
     return this.page.locator(`[data-testid="block-node"][data-name="${name}"]`);
   }
 
+  /** The edge of a connection, by its ends (null: an iblock end declared by type, e.g. an mqueue). */
+  connection(src: string | null, tgt: string | null): Locator {
+    return this.page.locator(`.react-flow__edge[aria-label="connection ${src ?? '-'} -> ${tgt ?? '-'}"]`);
+  }
+
   group(path: string): Locator {
     return this.page.locator(`[data-testid="subsystem-node"][data-path="${path}"]`);
   }

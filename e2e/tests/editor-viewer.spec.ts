@@ -15,7 +15,8 @@ test('the PID example shows its blocks and its connections', async ({ page }) =>
   await expect(editor.block('controller').locator('[data-port="out:out"]')).toBeVisible();
   await expect(editor.ends).toHaveCount(3);
   await expect(editor.edges).toHaveCount(10);
-  await expect(page.locator('.react-flow__edge[data-id="edge:2"]')).toBeVisible();
+  await expect(editor.connection('plant.out', 'controller.msr')).toBeVisible();
+  await expect(editor.connection('plant.out', null)).toBeVisible();
   await expect(editor.problems).toHaveCount(0);
 });
 
@@ -118,4 +119,15 @@ test('a subsystem collapses into one node and expands again', async ({ page }) =
   await expect(editor.group('right')).toHaveAttribute('data-collapsed', 'false');
   await expect(editor.block('right/a/rnd')).toBeVisible();
   await expect(editor.edges).toHaveCount(3);
+});
+
+test('clicking a connection shows its ends, type and the system that declared it', async ({ page }) => {
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('composition/deep_composition.usc');
+  await editor.connection('left/rnd.rnd', 'left/a/rnd.seed').click();
+  await expect(editor.inspector).toHaveAttribute('data-connection', 'left/rnd.rnd->left/a/rnd.seed');
+  await expect(editor.inspector.getByTestId('inspector-type')).toHaveText('ubx/lfds_cyclic');
+  await expect(editor.inspector.getByTestId('inspector-from')).toContainText('subsystem left (inherited)');
+  await expect(editor.inspector.getByTestId('inspector-from')).toContainText('composition/deep_mid.usc:');
 });

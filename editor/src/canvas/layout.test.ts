@@ -76,6 +76,19 @@ describe('layoutFlat', () => {
     }
   });
 
+  it('runs a feedback connection back under both of its nodes; forward ones are plain edges', async () => {
+    const g = layoutFlat(await flatOf('flat/pid/system.usc'), catalog);
+    const byEnds = (src: string, tgt: string) => g.edges.find((e) => e.data?.src === src && e.data?.tgt === tgt);
+    const bottom = (id: string) => absolute(g, node(g, id)).y + (node(g, id).height as number);
+    for (const [src, tgt] of [['plant.out', 'controller.msr'], ['plant.out', 'plant.msr']] as const) {
+      const e = byEnds(src, tgt);
+      expect(e?.type).toBe('feedback');
+      expect(e?.data?.below).toBeGreaterThan(Math.max(bottom(e?.source as string), bottom(e?.target as string)));
+    }
+    expect(byEnds('setpoint.out', 'controller.des')?.type).toBeUndefined();
+    expect(byEnds('controller.out', 'actuator.in')?.type).toBeUndefined();
+  });
+
   it('lays a chain out left to right, and gives the same answer every time', async () => {
     const flat = await flatOf('composition/removal.usc');
     const g = layoutFlat(flat, catalog);

@@ -35,7 +35,9 @@ export type BlockNode = Node<BlockNodeData, 'block'>;
 export type GroupNode = Node<GroupNodeData, 'subsystem'>;
 export type EndNode = Node<EndNodeData, 'end'>;
 export type CanvasNode = BlockNode | GroupNode | EndNode;
-export type CanvasEdge = Edge<{ src: string | null; tgt: string | null; type: string | undefined }>;
+/** `below`: for a feedback edge (type `feedback`, its target not right of its source), the canvas y it runs back along, under both nodes. */
+export type CanvasEdgeData = { src: string | null; tgt: string | null; type: string | undefined; below?: number };
+export type CanvasEdge = Edge<CanvasEdgeData>;
 
 // Geometry shared with the node components (they draw handles at these rows).
 export const BLOCK_WIDTH = 170;
@@ -47,6 +49,8 @@ const GROUP_PAD = 14;
 const GROUP_HEADER = 30;
 const LAYER_GAP = 56;
 const ROW_GAP = 18;
+const FEEDBACK_DROP = 14;
+const FEEDBACK_SPREAD = 6;
 
 export const blockNodeId = (name: string): string => `block:${name}`;
 export const groupNodeId = (path: string): string => `group:${path}`;
@@ -54,6 +58,11 @@ export const inHandle = (port: string): string => `in:${port}`;
 export const outHandle = (port: string): string => `out:${port}`;
 export const BLOCK_IN = 'in';
 export const BLOCK_OUT = 'out';
+
+/** An edge's accessible name: `connection SRC -> TGT`, `-` for an absent end. */
+export function connectionLabel(src: string | null, tgt: string | null): string {
+  return `connection ${src ?? '-'} -> ${tgt ?? '-'}`;
+}
 
 /** Where a port row's centre is, from the top of its block node. */
 export function portRowY(index: number): number {
@@ -228,6 +237,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
       target: tgt.node,
       targetHandle: tgt.handle,
       data: { src: c.src, tgt: c.tgt, type: c.type },
+      ariaLabel: connectionLabel(c.src, c.tgt),
     });
   });
 
@@ -341,13 +351,29 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
   for (const e of edges) {
     const source = shownAs.get(e.source);
     const target = shownAs.get(e.target);
-    if (source === undefined && target === undefined) shown.push(e);
+    if (source === undefined && target === undefined) shown.push({ ...e });
     else if (source !== target)
       shown.push({
         ...e,
         ...(source === undefined ? {} : { source, sourceHandle: BLOCK_OUT }),
         ...(target === undefined ? {} : { target, targetHandle: BLOCK_IN }),
       });
+  }
+  // Edges whose target is not right of their source run back under both nodes.
+  const boxes = new Map<string, { x: number; y: number; bottom: number; right: number }>();
+  for (const n of nodes) {
+    const p = n.parentId === undefined ? undefined : boxes.get(n.parentId);
+    const x = (p?.x ?? 0) + n.position.x;
+    const y = (p?.y ?? 0) + n.position.y;
+    boxes.set(n.id, { x, y, bottom: y + (n.height ?? 0), right: x + (n.width ?? 0) });
+  }
+  let loops = 0;
+  for (const e of shown) {
+    const s = boxes.get(e.source);
+    const t = boxes.get(e.target);
+    if (s === undefined || t === undefined || t.x >= s.right) continue;
+    e.type = 'feedback';
+    e.data = { ...(e.data as CanvasEdgeData), below: Math.max(s.bottom, t.bottom) + FEEDBACK_DROP + FEEDBACK_SPREAD * (loops++ % 4) };
   }
   return { nodes, edges: shown };
 }

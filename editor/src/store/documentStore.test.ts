@@ -132,6 +132,19 @@ describe('document store', () => {
     expect(s.getState().selected).toBeUndefined();
   });
 
+  it('selects a connection by its ends (one end may be absent), a block or a connection at a time', async () => {
+    const s = store(files());
+    await s.open('flat/pid/system.usc');
+    s.select('plant');
+    s.selectConnection({ src: 'setpoint.out', tgt: null });
+    expect([s.getState().selected, s.getState().selectedConnection]).toEqual([undefined, { src: 'setpoint.out', tgt: null }]);
+    s.selectConnection({ src: 'setpoint.out', tgt: 'plant.des' });
+    expect(s.getState().selectedConnection).toBeUndefined();
+    s.selectConnection({ src: 'y0', tgt: 'plant.msr' });
+    s.select('plant');
+    expect([s.getState().selected, s.getState().selectedConnection]).toEqual(['plant', undefined]);
+  });
+
   it('collapses and expands subsystems, refusing paths that are none, dropping a selection it hides', async () => {
     const s = store(files());
     await s.open('composition/deep_composition.usc');

@@ -22,6 +22,12 @@ export interface Problem {
   text: string;
 }
 
+/** A connection of the flat model by its ends (a flat model has no two with the same ends). */
+export interface ConnectionKey {
+  src: string | null;
+  tgt: string | null;
+}
+
 export interface DocumentState {
   /** empty: nothing opened; loading: reading; ready: `flat` is set; failed: read or compose failed. */
   status: 'empty' | 'loading' | 'ready' | 'failed';
@@ -37,6 +43,8 @@ export interface DocumentState {
   catalog: Catalog | undefined;
   /** Full name of the selected block. */
   selected: string | undefined;
+  /** The selected connection (its ends as in the flat model); set only when no block is. */
+  selectedConnection: ConnectionKey | undefined;
   /** Mount paths of the subsystems drawn collapsed, sorted (a view setting of this document). */
   collapsed: readonly string[];
 }
@@ -56,6 +64,8 @@ export interface DocumentStore {
   open(root: string): Promise<void>;
   /** Selects a block of the flat model by full name (undefined: none); an unknown name selects none. */
   select(name: string | undefined): void;
+  /** Selects a connection of the flat model by its ends; an unknown one selects nothing. */
+  selectConnection(key: ConnectionKey): void;
   /** Collapses an expanded subsystem, expands a collapsed one; a path that is no subsystem of the flat model changes nothing. */
   toggleCollapsed(path: string): void;
 }
@@ -69,6 +79,7 @@ const EMPTY: DocumentState = {
   problems: [],
   catalog: undefined,
   selected: undefined,
+  selectedConnection: undefined,
   collapsed: [],
 };
 
@@ -152,7 +163,11 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     },
     select(name) {
       const known = name !== undefined && state.flat?.blocks.some((b) => b.name === name) === true;
-      if ((known ? name : undefined) !== state.selected) set({ selected: known ? name : undefined });
+      if ((known ? name : undefined) !== state.selected || state.selectedConnection !== undefined) set({ selected: known ? name : undefined, selectedConnection: undefined });
+    },
+    selectConnection(key) {
+      const found = state.flat?.connections.find((c) => c.src === key.src && c.tgt === key.tgt);
+      set({ selected: undefined, selectedConnection: found === undefined ? undefined : { src: found.src, tgt: found.tgt } });
     },
   };
 }

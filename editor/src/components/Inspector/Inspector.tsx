@@ -1,9 +1,11 @@
 // The inspector: the selected block's type, where it was declared, its
 // configuration values with the system each value was set in (inherited or
-// overridden), the catalog's configs left at their defaults, and its ports.
+// overridden), the catalog's configs left at their defaults, and its ports;
+// or the selected connection.
 import { canonicalJson, configNames, findBlockType, formatPosition, type ConfigValue } from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
 import type { DocumentState } from '../../store/documentStore';
+import { ConnectionInspector } from './ConnectionInspector';
 
 /** "root" for the root system, else the mount path. */
 export function systemLabel(from: string): string {
@@ -15,12 +17,13 @@ function valueText(v: ConfigValue): string {
 }
 
 export function Inspector({ doc }: { doc: DocumentState }) {
+  if (doc.selectedConnection !== undefined) return <ConnectionInspector doc={doc} picked={doc.selectedConnection} />;
   const block = doc.selected === undefined ? undefined : doc.flat?.blocks.find((b) => b.name === doc.selected);
   if (block === undefined) {
     return (
       <section className="inspector" data-testid="inspector">
         <h2>Inspector</h2>
-        <p className="hint">{doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports.'}</p>
+        <p className="hint">{doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports, or a connection.'}</p>
       </section>
     );
   }

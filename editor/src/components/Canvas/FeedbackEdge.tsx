@@ -1,0 +1,15 @@
+// An edge whose target is not right of its source (a feedback loop, a
+// block feeding itself): out of the source to the right, back along the
+// canvas y the layout gave it under both nodes, into the target from the left.
+import { BaseEdge, type EdgeProps } from '@xyflow/react';
+import type { CanvasEdge } from '../../canvas/layout';
+
+const STUB = 16;
+
+export function FeedbackEdge({ sourceX, sourceY, targetX, targetY, data, markerEnd, style, interactionWidth }: EdgeProps<CanvasEdge>) {
+  const below = data?.below ?? Math.max(sourceY, targetY) + 40;
+  const path = `M ${sourceX} ${sourceY} H ${sourceX + STUB} V ${below} H ${targetX - STUB} V ${targetY} H ${targetX}`;
+  return <BaseEdge path={path} markerEnd={markerEnd} style={style} interactionWidth={interactionWidth} />;
+}
+
+export const edgeTypes = { feedback: FeedbackEdge };

@@ -1,0 +1,31 @@
+// The inspector of a connection: its ends, its iblock type and config, and
+// the system that declared it (with the file and line).
+import { canonicalJson, formatPosition } from '@usc/shared-schema';
+import type { ConnectionKey, DocumentState } from '../../store/documentStore';
+
+export function ConnectionInspector({ doc, picked }: { doc: DocumentState; picked: ConnectionKey }) {
+  const c = doc.flat?.connections.find((x) => x.src === picked.src && x.tgt === picked.tgt);
+  if (c === undefined) return null;
+  const declared = doc.positions?.connection(c.src, c.tgt);
+  return (
+    <section className="inspector" data-testid="inspector" data-connection={`${c.src ?? ''}->${c.tgt ?? ''}`}>
+      <h2>Inspector</h2>
+      <h3 data-testid="inspector-name">connection</h3>
+      <dl>
+        <dt>from port</dt>
+        <dd data-testid="inspector-src">{c.src ?? '(none)'}</dd>
+        <dt>to port</dt>
+        <dd data-testid="inspector-tgt">{c.tgt ?? '(none)'}</dd>
+        <dt>type</dt>
+        <dd data-testid="inspector-type">{c.type ?? '(the iblock end itself)'}</dd>
+        <dt>declared in</dt>
+        <dd data-testid="inspector-from">
+          {c.from === '' ? 'root' : `subsystem ${c.from} (inherited)`}
+          {declared && <div className="where">{formatPosition(declared)}</div>}
+        </dd>
+        <dt>config</dt>
+        <dd data-testid="inspector-config">{Object.keys(c.config).length === 0 ? 'none' : canonicalJson(c.config)}</dd>
+      </dl>
+    </section>
+  );
+}
