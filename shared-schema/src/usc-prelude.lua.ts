@@ -179,17 +179,10 @@ load_file = function(path, pos)
   return result
 end
 
-local function position()
-  local info = getinfo(3, "Sl")
-  if info and info.currentline and info.currentline > 0 then
-    return ssub(info.source, 2) .. ":" .. info.currentline .. ": "
-  end
-  return ""
-end
-
 function bd.load(path)
   if type(path) ~= "string" then error("bd.load: expected a file name, got " .. type(path), 2) end
-  return load_file(path, position())
+  -- The calling line, as error(msg, 2) would give it.
+  return load_file(path, usc_position(1))
 end
 
 local function require_(name)

@@ -215,3 +215,9 @@ describe('deep nesting', () => {
     expect(l.diagnostics.length).toBe(1);
   });
 });
+
+describe('bd.load in a tail call', () => {
+  it('still names the file', async () => {
+    expect(await firstError({ 'system.usc': '-- x\nreturn bd.load("nope.usc")' })).toBe("system.usc:1: cannot find usc file 'nope.usc' (tried: nope.usc)");
+  });
+});
