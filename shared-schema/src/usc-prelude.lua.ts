@@ -188,7 +188,7 @@ end
 local function require_(name)
   if name == "blockdiagram" then return bd end
   if name == "utils" then return utils end
-  error("module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 2)
+  error(usc_position(1) .. "module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 0)
 end
 
 local function print_(...)
