@@ -131,3 +131,16 @@ test('clicking a connection shows its ends, type and the system that declared it
   await expect(editor.inspector.getByTestId('inspector-from')).toContainText('subsystem left (inherited)');
   await expect(editor.inspector.getByTestId('inspector-from')).toContainText('composition/deep_mid.usc:');
 });
+
+test('the address names the opened file: a link opens it, back goes to the one before', async ({ page }) => {
+  const editor = new EditorPage(page);
+  await page.goto('/#composition/rndchain.usc');
+  await expect(editor.status).toHaveAttribute('data-status', 'ready');
+  await expect(editor.status).toContainText('composition/rndchain.usc');
+  await expect(editor.block('link4/rnd')).toBeVisible();
+  await editor.openExample('flat/pid/system.usc');
+  await expect(page).toHaveURL(/#flat\/pid\/system\.usc$/);
+  await page.goBack();
+  await expect(editor.status).toContainText('composition/rndchain.usc');
+  await expect(editor.status).toHaveAttribute('data-status', 'ready');
+});

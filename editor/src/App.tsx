@@ -6,6 +6,7 @@ import { ExampleList } from './components/ExampleList/ExampleList';
 import { Inspector } from './components/Inspector/Inspector';
 import { ProblemsPanel } from './components/ProblemsPanel/ProblemsPanel';
 import { useDocument } from './hooks/useDocument';
+import { useHashLocation } from './hooks/useHashLocation';
 import { createDocumentStore } from './store/documentStore';
 import { httpFetchText } from './store/readFetched';
 
@@ -19,6 +20,7 @@ const STATUS_TEXT = { empty: 'no system opened', loading: 'reading…', ready: '
 
 export function App() {
   const doc = useDocument(store);
+  const openFile = useHashLocation(store);
   return (
     <div className="app">
       <header>
@@ -29,7 +31,7 @@ export function App() {
         </span>
       </header>
       <aside className="sidebar">
-        <ExampleList opened={doc.root} onOpen={(name) => void store.open(name)} />
+        <ExampleList opened={doc.root} onOpen={openFile} />
       </aside>
       <main>
         <div className="canvas">
