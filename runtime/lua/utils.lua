@@ -17,6 +17,25 @@ function M.deepcopy(v, seen)
 	return setmetatable(copy, getmetatable(v))
 end
 
+-- f with its results remembered for string and number arguments (f must
+-- be a pure function of one argument); at most `bound` of them (default
+-- 8192), then it starts afresh. Other arguments are passed through.
+function M.memoize(f, bound)
+	bound = bound or 8192
+	local known, n = {}, 0
+	return function(x)
+		local tx = type(x)
+		if (tx ~= "string" and tx ~= "number") or x ~= x then return f(x) end
+		local v = known[x]
+		if v == nil then
+			if n >= bound then known, n = {}, 0 end
+			v = f(x)
+			known[x], n = v, n + 1
+		end
+		return v
+	end
+end
+
 -- The keys of t, sorted (all of one comparable type: strings or numbers).
 function M.sorted_keys(t)
 	local keys, n = {}, 0

@@ -89,8 +89,9 @@ local function shortest_text(x)
 end
 
 
--- Texts of non-integral numbers already formatted, and their number.
-local formatted, n_formatted = {}, 0
+-- The same values come back again and again (a file mounted many times):
+-- the digit search is done once per value.
+shortest_text = require("utils").memoize(shortest_text, 4096)
 
 -- Formats a number as JavaScript's Number.prototype.toString does.
 -- Raises an error for NaN and infinities (they have no JSON form).
@@ -102,15 +103,7 @@ function M.number(x)
 	if x == floor(x) and x < 2 ^ 53 and x > -2 ^ 53 then -- exact: plain digits
 		return sfmt("%.0f", x)
 	end
-	local text = formatted[x]
-	if not text then
-		-- the same values come back again and again (a file mounted many
-		-- times): the digit search is done once per value, up to a bound
-		if n_formatted >= 4096 then formatted, n_formatted = {}, 0 end
-		text = shortest_text(x)
-		formatted[x], n_formatted = text, n_formatted + 1
-	end
-	return text
+	return shortest_text(x)
 end
 
 local escapes = { ['"'] = '\\"', ["\\"] = "\\\\", ["\b"] = "\\b",

@@ -23,22 +23,10 @@ function M.mark(t, info)
 	return setmetatable(t, { __usc = info })
 end
 
--- The predicate pred over strings, its answers remembered (up to a bound):
--- validation asks about the same few names and references again and again
--- (a file mounted many times is validated at load and at flatten time).
-local function remembered(pred)
-	local known, n = {}, 0
-	return function(s)
-		if type(s) ~= "string" then return pred(s) end
-		local v = known[s]
-		if v == nil then
-			if n >= 8192 then known, n = {}, 0 end
-			v = pred(s)
-			known[s], n = v, n + 1
-		end
-		return v
-	end
-end
+-- The predicates below are remembered (utils.memoize): validation asks
+-- about the same few names and references again and again (a file mounted
+-- many times is validated at load and at flatten time).
+local remembered = require("utils").memoize
 
 -- True when r is a valid block reference: names joined by "/" (each name
 -- starts with a letter or "_"; no empty name).

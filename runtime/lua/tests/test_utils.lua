@@ -33,4 +33,21 @@ t.case("split, strip, tab2str", function()
 	t.eq(utils.tab2str({ b = 1, a = { 2 } }), "{a={[1]=2}, b=1}")
 end)
 
+t.case("memoize: one call per string or number, up to the bound; other arguments pass through", function()
+	local calls = 0
+	local f = utils.memoize(function(x) calls = calls + 1; return x == "a" or x == 1 end, 2)
+	t.eq(f("a"), true)
+	t.eq(f("a"), true)
+	t.eq(f(2), false)
+	t.eq(f(2), false)
+	t.eq(calls, 2)
+	t.eq(f("b"), false) -- the bound is reached: starts afresh
+	t.eq(f("a"), true)
+	t.eq(calls, 4)
+	t.eq(f(nil), false)
+	t.eq(f(0 / 0), false)
+	t.eq(f(0 / 0), false)
+	t.eq(calls, 7)
+end)
+
 t.finish()
