@@ -10,6 +10,7 @@ export class EditorPage {
   readonly edges: Locator;
   readonly groups: Locator;
   readonly ends: Locator;
+  readonly source: Locator;
 
   constructor(readonly page: Page) {
     this.exampleList = page.getByTestId('example-list');
@@ -20,6 +21,7 @@ export class EditorPage {
     this.edges = page.locator('.react-flow__edge');
     this.groups = page.getByTestId('subsystem-node');
     this.ends = page.getByTestId('end-node');
+    this.source = page.getByTestId('source-view');
   }
 
   /** Loads the editor and waits for the example list. */

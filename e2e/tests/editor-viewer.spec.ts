@@ -144,3 +144,23 @@ test('the address names the opened file: a link opens it, back goes to the one b
   await expect(editor.status).toContainText('composition/rndchain.usc');
   await expect(editor.status).toHaveAttribute('data-status', 'ready');
 });
+
+test('a problem and a declaration show their line in the source view', async ({ page }) => {
+  await page.route('**/examples/flat/pid/system.usc', (route) =>
+    route.fulfill({ status: 200, contentType: 'text/plain', body: 'local bd = require("blockdiagram")\nreturn bd.system {\n  blocks = { { name = "a" type = "x" } },\n}\n' }),
+  );
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('flat/pid/system.usc');
+  await editor.problems.getByTestId('problem').first().getByRole('button').click();
+  await expect(editor.source).toHaveAttribute('data-file', 'flat/pid/system.usc');
+  await expect(editor.source.getByTestId('source-line-current')).toHaveText('  blocks = { { name = "a" type = "x" } },');
+
+  await page.unroute('**/examples/flat/pid/system.usc');
+  await editor.openExample('composition/deep_composition.usc');
+  await expect(editor.source).toHaveCount(0);
+  await editor.block('left/a/rnd').click();
+  await editor.inspector.getByTestId('declared-at').click();
+  await expect(editor.source).toHaveAttribute('data-file', 'composition/deep_leaf.usc');
+  await expect(editor.source.getByTestId('source-line-current')).toContainText('name = "rnd"');
+});

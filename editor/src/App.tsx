@@ -1,10 +1,12 @@
 // The editor's shell: the example list, the canvas of the opened document,
-// the inspector and the problems panel, all reading one document store.
+// the inspector, the source view and the problems panel, all reading one
+// document store.
 import wasmUri from 'wasmoon/dist/glue.wasm?url';
 import { Canvas } from './components/Canvas/Canvas';
 import { ExampleList } from './components/ExampleList/ExampleList';
 import { Inspector } from './components/Inspector/Inspector';
 import { ProblemsPanel } from './components/ProblemsPanel/ProblemsPanel';
+import { SourceView } from './components/SourceView/SourceView';
 import { useDocument } from './hooks/useDocument';
 import { useHashLocation } from './hooks/useHashLocation';
 import { createDocumentStore } from './store/documentStore';
@@ -42,10 +44,11 @@ export function App() {
             </div>
           )}
         </div>
-        <ProblemsPanel problems={doc.problems} />
+        {doc.source && <SourceView at={doc.source} text={doc.texts[doc.source.file] ?? ''} onClose={() => store.showSource(undefined)} />}
+        <ProblemsPanel problems={doc.problems} onShow={store.showSource} />
       </main>
       <aside className="side-panel">
-        <Inspector doc={doc} />
+        <Inspector doc={doc} onShow={store.showSource} />
       </aside>
     </div>
   );

@@ -59,6 +59,12 @@ describe('document store', () => {
     expect(st.flat).toBeUndefined();
     expect(st.problems[0]?.severity).toBe('error');
     expect(st.problems[0]?.text).toMatch(/^bad\/broken\.usc:3: /);
+    expect([st.problems[0]?.file, st.problems[0]?.line]).toEqual(['bad/broken.usc', 3]);
+    expect(Object.keys(st.texts)).toEqual(['bad/broken.usc']);
+    s.showSource({ file: 'bad/broken.usc', line: 3 });
+    expect(s.getState().source).toEqual({ file: 'bad/broken.usc', line: 3 });
+    s.showSource({ file: 'elsewhere.usc', line: 1 });
+    expect(s.getState().source).toBeUndefined();
   });
 
   it('names the file and line of a bd.load that finds no file', async () => {

@@ -20,6 +20,15 @@ import { FetchedFiles, type FetchText } from './readFetched';
 export interface Problem {
   severity: 'error' | 'warning';
   text: string;
+  /** The file and line it names, when it names a line of a file. */
+  file?: string | undefined;
+  line?: number | undefined;
+}
+
+/** A line of an opened file to show (a problem's, a declaration's). */
+export interface SourceLine {
+  file: string;
+  line: number;
 }
 
 /** A connection of the flat model by its ends (a flat model has no two with the same ends). */
@@ -35,6 +44,10 @@ export interface DocumentState {
   root: string | undefined;
   /** Every file of the opened model as read (the root and what it loads). */
   files: ModelFiles;
+  /** The text of every file fetched for it, read or not (a file that failed to read is here, not in `files`). */
+  texts: Readonly<Record<string, string>>;
+  /** The line the source view shows, if any. */
+  source: SourceLine | undefined;
   flat: FlatModel | undefined;
   /** Where each flat element was declared (file and line). */
   positions: FlatPositions | undefined;
@@ -68,12 +81,16 @@ export interface DocumentStore {
   selectConnection(key: ConnectionKey): void;
   /** Collapses an expanded subsystem, expands a collapsed one; a path that is no subsystem of the flat model changes nothing. */
   toggleCollapsed(path: string): void;
+  /** Shows a line of an opened file (undefined: closes the view); a file that is not one of `texts` shows nothing. */
+  showSource(at: SourceLine | undefined): void;
 }
 
 const EMPTY: DocumentState = {
   status: 'empty',
   root: undefined,
   files: {},
+  texts: {},
+  source: undefined,
   flat: undefined,
   positions: undefined,
   problems: [],
@@ -84,7 +101,7 @@ const EMPTY: DocumentState = {
 };
 
 function problemOf(d: Diagnostic): Problem {
-  return { severity: d.severity, text: formatDiagnostic(d) };
+  return { severity: d.severity, text: formatDiagnostic(d), file: d.file, line: d.line };
 }
 
 function byErrorsFirst(ps: Problem[]): Problem[] {
@@ -125,14 +142,15 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       if (mine === opening) set({ catalog: cat.catalog, ...next });
     };
     let read;
+    const fetched = new FetchedFiles(options.fetchText);
     try {
-      read = await new FetchedFiles(options.fetchText).read([root], { wasmUri: options.wasmUri });
+      read = await fetched.read([root], { wasmUri: options.wasmUri });
     } catch (e) {
       done({ status: 'failed', problems: [{ severity: 'error', text: `${root}: cannot fetch: ${e instanceof Error ? e.message : String(e)}` }] });
       return;
     }
     if (read.diagnostics.length > 0) {
-      done({ status: 'failed', files: read.files, problems: [...read.diagnostics.map(problemOf), ...cat.problems] });
+      done({ status: 'failed', files: read.files, texts: fetched.texts(), problems: [...read.diagnostics.map(problemOf), ...cat.problems] });
       return;
     }
     const composed = compose(read.roots, read.files, { catalog: cat.catalog });
@@ -141,6 +159,7 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     done({
       status: composed.flat === undefined || hasErrors(composed.diagnostics) ? 'failed' : 'ready',
       files: read.files,
+      texts: fetched.texts(),
       flat: composed.flat,
       positions: composed.positions,
       problems,
@@ -160,6 +179,9 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       const collapsed = state.collapsed.includes(path) ? state.collapsed.filter((p) => p !== path) : [...state.collapsed, path].sort();
       const selected = state.selected !== undefined && collapsed.some((p) => state.selected?.startsWith(`${p}/`)) ? undefined : state.selected;
       set({ collapsed, selected });
+    },
+    showSource(at) {
+      set({ source: at !== undefined && at.file in state.texts ? { file: at.file, line: at.line } : undefined });
     },
     select(name) {
       const known = name !== undefined && state.flat?.blocks.some((b) => b.name === name) === true;

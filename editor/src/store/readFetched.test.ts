@@ -23,6 +23,7 @@ describe('FetchedFiles', () => {
     expect(read.diagnostics).toEqual([]);
     expect(Object.keys(read.files).sort()).toEqual(['a/root.usc', 'a/sub/leaf.usc', 'b.usc']);
     expect(asked).toEqual(['a/root.usc', 'a/sub/leaf.usc', 'b.usc']);
+    expect(files.texts()).toEqual(texts);
   });
 
   it('stops when a missing file stays missing', async () => {

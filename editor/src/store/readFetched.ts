@@ -11,9 +11,16 @@ export type FetchText = (path: string) => Promise<string | undefined>;
 
 /** The files a model is read from: fetched once each, kept for later reads. */
 export class FetchedFiles {
-  private readonly texts = new Map<string, string | undefined>();
+  private readonly cache = new Map<string, string | undefined>();
 
   constructor(private readonly fetchText: FetchText) {}
+
+  /** The text of every fetched file that exists, by normalized path. */
+  texts(): Record<string, string> {
+    const out: Record<string, string> = {};
+    for (const [path, text] of this.cache) if (text !== undefined) out[path] = text;
+    return out;
+  }
 
   /**
    * Reads the model rooted at `roots`, fetching what it loads. Fails only
@@ -27,8 +34,8 @@ export class FetchedFiles {
       const provider = {
         read: (path: string): string | undefined => {
           const p = normalizePath(path);
-          if (!this.texts.has(p)) asked.add(p);
-          return this.texts.get(p);
+          if (!this.cache.has(p)) asked.add(p);
+          return this.cache.get(p);
         },
       };
       const result = await readModel(roots, provider, options);
@@ -38,9 +45,9 @@ export class FetchedFiles {
   }
 
   private async fetchAll(paths: readonly string[]): Promise<void> {
-    const fresh = paths.filter((p) => !this.texts.has(p));
+    const fresh = paths.filter((p) => !this.cache.has(p));
     const texts = await Promise.all(fresh.map((p) => this.fetchText(p)));
-    fresh.forEach((p, i) => this.texts.set(p, texts[i]));
+    fresh.forEach((p, i) => this.cache.set(p, texts[i]));
   }
 }
 

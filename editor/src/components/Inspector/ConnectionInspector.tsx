@@ -1,9 +1,10 @@
 // The inspector of a connection: its ends, its iblock type and config, and
 // the system that declared it (with the file and line).
-import { canonicalJson, formatPosition } from '@usc/shared-schema';
-import type { ConnectionKey, DocumentState } from '../../store/documentStore';
+import { canonicalJson } from '@usc/shared-schema';
+import type { ConnectionKey, DocumentState, SourceLine } from '../../store/documentStore';
+import { DeclaredAt } from './DeclaredAt';
 
-export function ConnectionInspector({ doc, picked }: { doc: DocumentState; picked: ConnectionKey }) {
+export function ConnectionInspector({ doc, picked, onShow }: { doc: DocumentState; picked: ConnectionKey; onShow: (at: SourceLine) => void }) {
   const c = doc.flat?.connections.find((x) => x.src === picked.src && x.tgt === picked.tgt);
   if (c === undefined) return null;
   const declared = doc.positions?.connection(c.src, c.tgt);
@@ -21,7 +22,7 @@ export function ConnectionInspector({ doc, picked }: { doc: DocumentState; picke
         <dt>declared in</dt>
         <dd data-testid="inspector-from">
           {c.from === '' ? 'root' : `subsystem ${c.from} (inherited)`}
-          {declared && <div className="where">{formatPosition(declared)}</div>}
+          <DeclaredAt where={declared} onShow={onShow} />
         </dd>
         <dt>config</dt>
         <dd data-testid="inspector-config">{Object.keys(c.config).length === 0 ? 'none' : canonicalJson(c.config)}</dd>

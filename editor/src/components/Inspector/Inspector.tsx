@@ -2,10 +2,11 @@
 // configuration values with the system each value was set in (inherited or
 // overridden), the catalog's configs left at their defaults, and its ports;
 // or the selected connection.
-import { canonicalJson, configNames, findBlockType, formatPosition, type ConfigValue } from '@usc/shared-schema';
+import { canonicalJson, configNames, findBlockType, type ConfigValue } from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
-import type { DocumentState } from '../../store/documentStore';
+import type { DocumentState, SourceLine } from '../../store/documentStore';
 import { ConnectionInspector } from './ConnectionInspector';
+import { DeclaredAt } from './DeclaredAt';
 
 /** "root" for the root system, else the mount path. */
 export function systemLabel(from: string): string {
@@ -16,8 +17,8 @@ function valueText(v: ConfigValue): string {
   return typeof v === 'string' ? v : canonicalJson(v);
 }
 
-export function Inspector({ doc }: { doc: DocumentState }) {
-  if (doc.selectedConnection !== undefined) return <ConnectionInspector doc={doc} picked={doc.selectedConnection} />;
+export function Inspector({ doc, onShow }: { doc: DocumentState; onShow: (at: SourceLine) => void }) {
+  if (doc.selectedConnection !== undefined) return <ConnectionInspector doc={doc} picked={doc.selectedConnection} onShow={onShow} />;
   const block = doc.selected === undefined ? undefined : doc.flat?.blocks.find((b) => b.name === doc.selected);
   if (block === undefined) {
     return (
@@ -43,7 +44,7 @@ export function Inspector({ doc }: { doc: DocumentState }) {
         <dt>declared in</dt>
         <dd data-testid="inspector-from">
           {block.from === '' ? 'root' : `subsystem ${block.from} (inherited)`}
-          {declared && <div className="where">{formatPosition(declared)}</div>}
+          <DeclaredAt where={declared} onShow={onShow} />
         </dd>
       </dl>
       {cat?.doc && <p className="doc">{cat.doc}</p>}
