@@ -59,6 +59,11 @@ export const outHandle = (port: string): string => `out:${port}`;
 export const BLOCK_IN = 'in';
 export const BLOCK_OUT = 'out';
 
+/** An iblock without ports is drawn small, its handles on the node itself. */
+export function isSmallBlock(b: BlockNodeData): boolean {
+  return b.kind === 'iblock' && b.inputs.length + b.outputs.length === 0;
+}
+
 /** An edge's accessible name: `connection SRC -> TGT`, `-` for an absent end. */
 export function connectionLabel(src: string | null, tgt: string | null): string {
   return `connection ${src ?? '-'} -> ${tgt ?? '-'}`;
@@ -243,7 +248,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
 
   const sizeOf = (id: string): { width: number; height: number } => {
     const b = id.startsWith('block:') ? blocks.get(id.slice('block:'.length)) : undefined;
-    if (b === undefined || (b.kind === 'iblock' && b.inputs.length + b.outputs.length === 0)) return { width: SMALL_WIDTH, height: SMALL_HEIGHT };
+    if (b === undefined || isSmallBlock(b)) return { width: SMALL_WIDTH, height: SMALL_HEIGHT };
     return { width: BLOCK_WIDTH, height: portRowY(Math.max(b.inputs.length, b.outputs.length, 1)) + PORT_ROW / 2 + 6 };
   };
 

@@ -2,7 +2,7 @@
 // input ports left and output ports right as handles), a subsystem group
 // (its mount path as label) and the small node of a connection's iblock end.
 import { Handle, Position, type NodeProps } from '@xyflow/react';
-import { BLOCK_IN, BLOCK_OUT, inHandle, outHandle, portRowY, type BlockNode as BlockNodeType, type EndNode as EndNodeType, type GroupNode as GroupNodeType, type PortView } from '../../canvas/layout';
+import { BLOCK_IN, BLOCK_OUT, inHandle, isSmallBlock, outHandle, portRowY, type BlockNode as BlockNodeType, type EndNode as EndNodeType, type GroupNode as GroupNodeType, type PortView } from '../../canvas/layout';
 
 function portTitle(p: PortView): string {
   return p.type === null ? `${p.name}: not in the catalog` : `${p.name}: ${p.type}${p.len === 1 ? '' : `[${p.len}]`}`;
@@ -37,7 +37,7 @@ function BlockHandles() {
 }
 
 export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
-  const small = data.kind === 'iblock' && data.inputs.length + data.outputs.length === 0;
+  const small = isSmallBlock(data);
   return (
     <div
       className={`block-node kind-${data.kind}${small ? ' small' : ''}${data.from === '' ? '' : ' inherited'}${selected ? ' selected' : ''}`}
