@@ -37,6 +37,11 @@ export class EditorPage {
     await expect(this.status).toContainText(name);
   }
 
+  /** Sets whether the folder's systems open with its deploy.usc merged over them. */
+  async mergeDeploy(folder: string, on: boolean): Promise<void> {
+    await this.exampleList.locator(`[data-testid="merge-deploy"][data-folder="${folder}"]`).setChecked(on);
+  }
+
   block(name: string): Locator {
     return this.page.locator(`[data-testid="block-node"][data-name="${name}"]`);
   }

@@ -164,3 +164,19 @@ test('a problem and a declaration show their line in the source view', async ({ 
   await expect(editor.source).toHaveAttribute('data-file', 'composition/deep_leaf.usc');
   await expect(editor.source.getByTestId('source-line-current')).toContainText('name = "rnd"');
 });
+
+test("a folder's deploy.usc merges over its systems, as ubx-launch -c system.usc,deploy.usc", async ({ page }) => {
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.mergeDeploy('flat/pid', true);
+  await editor.openExample('flat/pid/system.usc');
+  await expect(editor.status).toHaveAttribute('data-status', 'ready');
+  await expect(editor.status).toContainText('flat/pid/system.usc,flat/pid/deploy.usc');
+  await expect(page).toHaveURL(/#flat\/pid\/system\.usc,flat\/pid\/deploy\.usc$/);
+  await expect(editor.blocks).toHaveCount(7);
+  await editor.block('ptrig').click();
+  await expect(editor.configRow('sched_policy').getByTestId('config-value')).toHaveText('SCHED_FIFO');
+  await editor.mergeDeploy('flat/pid', false);
+  await editor.openExample('flat/pid/system.usc');
+  await expect(editor.blocks).toHaveCount(6);
+});

@@ -33,7 +33,7 @@ export function App() {
         </span>
       </header>
       <aside className="sidebar">
-        <ExampleList opened={doc.root} onOpen={openFile} />
+        <ExampleList opened={doc.roots} onOpen={openFile} />
       </aside>
       <main>
         <div className="canvas">

@@ -1,6 +1,6 @@
-// The opened file in the page's address (`#flat/pid/system.usc`): a link or
-// a reload opens it again, and the browser's back button goes to the file
-// opened before.
+// The opened files in the page's address (`#flat/pid/system.usc`, or a `-c`
+// list `#flat/pid/system.usc,flat/pid/deploy.usc`): a link or a reload opens
+// them again, and the browser's back button goes to what was opened before.
 import { useCallback, useEffect } from 'react';
 import type { DocumentStore } from '../store/documentStore';
 
@@ -8,21 +8,22 @@ function pathInHash(): string {
   return decodeURIComponent(window.location.hash.slice(1));
 }
 
-/** Opens the file the address names, now and on every change; returns the function that opens a file through the address. */
-export function useHashLocation(store: DocumentStore): (path: string) => void {
+/** Opens the files the address names, now and on every change; returns the function that opens files through the address. */
+export function useHashLocation(store: DocumentStore): (roots: readonly string[]) => void {
   useEffect(() => {
     const follow = (): void => {
-      const path = pathInHash();
-      if (path !== '' && path !== store.getState().root) void store.open(path);
+      const list = pathInHash();
+      if (list !== '' && list !== store.getState().root) void store.open(list.split(','));
     };
     follow();
     window.addEventListener('hashchange', follow);
     return () => window.removeEventListener('hashchange', follow);
   }, [store]);
   return useCallback(
-    (path: string) => {
-      if (pathInHash() === path) void store.open(path);
-      else window.location.hash = encodeURI(path);
+    (roots: readonly string[]) => {
+      const list = roots.join(',');
+      if (pathInHash() === list) void store.open(roots);
+      else window.location.hash = encodeURI(list);
     },
     [store],
   );

@@ -35,6 +35,16 @@ describe('document store', () => {
     expect(st.problems).toEqual([]);
   });
 
+  it('merges a deploy-time file over a system, as ubx-launch -c system.usc,deploy.usc', async () => {
+    const s = store(files());
+    await s.open(['flat/pid/system.usc', 'flat/pid/deploy.usc']);
+    const st = s.getState();
+    expect(st.status).toBe('ready');
+    expect([st.root, st.roots]).toEqual(['flat/pid/system.usc,flat/pid/deploy.usc', ['flat/pid/system.usc', 'flat/pid/deploy.usc']]);
+    expect(st.flat?.blocks.find((b) => b.name === 'ptrig')?.type).toBe('ubx/ptrig');
+    expect(st.flat?.configurations.find((c) => c.name === 'ptrig')?.config.chain0).toEqual([{ b: '#trig', num_steps: 1 }]);
+  });
+
   it('fetches the files a system loads, relative to the loading file, each once', async () => {
     const fetchText = files();
     const s = store(fetchText);

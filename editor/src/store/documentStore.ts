@@ -40,7 +40,9 @@ export interface ConnectionKey {
 export interface DocumentState {
   /** empty: nothing opened; loading: reading; ready: `flat` is set; failed: read or compose failed. */
   status: 'empty' | 'loading' | 'ready' | 'failed';
-  /** The opened root file (path under the served root). */
+  /** The opened root files (paths under the served root), later ones merged over earlier ones as `ubx-launch -c a.usc,b.usc` does. */
+  roots: readonly string[];
+  /** The roots as the runtime's `-c` list names them: `a.usc,b.usc`. */
   root: string | undefined;
   /** Every file of the opened model as read (the root and what it loads). */
   files: ModelFiles;
@@ -73,8 +75,8 @@ export interface DocumentStoreOptions {
 export interface DocumentStore {
   getState(): DocumentState;
   subscribe(listener: () => void): () => void;
-  /** Reads and composes `root`; resolves when the state is ready or failed. Never rejects. */
-  open(root: string): Promise<void>;
+  /** Reads and composes `roots` (one file, or a `-c` list); resolves when the state is ready or failed. Never rejects. */
+  open(roots: string | readonly string[]): Promise<void>;
   /** Selects a block of the flat model by full name (undefined: none); an unknown name selects none. */
   select(name: string | undefined): void;
   /** Selects a connection of the flat model by its ends; an unknown one selects nothing. */
@@ -87,6 +89,7 @@ export interface DocumentStore {
 
 const EMPTY: DocumentState = {
   status: 'empty',
+  roots: [],
   root: undefined,
   files: {},
   texts: {},
@@ -133,9 +136,11 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     }
   };
 
-  const open = async (root: string): Promise<void> => {
+  const open = async (opened: string | readonly string[]): Promise<void> => {
+    const roots = typeof opened === 'string' ? [opened] : [...opened];
+    const root = roots.join(',');
     const mine = ++opening;
-    set({ ...EMPTY, status: 'loading', root, catalog: state.catalog });
+    set({ ...EMPTY, status: 'loading', roots, root, catalog: state.catalog });
     catalog ??= loadCatalog();
     const cat = await catalog;
     const done = (next: Partial<DocumentState>): void => {
@@ -144,7 +149,7 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     let read;
     const fetched = new FetchedFiles(options.fetchText);
     try {
-      read = await fetched.read([root], { wasmUri: options.wasmUri });
+      read = await fetched.read(roots, { wasmUri: options.wasmUri });
     } catch (e) {
       done({ status: 'failed', problems: [{ severity: 'error', text: `${root}: cannot fetch: ${e instanceof Error ? e.message : String(e)}` }] });
       return;
