@@ -1,7 +1,19 @@
 // The read-only viewer: examples open from the sidebar, their flattened
 // system is drawn, a block shows its configuration, failures are shown.
-import { expect, test } from '@playwright/test';
+import { expect, test, type Page } from '@playwright/test';
 import { EditorPage } from '../pages/EditorPage';
+
+/** A Lua syntax error on line 3 (a missing comma), served in place of this example. */
+const BROKEN = { path: 'flat/pid/system.usc', text: 'local bd = require("blockdiagram")\nreturn bd.system {\n  blocks = { { name = "a" type = "x" } },\n}\n' };
+
+/** Opens the editor with BROKEN served by intercepting its fetch (no broken file in examples/). */
+async function openBroken(page: Page): Promise<EditorPage> {
+  await page.route(`**/examples/${BROKEN.path}`, (route) => route.fulfill({ status: 200, contentType: 'text/plain', body: BROKEN.text }));
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample(BROKEN.path);
+  return editor;
+}
 
 test('the PID example shows its blocks and its connections', async ({ page }) => {
   const editor = new EditorPage(page);
@@ -56,12 +68,7 @@ test('clicking a block shows its type, configuration values and where they were 
 });
 
 test('a file that fails to read shows FILE:LINE: message in the problems panel', async ({ page }) => {
-  await page.route('**/examples/flat/pid/system.usc', (route) =>
-    route.fulfill({ status: 200, contentType: 'text/plain', body: 'local bd = require("blockdiagram")\nreturn bd.system {\n  blocks = { { name = "a" type = "x" } },\n}\n' }),
-  );
-  const editor = new EditorPage(page);
-  await editor.open();
-  await editor.openExample('flat/pid/system.usc');
+  const editor = await openBroken(page);
   await expect(editor.status).toHaveAttribute('data-status', 'failed');
   await expect(editor.problems).toBeVisible();
   await expect(editor.problems.getByTestId('problem').first()).toContainText(/flat\/pid\/system\.usc:3: /);
@@ -146,17 +153,12 @@ test('the address names the opened file: a link opens it, back goes to the one b
 });
 
 test('a problem and a declaration show their line in the source view', async ({ page }) => {
-  await page.route('**/examples/flat/pid/system.usc', (route) =>
-    route.fulfill({ status: 200, contentType: 'text/plain', body: 'local bd = require("blockdiagram")\nreturn bd.system {\n  blocks = { { name = "a" type = "x" } },\n}\n' }),
-  );
-  const editor = new EditorPage(page);
-  await editor.open();
-  await editor.openExample('flat/pid/system.usc');
+  const editor = await openBroken(page);
   await editor.problems.getByTestId('problem').first().getByRole('button').click();
   await expect(editor.source).toHaveAttribute('data-file', 'flat/pid/system.usc');
   await expect(editor.source.getByTestId('source-line-current')).toHaveText('  blocks = { { name = "a" type = "x" } },');
 
-  await page.unroute('**/examples/flat/pid/system.usc');
+  await page.unroute(`**/examples/${BROKEN.path}`);
   await editor.openExample('composition/deep_composition.usc');
   await expect(editor.source).toHaveCount(0);
   await editor.block('left/a/rnd').click();
