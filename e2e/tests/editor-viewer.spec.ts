@@ -182,3 +182,21 @@ test("a folder's deploy.usc merges over its systems, as ubx-launch -c system.usc
   await editor.openExample('flat/pid/system.usc');
   await expect(editor.blocks).toHaveCount(6);
 });
+
+test('a part that fails to draw shows the error in its place, not a blank page', async ({ page }) => {
+  // Fault injection: the browser's scrollIntoView, which the source view calls, throws.
+  await page.addInitScript(() => {
+    Element.prototype.scrollIntoView = () => {
+      throw new Error('injected scroll failure');
+    };
+  });
+  const editor = await openBroken(page);
+  await editor.problems.getByTestId('problem').first().getByRole('button').click();
+  await expect(page.getByTestId('render-error')).toContainText('injected scroll failure');
+  await expect(editor.status).toBeVisible();
+  await expect(editor.exampleList).toBeVisible();
+  await page.unroute(`**/examples/${BROKEN.path}`);
+  await editor.openExample('flat/pid/system.usc');
+  await expect(page.getByTestId('render-error')).toHaveCount(0);
+  await expect(editor.blocks).toHaveCount(6);
+});

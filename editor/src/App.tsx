@@ -3,6 +3,7 @@
 // document store.
 import wasmUri from 'wasmoon/dist/glue.wasm?url';
 import { Canvas } from './components/Canvas/Canvas';
+import { ErrorBoundary } from './components/ErrorBoundary/ErrorBoundary';
 import { ExampleList } from './components/ExampleList/ExampleList';
 import { Inspector } from './components/Inspector/Inspector';
 import { ProblemsPanel } from './components/ProblemsPanel/ProblemsPanel';
@@ -37,18 +38,26 @@ export function App() {
       </aside>
       <main>
         <div className="canvas">
-          <Canvas doc={doc} store={store} />
+          <ErrorBoundary resetKey={doc.root ?? ''}>
+            <Canvas doc={doc} store={store} />
+          </ErrorBoundary>
           {doc.status === 'failed' && (
             <div className="canvas-message" data-testid="canvas-failed">
               {doc.root} could not be opened: see the problems below.
             </div>
           )}
         </div>
-        {doc.source && <SourceView at={doc.source} text={doc.texts[doc.source.file] ?? ''} onClose={() => store.showSource(undefined)} />}
+        {doc.source && (
+          <ErrorBoundary resetKey={doc.root ?? ''}>
+            <SourceView at={doc.source} text={doc.texts[doc.source.file] ?? ''} onClose={() => store.showSource(undefined)} />
+          </ErrorBoundary>
+        )}
         <ProblemsPanel problems={doc.problems} onShow={store.showSource} />
       </main>
       <aside className="side-panel">
-        <Inspector doc={doc} onShow={store.showSource} />
+        <ErrorBoundary resetKey={doc.root ?? ''}>
+          <Inspector doc={doc} onShow={store.showSource} />
+        </ErrorBoundary>
       </aside>
     </div>
   );
