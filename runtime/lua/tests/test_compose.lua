@@ -174,6 +174,35 @@ t.case("positions and bd.locate name the declaring file and line", function()
 	t.rmtree(d)
 end)
 
+t.case("the line rule gives the same lines for many anchors of one file (searched, then indexed)", function()
+	local diag = require("blockdiagram.diag")
+	local lines = { "local bd = require('blockdiagram')", "return bd.system {", "  blocks = {" }
+	for i = 1, 60 do
+		lines[#lines + 1] = string.format(i % 2 == 0 and "    { name = 'b%d', type = \"t\" }," or "    { name = \"b%d\", type = 't' },", i)
+	end
+	lines[#lines + 1] = "  }, -- \"b1\" again, and \"\"" 
+	lines[#lines + 1] = "}"
+	local text = table.concat(lines, "\n") .. "\n"
+	local d = t.tree({ ["s.usc"] = text })
+	local function plain(anchor)
+		local i = anchor and (text:find('"' .. anchor .. '"', 1, true) or text:find("'" .. anchor .. "'", 1, true))
+		i = i or text:find("bd.system", 1, true)
+		local n = 1
+		for _ in text:sub(1, i - 1):gmatch("\n") do n = n + 1 end
+		return n
+	end
+	diag.reset()
+	for round = 1, 2 do
+		for i = 60, 1, -1 do t.eq(diag.line_of(d .. "/s.usc", "b" .. i), plain("b" .. i), "b" .. i) end
+		for _, a in ipairs({ "t", "", "nope", "blockdiagram", " },\n    { name = " }) do
+			t.eq(diag.line_of(d .. "/s.usc", a), plain(a), a)
+		end
+		t.eq(diag.line_of(d .. "/s.usc", nil), 2)
+	end
+	diag.reset()
+	t.rmtree(d)
+end)
+
 t.case("removal: a remaining #ref that is not a chain entry is an error", function()
 	local d = t.tree({ ["s.usc"] = [[return bd.system {
   blocks = { { name = "a", type = "ubx/trig" }, { name = "b", type = "ubx/trig" } },
