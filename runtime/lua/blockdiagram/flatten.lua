@@ -48,15 +48,24 @@ end
 local function merge(W, L)
 	local R = { file = W.file, imports = {}, blocks = {}, node_configs = {}, configs = {},
 		connections = {}, named = {}, unnamed = {}, removes = { blocks = {}, connections = {},
-		configurations = {} }, schedules = {}, dups = {} }
+		configurations = {} }, schedules = {}, dups = {}, pos_of = {} }
 	local function append(dst, src)
 		for _, v in ipairs(src) do dst[#dst + 1] = v end
 	end
-	local function by(key, field, keep_w)
+	-- W's elements of `field`, then L's with a key W does not have; the
+	-- positions of declared blocks and connections go with them
+	local function by(key, field)
 		local seen = {}
-		for _, v in ipairs(W[field]) do seen[key(v)] = true; R[field][#R[field] + 1] = v end
+		for _, v in ipairs(W[field]) do
+			seen[key(v)] = true
+			R[field][#R[field] + 1] = v
+			R.pos_of[v] = W.pos_of[v]
+		end
 		for _, v in ipairs(L[field]) do
-			if not seen[key(v)] then R[field][#R[field] + 1] = v end
+			if not seen[key(v)] then
+				R[field][#R[field] + 1] = v
+				R.pos_of[v] = R.pos_of[v] or L.pos_of[v]
+			end
 		end
 	end
 	append(R.imports, W.imports)
@@ -113,7 +122,7 @@ end
 local EMPTY = system.EMPTY
 local NOTHING = { imports = EMPTY, blocks = EMPTY, node_configs = EMPTY, configs = EMPTY,
 	connections = EMPTY, named = EMPTY, unnamed = EMPTY, schedules = EMPTY, dups = EMPTY,
-	removes = { blocks = EMPTY, connections = EMPTY, configurations = EMPTY } }
+	removes = { blocks = EMPTY, connections = EMPTY, configurations = EMPTY }, pos_of = EMPTY }
 
 -- 4.1: the system with its unnamed mounts merged in (earlier ones win).
 local function reduce(S)
@@ -140,9 +149,6 @@ local function new_state(opts)
 		ncs = {},
 		removes = {}, scheds = {},
 		seq = 0,
-		-- declared block or connection -> its position (see system.normalize);
-		-- weak: what has been recorded can go
-		pos_of = setmetatable({}, { __mode = "k" }),
 	}
 end
 
@@ -246,7 +252,7 @@ local function collect(st, S, p, d)
 		if not st.imports[i.name] then st.imports[i.name] = i.pos end
 	end
 	for _, b in ipairs(S.blocks) do
-		local rec = { fqn = join(p, b.name), type = b.type, from = p, pos = st.pos_of[b] }
+		local rec = { fqn = join(p, b.name), type = b.type, from = p, pos = S.pos_of[b] }
 		st.blocks[rec.fqn] = rec
 		st.block_list[#st.block_list + 1] = rec
 	end
@@ -270,7 +276,7 @@ local function collect(st, S, p, d)
 		local src, src_block = rewrite_end(p, c.src)
 		local tgt, tgt_block = rewrite_end(p, c.tgt)
 		-- made with all its (eight) fields at once; config needs rec
-		local pos = st.pos_of[c]
+		local pos = S.pos_of[c]
 		local rec = { from = p, pos = pos, type = c.type, src = src, src_block = src_block,
 			tgt = tgt, tgt_block = tgt_block, config = false }
 		rec.config = c.config == nil and {} or rewrite(st, c.config, p, rec, pos)
@@ -814,9 +820,9 @@ local function run_schedules(st)
 end
 
 -- The validation context of a loaded (marked) system table.
-local function system_ctx(raw, st)
+local function system_ctx(raw)
 	local info = system.info(raw)
-	return { file = info.file, json = info.json, jbase = info.jbase or "$", lbase = "", pos_of = st.pos_of }
+	return { file = info.file, json = info.json, jbase = info.jbase or "$", lbase = "" }
 end
 
 -- The flat model of the files and the extra systems; raises an error
@@ -827,12 +833,12 @@ local function flatten_state(st, files, extra)
 	local merged
 	for _, f in ipairs(files) do
 		local raw = loader.load_root(f)
-		local R = reduce(system.normalize(raw, system_ctx(raw, st)))
+		local R = reduce(system.normalize(raw, system_ctx(raw)))
 		raw = nil -- (a dead local still holds its value) the normalized form is all that is needed
 		merged = merged and merge(R, merged) or R
 	end
 	for _, t in ipairs(extra) do
-		local R = reduce(system.normalize(t, { file = "-a", json = false, lbase = "", pos_of = st.pos_of }))
+		local R = reduce(system.normalize(t, { file = "-a", json = false, lbase = "" }))
 		merged = merged and merge(R, merged) or R
 	end
 	if not merged then diag.raise(nil, "no usc file given") end

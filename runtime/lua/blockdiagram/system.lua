@@ -274,7 +274,7 @@ local function block_element(ctx, S, b, anchor, p, i)
 	end
 	if ctx.seen_blocks[b.name] then fail(ctx, anchor, key_path(ctx, p, i), "duplicate block '" .. b.name .. "'") end
 	ctx.seen_blocks[b.name] = true
-	if S then ctx.pos_of[b] = position(ctx, b.name, p, i, "name") end
+	if S then S.pos_of[b] = position(ctx, b.name, p, i, "name") end
 end
 
 local CONFIG_KEYS = { name = true, config = true }
@@ -333,7 +333,7 @@ local function connection_element(ctx, S, c, anchor, p, i)
 		fail(ctx, anchor, key_path(ctx, p, i), "a connection with one end needs a 'type'")
 	end
 	if c.config ~= nil then check_config_table(ctx, anchor, c.config, p, i, "config") end
-	if S then ctx.pos_of[c] = at end
+	if S then S.pos_of[c] = at end
 end
 
 local REMOVE_KEYS = { blocks = true, connections = true, configurations = true }
@@ -379,14 +379,14 @@ local function subsystem(ctx, t, p, mount_jpaths, k, anchor)
 	if sinfo then
 		if ctx.shallow then return nil end
 		return M.normalize(v, { file = sinfo.file, json = sinfo.json, jbase = sinfo.jbase or "$",
-			lbase = "", shallow = ctx.shallow, pos_of = ctx.pos_of })
+			lbase = "", shallow = ctx.shallow })
 	end
 	local sp = mount_jpaths[k] or key_path(ctx, p, k)
 	if type(v) ~= "table" or v == json_write.null then
 		fail(ctx, anchor, sp, "expected a system, got " .. typename(v))
 	end
 	return M.normalize(v, { file = ctx.file, json = ctx.json, jbase = sp, lbase = sp,
-		shallow = ctx.shallow, pos_of = ctx.pos_of })
+		shallow = ctx.shallow })
 end
 
 -- The list no normalized system adds to: what an absent key becomes (most
@@ -406,8 +406,7 @@ end
 -- Normalizes the system table t declared in ctx.file (validating it).
 -- ctx: { file, json, jbase ("$" or "$.subsystems.x"), lbase ("" or
 -- "subsystems.x"), shallow (only validate, and don't descend into marked
--- subsystems), pos_of (unless shallow: a table that gets the position of
--- every declared block and connection) }. Returns the record used by flattening (nil when
+-- subsystems) }. Returns the record used by flattening (nil when
 -- shallow); raises an error diagnostic.
 function M.normalize(t, ctx)
 	local base = ctx.json and ctx.jbase or ctx.lbase
@@ -425,11 +424,13 @@ function M.normalize(t, ctx)
 				configurations = list_for(r.configurations) }
 		end
 		-- blocks and connections are the declared elements themselves (they
-		-- have the fields flattening reads), their positions in ctx.pos_of
+		-- have the fields flattening reads), their positions in pos_of (per
+		-- system: one element table may be declared in two files)
 		S = { file = ctx.file, imports = list_for(t.imports), blocks = t.blocks or M.EMPTY,
 			node_configs = list_for(t.node_configurations), configs = list_for(t.configurations),
 			connections = t.connections or M.EMPTY, named = list_for(t.subsystems), unnamed = M.EMPTY,
-			removes = removes, schedules = list_for(t.schedules), dups = M.EMPTY }
+			removes = removes, schedules = list_for(t.schedules), dups = M.EMPTY,
+			pos_of = (t.blocks or t.connections) and {} or M.EMPTY }
 	end
 	-- what was declared so far (configurations: only when normalizing, key
 	-- sets only for a block configured twice)

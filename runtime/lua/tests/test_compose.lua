@@ -203,6 +203,17 @@ t.case("the line rule gives the same lines for many anchors of one file (searche
 	t.rmtree(d)
 end)
 
+t.case("a block list declared in two files has the position of each file", function()
+	local d = t.tree({
+		["a.usc"] = "local sub = bd.load('b.usc')\nreturn bd.system {\n  subsystems = { s = sub },\n"
+			.. "  -- also here: \"x\"\n  blocks = sub.blocks,\n}\n",
+		["b.usc"] = "return bd.system {\n\n  blocks = { { name = 'x', type = 'ubx/math_double' } },\n}\n" })
+	local flat = flatten_in(d, { "a.usc" })
+	t.eq(bd.locate(flat, "block", "x"), d .. "/a.usc:4")
+	t.eq(bd.locate(flat, "block", "s/x"), d .. "/b.usc:3")
+	t.rmtree(d)
+end)
+
 t.case("removal: a remaining #ref that is not a chain entry is an error", function()
 	local d = t.tree({ ["s.usc"] = [[return bd.system {
   blocks = { { name = "a", type = "ubx/trig" }, { name = "b", type = "ubx/trig" } },
