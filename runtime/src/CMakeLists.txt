@@ -2,7 +2,7 @@
 # beside the code; testmod/ holds modules built only for them.
 set(UBX_CORE_SOURCES
   array.c error.c node.c module.c registry.c type.c proto.c block.c config.c
-  dynamics.c port.c time.c log.c catalog.c)
+  dynamics.c port.c time.c log.c catalog.c name_index.c)
 
 add_library(ubx SHARED ${UBX_CORE_SOURCES})
 target_include_directories(ubx PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/../include")
@@ -70,6 +70,8 @@ if(NODE_EXECUTABLE)
     COMMAND ${NODE_EXECUTABLE} -e "const s=require('fs').readFileSync(process.argv[1],'utf8');if(JSON.stringify(JSON.parse(s),null,2)+'\\n'!==s){console.error(process.argv[1]+': not in JSON.stringify(x, null, 2) form');process.exit(1)}"
       "${CMAKE_CURRENT_SOURCE_DIR}/testmod/catalog.golden.json")
 endif()
+# The name index is internal to libubx (not exported): its test builds it in.
+target_sources(test_name_index PRIVATE name_index.c)
 if(TARGET test_steppath)
   set_tests_properties(test_steppath PROPERTIES LABELS no-sanitize)
 endif()

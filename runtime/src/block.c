@@ -53,6 +53,12 @@ ubx_block_t *ubx_block_create(ubx_node_t *nd, const char *type_name, const char 
 		ret = ubx__array_push(&nd->blocks, &nd->num_blocks, sizeof(b), &b);
 	if (ret)
 		goto fail;
+	/* The name is unique (checked above), so this fails only on ENOMEM. */
+	ret = ubx__name_index_add(&nd->block_index, b->name, b);
+	if (ret) {
+		ubx__array_remove(&nd->blocks, &nd->num_blocks, sizeof(b), nd->num_blocks - 1);
+		goto fail;
+	}
 	if (err)
 		*err = UBX_OK;
 	return b;
@@ -66,6 +72,7 @@ fail:
 
 void ubx__blocks_free_all(ubx_node_t *nd)
 {
+	ubx__name_index_free(&nd->block_index);
 	while (nd->num_blocks > 0)
 		block_free(nd->blocks[--nd->num_blocks]);
 	free(nd->blocks);
@@ -104,20 +111,16 @@ int ubx_block_rm(ubx_node_t *nd, const char *name)
 	}
 	for (i = 0; b->kind == UBX_BLOCK_IBLOCK && i < nd->num_blocks; i++)
 		ubx__port_forget_iblock(nd->blocks[i], b);
+	ubx__name_index_remove(&nd->block_index, b->name);
 	ubx__array_remove(&nd->blocks, &nd->num_blocks, sizeof(b), idx);
 	block_free(b);
 	return UBX_OK;
 }
 
-/* NULL when there is none. */
+/* NULL when there is none. A hash lookup (name_index.c), not a scan. */
 ubx_block_t *ubx_block_get(const ubx_node_t *nd, const char *name)
 {
-	size_t i;
-
-	for (i = 0; nd && name && i < nd->num_blocks; i++)
-		if (strcmp(nd->blocks[i]->name, name) == 0)
-			return nd->blocks[i];
-	return NULL;
+	return nd ? ubx__name_index_get(&nd->block_index, name) : NULL;
 }
 
 size_t ubx_num_blocks(const ubx_node_t *nd)

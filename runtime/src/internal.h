@@ -11,10 +11,13 @@
 
 #include <ubx/ubx.h>
 
+#include "name_index.h"
+
 /* A registered type or prototype and the module that registered it (NULL:
  * registered by the application itself, outside any module init). */
 struct ubx_reg {
 	const void *item; /* const ubx_type_t * or const ubx_proto_t * */
+	const char *name; /* the item's name, its key in the registry's index */
 	ubx_module_t *owner;
 };
 
@@ -36,10 +39,13 @@ struct ubx_node {
 	ubx_module_t *loading; /* the module whose init is running */
 	struct ubx_reg *types; /* items: const ubx_type_t * */
 	size_t num_types;
+	struct ubx_name_index type_index; /* name -> const ubx_type_t * */
 	struct ubx_reg *protos; /* items: const ubx_proto_t * */
 	size_t num_protos;
-	ubx_block_t **blocks;
+	struct ubx_name_index proto_index; /* name -> const ubx_proto_t * */
+	ubx_block_t **blocks; /* in creation order (ubx_block_at) */
 	size_t num_blocks;
+	struct ubx_name_index block_index; /* name -> ubx_block_t * */
 	atomic_int loglevel; /* read by every logging thread */
 	struct ubx_log_ring *log;
 	char errmsg[256]; /* detail of the last failure (ubx_node_last_error) */
@@ -84,11 +90,14 @@ int ubx__fail(ubx_node_t *nd, const char *src, int code, const char *fmt, ...)
 
 /* ---- registry.c ---- */
 
-/* Appends item, owned by the module being loaded. UBX_ENOMEM. */
-int ubx__reg_add(ubx_node_t *nd, struct ubx_reg **regs, size_t *num, const void *item);
+/* Appends item, named name (its own name string), owned by the module
+ * being loaded, and indexes it by name. UBX_ENOMEM (nothing added). */
+int ubx__reg_add(ubx_node_t *nd, struct ubx_reg **regs, size_t *num, struct ubx_name_index *ix,
+		 const void *item, const char *name);
 /* Name of the module that registered item; "" for none or unknown. */
 const char *ubx__reg_module(const struct ubx_reg *regs, size_t num, const void *item);
-/* Removes every type and prototype registered by owner. */
+/* Removes every type and prototype registered by owner (from the index
+ * too). */
 void ubx__registry_drop(ubx_node_t *nd, const ubx_module_t *owner);
 
 /* ---- proto.c ---- */

@@ -117,6 +117,8 @@ void ubx_node_destroy(ubx_node_t *nd)
 	free(nd->module_dirs);
 	free(nd->types);
 	free(nd->protos);
+	ubx__name_index_free(&nd->type_index);
+	ubx__name_index_free(&nd->proto_index);
 	ubx__log_close(nd);
 	free(nd->name);
 	free(nd);

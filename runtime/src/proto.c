@@ -126,21 +126,13 @@ int ubx_proto_register(ubx_node_t *nd, const ubx_proto_t *proto)
 		ret = proto_check_ports(nd, proto);
 	if (ret)
 		return ret;
-	return ubx__reg_add(nd, &nd->protos, &nd->num_protos, proto);
+	return ubx__reg_add(nd, &nd->protos, &nd->num_protos, &nd->proto_index, proto, proto->name);
 }
 
 /* NULL when unknown. */
 const ubx_proto_t *ubx_proto_get(const ubx_node_t *nd, const char *type_name)
 {
-	size_t i;
-
-	for (i = 0; type_name && i < nd->num_protos; i++) {
-		const ubx_proto_t *p = nd->protos[i].item;
-
-		if (strcmp(p->name, type_name) == 0)
-			return p;
-	}
-	return NULL;
+	return ubx__name_index_get(&nd->proto_index, type_name);
 }
 
 size_t ubx_num_protos(const ubx_node_t *nd)

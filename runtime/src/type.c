@@ -111,20 +111,12 @@ int ubx_type_register(ubx_node_t *nd, const ubx_type_t *type)
 	ret = type_check_fields(nd, type);
 	if (ret)
 		return ret;
-	return ubx__reg_add(nd, &nd->types, &nd->num_types, type);
+	return ubx__reg_add(nd, &nd->types, &nd->num_types, &nd->type_index, type, type->name);
 }
 
 const ubx_type_t *ubx__type_get_n(const ubx_node_t *nd, const char *name, size_t n)
 {
-	size_t i;
-
-	for (i = 0; i < nd->num_types; i++) {
-		const ubx_type_t *t = nd->types[i].item;
-
-		if (strncmp(t->name, name, n) == 0 && t->name[n] == '\0')
-			return t;
-	}
-	return NULL;
+	return ubx__name_index_get_n(&nd->type_index, name, n);
 }
 
 /* NULL when unknown. */
