@@ -160,10 +160,10 @@ end
 
 -- Every usc file gets its own copies of the libraries, so what one file
 -- changes no other file sees, and the GLOBALS as they are in _G. Both
--- are looked up when the file names them (most files name few or none): a
--- library is copied when the file first reads `string`, `table` or
--- `math`, and a global is read from _G, unless the file assigned that
--- name before. The environment table itself cannot be reached from a usc
+-- are looked up when the file first names them (most files name few or
+-- none): a library is copied when the file first reads `string`, `table`
+-- or `math`, and a global is read from _G, unless the file assigned that
+-- name before; then they are kept in the environment. The environment table itself cannot be reached from a usc
 -- file (no _G, getfenv or debug), so this is not observable. DONE is the
 -- hidden key of an environment's set of these names copied or assigned.
 local IS_LIB = { string = true, table = true, math = true }
@@ -180,9 +180,13 @@ end
 local LAZY_LIBS = {
 	__index = function(env, k)
 		if IS_GLOBAL[k] then
-			local done = rawget(env, DONE)
-			if done and done[k] then return nil end
-			return _G[k]
+			-- read once, then kept in the environment like a library copy
+			local done = done_set(env)
+			if done[k] then return nil end
+			done[k] = true
+			local v = _G[k]
+			rawset(env, k, v)
+			return v
 		end
 		if not IS_LIB[k] or done_set(env)[k] then return nil end
 		done_set(env)[k] = true
