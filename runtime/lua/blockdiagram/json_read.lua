@@ -20,6 +20,9 @@ local function utf8_char(cp)
 		0x80 + math.floor(cp / 64) % 64, 0x80 + cp % 64)
 end
 
+local SIMPLE_ESCAPES = { ['"'] = '"', ["\\"] = "\\", ["/"] = "/", b = "\b",
+	f = "\f", n = "\n", r = "\r", t = "\t" }
+
 -- Decodes the JSON text s. Returns the value, or nil and
 -- "line L column C: problem".
 function M.decode(s)
@@ -42,6 +45,13 @@ function M.decode(s)
 	local function str()
 		local start = pos
 		pos = pos + 1
+		-- no escape (nearly every string): the text as it is
+		local q = find(s, '["\\%c]', pos)
+		if q and byte(s, q) == 34 then
+			local text = sub(s, pos, q - 1)
+			pos = q + 1
+			return text
+		end
 		local parts = {}
 		while true do
 			local i = find(s, '["\\%c]', pos)
@@ -52,8 +62,7 @@ function M.decode(s)
 			if c == '"' then break end
 			if c ~= "\\" then pos = i; fail("control character in string") end
 			local e = sub(s, pos, pos)
-			local simple = ({ ['"'] = '"', ["\\"] = "\\", ["/"] = "/", b = "\b",
-				f = "\f", n = "\n", r = "\r", t = "\t" })[e]
+			local simple = SIMPLE_ESCAPES[e]
 			if simple then
 				parts[#parts + 1] = simple
 				pos = pos + 1
