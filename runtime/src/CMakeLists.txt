@@ -46,6 +46,11 @@ set_tests_properties(ubx_ffi_calls PROPERTIES LABELS no-sanitize ENVIRONMENT "UB
 
 add_subdirectory(testmod)
 
+# The core's set-up paths at N blocks (bench/cases/core-blocks.sh runs it).
+add_executable(bench_core_blocks bench_core_blocks.c)
+target_link_libraries(bench_core_blocks PRIVATE ubx)
+set_target_properties(bench_core_blocks PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+
 file(GLOB UBX_CORE_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.c")
 list(SORT UBX_CORE_TESTS)
 # test_steppath replaces malloc to count allocations: not with the

@@ -5,12 +5,15 @@
 
 #include "internal.h"
 
+/* Frees b alone: connections must have been undone already (ubx_block_rm),
+ * or every block goes at once (ubx__blocks_free_all). */
 static void block_free(ubx_block_t *b)
 {
 	while (b->num_ports > 0)
 		ubx__port_detach(b, b->num_ports - 1);
 	while (b->num_configs > 0)
 		ubx__config_detach(b, b->num_configs - 1);
+	free(((struct ubx_block_impl *)b)->users);
 	free(b->name);
 	free(b);
 }
@@ -37,7 +40,7 @@ ubx_block_t *ubx_block_create(ubx_node_t *nd, const char *type_name, const char 
 		ret = ubx__fail(nd, name, UBX_EEXIST, "a block of this name exists already");
 		goto fail;
 	}
-	b = calloc(1, sizeof(*b));
+	b = calloc(1, sizeof(struct ubx_block_impl)); /* pub first: b points at the whole */
 	if (!b || !(b->name = strdup(name))) {
 		ret = UBX_ENOMEM;
 		goto fail;
@@ -80,39 +83,35 @@ void ubx__blocks_free_all(ubx_node_t *nd)
 }
 
 /* UBX_ENOBLOCK, UBX_EINVALID_STATE (not preinit), UBX_EBUSY (an iblock
- * connected to a port of an active block). The iblock is disconnected from
- * every port first, so no port keeps a pointer to freed memory. */
+ * connected to a port of an active block). Every connection of b goes
+ * first, either side (the iblock's users, the block's own ports), so no
+ * port or iblock keeps a pointer to freed memory. The cost is that of b's
+ * connections plus one pass over the block array (its order is kept). */
 int ubx_block_rm(ubx_node_t *nd, const char *name)
 {
 	ubx_block_t *b = ubx_block_get(nd, name);
-	size_t i, idx = 0;
+	const struct ubx_block_impl *bi = (const struct ubx_block_impl *)b;
+	size_t i;
 
 	if (!b)
 		return ubx__fail(nd, name, UBX_ENOBLOCK, "no such block");
 	if (b->state != UBX_STATE_PREINIT)
 		return ubx__fail(nd, name, UBX_EINVALID_STATE, "cannot remove a block in state %s (clean it up first)",
 				 ubx_block_state_name(b->state));
-	for (i = 0; i < nd->num_blocks; i++) {
-		const ubx_block_t *o = nd->blocks[i];
-		size_t j;
+	for (i = 0; i < bi->num_users; i++) {
+		const ubx_port_t *p = bi->users[i];
 
-		if (o == b)
-			idx = i;
-		for (j = 0; b->kind == UBX_BLOCK_IBLOCK && o->state == UBX_STATE_ACTIVE && j < o->num_ports; j++) {
-			const ubx_port_t *p = o->ports[j];
-			size_t k;
-
-			for (k = 0; k < p->num_in_iblocks + p->num_out_iblocks; k++)
-				if ((k < p->num_in_iblocks ? p->in_iblocks[k]
-							   : p->out_iblocks[k - p->num_in_iblocks]) == b)
-					return ubx__fail(nd, name, UBX_EBUSY, "connected to %s.%s, which is active",
-							 o->name, p->name);
-		}
+		if (p->block->state == UBX_STATE_ACTIVE)
+			return ubx__fail(nd, name, UBX_EBUSY, "connected to %s.%s, which is active", p->block->name,
+					 p->name);
 	}
-	for (i = 0; b->kind == UBX_BLOCK_IBLOCK && i < nd->num_blocks; i++)
-		ubx__port_forget_iblock(nd->blocks[i], b);
+	ubx__iblock_forget_users(b);
+	for (i = 0; i < b->num_ports; i++)
+		ubx__port_forget_iblocks(b->ports[i]);
+	for (i = 0; nd->blocks[i] != b; i++)
+		;
 	ubx__name_index_remove(&nd->block_index, b->name);
-	ubx__array_remove(&nd->blocks, &nd->num_blocks, sizeof(b), idx);
+	ubx__array_remove(&nd->blocks, &nd->num_blocks, sizeof(b), i);
 	block_free(b);
 	return UBX_OK;
 }

@@ -65,6 +65,15 @@ struct ubx_port_impl {
 	const ubx_proto_port_t *proto;
 };
 
+/* A block and, for an iblock, the ports connected to it (one entry per
+ * port and direction), so that removing it touches only those ports
+ * instead of every port of every block. */
+struct ubx_block_impl {
+	ubx_block_t pub;
+	ubx_port_t **users;
+	size_t num_users;
+};
+
 struct ubx_config_impl {
 	ubx_config_t pub;
 	const ubx_proto_config_t *proto;
@@ -145,8 +154,10 @@ void ubx__config_detach(ubx_block_t *b, size_t i);
 int ubx__config_check_len(const ubx_config_t *c, size_t len);
 /* Frees the value of a config (it becomes unset). */
 void ubx__config_clear(ubx_config_t *c);
-/* Removes iblock from every connection of every port of b. */
-void ubx__port_forget_iblock(ubx_block_t *b, const ubx_block_t *iblock);
+/* Disconnects iblock from every port connected to it (its users). */
+void ubx__iblock_forget_users(ubx_block_t *iblock);
+/* Disconnects port p from every iblock it is connected to. */
+void ubx__port_forget_iblocks(ubx_port_t *p);
 bool ubx__port_connected(const ubx_port_t *p);
 
 /* ---- dynamics.c ---- */

@@ -137,8 +137,28 @@ static ssize_t iblock_index(ubx_block_t *const *arr, size_t n, const ubx_block_t
 	return -1;
 }
 
+static struct ubx_block_impl *block_impl(ubx_block_t *b)
+{
+	return (struct ubx_block_impl *)b;
+}
+
+/* Removes one entry of p from the iblock's users (there is one per
+ * connected direction). */
+static void iblock_drop_user(ubx_block_t *iblock, const ubx_port_t *p)
+{
+	struct ubx_block_impl *bi = block_impl(iblock);
+	size_t i;
+
+	for (i = 0; i < bi->num_users; i++)
+		if (bi->users[i] == p) {
+			ubx__array_remove(&bi->users, &bi->num_users, sizeof(p), i);
+			return;
+		}
+}
+
 /* The checks both directions share: a port with that direction, an iblock,
- * a port block that is not active, a pair not connected yet. */
+ * a port block that is not active, a pair not connected yet. The iblock
+ * records the port among its users; both or neither change. */
 static int port_connect(ubx_port_t *p, ubx_block_t *iblock, bool out)
 {
 	ubx_block_t ***arr;
@@ -160,7 +180,13 @@ static int port_connect(ubx_port_t *p, ubx_block_t *iblock, bool out)
 	if (iblock_index(*arr, *num, iblock) >= 0)
 		return ubx__fail(p->block->node, p->block->name, UBX_EEXIST, "port '%s' is already connected to '%s'",
 				 p->name, iblock->name);
-	return ubx__array_push(arr, num, sizeof(iblock), &iblock);
+	if (ubx__array_push(arr, num, sizeof(iblock), &iblock))
+		return UBX_ENOMEM;
+	if (ubx__array_push(&block_impl(iblock)->users, &block_impl(iblock)->num_users, sizeof(p), &p)) {
+		ubx__array_remove(arr, num, sizeof(iblock), *num - 1);
+		return UBX_ENOMEM;
+	}
+	return UBX_OK;
 }
 
 static int port_disconnect(ubx_port_t *p, ubx_block_t *iblock, bool out)
@@ -180,6 +206,7 @@ static int port_disconnect(ubx_port_t *p, ubx_block_t *iblock, bool out)
 	if (i < 0)
 		return UBX_ENOENT;
 	ubx__array_remove(arr, num, sizeof(iblock), (size_t)i);
+	iblock_drop_user(iblock, p);
 	return UBX_OK;
 }
 
@@ -205,18 +232,37 @@ int ubx_port_disconnect_in(ubx_port_t *p, ubx_block_t *iblock)
 	return port_disconnect(p, iblock, false);
 }
 
-void ubx__port_forget_iblock(ubx_block_t *b, const ubx_block_t *iblock)
+/* Both sides go: the port's arrays lose iblock, iblock loses its users. */
+void ubx__iblock_forget_users(ubx_block_t *iblock)
 {
-	size_t i;
+	struct ubx_block_impl *bi = block_impl(iblock);
 
-	for (i = 0; i < b->num_ports; i++) {
-		ubx_port_t *p = b->ports[i];
+	while (bi->num_users > 0) {
+		ubx_port_t *p = bi->users[--bi->num_users];
 		ssize_t j;
 
 		if ((j = iblock_index(p->in_iblocks, p->num_in_iblocks, iblock)) >= 0)
 			ubx__array_remove(&p->in_iblocks, &p->num_in_iblocks, sizeof(iblock), (size_t)j);
 		if ((j = iblock_index(p->out_iblocks, p->num_out_iblocks, iblock)) >= 0)
 			ubx__array_remove(&p->out_iblocks, &p->num_out_iblocks, sizeof(iblock), (size_t)j);
+	}
+	free(bi->users);
+	bi->users = NULL;
+}
+
+void ubx__port_forget_iblocks(ubx_port_t *p)
+{
+	while (p->num_in_iblocks > 0) {
+		ubx_block_t *ib = p->in_iblocks[p->num_in_iblocks - 1];
+
+		ubx__array_remove(&p->in_iblocks, &p->num_in_iblocks, sizeof(ib), p->num_in_iblocks - 1);
+		iblock_drop_user(ib, p);
+	}
+	while (p->num_out_iblocks > 0) {
+		ubx_block_t *ib = p->out_iblocks[p->num_out_iblocks - 1];
+
+		ubx__array_remove(&p->out_iblocks, &p->num_out_iblocks, sizeof(ib), p->num_out_iblocks - 1);
+		iblock_drop_user(ib, p);
 	}
 }
 

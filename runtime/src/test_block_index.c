@@ -93,6 +93,49 @@ int main(void)
 		if (alive[i] && i % 5 == 0)
 			rm(nd, i);
 	check_blocks(nd);
+	/* Either side of a connection may go first. A cblock removed first
+	 * leaves its iblocks without it (removing them later touches no freed
+	 * port: ASan checks); a port connected both ways to one iblock loses
+	 * both connections when the iblock goes. */
+	{
+		ubx_block_t *c1 = ubx_block_create(nd, "test/cblock", "side1", NULL);
+		ubx_block_t *c2 = ubx_block_create(nd, "test/cblock", "side2", NULL);
+		ubx_block_t *ib1 = ubx_block_create(nd, "test/buffer", "sideib1", NULL);
+		ubx_block_t *ib2 = ubx_block_create(nd, "test/buffer", "sideib2", NULL);
+		ubx_port_t *pt;
+
+		CHECK(c1 && c2 && ib1 && ib2);
+		CHECK_RET(nd, ubx_port_connect_out(ubx_port_get(c1, "out"), ib1), UBX_OK);
+		CHECK_RET(nd, ubx_port_connect_in(ubx_port_get(c2, "in"), ib1), UBX_OK);
+		CHECK_RET(nd, ubx_port_connect_in(ubx_port_get(c1, "in"), ib2), UBX_OK);
+		pt = ubx_port_get(c2, "pt");
+		CHECK_RET(nd, ubx_port_connect_in(pt, ib2), UBX_OK);
+		CHECK_RET(nd, ubx_port_connect_out(pt, ib2), UBX_OK);
+		CHECK_RET(nd, ubx_port_disconnect_in(pt, ib2), UBX_OK);
+		CHECK_RET(nd, ubx_port_connect_in(pt, ib2), UBX_OK);
+		CHECK_RET(nd, ubx_block_rm(nd, "side1"), UBX_OK);
+		CHECK_RET(nd, ubx_block_rm(nd, "sideib1"), UBX_OK);
+		CHECK(ubx_port_get(c2, "in")->num_in_iblocks == 0);
+		CHECK_RET(nd, ubx_block_rm(nd, "sideib2"), UBX_OK);
+		CHECK(pt->num_in_iblocks == 0 && pt->num_out_iblocks == 0);
+		/* an active user keeps its iblock; once stopped it may go */
+		ib1 = ubx_block_create(nd, "test/buffer", "sideib1", NULL);
+		CHECK(ib1);
+		CHECK_RET(nd, ubx_port_connect_out(ubx_port_get(c2, "out"), ib1), UBX_OK);
+		CHECK_RET(nd, ubx_config_set(c2, "gain", (const double[]){ 1.0 }, 1), UBX_OK);
+		CHECK_RET(nd, ubx_block_init(c2), UBX_OK);
+		CHECK_RET(nd, ubx_block_start(c2), UBX_OK);
+		CHECK_RET(nd, ubx_block_rm(nd, "sideib1"), UBX_EBUSY);
+		CHECK(strcmp(ubx_node_last_error(nd), "sideib1: connected to side2.out, which is active") == 0);
+		CHECK_RET(nd, ubx_block_stop(c2), UBX_OK);
+		CHECK_RET(nd, ubx_block_rm(nd, "sideib1"), UBX_OK);
+		CHECK(ubx_port_get(c2, "out")->num_out_iblocks == 0);
+		/* left connected (c2.out -> ib2) for the node's teardown to free */
+		ib2 = ubx_block_create(nd, "test/buffer", "sideib2", NULL);
+		CHECK(ib2);
+		CHECK_RET(nd, ubx_block_cleanup(c2), UBX_OK);
+		CHECK_RET(nd, ubx_port_connect_out(ubx_port_get(c2, "out"), ib2), UBX_OK);
+	}
 	CHECK(ubx_block_get(nd, NULL) == NULL && ubx_block_get(nd, "") == NULL && ubx_block_get(NULL, "c0") == NULL);
 	ubx_node_destroy(nd);
 
