@@ -6,7 +6,24 @@
 
 #include "internal.h"
 
-struct ubx_config_impl *ubx__config_attach(ubx_block_t *b, const char *name, const char *doc)
+/* Like ports, a prototype config (pc) borrows the prototype's doc, and its
+ * name unless it is one NAME<i> of a count_config. */
+static bool config_owns_name(const struct ubx_config_impl *ci)
+{
+	return !ci->proto || ci->proto->count_config;
+}
+
+static void config_free(struct ubx_config_impl *ci)
+{
+	if (config_owns_name(ci))
+		free(ci->pub.name);
+	if (!ci->proto)
+		free(ci->pub.doc);
+	free(ci);
+}
+
+struct ubx_config_impl *ubx__config_attach(ubx_block_t *b, const char *name, const char *doc,
+					   const ubx_proto_config_t *pc)
 {
 	struct ubx_config_impl *ci = calloc(1, sizeof(*ci));
 	ubx_config_t *c = ci ? &ci->pub : NULL;
@@ -14,12 +31,11 @@ struct ubx_config_impl *ubx__config_attach(ubx_block_t *b, const char *name, con
 	if (!ci)
 		return NULL;
 	c->block = b;
-	c->name = strdup(name);
-	c->doc = strdup(doc ? doc : "");
+	ci->proto = pc;
+	c->name = config_owns_name(ci) ? strdup(name) : (char *)pc->name;
+	c->doc = pc ? (char *)(pc->doc ? pc->doc : "") : strdup(doc ? doc : "");
 	if (!c->name || !c->doc || ubx__array_push(&b->configs, &b->num_configs, sizeof(c), &c)) {
-		free(c->name);
-		free(c->doc);
-		free(ci);
+		config_free(ci);
 		return NULL;
 	}
 	return ci;
@@ -38,9 +54,7 @@ void ubx__config_detach(ubx_block_t *b, size_t i)
 
 	ubx__array_remove(&b->configs, &b->num_configs, sizeof(c), i);
 	ubx__config_clear(c);
-	free(c->name);
-	free(c->doc);
-	free(c);
+	config_free((struct ubx_config_impl *)c);
 }
 
 /* NULL when b has no such config. */
@@ -197,7 +211,7 @@ int ubx_config_add(ubx_block_t *b, const char *name, const char *doc, const char
 	type = ubx_type_get(b->node, type_name);
 	if (!type)
 		return ubx__fail(b->node, b->name, UBX_ENOTYPE, "config '%s': unknown type '%s'", name, type_name);
-	ci = ubx__config_attach(b, name, doc);
+	ci = ubx__config_attach(b, name, doc, NULL);
 	if (!ci)
 		return UBX_ENOMEM;
 	ci->pub.type = type;

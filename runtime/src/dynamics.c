@@ -249,7 +249,7 @@ static int shape_configs(ubx_block_t *b)
 				snprintf(name, sizeof(name), "%s%zu", pc->name, idx);
 			else
 				snprintf(name, sizeof(name), "%s", pc->name);
-			ci = ubx__config_attach(b, name, pc->doc);
+			ci = ubx__config_attach(b, name, pc->doc, pc);
 			if (!ci)
 				return UBX_ENOMEM;
 			ci->proto = pc;
@@ -286,7 +286,7 @@ static int shape_ports(ubx_block_t *b)
 		port_want(b, pp, &w);
 		if (!w.exists || port_instance(b, pp))
 			continue;
-		pi = ubx__port_attach(b, pp->name, pp->doc);
+		pi = ubx__port_attach(b, pp->name, pp->doc, pp);
 		if (!pi)
 			return UBX_ENOMEM;
 		pi->proto = pp;

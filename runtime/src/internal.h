@@ -141,12 +141,17 @@ void ubx__blocks_free_all(ubx_node_t *nd);
 
 /* ---- port.c / config.c ---- */
 
-/* A new port/config of block b (not yet attached); NULL on ENOMEM. */
-struct ubx_port_impl *ubx__port_new(ubx_block_t *b, const char *name, const char *doc);
+/* A new port of block b (not yet attached); NULL on ENOMEM. With a
+ * prototype entry pp, name and doc are pp's, borrowed, not copied. */
+struct ubx_port_impl *ubx__port_new(ubx_block_t *b, const char *name, const char *doc, const ubx_proto_port_t *pp);
 void ubx__port_free(ubx_port_t *p);
-/* Appends a new port/config to b. Returns it, NULL on ENOMEM. */
-struct ubx_port_impl *ubx__port_attach(ubx_block_t *b, const char *name, const char *doc);
-struct ubx_config_impl *ubx__config_attach(ubx_block_t *b, const char *name, const char *doc);
+/* Appends a new port/config to b, from the prototype entry pp/pc (its
+ * strings borrowed; a count_config instance's name NAME<i> is copied) or,
+ * NULL, one the block adds (name and doc copied). Returns it, NULL on
+ * ENOMEM. */
+struct ubx_port_impl *ubx__port_attach(ubx_block_t *b, const char *name, const char *doc, const ubx_proto_port_t *pp);
+struct ubx_config_impl *ubx__config_attach(ubx_block_t *b, const char *name, const char *doc,
+					   const ubx_proto_config_t *pc);
 /* Detaches and frees port/config i of b. */
 void ubx__port_detach(ubx_block_t *b, size_t i);
 void ubx__config_detach(ubx_block_t *b, size_t i);

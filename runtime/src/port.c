@@ -6,13 +6,22 @@
 
 #include "internal.h"
 
-struct ubx_port_impl *ubx__port_new(ubx_block_t *b, const char *name, const char *doc)
+/* A prototype port (pp) borrows its name and doc from the prototype: it
+ * outlives every block of it (modules unload after their blocks), and a
+ * block holds many such strings. A port the block adds owns copies. */
+struct ubx_port_impl *ubx__port_new(ubx_block_t *b, const char *name, const char *doc, const ubx_proto_port_t *pp)
 {
 	struct ubx_port_impl *pi = calloc(1, sizeof(*pi));
 
 	if (!pi)
 		return NULL;
 	pi->pub.block = b;
+	pi->proto = pp;
+	if (pp) {
+		pi->pub.name = (char *)pp->name;
+		pi->pub.doc = (char *)(pp->doc ? pp->doc : "");
+		return pi;
+	}
 	pi->pub.name = strdup(name);
 	pi->pub.doc = ubx__strdup(doc ? doc : "");
 	if (!pi->pub.name || !pi->pub.doc) {
@@ -28,14 +37,16 @@ void ubx__port_free(ubx_port_t *p)
 		return;
 	free(p->in_iblocks);
 	free(p->out_iblocks);
-	free(p->name);
-	free(p->doc);
+	if (!((struct ubx_port_impl *)p)->proto) {
+		free(p->name);
+		free(p->doc);
+	}
 	free(p);
 }
 
-struct ubx_port_impl *ubx__port_attach(ubx_block_t *b, const char *name, const char *doc)
+struct ubx_port_impl *ubx__port_attach(ubx_block_t *b, const char *name, const char *doc, const ubx_proto_port_t *pp)
 {
-	struct ubx_port_impl *pi = ubx__port_new(b, name, doc);
+	struct ubx_port_impl *pi = ubx__port_new(b, name, doc, pp);
 	ubx_port_t *p = pi ? &pi->pub : NULL;
 
 	if (p && ubx__array_push(&b->ports, &b->num_ports, sizeof(p), &p)) {
@@ -89,7 +100,7 @@ int ubx_port_add(ubx_block_t *b, const char *name, const char *doc, const char *
 		return ubx__fail(b->node, b->name, UBX_ENOTYPE, "port '%s': unknown type '%s'", name, in_type_name);
 	if (out_type_name && !(out_type = ubx_type_get(b->node, out_type_name)))
 		return ubx__fail(b->node, b->name, UBX_ENOTYPE, "port '%s': unknown type '%s'", name, out_type_name);
-	pi = ubx__port_attach(b, name, doc);
+	pi = ubx__port_attach(b, name, doc, NULL);
 	if (!pi)
 		return UBX_ENOMEM;
 	pi->pub.in_type = in_type;

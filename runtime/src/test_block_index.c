@@ -1,7 +1,7 @@
 /* test_block_index.c: thousands of blocks created and removed in a mixed
  * order: ubx_block_get, ubx_block_at and the duplicate check agree with
  * what exists after every round; types and prototypes of an unloaded
- * module are gone from their lookups. */
+ * module are gone from their lookups; the strings of ports and configs. */
 #include <stdio.h>
 #include <string.h>
 
@@ -155,6 +155,36 @@ int main(void)
 		CHECK_RET(nd, ubx_proto_register(nd, &again), UBX_OK);
 		CHECK(ubx_proto_get(nd, "fail/block") == &again && ubx_type_get(nd, "struct fail_pair") == &again_type);
 		CHECK_RET(nd, ubx_proto_register(nd, &again), UBX_EEXIST);
+	}
+	ubx_node_destroy(nd);
+
+	/* Names and docs: a prototype's ports and configs share the
+	 * prototype's strings (memory per block), NAME<i> of a count_config and
+	 * what the block adds are copies that outlive the caller's buffers. */
+	nd = test_node("block_index3", 1);
+	{
+		const ubx_proto_t *proto = ubx_proto_get(nd, "test/cblock");
+		ubx_block_t *x = ubx_block_create(nd, "test/cblock", "x", NULL);
+		const int two = 2;
+		char buf[32];
+
+		CHECK(proto && x);
+		CHECK(ubx_port_get(x, "in")->name == proto->ports[0].name);
+		CHECK(ubx_port_get(x, "in")->doc == proto->ports[0].doc);
+		CHECK(ubx_config_get(x, "gain")->name == proto->configs[0].name);
+		CHECK_RET(nd, ubx_config_set(x, "num_extra", &two, 1), UBX_OK);
+		CHECK(ubx_config_get(x, "extra0") && ubx_config_get(x, "extra1") && !ubx_config_get(x, "extra2"));
+		CHECK(strcmp(ubx_config_get(x, "extra1")->doc, "repeated") == 0);
+		snprintf(buf, sizeof(buf), "mine");
+		CHECK_RET(nd, ubx_port_add(x, buf, buf, "double", 1, NULL, 0), UBX_OK);
+		CHECK_RET(nd, ubx_config_add(x, buf, buf, "int", 0, 1, 0), UBX_OK);
+		snprintf(buf, sizeof(buf), "other");
+		CHECK(ubx_port_get(x, "mine") && strcmp(ubx_port_get(x, "mine")->doc, "mine") == 0);
+		CHECK(ubx_config_get(x, "mine") && strcmp(ubx_config_get(x, "mine")->doc, "mine") == 0);
+		CHECK_RET(nd, ubx_port_rm(x, "mine"), UBX_OK);
+		CHECK_RET(nd, ubx_config_rm(x, "mine"), UBX_OK);
+		CHECK_RET(nd, ubx_config_set(x, "num_extra", (const int[]){ 0 }, 1), UBX_OK);
+		CHECK(!ubx_config_get(x, "extra0"));
 	}
 	ubx_node_destroy(nd);
 	printf("test_block_index: ok\n");
