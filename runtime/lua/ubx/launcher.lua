@@ -209,6 +209,28 @@ local function needs_catalog(flat)
   return false
 end
 
+-- Whether flattening again with the catalog could give another flat
+-- model: bd.flatten uses the catalog only to classify block types (kind,
+-- trigger, active: which blocks a dataflow schedule takes), so it can only
+-- when the catalog classifies a type of the model otherwise than bd does
+-- without one. flat, catalog: from bd.flatten and the core.
+function M.catalog_changes(flat, catalog)
+  local flatten = require("blockdiagram.flatten")
+  local seen = {}
+  for _, b in ipairs(flat.blocks or {}) do
+    local t = b.type
+    if not seen[t] then
+      seen[t] = true
+      local with, without = flatten.classify(catalog, t), flatten.classify(nil, t)
+      if with.kind ~= without.kind or (not with.trigger) ~= (not without.trigger)
+        or (not with.active) ~= (not without.active) then
+        return true
+      end
+    end
+  end
+  return false
+end
+
 -- Runs fn(...) and turns a user error into (false, message); internal
 -- errors propagate.
 local function guard(system, fn, ...)
@@ -271,12 +293,17 @@ function M.main(args)
   local catalog, jerr = require("blockdiagram.json_read").decode(cat_text)
   if not catalog then return finish(1, "ubx-launch: block catalog: " .. jerr) end
   -- Schedules take block kinds from the catalog, which needs the imports,
-  -- which need a flat model: flatten again with the catalog when the model
-  -- has types outside the standard set bd knows without one.
+  -- which need a flat model: when the model has types outside the standard
+  -- set bd knows without one, flatten again with the catalog, unless the
+  -- catalog classifies them as bd did (then the first flat model and its
+  -- warnings are what the second flatten would give).
   if needs_catalog(flat) then
-    flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror, catalog = catalog })
-    if report(diags, o.werror) > 0 or not flat then return finish(1) end
-    sys.flat = flat
+    if M.catalog_changes(flat, catalog) then
+      flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror, catalog = catalog })
+      if not flat then report(diags, o.werror) return finish(1) end
+      sys.flat = flat
+    end
+    if report(diags, o.werror) > 0 then return finish(1) end
   end
   local cdiags = bd.check(flat, catalog, { werror = o.werror, checks = o.checks })
   if report(cdiags, o.werror) > 0 then return finish(1) end

@@ -296,6 +296,23 @@ do
   C.ubx_node_destroy(nd)
 end
 
+-- ---- flattening again with the catalog -------------------------------------
+
+do
+  local launcher = require("ubx.launcher")
+  local flat = { blocks = { { name = "a", type = "my/filter" }, { name = "t", type = "ubx/trig" } } }
+  local function catalog(kind, attrs)
+    return { blocks = { { type = "my/filter", kind = kind, attrs = attrs },
+                        { type = "ubx/trig", kind = "cblock", attrs = { "trigger" } } } }
+  end
+  check(not launcher.catalog_changes(flat, catalog("cblock", {})),
+        "a passive cblock outside ubx/* is what bd assumes: no second flatten")
+  check(not launcher.catalog_changes(flat, { blocks = {} }), "a type the catalog lacks: no second flatten")
+  check(launcher.catalog_changes(flat, catalog("iblock", {})), "an iblock outside ubx/*: flattened again")
+  check(launcher.catalog_changes(flat, catalog("cblock", { "trigger" })), "a trigger outside ubx/*: flattened again")
+  check(launcher.catalog_changes(flat, catalog("cblock", { "active" })), "an active cblock outside ubx/*: flattened again")
+end
+
 if failures > 0 then
   io.stderr:write(string.format("%d of %d checks failed\n", failures, count))
   os.exit(1)
