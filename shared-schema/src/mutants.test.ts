@@ -100,16 +100,14 @@ async function ourAnswer(m: Mutant, catalog: Catalog): Promise<{ answer: string;
 /**
  * Compares both answers: table addresses differ between VMs, and Lua's own
  * errors differ in wording between Lua 5.4 and LuaJIT (the rule book
- * compares their FILE:LINE only). Returns 'same', 'known' (the known
- * runtime deviation of docs/composition-open-questions.md, 9) or 'differ'.
+ * compares their FILE:LINE only). Returns 'same' or 'differ'.
  */
-function compare(ours: { answer: string; luaError: boolean }, theirs: string): 'same' | 'known' | 'differ' {
+function compare(ours: { answer: string; luaError: boolean }, theirs: string): 'same' | 'differ' {
   const tables = (t: string): string => t.replace(/table: 0x[0-9a-f]+/g, 'table: 0x');
   let a = tables(ours.answer);
   let b = tables(theirs);
   if (ours.luaError) [a, b] = [a.replace(/^(ERR\n[^:]*:\d+:).*$/s, '$1'), b.replace(/^(ERR\n[^:]*:\d+:).*$/s, '$1')];
-  if (a === b) return 'same';
-  return a.replace(/got null\n$/, 'got table\n') === b ? 'known' : 'differ';
+  return a === b ? 'same' : 'differ';
 }
 
 const catalog = runnable ? CatalogSchema.parse(JSON.parse(readFileSync(catalogPath, 'utf8'))) : undefined;
@@ -126,15 +124,12 @@ describe('mutants of the vectors', () => {
       const all = mutants(work);
       const theirs = runtimeAnswers(work, all);
       const differ: string[] = [];
-      let known = 0;
       for (const [i, m] of all.entries()) {
         const ours = await ourAnswer(m, catalog);
         const c = compare(ours, theirs[i] as string);
-        if (c === 'known') known++;
         if (c === 'differ') differ.push(`${m.name}: runtime ${JSON.stringify((theirs[i] as string).trim().slice(0, 300))} ours ${JSON.stringify(ours.answer.trim().slice(0, 300))}`);
       }
       if (process.env['USC_MUTANTS_REPORT'] !== undefined) writeFileSync(process.env['USC_MUTANTS_REPORT'], `${all.length} mutants\n${differ.join('\n')}\n`);
-      if (known > 0) console.log(`mutants: ${known} of ${all.length} differ only by the known JSON null deviation`);
       expect(differ.slice(0, 10).join('\n')).toBe('');
       expect(all.length).toBeGreaterThan(2000);
     } finally {

@@ -180,7 +180,7 @@ load_file = function(path, pos)
 end
 
 function bd.load(path)
-  if type(path) ~= "string" then error("bd.load: expected a file name, got " .. type(path), 2) end
+  if type(path) ~= "string" then error(usc_position(1) .. "bd.load: expected a file name, got " .. type(path), 0) end
   -- The calling line, as error(msg, 2) would give it.
   return load_file(path, usc_position(1))
 end

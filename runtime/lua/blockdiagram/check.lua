@@ -56,11 +56,7 @@ function M.classify(catalog, typ)
 	return { kind = b.kind, trigger = b.trigger, active = b.active }
 end
 
--- A value's type name in messages ("null" for JSON null).
-local function typename(v)
-	if v == json_write.null then return "null" end
-	return type(v)
-end
+local typename = json_write.typename
 
 -- How values of the basic type `name` are checked.
 local function num_class(name)

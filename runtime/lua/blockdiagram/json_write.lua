@@ -6,6 +6,12 @@ local M = {}
 -- The JSON null value (Lua has no nil inside tables). Shared with json_read.
 M.null = setmetatable({}, { __tostring = function() return "null" end })
 
+-- A value's type name in messages: Lua's type(), "null" for JSON null.
+function M.typename(v)
+	if v == M.null then return "null" end
+	return type(v)
+end
+
 local floor, huge = math.floor, math.huge
 local sfmt, byte, concat, find, gsub = string.format, string.byte, table.concat, string.find, string.gsub
 

@@ -286,7 +286,7 @@ local function json_mounts(f, subs, jpath, info)
 			end
 			if v.load ~= nil then
 				if type(v.load) ~= "string" then
-					diag.raise(diag.pos(f, nil, mp .. ".load"), "expected a string, got " .. type(v.load))
+					diag.raise(diag.pos(f, nil, mp .. ".load"), "expected a string, got " .. json_write.typename(v.load))
 				end
 				local lf, err = find(v.load, f)
 				if not lf then diag.raise(diag.pos(f, nil, mp .. ".load"), err) end
@@ -310,7 +310,7 @@ local function json_mounts(f, subs, jpath, info)
 			local mp = jpath .. "[" .. (i - 1) .. "]"
 			if type(m) == "table" and m.name ~= nil then
 				if type(m.name) ~= "string" then
-					diag.raise(diag.pos(f, nil, mp .. ".name"), "expected a string, got " .. type(m.name))
+					diag.raise(diag.pos(f, nil, mp .. ".name"), "expected a string, got " .. json_write.typename(m.name))
 				end
 				if info.mount_jpaths[m.name] then
 					diag.raise(diag.pos(f, nil, mp .. ".name"), "duplicate mount '" .. m.name .. "'")
@@ -354,14 +354,33 @@ run_json = function(f)
 	return run_json_inline(f, v, "$")
 end
 
+-- Raises msg at the usc code that called bd.load: the innermost frame of a
+-- file being loaded. After a tail call (`return bd.load(...)`) no frame of
+-- that file is left on the stack: then the file being run, line 1. Never a
+-- position inside the runtime's own Lua files.
+local function raise_at_caller(msg)
+	local loading = {}
+	for _, f in ipairs(stack) do loading[f] = true end
+	for level = 3, 64 do
+		local info = debug.getinfo(level, "Sl")
+		if not info then break end
+		local src = info.source
+		if src:sub(1, 1) == "@" and loading[src:sub(2)] and info.currentline > 0 then
+			error(src:sub(2) .. ":" .. info.currentline .. ": " .. msg, 0)
+		end
+	end
+	local f = M.current_file()
+	error((f and (f .. ":1: ") or "") .. msg, 0)
+end
+
 -- bd.load(path): loads relative to the calling file, then the usc path.
 -- Raises "cannot find ..." / "include cycle: ..." at the caller's line.
 function M.load(path)
-	if type(path) ~= "string" then error("bd.load: expected a file name, got " .. type(path), 2) end
+	if type(path) ~= "string" then raise_at_caller("bd.load: expected a file name, got " .. type(path)) end
 	local f, err = find(path, M.current_file())
-	if not f then error(err, 2) end
+	if not f then raise_at_caller(err) end
 	local c = cycle(f)
-	if c then error(c, 2) end
+	if c then raise_at_caller(c) end
 	return run(f)
 end
 

@@ -62,11 +62,7 @@ function M.join(path, name)
 	return path .. "/" .. name
 end
 
--- A value's type name in messages ("null" for JSON null).
-local function typename(v)
-	if v == json_write.null then return "null" end
-	return type(v)
-end
+local typename = json_write.typename
 
 -- Context of one validation: ctx.file, ctx.json (bool), ctx.jbase.
 -- Item paths are strings: Lua style "blocks[2].typ" (1-based) or JSON
