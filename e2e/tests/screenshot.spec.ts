@@ -1,15 +1,19 @@
-// docs/editor.png: the editor with a composition example opened and a block
-// selected. Runs only when asked (EDITOR_SCREENSHOT=1 npm test -w @usc/e2e
-// -- screenshot), so the normal run does not rewrite the documentation.
+// The README's picture: the editor with a composition example opened and a
+// block selected. Every run takes it (into test-results/, so a normal run
+// does not rewrite the documentation); EDITOR_SCREENSHOT=1 npm test -w
+// @usc/e2e -- screenshot writes it to docs/editor.png.
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { expect, test } from '@playwright/test';
 import { EditorPage } from '../pages/EditorPage';
 
-const docs = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../docs');
+const here = path.dirname(fileURLToPath(import.meta.url));
+const target =
+  process.env.EDITOR_SCREENSHOT === '1'
+    ? path.resolve(here, '../../docs/editor.png')
+    : path.resolve(here, '../test-results/editor.png');
 
 test('screenshot of a composition example for docs/editor.png', async ({ page }) => {
-  test.skip(process.env.EDITOR_SCREENSHOT !== '1', 'set EDITOR_SCREENSHOT=1 to rewrite docs/editor.png');
   await page.setViewportSize({ width: 1400, height: 850 });
   const editor = new EditorPage(page);
   await editor.open();
@@ -18,5 +22,5 @@ test('screenshot of a composition example for docs/editor.png', async ({ page })
   await editor.block('left/b/rnd').click();
   await expect(editor.configRow('min_max_config')).toBeVisible();
   await page.mouse.move(0, 0);
-  await page.screenshot({ path: path.join(docs, 'editor.png') });
+  await page.screenshot({ path: target });
 });
