@@ -1,21 +1,45 @@
 /* array.c: the growable arrays behind the node's registries and a block's
  * ports, configs and connections. */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
 
-/* arr points at the array pointer (void **, typed by the caller). Grows by
- * one element at a time: registries are built once, at load and create. */
+/* The capacity an array of num elements has: exactly num while small
+ * (a block's few ports and configs waste nothing), else the next power of
+ * two, so that long arrays (the node's blocks) grow geometrically and n
+ * pushes copy O(n) elements, not O(n^2). It is a function of num alone:
+ * no capacity needs storing, and removal (which never reallocates) only
+ * leaves more room than cap(num). */
+static size_t array_cap(size_t num)
+{
+	size_t cap = 8;
+
+	if (num <= cap)
+		return num;
+	while (cap < num && cap <= SIZE_MAX / 2)
+		cap *= 2;
+	return cap;
+}
+
+/* arr points at the array pointer (void **, typed by the caller). */
 int ubx__array_push(void *arr, size_t *num, size_t elem_size, const void *elem)
 {
 	void **parr = arr;
-	unsigned char *grown = realloc(*parr, (*num + 1) * elem_size);
+	unsigned char *grown = *parr;
 
-	if (!grown)
-		return UBX_ENOMEM;
+	if (*num + 1 > array_cap(*num)) {
+		size_t cap = array_cap(*num + 1);
+
+		if (cap < *num + 1 || cap > SIZE_MAX / elem_size)
+			return UBX_ENOMEM;
+		grown = realloc(*parr, cap * elem_size);
+		if (!grown)
+			return UBX_ENOMEM;
+		*parr = grown;
+	}
 	memcpy(grown + *num * elem_size, elem, elem_size);
-	*parr = grown;
 	(*num)++;
 	return UBX_OK;
 }

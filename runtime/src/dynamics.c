@@ -245,11 +245,9 @@ static int shape_configs(ubx_block_t *b)
 
 			if (config_instance(b, pc, idx))
 				continue;
-			if (pc->count_config)
+			if (pc->count_config) /* else the name is pc's own, borrowed */
 				snprintf(name, sizeof(name), "%s%zu", pc->name, idx);
-			else
-				snprintf(name, sizeof(name), "%s", pc->name);
-			ci = ubx__config_attach(b, name, pc->doc, pc);
+			ci = ubx__config_attach(b, pc->count_config ? name : pc->name, pc->doc, pc);
 			if (!ci)
 				return UBX_ENOMEM;
 			ci->proto = pc;
