@@ -188,10 +188,23 @@ function S.create(sys)
   end
 end
 
+local function label_of(b)
+  return string.format("block '%s' (%s)", ffi.string(b.name), block_type(b))
+end
+
+-- The label of a config's owner in messages: `label` itself, or for a
+-- block (cdata) its label_of, made only when an error needs it.
+local function label_text(label)
+  if type(label) == "string" then return label end
+  return label_of(label)
+end
+
 -- Resolves a top-level "&name" node configuration reference for config
 -- `cfg`; returns the value to write.
-local function resolve_nodecfg(sys, v, cfg, label, key, where)
-  if type(v) ~= "string" or v:sub(1, 1) ~= "&" then return v end
+local function resolve_nodecfg(sys, v, cfg, label, key, kind, name, wkey)
+  if type(v) ~= "string" or v:byte(1) ~= 38 then return v end -- "&"
+  label = label_text(label)
+  local where = sys.locate(kind, name, wkey)
   local ref = v:sub(2)
   local nc = (sys.flat.node_configurations or {})[ref]
   if not nc then raise(where, "%s: config '%s': unknown node configuration '%s'", label, key, v) end
@@ -204,27 +217,30 @@ local function resolve_nodecfg(sys, v, cfg, label, key, where)
 end
 
 -- Sets one existing config from a Lua value, checking it against the
--- config's type and bounds first.
-local function set_config(sys, b, cfg, key, v, label, where)
-  v = resolve_nodecfg(sys, v, cfg, label, key, where)
+-- config's type and bounds first. label: see label_text; errors are
+-- placed at sys.locate(kind, name, wkey), made only when one is raised.
+local function set_config(sys, b, cfg, key, v, label, kind, name, wkey)
+  v = resolve_nodecfg(sys, v, cfg, label, key, kind, name, wkey)
   local ok, buf, len = pcall(value.encode, sys.ctx, ffi.string(cfg.type.name), v, key)
   if not ok then
+    label = label_text(label)
     if type(buf) == "table" and buf.value_error then
       -- "KEY: problem" for the value itself, "at KEY.f[2]: problem" inside it
       local msg = buf.value_error
       if msg:sub(1, #key + 2) == key .. ": " then msg = msg:sub(#key + 3) else msg = "at " .. msg end
-      raise(where, "%s: config '%s': %s", label, key, msg)
+      raise(sys.locate(kind, name, wkey), "%s: config '%s': %s", label, key, msg)
     end
     error(buf, 0)
   end
   if len == 0 then return end
   local min, max = tonumber(cfg.min), tonumber(cfg.max)
   if len < min or (max ~= 0 and len > max) then
-    if len < min then raise(where, "%s: config '%s': at least %d values, got %d", label, key, min, len) end
-    raise(where, "%s: config '%s': at most %d values, got %d", label, key, max, len)
+    label = label_text(label)
+    if len < min then raise(sys.locate(kind, name, wkey), "%s: config '%s': at least %d values, got %d", label, key, min, len) end
+    raise(sys.locate(kind, name, wkey), "%s: config '%s': at most %d values, got %d", label, key, max, len)
   end
   local rc = C.ubx_config_set(b, key, buf, len)
-  if rc ~= 0 then raise(where, "%s: config '%s': %s", label, key, core.why(sys.node, rc)) end
+  if rc ~= 0 then raise(sys.locate(kind, name, wkey), "%s: config '%s': %s", label_text(label), key, core.why(sys.node, rc)) end
 end
 
 -- Applies a config table to block b: first the configs others depend on
@@ -247,20 +263,16 @@ local function apply_configs(sys, b, label, config, kind, name, key)
       if cfg == nil then
         later[#later + 1] = k
       else
-        set_config(sys, b, cfg, k, config[k], label, sys.locate(kind, name, kind == "configuration" and k or key))
+        set_config(sys, b, cfg, k, config[k], label, kind, name, kind == "configuration" and k or key)
       end
     end
     if #later == #pending then
       local k = later[1]
-      raise(sys.locate(kind, name, kind == "configuration" and k or key), "%s: unknown config '%s' (configs: %s)", label,
+      raise(sys.locate(kind, name, kind == "configuration" and k or key), "%s: unknown config '%s' (configs: %s)", label_text(label),
             tostring(k), config_names(b))
     end
     pending = later
   end
-end
-
-local function label_of(b)
-  return string.format("block '%s' (%s)", ffi.string(b.name), block_type(b))
 end
 
 -- Applies every configuration entry of the model.
@@ -270,12 +282,18 @@ function S.configure(sys)
     if not b then
       raise(sys.locate("configuration", entry.name), "configuration of unknown block '%s'", entry.name)
     end
-    apply_configs(sys, b, label_of(b), entry.config or {}, "configuration", entry.name)
+    apply_configs(sys, b, b, entry.config or {}, "configuration", entry.name)
   end
 end
 
 local function quoted(e)
   return e and ("'" .. e .. "'") or "nil"
+end
+
+-- "connection 'a.y' -> 'b.x'": connection c (src, tgt) in messages, made
+-- only when an error needs it.
+local function what_of(c)
+  return string.format("connection %s -> %s", quoted(c.src), quoted(c.tgt))
 end
 
 -- Splits "block.port" (names hold no dots) into block and port; a bare
@@ -293,23 +311,23 @@ local function port_type(p, dir)
 end
 
 -- The port `pname` of block `bname` with direction dir ("out"/"in");
--- `what` names the connection in errors.
-local function get_port(sys, bname, pname, dir, where, what)
+-- `c` is the connection, named in errors (what_of).
+local function get_port(sys, bname, pname, dir, where, c)
   local b = sys.blocks[bname] or C.ubx_block_get(sys.node, bname)
-  if b == nil then raise(where, "%s: unknown block '%s'", what, bname) end
+  if b == nil then raise(where, "%s: unknown block '%s'", what_of(c), bname) end
   local p = C.ubx_port_get(b, pname)
-  if p == nil then raise(where, "%s: %s has no port '%s' (ports: %s)", what, label_of(b), pname, port_names(b)) end
+  if p == nil then raise(where, "%s: %s has no port '%s' (ports: %s)", what_of(c), label_of(b), pname, port_names(b)) end
   if (dir == "out" and p.out_type == nil) or (dir == "in" and p.in_type == nil) then
-    raise(where, "%s: port '%s.%s' is not an %s", what, bname, pname, dir == "out" and "output" or "input")
+    raise(where, "%s: port '%s.%s' is not an %s", what_of(c), bname, pname, dir == "out" and "output" or "input")
   end
   return p
 end
 
 -- The existing iblock `name` as a connection end.
-local function get_iblock(sys, name, where, what)
+local function get_iblock(sys, name, where, c)
   local ib = sys.blocks[name] or C.ubx_block_get(sys.node, name)
-  if ib == nil then raise(where, "%s: unknown block '%s'", what, name) end
-  if ib.kind ~= UBX_BLOCK_IBLOCK then raise(where, "%s: %s is not an iblock", what, label_of(ib)) end
+  if ib == nil then raise(where, "%s: unknown block '%s'", what_of(c), name) end
+  if ib.kind ~= UBX_BLOCK_IBLOCK then raise(where, "%s: %s is not an iblock", what_of(c), label_of(ib)) end
   return ib
 end
 
@@ -338,26 +356,26 @@ local function connection_iblock(sys, c, name, port, dir, endpoint, where)
 end
 
 -- Runs a core connect call; raises its failure as the connection's.
-local function connect(sys, where, what, fn, ...)
+local function connect(sys, where, c, fn, ...)
   local rc = fn(...)
-  if rc ~= 0 then raise(where, "%s: %s", what, core.why(sys.node, rc)) end
+  if rc ~= 0 then raise(where, "%s: %s", what_of(c), core.why(sys.node, rc)) end
 end
 
 -- A connection with one port end (block bname, port pname, direction dir,
 -- written `endpoint`): the other end is the existing iblock `other`, or
 -- without one a new iblock of the connection's type.
-local function connect_one(sys, c, bname, pname, dir, endpoint, other, where, what)
-  local p = get_port(sys, bname, pname, dir, where, what)
+local function connect_one(sys, c, bname, pname, dir, endpoint, other, where)
+  local p = get_port(sys, bname, pname, dir, where, c)
   local ib
   if other then
-    ib = get_iblock(sys, other, where, what)
+    ib = get_iblock(sys, other, where, c)
   elseif c.type then
     local name = dir == "out" and (endpoint .. "->" .. c.type) or (c.type .. "->" .. endpoint)
     ib = connection_iblock(sys, c, name, p, dir, endpoint, where)
   else
-    raise(where, "%s: a connection with one end needs an iblock `type`", what)
+    raise(where, "%s: a connection with one end needs an iblock `type`", what_of(c))
   end
-  connect(sys, where, what, dir == "out" and C.ubx_port_connect_out or C.ubx_port_connect_in, p, ib)
+  connect(sys, where, c, dir == "out" and C.ubx_port_connect_out or C.ubx_port_connect_in, p, ib)
 end
 
 -- Makes every connection of the model.
@@ -368,23 +386,22 @@ function S.connect(sys)
     local where = sys.locate("connection", src or tgt, tgt)
     local sb, sp = split_endpoint(src)
     local tb, tp = split_endpoint(tgt)
-    local what = string.format("connection %s -> %s", quoted(c.src), quoted(c.tgt))
     if sp and tp then
-      local out = get_port(sys, sb, sp, "out", where, what)
-      local inp = get_port(sys, tb, tp, "in", where, what)
+      local out = get_port(sys, sb, sp, "out", where, c)
+      local inp = get_port(sys, tb, tp, "in", where, c)
       local ot, ol = port_type(out, "out")
       local it, il = port_type(inp, "in")
       if ot ~= it or ol ~= il then
-        raise(where, "%s: '%s' is %s[%d] but '%s' is %s[%d]", what, c.src, ot, ol, c.tgt, it, il)
+        raise(where, "%s: '%s' is %s[%d] but '%s' is %s[%d]", what_of(c), c.src, ot, ol, c.tgt, it, il)
       end
       local ib = connection_iblock(sys, c, c.src .. "->" .. c.tgt, out, "out", c.src, where)
-      connect(sys, where, what, C.ubx_ports_connect, out, inp, ib)
+      connect(sys, where, c, C.ubx_ports_connect, out, inp, ib)
     elseif sp then
-      connect_one(sys, c, sb, sp, "out", c.src, tb, where, what)
+      connect_one(sys, c, sb, sp, "out", c.src, tb, where)
     elseif tp then
-      connect_one(sys, c, tb, tp, "in", c.tgt, sb, where, what)
+      connect_one(sys, c, tb, tp, "in", c.tgt, sb, where)
     else
-      raise(where, "%s: at least one end must be a port (block.port)", what)
+      raise(where, "%s: at least one end must be a port (block.port)", what_of(c))
     end
   end
 end
