@@ -103,6 +103,7 @@ int main(void)
 		ubx_block_t *ib1 = ubx_block_create(nd, "test/buffer", "sideib1", NULL);
 		ubx_block_t *ib2 = ubx_block_create(nd, "test/buffer", "sideib2", NULL);
 		ubx_port_t *pt;
+		char name_buf[32];
 
 		CHECK(c1 && c2 && ib1 && ib2);
 		CHECK_RET(nd, ubx_port_connect_out(ubx_port_get(c1, "out"), ib1), UBX_OK);
@@ -130,6 +131,32 @@ int main(void)
 		CHECK_RET(nd, ubx_block_stop(c2), UBX_OK);
 		CHECK_RET(nd, ubx_block_rm(nd, "sideib1"), UBX_OK);
 		CHECK(ubx_port_get(c2, "out")->num_out_iblocks == 0);
+		/* One port fanning out to 20 iblocks (its array past 8 elements,
+		 * shrinking and growing across 8 and 16), each knowing the port. */
+		{
+			ubx_block_t *fan[20];
+			ubx_port_t *out = ubx_port_get(c2, "out");
+			size_t k;
+
+			for (k = 0; k < 20; k++) {
+				snprintf(name_buf, sizeof(name_buf), "fan%zu", k);
+				fan[k] = ubx_block_create(nd, "test/buffer", name_buf, NULL);
+				CHECK(fan[k]);
+				CHECK_RET(nd, ubx_port_connect_out(out, fan[k]), UBX_OK);
+				CHECK_RET(nd, ubx_port_connect_out(out, fan[k]), UBX_EEXIST);
+			}
+			for (k = 0; k < 20; k += 2)
+				CHECK_RET(nd, ubx_port_disconnect_out(out, fan[k]), UBX_OK);
+			CHECK(out->num_out_iblocks == 10 && out->out_iblocks[0] == fan[1] && out->out_iblocks[9] == fan[19]);
+			for (k = 0; k < 20; k += 2)
+				CHECK_RET(nd, ubx_port_connect_out(out, fan[k]), UBX_OK);
+			CHECK(out->num_out_iblocks == 20 && out->out_iblocks[19] == fan[18]);
+			for (k = 0; k < 20; k++) {
+				snprintf(name_buf, sizeof(name_buf), "fan%zu", k);
+				CHECK_RET(nd, ubx_block_rm(nd, name_buf), UBX_OK);
+			}
+			CHECK(out->num_out_iblocks == 0);
+		}
 		/* left connected (c2.out -> ib2) for the node's teardown to free */
 		ib2 = ubx_block_create(nd, "test/buffer", "sideib2", NULL);
 		CHECK(ib2);
