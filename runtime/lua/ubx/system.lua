@@ -12,7 +12,6 @@ local C = core.C
 
 local S = {}
 
-local sorted_keys = require("utils").sorted_keys
 local UBX_BLOCK_IBLOCK = C.UBX_BLOCK_IBLOCK
 local UBX_BLOCK_ATTR_ACTIVE = C.UBX_BLOCK_ATTR_ACTIVE
 local DEFAULT_CONNECTION = "ubx/lfds_cyclic"
@@ -165,9 +164,12 @@ local function port_names(b)
   return names_of(b.ports, b.num_ports)
 end
 
+-- The error out-parameter of ubx_block_create, one for every call.
+local create_err = ffi.new("int[1]")
+
 -- Creates block `name` of `type_name`; raises at `where` on failure.
 local function create_block(sys, type_name, name, where)
-  local err = ffi.new("int[1]")
+  local err = create_err
   local b = C.ubx_block_create(sys.node, type_name, name, err)
   if b == nil then
     if err[0] == C.UBX_ENOPROTO then
@@ -192,18 +194,19 @@ local function label_of(b)
   return string.format("block '%s' (%s)", ffi.string(b.name), block_type(b))
 end
 
--- The label of a config's owner in messages: `label` itself, or for a
--- block (cdata) its label_of, made only when an error needs it.
-local function label_text(label)
-  if type(label) == "string" then return label end
-  return label_of(label)
+-- The owner of block b's configs in messages (kind as apply_configs
+-- takes it): "connection NAME" for a connection's iblock, else its
+-- label_of. Made only when an error needs it.
+local function label_text(b, kind)
+  if kind == "connection" then return "connection " .. ffi.string(b.name) end
+  return label_of(b)
 end
 
 -- Resolves a top-level "&name" node configuration reference for config
 -- `cfg`; returns the value to write.
-local function resolve_nodecfg(sys, v, cfg, label, key, kind, name, wkey)
+local function resolve_nodecfg(sys, b, v, cfg, key, kind, name, wkey)
   if type(v) ~= "string" or v:byte(1) ~= 38 then return v end -- "&"
-  label = label_text(label)
+  local label = label_text(b, kind)
   local where = sys.locate(kind, name, wkey)
   local ref = v:sub(2)
   local nc = (sys.flat.node_configurations or {})[ref]
@@ -217,13 +220,14 @@ local function resolve_nodecfg(sys, v, cfg, label, key, kind, name, wkey)
 end
 
 -- Sets one existing config from a Lua value, checking it against the
--- config's type and bounds first. label: see label_text; errors are
--- placed at sys.locate(kind, name, wkey), made only when one is raised.
-local function set_config(sys, b, cfg, key, v, label, kind, name, wkey)
-  v = resolve_nodecfg(sys, v, cfg, label, key, kind, name, wkey)
+-- config's type and bounds first. Errors name the owner as label_text(b,
+-- kind) and are placed at sys.locate(kind, name, wkey), both made only
+-- when one is raised.
+local function set_config(sys, b, cfg, key, v, kind, name, wkey)
+  v = resolve_nodecfg(sys, b, v, cfg, key, kind, name, wkey)
   local ok, buf, len = pcall(value.encode, sys.ctx, ffi.string(cfg.type.name), v, key)
   if not ok then
-    label = label_text(label)
+    local label = label_text(b, kind)
     if type(buf) == "table" and buf.value_error then
       -- "KEY: problem" for the value itself, "at KEY.f[2]: problem" inside it
       local msg = buf.value_error
@@ -235,12 +239,12 @@ local function set_config(sys, b, cfg, key, v, label, kind, name, wkey)
   if len == 0 then return end
   local min, max = tonumber(cfg.min), tonumber(cfg.max)
   if len < min or (max ~= 0 and len > max) then
-    label = label_text(label)
+    local label = label_text(b, kind)
     if len < min then raise(sys.locate(kind, name, wkey), "%s: config '%s': at least %d values, got %d", label, key, min, len) end
     raise(sys.locate(kind, name, wkey), "%s: config '%s': at most %d values, got %d", label, key, max, len)
   end
   local rc = C.ubx_config_set(b, key, buf, len)
-  if rc ~= 0 then raise(sys.locate(kind, name, wkey), "%s: config '%s': %s", label_text(label), key, core.why(sys.node, rc)) end
+  if rc ~= 0 then raise(sys.locate(kind, name, wkey), "%s: config '%s': %s", label_text(b, kind), key, core.why(sys.node, rc)) end
 end
 
 -- Applies a config table to block b: first the configs others depend on
@@ -248,30 +252,35 @@ end
 -- that does not exist yet is retried after the others, since setting them
 -- may create it (chain1 after num_chains). Errors are placed with
 -- sys.locate(kind, name, key); a configuration's key is the config key.
-local function apply_configs(sys, b, label, config, kind, name, key)
+-- kind "connection" is a connection's iblock (see label_text).
+local function apply_configs(sys, b, config, kind, name, key)
   local deps = proto_deps(sys, b).deps
+  -- The sorted keys, those in deps first: each group sorted on its own.
   local first, rest = {}, {}
-  for _, k in ipairs(sorted_keys(config)) do
+  for k in pairs(config) do
     if deps[k] then first[#first + 1] = k else rest[#rest + 1] = k end
   end
-  for _, k in ipairs(rest) do first[#first + 1] = k end
+  if #first > 1 then table.sort(first) end
+  if #rest > 1 then table.sort(rest) end
+  for i = 1, #rest do first[#first + 1] = rest[i] end
   local pending = first
   while #pending > 0 do
-    local later = {}
+    local later
     for _, k in ipairs(pending) do
       local cfg = C.ubx_config_get(b, k)
       if cfg == nil then
+        later = later or {}
         later[#later + 1] = k
       else
-        set_config(sys, b, cfg, k, config[k], label, kind, name, kind == "configuration" and k or key)
+        set_config(sys, b, cfg, k, config[k], kind, name, kind == "configuration" and k or key)
       end
     end
-    if #later == #pending then
+    if later and #later == #pending then
       local k = later[1]
-      raise(sys.locate(kind, name, kind == "configuration" and k or key), "%s: unknown config '%s' (configs: %s)", label_text(label),
-            tostring(k), config_names(b))
+      raise(sys.locate(kind, name, kind == "configuration" and k or key), "%s: unknown config '%s' (configs: %s)",
+            label_text(b, kind), tostring(k), config_names(b))
     end
-    pending = later
+    pending = later or {}
   end
 end
 
@@ -282,7 +291,7 @@ function S.configure(sys)
     if not b then
       raise(sys.locate("configuration", entry.name), "configuration of unknown block '%s'", entry.name)
     end
-    apply_configs(sys, b, b, entry.config or {}, "configuration", entry.name)
+    apply_configs(sys, b, entry.config or {}, "configuration", entry.name)
   end
 end
 
@@ -351,7 +360,7 @@ local function connection_iblock(sys, c, name, port, dir, endpoint, where)
   set_default(config, ib, "mq_id", endpoint)
   local bl = C.ubx_config_get(ib, "buffer_len")
   if bl ~= nil and bl.min >= 1 then set_default(config, ib, "buffer_len", 1) end
-  apply_configs(sys, ib, "connection " .. name, config, "connection", c.src or c.tgt, c.tgt)
+  apply_configs(sys, ib, config, "connection", c.src or c.tgt, c.tgt)
   return ib
 end
 

@@ -195,11 +195,14 @@ function M.encode(ctx, type_name, v, path)
   elseif type(v) == "table" and is_array(v) then
     elems = v
   else
-    elems = { v }
+    -- one element: no table around it
+    local buf = ffi.new("uint8_t[?]", ti.size)
+    put(ctx, ti, buf, v, path)
+    return buf, 1
   end
   local buf = ffi.new("uint8_t[?]", #elems * ti.size)
   for i = 1, #elems do
-    put(ctx, ti, buf + (i - 1) * ti.size, elems[i], elems == v and (path .. "[" .. i .. "]") or path)
+    put(ctx, ti, buf + (i - 1) * ti.size, elems[i], path .. "[" .. i .. "]")
   end
   return buf, #elems
 end
