@@ -241,7 +241,16 @@ local function guard(system, fn, ...)
   error(err, 0)
 end
 
+-- The collector's pause (percent of the live heap it lets grow before a
+-- new cycle; LuaJIT's default is 200). The launch is mostly garbage
+-- (bd.flatten makes about 4 MB of it at 1,000 blocks) and LuaJIT keeps the
+-- memory it once took, so the peak heap is the process's peak: 150 gives
+-- about 1.1 MB (10%) less peak RSS at 1,000 blocks for about 2% more time
+-- (docs/launcher.md, "Performance").
+local GC_PAUSE = 150
+
 function M.main(args)
+  collectgarbage("setpause", GC_PAUSE)
   local o, perr = M.parse_args(args)
   if not o then
     eprint("ubx-launch: " .. perr)
