@@ -12,6 +12,8 @@ local C = core.C
 
 local S = {}
 
+local table_new = require("table.new")
+
 local UBX_BLOCK_IBLOCK = C.UBX_BLOCK_IBLOCK
 local UBX_BLOCK_ATTR_ACTIVE = C.UBX_BLOCK_ATTR_ACTIVE
 local DEFAULT_CONNECTION = "ubx/lfds_cyclic"
@@ -352,14 +354,14 @@ local function connection_iblock(sys, c, name, port, dir, endpoint, where)
   local ib = create_block(sys, c.type or DEFAULT_CONNECTION, name, where)
   if ib.kind ~= UBX_BLOCK_IBLOCK then raise(where, "connection: %s is not an iblock", label_of(ib)) end
   local tname, len = port_type(port, dir)
-  local config = {}
+  local config = table_new(0, 4) -- its own keys and the three or four defaults
   for k, v in pairs(c.config or {}) do config[k] = v end
   -- ubx/mqueue escapes the id into the queue name, so "sub/b.out" is fine.
   set_default(config, ib, "type_name", tname)
   set_default(config, ib, "data_len", len)
   set_default(config, ib, "mq_id", endpoint)
   local bl = C.ubx_config_get(ib, "buffer_len")
-  if bl ~= nil and bl.min >= 1 then set_default(config, ib, "buffer_len", 1) end
+  if bl ~= nil and bl.min >= 1 and config.buffer_len == nil then config.buffer_len = 1 end
   apply_configs(sys, ib, config, "connection", c.src or c.tgt, c.tgt)
   return ib
 end
@@ -391,7 +393,8 @@ end
 function S.connect(sys)
   for _, c in ipairs(sys.flat.connections or {}) do
     local src, tgt = endpoint_name(sys, c.src), endpoint_name(sys, c.tgt)
-    c = { src = src, tgt = tgt, type = c.type, config = c.config }
+    -- an absent end as nil: a copy only for a connection that has one
+    if src == nil or tgt == nil then c = { src = src, tgt = tgt, type = c.type, config = c.config } end
     local where = sys.locate("connection", src or tgt, tgt)
     local sb, sp = split_endpoint(src)
     local tb, tp = split_endpoint(tgt)
