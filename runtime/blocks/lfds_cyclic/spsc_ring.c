@@ -109,15 +109,17 @@ static inline void cons_seek(struct spsc_ring *r, uint64_t pos)
 /* Sample cons.pos is gone (overwritten); passes it, and, if the producer
  * has lapped the consumer, every sample before the oldest, head - cap.
  * `racing`: the producer overwrote the oldest before we got it more than
- * once; continue half a ring behind it instead, out of its way. Returns
- * the number of samples passed. */
+ * once; continue half a ring behind it instead, out of its way, but never
+ * past the newest sample (head - 1): with a ring of one, half a ring
+ * rounded down would skip the newest too, and lose the last sample a
+ * finished producer leaves. Returns the number of samples passed. */
 static uint64_t cons_skip(struct spsc_ring *r, int racing)
 {
 	uint64_t head = atomic_load_explicit(&r->head, memory_order_acquire);
 	uint64_t from = r->cons.pos, to = from + 1;
 
 	if (head - from > r->cap)
-		to = head - (racing ? r->cap / 2 : r->cap);
+		to = head - (racing ? (r->cap + 1) / 2 : r->cap);
 	if (to > head)
 		to = head;
 	cons_seek(r, to);
