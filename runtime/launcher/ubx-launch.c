@@ -248,6 +248,11 @@ int main(int argc, char **argv)
 	lua_pop(L, 1);
 	launch_host_push(L, lua_dir, cdef);
 	status = launch_run(L, argc, argv);
-	lua_close(L);
+	/* No lua_close: the process ends here, the Lua side has destroyed the
+	 * node (its blocks, threads and queues), and freeing every Lua object
+	 * one by one only costs time (about 2 ms of a 35 ms launch at 1,000
+	 * blocks, 25 ms at 10,000; docs/launcher.md, "Performance"). The Lua
+	 * code sets no finalizers; its files are C streams, which exit flushes. */
+	fflush(NULL);
 	return status;
 }
