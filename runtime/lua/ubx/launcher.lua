@@ -322,6 +322,11 @@ function M.main(args)
     return finish(0)
   end
 
+  -- The garbage of flattening and checking freed before instantiating, so
+  -- that the instantiation reuses it rather than growing the heap (whose
+  -- peak stays in the process's RSS): peak RSS 0.91x at 1,000 blocks depth
+  -- 8 (no change at depth 3), 0.93x at 10,000 for 1.09x time there.
+  collectgarbage()
   -- Blocks, configs, connections: all in preinit, so that -validate sees
   -- every error the core would give without running any hook but on_config.
   ok, msg = guard(system, function()
