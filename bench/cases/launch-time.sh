@@ -7,7 +7,9 @@
 # baseline is the 100-block run of the same depth in this run:
 # ratio_per_block_10000_vs_100 = (t10000 / b10000) / (t100 / b100).
 # time_flatten_only is `ubx-launch -flatten` (load, flatten, modules, check,
-# JSON out): the part of the launch that is the composition layer's.
+# JSON out): the part of the launch that is the composition layer's;
+# peak_rss_flatten_only is its peak RSS (the rest of peak_rss is the
+# instantiation's: the core's blocks and the launcher's Lua data).
 # Each figure is the best of 3 runs (the machine is shared).
 set -euo pipefail
 build="${1:-$(dirname "$0")/../../build}"
@@ -40,18 +42,21 @@ for depth in 3 8; do
     done
     # the same load, flatten and check without instantiating (-flatten):
     # what the composition layer costs, apart from the core and launcher
-    best_flat=""
+    best_flat="" best_flat_kb=""
     for _ in 1 2 3; do
       t0="$(date +%s%N)"
-      "$launch" -flatten -c "$dir/level1.usc" >/dev/null 2>"$tmp/err" ||
+      /usr/bin/time -f "%M" -o "$tmp/time" "$launch" -flatten -c "$dir/level1.usc" >/dev/null 2>"$tmp/err" ||
         { echo "launch-time: -flatten failed on $n blocks, depth $depth:" >&2; cat "$tmp/err" >&2; exit 1; }
       t1="$(date +%s%N)"
+      read -r kb_flat <"$tmp/time"
       ms_flat="$(( (t1 - t0) / 1000000 ))"
       if [ -z "$best_flat" ] || [ "$ms_flat" -lt "$best_flat" ]; then best_flat="$ms_flat"; fi
+      if [ -z "$best_flat_kb" ] || [ "$kb_flat" -lt "$best_flat_kb" ]; then best_flat_kb="$kb_flat"; fi
     done
     row "time_${n}_depth${depth}" "$best_ms" "ms"
     row "time_flatten_only_${n}_depth${depth}" "$best_flat" "ms"
     row "peak_rss_${n}_depth${depth}" "$(awk -v k="$best_kb" 'BEGIN { printf "%.1f", k / 1024 }')" "MB"
+    row "peak_rss_flatten_only_${n}_depth${depth}" "$(awk -v k="$best_flat_kb" 'BEGIN { printf "%.1f", k / 1024 }')" "MB"
     row "blocks_${n}_depth${depth}" "$blocks" "blocks"
     row "connections_${n}_depth${depth}" "$conns" "connections"
     per_block[$n]="$(awk -v t="$best_ms" -v b="$blocks" 'BEGIN { printf "%.6f", t / b }')"
