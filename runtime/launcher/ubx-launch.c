@@ -10,7 +10,9 @@
  *                                      (those above maxlevel are dropped)
  *   host.signalled()                -> true once SIGINT/SIGTERM arrived
  * `node` is the node's address as a number (tonumber(ffi.cast("uintptr_t",
- * nd))) or nil; seconds < 0 waits for a signal only. */
+ * nd))) or nil; seconds < 0 waits for a signal only.
+ * Running the build tree's Lua code, it loads the build's precompiled copy
+ * of a module when that is not older than the source (faster to load). */
 #include <errno.h>
 #include <lauxlib.h>
 #include <lua.h>
@@ -20,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -156,6 +159,69 @@ static const char *launch_find(const char *env, const char *build, const char *i
 	return NULL;
 }
 
+/* Whether file a was modified at or after file b (nanoseconds). */
+static int launch_not_older(const struct stat *a, const struct stat *b)
+{
+	if (a->st_mtim.tv_sec != b->st_mtim.tv_sec)
+		return a->st_mtim.tv_sec > b->st_mtim.tv_sec;
+	return a->st_mtim.tv_nsec >= b->st_mtim.tv_nsec;
+}
+
+/* A package searcher (package.loaders, before the Lua path): the build's
+ * precompiled copy (upvalue 2: its directory) of module `name`'s source
+ * under upvalue 1, when it is not older than the source. Returns the loaded
+ * chunk, or nothing (never an error, and no text for "module not found"),
+ * so that the Lua path searcher loads the source: no copy, a stale copy, or
+ * one this LuaJIT cannot load. */
+static int launch_bytecode_searcher(lua_State *L)
+{
+	const char *name = luaL_checkstring(L, 1);
+	const char *src_dir = lua_tostring(L, lua_upvalueindex(1));
+	const char *bc_dir = lua_tostring(L, lua_upvalueindex(2));
+	char rel[1024], src[4096], bc[4096];
+	struct stat ss, bs;
+	size_t n = strlen(name);
+
+	if (n >= sizeof(rel))
+		return 0;
+	for (size_t i = 0; i <= n; i++)
+		rel[i] = name[i] == '.' ? '/' : name[i];
+	if ((size_t)snprintf(src, sizeof(src), "%s/%s.lua", src_dir, rel) >= sizeof(src) ||
+	    (size_t)snprintf(bc, sizeof(bc), "%s/%s.lua", bc_dir, rel) >= sizeof(bc))
+		return 0;
+	if (stat(src, &ss) != 0 || stat(bc, &bs) != 0 || !launch_not_older(&bs, &ss))
+		return 0;
+	if (luaL_loadfile(L, bc) != 0) {
+		lua_pop(L, 1);
+		return 0;
+	}
+	return 1;
+}
+
+/* Puts launch_bytecode_searcher second in package.loaders (after the
+ * preload one) when the Lua code is the build tree's own and its
+ * precompiled copy exists; otherwise leaves the searchers as they are. */
+static void launch_bytecode_install(lua_State *L, const char *lua_dir)
+{
+	struct stat st;
+	size_t n;
+
+	if (strcmp(lua_dir, UBX_LAUNCH_BUILD_LUA_DIR) != 0 || stat(UBX_LAUNCH_BUILD_BC_DIR, &st) != 0)
+		return;
+	lua_getglobal(L, "package");
+	lua_getfield(L, -1, "loaders");
+	n = lua_objlen(L, -1);
+	for (size_t i = n; i >= 2; i--) {
+		lua_rawgeti(L, -1, (int)i);
+		lua_rawseti(L, -2, (int)i + 1);
+	}
+	lua_pushstring(L, lua_dir);
+	lua_pushstring(L, UBX_LAUNCH_BUILD_BC_DIR);
+	lua_pushcclosure(L, launch_bytecode_searcher, 2);
+	lua_rawseti(L, -2, 2);
+	lua_pop(L, 2);
+}
+
 /* Puts the host table, with paths and functions, in the global `ubx_launch_host`. */
 static void launch_host_push(lua_State *L, const char *lua_dir, const char *cdef)
 {
@@ -246,6 +312,7 @@ int main(int argc, char **argv)
 	lua_pushstring(L, path);
 	lua_setfield(L, -2, "path");
 	lua_pop(L, 1);
+	launch_bytecode_install(L, lua_dir);
 	launch_host_push(L, lua_dir, cdef);
 	status = launch_run(L, argc, argv);
 	/* No lua_close: the process ends here, the Lua side has destroyed the
