@@ -3,7 +3,7 @@
 
 #include <ubx/block.h>
 
-#include "blkcfg.h"
+#include "../common/blkcfg.h"
 
 /* Resolved in init/start so that step only writes. */
 struct cconst_info {

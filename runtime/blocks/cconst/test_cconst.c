@@ -1,5 +1,5 @@
 /* test_cconst.c: ubx/cconst writes its value through a real connection; config errors are refused. */
-#include "blocktest.h"
+#include "../common/blocktest.h"
 
 static const char *const modules[] = { "cconst", NULL };
 

@@ -14,7 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "blocktest.h"
+#include "../common/blocktest.h"
 
 /* glibc's own allocator, under the names it exports for interposers. */
 void *__libc_malloc(size_t size);

@@ -1,3 +1,3 @@
 # ubx/hexdump (module hexdump).
 ubx_add_module(hexdump SOURCES hexdump.c)
-ubx_add_c_test(test_hexdump SOURCES test_hexdump.c ../cconst/blocktest.c)
+ubx_add_c_test(test_hexdump SOURCES test_hexdump.c ../common/blocktest.c)

@@ -3,7 +3,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "../cconst/blocktest.h"
+#include "../common/blocktest.h"
 
 static const char *const modules[] = { "cconst", "hexdump", NULL };
 

@@ -4,7 +4,7 @@
 
 #include <ubx/block.h>
 
-#include "../cconst/blkcfg.h"
+#include "../common/blkcfg.h"
 
 /* A private copy of the value: reads may come while the block is inactive
  * and the config changed, so they never touch the config's storage. */

@@ -1,5 +1,5 @@
 /* test_iconst.c: ubx/iconst feeds an input port through a real connection; config errors are refused. */
-#include "../cconst/blocktest.h"
+#include "../common/blocktest.h"
 
 static const char *const modules[] = { "iconst", "saturation_double", NULL };
 

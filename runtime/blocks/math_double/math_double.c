@@ -5,7 +5,7 @@
 
 #include <ubx/block.h>
 
-#include "../cconst/blkcfg.h"
+#include "../common/blkcfg.h"
 
 typedef double (*math_fn)(double);
 

@@ -2,7 +2,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "../cconst/blocktest.h"
+#include "../common/blocktest.h"
 
 static const char *const modules[] = { "math_double", NULL };
 

@@ -17,7 +17,7 @@
 
 #include <ubx/block.h>
 
-#include "../cconst/blkcfg.h"
+#include "../common/blkcfg.h"
 #include "mq_name.h"
 
 enum { MQUEUE_DEFAULT_BUFFER_LEN = 10 }; /* Linux's default fs.mqueue.msg_max */

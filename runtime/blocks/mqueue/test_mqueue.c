@@ -8,7 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "../cconst/blocktest.h"
+#include "../common/blocktest.h"
 #include "mq_name.h"
 
 static const char *const modules[] = { "mqueue", "cconst", NULL };

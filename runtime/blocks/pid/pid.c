@@ -15,7 +15,7 @@
 
 #include <ubx/block.h>
 
-#include "../cconst/blkcfg.h"
+#include "../common/blkcfg.h"
 
 struct pid_info {
 	ubx_port_t *msr_port;

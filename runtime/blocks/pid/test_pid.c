@@ -1,7 +1,7 @@
 /* test_pid.c: ubx/pid against hand-computed values between real buffers; anti-windup; config errors. */
 #include <stdio.h>
 
-#include "../cconst/blocktest.h"
+#include "../common/blocktest.h"
 
 static const char *const modules[] = { "pid", NULL };
 

@@ -3,7 +3,7 @@
 
 #include <ubx/block.h>
 
-#include "../cconst/blkcfg.h"
+#include "../common/blkcfg.h"
 
 struct ramp_info {
 	ubx_port_t *out;

@@ -1,5 +1,5 @@
 /* test_ramp_double.c: ubx/ramp_double writes start + k*slope through a real connection; config errors. */
-#include "../cconst/blocktest.h"
+#include "../common/blocktest.h"
 
 static const char *const modules[] = { "ramp_double", NULL };
 

@@ -11,7 +11,7 @@
 
 #include <ubx/block.h>
 
-#include "../cconst/blkcfg.h"
+#include "../common/blkcfg.h"
 
 /* The config type this module registers. */
 struct random_config {

@@ -3,7 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "../cconst/blocktest.h"
+#include "../common/blocktest.h"
 
 /* The layout the module registers (checked against its reflection below). */
 struct random_config {

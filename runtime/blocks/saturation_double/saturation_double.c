@@ -3,7 +3,7 @@
 
 #include <ubx/block.h>
 
-#include "../cconst/blkcfg.h"
+#include "../common/blkcfg.h"
 
 struct sat_info {
 	ubx_port_t *in;

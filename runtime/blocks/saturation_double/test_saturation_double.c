@@ -1,5 +1,5 @@
 /* test_saturation_double.c: ubx/saturation_double clamps per element between real buffers; config errors. */
-#include "../cconst/blocktest.h"
+#include "../common/blocktest.h"
 
 static const char *const modules[] = { "saturation_double", NULL };
 

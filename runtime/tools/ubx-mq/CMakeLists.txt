@@ -8,11 +8,11 @@ install(TARGETS ubx-mq RUNTIME DESTINATION bin)
 
 # The tool against real queues held by ubx/mqueue blocks of the test itself
 # (needs the mqueue, cconst and random modules).
-ubx_add_c_test(test_ubx_mq SOURCES test_ubx_mq.c ../../blocks/cconst/blocktest.c LIBS rt LABELS mqueue)
+ubx_add_c_test(test_ubx_mq SOURCES test_ubx_mq.c ../../blocks/common/blocktest.c LIBS rt LABELS mqueue)
 target_compile_definitions(test_ubx_mq PRIVATE UBX_MQ_BIN="$<TARGET_FILE:ubx-mq>")
 add_dependencies(test_ubx_mq ubx-mq)
 
-ubx_add_c_test(test_json SOURCES test_json.c json_parse.c json_print.c ../../blocks/cconst/blocktest.c LIBS m)
+ubx_add_c_test(test_json SOURCES test_json.c json_parse.c json_print.c ../../blocks/common/blocktest.c LIBS m)
 
 # ubx-mq against a running ubx-launch (imported and exported queues); needs
 # these block folders built (UBX_BLOCKS may leave some out).

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../blocks/cconst/blocktest.h"
+#include "../../blocks/common/blocktest.h"
 #include "json.h"
 
 static struct json *parse_ok(const char *s)

@@ -7,7 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "../../blocks/cconst/blocktest.h"
+#include "../../blocks/common/blocktest.h"
 
 static const char *const modules[] = { "mqueue", "cconst", "random", NULL };
 
