@@ -66,7 +66,7 @@ bench: build
 	@bash bench/run.sh $(BUILD)
 
 demo: build
-	$(BUILD)/bin/ubx-launch -t 3 -c examples/flat/pid/system.usc,examples/flat/pid/deploy.usc
+	@bash scripts/demo.sh $(BUILD) 3
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN) shared-schema/dist editor/dist

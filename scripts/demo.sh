@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# make demo: runs the PID example headless for a few seconds (ubx-launch with
+# its deploy-time ptrig) and shows what it does, read from the outside through
+# the mqueues the example exports (ubx-mq), as a user would watch a robot PC.
+#   demo.sh BUILD_DIR [SECONDS]
+set -euo pipefail
+build="$1" seconds="${2:-3}"
+cd "$(dirname "$0")/.."
+export UBX_MODULES="$build/lib/ubx/modules"
+
+if ! grep -q " /dev/mqueue mqueue " /proc/mounts; then
+  echo "demo: the mqueue file system is not mounted; ubx-mq needs it: mount -t mqueue none /dev/mqueue" >&2
+fi
+
+echo "demo: ubx-launch -t $seconds -c examples/flat/pid/system.usc,examples/flat/pid/deploy.usc"
+"$build/bin/ubx-launch" -t "$seconds" -c examples/flat/pid/system.usc,examples/flat/pid/deploy.usc &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true' EXIT
+
+# wait (bounded) until the exported queues exist, then sample them
+for _ in $(seq 50); do
+  "$build/bin/ubx-mq" list 2>/dev/null | grep -q "plant.out" && break
+  sleep 0.1
+done
+# A queue holds the oldest samples its reader has not taken (a full queue
+# drops new ones), so each sample drains a queue and shows the newest value.
+newest() { timeout 1 "$build/bin/ubx-mq" read "$1" -n 10 2>/dev/null | tail -n 1; }
+for _ in 1 2 3 4 5; do
+  sp=$(newest setpoint.out) y=$(newest plant.out) u=$(newest actuator.out)
+  printf 'demo: setpoint %-22s plant output %-22s actuator %s\n' "$sp" "$y" "$u"
+  sleep 0.4
+done
+wait "$pid"
+trap - EXIT
+echo "demo: stopped cleanly (exit 0)"
