@@ -22,37 +22,36 @@ trap 'rm -rf "$tmp"' EXIT
 
 row() { printf '{"bench":"launch-time","metric":"%s","value":%s,"unit":"%s"}\n' "$1" "$2" "$3"; }
 
+# best_of_3 ARGS...: runs `ubx-launch ARGS -c $dir/level1.usc` three times
+# and prints the best wall time (ms, from ns around the whole process) and
+# the best peak RSS (KB, from time(1)).
+best_of_3() {
+  local best_ms="" best_kb="" t0 t1 ms kb
+  for _ in 1 2 3; do
+    t0="$(date +%s%N)"
+    /usr/bin/time -f "%M" -o "$tmp/time" "$launch" "$@" -c "$dir/level1.usc" >/dev/null 2>"$tmp/err" ||
+      { echo "launch-time: ubx-launch $* failed on $n blocks, depth $depth:" >&2; cat "$tmp/err" >&2; exit 1; }
+    t1="$(date +%s%N)"
+    read -r kb <"$tmp/time"
+    ms="$(( (t1 - t0) / 1000000 ))"
+    if [ -z "$best_ms" ] || [ "$ms" -lt "$best_ms" ]; then best_ms="$ms"; fi
+    if [ -z "$best_kb" ] || [ "$kb" -lt "$best_kb" ]; then best_kb="$kb"; fi
+  done
+  echo "$best_ms $best_kb"
+}
+
 for depth in 3 8; do
   declare -A per_block=()
   for n in 100 1000 10000; do
     dir="$tmp/n${n}d${depth}"
     mkdir -p "$dir"
     read -r blocks conns < <(luajit "$here/gen-launch-system.lua" "$n" "$depth" "$dir")
-    best_ms="" best_kb=""
-    for _ in 1 2 3; do
-      # wall time in ns around the whole process; peak RSS from time(1)
-      t0="$(date +%s%N)"
-      /usr/bin/time -f "%M" -o "$tmp/time" "$launch" -t 0 -c "$dir/level1.usc" >/dev/null 2>"$tmp/err" ||
-        { echo "launch-time: ubx-launch failed on $n blocks, depth $depth:" >&2; cat "$tmp/err" >&2; exit 1; }
-      t1="$(date +%s%N)"
-      read -r kb <"$tmp/time"
-      ms="$(( (t1 - t0) / 1000000 ))"
-      if [ -z "$best_ms" ] || [ "$ms" -lt "$best_ms" ]; then best_ms="$ms"; fi
-      if [ -z "$best_kb" ] || [ "$kb" -lt "$best_kb" ]; then best_kb="$kb"; fi
-    done
+    res="$(best_of_3 -t 0)" || exit 1
+    read -r best_ms best_kb <<<"$res"
     # the same load, flatten and check without instantiating (-flatten):
     # what the composition layer costs, apart from the core and launcher
-    best_flat="" best_flat_kb=""
-    for _ in 1 2 3; do
-      t0="$(date +%s%N)"
-      /usr/bin/time -f "%M" -o "$tmp/time" "$launch" -flatten -c "$dir/level1.usc" >/dev/null 2>"$tmp/err" ||
-        { echo "launch-time: -flatten failed on $n blocks, depth $depth:" >&2; cat "$tmp/err" >&2; exit 1; }
-      t1="$(date +%s%N)"
-      read -r kb_flat <"$tmp/time"
-      ms_flat="$(( (t1 - t0) / 1000000 ))"
-      if [ -z "$best_flat" ] || [ "$ms_flat" -lt "$best_flat" ]; then best_flat="$ms_flat"; fi
-      if [ -z "$best_flat_kb" ] || [ "$kb_flat" -lt "$best_flat_kb" ]; then best_flat_kb="$kb_flat"; fi
-    done
+    res="$(best_of_3 -flatten)" || exit 1
+    read -r best_flat best_flat_kb <<<"$res"
     row "time_${n}_depth${depth}" "$best_ms" "ms"
     row "time_flatten_only_${n}_depth${depth}" "$best_flat" "ms"
     row "peak_rss_${n}_depth${depth}" "$(awk -v k="$best_kb" 'BEGIN { printf "%.1f", k / 1024 }')" "MB"

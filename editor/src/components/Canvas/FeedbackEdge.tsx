@@ -4,11 +4,11 @@
 import { BaseEdge, type EdgeProps } from '@xyflow/react';
 import type { CanvasEdge } from '../../canvas/layout';
 
-const STUB = 16;
+const LEAD = 16; // px the edge runs straight out of and into its handles
 
 export function FeedbackEdge({ sourceX, sourceY, targetX, targetY, data, markerEnd, style, interactionWidth }: EdgeProps<CanvasEdge>) {
   const below = data?.below ?? Math.max(sourceY, targetY) + 40;
-  const path = `M ${sourceX} ${sourceY} H ${sourceX + STUB} V ${below} H ${targetX - STUB} V ${targetY} H ${targetX}`;
+  const path = `M ${sourceX} ${sourceY} H ${sourceX + LEAD} V ${below} H ${targetX - LEAD} V ${targetY} H ${targetX}`;
   return <BaseEdge path={path} markerEnd={markerEnd} style={style} interactionWidth={interactionWidth} />;
 }
 
