@@ -10,7 +10,8 @@ JOBS := $(shell nproc)
 # Debian packages the project needs (build, runtime, tests, benchmarks).
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
   luajit libluajit-5.1-dev libexpat1-dev chromium rt-tests valgrind can-utils \
-  clang libclang-rt-14-dev lua5.1 time util-linux
+  clang libclang-rt-14-dev lua5.1 time util-linux \
+  qemu-system-x86 linux-image-amd64 busybox-static
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
   test-asan test-ts test-e2e bench demo clean catalog
