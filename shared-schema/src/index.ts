@@ -16,3 +16,4 @@ export * from './check.js';
 export * from './flatten.js';
 export * from './usc-writer.js';
 export * from './json-schema.js';
+export * from './edit/index.js';

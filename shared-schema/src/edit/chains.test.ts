@@ -1,0 +1,64 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { CatalogSchema } from '../catalog.js';
+import type { System } from '../system.js';
+import { modelFilesFrom } from '../usc-reader.js';
+import { applyCommand, type Command } from './commands.js';
+import { openDocument } from './document.js';
+
+const catalog = CatalogSchema.parse(JSON.parse(readFileSync(new URL('../../../examples/catalog.json', import.meta.url), 'utf8')));
+import { chainAdd, chainMove, chainRemove, chainUpdate } from './chains.js';
+import { dataflowChain } from './commands.js';
+
+const files = modelFilesFrom({});
+const ROOT: System = {
+  imports: ['stdtypes', 'random', 'trig', 'lfds_cyclic'],
+  blocks: [{ name: 'b', type: 'ubx/random' }, { name: 'a', type: 'ubx/random' }, { name: 'trig', type: 'ubx/trig' }],
+  connections: [{ src: 'b.rnd', tgt: 'a.seed' }],
+};
+const start = (root: System) => openDocument({ path: 'top.usc', root, files }, catalog);
+const apply = (root: System, c: Command) => {
+  const { doc, current } = start(root);
+  return applyCommand(doc, current, c, catalog);
+};
+
+describe('chain list helpers', () => {
+  const items = [{ block: 'a', num_steps: 1 }, { block: 'b', num_steps: 1 }, { block: 'c', num_steps: 1 }];
+  it('add, move, remove and update entries', () => {
+    expect(chainAdd(items, 'd', 1).map((i) => i.block)).toEqual(['a', 'd', 'b', 'c']);
+    expect(chainMove(items, 2, 0).map((i) => i.block)).toEqual(['c', 'a', 'b']);
+    expect(chainMove(items, 0, 9).map((i) => i.block)).toEqual(['b', 'c', 'a']);
+    expect(chainRemove(items, 1).map((i) => i.block)).toEqual(['a', 'c']);
+    expect(chainUpdate(items, 0, { num_steps: 2, every: 3 })[0]).toEqual({ block: 'a', num_steps: 2, every: 3 });
+  });
+});
+
+describe('setChain', () => {
+  it('writes the chain as the trig configuration', () => {
+    const r = apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'a', num_steps: 1 }, { block: 'b', num_steps: 2, every: 4 }] });
+    expect(r.ok && r.root.configurations).toEqual([{ name: 'trig', config: { chain0: [{ b: '#a', num_steps: 1 }, { b: '#b', num_steps: 2, every: 4 }] } }]);
+  });
+  it('refuses a block that is no trigger, an unknown entry and a trig computed by a schedule', () => {
+    expect(apply(ROOT, { kind: 'setChain', trig: 'a', items: [] })).toMatchObject({ ok: false, refusal: { reason: "'a' is not a trigger block" } });
+    expect(apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'x', num_steps: 1 }] })).toMatchObject({ ok: false, refusal: { reason: "chain entry 1: no block 'x'" } });
+    const scheduled = { ...ROOT, schedules: [{ trig: 'trig', plugin: 'dataflow' }] };
+    expect(apply(scheduled, { kind: 'setChain', trig: 'trig', items: [] })).toMatchObject({ ok: false, refusal: { path: '$.schedules[0]' } });
+  });
+});
+
+describe('schedules', () => {
+  it('sets a dataflow schedule (replacing a hand-written chain0) and shows the computed order', () => {
+    const withChain = { ...ROOT, configurations: [{ name: 'trig', config: { chain0: [{ b: '#a', num_steps: 1 }], tstats_mode: 1 } }] };
+    const r = apply(withChain, { kind: 'setSchedule', trig: 'trig' });
+    expect(r.ok && r.root.schedules).toEqual([{ trig: 'trig', plugin: 'dataflow' }]);
+    expect(r.ok && r.root.configurations).toEqual([{ name: 'trig', config: { tstats_mode: 1 } }]);
+    expect(r.ok && r.next.composed.schedules[0]?.chains['chain0']).toEqual([{ b: '#b', num_steps: 1 }, { b: '#a', num_steps: 1 }]);
+    const cleared = r.ok ? apply(r.root, { kind: 'clearSchedule', trig: 'trig' }) : r;
+    expect(cleared.ok && cleared.root.schedules).toBeUndefined();
+  });
+  it('computes the dataflow order without changing the document', () => {
+    const { doc } = start(ROOT);
+    expect(dataflowChain(doc, catalog, 'trig')).toEqual([{ block: 'b', num_steps: 1 }, { block: 'a', num_steps: 1 }]);
+    expect(doc.root.schedules).toBeUndefined();
+  });
+});

@@ -1,0 +1,39 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { CatalogSchema } from '../catalog.js';
+import type { System } from '../system.js';
+import { modelFilesFrom } from '../usc-reader.js';
+import { applyCommand, type Command } from './commands.js';
+import { openDocument } from './document.js';
+
+const catalog = CatalogSchema.parse(JSON.parse(readFileSync(new URL('../../../examples/catalog.json', import.meta.url), 'utf8')));
+const files = modelFilesFrom({});
+
+describe('applyCommand', () => {
+  it('refuses every edit while the document does not compose', () => {
+    const root: System = { blocks: [{ name: 'a', type: 'ubx/random' }], connections: [{ src: 'x.rnd', tgt: 'a.seed' }] };
+    const { doc, current } = openDocument({ path: 'top.usc', root: { blocks: [{ name: 'a', type: 'ubx/random' }] }, files }, catalog);
+    expect(current.composed.flat).toBeDefined();
+    const r = applyCommand(doc, current, { kind: 'setConfig', block: 'a', key: 'min_max_config', value: { min: 1, max: 2 } }, catalog);
+    expect(r.ok).toBe(true);
+    const broken = openDocument({ path: 'top.usc', root, files }, catalog);
+    expect(broken.current.composed.flat).toBeUndefined();
+    expect(applyCommand(broken.doc, broken.current, { kind: 'addBlock', type: 'ubx/random' }, catalog)).toEqual({
+      ok: false,
+      refusal: { reason: 'the document does not compose; fix or undo what is wrong first', path: '$' },
+    });
+  });
+  it('refuses through compose(): a schedule of a trig whose level has a subsystem without a trig', () => {
+    const leaf = modelFilesFrom({ 'leaf.usc': { system: { blocks: [{ name: 'x', type: 'ubx/random' }] } } });
+    const root: System = { subsystems: { l: { load: 'leaf.usc' } }, blocks: [{ name: 't', type: 'ubx/trig' }] };
+    const { doc, current } = openDocument({ path: 'top.usc', root, files: leaf }, catalog);
+    const r = applyCommand(doc, current, { kind: 'setSchedule', trig: 't' }, catalog);
+    expect(r).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("schedule of 't': subsystem 'l' has no ubx/trig") } });
+    expect(doc.root).toBe(root);
+  });
+  it('works without a catalog (no port or value checks)', () => {
+    const { doc, current } = openDocument({ path: 'top.usc', root: { blocks: [{ name: 'a', type: 'x' }, { name: 'b', type: 'y' }] }, files }, undefined);
+    const r = applyCommand(doc, current, { kind: 'connect', src: 'a.o', tgt: 'b.i' }, undefined);
+    expect(r.ok && r.root.connections).toEqual([{ src: 'a.o', tgt: 'b.i' }]);
+  });
+});

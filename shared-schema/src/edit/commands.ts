@@ -1,0 +1,105 @@
+// The editor's commands as data (so a store can record, replay and undo
+// them) and applyCommand(): the edit on the root system, then compose() of
+// the new document; a result that does not compose, or a connection or a
+// value the catalog refuses, is a refusal and the document stays as it was.
+import type { JsonValue } from '../canonical.js';
+import type { Catalog } from '../catalog.js';
+import { hasErrors } from '../diagnostics.js';
+import type { System } from '../system.js';
+import { addBlock, deleteBlock, renameBlock } from './blocks.js';
+import { chainOf, clearSchedule, setChain, setSchedule, type ChainItem } from './chains.js';
+import { clearConfigValue, configPath, configValueProblem, setConfigValue } from './configs.js';
+import { connect, connectionProblem, deleteConnection } from './connections.js';
+import type { EditContext } from './context.js';
+import { composeDocument, type ComposedDocument, type EditDocument } from './document.js';
+import { mountSubsystem, unmountSubsystem } from './mounts.js';
+import { restoreRemoved, type RemovedElement } from './restore.js';
+import type { EditResult, Refusal } from './result.js';
+
+export type Command =
+  | { kind: 'addBlock'; type: string; name?: string | undefined }
+  | { kind: 'renameBlock'; name: string; to: string }
+  | { kind: 'deleteBlock'; name: string }
+  | { kind: 'mount'; name: string; load: string }
+  | { kind: 'unmount'; name: string }
+  | { kind: 'setConfig'; block: string; key: string; value: JsonValue }
+  | { kind: 'clearConfig'; block: string; key: string }
+  | { kind: 'connect'; src: string; tgt: string }
+  | { kind: 'deleteConnection'; src: string | null; tgt: string | null }
+  | { kind: 'restore'; what: RemovedElement }
+  | { kind: 'setChain'; trig: string; chain?: string | undefined; items: ChainItem[] }
+  | { kind: 'setSchedule'; trig: string; blocks?: string[] | undefined }
+  | { kind: 'clearSchedule'; trig: string };
+
+function edit(ctx: EditContext, c: Command): EditResult {
+  switch (c.kind) {
+    case 'addBlock':
+      return addBlock(ctx, c);
+    case 'renameBlock':
+      return renameBlock(ctx, c);
+    case 'deleteBlock':
+      return deleteBlock(ctx, c);
+    case 'mount':
+      return mountSubsystem(ctx, c);
+    case 'unmount':
+      return unmountSubsystem(ctx, c);
+    case 'setConfig':
+      return setConfigValue(ctx, c);
+    case 'clearConfig':
+      return clearConfigValue(ctx, c);
+    case 'connect':
+      return connect(ctx, c);
+    case 'deleteConnection':
+      return deleteConnection(ctx, c);
+    case 'restore':
+      return restoreRemoved(ctx, c.what);
+    case 'setChain':
+      return setChain(ctx, c);
+    case 'setSchedule':
+      return setSchedule(ctx, c);
+    case 'clearSchedule':
+      return clearSchedule(ctx, c);
+  }
+}
+
+/** The catalog's objection to what the command wrote, judged on the composed result. */
+function verify(c: Command, root: System, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
+  const flat = next.composed.flat;
+  if (catalog === undefined || flat === undefined) return undefined;
+  if (c.kind === 'connect') return connectionProblem(flat, catalog, c.src, c.tgt, `$.connections[${(root.connections ?? []).length - 1}]`);
+  if (c.kind === 'setConfig') return configValueProblem(flat, catalog, c.block, c.key, configPath(root, c.block, c.key));
+  return undefined;
+}
+
+export type ApplyResult = { ok: true; root: System; next: ComposedDocument } | { ok: false; refusal: Refusal };
+
+/**
+ * Applies `command` to the document whose composition is `current`:
+ * refused when the document does not compose now, when the edit refuses,
+ * when the result does not compose (compose()'s first error), or when the
+ * catalog refuses a connection or a value. Never throws.
+ */
+export function applyCommand(doc: EditDocument, current: ComposedDocument, command: Command, catalog: Catalog | undefined): ApplyResult {
+  const flat = current.composed.flat;
+  if (flat === undefined) return { ok: false, refusal: { reason: 'the document does not compose; fix or undo what is wrong first', path: '$' } };
+  const edited = edit({ root: doc.root, flat, catalog }, command);
+  if (!edited.ok) return edited;
+  const next = composeDocument({ ...doc, root: edited.root }, catalog);
+  const error = next.composed.diagnostics.find((d) => d.severity === 'error');
+  if (next.composed.flat === undefined || hasErrors(next.composed.diagnostics)) {
+    return { ok: false, refusal: { reason: error?.message ?? 'the result does not compose', path: error?.jsonPath ?? (error?.path ? `$.${error.path}` : '$') } };
+  }
+  const objection = verify(command, edited.root, next, catalog);
+  if (objection !== undefined) return { ok: false, refusal: objection };
+  return { ok: true, root: edited.root, next };
+}
+
+/** The chain0 the dataflow plugin computes for `trig` (what "compute from dataflow" fills the chain with); undefined when it cannot. */
+export function dataflowChain(doc: EditDocument, catalog: Catalog | undefined, trig: string): ChainItem[] | undefined {
+  const now = composeDocument(doc, catalog).composed.flat;
+  if (now === undefined) return undefined;
+  const scheduled = setSchedule({ root: doc.root, flat: now, catalog }, { trig });
+  if (!scheduled.ok) return undefined;
+  const flat = composeDocument({ ...doc, root: scheduled.root }, catalog).composed.flat;
+  return flat === undefined ? undefined : chainOf(flat, trig);
+}

@@ -1,0 +1,57 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { CatalogSchema } from '../catalog.js';
+import type { System } from '../system.js';
+import { modelFilesFrom } from '../usc-reader.js';
+import { applyCommand, type Command } from './commands.js';
+import { openDocument } from './document.js';
+
+const catalog = CatalogSchema.parse(JSON.parse(readFileSync(new URL('../../../examples/catalog.json', import.meta.url), 'utf8')));
+const LEAF: System = { imports: ['stdtypes', 'random'], blocks: [{ name: 'rnd', type: 'ubx/random' }], configurations: [{ name: 'rnd', config: { min_max_config: { min: 0, max: 3 }, loglevel: 3 } }] };
+const files = modelFilesFrom({ 'lib/leaf.usc': { system: LEAF } });
+const apply = (root: System, c: Command) => {
+  const { doc, current } = openDocument({ path: 'top.usc', root, files }, catalog);
+  return applyCommand(doc, current, c, catalog);
+};
+const ROOT: System = { imports: ['stdtypes', 'random'], subsystems: { leaf: { load: 'lib/leaf.usc' } }, blocks: [{ name: 'a', type: 'ubx/random' }] };
+
+describe('setConfig', () => {
+  it('writes an own value, then changes it in the same entry', () => {
+    const r = apply(ROOT, { kind: 'setConfig', block: 'a', key: 'min_max_config', value: { min: 1, max: 2 } });
+    expect(r.ok && r.root.configurations).toEqual([{ name: 'a', config: { min_max_config: { min: 1, max: 2 } } }]);
+    const again = r.ok ? apply(r.root, { kind: 'setConfig', block: 'a', key: 'loglevel', value: 5 }) : r;
+    expect(again.ok && again.root.configurations).toEqual([{ name: 'a', config: { min_max_config: { min: 1, max: 2 }, loglevel: 5 } }]);
+  });
+  it('overrides an inherited block in the root, as mount/blk', () => {
+    const r = apply(ROOT, { kind: 'setConfig', block: 'leaf/rnd', key: 'min_max_config', value: { min: 5, max: 6 } });
+    expect(r.ok && r.root.configurations).toEqual([{ name: 'leaf/rnd', config: { min_max_config: { min: 5, max: 6 } } }]);
+    expect(r.ok && r.next.composed.flat?.configurations.find((c) => c.name === 'leaf/rnd')?.from).toEqual({ loglevel: 'leaf', min_max_config: '' });
+  });
+  it('refuses values the catalog type does not allow, with the path of the value', () => {
+    expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'min_max_config', value: 'x' })).toEqual({
+      ok: false,
+      refusal: { reason: "block 'a' (ubx/random): config 'min_max_config': expected a table of the fields of struct random_config, got string", path: '$.configurations[0].config.min_max_config' },
+    });
+    expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'min_max_config', value: [{ min: 1 }, { min: 2 }] })).toMatchObject({ ok: false, refusal: { reason: "block 'a' (ubx/random): config 'min_max_config': at most 1 values, got 2" } });
+    expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'loglevel', value: 1.5 })).toMatchObject({ ok: false });
+    expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'nope', value: 1 })).toMatchObject({ ok: false, refusal: { reason: "block 'a' (ubx/random): unknown config 'nope'" } });
+  });
+});
+
+describe('clearConfig', () => {
+  it('drops an own value or an override (the inherited value shows again)', () => {
+    const root: System = { ...ROOT, configurations: [{ name: 'leaf/rnd', config: { loglevel: 7 } }, { name: 'a', config: { loglevel: 1 } }] };
+    const r = apply(root, { kind: 'clearConfig', block: 'leaf/rnd', key: 'loglevel' });
+    expect(r.ok && r.root.configurations).toEqual([{ name: 'a', config: { loglevel: 1 } }]);
+    expect(r.ok && r.next.composed.flat?.configurations.find((c) => c.name === 'leaf/rnd')?.config['loglevel']).toBe(3);
+  });
+  it('clears an inherited value by a remove entry', () => {
+    const r = apply(ROOT, { kind: 'clearConfig', block: 'leaf/rnd', key: 'loglevel' });
+    expect(r.ok && r.root.remove).toEqual({ configurations: [{ name: 'leaf/rnd', keys: ['loglevel'] }] });
+    const more = r.ok ? apply(r.root, { kind: 'clearConfig', block: 'leaf/rnd', key: 'min_max_config' }) : r;
+    expect(more.ok && more.root.remove).toEqual({ configurations: [{ name: 'leaf/rnd', keys: ['loglevel', 'min_max_config'] }] });
+  });
+  it('refuses a value that is not set', () => {
+    expect(apply(ROOT, { kind: 'clearConfig', block: 'a', key: 'loglevel' })).toEqual({ ok: false, refusal: { reason: "config 'loglevel' of 'a' is not set", path: '$' } });
+  });
+});

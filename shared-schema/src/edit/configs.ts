@@ -1,0 +1,68 @@
+// Commands on configuration values of any block at any depth: a value is
+// written in the root's `configurations` (for an inherited block that is
+// an override, `{ name = "mount/blk", config = {...} }`); clearing the
+// root's own value drops it, clearing an inherited one writes a `remove`
+// entry. Values are checked against the catalog's config type and lengths.
+import type { JsonValue } from '../canonical.js';
+import { check } from '../check.js';
+import type { Catalog } from '../catalog.js';
+import type { FlatModel } from '../flat.js';
+import type { Configuration, System } from '../system.js';
+import type { EditContext } from './context.js';
+import { tidyRemove } from './references.js';
+import { accept, refuse, type EditResult, type Refusal } from './result.js';
+
+/** Sets `key` of `block` in the root: in the entry that sets it already, else the block's first entry, else a new one. */
+export function setConfigValue(ctx: EditContext, args: { block: string; key: string; value: JsonValue }): EditResult {
+  if (!ctx.flat.blocks.some((b) => b.name === args.block)) return refuse(`no block '${args.block}'`);
+  const list = ctx.root.configurations ?? [];
+  let at = list.findIndex((c) => c.name === args.block && args.key in c.config);
+  if (at === -1) at = list.findIndex((c) => c.name === args.block);
+  const next: Configuration[] =
+    at === -1
+      ? [...list, { name: args.block, config: { [args.key]: args.value } }]
+      : list.map((c, i) => (i === at ? { name: c.name, config: { ...c.config, [args.key]: args.value } } : c));
+  return accept({ ...ctx.root, configurations: next });
+}
+
+/** Clears `key` of `block`: the root's own value is dropped (an inherited one shows again); an inherited value gets a remove entry. */
+export function clearConfigValue(ctx: EditContext, args: { block: string; key: string }): EditResult {
+  const list = ctx.root.configurations ?? [];
+  if (list.some((c) => c.name === args.block && args.key in c.config)) {
+    const next = list
+      .map((c) => (c.name === args.block && args.key in c.config ? { name: c.name, config: Object.fromEntries(Object.entries(c.config).filter(([k]) => k !== args.key)) } : c))
+      .filter((c) => c.name !== args.block || Object.keys(c.config).length > 0);
+    const out: System = { ...ctx.root, configurations: next };
+    return accept(out);
+  }
+  const flat = ctx.flat.configurations.find((c) => c.name === args.block);
+  if (flat === undefined || !(args.key in flat.config)) return refuse(`config '${args.key}' of '${args.block}' is not set`);
+  const removes = ctx.root.remove?.configurations ?? [];
+  const j = removes.findIndex((r) => r.name === args.block && r.keys !== undefined);
+  const configurations =
+    j === -1 ? [...removes, { name: args.block, keys: [args.key] }] : removes.map((r, i) => (i === j ? { ...r, keys: [...(r.keys ?? []), args.key] } : r));
+  return accept({ ...ctx.root, remove: tidyRemove({ ...ctx.root.remove, configurations }) });
+}
+
+/**
+ * The catalog's objection to the value of `key` of `block` in `flat`
+ * (type, lengths, min/max, unknown key), or undefined. Only that value is
+ * looked at: a block's other problems (a required config not set yet) are
+ * not a reason to refuse this one.
+ */
+export function configValueProblem(flat: FlatModel, catalog: Catalog, block: string, key: string, path: string): Refusal | undefined {
+  const b = flat.blocks.find((x) => x.name === block);
+  const conf = flat.configurations.find((c) => c.name === block);
+  if (b === undefined || conf === undefined || !(key in conf.config)) return undefined;
+  const one: FlatModel = { ...flat, blocks: [b], configurations: [conf], connections: [] };
+  const found = check(one, catalog).find(
+    (d) => (d.code === 'config-value' || d.code === 'unknown-config') && (d.message.includes(`config '${key}':`) || d.message.endsWith(`config '${key}'`) || d.message.includes(`config '${key}' needs`)),
+  );
+  return found === undefined ? undefined : { reason: found.message, path };
+}
+
+/** The JSON path of `key` of `block` in the root's configurations (where the value was written). */
+export function configPath(root: System, block: string, key: string): string {
+  const i = (root.configurations ?? []).findIndex((c) => c.name === block && key in c.config);
+  return i === -1 ? '$.configurations' : `$.configurations[${i}].config.${key}`;
+}

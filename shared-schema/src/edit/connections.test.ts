@@ -1,0 +1,54 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { CatalogSchema } from '../catalog.js';
+import type { System } from '../system.js';
+import { modelFilesFrom } from '../usc-reader.js';
+import { applyCommand, type Command } from './commands.js';
+import { openDocument } from './document.js';
+
+const catalog = CatalogSchema.parse(JSON.parse(readFileSync(new URL('../../../examples/catalog.json', import.meta.url), 'utf8')));
+const LEAF: System = {
+  imports: ['stdtypes', 'random', 'ramp_double', 'lfds_cyclic'],
+  blocks: [{ name: 'rnd', type: 'ubx/random' }, { name: 'r2', type: 'ubx/random' }, { name: 'ramp', type: 'ubx/ramp_double' }],
+  connections: [{ src: 'rnd.rnd', tgt: 'r2.seed' }],
+};
+const files = modelFilesFrom({ 'lib/leaf.usc': { system: LEAF } });
+const apply = (root: System, c: Command) => {
+  const { doc, current } = openDocument({ path: 'top.usc', root, files }, catalog);
+  return applyCommand(doc, current, c, catalog);
+};
+const ROOT: System = { imports: ['stdtypes', 'random'], subsystems: { leaf: { load: 'lib/leaf.usc' } }, blocks: [{ name: 'a', type: 'ubx/random' }, { name: 'b', type: 'ubx/random' }] };
+
+describe('connect', () => {
+  it('connects two ports of the same type and length, importing the default iblock module', () => {
+    const r = apply(ROOT, { kind: 'connect', src: 'a.rnd', tgt: 'leaf/rnd.seed' });
+    expect(r.ok && r.root.connections).toEqual([{ src: 'a.rnd', tgt: 'leaf/rnd.seed' }]);
+    expect(r.ok && r.root.imports).toEqual(['stdtypes', 'random', 'lfds_cyclic']);
+    expect(r.ok && r.next.composed.flat?.connections.find((c) => c.src === 'a.rnd')?.type).toBe('ubx/lfds_cyclic');
+  });
+  it('refuses a type or length mismatch, a missing port and a wrong direction, with the reason', () => {
+    expect(apply(ROOT, { kind: 'connect', src: 'leaf/ramp.out', tgt: 'a.seed' })).toEqual({
+      ok: false,
+      refusal: { reason: "'leaf/ramp.out' is double[1] but 'a.seed' is unsigned int[1]", path: '$.connections[0]' },
+    });
+    expect(apply(ROOT, { kind: 'connect', src: 'a.nope', tgt: 'b.seed' })).toMatchObject({ ok: false, refusal: { reason: "block 'a' (ubx/random) has no port 'nope'" } });
+    expect(apply(ROOT, { kind: 'connect', src: 'a.seed', tgt: 'b.seed' })).toMatchObject({ ok: false, refusal: { reason: "port 'a.seed' is not an output" } });
+    expect(apply(ROOT, { kind: 'connect', src: 'x.rnd', tgt: 'b.seed' })).toEqual({ ok: false, refusal: { reason: "unknown block 'x'", path: '$.connections[0].src' } });
+  });
+  it('refuses a target input that is already driven', () => {
+    expect(apply(ROOT, { kind: 'connect', src: 'a.rnd', tgt: 'leaf/r2.seed' })).toEqual({ ok: false, refusal: { reason: "input 'leaf/r2.seed' is already driven by 'leaf/rnd.rnd'", path: '$.connections[0].tgt' } });
+  });
+});
+
+describe('deleteConnection', () => {
+  it('drops an own connection', () => {
+    const r = apply({ ...ROOT, connections: [{ src: 'a.rnd', tgt: 'b.seed' }] }, { kind: 'deleteConnection', src: 'a.rnd', tgt: 'b.seed' });
+    expect(r.ok && r.root.connections).toEqual([]);
+  });
+  it('deletes an inherited connection by a remove entry', () => {
+    const r = apply(ROOT, { kind: 'deleteConnection', src: 'leaf/rnd.rnd', tgt: 'leaf/r2.seed' });
+    expect(r.ok && r.root.remove).toEqual({ connections: [{ src: 'leaf/rnd.rnd', tgt: 'leaf/r2.seed' }] });
+    expect(r.ok && r.next.composed.flat?.connections).toEqual([]);
+    expect(apply(ROOT, { kind: 'deleteConnection', src: 'a.rnd', tgt: null })).toMatchObject({ ok: false });
+  });
+});

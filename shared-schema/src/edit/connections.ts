@@ -1,0 +1,62 @@
+// Commands on connections: connect an output port to an input port
+// (refused when an end does not exist, when the target is already driven,
+// or, after composing, when the catalog says the ports do not fit), and
+// delete a connection: the root's own one is dropped, an inherited one
+// gets a `remove` entry.
+import { check } from '../check.js';
+import { findBlockType, type Catalog } from '../catalog.js';
+import type { FlatModel } from '../flat.js';
+import { parsePortRef } from '../names.js';
+import { withImports, type EditContext } from './context.js';
+import { connectionEnds, tidyRemove } from './references.js';
+import { accept, refuse, type EditResult, type Refusal } from './result.js';
+
+/** The iblock type a connection between two ports gets when it names none (composition.md section 6). */
+export const DEFAULT_CONNECTION_TYPE = 'ubx/lfds_cyclic';
+
+/** Connects `src` (`BLOCK.PORT` or an iblock `BLOCK`) to `tgt`, in the root. */
+export function connect(ctx: EditContext, args: { src: string; tgt: string }): EditResult {
+  const connections = ctx.root.connections ?? [];
+  const path = `$.connections[${connections.length}]`;
+  for (const [end, key] of [
+    [args.src, 'src'],
+    [args.tgt, 'tgt'],
+  ] as const) {
+    const ref = parsePortRef(end);
+    if (ref === undefined) return refuse(`invalid port reference '${end}' (expected BLOCK.PORT or BLOCK)`, `${path}.${key}`);
+    if (!ctx.flat.blocks.some((b) => b.name === ref.block)) return refuse(`unknown block '${ref.block}'`, `${path}.${key}`);
+  }
+  if (args.src === args.tgt) return refuse(`a port cannot be connected to itself`, `${path}.tgt`);
+  const driver = ctx.flat.connections.find((c) => c.tgt === args.tgt);
+  if (driver !== undefined) {
+    return refuse(driver.src === args.src ? `'${args.src}' is already connected to '${args.tgt}'` : `input '${args.tgt}' is already driven by '${driver.src ?? driver.type ?? '?'}'`, `${path}.tgt`);
+  }
+  const both = parsePortRef(args.src)?.port !== undefined && parsePortRef(args.tgt)?.port !== undefined;
+  const iblock = ctx.catalog === undefined || !both ? undefined : findBlockType(ctx.catalog, DEFAULT_CONNECTION_TYPE);
+  const root = iblock?.module === undefined ? ctx.root : withImports(ctx.root, [iblock.module]);
+  return accept({ ...root, connections: [...connections, { src: args.src, tgt: args.tgt }] });
+}
+
+/**
+ * What the catalog says against the connection `src -> tgt` of `flat`
+ * (no such port, a port of the wrong direction, types or lengths that
+ * differ, a block end that is no iblock), or undefined.
+ */
+export function connectionProblem(flat: FlatModel, catalog: Catalog, src: string, tgt: string, path: string): Refusal | undefined {
+  const k = flat.connections.find((c) => c.src === src && c.tgt === tgt);
+  if (k === undefined) return undefined;
+  const head = `connection '${src}' -> '${tgt}': `;
+  const found = check({ ...flat, connections: [k] }, catalog).find((d) => d.message.startsWith(head));
+  return found === undefined ? undefined : { reason: found.message.slice(head.length), path };
+}
+
+/** Deletes a connection by its ends: the root's own one, or an inherited one by a `remove` entry. */
+export function deleteConnection(ctx: EditContext, args: { src: string | null; tgt: string | null }): EditResult {
+  const same = (c: { src?: string | null | undefined; tgt?: string | null | undefined }): boolean => (c.src ?? null) === args.src && (c.tgt ?? null) === args.tgt;
+  const own = ctx.root.connections ?? [];
+  if (own.some(same)) return accept({ ...ctx.root, connections: own.filter((c) => !same(c)) });
+  const flat = ctx.flat.connections.find(same);
+  if (flat === undefined) return refuse(`no connection '${args.src ?? '-'}' -> '${args.tgt ?? '-'}'`);
+  const entry = connectionEnds({ src: flat.src ?? undefined, tgt: flat.tgt ?? undefined });
+  return accept({ ...ctx.root, remove: tidyRemove({ ...ctx.root.remove, connections: [...(ctx.root.remove?.connections ?? []), entry] }) });
+}

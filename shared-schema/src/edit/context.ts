@@ -1,0 +1,37 @@
+// What an edit looks at: the root system it changes, compose() of the
+// document before the edit (what exists, and where it was declared) and
+// the catalog (block types, ports, config types), when there is one.
+import type { Catalog } from '../catalog.js';
+import type { FlatModel } from '../flat.js';
+import type { System } from '../system.js';
+
+export interface EditContext {
+  root: System;
+  flat: FlatModel;
+  catalog?: Catalog | undefined;
+}
+
+/** Whether `name` is a block the root declares itself (not inherited from a mount or an unnamed merge). */
+export function isOwnBlock(root: System, name: string): boolean {
+  return (root.blocks ?? []).some((b) => b.name === name);
+}
+
+/** Names of the root's named mounts. */
+export function mountNames(root: System): string[] {
+  const subs = root.subsystems;
+  if (subs === undefined) return [];
+  if (Array.isArray(subs)) return subs.flatMap((m) => (m.name === undefined ? [] : [m.name]));
+  return Object.keys(subs);
+}
+
+/** Whether a root-level name is taken, by a block of the flat model or a mount. */
+export function isNameTaken(ctx: EditContext, name: string): boolean {
+  return ctx.flat.blocks.some((b) => b.name === name) || mountNames(ctx.root).includes(name);
+}
+
+/** `imports` with `modules` added (kept in the order written, new ones appended). */
+export function withImports(root: System, modules: readonly string[]): System {
+  const have = root.imports ?? [];
+  const fresh = modules.filter((m, i) => m !== '' && !have.includes(m) && modules.indexOf(m) === i);
+  return fresh.length === 0 ? root : { ...root, imports: [...have, ...fresh] };
+}

@@ -1,0 +1,53 @@
+// The editor's document: the user's own root system (the only part edits
+// change) plus the files it loads, read-only. compose() of it is what the
+// canvas draws, and what every command is checked against.
+import { check } from '../check.js';
+import type { Catalog } from '../catalog.js';
+import { compose, type ComposeResult } from '../compose.js';
+import type { Diagnostic } from '../diagnostics.js';
+import type { System } from '../system.js';
+import { modelFilesFrom, type ModelFiles } from '../usc-reader.js';
+import { writeJsonModel, writeUsc } from '../usc-writer.js';
+
+export interface EditDocument {
+  /** The root file's path (its `load` paths are relative to it). */
+  path: string;
+  root: System;
+  /** The files the root loads, as read (an entry for `path` is ignored). */
+  files: ModelFiles;
+  /** UBX_USC_PATH entries. */
+  searchPath?: readonly string[] | undefined;
+}
+
+/** The text the root is saved and exported as: usc, or the JSON model for a `.json` path. */
+export function documentText(path: string, root: System): string {
+  return path.endsWith('.json') ? writeJsonModel(root) : writeUsc(root);
+}
+
+/** The document as ModelFiles: the root written out (so positions name lines of the export), the loaded files as read. */
+export function documentFiles(doc: EditDocument): ModelFiles {
+  const entries: Record<string, { system: System; text: string; kind: 'usc' | 'json' }> = {};
+  for (const f of Object.values(doc.files)) entries[f.path] = { system: f.system, text: f.text, kind: f.kind };
+  entries[doc.path] = { system: doc.root, text: documentText(doc.path, doc.root), kind: doc.path.endsWith('.json') ? 'json' : 'usc' };
+  return modelFilesFrom(entries, doc.searchPath ?? []);
+}
+
+export interface ComposedDocument {
+  files: ModelFiles;
+  composed: ComposeResult;
+  /** The catalog checks of the flat model (empty without a catalog or a flat model). */
+  checked: Diagnostic[];
+}
+
+/** compose() and, with a catalog, check() of the document. Never throws. */
+export function composeDocument(doc: EditDocument, catalog: Catalog | undefined): ComposedDocument {
+  const files = documentFiles(doc);
+  const composed = compose(doc.path, files, { catalog });
+  const checked = composed.flat !== undefined && catalog !== undefined ? check(composed.flat, catalog, { positions: composed.positions }) : [];
+  return { files, composed, checked };
+}
+
+/** A document and its composition, from the root system and the files it loads. */
+export function openDocument(doc: EditDocument, catalog: Catalog | undefined): { doc: EditDocument; current: ComposedDocument } {
+  return { doc, current: composeDocument(doc, catalog) };
+}

@@ -1,0 +1,52 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { CatalogSchema } from '../catalog.js';
+import type { System } from '../system.js';
+import { modelFilesFrom } from '../usc-reader.js';
+import { applyCommand, type Command } from './commands.js';
+import { openDocument } from './document.js';
+
+const catalog = CatalogSchema.parse(JSON.parse(readFileSync(new URL('../../../examples/catalog.json', import.meta.url), 'utf8')));
+const LEAF: System = { imports: ['stdtypes', 'random'], blocks: [{ name: 'rnd', type: 'ubx/random' }], configurations: [{ name: 'rnd', config: { min_max_config: { min: 0, max: 3 } } }] };
+const files = modelFilesFrom({ 'lib/leaf.usc': { system: LEAF } });
+const apply = (root: System, c: Command) => {
+  const { doc, current } = openDocument({ path: 'top.usc', root, files }, catalog);
+  return applyCommand(doc, current, c, catalog);
+};
+
+describe('relativeLoad', () => {
+  it('names a file from the directory of the loading file', async () => {
+    const { relativeLoad } = await import('./mounts.js');
+    expect(relativeLoad('top.usc', 'lib/leaf.usc')).toBe('lib/leaf.usc');
+    expect(relativeLoad('lib/top.usc', 'lib/leaf.usc')).toBe('leaf.usc');
+    expect(relativeLoad('flat/pid/system.usc', 'composition/pipeline.usc')).toBe('../../composition/pipeline.usc');
+  });
+});
+
+describe('mount and unmount', () => {
+  it('mounts a file under a name: its blocks appear below it', () => {
+    const r = apply({}, { kind: 'mount', name: 'leaf', load: 'lib/leaf.usc' });
+    expect(r.ok && r.root).toEqual({ subsystems: { leaf: { load: 'lib/leaf.usc' } } });
+    expect(r.ok && r.next.composed.flat?.blocks).toEqual([{ name: 'leaf/rnd', type: 'ubx/random', from: 'leaf' }]);
+  });
+  it('keeps the array form of the subsystems when the root uses it', () => {
+    const r = apply({ subsystems: [{ name: 'a', load: 'lib/leaf.usc' }] }, { kind: 'mount', name: 'b', load: 'lib/leaf.usc' });
+    expect(r.ok && r.root.subsystems).toEqual([{ name: 'a', load: 'lib/leaf.usc' }, { name: 'b', load: 'lib/leaf.usc' }]);
+  });
+  it('refuses a taken name, a bad name and a file that is not loaded (compose()s message)', () => {
+    expect(apply({ blocks: [{ name: 'leaf', type: 'ubx/random' }] }, { kind: 'mount', name: 'leaf', load: 'lib/leaf.usc' })).toMatchObject({ ok: false, refusal: { reason: "the name 'leaf' is already taken", path: '$.subsystems.leaf' } });
+    expect(apply({}, { kind: 'mount', name: 'a b', load: 'lib/leaf.usc' })).toMatchObject({ ok: false });
+    expect(apply({}, { kind: 'mount', name: 'x', load: 'lib/none.usc' })).toMatchObject({ ok: false, refusal: { reason: "cannot find usc file 'lib/none.usc' (not read)" } });
+  });
+  it('unmounts with every reference into the mount', () => {
+    const root: System = {
+      subsystems: { leaf: { load: 'lib/leaf.usc' } },
+      blocks: [{ name: 'a', type: 'ubx/random' }],
+      configurations: [{ name: 'leaf/rnd', config: { loglevel: 1 } }],
+      connections: [{ src: 'a.rnd', tgt: 'leaf/rnd.seed' }],
+    };
+    const r = apply(root, { kind: 'unmount', name: 'leaf' });
+    expect(r.ok && r.root).toEqual({ blocks: [{ name: 'a', type: 'ubx/random' }], configurations: [], connections: [] });
+    expect(apply(root, { kind: 'unmount', name: 'a' })).toMatchObject({ ok: false });
+  });
+});

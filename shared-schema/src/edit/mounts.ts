@@ -1,0 +1,41 @@
+// Commands on mounts: a subsystem file mounted under a name (its elements
+// then appear as NAME/...), and unmounted again with every reference the
+// root makes into it.
+import { isValidName } from '../names.js';
+import { dirName, normalizePath } from '../paths.js';
+import type { System } from '../system.js';
+import { isNameTaken, mountNames, type EditContext } from './context.js';
+import { dropRefsTo } from './references.js';
+import { accept, refuse, type EditResult } from './result.js';
+
+/** The `load` path that names file `to` from file `from` (both under one root): relative to from's directory. */
+export function relativeLoad(from: string, to: string): string {
+  const fromDir = dirName(normalizePath(from)).split('/').filter((s) => s !== '');
+  const target = normalizePath(to).split('/');
+  let common = 0;
+  while (common < fromDir.length && common < target.length - 1 && fromDir[common] === target[common]) common++;
+  return [...fromDir.slice(common).map(() => '..'), ...target.slice(common)].join('/');
+}
+
+/** Mounts the file at `load` (relative to the root file) under `name`. */
+export function mountSubsystem(ctx: EditContext, args: { name: string; load: string }): EditResult {
+  const subs = ctx.root.subsystems;
+  const path = `$.subsystems.${args.name}`;
+  if (!isValidName(args.name)) return refuse(`invalid name '${args.name}' (expected [A-Za-z_][A-Za-z0-9_-]*)`, path);
+  if (isNameTaken(ctx, args.name)) return refuse(`the name '${args.name}' is already taken`, path);
+  if (Array.isArray(subs)) return accept({ ...ctx.root, subsystems: [...subs, { name: args.name, load: args.load }] });
+  return accept({ ...ctx.root, subsystems: { ...subs, [args.name]: { load: args.load } } });
+}
+
+/** Unmounts a named mount of the root; the root's configurations, connections, chain entries and removes into it go too. */
+export function unmountSubsystem(ctx: EditContext, args: { name: string }): EditResult {
+  if (!mountNames(ctx.root).includes(args.name)) return refuse(`'${args.name}' is not a subsystem mounted by this system`);
+  const cleaned: System = dropRefsTo(ctx.root, args.name);
+  const subs = ctx.root.subsystems;
+  let rest: System['subsystems'];
+  if (Array.isArray(subs)) rest = subs.filter((m) => m.name !== args.name);
+  else rest = Object.fromEntries(Object.entries(subs ?? {}).filter(([k]) => k !== args.name));
+  const out: System = { ...cleaned, subsystems: rest };
+  if ((Array.isArray(rest) ? rest.length : Object.keys(rest ?? {}).length) === 0) delete out.subsystems;
+  return accept(out);
+}

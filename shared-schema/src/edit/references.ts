@@ -1,0 +1,114 @@
+// Every block reference a root system makes (configuration names,
+// connection ends, `#block` values, chain entries, schedules, remove
+// entries), mapped in one walk: renaming a block rewrites them, deleting a
+// block or a mount drops them, as the `remove` rule of composition.md 4.4
+// takes a removed block's configurations, connections and chain entries along.
+import type { JsonValue } from '../canonical.js';
+import { parsePortRef } from '../names.js';
+import type { ConfigMap, Connection, Remove, System } from '../system.js';
+
+/** The new reference, or null to drop what makes it. */
+export type RefMap = (block: string) => string | null;
+
+function mapEnd(end: string | undefined, f: RefMap): string | undefined | null {
+  if (end === undefined) return undefined;
+  const ref = parsePortRef(end);
+  if (ref === undefined) return end;
+  const to = f(ref.block);
+  if (to === null) return null;
+  return ref.port === undefined ? to : `${to}.${ref.port}`;
+}
+
+function isDroppedEntry(v: JsonValue, f: RefMap): boolean {
+  if (typeof v !== 'object' || Array.isArray(v)) return false;
+  const b = v['b'];
+  return typeof b === 'string' && b.startsWith('#') && f(b.slice(1)) === null;
+}
+
+/** `#block` strings renamed; list elements that are chain entries `{ b = "#dropped" }` left out. */
+function mapValue(v: JsonValue, f: RefMap): JsonValue {
+  if (typeof v === 'string') {
+    if (!v.startsWith('#')) return v;
+    const to = f(v.slice(1));
+    return to === null ? v : `#${to}`;
+  }
+  if (Array.isArray(v)) return v.filter((x) => !isDroppedEntry(x, f)).map((x) => mapValue(x, f));
+  if (typeof v === 'object') return mapConfig(v, f);
+  return v;
+}
+
+function mapConfig(c: ConfigMap, f: RefMap): ConfigMap {
+  const out: ConfigMap = {};
+  for (const [k, v] of Object.entries(c)) out[k] = mapValue(v, f);
+  return out;
+}
+
+function mapConnection(c: Connection, f: RefMap): Connection | null {
+  const src = mapEnd(c.src, f);
+  const tgt = mapEnd(c.tgt, f);
+  if (src === null || tgt === null) return null;
+  const out: Connection = { ...c };
+  if (src !== undefined) out.src = src;
+  if (tgt !== undefined) out.tgt = tgt;
+  if (c.config !== undefined) out.config = mapConfig(c.config, f);
+  return out;
+}
+
+/** A connection's ends without its type and config, no key for an absent end. */
+export function connectionEnds(c: { src?: string | undefined; tgt?: string | undefined }): { src?: string; tgt?: string } {
+  return { ...(c.src !== undefined ? { src: c.src } : {}), ...(c.tgt !== undefined ? { tgt: c.tgt } : {}) };
+}
+
+/** A remove section without empty lists; undefined when nothing is left (a file stays as small as the user wrote it). */
+export function tidyRemove(r: Remove): Remove | undefined {
+  const out: Remove = {};
+  if (r.blocks !== undefined && r.blocks.length > 0) out.blocks = r.blocks;
+  if (r.connections !== undefined && r.connections.length > 0) out.connections = r.connections;
+  if (r.configurations !== undefined && r.configurations.length > 0) out.configurations = r.configurations;
+  return Object.keys(out).length === 0 ? undefined : out;
+}
+
+const present = <T>(x: T | null): x is T => x !== null;
+
+/** The root system with every block reference mapped by `f` (the system's own blocks and mounts are not touched). */
+export function mapBlockRefs(system: System, f: RefMap): System {
+  const out: System = { ...system };
+  if (system.configurations !== undefined) {
+    out.configurations = system.configurations.flatMap((c) => {
+      const name = f(c.name);
+      return name === null ? [] : [{ name, config: mapConfig(c.config, f) }];
+    });
+  }
+  if (system.connections !== undefined) out.connections = system.connections.map((c) => mapConnection(c, f)).filter(present);
+  if (system.schedules !== undefined) {
+    out.schedules = system.schedules.flatMap((s) => {
+      const trig = f(s.trig);
+      if (trig === null) return [];
+      const next = { ...s, trig };
+      if (s.blocks !== undefined) next.blocks = s.blocks.map(f).filter(present);
+      return [next];
+    });
+  }
+  if (system.remove !== undefined) {
+    const r = system.remove;
+    const remove = { ...r };
+    if (r.blocks !== undefined) remove.blocks = r.blocks.map(f).filter(present);
+    if (r.configurations !== undefined) {
+      remove.configurations = r.configurations.flatMap((c) => {
+        const name = f(c.name);
+        return name === null ? [] : [{ ...c, name }];
+      });
+    }
+    if (r.connections !== undefined) {
+      remove.connections = r.connections.map((c) => mapConnection(c, f)).filter(present).map(connectionEnds);
+    }
+    out.remove = tidyRemove(remove);
+    if (out.remove === undefined) delete out.remove;
+  }
+  return out;
+}
+
+/** Drops every reference to `block` or to a block below it (a mount path). */
+export function dropRefsTo(system: System, block: string): System {
+  return mapBlockRefs(system, (b) => (b === block || b.startsWith(`${block}/`) ? null : b));
+}
