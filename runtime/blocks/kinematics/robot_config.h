@@ -1,0 +1,21 @@
+/* robot_config.h: the config checks the joint-space robot blocks share (ubx/robot_sim, ubx/kinematics). */
+#ifndef UBX_ROBOT_CONFIG_H
+#define UBX_ROBOT_CONFIG_H
+
+#include <stddef.h>
+
+#include <ubx/block.h>
+
+enum { ROBOT_MAX_JOINTS = 16 };
+
+/* The config num_joints (long, 1..16) into *n. Fails (logged, naming the
+ * config) with UBX_ECONFIG_VALUE outside 1..16 or unset, or the error of
+ * ubx_config_get_long. */
+int robot_num_joints(const ubx_block_t *b, size_t *n);
+
+/* An on_config hook checking num_joints when it is set, so that
+ * `ubx-launch -validate` reports a bad count before anything runs. Fails
+ * as robot_num_joints; other configs always pass. */
+int robot_on_config(ubx_block_t *b, const char *name);
+
+#endif

@@ -1,0 +1,155 @@
+/* test_robot_sim.c: ubx/robot_sim between real buffers: integration, velocity and position clamping, status, config errors. */
+#include <math.h>
+#include <stdio.h>
+
+#include "../common/blocktest.h"
+
+static const char *const modules[] = { "robot_sim", NULL };
+
+struct sim_rig {
+	ubx_block_t *sim, *cmd, *pos, *vel, *status;
+};
+
+/* A robot_sim of n joints with a buffer on every port (configs set by the
+ * caller before bt_run). */
+static struct sim_rig sim_rig(ubx_node_t *nd, const char *name, long n)
+{
+	static const char *const ports[] = { "cmd_jntvel", "msr_jntpos", "msr_jntvel", "status" };
+	ubx_block_t **bufs[4];
+	struct sim_rig r;
+	char bn[64];
+
+	r.sim = bt_block(nd, "ubx/robot_sim", name);
+	bt_set_int(r.sim, "num_joints", n);
+	bufs[0] = &r.cmd;
+	bufs[1] = &r.pos;
+	bufs[2] = &r.vel;
+	bufs[3] = &r.status;
+	for (int i = 0; i < 4; i++) {
+		snprintf(bn, sizeof(bn), "%s_%s", name, ports[i]);
+		*bufs[i] = bt_buffer(nd, bn, i == 3 ? "int" : "double", n, 4);
+		bt_connect(r.sim, ports[i], *bufs[i]);
+	}
+	return r;
+}
+
+/* One step with command cmd (NULL: none); reads back the three outputs. */
+static void sim_cycle(struct sim_rig *r, const double *cmd, double *pos, double *vel, int *st, size_t n)
+{
+	if (cmd)
+		bt_buffer_write(r->cmd, "double", cmd, n);
+	BT_OK(ubx_cblock_step(r->sim));
+	BT_CHECK(bt_buffer_read(r->pos, "double", pos, n) == (long)n);
+	BT_CHECK(bt_buffer_read(r->vel, "double", vel, n) == (long)n);
+	BT_CHECK(bt_buffer_read(r->status, "int", st, n) == (long)n);
+}
+
+/* dt = 0.01, start at (0.5, -1): 10 steps of (1, -2) give (0.6, -1.2);
+ * then a step without command stands still with status 8. */
+static void test_integration(ubx_node_t *nd)
+{
+	static const double init[] = { 0.5, -1.0 }, dt = 0.01, cmd[] = { 1.0, -2.0 };
+	struct sim_rig r = sim_rig(nd, "sim", 2);
+	double pos[2], vel[2];
+	int st[2];
+
+	bt_set_doubles(r.sim, "init_jntpos", init, 2);
+	bt_set_doubles(r.sim, "dt", &dt, 1);
+	bt_run(r.sim);
+	for (int k = 1; k <= 10; k++) {
+		sim_cycle(&r, cmd, pos, vel, st, 2);
+		BT_NEAR(pos[0], 0.5 + 0.01 * k, 1e-12);
+		BT_NEAR(pos[1], -1.0 - 0.02 * k, 1e-12);
+		BT_NEAR(vel[0], 1.0, 0.0);
+		BT_NEAR(vel[1], -2.0, 0.0);
+		BT_CHECK(st[0] == 0 && st[1] == 0);
+	}
+	sim_cycle(&r, NULL, pos, vel, st, 2);
+	BT_NEAR(pos[0], 0.6, 1e-12);
+	BT_NEAR(pos[1], -1.2, 1e-12);
+	BT_CHECK(vel[0] == 0.0 && vel[1] == 0.0);
+	BT_CHECK(st[0] == 8 && st[1] == 8);
+	/* a restart puts the robot back at init_jntpos */
+	BT_OK(ubx_block_stop(r.sim));
+	BT_OK(ubx_block_start(r.sim));
+	sim_cycle(&r, NULL, pos, vel, st, 2);
+	BT_NEAR(pos[0], 0.5, 0.0);
+	BT_NEAR(pos[1], -1.0, 0.0);
+}
+
+/* max_jntvel 0.5 (one for all), limits [-0.1, 0.18], dt 0.1 (the default
+ * dt is 0.001, so this also checks dt is used): joint 0 is commanded 2
+ * (clamped to 0.5: +0.05 per step; step 4 would reach 0.2, stops at 0.18
+ * with the partial velocity 0.03/0.1 = 0.3 and status 1|4, then held with
+ * velocity 0); joint 1 is commanded -0.4 (-0.04 per step, reaches -0.1 in
+ * step 3 with the partial velocity -0.02/0.1 = -0.2, status 2). */
+static void test_clamping(ubx_node_t *nd)
+{
+	static const double vmax = 0.5, lo = -0.1, hi = 0.18, dt = 0.1, cmd[] = { 2.0, -0.4 };
+	static const double pos0[] = { 0.05, 0.1, 0.15, 0.18, 0.18 }, pos1[] = { -0.04, -0.08, -0.1, -0.1, -0.1 };
+	static const double vel0[] = { 0.5, 0.5, 0.5, 0.3, 0.0 }, vel1[] = { -0.4, -0.4, -0.2, 0.0, 0.0 };
+	static const int st0[] = { 1, 1, 1, 1 | 4, 1 | 4 }, st1[] = { 0, 0, 2, 2, 2 };
+	struct sim_rig r = sim_rig(nd, "sim_lim", 2);
+	double pos[2], vel[2];
+	int st[2];
+
+	bt_set_doubles(r.sim, "max_jntvel", &vmax, 1);
+	bt_set_doubles(r.sim, "pos_limits_lower", &lo, 1);
+	bt_set_doubles(r.sim, "pos_limits_upper", &hi, 1);
+	bt_set_doubles(r.sim, "dt", &dt, 1);
+	bt_run(r.sim);
+	for (int k = 0; k < 5; k++) {
+		sim_cycle(&r, cmd, pos, vel, st, 2);
+		BT_NEAR(pos[0], pos0[k], 1e-12);
+		BT_NEAR(pos[1], pos1[k], 1e-12);
+		BT_NEAR(vel[0], vel0[k], 1e-12);
+		BT_NEAR(vel[1], vel1[k], 1e-12);
+		BT_CHECK(st[0] == st0[k] && st[1] == st1[k]);
+	}
+	/* leaving the limit is free; a NaN command stops the joint */
+	{
+		const double back[] = { -0.5, NAN };
+
+		sim_cycle(&r, back, pos, vel, st, 2);
+		BT_NEAR(pos[0], 0.13, 1e-12);
+		BT_NEAR(pos[1], -0.1, 0.0);
+		BT_CHECK(st[0] == 0 && st[1] == (1 | 2));
+	}
+}
+
+static void test_config_errors(ubx_node_t *nd)
+{
+	static const double two[] = { 1.0, 2.0 }, lo = 0.0, hi = 1.0, out = 1.5, neg = -1.0;
+	ubx_block_t *b = bt_block(nd, "ubx/robot_sim", "sim_err");
+	long seventeen = 17;
+
+	/* num_joints is checked when set (so -validate sees it) */
+	BT_ERR(ubx_config_set(b, "num_joints", &seventeen, 1), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config num_joints: 17, expected 1..16"));
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_UNSET); /* required */
+	bt_set_int(b, "num_joints", 3);
+	bt_set_doubles(b, "init_jntpos", two, 2);
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_LEN);
+	BT_CHECK(bt_log_contains(nd, "config init_jntpos: 2 values, expected 1 or num_joints (3)"));
+	bt_set_doubles(b, "init_jntpos", &out, 1);
+	bt_set_doubles(b, "pos_limits_lower", &lo, 1);
+	bt_set_doubles(b, "pos_limits_upper", &hi, 1);
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config init_jntpos[0]: 1.5, outside the position limits [0, 1]"));
+	bt_set_doubles(b, "init_jntpos", &lo, 1);
+	bt_set_doubles(b, "dt", &neg, 1);
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config dt: -1, expected a time step > 0 s"));
+	BT_CHECK(b->state == UBX_STATE_PREINIT);
+}
+
+int main(void)
+{
+	ubx_node_t *nd = bt_node(modules);
+
+	test_integration(nd);
+	test_clamping(nd);
+	test_config_errors(nd);
+	ubx_node_destroy(nd);
+	return 0;
+}
