@@ -1,29 +1,29 @@
-// The document store: the opened model (its root file and every file it
-// loads), its flattening by shared-schema's compose(), the catalog checks
-// and the selection, held outside React. Components subscribe to it
-// (useSyncExternalStore); later, edits become commands on it.
+// The document store: the opened document (the user's own root system and
+// the files it loads), its composition by shared-schema, the catalog
+// checks, the selection and the view settings, held outside React.
+// Components subscribe to it (useSyncExternalStore). Every edit is a
+// command of shared-schema's edit/ applied here (documentEditing.ts), so
+// undo/redo, autosave and export see the same document.
 import {
-  CatalogSchema,
   check,
   compose,
-  formatDiagnostic,
   hasErrors,
   type Catalog,
-  type Diagnostic,
+  type ComposedDocument,
+  type ComputedSchedule,
+  type EditDocument,
   type FlatModel,
   type FlatPositions,
   type ModelFiles,
+  type Refusal,
+  type System,
 } from '@usc/shared-schema';
+import type { SaveStorage } from './autosave';
+import { byErrorsFirst, composedView, problemOf, type Problem } from './composedView';
+import { parseCatalog } from './catalogs';
+import { addEditing, type DocumentEditing } from './documentEditing';
+import type { Layout } from './layoutSidecar';
 import { FetchedFiles, type FetchText } from './readFetched';
-
-/** One line of the problems panel: the runtime's `FILE:LINE: message` form. */
-export interface Problem {
-  severity: 'error' | 'warning';
-  text: string;
-  /** The file and line it names, when it names a line of a file. */
-  file?: string | undefined;
-  line?: number | undefined;
-}
 
 /** A line of an opened file to show (a problem's, a declaration's). */
 export interface SourceLine {
@@ -37,6 +37,8 @@ export interface ConnectionKey {
   tgt: string | null;
 }
 
+export type { Problem };
+
 export interface DocumentState {
   /** empty: nothing opened; loading: reading; ready: `flat` is set; failed: read or compose failed. */
   status: 'empty' | 'loading' | 'ready' | 'failed';
@@ -44,24 +46,46 @@ export interface DocumentState {
   roots: readonly string[];
   /** The roots as the runtime's `-c` list names them: `a.usc,b.usc`. */
   root: string | undefined;
-  /** Every file of the opened model as read (the root and what it loads). */
+  /** Every file of the opened model (the root, as edited, and what it loads). */
   files: ModelFiles;
-  /** The text of every file fetched for it, read or not (a file that failed to read is here, not in `files`). */
+  /** The text of every fetched file, read or not (a file that failed to read is here, not in `files`); the root's is what an export writes. */
   texts: Readonly<Record<string, string>>;
   /** The line the source view shows, if any. */
   source: SourceLine | undefined;
   flat: FlatModel | undefined;
   /** Where each flat element was declared (file and line). */
   positions: FlatPositions | undefined;
+  /** The schedules compose() computed (trig, level, chains). */
+  schedules: readonly ComputedSchedule[];
   /** Read, compose and catalog-check diagnostics, errors first. */
   problems: Problem[];
   catalog: Catalog | undefined;
+  /** Why the catalog is missing or was not taken, if so (part of `problems`). */
+  catalogProblems: readonly Problem[];
   /** Full name of the selected block. */
   selected: string | undefined;
   /** The selected connection (its ends as in the flat model); set only when no block is. */
   selectedConnection: ConnectionKey | undefined;
   /** Mount paths of the subsystems drawn collapsed, sorted (a view setting of this document). */
   collapsed: readonly string[];
+  /** The editable document; undefined when nothing is open, while reading, or for a `-c` merge. */
+  document: EditDocument | undefined;
+  /** compose() and check() of `document` (what commands are applied to). */
+  composed: ComposedDocument | undefined;
+  /** Why the opened model cannot be edited, when it cannot. */
+  readOnly: string | undefined;
+  /** Where the document came from: a served file's path, `local:NAME` (opened from disk), `` (a new system). */
+  origin: string | undefined;
+  /** The root as it came from its origin. */
+  originRoot: System | undefined;
+  /** Positions the user gave nodes (beside the usc, never in it). */
+  layout: Layout;
+  /** The document differs from where it came from (root or layout). */
+  dirty: boolean;
+  canUndo: boolean;
+  canRedo: boolean;
+  /** The last command that was refused and why (the document stayed as it was). */
+  refusal: (Refusal & { command: string }) | undefined;
 }
 
 export interface DocumentStoreOptions {
@@ -70,9 +94,11 @@ export interface DocumentStoreOptions {
   catalogPath?: string | undefined;
   /** wasmoon's glue.wasm URL (the bundler gives it); Node needs none. */
   wasmUri?: string | undefined;
+  /** Where the document is autosaved (localStorage); omitted: not saved. */
+  storage?: SaveStorage | undefined;
 }
 
-export interface DocumentStore {
+export interface DocumentStore extends DocumentEditing {
   getState(): DocumentState;
   subscribe(listener: () => void): () => void;
   /** Reads and composes `roots` (one file, or a `-c` list); resolves when the state is ready or failed. Never rejects. */
@@ -87,7 +113,7 @@ export interface DocumentStore {
   showSource(at: SourceLine | undefined): void;
 }
 
-const EMPTY: DocumentState = {
+export const EMPTY: DocumentState = {
   status: 'empty',
   roots: [],
   root: undefined,
@@ -96,20 +122,27 @@ const EMPTY: DocumentState = {
   source: undefined,
   flat: undefined,
   positions: undefined,
+  schedules: [],
   problems: [],
   catalog: undefined,
+  catalogProblems: [],
   selected: undefined,
   selectedConnection: undefined,
   collapsed: [],
+  document: undefined,
+  composed: undefined,
+  readOnly: undefined,
+  origin: undefined,
+  originRoot: undefined,
+  layout: {},
+  dirty: false,
+  canUndo: false,
+  canRedo: false,
+  refusal: undefined,
 };
 
-function problemOf(d: Diagnostic): Problem {
-  return { severity: d.severity, text: formatDiagnostic(d), file: d.file, line: d.line };
-}
-
-function byErrorsFirst(ps: Problem[]): Problem[] {
-  return [...ps.filter((p) => p.severity === 'error'), ...ps.filter((p) => p.severity !== 'error')];
-}
+/** The reason a `-c` merge is not edited: which file would an edit go to? */
+const MERGE_READ_ONLY = 'a -c merge of several files is shown read-only: open the system alone to edit it';
 
 export function createDocumentStore(options: DocumentStoreOptions): DocumentStore {
   let state: DocumentState = EMPTY;
@@ -129,55 +162,77 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     try {
       const text = await options.fetchText(path);
       if (text === undefined) return warn('not found');
-      const parsed = CatalogSchema.safeParse(JSON.parse(text));
-      return parsed.success ? { catalog: parsed.data, problems: [] } : warn(`not a block catalog: ${parsed.error.issues[0]?.message ?? ''}`);
+      const parsed = parseCatalog(text);
+      return 'catalog' in parsed ? { catalog: parsed.catalog, problems: [] } : warn(parsed.problem);
     } catch (e) {
       return warn(String(e instanceof Error ? e.message : e));
     }
   };
+  const catalogNow = (): Promise<{ catalog: Catalog | undefined; problems: Problem[] }> => (catalog ??= loadCatalog());
 
-  const open = async (opened: string | readonly string[]): Promise<void> => {
-    const roots = typeof opened === 'string' ? [opened] : [...opened];
+  /**
+   * Reads `roots` (with `overlay` texts in place of served files) and shows
+   * the result; with one root, it becomes the editable document. `edited`
+   * replaces the root system read (a restored autosave).
+   */
+  const read = async (
+    roots: readonly string[],
+    how: { overlay?: Record<string, string>; origin: string; edited?: { root: System; originRoot: System; layout: Layout } },
+  ): Promise<void> => {
     const root = roots.join(',');
     const mine = ++opening;
-    set({ ...EMPTY, status: 'loading', roots, root, catalog: state.catalog });
-    catalog ??= loadCatalog();
-    const cat = await catalog;
+    set({ ...EMPTY, status: 'loading', roots, root, catalog: state.catalog, catalogProblems: state.catalogProblems });
+    const cat = await catalogNow();
     const done = (next: Partial<DocumentState>): void => {
-      if (mine === opening) set({ catalog: cat.catalog, ...next });
+      if (mine === opening) set({ catalog: state.catalog ?? cat.catalog, catalogProblems: cat.problems, ...next });
     };
-    let read;
-    const fetched = new FetchedFiles(options.fetchText);
+    const overlay = how.overlay ?? {};
+    const fetched = new FetchedFiles(async (p) => (p in overlay ? overlay[p] : options.fetchText(p)));
+    let result;
     try {
-      read = await fetched.read(roots, { wasmUri: options.wasmUri });
+      result = await fetched.read(roots, { wasmUri: options.wasmUri });
     } catch (e) {
       done({ status: 'failed', problems: [{ severity: 'error', text: `${root}: cannot fetch: ${e instanceof Error ? e.message : String(e)}` }] });
       return;
     }
-    if (read.diagnostics.length > 0) {
-      done({ status: 'failed', files: read.files, texts: fetched.texts(), problems: [...read.diagnostics.map(problemOf), ...cat.problems] });
+    if (result.diagnostics.length > 0) {
+      done({ status: 'failed', files: result.files, texts: fetched.texts(), problems: [...result.diagnostics.map(problemOf), ...cat.problems] });
       return;
     }
-    const composed = compose(read.roots, read.files, { catalog: cat.catalog });
-    const checked = composed.flat !== undefined && cat.catalog !== undefined ? check(composed.flat, cat.catalog, { positions: composed.positions }) : [];
-    const problems = byErrorsFirst([...[...composed.diagnostics, ...checked].map(problemOf), ...cat.problems]);
+    const cataloged = state.catalog ?? cat.catalog;
+    const [only] = result.roots;
+    if (result.roots.length === 1 && only !== undefined) {
+      const readRoot = result.files[only]?.system ?? {};
+      const doc: EditDocument = { path: only, root: how.edited?.root ?? readRoot, files: result.files };
+      const view = composedView(doc, cataloged, cat.problems, fetched.texts());
+      const originRoot = how.edited?.originRoot ?? readRoot;
+      done({ ...view, origin: how.origin, originRoot, layout: how.edited?.layout ?? {}, dirty: how.edited !== undefined });
+      return;
+    }
+    const composed = compose(result.roots, result.files, { catalog: cataloged });
+    const checked = composed.flat !== undefined && cataloged !== undefined ? check(composed.flat, cataloged, { positions: composed.positions }) : [];
     done({
       status: composed.flat === undefined || hasErrors(composed.diagnostics) ? 'failed' : 'ready',
-      files: read.files,
+      files: result.files,
       texts: fetched.texts(),
       flat: composed.flat,
       positions: composed.positions,
-      problems,
+      schedules: composed.schedules,
+      problems: byErrorsFirst([...[...composed.diagnostics, ...checked].map(problemOf), ...cat.problems]),
+      readOnly: MERGE_READ_ONLY,
     });
   };
 
-  return {
+  const store: Omit<DocumentStore, keyof DocumentEditing> = {
     getState: () => state,
     subscribe(listener) {
       listeners.add(listener);
       return () => listeners.delete(listener);
     },
-    open,
+    open: (opened) => {
+      const roots = typeof opened === 'string' ? [opened] : [...opened];
+      return read(roots, { origin: roots.join(',') });
+    },
     toggleCollapsed(path) {
       const isMount = path !== '' && state.flat?.blocks.some((b) => b.name.startsWith(`${path}/`)) === true;
       if (!isMount) return;
@@ -197,4 +252,5 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       set({ selected: undefined, selectedConnection: found === undefined ? undefined : { src: found.src, tgt: found.tgt } });
     },
   };
+  return addEditing(store, { get: () => state, set, read, catalog: catalogNow, fetchText: options.fetchText, wasmUri: options.wasmUri, storage: options.storage });
 }

@@ -3,7 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { CatalogSchema } from '../catalog.js';
 import type { System } from '../system.js';
 import { modelFilesFrom } from '../usc-reader.js';
-import { applyCommand, type Command } from './commands.js';
+import { applyCommand } from './commands.js';
 import { openDocument } from './document.js';
 
 const catalog = CatalogSchema.parse(JSON.parse(readFileSync(new URL('../../../examples/catalog.json', import.meta.url), 'utf8')));

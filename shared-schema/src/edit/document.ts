@@ -13,7 +13,7 @@ export interface EditDocument {
   /** The root file's path (its `load` paths are relative to it). */
   path: string;
   root: System;
-  /** The files the root loads, as read (an entry for `path` is ignored). */
+  /** The files the root loads, as read (an entry for `path` counts only while `root` is its system). */
   files: ModelFiles;
   /** UBX_USC_PATH entries. */
   searchPath?: readonly string[] | undefined;
@@ -24,11 +24,18 @@ export function documentText(path: string, root: System): string {
   return path.endsWith('.json') ? writeJsonModel(root) : writeUsc(root);
 }
 
-/** The document as ModelFiles: the root written out (so positions name lines of the export), the loaded files as read. */
+/**
+ * The document as ModelFiles: the loaded files as read; the root as read
+ * while it is the system read from `path`, else written out (so positions
+ * name lines of what an export writes).
+ */
 export function documentFiles(doc: EditDocument): ModelFiles {
   const entries: Record<string, { system: System; text: string; kind: 'usc' | 'json' }> = {};
   for (const f of Object.values(doc.files)) entries[f.path] = { system: f.system, text: f.text, kind: f.kind };
-  entries[doc.path] = { system: doc.root, text: documentText(doc.path, doc.root), kind: doc.path.endsWith('.json') ? 'json' : 'usc' };
+  const read = doc.files[doc.path];
+  if (read === undefined || read.system !== doc.root) {
+    entries[doc.path] = { system: doc.root, text: documentText(doc.path, doc.root), kind: doc.path.endsWith('.json') ? 'json' : 'usc' };
+  }
   return modelFilesFrom(entries, doc.searchPath ?? []);
 }
 

@@ -1,0 +1,46 @@
+// What the state shows of a composed document: its flat model, positions,
+// computed schedules and problems (read, compose and catalog-check
+// diagnostics in the runtime's form, errors first), and the root's text.
+import { composeDocument, formatDiagnostic, hasErrors, type Catalog, type ComposedDocument, type Diagnostic, type EditDocument } from '@usc/shared-schema';
+import type { DocumentState } from './documentStore';
+
+/** One line of the problems panel: the runtime's `FILE:LINE: message` form. */
+export interface Problem {
+  severity: 'error' | 'warning';
+  text: string;
+  /** The file and line it names, when it names a line of a file. */
+  file?: string | undefined;
+  line?: number | undefined;
+}
+
+export function problemOf(d: Diagnostic): Problem {
+  return { severity: d.severity, text: formatDiagnostic(d), file: d.file, line: d.line };
+}
+
+export function byErrorsFirst(ps: Problem[]): Problem[] {
+  return [...ps.filter((p) => p.severity === 'error'), ...ps.filter((p) => p.severity !== 'error')];
+}
+
+/** The state parts that follow from composing a document: the flat model, positions, problems, the root's text. */
+export function composedView(
+  doc: EditDocument,
+  catalog: Catalog | undefined,
+  extra: readonly Problem[],
+  texts: Readonly<Record<string, string>>,
+  composed: ComposedDocument = composeDocument(doc, catalog),
+): Partial<DocumentState> {
+  const c = composed.composed;
+  const flat = hasErrors(c.diagnostics) ? undefined : c.flat;
+  return {
+    status: flat === undefined ? 'failed' : 'ready',
+    files: composed.files,
+    texts: { ...texts, [doc.path]: composed.files[doc.path]?.text ?? '' },
+    flat,
+    positions: c.positions,
+    schedules: c.schedules,
+    problems: byErrorsFirst([...[...c.diagnostics, ...composed.checked].map(problemOf), ...extra]),
+    document: doc,
+    composed,
+  };
+}
+

@@ -1,0 +1,124 @@
+import { promises as fs, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { compose, flatToJson, readModel } from '@usc/shared-schema';
+import { describe, expect, it } from 'vitest';
+import { AUTOSAVE_KEY, type SaveStorage } from './autosave';
+import { createDocumentStore } from './documentStore';
+
+const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
+const fetchText = async (p: string): Promise<string | undefined> => fs.readFile(path.join(examples, p), 'utf8').catch(() => undefined);
+
+function memoryStorage(): SaveStorage & { map: Map<string, string> } {
+  const map = new Map<string, string>();
+  return { map, getItem: (k) => map.get(k) ?? null, setItem: (k, v) => void map.set(k, v), removeItem: (k) => void map.delete(k) };
+}
+
+/** An example's text, synchronously (the reader's file provider). */
+function exampleText(p: string): string | undefined {
+  try {
+    return readFileSync(path.join(examples, p), 'utf8');
+  } catch {
+    return undefined;
+  }
+}
+
+const store = (storage?: SaveStorage) => createDocumentStore({ fetchText, catalogPath: 'catalog.json', storage });
+
+describe('editing the document', () => {
+  it('overrides an inherited value, undoes and redoes it, marking the document dirty', async () => {
+    const s = store();
+    await s.open('composition/deep_composition.usc');
+    expect([s.getState().dirty, s.getState().canUndo]).toEqual([false, false]);
+    expect(s.apply({ kind: 'setConfig', block: 'left/a/rnd', key: 'loglevel', value: 4 })).toBeUndefined();
+    const st = s.getState();
+    expect(st.flat?.configurations.find((c) => c.name === 'left/a/rnd')?.from['loglevel']).toBe('');
+    expect(st.document?.root.configurations?.at(-1)).toEqual({ name: 'left/a/rnd', config: { loglevel: 4 } });
+    expect(st.texts['composition/deep_composition.usc']).toContain('name = "left/a/rnd", config = { loglevel = 4 }');
+    expect([st.dirty, st.canUndo, st.canRedo]).toEqual([true, true, false]);
+    s.undo();
+    expect(s.getState().flat?.configurations.find((c) => c.name === 'left/a/rnd')?.config['loglevel']).toBeUndefined();
+    expect([s.getState().dirty, s.getState().canRedo]).toEqual([false, true]);
+    s.redo();
+    expect(s.getState().flat?.configurations.find((c) => c.name === 'left/a/rnd')?.config['loglevel']).toBe(4);
+  });
+
+  it('keeps the document when a command is refused, and says why', async () => {
+    const s = store();
+    await s.open('flat/pid/system.usc');
+    const before = s.getState().document;
+    const r = s.apply({ kind: 'connect', src: 'setpoint.out', tgt: 'trig.active_chain' });
+    expect(r?.reason).toBe("'setpoint.out' is double[1] but 'trig.active_chain' is int[1]");
+    expect(s.getState().refusal).toMatchObject({ command: 'connect', reason: r?.reason });
+    expect(s.getState().document).toBe(before);
+    expect(s.getState().canUndo).toBe(false);
+  });
+
+  it('builds a new system: a block dropped at a place, a mounted example, a connection; exported, it composes the same', async () => {
+    const s = store();
+    await s.open('flat/pid/system.usc');
+    s.newSystem();
+    expect(s.getState().status).toBe('ready');
+    expect(s.apply({ kind: 'addBlock', type: 'ubx/ramp_double' }, { x: 10, y: 20 })).toBeUndefined();
+    expect(await s.mount('composition/pipeline.usc', { x: 300, y: 0 })).toBeUndefined();
+    expect(s.apply({ kind: 'connect', src: 'ramp_double.out', tgt: 'pipeline/sat.in' })).toMatchObject({ reason: expect.stringContaining('already driven') });
+    expect(s.apply({ kind: 'deleteConnection', src: 'pipeline/sine.y', tgt: 'pipeline/sat.in' })).toBeUndefined();
+    expect(s.apply({ kind: 'connect', src: 'ramp_double.out', tgt: 'pipeline/sat.in' })).toBeUndefined();
+    expect(s.apply({ kind: 'deleteBlock', name: 'pipeline/debug' })).toBeUndefined();
+    const st = s.getState();
+    expect(st.layout).toEqual({ 'block:ramp_double': { x: 10, y: 20 }, 'group:pipeline': { x: 300, y: 0 } });
+    const out = s.exportUsc();
+    expect(out?.name).toBe('untitled.usc');
+    expect(out?.text).toContain('pipeline = bd.load("composition/pipeline.usc")');
+    expect(out?.text).toContain('blocks = { "pipeline/debug" }');
+    const read = await readModel(['untitled.usc'], { read: (p) => (p === 'untitled.usc' ? out?.text : exampleText(p)) });
+    expect(read.diagnostics).toEqual([]);
+    const again = compose(read.roots, read.files);
+    expect(again.flat && flatToJson(again.flat)).toBe(s.exportFlat()?.text);
+  });
+
+  it('autosaves the document and restores it on reload; discard goes back to the file it came from', async () => {
+    const storage = memoryStorage();
+    const s = store(storage);
+    await s.open('flat/pid/system.usc');
+    expect(storage.map.has(AUTOSAVE_KEY)).toBe(false);
+    s.apply({ kind: 'deleteBlock', name: 'y0' });
+    expect(JSON.parse(storage.map.get(AUTOSAVE_KEY) ?? '{}')).toMatchObject({ path: 'flat/pid/system.usc', origin: 'flat/pid/system.usc' });
+    const reloaded = store(storage);
+    expect(await reloaded.restoreSaved()).toBe(true);
+    const st = reloaded.getState();
+    expect([st.status, st.root, st.dirty]).toEqual(['ready', 'flat/pid/system.usc', true]);
+    expect(st.flat?.blocks.map((b) => b.name)).not.toContain('y0');
+    reloaded.discardLocal();
+    expect(reloaded.getState().flat?.blocks.map((b) => b.name)).toContain('y0');
+    expect(reloaded.getState().dirty).toBe(false);
+    expect(storage.map.has(AUTOSAVE_KEY)).toBe(false);
+    expect(await store(storage).restoreSaved()).toBe(false);
+  });
+
+  it('shows a -c merge read-only', async () => {
+    const s = store();
+    await s.open(['flat/pid/system.usc', 'flat/pid/deploy.usc']);
+    expect(s.apply({ kind: 'deleteBlock', name: 'y0' })?.reason).toContain('read-only');
+  });
+
+  it('opens a file from disk and a catalog of ones own blocks', async () => {
+    const s = store();
+    await s.openLocal('mine.usc', 'local bd = require("blockdiagram")\nreturn bd.system { subsystems = { p = bd.load("flat/pid/system.usc") }, blocks = { { name = "x", type = "my/block" } } }\n');
+    expect(s.getState().origin).toBe('local:mine.usc');
+    expect(s.getState().problems.map((p) => p.text)).toContainEqual(expect.stringContaining("unknown block type 'my/block'"));
+    expect(s.openCatalog('{"version":1,"blocks":[{"type":"my/block","kind":"cblock","ports":[{"name":"in","in":{"type":"double","len":1}}]}]}')).toBeUndefined();
+    expect(s.getState().problems.map((p) => p.text)).not.toContainEqual(expect.stringContaining("unknown block type 'my/block'"));
+    expect(s.apply({ kind: 'connect', src: 'p/setpoint.out', tgt: 'x.in' })).toBeUndefined();
+    expect(s.openCatalog('[]')).toContain('not a block catalog');
+  });
+
+  it('fills a trig chain from the dataflow order', async () => {
+    const s = store();
+    await s.open('flat/pid/system.usc');
+    const chain = s.dataflowChain('trig');
+    // A feedback loop (plant -> controller -> actuator -> plant): Kahn's order breaks it at the first name in byte order.
+    expect(chain?.map((c) => c.block)).toEqual(['setpoint', 'actuator', 'plant', 'controller']);
+    expect(s.getState().document?.root.schedules).toBeUndefined();
+  });
+});

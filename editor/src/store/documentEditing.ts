@@ -1,0 +1,239 @@
+// The editing half of the document store: commands (shared-schema's
+// applyCommand) with undo/redo over whole snapshots, mounting a file that
+// must be fetched first, the layout sidecar, autosave, a new system, the
+// user's own files and catalog, and export. A refused command leaves the
+// document as it was and says why in `refusal`.
+import {
+  applyCommand,
+  canonicalJson,
+  dataflowChain,
+  documentText,
+  flatToJson,
+  formatDiagnostic,
+  relativeLoad,
+  uniqueName,
+  type Catalog,
+  type ChainItem,
+  type Command,
+  type ComposedDocument,
+  type EditDocument,
+  type Refusal,
+  type System,
+} from '@usc/shared-schema';
+import { clearSaved, loadDocument, saveDocument, type SaveStorage } from './autosave';
+import { mergeCatalogs, parseCatalog } from './catalogs';
+import { composedView, type Problem } from './composedView';
+import type { DocumentState, DocumentStore } from './documentStore';
+import { emptyHistory, recorded, redone, undone, type History } from './history';
+import { layoutWithout, type Layout } from './layoutSidecar';
+import { FetchedFiles, type FetchText } from './readFetched';
+
+/** Where a dropped node goes, in canvas coordinates. */
+export interface Position {
+  x: number;
+  y: number;
+}
+
+/** A file to download. */
+export interface Download {
+  name: string;
+  text: string;
+}
+
+export interface DocumentEditing {
+  /** Applies a command; `at` places the node it adds. Returns the refusal, if refused (also in `refusal`). */
+  apply(command: Command, at?: Position): Refusal | undefined;
+  /** Mounts the served file `file` under `name` (default: its base name, made unique), fetching what it loads first. */
+  mount(file: string, at?: Position, name?: string): Promise<Refusal | undefined>;
+  undo(): void;
+  redo(): void;
+  /** Keeps where the user put a node (a root-level block or subsystem), undoable. */
+  moveNode(id: string, to: Position): void;
+  /** An empty system `untitled.usc` (its loads are relative to the served root). */
+  newSystem(): void;
+  /** Opens a .usc or .json file from the user's disk; what it loads is fetched from the served files. */
+  openLocal(name: string, text: string): Promise<void>;
+  /** Merges the user's own catalog JSON over the catalog; returns why it was not taken, if so. */
+  openCatalog(text: string): string | undefined;
+  /** Opens the autosaved document, if there is one; resolves to whether there was. */
+  restoreSaved(): Promise<boolean>;
+  /** Goes back to the document as it came from its origin (the autosave is dropped). */
+  discardLocal(): void;
+  dismissRefusal(): void;
+  /** The root system as a .usc (or .json) file: the composition with its mounts, overrides and removes. */
+  exportUsc(): Download | undefined;
+  /** The flat model's canonical JSON (what `ubx-launch -flatten` prints). */
+  exportFlat(): Download | undefined;
+  /** The chain0 the dataflow plugin would compute for `trig`. */
+  dataflowChain(trig: string): ChainItem[] | undefined;
+}
+
+interface ReadHow {
+  overlay?: Record<string, string>;
+  origin: string;
+  edited?: { root: System; originRoot: System; layout: Layout };
+}
+
+export interface EditingContext {
+  get(): DocumentState;
+  set(next: Partial<DocumentState>): void;
+  read(roots: readonly string[], how: ReadHow): Promise<void>;
+  catalog(): Promise<{ catalog: Catalog | undefined; problems: Problem[] }>;
+  fetchText: FetchText;
+  wasmUri: string | undefined;
+  storage: SaveStorage | undefined;
+}
+
+interface Snapshot {
+  root: System;
+  layout: Layout;
+}
+
+const NEW_PATH = 'untitled.usc';
+const baseName = (path: string): string => path.slice(path.lastIndexOf('/') + 1);
+const stem = (path: string): string => baseName(path).replace(/\.[^.]*$/, '');
+
+/** The node id a command adds, when it adds one (so a drop position can be kept for it). */
+function addedNodeId(before: System, after: System): string | undefined {
+  const had = new Set((before.blocks ?? []).map((b) => b.name));
+  const block = (after.blocks ?? []).find((b) => !had.has(b.name));
+  return block === undefined ? undefined : `block:${block.name}`;
+}
+
+export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx: EditingContext): DocumentStore {
+  let history: History<Snapshot> = emptyHistory();
+
+  const autosave = (s: DocumentState): void => {
+    if (ctx.storage === undefined || s.document === undefined) return;
+    if (!s.dirty) clearSaved(ctx.storage);
+    else saveDocument(ctx.storage, { version: 1, path: s.document.path, origin: s.origin ?? '', root: s.document.root, originRoot: s.originRoot ?? {}, layout: s.layout });
+  };
+
+  /** Shows the document `doc` with `layout` (composed already, or composed here), keeping a selection that still exists. */
+  const show = (doc: EditDocument, layout: Layout, composed?: ComposedDocument): void => {
+    const s = ctx.get();
+    const view = composedView(doc, s.catalog, s.catalogProblems, s.texts, composed);
+    const flat = view.flat;
+    const selected = flat?.blocks.some((b) => b.name === s.selected) === true ? s.selected : undefined;
+    const picked = s.selectedConnection;
+    const selectedConnection = picked !== undefined && flat?.connections.some((c) => c.src === picked.src && c.tgt === picked.tgt) === true ? picked : undefined;
+    const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0;
+    ctx.set({ ...view, layout, selected, selectedConnection, dirty, canUndo: history.past.length > 0, canRedo: history.future.length > 0, refusal: undefined });
+    autosave(ctx.get());
+  };
+
+  const refuse = (refusal: Refusal, command: string): Refusal => {
+    ctx.set({ refusal: { ...refusal, command } });
+    return refusal;
+  };
+
+  const editable = (command: string): { doc: EditDocument; composed: ComposedDocument } | Refusal => {
+    const s = ctx.get();
+    if (s.document === undefined || s.composed === undefined) return refuse({ reason: s.readOnly ?? 'no system is open: open one or start a new system', path: '$' }, command);
+    return { doc: s.document, composed: s.composed };
+  };
+
+  /** Applies `command` to `doc` (the current document, maybe with more files loaded); records the step. */
+  const run = (doc: EditDocument, composed: ComposedDocument, command: Command, at: Position | undefined, placeId?: string): Refusal | undefined => {
+    const s = ctx.get();
+    const r = applyCommand(doc, composed, command, s.catalog);
+    if (!r.ok) return refuse(r.refusal, command.kind);
+    let layout = s.layout;
+    if (command.kind === 'deleteBlock' || command.kind === 'unmount') layout = layoutWithout(layout, command.name);
+    if (command.kind === 'renameBlock' && layout[`block:${command.name}`] !== undefined) {
+      layout = { ...layoutWithout(layout, command.name), [`block:${command.to}`]: layout[`block:${command.name}`] as Position };
+    }
+    const id = placeId ?? addedNodeId(doc.root, r.root);
+    if (at !== undefined && id !== undefined) layout = { ...layout, [id]: at };
+    history = recorded(history, { root: s.document?.root ?? doc.root, layout: s.layout });
+    show({ ...doc, root: r.root }, layout, r.next);
+    return undefined;
+  };
+
+  const step = (move: typeof undone): void => {
+    const s = ctx.get();
+    if (s.document === undefined) return;
+    const r = move(history, { root: s.document.root, layout: s.layout });
+    if (r === undefined) return;
+    history = r.history;
+    show({ ...s.document, root: r.snapshot.root }, r.snapshot.layout);
+  };
+
+  const fresh = <T>(p: Promise<T>): Promise<T> => {
+    history = emptyHistory();
+    return p;
+  };
+
+  return {
+    ...base,
+    open: (roots) => fresh(base.open(roots)),
+    apply(command, at) {
+      const e = editable(command.kind);
+      if ('reason' in e) return e;
+      return run(e.doc, e.composed, command, at);
+    },
+    async mount(file, at, name) {
+      const e = editable('mount');
+      if ('reason' in e) return e;
+      const fetched = new FetchedFiles(ctx.fetchText);
+      const read = await fetched.read([file], { wasmUri: ctx.wasmUri });
+      const first = read.diagnostics[0];
+      if (first !== undefined) return refuse({ reason: formatDiagnostic(first), path: '$.subsystems' }, 'mount');
+      const now = editable('mount');
+      if ('reason' in now) return now;
+      const doc = { ...now.doc, files: { ...read.files, ...now.doc.files } };
+      const flat = now.composed.composed.flat;
+      const mountName = name ?? (flat === undefined ? stem(file) : uniqueName({ root: doc.root, flat }, stem(file).replace(/[^A-Za-z0-9_-]/g, '_')));
+      return run(doc, now.composed, { kind: 'mount', name: mountName, load: relativeLoad(doc.path, file) }, at, `group:${mountName}`);
+    },
+    undo: () => step(undone),
+    redo: () => step(redone),
+    moveNode(id, to) {
+      const s = ctx.get();
+      if (s.document === undefined) return;
+      history = recorded(history, { root: s.document.root, layout: s.layout });
+      show(s.document, { ...s.layout, [id]: to }, s.composed);
+    },
+    newSystem() {
+      history = emptyHistory();
+      ctx.set({ roots: [NEW_PATH], root: NEW_PATH, origin: '', originRoot: {}, texts: {}, selected: undefined, selectedConnection: undefined, collapsed: [], source: undefined, readOnly: undefined });
+      show({ path: NEW_PATH, root: {}, files: {} }, {});
+    },
+    openLocal: (name, text) => fresh(ctx.read([name], { overlay: { [name]: text }, origin: `local:${name}` })),
+    openCatalog(text) {
+      const parsed = parseCatalog(text);
+      if ('problem' in parsed) return parsed.problem;
+      const s = ctx.get();
+      ctx.set({ catalog: mergeCatalogs(s.catalog, parsed.catalog), catalogProblems: [] });
+      const doc = ctx.get().document;
+      if (doc !== undefined) show(doc, ctx.get().layout);
+      return undefined;
+    },
+    async restoreSaved() {
+      const saved = ctx.storage === undefined ? undefined : loadDocument(ctx.storage);
+      if (saved === undefined) return false;
+      history = emptyHistory();
+      await ctx.read([saved.path], { overlay: { [saved.path]: documentText(saved.path, saved.root) }, origin: saved.origin, edited: saved });
+      return true;
+    },
+    discardLocal() {
+      const s = ctx.get();
+      if (s.document === undefined) return;
+      history = emptyHistory();
+      show({ ...s.document, root: s.originRoot ?? {} }, {});
+    },
+    dismissRefusal: () => ctx.set({ refusal: undefined }),
+    exportUsc() {
+      const doc = ctx.get().document;
+      return doc === undefined ? undefined : { name: baseName(doc.path), text: documentText(doc.path, doc.root) };
+    },
+    exportFlat() {
+      const s = ctx.get();
+      return s.flat === undefined ? undefined : { name: `${stem(s.document?.path ?? s.root ?? 'system')}.flat.json`, text: flatToJson(s.flat) };
+    },
+    dataflowChain(trig) {
+      const s = ctx.get();
+      return s.document === undefined ? undefined : dataflowChain(s.document, s.catalog, trig);
+    },
+  };
+}
