@@ -10,3 +10,4 @@ export * from './connections.js';
 export * from './restore.js';
 export * from './chains.js';
 export * from './commands.js';
+export * from './valueInput.js';

@@ -1,0 +1,93 @@
+// What the user types as a configuration value: JSON, or a Lua table
+// constructor as usc files write it (`{ min = 1, max = 9 }`, `{ 1, 2 }`,
+// `"text"`, `0.5`, `true`); for a char (string) config, bare text is the
+// string itself. Gives the value or why the text is none, never throws.
+import type { JsonValue } from '../canonical.js';
+
+export type ParsedValue = { ok: true; value: JsonValue } | { ok: false; reason: string };
+
+class LuaValueParser {
+  private i = 0;
+  constructor(private readonly s: string) {}
+
+  parse(): JsonValue {
+    const v = this.value();
+    this.space();
+    if (this.i < this.s.length) throw new Error(`unexpected '${this.s[this.i] ?? ''}' at ${this.i + 1}`);
+    return v;
+  }
+
+  private space(): void {
+    while (this.i < this.s.length && /\s/.test(this.s[this.i] as string)) this.i++;
+  }
+
+  private value(): JsonValue {
+    this.space();
+    const c = this.s[this.i];
+    if (c === '{') return this.table();
+    if (c === '"' || c === "'") return this.string(c);
+    const word = /^(true|false|-?(?:0x[0-9a-fA-F]+|(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?))/.exec(this.s.slice(this.i));
+    if (word === null) throw new Error(c === undefined ? 'a value is missing' : `unexpected '${c}' at ${this.i + 1}`);
+    this.i += word[0].length;
+    if (word[0] === 'true') return true;
+    if (word[0] === 'false') return false;
+    return Number(word[0]);
+  }
+
+  private string(quote: string): string {
+    let out = '';
+    for (this.i++; this.i < this.s.length; this.i++) {
+      const c = this.s[this.i] as string;
+      if (c === quote) {
+        this.i++;
+        return out;
+      }
+      if (c === '\\') {
+        const n = this.s[++this.i] ?? '';
+        out += n === 'n' ? '\n' : n === 't' ? '\t' : n;
+      } else out += c;
+    }
+    throw new Error('unfinished string');
+  }
+
+  private table(): JsonValue {
+    this.i++;
+    const list: JsonValue[] = [];
+    const obj: Record<string, JsonValue> = {};
+    for (;;) {
+      this.space();
+      if (this.s[this.i] === '}') {
+        this.i++;
+        break;
+      }
+      const key = /^([A-Za-z_][A-Za-z0-9_]*)\s*=(?!=)/.exec(this.s.slice(this.i));
+      if (key !== null) {
+        this.i += key[0].length;
+        obj[key[1] as string] = this.value();
+      } else list.push(this.value());
+      this.space();
+      const sep = this.s[this.i];
+      if (sep === ',' || sep === ';') this.i++;
+      else if (sep !== '}') throw new Error(sep === undefined ? "a '}' is missing" : `expected ',' or '}' at ${this.i + 1}`);
+    }
+    const keys = Object.keys(obj).length;
+    if (keys > 0 && list.length > 0) throw new Error('a table must be a list or have only named keys');
+    return keys > 0 ? obj : list;
+  }
+}
+
+/** The value of `text`; `isString`: the config is a char (string) config, so text that is no literal is the string. */
+export function parseValueInput(text: string, isString = false): ParsedValue {
+  const t = text.trim();
+  if (isString && !/^["'{]/.test(t)) return { ok: true, value: text };
+  try {
+    return { ok: true, value: JSON.parse(t) as JsonValue };
+  } catch {
+    // Not JSON: read it as a Lua value below.
+  }
+  try {
+    return { ok: true, value: new LuaValueParser(t).parse() };
+  } catch (e) {
+    return { ok: false, reason: `not a value: ${e instanceof Error ? e.message : String(e)}` };
+  }
+}
