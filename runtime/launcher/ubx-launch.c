@@ -272,6 +272,42 @@ static int launch_run(lua_State *L, int argc, char **argv)
 	return status;
 }
 
+/* Whether this is a sanitizer build (gcc says so one way, clang another). */
+#if defined(__SANITIZE_ADDRESS__)
+#define LAUNCH_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define LAUNCH_SANITIZED 1
+#endif
+#endif
+
+/* An error outside any pcall (none is expected: launch_run calls into Lua
+ * protected) ends the process with its message rather than silently. */
+static int launch_panic(lua_State *L)
+{
+	fprintf(stderr, "ubx-launch: internal error: %s\n", lua_tostring(L, -1) ? lua_tostring(L, -1) : "?");
+	return 0;
+}
+
+/* The Lua state's allocator: the process's malloc, not LuaJIT's own
+ * (which keeps every page it once took for its own objects). A launch
+ * flattens first (mostly garbage) and instantiates after: on one heap the
+ * core's blocks and buffers reuse what the collector freed, so the peak RSS
+ * is not the Lua heap's peak plus the core's. LuaJIT allows a custom
+ * allocator in its GC64 mode (the 64-bit default); a build without it
+ * refuses one, and the launcher falls back to LuaJIT's allocator there.
+ * Failure: NULL (LuaJIT raises "not enough memory"). */
+static void *launch_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
+{
+	(void)ud;
+	(void)osize;
+	if (nsize == 0) {
+		free(ptr);
+		return NULL;
+	}
+	return realloc(ptr, nsize);
+}
+
 int main(int argc, char **argv)
 {
 	const char *lua_dir, *cdef_dir;
@@ -298,7 +334,11 @@ int main(int argc, char **argv)
 		perror("ubx-launch: sigaction");
 		return 1;
 	}
-	L = luaL_newstate();
+	L = lua_newstate(launch_alloc, NULL);
+	if (!L)
+		L = luaL_newstate();
+	if (L)
+		lua_atpanic(L, launch_panic);
 	if (!L) {
 		fprintf(stderr, "ubx-launch: cannot create the Lua state (out of memory)\n");
 		return 1;
@@ -319,7 +359,13 @@ int main(int argc, char **argv)
 	 * node (its blocks, threads and queues), and freeing every Lua object
 	 * one by one only costs time (about 2 ms of a 35 ms launch at 1,000
 	 * blocks, 25 ms at 10,000; docs/launcher.md, "Performance"). The Lua
-	 * code sets no finalizers; its files are C streams, which exit flushes. */
+	 * code sets no finalizers; its files are C streams, which exit flushes.
+	 * A sanitizer build closes it: its leak checker cannot follow every
+	 * pointer LuaJIT keeps (the JIT's IR buffer is addressed from outside
+	 * its block), and closing shows that the state frees all it holds. */
+#ifdef LAUNCH_SANITIZED
+	lua_close(L);
+#endif
 	fflush(NULL);
 	return status;
 }

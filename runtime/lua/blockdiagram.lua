@@ -13,6 +13,7 @@
 --   bd.read_catalog(path)     -> catalog, or nil and message
 --   bd.has_errors(diags)      -> boolean
 --   bd.position(flat_element) -> { file, anchor, jpath } or nil
+--   bd.where(position)        -> "FILE:LINE" (or "FILE: JPATH") or nil
 --   bd.locate(flat, kind, name, key) -> "FILE:LINE" (or "FILE: JPATH") of
 --       an element of a flat model from bd.flatten, or nil; kind "import",
 --       "block", "configuration" (key: a config key), "connection" (name:
@@ -58,6 +59,8 @@ end
 function bd.position(e)
 	return flatten.positions[e]
 end
+
+bd.where = diag.where
 
 local located = setmetatable({}, { __mode = "k" })
 

@@ -241,16 +241,13 @@ local function guard(system, fn, ...)
   error(err, 0)
 end
 
--- The collector's pause (percent of the live heap it lets grow before a
--- new cycle; LuaJIT's default is 200). The launch is mostly garbage
--- (bd.flatten makes about 4 MB of it at 1,000 blocks) and LuaJIT keeps the
--- memory it once took, so the peak heap is the process's peak: 150 gives
--- about 1.1 MB (10%) less peak RSS at 1,000 blocks for about 2% more time
--- (docs/launcher.md, "Performance").
-local GC_PAUSE = 150
-
+-- The collector keeps LuaJIT's default pace. Memory: Lua and the core
+-- share the process's heap (ubx-launch.c), and the launcher collects at
+-- the points where much of the heap has just become garbage (after
+-- flattening and checking, after configuring, after connecting), so that
+-- what comes next reuses it; with that, a lower pause gained nothing more
+-- and cost time (docs/launcher.md, "Performance").
 function M.main(args)
-  collectgarbage("setpause", GC_PAUSE)
   local o, perr = M.parse_args(args)
   if not o then
     eprint("ubx-launch: " .. perr)
@@ -292,7 +289,8 @@ function M.main(args)
     return code
   end
 
-  local sys = system.new(nd, flat, { locate = make_locate(bd, o.files), null = bd.null })
+  local sys = system.new(nd, flat, { locate = make_locate(bd, o.files), null = bd.null,
+                                     position = bd.position, where = bd.where })
   local ok, msg = guard(system, system.import, sys)
   if not ok then return finish(1, msg) end
 
@@ -323,16 +321,30 @@ function M.main(args)
   end
 
   -- The garbage of flattening and checking freed before instantiating, so
-  -- that the instantiation reuses it rather than growing the heap (whose
-  -- peak stays in the process's RSS): peak RSS 0.91x at 1,000 blocks depth
-  -- 8 (no change at depth 3), 0.93x at 10,000 for 1.09x time there.
+  -- that the instantiation reuses it rather than growing the heap (Lua
+  -- and the core share the process's heap, see ubx-launch.c). The catalog
+  -- and the diagnostics are not needed any more.
+  catalog, cat_text, diags, cdiags = nil, nil, nil, nil
   collectgarbage()
   -- Blocks, configs, connections: all in preinit, so that -validate sees
   -- every error the core would give without running any hook but on_config.
   ok, msg = guard(system, function()
     system.create(sys)
     system.configure(sys)
+    -- The values are in the core now, and nothing after this looks at
+    -- them (errors from here on are placed by block or connection): their
+    -- memory goes to the core's connections and buffers (about 0.5 MB at
+    -- 1,000 blocks).
+    flat.configurations = nil
+    -- Collected now: the collector's next cycle would come only after
+    -- the connections are made (the heap has not grown by its pause yet).
+    collectgarbage()
     system.connect(sys)
+    -- The blocks and connections are made, and what errors after this
+    -- need to place them, the instantiation keeps (their positions): the
+    -- init hooks' buffers reuse the model's memory (about 0.5 MB).
+    flat.blocks, flat.connections = nil, nil
+    collectgarbage()
     if o.validate then system.check_required(sys) end
   end)
   if not ok then return finish(1, msg) end

@@ -40,17 +40,29 @@ end
 -- the flat model, as bd.locate: kind "import", "block", "configuration"
 -- (key: a config key) or "connection" (name: src or tgt, key: tgt).
 -- opts.null is the JSON null of the flat model (an absent connection end).
+-- opts.position(element) -> the element's position in the sources or nil,
+-- and opts.where(position) -> "FILE:LINE" (bd.position, bd.where): with
+-- them, blocks and connections are placed without the flat model, which
+-- the caller may then let go of once they are made (see S.connect).
 function S.new(nd, flat, opts)
   local sys = {
     node = nd, flat = flat, null = opts.null,
     blocks = {},     -- fqn -> ubx_block_t*
-    where = {},      -- fqn -> its declaration's location (see raise)
+    -- fqn -> where it was declared: its position in the sources when the
+    -- flat model has one (opts.position; a place in the sources is one
+    -- table for all the elements declared there), else "block" (a block
+    -- of the model) or the connection whose iblock it is, located by name
+    -- when an error needs it. Not a "FILE:LINE" text per block: finding a
+    -- line costs, and almost never is one needed.
+    where = {},
     created = {},    -- every block this instantiation made, in creation order
     started = {},    -- blocks started, in start order
     protos = {},     -- block type -> { deps = { config name -> true } }
   }
   -- A place to report: searched only when an error is raised (see raise).
   sys.locate = function(kind, name, key) return { opts.locate, sys, kind, name, key } end
+  sys.position = opts.position or function() return nil end
+  sys.where_of = opts.where
   sys.ctx = {
     node = nd, types = {},
     resolve_block = function(fqn) return sys.blocks[fqn] or C.ubx_block_get(nd, fqn) end,
@@ -169,18 +181,41 @@ end
 -- The error out-parameter of ubx_block_create, one for every call.
 local create_err = ffi.new("int[1]")
 
--- Creates block `name` of `type_name`; raises at `where` on failure.
-local function create_block(sys, type_name, name, where)
+-- The place of connection c in errors (made only when one is raised).
+local function conn_place(sys, c)
+  return sys.locate("connection", c.src or c.tgt, c.tgt)
+end
+
+-- The place of what sys.where keeps for block `name`.
+local function place_of(sys, name, kept)
+  if kept == "block" then return sys.locate("block", name) end
+  if kept.file ~= nil then return sys.where_of(kept) end -- a position
+  return conn_place(sys, kept)
+end
+
+-- What sys.where keeps for an element e of the flat model declared as
+-- `kept` ("block" or a connection): its position, when it has one in a
+-- file.
+local function declared(sys, e, kept)
+  local pos = sys.position(e)
+  if pos ~= nil and pos.file ~= nil and sys.where_of then return pos end
+  return kept
+end
+
+-- Creates block `name` of `type_name`, declared as `kept` says (see
+-- sys.where); raises there on failure.
+local function create_block(sys, type_name, name, kept)
   local err = create_err
   local b = C.ubx_block_create(sys.node, type_name, name, err)
   if b == nil then
+    local where = place_of(sys, name, kept)
     if err[0] == C.UBX_ENOPROTO then
       raise(where, "block '%s': unknown block type '%s' (is its module imported?)", name, type_name)
     end
     raise(where, "block '%s' (%s): cannot create: %s", name, type_name, core.why(sys.node, err[0]))
   end
   sys.blocks[name] = b
-  sys.where[name] = where
+  sys.where[name] = kept
   sys.created[#sys.created + 1] = b
   return b
 end
@@ -188,7 +223,7 @@ end
 -- Creates every block of the model, in preinit.
 function S.create(sys)
   for _, blk in ipairs(sys.flat.blocks or {}) do
-    create_block(sys, blk.type, blk.name, sys.locate("block", blk.name))
+    create_block(sys, blk.type, blk.name, declared(sys, blk, "block"))
   end
 end
 
@@ -255,16 +290,23 @@ end
 -- may create it (chain1 after num_chains). Errors are placed with
 -- sys.locate(kind, name, key); a configuration's key is the config key.
 -- kind "connection" is a connection's iblock (see label_text).
+local first_keys, rest_keys = {}, {}
+
 local function apply_configs(sys, b, config, kind, name, key)
   local deps = proto_deps(sys, b).deps
   -- The sorted keys, those in deps first: each group sorted on its own.
-  local first, rest = {}, {}
+  -- The two lists are reused from block to block (apply_configs does not
+  -- nest): one pair per block would be most of what configuring allocates.
+  local first, rest = first_keys, rest_keys
+  local nf, nr = 0, 0
   for k in pairs(config) do
-    if deps[k] then first[#first + 1] = k else rest[#rest + 1] = k end
+    if deps[k] then nf = nf + 1 first[nf] = k else nr = nr + 1 rest[nr] = k end
   end
-  if #first > 1 then table.sort(first) end
-  if #rest > 1 then table.sort(rest) end
-  for i = 1, #rest do first[#first + 1] = rest[i] end
+  for i = nf + 1, #first do first[i] = nil end
+  for i = nr + 1, #rest do rest[i] = nil end
+  if nf > 1 then table.sort(first) end
+  if nr > 1 then table.sort(rest) end
+  for i = 1, nr do first[nf + i] = rest[i] end
   local pending = first
   while #pending > 0 do
     local later
@@ -322,23 +364,26 @@ local function port_type(p, dir)
 end
 
 -- The port `pname` of block `bname` with direction dir ("out"/"in");
--- `c` is the connection, named in errors (what_of).
-local function get_port(sys, bname, pname, dir, where, c)
+-- `c` is the connection, named and placed in errors (what_of, conn_place).
+local function get_port(sys, bname, pname, dir, c)
   local b = sys.blocks[bname] or C.ubx_block_get(sys.node, bname)
-  if b == nil then raise(where, "%s: unknown block '%s'", what_of(c), bname) end
+  if b == nil then raise(conn_place(sys, c), "%s: unknown block '%s'", what_of(c), bname) end
   local p = C.ubx_port_get(b, pname)
-  if p == nil then raise(where, "%s: %s has no port '%s' (ports: %s)", what_of(c), label_of(b), pname, port_names(b)) end
+  if p == nil then
+    raise(conn_place(sys, c), "%s: %s has no port '%s' (ports: %s)", what_of(c), label_of(b), pname, port_names(b))
+  end
   if (dir == "out" and p.out_type == nil) or (dir == "in" and p.in_type == nil) then
-    raise(where, "%s: port '%s.%s' is not an %s", what_of(c), bname, pname, dir == "out" and "output" or "input")
+    raise(conn_place(sys, c), "%s: port '%s.%s' is not an %s", what_of(c), bname, pname,
+          dir == "out" and "output" or "input")
   end
   return p
 end
 
--- The existing iblock `name` as a connection end.
-local function get_iblock(sys, name, where, c)
+-- The existing iblock `name` as an end of connection c.
+local function get_iblock(sys, name, c)
   local ib = sys.blocks[name] or C.ubx_block_get(sys.node, name)
-  if ib == nil then raise(where, "%s: unknown block '%s'", what_of(c), name) end
-  if ib.kind ~= UBX_BLOCK_IBLOCK then raise(where, "%s: %s is not an iblock", what_of(c), label_of(ib)) end
+  if ib == nil then raise(conn_place(sys, c), "%s: unknown block '%s'", what_of(c), name) end
+  if ib.kind ~= UBX_BLOCK_IBLOCK then raise(conn_place(sys, c), "%s: %s is not an iblock", what_of(c), label_of(ib)) end
   return ib
 end
 
@@ -347,14 +392,20 @@ local function set_default(config, ib, key, v)
   if config[key] == nil and C.ubx_config_get(ib, key) ~= nil then config[key] = v end
 end
 
--- Creates and configures the iblock of a connection; `defaults` are the
--- configs derived from the port (type_name, data_len, ...), used where the
--- connection's own config and the block's proto leave them open.
-local function connection_iblock(sys, c, name, port, dir, endpoint, where)
-  local ib = create_block(sys, c.type or DEFAULT_CONNECTION, name, where)
-  if ib.kind ~= UBX_BLOCK_IBLOCK then raise(where, "connection: %s is not an iblock", label_of(ib)) end
+-- The config table of the connection being made (see connection_iblock).
+local iblock_config = table_new(0, 8)
+
+-- Creates and configures the iblock of connection c; the configs derived
+-- from the port (type_name, data_len, ...) are used where the connection's
+-- own config and the block's proto leave them open.
+local function connection_iblock(sys, c, name, port, dir, endpoint)
+  local ib = create_block(sys, c.type or DEFAULT_CONNECTION, name, declared(sys, c, c))
+  if ib.kind ~= UBX_BLOCK_IBLOCK then raise(conn_place(sys, c), "connection: %s is not an iblock", label_of(ib)) end
   local tname, len = port_type(port, dir)
-  local config = table_new(0, 4) -- its own keys and the three or four defaults
+  -- One table for every connection, emptied first: the configuring takes
+  -- what it needs out of it (values are copied into the core).
+  local config = iblock_config
+  for k in pairs(config) do config[k] = nil end
   for k, v in pairs(c.config or {}) do config[k] = v end
   -- ubx/mqueue escapes the id into the queue name, so "sub/b.out" is fine.
   set_default(config, ib, "type_name", tname)
@@ -366,27 +417,27 @@ local function connection_iblock(sys, c, name, port, dir, endpoint, where)
   return ib
 end
 
--- Runs a core connect call; raises its failure as the connection's.
-local function connect(sys, where, c, fn, ...)
+-- Runs a core connect call; raises its failure as connection c's.
+local function connect(sys, c, fn, ...)
   local rc = fn(...)
-  if rc ~= 0 then raise(where, "%s: %s", what_of(c), core.why(sys.node, rc)) end
+  if rc ~= 0 then raise(conn_place(sys, c), "%s: %s", what_of(c), core.why(sys.node, rc)) end
 end
 
 -- A connection with one port end (block bname, port pname, direction dir,
 -- written `endpoint`): the other end is the existing iblock `other`, or
 -- without one a new iblock of the connection's type.
-local function connect_one(sys, c, bname, pname, dir, endpoint, other, where)
-  local p = get_port(sys, bname, pname, dir, where, c)
+local function connect_one(sys, c, bname, pname, dir, endpoint, other)
+  local p = get_port(sys, bname, pname, dir, c)
   local ib
   if other then
-    ib = get_iblock(sys, other, where, c)
+    ib = get_iblock(sys, other, c)
   elseif c.type then
     local name = dir == "out" and (endpoint .. "->" .. c.type) or (c.type .. "->" .. endpoint)
-    ib = connection_iblock(sys, c, name, p, dir, endpoint, where)
+    ib = connection_iblock(sys, c, name, p, dir, endpoint)
   else
-    raise(where, "%s: a connection with one end needs an iblock `type`", what_of(c))
+    raise(conn_place(sys, c), "%s: a connection with one end needs an iblock `type`", what_of(c))
   end
-  connect(sys, where, c, dir == "out" and C.ubx_port_connect_out or C.ubx_port_connect_in, p, ib)
+  connect(sys, c, dir == "out" and C.ubx_port_connect_out or C.ubx_port_connect_in, p, ib)
 end
 
 -- Makes every connection of the model.
@@ -395,32 +446,32 @@ function S.connect(sys)
     local src, tgt = endpoint_name(sys, c.src), endpoint_name(sys, c.tgt)
     -- an absent end as nil: a copy only for a connection that has one
     if src == nil or tgt == nil then c = { src = src, tgt = tgt, type = c.type, config = c.config } end
-    local where = sys.locate("connection", src or tgt, tgt)
     local sb, sp = split_endpoint(src)
     local tb, tp = split_endpoint(tgt)
     if sp and tp then
-      local out = get_port(sys, sb, sp, "out", where, c)
-      local inp = get_port(sys, tb, tp, "in", where, c)
+      local out = get_port(sys, sb, sp, "out", c)
+      local inp = get_port(sys, tb, tp, "in", c)
       local ot, ol = port_type(out, "out")
       local it, il = port_type(inp, "in")
       if ot ~= it or ol ~= il then
-        raise(where, "%s: '%s' is %s[%d] but '%s' is %s[%d]", what_of(c), c.src, ot, ol, c.tgt, it, il)
+        raise(conn_place(sys, c), "%s: '%s' is %s[%d] but '%s' is %s[%d]", what_of(c), c.src, ot, ol, c.tgt, it, il)
       end
-      local ib = connection_iblock(sys, c, c.src .. "->" .. c.tgt, out, "out", c.src, where)
-      connect(sys, where, c, C.ubx_ports_connect, out, inp, ib)
+      local ib = connection_iblock(sys, c, c.src .. "->" .. c.tgt, out, "out", c.src)
+      connect(sys, c, C.ubx_ports_connect, out, inp, ib)
     elseif sp then
-      connect_one(sys, c, sb, sp, "out", c.src, tb, where)
+      connect_one(sys, c, sb, sp, "out", c.src, tb)
     elseif tp then
-      connect_one(sys, c, tb, tp, "in", c.tgt, sb, where)
+      connect_one(sys, c, tb, tp, "in", c.tgt, sb)
     else
-      raise(where, "%s: at least one end must be a port (block.port)", what_of(c))
+      raise(conn_place(sys, c), "%s: at least one end must be a port (block.port)", what_of(c))
     end
   end
 end
 
 -- Where a block was declared (a connection's iblock: the connection).
 local function block_where(sys, b)
-  return sys.where[ffi.string(b.name)]
+  local name = ffi.string(b.name)
+  return place_of(sys, name, sys.where[name])
 end
 
 -- Checks that every required config (min >= 1) of every block is set:

@@ -175,17 +175,32 @@ put = function(ctx, ti, p, v, path)
   end
 end
 
--- Encodes a config value of type `type_name` into a fresh buffer.
--- Returns buffer (cdata, keep it alive until used) and element count; a
--- char config takes a Lua string (its NUL counted), a table array gives
--- that many elements, anything else one; {} gives 0 elements.
+-- A zeroed buffer of n bytes, the same one for every value: encode's
+-- result is copied by ubx_config_set before the next value is encoded, and
+-- a buffer per config value was most of what configuring allocates.
+local scratch, scratch_size = nil, 0
+local function scratch_buffer(n)
+  if n > scratch_size then
+    scratch_size = math.max(n, 2 * scratch_size, 256)
+    scratch = ffi.new("uint8_t[?]", scratch_size)
+  else
+    ffi.fill(scratch, n)
+  end
+  return scratch
+end
+
+-- Encodes a config value of type `type_name` into a buffer that is valid
+-- until the next encode (copy it out first: ubx_config_set does).
+-- Returns the buffer (cdata) and element count; a char config takes a Lua
+-- string (its NUL counted), a table array gives that many elements,
+-- anything else one; {} gives 0 elements.
 -- ctx = { node = ubx_node_t*, types = {}, resolve_block = fn(fqn) -> ubx_block_t* }.
 -- Raises a value error on any mismatch.
 function M.encode(ctx, type_name, v, path)
   local ti = type_info(ctx, type_name)
   if ti.name == "char" and not ti.struct then
     if type(v) ~= "string" then fail("%s: string expected, got %s", path, describe(v)) end
-    local buf = ffi.new("uint8_t[?]", #v + 1)
+    local buf = scratch_buffer(#v + 1)
     ffi.copy(buf, v)
     return buf, #v + 1
   end
@@ -196,11 +211,11 @@ function M.encode(ctx, type_name, v, path)
     elems = v
   else
     -- one element: no table around it
-    local buf = ffi.new("uint8_t[?]", ti.size)
+    local buf = scratch_buffer(ti.size)
     put(ctx, ti, buf, v, path)
     return buf, 1
   end
-  local buf = ffi.new("uint8_t[?]", #elems * ti.size)
+  local buf = scratch_buffer(#elems * ti.size)
   for i = 1, #elems do
     put(ctx, ti, buf + (i - 1) * ti.size, elems[i], path .. "[" .. i .. "]")
   end
