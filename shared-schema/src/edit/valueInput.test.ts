@@ -8,7 +8,7 @@ describe('parseValueInput', () => {
     expect(parseValueInput("{ 1, 2.5, -3e2; 'x', true }")).toEqual({ ok: true, value: [1, 2.5, -300, 'x', true] });
     expect(parseValueInput('{ { b = "#a", num_steps = 1 } }')).toEqual({ ok: true, value: [{ b: '#a', num_steps: 1 }] });
     expect(parseValueInput('0.5')).toEqual({ ok: true, value: 0.5 });
-    expect(parseValueInput('{ }')).toEqual({ ok: true, value: [] });
+    expect(parseValueInput('{ }')).toEqual({ ok: true, value: {} });
   });
   it('takes bare text as the string of a char config', () => {
     expect(parseValueInput('SCHED_FIFO', true)).toEqual({ ok: true, value: 'SCHED_FIFO' });
