@@ -316,6 +316,9 @@ function M.main(args)
   if report(cdiags, o.werror) > 0 then return finish(1) end
 
   if o.flatten then
+    -- the flatten's and the check's garbage first: the JSON text reuses it
+    catalog, cat_text, diags, cdiags = nil, nil, nil, nil
+    collectgarbage()
     io.stdout:write(bd.to_json(flat))
     return finish(0)
   end
