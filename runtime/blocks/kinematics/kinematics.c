@@ -6,7 +6,8 @@
  * ports' lengths follow, so -validate and the editor know them without the
  * file). Each step then, without allocating:
  *   q    <- msr_jntpos (held: the last value received)
- *   msr_ee_pose  = [p, quat] of the tip in the base frame
+ *   msr_ee_pose  = [p, quat] of the tip in the base frame (the
+ *                  quaternion's sign kept from step to step)
  *   msr_ee_twist = J(q) * msr_jntvel (held likewise)
  *   cmd_jntvel   = J^T (J J^T + damping^2 I)^-1 cmd_ee_twist
  * A step without a new cmd_ee_twist commands 0 joint velocity (no motion
@@ -31,6 +32,7 @@ struct kin_info {
 	struct chain_state state;
 	double lambda;
 	int have_pos;
+	int have_pose; /* pose holds the last pose written */
 	int singular; /* the last DLS solve failed (damping 0 only) */
 	double q[CHAIN_MAX_JOINTS], qdot[CHAIN_MAX_JOINTS], cmd[CHAIN_MAX_JOINTS];
 	double J[6 * CHAIN_MAX_JOINTS];
@@ -142,6 +144,7 @@ static int kin_start(ubx_block_t *b)
 	memset(inf->q, 0, sizeof(inf->q));
 	memset(inf->qdot, 0, sizeof(inf->qdot));
 	inf->have_pos = 0;
+	inf->have_pose = 0;
 	inf->singular = 0;
 	return UBX_OK;
 }
@@ -150,6 +153,7 @@ static void kin_step(ubx_block_t *b)
 {
 	struct kin_info *inf = b->private_data;
 	size_t n = inf->chain.n;
+	double quat[4], sign;
 	long got;
 
 	/* a short read updates its first joints, the rest stay held */
@@ -165,7 +169,14 @@ static void kin_step(ubx_block_t *b)
 	chain_fk(&inf->chain, inf->q, &inf->state);
 	chain_jacobian(&inf->chain, &inf->state, inf->J);
 	memcpy(inf->pose, inf->state.tip.p, 3 * sizeof(double));
-	frame_quat_from_rot(inf->pose + 3, inf->state.tip.R);
+	frame_quat_from_rot(quat, inf->state.tip.R);
+	/* q and -q are the same orientation: keep the sign of the last pose,
+	 * so that a consumer sees a continuous signal (w >= 0 the first time) */
+	sign = inf->have_pose && quat[0] * inf->pose[3] + quat[1] * inf->pose[4] + quat[2] * inf->pose[5] +
+						quat[3] * inf->pose[6] < 0.0 ? -1.0 : 1.0;
+	for (int k = 0; k < 4; k++)
+		inf->pose[3 + k] = sign * quat[k];
+	inf->have_pose = 1;
 	chain_twist(&inf->chain, inf->J, inf->qdot, inf->twist);
 	if (got == 6) {
 		int singular = chain_dls(&inf->chain, inf->J, inf->lambda, inf->cmd_twist, inf->cmd) != 0;

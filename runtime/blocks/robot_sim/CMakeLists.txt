@@ -12,3 +12,19 @@ if(NOT UBX_SANITIZE AND (NOT UBX_BLOCKS OR ("kinematics" IN_LIST UBX_BLOCKS AND 
   target_compile_definitions(test_robot_loop PRIVATE
     UBX_ROBOT_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/../../../examples/robot/models")
 endif()
+
+# The examples of examples/robot in ubx-launch, read back with ubx-mq.
+set(ROBOT_EXAMPLE_BLOCKS stdtypes trig lfds_cyclic ptrig mqueue robot_sim kinematics cart_trajgen)
+set(robot_examples_built ON)
+foreach(b ${ROBOT_EXAMPLE_BLOCKS})
+  if(UBX_BLOCKS AND NOT b IN_LIST UBX_BLOCKS)
+    set(robot_examples_built OFF)
+  endif()
+endforeach()
+if(robot_examples_built AND TARGET ubx-launch AND TARGET ubx-mq)
+  get_filename_component(robot_repo_root "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
+  add_test(NAME robot_examples COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_robot_examples.sh")
+  set_tests_properties(robot_examples PROPERTIES
+    ENVIRONMENT "UBX_BUILD=${UBX_OUTPUT_DIR};UBX_ROOT=${robot_repo_root};UBX_MODULES=${UBX_MODULE_DIR}"
+    LABELS mqueue TIMEOUT 120)
+endif()
