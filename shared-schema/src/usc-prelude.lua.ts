@@ -3,9 +3,9 @@
 // hands the returned system to JavaScript as JSON. Kept to what Lua 5.1,
 // LuaJIT and Lua 5.4 share, plus 5.4's `math.type` where present.
 export const USC_PRELUDE = String.raw`
-local host_resolve, host_text, host_print, host_system, host_json, host_limited =
-  HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED
-HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED = nil, nil, nil, nil, nil, nil
+local host_resolve, host_text, host_print, host_system, host_json, host_limited, host_utils =
+  HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_UTILS
+HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_UTILS = nil, nil, nil, nil, nil, nil, nil
 local type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget =
   type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget
 local load, xpcall, getinfo, collect = load, xpcall, debug.getinfo, collectgarbage
@@ -31,8 +31,13 @@ local function tostring51(v)
   return sformat("%.14g", v)
 end
 
--- Tables made by bd.system, and bd.load results -> { load = path as written }.
-local systems = setmetatable({}, { __mode = "k" })
+-- Tables made by bd.system are marked by this metatable, as the runtime
+-- marks them by one of its own: a copy made with utils.deepcopy (which
+-- keeps metatables) is a system too. bd.load results -> path as written.
+local system_mark = { __usc = true }
+local function is_system(t)
+  return getmetatable(t) == system_mark
+end
 local loaded = setmetatable({}, { __mode = "k" })
 local stack = {}
 
@@ -51,71 +56,12 @@ end
 local results, order = {}, {}
 local ser
 
-local utils = {}
-function utils.deepcopy(v, seen)
-  if type(v) ~= "table" then return v end
-  seen = seen or {}
-  if seen[v] then return seen[v] end
-  local c = {}
-  seen[v] = c
-  for k, x in pairs(v) do c[utils.deepcopy(k, seen)] = utils.deepcopy(x, seen) end
-  if systems[v] then systems[c] = true end
-  return setmetatable(c, getmetatable(v))
-end
-function utils.sorted_keys(t)
-  local keys = {}
-  for k in pairs(t) do keys[#keys + 1] = k end
-  table.sort(keys)
-  return keys
-end
-function utils.table_merge(a, b)
-  local r = copy(a)
-  for k, v in pairs(b or {}) do r[k] = v end
-  return r
-end
--- map, filter and foldr walk the list part, as the runtime's utils do.
-function utils.map(f, t)
-  local r = {}
-  for i, v in ipairs(t) do r[i] = f(v, i) end
-  return r
-end
-function utils.filter(f, t)
-  local r = {}
-  for _, v in ipairs(t) do if f(v) then r[#r + 1] = v end end
-  return r
-end
-function utils.foldr(f, acc, t)
-  for i = #t, 1, -1 do acc = f(t[i], acc) end
-  return acc
-end
--- Pieces between occurrences of a plain (not pattern) separator.
-function utils.split(s, sep)
-  local r, from = {}, 1
-  repeat
-    local i, j = sfind(s, sep, from, true)
-    r[#r + 1] = ssub(s, from, (i or 0) - 1)
-    from = (j or #s) + 1
-  until not i
-  return r
-end
-function utils.strip(s) return (sgsub(sgsub(s, "^%s+", ""), "%s+$", "")) end
-function utils.tab2str(v)
-  if type(v) == "string" then return sformat("%q", v) end
-  if type(v) ~= "table" then return tostring(v) end
-  local keys = {}
-  for k in pairs(v) do keys[#keys + 1] = k end
-  table.sort(keys, function(a, b)
-    local ta, tb = type(a), type(b)
-    if ta == tb and (ta == "number" or ta == "string") then return a < b end
-    return ta < tb
-  end)
-  local parts = {}
-  for i, k in ipairs(keys) do
-    local name = type(k) == "string" and sfind(k, "^[%a_][%w_]*$") and k or "[" .. utils.tab2str(k) .. "]"
-    parts[i] = name .. "=" .. utils.tab2str(v[k])
-  end
-  return "{" .. tconcat(parts, ", ") .. "}"
-end
+-- utils: the runtime's own runtime/lua/utils.lua (HOST_UTILS, see
+-- usc-utils.lua.ts), run with just what it uses; tostring as Lua 5.1's.
+local utils = load(host_utils, "=utils", "t", {
+  type = type, pairs = pairs, ipairs = ipairs, next = next, tostring = tostring51,
+  setmetatable = setmetatable, getmetatable = getmetatable, string = string, table = table,
+})()
 
 local bd = {}
 local make_env
@@ -129,7 +75,7 @@ end
 function bd.system(t)
   local problem = host_system(serialize(t), stack[#stack])
   if problem then error(problem, 0) end
-  systems[t] = true
+  setmetatable(t, system_mark)
   return t
 end
 
@@ -138,7 +84,7 @@ local function evaluate(file, text)
   if not chunk then error(err, 0) end
   stack[#stack + 1] = file
   local result = chunk()
-  if type(result) ~= "table" or not systems[result] then
+  if type(result) ~= "table" or not is_system(result) then
     error(host_system(nil, file), 0)
   end
   stack[#stack] = nil
@@ -170,8 +116,7 @@ load_file = function(path, pos)
     -- calls back into usc_read for .usc mounts), with this loading stack.
     local problem = host_json(resolved, tconcat(stack, "\n"))
     if problem then error(problem, 0) end
-    result = {}
-    systems[result] = true
+    result = setmetatable({}, system_mark)
   else
     result = evaluate(resolved, host_text(resolved))
   end

@@ -7,6 +7,7 @@ import { diagnostic, formatDiagnostic, uscLine, type Diagnostic } from './diagno
 import { normalizePath, resolveLoad, joinPath, dirName, type FileProvider } from './paths.js';
 import { systemMounts, type System } from './system.js';
 import { USC_PRELUDE } from './usc-prelude.lua.js';
+import { USC_UTILS } from './usc-utils.lua.js';
 import { validateShape, type SourceContext } from './validate.js';
 
 /** One file of a model as read: its text (for lines) and its system. */
@@ -306,6 +307,7 @@ async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: (
   });
   const g = engine.global;
   const lua = g.lua;
+  g.set('HOST_UTILS', USC_UTILS);
   g.set('HOST_TEXT', (path: string) => reading.text(path));
   g.set('HOST_LIMITED', () => reading.limited);
   g.set('HOST_PRINT', (line: string) => {
