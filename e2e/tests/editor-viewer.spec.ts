@@ -59,7 +59,7 @@ test('clicking a block shows its type, configuration values and where they were 
   await expect(editor.inspector.getByTestId('inspector-type')).toContainText('ubx/random');
   await expect(editor.inspector.getByTestId('inspector-from')).toContainText('subsystem left/b (inherited)');
   const minMax = editor.configRow('min_max_config');
-  await expect(minMax.getByTestId('config-value')).toHaveText('{"max":199,"min":100}');
+  await expect(minMax.getByTestId('config-input')).toHaveValue('{"max":199,"min":100}');
   await expect(minMax.getByTestId('config-from')).toHaveText('set in root (override)');
   await expect(editor.inspector.locator('[data-testid="port-row"][data-port="in:seed"]')).toContainText('unsigned int');
 
@@ -177,7 +177,8 @@ test("a folder's deploy.usc merges over its systems, as ubx-launch -c system.usc
   await expect(page).toHaveURL(/#flat\/pid\/system\.usc,flat\/pid\/deploy\.usc$/);
   await expect(editor.blocks).toHaveCount(7);
   await editor.block('ptrig').click();
-  await expect(editor.configRow('sched_policy').getByTestId('config-value')).toHaveText('SCHED_FIFO');
+  await expect(editor.configRow('sched_policy').getByTestId('config-input')).toHaveValue('SCHED_FIFO');
+  await expect(editor.configRow('sched_policy').getByTestId('config-input')).toBeDisabled();
   await editor.mergeDeploy('flat/pid', false);
   await editor.openExample('flat/pid/system.usc');
   await expect(editor.blocks).toHaveCount(6);

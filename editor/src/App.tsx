@@ -1,15 +1,21 @@
-// The editor's shell: the example list, the canvas of the opened document,
-// the inspector, the source view and the problems panel, all reading one
-// document store.
+// The editor's shell: the toolbar, the palette and the example list, the
+// canvas of the document, the inspector, the source view and the problems
+// panel, all reading one document store. A document autosaved in this
+// browser is restored on load (ahead of the file the address names).
 import wasmUri from 'wasmoon/dist/glue.wasm?url';
 import { Canvas } from './components/Canvas/Canvas';
 import { ErrorBoundary } from './components/ErrorBoundary/ErrorBoundary';
 import { ExampleList } from './components/ExampleList/ExampleList';
 import { Inspector } from './components/Inspector/Inspector';
+import { Palette } from './components/Palette/Palette';
 import { ProblemsPanel } from './components/ProblemsPanel/ProblemsPanel';
+import { RefusalToast } from './components/RefusalToast/RefusalToast';
+import { RemovedList } from './components/RemovedList/RemovedList';
 import { SourceView } from './components/SourceView/SourceView';
+import { Toolbar } from './components/Toolbar/Toolbar';
 import { useDocument } from './hooks/useDocument';
 import { useHashLocation } from './hooks/useHashLocation';
+import { useUndoKeys } from './hooks/useUndoKeys';
 import { createDocumentStore } from './store/documentStore';
 import { httpFetchText } from './store/readFetched';
 
@@ -17,13 +23,22 @@ const store = createDocumentStore({
   fetchText: httpFetchText(`${import.meta.env.BASE_URL}examples/`),
   catalogPath: 'catalog.json',
   wasmUri,
+  storage: window.localStorage,
 });
+// Before the first render, so the address does not open its file over the restored document.
+const restoring = store.restoreSaved();
 
 const STATUS_TEXT = { empty: 'no system opened', loading: 'reading…', ready: 'composed', failed: 'failed' } as const;
 
+/** A document not from the served files has no address: the address is emptied so a reload does not open another file over it. */
+function leaveAddress(): void {
+  if (window.location.hash !== '') window.history.pushState(null, '', window.location.pathname + window.location.search);
+}
+
 export function App() {
   const doc = useDocument(store);
-  const openFile = useHashLocation(store);
+  const openFile = useHashLocation(store, restoring);
+  useUndoKeys(store);
   return (
     <div className="app">
       <header>
@@ -31,9 +46,13 @@ export function App() {
         <span className="doc-title" data-testid="status" data-status={doc.status}>
           {doc.root ?? ''} <em>{STATUS_TEXT[doc.status]}</em>
           {doc.flat && ` · ${doc.flat.blocks.length} blocks, ${doc.flat.connections.length} connections`}
+          {doc.readOnly !== undefined && doc.status === 'ready' && <em className="read-only" title={doc.readOnly}> · read-only</em>}
         </span>
+        <Toolbar doc={doc} store={store} leaveAddress={leaveAddress} />
       </header>
       <aside className="sidebar">
+        <Palette catalog={doc.catalog} />
+        <RemovedList root={doc.document?.root} onApply={(c) => store.apply(c)} />
         <ExampleList opened={doc.roots} onOpen={openFile} />
       </aside>
       <main>
@@ -46,6 +65,8 @@ export function App() {
               {doc.root} could not be opened: see the problems below.
             </div>
           )}
+          {doc.status === 'empty' && <div className="canvas-message hint">Open an example, or start a new system and drag blocks here from the palette.</div>}
+          <RefusalToast refusal={doc.refusal} onClose={store.dismissRefusal} />
         </div>
         {doc.source && (
           <ErrorBoundary resetKey={doc.root ?? ''}>
@@ -56,7 +77,7 @@ export function App() {
       </main>
       <aside className="side-panel">
         <ErrorBoundary resetKey={doc.root ?? ''}>
-          <Inspector doc={doc} onShow={store.showSource} />
+          <Inspector doc={doc} store={store} onShow={store.showSource} />
         </ErrorBoundary>
       </aside>
     </div>

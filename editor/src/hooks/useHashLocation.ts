@@ -8,17 +8,23 @@ function pathInHash(): string {
   return decodeURIComponent(window.location.hash.slice(1));
 }
 
-/** Opens the files the address names, now and on every change; returns the function that opens files through the address. */
-export function useHashLocation(store: DocumentStore): (roots: readonly string[]) => void {
+/**
+ * Opens the files the address names, on every change and at first unless
+ * `restored` resolves to true (an autosaved document was opened instead);
+ * returns the function that opens files through the address.
+ */
+export function useHashLocation(store: DocumentStore, restored: Promise<boolean> = Promise.resolve(false)): (roots: readonly string[]) => void {
   useEffect(() => {
     const follow = (): void => {
       const list = pathInHash();
       if (list !== '' && list !== store.getState().root) void store.open(list.split(','));
     };
-    follow();
+    void restored.then((was) => {
+      if (!was) follow();
+    });
     window.addEventListener('hashchange', follow);
     return () => window.removeEventListener('hashchange', follow);
-  }, [store]);
+  }, [store, restored]);
   return useCallback(
     (roots: readonly string[]) => {
       const list = roots.join(',');

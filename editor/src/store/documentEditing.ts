@@ -53,8 +53,8 @@ export interface DocumentEditing {
   newSystem(): void;
   /** Opens a .usc or .json file from the user's disk; what it loads is fetched from the served files. */
   openLocal(name: string, text: string): Promise<void>;
-  /** Merges the user's own catalog JSON over the catalog; returns why it was not taken, if so. */
-  openCatalog(text: string): string | undefined;
+  /** Merges the user's own catalog JSON (from file `name`) over the catalog; returns why it was not taken, if so (also in `refusal`). */
+  openCatalog(text: string, name?: string): string | undefined;
   /** Opens the autosaved document, if there is one; resolves to whether there was. */
   restoreSaved(): Promise<boolean>;
   /** Goes back to the document as it came from its origin (the autosave is dropped). */
@@ -200,9 +200,12 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       show({ path: NEW_PATH, root: {}, files: {} }, {});
     },
     openLocal: (name, text) => fresh(ctx.read([name], { overlay: { [name]: text }, origin: `local:${name}` })),
-    openCatalog(text) {
+    openCatalog(text, name = 'catalog') {
       const parsed = parseCatalog(text);
-      if ('problem' in parsed) return parsed.problem;
+      if ('problem' in parsed) {
+        refuse({ reason: `${name}: ${parsed.problem}`, path: '$' }, 'openCatalog');
+        return parsed.problem;
+      }
       const s = ctx.get();
       ctx.set({ catalog: mergeCatalogs(s.catalog, parsed.catalog), catalogProblems: [] });
       const doc = ctx.get().document;

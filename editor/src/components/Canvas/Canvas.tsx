@@ -1,10 +1,15 @@
-// The canvas: the flat model of the opened document, laid out by
-// canvas/layout.ts, read-only (nothing is dragged or connected yet).
-// Clicking a block or a connection selects it in the store; a subsystem's
-// toggle collapses it.
-import { Background, Controls, MiniMap, ReactFlow } from '@xyflow/react';
-import { useMemo } from 'react';
-import { blockNodeId, layoutFlat } from '../../canvas/layout';
+// The canvas: the flat model of the document, laid out by canvas/layout.ts
+// with the user's own positions over it (the layout sidecar). Its gestures
+// are document commands: a palette item dropped adds a block or mounts a
+// subsystem there, a drag from handle to handle connects, Delete/Backspace
+// deletes the selection, a root-level node dragged keeps its new place.
+// Clicking a block or a connection selects it; a subsystem's toggle
+// collapses it.
+import { Background, Controls, MiniMap, ReactFlow, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
+import { useMemo, useRef, useState, type DragEvent } from 'react';
+import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
+import { connectCommand, deleteCommands, placeNodes } from '../../canvas/gestures';
+import { blockNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
 import type { DocumentState, DocumentStore } from '../../store/documentStore';
 import { edgeTypes } from './FeedbackEdge';
 import { nodeTypes } from './nodes';
@@ -15,42 +20,86 @@ function reportCanvasError(code: string, message: string): void {
 }
 
 export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStore }) {
+  const flow = useRef<ReactFlowInstance<CanvasNode, CanvasEdge> | null>(null);
+  // Where a node is while it is dragged (the document gets the place when it is dropped).
+  const [moving, setMoving] = useState<Record<string, { x: number; y: number }>>({});
   const graph = useMemo(
     () => (doc.flat === undefined ? { nodes: [], edges: [] } : layoutFlat(doc.flat, doc.catalog, { collapsed: doc.collapsed })),
     [doc.flat, doc.catalog, doc.collapsed],
   );
+  const placed = useMemo(() => placeNodes(graph.nodes, { ...doc.layout, ...moving }), [graph, doc.layout, moving]);
   const selectedId = doc.selected === undefined ? undefined : blockNodeId(doc.selected);
-  const nodes = useMemo(() => graph.nodes.map((n) => (n.id === selectedId ? { ...n, selected: true } : n)), [graph, selectedId]);
+  const nodes = useMemo(() => placed.map((n) => (n.id === selectedId ? { ...n, selected: true } : n)), [placed, selectedId]);
   const picked = doc.selectedConnection;
   const edges = useMemo(
     () => graph.edges.map((e) => (picked !== undefined && e.data?.src === picked.src && e.data?.tgt === picked.tgt ? { ...e, selected: true } : e)),
     [graph, picked],
   );
+  const editable = doc.document !== undefined;
+
+  const onDrop = (e: DragEvent<HTMLDivElement>): void => {
+    const type = e.dataTransfer.getData(DRAG_BLOCK_TYPE);
+    const file = e.dataTransfer.getData(DRAG_MOUNT_FILE);
+    if (type === '' && file === '') return;
+    e.preventDefault();
+    const at = flow.current?.screenToFlowPosition({ x: e.clientX, y: e.clientY }) ?? { x: 0, y: 0 };
+    if (type !== '') store.apply({ kind: 'addBlock', type }, at);
+    else void store.mount(file, at);
+  };
+  const onNodesChange = (changes: NodeChange<CanvasNode>[]): void => {
+    for (const c of changes) {
+      if (c.type !== 'position' || c.position === undefined) continue;
+      const to = c.position;
+      if (c.dragging === true) setMoving((m) => ({ ...m, [c.id]: to }));
+    }
+  };
+
   return (
-    <ReactFlow
-      key={`${doc.root ?? ''}:${doc.status}`}
-      nodes={nodes}
-      edges={edges}
-      nodeTypes={nodeTypes}
-      edgeTypes={edgeTypes}
-      nodesDraggable={false}
-      nodesConnectable={false}
-      edgesFocusable={false}
-      elementsSelectable
-      onNodeClick={(event, node) => {
-        if (node.type === 'subsystem' && event.target instanceof Element && event.target.closest('.group-toggle') !== null) store.toggleCollapsed(node.data.path);
-        else store.select(node.type === 'block' ? node.data.name : undefined);
-      }}
-      onEdgeClick={(_, edge) => edge.data && store.selectConnection(edge.data)}
-      onPaneClick={() => store.select(undefined)}
-      onError={reportCanvasError}
-      fitView
-      fitViewOptions={{ padding: 0.05 }}
-      minZoom={0.1}
-    >
-      <Background />
-      <Controls showInteractive={false} />
-      <MiniMap pannable zoomable style={{ width: 160, height: 100 }} />
-    </ReactFlow>
+    <div className="canvas-drop" data-testid="canvas" onDragOver={(e) => { if (editable) { e.preventDefault(); e.dataTransfer.dropEffect = 'copy'; } }} onDrop={onDrop}>
+      <ReactFlow
+        key={`${doc.root ?? ''}:${doc.status === 'ready' ? 'ready' : doc.status}`}
+        nodes={nodes}
+        edges={edges}
+        nodeTypes={nodeTypes}
+        edgeTypes={edgeTypes}
+        nodesDraggable={editable}
+        nodesConnectable={editable}
+        edgesFocusable={false}
+        elementsSelectable
+        deleteKeyCode={editable ? ['Delete', 'Backspace'] : null}
+        onInit={(instance) => {
+          flow.current = instance;
+        }}
+        onNodesChange={onNodesChange}
+        onNodeDragStop={(_, node) => {
+          const to = moving[node.id];
+          setMoving({});
+          if (to !== undefined) store.moveNode(node.id, to);
+        }}
+        onConnect={(c) => {
+          const command = connectCommand(c);
+          if (command !== undefined) store.apply(command);
+        }}
+        onDelete={({ nodes: gone, edges: cut }) => {
+          for (const command of deleteCommands(gone, cut)) if (store.apply(command) !== undefined) break;
+        }}
+        onNodeClick={(event, node) => {
+          const on = (cls: string): boolean => event.target instanceof Element && event.target.closest(cls) !== null;
+          if (node.type === 'subsystem' && on('.group-toggle')) store.toggleCollapsed(node.data.path);
+          else if (node.type === 'subsystem' && on('.group-remove')) store.apply({ kind: 'unmount', name: node.data.path });
+          else store.select(node.type === 'block' ? node.data.name : undefined);
+        }}
+        onEdgeClick={(_, edge) => edge.data && store.selectConnection(edge.data)}
+        onPaneClick={() => store.select(undefined)}
+        onError={reportCanvasError}
+        fitView
+        fitViewOptions={{ padding: 0.05, maxZoom: 1.2 }}
+        minZoom={0.1}
+      >
+        <Background />
+        <Controls showInteractive={false} />
+        <MiniMap pannable zoomable style={{ width: 160, height: 100 }} />
+      </ReactFlow>
+    </div>
   );
 }

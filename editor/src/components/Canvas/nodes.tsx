@@ -1,6 +1,8 @@
 // The canvas's node components: a block (name, type, where it comes from,
 // input ports left and output ports right as handles), a subsystem group
 // (its mount path as label) and the small node of a connection's iblock end.
+// Port handles show the port's type and length on hover; dragging from an
+// output to an input connects them (the canvas turns it into a command).
 import { Handle, Position, type NodeProps } from '@xyflow/react';
 import { BLOCK_IN, BLOCK_OUT, inHandle, isSmallBlock, outHandle, portRowY, type BlockNode as BlockNodeType, type EndNode as EndNodeType, type GroupNode as GroupNodeType, type PortView } from '../../canvas/layout';
 
@@ -17,7 +19,9 @@ function PortRow({ port, index, side }: { port: PortView; index: number; side: '
         position={side === 'in' ? Position.Left : Position.Right}
         id={side === 'in' ? inHandle(port.name) : outHandle(port.name)}
         style={{ top }}
-        isConnectable={false}
+        title={portTitle(port)}
+        data-testid="handle"
+        data-handle={`${side}:${port.name}`}
       />
       <span className={`port port-${side}${port.type === null ? ' untyped' : ''}`} style={{ top }} title={portTitle(port)} data-testid="port" data-port={`${side}:${port.name}`}>
         {port.name}
@@ -27,11 +31,11 @@ function PortRow({ port, index, side }: { port: PortView; index: number; side: '
 }
 
 /** Handles on the block itself, for connections whose end is the block (an iblock). */
-function BlockHandles() {
+function BlockHandles({ connectable = true }: { connectable?: boolean }) {
   return (
     <>
-      <Handle type="target" position={Position.Left} id={BLOCK_IN} isConnectable={false} className="block-handle" />
-      <Handle type="source" position={Position.Right} id={BLOCK_OUT} isConnectable={false} className="block-handle" />
+      <Handle type="target" position={Position.Left} id={BLOCK_IN} isConnectable={connectable} className="block-handle" />
+      <Handle type="source" position={Position.Right} id={BLOCK_OUT} isConnectable={connectable} className="block-handle" />
     </>
   );
 }
@@ -68,11 +72,14 @@ export function GroupNode({ data }: NodeProps<GroupNodeType>) {
           {data.collapsed ? '▸' : '▾'}
         </button>
         {data.path}
+        <button type="button" className="group-remove" data-testid="subsystem-unmount" title={`unmount ${data.path} (only the root's own mounts)`} aria-label={`unmount ${data.path}`}>
+          ×
+        </button>
       </div>
       {data.collapsed && (
         <>
           <div className="group-summary">{data.blocks === 1 ? '1 block' : `${data.blocks} blocks`}</div>
-          <BlockHandles />
+          <BlockHandles connectable={false} />
         </>
       )}
     </div>
@@ -84,7 +91,7 @@ export function EndNode({ data }: NodeProps<EndNodeType>) {
     <div className="end-node" data-testid="end-node" title={data.type}>
       <div className="block-title">{data.label}</div>
       <div className="block-type">{data.type}</div>
-      <BlockHandles />
+      <BlockHandles connectable={false} />
     </div>
   );
 }

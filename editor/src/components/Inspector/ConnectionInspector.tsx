@@ -1,10 +1,10 @@
 // The inspector of a connection: its ends, its iblock type and config, and
 // the system that declared it (with the file and line).
-import { canonicalJson } from '@usc/shared-schema';
+import { canonicalJson, type Command } from '@usc/shared-schema';
 import type { ConnectionKey, DocumentState, SourceLine } from '../../store/documentStore';
 import { DeclaredAt } from './DeclaredAt';
 
-export function ConnectionInspector({ doc, picked, onShow }: { doc: DocumentState; picked: ConnectionKey; onShow: (at: SourceLine) => void }) {
+export function ConnectionInspector({ doc, picked, onShow, onApply }: { doc: DocumentState; picked: ConnectionKey; onShow: (at: SourceLine) => void; onApply: (c: Command) => void }) {
   const c = doc.flat?.connections.find((x) => x.src === picked.src && x.tgt === picked.tgt);
   if (c === undefined) return null;
   const declared = doc.positions?.connection(c.src, c.tgt);
@@ -27,6 +27,11 @@ export function ConnectionInspector({ doc, picked, onShow }: { doc: DocumentStat
         <dt>config</dt>
         <dd data-testid="inspector-config">{Object.keys(c.config).length === 0 ? 'none' : canonicalJson(c.config)}</dd>
       </dl>
+      {doc.document !== undefined && (
+        <button type="button" className="danger" data-testid="delete-connection" onClick={() => onApply({ kind: 'deleteConnection', src: c.src, tgt: c.tgt })}>
+          {c.from === '' ? 'Delete connection' : 'Remove here (inherited)'}
+        </button>
+      )}
     </section>
   );
 }

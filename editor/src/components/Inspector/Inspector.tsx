@@ -1,10 +1,13 @@
 // The inspector: the selected block's type, where it was declared, its
-// configuration values with the system each value was set in (inherited or
-// overridden), the catalog's configs left at their defaults, and its ports;
-// or the selected connection.
-import { canonicalJson, configNames, findBlockType, type ConfigValue } from '@usc/shared-schema';
+// configuration values (editable) with the system each value was set in
+// (inherited or overridden), the catalog's configs left at their defaults,
+// its ports, and for a trig its schedule; or the selected connection.
+import { configFor, configNames, findBlockType, isTrig, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
-import type { DocumentState, SourceLine } from '../../store/documentStore';
+import type { DocumentState, DocumentStore, SourceLine } from '../../store/documentStore';
+import { ScheduleView } from '../ScheduleView/ScheduleView';
+import { BlockActions } from './BlockActions';
+import { ConfigField } from './ConfigField';
 import { ConnectionInspector } from './ConnectionInspector';
 import { DeclaredAt } from './DeclaredAt';
 
@@ -13,12 +16,9 @@ export function systemLabel(from: string): string {
   return from === '' ? 'root' : from;
 }
 
-function valueText(v: ConfigValue): string {
-  return typeof v === 'string' ? v : canonicalJson(v);
-}
-
-export function Inspector({ doc, onShow }: { doc: DocumentState; onShow: (at: SourceLine) => void }) {
-  if (doc.selectedConnection !== undefined) return <ConnectionInspector doc={doc} picked={doc.selectedConnection} onShow={onShow} />;
+export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: DocumentStore; onShow: (at: SourceLine) => void }) {
+  const apply = (c: Command): Refusal | undefined => store.apply(c);
+  if (doc.selectedConnection !== undefined) return <ConnectionInspector doc={doc} picked={doc.selectedConnection} onShow={onShow} onApply={apply} />;
   const block = doc.selected === undefined ? undefined : doc.flat?.blocks.find((b) => b.name === doc.selected);
   if (block === undefined) {
     return (
@@ -34,6 +34,13 @@ export function Inspector({ doc, onShow }: { doc: DocumentState; onShow: (at: So
   const declared = doc.positions?.block(block.name);
   const defaults = cat === undefined ? [] : [...configNames(cat, config)].filter((k) => !(k in config)).sort();
   const ports = (['in', 'out'] as const).flatMap((dir) => catalogPorts(cat, config, dir).map((port) => ({ dir, port })));
+  const proto = (key: string) => (cat === undefined ? undefined : configFor(cat, key, config));
+  const field = (key: string) => {
+    const c = proto(key);
+    const hint = c === undefined ? undefined : `${c.type ?? '?'}${c.max === 0 ? '[]' : c.max === 1 ? '' : `[${c.max ?? ''}]`}${(c.min ?? 0) >= 1 ? ', required' : ''}`;
+    return <ConfigField key={`${block.name}:${key}`} block={block.name} configKey={key} value={config[key] as ConfigValue | undefined} isString={c?.type === 'char'} typeHint={hint} apply={apply} readOnly={doc.document === undefined} />;
+  };
+  const trig = doc.flat !== undefined && isTrig({ flat: doc.flat, catalog: doc.catalog }, block.name);
   return (
     <section className="inspector" data-testid="inspector" data-block={block.name}>
       <h2>Inspector</h2>
@@ -48,6 +55,7 @@ export function Inspector({ doc, onShow }: { doc: DocumentState; onShow: (at: So
         </dd>
       </dl>
       {cat?.doc && <p className="doc">{cat.doc}</p>}
+      {doc.document !== undefined && <BlockActions key={block.name} name={block.name} own={(doc.document.root.blocks ?? []).some((b) => b.name === block.name)} apply={apply} />}
       <h4>Configuration</h4>
       {Object.keys(config).length === 0 && defaults.length === 0 && <p className="hint">no configuration</p>}
       <table className="configs">
@@ -59,7 +67,7 @@ export function Inspector({ doc, onShow }: { doc: DocumentState; onShow: (at: So
               <tr key={key} data-testid="config-row" data-key={key}>
                 <th>{key}</th>
                 <td>
-                  <div className="value" data-testid="config-value">{valueText(config[key] as ConfigValue)}</div>
+                  {field(key)}
                   <div className={`provenance${override ? ' override' : ''}`} data-testid="config-from">
                     set in {systemLabel(from)}{override ? ' (override)' : ''}
                   </div>
@@ -71,13 +79,14 @@ export function Inspector({ doc, onShow }: { doc: DocumentState; onShow: (at: So
             <tr key={key} className="default" data-testid="config-row" data-key={key}>
               <th>{key}</th>
               <td>
-                <div className="value">default</div>
+                {field(key)}
                 <div className="provenance">not set</div>
               </td>
             </tr>
           ))}
         </tbody>
       </table>
+      {trig && doc.flat !== undefined && <ScheduleView key={block.name} trig={block.name} doc={doc} store={store} />}
       <h4>Ports</h4>
       {ports.length === 0 && <p className="hint">{cat ? 'no ports' : 'unknown to the catalog'}</p>}
       <table className="ports">

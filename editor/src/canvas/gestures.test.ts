@@ -1,0 +1,32 @@
+import { describe, expect, it } from 'vitest';
+import { connectCommand, deleteCommands, placeNodes } from './gestures';
+import type { CanvasNode } from './layout';
+
+describe('canvas gestures', () => {
+  it('a drag from an output handle to an input handle is a connect of BLOCK.PORT ends', () => {
+    expect(connectCommand({ source: 'block:a', sourceHandle: 'out:rnd', target: 'block:m/b', targetHandle: 'in:seed' })).toEqual({ kind: 'connect', src: 'a.rnd', tgt: 'm/b.seed' });
+    expect(connectCommand({ source: 'block:a', sourceHandle: 'out:rnd', target: 'block:dump', targetHandle: 'in' })).toEqual({ kind: 'connect', src: 'a.rnd', tgt: 'dump' });
+    expect(connectCommand({ source: 'group:m', sourceHandle: 'out', target: 'block:b', targetHandle: 'in:x' })).toBeUndefined();
+    expect(connectCommand({ source: 'block:a', sourceHandle: 'in:x', target: 'block:b', targetHandle: 'in:x' })).toBeUndefined();
+  });
+  it('deleting a selection deletes blocks, unmounts subsystems, and the connections not going along', () => {
+    const edges = [
+      { source: 'block:a', target: 'block:b', data: { src: 'a.o', tgt: 'b.i', type: undefined } },
+      { source: 'block:c', target: 'block:d', data: { src: 'c.o', tgt: 'd.i', type: undefined } },
+    ];
+    expect(deleteCommands([{ id: 'block:a' }, { id: 'group:m' }, { id: 'block:m/x' }, { id: 'end:0' }], edges)).toEqual([
+      { kind: 'deleteBlock', name: 'a' },
+      { kind: 'unmount', name: 'm' },
+      { kind: 'deleteConnection', src: 'c.o', tgt: 'd.i' },
+    ]);
+  });
+  it('places root-level nodes where the user put them; nested ones stay laid out and fixed', () => {
+    const node = (id: string, parentId?: string) => ({ id, type: 'block', position: { x: 1, y: 1 }, data: {}, ...(parentId ? { parentId } : {}) }) as unknown as CanvasNode;
+    const placed = placeNodes([node('block:a'), node('block:m/b', 'group:m'), node('block:c')], { 'block:a': { x: 50, y: 60 }, 'block:m/b': { x: 9, y: 9 } });
+    expect(placed.map((n) => [n.id, n.position, n.draggable])).toEqual([
+      ['block:a', { x: 50, y: 60 }, true],
+      ['block:m/b', { x: 1, y: 1 }, false],
+      ['block:c', { x: 1, y: 1 }, true],
+    ]);
+  });
+});

@@ -1,0 +1,66 @@
+// Canvas gestures as document commands (no React): a drag from handle to
+// handle is a `connect`, a deleted selection is `deleteBlock` / `unmount`
+// / `deleteConnection`, and the layout sidecar places the nodes the user
+// moved. The commands decide own versus inherited, not the canvas.
+import type { Command } from '@usc/shared-schema';
+import type { Layout } from '../store/layoutSidecar';
+import { BLOCK_IN, BLOCK_OUT, type CanvasEdge, type CanvasNode } from './layout';
+
+/** A React Flow connection: the nodes and handles a drag joined. */
+export interface HandlePair {
+  source: string | null;
+  sourceHandle?: string | null | undefined;
+  target: string | null;
+  targetHandle?: string | null | undefined;
+}
+
+const BLOCK_PREFIX = 'block:';
+const GROUP_PREFIX = 'group:';
+
+/** A handle as a connection end: `BLOCK.PORT`, or `BLOCK` for the block's own handle (an iblock); undefined for any other node. */
+function endOf(node: string | null, handle: string | null | undefined, own: string, prefix: 'in:' | 'out:'): string | undefined {
+  if (node === null || !node.startsWith(BLOCK_PREFIX)) return undefined;
+  const block = node.slice(BLOCK_PREFIX.length);
+  if (handle === own || handle === null || handle === undefined) return block;
+  return handle.startsWith(prefix) ? `${block}.${handle.slice(prefix.length)}` : undefined;
+}
+
+/** The `connect` command of a drag from an output handle to an input handle; undefined when an end is no block's. */
+export function connectCommand(c: HandlePair): Command | undefined {
+  const src = endOf(c.source, c.sourceHandle, BLOCK_OUT, 'out:');
+  const tgt = endOf(c.target, c.targetHandle, BLOCK_IN, 'in:');
+  return src === undefined || tgt === undefined ? undefined : { kind: 'connect', src, tgt };
+}
+
+/**
+ * The commands that delete a selection: a block, a subsystem (a mount of
+ * the root is unmounted; a deeper one is refused by deleting it as a
+ * block, which names it), and the connections not already going with a
+ * deleted node.
+ */
+export function deleteCommands(nodes: readonly Pick<CanvasNode, 'id'>[], edges: readonly Pick<CanvasEdge, 'source' | 'target' | 'data'>[]): Command[] {
+  const out: Command[] = [];
+  const gone = new Set(nodes.map((n) => n.id));
+  const groups = nodes.filter((n) => n.id.startsWith(GROUP_PREFIX)).map((n) => n.id.slice(GROUP_PREFIX.length));
+  // A deleted subsystem's own nodes go with it (React Flow hands them over too).
+  const inGroup = (id: string): boolean => groups.some((g) => id.slice(id.indexOf(':') + 1).startsWith(`${g}/`));
+  for (const n of nodes) {
+    if (inGroup(n.id)) continue;
+    if (n.id.startsWith(BLOCK_PREFIX)) out.push({ kind: 'deleteBlock', name: n.id.slice(BLOCK_PREFIX.length) });
+    else if (n.id.startsWith(GROUP_PREFIX)) out.push({ kind: 'unmount', name: n.id.slice(GROUP_PREFIX.length) });
+  }
+  for (const e of edges) {
+    if (gone.has(e.source) || gone.has(e.target) || inGroup(e.source) || inGroup(e.target) || e.data === undefined) continue;
+    out.push({ kind: 'deleteConnection', src: e.data.src, tgt: e.data.tgt });
+  }
+  return out;
+}
+
+/** The nodes with the user's positions: a root-level block or subsystem the user moved or dropped goes there, and only those can be dragged. */
+export function placeNodes(nodes: readonly CanvasNode[], layout: Layout): CanvasNode[] {
+  return nodes.map((n) => {
+    const movable = n.parentId === undefined && n.type !== 'end';
+    const at = layout[n.id];
+    return { ...n, draggable: movable, ...(movable && at !== undefined ? { position: at } : {}) } as CanvasNode;
+  });
+}

@@ -1,0 +1,73 @@
+// One configuration value in the inspector, editable: typed as JSON or a
+// Lua table (`{ min = 1, max = 9 }`; bare text for a string config), set
+// on Enter or when the field is left. Input that is no value, or a value
+// the catalog refuses, shows the reason and the field keeps what was typed.
+import { canonicalJson, parseValueInput, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
+import { useState, type KeyboardEvent } from 'react';
+
+function valueText(v: ConfigValue | undefined, isString: boolean): string {
+  if (v === undefined) return '';
+  return isString && typeof v === 'string' ? v : canonicalJson(v);
+}
+
+export interface ConfigFieldProps {
+  block: string;
+  configKey: string;
+  value: ConfigValue | undefined;
+  /** The catalog's config type is char: bare text is a string. */
+  isString: boolean;
+  /** The catalog's type and lengths, as a hint. */
+  typeHint: string | undefined;
+  apply: (c: Command) => Refusal | undefined;
+  /** The document cannot be edited (a -c merge). */
+  readOnly: boolean;
+}
+
+export function ConfigField({ block, configKey, value, isString, typeHint, apply, readOnly }: ConfigFieldProps) {
+  const shown = valueText(value, isString);
+  const [draft, setDraft] = useState<string | undefined>(undefined);
+  const [problem, setProblem] = useState<string | undefined>(undefined);
+  const text = draft ?? shown;
+
+  const commit = (): void => {
+    if (draft === undefined || draft === shown) return;
+    const parsed = parseValueInput(draft, isString);
+    if (!parsed.ok) {
+      setProblem(parsed.reason);
+      return;
+    }
+    const refused = apply({ kind: 'setConfig', block, key: configKey, value: parsed.value });
+    setProblem(refused?.reason);
+    if (refused === undefined) setDraft(undefined);
+  };
+  const onKey = (e: KeyboardEvent<HTMLInputElement>): void => {
+    if (e.key === 'Enter') commit();
+    if (e.key === 'Escape') {
+      setDraft(undefined);
+      setProblem(undefined);
+    }
+  };
+  return (
+    <div className="config-field">
+      <input
+        className={`value-input${problem === undefined ? '' : ' invalid'}`}
+        value={text}
+        placeholder="default"
+        disabled={readOnly}
+        title={typeHint}
+        aria-label={`config ${configKey}`}
+        aria-invalid={problem !== undefined}
+        data-testid="config-input"
+        onChange={(e) => setDraft(e.target.value)}
+        onKeyDown={onKey}
+        onBlur={commit}
+      />
+      {value !== undefined && !readOnly && (
+        <button type="button" className="clear" title="clear this value (an inherited one is removed here)" aria-label={`clear ${configKey}`} data-testid="config-clear" onClick={() => apply({ kind: 'clearConfig', block, key: configKey })}>
+          ×
+        </button>
+      )}
+      {problem !== undefined && <div className="field-problem" data-testid="config-problem">{problem}</div>}
+    </div>
+  );
+}

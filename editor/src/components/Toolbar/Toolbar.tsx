@@ -1,0 +1,54 @@
+// The header's commands: a new system, opening the user's own .usc or
+// catalog file, undo/redo, export (the root usc, or the flat JSON), and
+// going back to the file the document came from; the dirty marker.
+import { useRef, type ChangeEvent } from 'react';
+import { downloadText } from '../../download';
+import type { DocumentState, DocumentStore } from '../../store/documentStore';
+
+/** Reads the chosen file's text and hands it on; the input is emptied so the same file can be chosen again. */
+function readChosen(then: (name: string, text: string) => void) {
+  return (e: ChangeEvent<HTMLInputElement>): void => {
+    const file = e.target.files?.[0];
+    e.target.value = '';
+    if (file !== undefined) void file.text().then((text) => then(file.name, text));
+  };
+}
+
+/** `leaveAddress`: called before a document that is no served file replaces the opened one (the address no longer names it). */
+export function Toolbar({ doc, store, leaveAddress }: { doc: DocumentState; store: DocumentStore; leaveAddress: () => void }) {
+  const system = useRef<HTMLInputElement>(null);
+  const catalog = useRef<HTMLInputElement>(null);
+  const exported = store.exportUsc();
+  return (
+    <nav className="toolbar" aria-label="document">
+      <button type="button" onClick={() => { leaveAddress(); store.newSystem(); }} data-testid="new-system">New system</button>
+      <button type="button" onClick={() => system.current?.click()} data-testid="open-file">Open file</button>
+      <input ref={system} type="file" accept=".usc,.json" hidden data-testid="open-file-input" onChange={readChosen((name, text) => { leaveAddress(); void store.openLocal(name, text); })} />
+      <button type="button" onClick={() => catalog.current?.click()} data-testid="open-catalog">Open catalog</button>
+      <input
+        ref={catalog}
+        type="file"
+        accept=".json"
+        hidden
+        data-testid="open-catalog-input"
+        onChange={readChosen((name, text) => store.openCatalog(text, name))}
+      />
+      <span className="sep" />
+      <button type="button" onClick={store.undo} disabled={!doc.canUndo} title="undo (Ctrl+Z)" data-testid="undo">Undo</button>
+      <button type="button" onClick={store.redo} disabled={!doc.canRedo} title="redo (Ctrl+Shift+Z)" data-testid="redo">Redo</button>
+      <span className="sep" />
+      <button type="button" disabled={exported === undefined} onClick={() => exported && downloadText(exported)} data-testid="export-usc" title="the root system as a .usc file, with its mounts, overrides and removes">
+        Export .usc
+      </button>
+      <button type="button" disabled={doc.flat === undefined} onClick={() => { const f = store.exportFlat(); if (f) downloadText(f, 'application/json'); }} data-testid="export-flat" title="the flat model (canonical JSON, as ubx-launch -flatten prints it)">
+        Export flat
+      </button>
+      {doc.dirty && (
+        <>
+          <span className="dirty" data-testid="dirty" title="local changes (autosaved in this browser)">● modified</span>
+          <button type="button" onClick={store.discardLocal} data-testid="discard">Discard local changes</button>
+        </>
+      )}
+    </nav>
+  );
+}
