@@ -1,0 +1,29 @@
+# ubx/robot_can (module robot_can), the SocketCAN joint driver (docs/robot-can.md).
+ubx_add_module(robot_can SOURCES robot_can.c can_pdo.c ../common/blkcfg.c LIBS m)
+
+# Host tests: the protocol and scaling; the configs and the interface checks
+# (on a kernel without CAN the interface error is "no SocketCAN").
+ubx_add_c_test(test_can_pdo SOURCES test_can_pdo.c can_pdo.c LIBS m)
+ubx_add_c_test(test_robot_can SOURCES test_robot_can.c ../common/blocktest.c)
+
+# Programs of the qemu test, run inside the guest on vcan0: the motor
+# controllers' side, and the step-path check of the driver.
+add_executable(joint_sim joint_sim.c can_pdo.c)
+target_link_libraries(joint_sim PRIVATE m)
+add_executable(test_robot_can_steppath test_robot_can_steppath.c ../common/blocktest.c)
+target_link_libraries(test_robot_can_steppath PRIVATE ubx)
+set_target_properties(test_robot_can_steppath PROPERTIES ENABLE_EXPORTS ON)
+set_target_properties(joint_sim test_robot_can_steppath PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+
+# The driver against a real SocketCAN (vcan) in a qemu guest
+# (runtime/tests/qemu/qemu-run.sh). Not under ASan: the guest has no
+# sanitizer runtime set up, and the step-path check replaces malloc.
+find_program(UBX_QEMU qemu-system-x86_64)
+if(UBX_QEMU AND TARGET ubx-launch AND TARGET ubx-mq)
+  add_test(NAME robot_can_qemu
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_qemu.sh")
+  set_tests_properties(robot_can_qemu PROPERTIES
+    ENVIRONMENT "UBX_BUILD=${UBX_OUTPUT_DIR};UBX_LUA_DIR=${UBX_LUA_DIR};UBX_QEMU_RUN=${CMAKE_SOURCE_DIR}/tests/qemu/qemu-run.sh"
+    LABELS "qemu;no-sanitize" TIMEOUT 120)
+endif()

@@ -1,0 +1,64 @@
+/* can_pdo.h: the robot_can wire protocol (docs/robot-can.md): CANopen-style NMT, RPDO, TPDO and EMCY frames, and the joint scaling. */
+#ifndef UBX_CAN_PDO_H
+#define UBX_CAN_PDO_H
+
+#include <stdint.h>
+
+#include <linux/can.h>
+
+/* COB-IDs (11-bit identifiers) as CANopen's predefined connection set
+ * has them: function code + node id. */
+enum {
+	CAN_PDO_NMT_ID = 0x000,
+	CAN_PDO_EMCY_BASE = 0x080,  /* emergency, node -> driver */
+	CAN_PDO_TPDO1_BASE = 0x180, /* feedback, node -> driver */
+	CAN_PDO_RPDO1_BASE = 0x200, /* command, driver -> node */
+	CAN_PDO_NODE_MIN = 1,
+	CAN_PDO_NODE_MAX = 127,
+	CAN_PDO_TPDO_DLC = 8, /* int32 position, int32 velocity */
+	CAN_PDO_RPDO_DLC = 4, /* int32 velocity */
+};
+
+/* NMT command specifiers (first byte of an NMT frame). */
+enum can_pdo_nmt {
+	CAN_PDO_NMT_START = 0x01,
+	CAN_PDO_NMT_STOP = 0x02,
+};
+
+/* What a received frame is, for the driver. */
+enum can_pdo_kind {
+	CAN_PDO_OTHER = 0,    /* not ours: another id, RTR, extended or error frame */
+	CAN_PDO_FEEDBACK,     /* a well-formed TPDO */
+	CAN_PDO_MALFORMED,    /* a TPDO of the wrong length */
+	CAN_PDO_EMERGENCY,    /* an EMCY frame; error code 0 means "error reset" */
+};
+
+/* A decoded frame from a node. */
+struct can_pdo_msg {
+	int node;        /* 1..127, valid unless kind is CAN_PDO_OTHER */
+	int32_t pos;     /* CAN_PDO_FEEDBACK: position counts */
+	int32_t vel;     /* CAN_PDO_FEEDBACK: velocity counts */
+	uint16_t emcy;   /* CAN_PDO_EMERGENCY: the error code (0 without data) */
+};
+
+/* Fills f with the NMT command cs for node (0: all nodes). Cannot fail. */
+void can_pdo_nmt(struct can_frame *f, enum can_pdo_nmt cs, int node);
+
+/* Fills f with the RPDO carrying vel counts to node. Cannot fail. */
+void can_pdo_command(struct can_frame *f, int node, int32_t vel);
+
+/* Fills f with the TPDO of node (what a motor controller sends). Cannot fail. */
+void can_pdo_feedback(struct can_frame *f, int node, int32_t pos, int32_t vel);
+
+/* Classifies f and decodes it into m. Never fails: anything that is not a
+ * frame of this protocol is CAN_PDO_OTHER. */
+enum can_pdo_kind can_pdo_decode(const struct can_frame *f, struct can_pdo_msg *m);
+
+/* value * scale rounded to the nearest count, saturated to the int32 range;
+ * NaN gives 0. */
+int32_t can_pdo_to_counts(double value, double scale);
+
+/* counts / scale. */
+double can_pdo_from_counts(int32_t counts, double scale);
+
+#endif

@@ -1,0 +1,119 @@
+/* test_can_pdo.c: the robot_can frames byte by byte, their classification, and the scaling's rounding and saturation. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "can_pdo.h"
+
+static int failures;
+
+#define CHECK(cond)                                                              \
+	do {                                                                     \
+		if (!(cond)) {                                                   \
+			fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
+			failures++;                                              \
+		}                                                                \
+	} while (0)
+
+static int bytes_are(const struct can_frame *f, const uint8_t *want, int len)
+{
+	return f->len == len && memcmp(f->data, want, (size_t)len) == 0;
+}
+
+/* COB-IDs and little-endian payloads as docs/robot-can.md writes them. */
+static void test_encode(void)
+{
+	static const uint8_t nmt_start[] = { 0x01, 0x05 }, nmt_stop_all[] = { 0x02, 0x00 };
+	static const uint8_t cmd[] = { 0x78, 0x56, 0x34, 0x12 }, cmd_neg[] = { 0xff, 0xff, 0xff, 0xff };
+	static const uint8_t fb[] = { 0xe8, 0x03, 0x00, 0x00, 0x18, 0xfc, 0xff, 0xff };
+	struct can_frame f;
+
+	can_pdo_nmt(&f, CAN_PDO_NMT_START, 5);
+	CHECK(f.can_id == 0x000 && bytes_are(&f, nmt_start, 2));
+	can_pdo_nmt(&f, CAN_PDO_NMT_STOP, 0);
+	CHECK(f.can_id == 0x000 && bytes_are(&f, nmt_stop_all, 2));
+	can_pdo_command(&f, 3, 0x12345678);
+	CHECK(f.can_id == 0x203 && bytes_are(&f, cmd, 4));
+	can_pdo_command(&f, 127, -1);
+	CHECK(f.can_id == 0x27f && bytes_are(&f, cmd_neg, 4));
+	can_pdo_feedback(&f, 1, 1000, -1000);
+	CHECK(f.can_id == 0x181 && bytes_are(&f, fb, 8));
+}
+
+static void test_decode(void)
+{
+	struct can_frame f;
+	struct can_pdo_msg m;
+
+	can_pdo_feedback(&f, 42, INT32_MIN, INT32_MAX);
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_FEEDBACK);
+	CHECK(m.node == 42 && m.pos == INT32_MIN && m.vel == INT32_MAX);
+	f.len = 6;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_MALFORMED && m.node == 42);
+
+	memset(&f, 0, sizeof(f));
+	f.can_id = 0x087;
+	f.len = 8;
+	f.data[0] = 0x10; /* 0x1000: generic error */
+	f.data[1] = 0x10;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_EMERGENCY && m.node == 7 && m.emcy == 0x1010);
+	f.data[0] = f.data[1] = 0;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_EMERGENCY && m.emcy == 0);
+	f.len = 0;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_EMERGENCY && m.emcy == 0);
+
+	/* not ours: SYNC (0x080, node 0), our own RPDO, NMT, flags */
+	f.can_id = 0x080;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_OTHER);
+	can_pdo_command(&f, 2, 7);
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_OTHER);
+	can_pdo_nmt(&f, CAN_PDO_NMT_START, 2);
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_OTHER);
+	can_pdo_feedback(&f, 2, 1, 1);
+	f.can_id |= CAN_RTR_FLAG;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_OTHER);
+	can_pdo_feedback(&f, 2, 1, 1);
+	f.can_id |= CAN_EFF_FLAG;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_OTHER);
+	f.can_id = CAN_ERR_FLAG | 0x181;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_OTHER);
+}
+
+static void test_scaling(void)
+{
+	CHECK(can_pdo_to_counts(0.5, 1000) == 500);
+	CHECK(can_pdo_to_counts(-1.2346, 1000) == -1235);
+	CHECK(can_pdo_to_counts(2.5, 1) == 2); /* halfway: to even (nearbyint's default mode) */
+	CHECK(can_pdo_to_counts(3.5, 1) == 4);
+	CHECK(can_pdo_to_counts(0.0004, 1000) == 0);
+	CHECK(can_pdo_to_counts(0.0006, 1000) == 1);
+	CHECK(can_pdo_to_counts(-0.0006, 1000) == -1);
+	CHECK(can_pdo_to_counts(1e12, 1000) == INT32_MAX);
+	CHECK(can_pdo_to_counts(-1e12, 1000) == INT32_MIN);
+	CHECK(can_pdo_to_counts(INFINITY, 1) == INT32_MAX);
+	CHECK(can_pdo_to_counts(NAN, 1000) == 0);
+	CHECK(can_pdo_to_counts(1.0, -4096) == -4096); /* a negative scale flips the direction */
+	CHECK(can_pdo_from_counts(500, 1000) == 0.5);
+	CHECK(can_pdo_from_counts(-4096, -4096) == 1.0);
+	/* round trip within half a count */
+	for (int k = -1000; k <= 1000; k++) {
+		double rad = k * 0.00123;
+		double back = can_pdo_from_counts(can_pdo_to_counts(rad, 651.9), 651.9);
+
+		CHECK(fabs(back - rad) <= 0.5 / 651.9 + 1e-15);
+	}
+}
+
+int main(void)
+{
+	test_encode();
+	test_decode();
+	test_scaling();
+	if (failures) {
+		fprintf(stderr, "%d checks failed\n", failures);
+		return 1;
+	}
+	return 0;
+}

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# test_qemu.sh: ubx/robot_can against a real SocketCAN (vcan) in a qemu guest: the
+# host side. Puts the build's launcher, libraries, modules, Lua code and test
+# programs into the guest and runs qemu_guest.sh there (docs/robot-can.md).
+# CTest sets UBX_BUILD, UBX_LUA_DIR and UBX_QEMU_RUN.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+files=(
+  "$UBX_BUILD/bin/ubx-launch" "$UBX_BUILD/bin/ubx-mq" "$UBX_BUILD/lib" "$UBX_LUA_DIR"
+  "$UBX_BUILD/tests/test_robot_can" "$UBX_BUILD/tests/test_robot_can_steppath" "$UBX_BUILD/tests/joint_sim"
+  "$here/qemu_system.usc" "$(command -v candump)" "$(command -v cansend)"
+)
+args=()
+for f in "${files[@]}"; do args+=(-f "$f"); done
+exec bash "$UBX_QEMU_RUN" "${args[@]}" -m vcan -m can_raw -t 90 -- "$here/qemu_guest.sh" "$UBX_BUILD" "$here"

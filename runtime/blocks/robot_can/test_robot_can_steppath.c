@@ -1,0 +1,269 @@
+/* test_robot_can_steppath.c: ubx/robot_can's step makes no allocation and no system call but what docs/robot-can.md allows, against a real vcan.
+ *
+ * Allowed, and nothing more: recvmmsg and sendmmsg on the driver's own
+ * socket, with flags MSG_DONTWAIT exactly, at most RCAN_RECV_BATCH (32)
+ * frames per recvmmsg and num_joints per sendmmsg; at most 2 recvmmsg and
+ * exactly 1 sendmmsg per step. A forked child steps the driver under a
+ * seccomp filter that traps every other call (and these with other
+ * arguments), while this program's malloc family and its recvmmsg/sendmmsg
+ * (interposed: the program exports them) count. Needs vcan0 up and
+ * joint_sim answering nodes 1 and 2 (test_qemu.sh runs it in the guest).
+ * The busy-waiting child shares the guest's CPU with joint_sim, so feedback
+ * may now and then be late: the test asks for most steps to see it, not all.
+ * usage: test_robot_can_steppath IFACE */
+#include <dirent.h>
+#include <linux/filter.h>
+#include <linux/seccomp.h>
+#include <signal.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "../common/blocktest.h"
+
+enum { JOINTS = 2, STEPS = 1000, RECV_BATCH = 32, RECV_CALLS = 2 };
+
+void *__libc_malloc(size_t size);
+void *__libc_calloc(size_t n, size_t size);
+void *__libc_realloc(void *p, size_t size);
+void __libc_free(void *p);
+
+static volatile int counting;
+static volatile unsigned long alloc_calls, recv_calls, send_calls;
+
+void *malloc(size_t size)
+{
+	alloc_calls += counting;
+	return __libc_malloc(size);
+}
+
+void *calloc(size_t n, size_t size)
+{
+	alloc_calls += counting;
+	return __libc_calloc(n, size);
+}
+
+void *realloc(void *p, size_t size)
+{
+	alloc_calls += counting;
+	return __libc_realloc(p, size);
+}
+
+void free(void *p)
+{
+	alloc_calls += counting;
+	__libc_free(p);
+}
+
+/* The driver's calls land here first (ENABLE_EXPORTS), are counted, and go
+ * to the kernel as the same system calls, which the filter then checks. */
+int recvmmsg(int fd, struct mmsghdr *vec, unsigned int vlen, int flags, struct timespec *timeout)
+{
+	recv_calls += counting;
+	return (int)syscall(SYS_recvmmsg, fd, vec, vlen, flags, timeout);
+}
+
+int sendmmsg(int fd, struct mmsghdr *vec, unsigned int vlen, int flags)
+{
+	send_calls += counting;
+	return (int)syscall(SYS_sendmmsg, fd, vec, vlen, flags);
+}
+
+/* The one socket this process has open: the driver's. Exits when there is
+ * not exactly one. */
+static int driver_socket(void)
+{
+	DIR *d = opendir("/proc/self/fd");
+	struct dirent *e;
+	int fd = -1, count = 0;
+
+	BT_CHECK(d);
+	while ((e = readdir(d))) {
+		char path[300], link[64];
+		ssize_t n;
+
+		snprintf(path, sizeof(path), "/proc/self/fd/%s", e->d_name);
+		n = readlink(path, link, sizeof(link) - 1);
+		if (n > 0 && (link[n] = 0, strncmp(link, "socket:", 7) == 0)) {
+			fd = atoi(e->d_name);
+			count++;
+		}
+	}
+	closedir(d);
+	BT_CHECK(count == 1);
+	return fd;
+}
+
+static void on_sigsys(int sig, siginfo_t *si, void *uc)
+{
+	char msg[96];
+	int n = snprintf(msg, sizeof(msg), "the step made system call %d (or with other arguments)\n",
+			 si->si_syscall);
+
+	(void)sig;
+	(void)uc;
+	if (write(STDERR_FILENO, msg, (size_t)n) < 0)
+		_exit(6);
+	_exit(5);
+}
+
+#define ARG_LO(i) (offsetof(struct seccomp_data, args) + (i) * sizeof(__u64)) /* x86-64: low half first */
+
+/* Traps everything but write, exit_group, rt_sigreturn and the driver's
+ * two calls with exactly the allowed arguments (jump offsets: see the
+ * numbered instructions). */
+static int allow_only_driver_io(int fd)
+{
+	struct sock_filter filter[] = {
+		/* 0 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, offsetof(struct seccomp_data, nr)),
+		/* 1 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_write, 18, 0),
+		/* 2 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_exit_group, 17, 0),
+		/* 3 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_rt_sigreturn, 16, 0),
+		/* 4 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_recvmmsg, 0, 6),
+		/* 5 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, ARG_LO(0)),
+		/* 6 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, (__u32)fd, 0, 12),
+		/* 7 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, ARG_LO(3)),
+		/* 8 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, MSG_DONTWAIT, 0, 10),
+		/* 9 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, ARG_LO(2)),
+		/* 10 */ BPF_JUMP(BPF_JMP | BPF_JGT | BPF_K, RECV_BATCH, 8, 9),
+		/* 11 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, offsetof(struct seccomp_data, nr)),
+		/* 12 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_sendmmsg, 0, 6),
+		/* 13 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, ARG_LO(0)),
+		/* 14 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, (__u32)fd, 0, 4),
+		/* 15 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, ARG_LO(3)),
+		/* 16 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, MSG_DONTWAIT, 0, 2),
+		/* 17 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, ARG_LO(2)),
+		/* 18 */ BPF_JUMP(BPF_JMP | BPF_JGT | BPF_K, JOINTS, 0, 1),
+		/* 19 */ BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_TRAP),
+		/* 20 */ BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ALLOW),
+	};
+	struct sock_fprog prog = { sizeof(filter) / sizeof(filter[0]), filter };
+	struct sigaction sa;
+
+	memset(&sa, 0, sizeof(sa));
+	sa.sa_sigaction = on_sigsys;
+	sa.sa_flags = SA_SIGINFO;
+	if (sigaction(SIGSYS, &sa, NULL) != 0 || prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0)
+		return -1;
+	return prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, &prog);
+}
+
+struct result {
+	unsigned long allocs, sends, max_recv_per_step, bad_send_steps;
+	long ok_steps;              /* steps after which both joints were status 0 */
+	double pos_first[JOINTS];   /* at the first step with status 0 */
+	double pos_last[JOINTS];
+};
+
+/* Busy-waits about 1 ms on the vDSO clock (no system call): the joints
+ * move and answer between steps. */
+static void spin_1ms(void)
+{
+	struct ubx_timespec t0, t;
+
+	ubx_gettime(&t0);
+	do
+		ubx_gettime(&t);
+	while (ubx_ts_to_ns(&t) - ubx_ts_to_ns(&t0) < 1000000);
+}
+
+static void child_steps(ubx_block_t *drv, ubx_block_t *cmd, ubx_block_t *pos, ubx_block_t *st, int fd,
+			int out)
+{
+	static const double vel[JOINTS] = { 0.5, -1.0 };
+	struct result r = { 0 };
+	int have_first = 0;
+
+	if (allow_only_driver_io(fd) != 0)
+		_exit(3);
+	counting = 1;
+	for (int s = 0; s < STEPS; s++) {
+		double p[JOINTS];
+		int status[JOINTS];
+
+		recv_calls = send_calls = 0;
+		bt_buffer_write(cmd, "double", vel, JOINTS);
+		ubx_cblock_step(drv);
+		if (recv_calls > r.max_recv_per_step)
+			r.max_recv_per_step = recv_calls;
+		r.sends += send_calls;
+		r.bad_send_steps += send_calls != 1;
+		if (bt_buffer_read(pos, "double", p, JOINTS) == JOINTS &&
+		    bt_buffer_read(st, "int", status, JOINTS) == JOINTS) {
+			memcpy(r.pos_last, p, sizeof(p));
+			if (status[0] == 0 && status[1] == 0) {
+				r.ok_steps++;
+				if (!have_first)
+					memcpy(r.pos_first, p, sizeof(p));
+				have_first = 1;
+			}
+		}
+		spin_1ms();
+	}
+	r.allocs = alloc_calls;
+	counting = 0;
+	if (write(out, &r, sizeof(r)) != sizeof(r))
+		_exit(4);
+	_exit(0);
+}
+
+int main(int argc, char **argv)
+{
+	static const char *const modules[] = { "robot_can", NULL };
+	ubx_node_t *nd = bt_node(modules);
+	ubx_block_t *drv = bt_block(nd, "ubx/robot_can", "drv");
+	ubx_block_t *cmd = bt_buffer(nd, "cmd", "double", JOINTS, 1);
+	ubx_block_t *pos = bt_buffer(nd, "pos", "double", JOINTS, 1);
+	ubx_block_t *st = bt_buffer(nd, "st", "int", JOINTS, 1);
+	struct result r;
+	int fds[2], status, fd;
+	pid_t child;
+
+	if (argc != 2) {
+		fprintf(stderr, "usage: test_robot_can_steppath IFACE\n");
+		return 2;
+	}
+	bt_set_str(drv, "interface", argv[1]);
+	bt_set_int(drv, "num_joints", JOINTS);
+	bt_set_int(drv, "timeout_ms", 100);
+	bt_connect(drv, "cmd_jntvel", cmd);
+	bt_connect(drv, "msr_jntpos", pos);
+	bt_connect(drv, "status", st);
+	bt_run(drv);
+	fd = driver_socket();
+	ubx_cblock_step(drv); /* warm-up outside the filter: lazy binding */
+	BT_CHECK(pipe(fds) == 0);
+	fflush(NULL);
+	child = fork();
+	BT_CHECK(child >= 0);
+	if (child == 0)
+		child_steps(drv, cmd, pos, st, fd, fds[1]);
+	close(fds[1]);
+	BT_CHECK(waitpid(child, &status, 0) == child);
+	if (WIFEXITED(status) && WEXITSTATUS(status) == 5)
+		bt_fail(__FILE__, __LINE__, "a forbidden system call on the step path (see above)");
+	BT_CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+	BT_CHECK(read(fds[0], &r, sizeof(r)) == sizeof(r));
+	close(fds[0]);
+	printf("steppath: %d steps, %lu allocations, %lu sendmmsg, at most %lu recvmmsg per step, "
+	       "%ld steps ok, pos %.4f %.4f -> %.4f %.4f\n",
+	       STEPS, r.allocs, r.sends, r.max_recv_per_step, r.ok_steps, r.pos_first[0], r.pos_first[1],
+	       r.pos_last[0], r.pos_last[1]);
+	if (r.allocs)
+		bt_fail(__FILE__, __LINE__, "%lu allocator calls in %d steps", r.allocs, STEPS);
+	BT_CHECK(r.sends == STEPS && r.bad_send_steps == 0);
+	BT_CHECK(r.max_recv_per_step >= 1 && r.max_recv_per_step <= RECV_CALLS);
+	/* the driver really talked to the joints: feedback came, and moved
+	 * the way the commands said */
+	BT_CHECK(r.ok_steps > STEPS / 2);
+	BT_CHECK(r.pos_last[0] > r.pos_first[0] && r.pos_last[1] < r.pos_first[1]);
+	BT_OK(ubx_block_stop(drv));
+	ubx_node_destroy(nd);
+	return 0;
+}
