@@ -27,3 +27,15 @@ if(UBX_QEMU AND TARGET ubx-launch AND TARGET ubx-mq)
     ENVIRONMENT "UBX_BUILD=${UBX_OUTPUT_DIR};UBX_LUA_DIR=${UBX_LUA_DIR};UBX_QEMU_RUN=${CMAKE_SOURCE_DIR}/tests/qemu/qemu-run.sh"
     LABELS "qemu;no-sanitize" TIMEOUT 120)
 endif()
+
+# examples/robot-can (real hardware on can0): -validate accepts it alone and
+# with its deployment (nothing is initialised, so no CAN is needed).
+if(TARGET ubx-launch)
+  get_filename_component(UBX_RCAN_EXAMPLE "${CMAKE_SOURCE_DIR}/../examples/robot-can" ABSOLUTE)
+  add_test(NAME robot_can_example_validate
+    COMMAND bash -c "set -e; for f in system.usc system.usc,deploy.usc; do
+        out=\"$(\"$0\" -validate -c \"$f\")\"; [ \"$out\" = \"$f: valid\" ] || { echo \"-validate $f: $out\"; exit 1; }
+      done" "$<TARGET_FILE:ubx-launch>")
+  set_tests_properties(robot_can_example_validate PROPERTIES
+    WORKING_DIRECTORY "${UBX_RCAN_EXAMPLE}" ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}" TIMEOUT 60)
+endif()
