@@ -63,4 +63,48 @@ export class EditorPage {
   configRow(key: string): Locator {
     return this.inspector.locator(`[data-testid="config-row"][data-key="${key}"]`);
   }
+
+  /** Drags a block type from the palette onto the canvas at (x, y) of the canvas. */
+  async dropBlock(type: string, x: number, y: number): Promise<void> {
+    await this.page.locator(`[data-testid="palette-block"][data-type="${type}"]`).dragTo(this.page.getByTestId('canvas'), { targetPosition: { x, y } });
+  }
+
+  /** Drags an example system from the palette onto the canvas: mounted as a subsystem. */
+  async dropSystem(file: string, x: number, y: number): Promise<void> {
+    await this.page.locator(`[data-testid="palette-system"][data-file="${file}"]`).dragTo(this.page.getByTestId('canvas'), { targetPosition: { x, y } });
+  }
+
+  /** The canvas's "fit view" control: everything in sight. */
+  async fitView(): Promise<void> {
+    await this.page.locator('.react-flow__controls-fitview').click();
+  }
+
+  /** A port's handle on the canvas (`in:NAME` / `out:NAME`). */
+  handle(block: string, handle: string): Locator {
+    return this.block(block).locator(`[data-handle="${handle}"]`);
+  }
+
+  /** Drags from an output handle to an input handle, as a user connects two ports. */
+  async connect(src: [string, string], tgt: [string, string]): Promise<void> {
+    const from = await this.handle(src[0], `out:${src[1]}`).boundingBox();
+    const to = await this.handle(tgt[0], `in:${tgt[1]}`).boundingBox();
+    if (from === null || to === null) throw new Error(`no handle for ${src.join('.')} or ${tgt.join('.')}`);
+    await this.page.mouse.move(from.x + from.width / 2, from.y + from.height / 2);
+    await this.page.mouse.down();
+    await this.page.mouse.move(to.x + to.width / 2, to.y + to.height / 2, { steps: 8 });
+    await this.page.mouse.up();
+  }
+
+  /** Types a configuration value of the selected block into its inspector field and presses Enter. */
+  async setConfig(key: string, value: string): Promise<void> {
+    const input = this.configRow(key).getByTestId('config-input');
+    await input.fill(value);
+    await input.press('Enter');
+  }
+
+  /** Clicks an export button and saves the download to `file`. */
+  async exportTo(button: 'export-usc' | 'export-flat', file: string): Promise<void> {
+    const [download] = await Promise.all([this.page.waitForEvent('download'), this.page.getByTestId(button).click()]);
+    await download.saveAs(file);
+  }
 }

@@ -252,5 +252,11 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       set({ selected: undefined, selectedConnection: found === undefined ? undefined : { src: found.src, tgt: found.tgt } });
     },
   };
+  // The palette needs the catalog before anything is opened (a new system).
+  if (options.catalogPath !== undefined) {
+    void catalogNow().then((c) => {
+      if (state.catalog === undefined && c.catalog !== undefined) set({ catalog: c.catalog });
+    });
+  }
   return addEditing(store, { get: () => state, set, read, catalog: catalogNow, fetchText: options.fetchText, wasmUri: options.wasmUri, storage: options.storage });
 }

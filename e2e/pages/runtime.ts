@@ -1,0 +1,38 @@
+// The built runtime for e2e tests: ubx-launch on a file the editor
+// exported (its modules from the build tree, bd.load finding the examples
+// along UBX_USC_PATH), and compose() of the same file in Node to compare.
+import { spawnSync } from 'node:child_process';
+import { existsSync, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { CatalogSchema, flatToJson, flattenFiles, formatDiagnostic } from '@usc/shared-schema';
+import { nodeFiles } from '@usc/shared-schema/node';
+
+const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+export const examplesDir = path.join(repo, 'examples');
+const build = process.env.UBX_BUILD ?? path.join(repo, 'build');
+export const ubxLaunch = path.join(build, 'bin/ubx-launch');
+export const hasRuntime = existsSync(ubxLaunch);
+
+export interface Run {
+  status: number | null;
+  stdout: string;
+  stderr: string;
+}
+
+/** Runs `ubx-launch ARGS` (at most 30 s) with the build's modules and the examples on UBX_USC_PATH. */
+export function launch(args: readonly string[]): Run {
+  const r = spawnSync(ubxLaunch, args, {
+    encoding: 'utf8',
+    timeout: 30_000,
+    env: { ...process.env, UBX_MODULES: path.join(build, 'lib/ubx/modules'), UBX_USC_PATH: examplesDir },
+  });
+  return { status: r.status, stdout: r.stdout, stderr: r.stderr };
+}
+
+/** compose() and the catalog checks of `roots` (as ubx-launch -flatten does): the canonical bytes, or the diagnostics. */
+export async function composeFiles(roots: readonly string[]): Promise<string> {
+  const catalog = CatalogSchema.parse(JSON.parse(readFileSync(path.join(examplesDir, 'catalog.json'), 'utf8')));
+  const r = await flattenFiles(roots, nodeFiles('/'), { catalog, searchPath: [examplesDir] });
+  return r.flat !== undefined ? flatToJson(r.flat) : r.diagnostics.map((d) => formatDiagnostic(d)).join('\n');
+}

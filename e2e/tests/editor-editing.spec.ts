@@ -1,0 +1,130 @@
+// The editor as an editor: a system built by real gestures (palette drops,
+// a mounted subsystem, handle-to-handle connections, config values typed
+// in the inspector, an inherited block deleted), exported, and run by the
+// built runtime unchanged; an example opened, edited, exported and run
+// with its deploy file; undo/redo, autosave and discard.
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { expect, test } from '@playwright/test';
+import { EditorPage } from '../pages/EditorPage';
+import { composeFiles, examplesDir, hasRuntime, launch, ubxLaunch } from '../pages/runtime';
+
+const scratch = (): string => mkdtempSync(path.join(tmpdir(), 'usc-editor-'));
+
+test('a system built by gestures exports a .usc that ubx-launch validates and flattens as compose() does', async ({ page }) => {
+  test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
+  const editor = new EditorPage(page);
+  await editor.open();
+  await page.getByTestId('new-system').click();
+  await expect(editor.status).toContainText('untitled.usc');
+
+  await editor.dropBlock('ubx/ramp_double', 30, 330);
+  await expect(editor.block('ramp_double')).toBeVisible();
+  await editor.block('ramp_double').click();
+  await editor.setConfig('slope', '0.5');
+  await expect(editor.configRow('slope').getByTestId('config-from')).toHaveText('set in root');
+
+  await editor.dropSystem('composition/pipeline.usc', 260, 30);
+  await expect(editor.group('pipeline')).toBeVisible();
+  await editor.fitView();
+  await expect(editor.block('pipeline/sine')).toHaveAttribute('data-from', 'pipeline');
+
+  // An inherited block deleted: a remove entry, shown in "Removed here"; its connection and chain entry go along.
+  await editor.block('pipeline/ramp').click();
+  await page.keyboard.press('Delete');
+  await expect(editor.block('pipeline/ramp')).toHaveCount(0);
+  await expect(page.locator('[data-testid="removed-item"][data-label="block pipeline/ramp"]')).toBeVisible();
+
+  // A mismatched connection is refused with the reason; a fitting one is drawn.
+  await editor.connect(['ramp_double', 'out'], ['pipeline/trig', 'active_chain']);
+  await expect(page.getByTestId('refusal-reason')).toHaveText("'ramp_double.out' is double[1] but 'pipeline/trig.active_chain' is int[1]");
+  await editor.connect(['ramp_double', 'out'], ['pipeline/sine', 'x']);
+  await expect(editor.connection('ramp_double.out', 'pipeline/sine.x')).toBeVisible();
+  await expect(page.getByTestId('refusal')).toHaveCount(0);
+
+  // An override of an inherited value; input that is no value keeps what was typed.
+  await editor.block('pipeline/sat').click();
+  await editor.setConfig('upper_limits', '{ 0.25');
+  await expect(editor.configRow('upper_limits').getByTestId('config-problem')).toContainText("a '}' is missing");
+  await expect(editor.configRow('upper_limits').getByTestId('config-input')).toHaveValue('{ 0.25');
+  await editor.setConfig('upper_limits', '0.25');
+  await expect(editor.configRow('upper_limits').getByTestId('config-from')).toHaveText('set in root (override)');
+
+  // A trig scheduled by the dataflow plugin: its computed order is shown.
+  await editor.dropBlock('ubx/trig', 30, 40);
+  await editor.fitView();
+  await editor.block('trig').click();
+  await page.getByTestId('schedule-dataflow').check();
+  await expect(page.getByTestId('chain-entry')).toHaveText([/ramp_double/, /pipeline\/trig/]);
+
+  const dir = scratch();
+  const file = path.join(dir, 'untitled.usc');
+  await editor.exportTo('export-usc', file);
+  await editor.exportTo('export-flat', path.join(dir, 'flat.json'));
+  const text = readFileSync(file, 'utf8');
+  expect(text).toContain('pipeline = bd.load("composition/pipeline.usc")');
+  expect(text).toContain('{ name = "pipeline/sat", config = { upper_limits = 0.25 } }');
+  expect(text).toContain('blocks = { "pipeline/ramp" }');
+
+  const validated = launch(['-validate', '-c', file]);
+  expect(validated.stderr).toBe('');
+  expect(validated.status).toBe(0);
+  const flattened = launch(['-flatten', '-c', file]);
+  expect(flattened.status).toBe(0);
+  expect(flattened.stdout).toBe(await composeFiles([file]));
+  expect(flattened.stdout).toBe(readFileSync(path.join(dir, 'flat.json'), 'utf8'));
+});
+
+test('an example opened, edited and exported runs with its deploy file', async ({ page }) => {
+  test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('flat/pid/system.usc');
+  await editor.block('controller').click();
+  await editor.setConfig('Kp', '2');
+  await expect(editor.configRow('Kp').getByTestId('config-input')).toHaveValue('2');
+  // The feedback seed deleted: an own block, its two connections go along.
+  await editor.block('y0').click();
+  await page.keyboard.press('Backspace');
+  await expect(editor.block('y0')).toHaveCount(0);
+  await expect(editor.connection('y0', 'plant.msr')).toHaveCount(0);
+  const file = path.join(scratch(), 'system.usc');
+  await editor.exportTo('export-usc', file);
+  expect(readFileSync(file, 'utf8')).toContain('Kp = 2');
+  const run = launch(['-t', '1', '-c', `${file},${path.join(examplesDir, 'flat/pid/deploy.usc')}`]);
+  expect(run.stderr).not.toMatch(/error/i);
+  expect(run.status).toBe(0);
+});
+
+test('undo and redo by keys and buttons; the document survives a reload until discarded', async ({ page }) => {
+  const editor = new EditorPage(page);
+  await editor.open();
+  await editor.openExample('composition/removal.usc');
+  await expect(page.getByTestId('dirty')).toHaveCount(0);
+  await editor.block('pipe/sat').click();
+  await page.getByTestId('delete-block').click();
+  await expect(editor.block('pipe/sat')).toHaveCount(0);
+  await expect(page.getByTestId('dirty')).toBeVisible();
+  await page.locator('.react-flow__pane').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('Control+z');
+  await expect(editor.block('pipe/sat')).toBeVisible();
+  await page.keyboard.press('Control+Shift+z');
+  await expect(editor.block('pipe/sat')).toHaveCount(0);
+  await page.getByTestId('undo').click();
+  await expect(editor.block('pipe/sat')).toBeVisible();
+  await page.getByTestId('redo').click();
+  await expect(editor.block('pipe/sat')).toHaveCount(0);
+
+  await page.reload();
+  await expect(editor.status).toHaveAttribute('data-status', 'ready');
+  await expect(editor.block('pipe/sine')).toBeVisible();
+  await expect(editor.block('pipe/sat')).toHaveCount(0);
+  await expect(page.getByTestId('dirty')).toBeVisible();
+  await page.getByTestId('discard').click();
+  await expect(editor.block('pipe/sat')).toBeVisible();
+  await expect(page.getByTestId('dirty')).toHaveCount(0);
+  await page.reload();
+  await expect(editor.status).toHaveAttribute('data-status', 'ready');
+  await expect(editor.block('pipe/sat')).toBeVisible();
+});
