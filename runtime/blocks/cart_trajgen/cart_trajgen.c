@@ -20,6 +20,7 @@
  * (after the last: the first again with loop = 1, else done = 1 and the
  * last is held). docs/robot.md has the conventions. */
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -114,6 +115,23 @@ static int trajgen_positive(const ubx_block_t *b, const char *name, double def, 
 	return UBX_OK;
 }
 
+/* The positive double configs: name, default (0: max_acc * max_rot_vel /
+ * max_vel, read before it), where it goes. */
+static const struct trajgen_param {
+	const char *name;
+	double def;
+	size_t offset;
+} trajgen_params[] = {
+	{ "max_vel", 0.1, offsetof(struct trajgen_info, max_vel) },
+	{ "max_rot_vel", 0.5, offsetof(struct trajgen_info, max_rot_vel) },
+	{ "max_acc", 0.5, offsetof(struct trajgen_info, max_acc) },
+	{ "max_rot_acc", 0.0, offsetof(struct trajgen_info, max_rot_acc) },
+	{ "tolerance", 0.001, offsetof(struct trajgen_info, tol) },
+	{ "rot_tolerance", 0.01, offsetof(struct trajgen_info, rot_tol) },
+	{ "gain", 10.0, offsetof(struct trajgen_info, gain) },
+	{ "dt", 0.001, offsetof(struct trajgen_info, dt) },
+};
+
 /* Reads and checks the configs into inf (waypoints copied, quaternions
  * normalised). Fails with the (logged) config errors or UBX_ENOMEM. */
 static int trajgen_configure(ubx_block_t *b, struct trajgen_info *inf)
@@ -121,23 +139,12 @@ static int trajgen_configure(ubx_block_t *b, struct trajgen_info *inf)
 	const double *wp;
 	int ret = trajgen_count(b, &inf->num_wp);
 
-	if (!ret)
-		ret = trajgen_positive(b, "max_vel", 0.1, &inf->max_vel);
-	if (!ret)
-		ret = trajgen_positive(b, "max_rot_vel", 0.5, &inf->max_rot_vel);
-	if (!ret)
-		ret = trajgen_positive(b, "max_acc", 0.5, &inf->max_acc);
-	if (!ret)
-		ret = trajgen_positive(b, "max_rot_acc", inf->max_acc * inf->max_rot_vel / inf->max_vel,
-				       &inf->max_rot_acc);
-	if (!ret)
-		ret = trajgen_positive(b, "tolerance", 0.001, &inf->tol);
-	if (!ret)
-		ret = trajgen_positive(b, "rot_tolerance", 0.01, &inf->rot_tol);
-	if (!ret)
-		ret = trajgen_positive(b, "gain", 10.0, &inf->gain);
-	if (!ret)
-		ret = trajgen_positive(b, "dt", 0.001, &inf->dt);
+	for (size_t i = 0; !ret && i < UBX_ARRAY_LEN(trajgen_params); i++) {
+		const struct trajgen_param *p = &trajgen_params[i];
+		double def = p->def > 0.0 ? p->def : inf->max_acc * inf->max_rot_vel / inf->max_vel;
+
+		ret = trajgen_positive(b, p->name, def, (double *)(void *)((char *)inf + p->offset));
+	}
 	if (!ret)
 		ret = blkcfg_flag(b, "loop", 0, &inf->loop);
 	if (ret)

@@ -34,6 +34,18 @@ static int chain_below(const struct urdf_model *m, long l, long base)
 	return 0;
 }
 
+/* The index of the link the config `config` names, or -1 with the
+ * reason in err. */
+static long chain_named_link(const struct urdf_model *m, const char *config, const char *name, char *err,
+			     size_t size)
+{
+	long l = urdf_link_find(m, name);
+
+	if (l < 0)
+		snprintf(err, size, "config %s: no link '%s' in %s", config, name, m->path);
+	return l;
+}
+
 /* The link named by a config (name) or the single root link. Returns its
  * index, or -1 with the reason in err. */
 static long chain_pick_base(const struct urdf_model *m, const char *name, char *err, size_t size)
@@ -41,12 +53,8 @@ static long chain_pick_base(const struct urdf_model *m, const char *name, char *
 	char list[160] = "";
 	long found = -1, count = 0;
 
-	if (name && *name) {
-		found = urdf_link_find(m, name);
-		if (found < 0)
-			snprintf(err, size, "config base_link: no link '%s' in %s", name, m->path);
-		return found;
-	}
+	if (name && *name)
+		return chain_named_link(m, "base_link", name, err, size);
 	for (size_t i = 0; i < m->num_links; i++) {
 		if (m->links[i].parent_joint < 0) {
 			found = (long)i;
@@ -71,12 +79,8 @@ static long chain_pick_tip(const struct urdf_model *m, const char *name, long ba
 	char list[160] = "";
 	long found = -1, count = 0;
 
-	if (name && *name) {
-		found = urdf_link_find(m, name);
-		if (found < 0)
-			snprintf(err, size, "config tip_link: no link '%s' in %s", name, m->path);
-		return found;
-	}
+	if (name && *name)
+		return chain_named_link(m, "tip_link", name, err, size);
 	for (size_t i = 0; i < m->num_links; i++) {
 		int leaf = 1;
 

@@ -8,6 +8,7 @@ ubx_add_c_test(test_robot_sim SOURCES test_robot_sim.c ../common/blocktest.c)
 # the kinematics and cart_trajgen modules too.
 if(NOT UBX_SANITIZE AND (NOT UBX_BLOCKS OR ("kinematics" IN_LIST UBX_BLOCKS AND "cart_trajgen" IN_LIST UBX_BLOCKS)))
   ubx_add_c_test(test_robot_loop SOURCES test_robot_loop.c ../kinematics/frame.c ../common/blocktest.c
+    ../common/steppath.c
     LIBS m LABELS no-sanitize)
   target_compile_definitions(test_robot_loop PRIVATE
     UBX_ROBOT_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/../../../examples/robot/models")

@@ -4,50 +4,17 @@
  * order of examples/robot/robot_cart.usc (trig: cart_tj, then robot_drv,
  * kin). A forked child runs the loop to the end under a seccomp filter
  * that traps every system call but write and exit_group (the trap names
- * the call), while this program's allocator entry points count calls.
- * Not under the sanitizers, which replace malloc themselves. */
-#include <linux/filter.h>
-#include <linux/seccomp.h>
+ * the call), with the allocator's calls counted (common/steppath.h). Not
+ * under the sanitizers, which replace malloc themselves. */
 #include <math.h>
-#include <signal.h>
-#include <stdatomic.h>
-#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/prctl.h>
-#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "../common/blocktest.h"
+#include "../common/steppath.h"
 #include "../kinematics/frame.h"
-
-/* ---- allocation counting: glibc's allocator under its interposer names ---- */
-
-extern void *__libc_malloc(size_t size);
-extern void *__libc_calloc(size_t n, size_t size);
-extern void *__libc_realloc(void *ptr, size_t size);
-extern void *__libc_memalign(size_t align, size_t size);
-extern void __libc_free(void *ptr);
-
-static atomic_long allocs = -1; /* < 0: not counting */
-
-#define COUNTED(call) (atomic_load(&allocs) >= 0 ? (void)atomic_fetch_add(&allocs, 1) : (void)0, call)
-void *malloc(size_t size);
-void *calloc(size_t n, size_t size);
-void *realloc(void *ptr, size_t size);
-void *aligned_alloc(size_t align, size_t size);
-int posix_memalign(void **out, size_t align, size_t size);
-void free(void *ptr);
-void *malloc(size_t size) { return COUNTED(__libc_malloc(size)); }
-void *calloc(size_t n, size_t size) { return COUNTED(__libc_calloc(n, size)); }
-void *realloc(void *ptr, size_t size) { return COUNTED(__libc_realloc(ptr, size)); }
-void *aligned_alloc(size_t align, size_t size) { return COUNTED(__libc_memalign(align, size)); }
-int posix_memalign(void **out, size_t align, size_t size) { return (*out = COUNTED(__libc_memalign(align, size))) ? 0 : 12; }
-void free(void *ptr) { COUNTED(__libc_free(ptr)); }
-#undef COUNTED
-
-/* ---- the loop ---- */
 
 static const char *const modules[] = { "robot_sim", "kinematics", "cart_trajgen", NULL };
 
@@ -121,41 +88,6 @@ static int robot_loop_run(const struct robot_loop *l, double pose[7])
 	return -1;
 }
 
-/* In the child: reports the system call a step made and exits. */
-static void on_sigsys(int sig, siginfo_t *si, void *uc)
-{
-	char msg[80];
-	int n = snprintf(msg, sizeof(msg), "a step made system call %d\n", si->si_syscall);
-
-	(void)sig;
-	(void)uc;
-	if (write(STDERR_FILENO, msg, (size_t)n) < 0)
-		_exit(6);
-	_exit(5);
-}
-
-/* Traps every system call but write, exit_group and rt_sigreturn. */
-static int forbid_system_calls(void)
-{
-	static struct sock_filter filter[] = {
-		BPF_STMT(BPF_LD | BPF_W | BPF_ABS, offsetof(struct seccomp_data, nr)),
-		BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_write, 3, 0),
-		BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_exit_group, 2, 0),
-		BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_rt_sigreturn, 1, 0),
-		BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_TRAP),
-		BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ALLOW),
-	};
-	struct sock_fprog prog = { UBX_ARRAY_LEN(filter), filter };
-	struct sigaction sa;
-
-	memset(&sa, 0, sizeof(sa));
-	sa.sa_sigaction = on_sigsys;
-	sa.sa_flags = SA_SIGINFO;
-	if (sigaction(SIGSYS, &sa, NULL) != 0 || prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0)
-		return -1;
-	return prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, &prog);
-}
-
 struct loop_result {
 	long allocs;
 	int cycles;
@@ -177,19 +109,18 @@ int main(void)
 	BT_CHECK(child >= 0);
 	if (child == 0) {
 		close(fds[0]);
-		if (forbid_system_calls() != 0)
+		if (steppath_forbid_syscalls(NULL) != 0)
 			_exit(3);
-		atomic_store(&allocs, 0);
+		steppath_count_begin();
 		res.cycles = robot_loop_run(&l, res.pose);
-		res.allocs = atomic_load(&allocs);
-		atomic_store(&allocs, -1);
+		res.allocs = steppath_count_end();
 		if (write(fds[1], &res, sizeof(res)) != sizeof(res))
 			_exit(4);
 		_exit(0);
 	}
 	close(fds[1]);
 	BT_CHECK(waitpid(child, &st, 0) == child);
-	if (WIFEXITED(st) && WEXITSTATUS(st) == 5)
+	if (WIFEXITED(st) && WEXITSTATUS(st) == STEPPATH_TRAPPED)
 		bt_fail(__FILE__, __LINE__, "the robot blocks made a system call on the step path (above)");
 	BT_CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0);
 	BT_CHECK(read(fds[0], &res, sizeof(res)) == sizeof(res));
