@@ -19,13 +19,14 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
   await page.getByTestId('new-system').click();
   await expect(editor.status).toContainText('untitled.usc');
 
-  await editor.dropBlock('ubx/ramp_double', 30, 330);
+  await editor.dropBlock('ubx/ramp_double', 30, 30);
   await expect(editor.block('ramp_double')).toBeVisible();
   await editor.block('ramp_double').click();
   await editor.setConfig('slope', '0.5');
   await expect(editor.configRow('slope').getByTestId('config-from')).toHaveText('set in root');
 
-  await editor.dropSystem('composition/pipeline.usc', 260, 30);
+  await editor.dropBlock('ubx/trig', 30, 250);
+  await editor.dropSystem('composition/pipeline.usc', 300, 30);
   await expect(editor.group('pipeline')).toBeVisible();
   await editor.fitView();
   await expect(editor.block('pipeline/sine')).toHaveAttribute('data-from', 'pipeline');
@@ -51,9 +52,7 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
   await editor.setConfig('upper_limits', '0.25');
   await expect(editor.configRow('upper_limits').getByTestId('config-from')).toHaveText('set in root (override)');
 
-  // A trig scheduled by the dataflow plugin: its computed order is shown.
-  await editor.dropBlock('ubx/trig', 30, 40);
-  await editor.fitView();
+  // The trig dropped earlier, scheduled by the dataflow plugin: its computed order is shown.
   await editor.block('trig').click();
   await page.getByTestId('schedule-dataflow').check();
   await expect(page.getByTestId('chain-entry')).toHaveText([/ramp_double/, /pipeline\/trig/]);
@@ -127,4 +126,36 @@ test('undo and redo by keys and buttons; the document survives a reload until di
   await page.reload();
   await expect(editor.status).toHaveAttribute('data-status', 'ready');
   await expect(editor.block('pipe/sat')).toBeVisible();
+});
+
+test("the user's own .usc and catalog open from disk; a trig's chain is filled from the dataflow and edited", async ({ page }) => {
+  const editor = new EditorPage(page);
+  await editor.open();
+  const mine = [
+    'local bd = require("blockdiagram")',
+    'return bd.system {',
+    '  imports = { "stdtypes", "trig" },',
+    '  subsystems = { pipe = bd.load("composition/pipeline.usc") },',
+    '  blocks = { { name = "gain", type = "my/gain" }, { name = "t", type = "ubx/trig" } },',
+    '  connections = { { src = "pipe/sat.out", tgt = "gain.in" } },',
+    '}',
+    '',
+  ].join('\n');
+  await page.getByTestId('open-file-input').setInputFiles({ name: 'mine.usc', mimeType: 'text/plain', buffer: Buffer.from(mine) });
+  await expect(editor.status).toContainText('mine.usc');
+  await expect(editor.problems).toContainText("unknown block type 'my/gain'");
+  const catalog = { version: 1, blocks: [{ type: 'my/gain', module: 'trig', kind: 'cblock', ports: [{ name: 'in', in: { type: 'double', len: 1 } }] }] };
+  await page.getByTestId('open-catalog-input').setInputFiles({ name: 'mine.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(catalog)) });
+  await expect(page.locator('[data-testid="palette-block"][data-type="my/gain"]')).toBeVisible();
+  await expect(editor.problems).toHaveCount(0);
+  await expect(editor.handle('gain', 'in:in')).toHaveAttribute('title', 'in: double');
+
+  await editor.block('t').click();
+  await page.getByTestId('chain-compute').click();
+  await expect(page.getByTestId('chain-entry')).toHaveText([/pipe\/trig/, /gain/]);
+  await page.getByRole('button', { name: 'move gain up' }).click();
+  await expect(page.getByTestId('chain-entry')).toHaveText([/gain/, /pipe\/trig/]);
+  await page.getByRole('button', { name: 'remove gain from the chain' }).click();
+  await expect(page.getByTestId('chain-entry')).toHaveText([/pipe\/trig/]);
+  await expect(editor.configRow('chain0').getByTestId('config-input')).toHaveValue('[{"b":"#pipe/trig","num_steps":1}]');
 });

@@ -21,9 +21,10 @@ describe('canvas gestures', () => {
     ]);
   });
   it('places root-level nodes where the user put them; nested ones stay laid out and fixed', () => {
-    const node = (id: string, parentId?: string) => ({ id, type: 'block', position: { x: 1, y: 1 }, data: {}, ...(parentId ? { parentId } : {}) }) as unknown as CanvasNode;
-    const placed = placeNodes([node('block:a'), node('block:m/b', 'group:m'), node('block:c')], { 'block:a': { x: 50, y: 60 }, 'block:m/b': { x: 9, y: 9 } });
+    const node = (id: string, parentId?: string) => ({ id, type: id.startsWith('group:') ? 'subsystem' : 'block', position: { x: 1, y: 1 }, data: {}, ...(parentId ? { parentId } : {}) }) as unknown as CanvasNode;
+    const placed = placeNodes([node('block:a'), node('group:m'), node('block:m/b', 'group:m'), node('block:c')], { 'block:a': { x: 50, y: 60 }, 'block:m/b': { x: 9, y: 9 } });
     expect(placed.map((n) => [n.id, n.position, n.draggable])).toEqual([
+      ['group:m', { x: 1, y: 1 }, true],
       ['block:a', { x: 50, y: 60 }, true],
       ['block:m/b', { x: 1, y: 1 }, false],
       ['block:c', { x: 1, y: 1 }, true],

@@ -56,9 +56,15 @@ export function deleteCommands(nodes: readonly Pick<CanvasNode, 'id'>[], edges: 
   return out;
 }
 
-/** The nodes with the user's positions: a root-level block or subsystem the user moved or dropped goes there, and only those can be dragged. */
+/**
+ * The nodes with the user's positions: a root-level block or subsystem the
+ * user moved or dropped goes there, and only those can be dragged.
+ * Subsystems come first (in their order, so a parent stays before its
+ * children): drawn first, a block the user put over one stays visible.
+ */
 export function placeNodes(nodes: readonly CanvasNode[], layout: Layout): CanvasNode[] {
-  return nodes.map((n) => {
+  const groupsFirst = [...nodes.filter((n) => n.type === 'subsystem'), ...nodes.filter((n) => n.type !== 'subsystem')];
+  return groupsFirst.map((n) => {
     const movable = n.parentId === undefined && n.type !== 'end';
     const at = layout[n.id];
     return { ...n, draggable: movable, ...(movable && at !== undefined ? { position: at } : {}) } as CanvasNode;
