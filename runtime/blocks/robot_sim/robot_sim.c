@@ -5,10 +5,13 @@
  *   v = clamp(cmd, -max_jntvel, max_jntvel)
  *   q = clamp(q + v * dt, pos_limits_lower, pos_limits_upper)
  * and reports the new position and the velocity that was really applied
- * ((q_new - q_old) / dt, so 0 while pushing into a limit). A step without
- * a new command commands 0 (a driver must not keep moving on stale data).
- * status per joint is a bit set (0: ok), the same codes as ubx/robot_can
- * documents in docs/robot.md. Start puts the robot back at init_jntpos. */
+ * ((q_new - q_old) / dt, so 0 while pushing into a limit). As ubx/robot_can
+ * does, a command is held between its arrivals, but for at most
+ * timeout_ms (of simulated time: steps * dt), then the joints get 0: a
+ * dead trajectory generator stops the arm. status per joint uses
+ * robot_can's codes (0 ok, 1 stale, 2 fault: docs/robot-can.md) plus the
+ * simulation's own (3, 4), see robot_sim_status. Start puts the robot
+ * back at init_jntpos, at rest. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -17,11 +20,13 @@
 #include "../common/blkcfg.h"
 #include "../kinematics/robot_config.h"
 
-enum {
-	ROBOT_STATUS_VEL_CLAMPED = 1 << 0, /* the command exceeded max_jntvel */
-	ROBOT_STATUS_AT_LOWER = 1 << 1,    /* the joint stopped at pos_limits_lower */
-	ROBOT_STATUS_AT_UPPER = 1 << 2,    /* ... at pos_limits_upper */
-	ROBOT_STATUS_NO_CMD = 1 << 3,      /* no new command this step: 0 applied */
+/* Joint status values, one per joint and step (the first that applies).
+ * 1 (stale feedback) is robot_can's: a simulation's feedback never is. */
+enum robot_sim_status {
+	ROBOT_SIM_OK = 0,
+	ROBOT_SIM_FAULT = 2,       /* the command was not finite: the joint is stopped */
+	ROBOT_SIM_AT_LIMIT = 3,    /* the joint stopped at pos_limits_lower or _upper */
+	ROBOT_SIM_VEL_CLAMPED = 4, /* the command exceeded max_jntvel */
 };
 
 struct robot_sim_info {
@@ -32,6 +37,8 @@ struct robot_sim_info {
 	double lower[ROBOT_MAX_JOINTS], upper[ROBOT_MAX_JOINTS];
 	double pos[ROBOT_MAX_JOINTS], vel[ROBOT_MAX_JOINTS], cmd[ROBOT_MAX_JOINTS];
 	int status[ROBOT_MAX_JOINTS];
+	unsigned long hold_steps; /* a command is used for this many steps after its arrival */
+	unsigned long cmd_age;    /* steps since the last command arrived */
 };
 
 static const ubx_proto_config_t robot_sim_configs[] = {
@@ -47,6 +54,8 @@ static const ubx_proto_config_t robot_sim_configs[] = {
 	  .type_name = "double", .len_config = "num_joints" },
 	{ .name = "pos_limits_upper", .doc = "upper position limits: one for all or num_joints (default none)",
 	  .type_name = "double", .len_config = "num_joints" },
+	{ .name = "timeout_ms", .doc = "a command is held at most this long (simulated time), then 0 (default 100)",
+	  .type_name = "int", .max = 1 },
 	{ 0 },
 };
 
@@ -57,8 +66,8 @@ static const ubx_proto_port_t robot_sim_ports[] = {
 	  .out_len = 1, .len_config = "num_joints" },
 	{ .name = "msr_jntvel", .doc = "joint velocities applied in the step", .out_type_name = "double",
 	  .out_len = 1, .len_config = "num_joints" },
-	{ .name = "status", .doc = "per joint: 0 ok, else bits 1 velocity clamped, 2 at lower limit, "
-				   "4 at upper limit, 8 no new command",
+	{ .name = "status", .doc = "per joint: 0 ok, 2 fault (command not finite), 3 at a position limit, "
+				   "4 velocity clamped",
 	  .out_type_name = "int", .out_len = 1, .len_config = "num_joints" },
 	{ 0 },
 };
@@ -110,12 +119,14 @@ static int robot_sim_init(ubx_block_t *b)
 {
 	struct robot_sim_info *inf = calloc(1, sizeof(*inf));
 	const double *dt;
-	int ret;
+	const int *timeout;
+	int ret, timeout_ms;
 
 	if (!inf)
 		return UBX_ENOMEM;
 	ret = robot_num_joints(b, &inf->n);
 	inf->dt = ubx_config_get_double(b, "dt", &dt) > 0 ? *dt : 0.001;
+	timeout_ms = ubx_config_get_int(b, "timeout_ms", &timeout) > 0 ? *timeout : 100;
 	if (!ret)
 		ret = robot_sim_jvec(b, "init_jntpos", 0.0, inf->init, inf->n);
 	if (!ret)
@@ -126,6 +137,13 @@ static int robot_sim_init(ubx_block_t *b)
 		ret = robot_sim_jvec(b, "pos_limits_upper", INFINITY, inf->upper, inf->n);
 	if (!ret)
 		ret = robot_sim_check(b, inf);
+	if (!ret && timeout_ms < 0) {
+		ubx_err(b, "config timeout_ms: %d, expected >= 0", timeout_ms);
+		ret = UBX_ECONFIG_VALUE;
+	}
+	/* whole steps of dt within the timeout (a little slack for rounding:
+	 * 100 ms at dt 0.001 are 100 steps) */
+	inf->hold_steps = ret ? 0 : (unsigned long)floor(timeout_ms * 1e-3 / inf->dt + 1e-9);
 	if (ret) {
 		free(inf);
 		return ret;
@@ -146,42 +164,50 @@ static int robot_sim_start(ubx_block_t *b)
 	for (size_t i = 0; i < inf->n; i++) {
 		inf->pos[i] = inf->init[i];
 		inf->vel[i] = 0.0;
+		inf->cmd[i] = 0.0;
 	}
+	inf->cmd_age = inf->hold_steps + 1;
 	return UBX_OK;
+}
+
+/* One joint's step with velocity command v: the new position, applied
+ * velocity and status. */
+static void robot_sim_joint(struct robot_sim_info *inf, size_t i, double v)
+{
+	double old = inf->pos[i], q;
+	int st = ROBOT_SIM_OK;
+
+	if (!isfinite(v)) { /* NaN or inf from upstream: stop the joint */
+		v = 0.0;
+		st = ROBOT_SIM_FAULT;
+	} else if (v > inf->vmax[i] || v < -inf->vmax[i]) {
+		v = v > 0.0 ? inf->vmax[i] : -inf->vmax[i];
+		st = ROBOT_SIM_VEL_CLAMPED;
+	}
+	q = old + v * inf->dt;
+	if ((q <= inf->lower[i] && v <= 0.0) || (q >= inf->upper[i] && v >= 0.0)) {
+		/* at a limit, or moving into it: stop there */
+		q = q <= inf->lower[i] ? inf->lower[i] : inf->upper[i];
+		v = (q - old) / inf->dt;
+		if (st != ROBOT_SIM_FAULT)
+			st = ROBOT_SIM_AT_LIMIT;
+	}
+	inf->pos[i] = q;
+	inf->vel[i] = v;
+	inf->status[i] = st;
 }
 
 static void robot_sim_step(ubx_block_t *b)
 {
 	struct robot_sim_info *inf = b->private_data;
-	long got = ubx_port_read_double(inf->cmd_port, inf->cmd, inf->n);
 
-	for (size_t i = 0; i < inf->n; i++) {
-		/* a short read commands its first joints; the others get 0 */
-		double v = (size_t)(got > 0 ? got : 0) > i ? inf->cmd[i] : 0.0;
-		double old = inf->pos[i], q;
-		int st = got > 0 && (size_t)got > i ? 0 : ROBOT_STATUS_NO_CMD;
-
-		if (!isfinite(v)) { /* NaN or inf from upstream: stop the joint */
-			v = 0.0;
-			st |= ROBOT_STATUS_VEL_CLAMPED;
-		} else if (v > inf->vmax[i] || v < -inf->vmax[i]) {
-			v = v > 0.0 ? inf->vmax[i] : -inf->vmax[i];
-			st |= ROBOT_STATUS_VEL_CLAMPED;
-		}
-		q = old + v * inf->dt;
-		if (q <= inf->lower[i] && v <= 0.0) {
-			q = inf->lower[i];
-			v = (q - old) / inf->dt;
-			st |= ROBOT_STATUS_AT_LOWER;
-		} else if (q >= inf->upper[i] && v >= 0.0) {
-			q = inf->upper[i];
-			v = (q - old) / inf->dt;
-			st |= ROBOT_STATUS_AT_UPPER;
-		}
-		inf->pos[i] = q;
-		inf->vel[i] = v;
-		inf->status[i] = st;
-	}
+	/* a short read updates the first joints' commands; the rest are held */
+	if (ubx_port_read_double(inf->cmd_port, inf->cmd, inf->n) > 0)
+		inf->cmd_age = 0;
+	else if (inf->cmd_age <= inf->hold_steps)
+		inf->cmd_age++;
+	for (size_t i = 0; i < inf->n; i++)
+		robot_sim_joint(inf, i, inf->cmd_age <= inf->hold_steps ? inf->cmd[i] : 0.0);
 	ubx_port_write_double(inf->pos_port, inf->pos, inf->n);
 	ubx_port_write_double(inf->vel_port, inf->vel, inf->n);
 	ubx_port_write_int(inf->status_port, inf->status, inf->n);

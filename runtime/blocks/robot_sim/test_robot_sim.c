@@ -44,8 +44,9 @@ static void sim_cycle(struct sim_rig *r, const double *cmd, double *pos, double 
 	BT_CHECK(bt_buffer_read(r->status, "int", st, n) == (long)n);
 }
 
-/* dt = 0.01, start at (0.5, -1): 10 steps of (1, -2) give (0.6, -1.2);
- * then a step without command stands still with status 8. */
+/* dt = 0.01, start at (0.5, -1): 10 steps of (1, -2) give (0.6, -1.2).
+ * Without new commands the last one is held for timeout_ms = 100 ms, i.e.
+ * 10 more steps (to (0.7, -1.4)); the 11th stands still. */
 static void test_integration(ubx_node_t *nd)
 {
 	static const double init[] = { 0.5, -1.0 }, dt = 0.01, cmd[] = { 1.0, -2.0 };
@@ -64,12 +65,19 @@ static void test_integration(ubx_node_t *nd)
 		BT_NEAR(vel[1], -2.0, 0.0);
 		BT_CHECK(st[0] == 0 && st[1] == 0);
 	}
+	for (int k = 1; k <= 10; k++) {
+		sim_cycle(&r, NULL, pos, vel, st, 2);
+		BT_NEAR(pos[0], 0.6 + 0.01 * k, 1e-12);
+		BT_NEAR(pos[1], -1.2 - 0.02 * k, 1e-12);
+	}
 	sim_cycle(&r, NULL, pos, vel, st, 2);
-	BT_NEAR(pos[0], 0.6, 1e-12);
-	BT_NEAR(pos[1], -1.2, 1e-12);
+	BT_NEAR(pos[0], 0.7, 1e-12);
+	BT_NEAR(pos[1], -1.4, 1e-12);
 	BT_CHECK(vel[0] == 0.0 && vel[1] == 0.0);
-	BT_CHECK(st[0] == 8 && st[1] == 8);
-	/* a restart puts the robot back at init_jntpos */
+	BT_CHECK(st[0] == 0 && st[1] == 0); /* status reports the joints, not the command */
+	/* a restart puts the robot back at init_jntpos, at rest (the last
+	 * command is forgotten) */
+	sim_cycle(&r, cmd, pos, vel, st, 2);
 	BT_OK(ubx_block_stop(r.sim));
 	BT_OK(ubx_block_start(r.sim));
 	sim_cycle(&r, NULL, pos, vel, st, 2);
@@ -79,16 +87,17 @@ static void test_integration(ubx_node_t *nd)
 
 /* max_jntvel 0.5 (one for all), limits [-0.1, 0.18], dt 0.1 (the default
  * dt is 0.001, so this also checks dt is used): joint 0 is commanded 2
- * (clamped to 0.5: +0.05 per step; step 4 would reach 0.2, stops at 0.18
- * with the partial velocity 0.03/0.1 = 0.3 and status 1|4, then held with
- * velocity 0); joint 1 is commanded -0.4 (-0.04 per step, reaches -0.1 in
- * step 3 with the partial velocity -0.02/0.1 = -0.2, status 2). */
+ * (clamped to 0.5, status 4: +0.05 per step; step 4 would reach 0.2,
+ * stops at 0.18 with the partial velocity 0.03/0.1 = 0.3 and status 3,
+ * then held with velocity 0); joint 1 is commanded -0.4 (-0.04 per step,
+ * reaches -0.1 in step 3 with the partial velocity -0.02/0.1 = -0.2,
+ * status 3). */
 static void test_clamping(ubx_node_t *nd)
 {
 	static const double vmax = 0.5, lo = -0.1, hi = 0.18, dt = 0.1, cmd[] = { 2.0, -0.4 };
 	static const double pos0[] = { 0.05, 0.1, 0.15, 0.18, 0.18 }, pos1[] = { -0.04, -0.08, -0.1, -0.1, -0.1 };
 	static const double vel0[] = { 0.5, 0.5, 0.5, 0.3, 0.0 }, vel1[] = { -0.4, -0.4, -0.2, 0.0, 0.0 };
-	static const int st0[] = { 1, 1, 1, 1 | 4, 1 | 4 }, st1[] = { 0, 0, 2, 2, 2 };
+	static const int st0[] = { 4, 4, 4, 3, 3 }, st1[] = { 0, 0, 3, 3, 3 };
 	struct sim_rig r = sim_rig(nd, "sim_lim", 2);
 	double pos[2], vel[2];
 	int st[2];
@@ -113,13 +122,30 @@ static void test_clamping(ubx_node_t *nd)
 		sim_cycle(&r, back, pos, vel, st, 2);
 		BT_NEAR(pos[0], 0.13, 1e-12);
 		BT_NEAR(pos[1], -0.1, 0.0);
-		BT_CHECK(st[0] == 0 && st[1] == (1 | 2));
+		BT_CHECK(st[0] == 0 && st[1] == 2); /* fault wins over the limit */
 	}
+}
+
+/* timeout_ms 0: a command acts only in the step it arrives. */
+static void test_no_hold(ubx_node_t *nd)
+{
+	static const double cmd = 2.0;
+	struct sim_rig r = sim_rig(nd, "sim_nohold", 1);
+	double pos, vel;
+	int st;
+
+	bt_set_int(r.sim, "timeout_ms", 0);
+	bt_run(r.sim);
+	sim_cycle(&r, &cmd, &pos, &vel, &st, 1);
+	BT_NEAR(pos, 0.002, 1e-15);
+	sim_cycle(&r, NULL, &pos, &vel, &st, 1);
+	BT_NEAR(pos, 0.002, 1e-15);
+	BT_CHECK(vel == 0.0 && st == 0);
 }
 
 static void test_config_errors(ubx_node_t *nd)
 {
-	static const double two[] = { 1.0, 2.0 }, lo = 0.0, hi = 1.0, out = 1.5, neg = -1.0;
+	static const double two[] = { 1.0, 2.0 }, lo = 0.0, hi = 1.0, out = 1.5, neg = -1.0, good_dt = 0.001;
 	ubx_block_t *b = bt_block(nd, "ubx/robot_sim", "sim_err");
 	long seventeen = 17;
 
@@ -140,6 +166,10 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_doubles(b, "dt", &neg, 1);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
 	BT_CHECK(bt_log_contains(nd, "config dt: -1, expected a time step > 0 s"));
+	bt_set_doubles(b, "dt", &good_dt, 1);
+	bt_set_int(b, "timeout_ms", -5);
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config timeout_ms: -5, expected >= 0"));
 	BT_CHECK(b->state == UBX_STATE_PREINIT);
 }
 
@@ -149,6 +179,7 @@ int main(void)
 
 	test_integration(nd);
 	test_clamping(nd);
+	test_no_hold(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;
