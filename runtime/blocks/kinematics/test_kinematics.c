@@ -317,6 +317,8 @@ static void test_urdf_errors(ubx_node_t *nd)
 
 	snprintf(missing, sizeof(missing), "%s/missing.urdf", tmpdir);
 	expect_error(nd, missing, 3, NULL, NULL, "%s: cannot open: No such file or directory", __LINE__);
+	expect_error(nd, "no/such.urdf", 3, NULL, NULL,
+		     "%s: cannot open: No such file or directory (relative to the working directory /", __LINE__);
 	expect_error(nd, urdf_file("empty.urdf", ""), 3, NULL, NULL, "%s:1: no element found", __LINE__);
 	expect_error(nd,
 		     urdf_file("notxml.urdf", "<robot name=\"x\">\n  <link name=\"a\"/>\n"

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <ubx/ubx.h>
 
@@ -320,7 +321,16 @@ int urdf_load(struct urdf_model *m, const char *path, char *err, size_t size)
 	}
 	f = fopen(path, "rb");
 	if (!f) {
-		urdf_fail(&ps, UBX_ECONFIG_VALUE, 0, "cannot open: %s", strerror(errno));
+		int e = errno;
+		char cwd[512];
+
+		/* a relative path surprises whoever launched from elsewhere: say
+		 * where it was looked for */
+		if (path[0] != '/' && getcwd(cwd, sizeof(cwd)))
+			urdf_fail(&ps, UBX_ECONFIG_VALUE, 0, "cannot open: %s (relative to the working directory %s)",
+				  strerror(e), cwd);
+		else
+			urdf_fail(&ps, UBX_ECONFIG_VALUE, 0, "cannot open: %s", strerror(e));
 	} else {
 		ps.xp = XML_ParserCreate(NULL);
 		if (!ps.xp) {

@@ -37,7 +37,8 @@ struct urdf_model {
 /* Reads the URDF file at path (relative: to the working directory) into m.
  * Returns 0, or a negative ubx_err with a one-line reason in err (size
  * bytes) and m left empty: UBX_ECONFIG_VALUE for a file that cannot be
- * read ("PATH: cannot open: REASON"), is not XML ("PATH:LINE: not
+ * read ("PATH: cannot open: REASON", naming the working directory for a
+ * relative path), is not XML ("PATH:LINE: not
  * well-formed (invalid token)", expat's message) or not a kinematic tree
  * ("PATH:LINE: joint 'j2': child link 'x' is not defined", duplicate
  * names, a link with two parents, unknown joint types, bad numbers);
