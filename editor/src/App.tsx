@@ -51,9 +51,13 @@ export function App() {
         <Toolbar doc={doc} store={store} leaveAddress={leaveAddress} />
       </header>
       <aside className="sidebar">
-        <Palette catalog={doc.catalog} />
+        <div className="sidebar-part">
+          <Palette catalog={doc.catalog} />
+        </div>
         <RemovedList root={doc.document?.root} onApply={(c) => store.apply(c)} />
-        <ExampleList opened={doc.roots} onOpen={openFile} />
+        <div className="sidebar-part">
+          <ExampleList opened={doc.roots} onOpen={openFile} />
+        </div>
       </aside>
       <main>
         <div className="canvas">

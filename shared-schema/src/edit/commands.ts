@@ -31,35 +31,25 @@ export type Command =
   | { kind: 'setSchedule'; trig: string; blocks?: string[] | undefined }
   | { kind: 'clearSchedule'; trig: string };
 
+/** The edit of each command kind. */
+const EDITS: { [K in Command['kind']]: (ctx: EditContext, c: Extract<Command, { kind: K }>) => EditResult } = {
+  addBlock,
+  renameBlock,
+  deleteBlock,
+  mount: mountSubsystem,
+  unmount: unmountSubsystem,
+  setConfig: setConfigValue,
+  clearConfig: clearConfigValue,
+  connect,
+  deleteConnection,
+  restore: (ctx, c) => restoreRemoved(ctx, c.what),
+  setChain,
+  setSchedule,
+  clearSchedule,
+};
+
 function edit(ctx: EditContext, c: Command): EditResult {
-  switch (c.kind) {
-    case 'addBlock':
-      return addBlock(ctx, c);
-    case 'renameBlock':
-      return renameBlock(ctx, c);
-    case 'deleteBlock':
-      return deleteBlock(ctx, c);
-    case 'mount':
-      return mountSubsystem(ctx, c);
-    case 'unmount':
-      return unmountSubsystem(ctx, c);
-    case 'setConfig':
-      return setConfigValue(ctx, c);
-    case 'clearConfig':
-      return clearConfigValue(ctx, c);
-    case 'connect':
-      return connect(ctx, c);
-    case 'deleteConnection':
-      return deleteConnection(ctx, c);
-    case 'restore':
-      return restoreRemoved(ctx, c.what);
-    case 'setChain':
-      return setChain(ctx, c);
-    case 'setSchedule':
-      return setSchedule(ctx, c);
-    case 'clearSchedule':
-      return clearSchedule(ctx, c);
-  }
+  return (EDITS[c.kind] as (ctx: EditContext, c: Command) => EditResult)(ctx, c);
 }
 
 /** The catalog's objection to what the command wrote, judged on the composed result. */

@@ -72,9 +72,11 @@ export function GroupNode({ data }: NodeProps<GroupNodeType>) {
           {data.collapsed ? '▸' : '▾'}
         </button>
         {data.path}
-        <button type="button" className="group-remove" data-testid="subsystem-unmount" title={`unmount ${data.path} (only the root's own mounts)`} aria-label={`unmount ${data.path}`}>
-          ×
-        </button>
+        {!data.path.includes('/') && (
+          <button type="button" className="group-remove" data-testid="subsystem-unmount" title={`unmount ${data.path}`} aria-label={`unmount ${data.path}`}>
+            ×
+          </button>
+        )}
       </div>
       {data.collapsed && (
         <>
