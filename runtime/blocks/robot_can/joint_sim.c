@@ -148,7 +148,8 @@ int main(int argc, char **argv)
 				continue;
 			nodes[i].pos += nodes[i].vel * (t - last);
 			can_pdo_feedback(&f, nodes[i].id, (int32_t)lround(nodes[i].pos), (int32_t)nodes[i].vel);
-			if (write(fd, &f, sizeof(f)) < 0 && errno != ENOBUFS && errno != EAGAIN) {
+			/* a full queue or an interface set down (the test does) loses the frame */
+			if (write(fd, &f, sizeof(f)) < 0 && errno != ENOBUFS && errno != EAGAIN && errno != ENETDOWN) {
 				perror("joint_sim: write");
 				return 1;
 			}

@@ -1,15 +1,16 @@
 # qemu_guest.sh: the guest side of the robot_can qemu test (busybox sh, as root, run by qemu-run.sh).
-# usage: sh qemu_guest.sh BUILD_DIR SOURCE_DIR
+# usage: sh qemu_guest.sh BUILD_DIR SOURCE_DIR EXAMPLE_DIR (examples/robot-can)
 # Exits 0 when every check passed; the first failing check prints FAIL and exits 1.
 B="$1"
 S="$2"
+E="$3"
 LAUNCH="$B/bin/ubx-launch"
 MQ="$B/bin/ubx-mq"
 T="$B/tests"
 
 fail() {
   echo "FAIL: $*"
-  for f in /tmp/sim.log /tmp/launch.out; do [ -f "$f" ] && { echo "--- $f"; cat "$f"; }; done
+  for f in /tmp/sim.log /tmp/sim2.log /tmp/sim6.log /tmp/launch.out; do [ -f "$f" ] && { echo "--- $f"; cat "$f"; }; done
   exit 1
 }
 
@@ -32,6 +33,21 @@ wait_value() {
 
 uptime_s() { cut -d' ' -f1 /proc/uptime; }
 
+# start_sim LOG IFACE NODE...: joint_sim in the background (pid in SIM),
+# once its socket is bound (it says so), so that no NMT start is missed.
+start_sim() {
+  log="$1"
+  shift
+  "$T/joint_sim" "$@" >"$log" 2>&1 &
+  SIM=$!
+  i=0
+  until grep -q "nodes on" "$log"; do
+    [ "$i" -lt 100 ] || fail "joint_sim did not start: $(cat "$log")"
+    sleep 0.05
+    i=$((i + 1))
+  done
+}
+
 ip link add dev vcan0 type vcan && ip link set up vcan0 || fail "cannot create vcan0"
 ip link add dev vcan_down type vcan || fail "cannot create vcan_down"
 
@@ -39,8 +55,7 @@ ip link add dev vcan_down type vcan || fail "cannot create vcan_down"
 "$T/test_robot_can" || fail "test_robot_can"
 
 # 2. the step path against the motor controllers
-"$T/joint_sim" vcan0 1 2 >/tmp/sim.log 2>&1 &
-SIM=$!
+start_sim /tmp/sim.log vcan0 1 2
 "$T/test_robot_can_steppath" vcan0 || fail "test_robot_can_steppath"
 grep -q "node 1 stopped" /tmp/sim.log || fail "the driver's stop sent no NMT stop"
 
@@ -69,12 +84,15 @@ wait_value drv.status "[1,1]"
 candump -n 4 -T 1000 vcan0,201:7FF,202:7FF >/tmp/rpdo.log || fail "candump"
 [ "$(grep -c '\[4\]  00 00 00 00' /tmp/rpdo.log)" -eq 4 ] || fail "stale joints not commanded zero: $(cat /tmp/rpdo.log)"
 
-# 5. back, then a fault by EMCY on node 1 and its reset
-"$T/joint_sim" vcan0 1 2 >>/tmp/sim.log 2>&1 &
-SIM=$!
+# 5. controllers that come back (rebooted: pre-operational) are started
+# again by the running driver; SIGTERM stops them; then a fault by EMCY on
+# node 1 and its reset, and the interface going down under the driver
+start_sim /tmp/sim2.log vcan0 1 2
+wait_value drv.status "[0,0]"
+grep -q "node 1 started" /tmp/sim2.log || fail "no NMT start again: $(cat /tmp/sim2.log)"
 kill -TERM "$L"
 wait "$L" || fail "ubx-launch exited $? on SIGTERM"
-grep -q "node 2 stopped" /tmp/sim.log || fail "no NMT stop on shutdown"
+[ "$(grep -c stopped /tmp/sim2.log)" -eq 2 ] || fail "no NMT stop on shutdown: $(cat /tmp/sim2.log)"
 "$LAUNCH" -c "$S/qemu_system.usc" >>/tmp/launch.out 2>&1 &
 L=$!
 wait_value drv.status "[0,0]"
@@ -82,12 +100,30 @@ cansend vcan0 081#1000 || fail cansend
 wait_value drv.status "[2,0]"
 cansend vcan0 081#0000 || fail cansend
 wait_value drv.status "[0,0]"
+ip link set down vcan0
+wait_value drv.status "[2,2]"
+ip link set up vcan0
+wait_value drv.status "[0,0]"
 kill -TERM "$L"
 wait "$L" || fail "ubx-launch exited $? on SIGTERM"
 kill -TERM "$SIM"
 wait "$SIM"
 
-# 6. a missing and a down interface: a clear error, exit 1, nothing started
+# 6. examples/robot-can as it is, on a vcan named can0 with six nodes
+ip link add dev can0 type vcan && ip link set up can0 || fail "cannot create can0"
+start_sim /tmp/sim6.log can0 1 2 3 4 5 6
+"$LAUNCH" -c "$E/system.usc,$E/deploy.usc" >/tmp/launch.out 2>&1 &
+L=$!
+wait_value drv.status "[0,0,0,0,0,0]"
+# no command on its queue: the watchdog holds every joint at zero velocity
+[ "$(latest drv.msr_jntvel)" = "[0,0,0,0,0,0]" ] || fail "example: msr_jntvel $(latest drv.msr_jntvel)"
+kill -TERM "$L"
+wait "$L" || fail "example: ubx-launch exited $? on SIGTERM"
+kill -TERM "$SIM"
+wait "$SIM"
+[ "$(grep -c stopped /tmp/sim6.log)" -eq 6 ] || fail "example: not every node got NMT stop: $(cat /tmp/sim6.log)"
+
+# 7. a missing and a down interface: a clear error, exit 1, nothing started
 for case in "can7:config interface: no network interface 'can7'" \
             "vcan_down:config interface: 'vcan_down' is down (ip link set up vcan_down)"; do
   ifname="${case%%:*}"

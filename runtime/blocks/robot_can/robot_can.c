@@ -7,7 +7,8 @@
  * Real-time decision (docs/robot-can.md): no I/O thread. The raw socket is
  * non-blocking and kernel-filtered to our nodes' TPDO and EMCY ids; each step
  * makes at most RCAN_RECV_CALLS recvmmsg calls of RCAN_RECV_BATCH frames and
- * exactly one sendmmsg of num_joints frames, all with MSG_DONTWAIT, into
+ * exactly one sendmmsg of num_joints commands (plus an NMT start per joint
+ * stale for a timeout), all with MSG_DONTWAIT, into
  * buffers allocated at init. So a step's system calls are bounded in number
  * and never wait; nothing else on the step path allocates, locks or calls
  * the kernel (test_robot_can_steppath.c proves exactly that).
@@ -16,7 +17,8 @@
  * than timeout_ms (status 1, stale), while it is in fault (status 2: an EMCY
  * with a non-zero error code until an EMCY "error reset", a malformed TPDO
  * until the next good one, or a socket error in this step), and while no
- * command newer than timeout_ms has arrived on cmd_jntvel. */
+ * command newer than timeout_ms has arrived on cmd_jntvel. A stale joint
+ * is sent NMT start again every timeout_ms (a controller that rebooted). */
 #include <errno.h>
 #include <math.h>
 #include <net/if.h>
@@ -39,6 +41,7 @@ enum {
 	RCAN_MAX_JOINTS = 16,
 	RCAN_RECV_BATCH = 32, /* frames per recvmmsg: two full cycles of 16 joints */
 	RCAN_RECV_CALLS = 2,  /* recvmmsg calls per step at most */
+	RCAN_START_DRAIN_CALLS = 64, /* at start: a flooded bus cannot keep it draining */
 	RCAN_DEFAULT_TIMEOUT_MS = 100,
 	RCAN_NODE_NONE = -1,
 };
@@ -52,6 +55,7 @@ struct rcan_joint {
 	int node;
 	double pos_scale, vel_scale;
 	int64_t fb_ns;    /* receipt of the last good TPDO, INT64_MIN: none since start */
+	int64_t nmt_ns;   /* the last NMT start sent to it */
 	int32_t pos, vel; /* its counts */
 	int emcy;         /* a non-zero EMCY error code latched */
 	int malformed;    /* the last TPDO had the wrong length */
@@ -68,9 +72,10 @@ struct rcan_info {
 	struct rcan_joint joint[RCAN_MAX_JOINTS];
 	double cmd[RCAN_MAX_JOINTS], out_pos[RCAN_MAX_JOINTS], out_vel[RCAN_MAX_JOINTS];
 	int status[RCAN_MAX_JOINTS];
-	struct can_frame rx[RCAN_RECV_BATCH], tx[RCAN_MAX_JOINTS];
-	struct iovec rx_iov[RCAN_RECV_BATCH], tx_iov[RCAN_MAX_JOINTS];
-	struct mmsghdr rx_msg[RCAN_RECV_BATCH], tx_msg[RCAN_MAX_JOINTS];
+	/* tx: a command per joint, then an NMT start per stale joint */
+	struct can_frame rx[RCAN_RECV_BATCH], tx[2 * RCAN_MAX_JOINTS];
+	struct iovec rx_iov[RCAN_RECV_BATCH], tx_iov[2 * RCAN_MAX_JOINTS];
+	struct mmsghdr rx_msg[RCAN_RECV_BATCH], tx_msg[2 * RCAN_MAX_JOINTS];
 	char ifname[IFNAMSIZ];
 };
 
@@ -281,7 +286,7 @@ static int rcan_init(ubx_block_t *b)
 		inf->rx_msg[i].msg_hdr.msg_iov = &inf->rx_iov[i];
 		inf->rx_msg[i].msg_hdr.msg_iovlen = 1;
 	}
-	for (size_t i = 0; i < inf->n; i++) {
+	for (size_t i = 0; i < 2 * inf->n; i++) {
 		inf->tx_iov[i] = (struct iovec){ &inf->tx[i], sizeof(inf->tx[i]) };
 		inf->tx_msg[i].msg_hdr.msg_iov = &inf->tx_iov[i];
 		inf->tx_msg[i].msg_hdr.msg_iovlen = 1;
@@ -321,20 +326,24 @@ static int rcan_nmt_all(ubx_block_t *b, struct rcan_info *inf, enum can_pdo_nmt 
 }
 
 /* Forgets everything received before (frames queued while inactive are
- * old), marks every joint stale until it answers, starts the nodes. Fails
+ * old; at most RCAN_START_DRAIN_CALLS batches), marks every joint stale until it answers, starts the nodes. Fails
  * with UBX_ESYSTEM (logged) when the NMT start cannot be sent: then an NMT
  * stop is attempted, so no node is left started. */
 static int rcan_start(ubx_block_t *b)
 {
 	struct rcan_info *inf = b->private_data;
+	struct ubx_timespec ts;
 	int ret;
 
-	while (recvmmsg(inf->fd, inf->rx_msg, RCAN_RECV_BATCH, MSG_DONTWAIT, NULL) > 0)
-		;
+	ubx_gettime(&ts);
+	for (int k = 0; k < RCAN_START_DRAIN_CALLS; k++)
+		if (recvmmsg(inf->fd, inf->rx_msg, RCAN_RECV_BATCH, MSG_DONTWAIT, NULL) < RCAN_RECV_BATCH)
+			break;
 	for (size_t i = 0; i < inf->n; i++) {
 		struct rcan_joint *j = &inf->joint[i];
 
 		j->fb_ns = INT64_MIN;
+		j->nmt_ns = ubx_ts_to_ns(&ts);
 		j->pos = j->vel = 0;
 		j->emcy = j->malformed = 0;
 		inf->cmd[i] = 0.0;
@@ -392,6 +401,7 @@ static void rcan_step(ubx_block_t *b)
 	struct ubx_timespec ts;
 	int64_t now;
 	int io_fault, cmd_fresh, sent;
+	size_t count = inf->n; /* frames to send */
 	long got;
 
 	ubx_gettime(&ts);
@@ -416,12 +426,18 @@ static void rcan_step(ubx_block_t *b)
 			inf->status[i] = RCAN_OK;
 		if (inf->status[i] == RCAN_OK && cmd_fresh)
 			v = inf->cmd[i];
+		/* a controller that rebooted (or came late) waits in pre-operational:
+		 * start it again, once per timeout while it stays silent */
+		if (inf->status[i] == RCAN_STALE && now - j->nmt_ns > inf->timeout_ns) {
+			can_pdo_nmt(&inf->tx[count++], CAN_PDO_NMT_START, j->node);
+			j->nmt_ns = now;
+		}
 		can_pdo_command(&inf->tx[i], j->node, can_pdo_to_counts(v, j->vel_scale));
 		inf->out_pos[i] = can_pdo_from_counts(j->pos, j->pos_scale);
 		inf->out_vel[i] = can_pdo_from_counts(j->vel, j->vel_scale);
 	}
-	sent = rcan_send(inf, inf->n);
-	if (sent < (int)inf->n) {
+	sent = rcan_send(inf, count);
+	if (sent < (int)count) {
 		/* A full transmit queue (ENOBUFS, or a short count) drops this
 		 * cycle's rest; the next cycle sends fresh commands anyway. */
 		if (sent < 0 && sent != -ENOBUFS && sent != -EAGAIN) {

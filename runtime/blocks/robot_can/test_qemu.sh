@@ -5,11 +5,12 @@
 # CTest sets UBX_BUILD, UBX_LUA_DIR and UBX_QEMU_RUN.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
+example="$(cd "$here/../../../examples/robot-can" && pwd)"
 files=(
   "$UBX_BUILD/bin/ubx-launch" "$UBX_BUILD/bin/ubx-mq" "$UBX_BUILD/lib" "$UBX_LUA_DIR"
   "$UBX_BUILD/tests/test_robot_can" "$UBX_BUILD/tests/test_robot_can_steppath" "$UBX_BUILD/tests/joint_sim"
-  "$here/qemu_system.usc" "$(command -v candump)" "$(command -v cansend)"
+  "$here/qemu_system.usc" "$example" "$(command -v candump)" "$(command -v cansend)"
 )
 args=()
 for f in "${files[@]}"; do args+=(-f "$f"); done
-exec bash "$UBX_QEMU_RUN" "${args[@]}" -m vcan -m can_raw -t 90 -- "$here/qemu_guest.sh" "$UBX_BUILD" "$here"
+exec bash "$UBX_QEMU_RUN" "${args[@]}" -m vcan -m can_raw -t 90 -- "$here/qemu_guest.sh" "$UBX_BUILD" "$here" "$example"

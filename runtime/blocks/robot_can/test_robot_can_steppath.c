@@ -2,7 +2,8 @@
  *
  * Allowed, and nothing more: recvmmsg and sendmmsg on the driver's own
  * socket, with flags MSG_DONTWAIT exactly, at most RCAN_RECV_BATCH (32)
- * frames per recvmmsg and num_joints per sendmmsg; at most 2 recvmmsg and
+ * frames per recvmmsg and 2 * num_joints per sendmmsg (commands, and NMT
+ * starts for stale joints); at most 2 recvmmsg and
  * exactly 1 sendmmsg per step. A forked child steps the driver under a
  * seccomp filter that traps every other call (and these with other
  * arguments), while this program's malloc family and its recvmmsg/sendmmsg
@@ -139,7 +140,7 @@ static int allow_only_driver_io(int fd)
 		/* 15 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, ARG_LO(3)),
 		/* 16 */ BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, MSG_DONTWAIT, 0, 2),
 		/* 17 */ BPF_STMT(BPF_LD | BPF_W | BPF_ABS, ARG_LO(2)),
-		/* 18 */ BPF_JUMP(BPF_JMP | BPF_JGT | BPF_K, JOINTS, 0, 1),
+		/* 18 */ BPF_JUMP(BPF_JMP | BPF_JGT | BPF_K, 2 * JOINTS, 0, 1),
 		/* 19 */ BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_TRAP),
 		/* 20 */ BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ALLOW),
 	};

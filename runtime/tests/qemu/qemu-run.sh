@@ -12,7 +12,8 @@
 #              what it depends on, from /lib/modules/<kernel version>
 #   -t SECONDS hard limit for the whole boot and run (default 60)
 #   -a ACCEL   auto (default, or $UBX_QEMU_ACCEL): KVM when /dev/kvm is usable
-#              and the guest reaches its init within 6 s, else TCG
+#              and the guest reaches its init within 6 s, else TCG (a failed
+#              KVM is remembered until the host reboots: see kvm_failed)
 #   -k FILE    kernel image (default: the newest /boot/vmlinuz-* that has a
 #              /lib/modules/<version>)
 # SCRIPT runs under busybox sh in the guest (/bin holds busybox's applets;
@@ -145,7 +146,7 @@ boot() {
   : >"$log"
   qemu-system-x86_64 "${accel_args[@]}" -m 512M -smp 1 -nographic -no-reboot -net none \
     -kernel "$kernel" -initrd "$work/initrd" \
-    -append "console=ttyS0 panic=-1 quiet loglevel=3 rdinit=/init" </dev/null >"$log" 2>&1 &
+    -append "console=ttyS0 panic=-1 quiet loglevel=3 mitigations=off rdinit=/init" </dev/null >"$log" 2>&1 &
   qemu_pid=$!
   for ((i = 0; i < limit * 10; i++)); do
     if ! kill -0 "$qemu_pid" 2>/dev/null; then break; fi
@@ -164,12 +165,21 @@ boot() {
   return 0
 }
 
+# A KVM that failed once stays failed until the host reboots (nested
+# virtualisation is the host's property): remembered per boot and kernel,
+# so only the first run of a boot pays the probe.
+kvm_failed="${TMPDIR:-/tmp}/qemu-run-kvm-failed-$(cat /proc/sys/kernel/random/boot_id 2>/dev/null)-$kver"
 case "$accel" in
   auto)
-    if [ -r /dev/kvm ] && [ -w /dev/kvm ] && boot kvm 6; then
+    if [ -r /dev/kvm ] && [ -w /dev/kvm ] && [ ! -e "$kvm_failed" ] && boot kvm 6; then
       used=kvm
     else
-      [ -w /dev/kvm ] && echo "qemu-run: KVM did not bring the guest to its init in 6 s; using TCG" >&2
+      if [ -e "$kvm_failed" ]; then
+        echo "qemu-run: KVM failed earlier in this host boot ($kvm_failed); using TCG" >&2
+      elif [ -w /dev/kvm ]; then
+        echo "qemu-run: KVM did not bring the guest to its init in 6 s; using TCG (remembered in $kvm_failed)" >&2
+        : >"$kvm_failed"
+      fi
       boot tcg 0
       used=tcg
     fi ;;
@@ -180,7 +190,7 @@ esac
 
 # The console without the firmware's screen-control sequences.
 sed -e 's/\x1b\[[0-9;?]*[a-zA-Z]//g' -e 's/\x1bc//g' "$work/console" | tr -d '\r'
-result="$(grep -a -o 'qemu-run: result [0-9]*' "$work/console" | tail -n1 | awk '{print $3}')"
+result="$(grep -a -o 'qemu-run: result [0-9]*' "$work/console" | tail -n1 | awk '{print $3}' || true)"
 if [ -z "$result" ]; then
   echo "qemu-run: no result from the guest ($used, kernel $kver, limit ${limit} s)" >&2
   exit 124
