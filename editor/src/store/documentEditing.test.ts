@@ -96,6 +96,16 @@ describe('editing the document', () => {
     expect(await store(storage).restoreSaved()).toBe(false);
   });
 
+  it('drops the autosave of an edited document when another file is opened', async () => {
+    const storage = memoryStorage();
+    const s = store(storage);
+    await s.open('flat/pid/system.usc');
+    s.apply({ kind: 'deleteBlock', name: 'y0' });
+    expect(storage.map.has(AUTOSAVE_KEY)).toBe(true);
+    await s.open('flat/random/system.usc');
+    expect(storage.map.has(AUTOSAVE_KEY)).toBe(false);
+  });
+
   it('shows a -c merge read-only', async () => {
     const s = store();
     await s.open(['flat/pid/system.usc', 'flat/pid/deploy.usc']);

@@ -159,9 +159,11 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     show({ ...s.document, root: r.snapshot.root }, r.snapshot.layout);
   };
 
-  const fresh = <T>(p: Promise<T>): Promise<T> => {
+  /** A document read afresh: a new history, and the autosave follows it (a clean one clears what an earlier document left). */
+  const fresh = async (p: Promise<void>): Promise<void> => {
     history = emptyHistory();
-    return p;
+    await p;
+    autosave(ctx.get());
   };
 
   return {

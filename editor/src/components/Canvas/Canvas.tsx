@@ -36,6 +36,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     [graph, picked],
   );
   const editable = doc.document !== undefined;
+  const droppable = editable || doc.status === 'empty';
 
   const onDrop = (e: DragEvent<HTMLDivElement>): void => {
     const type = e.dataTransfer.getData(DRAG_BLOCK_TYPE);
@@ -43,6 +44,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     if (type === '' && file === '') return;
     e.preventDefault();
     const at = flow.current?.screenToFlowPosition({ x: e.clientX, y: e.clientY }) ?? { x: 0, y: 0 };
+    // Nothing open yet: the first drop starts a new system.
+    if (doc.document === undefined && doc.status === 'empty') store.newSystem();
     if (type !== '') store.apply({ kind: 'addBlock', type }, at);
     else void store.mount(file, at);
   };
@@ -55,7 +58,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   };
 
   return (
-    <div className="canvas-drop" data-testid="canvas" onDragOver={(e) => { if (editable) { e.preventDefault(); e.dataTransfer.dropEffect = 'copy'; } }} onDrop={onDrop}>
+    <div className="canvas-drop" data-testid="canvas" onDragOver={(e) => { if (droppable) { e.preventDefault(); e.dataTransfer.dropEffect = 'copy'; } }} onDrop={onDrop}>
       <ReactFlow
         key={`${doc.root ?? ''}:${doc.status === 'ready' ? 'ready' : doc.status}`}
         nodes={nodes}
