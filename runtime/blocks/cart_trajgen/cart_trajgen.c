@@ -169,6 +169,8 @@ static int trajgen_configure(ubx_block_t *b, struct trajgen_info *inf)
 	return UBX_OK;
 }
 
+/* Frees the waypoints and the private data (also after a failed
+ * configure). */
 static void trajgen_cleanup(ubx_block_t *b)
 {
 	struct trajgen_info *inf = b->private_data;
@@ -241,6 +243,8 @@ static void trajgen_error(const double *wp, const double msr[7], double perr[3],
 	*angle = frame_quat_error(rerr, wp + 3, msr + 3);
 }
 
+/* One step of the profile towards the current waypoint (moving on when
+ * it is reached); never fails, allocates nothing, makes no system call. */
 static void trajgen_step(ubx_block_t *b)
 {
 	struct trajgen_info *inf = b->private_data;

@@ -149,6 +149,8 @@ static int kin_start(ubx_block_t *b)
 	return UBX_OK;
 }
 
+/* Reads, computes and writes as the file comment says; never fails,
+ * allocates nothing, makes no system call. */
 static void kin_step(ubx_block_t *b)
 {
 	struct kin_info *inf = b->private_data;

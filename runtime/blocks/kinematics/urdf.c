@@ -54,6 +54,7 @@ static void urdf_fail(struct urdf_parse *ps, int code, long line, const char *fm
 		XML_StopParser(ps->xp, XML_FALSE);
 }
 
+/* The value of attribute name, or NULL. */
 static const char *urdf_attr(const XML_Char **attrs, const char *name)
 {
 	for (; attrs[0]; attrs += 2)
@@ -109,6 +110,8 @@ bad:
 	return -1;
 }
 
+/* A <link> under <robot>. Fails (recorded) without a name, for a name
+ * defined before, or when out of memory. */
 static void urdf_start_link(struct urdf_parse *ps, const XML_Char **attrs, long line)
 {
 	struct urdf_model *m = ps->m;
@@ -136,6 +139,9 @@ static void urdf_start_link(struct urdf_parse *ps, const XML_Char **attrs, long 
 	m->num_links++;
 }
 
+/* A <joint> under <robot>: becomes the joint its children describe.
+ * Fails (recorded) without a name, for a name defined before, an unknown
+ * type, or when out of memory. */
 static void urdf_start_joint(struct urdf_parse *ps, const XML_Char **attrs, long line)
 {
 	static const char *const types[] = { "fixed", "revolute", "continuous", "prismatic" };
@@ -182,7 +188,9 @@ static void urdf_start_joint(struct urdf_parse *ps, const XML_Char **attrs, long
 	ps->joint = (long)m->num_joints++;
 }
 
-/* <parent link>, <child link>, <origin>, <axis> directly inside a joint. */
+/* <parent link>, <child link>, <origin>, <axis> directly inside a joint;
+ * other children are passed over. Fails (recorded) for a missing link
+ * name, numbers that are not 3, an axis of length 0, out of memory. */
 static void urdf_start_joint_child(struct urdf_parse *ps, const char *el, const XML_Char **attrs, long line)
 {
 	struct urdf_joint *j = &ps->m->joints[ps->joint];
@@ -221,6 +229,8 @@ static void urdf_start_joint_child(struct urdf_parse *ps, const char *el, const 
 	}
 }
 
+/* Dispatches by depth: only <robot>'s children and a joint's children
+ * matter. */
 static void XMLCALL urdf_on_start(void *ud, const XML_Char *el, const XML_Char **attrs)
 {
 	struct urdf_parse *ps = ud;
@@ -237,6 +247,7 @@ static void XMLCALL urdf_on_start(void *ud, const XML_Char *el, const XML_Char *
 		urdf_start_joint_child(ps, el, attrs, line);
 }
 
+/* Leaving a top-level element ends the joint being read. */
 static void XMLCALL urdf_on_end(void *ud, const XML_Char *el)
 {
 	struct urdf_parse *ps = ud;

@@ -197,6 +197,8 @@ static void robot_sim_joint(struct robot_sim_info *inf, size_t i, double v)
 	inf->status[i] = st;
 }
 
+/* Integrates one step for every joint; never fails, allocates nothing,
+ * makes no system call. */
 static void robot_sim_step(ubx_block_t *b)
 {
 	struct robot_sim_info *inf = b->private_data;
