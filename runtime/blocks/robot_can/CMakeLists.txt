@@ -18,9 +18,10 @@ set_target_properties(joint_sim test_robot_can_steppath PROPERTIES
 
 # The driver against a real SocketCAN (vcan) in a qemu guest
 # (runtime/tests/qemu/qemu-run.sh). Not under ASan: the guest has no
-# sanitizer runtime set up, and the step-path check replaces malloc.
+# sanitizer runtime set up, and the step-path check replaces malloc. Its
+# system needs other blocks (cconst, ptrig, mqueue): only in a full build.
 find_program(UBX_QEMU qemu-system-x86_64)
-if(UBX_QEMU AND TARGET ubx-launch AND TARGET ubx-mq)
+if(UBX_QEMU AND NOT UBX_BLOCKS AND TARGET ubx-launch AND TARGET ubx-mq)
   add_test(NAME robot_can_qemu
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_qemu.sh")
   set_tests_properties(robot_can_qemu PROPERTIES
@@ -29,8 +30,9 @@ if(UBX_QEMU AND TARGET ubx-launch AND TARGET ubx-mq)
 endif()
 
 # examples/robot-can (real hardware on can0): -validate accepts it alone and
-# with its deployment (nothing is initialised, so no CAN is needed).
-if(TARGET ubx-launch)
+# with its deployment (nothing is initialised, so no CAN is needed). It
+# imports trig, mqueue and ptrig: only in a full build.
+if(NOT UBX_BLOCKS AND TARGET ubx-launch)
   get_filename_component(UBX_RCAN_EXAMPLE "${CMAKE_SOURCE_DIR}/../examples/robot-can" ABSOLUTE)
   add_test(NAME robot_can_example_validate
     COMMAND bash -c "set -e; for f in system.usc system.usc,deploy.usc; do
