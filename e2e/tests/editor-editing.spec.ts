@@ -101,6 +101,12 @@ test('undo and redo by keys and buttons; the document survives a reload until di
   await editor.open();
   await editor.openExample('composition/removal.usc');
   await expect(page.getByTestId('dirty')).toHaveCount(0);
+  // The file's own remove entries are listed; restoring one brings the inherited block back.
+  await expect(page.getByTestId('removed-item')).toHaveCount(3);
+  await page.locator('[data-testid="removed-item"][data-label="block pipe/dump"]').getByRole('button', { name: 'restore' }).click();
+  await expect(editor.block('pipe/dump')).toBeVisible();
+  await page.getByTestId('undo').click();
+  await expect(editor.block('pipe/dump')).toHaveCount(0);
   await editor.block('pipe/sat').click();
   await page.getByTestId('delete-block').click();
   await expect(editor.block('pipe/sat')).toHaveCount(0);
@@ -158,4 +164,11 @@ test("the user's own .usc and catalog open from disk; a trig's chain is filled f
   await page.getByRole('button', { name: 'remove gain from the chain' }).click();
   await expect(page.getByTestId('chain-entry')).toHaveText([/pipe\/trig/]);
   await expect(editor.configRow('chain0').getByTestId('config-input')).toHaveValue('[{"b":"#pipe/trig","num_steps":1}]');
+
+  // Unmounting the subsystem takes the root's references into it along (the connection, the chain entry).
+  await editor.group('pipe').getByTestId('subsystem-unmount').click();
+  await expect(editor.group('pipe')).toHaveCount(0);
+  await expect(editor.connection('pipe/sat.out', 'gain.in')).toHaveCount(0);
+  await page.keyboard.press('Control+z');
+  await expect(editor.connection('pipe/sat.out', 'gain.in')).toBeVisible();
 });
