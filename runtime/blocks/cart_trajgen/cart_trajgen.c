@@ -149,6 +149,13 @@ static int trajgen_configure(ubx_block_t *b, struct trajgen_info *inf)
 		ret = blkcfg_flag(b, "loop", 0, &inf->loop);
 	if (ret)
 		return ret;
+	/* The approach is the discrete loop d' = d - c d(two steps ago) with
+	 * c = gain dt (the composition's delay): its roots turn complex, so it
+	 * overshoots, above c = 4/27 and diverge from c ~ 0.6. The defaults
+	 * give 0.01. */
+	if (inf->gain * inf->dt > 4.0 / 27.0)
+		ubx_warn(b, "config gain: gain * dt = %g; above 0.148 the approach to a waypoint overshoots",
+			 inf->gain * inf->dt);
 	inf->wp = malloc(inf->num_wp * 7 * sizeof(double));
 	if (!inf->wp)
 		return UBX_ENOMEM;

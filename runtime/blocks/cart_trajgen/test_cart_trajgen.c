@@ -175,6 +175,8 @@ static void test_loop_and_configs(ubx_node_t *nd)
 	BT_CHECK(run.first_at_max >= 19 && run.first_at_max <= 21);
 	BT_CHECK(run.peak_acc <= 1.0 + 1e-9 && run.peak_vel <= 0.2 + 1e-12);
 	BT_CHECK(run.order_ok && run.wraps >= 2);
+	/* gain 10 at dt 0.01 is 0.1: no warning */
+	BT_CHECK(!bt_log_contains(nd, "gain * dt"));
 }
 
 static void test_config_errors(ubx_node_t *nd)
@@ -190,6 +192,16 @@ static void test_config_errors(ubx_node_t *nd)
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
 	BT_CHECK(bt_log_contains(nd, "config waypoints: pose 0 (values 0..6) has a quaternion of length 0"));
 	bt_set_doubles(b, "waypoints", good, 7);
+	{
+		/* a loop gain the approach cannot take is warned about */
+		ubx_block_t *g = bt_block(nd, "ubx/cart_trajgen", "tj_gain");
+		static const double gain = 300.0;
+
+		bt_set_doubles(g, "waypoints", good, 7);
+		bt_set_doubles(g, "gain", &gain, 1);
+		bt_run(g);
+		BT_CHECK(bt_log_contains(nd, "config gain: gain * dt = 0.3; above 0.148"));
+	}
 	bt_set_doubles(b, "max_vel", &neg, 1);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
 	BT_CHECK(bt_log_contains(nd, "config max_vel: -0.1, expected a finite value > 0"));
