@@ -150,8 +150,8 @@ static int trajgen_configure(ubx_block_t *b, struct trajgen_info *inf)
 	if (ret)
 		return ret;
 	/* The approach is the discrete loop d' = d - c d(two steps ago) with
-	 * c = gain dt (the composition's delay): its roots turn complex, so it
-	 * overshoots, above c = 4/27 and diverge from c ~ 0.6. The defaults
+	 * c = gain dt (the composition's delay): it overshoots above c = 4/27
+	 * (its roots turn complex) and diverges from c ~ 0.6. The defaults
 	 * give 0.01. */
 	if (inf->gain * inf->dt > 4.0 / 27.0)
 		ubx_warn(b, "config gain: gain * dt = %g; above 0.148 the approach to a waypoint overshoots",

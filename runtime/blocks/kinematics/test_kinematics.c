@@ -345,6 +345,16 @@ static void test_urdf_errors(ubx_node_t *nd)
 					   " <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n"
 					   "  <origin xyz=\"1 2\"/></joint>\n</robot>\n"),
 		     1, NULL, NULL, "%s:4: joint 'j': origin xyz '1 2': expected 3 numbers", __LINE__);
+	expect_error(nd,
+		     urdf_file("mimic.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
+					     " <joint name=\"m\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n"
+					     "  <mimic joint=\"x\"/></joint>\n</robot>\n"),
+		     1, NULL, NULL, "%s:4: joint 'm': <mimic> joints are not supported", __LINE__);
+	expect_error(nd,
+		     urdf_file("xacro.urdf", "<robot xmlns:xacro=\"urn:xacro\">\n"
+					     " <xacro:property name=\"l\" value=\"1\"/>\n</robot>\n"),
+		     1, NULL, NULL, "%s:2: <xacro:property>: a xacro file, not URDF (expand it with xacro first)",
+		     __LINE__);
 	{
 		/* two trees: a - b and c - d */
 		const char *two = urdf_file(
@@ -381,7 +391,8 @@ int main(void)
 	{
 		static const char *const files[] = { "planar3.urdf", "arm6.urdf", "slider.urdf", "empty.urdf",
 						      "notxml.urdf", "entity.urdf", "root.urdf", "nolink.urdf",
-						      "type.urdf", "xyz.urdf", "two.urdf" };
+						      "type.urdf", "xyz.urdf", "two.urdf", "mimic.urdf",
+						      "xacro.urdf" };
 		char p[128];
 
 		for (size_t i = 0; i < UBX_ARRAY_LEN(files); i++) {

@@ -214,6 +214,10 @@ static void urdf_start_joint_child(struct urdf_parse *ps, const char *el, const 
 	} else if (strcmp(el, "origin") == 0) {
 		if (!urdf_vec3(ps, urdf_attr(attrs, "xyz"), "origin xyz", j->xyz))
 			urdf_vec3(ps, urdf_attr(attrs, "rpy"), "origin rpy", j->rpy);
+	} else if (strcmp(el, "mimic") == 0) {
+		/* a mimic joint follows another: counting it as a joint of its own
+		 * would give wrong kinematics without a word */
+		urdf_fail(ps, UBX_ECONFIG_VALUE, line, "joint '%s': <mimic> joints are not supported", j->name);
 	} else if (strcmp(el, "axis") == 0) {
 		double a[3] = { j->axis[0], j->axis[1], j->axis[2] }, n;
 
@@ -237,7 +241,9 @@ static void XMLCALL urdf_on_start(void *ud, const XML_Char *el, const XML_Char *
 	long line = (long)XML_GetCurrentLineNumber(ps->xp);
 
 	ps->depth++;
-	if (ps->depth == 1 && strcmp(el, "robot") != 0)
+	if (strncmp(el, "xacro:", 6) == 0)
+		urdf_fail(ps, UBX_ECONFIG_VALUE, line, "<%s>: a xacro file, not URDF (expand it with xacro first)", el);
+	else if (ps->depth == 1 && strcmp(el, "robot") != 0)
 		urdf_fail(ps, UBX_ECONFIG_VALUE, line, "root element <%s>, expected <robot>", el);
 	else if (ps->depth == 2 && strcmp(el, "link") == 0)
 		urdf_start_link(ps, attrs, line);

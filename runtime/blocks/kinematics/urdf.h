@@ -41,7 +41,8 @@ struct urdf_model {
  * relative path), is not XML ("PATH:LINE: not
  * well-formed (invalid token)", expat's message) or not a kinematic tree
  * ("PATH:LINE: joint 'j2': child link 'x' is not defined", duplicate
- * names, a link with two parents, unknown joint types, bad numbers);
+ * names, a link with two parents, unknown joint types, bad numbers,
+ * <mimic> joints, xacro elements);
  * UBX_ENOMEM. */
 int urdf_load(struct urdf_model *m, const char *path, char *err, size_t size);
 
