@@ -6,7 +6,8 @@
  * starts for stale joints); at most 2 recvmmsg and
  * exactly 1 sendmmsg per step. A forked child steps the driver under a
  * seccomp filter that traps every other call (and these with other
- * arguments), while this program's malloc family and its recvmmsg/sendmmsg
+ * arguments; common/steppath.c installs it and names a trapped call), while
+ * the allocator (common/steppath.c) and this program's recvmmsg/sendmmsg
  * (interposed: the program exports them) count. Needs vcan0 up and
  * joint_sim answering nodes 1 and 2 (test_qemu.sh runs it in the guest).
  * The busy-waiting child shares the guest's CPU with joint_sim, so feedback
@@ -15,52 +16,22 @@
 #include <dirent.h>
 #include <linux/filter.h>
 #include <linux/seccomp.h>
-#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "../common/blocktest.h"
+#include "../common/steppath.h"
 
 enum { JOINTS = 2, STEPS = 1000, RECV_BATCH = 32, RECV_CALLS = 2 };
 
-void *__libc_malloc(size_t size);
-void *__libc_calloc(size_t n, size_t size);
-void *__libc_realloc(void *p, size_t size);
-void __libc_free(void *p);
-
 static volatile int counting;
-static volatile unsigned long alloc_calls, recv_calls, send_calls;
-
-void *malloc(size_t size)
-{
-	alloc_calls += counting;
-	return __libc_malloc(size);
-}
-
-void *calloc(size_t n, size_t size)
-{
-	alloc_calls += counting;
-	return __libc_calloc(n, size);
-}
-
-void *realloc(void *p, size_t size)
-{
-	alloc_calls += counting;
-	return __libc_realloc(p, size);
-}
-
-void free(void *p)
-{
-	alloc_calls += counting;
-	__libc_free(p);
-}
+static volatile unsigned long recv_calls, send_calls;
 
 /* The driver's calls land here first (ENABLE_EXPORTS), are counted, and go
  * to the kernel as the same system calls, which the filter then checks. */
@@ -101,19 +72,6 @@ static int driver_socket(void)
 	return fd;
 }
 
-static void on_sigsys(int sig, siginfo_t *si, void *uc)
-{
-	char msg[96];
-	int n = snprintf(msg, sizeof(msg), "the step made system call %d (or with other arguments)\n",
-			 si->si_syscall);
-
-	(void)sig;
-	(void)uc;
-	if (write(STDERR_FILENO, msg, (size_t)n) < 0)
-		_exit(6);
-	_exit(5);
-}
-
 #define ARG_LO(i) (offsetof(struct seccomp_data, args) + (i) * sizeof(__u64)) /* x86-64: low half first */
 
 /* Traps everything but write, exit_group, rt_sigreturn and the driver's
@@ -145,18 +103,13 @@ static int allow_only_driver_io(int fd)
 		/* 20 */ BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ALLOW),
 	};
 	struct sock_fprog prog = { sizeof(filter) / sizeof(filter[0]), filter };
-	struct sigaction sa;
 
-	memset(&sa, 0, sizeof(sa));
-	sa.sa_sigaction = on_sigsys;
-	sa.sa_flags = SA_SIGINFO;
-	if (sigaction(SIGSYS, &sa, NULL) != 0 || prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0)
-		return -1;
-	return prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, &prog);
+	return steppath_forbid_syscalls(&prog);
 }
 
 struct result {
-	unsigned long allocs, sends, max_recv_per_step, bad_send_steps;
+	long allocs;
+	unsigned long sends, max_recv_per_step, bad_send_steps;
 	long ok_steps;              /* steps after which both joints were status 0 */
 	double pos_first[JOINTS];   /* at the first step with status 0 */
 	double pos_last[JOINTS];
@@ -183,6 +136,7 @@ static void child_steps(ubx_block_t *drv, ubx_block_t *cmd, ubx_block_t *pos, ub
 
 	if (allow_only_driver_io(fd) != 0)
 		_exit(3);
+	steppath_count_begin();
 	counting = 1;
 	for (int s = 0; s < STEPS; s++) {
 		double p[JOINTS];
@@ -207,8 +161,8 @@ static void child_steps(ubx_block_t *drv, ubx_block_t *cmd, ubx_block_t *pos, ub
 		}
 		spin_1ms();
 	}
-	r.allocs = alloc_calls;
 	counting = 0;
+	r.allocs = steppath_count_end();
 	if (write(out, &r, sizeof(r)) != sizeof(r))
 		_exit(4);
 	_exit(0);
@@ -247,17 +201,17 @@ int main(int argc, char **argv)
 		child_steps(drv, cmd, pos, st, fd, fds[1]);
 	close(fds[1]);
 	BT_CHECK(waitpid(child, &status, 0) == child);
-	if (WIFEXITED(status) && WEXITSTATUS(status) == 5)
+	if (WIFEXITED(status) && WEXITSTATUS(status) == STEPPATH_TRAPPED)
 		bt_fail(__FILE__, __LINE__, "a forbidden system call on the step path (see above)");
 	BT_CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 	BT_CHECK(read(fds[0], &r, sizeof(r)) == sizeof(r));
 	close(fds[0]);
-	printf("steppath: %d steps, %lu allocations, %lu sendmmsg, at most %lu recvmmsg per step, "
+	printf("steppath: %d steps, %ld allocations, %lu sendmmsg, at most %lu recvmmsg per step, "
 	       "%ld steps ok, pos %.4f %.4f -> %.4f %.4f\n",
 	       STEPS, r.allocs, r.sends, r.max_recv_per_step, r.ok_steps, r.pos_first[0], r.pos_first[1],
 	       r.pos_last[0], r.pos_last[1]);
 	if (r.allocs)
-		bt_fail(__FILE__, __LINE__, "%lu allocator calls in %d steps", r.allocs, STEPS);
+		bt_fail(__FILE__, __LINE__, "%ld allocator calls in %d steps", r.allocs, STEPS);
 	BT_CHECK(r.sends == STEPS && r.bad_send_steps == 0);
 	BT_CHECK(r.max_recv_per_step >= 1 && r.max_recv_per_step <= RECV_CALLS);
 	/* the driver really talked to the joints: feedback came, and moved
