@@ -89,7 +89,7 @@ for f in "${files[@]}"; do
   [ -e "$f" ] || die "-f $f: no such file or directory"
   case "$f" in /*) ;; *) die "-f $f: give an absolute path (it is the path in the guest too)" ;; esac
   if [ -d "$f" ]; then
-    while IFS= read -r -d '' x; do put_with_libs "$x"; done < <(find "$f" -type f -print0)
+    while IFS= read -r -d '' x; do put_with_libs "$x"; done < <(find "$f" \( -type f -o -type l \) -print0)
   else
     put_with_libs "$f"
   fi
