@@ -38,10 +38,10 @@ bad '{ name = "r/basic/kin", config = { num_joints = 17 } }, { name = "r/basic/r
 poses() { tr -d '[]' <"$1" | tr ',' ' '; }
 
 # robot_cart: read every pose while it runs, then check them.
-"$LAUNCH" -c robot_cart.usc,deploy.usc -t 5 >"$TMP/cart.out" 2>"$TMP/cart.err" &
+"$LAUNCH" -c robot_cart.usc,deploy.usc -t 6 >"$TMP/cart.out" 2>"$TMP/cart.err" &
 BG=$!
 wait_for "/dev/mqueue/ubx:double:7:basic%2Fkin.msr_ee_pose" || fail "no pose queue; stderr: $(cat "$TMP/cart.err")"
-timeout 6 "$MQ" read basic/kin.msr_ee_pose >"$TMP/poses.txt" 2>"$TMP/mq.err" || true
+timeout 7 "$MQ" read basic/kin.msr_ee_pose >"$TMP/poses.txt" 2>"$TMP/mq.err" || true
 set +e
 wait "$BG"
 rc=$?
@@ -49,8 +49,10 @@ set -e
 [ "$rc" -eq 0 ] || fail "robot_cart: exit $rc; stderr: $(cat "$TMP/cart.err")"
 [ "$(wc -l <"$TMP/poses.txt")" -gt 100 ] || fail "robot_cart: few poses read: $(wc -l <"$TMP/poses.txt"); $(cat "$TMP/mq.err")"
 # The waypoints of robot_cart.usc: position, quaternion. A waypoint counts
-# as passed by a pose within 2 mm and 0.02 rad of it (the generator moves
-# on at 1 mm and 0.01 rad); the last pose must be within 1 mm, 0.01 rad.
+# as passed by a pose within 5 mm and 0.05 rad of it (the generator moves
+# on at 1 mm and 0.01 rad; the margin is for the poses a slow reader loses
+# to the full queue: the arm spends ~0.2 s within it); the last pose, held,
+# must be within 1 mm and 0.01 rad.
 poses "$TMP/poses.txt" | awk '
   function angle(a, i,   d) {  # between the quaternion of pose a and that of waypoint i
     d = a[4] * W[i, 4] + a[5] * W[i, 5] + a[6] * W[i, 6] + a[7] * W[i, 7]
@@ -67,7 +69,7 @@ poses "$TMP/poses.txt" | awk '
   }
   NF == 7 {
     for (k = 1; k <= 7; k++) p[k] = $k
-    if (next_wp < 3 && dist(p, next_wp) <= 0.002 && angle(p, next_wp) <= 0.02) passed[next_wp++] = NR
+    if (next_wp < 3 && dist(p, next_wp) <= 0.005 && angle(p, next_wp) <= 0.05) passed[next_wp++] = NR
     n = NR
   }
   END {
