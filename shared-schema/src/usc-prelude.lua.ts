@@ -1,34 +1,125 @@
 // The Lua side of the sandboxed usc reader (see usc-reader.ts): the
 // environment a .usc file runs in, `bd` and `utils`, and the serializer that
-// hands the returned system to JavaScript as JSON. Kept to what Lua 5.1,
-// LuaJIT and Lua 5.4 share, plus 5.4's `math.type` where present.
+// hands the returned system to JavaScript as JSON. Runs in Lua 5.1 (the VM
+// of the reader) and gives usc files the libraries as LuaJIT 2.1 has them.
 export const USC_PRELUDE = String.raw`
 local host_resolve, host_text, host_print, host_system, host_json, host_limited, host_utils =
   HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_UTILS
 HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_UTILS = nil, nil, nil, nil, nil, nil, nil
 local type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget =
   type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget
-local load, xpcall, getinfo, collect = load, xpcall, debug.getinfo, collectgarbage
-local sformat, sbyte, sgsub, sfind, ssub, sgmatch = string.format, string.byte, string.gsub, string.find, string.sub, string.gmatch
-local tconcat, mtype, huge = table.concat, math.type, math.huge
+local loadstring, setfenv, xpcall, getinfo, collect = loadstring, setfenv, xpcall, debug.getinfo, collectgarbage
+local sformat, sbyte, sgsub, sfind, ssub, sgmatch, srep = string.format, string.byte, string.gsub, string.find, string.sub, string.gmatch, string.rep
+local sreverse, supper, tconcat, unpack, floor, huge = string.reverse, string.upper, table.concat, unpack, math.floor, math.huge
 string.dump = nil
+
+-- The libraries as the runtime's LuaJIT 2.1 has them: without Lua 5.1's
+-- string.gfind, table.setn and math.mod; with LuaJIT's table.move (Lua 5.3's),
+-- table.new (loaded by the runtime; a size hint only) and the separator of
+-- string.rep. Set on the tables themselves, which s:rep(...) also reaches
+-- through the string metatable.
+string.gfind, table.setn, math.mod = nil, nil, nil
+function table.new() return {} end
+function table.move(a1, f, e, t, a2)
+  a2 = a2 or a1
+  if e >= f then
+    if t > e or t <= f or a1 ~= a2 then
+      for i = 0, e - f do a2[t + i] = a1[f + i] end
+    else
+      for i = e - f, 0, -1 do a2[t + i] = a1[f + i] end
+    end
+  end
+  return a2
+end
+function string.rep(s, n, sep)
+  if sep == nil or sep == "" or n <= 1 then return srep(s, n) end
+  return srep(s .. sep, n - 1) .. s
+end
+
+-- Lua 5.1 in wasm32 formats %d %i %o %u %x %X through a 32-bit long,
+-- LuaJIT through 64 bits: a spec whose number is outside the long's range
+-- (or negative, for the unsigned ones) is formatted here as LuaJIT does.
+local function digits(v, base, unsigned)
+  -- v as hi * 2^32 + lo (exact below 2^63), the two's complement for unsigned
+  v = v < 0 and -floor(-v) or floor(v)
+  local negative = v < 0 and not unsigned
+  if negative then v = -v end
+  local hi = floor(v / 4294967296)
+  local lo = v - hi * 4294967296
+  if hi < 0 then hi = hi + 4294967296 end
+  local out = {}
+  repeat
+    local r = (hi % base) * 4294967296 + lo
+    hi, lo = floor(hi / base), floor(r / base)
+    out[#out + 1] = ssub("0123456789abcdef", r % base + 1, r % base + 1)
+  until hi == 0 and lo == 0
+  return sreverse(tconcat(out)), negative
+end
+local function wide_int(flags, width, precision, conv, v)
+  local s, negative = digits(v, conv == "o" and 8 or (conv == "x" or conv == "X") and 16 or 10, conv ~= "d" and conv ~= "i")
+  if conv == "X" then s = supper(s) end
+  if precision ~= "" then
+    local p = tonumber(ssub(precision, 2)) or 0
+    if #s < p then s = srep("0", p - #s) .. s end
+  end
+  local prefix = negative and "-" or ""
+  if not negative and (conv == "d" or conv == "i") then
+    prefix = sfind(flags, "+", 1, true) and "+" or sfind(flags, " ", 1, true) and " " or ""
+  end
+  if sfind(flags, "#", 1, true) then
+    if conv == "x" then prefix = "0x" elseif conv == "X" then prefix = "0X"
+    elseif conv == "o" and ssub(s, 1, 1) ~= "0" then s = "0" .. s end
+  end
+  local pad = (tonumber(width) or 0) - #prefix - #s
+  if pad <= 0 then return prefix .. s end
+  if sfind(flags, "-", 1, true) then return prefix .. s .. srep(" ", pad) end
+  if sfind(flags, "0", 1, true) and precision == "" then return prefix .. srep("0", pad) .. s end
+  return srep(" ", pad) .. prefix .. s
+end
+local raw_format = string.format
+local function is_wide(conv, v)
+  v = tonumber(v)
+  if v == nil or v ~= v or v >= 9223372036854775808 or v < -9223372036854775808 then return false end
+  if conv == "d" or conv == "i" then return v >= 2147483648 or v <= -2147483649 end
+  return v >= 2147483648 or v <= -1
+end
+function string.format(fmt, ...)
+  if type(fmt) ~= "string" or not sfind(fmt, "%%[-+ #0]*%d*%.?%d*[diouxX]") then return raw_format(fmt, ...) end
+  local args, wide, i = { ... }, false, 0
+  for conv in sgmatch(fmt, "%%[-+ #0]*%d*%.?%d*([%a%%])") do
+    if conv ~= "%" then
+      i = i + 1
+      if sfind("diouxX", conv, 1, true) and is_wide(conv, args[i]) then wide = true end
+    end
+  end
+  if not wide then return raw_format(fmt, ...) end
+  -- piece by piece: text, then each spec with its argument
+  local out, at, n = {}, 1, 0
+  while true do
+    local s, e, flags, width, precision, conv = sfind(fmt, "%%([-+ #0]*)(%d*)(%.?%d*)([%a%%])", at)
+    if not s then break end
+    out[#out + 1] = ssub(fmt, at, s - 1)
+    if conv == "%" then
+      out[#out + 1] = "%"
+    else
+      n = n + 1
+      local v = args[n]
+      if sfind("diouxX", conv, 1, true) and is_wide(conv, v) then
+        out[#out + 1] = wide_int(flags, width, precision, conv, tonumber(v))
+      else
+        out[#out + 1] = raw_format(ssub(fmt, s, e), v)
+      end
+    end
+    at = e + 1
+  end
+  out[#out + 1] = ssub(fmt, at)
+  return tconcat(out)
+end
 
 local function copy(t)
   local c = {}
   for k, v in pairs(t) do c[k] = v end
   return c
-end
-
--- tostring as Lua 5.1 and LuaJIT write numbers ("%.14g": 5 not 5.0), so
--- names a file builds with tostring() match the runtime's. (The ..
--- operator still writes Lua 5.4 floats as 5.0: see README.md.)
-local raw_tostring = tostring
-local function tostring51(v)
-  if type(v) ~= "number" then return raw_tostring(v) end
-  if v ~= v then return "nan" end
-  if v == huge then return "inf" end
-  if v == -huge then return "-inf" end
-  return sformat("%.14g", v)
 end
 
 -- Tables made by bd.system are marked by this metatable, as the runtime
@@ -57,11 +148,13 @@ local results, order = {}, {}
 local ser
 
 -- utils: the runtime's own runtime/lua/utils.lua (HOST_UTILS, see
--- usc-utils.lua.ts), run with just what it uses; tostring as Lua 5.1's.
-local utils = load(host_utils, "=utils", "t", {
-  type = type, pairs = pairs, ipairs = ipairs, next = next, tostring = tostring51,
+-- usc-utils.lua.ts), run with just what it uses.
+local utils_chunk = loadstring(host_utils, "=utils")
+setfenv(utils_chunk, {
+  type = type, pairs = pairs, ipairs = ipairs, next = next, tostring = tostring,
   setmetatable = setmetatable, getmetatable = getmetatable, string = string, table = table,
-})()
+})
+local utils = utils_chunk()
 
 local bd = {}
 local make_env
@@ -79,9 +172,13 @@ function bd.system(t)
   return t
 end
 
+-- A usc file is text: Lua 5.1's loadstring would also run bytecode (which
+-- no verifier checks), so a chunk starting with ESC is refused here.
 local function evaluate(file, text)
-  local chunk, err = load(text, "@" .. file, "t", make_env())
+  if sbyte(text, 1) == 27 then error(file .. ":1: attempt to load a binary chunk (usc files are text)", 0) end
+  local chunk, err = loadstring(text, "@" .. file)
   if not chunk then error(err, 0) end
+  setfenv(chunk, make_env())
   stack[#stack + 1] = file
   local result = chunk()
   if type(result) ~= "table" or not is_system(result) then
@@ -138,7 +235,7 @@ end
 
 local function print_(...)
   local parts = {}
-  for i = 1, select("#", ...) do parts[i] = tostring51((select(i, ...))) end
+  for i = 1, select("#", ...) do parts[i] = tostring((select(i, ...))) end
   host_print(tconcat(parts, "\t"))
 end
 
@@ -160,19 +257,27 @@ for _, name in ipairs({ "find", "match", "gmatch", "gsub" }) do
   end
 end
 -- pcall and xpcall for usc code: errors of the sandbox's limits are passed
--- on, so that a loop around pcall cannot outlive them.
-local raw_pcall, raw_xpcall, pack, unpack_ = pcall, xpcall, table.pack, table.unpack
-local function pass_limits(r)
-  if not r[1] and (r[2] == "not enough memory" or host_limited()) then error(r[2], 0) end
-  return unpack_(r, 1, r.n)
+-- on, so that a loop around pcall cannot outlive them. xpcall passes its
+-- extra arguments on to f, as LuaJIT's does (Lua 5.1's drops them).
+local raw_pcall, raw_xpcall = pcall, xpcall
+local function pass_limits(ok, ...)
+  if not ok then
+    local e = ...
+    if e == "not enough memory" or host_limited() then error(e, 0) end
+  end
+  return ok, ...
 end
-local function pcall_(f, ...) return pass_limits(pack(raw_pcall(f, ...))) end
-local function xpcall_(f, handler, ...) return pass_limits(pack(raw_xpcall(f, handler, ...))) end
+local function pcall_(f, ...) return pass_limits(raw_pcall(f, ...)) end
+local function xpcall_(f, handler, ...)
+  local n, args = select("#", ...), { ... }
+  if n == 0 then return pass_limits(raw_xpcall(f, handler)) end
+  return pass_limits(raw_xpcall(function() return f(unpack(args, 1, n)) end, handler))
+end
 
 local base = {
   assert = assert, error = error, ipairs = ipairs, next = next, pairs = pairs, pcall = pcall_,
-  print = print_, select = select, tonumber = tonumber, tostring = tostring51, type = type,
-  unpack = table.unpack or unpack, xpcall = xpcall, setmetatable = setmetatable,
+  print = print_, select = select, tonumber = tonumber, tostring = tostring, type = type,
+  unpack = unpack, xpcall = xpcall_, setmetatable = setmetatable,
   getmetatable = getmetatable, rawequal = rawequal, rawget = rawget, rawset = rawset,
   bd = bd, require = require_,
 }
@@ -198,7 +303,6 @@ ser = function(v, out, visiting, top)
     if v ~= v then out[#out + 1] = '{"$number":"NaN"}'
     elseif v == huge then out[#out + 1] = '{"$number":"Infinity"}'
     elseif v == -huge then out[#out + 1] = '{"$number":"-Infinity"}'
-    elseif mtype and mtype(v) == "integer" then out[#out + 1] = sformat("%d", v)
     else out[#out + 1] = sformat("%.17g", v) end
   elseif tv == "boolean" then
     out[#out + 1] = v and "true" or "false"

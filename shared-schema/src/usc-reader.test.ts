@@ -74,7 +74,11 @@ return bd.system {
       const r = await read({ 'system.usc': `assert(${name} == nil, "${name} is there")\nreturn bd.system {}` });
       expect(r.diagnostics.map((d) => formatDiagnostic(d))).toEqual([]);
     }
-    expect(await firstError({ 'system.usc': 'return string.dump(print)' })).toMatch(/attempt to call a nil value/);
+    expect(await firstError({ 'system.usc': 'return string.dump(print)' })).toBe("system.usc:1: attempt to call field 'dump' (a nil value)");
+    // Lua 5.1's loadstring would run bytecode: the reader refuses it, in any file.
+    expect(await firstError({ 'system.usc': '\nlocal s = bd.load("b.usc")', 'b.usc': '\x1bLuaQ\x00\x01\x04' })).toBe(
+      'b.usc:1: attempt to load a binary chunk (usc files are text)',
+    );
   });
 
   it('stops endless loops and runaway memory with an error', async () => {
@@ -154,6 +158,19 @@ describe('sandbox limits cannot be caught away', () => {
     expect(
       await firstError({ 'system.usc': 'while true do pcall(function() while true do end end) end' }, { maxSteps: 50_000 }),
     ).toMatch(/^system\.usc:1: step limit exceeded/);
+  });
+
+  it('stops a loop that catches the limits with xpcall', async () => {
+    const handler = 'function(e) return e end';
+    expect(
+      await firstError({ 'system.usc': `while true do xpcall(function() while true do end end, ${handler}) end` }, { maxSteps: 50_000 }),
+    ).toMatch(/^system\.usc:1: step limit exceeded/);
+    expect(
+      await firstError(
+        { 'system.usc': `local t = {}\nwhile true do xpcall(function() for i = 1, 1e9 do t[#t + 1] = string.rep("x", 1000) .. i end end, ${handler}) end` },
+        { maxMemory: 8 * 1024 * 1024 },
+      ),
+    ).toMatch(/^system\.usc:1: memory limit exceeded/);
   });
 
   it('refuses pattern matching that would run in C for too long', async () => {

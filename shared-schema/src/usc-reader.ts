@@ -1,8 +1,9 @@
-// The usc reader: runs .usc files in a sandboxed Lua VM (wasmoon: Lua 5.4
-// compiled to WebAssembly, the same in the browser and in Node) and reads
-// .json models, giving every file's system as data. See README.md for why
-// wasmoon and what the sandbox allows.
-import { LuaFactory, type LuaEngine } from 'wasmoon';
+// The usc reader: runs .usc files in a sandboxed Lua VM (wasmoon-lua5.1:
+// the C Lua 5.1 compiled to WebAssembly, the same in the browser and in
+// Node, with the runtime's LuaJIT's number semantics) and reads .json
+// models, giving every file's system as data. See README.md for why this
+// VM and what the sandbox allows.
+import { Lua, LuaApi } from 'wasmoon-lua5.1';
 import { diagnostic, formatDiagnostic, uscLine, type Diagnostic } from './diagnostics.js';
 import { normalizePath, resolveLoad, joinPath, dirName, type FileProvider } from './paths.js';
 import { systemMounts, type System } from './system.js';
@@ -33,7 +34,7 @@ export interface ReadOptions {
   maxMemory?: number | undefined;
   /** Where `print` in a usc file goes (the runtime writes to stderr). Default: dropped. */
   print?: ((line: string) => void) | undefined;
-  /** URL or path of wasmoon's glue.wasm; a bundler gives it (`wasmoon/dist/glue.wasm?url`). */
+  /** URL or path of the Lua VM's wasm file; a bundler gives it (`wasmoon-lua5.1/dist/liblua5.1.wasm?url`). */
   wasmUri?: string | undefined;
 }
 
@@ -49,12 +50,21 @@ export const DEFAULT_MAX_STEPS = 20_000_000;
 export const DEFAULT_MAX_MEMORY = 64 * 1024 * 1024;
 const HOOK_EVERY = 1000;
 const LUA_MASKCOUNT = 8;
+const LUA_ERRMEM = 4;
 
-let factory: { uri: string | undefined; factory: LuaFactory } | undefined;
+/** The wasm module, instantiated once per URL; every read makes its own Lua state in it. */
+let wasm: { uri: string | undefined; api: Promise<LuaApi> } | undefined;
 
-function luaFactory(wasmUri: string | undefined): LuaFactory {
-  if (factory === undefined || factory.uri !== wasmUri) factory = { uri: wasmUri, factory: new LuaFactory(wasmUri) };
-  return factory.factory;
+function luaApi(wasmUri: string | undefined): Promise<LuaApi> {
+  if (wasm === undefined || wasm.uri !== wasmUri) {
+    const api = LuaApi.initialize(wasmUri);
+    wasm = { uri: wasmUri, api };
+    // A module that failed to load is tried again by the next read.
+    api.catch(() => {
+      if (wasm?.api === api) wasm = undefined;
+    });
+  }
+  return wasm.api;
 }
 
 function kindOf(path: string): 'usc' | 'json' {
@@ -223,7 +233,7 @@ class Reading {
   }
 
   /** The sandboxed VM, made by readModel() before anything is read. */
-  vm: LuaEngine | undefined;
+  vm: Vm | undefined;
 
   /** Reads any model file; `chain` is the loading stack above it (outermost first). */
   read(path: string, chain: readonly string[]): Diagnostic | undefined {
@@ -269,19 +279,9 @@ class Reading {
 
   /** Runs a .usc file (and what it loads) in the VM; the files land in this.files. */
   readUsc(path: string, chain: readonly string[]): Diagnostic | undefined {
-    const vm = this.vm as LuaEngine;
     const outer = this.lastProblem;
     this.lastProblem = undefined;
-    let answer: string;
-    try {
-      // A chunk run from the main thread: its coroutine inherits the count
-      // hook (wasmoon's function wrappers run on a thread made before it).
-      vm.global.set('USC_ROOT', path);
-      vm.global.set('USC_CHAIN', chain.join('\n'));
-      answer = vm.doStringSync('return usc_read(USC_ROOT, USC_CHAIN)') as string;
-    } catch {
-      answer = `M${path}`;
-    }
+    const answer = (this.vm as Vm).read(path, chain.join('\n'));
     if (answer.startsWith('M')) {
       const limit = this.options.maxMemory ?? DEFAULT_MAX_MEMORY;
       return diagnostic('lua-limit', '', `memory limit exceeded (${limit} bytes)`, { file: answer.slice(1), line: 1 });
@@ -298,15 +298,19 @@ class Reading {
   }
 }
 
+/** One read's Lua state: `read` runs usc_read (the prelude's) on it. */
+interface Vm {
+  /** usc_read(path, chain)'s answer ("J", "E" or "M" and the rest); never throws. */
+  read: (path: string, chain: string) => string;
+  close: () => void;
+}
+
 /** Creates the sandboxed VM for one read: prelude, host functions, limits. */
-async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: () => void }> {
-  const engine = await luaFactory(reading.options.wasmUri).createEngine({
-    traceAllocations: true,
-    injectObjects: false,
-    enableProxy: false,
-  });
+async function createVm(reading: Reading): Promise<Vm> {
+  const api = await luaApi(reading.options.wasmUri);
+  // Allocations counted (traceAllocations) so that setMemoryMax can refuse them.
+  const engine = new Lua(api, { openStandardLibs: true, traceAllocations: true });
   const g = engine.global;
-  const lua = g.lua;
   g.set('HOST_UTILS', USC_UTILS);
   g.set('HOST_TEXT', (path: string) => reading.text(path));
   g.set('HOST_LIMITED', () => reading.limited);
@@ -342,23 +346,43 @@ async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: (
   });
   g.setMemoryMax(reading.options.maxMemory ?? DEFAULT_MAX_MEMORY);
   const maxSteps = reading.options.maxSteps ?? DEFAULT_MAX_STEPS;
-  const hook = lua.module.addFunction((L: number) => {
+  const hook = api.module.addFunction((L: number) => {
     reading.steps += HOOK_EVERY;
     if (reading.steps > maxSteps) {
       reading.limited = true;
-      lua.luaL_where(L, 0);
-      lua.lua_pushstring(L, `step limit exceeded (${maxSteps} instructions)`);
-      lua.lua_concat(L, 2);
-      lua.lua_error(L);
+      api.luaL_where(L, 0);
+      api.lua_pushstring(L, `step limit exceeded (${maxSteps} instructions)`);
+      api.lua_concat(L, 2);
+      api.lua_error(L);
     }
   }, 'vii');
-  lua.lua_sethook(g.address, hook, LUA_MASKCOUNT, HOOK_EVERY);
-  engine.doStringSync(USC_PRELUDE);
+  api.lua_sethook(g.address, hook, LUA_MASKCOUNT, HOOK_EVERY);
+  g.loadString(USC_PRELUDE, '=usc-prelude');
+  g.runSync();
+  const L = g.address;
   return {
-    engine,
+    // Called on the main state, also from within a host function (a .usc
+    // mount of a .json model): the count hook is the main state's, and the
+    // stack is left as it was found.
+    read: (path, chain) => {
+      const top = api.lua_gettop(L);
+      try {
+        api.lua_getglobal(L, 'usc_read');
+        api.lua_pushstring(L, path);
+        api.lua_pushstring(L, chain);
+        const status = api.lua_pcall(L, 2, 1, 0);
+        // usc_read catches every error of the file; what gets here is the
+        // VM running out of memory, or a limit hit outside that (an error line).
+        if (status === LUA_ERRMEM) return `M${path}`;
+        const text = api.lua_tolstring(L, -1, null);
+        return status === 0 ? text : `E${text}`;
+      } finally {
+        api.lua_settop(L, top);
+      }
+    },
     close: () => {
-      lua.lua_sethook(g.address, null, 0, 0);
-      lua.module.removeFunction(hook);
+      api.lua_sethook(g.address, null, 0, 0);
+      api.module.removeFunction(hook);
       g.close();
     },
   };
@@ -375,7 +399,7 @@ async function createVm(reading: Reading): Promise<{ engine: LuaEngine; close: (
 export async function readModel(paths: readonly string[], provider: FileProvider, options: ReadOptions = {}): Promise<ReadResult> {
   const reading = new Reading(provider, options);
   const vm = await createVm(reading);
-  reading.vm = vm.engine;
+  reading.vm = vm;
   const roots: string[] = [];
   try {
     for (const given of paths) {
