@@ -2,7 +2,7 @@
 // canvas of the document, the inspector, the source view and the problems
 // panel, all reading one document store. A document autosaved in this
 // browser is restored on load (ahead of the file the address names).
-import wasmUri from 'wasmoon/dist/glue.wasm?url';
+import wasmUri from 'wasmoon-lua5.1/dist/liblua5.1.wasm?url';
 import { Canvas } from './components/Canvas/Canvas';
 import { ErrorBoundary } from './components/ErrorBoundary/ErrorBoundary';
 import { ExampleList } from './components/ExampleList/ExampleList';
