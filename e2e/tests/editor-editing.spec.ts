@@ -165,8 +165,11 @@ test("the user's own .usc and catalog open from disk; a trig's chain is filled f
   await expect(page.getByTestId('chain-entry')).toHaveText([/pipe\/trig/]);
   await expect(editor.configRow('chain0').getByTestId('config-input')).toHaveValue('[{"b":"#pipe/trig","num_steps":1}]');
 
-  // Unmounting the subsystem takes the root's references into it along (the connection, the chain entry).
-  await editor.group('pipe').getByTestId('subsystem-unmount').click();
+  // A subsystem selected and deleted by the key is unmounted, with the root's references into it (the connection, the chain entry).
+  await editor.group('pipe').locator('.group-label').click();
+  await expect(editor.inspector).toHaveAttribute('data-group', 'pipe');
+  await expect(editor.inspector.getByTestId('inspector-from')).toHaveText('mounted here from composition/pipeline.usc');
+  await page.keyboard.press('Delete');
   await expect(editor.group('pipe')).toHaveCount(0);
   await expect(editor.connection('pipe/sat.out', 'gain.in')).toHaveCount(0);
   await page.keyboard.press('Control+z');

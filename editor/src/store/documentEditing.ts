@@ -117,8 +117,9 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const selected = flat?.blocks.some((b) => b.name === s.selected) === true ? s.selected : undefined;
     const picked = s.selectedConnection;
     const selectedConnection = picked !== undefined && flat?.connections.some((c) => c.src === picked.src && c.tgt === picked.tgt) === true ? picked : undefined;
+    const selectedGroup = s.selectedGroup !== undefined && flat?.blocks.some((b) => b.name.startsWith(`${s.selectedGroup}/`)) === true ? s.selectedGroup : undefined;
     const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0;
-    ctx.set({ ...view, layout, selected, selectedConnection, dirty, canUndo: history.past.length > 0, canRedo: history.future.length > 0, refusal: undefined });
+    ctx.set({ ...view, layout, selected, selectedConnection, selectedGroup, dirty, canUndo: history.past.length > 0, canRedo: history.future.length > 0, refusal: undefined });
     autosave(ctx.get());
   };
 

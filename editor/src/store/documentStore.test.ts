@@ -161,6 +161,17 @@ describe('document store', () => {
     expect([s.getState().selected, s.getState().selectedConnection]).toEqual(['plant', undefined]);
   });
 
+  it('selects a subsystem by mount path, one thing at a time', async () => {
+    const s = store(files());
+    await s.open('composition/deep_composition.usc');
+    s.selectGroup('left/a');
+    expect([s.getState().selectedGroup, s.getState().selected]).toEqual(['left/a', undefined]);
+    s.select('rnd');
+    expect([s.getState().selectedGroup, s.getState().selected]).toEqual([undefined, 'rnd']);
+    s.selectGroup('lef');
+    expect([s.getState().selectedGroup, s.getState().selected]).toEqual([undefined, undefined]);
+  });
+
   it('collapses and expands subsystems, refusing paths that are none, dropping a selection it hides', async () => {
     const s = store(files());
     await s.open('composition/deep_composition.usc');

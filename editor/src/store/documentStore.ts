@@ -66,6 +66,8 @@ export interface DocumentState {
   selected: string | undefined;
   /** The selected connection (its ends as in the flat model); set only when no block is. */
   selectedConnection: ConnectionKey | undefined;
+  /** The selected subsystem (its mount path); set only when no block or connection is. */
+  selectedGroup: string | undefined;
   /** Mount paths of the subsystems drawn collapsed, sorted (a view setting of this document). */
   collapsed: readonly string[];
   /** The editable document; undefined when nothing is open, while reading, or for a `-c` merge. */
@@ -107,6 +109,8 @@ export interface DocumentStore extends DocumentEditing {
   select(name: string | undefined): void;
   /** Selects a connection of the flat model by its ends; an unknown one selects nothing. */
   selectConnection(key: ConnectionKey): void;
+  /** Selects a subsystem by mount path; a path that is no subsystem of the flat model selects nothing. */
+  selectGroup(path: string): void;
   /** Collapses an expanded subsystem, expands a collapsed one; a path that is no subsystem of the flat model changes nothing. */
   toggleCollapsed(path: string): void;
   /** Shows a line of an opened file (undefined: closes the view); a file that is not one of `texts` shows nothing. */
@@ -128,6 +132,7 @@ export const EMPTY: DocumentState = {
   catalogProblems: [],
   selected: undefined,
   selectedConnection: undefined,
+  selectedGroup: undefined,
   collapsed: [],
   document: undefined,
   composed: undefined,
@@ -245,11 +250,17 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     },
     select(name) {
       const known = name !== undefined && state.flat?.blocks.some((b) => b.name === name) === true;
-      if ((known ? name : undefined) !== state.selected || state.selectedConnection !== undefined) set({ selected: known ? name : undefined, selectedConnection: undefined });
+      if ((known ? name : undefined) !== state.selected || state.selectedConnection !== undefined || state.selectedGroup !== undefined) {
+        set({ selected: known ? name : undefined, selectedConnection: undefined, selectedGroup: undefined });
+      }
     },
     selectConnection(key) {
       const found = state.flat?.connections.find((c) => c.src === key.src && c.tgt === key.tgt);
-      set({ selected: undefined, selectedConnection: found === undefined ? undefined : { src: found.src, tgt: found.tgt } });
+      set({ selected: undefined, selectedGroup: undefined, selectedConnection: found === undefined ? undefined : { src: found.src, tgt: found.tgt } });
+    },
+    selectGroup(path) {
+      const known = path !== '' && state.flat?.blocks.some((b) => b.name.startsWith(`${path}/`)) === true;
+      set({ selected: undefined, selectedConnection: undefined, selectedGroup: known ? path : undefined });
     },
   };
   // The palette needs the catalog before anything is opened (a new system).

@@ -3,13 +3,13 @@
 // are document commands: a palette item dropped adds a block or mounts a
 // subsystem there, a drag from handle to handle connects, Delete/Backspace
 // deletes the selection, a root-level node dragged keeps its new place.
-// Clicking a block or a connection selects it; a subsystem's toggle
-// collapses it.
+// Clicking a block, a subsystem or a connection selects it; a subsystem's
+// toggle collapses it.
 import { Background, Controls, MiniMap, ReactFlow, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
 import { useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
 import { connectCommand, deleteCommands, placeNodes } from '../../canvas/gestures';
-import { blockNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
+import { blockNodeId, groupNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
 import type { DocumentState, DocumentStore } from '../../store/documentStore';
 import { edgeTypes } from './FeedbackEdge';
 import { nodeTypes } from './nodes';
@@ -28,7 +28,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     [doc.flat, doc.catalog, doc.collapsed],
   );
   const placed = useMemo(() => placeNodes(graph.nodes, { ...doc.layout, ...moving }), [graph, doc.layout, moving]);
-  const selectedId = doc.selected === undefined ? undefined : blockNodeId(doc.selected);
+  const selectedId = doc.selected !== undefined ? blockNodeId(doc.selected) : doc.selectedGroup !== undefined ? groupNodeId(doc.selectedGroup) : undefined;
   const nodes = useMemo(() => placed.map((n) => (n.id === selectedId ? { ...n, selected: true } : n)), [placed, selectedId]);
   const picked = doc.selectedConnection;
   const edges = useMemo(
@@ -90,6 +90,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           const on = (cls: string): boolean => event.target instanceof Element && event.target.closest(cls) !== null;
           if (node.type === 'subsystem' && on('.group-toggle')) store.toggleCollapsed(node.data.path);
           else if (node.type === 'subsystem' && on('.group-remove')) store.apply({ kind: 'unmount', name: node.data.path });
+          else if (node.type === 'subsystem') store.selectGroup(node.data.path);
           else store.select(node.type === 'block' ? node.data.name : undefined);
         }}
         onEdgeClick={(_, edge) => edge.data && store.selectConnection(edge.data)}

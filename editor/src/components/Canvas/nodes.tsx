@@ -64,9 +64,9 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
 }
 
 /** A subsystem; its label's toggle (handled by the canvas's node click) collapses and expands it. */
-export function GroupNode({ data }: NodeProps<GroupNodeType>) {
+export function GroupNode({ data, selected }: NodeProps<GroupNodeType>) {
   return (
-    <div className={`group-node${data.collapsed ? ' collapsed' : ''}`} data-testid="subsystem-node" data-path={data.path} data-collapsed={data.collapsed}>
+    <div className={`group-node${data.collapsed ? ' collapsed' : ''}${selected ? ' selected' : ''}`} data-testid="subsystem-node" data-path={data.path} data-collapsed={data.collapsed}>
       <div className="group-label" title={`subsystem mounted at ${data.path}`}>
         <button type="button" className="group-toggle" data-testid="subsystem-toggle" aria-expanded={!data.collapsed} aria-label={`${data.collapsed ? 'expand' : 'collapse'} ${data.path}`}>
           {data.collapsed ? '▸' : '▾'}

@@ -10,6 +10,7 @@ import { BlockActions } from './BlockActions';
 import { ConfigField } from './ConfigField';
 import { ConnectionInspector } from './ConnectionInspector';
 import { DeclaredAt } from './DeclaredAt';
+import { GroupInspector } from './GroupInspector';
 
 /** "root" for the root system, else the mount path. */
 export function systemLabel(from: string): string {
@@ -19,12 +20,13 @@ export function systemLabel(from: string): string {
 export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: DocumentStore; onShow: (at: SourceLine) => void }) {
   const apply = (c: Command): Refusal | undefined => store.apply(c);
   if (doc.selectedConnection !== undefined) return <ConnectionInspector doc={doc} picked={doc.selectedConnection} onShow={onShow} onApply={apply} />;
+  if (doc.selectedGroup !== undefined) return <GroupInspector doc={doc} path={doc.selectedGroup} onApply={apply} />;
   const block = doc.selected === undefined ? undefined : doc.flat?.blocks.find((b) => b.name === doc.selected);
   if (block === undefined) {
     return (
       <section className="inspector" data-testid="inspector">
         <h2>Inspector</h2>
-        <p className="hint">{doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports, or a connection.'}</p>
+        <p className="hint">{doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports, a subsystem, or a connection.'}</p>
       </section>
     );
   }
