@@ -19,7 +19,10 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
   await page.getByTestId('new-system').click();
   await expect(editor.status).toContainText('untitled.usc');
 
+  await page.getByTestId('palette-search').fill('ramp');
+  await expect(page.getByTestId('palette-block')).toHaveCount(1);
   await editor.dropBlock('ubx/ramp_double', 30, 30);
+  await page.getByTestId('palette-search').fill('');
   await expect(editor.block('ramp_double')).toBeVisible();
   await editor.block('ramp_double').click();
   await editor.setConfig('slope', '0.5');
