@@ -10,7 +10,7 @@ export default defineConfig({
   plugins: [react(), examplesPlugin(path.resolve(here, '../examples'))],
   server: { port: 5173, strictPort: true, host: '127.0.0.1' },
   preview: { port: 5173, strictPort: true, host: '127.0.0.1' },
-  // One bundle: React Flow, Zod and wasmoon's glue are most of it (about 210 kB gzip).
-  build: { outDir: 'dist', emptyOutDir: true, chunkSizeWarningLimit: 800 },
+  // One bundle: React Flow, Zod and the Lua VM's glue (wasmoon-lua5.1, with lodash) are most of it (about 260 kB gzip).
+  build: { outDir: 'dist', emptyOutDir: true, chunkSizeWarningLimit: 900 },
   test: { include: ['src/**/*.test.ts', 'src/**/*.test.tsx', '*.test.ts'] },
 });
