@@ -1,8 +1,9 @@
-/* test_robot_loop.c: the robot set in a closed loop (cart_trajgen -> kinematics -> robot_sim -> kinematics, the arm of examples/robot) reaches its waypoints, and its steps make no allocation and no system call.
+/* test_robot_loop.c: the robot set in a closed loop (cart_trajgen -> kinematics -> robot_sim -> kinematics, the arms of examples/robot) reaches its waypoints, and its steps make no allocation and no system call.
  *
- * The blocks are connected through real ubx/lfds_cyclic buffers in the
- * order of examples/robot/robot_cart.usc (trig: cart_tj, then robot_drv,
- * kin). A forked child runs the loop to the end under a seccomp filter
+ * For the 6-DOF arm of robot_cart.usc and the planar 3-DOF arm of
+ * robot_basic.usc, the blocks are connected through real ubx/lfds_cyclic
+ * buffers and stepped in the order of robot_cart.usc (trig: cart_tj, then
+ * robot_drv, kin). A forked child runs both loops to the end under a seccomp filter
  * that traps every system call but write and exit_group (the trap names
  * the call), with the allocator's calls counted (common/steppath.h). Not
  * under the sanitizers, which replace malloc themselves. */
@@ -18,40 +19,83 @@
 
 static const char *const modules[] = { "robot_sim", "kinematics", "cart_trajgen", NULL };
 
+/* A robot, its start and its waypoints. */
+struct robot_case {
+	const char *name; /* block name prefix */
+	const char *model;
+	long n;
+	const double *init_jntpos;
+	const double *waypoints;
+	size_t num_wp;
+};
+
 /* The configuration of robot_cart.usc (tool pointing down: the pitches
  * 0.4 + 1.6 + (pi - 2) add up to pi). */
-static const double init_jntpos[] = { 0, 0.4, 1.6, 0, 1.1415926535897931, 0 };
-static const double waypoints[] = {
+static const double arm6_init[] = { 0, 0.4, 1.6, 0, 1.1415926535897931, 0 };
+static const double arm6_wp[] = {
 	0.45, 0.15, 0.35, 0.70710678118654752, 0.70710678118654752, 0, 0,
 	0.45, -0.15, 0.35, 0.5, 0.86602540378443865, 0, 0,
 	0.5, 0, 0.45, 0.70710678118654752, 0.70710678118654752, 0, 0,
 };
+/* robot_basic.usc's planar arm (3 joints < 6: the DLS leaves the
+ * directions it cannot move in alone) through poses in its plane z = 0.1,
+ * turned about z by 0.5 and -0.3 rad: q = (0, 0, sin(yaw/2), cos(yaw/2)). */
+static const double planar3_init[] = { 0.3, 0.6, 0.4 };
+static const double planar3_wp[] = {
+	0.6, 0.3, 0.1, 0, 0, 0.24740395925452294, 0.96891242171064473,
+	0.8, -0.2, 0.1, 0, 0, -0.14943813247359922, 0.98877107793604224,
+};
+static const struct robot_case cases[] = {
+	{ "arm6", UBX_ROBOT_MODELS "/arm6.urdf", 6, arm6_init, arm6_wp, 3 },
+	{ "planar3", UBX_ROBOT_MODELS "/planar3.urdf", 3, planar3_init, planar3_wp, 2 },
+};
 
-enum { NUM_WP = 3, MAX_CYCLES = 20000 };
+enum { NUM_CASES = 2, MAX_CYCLES = 20000 };
 
 struct robot_loop {
 	ubx_block_t *chain[3]; /* in trig order */
 	ubx_block_t *pose_obs, *done_obs;
 };
 
-static struct robot_loop robot_loop(ubx_node_t *nd)
+/* A block of type `type` named CASE_name. */
+static ubx_block_t *loop_block(ubx_node_t *nd, const struct robot_case *rc, const char *type, const char *name)
+{
+	char full[64];
+
+	snprintf(full, sizeof(full), "%s_%s", rc->name, name);
+	return bt_block(nd, type, full);
+}
+
+/* A buffer of n elements of type named CASE_name. */
+static ubx_block_t *loop_buffer(ubx_node_t *nd, const struct robot_case *rc, const char *name, const char *type,
+				long n)
+{
+	char full[64];
+
+	snprintf(full, sizeof(full), "%s_%s", rc->name, name);
+	return bt_buffer(nd, full, type, n, 1);
+}
+
+static struct robot_loop robot_loop(ubx_node_t *nd, const struct robot_case *rc)
 {
 	static const double max_vel = 0.4, max_acc = 2.0, max_rot_vel = 1.0, jvmax = 1.5;
-	ubx_block_t *tj = bt_block(nd, "ubx/cart_trajgen", "cart_tj");
-	ubx_block_t *sim = bt_block(nd, "ubx/robot_sim", "robot_drv");
-	ubx_block_t *kin = bt_block(nd, "ubx/kinematics", "kin");
-	ubx_block_t *pos = bt_buffer(nd, "pos", "double", 6, 1), *vel = bt_buffer(nd, "vel", "double", 6, 1);
-	ubx_block_t *jcmd = bt_buffer(nd, "jcmd", "double", 6, 1), *pose = bt_buffer(nd, "pose", "double", 7, 1);
-	ubx_block_t *twist = bt_buffer(nd, "twist", "double", 6, 1);
-	struct robot_loop l = { { tj, sim, kin }, bt_buffer(nd, "pose_obs", "double", 7, 1),
-				bt_buffer(nd, "done_obs", "int", 1, 1) };
+	ubx_block_t *tj = loop_block(nd, rc, "ubx/cart_trajgen", "cart_tj");
+	ubx_block_t *sim = loop_block(nd, rc, "ubx/robot_sim", "robot_drv");
+	ubx_block_t *kin = loop_block(nd, rc, "ubx/kinematics", "kin");
+	ubx_block_t *pos = loop_buffer(nd, rc, "pos", "double", rc->n);
+	ubx_block_t *vel = loop_buffer(nd, rc, "vel", "double", rc->n);
+	ubx_block_t *jcmd = loop_buffer(nd, rc, "jcmd", "double", rc->n);
+	ubx_block_t *pose = loop_buffer(nd, rc, "pose", "double", 7);
+	ubx_block_t *twist = loop_buffer(nd, rc, "twist", "double", 6);
+	struct robot_loop l = { { tj, sim, kin }, loop_buffer(nd, rc, "pose_obs", "double", 7),
+				loop_buffer(nd, rc, "done_obs", "int", 1) };
 
-	bt_set_int(sim, "num_joints", 6);
-	bt_set_doubles(sim, "init_jntpos", init_jntpos, 6);
+	bt_set_int(sim, "num_joints", rc->n);
+	bt_set_doubles(sim, "init_jntpos", rc->init_jntpos, (size_t)rc->n);
 	bt_set_doubles(sim, "max_jntvel", &jvmax, 1);
-	bt_set_int(kin, "num_joints", 6);
-	bt_set_str(kin, "model", UBX_ROBOT_MODELS "/arm6.urdf");
-	bt_set_doubles(tj, "waypoints", waypoints, 7 * NUM_WP);
+	bt_set_int(kin, "num_joints", rc->n);
+	bt_set_str(kin, "model", rc->model);
+	bt_set_doubles(tj, "waypoints", rc->waypoints, 7 * rc->num_wp);
 	bt_set_doubles(tj, "max_vel", &max_vel, 1);
 	bt_set_doubles(tj, "max_acc", &max_acc, 1);
 	bt_set_doubles(tj, "max_rot_vel", &max_rot_vel, 1);
@@ -90,19 +134,21 @@ static int robot_loop_run(const struct robot_loop *l, double pose[7])
 
 struct loop_result {
 	long allocs;
-	int cycles;
-	double pose[7];
+	int cycles[NUM_CASES];
+	double pose[NUM_CASES][7];
 };
 
 int main(void)
 {
 	ubx_node_t *nd = bt_node(modules);
-	struct robot_loop l = robot_loop(nd);
-	struct loop_result res = { -1, -1, { 0 } };
+	struct robot_loop loops[NUM_CASES];
+	struct loop_result res = { -1, { -1, -1 }, { { 0 } } };
 	int fds[2], st;
 	double rv[3];
 	pid_t child;
 
+	for (int i = 0; i < NUM_CASES; i++)
+		loops[i] = robot_loop(nd, &cases[i]);
 	BT_CHECK(pipe(fds) == 0);
 	fflush(NULL);
 	child = fork();
@@ -112,7 +158,8 @@ int main(void)
 		if (steppath_forbid_syscalls(NULL) != 0)
 			_exit(3);
 		steppath_count_begin();
-		res.cycles = robot_loop_run(&l, res.pose);
+		for (int i = 0; i < NUM_CASES; i++)
+			res.cycles[i] = robot_loop_run(&loops[i], res.pose[i]);
 		res.allocs = steppath_count_end();
 		if (write(fds[1], &res, sizeof(res)) != sizeof(res))
 			_exit(4);
@@ -126,15 +173,20 @@ int main(void)
 	BT_CHECK(read(fds[0], &res, sizeof(res)) == sizeof(res));
 	close(fds[0]);
 	if (res.allocs != 0)
-		bt_fail(__FILE__, __LINE__, "%ld allocator calls in %d cycles", res.allocs, res.cycles);
-	/* the trajectory was done, and the tool is at the last waypoint */
-	if (res.cycles < 0)
-		bt_fail(__FILE__, __LINE__, "not done after %d cycles; pose %g %g %g", MAX_CYCLES, res.pose[0],
-			res.pose[1], res.pose[2]);
-	fprintf(stderr, "done after %d cycles\n", res.cycles);
-	for (int k = 0; k < 3; k++)
-		BT_NEAR(res.pose[k], waypoints[14 + k], 0.001);
-	BT_CHECK(frame_quat_error(rv, res.pose + 3, waypoints + 17) <= 0.01);
+		bt_fail(__FILE__, __LINE__, "%ld allocator calls in the loops", res.allocs);
+	/* each trajectory was done, and the tool is at its last waypoint */
+	for (int i = 0; i < NUM_CASES; i++) {
+		const double *last = cases[i].waypoints + 7 * (cases[i].num_wp - 1);
+		const double *p = res.pose[i];
+
+		if (res.cycles[i] < 0)
+			bt_fail(__FILE__, __LINE__, "%s: not done after %d cycles; pose %g %g %g", cases[i].name,
+				MAX_CYCLES, p[0], p[1], p[2]);
+		fprintf(stderr, "%s: done after %d cycles\n", cases[i].name, res.cycles[i]);
+		for (int k = 0; k < 3; k++)
+			BT_NEAR(p[k], last[k], 0.001);
+		BT_CHECK(frame_quat_error(rv, p + 3, last + 3) <= 0.01);
+	}
 	ubx_node_destroy(nd);
 	return 0;
 }
