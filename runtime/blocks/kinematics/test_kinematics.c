@@ -369,6 +369,35 @@ static void test_urdf_errors(ubx_node_t *nd)
 		expect_error(nd, two, 1, "x", NULL, "config base_link: no link 'x' in %s", __LINE__);
 		expect_error(nd, two, 1, "a", "y", "config tip_link: no link 'y' in %s", __LINE__);
 	}
+	expect_error(nd,
+		     urdf_file("cycle.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
+					     " <joint name=\"ab\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+					     " <joint name=\"ba\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/></joint>\n"
+					     "</robot>\n"),
+		     1, NULL, NULL, "%s: no root link (the joints form a cycle)", __LINE__);
+	expect_error(nd,
+		     urdf_file("fork.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n"
+					    " <joint name=\"ab\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+					    " <joint name=\"ac\" type=\"revolute\"><parent link=\"a\"/><child link=\"c\"/></joint>\n"
+					    "</robot>\n"),
+		     1, NULL, NULL, "%s: 2 leaf links below 'a' ('b', 'c'): set tip_link", __LINE__);
+	{
+		/* 17 revolute joints in a row: l0 .. l17 */
+		char text[4096];
+		size_t len = (size_t)snprintf(text, sizeof(text), "<robot>\n");
+
+		for (int i = 0; i <= 17; i++)
+			len += (size_t)snprintf(text + len, sizeof(text) - len, " <link name=\"l%d\"/>\n", i);
+		for (int i = 0; i < 17; i++)
+			len += (size_t)snprintf(text + len, sizeof(text) - len,
+						" <joint name=\"j%d\" type=\"revolute\"><parent link=\"l%d\"/>"
+						"<child link=\"l%d\"/></joint>\n",
+						i, i, i + 1);
+		BT_CHECK(len + 12 < sizeof(text));
+		strcat(text, "</robot>\n");
+		expect_error(nd, urdf_file("long.urdf", text), 16, NULL, NULL,
+			     "%s: more than 16 movable joints between 'l0' and 'l17'", __LINE__);
+	}
 	expect_error(nd, urdf_file("planar3.urdf", planar3), 2, NULL, NULL,
 		     "%s: the chain has 3 movable joints, config num_joints is 2", __LINE__);
 	expect_error(nd, urdf_file("planar3.urdf", planar3), 3, "l3", "tool",
@@ -392,7 +421,7 @@ int main(void)
 		static const char *const files[] = { "planar3.urdf", "arm6.urdf", "slider.urdf", "empty.urdf",
 						      "notxml.urdf", "entity.urdf", "root.urdf", "nolink.urdf",
 						      "type.urdf", "xyz.urdf", "two.urdf", "mimic.urdf",
-						      "xacro.urdf" };
+						      "xacro.urdf", "cycle.urdf", "fork.urdf", "long.urdf" };
 		char p[128];
 
 		for (size_t i = 0; i < UBX_ARRAY_LEN(files); i++) {
