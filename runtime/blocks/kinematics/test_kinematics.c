@@ -404,12 +404,30 @@ static void test_urdf_errors(ubx_node_t *nd)
 		     "%s: no movable joint between 'l3' and 'tool'", __LINE__);
 }
 
+/* Removes the files urdf_file wrote and their directory (at exit, so
+ * also after a failed check). */
+static void remove_tmpdir(void)
+{
+	static const char *const files[] = { "planar3.urdf", "arm6.urdf", "slider.urdf", "empty.urdf",
+					     "notxml.urdf", "entity.urdf", "root.urdf", "nolink.urdf",
+					     "type.urdf", "xyz.urdf", "two.urdf", "mimic.urdf",
+					     "xacro.urdf", "cycle.urdf", "fork.urdf", "long.urdf" };
+	char p[128];
+
+	for (size_t i = 0; i < UBX_ARRAY_LEN(files); i++) {
+		snprintf(p, sizeof(p), "%s/%s", tmpdir, files[i]);
+		unlink(p);
+	}
+	rmdir(tmpdir);
+}
+
 int main(void)
 {
 	ubx_node_t *nd = bt_node(modules);
 
 	snprintf(tmpdir, sizeof(tmpdir), "/tmp/test_kinematics.XXXXXX");
 	BT_CHECK(mkdtemp(tmpdir) != NULL);
+	atexit(remove_tmpdir);
 	test_fk_planar(nd);
 	test_fk_arm6(nd);
 	test_fk_prismatic(nd);
@@ -417,18 +435,5 @@ int main(void)
 	test_dls_round_trip(nd);
 	test_urdf_errors(nd);
 	ubx_node_destroy(nd);
-	{
-		static const char *const files[] = { "planar3.urdf", "arm6.urdf", "slider.urdf", "empty.urdf",
-						      "notxml.urdf", "entity.urdf", "root.urdf", "nolink.urdf",
-						      "type.urdf", "xyz.urdf", "two.urdf", "mimic.urdf",
-						      "xacro.urdf", "cycle.urdf", "fork.urdf", "long.urdf" };
-		char p[128];
-
-		for (size_t i = 0; i < UBX_ARRAY_LEN(files); i++) {
-			snprintf(p, sizeof(p), "%s/%s", tmpdir, files[i]);
-			unlink(p);
-		}
-		rmdir(tmpdir);
-	}
 	return 0;
 }
