@@ -10,8 +10,9 @@ ubx_add_c_test(test_robot_can SOURCES test_robot_can.c ../common/blocktest.c)
 # controllers' side, and the step-path check of the driver.
 add_executable(joint_sim joint_sim.c can_pdo.c)
 target_link_libraries(joint_sim PRIVATE m)
-add_executable(test_robot_can_steppath test_robot_can_steppath.c ../common/blocktest.c ../common/steppath.c)
-target_link_libraries(test_robot_can_steppath PRIVATE ubx)
+add_executable(test_robot_can_steppath test_robot_can_steppath.c can_pdo.c ../common/blocktest.c
+  ../common/steppath.c)
+target_link_libraries(test_robot_can_steppath PRIVATE ubx m)
 set_target_properties(test_robot_can_steppath PROPERTIES ENABLE_EXPORTS ON)
 set_target_properties(joint_sim test_robot_can_steppath PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")

@@ -12,8 +12,11 @@
  * joint_sim answering nodes 1 and 2 (test_qemu.sh runs it in the guest).
  * The busy-waiting child shares the guest's CPU with joint_sim, so feedback
  * may now and then be late: the test asks for most steps to see it, not all.
+ * A backlog of 3 batches queued before the first step makes the driver meet
+ * its bound of 2 recvmmsg calls (the rest waits for the next step).
  * usage: test_robot_can_steppath IFACE */
 #include <dirent.h>
+#include <net/if.h>
 #include <linux/filter.h>
 #include <linux/seccomp.h>
 #include <stddef.h>
@@ -25,10 +28,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <linux/can.h>
+
 #include "../common/blocktest.h"
 #include "../common/steppath.h"
+#include "can_pdo.h"
 
-enum { JOINTS = 2, STEPS = 1000, RECV_BATCH = 32, RECV_CALLS = 2 };
+enum { JOINTS = 2, STEPS = 1000, RECV_BATCH = 32, RECV_CALLS = 2, BACKLOG = 3 * RECV_BATCH };
 
 static volatile int counting;
 static volatile unsigned long recv_calls, send_calls;
@@ -105,6 +111,27 @@ static int allow_only_driver_io(int fd)
 	struct sock_fprog prog = { sizeof(filter) / sizeof(filter[0]), filter };
 
 	return steppath_forbid_syscalls(&prog);
+}
+
+/* Queues BACKLOG feedback frames (position and velocity 0, where joint_sim
+ * starts) in the driver's socket through a socket of our own, so that its
+ * first step finds more than RECV_CALLS full batches: the bound is met and
+ * must hold. */
+static void queue_backlog(const char *ifname)
+{
+	struct sockaddr_can addr = { .can_family = AF_CAN };
+	int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+
+	BT_CHECK(fd >= 0);
+	addr.can_ifindex = (int)if_nametoindex(ifname);
+	BT_CHECK(bind(fd, (struct sockaddr *)&addr, sizeof(addr)) == 0);
+	for (int k = 0; k < BACKLOG; k++) {
+		struct can_frame f;
+
+		can_pdo_feedback(&f, 1 + k % JOINTS, 0, 0);
+		BT_CHECK(write(fd, &f, sizeof(f)) == (ssize_t)sizeof(f));
+	}
+	close(fd);
 }
 
 struct result {
@@ -193,6 +220,7 @@ int main(int argc, char **argv)
 	bt_run(drv);
 	fd = driver_socket();
 	ubx_cblock_step(drv); /* warm-up outside the filter: lazy binding */
+	queue_backlog(argv[1]);
 	BT_CHECK(pipe(fds) == 0);
 	fflush(NULL);
 	child = fork();
@@ -213,7 +241,7 @@ int main(int argc, char **argv)
 	if (r.allocs)
 		bt_fail(__FILE__, __LINE__, "%ld allocator calls in %d steps", r.allocs, STEPS);
 	BT_CHECK(r.sends == STEPS && r.bad_send_steps == 0);
-	BT_CHECK(r.max_recv_per_step >= 1 && r.max_recv_per_step <= RECV_CALLS);
+	BT_CHECK(r.max_recv_per_step == RECV_CALLS); /* the backlog met the bound */
 	/* the driver really talked to the joints: feedback came, and moved
 	 * the way the commands said */
 	BT_CHECK(r.ok_steps > STEPS / 2);
