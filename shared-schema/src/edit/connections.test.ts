@@ -40,6 +40,16 @@ describe('connect', () => {
   });
 });
 
+describe('connect to an iblock', () => {
+  it('lets several ports write into one iblock, but not the same one twice', () => {
+    const root: System = { ...ROOT, imports: ['stdtypes', 'random', 'hexdump'], blocks: [...(ROOT.blocks ?? []), { name: 'dump', type: 'ubx/hexdump' }], connections: [{ src: 'a.rnd', tgt: 'dump' }] };
+    const r = apply(root, { kind: 'connect', src: 'b.rnd', tgt: 'dump' });
+    expect(r.ok && r.root.connections).toEqual([{ src: 'a.rnd', tgt: 'dump' }, { src: 'b.rnd', tgt: 'dump' }]);
+    expect(r.ok && r.root.imports).not.toContain('lfds_cyclic');
+    expect(apply(root, { kind: 'connect', src: 'a.rnd', tgt: 'dump' })).toMatchObject({ ok: false, refusal: { reason: "'a.rnd' is already connected to 'dump'" } });
+  });
+});
+
 describe('deleteConnection', () => {
   it('drops an own connection', () => {
     const r = apply({ ...ROOT, connections: [{ src: 'a.rnd', tgt: 'b.seed' }] }, { kind: 'deleteConnection', src: 'a.rnd', tgt: 'b.seed' });

@@ -27,7 +27,9 @@ export function connect(ctx: EditContext, args: { src: string; tgt: string }): E
     if (!ctx.flat.blocks.some((b) => b.name === ref.block)) return refuse(`unknown block '${ref.block}'`, `${path}.${key}`);
   }
   if (args.src === args.tgt) return refuse(`a port cannot be connected to itself`, `${path}.tgt`);
-  const driver = ctx.flat.connections.find((c) => c.tgt === args.tgt);
+  // An input port takes one writer; an iblock target (a bare BLOCK, a buffer or a sink) may take several.
+  const toPort = parsePortRef(args.tgt)?.port !== undefined;
+  const driver = toPort ? ctx.flat.connections.find((c) => c.tgt === args.tgt) : ctx.flat.connections.find((c) => c.src === args.src && c.tgt === args.tgt);
   if (driver !== undefined) {
     return refuse(driver.src === args.src ? `'${args.src}' is already connected to '${args.tgt}'` : `input '${args.tgt}' is already driven by '${driver.src ?? driver.type ?? '?'}'`, `${path}.tgt`);
   }

@@ -4,7 +4,7 @@
 import { check } from '../check.js';
 import type { Catalog } from '../catalog.js';
 import { compose, type ComposeResult } from '../compose.js';
-import type { Diagnostic } from '../diagnostics.js';
+import { diagnostic, type Diagnostic } from '../diagnostics.js';
 import type { System } from '../system.js';
 import { modelFilesFrom, type ModelFiles } from '../usc-reader.js';
 import { writeJsonModel, writeUsc } from '../usc-writer.js';
@@ -46,9 +46,36 @@ export interface ComposedDocument {
   checked: Diagnostic[];
 }
 
-/** compose() and, with a catalog, check() of the document. Never throws. */
+/**
+ * The first chain of loads from `root` back to a file on it (`a.usc -> b.usc
+ * -> a.usc`), or undefined. The reader refuses such files; a document can
+ * make one by mounting a file that loads the root, and compose() would not
+ * end.
+ */
+export function loadCycle(files: ModelFiles, root: string): string[] | undefined {
+  const walk = (path: string, chain: string[]): string[] | undefined => {
+    if (chain.includes(path)) return [...chain.slice(chain.indexOf(path)), path];
+    const f = files[path];
+    if (f === undefined) return undefined;
+    for (const to of Object.values(f.loads)) {
+      const found = walk(to, [...chain, path]);
+      if (found !== undefined) return found;
+    }
+    return undefined;
+  };
+  return walk(root, []);
+}
+
+const NO_POSITIONS = { block: () => undefined, configuration: () => undefined, connection: () => undefined, import: () => undefined, nodeConfiguration: () => undefined };
+
+/** compose() and, with a catalog, check() of the document; a load cycle is the reader's include-cycle error. Never throws. */
 export function composeDocument(doc: EditDocument, catalog: Catalog | undefined): ComposedDocument {
   const files = documentFiles(doc);
+  const cycle = loadCycle(files, doc.path);
+  if (cycle !== undefined) {
+    const d = diagnostic('include-cycle', '', `include cycle: ${cycle.join(' -> ')}`, { file: doc.path });
+    return { files, composed: { flat: undefined, diagnostics: [d], positions: NO_POSITIONS, schedules: [] }, checked: [] };
+  }
   const composed = compose(doc.path, files, { catalog });
   const checked = composed.flat !== undefined && catalog !== undefined ? check(composed.flat, catalog, { positions: composed.positions }) : [];
   return { files, composed, checked };

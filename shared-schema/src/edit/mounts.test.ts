@@ -38,6 +38,15 @@ describe('mount and unmount', () => {
     expect(apply({}, { kind: 'mount', name: 'a b', load: 'lib/leaf.usc' })).toMatchObject({ ok: false });
     expect(apply({}, { kind: 'mount', name: 'x', load: 'lib/none.usc' })).toMatchObject({ ok: false, refusal: { reason: "cannot find usc file 'lib/none.usc' (not read)" } });
   });
+  it('refuses a mount that would load the root again (an include cycle)', () => {
+    const loops = modelFilesFrom({ 'lib/back.usc': { system: { subsystems: { up: { load: '../top.usc' } } } } });
+    const { doc, current } = openDocument({ path: 'top.usc', root: {}, files: loops }, catalog);
+    expect(applyCommand(doc, current, { kind: 'mount', name: 'b', load: 'lib/back.usc' }, catalog)).toEqual({
+      ok: false,
+      refusal: { reason: 'include cycle: top.usc -> lib/back.usc -> top.usc', path: '\$' },
+    });
+  });
+
   it('unmounts with every reference into the mount', () => {
     const root: System = {
       subsystems: { leaf: { load: 'lib/leaf.usc' } },
