@@ -12,7 +12,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { CatalogSchema } from './catalog.js';
 import { formatDiagnostic } from './diagnostics.js';
-import { flatToJson, type FlatSystem } from './flat.js';
+import { flatToJson, type FlatModel } from './flat.js';
 import { flattenFiles } from './flatten.js';
 import { memoryFiles } from './paths.js';
 
@@ -87,14 +87,14 @@ return bd.system {
 
 const CASES: Record<string, string> = { numbers: NUMBERS, formats: FORMATS, libraries: LIBRARIES };
 
-async function compose(text: string): Promise<{ flat?: FlatSystem; error?: string }> {
+async function compose(text: string): Promise<{ flat?: FlatModel; error?: string }> {
   const r = await flattenFiles(['system.usc'], memoryFiles({ 'system.usc': text }), { catalog });
   const first = r.diagnostics.find((d) => d.severity === 'error');
   if (first !== undefined) return { error: formatDiagnostic(first) };
   return r.flat === undefined ? {} : { flat: r.flat };
 }
 
-const nodeConfig = (flat: FlatSystem | undefined, name: string): unknown => flat?.node_configurations[name]?.config;
+const nodeConfig = (flat: FlatModel | undefined, name: string): unknown => flat?.node_configurations[name]?.config;
 
 describe('the sandbox has the runtime Lua number semantics', () => {
   it('builds names and texts from numbers as LuaJIT does', async () => {
@@ -163,7 +163,7 @@ describe('the same cases flattened by the runtime', () => {
         writeFileSync(join(dir, 'system.usc'), text);
         const { flat, error } = await compose(text);
         expect(error).toBeUndefined();
-        expect(runtimeFlatten(dir)).toBe(flatToJson(flat as FlatSystem));
+        expect(runtimeFlatten(dir)).toBe(flatToJson(flat as FlatModel));
       } finally {
         rmSync(dir, { recursive: true, force: true });
       }

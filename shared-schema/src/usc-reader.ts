@@ -51,6 +51,8 @@ export const DEFAULT_MAX_MEMORY = 64 * 1024 * 1024;
 const HOOK_EVERY = 1000;
 const LUA_MASKCOUNT = 8;
 const LUA_ERRMEM = 4;
+/** wasmoon-lua5.1's FuncManager fields holding wasm function pointers. */
+const FUNC_MANAGER_POINTERS = ['gc', 'call', 'func_call', 'index', 'new_index', 'to_string'] as const;
 
 /** The wasm module, instantiated once per URL; every read makes its own Lua state in it. */
 let wasm: { uri: string | undefined; api: Promise<LuaApi> } | undefined;
@@ -384,6 +386,14 @@ async function createVm(reading: Reading): Promise<Vm> {
       api.lua_sethook(g.address, null, 0, 0);
       api.module.removeFunction(hook);
       g.close();
+      // The C functions each Lua instance adds to the wasm table for its
+      // JavaScript values (1.18.10 never removes them: about 6 KB held per read).
+      const made = engine.funcManager as unknown as Record<string, unknown>;
+      for (const name of FUNC_MANAGER_POINTERS) {
+        const pointer = made[name];
+        if (typeof pointer === 'number') api.module.removeFunction(pointer);
+        made[name] = undefined;
+      }
     },
   };
 }
