@@ -129,7 +129,7 @@ static int json_parse_string(struct json_parser *p, char **out, size_t *out_len)
 		return json_fail(p, "out of memory");
 	while (p->s[p->pos] != '"') {
 		unsigned char c = (unsigned char)p->s[p->pos++];
-		unsigned u, lo;
+		unsigned u = 0, lo = 0; /* set by json_hex4; zeroed for gcc -O3, which cannot see that */
 
 		if (c < 0x20) {
 			p->pos--;
