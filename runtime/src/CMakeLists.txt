@@ -78,5 +78,8 @@ endif()
 # The name index is internal to libubx (not exported): its test builds it in.
 target_sources(test_name_index PRIVATE name_index.c)
 if(TARGET test_steppath)
+  # the allocator counting and the seccomp trap the blocks' step-path tests use
+  target_sources(test_steppath PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../blocks/common/steppath.c")
+  target_include_directories(test_steppath PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../blocks/common")
   set_tests_properties(test_steppath PROPERTIES LABELS no-sanitize)
 endif()

@@ -3,5 +3,6 @@ ubx_add_module(cconst SOURCES cconst.c ../common/blkcfg.c)
 ubx_add_c_test(test_cconst SOURCES test_cconst.c ../common/blocktest.c)
 
 # Step path: no allocation (interposed malloc) and no system call (seccomp
-# strict mode) in the standard cblocks. ASan replaces malloc: not there.
-ubx_add_c_test(test_step_path SOURCES test_step_path.c ../common/blocktest.c LABELS no-sanitize)
+# trap, common/steppath) in the standard cblocks. ASan replaces malloc: not there.
+ubx_add_c_test(test_step_path SOURCES test_step_path.c ../common/blocktest.c ../common/steppath.c
+  LABELS no-sanitize)

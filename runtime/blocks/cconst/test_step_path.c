@@ -2,54 +2,17 @@
  *
  * The blocks (cconst, ramp_double, saturation_double, pid, math_double,
  * random, chained through real ubx/lfds_cyclic buffers) are set up and
- * started, then a forked child enters seccomp strict mode, where any system
- * call but read/write/exit kills it, and steps them many times while this
- * program's malloc family counts calls. Not under ASan (it replaces malloc). */
-#include <linux/seccomp.h>
-#include <malloc.h>
+ * started, then a forked child traps every system call but write and exit
+ * (common/steppath: the trap names the call) and steps them many times
+ * while the allocator's calls are counted. Not under ASan (it replaces
+ * malloc). */
 #include <stdio.h>
 #include <stdlib.h>
-#include <sys/prctl.h>
-#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "../common/blocktest.h"
-
-/* glibc's own allocator, under the names it exports for interposers. */
-void *__libc_malloc(size_t size);
-void *__libc_calloc(size_t n, size_t size);
-void *__libc_realloc(void *p, size_t size);
-void __libc_free(void *p);
-
-static volatile int counting;
-static volatile unsigned long alloc_calls;
-
-/* Interposed for the whole process (libubx and the modules too): counts
- * while `counting` is set. */
-void *malloc(size_t size)
-{
-	alloc_calls += counting;
-	return __libc_malloc(size);
-}
-
-void *calloc(size_t n, size_t size)
-{
-	alloc_calls += counting;
-	return __libc_calloc(n, size);
-}
-
-void *realloc(void *p, size_t size)
-{
-	alloc_calls += counting;
-	return __libc_realloc(p, size);
-}
-
-void free(void *p)
-{
-	alloc_calls += counting;
-	__libc_free(p);
-}
+#include "../common/steppath.h"
 
 static const char *const modules[] = { "cconst", "ramp_double", "saturation_double", "pid",
 				       "math_double", "random", NULL };
@@ -110,27 +73,27 @@ int main(void)
 	child = fork();
 	BT_CHECK(child >= 0);
 	if (child == 0) {
-		counting = 1;
-		if (prctl(PR_SET_SECCOMP, SECCOMP_MODE_STRICT) != 0)
-			syscall(SYS_exit, 2);
+		if (steppath_forbid_syscalls(NULL) != 0)
+			_exit(2);
+		steppath_count_begin();
 		for (int s = 0; s < STEPS; s++)
 			for (size_t i = 0; i < UBX_ARRAY_LEN(chain); i++)
 				ubx_cblock_step(chain[i]);
-		res.calls = alloc_calls;
+		res.calls = (unsigned long)steppath_count_end();
 		res.n = bt_buffer_read(b_sin, "double", &res.y, 1);
 		if (write(fds[1], &res, sizeof(res)) != sizeof(res))
-			syscall(SYS_exit, 3);
-		syscall(SYS_exit, 0); /* exit_group is not allowed in strict mode */
+			_exit(3);
+		_exit(0);
 	}
 	close(fds[1]);
 	BT_CHECK(waitpid(child, &st, 0) == child);
-	if (WIFSIGNALED(st))
-		bt_fail(__FILE__, __LINE__, "a step made a system call: killed by signal %d", WTERMSIG(st));
+	if (WIFEXITED(st) && WEXITSTATUS(st) == STEPPATH_TRAPPED)
+		bt_fail(__FILE__, __LINE__, "a step made a system call (named above)");
 	BT_CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0);
 	BT_CHECK(read(fds[0], &res, sizeof(res)) == sizeof(res));
 	close(fds[0]);
 	if (res.calls)
-		bt_fail(__FILE__, __LINE__, "%lu malloc/calloc/realloc/free calls in %d steps", res.calls,
+		bt_fail(__FILE__, __LINE__, "%lu allocator calls in %d steps", res.calls,
 			STEPS);
 	/* the chain really ran: sin of a value saturated to [-0.5, 0.5] came out */
 	BT_CHECK(res.n == 1 && res.y >= -0.4795 && res.y <= 0.4795 && res.y != 0.0);
