@@ -91,9 +91,17 @@ test('an example opened, edited and exported runs with its deploy file', async (
   await page.keyboard.press('Backspace');
   await expect(editor.block('y0')).toHaveCount(0);
   await expect(editor.connection('y0', 'plant.msr')).toHaveCount(0);
+  // A selected connection deleted by the key: the setpoint's mqueue export goes.
+  await editor.connection('setpoint.out', null).click();
+  await expect(editor.inspector).toHaveAttribute('data-connection', 'setpoint.out->');
+  await page.keyboard.press('Delete');
+  await expect(editor.connection('setpoint.out', null)).toHaveCount(0);
   const file = path.join(scratch(), 'system.usc');
   await editor.exportTo('export-usc', file);
-  expect(readFileSync(file, 'utf8')).toContain('Kp = 2');
+  const text = readFileSync(file, 'utf8');
+  expect(text).toContain('Kp = 2');
+  expect(text).toContain('{ src = "actuator.out", type = "ubx/mqueue" }');
+  expect(text).not.toContain('{ src = "setpoint.out", type = "ubx/mqueue" }');
   const run = launch(['-t', '1', '-c', `${file},${path.join(examplesDir, 'flat/pid/deploy.usc')}`]);
   expect(run.stderr).not.toMatch(/error/i);
   expect(run.status).toBe(0);
