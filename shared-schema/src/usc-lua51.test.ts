@@ -85,7 +85,21 @@ return bd.system {
 }
 `;
 
-const CASES: Record<string, string> = { numbers: NUMBERS, formats: FORMATS, libraries: LIBRARIES };
+/** LuaJIT's string escapes (\x, \u{}, \z), in strings only: comments and long strings keep them. */
+const ESCAPES = String.raw`-- a comment with "\x41" and '\z
+local long = [==[\x41 "\u{e9}" ]] \z]==]
+return bd.system {
+  imports = { "stdtypes" },
+  node_configurations = {
+    escapes = { type = "char", config = {
+      "\x41\x62", '\u{e9}\u{20AC}\u{1F600}', "a\z     b", 'it\'s' .. "\\x41", "q\"\x41", long, "\65\x4A\
+x",
+    } },
+  },
+}
+`;
+
+const CASES: Record<string, string> = { numbers: NUMBERS, formats: FORMATS, libraries: LIBRARIES, escapes: ESCAPES };
 
 async function compose(text: string): Promise<{ flat?: FlatModel; error?: string }> {
   const r = await flattenFiles(['system.usc'], memoryFiles({ 'system.usc': text }), { catalog });
@@ -129,6 +143,13 @@ describe('the sandbox has the runtime Lua number semantics', () => {
       'abs acos asin atan atan2 ceil cos cosh deg exp floor fmod frexp huge ldexp log log10 max min modf pi pow rad random randomseed sin sinh sqrt tan tanh',
       '1,1,2,3', 'ab-ab-ab', 'true 3', 'nil', 'nil', 'nil', 'function',
     ]);
+  });
+
+  it('reads LuaJIT string escapes as LuaJIT does', async () => {
+    const { flat, error } = await compose(ESCAPES);
+    expect(error).toBeUndefined();
+    expect(nodeConfig(flat, 'escapes')).toEqual(['Ab', 'é€😀', 'ab', "it's\\x41", 'q"A', '\\x41 "\\u{e9}" ]] \\z', 'AJ\nx']);
+    expect((await compose('local s = "a\\z\n  b"\nreturn bd.system {}')).error).toBe('system.usc:1: \\z across lines (LuaJIT) is not supported in usc files');
   });
 
   it('refuses bytecode and Lua 5.4 syntax', async () => {

@@ -9,7 +9,7 @@ HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_
 local type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget =
   type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget
 local loadstring, setfenv, xpcall, getinfo, collect = loadstring, setfenv, xpcall, debug.getinfo, collectgarbage
-local sformat, sbyte, sgsub, sfind, ssub, sgmatch, srep = string.format, string.byte, string.gsub, string.find, string.sub, string.gmatch, string.rep
+local sformat, sbyte, sgsub, sfind, smatch, ssub, sgmatch, srep = string.format, string.byte, string.gsub, string.find, string.match, string.sub, string.gmatch, string.rep
 local sreverse, supper, tconcat, unpack, floor, huge = string.reverse, string.upper, table.concat, unpack, math.floor, math.huge
 string.dump = nil
 
@@ -172,11 +172,79 @@ function bd.system(t)
   return t
 end
 
+-- LuaJIT's string escapes that Lua 5.1 lacks (it would read "\x41" as
+-- "x41"): \xXX and \u{XXX} become \ddd bytes, \z drops the blanks after
+-- it, in the quoted strings of TEXT (comments and long strings are left as
+-- they are, and so are the lines). A \z whose blanks span lines is refused.
+local function utf8_escapes(code)
+  if code < 0x80 then return sformat("\\%03d", code) end
+  local bytes, limit = {}, 0x3f
+  while code > limit do
+    bytes[#bytes + 1] = 0x80 + code % 64
+    code, limit = floor(code / 64), floor(limit / 2)
+  end
+  bytes[#bytes + 1] = (0xff - 2 * limit - 1) + code
+  local out = {}
+  for i = #bytes, 1, -1 do out[#out + 1] = sformat("\\%03d", bytes[i]) end
+  return tconcat(out)
+end
+local function luajit_escapes(file, text)
+  if not sfind(text, "\\[xzu]") then return text end
+  local out, at, i, n = {}, 1, 1, #text
+  local function line(pos) local _, k = sgsub(ssub(text, 1, pos), "\n", "") return k + 1 end
+  while true do
+    local s = sfind(text, "[%-%[\"']", i)
+    if not s then break end
+    local c = ssub(text, s, s)
+    local level = c == "[" and smatch(text, "^%[(=*)%[", s) or c == "-" and smatch(text, "^%-%-%[(=*)%[", s)
+    if level then
+      local _, e = sfind(text, "]" .. level .. "]", s, true)
+      i = (e or n) + 1
+    elseif c == "-" then
+      i = ssub(text, s + 1, s + 1) == "-" and (sfind(text, "\n", s, true) or n) + 1 or s + 1
+    elseif c == "[" then
+      i = s + 1
+    else
+      local j = s + 1
+      while j <= n do
+        local d = ssub(text, j, j)
+        if d == c or d == "\n" then break end
+        if d == "\\" then
+          local e = ssub(text, j + 1, j + 1)
+          local hex = e == "x" and smatch(text, "^%x%x", j + 2)
+          local code = e == "u" and smatch(text, "^{(%x+)}", j + 2)
+          if hex or code or e == "z" then
+            out[#out + 1] = ssub(text, at, j - 1)
+            if hex then
+              out[#out + 1], at = sformat("\\%03d", tonumber(hex, 16)), j + 4
+            elseif code then
+              out[#out + 1], at = utf8_escapes(tonumber(code, 16)), j + 4 + #code
+            else
+              local _, blank = sfind(text, "^%s*", j + 2)
+              if sfind(ssub(text, j + 2, blank), "\n", 1, true) then
+                error(file .. ":" .. line(j) .. ": \\z across lines (LuaJIT) is not supported in usc files", 0)
+              end
+              at = blank + 1
+            end
+            j = at - 1
+          else
+            j = j + 1
+          end
+        end
+        j = j + 1
+      end
+      i = j + 1
+    end
+  end
+  out[#out + 1] = ssub(text, at)
+  return tconcat(out)
+end
+
 -- A usc file is text: Lua 5.1's loadstring would also run bytecode (which
 -- no verifier checks), so a chunk starting with ESC is refused here.
 local function evaluate(file, text)
   if sbyte(text, 1) == 27 then error(file .. ":1: attempt to load a binary chunk (usc files are text)", 0) end
-  local chunk, err = loadstring(text, "@" .. file)
+  local chunk, err = loadstring(luajit_escapes(file, text), "@" .. file)
   if not chunk then error(err, 0) end
   setfenv(chunk, make_env())
   stack[#stack + 1] = file
