@@ -427,6 +427,12 @@ ser = function(v, out, visiting, top)
   end
 end
 
+-- The step limit's error (raised by the count hook, which calls this): at
+-- the innermost usc line, also when the hook fired in the prelude or utils.
+function usc_step_limit(message)
+  return usc_position(1) .. message
+end
+
 -- Message handler: give errors without a position (error({}), errors from
 -- C code) the file and line of the innermost usc code.
 local function where(msg)

@@ -160,6 +160,11 @@ describe('sandbox limits cannot be caught away', () => {
     ).toMatch(/^system\.usc:1: step limit exceeded/);
   });
 
+  it('names the usc line when the step limit hits in utils', async () => {
+    const big = `local utils = require("utils")\nlocal t = { ${'{}, '.repeat(50_000)} }\nlocal c = utils.deepcopy(t)\nreturn bd.system {}`;
+    expect(await firstError({ 'system.usc': big }, { maxSteps: 500_000 })).toBe('system.usc:3: step limit exceeded (500000 instructions)');
+  });
+
   it('stops a loop that catches the limits with xpcall', async () => {
     const handler = 'function(e) return e end';
     expect(

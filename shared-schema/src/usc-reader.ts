@@ -352,9 +352,11 @@ async function createVm(reading: Reading): Promise<Vm> {
     reading.steps += HOOK_EVERY;
     if (reading.steps > maxSteps) {
       reading.limited = true;
-      api.luaL_where(L, 0);
+      // The prelude's usc_step_limit puts the innermost usc line in front
+      // (the hook may fire in the prelude's or utils' code).
+      api.lua_getglobal(L, 'usc_step_limit');
       api.lua_pushstring(L, `step limit exceeded (${maxSteps} instructions)`);
-      api.lua_concat(L, 2);
+      api.lua_call(L, 1, 1);
       api.lua_error(L);
     }
   }, 'vii');
