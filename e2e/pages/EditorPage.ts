@@ -46,6 +46,11 @@ export class EditorPage {
     return this.page.locator(`[data-testid="block-node"][data-name="${name}"]`);
   }
 
+  /** A block a remove entry of the root takes away, drawn as removed. */
+  removedBlock(name: string): Locator {
+    return this.page.locator(`[data-testid="removed-node"][data-name="${name}"]`);
+  }
+
   /** The edge of a connection, by its ends (null: an iblock end declared by type, e.g. an mqueue). */
   connection(src: string | null, tgt: string | null): Locator {
     return this.page.locator(`.react-flow__edge[aria-label="connection ${src ?? '-'} -> ${tgt ?? '-'}"]`);

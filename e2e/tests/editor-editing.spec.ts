@@ -38,6 +38,7 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
   await editor.block('pipeline/ramp').click();
   await page.keyboard.press('Delete');
   await expect(editor.block('pipeline/ramp')).toHaveCount(0);
+  await expect(editor.removedBlock('pipeline/ramp')).toBeVisible();
   await expect(page.locator('[data-testid="removed-item"][data-label="block pipeline/ramp"]')).toBeVisible();
 
   // A mismatched connection is refused with the reason; a fitting one is drawn.
@@ -118,6 +119,12 @@ test('undo and redo by keys and buttons; the document survives a reload until di
   await expect(editor.block('pipe/dump')).toBeVisible();
   await page.getByTestId('undo').click();
   await expect(editor.block('pipe/dump')).toHaveCount(0);
+  // The removed block is drawn where it was, as removed; its own restore button brings it back too.
+  await expect(editor.removedBlock('pipe/dump')).toBeVisible();
+  await page.getByRole('button', { name: 'restore pipe/dump' }).click();
+  await expect(editor.block('pipe/dump')).toBeVisible();
+  await page.keyboard.press('Control+z');
+  await expect(editor.removedBlock('pipe/dump')).toBeVisible();
   await editor.block('pipe/sat').click();
   await page.getByTestId('delete-block').click();
   await expect(editor.block('pipe/sat')).toHaveCount(0);

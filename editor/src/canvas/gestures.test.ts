@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { connectCommand, deleteCommands, placeNodes } from './gestures';
-import type { CanvasNode } from './layout';
+import { connectCommand, deleteCommands, markRemoved, placeNodes } from './gestures';
+import { layoutFlat, type CanvasNode } from './layout';
 
 describe('canvas gestures', () => {
   it('a drag from an output handle to an input handle is a connect of BLOCK.PORT ends', () => {
@@ -28,6 +28,29 @@ describe('canvas gestures', () => {
       ['block:a', { x: 50, y: 60 }, true],
       ['block:m/b', { x: 1, y: 1 }, false],
       ['block:c', { x: 1, y: 1 }, true],
+    ]);
+  });
+});
+
+describe('removed elements', () => {
+  it('marks the blocks and connections a root removes, keeping the rest', () => {
+    const flat = {
+      version: 1 as const,
+      imports: [],
+      node_configurations: {},
+      configurations: [],
+      blocks: [{ name: 'm/a', type: 'x', from: 'm' }, { name: 'm/b', type: 'x', from: 'm' }, { name: 'c', type: 'x', from: '' }],
+      connections: [{ src: 'm/a.o', tgt: 'm/b.i', type: 'ubx/lfds_cyclic', config: {}, from: 'm' }, { src: 'm/b.o', tgt: 'c.i', type: 'ubx/lfds_cyclic', config: {}, from: '' }],
+    };
+    const g = markRemoved(layoutFlat(flat, undefined), { flat, blocks: ['m/a'], connections: [{ src: 'm/a.o', tgt: 'm/b.i' }] });
+    expect(g.nodes.filter((n) => n.type === 'block').map((n) => [n.id, n.type === 'block' && n.data.removed === true])).toEqual([
+      ['block:c', false],
+      ['block:m/a', true],
+      ['block:m/b', false],
+    ]);
+    expect(g.edges.map((e) => [e.ariaLabel, e.className])).toEqual([
+      ['removed connection m/a.o -> m/b.i', 'removed'],
+      ['connection m/b.o -> c.i', undefined],
     ]);
   });
 });

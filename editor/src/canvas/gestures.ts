@@ -2,9 +2,9 @@
 // handle is a `connect`, a deleted selection is `deleteBlock` / `unmount`
 // / `deleteConnection`, and the layout sidecar places the nodes the user
 // moved. The commands decide own versus inherited, not the canvas.
-import type { Command } from '@usc/shared-schema';
+import type { Command, RemovedView } from '@usc/shared-schema';
 import type { Layout } from '../store/layoutSidecar';
-import { BLOCK_IN, BLOCK_OUT, type CanvasEdge, type CanvasNode } from './layout';
+import { BLOCK_IN, BLOCK_OUT, blockNodeId, connectionLabel, type CanvasEdge, type CanvasGraph, type CanvasNode } from './layout';
 
 /** A React Flow connection: the nodes and handles a drag joined. */
 export interface HandlePair {
@@ -69,4 +69,21 @@ export function placeNodes(nodes: readonly CanvasNode[], layout: Layout): Canvas
     const at = layout[n.id];
     return { ...n, draggable: movable, ...(movable && at !== undefined ? { position: at } : {}) } as CanvasNode;
   });
+}
+
+/**
+ * The graph of the flat model without the root's removes, with what they
+ * take away marked: removed blocks become `removed` nodes (drawn faded,
+ * with a restore button; not selectable), removed connections `removed`
+ * edges (their accessible name says so).
+ */
+export function markRemoved(graph: CanvasGraph, removed: RemovedView): CanvasGraph {
+  const blocks = new Set(removed.blocks.map(blockNodeId));
+  const connections = new Set(removed.connections.map((c) => connectionLabel(c.src, c.tgt)));
+  return {
+    nodes: graph.nodes.map((n) => (n.type === 'block' && blocks.has(n.id) ? { ...n, data: { ...n.data, removed: true }, selectable: false } : n)),
+    edges: graph.edges.map((e) =>
+      e.ariaLabel !== undefined && connections.has(e.ariaLabel) ? { ...e, className: 'removed', ariaLabel: `removed ${e.ariaLabel}`, selectable: false, deletable: false } : e,
+    ),
+  };
 }

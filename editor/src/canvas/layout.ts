@@ -26,6 +26,8 @@ export type BlockNodeData = {
   outputs: PortView[];
   /** Connections attach to the block itself (an iblock end): handles `in` and `out`. */
   blockHandles: boolean;
+  /** Taken away by a remove entry of the root (drawn as removed, see gestures.markRemoved). */
+  removed?: boolean;
 };
 /** A subsystem: expanded, it holds its nodes; collapsed, it stands for them (`blocks` of them) with one handle each side. */
 export type GroupNodeData = { path: string; label: string; collapsed: boolean; blocks: number };

@@ -1,7 +1,7 @@
 // What the state shows of a composed document: its flat model, positions,
 // computed schedules and problems (read, compose and catalog-check
 // diagnostics in the runtime's form, errors first), and the root's text.
-import { composeDocument, formatDiagnostic, hasErrors, type Catalog, type ComposedDocument, type Diagnostic, type EditDocument } from '@usc/shared-schema';
+import { composeDocument, formatDiagnostic, hasErrors, removedView, type Catalog, type ComposedDocument, type Diagnostic, type EditDocument } from '@usc/shared-schema';
 import type { DocumentState } from './documentStore';
 
 /** One line of the problems panel: the runtime's `FILE:LINE: message` form. */
@@ -41,6 +41,7 @@ export function composedView(
     problems: byErrorsFirst([...[...c.diagnostics, ...composed.checked].map(problemOf), ...extra]),
     document: doc,
     composed,
+    removed: flat === undefined ? undefined : removedView(doc, flat, catalog),
   };
 }
 

@@ -16,6 +16,7 @@ import {
   type FlatPositions,
   type ModelFiles,
   type Refusal,
+  type RemovedView,
   type System,
 } from '@usc/shared-schema';
 import type { SaveStorage } from './autosave';
@@ -74,6 +75,8 @@ export interface DocumentState {
   document: EditDocument | undefined;
   /** compose() and check() of `document` (what commands are applied to). */
   composed: ComposedDocument | undefined;
+  /** What the root's remove entries take away (drawn as removed), if it removes anything. */
+  removed: RemovedView | undefined;
   /** Why the opened model cannot be edited, when it cannot. */
   readOnly: string | undefined;
   /** Where the document came from: a served file's path, `local:NAME` (opened from disk), `` (a new system). */
@@ -136,6 +139,7 @@ export const EMPTY: DocumentState = {
   collapsed: [],
   document: undefined,
   composed: undefined,
+  removed: undefined,
   readOnly: undefined,
   origin: undefined,
   originRoot: undefined,

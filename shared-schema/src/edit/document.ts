@@ -4,7 +4,8 @@
 import { check } from '../check.js';
 import type { Catalog } from '../catalog.js';
 import { compose, type ComposeResult } from '../compose.js';
-import { diagnostic, type Diagnostic } from '../diagnostics.js';
+import { diagnostic, hasErrors, type Diagnostic } from '../diagnostics.js';
+import type { FlatModel } from '../flat.js';
 import type { System } from '../system.js';
 import { modelFilesFrom, type ModelFiles } from '../usc-reader.js';
 import { writeJsonModel, writeUsc } from '../usc-writer.js';
@@ -84,4 +85,33 @@ export function composeDocument(doc: EditDocument, catalog: Catalog | undefined)
 /** A document and its composition, from the root system and the files it loads. */
 export function openDocument(doc: EditDocument, catalog: Catalog | undefined): { doc: EditDocument; current: ComposedDocument } {
   return { doc, current: composeDocument(doc, catalog) };
+}
+
+/** What the root's `remove` entries take away, so that it can be drawn as removed. */
+export interface RemovedView {
+  /** The flat model as it would be without the root's remove entries. */
+  flat: FlatModel;
+  blocks: string[];
+  connections: { src: string | null; tgt: string | null }[];
+}
+
+/**
+ * The flat model without the root's `remove` entries and what they take
+ * away from `flat` (blocks, and connections: those removed by name and
+ * those of removed blocks). Undefined when the root removes nothing or the
+ * model does not compose without its removes.
+ */
+export function removedView(doc: EditDocument, flat: FlatModel, catalog: Catalog | undefined): RemovedView | undefined {
+  if (doc.root.remove === undefined) return undefined;
+  const root: System = { ...doc.root };
+  delete root.remove;
+  const whole = composeDocument({ ...doc, root }, catalog).composed;
+  if (whole.flat === undefined || hasErrors(whole.diagnostics)) return undefined;
+  const kept = new Set(flat.blocks.map((b) => b.name));
+  const keptConnection = new Set(flat.connections.map((c) => `${c.src ?? ''}->${c.tgt ?? ''}`));
+  return {
+    flat: whole.flat,
+    blocks: whole.flat.blocks.filter((b) => !kept.has(b.name)).map((b) => b.name),
+    connections: whole.flat.connections.filter((c) => !keptConnection.has(`${c.src ?? ''}->${c.tgt ?? ''}`)).map((c) => ({ src: c.src, tgt: c.tgt })),
+  };
 }

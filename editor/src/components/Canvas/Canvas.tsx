@@ -8,7 +8,7 @@
 import { Background, Controls, MiniMap, ReactFlow, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
 import { useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
-import { connectCommand, deleteCommands, placeNodes } from '../../canvas/gestures';
+import { connectCommand, deleteCommands, markRemoved, placeNodes } from '../../canvas/gestures';
 import { blockNodeId, groupNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
 import type { DocumentState, DocumentStore } from '../../store/documentStore';
 import { edgeTypes } from './FeedbackEdge';
@@ -23,10 +23,12 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   const flow = useRef<ReactFlowInstance<CanvasNode, CanvasEdge> | null>(null);
   // Where a node is while it is dragged (the document gets the place when it is dropped).
   const [moving, setMoving] = useState<Record<string, { x: number; y: number }>>({});
-  const graph = useMemo(
-    () => (doc.flat === undefined ? { nodes: [], edges: [] } : layoutFlat(doc.flat, doc.catalog, { collapsed: doc.collapsed })),
-    [doc.flat, doc.catalog, doc.collapsed],
-  );
+  // With removes, the model without them is laid out (a removed element keeps its place) and what they take away is marked.
+  const graph = useMemo(() => {
+    if (doc.flat === undefined) return { nodes: [], edges: [] };
+    if (doc.removed === undefined) return layoutFlat(doc.flat, doc.catalog, { collapsed: doc.collapsed });
+    return markRemoved(layoutFlat(doc.removed.flat, doc.catalog, { collapsed: doc.collapsed }), doc.removed);
+  }, [doc.flat, doc.removed, doc.catalog, doc.collapsed]);
   const placed = useMemo(() => placeNodes(graph.nodes, { ...doc.layout, ...moving }), [graph, doc.layout, moving]);
   const selectedId = doc.selected !== undefined ? blockNodeId(doc.selected) : doc.selectedGroup !== undefined ? groupNodeId(doc.selectedGroup) : undefined;
   const nodes = useMemo(() => placed.map((n) => (n.id === selectedId ? { ...n, selected: true } : n)), [placed, selectedId]);
@@ -91,6 +93,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           if (node.type === 'subsystem' && on('.group-toggle')) store.toggleCollapsed(node.data.path);
           else if (node.type === 'subsystem' && on('.group-remove')) store.apply({ kind: 'unmount', name: node.data.path });
           else if (node.type === 'subsystem') store.selectGroup(node.data.path);
+          else if (node.type === 'block' && node.data.removed === true && on('.block-restore')) store.apply({ kind: 'restore', what: { kind: 'block', name: node.data.name } });
           else store.select(node.type === 'block' ? node.data.name : undefined);
         }}
         onEdgeClick={(_, edge) => edge.data && store.selectConnection(edge.data)}

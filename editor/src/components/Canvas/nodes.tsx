@@ -42,13 +42,19 @@ function BlockHandles({ connectable = true }: { connectable?: boolean }) {
 
 export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
   const small = isSmallBlock(data);
+  const removed = data.removed === true;
   return (
     <div
-      className={`block-node kind-${data.kind}${small ? ' small' : ''}${data.from === '' ? '' : ' inherited'}${selected ? ' selected' : ''}`}
-      data-testid="block-node"
+      className={`block-node kind-${data.kind}${small ? ' small' : ''}${data.from === '' ? '' : ' inherited'}${selected ? ' selected' : ''}${removed ? ' removed' : ''}`}
+      data-testid={removed ? 'removed-node' : 'block-node'}
       data-name={data.name}
       data-from={data.from}
     >
+      {removed && (
+        <button type="button" className="block-restore" title={`removed here: restore ${data.name}`} aria-label={`restore ${data.name}`}>
+          removed · restore
+        </button>
+      )}
       <div className="block-title">{data.label}</div>
       <div className="block-type">{data.type}</div>
       {!small && <div className="block-from">{data.from === '' ? 'root' : `from ${data.from}`}</div>}

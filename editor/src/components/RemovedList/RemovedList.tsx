@@ -19,7 +19,7 @@ export function RemovedList({ root, onApply }: { root: System | undefined; onApp
   ];
   if (rows.length === 0) return null;
   return (
-    <section className="removed" data-testid="removed">
+    <section className="removed-list" data-testid="removed">
       <h2>Removed here</h2>
       <ul>
         {rows.map((row) => (
