@@ -138,6 +138,17 @@ test('undo and redo by keys and buttons; the document survives a reload until di
   await expect(editor.block('pipe/sat')).toBeVisible();
   await page.getByTestId('redo').click();
   await expect(editor.block('pipe/sat')).toHaveCount(0);
+  // A removed config key shows as removed here, with restore.
+  await editor.block('pipe/sine').click();
+  await expect(editor.configRow('mul').getByTestId('config-from')).toContainText('removed here');
+  await editor.configRow('mul').getByRole('button', { name: 'restore' }).click();
+  await expect(editor.configRow('mul').getByTestId('config-input')).toHaveValue('2');
+  await page.keyboard.press('Control+z');
+  await expect(editor.configRow('mul').getByTestId('config-from')).toContainText('removed here');
+  // Opening another file asks first while there are local changes; declined, nothing changes.
+  page.once('dialog', (d) => void d.dismiss());
+  await editor.exampleList.locator('[data-name="flat/pid/system.usc"]').click();
+  await expect(editor.status).toContainText('composition/removal.usc');
 
   await page.reload();
   await expect(editor.status).toHaveAttribute('data-status', 'ready');

@@ -35,9 +35,18 @@ function leaveAddress(): void {
   if (window.location.hash !== '') window.history.pushState(null, '', window.location.pathname + window.location.search);
 }
 
+/** Whether the document may be replaced: asks first while it has local changes (they would be lost with the autosave). */
+function mayReplace(): boolean {
+  const s = store.getState();
+  return !s.dirty || window.confirm(`${s.root ?? 'The document'} has local changes; replace it and lose them?`);
+}
+
 export function App() {
   const doc = useDocument(store);
-  const openFile = useHashLocation(store, restoring);
+  const follow = useHashLocation(store, restoring);
+  const openFile = (roots: readonly string[]): void => {
+    if (mayReplace()) follow(roots);
+  };
   useUndoKeys(store);
   return (
     <div className="app">
@@ -48,7 +57,7 @@ export function App() {
           {doc.flat && ` · ${doc.flat.blocks.length} blocks, ${doc.flat.connections.length} connections`}
           {doc.readOnly !== undefined && doc.status === 'ready' && <em className="read-only" title={doc.readOnly}> · read-only</em>}
         </span>
-        <Toolbar doc={doc} store={store} leaveAddress={leaveAddress} />
+        <Toolbar doc={doc} store={store} leaveAddress={leaveAddress} mayReplace={mayReplace} />
       </header>
       <aside className="sidebar">
         <div className="sidebar-part">

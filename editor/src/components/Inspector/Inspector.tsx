@@ -42,6 +42,9 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
     const hint = c === undefined ? undefined : `${c.type ?? '?'}${c.max === 0 ? '[]' : c.max === 1 ? '' : `[${c.max ?? ''}]`}${(c.min ?? 0) >= 1 ? ', required' : ''}`;
     return <ConfigField key={`${block.name}:${key}`} block={block.name} configKey={key} value={config[key] as ConfigValue | undefined} isString={c?.type === 'char'} typeHint={hint} apply={apply} readOnly={doc.document === undefined} />;
   };
+  // Keys of this block the root's remove entries take away (a remove without keys takes them all).
+  const removes = (doc.document?.root.remove?.configurations ?? []).filter((r) => r.name === block.name);
+  const removedKeys = new Set(removes.some((r) => r.keys === undefined) ? defaults : removes.flatMap((r) => r.keys ?? []));
   const trig = doc.flat !== undefined && isTrig({ flat: doc.flat, catalog: doc.catalog }, block.name);
   return (
     <section className="inspector" data-testid="inspector" data-block={block.name}>
@@ -82,7 +85,16 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
               <th>{key}</th>
               <td>
                 {field(key)}
-                <div className="provenance">not set</div>
+                {removedKeys.has(key) ? (
+                  <div className="provenance override" data-testid="config-from">
+                    removed here{' '}
+                    <button type="button" className="link" onClick={() => apply({ kind: 'restore', what: { kind: 'configuration', name: block.name, key } })}>
+                      restore
+                    </button>
+                  </div>
+                ) : (
+                  <div className="provenance">not set</div>
+                )}
               </td>
             </tr>
           ))}

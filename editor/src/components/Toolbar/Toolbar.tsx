@@ -14,15 +14,19 @@ function readChosen(then: (name: string, text: string) => void) {
   };
 }
 
-/** `leaveAddress`: called before a document that is no served file replaces the opened one (the address no longer names it). */
-export function Toolbar({ doc, store, leaveAddress }: { doc: DocumentState; store: DocumentStore; leaveAddress: () => void }) {
+/**
+ * `leaveAddress`: called before a document that is no served file replaces
+ * the opened one (the address no longer names it); `mayReplace`: whether the
+ * opened one may be replaced (asked while it has local changes).
+ */
+export function Toolbar({ doc, store, leaveAddress, mayReplace }: { doc: DocumentState; store: DocumentStore; leaveAddress: () => void; mayReplace: () => boolean }) {
   const system = useRef<HTMLInputElement>(null);
   const catalog = useRef<HTMLInputElement>(null);
   const exported = store.exportUsc();
   return (
     <nav className="toolbar" aria-label="document">
-      <button type="button" onClick={() => { leaveAddress(); store.newSystem(); }} data-testid="new-system">New system</button>
-      <button type="button" onClick={() => system.current?.click()} data-testid="open-file">Open file</button>
+      <button type="button" onClick={() => { if (mayReplace()) { leaveAddress(); store.newSystem(); } }} data-testid="new-system">New system</button>
+      <button type="button" onClick={() => mayReplace() && system.current?.click()} data-testid="open-file">Open file</button>
       <input ref={system} type="file" accept=".usc,.json" hidden data-testid="open-file-input" onChange={readChosen((name, text) => { leaveAddress(); void store.openLocal(name, text); })} />
       <button type="button" onClick={() => catalog.current?.click()} data-testid="open-catalog">Open catalog</button>
       <input
