@@ -60,6 +60,7 @@ describe('editing the document', () => {
     s.newSystem();
     expect(s.getState().status).toBe('ready');
     expect(s.apply({ kind: 'addBlock', type: 'ubx/ramp_double' }, { x: 10, y: 20 })).toBeUndefined();
+    expect(s.getState().selected).toBe('ramp_double');
     expect(await s.mount('composition/pipeline.usc', { x: 300, y: 0 })).toBeUndefined();
     expect(s.apply({ kind: 'connect', src: 'ramp_double.out', tgt: 'pipeline/sat.in' })).toMatchObject({ reason: expect.stringContaining('already driven') });
     expect(s.apply({ kind: 'deleteConnection', src: 'pipeline/sine.y', tgt: 'pipeline/sat.in' })).toBeUndefined();

@@ -148,6 +148,8 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     if (at !== undefined && id !== undefined) layout = { ...layout, [id]: at };
     history = recorded(history, { root: s.document?.root ?? doc.root, layout: s.layout });
     show({ ...doc, root: r.root }, layout, r.next);
+    // A block just added is selected: the inspector shows what it needs set.
+    if (command.kind === 'addBlock' && id?.startsWith('block:') === true) ctx.set({ selected: id.slice('block:'.length), selectedConnection: undefined, selectedGroup: undefined });
     return undefined;
   };
 
