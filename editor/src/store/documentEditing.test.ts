@@ -107,6 +107,16 @@ describe('editing the document', () => {
     expect(storage.map.has(AUTOSAVE_KEY)).toBe(false);
   });
 
+  it('refuses to mount a file that does not read, or cannot be fetched', async () => {
+    const s = store();
+    await s.open('flat/pid/system.usc');
+    expect((await s.mount('composition/nowhere.usc'))?.reason).toContain("cannot find usc file 'composition/nowhere.usc'");
+    const failing = createDocumentStore({ fetchText: async (p) => (p.startsWith('flat/') ? fetchText(p) : Promise.reject(new Error('offline'))) });
+    await failing.open('flat/pid/system.usc');
+    expect((await failing.mount('composition/pipeline.usc'))?.reason).toBe('composition/pipeline.usc: cannot fetch: offline');
+    expect(failing.getState().refusal?.command).toBe('mount');
+  });
+
   it('shows a -c merge read-only', async () => {
     const s = store();
     await s.open(['flat/pid/system.usc', 'flat/pid/deploy.usc']);

@@ -181,7 +181,12 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       const e = editable('mount');
       if ('reason' in e) return e;
       const fetched = new FetchedFiles(ctx.fetchText);
-      const read = await fetched.read([file], { wasmUri: ctx.wasmUri });
+      let read;
+      try {
+        read = await fetched.read([file], { wasmUri: ctx.wasmUri });
+      } catch (err) {
+        return refuse({ reason: `${file}: cannot fetch: ${err instanceof Error ? err.message : String(err)}`, path: '$.subsystems' }, 'mount');
+      }
       const first = read.diagnostics[0];
       if (first !== undefined) return refuse({ reason: formatDiagnostic(first), path: '$.subsystems' }, 'mount');
       const now = editable('mount');
