@@ -437,6 +437,8 @@ end
 -- C code) the file and line of the innermost usc code.
 local function where(msg)
   if type(msg) ~= "string" then msg = "error object is a " .. type(msg) .. " value" end
+  -- the memory limit, passed on by pcall_: kept as it is for usc_read
+  if msg == "not enough memory" then return msg end
   if sfind(msg, "^[^\n]-:%d+: ") or sfind(msg, "^[^\n]-: %$[^\n]-: ") then return msg end
   return usc_position(1) .. msg
 end

@@ -160,6 +160,12 @@ describe('sandbox limits cannot be caught away', () => {
     ).toMatch(/^system\.usc:1: step limit exceeded/);
   });
 
+  it('stops a file when the memory limit hits while a host function hands text over', async () => {
+    const fill = 'local t = {}\nfor i = 1, 5 * 1024 do t[i] = string.rep("y", 1000) .. i end\n';
+    const files = { 'system.usc': `${fill}local ok = pcall(bd.load, "big.usc")\nreturn bd.system {}`, 'big.usc': `return bd.system {}\n--${'x'.repeat(4_000_000)}` };
+    expect(await firstError(files, { maxMemory: 8 * 1024 * 1024 })).toBe('system.usc:1: memory limit exceeded (8388608 bytes)');
+  });
+
   it('names the usc line when the step limit hits in utils', async () => {
     const big = `local utils = require("utils")\nlocal t = { ${'{}, '.repeat(50_000)} }\nlocal c = utils.deepcopy(t)\nreturn bd.system {}`;
     expect(await firstError({ 'system.usc': big }, { maxSteps: 500_000 })).toBe('system.usc:3: step limit exceeded (500000 instructions)');

@@ -51,6 +51,7 @@ export const DEFAULT_MAX_MEMORY = 64 * 1024 * 1024;
 const HOOK_EVERY = 1000;
 const LUA_MASKCOUNT = 8;
 const LUA_ERRMEM = 4;
+const LUA_TSTRING = 4;
 /** wasmoon-lua5.1's FuncManager fields holding wasm function pointers. */
 const FUNC_MANAGER_POINTERS = ['gc', 'call', 'func_call', 'index', 'new_index', 'to_string'] as const;
 
@@ -300,6 +301,36 @@ class Reading {
   }
 }
 
+/** A host function of the prelude: string (or nil) arguments, one result. */
+type HostFunction = (a: string | null, b: string | null) => string | boolean | undefined;
+
+/**
+ * Sets the global NAME of the state L to FN as a C function. Not through
+ * wasmoon-lua5.1's own function values: their wrapper catches everything
+ * thrown through it, also the VM's longjmp of an allocation refused while
+ * the result is pushed, which would turn the memory limit into an error a
+ * pcall could catch. A JavaScript Error in FN becomes a Lua error.
+ */
+function hostFunction(api: LuaApi, L: number, name: string, fn: HostFunction): number {
+  const pointer = api.module.addFunction((state: number) => {
+    const arg = (i: number): string | null => (api.lua_type(state, i) === LUA_TSTRING ? api.lua_tolstring(state, i, null) : null);
+    let result: ReturnType<HostFunction>;
+    try {
+      result = fn(arg(1), arg(2));
+    } catch (e) {
+      api.lua_pushstring(state, e instanceof Error ? e.message : String(e));
+      return api.lua_error(state);
+    }
+    if (typeof result === 'string') api.lua_pushstring(state, result);
+    else if (typeof result === 'boolean') api.lua_pushboolean(state, result ? 1 : 0);
+    else api.lua_pushnil(state);
+    return 1;
+  }, 'ii');
+  api.lua_pushcclosure(L, pointer, 0);
+  api.lua_setglobal(L, name);
+  return pointer;
+}
+
 /** One read's Lua state: `read` runs usc_read (the prelude's) on it. */
 interface Vm {
   /** usc_read(path, chain)'s answer ("J", "E" or "M" and the rest); never throws. */
@@ -313,39 +344,45 @@ async function createVm(reading: Reading): Promise<Vm> {
   // Allocations counted (traceAllocations) so that setMemoryMax can refuse them.
   const engine = new Lua(api, { openStandardLibs: true, traceAllocations: true });
   const g = engine.global;
-  g.set('HOST_UTILS', USC_UTILS);
-  g.set('HOST_TEXT', (path: string) => reading.text(path));
-  g.set('HOST_LIMITED', () => reading.limited);
-  g.set('HOST_PRINT', (line: string) => {
-    reading.options.print?.(line);
-  });
-  g.set('HOST_RESOLVE', (path: string, from: string | null) => {
-    const r = reading.resolve(path, from ?? undefined);
-    return 'path' in r ? `P${r.path}` : `E${r.message}`;
-  });
-  g.set('HOST_SYSTEM', (json: string | null, file: string) => {
-    const text = reading.text(file);
-    if (json === null) {
-      const d = diagnostic('not-a-system', '', 'the file does not return a system (return bd.system { ... })', {
-        file,
-        line: uscLine(text, undefined),
-      });
+  const L = g.address;
+  api.lua_pushstring(L, USC_UTILS);
+  api.lua_setglobal(L, 'HOST_UTILS');
+  const host: Record<string, HostFunction> = {
+    HOST_TEXT: (path) => reading.text(path ?? ''),
+    HOST_LIMITED: () => reading.limited,
+    HOST_PRINT: (line) => {
+      reading.options.print?.(line ?? '');
+      return undefined;
+    },
+    HOST_RESOLVE: (path, from) => {
+      const r = reading.resolve(path ?? '', from ?? undefined);
+      return 'path' in r ? `P${r.path}` : `E${r.message}`;
+    },
+    HOST_SYSTEM: (json, file) => {
+      const text = reading.text(file ?? '');
+      if (json === null) {
+        const d = diagnostic('not-a-system', '', 'the file does not return a system (return bd.system { ... })', {
+          file: file ?? '',
+          line: uscLine(text, undefined),
+        });
+        reading.lastProblem = d;
+        return formatDiagnostic(d);
+      }
+      const ctx: SourceContext = { mode: 'lua', file: file ?? '', text };
+      const shape = validateShape(JSON.parse(json), ctx);
+      const first = shape.diagnostics[0];
+      if (first === undefined) return undefined;
+      reading.lastProblem = first;
+      return formatDiagnostic(first);
+    },
+    HOST_JSON: (path, chain) => {
+      const d = reading.readJson(path ?? '', chain === '' || chain === null ? [] : chain.split('\n'));
+      if (d === undefined) return undefined;
       reading.lastProblem = d;
       return formatDiagnostic(d);
-    }
-    const ctx: SourceContext = { mode: 'lua', file, text };
-    const shape = validateShape(JSON.parse(json), ctx);
-    const first = shape.diagnostics[0];
-    if (first === undefined) return undefined;
-    reading.lastProblem = first;
-    return formatDiagnostic(first);
-  });
-  g.set('HOST_JSON', (path: string, chain: string) => {
-    const d = reading.readJson(path, chain === '' ? [] : chain.split('\n'));
-    if (d === undefined) return undefined;
-    reading.lastProblem = d;
-    return formatDiagnostic(d);
-  });
+    },
+  };
+  const pointers = Object.entries(host).map(([name, fn]) => hostFunction(api, L, name, fn));
   g.setMemoryMax(reading.options.maxMemory ?? DEFAULT_MAX_MEMORY);
   const maxSteps = reading.options.maxSteps ?? DEFAULT_MAX_STEPS;
   const hook = api.module.addFunction((L: number) => {
@@ -363,7 +400,6 @@ async function createVm(reading: Reading): Promise<Vm> {
   api.lua_sethook(g.address, hook, LUA_MASKCOUNT, HOOK_EVERY);
   g.loadString(USC_PRELUDE, '=usc-prelude');
   g.runSync();
-  const L = g.address;
   return {
     // Called on the main state, also from within a host function (a .usc
     // mount of a .json model): the count hook is the main state's, and the
@@ -380,6 +416,9 @@ async function createVm(reading: Reading): Promise<Vm> {
         if (status === LUA_ERRMEM) return `M${path}`;
         const text = api.lua_tolstring(L, -1, null);
         return status === 0 ? text : `E${text}`;
+      } catch {
+        // Only the wasm module itself failing (a trap) gets here.
+        return `M${path}`;
       } finally {
         api.lua_settop(L, top);
       }
@@ -388,12 +427,13 @@ async function createVm(reading: Reading): Promise<Vm> {
       api.lua_sethook(g.address, null, 0, 0);
       api.module.removeFunction(hook);
       g.close();
+      for (const pointer of pointers) api.module.removeFunction(pointer);
       // The C functions each Lua instance adds to the wasm table for its
       // JavaScript values (1.18.10 never removes them: about 6 KB held per read).
       const made = engine.funcManager as unknown as Record<string, unknown>;
       for (const name of FUNC_MANAGER_POINTERS) {
         const pointer = made[name];
-        if (typeof pointer === 'number') api.module.removeFunction(pointer);
+        if (typeof pointer === 'number' && pointer > 0) api.module.removeFunction(pointer);
         made[name] = undefined;
       }
     },
