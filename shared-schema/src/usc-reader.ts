@@ -3,7 +3,7 @@
 // Node, with the runtime's LuaJIT's number semantics) and reads .json
 // models, giving every file's system as data. See README.md for why this
 // VM and what the sandbox allows.
-import { Lua, LuaApi } from 'wasmoon-lua5.1';
+import { LuaApi, LuaGlobal } from 'wasmoon-lua5.1';
 import { diagnostic, formatDiagnostic, uscLine, type Diagnostic } from './diagnostics.js';
 import { normalizePath, resolveLoad, joinPath, dirName, type FileProvider } from './paths.js';
 import { systemMounts, type System } from './system.js';
@@ -52,8 +52,6 @@ const HOOK_EVERY = 1000;
 const LUA_MASKCOUNT = 8;
 const LUA_ERRMEM = 4;
 const LUA_TSTRING = 4;
-/** wasmoon-lua5.1's FuncManager fields holding wasm function pointers. */
-const FUNC_MANAGER_POINTERS = ['gc', 'call', 'func_call', 'index', 'new_index', 'to_string'] as const;
 
 /** The wasm module, instantiated once per URL; every read makes its own Lua state in it. */
 let wasm: { uri: string | undefined; api: Promise<LuaApi> } | undefined;
@@ -306,10 +304,11 @@ type HostFunction = (a: string | null, b: string | null) => string | boolean | u
 
 /**
  * Sets the global NAME of the state L to FN as a C function. Not through
- * wasmoon-lua5.1's own function values: their wrapper catches everything
- * thrown through it, also the VM's longjmp of an allocation refused while
- * the result is pushed, which would turn the memory limit into an error a
- * pcall could catch. A JavaScript Error in FN becomes a Lua error.
+ * wasmoon-lua5.1's own function values (class Lua): their wrapper catches
+ * everything thrown through it, also the VM's longjmp of an allocation
+ * refused while the result is pushed, which would turn the memory limit
+ * into an error a pcall could catch. A JavaScript Error in FN becomes a Lua
+ * error.
  */
 function hostFunction(api: LuaApi, L: number, name: string, fn: HostFunction): number {
   const pointer = api.module.addFunction((state: number) => {
@@ -341,9 +340,10 @@ interface Vm {
 /** Creates the sandboxed VM for one read: prelude, host functions, limits. */
 async function createVm(reading: Reading): Promise<Vm> {
   const api = await luaApi(reading.options.wasmUri);
-  // Allocations counted (traceAllocations) so that setMemoryMax can refuse them.
-  const engine = new Lua(api, { openStandardLibs: true, traceAllocations: true });
-  const g = engine.global;
+  // A bare state (no JavaScript value bindings: nothing but strings crosses),
+  // its allocations counted so that setMemoryMax can refuse them.
+  const g = new LuaGlobal(api, true);
+  api.luaL_openlibs(g.address);
   const L = g.address;
   api.lua_pushstring(L, USC_UTILS);
   api.lua_setglobal(L, 'HOST_UTILS');
@@ -428,14 +428,6 @@ async function createVm(reading: Reading): Promise<Vm> {
       api.module.removeFunction(hook);
       g.close();
       for (const pointer of pointers) api.module.removeFunction(pointer);
-      // The C functions each Lua instance adds to the wasm table for its
-      // JavaScript values (1.18.10 never removes them: about 6 KB held per read).
-      const made = engine.funcManager as unknown as Record<string, unknown>;
-      for (const name of FUNC_MANAGER_POINTERS) {
-        const pointer = made[name];
-        if (typeof pointer === 'number' && pointer > 0) api.module.removeFunction(pointer);
-        made[name] = undefined;
-      }
     },
   };
 }
