@@ -97,10 +97,25 @@ test('an example opened, edited and exported runs with its deploy file', async (
   await expect(editor.inspector).toHaveAttribute('data-connection', 'setpoint.out->');
   await page.keyboard.press('Delete');
   await expect(editor.connection('setpoint.out', null)).toHaveCount(0);
+  // The controller's output exported to an mqueue; a connection's buffer length set (a bad value first).
+  await editor.block('controller').click();
+  await editor.inspector.locator('[data-testid="port-row"][data-port="out:out"]').getByTestId('export-port').click();
+  await expect(editor.connection('controller.out', null)).toBeVisible();
+  await editor.connection('setpoint.out', 'controller.des').click();
+  const config = editor.inspector.getByTestId('connection-config');
+  await config.fill('{ buffer_len = "four" }');
+  await config.press('Enter');
+  await expect(editor.inspector.getByTestId('connection-problem')).toHaveText("config 'buffer_len': expected a number (long), got string");
+  await config.fill('{ buffer_len = 4 }');
+  await config.press('Enter');
+  await expect(editor.inspector.getByTestId('connection-problem')).toHaveCount(0);
+  await expect(editor.inspector.getByTestId('inspector-config')).toHaveText('{"buffer_len":4}');
   const file = path.join(scratch(), 'system.usc');
   await editor.exportTo('export-usc', file);
   const text = readFileSync(file, 'utf8');
   expect(text).toContain('Kp = 2');
+  expect(text).toContain('{ src = "controller.out", type = "ubx/mqueue" }');
+  expect(text).toContain('{ src = "setpoint.out", tgt = "controller.des", config = { buffer_len = 4 } }');
   expect(text).toContain('{ src = "actuator.out", type = "ubx/mqueue" }');
   expect(text).not.toContain('{ src = "setpoint.out", type = "ubx/mqueue" }');
   const run = launch(['-t', '1', '-c', `${file},${path.join(examplesDir, 'flat/pid/deploy.usc')}`]);

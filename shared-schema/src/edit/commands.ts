@@ -5,11 +5,11 @@
 import type { JsonValue } from '../canonical.js';
 import type { Catalog } from '../catalog.js';
 import { hasErrors } from '../diagnostics.js';
-import type { System } from '../system.js';
+import type { ConfigMap, System } from '../system.js';
 import { addBlock, deleteBlock, renameBlock } from './blocks.js';
 import { chainOf, clearSchedule, setChain, setSchedule, type ChainItem } from './chains.js';
 import { clearConfigValue, configPath, configValueProblem, setConfigValue } from './configs.js';
-import { connect, connectionProblem, deleteConnection } from './connections.js';
+import { connect, connectionProblem, deleteConnection, exportPort, setConnection } from './connections.js';
 import type { EditContext } from './context.js';
 import { composeDocument, type ComposedDocument, type EditDocument } from './document.js';
 import { mountSubsystem, unmountSubsystem } from './mounts.js';
@@ -26,6 +26,8 @@ export type Command =
   | { kind: 'clearConfig'; block: string; key: string }
   | { kind: 'connect'; src: string; tgt: string }
   | { kind: 'deleteConnection'; src: string | null; tgt: string | null }
+  | { kind: 'exportPort'; src: string; type?: string | undefined }
+  | { kind: 'setConnection'; src: string | null; tgt: string | null; type?: string | undefined; config?: ConfigMap | undefined }
   | { kind: 'restore'; what: RemovedElement }
   | { kind: 'setChain'; trig: string; chain?: string | undefined; items: ChainItem[] }
   | { kind: 'setSchedule'; trig: string; blocks?: string[] | undefined }
@@ -42,6 +44,8 @@ const EDITS: { [K in Command['kind']]: (ctx: EditContext, c: Extract<Command, { 
   clearConfig: clearConfigValue,
   connect,
   deleteConnection,
+  exportPort,
+  setConnection,
   restore: (ctx, c) => restoreRemoved(ctx, c.what),
   setChain,
   setSchedule,
@@ -56,7 +60,13 @@ function edit(ctx: EditContext, c: Command): EditResult {
 function verify(c: Command, root: System, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
   const flat = next.composed.flat;
   if (catalog === undefined || flat === undefined) return undefined;
-  if (c.kind === 'connect') return connectionProblem(flat, catalog, c.src, c.tgt, `$.connections[${(root.connections ?? []).length - 1}]`);
+  const last = `$.connections[${(root.connections ?? []).length - 1}]`;
+  if (c.kind === 'connect') return connectionProblem(flat, catalog, c.src, c.tgt, last);
+  if (c.kind === 'exportPort') return connectionProblem(flat, catalog, c.src, null, last);
+  if (c.kind === 'setConnection') {
+    const i = (root.connections ?? []).findIndex((k) => (k.src ?? null) === c.src && (k.tgt ?? null) === c.tgt);
+    return connectionProblem(flat, catalog, c.src, c.tgt, `$.connections[${i}]`);
+  }
   if (c.kind === 'setConfig') return configValueProblem(flat, catalog, c.block, c.key, configPath(root, c.block, c.key));
   return undefined;
 }

@@ -62,3 +62,31 @@ describe('deleteConnection', () => {
     expect(apply(ROOT, { kind: 'deleteConnection', src: 'a.rnd', tgt: null })).toMatchObject({ ok: false });
   });
 });
+
+describe('exportPort and setConnection', () => {
+  it('exports an output port to an mqueue, importing its module, once', () => {
+    const r = apply(ROOT, { kind: 'exportPort', src: 'a.rnd' });
+    expect(r.ok && r.root.connections).toEqual([{ src: 'a.rnd', type: 'ubx/mqueue' }]);
+    expect(r.ok && r.root.imports).toContain('mqueue');
+    expect(r.ok && r.next.composed.flat?.connections.find((c) => c.src === 'a.rnd')).toEqual({ src: 'a.rnd', tgt: null, type: 'ubx/mqueue', config: {}, from: '' });
+    const again = r.ok ? apply(r.root, { kind: 'exportPort', src: 'a.rnd' }) : r;
+    expect(again).toMatchObject({ ok: false, refusal: { reason: "'a.rnd' is already exported to a ubx/mqueue" } });
+    expect(apply(ROOT, { kind: 'exportPort', src: 'a.rnd', type: 'ubx/random' })).toMatchObject({ ok: false, refusal: { reason: "unknown iblock type 'ubx/random'", path: '\$.connections[0].type' } });
+  });
+  it("sets an own connection's iblock type and config, checked by the catalog", () => {
+    const root: System = { ...ROOT, imports: ['stdtypes', 'random', 'lfds_cyclic'], connections: [{ src: 'a.rnd', tgt: 'b.seed' }] };
+    const r = apply(root, { kind: 'setConnection', src: 'a.rnd', tgt: 'b.seed', type: 'ubx/lfds_cyclic', config: { buffer_len: 4 } });
+    expect(r.ok && r.root.connections).toEqual([{ src: 'a.rnd', tgt: 'b.seed', type: 'ubx/lfds_cyclic', config: { buffer_len: 4 } }]);
+    expect(apply(root, { kind: 'setConnection', src: 'a.rnd', tgt: 'b.seed', config: { buffer_len: 'x' } })).toMatchObject({
+      ok: false,
+      refusal: { reason: "config 'buffer_len': expected a number (long), got string", path: '\$.connections[0]' },
+    });
+    expect(apply(root, { kind: 'setConnection', src: 'a.rnd', tgt: 'b.seed', config: { nope: 1 } })).toMatchObject({ ok: false, refusal: { reason: "iblock type 'ubx/lfds_cyclic': unknown config 'nope'" } });
+  });
+  it('refuses to change an inherited connection', () => {
+    expect(apply(ROOT, { kind: 'setConnection', src: 'leaf/rnd.rnd', tgt: 'leaf/r2.seed', config: { buffer_len: 2 } })).toMatchObject({
+      ok: false,
+      refusal: { reason: 'an inherited connection is changed in its own file: remove it here and connect anew' },
+    });
+  });
+});

@@ -1,9 +1,12 @@
 // Commands on connections: connect an output port to an input port
 // (refused when an end does not exist, when the target is already driven,
-// or, after composing, when the catalog says the ports do not fit), and
-// delete a connection: the root's own one is dropped, an inherited one
-// gets a `remove` entry.
+// or, after composing, when the catalog says the ports do not fit), export
+// an output port to an iblock of its own (an mqueue), change the iblock
+// type and config of one of the root's connections, and delete a
+// connection: the root's own one is dropped, an inherited one gets a
+// `remove` entry.
 import { check } from '../check.js';
+import type { ConfigMap, Connection } from '../system.js';
 import { findBlockType, type Catalog } from '../catalog.js';
 import type { FlatModel } from '../flat.js';
 import { parsePortRef } from '../names.js';
@@ -44,10 +47,10 @@ export function connect(ctx: EditContext, args: { src: string; tgt: string }): E
  * (no such port, a port of the wrong direction, types or lengths that
  * differ, a block end that is no iblock), or undefined.
  */
-export function connectionProblem(flat: FlatModel, catalog: Catalog, src: string, tgt: string, path: string): Refusal | undefined {
+export function connectionProblem(flat: FlatModel, catalog: Catalog, src: string | null, tgt: string | null, path: string): Refusal | undefined {
   const k = flat.connections.find((c) => c.src === src && c.tgt === tgt);
   if (k === undefined) return undefined;
-  const head = `connection '${src}' -> '${tgt}': `;
+  const head = `connection '${src ?? 'nil'}' -> '${tgt ?? 'nil'}': `;
   const found = check({ ...flat, connections: [k] }, catalog).find((d) => d.message.startsWith(head));
   return found === undefined ? undefined : { reason: found.message.slice(head.length), path };
 }
@@ -61,4 +64,39 @@ export function deleteConnection(ctx: EditContext, args: { src: string | null; t
   if (flat === undefined) return refuse(`no connection '${args.src ?? '-'}' -> '${args.tgt ?? '-'}'`);
   const entry = connectionEnds({ src: flat.src ?? undefined, tgt: flat.tgt ?? undefined });
   return accept({ ...ctx.root, remove: tidyRemove({ ...ctx.root.remove, connections: [...(ctx.root.remove?.connections ?? []), entry] }) });
+}
+
+/** The iblock type an exported port gets by default: a POSIX message queue, readable from outside the process. */
+export const DEFAULT_EXPORT_TYPE = 'ubx/mqueue';
+
+/** Exports the output port `src` to an iblock of type `type` (default an mqueue) that has no other end, importing its module. */
+export function exportPort(ctx: EditContext, args: { src: string; type?: string | undefined }): EditResult {
+  const connections = ctx.root.connections ?? [];
+  const path = `$.connections[${connections.length}]`;
+  const ref = parsePortRef(args.src);
+  if (ref === undefined || ref.port === undefined) return refuse(`invalid port reference '${args.src}' (expected BLOCK.PORT)`, `${path}.src`);
+  if (!ctx.flat.blocks.some((b) => b.name === ref.block)) return refuse(`unknown block '${ref.block}'`, `${path}.src`);
+  const type = args.type ?? DEFAULT_EXPORT_TYPE;
+  if (ctx.flat.connections.some((c) => c.src === args.src && c.tgt === null && c.type === type)) return refuse(`'${args.src}' is already exported to a ${type}`, `${path}.src`);
+  const proto = ctx.catalog === undefined ? undefined : findBlockType(ctx.catalog, type);
+  if (ctx.catalog !== undefined && proto?.kind !== 'iblock') return refuse(`unknown iblock type '${type}'`, `${path}.type`);
+  const root = proto?.module === undefined ? ctx.root : withImports(ctx.root, [proto.module]);
+  return accept({ ...root, connections: [...connections, { src: args.src, type }] });
+}
+
+/** Sets the iblock type (undefined: the default) and config (undefined or empty: none) of one of the root's own connections. */
+export function setConnection(ctx: EditContext, args: { src: string | null; tgt: string | null; type?: string | undefined; config?: ConfigMap | undefined }): EditResult {
+  const own = ctx.root.connections ?? [];
+  const i = own.findIndex((c) => (c.src ?? null) === args.src && (c.tgt ?? null) === args.tgt);
+  if (i === -1) {
+    const inherited = ctx.flat.connections.some((c) => c.src === args.src && c.tgt === args.tgt);
+    return refuse(inherited ? 'an inherited connection is changed in its own file: remove it here and connect anew' : `no connection '${args.src ?? '-'}' -> '${args.tgt ?? '-'}'`);
+  }
+  const c = own[i] as Connection;
+  const next: Connection = { ...(c.src !== undefined ? { src: c.src } : {}), ...(c.tgt !== undefined ? { tgt: c.tgt } : {}) };
+  if (args.type !== undefined && args.type !== '') next.type = args.type;
+  if (args.config !== undefined && Object.keys(args.config).length > 0) next.config = args.config;
+  const proto = ctx.catalog === undefined || next.type === undefined ? undefined : findBlockType(ctx.catalog, next.type);
+  const root = proto?.module === undefined ? ctx.root : withImports(ctx.root, [proto.module]);
+  return accept({ ...root, connections: own.map((x, j) => (j === i ? next : x)) });
 }

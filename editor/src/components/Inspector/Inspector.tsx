@@ -111,6 +111,13 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
               <td>{dir === 'in' ? 'input' : 'output'}</td>
               <td>{port.type ?? '?'}</td>
               <td>len {port.len}</td>
+              <td>
+                {dir === 'out' && doc.document !== undefined && (
+                  <button type="button" className="link" title="export this port to a POSIX message queue (read it with ubx-mq)" data-testid="export-port" onClick={() => apply({ kind: 'exportPort', src: `${block.name}.${port.name}` })}>
+                    → mqueue
+                  </button>
+                )}
+              </td>
             </tr>
           ))}
         </tbody>
