@@ -166,6 +166,12 @@ describe('sandbox limits cannot be caught away', () => {
     expect(await firstError(files, { maxMemory: 8 * 1024 * 1024 })).toBe('system.usc:1: memory limit exceeded (8388608 bytes)');
   });
 
+  it('applies tiny limits to the file, not to the sandbox itself', async () => {
+    const loop = 'local x = 0\nfor i = 1, 5000 do x = x + i end\nreturn bd.system {}';
+    expect(await firstError({ 'system.usc': loop }, { maxSteps: 1 })).toBe('system.usc:2: step limit exceeded (1 instructions)');
+    expect(await firstError({ 'system.usc': 'return bd.system {}' }, { maxMemory: 1 })).toBe('system.usc:1: memory limit exceeded (1 bytes)');
+  });
+
   it('names the usc line when the step limit hits in utils', async () => {
     const big = `local utils = require("utils")\nlocal t = { ${'{}, '.repeat(50_000)} }\nlocal c = utils.deepcopy(t)\nreturn bd.system {}`;
     expect(await firstError({ 'system.usc': big }, { maxSteps: 500_000 })).toBe('system.usc:3: step limit exceeded (500000 instructions)');

@@ -337,7 +337,7 @@ interface Vm {
   close: () => void;
 }
 
-/** Creates the sandboxed VM for one read: prelude, host functions, limits. */
+/** Creates the sandboxed VM for one read: host functions, prelude, limits. */
 async function createVm(reading: Reading): Promise<Vm> {
   const api = await luaApi(reading.options.wasmUri);
   // A bare state (no JavaScript value bindings: nothing but strings crosses),
@@ -383,6 +383,9 @@ async function createVm(reading: Reading): Promise<Vm> {
     },
   };
   const pointers = Object.entries(host).map(([name, fn]) => hostFunction(api, L, name, fn));
+  // The prelude (trusted, a fixed cost) runs before the limits are set.
+  g.loadString(USC_PRELUDE, '=usc-prelude');
+  g.runSync();
   g.setMemoryMax(reading.options.maxMemory ?? DEFAULT_MAX_MEMORY);
   const maxSteps = reading.options.maxSteps ?? DEFAULT_MAX_STEPS;
   const hook = api.module.addFunction((L: number) => {
@@ -390,7 +393,7 @@ async function createVm(reading: Reading): Promise<Vm> {
     if (reading.steps > maxSteps) {
       reading.limited = true;
       // The prelude's usc_step_limit puts the innermost usc line in front
-      // (the hook may fire in the prelude's or utils' code).
+      // (the hook may fire in the prelude's functions or in utils).
       api.lua_getglobal(L, 'usc_step_limit');
       api.lua_pushstring(L, `step limit exceeded (${maxSteps} instructions)`);
       api.lua_call(L, 1, 1);
@@ -398,8 +401,6 @@ async function createVm(reading: Reading): Promise<Vm> {
     }
   }, 'vii');
   api.lua_sethook(g.address, hook, LUA_MASKCOUNT, HOOK_EVERY);
-  g.loadString(USC_PRELUDE, '=usc-prelude');
-  g.runSync();
   return {
     // Called on the main state, also from within a host function (a .usc
     // mount of a .json model): the count hook is the main state's, and the
