@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # make demo: runs the PID example headless for a few seconds (ubx-launch with
 # its deploy-time ptrig) and shows what it does, read from the outside through
-# the mqueues the example exports (ubx-mq), as a user would watch a robot PC.
+# the mqueues the example exports (ubx-mq), as a user would watch a robot PC;
+# then the robot example (a simulated 6-DOF arm, its kinematics and a
+# cartesian trajectory through waypoints) and where its end effector goes.
 #   demo.sh BUILD_DIR [SECONDS]
 set -euo pipefail
 build="$1" seconds="${2:-3}"
@@ -33,3 +35,21 @@ done
 wait "$pid"
 trap - EXIT
 echo "demo: stopped cleanly (exit 0)"
+
+# The robot: model paths are relative to the example's folder.
+echo "demo: (cd examples/robot; ubx-launch -t 4 -c robot_cart.usc,deploy.usc)"
+(cd examples/robot && exec "$build/bin/ubx-launch" -t 4 -c robot_cart.usc,deploy.usc) &
+pid=$!
+trap 'kill "$pid" 2>/dev/null || true' EXIT
+for _ in $(seq 50); do
+  "$build/bin/ubx-mq" list 2>/dev/null | grep -q "msr_ee_pose" && break
+  sleep 0.1
+done
+for _ in 1 2 3 4 5 6; do
+  pose=$(timeout 1 "$build/bin/ubx-mq" read basic/kin.msr_ee_pose -n 100 2>/dev/null | tail -n 1)
+  echo "$pose" | tr -d '[]' | awk -F, '{ printf "demo: end effector at x %.3f y %.3f z %.3f m\n", $1, $2, $3 }'
+  sleep 0.5
+done
+wait "$pid"
+trap - EXIT
+echo "demo: the arm stopped cleanly (exit 0)"
