@@ -30,6 +30,12 @@ const restoring = store.restoreSaved();
 
 const STATUS_TEXT = { empty: 'no system opened', loading: 'reading…', ready: 'composed', failed: 'failed' } as const;
 
+/** Where the document came from, when it is not a served file: a file from disk or a new system. */
+function originText(origin: string): string {
+  if (origin === '') return '(new) ';
+  return origin.startsWith('local:') ? '(from disk) ' : '';
+}
+
 /** A document not from the served files has no address: the address is emptied so a reload does not open another file over it. */
 function leaveAddress(): void {
   if (window.location.hash !== '') window.history.pushState(null, '', window.location.pathname + window.location.search);
@@ -53,7 +59,7 @@ export function App() {
       <header>
         <span>usc editor</span>
         <span className="doc-title" data-testid="status" data-status={doc.status}>
-          {doc.root ?? ''} <em>{STATUS_TEXT[doc.status]}</em>
+          {doc.root ?? ''} {doc.origin !== undefined && originText(doc.origin)}<em>{STATUS_TEXT[doc.status]}</em>
           {doc.flat && ` · ${doc.flat.blocks.length} blocks, ${doc.flat.connections.length} connections`}
           {doc.readOnly !== undefined && doc.status === 'ready' && <em className="read-only" title={doc.readOnly}> · read-only</em>}
         </span>
