@@ -89,14 +89,15 @@ export class EditorPage {
     return this.block(block).locator(`[data-handle="${handle}"]`);
   }
 
-  /** Drags from an output handle to an input handle, as a user connects two ports. */
-  async connect(src: [string, string], tgt: [string, string]): Promise<void> {
+  /** Drags from an output handle to an input handle, as a user connects two ports; `over` runs while the pointer is over the target. */
+  async connect(src: [string, string], tgt: [string, string], over?: () => Promise<void>): Promise<void> {
     const from = await this.handle(src[0], `out:${src[1]}`).boundingBox();
     const to = await this.handle(tgt[0], `in:${tgt[1]}`).boundingBox();
     if (from === null || to === null) throw new Error(`no handle for ${src.join('.')} or ${tgt.join('.')}`);
     await this.page.mouse.move(from.x + from.width / 2, from.y + from.height / 2);
     await this.page.mouse.down();
     await this.page.mouse.move(to.x + to.width / 2, to.y + to.height / 2, { steps: 8 });
+    if (over !== undefined) await over();
     await this.page.mouse.up();
   }
 

@@ -42,9 +42,13 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
   await expect(page.locator('[data-testid="removed-item"][data-label="block pipeline/ramp"]')).toBeVisible();
 
   // A mismatched connection is refused with the reason; a fitting one is drawn.
-  await editor.connect(['ramp_double', 'out'], ['pipeline/trig', 'active_chain']);
+  await editor.connect(['ramp_double', 'out'], ['pipeline/trig', 'active_chain'], async () => {
+    await expect(page.locator('.react-flow__connection.invalid')).toBeVisible();
+  });
   await expect(page.getByTestId('refusal-reason')).toHaveText("'ramp_double.out' is double[1] but 'pipeline/trig.active_chain' is int[1]");
-  await editor.connect(['ramp_double', 'out'], ['pipeline/sine', 'x']);
+  await editor.connect(['ramp_double', 'out'], ['pipeline/sine', 'x'], async () => {
+    await expect(page.locator('.react-flow__connection.valid')).toBeVisible();
+  });
   await expect(editor.connection('ramp_double.out', 'pipeline/sine.x')).toBeVisible();
   await expect(page.getByTestId('refusal')).toHaveCount(0);
 

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { connectCommand, deleteCommands, markRemoved, placeNodes } from './gestures';
+import { connectCommand, deleteCommands, handlePair, markRemoved, placeNodes } from './gestures';
 import { layoutFlat, type CanvasNode } from './layout';
 
 describe('canvas gestures', () => {
@@ -8,6 +8,8 @@ describe('canvas gestures', () => {
     expect(connectCommand({ source: 'block:a', sourceHandle: 'out:rnd', target: 'block:dump', targetHandle: 'in' })).toEqual({ kind: 'connect', src: 'a.rnd', tgt: 'dump' });
     expect(connectCommand({ source: 'group:m', sourceHandle: 'out', target: 'block:b', targetHandle: 'in:x' })).toBeUndefined();
     expect(connectCommand({ source: 'block:a', sourceHandle: 'in:x', target: 'block:b', targetHandle: 'in:x' })).toBeUndefined();
+    // A drag may start at the input: the pair is still source first.
+    expect(connectCommand(handlePair({ nodeId: 'block:b', id: 'in:seed', type: 'target' }, { nodeId: 'block:a', id: 'out:rnd', type: 'source' }))).toEqual({ kind: 'connect', src: 'a.rnd', tgt: 'b.seed' });
   });
   it('deleting a selection deletes blocks, unmounts subsystems, and the connections not going along', () => {
     const edges = [

@@ -25,6 +25,19 @@ function endOf(node: string | null, handle: string | null | undefined, own: stri
   return handle.startsWith(prefix) ? `${block}.${handle.slice(prefix.length)}` : undefined;
 }
 
+/** A handle as React Flow reports it at the end of a drag. */
+export interface DraggedHandle {
+  nodeId: string;
+  id?: string | null | undefined;
+  type: 'source' | 'target';
+}
+
+/** The pair of a drag from `from` to `to`, source first whichever way it was drawn. */
+export function handlePair(from: DraggedHandle, to: DraggedHandle): HandlePair {
+  const [s, t] = from.type === 'source' ? [from, to] : [to, from];
+  return { source: s.nodeId, sourceHandle: s.id, target: t.nodeId, targetHandle: t.id };
+}
+
 /** The `connect` command of a drag from an output handle to an input handle; undefined when an end is no block's. */
 export function connectCommand(c: HandlePair): Command | undefined {
   const src = endOf(c.source, c.sourceHandle, BLOCK_OUT, 'out:');

@@ -52,6 +52,10 @@ describe('editing the document', () => {
     expect(s.getState().refusal).toMatchObject({ command: 'connect', reason: r?.reason });
     expect(s.getState().document).toBe(before);
     expect(s.getState().canUndo).toBe(false);
+    s.dismissRefusal();
+    expect(s.preview({ kind: 'connect', src: 'setpoint.out', tgt: 'trig.active_chain' })?.reason).toBe(r?.reason);
+    expect(s.preview({ kind: 'deleteBlock', name: 'y0' })).toBeUndefined();
+    expect([s.getState().document, s.getState().refusal]).toEqual([before, undefined]);
   });
 
   it('builds a new system: a block dropped at a place, a mounted example, a connection; exported, it composes the same', async () => {

@@ -43,6 +43,8 @@ export interface Download {
 export interface DocumentEditing {
   /** Applies a command; `at` places the node it adds. Returns the refusal, if refused (also in `refusal`). */
   apply(command: Command, at?: Position): Refusal | undefined;
+  /** What `apply` would answer, without applying anything (a connection while it is dragged). */
+  preview(command: Command): Refusal | undefined;
   /** Mounts the served file `file` under `name` (default: its base name, made unique), fetching what it loads first. */
   mount(file: string, at?: Position, name?: string): Promise<Refusal | undefined>;
   undo(): void;
@@ -176,6 +178,12 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       const e = editable(command.kind);
       if ('reason' in e) return e;
       return run(e.doc, e.composed, command, at);
+    },
+    preview(command) {
+      const s = ctx.get();
+      if (s.document === undefined || s.composed === undefined) return { reason: s.readOnly ?? 'no system is open', path: '$' };
+      const r = applyCommand(s.document, s.composed, command, s.catalog);
+      return r.ok ? undefined : r.refusal;
     },
     async mount(file, at, name) {
       const e = editable('mount');

@@ -8,7 +8,7 @@
 import { Background, Controls, MiniMap, ReactFlow, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
 import { useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
-import { connectCommand, deleteCommands, markRemoved, placeNodes } from '../../canvas/gestures';
+import { connectCommand, deleteCommands, handlePair, markRemoved, placeNodes } from '../../canvas/gestures';
 import { blockNodeId, groupNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
 import type { DocumentState, DocumentStore } from '../../store/documentStore';
 import { edgeTypes } from './FeedbackEdge';
@@ -81,8 +81,18 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           setMoving({});
           if (to !== undefined) store.moveNode(node.id, to);
         }}
+        // While a connection is dragged, a handle it would be refused at shows as invalid; dropped there, the refusal says why.
+        isValidConnection={(c) => {
+          const command = connectCommand(c);
+          return command !== undefined && store.preview(command) === undefined;
+        }}
         onConnect={(c) => {
           const command = connectCommand(c);
+          if (command !== undefined) store.apply(command);
+        }}
+        onConnectEnd={(_, state) => {
+          if (state.isValid !== false || state.fromHandle === null || state.toHandle === null) return;
+          const command = connectCommand(handlePair(state.fromHandle, state.toHandle));
           if (command !== undefined) store.apply(command);
         }}
         onDelete={({ nodes: gone, edges: cut }) => {
