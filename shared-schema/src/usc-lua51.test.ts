@@ -49,7 +49,7 @@ return bd.system {
 }
 `;
 
-/** string.format's integer specs with numbers beyond 32 bits, as LuaJIT writes them. */
+/** string.format's integer specs with numbers beyond 32 bits, %q and %s of any value, as LuaJIT writes them. */
 const FORMATS = String.raw`local f = string.format
 return bd.system {
   imports = { "stdtypes" },
@@ -60,6 +60,7 @@ return bd.system {
       f("%020d", -2 ^ 40), f("%.15d", 2 ^ 40), f("%#x", 2 ^ 40), f("%#X", 2 ^ 40), f("%#o", 2 ^ 40),
       f("%d", 2 ^ 31 + 0.7), f("%d", -2 ^ 31 - 1.7), f("a%%b %d %s %5.2f %x", 2 ^ 35, "s", 1 / 3, 10),
       f("%d", "3000000000"), f("%i", 2 ^ 62), f("%x", 2 ^ 53 + 2), f("%d %d", 1, 2), f("%5d", 3), f("%u", 2 ^ 32),
+      f("%q", "a\0b\r\t\1272\"\\"), f("%s %s|%5s", true, nil, false),
     } },
   },
 }
@@ -122,7 +123,7 @@ describe('the sandbox has the runtime Lua number semantics', () => {
     ]);
   });
 
-  it('formats integers beyond 32 bits with string.format as LuaJIT does', async () => {
+  it('formats with string.format as LuaJIT does', async () => {
     const { flat, error } = await compose(FORMATS);
     expect(error).toBeUndefined();
     expect(nodeConfig(flat, 'formats')).toEqual([
@@ -131,6 +132,7 @@ describe('the sandbox has the runtime Lua number semantics', () => {
       '-0000001099511627776', '001099511627776', '0x10000000000', '0X10000000000', '020000000000000',
       '2147483648', '-2147483649', 'a%b 34359738368 s  0.33 a',
       '3000000000', '4611686018427387904', '20000000000002', '1 2', '    3', '4294967296',
+      '"a\\0b\\13\\9\\1272\\"\\\\"', 'true nil|false',
     ]);
   });
 

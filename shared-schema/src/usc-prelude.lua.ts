@@ -13,6 +13,48 @@ local sformat, sbyte, sgsub, sfind, smatch, ssub, sgmatch, srep = string.format,
 local sreverse, supper, tconcat, unpack, floor, huge = string.reverse, string.upper, table.concat, unpack, math.floor, math.huge
 string.dump = nil
 
+local function copy(t)
+  local c = {}
+  for k, v in pairs(t) do c[k] = v end
+  return c
+end
+
+-- Tables made by bd.system are marked by this metatable, as the runtime
+-- marks them by one of its own: a copy made with utils.deepcopy (which
+-- keeps metatables) is a system too. bd.load results -> path as written.
+local system_mark = { __usc = true }
+local function is_system(t)
+  return getmetatable(t) == system_mark
+end
+local loaded = setmetatable({}, { __mode = "k" })
+local stack = {}
+
+-- "FILE:LINE: " of the innermost usc code on the call stack from LEVEL on;
+-- after a tail call there may be none: then the file being run, line 1.
+local function usc_position(level)
+  for l = level + 1, 60 do
+    local info = getinfo(l, "Sl")
+    if not info then break end
+    if ssub(info.source, 1, 1) == "@" and info.currentline > 0 then
+      return ssub(info.source, 2) .. ":" .. info.currentline .. ": "
+    end
+  end
+  return stack[#stack] and stack[#stack] .. ":1: " or ""
+end
+-- Calls the library function F for one of the wrappers below: an error it
+-- raises (which C Lua places at the wrapper, "usc-prelude:N:") is raised at
+-- the innermost usc line instead; limits and other errors pass as they are.
+local function lib_result(ok, ...)
+  if ok then return ... end
+  local e = ...
+  if type(e) == "string" then
+    local bare = sgsub(e, "^usc%-prelude:%d+: ", "")
+    if bare ~= e then error(usc_position(1) .. bare, 0) end
+  end
+  error(e, 0)
+end
+local function lib_call(f, ...) return lib_result(pcall(f, ...)) end
+
 -- The libraries as the runtime's LuaJIT 2.1 has them: without Lua 5.1's
 -- string.gfind, table.setn and math.mod; with LuaJIT's table.move (Lua 5.3's),
 -- table.new (loaded by the runtime; a size hint only) and the separator of
@@ -20,7 +62,7 @@ string.dump = nil
 -- through the string metatable.
 string.gfind, table.setn, math.mod = nil, nil, nil
 function table.new() return {} end
-function table.move(a1, f, e, t, a2)
+local function move(a1, f, e, t, a2)
   a2 = a2 or a1
   if e >= f then
     if t > e or t <= f or a1 ~= a2 then
@@ -31,14 +73,17 @@ function table.move(a1, f, e, t, a2)
   end
   return a2
 end
-function string.rep(s, n, sep)
+local function rep(s, n, sep)
   if sep == nil or sep == "" or n <= 1 then return srep(s, n) end
   return srep(s .. sep, n - 1) .. s
 end
+function table.move(...) return lib_call(move, ...) end
+function string.rep(...) return lib_call(rep, ...) end
 
 -- Lua 5.1 in wasm32 formats %d %i %o %u %x %X through a 32-bit long,
 -- LuaJIT through 64 bits: a spec whose number is outside the long's range
--- (or negative, for the unsigned ones) is formatted here as LuaJIT does.
+-- (or negative, for the unsigned ones) is formatted here as LuaJIT does,
+-- and so are %s and %q where they differ (string.format below).
 local function digits(v, base, unsigned)
   -- v as hi * 2^32 + lo (exact below 2^63), the two's complement for unsigned
   v = v < 0 and -floor(-v) or floor(v)
@@ -76,24 +121,46 @@ local function wide_int(flags, width, precision, conv, v)
   if sfind(flags, "0", 1, true) and precision == "" then return prefix .. srep("0", pad) .. s end
   return srep(" ", pad) .. prefix .. s
 end
-local raw_format = string.format
-local function is_wide(conv, v)
+local format = string.format
+-- %q as LuaJIT writes it: control characters as \ddd (the shortest form
+-- unless a digit follows), where Lua 5.1 writes \r and \000 and the rest raw.
+local function quoted(s)
+  return '"' .. sgsub(s, '()([%z\1-\31"\\\127])', function(at, c)
+    local b = sbyte(c)
+    if c == '"' or c == "\\" or c == "\n" then return "\\" .. c end
+    if b >= 100 or sfind(s, "^%d", at + 1) then return format("\\%03d", b) end
+    return "\\" .. b
+  end) .. '"'
+end
+-- The specs Lua 5.1 writes differently: integers beyond its long, %s of a
+-- value that is no string or number (LuaJIT applies tostring), %q of a
+-- string with control characters.
+local function differs(conv, v)
+  if conv == "s" then return type(v) ~= "string" and type(v) ~= "number" end
+  if conv == "q" then return type(v) == "string" and sfind(v, "[%z\1-\9\11-\31\127]") ~= nil end
+  if not sfind("diouxX", conv, 1, true) then return false end
   v = tonumber(v)
   if v == nil or v ~= v or v >= 9223372036854775808 or v < -9223372036854775808 then return false end
   if conv == "d" or conv == "i" then return v >= 2147483648 or v <= -2147483649 end
   return v >= 2147483648 or v <= -1
 end
+local function piece(spec, flags, width, precision, conv, v)
+  if not differs(conv, v) then return format(spec, v) end
+  if conv == "s" then return format(spec, tostring(v)) end
+  if conv == "q" then return quoted(v) end
+  return wide_int(flags, width, precision, conv, tonumber(v))
+end
 function string.format(fmt, ...)
-  if type(fmt) ~= "string" or not sfind(fmt, "%%[-+ #0]*%d*%.?%d*[diouxX]") then return raw_format(fmt, ...) end
-  local args, wide, i = { ... }, false, 0
+  if type(fmt) ~= "string" then return lib_call(format, fmt, ...) end
+  local args, i, slow = { ... }, 0, false
   for conv in sgmatch(fmt, "%%[-+ #0]*%d*%.?%d*([%a%%])") do
     if conv ~= "%" then
       i = i + 1
-      if sfind("diouxX", conv, 1, true) and is_wide(conv, args[i]) then wide = true end
+      if differs(conv, args[i]) then slow = true end
     end
   end
-  if not wide then return raw_format(fmt, ...) end
-  -- piece by piece: text, then each spec with its argument
+  if not slow then return lib_call(format, fmt, ...) end
+  -- piece by piece: the text, then each spec with its argument
   local out, at, n = {}, 1, 0
   while true do
     local s, e, flags, width, precision, conv = sfind(fmt, "%%([-+ #0]*)(%d*)(%.?%d*)([%a%%])", at)
@@ -103,12 +170,7 @@ function string.format(fmt, ...)
       out[#out + 1] = "%"
     else
       n = n + 1
-      local v = args[n]
-      if sfind("diouxX", conv, 1, true) and is_wide(conv, v) then
-        out[#out + 1] = wide_int(flags, width, precision, conv, tonumber(v))
-      else
-        out[#out + 1] = raw_format(ssub(fmt, s, e), v)
-      end
+      out[#out + 1] = lib_call(piece, ssub(fmt, s, e), flags, width, precision, conv, args[n])
     end
     at = e + 1
   end
@@ -116,34 +178,6 @@ function string.format(fmt, ...)
   return tconcat(out)
 end
 
-local function copy(t)
-  local c = {}
-  for k, v in pairs(t) do c[k] = v end
-  return c
-end
-
--- Tables made by bd.system are marked by this metatable, as the runtime
--- marks them by one of its own: a copy made with utils.deepcopy (which
--- keeps metatables) is a system too. bd.load results -> path as written.
-local system_mark = { __usc = true }
-local function is_system(t)
-  return getmetatable(t) == system_mark
-end
-local loaded = setmetatable({}, { __mode = "k" })
-local stack = {}
-
--- "FILE:LINE: " of the innermost usc code on the call stack from LEVEL on;
--- after a tail call there may be none: then the file being run, line 1.
-local function usc_position(level)
-  for l = level + 1, 60 do
-    local info = getinfo(l, "Sl")
-    if not info then break end
-    if ssub(info.source, 1, 1) == "@" and info.currentline > 0 then
-      return ssub(info.source, 2) .. ":" .. info.currentline .. ": "
-    end
-  end
-  return stack[#stack] and stack[#stack] .. ":1: " or ""
-end
 local results, order = {}, {}
 local ser
 
@@ -321,7 +355,7 @@ for _, name in ipairs({ "find", "match", "gmatch", "gsub" }) do
         error(usc_position(1) .. "string." .. name .. ": pattern too costly for the usc sandbox (" .. #s .. " bytes, " .. repetitions .. " repetitions)", 0)
       end
     end
-    return f(s, pattern, init, plain)
+    return lib_call(f, s, pattern, init, plain)
   end
 end
 -- pcall and xpcall for usc code: errors of the sandbox's limits are passed

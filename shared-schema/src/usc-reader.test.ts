@@ -63,6 +63,12 @@ return bd.system {
     ).toBe('a.usc:1: include cycle: system.usc -> a.usc -> system.usc');
   });
 
+  it('raises errors of the wrapped library functions at the usc line', async () => {
+    expect(await firstError({ 'system.usc': '-- 1\nlocal x = string.format("%d", "x")' })).toMatch(/^system\.usc:2: bad argument #2 to '\?' \(number expected, got string\)$/);
+    expect(await firstError({ 'system.usc': '-- 1\n\nlocal x = ("x"):find(nil)' })).toMatch(/^system\.usc:3: bad argument/);
+    expect(await firstError({ 'system.usc': 'local x = table.move(nil, 1, 2, 3)' })).toMatch(/^system\.usc:1: attempt to index/);
+  });
+
   it('refuses a file that returns no system', async () => {
     expect(await firstError({ 'system.usc': '-- none\nlocal t = bd.system {}\nreturn 1' })).toBe(
       'system.usc:2: the file does not return a system (return bd.system { ... })',
