@@ -203,6 +203,12 @@ test("the user's own .usc and catalog open from disk; a trig's chain is filled f
   await expect(page.locator('[data-testid="palette-block"][data-type="my/gain"]')).toBeVisible();
   await expect(editor.problems).toHaveCount(0);
   await expect(editor.handle('gain', 'in:in')).toHaveAttribute('title', 'in: double');
+  // A double click in the palette adds a block without a drop; it is selected.
+  await page.locator('[data-testid="palette-block"][data-type="my/gain"]').dblclick();
+  await expect(editor.block('gain_2')).toBeVisible();
+  await expect(editor.inspector).toHaveAttribute('data-block', 'gain_2');
+  await page.keyboard.press('Control+z');
+  await expect(editor.block('gain_2')).toHaveCount(0);
 
   await editor.block('t').click();
   await page.getByTestId('chain-compute').click();

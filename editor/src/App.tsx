@@ -47,6 +47,14 @@ function mayReplace(): boolean {
   return !s.dirty || window.confirm(`${s.root ?? 'The document'} has local changes; replace it and lose them?`);
 }
 
+/** A palette item added without a drop (placed by the layout); with nothing open, it starts a new system, as a drop does. */
+function addFromPalette(item: { type: string } | { file: string }): void {
+  const s = store.getState();
+  if (s.document === undefined && s.status === 'empty') store.newSystem();
+  if ('type' in item) store.apply({ kind: 'addBlock', type: item.type });
+  else void store.mount(item.file);
+}
+
 export function App() {
   const doc = useDocument(store);
   const follow = useHashLocation(store, restoring);
@@ -67,7 +75,7 @@ export function App() {
       </header>
       <aside className="sidebar">
         <div className="sidebar-part">
-          <Palette catalog={doc.catalog} />
+          <Palette catalog={doc.catalog} onAdd={addFromPalette} />
         </div>
         <RemovedList root={doc.document?.root} onApply={(c) => store.apply(c)} />
         <div className="sidebar-part">

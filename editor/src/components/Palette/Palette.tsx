@@ -1,8 +1,9 @@
 // The palette: the catalog's block types by module, with a search, and the
 // example systems as subsystems; each is dragged onto the canvas (the
-// canvas's drop adds the block or mounts the file where it is dropped).
+// canvas's drop adds the block or mounts the file where it is dropped), or
+// added by a double click or Enter (placed by the layout).
 import type { Catalog } from '@usc/shared-schema';
-import { useEffect, useState, type DragEvent } from 'react';
+import { useEffect, useState, type DragEvent, type KeyboardEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
 import { fetchExampleList } from '../../exampleList';
 import { mountableExamples, paletteGroups } from './paletteGroups';
@@ -14,7 +15,11 @@ function dragging(kind: string, value: string) {
   };
 }
 
-export function Palette({ catalog }: { catalog: Catalog | undefined }) {
+/** `onAdd`: adds a block type or mounts a file without a drop (no position given). */
+export function Palette({ catalog, onAdd }: { catalog: Catalog | undefined; onAdd: (item: { type: string } | { file: string }) => void }) {
+  const onEnter = (item: { type: string } | { file: string }) => (e: KeyboardEvent<HTMLElement>): void => {
+    if (e.key === 'Enter') onAdd(item);
+  };
   const [query, setQuery] = useState('');
   const [systems, setSystems] = useState<string[]>([]);
   useEffect(() => {
@@ -33,7 +38,18 @@ export function Palette({ catalog }: { catalog: Catalog | undefined }) {
           <div className="folder-name">{module === '' ? '(no module)' : module}</div>
           <ul>
             {blocks.map((b) => (
-              <li key={b.type} className="palette-item" draggable onDragStart={dragging(DRAG_BLOCK_TYPE, b.type)} title={b.doc ?? b.type} data-testid="palette-block" data-type={b.type}>
+              <li
+                key={b.type}
+                className="palette-item"
+                draggable
+                tabIndex={0}
+                onDragStart={dragging(DRAG_BLOCK_TYPE, b.type)}
+                onDoubleClick={() => onAdd({ type: b.type })}
+                onKeyDown={onEnter({ type: b.type })}
+                title={b.doc ?? b.type}
+                data-testid="palette-block"
+                data-type={b.type}
+              >
                 {b.type} <span className="kind">{b.kind}</span>
               </li>
             ))}
@@ -43,7 +59,18 @@ export function Palette({ catalog }: { catalog: Catalog | undefined }) {
       {shownSystems.length > 0 && <div className="folder-name">subsystems</div>}
       <ul>
         {shownSystems.map((s) => (
-          <li key={s} className="palette-item subsystem" draggable onDragStart={dragging(DRAG_MOUNT_FILE, s)} title={`mount ${s} as a subsystem`} data-testid="palette-system" data-file={s}>
+          <li
+            key={s}
+            className="palette-item subsystem"
+            draggable
+            tabIndex={0}
+            onDragStart={dragging(DRAG_MOUNT_FILE, s)}
+            onDoubleClick={() => onAdd({ file: s })}
+            onKeyDown={onEnter({ file: s })}
+            title={`mount ${s} as a subsystem`}
+            data-testid="palette-system"
+            data-file={s}
+          >
             {s}
           </li>
         ))}
