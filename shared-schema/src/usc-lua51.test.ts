@@ -3,7 +3,8 @@
 // 10/2, 2^3, %d of floats, integer-looking floats as keys and in names),
 // read by compose() with the values they must give, and flattened by the
 // runtime too (build/bin/ubx-launch, else luajit runtime/lua/usc-flatten.lua)
-// with the same bytes.
+// with the same bytes; and about 90 expressions printed by the sandbox and
+// by luajit alike.
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -15,6 +16,7 @@ import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson, type FlatModel } from './flat.js';
 import { flattenFiles } from './flatten.js';
 import { memoryFiles } from './paths.js';
+import { readModel } from './usc-reader.js';
 
 const repo = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 const catalog = CatalogSchema.parse(JSON.parse(readFileSync(join(repo, 'examples/catalog.json'), 'utf8')));
@@ -192,4 +194,47 @@ describe('the same cases flattened by the runtime', () => {
       }
     });
   }
+});
+
+/** Expressions whose values the sandbox and LuaJIT must print alike (shared-schema/README.md lists what differs). */
+const EXPRESSIONS = [
+  '"b" .. 10 / 2', '2 ^ 3 .. ""', '10 / 4', '7 % 3', '-7 % 3', '7 % -3', '(-7) % 3.5', 'math.floor(-2.5)', 'math.ceil(2.1)',
+  'math.fmod(-7, 3)', 'math.modf(-3.7)', 'math.huge', '-math.huge', '1e300 * 1e300', 'tostring(2 ^ 31)', 'tostring(-2 ^ 31)', 'tostring(2 ^ 53)',
+  'tostring(2 ^ 63)', 'tostring(1e14)', 'tostring(1e15)', 'tostring(123456789012345678)', 'tostring(0.1 + 0.7)', 'tostring(1 / 3)', 'tostring(-0.0)',
+  'tostring(2 ^ -1074)', 'tostring(math.pi)', '2 ^ 0.5', 'tonumber("0x10")', 'tonumber("  0x10  ")', 'tonumber("1e2")', 'tonumber("1e")', 'tonumber("10", 36)',
+  'tonumber("zz", 36)', 'tonumber("8", 8)', 'tonumber("-0")', 'tonumber(" 5 ")', 'string.format("%d", 3.0)', 'string.format("%d", 3.5)', 'string.format("%d", -3.7)',
+  'string.format("%5.1f|%g|%i", 1 / 3, 1e20, 7.9)', 'string.format("%.20g", 0.1)', 'string.format("%e", 12345.678)', 'string.format("%x", 255.9)',
+  'string.format("%o", 8)', 'string.format("%c%c", 72, 105)', 'string.format("%5.2s|", "abc")', 'string.format("%q", 1 / 3)', 'string.format("%q", "a\\0b\\n\\r\\t\\"")',
+  'string.format("%s %s", true, nil)', 'string.format("%d", 2 ^ 31)', 'string.format("%x", -1)', 'string.format("%.3f", 2 ^ 60)', 'string.format("%5.1f", -0.05)',
+  'string.rep("ab", 3, "-")', 'string.rep("ab", 0)', 'string.rep("x", 2.7)', '("abc"):sub(-2)', '("abc"):sub(2.0, 4.0)', '("abc"):byte(1, -1)',
+  '("a,b"):find(",", 1, true)', '("hello world"):gsub("o", "0")', '("sub/x"):match("^(.-)/")', '("x"):len()', '("AbC"):lower() .. ("AbC"):upper()',
+  '("abc"):reverse()', 'table.concat({ 1, 2.5, "x" }, "-")', 'table.concat(table.move({ 1, 2, 3 }, 1, 3, 2), ",")', 'select("#", 1, nil, nil)',
+  'select(2, "a", "b", "c")', 'unpack({ 1, 2, 3 })', 'math.max(3, 7.5, -1)', 'math.min(3, 7.5, -1)', 'next({})', 'type(next)', 'type(unpack)',
+  'tostring(math.type)', 'tostring(table.unpack)', 'tostring(string.gfind)', 'tostring(math.mod)', 'tostring(table.setn)',
+  'xpcall(function(a, b) return a + b end, function(e) return e end, 1, 2)', '#"\\x41\\u{e9}"', '"\\x41\\z   B"', '1 == 1.0', '"10" + 5', '"3" * "4"',
+  '10 == "10"', 'math.floor(2 ^ 40 + 0.5)', 'math.abs(-2 ^ 40)', 'string.format("%s", 2 ^ 63)', 'string.format("%g", 2 ^ 63)', '#{ 1, 2, 3, nil }',
+];
+
+describe('the sandbox against LuaJIT itself', () => {
+  if (!hasLuajit) {
+    it.skip('needs luajit: not found, comparison skipped', () => {});
+    return;
+  }
+  it('prints every expression as LuaJIT does', async () => {
+    const cases = EXPRESSIONS.map((e) => `  { ${JSON.stringify(e)}, function() return ${e} end },`).join('\n');
+    const program = `local cases = {\n${cases}\n}
+for _, c in ipairs(cases) do
+  local r = { pcall(c[2]) }
+  local parts = {}
+  for i = 2, #r do parts[#parts + 1] = tostring(r[i]) end
+  print((string.gsub(c[1] .. " => " .. (r[1] and table.concat(parts, " ") or "error"), "\\n", "<NL>")))
+end
+`;
+    const theirs = spawnSync('luajit', ['-'], { input: program, encoding: 'utf8' });
+    expect(theirs.stderr).toBe('');
+    const mine: string[] = [];
+    const read = await readModel(['system.usc'], memoryFiles({ 'system.usc': `${program}return bd.system {}` }), { print: (l) => mine.push(l) });
+    expect(read.diagnostics.map((d) => formatDiagnostic(d))).toEqual([]);
+    expect(mine).toEqual(theirs.stdout.trimEnd().split('\n'));
+  });
 });
