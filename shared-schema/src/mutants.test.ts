@@ -99,7 +99,7 @@ async function ourAnswer(m: Mutant, catalog: Catalog): Promise<{ answer: string;
 
 /**
  * Compares both answers: table addresses differ between VMs, and Lua's own
- * errors differ in wording between Lua 5.4 and LuaJIT (the rule book
+ * errors differ in wording between the sandbox's Lua 5.1 and LuaJIT (the rule book
  * compares their FILE:LINE only). Returns 'same' or 'differ'.
  */
 function compare(ours: { answer: string; luaError: boolean }, theirs: string): 'same' | 'differ' {

@@ -30,7 +30,7 @@ function luaKey(k: string): string {
 }
 
 function luaNumber(n: number): string {
-  // -0 must stay a float to read back as -0 (Lua 5.4 reads `-0` as the integer 0).
+  // -0 written -0.0: a reader that constant-folds `-0` (or has integers) reads it as 0.
   return Object.is(n, -0) ? '-0.0' : String(n);
 }
 
