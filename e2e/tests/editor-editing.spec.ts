@@ -223,6 +223,14 @@ test("the user's own .usc and catalog open from disk; a trig's chain is filled f
   await editor.group('pipe').locator('.group-label').click();
   await expect(editor.inspector).toHaveAttribute('data-group', 'pipe');
   await expect(editor.inspector.getByTestId('inspector-from')).toHaveText('mounted here from composition/pipeline.usc');
+  // Renamed, the root's references follow (the connection into it); renamed back.
+  await editor.inspector.getByTestId('rename-mount').fill('p2');
+  await editor.inspector.getByTestId('rename-mount').press('Enter');
+  await expect(editor.connection('p2/sat.out', 'gain.in')).toBeVisible();
+  await editor.inspector.getByTestId('rename-mount').fill('pipe');
+  await editor.inspector.getByTestId('rename-mount').press('Enter');
+  await expect(editor.connection('pipe/sat.out', 'gain.in')).toBeVisible();
+  await editor.group('pipe').locator('.group-label').click();
   await page.keyboard.press('Delete');
   await expect(editor.group('pipe')).toHaveCount(0);
   await expect(editor.connection('pipe/sat.out', 'gain.in')).toHaveCount(0);

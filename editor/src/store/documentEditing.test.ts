@@ -121,6 +121,19 @@ describe('editing the document', () => {
     expect(failing.getState().refusal?.command).toBe('mount');
   });
 
+  it('keeps a renamed block or subsystem selected, and its place', async () => {
+    const s = store();
+    await s.open('composition/removal.usc');
+    s.moveNode('group:pipe', { x: 5, y: 6 });
+    s.selectGroup('pipe');
+    expect(s.apply({ kind: 'renameMount', name: 'pipe', to: 'p' })).toBeUndefined();
+    expect([s.getState().selectedGroup, s.getState().layout]).toEqual(['p', { 'group:p': { x: 5, y: 6 } }]);
+    s.select('trig');
+    expect(s.apply({ kind: 'renameBlock', name: 'trig', to: 'top' })).toBeUndefined();
+    expect(s.getState().selected).toBe('top');
+    expect(s.getState().document?.root.configurations?.find((c) => c.name === 'top')?.config['chain0']).toEqual([{ b: '#p/trig', num_steps: 1 }]);
+  });
+
   it('shows a -c merge read-only', async () => {
     const s = store();
     await s.open(['flat/pid/system.usc', 'flat/pid/deploy.usc']);

@@ -143,15 +143,19 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     if (!r.ok) return refuse(r.refusal, command.kind);
     let layout = s.layout;
     if (command.kind === 'deleteBlock' || command.kind === 'unmount') layout = layoutWithout(layout, command.name);
-    if (command.kind === 'renameBlock' && layout[`block:${command.name}`] !== undefined) {
-      layout = { ...layoutWithout(layout, command.name), [`block:${command.to}`]: layout[`block:${command.name}`] as Position };
+    if (command.kind === 'renameBlock' || command.kind === 'renameMount') {
+      const prefix = command.kind === 'renameBlock' ? 'block:' : 'group:';
+      const at = layout[`${prefix}${command.name}`];
+      if (at !== undefined) layout = { ...layoutWithout(layout, command.name), [`${prefix}${command.to}`]: at };
     }
     const id = placeId ?? addedNodeId(doc.root, r.root);
     if (at !== undefined && id !== undefined) layout = { ...layout, [id]: at };
     history = recorded(history, { root: s.document?.root ?? doc.root, layout: s.layout });
     show({ ...doc, root: r.root }, layout, r.next);
-    // A block just added is selected: the inspector shows what it needs set.
+    // A block just added is selected: the inspector shows what it needs set; a renamed selection stays selected.
     if (command.kind === 'addBlock' && id?.startsWith('block:') === true) ctx.set({ selected: id.slice('block:'.length), selectedConnection: undefined, selectedGroup: undefined });
+    if (command.kind === 'renameBlock' && s.selected === command.name) ctx.set({ selected: command.to });
+    if (command.kind === 'renameMount' && s.selectedGroup === command.name) ctx.set({ selectedGroup: command.to });
     return undefined;
   };
 

@@ -12,7 +12,7 @@ import { clearConfigValue, configPath, configValueProblem, setConfigValue } from
 import { connect, connectionProblem, deleteConnection, exportPort, setConnection } from './connections.js';
 import type { EditContext } from './context.js';
 import { composeDocument, type ComposedDocument, type EditDocument } from './document.js';
-import { mountSubsystem, unmountSubsystem } from './mounts.js';
+import { mountSubsystem, renameMount, unmountSubsystem } from './mounts.js';
 import { restoreRemoved, type RemovedElement } from './restore.js';
 import type { EditResult, Refusal } from './result.js';
 
@@ -22,6 +22,7 @@ export type Command =
   | { kind: 'deleteBlock'; name: string }
   | { kind: 'mount'; name: string; load: string }
   | { kind: 'unmount'; name: string }
+  | { kind: 'renameMount'; name: string; to: string }
   | { kind: 'setConfig'; block: string; key: string; value: JsonValue }
   | { kind: 'clearConfig'; block: string; key: string }
   | { kind: 'connect'; src: string; tgt: string }
@@ -40,6 +41,7 @@ const EDITS: { [K in Command['kind']]: (ctx: EditContext, c: Extract<Command, { 
   deleteBlock,
   mount: mountSubsystem,
   unmount: unmountSubsystem,
+  renameMount,
   setConfig: setConfigValue,
   clearConfig: clearConfigValue,
   connect,

@@ -47,6 +47,25 @@ describe('mount and unmount', () => {
     });
   });
 
+  it('renames a mount with every reference into it, and refuses a taken name', () => {
+    const root: System = {
+      subsystems: { leaf: { load: 'lib/leaf.usc' } },
+      blocks: [{ name: 'a', type: 'ubx/random' }, { name: 't', type: 'ubx/trig' }],
+      configurations: [{ name: 'leaf/rnd', config: { loglevel: 1 } }, { name: 't', config: { chain0: [{ b: '#leaf/rnd', num_steps: 1 }] } }],
+      connections: [{ src: 'a.rnd', tgt: 'leaf/rnd.seed' }],
+    };
+    const r = apply(root, { kind: 'renameMount', name: 'leaf', to: 'lf' });
+    expect(r.ok && r.root).toEqual({
+      subsystems: { lf: { load: 'lib/leaf.usc' } },
+      blocks: root.blocks,
+      configurations: [{ name: 'lf/rnd', config: { loglevel: 1 } }, { name: 't', config: { chain0: [{ b: '#lf/rnd', num_steps: 1 }] } }],
+      connections: [{ src: 'a.rnd', tgt: 'lf/rnd.seed' }],
+    });
+    expect(r.ok && r.next.composed.flat?.blocks.map((b) => b.name)).toEqual(['a', 'lf/rnd', 't']);
+    expect(apply(root, { kind: 'renameMount', name: 'leaf', to: 'a' })).toMatchObject({ ok: false, refusal: { reason: "the name 'a' is already taken", path: '\$.subsystems.leaf' } });
+    expect(apply(root, { kind: 'renameMount', name: 'nope', to: 'x' })).toMatchObject({ ok: false });
+  });
+
   it('unmounts with every reference into the mount', () => {
     const root: System = {
       subsystems: { leaf: { load: 'lib/leaf.usc' } },

@@ -1,11 +1,11 @@
 // Commands on mounts: a subsystem file mounted under a name (its elements
-// then appear as NAME/...), and unmounted again with every reference the
-// root makes into it.
+// then appear as NAME/...), renamed (the root's references into it follow),
+// and unmounted again with every reference the root makes into it.
 import { isValidName } from '../names.js';
 import { dirName, normalizePath } from '../paths.js';
 import type { System } from '../system.js';
 import { isNameTaken, mountNames, type EditContext } from './context.js';
-import { dropRefsTo } from './references.js';
+import { dropRefsTo, mapBlockRefs } from './references.js';
 import { accept, refuse, type EditResult } from './result.js';
 
 /** The `load` path that names file `to` from file `from` (both under one root): relative to from's directory. */
@@ -38,4 +38,19 @@ export function unmountSubsystem(ctx: EditContext, args: { name: string }): Edit
   const out: System = { ...cleaned, subsystems: rest };
   if ((Array.isArray(rest) ? rest.length : Object.keys(rest ?? {}).length) === 0) delete out.subsystems;
   return accept(out);
+}
+
+/** Renames a named mount of the root; every reference the root makes into it (`OLD/...`) follows. */
+export function renameMount(ctx: EditContext, args: { name: string; to: string }): EditResult {
+  if (!mountNames(ctx.root).includes(args.name)) return refuse(`'${args.name}' is not a subsystem mounted by this system`);
+  if (args.to === args.name) return accept(ctx.root);
+  const path = `$.subsystems.${args.name}`;
+  if (!isValidName(args.to)) return refuse(`invalid name '${args.to}' (expected [A-Za-z_][A-Za-z0-9_-]*)`, path);
+  if (isNameTaken(ctx, args.to)) return refuse(`the name '${args.to}' is already taken`, path);
+  const moved: System = mapBlockRefs(ctx.root, (b) => (b.startsWith(`${args.name}/`) ? `${args.to}/${b.slice(args.name.length + 1)}` : b));
+  const subs = ctx.root.subsystems;
+  const renamed: System['subsystems'] = Array.isArray(subs)
+    ? subs.map((m) => (m.name === args.name ? { ...m, name: args.to } : m))
+    : Object.fromEntries(Object.entries(subs ?? {}).map(([k, v]) => [k === args.name ? args.to : k, v]));
+  return accept({ ...moved, subsystems: renamed });
 }
