@@ -5,7 +5,7 @@
 import { findBlockType, type Catalog } from '../catalog.js';
 import { isValidName } from '../names.js';
 import type { System } from '../system.js';
-import { isNameTaken, isOwnBlock, withImports, type EditContext } from './context.js';
+import { checkNewName, isNameTaken, isOwnBlock, withImports, type EditContext } from './context.js';
 import { dropRefsTo, mapBlockRefs, tidyRemove } from './references.js';
 import { accept, refuse, type EditResult } from './result.js';
 
@@ -32,12 +32,6 @@ export function uniqueName(ctx: EditContext, base: string): string {
 /** The name a new block of `type` gets by default: the type's last segment (`ubx/random` -> `random`). */
 export function defaultBlockName(type: string): string {
   return (type.split('/').pop() ?? '').replace(/[^A-Za-z0-9_-]/g, '_').replace(/^(?=[0-9-])/, '_');
-}
-
-function checkNewName(ctx: EditContext, name: string, path: string): EditResult | undefined {
-  if (!isValidName(name)) return refuse(`invalid name '${name}' (expected [A-Za-z_][A-Za-z0-9_-]*)`, path);
-  if (isNameTaken(ctx, name)) return refuse(`the name '${name}' is already taken`, path);
-  return undefined;
 }
 
 /** Adds a block of a catalog type (its module imported); without a name, a unique one from the type. */

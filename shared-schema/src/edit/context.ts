@@ -3,7 +3,9 @@
 // the catalog (block types, ports, config types), when there is one.
 import type { Catalog } from '../catalog.js';
 import type { FlatModel } from '../flat.js';
+import { isValidName } from '../names.js';
 import type { System } from '../system.js';
+import { refuse, type EditResult } from './result.js';
 
 export interface EditContext {
   root: System;
@@ -27,6 +29,13 @@ export function mountNames(root: System): string[] {
 /** Whether a root-level name is taken, by a block of the flat model or a mount. */
 export function isNameTaken(ctx: EditContext, name: string): boolean {
   return ctx.flat.blocks.some((b) => b.name === name) || mountNames(ctx.root).includes(name);
+}
+
+/** Why `name` cannot be a new root-level name (block or mount), refused at `path`; undefined when it can. */
+export function checkNewName(ctx: EditContext, name: string, path: string): EditResult | undefined {
+  if (!isValidName(name)) return refuse(`invalid name '${name}' (expected [A-Za-z_][A-Za-z0-9_-]*)`, path);
+  if (isNameTaken(ctx, name)) return refuse(`the name '${name}' is already taken`, path);
+  return undefined;
 }
 
 /** `imports` with `modules` added (kept in the order written, new ones appended). */

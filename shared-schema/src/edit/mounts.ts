@@ -1,10 +1,9 @@
 // Commands on mounts: a subsystem file mounted under a name (its elements
 // then appear as NAME/...), renamed (the root's references into it follow),
 // and unmounted again with every reference the root makes into it.
-import { isValidName } from '../names.js';
 import { dirName, normalizePath } from '../paths.js';
 import type { System } from '../system.js';
-import { isNameTaken, mountNames, type EditContext } from './context.js';
+import { checkNewName, mountNames, type EditContext } from './context.js';
 import { dropRefsTo, mapBlockRefs } from './references.js';
 import { accept, refuse, type EditResult } from './result.js';
 
@@ -21,8 +20,8 @@ export function relativeLoad(from: string, to: string): string {
 export function mountSubsystem(ctx: EditContext, args: { name: string; load: string }): EditResult {
   const subs = ctx.root.subsystems;
   const path = `$.subsystems.${args.name}`;
-  if (!isValidName(args.name)) return refuse(`invalid name '${args.name}' (expected [A-Za-z_][A-Za-z0-9_-]*)`, path);
-  if (isNameTaken(ctx, args.name)) return refuse(`the name '${args.name}' is already taken`, path);
+  const bad = checkNewName(ctx, args.name, path);
+  if (bad !== undefined) return bad;
   if (Array.isArray(subs)) return accept({ ...ctx.root, subsystems: [...subs, { name: args.name, load: args.load }] });
   return accept({ ...ctx.root, subsystems: { ...subs, [args.name]: { load: args.load } } });
 }
@@ -45,8 +44,8 @@ export function renameMount(ctx: EditContext, args: { name: string; to: string }
   if (!mountNames(ctx.root).includes(args.name)) return refuse(`'${args.name}' is not a subsystem mounted by this system`);
   if (args.to === args.name) return accept(ctx.root);
   const path = `$.subsystems.${args.name}`;
-  if (!isValidName(args.to)) return refuse(`invalid name '${args.to}' (expected [A-Za-z_][A-Za-z0-9_-]*)`, path);
-  if (isNameTaken(ctx, args.to)) return refuse(`the name '${args.to}' is already taken`, path);
+  const bad = checkNewName(ctx, args.to, path);
+  if (bad !== undefined) return bad;
   const moved: System = mapBlockRefs(ctx.root, (b) => (b.startsWith(`${args.name}/`) ? `${args.to}/${b.slice(args.name.length + 1)}` : b));
   const subs = ctx.root.subsystems;
   const renamed: System['subsystems'] = Array.isArray(subs)
