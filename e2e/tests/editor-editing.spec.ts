@@ -59,6 +59,7 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
   await expect(editor.configRow('upper_limits').getByTestId('config-input')).toHaveValue('{ 0.25');
   await editor.setConfig('upper_limits', '0.25');
   await expect(editor.configRow('upper_limits').getByTestId('config-from')).toHaveText('set in root (override)');
+  await expect(editor.block('pipeline/sat').getByTestId('overridden')).toBeVisible();
 
   // The trig dropped earlier, scheduled by the dataflow plugin: its computed order is shown.
   await editor.block('trig').click();

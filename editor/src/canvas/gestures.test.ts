@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { connectCommand, deleteCommands, handlePair, markRemoved, placeNodes } from './gestures';
+import { connectCommand, deleteCommands, handlePair, markOverridden, markRemoved, placeNodes } from './gestures';
 import { layoutFlat, type CanvasNode } from './layout';
 
 describe('canvas gestures', () => {
@@ -53,6 +53,24 @@ describe('removed elements', () => {
     expect(g.edges.map((e) => [e.ariaLabel, e.className])).toEqual([
       ['removed connection m/a.o -> m/b.i', 'removed'],
       ['connection m/b.o -> c.i', undefined],
+    ]);
+  });
+});
+
+describe('overridden blocks', () => {
+  it('marks a block whose configuration is set above its own system', () => {
+    const flat = {
+      version: 1 as const,
+      imports: [],
+      node_configurations: {},
+      connections: [],
+      blocks: [{ name: 'm/a', type: 'x', from: 'm' }, { name: 'm/b', type: 'x', from: 'm' }],
+      configurations: [{ name: 'm/a', config: { k: 1 }, from: { k: '' } }, { name: 'm/b', config: { k: 1 }, from: { k: 'm' } }],
+    };
+    const g = markOverridden(layoutFlat(flat, undefined), flat);
+    expect(g.nodes.filter((n) => n.type === 'block').map((n) => [n.id, n.type === 'block' && n.data.overridden === true])).toEqual([
+      ['block:m/a', true],
+      ['block:m/b', false],
     ]);
   });
 });

@@ -2,7 +2,7 @@
 // handle is a `connect`, a deleted selection is `deleteBlock` / `unmount`
 // / `deleteConnection`, and the layout sidecar places the nodes the user
 // moved. The commands decide own versus inherited, not the canvas.
-import type { Command, RemovedView } from '@usc/shared-schema';
+import type { Command, FlatModel, RemovedView } from '@usc/shared-schema';
 import type { Layout } from '../store/layoutSidecar';
 import { BLOCK_IN, BLOCK_OUT, blockNodeId, connectionLabel, type CanvasEdge, type CanvasGraph, type CanvasNode } from './layout';
 
@@ -99,4 +99,12 @@ export function markRemoved(graph: CanvasGraph, removed: RemovedView): CanvasGra
       e.ariaLabel !== undefined && connections.has(e.ariaLabel) ? { ...e, className: 'removed', ariaLabel: `removed ${e.ariaLabel}`, selectable: false, deletable: false } : e,
     ),
   };
+}
+
+/** Blocks some of whose configuration is set above their own system (an override), marked so the canvas can show it. */
+export function markOverridden(graph: CanvasGraph, flat: FlatModel): CanvasGraph {
+  const from = new Map(flat.blocks.map((b) => [b.name, b.from]));
+  const overridden = new Set(flat.configurations.filter((c) => Object.values(c.from).some((f) => f !== from.get(c.name))).map((c) => blockNodeId(c.name)));
+  if (overridden.size === 0) return graph;
+  return { ...graph, nodes: graph.nodes.map((n) => (n.type === 'block' && overridden.has(n.id) ? { ...n, data: { ...n.data, overridden: true } } : n)) };
 }

@@ -28,6 +28,8 @@ export type BlockNodeData = {
   blockHandles: boolean;
   /** Taken away by a remove entry of the root (drawn as removed, see gestures.markRemoved). */
   removed?: boolean;
+  /** Some of its configuration is set above its own system (see gestures.markOverridden). */
+  overridden?: boolean;
 };
 /** A subsystem: expanded, it holds its nodes; collapsed, it stands for them (`blocks` of them) with one handle each side. */
 export type GroupNodeData = { path: string; label: string; collapsed: boolean; blocks: number };

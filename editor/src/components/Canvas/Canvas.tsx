@@ -8,7 +8,7 @@
 import { Background, Controls, MiniMap, ReactFlow, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
 import { useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
-import { connectCommand, deleteCommands, handlePair, markRemoved, placeNodes } from '../../canvas/gestures';
+import { connectCommand, deleteCommands, handlePair, markOverridden, markRemoved, placeNodes } from '../../canvas/gestures';
 import { blockNodeId, groupNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
 import type { DocumentState, DocumentStore } from '../../store/documentStore';
 import { edgeTypes } from './FeedbackEdge';
@@ -26,8 +26,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   // With removes, the model without them is laid out (a removed element keeps its place) and what they take away is marked.
   const graph = useMemo(() => {
     if (doc.flat === undefined) return { nodes: [], edges: [] };
-    if (doc.removed === undefined) return layoutFlat(doc.flat, doc.catalog, { collapsed: doc.collapsed });
-    return markRemoved(layoutFlat(doc.removed.flat, doc.catalog, { collapsed: doc.collapsed }), doc.removed);
+    if (doc.removed === undefined) return markOverridden(layoutFlat(doc.flat, doc.catalog, { collapsed: doc.collapsed }), doc.flat);
+    return markOverridden(markRemoved(layoutFlat(doc.removed.flat, doc.catalog, { collapsed: doc.collapsed }), doc.removed), doc.flat);
   }, [doc.flat, doc.removed, doc.catalog, doc.collapsed]);
   const placed = useMemo(() => placeNodes(graph.nodes, { ...doc.layout, ...moving }), [graph, doc.layout, moving]);
   const selectedId = doc.selected !== undefined ? blockNodeId(doc.selected) : doc.selectedGroup !== undefined ? groupNodeId(doc.selectedGroup) : undefined;

@@ -57,7 +57,16 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
       )}
       <div className="block-title">{data.label}</div>
       <div className="block-type">{data.type}</div>
-      {!small && <div className="block-from">{data.from === '' ? 'root' : `from ${data.from}`}</div>}
+      {!small && (
+        <div className="block-from">
+          {data.from === '' ? 'root' : `from ${data.from}`}
+          {data.overridden === true && (
+            <span className="overridden" data-testid="overridden" title="some of its configuration is set above its own system">
+              {' '}· overridden
+            </span>
+          )}
+        </div>
+      )}
       {data.inputs.map((p, i) => (
         <PortRow key={`in:${p.name}`} port={p} index={i} side="in" />
       ))}
