@@ -1,0 +1,68 @@
+// Commands on the real examples, then the export read back: what the editor
+// exports composes to exactly what it showed (the same flat bytes), so a
+// file built by commands runs as it was drawn.
+import { readdirSync, readFileSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { describe, expect, it } from 'vitest';
+import { CatalogSchema } from '../catalog.js';
+import { compose } from '../compose.js';
+import { flatToJson } from '../flat.js';
+import { nodeFiles } from '../node/files.js';
+import { readModel } from '../usc-reader.js';
+import { applyCommand, type Command } from './commands.js';
+import { documentText, openDocument, type EditDocument } from './document.js';
+
+const examples = resolve(dirname(fileURLToPath(import.meta.url)), '../../../examples');
+const catalog = CatalogSchema.parse(JSON.parse(readFileSync(join(examples, 'catalog.json'), 'utf8')));
+const systems = ['composition', 'flat/pid', 'flat/random'].flatMap((d) =>
+  readdirSync(join(examples, d))
+    .filter((f) => f.endsWith('.usc') && f !== 'deploy.usc')
+    .map((f) => `${d}/${f}`),
+);
+
+/** A few commands of every kind that the example's composition suggests (some may be refused; those are skipped). */
+function commandsFor(doc: EditDocument, flat: NonNullable<ReturnType<typeof compose>['flat']>): Command[] {
+  const own = new Set((doc.root.blocks ?? []).map((b) => b.name));
+  const inherited = flat.blocks.find((b) => !own.has(b.name));
+  const inheritedValue = flat.configurations.find((c) => Object.values(c.from).some((f) => f !== ''));
+  const trig = flat.blocks.find((b) => b.type === 'ubx/trig' && own.has(b.name));
+  const withLoglevel = flat.blocks.find((b) => b.type === 'ubx/random');
+  const out: Command[] = [{ kind: 'addBlock', type: 'ubx/random' }, { kind: 'setConfig', block: 'random', key: 'min_max_config', value: { min: 1, max: 2 } }];
+  if (withLoglevel !== undefined) out.push({ kind: 'setConfig', block: withLoglevel.name, key: 'loglevel', value: 2 });
+  if (inheritedValue !== undefined) out.push({ kind: 'clearConfig', block: inheritedValue.name, key: Object.keys(inheritedValue.from).find((k) => inheritedValue.from[k] !== '') as string });
+  if (inherited !== undefined) out.push({ kind: 'deleteBlock', name: inherited.name });
+  const first = flat.connections[0];
+  if (first !== undefined) out.push({ kind: 'deleteConnection', src: first.src, tgt: first.tgt });
+  if (trig !== undefined) out.push({ kind: 'setSchedule', trig: trig.name });
+  out.push({ kind: 'mount', name: 'extra', load: 'pipeline.usc' });
+  return out;
+}
+
+describe('commands on the examples, exported and read back', () => {
+  for (const path of systems) {
+    it(`${path}: the export composes to the flat model the editor showed`, async () => {
+      const read = await readModel([path], nodeFiles(examples));
+      expect(read.diagnostics).toEqual([]);
+      const pipeline = await readModel(['composition/pipeline.usc'], nodeFiles(examples));
+      let { doc, current } = openDocument({ path, root: read.files[path]?.system ?? {}, files: { ...pipeline.files, ...read.files } }, catalog);
+      const flat = current.composed.flat;
+      expect(flat).toBeDefined();
+      let applied = 0;
+      for (const command of commandsFor(doc, flat as NonNullable<typeof flat>)) {
+        const r = applyCommand(doc, current, command.kind === 'mount' ? { ...command, load: path.startsWith('composition/') ? 'pipeline.usc' : '../../composition/pipeline.usc' } : command, catalog);
+        if (!r.ok) continue;
+        applied++;
+        doc = { ...doc, root: r.root };
+        current = r.next;
+      }
+      expect(applied).toBeGreaterThanOrEqual(3);
+      const text = documentText(path, doc.root);
+      const files = nodeFiles(examples);
+      const again = await readModel([path], { read: (p) => (p === path ? text : files.read(p)) });
+      expect(again.diagnostics).toEqual([]);
+      const composed = compose(again.roots, again.files, { catalog });
+      expect(composed.flat && flatToJson(composed.flat)).toBe(current.composed.flat && flatToJson(current.composed.flat));
+    });
+  }
+});
