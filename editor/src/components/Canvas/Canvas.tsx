@@ -38,6 +38,10 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     [graph, picked],
   );
   const editable = doc.document !== undefined;
+  const flowKey = `${doc.root ?? ''}:${doc.status}`;
+  // Framed once per document, when it opens with something to frame: a system started empty keeps its view
+  // (the first drop stays under the pointer instead of being zoomed to).
+  const frame = useMemo(() => graph.nodes.length > 0, [flowKey]); // on purpose only per document, not per edit
   const droppable = editable || doc.status === 'empty';
 
   const onDrop = (e: DragEvent<HTMLDivElement>): void => {
@@ -62,7 +66,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   return (
     <div className="canvas-drop" data-testid="canvas" onDragOver={(e) => { if (droppable) { e.preventDefault(); e.dataTransfer.dropEffect = 'copy'; } }} onDrop={onDrop}>
       <ReactFlow
-        key={`${doc.root ?? ''}:${doc.status === 'ready' ? 'ready' : doc.status}`}
+        key={flowKey}
         nodes={nodes}
         edges={edges}
         nodeTypes={nodeTypes}
@@ -109,7 +113,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
         onEdgeClick={(_, edge) => edge.data && store.selectConnection(edge.data)}
         onPaneClick={() => store.select(undefined)}
         onError={reportCanvasError}
-        fitView
+        fitView={frame}
         fitViewOptions={{ padding: 0.05, maxZoom: 1.2 }}
         minZoom={0.1}
       >
