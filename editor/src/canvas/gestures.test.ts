@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { connectCommand, deleteCommands, handlePair, markOverridden, markRemoved, placeNodes } from './gestures';
+import { clearSpot, connectCommand, deleteCommands, handlePair, markOverridden, markRemoved, placeNodes } from './gestures';
 import { layoutFlat, type CanvasNode } from './layout';
 
 describe('canvas gestures', () => {
@@ -72,5 +72,15 @@ describe('overridden blocks', () => {
       ['block:m/a', true],
       ['block:m/b', false],
     ]);
+  });
+});
+
+describe('a drop clear of other nodes', () => {
+  const at = (id: string, x: number, y: number, parentId?: string) => ({ id, type: 'block', position: { x, y }, width: 100, height: 50, data: {}, ...(parentId ? { parentId } : {}) }) as unknown as CanvasNode;
+  it('keeps a free spot, moves below what it would cover, ignores nested nodes', () => {
+    const size = { width: 100, height: 50 };
+    expect(clearSpot({ x: 300, y: 0 }, size, [at('block:a', 0, 0)])).toEqual({ x: 300, y: 0 });
+    expect(clearSpot({ x: 10, y: 10 }, size, [at('block:a', 0, 0), at('block:b', 0, 66)])).toEqual({ x: 10, y: 132 });
+    expect(clearSpot({ x: 10, y: 10 }, size, [at('block:m/a', 0, 0, 'group:m')])).toEqual({ x: 10, y: 10 });
   });
 });

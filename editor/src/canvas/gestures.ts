@@ -108,3 +108,31 @@ export function markOverridden(graph: CanvasGraph, flat: FlatModel): CanvasGraph
   if (overridden.size === 0) return graph;
   return { ...graph, nodes: graph.nodes.map((n) => (n.type === 'block' && overridden.has(n.id) ? { ...n, data: { ...n.data, overridden: true } } : n)) };
 }
+
+interface Rect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+/** The gap kept between a dropped node and the ones it would cover. */
+const DROP_GAP = 16;
+
+/**
+ * Where a node of `size` dropped at `at` goes so that it covers no
+ * root-level node: `at` when it is free, else moved down below what it
+ * would cover, as often as needed.
+ */
+export function clearSpot(at: { x: number; y: number }, size: { width: number; height: number }, nodes: readonly CanvasNode[]): { x: number; y: number } {
+  const rects: Rect[] = nodes
+    .filter((n) => n.parentId === undefined)
+    .map((n) => ({ x: n.position.x, y: n.position.y, width: n.width ?? 0, height: n.height ?? 0 }));
+  const spot = { ...at };
+  for (let tries = 0; tries <= rects.length; tries++) {
+    const hit = rects.find((r) => spot.x < r.x + r.width + DROP_GAP && r.x < spot.x + size.width + DROP_GAP && spot.y < r.y + r.height + DROP_GAP && r.y < spot.y + size.height + DROP_GAP);
+    if (hit === undefined) return spot;
+    spot.y = hit.y + hit.height + DROP_GAP;
+  }
+  return spot;
+}

@@ -97,6 +97,17 @@ export function catalogPorts(block: CatalogBlock | undefined, config: ConfigMap 
   return out;
 }
 
+/** The size a block of `type` is drawn at before it has a configuration (for placing one that is dropped). */
+export function droppedBlockSize(catalog: Catalog | undefined, type: string): { width: number; height: number } {
+  const cat = catalog && findBlockType(catalog, type);
+  return { width: BLOCK_WIDTH, height: blockHeight(Math.max(catalogPorts(cat, undefined, 'in').length, catalogPorts(cat, undefined, 'out').length)) };
+}
+
+/** A block node's height for `rows` port rows (at least one): the header, the rows, a margin. */
+function blockHeight(rows: number): number {
+  return portRowY(Math.max(rows, 1)) + PORT_ROW / 2 + 6;
+}
+
 interface Item {
   id: string;
   width: number;
@@ -253,7 +264,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
   const sizeOf = (id: string): { width: number; height: number } => {
     const b = id.startsWith('block:') ? blocks.get(id.slice('block:'.length)) : undefined;
     if (b === undefined || isSmallBlock(b)) return { width: SMALL_WIDTH, height: SMALL_HEIGHT };
-    return { width: BLOCK_WIDTH, height: portRowY(Math.max(b.inputs.length, b.outputs.length, 1)) + PORT_ROW / 2 + 6 };
+    return { width: BLOCK_WIDTH, height: blockHeight(Math.max(b.inputs.length, b.outputs.length)) };
   };
 
   // The tree of mount paths, each level with its direct items.

@@ -8,8 +8,8 @@
 import { Background, Controls, MiniMap, ReactFlow, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
 import { useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
-import { connectCommand, deleteCommands, handlePair, markOverridden, markRemoved, placeNodes } from '../../canvas/gestures';
-import { blockNodeId, groupNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
+import { clearSpot, connectCommand, deleteCommands, handlePair, markOverridden, markRemoved, placeNodes } from '../../canvas/gestures';
+import { blockNodeId, droppedBlockSize, groupNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
 import type { DocumentState, DocumentStore } from '../../store/documentStore';
 import { edgeTypes } from './FeedbackEdge';
 import { nodeTypes } from './nodes';
@@ -49,7 +49,9 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     const file = e.dataTransfer.getData(DRAG_MOUNT_FILE);
     if (type === '' && file === '') return;
     e.preventDefault();
-    const at = flow.current?.screenToFlowPosition({ x: e.clientX, y: e.clientY }) ?? { x: 0, y: 0 };
+    const dropped = flow.current?.screenToFlowPosition({ x: e.clientX, y: e.clientY }) ?? { x: 0, y: 0 };
+    // A block goes where it was dropped unless it would cover a node there; a subsystem's size is known only once it is read.
+    const at = type !== '' ? clearSpot(dropped, droppedBlockSize(doc.catalog, type), nodes) : dropped;
     // Nothing open yet: the first drop starts a new system.
     if (doc.document === undefined && doc.status === 'empty') store.newSystem();
     if (type !== '') store.apply({ kind: 'addBlock', type }, at);
