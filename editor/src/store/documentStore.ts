@@ -120,7 +120,7 @@ export interface DocumentStore extends DocumentEditing {
   showSource(at: SourceLine | undefined): void;
 }
 
-export const EMPTY: DocumentState = {
+const EMPTY: DocumentState = {
   status: 'empty',
   roots: [],
   root: undefined,
