@@ -38,6 +38,13 @@ describe('setChain', () => {
     const r = apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'a', num_steps: 1 }, { block: 'b', num_steps: 2, every: 4 }] });
     expect(r.ok && r.root.configurations).toEqual([{ name: 'trig', config: { chain0: [{ b: '#a', num_steps: 1 }, { b: '#b', num_steps: 2, every: 4 }] } }]);
   });
+  it('refuses a chain the catalog refuses (num_steps not an integer)', () => {
+    expect(apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'a', num_steps: 1.5 }] })).toMatchObject({
+      ok: false,
+      refusal: { reason: "block 'trig' (ubx/trig): config 'chain0': at [1].num_steps: integer expected, got 1.5", path: '\$.configurations[0].config.chain0' },
+    });
+  });
+
   it('refuses a block that is no trigger, an unknown entry and a trig computed by a schedule', () => {
     expect(apply(ROOT, { kind: 'setChain', trig: 'a', items: [] })).toMatchObject({ ok: false, refusal: { reason: "'a' is not a trigger block" } });
     expect(apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'x', num_steps: 1 }] })).toMatchObject({ ok: false, refusal: { reason: "chain entry 1: no block 'x'" } });

@@ -70,6 +70,7 @@ function verify(c: Command, root: System, next: ComposedDocument, catalog: Catal
     return connectionProblem(flat, catalog, c.src, c.tgt, `$.connections[${i}]`);
   }
   if (c.kind === 'setConfig') return configValueProblem(flat, catalog, c.block, c.key, configPath(root, c.block, c.key));
+  if (c.kind === 'setChain') return configValueProblem(flat, catalog, c.trig, c.chain ?? 'chain0', configPath(root, c.trig, c.chain ?? 'chain0'));
   return undefined;
 }
 
