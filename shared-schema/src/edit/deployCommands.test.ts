@@ -2,7 +2,7 @@ import { readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { CatalogSchema } from '../catalog.js';
+import { CatalogSchema, type Catalog } from '../catalog.js';
 import { nodeFiles } from '../node/files.js';
 import type { System } from '../system.js';
 import { readModel } from '../usc-reader.js';
@@ -10,7 +10,7 @@ import { writeUsc } from '../usc-writer.js';
 import { triggerCandidates } from './deploy.js';
 import { applyDeployCommand, type DeployCommand } from './deployCommands.js';
 import { bindingRuleProblem } from './deployRules.js';
-import type { EditDocument } from './document.js';
+import { composeDocument, type EditDocument } from './document.js';
 
 const examples = resolve(dirname(fileURLToPath(import.meta.url)), '../../../examples');
 const catalog = CatalogSchema.parse(JSON.parse(readFileSync(join(examples, 'catalog.json'), 'utf8')));
@@ -23,7 +23,7 @@ beforeAll(async () => {
   doc = { path: 'flat/pid/system.usc', root: read.files['flat/pid/system.usc']!.system, files: read.files };
 });
 
-const apply = (deploy: System, c: DeployCommand, cat = catalog) => applyDeployCommand(doc, { path: PATH, system: deploy }, c, cat);
+const apply = (deploy: System, c: DeployCommand, cat: Catalog | undefined = catalog) => applyDeployCommand(doc, { path: PATH, system: deploy }, c, cat);
 /** Applies commands in turn from an empty deploy document; the last result. */
 const run = (...cs: DeployCommand[]) => {
   let deploy: System = {};
@@ -47,7 +47,8 @@ describe('bind', () => {
     });
     expect(r.ok && r.next.composed.flat?.blocks.find((b) => b.name === 'ptrig')).toMatchObject({ type: 'ubx/ptrig', from: '' });
     expect(r.ok && r.next.checked.filter((d) => d.severity === 'error')).toEqual([]);
-    expect(r.ok && triggerCandidates(r.next.composed.flat!, catalog, r.deploy).find((c) => c.name === 'trig')?.boundBy).toEqual(['ptrig']);
+    const system = composeDocument(doc, catalog).composed.flat!;
+    expect(r.ok && triggerCandidates(system, catalog, r.deploy).find((c) => c.name === 'trig')?.boundBy).toEqual(['ptrig']);
   });
   it('writes what the usc writer writes, which the runtime reads', () => {
     const r = run(bindFifo);
@@ -80,8 +81,9 @@ describe('bind', () => {
     expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, nope: 1 } })).toMatchObject({ ok: false, refusal: { reason: "block 'ptrig' (ubx/ptrig): unknown config 'nope'" } });
   });
   it('without a catalog, still keeps the rules', () => {
-    expect(apply({}, { kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 0 } }, undefined)).toMatchObject({ ok: false, refusal: { path: '$.configurations[0].config.sched_priority' } });
-    expect(apply({}, bindFifo, undefined)).toMatchObject({ ok: true, deploy: { imports: ['ptrig'] } });
+    const none = (c: DeployCommand) => applyDeployCommand(doc, { path: PATH, system: {} }, c, undefined);
+    expect(none({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 0 } })).toMatchObject({ ok: false, refusal: { path: '$.configurations[0].config.sched_priority' } });
+    expect(none(bindFifo)).toMatchObject({ ok: true, deploy: { imports: ['ptrig'] } });
   });
 });
 
@@ -106,15 +108,15 @@ describe('exportPort at deploy time', () => {
     const r = run({ kind: 'exportPort', src: 'plant.out' });
     // plant.out is exported by the system already: refused
     expect(r).toEqual({ ok: false, refusal: { reason: "'plant.out' is already exported to a ubx/mqueue", path: '$.connections[0].src' } });
-    const ok = run({ kind: 'exportPort', src: 'setpoint.out' });
-    expect(ok.ok && ok.deploy).toEqual({ imports: ['mqueue'], connections: [{ src: 'setpoint.out', type: 'ubx/mqueue' }] });
+    const ok = run({ kind: 'exportPort', src: 'controller.out' });
+    expect(ok.ok && ok.deploy).toEqual({ imports: ['mqueue'], connections: [{ src: 'controller.out', type: 'ubx/mqueue' }] });
   });
   it('refuses a port that is no output, with compose() or the catalog saying why', () => {
     expect(run({ kind: 'exportPort', src: 'plant.msr' })).toMatchObject({ ok: false, refusal: { reason: "port 'plant.msr' is not an output", path: '$.connections[0]' } });
     expect(run({ kind: 'deleteConnection', src: 'plant.out', tgt: null })).toMatchObject({ ok: false, refusal: { reason: "no connection 'plant.out' -> '-' in the deploy document" } });
   });
   it('drops a connection of its own', () => {
-    const r = run({ kind: 'exportPort', src: 'setpoint.out' }, { kind: 'deleteConnection', src: 'setpoint.out', tgt: null });
+    const r = run({ kind: 'exportPort', src: 'controller.out' }, { kind: 'deleteConnection', src: 'controller.out', tgt: null });
     expect(r.ok && r.deploy.connections).toEqual([]);
   });
 });
