@@ -39,9 +39,9 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   );
   const editable = doc.document !== undefined;
   const flowKey = `${doc.root ?? ''}:${doc.status}`;
-  // Framed once per document, when it opens with something to frame: a system started empty keeps its view
-  // (the first drop stays under the pointer instead of being zoomed to).
-  const frame = useMemo(() => graph.nodes.length > 0, [flowKey]); // on purpose only per document, not per edit
+  // Framed once per document, when it opens with something to frame; a new system never is (its first drop stays
+  // under the pointer instead of being zoomed to, and its blocks are where the user put them).
+  const frame = useMemo(() => graph.nodes.length > 0 && doc.origin !== '', [flowKey]); // on purpose only per document, not per edit
   const droppable = editable || doc.status === 'empty';
 
   const onDrop = (e: DragEvent<HTMLDivElement>): void => {
