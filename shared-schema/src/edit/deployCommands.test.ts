@@ -7,7 +7,7 @@ import { nodeFiles } from '../node/files.js';
 import type { System } from '../system.js';
 import { readModel } from '../usc-reader.js';
 import { writeUsc } from '../usc-writer.js';
-import { triggerCandidates } from './deploy.js';
+import { triggerCandidates } from './deployDocument.js';
 import { applyDeployCommand, type DeployCommand } from './deployCommands.js';
 import { bindingRuleProblem } from './deployRules.js';
 import { composeDocument, type EditDocument } from './document.js';

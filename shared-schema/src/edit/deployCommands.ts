@@ -11,7 +11,7 @@ import { defaultBlockName, modulesOf, uniqueName } from './blocks.js';
 import { configValueProblem } from './configs.js';
 import { connectionProblem, deleteConnection, exportPort } from './connections.js';
 import { checkNewName, withImports, type EditContext } from './context.js';
-import { composeDeploy, deployBindings, triggerCandidates, triggerKind, type DeployFile } from './deploy.js';
+import { composeDeploy, deployBindings, triggerCandidates, triggerKind, type DeployFile } from './deployDocument.js';
 import { bindingRuleProblem } from './deployRules.js';
 import { composeDocument, type ComposedDocument, type EditDocument } from './document.js';
 import { dropRefsTo } from './references.js';
