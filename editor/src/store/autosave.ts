@@ -3,6 +3,7 @@
 // read back on reload. The files it loads are not saved: they are fetched
 // again (they are the examples' own files, which no edit changes).
 import type { System } from '@usc/shared-schema';
+import { savedDeploy, type DeployDocument } from './deployEditing';
 import type { Layout } from './layoutSidecar';
 
 /** The part of the Web Storage API the autosave uses (localStorage; a Map in tests). */
@@ -22,6 +23,8 @@ export interface SavedDocument {
   /** The root as it came from its origin (dirty is measured against it; "discard local changes" goes back to it). */
   originRoot: System;
   layout: Layout;
+  /** The deploy document beside the root, if any. */
+  deploy?: DeployDocument | undefined;
 }
 
 export const AUTOSAVE_KEY = 'usc-editor:document';
@@ -42,7 +45,7 @@ export function loadDocument(storage: SaveStorage): SavedDocument | undefined {
     const v = JSON.parse(raw) as Partial<SavedDocument>;
     if (v.version !== 1 || typeof v.path !== 'string' || typeof v.origin !== 'string' || typeof v.root !== 'object' || v.root === null) return undefined;
     const originRoot = typeof v.originRoot === 'object' && v.originRoot !== null ? v.originRoot : {};
-    return { version: 1, path: v.path, origin: v.origin, root: v.root, originRoot, layout: typeof v.layout === 'object' && v.layout !== null ? v.layout : {} };
+    return { version: 1, path: v.path, origin: v.origin, root: v.root, originRoot, layout: typeof v.layout === 'object' && v.layout !== null ? v.layout : {}, deploy: savedDeploy(v.deploy) };
   } catch {
     return undefined;
   }

@@ -23,6 +23,7 @@ import {
 import { clearSaved, loadDocument, saveDocument, type SaveStorage } from './autosave';
 import { mergeCatalogs, parseCatalog } from './catalogs';
 import { composedView, type Problem } from './composedView';
+import { deployChanged, type DeployDocument } from './deployEditing';
 import type { DocumentState, DocumentStore } from './documentStore';
 import { emptyHistory, recorded, redone, undone, type History } from './history';
 import { layoutWithout, type Layout } from './layoutSidecar';
@@ -68,12 +69,14 @@ export interface DocumentEditing {
   exportFlat(): Download | undefined;
   /** The chain0 the dataflow plugin would compute for `trig`. */
   dataflowChain(trig: string): ChainItem[] | undefined;
+  /** Replaces the deploy document (deployEditing.ts) as one undoable step. */
+  commitDeploy(deploy: DeployDocument | undefined): void;
 }
 
 interface ReadHow {
   overlay?: Record<string, string>;
   origin: string;
-  edited?: { root: System; originRoot: System; layout: Layout };
+  edited?: { root: System; originRoot: System; layout: Layout; deploy?: DeployDocument | undefined };
 }
 
 export interface EditingContext {
@@ -89,6 +92,7 @@ export interface EditingContext {
 interface Snapshot {
   root: System;
   layout: Layout;
+  deploy: DeployDocument | undefined;
 }
 
 const NEW_PATH = 'untitled.usc';
@@ -108,7 +112,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
   const autosave = (s: DocumentState): void => {
     if (ctx.storage === undefined || s.document === undefined) return;
     if (!s.dirty) clearSaved(ctx.storage);
-    else saveDocument(ctx.storage, { version: 1, path: s.document.path, origin: s.origin ?? '', root: s.document.root, originRoot: s.originRoot ?? {}, layout: s.layout });
+    else saveDocument(ctx.storage, { version: 1, path: s.document.path, origin: s.origin ?? '', root: s.document.root, originRoot: s.originRoot ?? {}, layout: s.layout, deploy: s.deploy });
   };
 
   /** Shows the document `doc` with `layout` (composed already, or composed here), keeping a selection that still exists. */
@@ -120,7 +124,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const picked = s.selectedConnection;
     const selectedConnection = picked !== undefined && flat?.connections.some((c) => c.src === picked.src && c.tgt === picked.tgt) === true ? picked : undefined;
     const selectedGroup = s.selectedGroup !== undefined && flat?.blocks.some((b) => b.name.startsWith(`${s.selectedGroup}/`)) === true ? s.selectedGroup : undefined;
-    const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0;
+    const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || deployChanged(s.deploy);
     ctx.set({ ...view, layout, selected, selectedConnection, selectedGroup, dirty, canUndo: history.past.length > 0, canRedo: history.future.length > 0, refusal: undefined });
     autosave(ctx.get());
   };
@@ -150,7 +154,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     }
     const id = placeId ?? addedNodeId(doc.root, r.root);
     if (at !== undefined && id !== undefined) layout = { ...layout, [id]: at };
-    history = recorded(history, { root: s.document?.root ?? doc.root, layout: s.layout });
+    history = recorded(history, { root: s.document?.root ?? doc.root, layout: s.layout, deploy: s.deploy });
     show({ ...doc, root: r.root }, layout, r.next);
     // A block just added is selected: the inspector shows what it needs set; a renamed selection stays selected.
     if (command.kind === 'addBlock' && id?.startsWith('block:') === true) ctx.set({ selected: id.slice('block:'.length), selectedConnection: undefined, selectedGroup: undefined });
@@ -162,9 +166,10 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
   const step = (move: typeof undone): void => {
     const s = ctx.get();
     if (s.document === undefined) return;
-    const r = move(history, { root: s.document.root, layout: s.layout });
+    const r = move(history, { root: s.document.root, layout: s.layout, deploy: s.deploy });
     if (r === undefined) return;
     history = r.history;
+    ctx.set({ deploy: r.snapshot.deploy });
     show({ ...s.document, root: r.snapshot.root }, r.snapshot.layout);
   };
 
@@ -213,12 +218,12 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     moveNode(id, to) {
       const s = ctx.get();
       if (s.document === undefined) return;
-      history = recorded(history, { root: s.document.root, layout: s.layout });
+      history = recorded(history, { root: s.document.root, layout: s.layout, deploy: s.deploy });
       show(s.document, { ...s.layout, [id]: to }, s.composed);
     },
     newSystem() {
       history = emptyHistory();
-      ctx.set({ roots: [NEW_PATH], root: NEW_PATH, origin: '', originRoot: {}, texts: {}, selected: undefined, selectedConnection: undefined, collapsed: [], source: undefined, readOnly: undefined });
+      ctx.set({ roots: [NEW_PATH], root: NEW_PATH, origin: '', originRoot: {}, texts: {}, selected: undefined, selectedConnection: undefined, collapsed: [], source: undefined, readOnly: undefined, deploy: undefined, showDeployed: false });
       show({ path: NEW_PATH, root: {}, files: {} }, {});
     },
     openLocal: (name, text) => fresh(ctx.read([name], { overlay: { [name]: text }, origin: `local:${name}` })),
@@ -245,6 +250,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       const s = ctx.get();
       if (s.document === undefined) return;
       history = emptyHistory();
+      ctx.set({ deploy: s.deploy?.origin === undefined ? undefined : { ...s.deploy, system: s.deploy.origin } });
       show({ ...s.document, root: s.originRoot ?? {} }, {});
     },
     dismissRefusal: () => ctx.set({ refusal: undefined }),
@@ -259,6 +265,13 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     dataflowChain(trig) {
       const s = ctx.get();
       return s.document === undefined ? undefined : dataflowChain(s.document, s.catalog, trig);
+    },
+    commitDeploy(deploy) {
+      const s = ctx.get();
+      if (s.document === undefined) return;
+      history = recorded(history, { root: s.document.root, layout: s.layout, deploy: s.deploy });
+      ctx.set({ deploy });
+      show(s.document, s.layout, s.composed);
     },
   };
 }

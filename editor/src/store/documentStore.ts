@@ -23,6 +23,7 @@ import type { SaveStorage } from './autosave';
 import { byErrorsFirst, composedView, problemOf, type Problem } from './composedView';
 import { parseCatalog } from './catalogs';
 import { addEditing, type DocumentEditing } from './documentEditing';
+import { deployEditing, type DeployDocument, type DeployEditing } from './deployEditing';
 import type { Layout } from './layoutSidecar';
 import { FetchedFiles, type FetchText } from './readFetched';
 
@@ -91,6 +92,10 @@ export interface DocumentState {
   canRedo: boolean;
   /** The last command that was refused and why (the document stayed as it was). */
   refusal: (Refusal & { command: string }) | undefined;
+  /** The deploy-time file merged after the root (`-c root.usc,deploy.usc`), if any (deployEditing.ts). */
+  deploy: DeployDocument | undefined;
+  /** The canvas draws the root with the deploy document merged. */
+  showDeployed: boolean;
 }
 
 export interface DocumentStoreOptions {
@@ -148,12 +153,14 @@ const EMPTY: DocumentState = {
   canUndo: false,
   canRedo: false,
   refusal: undefined,
+  deploy: undefined,
+  showDeployed: false,
 };
 
 /** The reason a `-c` merge is not edited: which file would an edit go to? */
 const MERGE_READ_ONLY = 'a -c merge of several files is shown read-only: open the system alone to edit it';
 
-export function createDocumentStore(options: DocumentStoreOptions): DocumentStore {
+export function createDocumentStore(options: DocumentStoreOptions): DocumentStore & DeployEditing {
   let state: DocumentState = EMPTY;
   const listeners = new Set<() => void>();
   let opening = 0;
@@ -186,7 +193,7 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
    */
   const read = async (
     roots: readonly string[],
-    how: { overlay?: Record<string, string>; origin: string; edited?: { root: System; originRoot: System; layout: Layout } },
+    how: { overlay?: Record<string, string>; origin: string; edited?: { root: System; originRoot: System; layout: Layout; deploy?: DeployDocument | undefined } },
   ): Promise<void> => {
     const root = roots.join(',');
     const mine = ++opening;
@@ -215,7 +222,7 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       const doc: EditDocument = { path: only, root: how.edited?.root ?? readRoot, files: result.files };
       const view = composedView(doc, cataloged, cat.problems, fetched.texts());
       const originRoot = how.edited?.originRoot ?? readRoot;
-      done({ ...view, origin: how.origin, originRoot, layout: how.edited?.layout ?? {}, dirty: how.edited !== undefined });
+      done({ ...view, origin: how.origin, originRoot, layout: how.edited?.layout ?? {}, deploy: how.edited?.deploy, dirty: how.edited !== undefined });
       return;
     }
     const composed = compose(result.roots, result.files, { catalog: cataloged });
@@ -273,5 +280,6 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       if (state.catalog === undefined && c.catalog !== undefined) set({ catalog: c.catalog });
     });
   }
-  return addEditing(store, { get: () => state, set, read, catalog: catalogNow, fetchText: options.fetchText, wasmUri: options.wasmUri, storage: options.storage });
+  const edited = addEditing(store, { get: () => state, set, read, catalog: catalogNow, fetchText: options.fetchText, wasmUri: options.wasmUri, storage: options.storage });
+  return { ...edited, ...deployEditing({ get: () => state, set, commitDeploy: edited.commitDeploy, fetchText: options.fetchText, wasmUri: options.wasmUri }) };
 }
