@@ -102,7 +102,7 @@ export interface DocumentStoreOptions {
   fetchText: FetchText;
   /** The catalog file's path under the served root; omitted: no catalog. */
   catalogPath?: string | undefined;
-  /** wasmoon's glue.wasm URL (the bundler gives it); Node needs none. */
+  /** The Lua VM's wasm URL (wasmoon-lua5.1's liblua5.1.wasm; the bundler gives it); Node needs none. */
   wasmUri?: string | undefined;
   /** Where the document is autosaved (localStorage); omitted: not saved. */
   storage?: SaveStorage | undefined;
