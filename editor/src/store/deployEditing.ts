@@ -100,11 +100,11 @@ export function deployViewOf(s: DocumentState): DeployView | undefined {
 
 let shown: { s: DocumentState; merged: FlatModel; out: DocumentState } | undefined;
 
-/** The state the canvas draws: with "show deployed" on, the flat model of [system, deploy] (read-only: no removed view). */
+/** The state the canvas draws: with "show deployed" on, the flat model of [system, deploy], read-only (no document to edit, no removed view). */
 export function deployedCanvas(s: DocumentState): DocumentState {
   const merged = s.showDeployed ? deployViewOf(s)?.merged : undefined;
   if (merged === undefined) return s;
-  if (shown?.s !== s || shown.merged !== merged) shown = { s, merged, out: { ...s, flat: merged, removed: undefined } };
+  if (shown?.s !== s || shown.merged !== merged) shown = { s, merged, out: { ...s, flat: merged, removed: undefined, document: undefined } };
   return shown.out;
 }
 
