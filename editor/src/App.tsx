@@ -4,6 +4,9 @@
 // browser is restored on load (ahead of the file the address names).
 import wasmUri from 'wasmoon-lua5.1/dist/liblua5.1.wasm?url';
 import { Canvas } from './components/Canvas/Canvas';
+import { DeployMarks } from './components/DeployView/DeployMarks';
+import { DeployView } from './components/DeployView/DeployView';
+import { SidePanelTabs } from './components/DeployView/SidePanelTabs';
 import { ErrorBoundary } from './components/ErrorBoundary/ErrorBoundary';
 import { ExampleList } from './components/ExampleList/ExampleList';
 import { Inspector } from './components/Inspector/Inspector';
@@ -16,6 +19,7 @@ import { Toolbar } from './components/Toolbar/Toolbar';
 import { useDocument } from './hooks/useDocument';
 import { useHashLocation } from './hooks/useHashLocation';
 import { useUndoKeys } from './hooks/useUndoKeys';
+import { deployedCanvas } from './store/deployEditing';
 import { createDocumentStore } from './store/documentStore';
 import { httpFetchText } from './store/readFetched';
 
@@ -85,7 +89,8 @@ export function App() {
       <main>
         <div className="canvas">
           <ErrorBoundary resetKey={doc.root ?? ''}>
-            <Canvas doc={doc} store={store} />
+            <Canvas doc={deployedCanvas(doc)} store={store} />
+            <DeployMarks doc={doc} />
           </ErrorBoundary>
           {doc.status === 'failed' && (
             <div className="canvas-message" data-testid="canvas-failed">
@@ -103,9 +108,18 @@ export function App() {
         <ProblemsPanel problems={doc.problems} onShow={store.showSource} />
       </main>
       <aside className="side-panel">
-        <ErrorBoundary resetKey={doc.root ?? ''}>
-          <Inspector doc={doc} store={store} onShow={store.showSource} />
-        </ErrorBoundary>
+        <SidePanelTabs
+          inspector={
+            <ErrorBoundary resetKey={doc.root ?? ''}>
+              <Inspector doc={doc} store={store} onShow={store.showSource} />
+            </ErrorBoundary>
+          }
+          deploy={
+            <ErrorBoundary resetKey={doc.root ?? ''}>
+              <DeployView doc={doc} store={store} />
+            </ErrorBoundary>
+          }
+        />
       </aside>
     </div>
   );
