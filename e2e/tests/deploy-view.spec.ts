@@ -1,0 +1,94 @@
+// The deployment view: an example opened without its deploy file, a
+// ubx/ptrig bound to its trig by real gestures in the Deploy tab (a
+// priority out of range for SCHED_FIFO refused with the reason first),
+// both files exported and run by the built runtime with -c
+// system.usc,deploy.usc: the ptrig's timing statistics show it stepped
+// exactly its autostop_steps cycles.
+import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { expect, test } from '@playwright/test';
+import { DeployPage } from '../pages/DeployPage';
+import { EditorPage } from '../pages/EditorPage';
+import { hasRuntime, launch, ubxLaunch } from '../pages/runtime';
+
+test('a ptrig bound in the deploy view runs the exported system with its deploy.usc', async ({ page }) => {
+  test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
+  const dir = mkdtempSync(path.join(tmpdir(), 'usc-deploy-'));
+  const stats = path.join(dir, 'tstats');
+  const editor = new EditorPage(page);
+  const deploy = new DeployPage(page);
+  await editor.open();
+  await editor.openExample('flat/pid/system.usc');
+  await expect(editor.block('ptrig')).toHaveCount(0);
+  await deploy.show();
+  await expect(deploy.candidate('trig')).toHaveAttribute('data-bound', 'false');
+  await expect(deploy.view.getByTestId('deploy-composable-warning')).toHaveCount(0);
+
+  await deploy.startBinding('trig');
+  await deploy.fill({ 'period.sec': '0', 'period.usec': '1000', sched_policy: 'SCHED_FIFO', sched_priority: '200', autostop_steps: '200', tstats_mode: '1', tstats_profile_path: stats });
+  await deploy.submit();
+  await expect(deploy.fieldProblem('sched_priority')).toHaveText("block 'ptrig': sched_priority 200 out of range for SCHED_FIFO (1..99 expected)");
+  await expect(deploy.field('sched_priority')).toHaveValue('200');
+  await expect(deploy.binding('ptrig')).toHaveCount(0);
+  // Text that is no number is refused by the form itself, kept as typed.
+  await deploy.fill({ autostop_steps: 'lots' });
+  await deploy.submit();
+  await expect(deploy.fieldProblem('autostop_steps')).toHaveText("'lots' is not a number (long)");
+  await deploy.fill({ sched_priority: '10', autostop_steps: '200' });
+  await deploy.submit();
+  await expect(deploy.form).toHaveCount(0);
+  await expect(deploy.binding('ptrig')).toContainText('ubx/ptrig');
+  await expect(deploy.binding('ptrig').getByTestId('deploy-binding-values')).toContainText('sched_priority = 10');
+  await expect(deploy.candidate('trig')).toHaveAttribute('data-bound', 'true');
+  await expect(page.getByTestId('dirty')).toBeVisible();
+
+  // Undo and redo cover the binding.
+  await page.getByTestId('undo').click();
+  await expect(deploy.binding('ptrig')).toHaveCount(0);
+  await page.getByTestId('redo').click();
+  await expect(deploy.binding('ptrig')).toHaveCount(1);
+
+  // The canvas draws the merge, the bound ptrig marked.
+  await deploy.view.getByTestId('deploy-show-merged').check();
+  await expect(editor.block('ptrig')).toBeVisible();
+  await expect(page.getByTestId('deploy-marks')).toHaveCount(1);
+  await expect(editor.block('ptrig')).toHaveCSS('border-top-color', 'rgb(234, 88, 12)');
+  await deploy.view.getByTestId('deploy-show-merged').uncheck();
+  await expect(editor.block('ptrig')).toHaveCount(0);
+
+  const system = path.join(dir, 'system.usc');
+  const deployFile = path.join(dir, 'deploy.usc');
+  await editor.exportTo('export-usc', system);
+  await deploy.exportTo(deployFile);
+  const text = readFileSync(deployFile, 'utf8');
+  expect(text).toContain('{ name = "ptrig", type = "ubx/ptrig" }');
+  expect(text).toContain('chain0 = { { b = "#trig", num_steps = 1 } }');
+  const run = launch(['-c', `${system},${deployFile}`, '-t', '2']);
+  expect(run.stderr).not.toMatch(/error/i);
+  expect(run.status).toBe(0);
+  // The ptrig wrote its statistics on stop: one row, its cycles stopped at autostop_steps.
+  const csv = path.join(stats, 'ptrig.tstats');
+  expect(existsSync(csv)).toBe(true);
+  const rows = readFileSync(csv, 'utf8').trim().split('\n');
+  expect(rows[0]).toBe('block, cnt, min_us, max_us, avg_us');
+  expect(rows[1]?.split(', ').slice(0, 2)).toEqual(['ptrig', '200']);
+});
+
+test("an example's deploy.usc opens into the deploy view and is changed there", async ({ page }) => {
+  const editor = new EditorPage(page);
+  const deploy = new DeployPage(page);
+  await editor.open();
+  await editor.openExample('flat/pid/system.usc');
+  await deploy.show();
+  await deploy.view.getByTestId('deploy-open-beside').click();
+  await expect(deploy.binding('ptrig').getByTestId('deploy-binding-values')).toContainText('sched_priority = 50');
+  await deploy.binding('ptrig').getByTestId('binding-edit').click();
+  await expect(deploy.field('sched_priority')).toHaveValue('50');
+  await deploy.fill({ sched_policy: 'SCHED_OTHER', sched_priority: '0' });
+  await deploy.submit();
+  await expect(deploy.binding('ptrig').getByTestId('deploy-binding-values')).toContainText('sched_policy = SCHED_OTHER');
+  await deploy.binding('ptrig').getByTestId('binding-unbind').click();
+  await expect(deploy.binding('ptrig')).toHaveCount(0);
+  await expect(deploy.candidate('trig')).toHaveAttribute('data-bound', 'false');
+});
