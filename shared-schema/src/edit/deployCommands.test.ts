@@ -122,9 +122,14 @@ describe('exportPort at deploy time', () => {
 });
 
 describe('compose() of [system, deploy] decides', () => {
-  it('refuses a result that does not compose, with its message, the document unchanged', () => {
-    const deploy: System = { blocks: [{ name: 'x', type: 'ubx/ptrig' }], configurations: [{ name: 'x', config: { chain0: [{ b: '#gone' }] } }] };
-    expect(apply(deploy, bindFifo)).toMatchObject({ ok: false, refusal: { reason: expect.stringMatching(/^the deploy document does not compose with the system: .*'gone'/) } });
+  it('refuses a result that does not compose, with its message', () => {
+    const deploy: System = { imports: ['ptrig'], blocks: [{ name: 'x', type: 'ubx/ptrig' }], configurations: [{ name: 'x', config: { chain0: [{ b: '#gone' }] } }] };
+    expect(apply(deploy, bindFifo)).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("'gone'") } });
+    expect(apply({}, { kind: 'exportPort', src: 'gone.out' })).toMatchObject({ ok: false, refusal: { reason: "unknown block 'gone'" } });
+  });
+  it('a binding whose trig the system no longer has can still be unbound', () => {
+    const deploy: System = { imports: ['ptrig'], blocks: [{ name: 'x', type: 'ubx/ptrig' }], configurations: [{ name: 'x', config: { chain0: [{ b: '#gone' }] } }] };
+    expect(apply(deploy, { kind: 'unbind', block: 'x' })).toMatchObject({ ok: true, deploy: { blocks: [], configurations: [] } });
   });
 });
 

@@ -172,16 +172,18 @@ function verify(c: DeployCommand, before: System, after: System, merged: FlatMod
 }
 
 /** compose()'s first error as a refusal (its JSON path, else `$`). */
-function composeRefusal(c: ComposedDocument['composed'], prefix = ''): Refusal {
+function composeRefusal(c: ComposedDocument['composed']): Refusal {
   const error = c.diagnostics.find((d) => d.severity === 'error');
-  return { reason: `${prefix}${error?.message ?? 'the result does not compose'}`, path: error?.jsonPath ?? (error?.path ? `$.${error.path}` : '$') };
+  return { reason: error?.message ?? 'the result does not compose', path: error?.jsonPath ?? (error?.path ? `$.${error.path}` : '$') };
 }
 
 export type DeployApplyResult = { ok: true; deploy: System; next: ComposedDocument } | { ok: false; refusal: Refusal };
 
 /**
- * Applies `command` to the deploy document `deploy` of the document `doc`:
- * refused when the system does not compose, when the edit refuses (an
+ * Applies `command` to the deploy document `deploy` of the document `doc`
+ * (which need not compose with the system now: a binding whose trig the
+ * system lost can still be unbound): refused when the system does not
+ * compose, when the edit refuses (an
  * unknown or already bound trig, a type that is no active trigger, a name
  * taken, ...), when [system, deploy] does not compose then (compose()'s
  * first error), or when the catalog or the design's rules refuse a value
@@ -190,9 +192,10 @@ export type DeployApplyResult = { ok: true; deploy: System; next: ComposedDocume
 export function applyDeployCommand(doc: EditDocument, deploy: DeployFile, command: DeployCommand, catalog: Catalog | undefined): DeployApplyResult {
   const system = composeDocument(doc, catalog).composed;
   if (system.flat === undefined || hasErrors(system.diagnostics)) return { ok: false, refusal: { reason: 'the system does not compose; fix or undo what is wrong first', path: '$' } };
+  // A deploy document the system no longer composes with (its trig deleted) can still be changed: the result decides.
   const merged = composeDeploy(doc, deploy, catalog).composed;
-  if (merged.flat === undefined || hasErrors(merged.diagnostics)) return { ok: false, refusal: composeRefusal(merged, 'the deploy document does not compose with the system: ') };
-  const edited = edit({ deploy: deploy.system, system: system.flat, merged: merged.flat, catalog }, command);
+  const now = merged.flat !== undefined && !hasErrors(merged.diagnostics) ? merged.flat : system.flat;
+  const edited = edit({ deploy: deploy.system, system: system.flat, merged: now, catalog }, command);
   if (!edited.ok) return edited;
   const next = composeDeploy(doc, { ...deploy, system: edited.root }, catalog);
   if (next.composed.flat === undefined || hasErrors(next.composed.diagnostics)) return { ok: false, refusal: composeRefusal(next.composed) };
