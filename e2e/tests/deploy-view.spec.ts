@@ -3,7 +3,9 @@
 // priority out of range for SCHED_FIFO refused with the reason first),
 // both files exported and run by the built runtime with -c
 // system.usc,deploy.usc: the ptrig's timing statistics show it stepped
-// exactly its autostop_steps cycles.
+// exactly its autostop_steps cycles. Also: an example's deploy.usc opened
+// and changed there, a port exported at deploy time, and the warning for
+// an active block in the composition.
 import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
@@ -88,7 +90,24 @@ test("an example's deploy.usc opens into the deploy view and is changed there", 
   await deploy.fill({ sched_policy: 'SCHED_OTHER', sched_priority: '0' });
   await deploy.submit();
   await expect(deploy.binding('ptrig').getByTestId('deploy-binding-values')).toContainText('sched_policy = SCHED_OTHER');
+  // A port exported to an mqueue at deploy time, drawn on the merged canvas.
+  await deploy.view.getByTestId('deploy-export-src').selectOption('controller.out');
+  await deploy.view.getByTestId('deploy-export-add').click();
+  await expect(deploy.view.locator('[data-testid="deploy-export-port"][data-src="controller.out"]')).toBeVisible();
+  await deploy.view.getByTestId('deploy-show-merged').check();
+  await expect(editor.connection('controller.out', null)).toBeVisible();
   await deploy.binding('ptrig').getByTestId('binding-unbind').click();
   await expect(deploy.binding('ptrig')).toHaveCount(0);
   await expect(deploy.candidate('trig')).toHaveAttribute('data-bound', 'false');
+});
+
+test('an active block in the composition itself is warned of in the deploy view', async ({ page }) => {
+  const editor = new EditorPage(page);
+  const deploy = new DeployPage(page);
+  await editor.open();
+  await page.getByTestId('new-system').click();
+  await editor.dropBlock('ubx/ptrig', 40, 40);
+  await expect(editor.block('ptrig')).toBeVisible();
+  await deploy.show();
+  await expect(deploy.view.locator('[data-testid="deploy-composable-warning"][data-block="ptrig"]')).toContainText('bind it at deploy time instead');
 });

@@ -4,7 +4,7 @@
 // at deploy time, the deploy document's own problems, opening a deploy
 // file, exporting deploy.usc and drawing the merge on the canvas. Every
 // change is a deploy command of the store (undoable, autosaved).
-import { findBlockType, hasAttr, portShape, type ConfigMap, type FlatModel, type Catalog } from '@usc/shared-schema';
+import { findBlockType, hasAttr, luaValue, portShape, type Catalog, type ConfigMap, type FlatModel } from '@usc/shared-schema';
 import { useRef, useState, type ChangeEvent } from 'react';
 import { downloadText } from '../../download';
 import { deployViewOf, type DeployEditing } from '../../store/deployEditing';
@@ -24,7 +24,7 @@ function outputPorts(flat: FlatModel, catalog: Catalog | undefined): string[] {
 
 const valueSummary = (config: ConfigMap): string =>
   Object.entries(config)
-    .map(([k, v]) => `${k} = ${typeof v === 'string' ? v : JSON.stringify(v)}`)
+    .map(([k, v]) => `${k} = ${typeof v === 'string' ? v : luaValue(v)}`)
     .join(', ');
 
 type Editing = { trig: string } | { block: string } | undefined;
@@ -45,6 +45,8 @@ export function DeployView({ doc, store }: { doc: DocumentState; store: Document
   }
   const activeTypes = (doc.catalog?.blocks ?? []).filter((b) => hasAttr(b, 'trigger') && hasAttr(b, 'active'));
   const ports = doc.flat === undefined ? [] : outputPorts(view.merged ?? doc.flat, doc.catalog).filter((p) => !view.exports.some((e) => e.src === p));
+  // What the merge adds to the system's own problems (those are in the problems panel already).
+  const problems = view.problems.filter((p) => !doc.problems.some((q) => q.text === p.text));
   const opened = async (p: Promise<unknown>): Promise<void> => {
     const r = (await p) as { reason: string } | undefined;
     setOpenProblem(r?.reason);
@@ -193,11 +195,11 @@ export function DeployView({ doc, store }: { doc: DocumentState; store: Document
         </button>
       </div>
 
-      {view.problems.length > 0 && (
+      {problems.length > 0 && (
         <>
           <h4>Problems of the merge</h4>
           <ul className="deploy-warnings" data-testid="deploy-problems">
-            {view.problems.map((p, i) => (
+            {problems.map((p, i) => (
               <li key={i} className={p.severity}>
                 {p.text}
               </li>
