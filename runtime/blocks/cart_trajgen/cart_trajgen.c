@@ -257,7 +257,10 @@ static void trajgen_step(ubx_block_t *b)
 	struct trajgen_info *inf = b->private_data;
 	double msr[7], perr[3], rerr[3], dist, angle;
 
-	if (ubx_port_read_double(inf->msr_port, msr, 7) == 7 && frame_quat_normalize(msr + 3) == 0) {
+	/* a pose with a non-finite value is no pose (the command is integrated
+	 * from step to step: one NaN would stay in it for good) */
+	if (ubx_port_read_double(inf->msr_port, msr, 7) == 7 && isfinite(msr[0] + msr[1] + msr[2]) &&
+	    frame_quat_normalize(msr + 3) == 0) {
 		memcpy(inf->msr, msr, sizeof(msr));
 		inf->have_pos = 1;
 	}

@@ -229,6 +229,42 @@ static void test_no_pose(ubx_node_t *nd)
 		BT_CHECK(cmd[k] == 0.0);
 }
 
+/* A pose that is not finite is no pose: one NaN position (a glitch
+ * upstream) must not poison the command, which is integrated from step to
+ * step; the generator goes on from the last good pose and, with good poses
+ * again, commands finite twists within max_vel. */
+static void test_nan_pose(ubx_node_t *nd)
+{
+	static const double wp[] = { 1, 0, 0, 0, 0, 0, 1 }, good[] = { 0, 0, 0, 0, 0, 0, 1 };
+	static const double nan_pos[] = { NAN, 0, 0, 0, 0, 0, 1 }, inf_pos[] = { 0, INFINITY, 0, 0, 0, 0, 1 };
+	struct tj_rig r = tj_rig(nd, "tj_nanpose", wp, 1);
+	double cmd[6], before[6];
+
+	bt_run(r.tj);
+	for (int s = 0; s < 10; s++) {
+		bt_buffer_write(r.msr, "double", good, 7);
+		BT_OK(ubx_cblock_step(r.tj));
+		BT_CHECK(bt_buffer_read(r.cmd, "double", before, 6) == 6);
+	}
+	BT_CHECK(before[0] > 0.0);
+	for (int s = 0; s < 2; s++) {
+		bt_buffer_write(r.msr, "double", s ? inf_pos : nan_pos, 7);
+		BT_OK(ubx_cblock_step(r.tj));
+		BT_CHECK(bt_buffer_read(r.cmd, "double", cmd, 6) == 6);
+		for (int k = 0; k < 6; k++)
+			BT_CHECK(isfinite(cmd[k]));
+	}
+	for (int s = 0; s < 10; s++) {
+		bt_buffer_write(r.msr, "double", good, 7);
+		BT_OK(ubx_cblock_step(r.tj));
+		BT_CHECK(bt_buffer_read(r.cmd, "double", cmd, 6) == 6);
+		for (int k = 0; k < 6; k++)
+			BT_CHECK(isfinite(cmd[k]));
+		BT_CHECK(norm3(cmd) <= 0.1 + 1e-12);
+	}
+	BT_CHECK(cmd[0] > before[0]); /* still accelerating towards x = 1 */
+}
+
 int main(void)
 {
 	ubx_node_t *nd = bt_node(modules);
@@ -237,6 +273,7 @@ int main(void)
 	test_loop_and_configs(nd);
 	test_config_errors(nd);
 	test_no_pose(nd);
+	test_nan_pose(nd);
 	ubx_node_destroy(nd);
 	return 0;
 }
