@@ -37,3 +37,15 @@ describe('applyCommand', () => {
     expect(r.ok && r.root.connections).toEqual([{ src: 'a.o', tgt: 'b.i' }]);
   });
 });
+
+describe('applyCommand: a value no usc file can hold', () => {
+  it('refuses null, NaN and infinity with the validator reason and path, never throwing', () => {
+    const { doc, current } = openDocument({ path: 'top.usc', root: { blocks: [{ name: 'a', type: 'ubx/random' }] }, files }, catalog);
+    const nul = applyCommand(doc, current, { kind: 'setConfig', block: 'a', key: 'loglevel', value: null as unknown as number }, catalog);
+    expect(nul).toEqual({ ok: false, refusal: { reason: 'invalid value of type null', path: '$.configurations[0].config.loglevel' } });
+    const nan = applyCommand(doc, current, { kind: 'setConfig', block: 'a', key: 'min_max_config', value: { min: Number.NaN, max: 1 } }, catalog);
+    expect(nan).toEqual({ ok: false, refusal: { reason: 'invalid number (NaN or infinity)', path: '$.configurations[0].config.min_max_config.min' } });
+    const inf = applyCommand(doc, current, { kind: 'setConnection', src: null, tgt: null, config: { x: Infinity } }, catalog);
+    expect(inf.ok).toBe(false);
+  });
+});

@@ -6,6 +6,7 @@ import type { JsonValue } from '../canonical.js';
 import type { Catalog } from '../catalog.js';
 import { hasErrors } from '../diagnostics.js';
 import type { ConfigMap, System } from '../system.js';
+import { validateShape } from '../validate.js';
 import { addBlock, deleteBlock, renameBlock } from './blocks.js';
 import { chainOf, clearSchedule, setChain, setSchedule, type ChainItem } from './chains.js';
 import { clearConfigValue, configPath, configValueProblem, setConfigValue } from './configs.js';
@@ -87,6 +88,9 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
   if (flat === undefined) return { ok: false, refusal: { reason: 'the document does not compose; fix or undo what is wrong first', path: '$' } };
   const edited = edit({ root: doc.root, flat, catalog }, command);
   if (!edited.ok) return edited;
+  // A value no usc file can hold (null, NaN, infinity) would not even write out: refused with the validator's reason.
+  const shape = validateShape(edited.root).diagnostics.find((d) => d.severity === 'error');
+  if (shape !== undefined) return { ok: false, refusal: { reason: shape.message, path: shape.jsonPath ?? '$' } };
   const next = composeDocument({ ...doc, root: edited.root }, catalog);
   const error = next.composed.diagnostics.find((d) => d.severity === 'error');
   if (next.composed.flat === undefined || hasErrors(next.composed.diagnostics)) {

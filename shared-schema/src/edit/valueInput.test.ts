@@ -21,3 +21,15 @@ describe('parseValueInput', () => {
     expect(parseValueInput('')).toMatchObject({ ok: false });
   });
 });
+
+describe('parseValueInput: values no usc file can hold', () => {
+  it('refuses null (JSON) anywhere in the value, which would not write out as Lua', () => {
+    expect(parseValueInput('null')).toEqual({ ok: false, reason: 'not a value: null is no value in a usc file (the × button clears a value)' });
+    expect(parseValueInput('{"min": null}')).toMatchObject({ ok: false });
+    expect(parseValueInput('[1, null]')).toMatchObject({ ok: false });
+  });
+  it('reads a negative hexadecimal number as Lua does (not NaN)', () => {
+    expect(parseValueInput('-0x10')).toEqual({ ok: true, value: -16 });
+    expect(parseValueInput('{ -0x1, 0x1f }')).toEqual({ ok: true, value: [-1, 31] });
+  });
+});

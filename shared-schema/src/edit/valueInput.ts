@@ -31,7 +31,10 @@ class LuaValueParser {
     this.i += word[0].length;
     if (word[0] === 'true') return true;
     if (word[0] === 'false') return false;
-    return Number(word[0]);
+    // Number() reads `0x10` but not `-0x10`: the sign is taken off first.
+    const n = word[0].startsWith('-') ? -Number(word[0].slice(1)) : Number(word[0]);
+    if (!Number.isFinite(n)) throw new Error(`'${word[0]}' is no finite number`);
+    return n;
   }
 
   private string(quote: string): string {
@@ -76,14 +79,30 @@ class LuaValueParser {
   }
 }
 
+/** Why a JSON value holds no usc value (`null` anywhere: a Lua table cannot hold nil), or undefined. */
+function nullIn(v: unknown): string | undefined {
+  if (v === null) return 'null is no value in a usc file (the × button clears a value)';
+  if (typeof v !== 'object') return undefined;
+  for (const x of Object.values(v as object)) {
+    const bad = nullIn(x);
+    if (bad !== undefined) return bad;
+  }
+  return undefined;
+}
+
 /** The value of `text`; `isString`: the config is a char (string) config, so text that is no literal is the string. */
 export function parseValueInput(text: string, isString = false): ParsedValue {
   const t = text.trim();
   if (isString && !/^["'{]/.test(t)) return { ok: true, value: text };
+  let json: unknown;
   try {
-    return { ok: true, value: JSON.parse(t) as JsonValue };
+    json = JSON.parse(t);
   } catch {
     // Not JSON: read it as a Lua value below.
+  }
+  if (json !== undefined) {
+    const bad = nullIn(json);
+    return bad === undefined ? { ok: true, value: json as JsonValue } : { ok: false, reason: `not a value: ${bad}` };
   }
   try {
     return { ok: true, value: new LuaValueParser(t).parse() };
