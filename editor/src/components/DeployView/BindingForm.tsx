@@ -5,6 +5,7 @@
 // its field (or under the form) and the form keeps what was typed.
 import type { Catalog, CatalogBlock, ConfigMap, Refusal } from '@usc/shared-schema';
 import { useMemo, useState } from 'react';
+import { ProblemNote } from './ProblemNote';
 import { bindingFields, fieldTexts, fieldValues, refusedKey, type BindingField } from './bindingFields';
 
 export interface BindingFormProps {
@@ -113,21 +114,13 @@ export function BindingForm({ trig, types, catalog, binding, onSubmit, onCancel 
               </th>
               <td>
                 <FieldInput field={f} texts={texts} setText={setText} />
-                {problems[f.key] !== undefined && (
-                  <div className="problem" role="alert" data-testid="deploy-field-problem" data-key={f.key}>
-                    {problems[f.key]}
-                  </div>
-                )}
+                <ProblemNote text={problems[f.key]} testId="deploy-field-problem" dataKey={f.key} />
               </td>
             </tr>
           ))}
         </tbody>
       </table>
-      {formProblem !== undefined && (
-        <div className="problem" role="alert" data-testid="deploy-form-problem">
-          {formProblem}
-        </div>
-      )}
+      <ProblemNote text={formProblem} testId="deploy-form-problem" />
       <div className="binding-row">
         <button type="submit" data-testid="binding-submit">
           {binding === undefined ? 'Bind' : 'Apply'}

@@ -10,6 +10,7 @@ import { downloadText } from '../../download';
 import { deployViewOf, type DeployEditing } from '../../store/deployEditing';
 import type { DocumentState, DocumentStore } from '../../store/documentStore';
 import { BindingForm } from './BindingForm';
+import { ProblemNote } from './ProblemNote';
 import './deployView.css';
 
 /** The output ports of a flat model's blocks (`block.port`), as the catalog has them. */
@@ -87,11 +88,7 @@ export function DeployView({ doc, store }: { doc: DocumentState; store: Document
           </button>
         )}
       </div>
-      {openProblem !== undefined && (
-        <div className="problem" role="alert" data-testid="deploy-open-problem">
-          {openProblem}
-        </div>
-      )}
+      <ProblemNote text={openProblem} testId="deploy-open-problem" />
       <label className="deploy-show">
         <input type="checkbox" data-testid="deploy-show-merged" checked={doc.showDeployed} disabled={view.merged === undefined} onChange={(e) => store.setShowDeployed(e.target.checked)} /> canvas shows the system with the deploy document merged (read-only)
       </label>
