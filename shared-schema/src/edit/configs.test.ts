@@ -55,3 +55,27 @@ describe('clearConfig', () => {
     expect(apply(ROOT, { kind: 'clearConfig', block: 'a', key: 'loglevel' })).toEqual({ ok: false, refusal: { reason: "config 'loglevel' of 'a' is not set", path: '$' } });
   });
 });
+
+describe('setConfig of a key the root removes', () => {
+  it('drops the removal of that key, so the value set is the one that holds (a remove entry acts on the root own values too)', () => {
+    const cleared = apply(ROOT, { kind: 'clearConfig', block: 'leaf/rnd', key: 'loglevel' });
+    expect(cleared.ok && cleared.root.remove).toEqual({ configurations: [{ name: 'leaf/rnd', keys: ['loglevel'] }] });
+    const set = cleared.ok ? apply(cleared.root, { kind: 'setConfig', block: 'leaf/rnd', key: 'loglevel', value: 5 }) : cleared;
+    expect(set.ok && set.root.remove).toBeUndefined();
+    expect(set.ok && set.next.composed.flat?.configurations.find((c) => c.name === 'leaf/rnd')).toEqual({
+      name: 'leaf/rnd',
+      config: { loglevel: 5, min_max_config: { min: 0, max: 3 } },
+      from: { loglevel: '', min_max_config: 'leaf' },
+    });
+    const two: System = { ...ROOT, remove: { configurations: [{ name: 'leaf/rnd', keys: ['loglevel', 'min_max_config'] }] } };
+    const one = apply(two, { kind: 'setConfig', block: 'leaf/rnd', key: 'loglevel', value: 1 });
+    expect(one.ok && one.root.remove).toEqual({ configurations: [{ name: 'leaf/rnd', keys: ['min_max_config'] }] });
+  });
+  it('refuses while the root removes all of the block configuration, saying so', () => {
+    const all: System = { ...ROOT, remove: { configurations: [{ name: 'leaf/rnd' }] } };
+    expect(apply(all, { kind: 'setConfig', block: 'leaf/rnd', key: 'loglevel', value: 5 })).toEqual({
+      ok: false,
+      refusal: { reason: "this system removes all configuration of 'leaf/rnd' (so a value set here would be removed too); restore it first", path: '$.remove.configurations[0]' },
+    });
+  });
+});

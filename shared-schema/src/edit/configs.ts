@@ -15,6 +15,13 @@ import { accept, refuse, type EditResult, type Refusal } from './result.js';
 /** Sets `key` of `block` in the root: in the entry that sets it already, else the block's first entry, else a new one. */
 export function setConfigValue(ctx: EditContext, args: { block: string; key: string; value: JsonValue }): EditResult {
   if (!ctx.flat.blocks.some((b) => b.name === args.block)) return refuse(`no block '${args.block}'`);
+  // The root's remove entries act on its own configurations too (rule book 4.4, "including P itself"):
+  // a key it removes would take the new value away again, so that key's removal goes.
+  const removes = ctx.root.remove?.configurations ?? [];
+  const all = removes.findIndex((r) => r.name === args.block && r.keys === undefined);
+  if (all !== -1) {
+    return refuse(`this system removes all configuration of '${args.block}' (so a value set here would be removed too); restore it first`, `$.remove.configurations[${all}]`);
+  }
   const list = ctx.root.configurations ?? [];
   let at = list.findIndex((c) => c.name === args.block && args.key in c.config);
   if (at === -1) at = list.findIndex((c) => c.name === args.block);
@@ -22,7 +29,17 @@ export function setConfigValue(ctx: EditContext, args: { block: string; key: str
     at === -1
       ? [...list, { name: args.block, config: { [args.key]: args.value } }]
       : list.map((c, i) => (i === at ? { name: c.name, config: { ...c.config, [args.key]: args.value } } : c));
-  return accept({ ...ctx.root, configurations: next });
+  const out: System = { ...ctx.root, configurations: next };
+  if (removes.some((r) => r.name === args.block && r.keys?.includes(args.key) === true)) {
+    const kept = removes.flatMap((r) => {
+      if (r.name !== args.block || r.keys === undefined) return [r];
+      const keys = r.keys.filter((k) => k !== args.key);
+      return keys.length === 0 ? [] : [{ ...r, keys }];
+    });
+    out.remove = tidyRemove({ ...ctx.root.remove, configurations: kept });
+    if (out.remove === undefined) delete out.remove;
+  }
+  return accept(out);
 }
 
 /** Clears `key` of `block`: the root's own value is dropped (an inherited one shows again); an inherited value gets a remove entry. */
