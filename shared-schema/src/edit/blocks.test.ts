@@ -85,3 +85,26 @@ describe('deleteBlock', () => {
     expect(apply({}, { kind: 'deleteBlock', name: 'x' })).toEqual({ ok: false, refusal: { reason: "no block 'x'", path: '$' } });
   });
 });
+
+describe('references in node configurations and schedule options', () => {
+  const root: System = {
+    imports: ['stdtypes', 'random', 'trig'],
+    blocks: [{ name: 'a', type: 'ubx/random' }, { name: 'b', type: 'ubx/random' }, { name: 't', type: 'ubx/trig' }],
+    node_configurations: { steps: { type: 'struct ubx_triggee', config: [{ b: '#a', num_steps: 1 }, { b: '#b', num_steps: 1 }] } },
+    configurations: [{ name: 't', config: { chain0: '&steps' } }],
+  };
+  it('renaming a block renames its #references in a node configuration (compose() refused the rename before)', () => {
+    const r = apply(root, { kind: 'renameBlock', name: 'a', to: 'src' });
+    expect(r.ok && r.root.node_configurations).toEqual({ steps: { type: 'struct ubx_triggee', config: [{ b: '#src', num_steps: 1 }, { b: '#b', num_steps: 1 }] } });
+    expect(r.ok && r.next.composed.flat?.node_configurations['steps']?.config).toEqual([{ b: '#src', num_steps: 1 }, { b: '#b', num_steps: 1 }]);
+  });
+  it('deleting a block drops its chain entry from a node configuration', () => {
+    const r = apply(root, { kind: 'deleteBlock', name: 'a' });
+    expect(r.ok && r.root.node_configurations?.['steps']?.config).toEqual([{ b: '#b', num_steps: 1 }]);
+  });
+  it('renaming a block renames its #references in schedule options', () => {
+    const scheduled: System = { blocks: [{ name: 'a', type: 'ubx/random' }, { name: 't', type: 'ubx/trig' }], schedules: [{ trig: 't', plugin: 'dataflow', options: { first: '#a' } }] };
+    const r = apply(scheduled, { kind: 'renameBlock', name: 'a', to: 'z' });
+    expect(r.ok && r.root.schedules).toEqual([{ trig: 't', plugin: 'dataflow', options: { first: '#z' } }]);
+  });
+});

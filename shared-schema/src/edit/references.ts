@@ -1,5 +1,6 @@
 // Every block reference a root system makes (configuration names,
-// connection ends, `#block` values, chain entries, schedules, remove
+// connection ends, `#block` values in configurations, connection configs,
+// node configurations and schedule options, chain entries, schedules, remove
 // entries), mapped in one walk: renaming a block rewrites them, deleting a
 // block or a mount drops them, as the `remove` rule of composition.md 4.4
 // takes a removed block's configurations, connections and chain entries along.
@@ -86,8 +87,13 @@ export function mapBlockRefs(system: System, f: RefMap): System {
       if (trig === null) return [];
       const next = { ...s, trig };
       if (s.blocks !== undefined) next.blocks = s.blocks.map(f).filter(present);
+      if (s.options !== undefined) next.options = mapConfig(s.options, f);
       return [next];
     });
+  }
+  // `#block` values inside node configurations are references of this system too (rule book section 3).
+  if (system.node_configurations !== undefined) {
+    out.node_configurations = Object.fromEntries(Object.entries(system.node_configurations).map(([k, n]) => [k, { ...n, config: mapValue(n.config, f) }]));
   }
   if (system.remove !== undefined) {
     const r = system.remove;
