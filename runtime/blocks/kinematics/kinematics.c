@@ -26,6 +26,9 @@
 
 enum { KIN_PATH_MAX = 4096, KIN_NAME_MAX = 256 };
 
+/* The input ports, as bits of kin_info.bad_inputs. */
+enum { KIN_IN_POS, KIN_IN_VEL, KIN_IN_TWIST };
+
 struct kin_info {
 	ubx_port_t *pos_port, *vel_port, *twist_in_port, *pose_port, *twist_out_port, *cmd_port;
 	struct chain chain;
@@ -34,6 +37,7 @@ struct kin_info {
 	int have_pos;
 	int have_pose; /* pose holds the last pose written */
 	int singular; /* the last DLS solve failed (damping 0 only) */
+	unsigned bad_inputs; /* ports whose last sample was not finite (1 << KIN_IN_*) */
 	double q[CHAIN_MAX_JOINTS], qdot[CHAIN_MAX_JOINTS], cmd[CHAIN_MAX_JOINTS];
 	double J[6 * CHAIN_MAX_JOINTS];
 	double pose[7], twist[6], cmd_twist[6];
@@ -146,7 +150,37 @@ static int kin_start(ubx_block_t *b)
 	inf->have_pos = 0;
 	inf->have_pose = 0;
 	inf->singular = 0;
+	inf->bad_inputs = 0;
 	return UBX_OK;
+}
+
+/* Reads at most n doubles from port into dst, only when every value read
+ * is finite (a NaN or inf from a broken sensor or upstream block must not
+ * reach cmd_jntvel): returns how many were taken, 0 for none or a sample
+ * that is passed over (dst untouched then). Warns once each time a port
+ * turns to non-finite samples. Step path safe. */
+static long kin_read_finite(ubx_block_t *b, struct kin_info *inf, int which, double *dst, size_t n)
+{
+	static const char *const names[] = { "msr_jntpos", "msr_jntvel", "cmd_ee_twist" };
+	ubx_port_t *port = which == KIN_IN_POS ? inf->pos_port : which == KIN_IN_VEL ? inf->vel_port
+									     : inf->twist_in_port;
+	double v[CHAIN_MAX_JOINTS];
+	long got = ubx_port_read_double(port, v, n);
+	unsigned bit = 1u << which;
+
+	if (got <= 0)
+		return 0;
+	for (long i = 0; i < got; i++) {
+		if (!isfinite(v[i])) {
+			if (!(inf->bad_inputs & bit))
+				ubx_warn(b, "%s not finite (element %ld): passed over until finite", names[which], i);
+			inf->bad_inputs |= bit;
+			return 0;
+		}
+	}
+	inf->bad_inputs &= ~bit;
+	memcpy(dst, v, (size_t)got * sizeof(double));
+	return got;
 }
 
 /* Reads, computes and writes as the file comment says; never fails,
@@ -159,10 +193,10 @@ static void kin_step(ubx_block_t *b)
 	long got;
 
 	/* a short read updates its first joints, the rest stay held */
-	if (ubx_port_read_double(inf->pos_port, inf->q, n) > 0)
+	if (kin_read_finite(b, inf, KIN_IN_POS, inf->q, n) > 0)
 		inf->have_pos = 1;
-	ubx_port_read_double(inf->vel_port, inf->qdot, n);
-	got = ubx_port_read_double(inf->twist_in_port, inf->cmd_twist, 6);
+	kin_read_finite(b, inf, KIN_IN_VEL, inf->qdot, n);
+	got = kin_read_finite(b, inf, KIN_IN_TWIST, inf->cmd_twist, 6);
 	memset(inf->cmd, 0, sizeof(inf->cmd));
 	if (!inf->have_pos) {
 		ubx_port_write_double(inf->cmd_port, inf->cmd, n);

@@ -287,6 +287,49 @@ static void test_dls_round_trip(ubx_node_t *nd)
 	BT_CHECK(bt_log_contains(nd, "singular Jacobian with damping 0"));
 }
 
+/* Inputs that are not finite (a NaN from a broken sensor or upstream
+ * block) never reach cmd_jntvel: a joint position or velocity sample with
+ * one is passed over (the last good one is held, and before any good one
+ * nothing but 0 is written), a twist with one commands no motion. */
+static void test_non_finite_inputs(ubx_node_t *nd)
+{
+	static const double q6[] = { 0.3, -0.4, 0.9, 0.5, -0.7, 0.2 }, tw6[] = { 0.1, -0.05, 0.02, 0.1, 0.2, -0.3 };
+	static const double qnan[] = { 0.3, -0.4, NAN, 0.5, -0.7, 0.2 }, qinf[] = { 0.3, -0.4, 0.9, 0.5, INFINITY, 0.2 };
+	static const double twinf[] = { 0.1, INFINITY, 0, 0, 0, 0 }, twnan[] = { 0, 0, 0, 0, 0, NAN };
+	static const double qd_nan[] = { 1, 0, 0, 0, 0, NAN };
+	struct kin_rig r = kin_rig(nd, "nonfinite", 6, urdf_file("arm6.urdf", arm6), NULL, NULL, 0.01);
+	struct kin_rig f = kin_rig(nd, "nonfinite_first", 6, urdf_file("arm6.urdf", arm6), NULL, NULL, 0.01);
+	double pose0[7], cmd0[6], pose[7], cmd[6], tw[6], scratch[7];
+
+	kin_eval(&r, q6, NULL, tw6, pose0, NULL, cmd0);
+	for (int s = 0; s < 2; s++) {
+		kin_eval(&r, s ? qinf : qnan, NULL, tw6, pose, NULL, cmd);
+		for (int k = 0; k < 7; k++)
+			BT_CHECK(pose[k] == pose0[k]); /* the last good q held */
+		for (int k = 0; k < 6; k++)
+			BT_CHECK(cmd[k] == cmd0[k]);
+	}
+	BT_CHECK(bt_log_contains(nd, "msr_jntpos not finite (element 2)"));
+	for (int s = 0; s < 2; s++) {
+		kin_eval(&r, q6, NULL, s ? twnan : twinf, NULL, NULL, cmd);
+		for (int k = 0; k < 6; k++)
+			BT_CHECK(cmd[k] == 0.0);
+	}
+	BT_CHECK(bt_log_contains(nd, "cmd_ee_twist not finite (element 1)"));
+	/* a velocity sample with a NaN: the last good one (none: 0) is held */
+	kin_eval(&r, q6, qd_nan, NULL, NULL, tw, NULL);
+	for (int k = 0; k < 6; k++)
+		BT_CHECK(tw[k] == 0.0);
+	/* no good position yet: only cmd_jntvel's 0, no pose */
+	bt_buffer_write(f.pos, "double", qnan, 6);
+	bt_buffer_write(f.twist_in, "double", tw6, 6);
+	BT_OK(ubx_cblock_step(f.kin));
+	BT_CHECK(bt_buffer_read(f.pose, "double", scratch, 7) == 0);
+	BT_CHECK(bt_buffer_read(f.cmd, "double", cmd, 6) == 6);
+	for (int k = 0; k < 6; k++)
+		BT_CHECK(cmd[k] == 0.0);
+}
+
 /* Init fails with UBX_ECONFIG_VALUE and the log names what. */
 static void expect_error(ubx_node_t *nd, const char *model, long n, const char *base, const char *tip,
 			 const char *msg, int line)
@@ -433,6 +476,7 @@ int main(void)
 	test_fk_prismatic(nd);
 	test_jacobian(nd);
 	test_dls_round_trip(nd);
+	test_non_finite_inputs(nd);
 	test_urdf_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;
