@@ -90,3 +90,24 @@ describe('exportPort and setConnection', () => {
     });
   });
 });
+
+describe('connecting what the root removes', () => {
+  const L2: System = { imports: ['stdtypes', 'random'], blocks: [{ name: 'rnd', type: 'ubx/random' }, { name: 'r2', type: 'ubx/random' }], connections: [{ src: 'rnd.rnd', tgt: 'r2.seed', type: 'ubx/mqueue' }, { src: 'r2.rnd', type: 'ubx/mqueue' }] };
+  const f2 = modelFilesFrom({ 'l2.usc': { system: L2 } });
+  const on = (root: System, c: Command) => {
+    const { doc, current } = openDocument({ path: 'top.usc', root, files: f2 }, catalog);
+    return applyCommand(doc, current, c, catalog);
+  };
+  const root: System = { subsystems: { l: { load: 'l2.usc' } }, remove: { connections: [{ src: 'l/rnd.rnd', tgt: 'l/r2.seed' }, { src: 'l/r2.rnd' }] } };
+  it('restores the inherited connection instead of writing one the remove entry would delete again', () => {
+    const r = on(root, { kind: 'connect', src: 'l/rnd.rnd', tgt: 'l/r2.seed' });
+    expect(r.ok && r.root).toEqual({ subsystems: { l: { load: 'l2.usc' } }, remove: { connections: [{ src: 'l/r2.rnd' }] } });
+    expect(r.ok && r.next.composed.flat?.connections.filter((c) => c.tgt !== null)).toEqual([{ src: 'l/rnd.rnd', tgt: 'l/r2.seed', type: 'ubx/mqueue', config: {}, from: 'l' }]);
+  });
+  it('refuses to export a port whose export the root removes, saying where', () => {
+    expect(on(root, { kind: 'exportPort', src: 'l/r2.rnd' })).toEqual({
+      ok: false,
+      refusal: { reason: "this system removes the connection 'l/r2.rnd' -> nil; restore it instead (an export written here would be removed too)", path: '$.remove.connections[1]' },
+    });
+  });
+});

@@ -12,12 +12,18 @@ import type { FlatModel } from '../flat.js';
 import { parsePortRef } from '../names.js';
 import { withImports, type EditContext } from './context.js';
 import { connectionEnds, tidyRemove } from './references.js';
+import { restoreRemoved } from './restore.js';
 import { accept, refuse, type EditResult, type Refusal } from './result.js';
 
 /** The iblock type a connection between two ports gets when it names none (composition.md section 6). */
 export const DEFAULT_CONNECTION_TYPE = 'ubx/lfds_cyclic';
 
-/** Connects `src` (`BLOCK.PORT` or an iblock `BLOCK`) to `tgt`, in the root. */
+/** The index of the root's remove.connections entry with exactly these ends, or -1. */
+function removedAt(ctx: EditContext, src: string | null, tgt: string | null): number {
+  return (ctx.root.remove?.connections ?? []).findIndex((c) => (c.src ?? null) === src && (c.tgt ?? null) === tgt);
+}
+
+/** Connects `src` (`BLOCK.PORT` or an iblock `BLOCK`) to `tgt`, in the root; a connection the root removes is restored instead. */
 export function connect(ctx: EditContext, args: { src: string; tgt: string }): EditResult {
   const connections = ctx.root.connections ?? [];
   const path = `$.connections[${connections.length}]`;
@@ -36,6 +42,10 @@ export function connect(ctx: EditContext, args: { src: string; tgt: string }): E
   if (driver !== undefined) {
     return refuse(driver.src === args.src ? `'${args.src}' is already connected to '${args.tgt}'` : `input '${args.tgt}' is already driven by '${driver.src ?? driver.type ?? '?'}'`, `${path}.tgt`);
   }
+  // The root's remove entry would delete an own connection with these ends (the first in collection
+  // order is the root's own, rule book 4.4) and leave the inherited one: drawing it again restores it.
+  const removed = removedAt(ctx, args.src, args.tgt);
+  if (removed !== -1) return restoreRemoved(ctx, { kind: 'connection', src: args.src, tgt: args.tgt });
   const both = parsePortRef(args.src)?.port !== undefined && parsePortRef(args.tgt)?.port !== undefined;
   const iblock = ctx.catalog === undefined || !both ? undefined : findBlockType(ctx.catalog, DEFAULT_CONNECTION_TYPE);
   const root = iblock?.module === undefined ? ctx.root : withImports(ctx.root, [iblock.module]);
@@ -77,6 +87,8 @@ export function exportPort(ctx: EditContext, args: { src: string; type?: string 
   if (ref === undefined || ref.port === undefined) return refuse(`invalid port reference '${args.src}' (expected BLOCK.PORT)`, `${path}.src`);
   if (!ctx.flat.blocks.some((b) => b.name === ref.block)) return refuse(`unknown block '${ref.block}'`, `${path}.src`);
   const type = args.type ?? DEFAULT_EXPORT_TYPE;
+  const removed = removedAt(ctx, args.src, null);
+  if (removed !== -1) return refuse(`this system removes the connection '${args.src}' -> nil; restore it instead (an export written here would be removed too)`, `$.remove.connections[${removed}]`);
   if (ctx.flat.connections.some((c) => c.src === args.src && c.tgt === null && c.type === type)) return refuse(`'${args.src}' is already exported to a ${type}`, `${path}.src`);
   const proto = ctx.catalog === undefined ? undefined : findBlockType(ctx.catalog, type);
   if (ctx.catalog !== undefined && proto?.kind !== 'iblock') return refuse(`unknown iblock type '${type}'`, `${path}.type`);
