@@ -1,7 +1,8 @@
 // The editor's commands as data (so a store can record, replay and undo
 // them) and applyCommand(): the edit on the root system, then compose() of
 // the new document; a result that does not compose, or a connection or a
-// value the catalog refuses, is a refusal and the document stays as it was.
+// value the catalog refuses (also a value that changes a connected port's
+// length or type), is a refusal and the document stays as it was.
 import type { JsonValue } from '../canonical.js';
 import type { Catalog } from '../catalog.js';
 import { hasErrors } from '../diagnostics.js';
@@ -59,10 +60,28 @@ function edit(ctx: EditContext, c: Command): EditResult {
   return (EDITS[c.kind] as (ctx: EditContext, c: Command) => EditResult)(ctx, c);
 }
 
+const PORT_CODES = new Set(['unknown-port', 'port-direction', 'port-mismatch', 'not-an-iblock']);
+
+/**
+ * A connection problem the result has and the document before it had not:
+ * a value that changes a port (its length or type config) under an existing
+ * connection, said as the reason the value is refused.
+ */
+function brokenConnection(current: ComposedDocument, next: ComposedDocument, path: string): Refusal | undefined {
+  const before = new Set(current.checked.filter((d) => PORT_CODES.has(d.code)).map((d) => d.message));
+  const found = next.checked.find((d) => PORT_CODES.has(d.code) && !before.has(d.message));
+  return found === undefined ? undefined : { reason: `the change would break a connection: ${found.message}`, path };
+}
+
 /** The catalog's objection to what the command wrote, judged on the composed result. */
-function verify(c: Command, root: System, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
+function verify(c: Command, root: System, current: ComposedDocument, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
   const flat = next.composed.flat;
   if (catalog === undefined || flat === undefined) return undefined;
+  if (c.kind === 'setConfig' || c.kind === 'clearConfig' || c.kind === 'restore') {
+    const path = c.kind === 'setConfig' ? configPath(root, c.block, c.key) : '$';
+    const value = c.kind === 'setConfig' ? configValueProblem(flat, catalog, c.block, c.key, path) : undefined;
+    return value ?? brokenConnection(current, next, path);
+  }
   const last = `$.connections[${(root.connections ?? []).length - 1}]`;
   if (c.kind === 'connect') return connectionProblem(flat, catalog, c.src, c.tgt, last);
   if (c.kind === 'exportPort') return connectionProblem(flat, catalog, c.src, null, last);
@@ -70,7 +89,6 @@ function verify(c: Command, root: System, next: ComposedDocument, catalog: Catal
     const i = (root.connections ?? []).findIndex((k) => (k.src ?? null) === c.src && (k.tgt ?? null) === c.tgt);
     return connectionProblem(flat, catalog, c.src, c.tgt, `$.connections[${i}]`);
   }
-  if (c.kind === 'setConfig') return configValueProblem(flat, catalog, c.block, c.key, configPath(root, c.block, c.key));
   if (c.kind === 'setChain') return configValueProblem(flat, catalog, c.trig, c.chain ?? 'chain0', configPath(root, c.trig, c.chain ?? 'chain0'));
   return undefined;
 }
@@ -96,7 +114,7 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
   if (next.composed.flat === undefined || hasErrors(next.composed.diagnostics)) {
     return { ok: false, refusal: { reason: error?.message ?? 'the result does not compose', path: error?.jsonPath ?? (error?.path ? `$.${error.path}` : '$') } };
   }
-  const objection = verify(command, edited.root, next, catalog);
+  const objection = verify(command, edited.root, current, next, catalog);
   if (objection !== undefined) return { ok: false, refusal: objection };
   return { ok: true, root: edited.root, next };
 }

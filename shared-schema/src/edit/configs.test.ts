@@ -79,3 +79,31 @@ describe('setConfig of a key the root removes', () => {
     });
   });
 });
+
+describe('a value that changes the length of a connected port', () => {
+  const SAT: System = { imports: ['stdtypes', 'saturation_double'], blocks: [{ name: 'sat', type: 'ubx/saturation_double' }], configurations: [{ name: 'sat', config: { data_len: 2 } }] };
+  const satFiles = modelFilesFrom({ 'sat.usc': { system: SAT } });
+  const on = (root: System, c: Command) => {
+    const { doc, current } = openDocument({ path: 'top.usc', root, files: satFiles }, catalog);
+    return applyCommand(doc, current, c, catalog);
+  };
+  const root: System = {
+    imports: ['stdtypes', 'ramp_double', 'lfds_cyclic'],
+    subsystems: { s: { load: 'sat.usc' } },
+    blocks: [{ name: 'r', type: 'ubx/ramp_double' }],
+    configurations: [{ name: 'r', config: { data_len: 2 } }],
+    connections: [{ src: 'r.out', tgt: 's/sat.in' }],
+  };
+  it('is refused with the connection it would break, on either end, across the subsystem boundary', () => {
+    expect(on(root, { kind: 'setConfig', block: 'r', key: 'data_len', value: 3 })).toMatchObject({
+      ok: false,
+      refusal: { reason: "the change would break a connection: connection 'r.out' -> 's/sat.in': 'r.out' is double[3] but 's/sat.in' is double[2]", path: '$.configurations[0].config.data_len' },
+    });
+    expect(on(root, { kind: 'setConfig', block: 's/sat', key: 'data_len', value: 3 })).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("'s/sat.in' is double[3]") } });
+    expect(on(root, { kind: 'clearConfig', block: 'r', key: 'data_len' })).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("'r.out' is double[1]") } });
+  });
+  it('is taken when the length stays what the connection has, or without a connection', () => {
+    expect(on(root, { kind: 'setConfig', block: 'r', key: 'data_len', value: 2 }).ok).toBe(true);
+    expect(on({ ...root, connections: [] }, { kind: 'setConfig', block: 'r', key: 'data_len', value: 3 }).ok).toBe(true);
+  });
+});
