@@ -70,7 +70,7 @@ const PORT_CODES = new Set(['unknown-port', 'port-direction', 'port-mismatch', '
 function brokenConnection(current: ComposedDocument, next: ComposedDocument, path: string): Refusal | undefined {
   const before = new Set(current.checked.filter((d) => PORT_CODES.has(d.code)).map((d) => d.message));
   const found = next.checked.find((d) => PORT_CODES.has(d.code) && !before.has(d.message));
-  return found === undefined ? undefined : { reason: `the change would break a connection: ${found.message}`, path };
+  return found === undefined ? undefined : { reason: `the change would break a connection: ${found.message} (to change both ends, delete the connection, change them, connect again)`, path };
 }
 
 /** The catalog's objection to what the command wrote, judged on the composed result. */

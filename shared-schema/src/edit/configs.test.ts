@@ -97,7 +97,7 @@ describe('a value that changes the length of a connected port', () => {
   it('is refused with the connection it would break, on either end, across the subsystem boundary', () => {
     expect(on(root, { kind: 'setConfig', block: 'r', key: 'data_len', value: 3 })).toMatchObject({
       ok: false,
-      refusal: { reason: "the change would break a connection: connection 'r.out' -> 's/sat.in': 'r.out' is double[3] but 's/sat.in' is double[2]", path: '$.configurations[0].config.data_len' },
+      refusal: { reason: "the change would break a connection: connection 'r.out' -> 's/sat.in': 'r.out' is double[3] but 's/sat.in' is double[2] (to change both ends, delete the connection, change them, connect again)", path: '$.configurations[0].config.data_len' },
     });
     expect(on(root, { kind: 'setConfig', block: 's/sat', key: 'data_len', value: 3 })).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("'s/sat.in' is double[3]") } });
     expect(on(root, { kind: 'clearConfig', block: 'r', key: 'data_len' })).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("'r.out' is double[1]") } });
