@@ -108,3 +108,30 @@ describe('references in node configurations and schedule options', () => {
     expect(r.ok && r.root.schedules).toEqual([{ trig: 't', plugin: 'dataflow', options: { first: '#z' } }]);
   });
 });
+
+describe('deleting what a value of the root still refers to', () => {
+  it('refuses, naming the value, instead of compose()s bare "unknown block"', () => {
+    const own: System = { blocks: [{ name: 'a', type: 'ubx/random' }, { name: 't', type: 'ubx/trig' }], configurations: [{ name: 't', config: { tstats_profile_path: '#a' } }] };
+    expect(apply(own, { kind: 'deleteBlock', name: 'a' })).toEqual({
+      ok: false,
+      refusal: { reason: "'a' is still referenced by config 'tstats_profile_path' of 't' ('#a'); change that value first", path: '$.configurations[0].config.tstats_profile_path' },
+    });
+    const inherited: System = { subsystems: { leaf: { load: 'lib/leaf.usc' } }, blocks: [{ name: 't', type: 'ubx/trig' }], connections: [], configurations: [{ name: 't', config: { x: { y: ['#leaf/rnd'] } } }] };
+    expect(apply(inherited, { kind: 'deleteBlock', name: 'leaf/rnd' })).toMatchObject({ ok: false, refusal: { path: '$.configurations[0].config.x.y[0]' } });
+    expect(apply(inherited, { kind: 'unmount', name: 'leaf' })).toEqual({
+      ok: false,
+      refusal: { reason: "'leaf/rnd' of subsystem 'leaf' is still referenced by config 'x' of 't'; change that value first", path: '$.configurations[0].config.x.y[0]' },
+    });
+  });
+});
+
+describe('deleting what a subsystem itself still refers to', () => {
+  it('is refused with the position in the subsystem file (compose()s error named no place)', () => {
+    const holds: System = { imports: ['stdtypes', 'random', 'trig'], blocks: [{ name: 'rnd', type: 'ubx/random' }, { name: 'trig', type: 'ubx/trig' }], configurations: [{ name: 'trig', config: { tstats_profile_path: '#rnd' } }] };
+    const text = 'return bd.system {\n  blocks = {\n    { name = "rnd", type = "ubx/random" },\n    { name = "trig", type = "ubx/trig" },\n  },\n  configurations = { { name = "trig", config = { tstats_profile_path = "#rnd" } } },\n}\n';
+    const f = modelFilesFrom({ 'holds.usc': { system: holds, text } });
+    const { doc, current } = openDocument({ path: 'top.usc', root: { subsystems: { h: { load: 'holds.usc' } } }, files: f }, catalog);
+    const r = applyCommand(doc, current, { kind: 'deleteBlock', name: 'h/rnd' }, catalog);
+    expect(r).toMatchObject({ ok: false, refusal: { reason: expect.stringMatching(/^holds\.usc:6: block 'h\/rnd' was removed at top\.usc:\d+ but is still referenced here$/), path: '$' } });
+  });
+});

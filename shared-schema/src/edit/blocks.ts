@@ -6,7 +6,7 @@ import { findBlockType, type Catalog } from '../catalog.js';
 import { isValidName } from '../names.js';
 import type { System } from '../system.js';
 import { checkNewName, isNameTaken, isOwnBlock, withImports, type EditContext } from './context.js';
-import { dropRefsTo, mapBlockRefs, tidyRemove } from './references.js';
+import { dropRefsTo, keptRefTo, mapBlockRefs, tidyRemove } from './references.js';
 import { accept, refuse, type EditResult } from './result.js';
 
 /** The modules a block type needs: its own and those of its ports' types (stdtypes, mostly). */
@@ -60,6 +60,8 @@ export function renameBlock(ctx: EditContext, args: { name: string; to: string }
 /** Deletes a block: the root's own one with what refers to it; an inherited one by a `remove` entry. */
 export function deleteBlock(ctx: EditContext, args: { name: string }): EditResult {
   if (!ctx.flat.blocks.some((b) => b.name === args.name)) return refuse(`no block '${args.name}'`);
+  const kept = keptRefTo(ctx.root, args.name);
+  if (kept !== undefined) return refuse(`'${args.name}' is still referenced by ${kept.owner} ('${kept.ref}'); change that value first`, kept.path);
   const cleaned: System = dropRefsTo(ctx.root, args.name);
   if (isOwnBlock(ctx.root, args.name)) return accept({ ...cleaned, blocks: (ctx.root.blocks ?? []).filter((b) => b.name !== args.name) });
   const remove = tidyRemove({ ...cleaned.remove, blocks: [...(cleaned.remove?.blocks ?? []), args.name] });

@@ -5,7 +5,7 @@
 // length or type), is a refusal and the document stays as it was.
 import type { JsonValue } from '../canonical.js';
 import type { Catalog } from '../catalog.js';
-import { hasErrors } from '../diagnostics.js';
+import { formatPosition, hasErrors } from '../diagnostics.js';
 import type { ConfigMap, System } from '../system.js';
 import { validateShape } from '../validate.js';
 import { addBlock, deleteBlock, renameBlock } from './blocks.js';
@@ -112,7 +112,11 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
   const next = composeDocument({ ...doc, root: edited.root }, catalog);
   const error = next.composed.diagnostics.find((d) => d.severity === 'error');
   if (next.composed.flat === undefined || hasErrors(next.composed.diagnostics)) {
-    return { ok: false, refusal: { reason: error?.message ?? 'the result does not compose', path: error?.jsonPath ?? (error?.path ? `$.${error.path}` : '$') } };
+    // An error in a loaded file (a subsystem's own reference to what the edit removes) says where it is.
+    const elsewhere = error?.file !== undefined && error.file !== doc.path;
+    const reason = `${elsewhere ? `${formatPosition(error)}: ` : ''}${error?.message ?? 'the result does not compose'}`;
+    const path = elsewhere ? '$' : (error?.jsonPath ?? (error?.path ? `$.${error.path}` : '$'));
+    return { ok: false, refusal: { reason, path } };
   }
   const objection = verify(command, edited.root, current, next, catalog);
   if (objection !== undefined) return { ok: false, refusal: objection };

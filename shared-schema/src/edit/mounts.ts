@@ -4,7 +4,7 @@
 import { dirName, normalizePath } from '../paths.js';
 import type { System } from '../system.js';
 import { checkNewName, mountNames, type EditContext } from './context.js';
-import { dropRefsTo, mapBlockRefs } from './references.js';
+import { dropRefsTo, keptRefTo, mapBlockRefs } from './references.js';
 import { accept, refuse, type EditResult } from './result.js';
 
 /** The `load` path that names file `to` from file `from` (both under one root): relative to from's directory. */
@@ -29,6 +29,8 @@ export function mountSubsystem(ctx: EditContext, args: { name: string; load: str
 /** Unmounts a named mount of the root; the root's configurations, connections, chain entries and removes into it go too. */
 export function unmountSubsystem(ctx: EditContext, args: { name: string }): EditResult {
   if (!mountNames(ctx.root).includes(args.name)) return refuse(`'${args.name}' is not a subsystem mounted by this system`);
+  const kept = keptRefTo(ctx.root, args.name);
+  if (kept !== undefined) return refuse(`'${kept.ref.slice(1)}' of subsystem '${args.name}' is still referenced by ${kept.owner}; change that value first`, kept.path);
   const cleaned: System = dropRefsTo(ctx.root, args.name);
   const subs = ctx.root.subsystems;
   let rest: System['subsystems'];

@@ -114,7 +114,56 @@ export function mapBlockRefs(system: System, f: RefMap): System {
   return out;
 }
 
+const under = (block: string): RefMap => (b) => (b === block || b.startsWith(`${block}/`) ? null : b);
+
 /** Drops every reference to `block` or to a block below it (a mount path). */
 export function dropRefsTo(system: System, block: string): System {
-  return mapBlockRefs(system, (b) => (b === block || b.startsWith(`${block}/`) ? null : b));
+  return mapBlockRefs(system, under(block));
+}
+
+/** The first `#` value referring to `block` or below it that dropRefsTo cannot take away (keptRef). */
+export function keptRefTo(system: System, block: string): KeptRef | undefined {
+  return keptRef(system, under(block));
+}
+
+/** A `#block` string still in a root after `f` dropped what it could: where it is, for a refusal. */
+export interface KeptRef {
+  ref: string;
+  /** JSON path of the string in the root: `$.configurations[1].config.target`. */
+  path: string;
+  /** What holds it: `config 'target' of 't'`. */
+  owner: string;
+}
+
+function keptIn(v: JsonValue, f: RefMap, path: string): { ref: string; path: string } | undefined {
+  if (typeof v === 'string') return v.startsWith('#') && f(v.slice(1)) === null ? { ref: v, path } : undefined;
+  if (typeof v !== 'object') return undefined;
+  // A chain entry `{ b = "#dropped" }` goes with its list element (mapValue): not a kept reference.
+  const entries: [string, JsonValue][] = Array.isArray(v)
+    ? v.flatMap((x, i): [string, JsonValue][] => (isDroppedEntry(x, f) ? [] : [[`[${i}]`, x]]))
+    : Object.entries(v).map(([k, x]) => [`.${k}`, x]);
+  for (const [step, x] of entries) {
+    const found = keptIn(x, f, `${path}${step}`);
+    if (found !== undefined) return found;
+  }
+  return undefined;
+}
+
+/**
+ * The first `#block` string of `system` that `f` drops but mapBlockRefs
+ * cannot take away (no chain entry: a value of its own), or undefined. Such
+ * a value would make compose() refuse; a command says which one it is.
+ */
+export function keptRef(system: System, f: RefMap): KeptRef | undefined {
+  const places: [JsonValue, string, string][] = [
+    ...(system.configurations ?? []).flatMap((c, i) => Object.entries(c.config).map(([k, v]): [JsonValue, string, string] => [v, `$.configurations[${i}].config.${k}`, `config '${k}' of '${c.name}'`])),
+    ...(system.connections ?? []).map((c, i): [JsonValue, string, string] => [c.config ?? {}, `$.connections[${i}].config`, `the config of connection '${c.src ?? 'nil'}' -> '${c.tgt ?? 'nil'}'`]),
+    ...Object.entries(system.node_configurations ?? {}).map(([n, c]): [JsonValue, string, string] => [c.config, `$.node_configurations.${n}.config`, `node configuration '${n}'`]),
+    ...(system.schedules ?? []).map((sc, i): [JsonValue, string, string] => [sc.options ?? {}, `$.schedules[${i}].options`, `the options of the schedule of '${sc.trig}'`]),
+  ];
+  for (const [v, path, owner] of places) {
+    const found = keptIn(v, f, path);
+    if (found !== undefined) return { ...found, owner };
+  }
+  return undefined;
 }
