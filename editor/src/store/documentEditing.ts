@@ -23,7 +23,7 @@ import {
 import { clearSaved, loadDocument, saveDocument, type SaveStorage } from './autosave';
 import { mergeCatalogs, parseCatalog } from './catalogs';
 import { composedView, type Problem } from './composedView';
-import { deployChanged, type DeployDocument } from './deployEditing';
+import type { DeployDocument } from './deployEditing';
 import type { DocumentState, DocumentStore } from './documentStore';
 import { emptyHistory, recorded, redone, undone, type History } from './history';
 import { layoutWithout, type Layout } from './layoutSidecar';
@@ -124,7 +124,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const picked = s.selectedConnection;
     const selectedConnection = picked !== undefined && flat?.connections.some((c) => c.src === picked.src && c.tgt === picked.tgt) === true ? picked : undefined;
     const selectedGroup = s.selectedGroup !== undefined && flat?.blocks.some((b) => b.name.startsWith(`${s.selectedGroup}/`)) === true ? s.selectedGroup : undefined;
-    const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || deployChanged(s.deploy);
+    const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || s.deploy !== undefined;
     ctx.set({ ...view, layout, selected, selectedConnection, selectedGroup, dirty, canUndo: history.past.length > 0, canRedo: history.future.length > 0, refusal: undefined });
     autosave(ctx.get());
   };
@@ -250,7 +250,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       const s = ctx.get();
       if (s.document === undefined) return;
       history = emptyHistory();
-      ctx.set({ deploy: s.deploy?.origin === undefined ? undefined : { ...s.deploy, system: s.deploy.origin } });
+      ctx.set({ deploy: undefined });
       show({ ...s.document, root: s.originRoot ?? {} }, {});
     },
     dismissRefusal: () => ctx.set({ refusal: undefined }),
