@@ -4,15 +4,15 @@
 // both files exported and run by the built runtime with -c
 // system.usc,deploy.usc: the ptrig's timing statistics show it stepped
 // exactly its autostop_steps cycles. Also: an example's deploy.usc opened
-// and changed there, a port exported at deploy time, and the warning for
-// an active block in the composition.
+// and changed there, a port exported at deploy time, the warning for an
+// active block in the composition, a deploy file from disk, autosave.
 import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { expect, test } from '@playwright/test';
 import { DeployPage } from '../pages/DeployPage';
 import { EditorPage } from '../pages/EditorPage';
-import { hasRuntime, launch, ubxLaunch } from '../pages/runtime';
+import { examplesDir, hasRuntime, launch, ubxLaunch } from '../pages/runtime';
 
 test('a ptrig bound in the deploy view runs the exported system with its deploy.usc', async ({ page }) => {
   test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
@@ -110,4 +110,31 @@ test('an active block in the composition itself is warned of in the deploy view'
   await expect(editor.block('ptrig')).toBeVisible();
   await deploy.show();
   await expect(deploy.view.locator('[data-testid="deploy-composable-warning"][data-block="ptrig"]')).toContainText('bind it at deploy time instead');
+});
+
+test('a deploy file from disk opens into the deploy view; the deploy document survives a reload until discarded', async ({ page }) => {
+  const editor = new EditorPage(page);
+  const deploy = new DeployPage(page);
+  await editor.open();
+  await editor.openExample('composition/rndchain.usc');
+  await deploy.show();
+  // Only the root's trig is a candidate: the links' trigs are stepped by it.
+  await expect(deploy.view.getByTestId('trigger-candidate')).toHaveCount(1);
+  const mine = readFileSync(path.join(examplesDir, 'composition/deploy.usc'), 'utf8').replace('usec = 100000', 'usec = 5000');
+  await deploy.view.getByTestId('deploy-open-file-input').setInputFiles({ name: 'mine.usc', mimeType: 'text/plain', buffer: Buffer.from(mine) });
+  await expect(deploy.binding('ptrig').getByTestId('deploy-binding-values')).toContainText('period = { sec = 0, usec = 5000 }');
+  await expect(deploy.candidate('trig')).toHaveAttribute('data-bound', 'true');
+  // A file that does not compose with the system is refused with the reason.
+  const bad = mine.replace('#trig', '#nosuch');
+  await deploy.view.getByTestId('deploy-open-file-input').setInputFiles({ name: 'bad.usc', mimeType: 'text/plain', buffer: Buffer.from(bad) });
+  await expect(deploy.view.getByTestId('deploy-open-problem')).toContainText("does not compose with composition/rndchain.usc");
+  await expect(deploy.view.getByTestId('deploy-open-problem')).toContainText('nosuch');
+
+  await page.reload();
+  await expect(editor.status).toHaveAttribute('data-status', 'ready');
+  await deploy.show();
+  await expect(deploy.binding('ptrig').getByTestId('deploy-binding-values')).toContainText('usec = 5000');
+  await page.getByTestId('discard').click();
+  await expect(deploy.binding('ptrig')).toHaveCount(0);
+  await expect(page.getByTestId('dirty')).toHaveCount(0);
 });

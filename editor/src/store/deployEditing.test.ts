@@ -81,7 +81,8 @@ describe('the deploy document in the store', () => {
     await s.open('flat/pid/system.usc');
     expect(await s.openDeploy('flat/pid/deploy.usc')).toBeUndefined();
     expect(deployViewOf(s.getState())?.bindings.map((b) => [b.block, b.config['sched_priority']])).toEqual([['ptrig', 50]]);
-    expect(s.getState().dirty).toBe(false);
+    // The root's file has no deploy document: one beside it is a local change.
+    expect(s.getState().dirty).toBe(true);
     expect(await s.openLocalDeploy('other.usc', 'return bd.system { blocks = { { name = "p", type = "ubx/ptrig" } }, configurations = { { name = "p", config = { chain0 = { { b = "#nosuch" } } } } } }')).toMatchObject({
       reason: expect.stringContaining('does not compose with flat/pid/system.usc'),
     });

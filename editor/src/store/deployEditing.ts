@@ -2,11 +2,12 @@
 // merged after the root, as `ubx-launch -c system.usc,deploy.usc` does)
 // kept beside the root, changed only by shared-schema's deploy commands,
 // each one an undoable step of the store's history (commitDeploy), so
-// undo/redo, autosave and export see it as they see the root. What the
-// deploy view shows (candidates, bindings, the merged model) is derived.
+// undo/redo, autosave and export see it as they see the root. The root's
+// file has no deploy document: one beside it is a local change (dirty,
+// autosaved, gone with "Discard local changes"). What the deploy view
+// shows (candidates, bindings, the merged model) is derived.
 import {
   applyDeployCommand,
-  canonicalJson,
   composableWarnings,
   composeDeploy,
   deployBindings,
@@ -39,15 +40,8 @@ export interface DeployDocument {
   system: System;
   /** What it loads itself, as read. */
   files?: ModelFiles | undefined;
-  /** Its system as it came from its file; undefined: started in the editor. */
-  origin: System | undefined;
   /** Where it came from: a served file's path, `local:NAME` (from disk), `` (started here). */
   from: string;
-}
-
-/** Whether the deploy document differs from where it came from (a deploy started here always does). */
-export function deployChanged(d: DeployDocument | undefined): boolean {
-  return d !== undefined && (d.origin === undefined || canonicalJson(d.system) !== canonicalJson(d.origin));
 }
 
 /** A deploy document as autosaved, or undefined when `v` is none (an older save, a hand edit). */
@@ -55,7 +49,7 @@ export function savedDeploy(v: unknown): DeployDocument | undefined {
   if (typeof v !== 'object' || v === null) return undefined;
   const d = v as Partial<DeployDocument>;
   if (typeof d.path !== 'string' || typeof d.system !== 'object' || d.system === null) return undefined;
-  return { path: d.path, system: d.system, origin: typeof d.origin === 'object' && d.origin !== null ? d.origin : undefined, from: typeof d.from === 'string' ? d.from : '' };
+  return { path: d.path, system: d.system, from: typeof d.from === 'string' ? d.from : '' };
 }
 
 /** What the deploy view shows of the document and its deploy document. */
@@ -162,7 +156,7 @@ export function deployEditing(ctx: DeployContext): DeployEditing {
     const system = read.files[path]?.system ?? {};
     const doc = editable(command);
     if ('reason' in doc) return doc;
-    const deploy: DeployDocument = { path: mergedAs, system, files: read.files, origin: system, from };
+    const deploy: DeployDocument = { path: mergedAs, system, files: read.files, from };
     const merged = composeDeploy(doc, deploy, ctx.get().catalog).composed;
     const error = merged.diagnostics.find((d) => d.severity === 'error');
     if (error !== undefined || merged.flat === undefined) return refuse({ reason: `${path} does not compose with ${doc.path}: ${error?.message ?? 'unknown error'}`, path: '$' }, command);
@@ -175,7 +169,7 @@ export function deployEditing(ctx: DeployContext): DeployEditing {
       const doc = editable(`deploy ${command.kind}`);
       if ('reason' in doc) return doc;
       const s = ctx.get();
-      const deploy = s.deploy ?? { path: deployPathFor(doc.path), system: {}, origin: undefined, from: '' };
+      const deploy = s.deploy ?? { path: deployPathFor(doc.path), system: {}, from: '' };
       const r = applyDeployCommand(doc, deploy, command, s.catalog);
       if (!r.ok) return refuse(r.refusal, `deploy ${command.kind}`);
       ctx.commitDeploy({ ...deploy, system: r.deploy });
