@@ -14,7 +14,9 @@ add_executable(test_robot_can_steppath test_robot_can_steppath.c can_pdo.c ../co
   ../common/steppath.c)
 target_link_libraries(test_robot_can_steppath PRIVATE ubx m)
 set_target_properties(test_robot_can_steppath PROPERTIES ENABLE_EXPORTS ON)
-set_target_properties(joint_sim test_robot_can_steppath PROPERTIES
+add_executable(test_robot_can_faults test_robot_can_faults.c can_pdo.c ../common/blocktest.c)
+target_link_libraries(test_robot_can_faults PRIVATE ubx m)
+set_target_properties(joint_sim test_robot_can_steppath test_robot_can_faults PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
 
 # The driver against a real SocketCAN (vcan) in a qemu guest

@@ -54,6 +54,10 @@ ip link add dev vcan_down type vcan || fail "cannot create vcan_down"
 # 1. config and interface errors, with a real SocketCAN
 "$T/test_robot_can" || fail "test_robot_can"
 
+# 1b. non-finite commands, controller error frames, EMCY (the test program
+# plays both nodes: nothing else may be on vcan0 yet)
+"$T/test_robot_can_faults" vcan0 || fail "test_robot_can_faults"
+
 # 2. the step path against the motor controllers
 start_sim /tmp/sim.log vcan0 1 2
 "$T/test_robot_can_steppath" vcan0 || fail "test_robot_can_steppath"

@@ -18,7 +18,10 @@
  * with a non-zero error code until an EMCY "error reset", a malformed TPDO
  * until the next good one, or a socket error in this step), and while no
  * command newer than timeout_ms has arrived on cmd_jntvel. A stale joint
- * is sent NMT start again every timeout_ms (a controller that rebooted). */
+ * is sent NMT start again every timeout_ms (a controller that rebooted).
+ * A command with a value that is not finite is replaced by zero for every
+ * joint (it must never reach a motor: inf would saturate to INT32_MAX
+ * counts/s, and the joints beside a NaN have no trustworthy command). */
 #include <errno.h>
 #include <math.h>
 #include <net/if.h>
@@ -66,11 +69,13 @@ struct rcan_info {
 	size_t n; /* num_joints */
 	int64_t timeout_ns;
 	int64_t cmd_ns; /* receipt of the last command, INT64_MIN: none since start */
+	int bad_cmd;    /* the last command had a value that is not finite */
+	unsigned long bad_cmds;
 	ubx_port_t *p_pos, *p_vel, *p_cmd, *p_status;
 	unsigned long tx_dropped, rx_errors, tx_errors;
 	signed char joint_of_node[CAN_PDO_NODE_MAX + 1]; /* node id -> joint index */
 	struct rcan_joint joint[RCAN_MAX_JOINTS];
-	double cmd[RCAN_MAX_JOINTS], out_pos[RCAN_MAX_JOINTS], out_vel[RCAN_MAX_JOINTS];
+	double cmd[RCAN_MAX_JOINTS], cmd_in[RCAN_MAX_JOINTS], out_pos[RCAN_MAX_JOINTS], out_vel[RCAN_MAX_JOINTS];
 	int status[RCAN_MAX_JOINTS];
 	/* tx: a command per joint, then an NMT start per stale joint */
 	struct can_frame rx[RCAN_RECV_BATCH], tx[2 * RCAN_MAX_JOINTS];
@@ -349,7 +354,8 @@ static int rcan_start(ubx_block_t *b)
 		inf->cmd[i] = 0.0;
 	}
 	inf->cmd_ns = INT64_MIN;
-	inf->tx_dropped = inf->rx_errors = inf->tx_errors = 0;
+	inf->bad_cmd = 0;
+	inf->tx_dropped = inf->rx_errors = inf->tx_errors = inf->bad_cmds = 0;
 	ret = rcan_nmt_all(b, inf, CAN_PDO_NMT_START);
 	if (ret)
 		rcan_nmt_all(b, inf, CAN_PDO_NMT_STOP);
@@ -410,9 +416,24 @@ static void rcan_step(ubx_block_t *b)
 	if (io_fault && inf->rx_errors++ % 1000 == 0)
 		ubx_err(b, "%s: receive failed: %s (%lu times)", inf->ifname, strerrorname_np(errno),
 			inf->rx_errors);
-	got = ubx_port_read_double(inf->p_cmd, inf->cmd, inf->n);
-	if (got > 0)
+	got = ubx_port_read_double(inf->p_cmd, inf->cmd_in, inf->n);
+	if (got > 0) {
+		int finite = 1;
+
+		for (long i = 0; i < got; i++)
+			finite = finite && isfinite(inf->cmd_in[i]);
+		if (finite) {
+			memcpy(inf->cmd, inf->cmd_in, (size_t)got * sizeof(double));
+		} else {
+			/* one bad value means a broken source: stop every joint */
+			memset(inf->cmd, 0, sizeof(inf->cmd));
+			if (!inf->bad_cmd && inf->bad_cmds++ % 1000 == 0)
+				ubx_err(b, "cmd_jntvel not finite: every joint commanded zero (%lu times)",
+					inf->bad_cmds);
+		}
+		inf->bad_cmd = !finite;
 		inf->cmd_ns = now;
+	}
 	cmd_fresh = inf->cmd_ns != INT64_MIN && now - inf->cmd_ns <= inf->timeout_ns;
 	for (size_t i = 0; i < inf->n; i++) {
 		struct rcan_joint *j = &inf->joint[i];

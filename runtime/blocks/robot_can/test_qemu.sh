@@ -8,7 +8,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 example="$(cd "$here/../../../examples/robot-can" && pwd)"
 files=(
   "$UBX_BUILD/bin/ubx-launch" "$UBX_BUILD/bin/ubx-mq" "$UBX_BUILD/lib" "$UBX_LUA_DIR"
-  "$UBX_BUILD/tests/test_robot_can" "$UBX_BUILD/tests/test_robot_can_steppath" "$UBX_BUILD/tests/joint_sim"
+  "$UBX_BUILD/tests/test_robot_can" "$UBX_BUILD/tests/test_robot_can_steppath" "$UBX_BUILD/tests/test_robot_can_faults" "$UBX_BUILD/tests/joint_sim"
   "$here/qemu_system.usc" "$example" "$(command -v candump)" "$(command -v cansend)"
 )
 args=()

@@ -1,0 +1,143 @@
+/* test_robot_can_faults.c: ubx/robot_can against a real vcan, this program playing both nodes: commands that are not finite, seen in the RPDOs the driver sends and its status.
+ *
+ * The test's own raw socket on IFACE sends the nodes' TPDOs (so both
+ * joints are fresh before every step) and reads the driver's RPDOs back. Needs IFACE up and nothing else on it
+ * (test_qemu.sh runs it in the guest before joint_sim starts).
+ * usage: test_robot_can_faults IFACE */
+#include <errno.h>
+#include <math.h>
+#include <net/if.h>
+#include <poll.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/raw.h>
+
+#include "../common/blocktest.h"
+#include "can_pdo.h"
+
+enum { JOINTS = 2 };
+
+struct rig {
+	ubx_node_t *nd;
+	ubx_block_t *drv, *cmd, *st;
+	int fd; /* the nodes' side */
+};
+
+/* A raw socket on ifname receiving the driver's RPDOs to nodes 1 and 2. */
+static int nodes_socket(const char *ifname)
+{
+	struct can_filter filter[JOINTS];
+	struct sockaddr_can addr = { .can_family = AF_CAN };
+	int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
+
+	BT_CHECK(fd >= 0);
+	for (int i = 0; i < JOINTS; i++) {
+		filter[i].can_id = (canid_t)(CAN_PDO_RPDO1_BASE + 1 + i);
+		filter[i].can_mask = CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_SFF_MASK;
+	}
+	BT_CHECK(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filter, sizeof(filter)) == 0);
+	addr.can_ifindex = (int)if_nametoindex(ifname);
+	BT_CHECK(addr.can_ifindex > 0);
+	BT_CHECK(bind(fd, (struct sockaddr *)&addr, sizeof(addr)) == 0);
+	return fd;
+}
+
+static void send_frame(int fd, const struct can_frame *f)
+{
+	if (write(fd, f, sizeof(*f)) != (ssize_t)sizeof(*f))
+		bt_fail(__FILE__, __LINE__, "write of frame 0x%x: %s", (unsigned)f->can_id, strerror(errno));
+}
+
+/* Gives the kernel a moment to deliver what was sent (vcan loops back in
+ * a softirq, normally before write returns). */
+static void settle(void)
+{
+	nanosleep(&(struct timespec){ 0, 2000000 }, NULL);
+}
+
+/* One cycle: fresh TPDOs from both nodes, the command `cmd` (NULL: none)
+ * on the driver's input, one step; then the status and the RPDO counts
+ * the driver sent in it. */
+static void cycle(struct rig *r, const double *cmd, int status[JOINTS], int32_t counts[JOINTS])
+{
+	struct can_frame f;
+	int got = 0;
+
+	for (int i = 0; i < JOINTS; i++) {
+		can_pdo_feedback(&f, 1 + i, 0, 0);
+		send_frame(r->fd, &f);
+	}
+	if (cmd)
+		bt_buffer_write(r->cmd, "double", cmd, JOINTS);
+	settle();
+	BT_OK(ubx_cblock_step(r->drv));
+	BT_CHECK(bt_buffer_read(r->st, "int", status, JOINTS) == JOINTS);
+	counts[0] = counts[1] = INT32_MIN;
+	while (got < JOINTS && poll(&(struct pollfd){ r->fd, POLLIN, 0 }, 1, 1000) == 1) {
+		BT_CHECK(read(r->fd, &f, sizeof(f)) == (ssize_t)sizeof(f));
+		/* only RPDOs to nodes 1, 2 pass the filter (little-endian int32) */
+		BT_CHECK(f.len == CAN_PDO_RPDO_DLC);
+		counts[(f.can_id & 0x7f) - 1] = (int32_t)((uint32_t)f.data[0] | (uint32_t)f.data[1] << 8 |
+							  (uint32_t)f.data[2] << 16 | (uint32_t)f.data[3] << 24);
+		got++;
+	}
+	BT_CHECK(got == JOINTS);
+}
+
+/* cycle(), then the status and counts must be as given. */
+#define EXPECT(r, cmd, s0, s1, c0, c1)                                                                  \
+	do {                                                                                             \
+		int st_[JOINTS];                                                                         \
+		int32_t c_[JOINTS];                                                                      \
+		cycle(r, cmd, st_, c_);                                                                  \
+		if (st_[0] != (s0) || st_[1] != (s1) || c_[0] != (c0) || c_[1] != (c1))                  \
+			bt_fail(__FILE__, __LINE__, "status [%d,%d], RPDO counts [%d,%d]; expected "      \
+				"[%d,%d], [%d,%d]", st_[0], st_[1], c_[0], c_[1], s0, s1, c0, c1);        \
+	} while (0)
+
+int main(int argc, char **argv)
+{
+	static const char *const modules[] = { "robot_can", NULL };
+	static const double good[] = { 0.5, -1.0 }, nan_cmd[] = { NAN, -1.0 }, inf_cmd[] = { 0.5, INFINITY };
+	static const double big[] = { 1e12, -1e12 };
+	struct rig r;
+
+	if (argc != 2) {
+		fprintf(stderr, "usage: test_robot_can_faults IFACE\n");
+		return 2;
+	}
+	r.nd = bt_node(modules);
+	r.drv = bt_block(r.nd, "ubx/robot_can", "drv");
+	r.cmd = bt_buffer(r.nd, "cmd", "double", JOINTS, 1);
+	r.st = bt_buffer(r.nd, "st", "int", JOINTS, 1);
+	bt_set_str(r.drv, "interface", argv[1]);
+	bt_set_int(r.drv, "num_joints", JOINTS);
+	bt_set_int(r.drv, "timeout_ms", 1000); /* no stale joints on a slow guest */
+	bt_connect(r.drv, "cmd_jntvel", r.cmd);
+	bt_connect(r.drv, "status", r.st);
+	r.fd = nodes_socket(argv[1]);
+	bt_run(r.drv);
+
+	/* feedback and a good command: counts at vel_scale 1000 */
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	/* a command that is not finite stops both joints; the next good one
+	 * goes through again */
+	EXPECT(&r, nan_cmd, 0, 0, 0, 0);
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	EXPECT(&r, inf_cmd, 0, 0, 0, 0); /* before: INT32_MAX counts/s to node 2 */
+	BT_CHECK(bt_log_contains(r.nd, "cmd_jntvel not finite: every joint commanded zero"));
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	/* a finite command beyond the int32 range saturates (documented) */
+	EXPECT(&r, big, 0, 0, INT32_MAX, INT32_MIN);
+
+	BT_OK(ubx_block_stop(r.drv));
+	close(r.fd);
+	ubx_node_destroy(r.nd);
+	printf("test_robot_can_faults: ok\n");
+	return 0;
+}
