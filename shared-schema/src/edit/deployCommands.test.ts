@@ -92,6 +92,16 @@ describe('rebind and unbind', () => {
     const r = run(bindFifo, { kind: 'rebind', block: 'ptrig', config: { period: { sec: 0, usec: 2000 }, sched_policy: 'SCHED_OTHER', sched_priority: 0 } });
     expect(r.ok && r.deploy.configurations).toEqual([{ name: 'ptrig', config: { period: { sec: 0, usec: 2000 }, sched_policy: 'SCHED_OTHER', sched_priority: 0, chain0: [{ b: '#trig', num_steps: 1 }] } }]);
   });
+  it('keeps the chains a file wrote while the trig stays; another trig gets a chain0 of its own', () => {
+    const deploy: System = {
+      imports: ['ptrig'],
+      blocks: [{ name: 'p', type: 'ubx/ptrig' }],
+      configurations: [{ name: 'p', config: { ...PERIOD, num_chains: 2, chain0: [{ b: '#trig', num_steps: 2 }], chain1: [{ b: '#trig', num_steps: 1 }] } }],
+    };
+    const r = apply(deploy, { kind: 'rebind', block: 'p', config: { period: { sec: 1, usec: 0 }, num_chains: 2 } });
+    expect(r.ok && r.deploy.configurations).toEqual([{ name: 'p', config: { period: { sec: 1, usec: 0 }, num_chains: 2, chain0: [{ b: '#trig', num_steps: 2 }], chain1: [{ b: '#trig', num_steps: 1 }] } }]);
+    expect(apply(deploy, { kind: 'rebind', block: 'p', trig: 'plant', config: PERIOD })).toMatchObject({ ok: false, refusal: { reason: "'plant' is not a trigger candidate (a passive trigger that no other trigger steps)" } });
+  });
   it('refuses a change that breaks a rule, and a block the deploy document does not bind', () => {
     expect(run(bindFifo, { kind: 'rebind', block: 'ptrig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 100 } })).toMatchObject({ ok: false, refusal: { path: '$.configurations[0].config.sched_priority' } });
     expect(run(bindFifo, { kind: 'rebind', block: 'trig', config: PERIOD })).toMatchObject({ ok: false, refusal: { reason: "'trig' is declared in the system, not in the deploy document" } });

@@ -23,7 +23,7 @@ export const DEFAULT_ACTIVE_TRIGGER = 'ubx/ptrig';
 export type DeployCommand =
   /** Binds a new active trigger block (default ubx/ptrig, named from its type) stepping the candidate `trig`, with `config` (chains are written by the command). */
   | { kind: 'bind'; trig: string; type?: string | undefined; name?: string | undefined; config: ConfigMap }
-  /** Replaces the values of a binding of the deploy document (its chain0 kept, or pointed at `trig`). */
+  /** Replaces the values of a binding of the deploy document (its chains kept, or chain0 pointed at `trig`). */
   | { kind: 'rebind'; block: string; trig?: string | undefined; config: ConfigMap }
   | { kind: 'unbind'; block: string }
   /** Exports an output port to an iblock of its own (default ubx/mqueue) at deploy time. */
@@ -102,7 +102,10 @@ function rebind(ctx: DeployContext, c: Extract<DeployCommand, { kind: 'rebind' }
     const bad = checkTrig(ctx, trig, path, c.block);
     if (bad !== undefined) return bad;
   }
-  const entry: Configuration = { name: c.block, config: bindingConfig(c.config, trig) };
+  // The chains written already (num_steps, further chains of a hand-written file) stay while the trig does.
+  const chains = Object.fromEntries(Object.entries(list[at]?.config ?? {}).filter(([k]) => isChainKey(k)));
+  const config = trig === current?.trigs[0] ? { ...bindingConfig(c.config, trig), ...chains } : bindingConfig(c.config, trig);
+  const entry: Configuration = { name: c.block, config };
   // One entry for the block: the first is replaced, later ones (a hand-written file may have them) go.
   const configurations = at === -1 ? [...list, entry] : list.flatMap((x, i) => (i === at ? [entry] : x.name === c.block ? [] : [x]));
   return accept({ ...ctx.deploy, configurations });
