@@ -3,6 +3,7 @@
 // catalog). Text that is no value, or a binding the deploy commands refuse
 // (catalog types, the design's rules, compose()), shows the reason under
 // its field (or under the form) and the form keeps what was typed.
+// Enter applies, Escape cancels.
 import type { Catalog, CatalogBlock, ConfigMap, Refusal } from '@usc/shared-schema';
 import { useMemo, useState } from 'react';
 import { ProblemNote } from './ProblemNote';
@@ -84,6 +85,9 @@ export function BindingForm({ trig, types, catalog, binding, onSubmit, onCancel 
       onSubmit={(e) => {
         e.preventDefault();
         submit();
+      }}
+      onKeyDown={(e) => {
+        if (e.key === 'Escape') onCancel();
       }}
     >
       <h4>{binding === undefined ? `Bind an active trigger to ${trig}` : `Change ${binding.block}`}</h4>
