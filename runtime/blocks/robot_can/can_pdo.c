@@ -62,8 +62,7 @@ enum can_pdo_kind can_pdo_decode(const struct can_frame *f, struct can_pdo_msg *
 	memset(m, 0, sizeof(*m));
 	m->node = node;
 	if (fn == CAN_PDO_EMCY_BASE) {
-		if (f->len >= 2)
-			m->emcy = (uint16_t)(f->data[0] | f->data[1] << 8);
+		m->emcy = f->len >= 2 ? (uint16_t)(f->data[0] | f->data[1] << 8) : CAN_PDO_EMCY_NO_CODE;
 		return CAN_PDO_EMERGENCY;
 	}
 	if (f->len != CAN_PDO_TPDO_DLC)

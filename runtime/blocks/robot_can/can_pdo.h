@@ -17,6 +17,9 @@ enum {
 	CAN_PDO_NODE_MAX = 127,
 	CAN_PDO_TPDO_DLC = 8, /* int32 position, int32 velocity */
 	CAN_PDO_RPDO_DLC = 4, /* int32 velocity */
+	/* an EMCY too short to carry its error code: counted as an error
+	 * (CANopen's device-specific range), never as "error reset" */
+	CAN_PDO_EMCY_NO_CODE = 0xffff,
 };
 
 /* NMT command specifiers (first byte of an NMT frame). */
@@ -38,7 +41,7 @@ struct can_pdo_msg {
 	int node;        /* 1..127, valid unless kind is CAN_PDO_OTHER */
 	int32_t pos;     /* CAN_PDO_FEEDBACK: position counts */
 	int32_t vel;     /* CAN_PDO_FEEDBACK: velocity counts */
-	uint16_t emcy;   /* CAN_PDO_EMERGENCY: the error code (0 without data) */
+	uint16_t emcy;   /* CAN_PDO_EMERGENCY: the error code (CAN_PDO_EMCY_NO_CODE without one) */
 };
 
 /* Fills f with the NMT command cs for node (0: all nodes). Cannot fail. */

@@ -61,8 +61,12 @@ static void test_decode(void)
 	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_EMERGENCY && m.node == 7 && m.emcy == 0x1010);
 	f.data[0] = f.data[1] = 0;
 	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_EMERGENCY && m.emcy == 0);
+	/* too short for its code: an error, never the "error reset" code 0 */
 	f.len = 0;
-	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_EMERGENCY && m.emcy == 0);
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_EMERGENCY && m.emcy == CAN_PDO_EMCY_NO_CODE);
+	f.len = 1;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_EMERGENCY && m.emcy == CAN_PDO_EMCY_NO_CODE);
+	f.len = 8;
 
 	/* not ours: SYNC (0x080, node 0), our own RPDO, NMT, flags */
 	f.can_id = 0x080;

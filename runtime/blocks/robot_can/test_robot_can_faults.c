@@ -1,7 +1,7 @@
-/* test_robot_can_faults.c: ubx/robot_can against a real vcan, this program playing both nodes: commands that are not finite, seen in the RPDOs the driver sends and its status.
+/* test_robot_can_faults.c: ubx/robot_can against a real vcan, this program playing both nodes: commands that are not finite and EMCY frames, each seen in the RPDOs the driver sends and its status.
  *
  * The test's own raw socket on IFACE sends the nodes' TPDOs (so both
- * joints are fresh before every step) and reads the driver's RPDOs back. Needs IFACE up and nothing else on it
+ * joints are fresh before every step) and EMCYs, and reads the driver's RPDOs back. Needs IFACE up and nothing else on it
  * (test_qemu.sh runs it in the guest before joint_sim starts).
  * usage: test_robot_can_faults IFACE */
 #include <errno.h>
@@ -51,6 +51,19 @@ static void send_frame(int fd, const struct can_frame *f)
 {
 	if (write(fd, f, sizeof(*f)) != (ssize_t)sizeof(*f))
 		bt_fail(__FILE__, __LINE__, "write of frame 0x%x: %s", (unsigned)f->can_id, strerror(errno));
+}
+
+/* An EMCY of node with len bytes of code (0..2). */
+static void send_emcy(int fd, int node, uint16_t code, int len)
+{
+	struct can_frame f;
+
+	memset(&f, 0, sizeof(f));
+	f.can_id = (canid_t)(CAN_PDO_EMCY_BASE + node);
+	f.len = (uint8_t)len;
+	f.data[0] = (uint8_t)code;
+	f.data[1] = (uint8_t)(code >> 8);
+	send_frame(fd, &f);
 }
 
 /* Gives the kernel a moment to deliver what was sent (vcan loops back in
@@ -134,6 +147,15 @@ int main(int argc, char **argv)
 	EXPECT(&r, good, 0, 0, 500, -1000);
 	/* a finite command beyond the int32 range saturates (documented) */
 	EXPECT(&r, big, 0, 0, INT32_MAX, INT32_MIN);
+
+	/* EMCY: a code latches the fault; an EMCY too short for its code
+	 * does not reset it (before it did: it read as code 0), code 0 does */
+	send_emcy(r.fd, 1, 0x1000, 2);
+	EXPECT(&r, good, 2, 0, 0, -1000);
+	send_emcy(r.fd, 1, 0, 0);
+	EXPECT(&r, good, 2, 0, 0, -1000);
+	send_emcy(r.fd, 1, 0, 2);
+	EXPECT(&r, good, 0, 0, 500, -1000);
 
 	BT_OK(ubx_block_stop(r.drv));
 	close(r.fd);
