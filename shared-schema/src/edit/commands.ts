@@ -15,6 +15,7 @@ import { connect, connectionProblem, deleteConnection, exportPort, setConnection
 import type { EditContext } from './context.js';
 import { composeDocument, type ComposedDocument, type EditDocument } from './document.js';
 import { mountSubsystem, renameMount, unmountSubsystem } from './mounts.js';
+import { addNodeConfig, nodeConfigUseProblem, removeNodeConfig, setNodeConfig, useNodeConfig } from './nodeConfigs.js';
 import { restoreRemoved, type RemovedElement } from './restore.js';
 import type { EditResult, Refusal } from './result.js';
 
@@ -34,7 +35,11 @@ export type Command =
   | { kind: 'restore'; what: RemovedElement }
   | { kind: 'setChain'; trig: string; chain?: string | undefined; items: ChainItem[] }
   | { kind: 'setSchedule'; trig: string; blocks?: string[] | undefined }
-  | { kind: 'clearSchedule'; trig: string };
+  | { kind: 'clearSchedule'; trig: string }
+  | { kind: 'addNodeConfig'; name: string; type: string; config: JsonValue }
+  | { kind: 'setNodeConfig'; name: string; type?: string | undefined; config?: JsonValue | undefined }
+  | { kind: 'removeNodeConfig'; name: string }
+  | { kind: 'useNodeConfig'; block: string; key: string; name: string };
 
 /** The edit of each command kind. */
 const EDITS: { [K in Command['kind']]: (ctx: EditContext, c: Extract<Command, { kind: K }>) => EditResult } = {
@@ -54,6 +59,10 @@ const EDITS: { [K in Command['kind']]: (ctx: EditContext, c: Extract<Command, { 
   setChain,
   setSchedule,
   clearSchedule,
+  addNodeConfig,
+  setNodeConfig,
+  removeNodeConfig,
+  useNodeConfig,
 };
 
 function edit(ctx: EditContext, c: Command): EditResult {
@@ -77,6 +86,11 @@ function brokenConnection(current: ComposedDocument, next: ComposedDocument, pat
 function verify(c: Command, root: System, current: ComposedDocument, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
   const flat = next.composed.flat;
   if (catalog === undefined || flat === undefined) return undefined;
+  if (c.kind === 'useNodeConfig') return configValueProblem(flat, catalog, c.block, c.key, configPath(root, c.block, c.key));
+  if (c.kind === 'addNodeConfig' || c.kind === 'setNodeConfig' || c.kind === 'removeNodeConfig') {
+    // Where it is used, the (new, or now winning) node configuration must fit the config's type.
+    return nodeConfigUseProblem(flat, catalog, c.name, `$.node_configurations.${c.name}`);
+  }
   if (c.kind === 'setConfig' || c.kind === 'clearConfig' || c.kind === 'restore') {
     const path = c.kind === 'setConfig' ? configPath(root, c.block, c.key) : '$';
     const value = c.kind === 'setConfig' ? configValueProblem(flat, catalog, c.block, c.key, path) : undefined;

@@ -9,5 +9,6 @@ export * from './configs.js';
 export * from './connections.js';
 export * from './restore.js';
 export * from './chains.js';
+export * from './nodeConfigs.js';
 export * from './commands.js';
 export * from './valueInput.js';

@@ -9,6 +9,7 @@ import { CatalogSchema } from '../catalog.js';
 import { compose } from '../compose.js';
 import { flatToJson } from '../flat.js';
 import { nodeFiles } from '../node/files.js';
+import type { System } from '../system.js';
 import { readModel } from '../usc-reader.js';
 import { applyCommand, type Command } from './commands.js';
 import { documentText, openDocument, type EditDocument } from './document.js';
@@ -36,6 +37,10 @@ function commandsFor(doc: EditDocument, flat: NonNullable<ReturnType<typeof comp
   if (first !== undefined) out.push({ kind: 'deleteConnection', src: first.src, tgt: first.tgt });
   if (trig !== undefined) out.push({ kind: 'setSchedule', trig: trig.name });
   out.push({ kind: 'mount', name: 'extra', load: 'pipeline.usc' });
+  // Node configurations: a new one used by a block, an existing one changed (an override when inherited).
+  out.push({ kind: 'addNodeConfig', name: 'edit_range', type: 'struct random_config', config: { min: 2, max: 9 } });
+  out.push({ kind: 'useNodeConfig', block: 'random', key: 'min_max_config', name: 'edit_range' });
+  for (const [name, n] of Object.entries(flat.node_configurations)) if (n.type === 'struct random_config') out.push({ kind: 'setNodeConfig', name, config: { min: 1, max: 4 } });
   return out;
 }
 
@@ -65,4 +70,61 @@ describe('commands on the examples, exported and read back', () => {
       expect(composed.flat && flatToJson(composed.flat)).toBe(current.composed.flat && flatToJson(current.composed.flat));
     });
   }
+});
+
+/** A document of its own over composition/pipeline.usc, edited by `commands` (each must be taken), exported and read back. */
+async function roundTrip(root: System, commands: Command[]): Promise<{ text: string; flat: string | undefined; again: string | undefined }> {
+  const path = 'composition/edited.usc';
+  const read = await readModel(['composition/pipeline.usc'], nodeFiles(examples));
+  let { doc, current } = openDocument({ path, root, files: read.files }, catalog);
+  for (const command of commands) {
+    const r = applyCommand(doc, current, command, catalog);
+    expect(r.ok ? 'ok' : r.refusal, JSON.stringify(command)).toBe('ok');
+    if (!r.ok) break;
+    doc = { ...doc, root: r.root };
+    current = r.next;
+  }
+  const text = documentText(path, doc.root);
+  const files = nodeFiles(examples);
+  const again = await readModel([path], { read: (p) => (p === path ? text : files.read(p)) });
+  expect(again.diagnostics).toEqual([]);
+  const composed = compose(again.roots, again.files, { catalog });
+  return { text, flat: current.composed.flat && flatToJson(current.composed.flat), again: composed.flat && flatToJson(composed.flat) };
+}
+
+describe('the round trip of names that need quoting, unicode and the cases review found', () => {
+  it('Lua keywords and dashes as mount, block and node configuration names; unicode and control characters in strings', async () => {
+    const r = await roundTrip({ subsystems: { end: { load: 'pipeline.usc' } } }, [
+      { kind: 'mount', name: 'a-b', load: 'pipeline.usc' },
+      { kind: 'addBlock', type: 'ubx/random', name: 'nil' },
+      { kind: 'addBlock', type: 'ubx/trig', name: 'local' },
+      { kind: 'addNodeConfig', name: 'then', type: 'struct random_config', config: { min: 0, max: 1 } },
+      { kind: 'useNodeConfig', block: 'nil', key: 'min_max_config', name: 'then' },
+      { kind: 'setConfig', block: 'end/sine', key: 'func', value: 'cos' },
+      { kind: 'setConfig', block: 'local', key: 'tstats_profile_path', value: 'Grüße ✓ 😀 \u0001\u007f "q" \\ end' },
+      { kind: 'setChain', trig: 'local', items: [{ block: 'nil', num_steps: 1 }, { block: 'end/trig', num_steps: 1 }, { block: 'a-b/trig', num_steps: 2 }] },
+      { kind: 'deleteBlock', name: 'a-b/debug' },
+      { kind: 'renameMount', name: 'end', to: 'repeat' },
+      { kind: 'renameBlock', name: 'nil', to: 'and' },
+    ]);
+    expect(r.text).toContain('["repeat"] = bd.load("pipeline.usc")');
+    expect(r.text).toContain('["a-b"] = bd.load("pipeline.usc")');
+    expect(r.text).toContain('["then"] = { type = "struct random_config"');
+    expect(r.again).toBe(r.flat);
+  });
+  it('a value set after it was cleared, a removed connection drawn again, a block renamed under a node configuration, a length change refused', async () => {
+    const r = await roundTrip({ subsystems: { p: { load: 'pipeline.usc' } } }, [
+      { kind: 'clearConfig', block: 'p/ramp', key: 'slope' },
+      { kind: 'setConfig', block: 'p/ramp', key: 'slope', value: 0.3 },
+      { kind: 'deleteConnection', src: 'p/ramp.out', tgt: 'p/sine.x' },
+      { kind: 'connect', src: 'p/ramp.out', tgt: 'p/sine.x' },
+      { kind: 'addBlock', type: 'ubx/trig', name: 't' },
+      { kind: 'addNodeConfig', name: 'steps', type: 'struct ubx_triggee', config: [{ b: '#p/trig', num_steps: 1 }] },
+      { kind: 'useNodeConfig', block: 't', key: 'chain0', name: 'steps' },
+      { kind: 'renameMount', name: 'p', to: 'q' },
+    ]);
+    expect(r.text).not.toContain('remove');
+    expect(r.text).toContain('{ b = "#q/trig", num_steps = 1 }');
+    expect(r.again).toBe(r.flat);
+  });
 });
