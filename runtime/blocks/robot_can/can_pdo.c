@@ -48,12 +48,35 @@ void can_pdo_feedback(struct can_frame *f, int node, int32_t pos, int32_t vel)
 	put_le32(f->data + 4, vel);
 }
 
+/* An error frame's meaning for the driver (can_pdo_decode's comment). */
+static enum can_pdo_kind can_pdo_error_frame(const struct can_frame *f, struct can_pdo_msg *m)
+{
+	canid_t id = f->can_id;
+	uint8_t ctrl = f->len >= 2 ? f->data[1] : 0;
+
+	memset(m, 0, sizeof(*m));
+	if (id & CAN_ERR_BUSOFF) {
+		m->bus = CAN_PDO_BUS_OFF;
+	} else if (id & CAN_ERR_RESTARTED) {
+		m->bus = CAN_PDO_BUS_ACTIVE;
+	} else if (id & CAN_ERR_CRTL) {
+		m->ctrl = ctrl;
+		if (ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE))
+			m->bus = CAN_PDO_BUS_PASSIVE;
+		else if (ctrl & (CAN_ERR_CRTL_ACTIVE | CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING))
+			m->bus = CAN_PDO_BUS_ACTIVE;
+	}
+	return CAN_PDO_BUS;
+}
+
 enum can_pdo_kind can_pdo_decode(const struct can_frame *f, struct can_pdo_msg *m)
 {
 	canid_t id = f->can_id;
 	int fn, node;
 
-	if (id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG))
+	if (id & CAN_ERR_FLAG)
+		return can_pdo_error_frame(f, m);
+	if (id & (CAN_EFF_FLAG | CAN_RTR_FLAG))
 		return CAN_PDO_OTHER;
 	fn = (int)(id & 0x780); /* the function code: the top 4 of the 11 bits */
 	node = (int)(id & 0x7f);

@@ -104,6 +104,12 @@ cansend vcan0 081#1000 || fail cansend
 wait_value drv.status "[2,0]"
 cansend vcan0 081#0000 || fail cansend
 wait_value drv.status "[0,0]"
+# the controller's error frames (CAN_ERR_FLAG 0x20000000 in an 8-digit id):
+# bus-off faults every joint until the restart
+cansend vcan0 20000040#0000000000000000 || fail "cansend bus-off"
+wait_value drv.status "[2,2]"
+cansend vcan0 20000100#0000000000000000 || fail "cansend restarted"
+wait_value drv.status "[0,0]"
 ip link set down vcan0
 wait_value drv.status "[2,2]"
 ip link set up vcan0

@@ -19,9 +19,12 @@
  * until the next good one, or a socket error in this step), and while no
  * command newer than timeout_ms has arrived on cmd_jntvel. A stale joint
  * is sent NMT start again every timeout_ms (a controller that rebooted).
- * A command with a value that is not finite is replaced by zero for every
- * joint (it must never reach a motor: inf would saturate to INT32_MAX
- * counts/s, and the joints beside a NaN have no trustworthy command). */
+ * Every joint is in fault while the local controller reports error
+ * passive or bus-off (error frames, CAN_RAW_ERR_FILTER), until it reports
+ * error active/warning or a restart, or the interface goes down (it comes
+ * up error active). A command with a value that is not finite is
+ * replaced by zero for every joint (it must never reach a motor: inf
+ * would saturate to INT32_MAX counts/s). */
 #include <errno.h>
 #include <math.h>
 #include <net/if.h>
@@ -69,8 +72,9 @@ struct rcan_info {
 	size_t n; /* num_joints */
 	int64_t timeout_ns;
 	int64_t cmd_ns; /* receipt of the last command, INT64_MIN: none since start */
+	enum can_pdo_bus bus; /* the controller's state from its error frames (ACTIVE at start) */
 	int bad_cmd;    /* the last command had a value that is not finite */
-	unsigned long bad_cmds;
+	unsigned long bus_notes, bad_cmds;
 	ubx_port_t *p_pos, *p_vel, *p_cmd, *p_status;
 	unsigned long tx_dropped, rx_errors, tx_errors;
 	signed char joint_of_node[CAN_PDO_NODE_MAX + 1]; /* node id -> joint index */
@@ -206,6 +210,7 @@ static int rcan_open(const ubx_block_t *b, struct rcan_info *inf)
 {
 	struct can_filter filter[2 * RCAN_MAX_JOINTS];
 	struct sockaddr_can addr = { .can_family = AF_CAN };
+	can_err_mask_t err_mask = CAN_PDO_ERR_MASK;
 	struct ifreq ifr;
 	int fd, ret = UBX_ESYSTEM;
 
@@ -239,6 +244,7 @@ static int rcan_open(const ubx_block_t *b, struct rcan_info *inf)
 		filter[2 * i].can_mask = filter[2 * i + 1].can_mask = CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_SFF_MASK;
 	}
 	if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filter, (socklen_t)(2 * inf->n * sizeof(filter[0]))) < 0 ||
+	    setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) < 0 ||
 	    bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0) {
 		ubx_err(b, "config interface: '%s': filter or bind: %s", inf->ifname, strerror(errno));
 		goto fail;
@@ -354,18 +360,42 @@ static int rcan_start(ubx_block_t *b)
 		inf->cmd[i] = 0.0;
 	}
 	inf->cmd_ns = INT64_MIN;
+	inf->bus = CAN_PDO_BUS_ACTIVE;
 	inf->bad_cmd = 0;
-	inf->tx_dropped = inf->rx_errors = inf->tx_errors = inf->bad_cmds = 0;
+	inf->tx_dropped = inf->rx_errors = inf->tx_errors = inf->bus_notes = inf->bad_cmds = 0;
 	ret = rcan_nmt_all(b, inf, CAN_PDO_NMT_START);
 	if (ret)
 		rcan_nmt_all(b, inf, CAN_PDO_NMT_STOP);
 	return ret;
 }
 
+/* An error frame of the local controller: its new state, logged when it
+ * changes (a note, such as a buffer overflow, on its first and every
+ * 1000th time). */
+static void rcan_bus_frame(ubx_block_t *b, struct rcan_info *inf, const struct can_pdo_msg *m)
+{
+	static const char *const names[] = { "note", "error active", "error passive", "bus-off" };
+
+	if (m->bus == CAN_PDO_BUS_NOTE) {
+		if (inf->bus_notes++ % 1000 == 0)
+			ubx_warn(b, "%s: controller problem 0x%02x (frames may be lost; %lu times)", inf->ifname,
+				 m->ctrl, inf->bus_notes);
+		return;
+	}
+	if (m->bus == inf->bus)
+		return;
+	if (m->bus == CAN_PDO_BUS_ACTIVE)
+		ubx_info(b, "%s: controller %s again (was %s)", inf->ifname, names[m->bus], names[inf->bus]);
+	else
+		ubx_err(b, "%s: controller %s: every joint in fault, commanded zero", inf->ifname, names[m->bus]);
+	inf->bus = m->bus;
+}
+
 /* Takes the frames the socket holds: at most RCAN_RECV_CALLS non-blocking
  * recvmmsg calls, fewer when one returns less than a full batch. Returns 0,
- * or -1 when the socket reported an error (interface down, ...). */
-static int rcan_receive(struct rcan_info *inf, int64_t now)
+ * or -1 when the socket reported an error (interface down, ...; errno
+ * says which). */
+static int rcan_receive(ubx_block_t *b, struct rcan_info *inf, int64_t now)
 {
 	for (int call = 0; call < RCAN_RECV_CALLS; call++) {
 		int got = recvmmsg(inf->fd, inf->rx_msg, RCAN_RECV_BATCH, MSG_DONTWAIT, NULL);
@@ -377,6 +407,10 @@ static int rcan_receive(struct rcan_info *inf, int64_t now)
 			enum can_pdo_kind kind = can_pdo_decode(&inf->rx[k], &m);
 			struct rcan_joint *j;
 
+			if (kind == CAN_PDO_BUS) {
+				rcan_bus_frame(b, inf, &m);
+				continue;
+			}
 			if (kind == CAN_PDO_OTHER || inf->joint_of_node[m.node] == RCAN_NODE_NONE)
 				continue;
 			j = &inf->joint[inf->joint_of_node[m.node]];
@@ -412,10 +446,18 @@ static void rcan_step(ubx_block_t *b)
 
 	ubx_gettime(&ts);
 	now = ubx_ts_to_ns(&ts);
-	io_fault = rcan_receive(inf, now) != 0;
-	if (io_fault && inf->rx_errors++ % 1000 == 0)
-		ubx_err(b, "%s: receive failed: %s (%lu times)", inf->ifname, strerrorname_np(errno),
-			inf->rx_errors);
+	io_fault = rcan_receive(b, inf, now) != 0;
+	if (io_fault) {
+		int err = errno;
+
+		if (inf->rx_errors++ % 1000 == 0)
+			ubx_err(b, "%s: receive failed: %s (%lu times)", inf->ifname, strerrorname_np(err),
+				inf->rx_errors);
+		/* an interface that went down comes up error active (no
+		 * error frame says so) */
+		if (err == ENETDOWN)
+			inf->bus = CAN_PDO_BUS_ACTIVE;
+	}
 	got = ubx_port_read_double(inf->p_cmd, inf->cmd_in, inf->n);
 	if (got > 0) {
 		int finite = 1;
@@ -439,7 +481,7 @@ static void rcan_step(ubx_block_t *b)
 		struct rcan_joint *j = &inf->joint[i];
 		double v = 0.0;
 
-		if (io_fault || j->emcy || j->malformed)
+		if (io_fault || inf->bus >= CAN_PDO_BUS_PASSIVE || j->emcy || j->malformed)
 			inf->status[i] = RCAN_FAULT;
 		else if (j->fb_ns == INT64_MIN || now - j->fb_ns > inf->timeout_ns)
 			inf->status[i] = RCAN_STALE;

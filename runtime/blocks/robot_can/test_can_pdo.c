@@ -81,8 +81,57 @@ static void test_decode(void)
 	can_pdo_feedback(&f, 2, 1, 1);
 	f.can_id |= CAN_EFF_FLAG;
 	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_OTHER);
-	f.can_id = CAN_ERR_FLAG | 0x181;
-	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_OTHER);
+	/* an error frame is never feedback, whatever its id bits */
+	can_pdo_feedback(&f, 1, 1, 1);
+	f.can_id |= CAN_ERR_FLAG;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_BUS);
+}
+
+/* Error frames of the local controller as the kernel writes them
+ * (linux/can/error.h; can_change_state, can_restart): the state they say. */
+static void test_error_frames(void)
+{
+	static const struct {
+		canid_t cls;
+		uint8_t ctrl;
+		enum can_pdo_bus bus;
+	} cases[] = {
+		{ CAN_ERR_BUSOFF, 0, CAN_PDO_BUS_OFF },
+		{ CAN_ERR_BUSOFF | CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE, CAN_PDO_BUS_OFF },
+		{ CAN_ERR_BUSOFF | CAN_ERR_RESTARTED, 0, CAN_PDO_BUS_OFF },
+		{ CAN_ERR_RESTARTED, 0, CAN_PDO_BUS_ACTIVE },
+		{ CAN_ERR_CRTL, CAN_ERR_CRTL_RX_PASSIVE, CAN_PDO_BUS_PASSIVE },
+		{ CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE | CAN_ERR_CRTL_RX_WARNING, CAN_PDO_BUS_PASSIVE },
+		{ CAN_ERR_CRTL, CAN_ERR_CRTL_TX_WARNING, CAN_PDO_BUS_ACTIVE },
+		{ CAN_ERR_CRTL, CAN_ERR_CRTL_ACTIVE, CAN_PDO_BUS_ACTIVE },
+		{ CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW, CAN_PDO_BUS_NOTE },
+		{ CAN_ERR_CRTL, CAN_ERR_CRTL_UNSPEC, CAN_PDO_BUS_NOTE },
+		{ CAN_ERR_PROT | CAN_ERR_BUSERROR, 0, CAN_PDO_BUS_NOTE },
+		{ CAN_ERR_ACK, 0, CAN_PDO_BUS_NOTE },
+	};
+	struct can_frame f;
+	struct can_pdo_msg m;
+
+	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		memset(&f, 0, sizeof(f));
+		f.can_id = CAN_ERR_FLAG | cases[i].cls;
+		f.len = CAN_ERR_DLC;
+		f.data[1] = cases[i].ctrl;
+		if (can_pdo_decode(&f, &m) != CAN_PDO_BUS || m.bus != cases[i].bus) {
+			fprintf(stderr, "%s:%d: error frame %zu (class 0x%x, ctrl 0x%x): bus %d, expected %d\n",
+				__FILE__, __LINE__, i, (unsigned)cases[i].cls, cases[i].ctrl, (int)m.bus,
+				(int)cases[i].bus);
+			failures++;
+		}
+	}
+	/* the driver subscribes to exactly the classes that change the state */
+	CHECK(CAN_PDO_ERR_MASK == (CAN_ERR_CRTL | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED));
+	/* a short error frame carries no controller byte */
+	memset(&f, 0, sizeof(f));
+	f.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
+	f.len = 1;
+	f.data[1] = CAN_ERR_CRTL_TX_PASSIVE;
+	CHECK(can_pdo_decode(&f, &m) == CAN_PDO_BUS && m.bus == CAN_PDO_BUS_NOTE);
 }
 
 static void test_scaling(void)
@@ -114,6 +163,7 @@ int main(void)
 {
 	test_encode();
 	test_decode();
+	test_error_frames();
 	test_scaling();
 	if (failures) {
 		fprintf(stderr, "%d checks failed\n", failures);

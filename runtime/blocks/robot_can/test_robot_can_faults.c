@@ -1,7 +1,10 @@
-/* test_robot_can_faults.c: ubx/robot_can against a real vcan, this program playing both nodes: commands that are not finite and EMCY frames, each seen in the RPDOs the driver sends and its status.
+/* test_robot_can_faults.c: ubx/robot_can against a real vcan, this program playing both nodes: commands that are not finite, controller error frames (error passive, bus-off, restart) and EMCY frames, each seen in the RPDOs the driver sends and its status.
  *
  * The test's own raw socket on IFACE sends the nodes' TPDOs (so both
- * joints are fresh before every step) and EMCYs, and reads the driver's RPDOs back. Needs IFACE up and nothing else on it
+ * joints are fresh before every step), the controller's error frames
+ * (CAN_ERR_FLAG: on vcan any socket may send one, and the driver's
+ * CAN_RAW_ERR_FILTER receives it as from a real controller) and EMCYs, and
+ * reads the driver's RPDOs back. Needs IFACE up and nothing else on it
  * (test_qemu.sh runs it in the guest before joint_sim starts).
  * usage: test_robot_can_faults IFACE */
 #include <errno.h>
@@ -15,6 +18,7 @@
 #include <unistd.h>
 
 #include <linux/can.h>
+#include <linux/can/error.h>
 #include <linux/can/raw.h>
 
 #include "../common/blocktest.h"
@@ -51,6 +55,18 @@ static void send_frame(int fd, const struct can_frame *f)
 {
 	if (write(fd, f, sizeof(*f)) != (ssize_t)sizeof(*f))
 		bt_fail(__FILE__, __LINE__, "write of frame 0x%x: %s", (unsigned)f->can_id, strerror(errno));
+}
+
+/* An error frame of class cls with controller byte ctrl (data[1]). */
+static void send_error(int fd, canid_t cls, uint8_t ctrl)
+{
+	struct can_frame f;
+
+	memset(&f, 0, sizeof(f));
+	f.can_id = CAN_ERR_FLAG | cls;
+	f.len = CAN_ERR_DLC;
+	f.data[1] = ctrl;
+	send_frame(fd, &f);
 }
 
 /* An EMCY of node with len bytes of code (0..2). */
@@ -147,6 +163,28 @@ int main(int argc, char **argv)
 	EXPECT(&r, good, 0, 0, 500, -1000);
 	/* a finite command beyond the int32 range saturates (documented) */
 	EXPECT(&r, big, 0, 0, INT32_MAX, INT32_MIN);
+
+	/* the controller goes bus-off: every joint in fault, commanded zero,
+	 * until it restarts */
+	send_error(r.fd, CAN_ERR_BUSOFF, 0);
+	EXPECT(&r, good, 2, 2, 0, 0);
+	EXPECT(&r, good, 2, 2, 0, 0); /* latched: fresh TPDOs do not clear it */
+	BT_CHECK(bt_log_contains(r.nd, "controller bus-off: every joint in fault"));
+	send_error(r.fd, CAN_ERR_RESTARTED, 0);
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	/* error passive (RX), then back to error active */
+	send_error(r.fd, CAN_ERR_CRTL, CAN_ERR_CRTL_RX_PASSIVE);
+	EXPECT(&r, good, 2, 2, 0, 0);
+	send_error(r.fd, CAN_ERR_CRTL, CAN_ERR_CRTL_TX_WARNING);
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	send_error(r.fd, CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE);
+	EXPECT(&r, good, 2, 2, 0, 0);
+	send_error(r.fd, CAN_ERR_CRTL, CAN_ERR_CRTL_ACTIVE);
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	/* a buffer overflow is a warning, not a fault */
+	send_error(r.fd, CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW);
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	BT_CHECK(bt_log_contains(r.nd, "controller problem 0x01"));
 
 	/* EMCY: a code latches the fault; an EMCY too short for its code
 	 * does not reset it (before it did: it read as code 0), code 0 does */
