@@ -9,7 +9,7 @@
 import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { expect, test } from '@playwright/test';
+import { expect, test, type Page } from '@playwright/test';
 import { DeployPage } from '../pages/DeployPage';
 import { EditorPage } from '../pages/EditorPage';
 import { examplesDir, hasRuntime, launch, ubxLaunch } from '../pages/runtime';
@@ -18,12 +18,8 @@ test('a ptrig bound in the deploy view runs the exported system with its deploy.
   test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
   const dir = mkdtempSync(path.join(tmpdir(), 'usc-deploy-'));
   const stats = path.join(dir, 'tstats');
-  const editor = new EditorPage(page);
-  const deploy = new DeployPage(page);
-  await editor.open();
-  await editor.openExample('flat/pid/system.usc');
+  const { editor, deploy } = await openInDeployView(page, 'flat/pid/system.usc');
   await expect(editor.block('ptrig')).toHaveCount(0);
-  await deploy.show();
   await expect(deploy.candidate('trig')).toHaveAttribute('data-bound', 'false');
   await expect(deploy.view.getByTestId('deploy-composable-warning')).toHaveCount(0);
 
@@ -77,12 +73,18 @@ test('a ptrig bound in the deploy view runs the exported system with its deploy.
   expect(rows[1]?.split(', ').slice(0, 2)).toEqual(['ptrig', '200']);
 });
 
-test("an example's deploy.usc opens into the deploy view and is changed there", async ({ page }) => {
+/** The editor with `example` opened (without its deploy file) and the Deploy tab shown. */
+async function openInDeployView(page: Page, example: string): Promise<{ editor: EditorPage; deploy: DeployPage }> {
   const editor = new EditorPage(page);
   const deploy = new DeployPage(page);
   await editor.open();
-  await editor.openExample('flat/pid/system.usc');
+  await editor.openExample(example);
   await deploy.show();
+  return { editor, deploy };
+}
+
+test("an example's deploy.usc opens into the deploy view and is changed there", async ({ page }) => {
+  const { editor, deploy } = await openInDeployView(page, 'flat/pid/system.usc');
   await deploy.view.getByTestId('deploy-open-beside').click();
   await expect(deploy.binding('ptrig').getByTestId('deploy-binding-values')).toContainText('sched_priority = 50');
   await deploy.binding('ptrig').getByTestId('binding-edit').click();
@@ -113,11 +115,7 @@ test('an active block in the composition itself is warned of in the deploy view'
 });
 
 test('a deploy file from disk opens into the deploy view; the deploy document survives a reload until discarded', async ({ page }) => {
-  const editor = new EditorPage(page);
-  const deploy = new DeployPage(page);
-  await editor.open();
-  await editor.openExample('composition/rndchain.usc');
-  await deploy.show();
+  const { editor, deploy } = await openInDeployView(page, 'composition/rndchain.usc');
   // Only the root's trig is a candidate: the links' trigs are stepped by it.
   await expect(deploy.view.getByTestId('trigger-candidate')).toHaveCount(1);
   const mine = readFileSync(path.join(examplesDir, 'composition/deploy.usc'), 'utf8').replace('usec = 100000', 'usec = 5000');
