@@ -236,6 +236,7 @@ int chain_dls(const struct chain *c, const double *J, double lambda, const doubl
 {
 	size_t n = c->n;
 	double A[6][6], y[6], scale = 0.0;
+	int finite = 1;
 
 	for (int r = 0; r < 6; r++) {
 		for (int k = 0; k <= r; k++) {
@@ -258,7 +259,7 @@ int chain_dls(const struct chain *c, const double *J, double lambda, const doubl
 		if (!(d > 1e-12 * scale) || !isfinite(d)) {
 			for (size_t i = 0; i < n; i++)
 				qdot[i] = 0.0;
-			return -1;
+			return CHAIN_DLS_SINGULAR;
 		}
 		A[k][k] = sqrt(d);
 		for (int r = k + 1; r < 6; r++) {
@@ -287,6 +288,12 @@ int chain_dls(const struct chain *c, const double *J, double lambda, const doubl
 		qdot[i] = 0.0;
 		for (int r = 0; r < 6; r++)
 			qdot[i] += J[r * n + i] * y[r];
+		finite = finite && isfinite(qdot[i]);
+	}
+	if (!finite) { /* overflow (inf - inf is NaN): no motion, never inf */
+		for (size_t i = 0; i < n; i++)
+			qdot[i] = 0.0;
+		return CHAIN_DLS_OVERFLOW;
 	}
 	return 0;
 }

@@ -48,9 +48,12 @@ void chain_fk(const struct chain *c, const double *q, struct chain_state *s);
 void chain_jacobian(const struct chain *c, const struct chain_state *s, double *J);
 
 /* qdot[0..n) = J^T (J J^T + lambda^2 I)^-1 twist, solved as a 6 x 6
- * Cholesky system. Returns 0, or -1 (qdot set to 0) when J J^T + lambda^2 I
- * is not positive definite (only possible for lambda = 0 at a
- * singularity or with fewer than 6 joints). */
+ * Cholesky system. Returns 0; CHAIN_DLS_SINGULAR (qdot set to 0) when
+ * J J^T + lambda^2 I is not clearly positive definite (a pivot below 1e-12
+ * of its largest diagonal: lambda 0, or lambda^2 that small, at a
+ * singularity or with fewer than 6 joints); CHAIN_DLS_OVERFLOW (qdot set
+ * to 0) when the result is not finite (a twist near the double range). */
+enum { CHAIN_DLS_SINGULAR = -1, CHAIN_DLS_OVERFLOW = -2 };
 int chain_dls(const struct chain *c, const double *J, double lambda, const double twist[6], double *qdot);
 
 /* twist[0..6) = J qdot. */

@@ -36,7 +36,7 @@ struct kin_info {
 	double lambda;
 	int have_pos;
 	int have_pose; /* pose holds the last pose written */
-	int singular; /* the last DLS solve failed (damping 0 only) */
+	int singular; /* the last DLS solve's failure (CHAIN_DLS_*), 0: it worked */
 	unsigned bad_inputs; /* ports whose last sample was not finite (1 << KIN_IN_*) */
 	double q[CHAIN_MAX_JOINTS], qdot[CHAIN_MAX_JOINTS], cmd[CHAIN_MAX_JOINTS];
 	double J[6 * CHAIN_MAX_JOINTS];
@@ -215,11 +215,15 @@ static void kin_step(ubx_block_t *b)
 	inf->have_pose = 1;
 	chain_twist(&inf->chain, inf->J, inf->qdot, inf->twist);
 	if (got == 6) {
-		int singular = chain_dls(&inf->chain, inf->J, inf->lambda, inf->cmd_twist, inf->cmd) != 0;
+		int ret = chain_dls(&inf->chain, inf->J, inf->lambda, inf->cmd_twist, inf->cmd);
 
-		if (singular && !inf->singular)
-			ubx_warn(b, "singular Jacobian with damping 0: commanding no motion");
-		inf->singular = singular;
+		if (ret && ret != inf->singular)
+			ubx_warn(b, ret == CHAIN_DLS_SINGULAR
+					    ? "singular Jacobian with damping %g: commanding no motion"
+					    : "cmd_ee_twist too large (joint velocities overflow), damping %g: "
+					      "commanding no motion",
+				 inf->lambda);
+		inf->singular = ret;
 	}
 	ubx_port_write_double(inf->pose_port, inf->pose, 7);
 	ubx_port_write_double(inf->twist_out_port, inf->twist, 6);

@@ -330,6 +330,43 @@ static void test_non_finite_inputs(ubx_node_t *nd)
 		BT_CHECK(cmd[k] == 0.0);
 }
 
+/* Near and at singularities the damped solve keeps joint speeds bounded:
+ * each singular value s of J maps to s / (s^2 + damping^2) <= 1 / (2
+ * damping), so |cmd_jntvel| <= |twist| / (2 damping), finite whatever the
+ * pose (the arm stretched straight up is singular three times over: wrist
+ * centre on j1's axis, elbow at full extension, j4 and j6 aligned). A
+ * twist so large that the solve overflows commands no motion, never inf. */
+static void test_dls_singular(ubx_node_t *nd)
+{
+	static const double stretched[6] = { 0 }, near[6] = { 0.2, 1e-9, 1e-9, 0.3, 1e-9, -0.1 };
+	static const double tws[][6] = { { 0, 0, 0.1, 0, 0, 0 }, { 0.1, 0, 0, 0, 0, 0 }, { 0, 0.1, 0, 0.2, 0, 0 },
+					 { 0, 0, 0, 0, 0, 0.5 }, { 0.05, -0.05, 0.1, 0.3, -0.2, 0.1 } };
+	static const double huge[6] = { 1e307, 1e307, -1e307, 1e307, 1e307, 1e307 };
+	const double lambda = 0.01;
+	struct kin_rig r = kin_rig(nd, "dls_sing", 6, urdf_file("arm6.urdf", arm6), NULL, NULL, lambda);
+	double cmd[6];
+
+	for (int p = 0; p < 2; p++) {
+		for (size_t t = 0; t < sizeof(tws) / sizeof(tws[0]); t++) {
+			double nq = 0.0, nt = 0.0;
+
+			kin_eval(&r, p ? near : stretched, NULL, tws[t], NULL, NULL, cmd);
+			for (int k = 0; k < 6; k++) {
+				BT_CHECK(isfinite(cmd[k]));
+				nq += cmd[k] * cmd[k];
+				nt += tws[t][k] * tws[t][k];
+			}
+			if (!(sqrt(nq) <= sqrt(nt) / (2 * lambda) * (1 + 1e-9)))
+				bt_fail(__FILE__, __LINE__, "pose %d twist %zu: |qdot| %g above |twist| / 2 lambda = %g",
+					p, t, sqrt(nq), sqrt(nt) / (2 * lambda));
+		}
+	}
+	kin_eval(&r, near, NULL, huge, NULL, NULL, cmd);
+	for (int k = 0; k < 6; k++)
+		BT_CHECK(cmd[k] == 0.0);
+	BT_CHECK(bt_log_contains(nd, "cmd_ee_twist too large (joint velocities overflow), damping 0.01"));
+}
+
 /* Init fails with UBX_ECONFIG_VALUE and the log names what. */
 static void expect_error(ubx_node_t *nd, const char *model, long n, const char *base, const char *tip,
 			 const char *msg, int line)
@@ -477,6 +514,7 @@ int main(void)
 	test_jacobian(nd);
 	test_dls_round_trip(nd);
 	test_non_finite_inputs(nd);
+	test_dls_singular(nd);
 	test_urdf_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;
