@@ -12,6 +12,7 @@
  * robot_can's codes (0 ok, 1 stale, 2 fault: docs/robot-can.md) plus the
  * simulation's own (3, 4), see robot_sim_status. Start puts the robot
  * back at init_jntpos, at rest. */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -121,6 +122,7 @@ static int robot_sim_init(ubx_block_t *b)
 	const double *dt;
 	const int *timeout;
 	int ret, timeout_ms;
+	double hold;
 
 	if (!inf)
 		return UBX_ENOMEM;
@@ -141,13 +143,15 @@ static int robot_sim_init(ubx_block_t *b)
 		ubx_err(b, "config timeout_ms: %d, expected >= 0", timeout_ms);
 		ret = UBX_ECONFIG_VALUE;
 	}
-	/* whole steps of dt within the timeout (a little slack for rounding:
-	 * 100 ms at dt 0.001 are 100 steps) */
-	inf->hold_steps = ret ? 0 : (unsigned long)floor(timeout_ms * 1e-3 / inf->dt + 1e-9);
 	if (ret) {
 		free(inf);
 		return ret;
 	}
+	/* whole steps of dt within the timeout (a little slack for rounding:
+	 * 100 ms at dt 0.001 are 100 steps); a tiny dt gives more steps than
+	 * a counter holds (and converting those is undefined): held for good */
+	hold = floor(timeout_ms * 1e-3 / inf->dt + 1e-9);
+	inf->hold_steps = hold < (double)(ULONG_MAX / 2) ? (unsigned long)hold : ULONG_MAX / 2;
 	inf->cmd_port = ubx_port_get(b, "cmd_jntvel");
 	inf->pos_port = ubx_port_get(b, "msr_jntpos");
 	inf->vel_port = ubx_port_get(b, "msr_jntvel");

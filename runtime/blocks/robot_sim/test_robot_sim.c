@@ -143,6 +143,34 @@ static void test_no_hold(ubx_node_t *nd)
 	BT_CHECK(vel == 0.0 && st == 0);
 }
 
+/* A very small dt: the command's hold (timeout_ms / dt steps, 1e29 here)
+ * is beyond any step counter, so the command is held for good, never cut
+ * to a wrapped or undefined count (converting 1e29 to unsigned long is
+ * undefined behaviour; on x86-64 it gave a hold of 0 steps: the arm
+ * stopped one step after each command). A very large dt holds a command
+ * for the step it arrives in only. */
+static void test_extreme_dt(ubx_node_t *nd)
+{
+	static const double cmd = 2.0, tiny = 1e-30, huge = 1e6;
+	struct sim_rig r = sim_rig(nd, "sim_tiny_dt", 1), h = sim_rig(nd, "sim_huge_dt", 1);
+	double pos, vel;
+	int st;
+
+	bt_set_doubles(r.sim, "dt", &tiny, 1);
+	bt_run(r.sim);
+	sim_cycle(&r, &cmd, &pos, &vel, &st, 1);
+	for (int s = 0; s < 5; s++) {
+		sim_cycle(&r, NULL, &pos, &vel, &st, 1);
+		BT_CHECK(vel == 2.0 && st == 0);
+	}
+	bt_set_doubles(h.sim, "dt", &huge, 1);
+	bt_run(h.sim);
+	sim_cycle(&h, &cmd, &pos, &vel, &st, 1);
+	BT_CHECK(pos == 2e6 && vel == 2.0);
+	sim_cycle(&h, NULL, &pos, &vel, &st, 1);
+	BT_CHECK(pos == 2e6 && vel == 0.0);
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	static const double two[] = { 1.0, 2.0 }, lo = 0.0, hi = 1.0, out = 1.5, neg = -1.0, good_dt = 0.001;
@@ -180,6 +208,7 @@ int main(void)
 	test_integration(nd);
 	test_clamping(nd);
 	test_no_hold(nd);
+	test_extreme_dt(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;
