@@ -2,6 +2,7 @@
 // Lua table (`{ min = 1, max = 9 }`; bare text for a string config), set
 // on Enter or when the field is left. Input that is no value, or a value
 // the catalog refuses, shows the reason and the field keeps what was typed.
+// A value can use a node configuration of its type instead ("&name").
 import { canonicalJson, parseValueInput, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
 import { useState, type KeyboardEvent } from 'react';
 
@@ -21,9 +22,11 @@ export interface ConfigFieldProps {
   apply: (c: Command) => Refusal | undefined;
   /** The document cannot be edited (a -c merge). */
   readOnly: boolean;
+  /** Names of the node configurations this value can use (of its type), offered as "use node configuration". */
+  nodeConfigs?: readonly string[] | undefined;
 }
 
-export function ConfigField({ block, configKey, value, isString, typeHint, apply, readOnly }: ConfigFieldProps) {
+export function ConfigField({ block, configKey, value, isString, typeHint, apply, readOnly, nodeConfigs = [] }: ConfigFieldProps) {
   const shown = valueText(value, isString);
   const [draft, setDraft] = useState<string | undefined>(undefined);
   const [problem, setProblem] = useState<string | undefined>(undefined);
@@ -66,6 +69,27 @@ export function ConfigField({ block, configKey, value, isString, typeHint, apply
         <button type="button" className="clear" title="clear this value (an inherited one is removed here)" aria-label={`clear ${configKey}`} data-testid="config-clear" onClick={() => apply({ kind: 'clearConfig', block, key: configKey })}>
           ×
         </button>
+      )}
+      {nodeConfigs.length > 0 && !readOnly && (
+        <select
+          value={typeof value === 'string' && value.startsWith('&') && nodeConfigs.includes(value.slice(1)) ? value.slice(1) : ''}
+          aria-label={`use node configuration for ${configKey}`}
+          title="use node configuration (&name)"
+          data-testid="use-node-config"
+          onChange={(e) => {
+            if (e.target.value === '') return;
+            const refused = apply({ kind: 'useNodeConfig', block, key: configKey, name: e.target.value });
+            setProblem(refused?.reason);
+            if (refused === undefined) setDraft(undefined);
+          }}
+        >
+          <option value="">&amp;…</option>
+          {nodeConfigs.map((n) => (
+            <option key={n} value={n}>
+              &amp;{n}
+            </option>
+          ))}
+        </select>
       )}
       {problem !== undefined && <div className="field-problem" data-testid="config-problem">{problem}</div>}
     </div>

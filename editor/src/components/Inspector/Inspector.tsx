@@ -2,7 +2,7 @@
 // configuration values (editable) with the system each value was set in
 // (inherited or overridden), the catalog's configs left at their defaults,
 // its ports, and for a trig its schedule; or the selected connection.
-import { configFor, configNames, findBlockType, isTrig, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
+import { configFor, configNames, findBlockType, isTrig, nodeConfigChoices, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
 import type { DocumentState, DocumentStore, SourceLine } from '../../store/documentStore';
 import { ScheduleView } from '../ScheduleView/ScheduleView';
@@ -11,11 +11,10 @@ import { ConfigField } from './ConfigField';
 import { ConnectionInspector } from './ConnectionInspector';
 import { DeclaredAt } from './DeclaredAt';
 import { GroupInspector } from './GroupInspector';
+import { NodeConfigurations } from './NodeConfigurations';
+import { systemLabel } from './systemLabel';
 
-/** "root" for the root system, else the mount path. */
-export function systemLabel(from: string): string {
-  return from === '' ? 'root' : from;
-}
+export { systemLabel };
 
 export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: DocumentStore; onShow: (at: SourceLine) => void }) {
   const apply = (c: Command): Refusal | undefined => store.apply(c);
@@ -27,6 +26,7 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
       <section className="inspector" data-testid="inspector">
         <h2>Inspector</h2>
         <p className="hint">{doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports, a subsystem, or a connection.'}</p>
+        {doc.flat !== undefined && <NodeConfigurations flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />}
       </section>
     );
   }
@@ -40,7 +40,8 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
   const field = (key: string) => {
     const c = proto(key);
     const hint = c === undefined ? undefined : `${c.type ?? '?'}${c.max === 0 ? '[]' : c.max === 1 ? '' : `[${c.max ?? ''}]`}${(c.min ?? 0) >= 1 ? ', required' : ''}`;
-    return <ConfigField key={`${block.name}:${key}`} block={block.name} configKey={key} value={config[key] as ConfigValue | undefined} isString={c?.type === 'char'} typeHint={hint} apply={apply} readOnly={doc.document === undefined} />;
+    const choices = doc.flat === undefined ? [] : nodeConfigChoices(doc.flat, doc.catalog, block.name, key);
+    return <ConfigField key={`${block.name}:${key}`} block={block.name} configKey={key} value={config[key] as ConfigValue | undefined} isString={c?.type === 'char'} typeHint={hint} apply={apply} readOnly={doc.document === undefined} nodeConfigs={choices} />;
   };
   // Keys of this block the root's remove entries take away (a remove without keys takes them all).
   const removes = (doc.document?.root.remove?.configurations ?? []).filter((r) => r.name === block.name);
@@ -122,6 +123,7 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
           ))}
         </tbody>
       </table>
+      {doc.flat !== undefined && <NodeConfigurations flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />}
     </section>
   );
 }

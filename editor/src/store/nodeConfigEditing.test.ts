@@ -1,0 +1,37 @@
+// Node configurations through the store: added, used by a value, refused
+// when the type does not fit (the document and the history stay), undone
+// and redone, and exported as a .usc that composes to the same flat model.
+import { promises as fs, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { compose, flatToJson, readModel } from '@usc/shared-schema';
+import { describe, expect, it } from 'vitest';
+import { createDocumentStore } from './documentStore';
+
+const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
+const fetchText = async (p: string): Promise<string | undefined> => fs.readFile(path.join(examples, p), 'utf8').catch(() => undefined);
+
+describe('node configurations in the store', () => {
+  it('adds one, uses it, refuses a wrong type without a history step, undoes and redoes, and exports what it shows', async () => {
+    const s = createDocumentStore({ fetchText, catalogPath: 'catalog.json' });
+    await s.open('flat/random/system.usc');
+    expect(s.apply({ kind: 'addNodeConfig', name: 'wide', type: 'struct random_config', config: { min: 0, max: 9 } })).toBeUndefined();
+    expect(s.apply({ kind: 'useNodeConfig', block: 'rnd1', key: 'min_max_config', name: 'wide' })).toBeUndefined();
+    expect(s.getState().flat?.configurations.find((c) => c.name === 'rnd1')?.config['min_max_config']).toBe('&wide');
+    const before = s.getState().document;
+    const refused = s.apply({ kind: 'setNodeConfig', name: 'wide', type: 'int', config: 3 });
+    expect(refused?.reason).toBe("block 'rnd1' (ubx/random): config 'min_max_config': node configuration '&wide' is of type 'int', expected 'struct random_config'");
+    expect(s.getState().document).toBe(before);
+    s.undo();
+    expect(s.getState().flat?.configurations.find((c) => c.name === 'rnd1')?.config['min_max_config']).toEqual({ min: 0, max: 1000000 });
+    expect(s.getState().flat?.node_configurations['wide']).toBeDefined();
+    s.redo();
+    expect(s.getState().canRedo).toBe(false);
+    const out = s.exportUsc();
+    expect(out?.text).toContain('wide = { type = "struct random_config", config = { max = 9, min = 0 } }');
+    const file = 'flat/random/system.usc';
+    const again = await readModel([file], { read: (p) => (p === file ? out?.text : readFileSync(path.join(examples, p), 'utf8')) });
+    const composed = compose(again.roots, again.files, { catalog: s.getState().catalog });
+    expect(composed.flat && flatToJson(composed.flat)).toBe(s.exportFlat()?.text);
+  });
+});
