@@ -108,7 +108,17 @@ int32_t can_pdo_to_counts(double value, double scale)
 	return (int32_t)c;
 }
 
-double can_pdo_from_counts(int32_t counts, double scale)
+double can_pdo_from_counts(int64_t counts, double scale)
 {
 	return (double)counts / scale;
+}
+
+int64_t can_pdo_unwrap(int64_t prev, int32_t raw)
+{
+	/* the step modulo 2^32, as a signed value (unsigned arithmetic wraps
+	 * by definition; the conversion back is two's complement in gcc and
+	 * clang) */
+	int32_t step = (int32_t)((uint32_t)raw - (uint32_t)prev);
+
+	return prev + step;
 }

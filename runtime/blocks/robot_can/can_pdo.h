@@ -84,6 +84,13 @@ enum can_pdo_kind can_pdo_decode(const struct can_frame *f, struct can_pdo_msg *
 int32_t can_pdo_to_counts(double value, double scale);
 
 /* counts / scale. */
-double can_pdo_from_counts(int32_t counts, double scale);
+double can_pdo_from_counts(int64_t counts, double scale);
+
+/* The position counts after `prev` (a running 64-bit count) given the next
+ * raw int32 value from the node: prev plus the raw step taken modulo 2^32,
+ * so that a position keeps going where the node's int32 wraps (a
+ * continuous joint). Steps of 2^31 counts or more between two frames are
+ * taken the short way. Cannot fail. */
+int64_t can_pdo_unwrap(int64_t prev, int32_t raw);
 
 #endif

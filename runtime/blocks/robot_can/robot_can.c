@@ -62,7 +62,8 @@ struct rcan_joint {
 	double pos_scale, vel_scale;
 	int64_t fb_ns;    /* receipt of the last good TPDO, INT64_MIN: none since start */
 	int64_t nmt_ns;   /* the last NMT start sent to it */
-	int32_t pos, vel; /* its counts */
+	int64_t pos;      /* position counts, unwrapped across the node's int32 wrap */
+	int32_t vel;      /* velocity counts */
 	int emcy;         /* a non-zero EMCY error code latched */
 	int malformed;    /* the last TPDO had the wrong length */
 };
@@ -419,8 +420,12 @@ static int rcan_receive(ubx_block_t *b, struct rcan_info *inf, int64_t now)
 			} else if (kind == CAN_PDO_MALFORMED) {
 				j->malformed = 1;
 			} else {
+				/* a continuous position across the int32 wrap; after a
+				 * silence (a controller that rebooted) its raw value */
+				int fresh = j->fb_ns != INT64_MIN && now - j->fb_ns <= inf->timeout_ns;
+
 				j->malformed = 0;
-				j->pos = m.pos;
+				j->pos = fresh ? can_pdo_unwrap(j->pos, m.pos) : m.pos;
 				j->vel = m.vel;
 				j->fb_ns = now;
 			}

@@ -150,6 +150,26 @@ static void test_scaling(void)
 	CHECK(can_pdo_to_counts(1.0, -4096) == -4096); /* a negative scale flips the direction */
 	CHECK(can_pdo_from_counts(500, 1000) == 0.5);
 	CHECK(can_pdo_from_counts(-4096, -4096) == 1.0);
+	/* unwrapping the int32 position: steps across the wrap either way,
+	 * far beyond the int32 range, and ordinary steps */
+	CHECK(can_pdo_unwrap(0, 1000) == 1000);
+	CHECK(can_pdo_unwrap(1000, -1000) == -1000);
+	CHECK(can_pdo_unwrap(INT32_MAX, INT32_MIN) == (int64_t)INT32_MAX + 1);
+	CHECK(can_pdo_unwrap(INT32_MIN, INT32_MAX) == (int64_t)INT32_MIN - 1);
+	CHECK(can_pdo_unwrap((int64_t)INT32_MAX + 1000, INT32_MIN + 2000) == (int64_t)INT32_MAX + 2001);
+	CHECK(can_pdo_unwrap(5LL << 32, 7) == (5LL << 32) + 7);
+	CHECK(can_pdo_unwrap(-(5LL << 32) - 3, -1) == -(5LL << 32) - 1);
+	{
+		int64_t p = 0;
+		int32_t raw = 0;
+
+		for (int k = 0; k < 10000; k++) { /* 10000 steps of 1e6 counts: 2.3 wraps */
+			raw = (int32_t)((uint32_t)raw + 1000000u);
+			p = can_pdo_unwrap(p, raw);
+		}
+		CHECK(p == 10000LL * 1000000);
+	}
+	CHECK(can_pdo_from_counts((int64_t)1 << 40, 1024) == (double)((int64_t)1 << 30));
 	/* round trip within half a count */
 	for (int k = -1000; k <= 1000; k++) {
 		double rad = k * 0.00123;

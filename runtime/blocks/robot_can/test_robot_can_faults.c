@@ -28,8 +28,9 @@ enum { JOINTS = 2 };
 
 struct rig {
 	ubx_node_t *nd;
-	ubx_block_t *drv, *cmd, *st;
+	ubx_block_t *drv, *cmd, *st, *pos;
 	int fd; /* the nodes' side */
+	int32_t fb_pos[JOINTS]; /* the position counts the nodes send */
 };
 
 /* A raw socket on ifname receiving the driver's RPDOs to nodes 1 and 2. */
@@ -98,7 +99,7 @@ static void cycle(struct rig *r, const double *cmd, int status[JOINTS], int32_t 
 	int got = 0;
 
 	for (int i = 0; i < JOINTS; i++) {
-		can_pdo_feedback(&f, 1 + i, 0, 0);
+		can_pdo_feedback(&f, 1 + i, r->fb_pos[i], 0);
 		send_frame(r->fd, &f);
 	}
 	if (cmd)
@@ -134,7 +135,8 @@ int main(int argc, char **argv)
 	static const char *const modules[] = { "robot_can", NULL };
 	static const double good[] = { 0.5, -1.0 }, nan_cmd[] = { NAN, -1.0 }, inf_cmd[] = { 0.5, INFINITY };
 	static const double big[] = { 1e12, -1e12 };
-	struct rig r;
+	struct rig r = { 0 };
+	double pos[JOINTS];
 
 	if (argc != 2) {
 		fprintf(stderr, "usage: test_robot_can_faults IFACE\n");
@@ -144,11 +146,13 @@ int main(int argc, char **argv)
 	r.drv = bt_block(r.nd, "ubx/robot_can", "drv");
 	r.cmd = bt_buffer(r.nd, "cmd", "double", JOINTS, 1);
 	r.st = bt_buffer(r.nd, "st", "int", JOINTS, 1);
+	r.pos = bt_buffer(r.nd, "pos", "double", JOINTS, 1);
 	bt_set_str(r.drv, "interface", argv[1]);
 	bt_set_int(r.drv, "num_joints", JOINTS);
 	bt_set_int(r.drv, "timeout_ms", 1000); /* no stale joints on a slow guest */
 	bt_connect(r.drv, "cmd_jntvel", r.cmd);
 	bt_connect(r.drv, "status", r.st);
+	bt_connect(r.drv, "msr_jntpos", r.pos);
 	r.fd = nodes_socket(argv[1]);
 	bt_run(r.drv);
 
@@ -194,6 +198,23 @@ int main(int argc, char **argv)
 	EXPECT(&r, good, 2, 0, 0, -1000);
 	send_emcy(r.fd, 1, 0, 2);
 	EXPECT(&r, good, 0, 0, 500, -1000);
+
+	/* the int32 position counts wrap (a continuous joint turning one way:
+	 * 2^31 counts at 1000 per rad are 2.1e6 rad; behind a 100:1 gear and
+	 * 65536 counts per motor turn, 5,000 joint turns): the position goes
+	 * on across the wrap instead of jumping by 2^32 counts, either way */
+	r.fb_pos[0] = INT32_MAX - 500;
+	r.fb_pos[1] = INT32_MIN + 500;
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	BT_CHECK(bt_buffer_read(r.pos, "double", pos, JOINTS) == JOINTS);
+	BT_NEAR(pos[0], (INT32_MAX - 500) / 1000.0, 1e-9);
+	BT_NEAR(pos[1], (INT32_MIN + 500) / 1000.0, 1e-9);
+	r.fb_pos[0] = INT32_MIN + 499; /* +1000 counts */
+	r.fb_pos[1] = INT32_MAX - 499; /* -1000 counts */
+	EXPECT(&r, good, 0, 0, 500, -1000);
+	BT_CHECK(bt_buffer_read(r.pos, "double", pos, JOINTS) == JOINTS);
+	BT_NEAR(pos[0], (INT32_MAX - 500) / 1000.0 + 1.0, 1e-9);
+	BT_NEAR(pos[1], (INT32_MIN + 500) / 1000.0 - 1.0, 1e-9);
 
 	BT_OK(ubx_block_stop(r.drv));
 	close(r.fd);
