@@ -6,6 +6,7 @@
 import type { JsonValue } from '../canonical.js';
 import type { Catalog } from '../catalog.js';
 import { formatPosition, hasErrors } from '../diagnostics.js';
+import type { FlatModel } from '../flat.js';
 import type { ConfigMap, System } from '../system.js';
 import { validateShape } from '../validate.js';
 import { addBlock, deleteBlock, renameBlock } from './blocks.js';
@@ -107,6 +108,26 @@ function verify(c: Command, root: System, current: ComposedDocument, next: Compo
   return undefined;
 }
 
+/**
+ * An input port that `next` drives by two connections and `now` did not:
+ * restoring a removed block or connection brings its connections back,
+ * also into an input the user has connected anew since (connect refuses that).
+ */
+function drivenTwice(now: FlatModel, next: FlatModel): Refusal | undefined {
+  const drivers = (flat: FlatModel): Map<string, string[]> => {
+    const m = new Map<string, string[]>();
+    for (const k of flat.connections) if (k.tgt !== null && k.tgt.includes('.')) m.set(k.tgt, [...(m.get(k.tgt) ?? []), k.src ?? k.type ?? '?']);
+    return m;
+  };
+  const before = drivers(now);
+  for (const [tgt, srcs] of drivers(next)) {
+    if (srcs.length > 1 && (before.get(tgt)?.length ?? 0) < srcs.length) {
+      return { reason: `input '${tgt}' would be driven by both '${srcs[0] ?? ''}' and '${srcs[1] ?? ''}'; delete one of these connections first`, path: '$' };
+    }
+  }
+  return undefined;
+}
+
 export type ApplyResult = { ok: true; root: System; next: ComposedDocument } | { ok: false; refusal: Refusal };
 
 /**
@@ -132,6 +153,8 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
     const path = elsewhere ? '$' : (error?.jsonPath ?? (error?.path ? `$.${error.path}` : '$'));
     return { ok: false, refusal: { reason, path } };
   }
+  const twice = command.kind === 'restore' && current.composed.flat !== undefined ? drivenTwice(current.composed.flat, next.composed.flat) : undefined;
+  if (twice !== undefined) return { ok: false, refusal: twice };
   const objection = verify(command, edited.root, current, next, catalog);
   if (objection !== undefined) return { ok: false, refusal: objection };
   return { ok: true, root: edited.root, next };

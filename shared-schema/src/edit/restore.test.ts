@@ -33,3 +33,13 @@ describe('restore', () => {
     expect(apply(one, { kind: 'restore', what: { kind: 'block', name: 'l/rnd' } })).toMatchObject({ ok: false, refusal: { path: '$.remove.blocks' } });
   });
 });
+
+describe('restore into an input connected anew', () => {
+  it('is refused when the restored connection would drive an input a second time', () => {
+    const root: System = { subsystems: { l: { load: 'leaf.usc' } }, blocks: [{ name: 'a', type: 'ubx/random' }], remove: { blocks: ['l/rnd'] } };
+    const connected = apply(root, { kind: 'connect', src: 'a.rnd', tgt: 'l/r2.seed' });
+    expect(connected.ok).toBe(true);
+    const r = connected.ok ? apply(connected.root, { kind: 'restore', what: { kind: 'block', name: 'l/rnd' } }) : connected;
+    expect(r).toEqual({ ok: false, refusal: { reason: "input 'l/r2.seed' would be driven by both 'a.rnd' and 'l/rnd.rnd'; delete one of these connections first", path: '$' } });
+  });
+});
