@@ -29,3 +29,19 @@ if(robot_examples_built AND TARGET ubx-launch AND TARGET ubx-mq)
     ENVIRONMENT "UBX_BUILD=${UBX_OUTPUT_DIR};UBX_ROOT=${robot_repo_root};UBX_MODULES=${UBX_MODULE_DIR}"
     LABELS mqueue TIMEOUT 120)
 endif()
+
+# The step cost of kinematics, cart_trajgen and robot_sim against
+# math_double's (bench/cases/robot-step.sh). Not a test: figures only.
+set(robot_bench_built ON)
+foreach(b iconst math_double kinematics cart_trajgen)
+  if(UBX_BLOCKS AND NOT b IN_LIST UBX_BLOCKS)
+    set(robot_bench_built OFF)
+  endif()
+endforeach()
+if(robot_bench_built)
+  add_executable(bench_robot_step bench_robot_step.c ../common/blocktest.c)
+  target_link_libraries(bench_robot_step PRIVATE ubx)
+  target_compile_definitions(bench_robot_step PRIVATE
+    UBX_ROBOT_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/../../../examples/robot/models")
+  set_target_properties(bench_robot_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bench")
+endif()
