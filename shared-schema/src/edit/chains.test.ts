@@ -69,3 +69,26 @@ describe('schedules', () => {
     expect(doc.root.schedules).toBeUndefined();
   });
 });
+
+describe('a trigger stepping itself (the runtime refuses to start it)', () => {
+  const LEAF: System = { imports: ['stdtypes', 'random', 'trig'], blocks: [{ name: 'rnd', type: 'ubx/random' }, { name: 'trig', type: 'ubx/trig' }], configurations: [{ name: 'trig', config: { chain0: [{ b: '#rnd', num_steps: 1 }] } }] };
+  const leaf = modelFilesFrom({ 'leaf.usc': { system: LEAF } });
+  const on = (root: System, c: Command) => {
+    const { doc, current } = openDocument({ path: 'top.usc', root, files: leaf }, catalog);
+    return applyCommand(doc, current, c, catalog);
+  };
+  const root: System = { subsystems: { l: { load: 'leaf.usc' } }, blocks: [{ name: 'a', type: 'ubx/random' }, { name: 't', type: 'ubx/trig' }] };
+  it('refuses a chain with the trig in it', () => {
+    expect(on(root, { kind: 'setChain', trig: 't', items: [{ block: 'a', num_steps: 1 }, { block: 't', num_steps: 1 }] })).toEqual({
+      ok: false,
+      refusal: { reason: "chain0 of 't' would step 't' itself: a trigger cannot step itself", path: '$' },
+    });
+  });
+  it('refuses a schedule of an inherited trig written in the root: the level it schedules counts that trig as its subsystem node', () => {
+    expect(on(root, { kind: 'setSchedule', trig: 'l/trig' })).toEqual({
+      ok: false,
+      refusal: { reason: "chain0 of 'l/trig' would step 'l/trig' itself: a trigger cannot step itself", path: '$' },
+    });
+    expect(on(root, { kind: 'setSchedule', trig: 't' }).ok).toBe(true);
+  });
+});

@@ -10,7 +10,7 @@ import type { FlatModel } from '../flat.js';
 import type { ConfigMap, System } from '../system.js';
 import { validateShape } from '../validate.js';
 import { addBlock, deleteBlock, renameBlock } from './blocks.js';
-import { chainOf, clearSchedule, setChain, setSchedule, type ChainItem } from './chains.js';
+import { chainOf, clearSchedule, isTrig, setChain, setSchedule, type ChainItem } from './chains.js';
 import { clearConfigValue, configPath, configValueProblem, setConfigValue } from './configs.js';
 import { connect, connectionProblem, deleteConnection, exportPort, setConnection } from './connections.js';
 import type { EditContext } from './context.js';
@@ -128,6 +128,25 @@ function drivenTwice(now: FlatModel, next: FlatModel): Refusal | undefined {
   return undefined;
 }
 
+/** `T.chainN` of every trigger block of `flat` whose chain steps the trigger itself (the runtime refuses to start it). */
+function selfStepping(flat: FlatModel, catalog: Catalog | undefined): string[] {
+  return flat.configurations.flatMap((c) => {
+    if (!isTrig({ flat, catalog }, c.name)) return [];
+    return Object.entries(c.config).flatMap(([k, v]) =>
+      /^chain[0-9]+$/.test(k) && Array.isArray(v) && v.some((e) => typeof e === 'object' && !Array.isArray(e) && e['b'] === `#${c.name}`) ? [`${c.name}.${k}`] : [],
+    );
+  });
+}
+
+/** A trigger that `next` makes step itself (a chain written so, or a schedule that counts the trig among its nodes). */
+function stepsItself(current: ComposedDocument, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
+  const before = new Set(current.composed.flat === undefined ? [] : selfStepping(current.composed.flat, catalog));
+  const found = next.composed.flat === undefined ? undefined : selfStepping(next.composed.flat, catalog).find((x) => !before.has(x));
+  if (found === undefined) return undefined;
+  const [trig, chain] = [found.slice(0, found.lastIndexOf('.')), found.slice(found.lastIndexOf('.') + 1)];
+  return { reason: `${chain} of '${trig}' would step '${trig}' itself: a trigger cannot step itself`, path: '$' };
+}
+
 export type ApplyResult = { ok: true; root: System; next: ComposedDocument } | { ok: false; refusal: Refusal };
 
 /**
@@ -153,6 +172,8 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
     const path = elsewhere ? '$' : (error?.jsonPath ?? (error?.path ? `$.${error.path}` : '$'));
     return { ok: false, refusal: { reason, path } };
   }
+  const itself = stepsItself(current, next, catalog);
+  if (itself !== undefined) return { ok: false, refusal: itself };
   const twice = command.kind === 'restore' && current.composed.flat !== undefined ? drivenTwice(current.composed.flat, next.composed.flat) : undefined;
   if (twice !== undefined) return { ok: false, refusal: twice };
   const objection = verify(command, edited.root, current, next, catalog);
