@@ -164,12 +164,16 @@ static int trajgen_configure(ubx_block_t *b, struct trajgen_info *inf)
 	for (size_t i = 0; i < inf->num_wp; i++) {
 		double *p = inf->wp + 7 * i;
 
-		for (int k = 0; k < 3 && !ret; k++)
-			if (!isfinite(p[k]))
-				ret = UBX_ECONFIG_VALUE;
-		if (ret || frame_quat_normalize(p + 3)) {
-			ubx_err(b, "config waypoints: pose %zu (values %zu..%zu) has %s", i, 7 * i, 7 * i + 6,
-				ret ? "a position that is not finite" : "a quaternion of length 0");
+		const char *bad = NULL;
+
+		if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+			bad = "a position that is not finite, expected 3 finite numbers";
+		else if (!isfinite(p[3]) || !isfinite(p[4]) || !isfinite(p[5]) || !isfinite(p[6]))
+			bad = "a quaternion that is not finite, expected 4 finite numbers, not all 0";
+		else if (frame_quat_normalize(p + 3))
+			bad = "a quaternion of length 0, expected 4 finite numbers, not all 0";
+		if (bad) {
+			ubx_err(b, "config waypoints: pose %zu (values %zu..%zu) has %s", i, 7 * i, 7 * i + 6, bad);
 			return UBX_ECONFIG_VALUE;
 		}
 	}

@@ -191,6 +191,15 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_doubles(b, "waypoints", zeroq, 7);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
 	BT_CHECK(bt_log_contains(nd, "config waypoints: pose 0 (values 0..6) has a quaternion of length 0"));
+	{
+		/* a quaternion that is not finite is named so, not "length 0" */
+		static const double nanq[7] = { 0, 0, 0, 0, 0, NAN, 1 };
+
+		bt_set_doubles(b, "waypoints", nanq, 7);
+		BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+		BT_CHECK(bt_log_contains(nd, "config waypoints: pose 0 (values 0..6) has a quaternion that is not "
+					     "finite, expected 4 finite numbers, not all 0"));
+	}
 	bt_set_doubles(b, "waypoints", good, 7);
 	{
 		/* a loop gain the approach cannot take is warned about */
