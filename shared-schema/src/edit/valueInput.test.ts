@@ -33,3 +33,12 @@ describe('parseValueInput: values no usc file can hold', () => {
     expect(parseValueInput('{ -0x1, 0x1f }')).toEqual({ ok: true, value: [-1, 31] });
   });
 });
+
+describe('parseValueInput: references typed bare', () => {
+  it('takes &name and #block/path as the string (they were "not a value")', () => {
+    expect(parseValueInput('&range')).toEqual({ ok: true, value: '&range' });
+    expect(parseValueInput(' #sub/rnd ')).toEqual({ ok: true, value: '#sub/rnd' });
+    expect(parseValueInput('#')).toMatchObject({ ok: false });
+    expect(parseValueInput('&a b')).toMatchObject({ ok: false });
+  });
+});

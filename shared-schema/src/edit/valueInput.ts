@@ -1,7 +1,7 @@
 // What the user types as a configuration value: JSON, or a Lua table
 // constructor as usc files write it (`{ min = 1, max = 9 }`, `{ 1, 2 }`,
 // `"text"`, `0.5`, `true`); for a char (string) config, bare text is the
-// string itself. Gives the value or why the text is none, never throws.
+// string itself; a bare `&node_config` or `#block` is that string. Gives the value or why the text is none, never throws.
 import type { JsonValue } from '../canonical.js';
 
 export type ParsedValue = { ok: true; value: JsonValue } | { ok: false; reason: string };
@@ -94,6 +94,8 @@ function nullIn(v: unknown): string | undefined {
 export function parseValueInput(text: string, isString = false): ParsedValue {
   const t = text.trim();
   if (isString && !/^["'{]/.test(t)) return { ok: true, value: text };
+  // A node configuration `&name` or a block `#path` typed bare is that string (as the inspector shows them quoted).
+  if (/^[&#][A-Za-z_][A-Za-z0-9_-]*(\/[A-Za-z_][A-Za-z0-9_-]*)*$/.test(t)) return { ok: true, value: t };
   let json: unknown;
   try {
     json = JSON.parse(t);
