@@ -1,4 +1,5 @@
 import { describe, expect, it } from 'vitest';
+import { luaValue } from '../usc-writer.js';
 import { parseValueInput } from './valueInput.js';
 
 describe('parseValueInput', () => {
@@ -40,5 +41,18 @@ describe('parseValueInput: references typed bare', () => {
     expect(parseValueInput(' #sub/rnd ')).toEqual({ ok: true, value: '#sub/rnd' });
     expect(parseValueInput('#')).toMatchObject({ ok: false });
     expect(parseValueInput('&a b')).toMatchObject({ ok: false });
+  });
+});
+
+describe('parseValueInput: what the usc writer writes reads back', () => {
+  it('takes ["key"] = v for keys that are no Lua name and \\ddd escapes', () => {
+    expect(parseValueInput('{ ["a-b"] = 1, ["end"] = { 2 }, x = 3 }')).toEqual({ ok: true, value: { 'a-b': 1, end: [2], x: 3 } });
+    expect(parseValueInput('"a\\001b\\127\\r\\"q\\\\"')).toEqual({ ok: true, value: 'a\u0001b\u007f\r"q\\' });
+    expect(parseValueInput('{ [1] = 2 }')).toMatchObject({ ok: false });
+  });
+  it('reads every value as luaValue writes it', () => {
+    for (const v of [{ 'a-b': 'x\u0002y', end: [1, -0.5, true], 'ключ': 'Grüße ✓' }, ['\t\n', { nil: [] }]]) {
+      expect(parseValueInput(luaValue(v))).toEqual({ ok: true, value: v });
+    }
   });
 });

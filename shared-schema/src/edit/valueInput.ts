@@ -1,10 +1,13 @@
 // What the user types as a configuration value: JSON, or a Lua table
 // constructor as usc files write it (`{ min = 1, max = 9 }`, `{ 1, 2 }`,
 // `"text"`, `0.5`, `true`); for a char (string) config, bare text is the
-// string itself; a bare `&node_config` or `#block` is that string. Gives the value or why the text is none, never throws.
+// string itself; a bare `&node_config` or `#block` is that string. Gives
+// the value or why the text is none, never throws.
 import type { JsonValue } from '../canonical.js';
 
 export type ParsedValue = { ok: true; value: JsonValue } | { ok: false; reason: string };
+
+const ESCAPES: Record<string, string> = { n: '\n', t: '\t', r: '\r', a: '\x07', b: '\b', f: '\f', v: '\v' };
 
 class LuaValueParser {
   private i = 0;
@@ -47,7 +50,12 @@ class LuaValueParser {
       }
       if (c === '\\') {
         const n = this.s[++this.i] ?? '';
-        out += n === 'n' ? '\n' : n === 't' ? '\t' : n;
+        const digits = /^[0-9]{1,3}/.exec(this.s.slice(this.i));
+        if (digits !== null) {
+          // `\ddd`: a byte by its decimal code, as the usc writer writes control characters.
+          out += String.fromCharCode(Number(digits[0]));
+          this.i += digits[0].length - 1;
+        } else out += ESCAPES[n] ?? n;
       } else out += c;
     }
     throw new Error('unfinished string');
@@ -67,6 +75,20 @@ class LuaValueParser {
       if (key !== null) {
         this.i += key[0].length;
         obj[key[1] as string] = this.value();
+      } else if (this.s[this.i] === '[') {
+        // `["a-b"] = v`: a key that is no Lua name (the usc writer writes such keys so).
+        this.i++;
+        this.space();
+        const q = this.s[this.i];
+        if (q !== '"' && q !== "'") throw new Error(`expected a string key at ${this.i + 1}`);
+        const k = this.string(q);
+        this.space();
+        if (this.s[this.i] !== ']') throw new Error(`expected ']' at ${this.i + 1}`);
+        this.i++;
+        this.space();
+        if (this.s[this.i] !== '=') throw new Error(`expected '=' at ${this.i + 1}`);
+        this.i++;
+        obj[k] = this.value();
       } else list.push(this.value());
       this.space();
       const sep = this.s[this.i];
