@@ -146,11 +146,13 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const r = applyCommand(doc, composed, command, s.catalog);
     if (!r.ok) return refuse(r.refusal, command.kind);
     let layout = s.layout;
-    if (command.kind === 'deleteBlock' || command.kind === 'unmount') layout = layoutWithout(layout, command.name);
-    if (command.kind === 'renameBlock' || command.kind === 'renameMount') {
-      const prefix = command.kind === 'renameBlock' ? 'block:' : 'group:';
-      const at = layout[`${prefix}${command.name}`];
-      if (at !== undefined) layout = { ...layoutWithout(layout, command.name), [`${prefix}${command.to}`]: at };
+    for (const one of command.kind === 'batch' ? command.commands : [command]) {
+      if (one.kind === 'deleteBlock' || one.kind === 'unmount') layout = layoutWithout(layout, one.name);
+      if (one.kind === 'renameBlock' || one.kind === 'renameMount') {
+        const prefix = one.kind === 'renameBlock' ? 'block:' : 'group:';
+        const was = layout[`${prefix}${one.name}`];
+        if (was !== undefined) layout = { ...layoutWithout(layout, one.name), [`${prefix}${one.to}`]: was };
+      }
     }
     const id = placeId ?? addedNodeId(doc.root, r.root);
     if (at !== undefined && id !== undefined) layout = { ...layout, [id]: at };

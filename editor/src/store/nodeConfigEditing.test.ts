@@ -35,3 +35,20 @@ describe('node configurations in the store', () => {
     expect(composed.flat && flatToJson(composed.flat)).toBe(s.exportFlat()?.text);
   });
 });
+
+describe('a batch of commands in the store', () => {
+  it('is one undo step, and a refused batch changes nothing (no half-deleted selection, no history step)', async () => {
+    const s = createDocumentStore({ fetchText, catalogPath: 'catalog.json' });
+    await s.open('flat/random/system.usc');
+    s.moveNode('block:rnd1', { x: 5, y: 5 });
+    const before = s.getState().document;
+    expect(s.apply({ kind: 'batch', commands: [{ kind: 'deleteBlock', name: 'rnd2' }, { kind: 'deleteBlock', name: 'nope' }] })?.reason).toBe("no block 'nope'");
+    expect(s.getState().document).toBe(before);
+    expect(s.apply({ kind: 'batch', commands: [{ kind: 'deleteBlock', name: 'rnd1' }, { kind: 'deleteBlock', name: 'rnd2' }] })).toBeUndefined();
+    expect(s.getState().flat?.blocks.map((b) => b.name)).toEqual(['rnd3', 'trig']);
+    expect(s.getState().layout).toEqual({});
+    s.undo();
+    expect(s.getState().flat?.blocks.map((b) => b.name)).toEqual(['rnd1', 'rnd2', 'rnd3', 'trig']);
+    expect(s.getState().layout).toEqual({ 'block:rnd1': { x: 5, y: 5 } });
+  });
+});

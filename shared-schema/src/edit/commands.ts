@@ -20,7 +20,8 @@ import { addNodeConfig, nodeConfigUseProblem, removeNodeConfig, setNodeConfig, u
 import { restoreRemoved, type RemovedElement } from './restore.js';
 import type { EditResult, Refusal } from './result.js';
 
-export type Command =
+/** One edit. */
+export type SingleCommand =
   | { kind: 'addBlock'; type: string; name?: string | undefined }
   | { kind: 'renameBlock'; name: string; to: string }
   | { kind: 'deleteBlock'; name: string }
@@ -42,8 +43,11 @@ export type Command =
   | { kind: 'removeNodeConfig'; name: string }
   | { kind: 'useNodeConfig'; block: string; key: string; name: string };
 
+/** An edit, or several taken together (a multiple selection deleted): all of them or none, one undo step. */
+export type Command = SingleCommand | { kind: 'batch'; commands: SingleCommand[] };
+
 /** The edit of each command kind. */
-const EDITS: { [K in Command['kind']]: (ctx: EditContext, c: Extract<Command, { kind: K }>) => EditResult } = {
+const EDITS: { [K in SingleCommand['kind']]: (ctx: EditContext, c: Extract<SingleCommand, { kind: K }>) => EditResult } = {
   addBlock,
   renameBlock,
   deleteBlock,
@@ -66,8 +70,8 @@ const EDITS: { [K in Command['kind']]: (ctx: EditContext, c: Extract<Command, { 
   useNodeConfig,
 };
 
-function edit(ctx: EditContext, c: Command): EditResult {
-  return (EDITS[c.kind] as (ctx: EditContext, c: Command) => EditResult)(ctx, c);
+function edit(ctx: EditContext, c: SingleCommand): EditResult {
+  return (EDITS[c.kind] as (ctx: EditContext, c: SingleCommand) => EditResult)(ctx, c);
 }
 
 const PORT_CODES = new Set(['unknown-port', 'port-direction', 'port-mismatch', 'not-an-iblock']);
@@ -84,7 +88,7 @@ function brokenConnection(current: ComposedDocument, next: ComposedDocument, pat
 }
 
 /** The catalog's objection to what the command wrote, judged on the composed result. */
-function verify(c: Command, root: System, current: ComposedDocument, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
+function verify(c: SingleCommand, root: System, current: ComposedDocument, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
   const flat = next.composed.flat;
   if (catalog === undefined || flat === undefined) return undefined;
   if (c.kind === 'useNodeConfig') return configValueProblem(flat, catalog, c.block, c.key, configPath(root, c.block, c.key));
@@ -156,6 +160,7 @@ export type ApplyResult = { ok: true; root: System; next: ComposedDocument } | {
  * catalog refuses a connection or a value. Never throws.
  */
 export function applyCommand(doc: EditDocument, current: ComposedDocument, command: Command, catalog: Catalog | undefined): ApplyResult {
+  if (command.kind === 'batch') return applyBatch(doc, current, command.commands, catalog);
   const flat = current.composed.flat;
   if (flat === undefined) return { ok: false, refusal: { reason: 'the document does not compose; fix or undo what is wrong first', path: '$' } };
   const edited = edit({ root: doc.root, flat, catalog }, command);
@@ -179,6 +184,19 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
   const objection = verify(command, edited.root, current, next, catalog);
   if (objection !== undefined) return { ok: false, refusal: objection };
   return { ok: true, root: edited.root, next };
+}
+
+/** Each command on the result of the one before; the first refusal refuses them all (the document stays as it was). */
+function applyBatch(doc: EditDocument, current: ComposedDocument, commands: readonly SingleCommand[], catalog: Catalog | undefined): ApplyResult {
+  let root = doc.root;
+  let next = current;
+  for (const c of commands) {
+    const r = applyCommand({ ...doc, root }, next, c, catalog);
+    if (!r.ok) return r;
+    root = r.root;
+    next = r.next;
+  }
+  return { ok: true, root, next };
 }
 
 /** The chain0 the dataflow plugin computes for `trig` (what "compute from dataflow" fills the chain with); undefined when it cannot. */
