@@ -18,7 +18,10 @@
  * exceeds max_vel, |v - v_prev| never max_acc dt. A waypoint counts
  * as reached within tolerance and rot_tolerance; the next one follows
  * (after the last: the first again with loop = 1, else done = 1 and the
- * last is held). docs/robot.md has the conventions. */
+ * last is held). A pose is held between its arrivals for timeout_ms
+ * (steps * dt); with none for longer, the command decelerates to 0 at
+ * max_acc / max_rot_acc (the arm must not run on blind on the last
+ * twist) until poses come again. docs/robot.md has the conventions. */
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
@@ -28,6 +31,7 @@
 
 #include "../common/blkcfg.h"
 #include "../kinematics/frame.h"
+#include "../kinematics/robot_config.h"
 
 struct trajgen_info {
 	ubx_port_t *msr_port, *cmd_port, *done_port, *des_port, *index_port;
@@ -35,8 +39,10 @@ struct trajgen_info {
 	double *wp; /* num_wp poses of 7, quaternions normalised */
 	double max_vel, max_rot_vel, max_acc, max_rot_acc, tol, rot_tol, dt, gain;
 	int loop;
+	unsigned long hold_steps; /* a pose is used for this many steps after its arrival */
 	/* run state */
 	int have_pos, done, index;
+	unsigned long pose_age; /* steps since the last good pose */
 	double msr[7];
 	double cmd[6]; /* the last command: v, w */
 };
@@ -59,6 +65,9 @@ static const ubx_proto_config_t trajgen_configs[] = {
 	{ .name = "dt", .doc = "time per step [s] (default 0.001)", .type_name = "double", .max = 1 },
 	{ .name = "loop", .doc = "1: after the last waypoint start again at the first (default 0)",
 	  .type_name = "uint32_t", .max = 1 },
+	{ .name = "timeout_ms", .doc = "a pose is held at most this long (simulated time), then the command "
+				       "decelerates to 0 (default 100)",
+	  .type_name = "int", .max = 1 },
 	{ 0 },
 };
 
@@ -147,6 +156,8 @@ static int trajgen_configure(ubx_block_t *b, struct trajgen_info *inf)
 	}
 	if (!ret)
 		ret = blkcfg_flag(b, "loop", 0, &inf->loop);
+	if (!ret)
+		ret = robot_timeout_steps(b, inf->dt, &inf->hold_steps);
 	if (ret)
 		return ret;
 	/* The approach is the discrete loop d' = d - c d(two steps ago) with
@@ -221,6 +232,7 @@ static int trajgen_start(ubx_block_t *b)
 	struct trajgen_info *inf = b->private_data;
 
 	inf->have_pos = 0;
+	inf->pose_age = 0;
 	inf->done = 0;
 	inf->index = 0;
 	memset(inf->cmd, 0, sizeof(inf->cmd));
@@ -267,8 +279,18 @@ static void trajgen_step(ubx_block_t *b)
 	    frame_quat_normalize(msr + 3) == 0) {
 		memcpy(inf->msr, msr, sizeof(msr));
 		inf->have_pos = 1;
+		inf->pose_age = 0;
+	} else if (inf->have_pos && inf->pose_age <= inf->hold_steps && ++inf->pose_age > inf->hold_steps) {
+		ubx_warn(b, "no msr_pos for %g ms: stopping (decelerating at max_acc) until it comes again",
+			 (double)inf->hold_steps * inf->dt * 1e3);
 	}
-	if (inf->have_pos) {
+	if (inf->have_pos && inf->pose_age > inf->hold_steps) {
+		/* blind: towards rest, within the acceleration limits */
+		static const double none[3] = { 0.0, 0.0, 0.0 };
+
+		trajgen_profile(inf->cmd, none, 0.0, inf->max_vel, inf->max_acc, inf->gain, inf->dt);
+		trajgen_profile(inf->cmd + 3, none, 0.0, inf->max_rot_vel, inf->max_rot_acc, inf->gain, inf->dt);
+	} else if (inf->have_pos) {
 		trajgen_error(inf->wp + 7 * inf->index, inf->msr, perr, &dist, rerr, &angle);
 		/* at most one waypoint per step: each is reached for a step */
 		if (dist <= inf->tol && angle <= inf->rot_tol && !inf->done) {

@@ -274,6 +274,49 @@ static void test_nan_pose(ubx_node_t *nd)
 	BT_CHECK(cmd[0] > before[0]); /* still accelerating towards x = 1 */
 }
 
+/* A pose that stops coming (its producer died, a queue stalled) must not
+ * leave the last twist commanded for good: the arm would run on blind.
+ * The pose is held for timeout_ms (simulated time, steps x dt, as
+ * robot_sim's command), then the command decelerates to 0 at max_acc;
+ * with poses again the approach goes on. dt 0.001, timeout_ms 50, max_vel
+ * 0.1, max_acc 0.5: 50 steps held, then 0.1 / (0.5 * 0.001) = 200 steps
+ * to rest. */
+static void test_stale_pose(ubx_node_t *nd)
+{
+	static const double wp[] = { 1, 0, 0, 0, 0, 0, 1 };
+	struct tj_rig r = tj_rig(nd, "tj_stale", wp, 1);
+	double pose[7] = { 0, 0, 0, 0, 0, 0, 1 }, cmd[6], prev = 0.0;
+
+	bt_set_int(r.tj, "timeout_ms", 50);
+	bt_run(r.tj);
+	for (int s = 0; s < 400; s++) { /* to cruise: 200 steps of ramp */
+		bt_buffer_write(r.msr, "double", pose, 7);
+		BT_OK(ubx_cblock_step(r.tj));
+		BT_CHECK(bt_buffer_read(r.cmd, "double", cmd, 6) == 6);
+		pose[0] += cmd[0] * 0.001;
+	}
+	BT_NEAR(cmd[0], 0.1, 1e-12);
+	for (int s = 1; s <= 300; s++) { /* no pose from here */
+		BT_OK(ubx_cblock_step(r.tj));
+		BT_CHECK(bt_buffer_read(r.cmd, "double", cmd, 6) == 6);
+		if (s <= 50)
+			BT_NEAR(cmd[0], 0.1, 1e-12); /* held within the timeout */
+		else
+			BT_CHECK(cmd[0] < prev || cmd[0] == 0.0);
+		BT_CHECK(prev - cmd[0] <= 0.5 * 0.001 + 1e-12); /* never faster than max_acc */
+		prev = cmd[0];
+	}
+	BT_CHECK(norm3(cmd) == 0.0 && norm3(cmd + 3) == 0.0);
+	BT_CHECK(bt_log_contains(nd, "no msr_pos for 50 ms: stopping"));
+	/* poses again: it goes on towards the waypoint */
+	for (int s = 0; s < 10; s++) {
+		bt_buffer_write(r.msr, "double", pose, 7);
+		BT_OK(ubx_cblock_step(r.tj));
+		BT_CHECK(bt_buffer_read(r.cmd, "double", cmd, 6) == 6);
+	}
+	BT_CHECK(cmd[0] > 0.0);
+}
+
 int main(void)
 {
 	ubx_node_t *nd = bt_node(modules);
@@ -283,6 +326,7 @@ int main(void)
 	test_config_errors(nd);
 	test_no_pose(nd);
 	test_nan_pose(nd);
+	test_stale_pose(nd);
 	ubx_node_destroy(nd);
 	return 0;
 }

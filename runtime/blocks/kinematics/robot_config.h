@@ -1,4 +1,4 @@
-/* robot_config.h: the config checks the joint-space robot blocks share (ubx/robot_sim, ubx/kinematics). */
+/* robot_config.h: the config checks the robot blocks share (ubx/robot_sim, ubx/kinematics, ubx/cart_trajgen). */
 #ifndef UBX_ROBOT_CONFIG_H
 #define UBX_ROBOT_CONFIG_H
 
@@ -17,5 +17,12 @@ int robot_num_joints(const ubx_block_t *b, size_t *n);
  * `ubx-launch -validate` reports a bad count before anything runs. Fails
  * as robot_num_joints; other configs always pass. */
 int robot_on_config(ubx_block_t *b, const char *name);
+
+/* The config timeout_ms (int, default 100, >= 0) as whole steps of dt
+ * seconds (simulated time: an input is held for that many steps after its
+ * arrival), into *steps; a dt so small that the count passes 2^63 gives
+ * that cap (held for good; converting it would be undefined). Fails
+ * (logged, naming the config) with UBX_ECONFIG_VALUE for a negative value. */
+int robot_timeout_steps(const ubx_block_t *b, double dt, unsigned long *steps);
 
 #endif

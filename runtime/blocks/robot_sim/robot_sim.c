@@ -12,7 +12,6 @@
  * robot_can's codes (0 ok, 1 stale, 2 fault: docs/robot-can.md) plus the
  * simulation's own (3, 4), see robot_sim_status. Start puts the robot
  * back at init_jntpos, at rest. */
-#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -120,15 +119,12 @@ static int robot_sim_init(ubx_block_t *b)
 {
 	struct robot_sim_info *inf = calloc(1, sizeof(*inf));
 	const double *dt;
-	const int *timeout;
-	int ret, timeout_ms;
-	double hold;
+	int ret;
 
 	if (!inf)
 		return UBX_ENOMEM;
 	ret = robot_num_joints(b, &inf->n);
 	inf->dt = ubx_config_get_double(b, "dt", &dt) > 0 ? *dt : 0.001;
-	timeout_ms = ubx_config_get_int(b, "timeout_ms", &timeout) > 0 ? *timeout : 100;
 	if (!ret)
 		ret = robot_sim_jvec(b, "init_jntpos", 0.0, inf->init, inf->n);
 	if (!ret)
@@ -139,19 +135,12 @@ static int robot_sim_init(ubx_block_t *b)
 		ret = robot_sim_jvec(b, "pos_limits_upper", INFINITY, inf->upper, inf->n);
 	if (!ret)
 		ret = robot_sim_check(b, inf);
-	if (!ret && timeout_ms < 0) {
-		ubx_err(b, "config timeout_ms: %d, expected >= 0", timeout_ms);
-		ret = UBX_ECONFIG_VALUE;
-	}
+	if (!ret)
+		ret = robot_timeout_steps(b, inf->dt, &inf->hold_steps);
 	if (ret) {
 		free(inf);
 		return ret;
 	}
-	/* whole steps of dt within the timeout (a little slack for rounding:
-	 * 100 ms at dt 0.001 are 100 steps); a tiny dt gives more steps than
-	 * a counter holds (and converting those is undefined): held for good */
-	hold = floor(timeout_ms * 1e-3 / inf->dt + 1e-9);
-	inf->hold_steps = hold < (double)(ULONG_MAX / 2) ? (unsigned long)hold : ULONG_MAX / 2;
 	inf->cmd_port = ubx_port_get(b, "cmd_jntvel");
 	inf->pos_port = ubx_port_get(b, "msr_jntpos");
 	inf->vel_port = ubx_port_get(b, "msr_jntvel");
