@@ -92,3 +92,25 @@ describe('a trigger stepping itself (the runtime refuses to start it)', () => {
     expect(on(root, { kind: 'setSchedule', trig: 't' }).ok).toBe(true);
   });
 });
+
+describe('clearing a computed chain', () => {
+  const STAGE: System = { imports: ['stdtypes', 'random', 'trig'], blocks: [{ name: 'rnd', type: 'ubx/random' }, { name: 'trig', type: 'ubx/trig' }], schedules: [{ trig: 'trig', plugin: 'dataflow' }] };
+  const stage = modelFilesFrom({ 'stage.usc': { system: STAGE } });
+  const on = (root: System, c: Command) => {
+    const { doc, current } = openDocument({ path: 'top.usc', root, files: stage }, catalog);
+    return applyCommand(doc, current, c, catalog);
+  };
+  it('is refused with what computes it (a remove entry cannot take a computed value: compose() said only "has no configuration key")', () => {
+    expect(on({ subsystems: { s: { load: 'stage.usc' } } }, { kind: 'clearConfig', block: 's/trig', key: 'chain0' })).toEqual({
+      ok: false,
+      refusal: { reason: "chain0 of 's/trig' is computed by the schedule of subsystem 's'; a value set here overrides it", path: '$' },
+    });
+    expect(on(ROOT, { kind: 'setSchedule', trig: 'trig' }).ok).toBe(true);
+    const scheduled: System = { ...ROOT, schedules: [{ trig: 'trig', plugin: 'dataflow' }] };
+    expect(on(scheduled, { kind: 'clearConfig', block: 'trig', key: 'chain0' })).toMatchObject({
+      ok: false,
+      refusal: { reason: "chain0 of 'trig' is computed by this system's schedule (dataflow); clear the schedule to write it by hand" },
+    });
+    expect(on({ subsystems: { s: { load: 'stage.usc' } } }, { kind: 'setChain', trig: 's/trig', items: [{ block: 's/rnd', num_steps: 2 }] }).ok).toBe(true);
+  });
+});

@@ -163,7 +163,7 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
   if (command.kind === 'batch') return applyBatch(doc, current, command.commands, catalog);
   const flat = current.composed.flat;
   if (flat === undefined) return { ok: false, refusal: { reason: 'the document does not compose; fix or undo what is wrong first', path: '$' } };
-  const edited = edit({ root: doc.root, flat, catalog }, command);
+  const edited = edit({ root: doc.root, flat, catalog, schedules: current.composed.schedules }, command);
   if (!edited.ok) return edited;
   // A value no usc file can hold (null, NaN, infinity) would not even write out: refused with the validator's reason.
   const shape = validateShape(edited.root).diagnostics.find((d) => d.severity === 'error');

@@ -54,6 +54,16 @@ export function clearConfigValue(ctx: EditContext, args: { block: string; key: s
   }
   const flat = ctx.flat.configurations.find((c) => c.name === args.block);
   if (flat === undefined || !(args.key in flat.config)) return refuse(`config '${args.key}' of '${args.block}' is not set`);
+  // A computed value is written by no configuration: a remove entry cannot take it (removal comes before schedules, rule book 4.4, 4.7).
+  const from = flat.from[args.key];
+  const computed = (ctx.schedules ?? []).find((s) => s.trig === args.block && s.from === from && args.key in s.chains);
+  if (computed !== undefined) {
+    return refuse(
+      computed.from === ''
+        ? `${args.key} of '${args.block}' is computed by this system's schedule (${computed.plugin}); clear the schedule to write it by hand`
+        : `${args.key} of '${args.block}' is computed by the schedule of subsystem '${computed.from}'; a value set here overrides it`,
+    );
+  }
   const removes = ctx.root.remove?.configurations ?? [];
   const j = removes.findIndex((r) => r.name === args.block && r.keys !== undefined);
   const configurations =

@@ -2,6 +2,7 @@
 // document before the edit (what exists, and where it was declared) and
 // the catalog (block types, ports, config types), when there is one.
 import type { Catalog } from '../catalog.js';
+import type { ComputedSchedule } from '../compose.js';
 import type { FlatModel } from '../flat.js';
 import { isValidName } from '../names.js';
 import type { System } from '../system.js';
@@ -11,6 +12,8 @@ export interface EditContext {
   root: System;
   flat: FlatModel;
   catalog?: Catalog | undefined;
+  /** The schedules compose() computed (their values are in `flat`, written by no configuration). */
+  schedules?: readonly ComputedSchedule[] | undefined;
 }
 
 /** Whether `name` is a block the root declares itself (not inherited from a mount or an unnamed merge). */
