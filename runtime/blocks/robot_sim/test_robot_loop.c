@@ -55,6 +55,7 @@ enum { NUM_CASES = 2, MAX_CYCLES = 20000 };
 struct robot_loop {
 	ubx_block_t *chain[3]; /* in trig order */
 	ubx_block_t *pose_obs, *done_obs;
+	ubx_block_t *pose, *twist; /* the loop's own buffers, for the faults */
 };
 
 /* A block of type `type` named CASE_name. */
@@ -88,7 +89,7 @@ static struct robot_loop robot_loop(ubx_node_t *nd, const struct robot_case *rc)
 	ubx_block_t *pose = loop_buffer(nd, rc, "pose", "double", 7);
 	ubx_block_t *twist = loop_buffer(nd, rc, "twist", "double", 6);
 	struct robot_loop l = { { tj, sim, kin }, loop_buffer(nd, rc, "pose_obs", "double", 7),
-				loop_buffer(nd, rc, "done_obs", "int", 1) };
+				loop_buffer(nd, rc, "done_obs", "int", 1), pose, twist };
 
 	bt_set_int(sim, "num_joints", rc->n);
 	bt_set_doubles(sim, "init_jntpos", rc->init_jntpos, (size_t)rc->n);
@@ -132,8 +133,33 @@ static int robot_loop_run(const struct robot_loop *l, double pose[7])
 	return -1;
 }
 
+/* The blocks' fault paths on the step path too (the warnings they log
+ * included): a NaN twist into the kinematics and a NaN pose into the
+ * generator, then 300 cycles without a pose (held, then the stop), then
+ * the loop again. Returns the cycles the loop then takes to be done, or -1. */
+static int robot_loop_faults(const struct robot_loop *l, double pose[7])
+{
+	static const double nan6[6] = { NAN, 0, 0, 0, 0, 0 }, nan7[7] = { 0, NAN, 0, 0, 0, 0, 1 };
+	ubx_block_t *tj = l->chain[0], *sim = l->chain[1], *kin = l->chain[2];
+	double scratch[7];
+
+	bt_buffer_write(l->twist, "double", nan6, 6);
+	ubx_cblock_step(kin);
+	bt_buffer_read(l->pose, "double", scratch, 7);
+	bt_buffer_write(l->pose, "double", nan7, 7);
+	ubx_cblock_step(tj);
+	for (int c = 0; c < 300; c++) {
+		ubx_cblock_step(tj);
+		ubx_cblock_step(sim);
+		bt_buffer_read(l->twist, "double", scratch, 6);
+	}
+	ubx_cblock_step(kin);
+	return robot_loop_run(l, pose);
+}
+
 struct loop_result {
 	long allocs;
+	int fault_cycles;
 	int cycles[NUM_CASES];
 	double pose[NUM_CASES][7];
 };
@@ -142,7 +168,7 @@ int main(void)
 {
 	ubx_node_t *nd = bt_node(modules);
 	struct robot_loop loops[NUM_CASES];
-	struct loop_result res = { -1, { -1, -1 }, { { 0 } } };
+	struct loop_result res = { -1, -1, { -1, -1 }, { { 0 } } };
 	int fds[2], st;
 	double rv[3];
 	pid_t child;
@@ -160,6 +186,7 @@ int main(void)
 		steppath_count_begin();
 		for (int i = 0; i < NUM_CASES; i++)
 			res.cycles[i] = robot_loop_run(&loops[i], res.pose[i]);
+		res.fault_cycles = robot_loop_faults(&loops[0], res.pose[0]);
 		res.allocs = steppath_count_end();
 		if (write(fds[1], &res, sizeof(res)) != sizeof(res))
 			_exit(4);
@@ -174,6 +201,9 @@ int main(void)
 	close(fds[0]);
 	if (res.allocs != 0)
 		bt_fail(__FILE__, __LINE__, "%ld allocator calls in the loops", res.allocs);
+	/* after the faults the arm is still (done) at its last waypoint */
+	BT_CHECK(res.fault_cycles >= 1);
+	BT_CHECK(bt_log_contains(nd, "no msr_pos for 100 ms: stopping"));
 	/* each trajectory was done, and the tool is at its last waypoint */
 	for (int i = 0; i < NUM_CASES; i++) {
 		const double *last = cases[i].waypoints + 7 * (cases[i].num_wp - 1);
