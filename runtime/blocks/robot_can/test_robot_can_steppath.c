@@ -29,6 +29,8 @@
 #include <unistd.h>
 
 #include <linux/can.h>
+#include <linux/can/error.h>
+#include <math.h>
 
 #include "../common/blocktest.h"
 #include "../common/steppath.h"
@@ -131,6 +133,16 @@ static void queue_backlog(const char *ifname)
 		can_pdo_feedback(&f, 1 + k % JOINTS, 0, 0);
 		BT_CHECK(write(fd, &f, sizeof(f)) == (ssize_t)sizeof(f));
 	}
+	/* the controller's error frames, so that their handling (and its
+	 * log messages) runs under the filter too: bus-off, then restarted */
+	for (int k = 0; k < 2; k++) {
+		struct can_frame f;
+
+		memset(&f, 0, sizeof(f));
+		f.can_id = CAN_ERR_FLAG | (k ? CAN_ERR_RESTARTED : CAN_ERR_BUSOFF);
+		f.len = CAN_ERR_DLC;
+		BT_CHECK(write(fd, &f, sizeof(f)) == (ssize_t)sizeof(f));
+	}
 	close(fd);
 }
 
@@ -157,7 +169,7 @@ static void spin_1ms(void)
 static void child_steps(ubx_block_t *drv, ubx_block_t *cmd, ubx_block_t *pos, ubx_block_t *st, int fd,
 			int out)
 {
-	static const double vel[JOINTS] = { 0.5, -1.0 };
+	static const double vel[JOINTS] = { 0.5, -1.0 }, bad[JOINTS] = { NAN, -1.0 };
 	struct result r = { 0 };
 	int have_first = 0;
 
@@ -170,7 +182,8 @@ static void child_steps(ubx_block_t *drv, ubx_block_t *cmd, ubx_block_t *pos, ub
 		int status[JOINTS];
 
 		recv_calls = send_calls = 0;
-		bt_buffer_write(cmd, "double", vel, JOINTS);
+		/* one command that is not finite: its handling and log as well */
+		bt_buffer_write(cmd, "double", s == STEPS / 2 ? bad : vel, JOINTS);
 		ubx_cblock_step(drv);
 		if (recv_calls > r.max_recv_per_step)
 			r.max_recv_per_step = recv_calls;
@@ -246,6 +259,7 @@ int main(int argc, char **argv)
 	 * the way the commands said */
 	BT_CHECK(r.ok_steps > STEPS / 2);
 	BT_CHECK(r.pos_last[0] > r.pos_first[0] && r.pos_last[1] < r.pos_first[1]);
+	BT_CHECK(bt_log_contains(nd, "controller bus-off"));
 	BT_OK(ubx_block_stop(drv));
 	ubx_node_destroy(nd);
 	return 0;
