@@ -7,6 +7,7 @@ import {
   applyCommand,
   canonicalJson,
   dataflowChain,
+  defaultBlockName,
   documentText,
   flatToJson,
   formatDiagnostic,
@@ -212,7 +213,9 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       if ('reason' in now) return now;
       const doc = { ...now.doc, files: { ...read.files, ...now.doc.files } };
       const flat = now.composed.composed.flat;
-      const mountName = name ?? (flat === undefined ? stem(file) : uniqueName({ root: doc.root, flat }, stem(file).replace(/[^A-Za-z0-9_-]/g, '_')));
+      // The file's base name made a valid name (`2stage.usc` is `_2stage`, not the fallback `block`).
+      const base = defaultBlockName(stem(file));
+      const mountName = name ?? (flat === undefined ? base : uniqueName({ root: doc.root, flat }, base));
       return run(doc, now.composed, { kind: 'mount', name: mountName, load: relativeLoad(doc.path, file) }, at, `group:${mountName}`);
     },
     undo: () => step(undone),

@@ -1,0 +1,66 @@
+// Commands through the store: node configurations added, used by a value,
+// refused when the type does not fit (the document and the history stay),
+// undone and redone, exported as a .usc that composes to the same flat
+// model; a batch as one step or none; a mount under a name made valid.
+import { promises as fs, readFileSync } from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { compose, flatToJson, readModel } from '@usc/shared-schema';
+import { describe, expect, it } from 'vitest';
+import { createDocumentStore } from './documentStore';
+
+const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
+const fetchText = async (p: string): Promise<string | undefined> => fs.readFile(path.join(examples, p), 'utf8').catch(() => undefined);
+
+describe('node configurations in the store', () => {
+  it('adds one, uses it, refuses a wrong type without a history step, undoes and redoes, and exports what it shows', async () => {
+    const s = createDocumentStore({ fetchText, catalogPath: 'catalog.json' });
+    await s.open('flat/random/system.usc');
+    expect(s.apply({ kind: 'addNodeConfig', name: 'wide', type: 'struct random_config', config: { min: 0, max: 9 } })).toBeUndefined();
+    expect(s.apply({ kind: 'useNodeConfig', block: 'rnd1', key: 'min_max_config', name: 'wide' })).toBeUndefined();
+    expect(s.getState().flat?.configurations.find((c) => c.name === 'rnd1')?.config['min_max_config']).toBe('&wide');
+    const before = s.getState().document;
+    const refused = s.apply({ kind: 'setNodeConfig', name: 'wide', type: 'int', config: 3 });
+    expect(refused?.reason).toBe("block 'rnd1' (ubx/random): config 'min_max_config': node configuration '&wide' is of type 'int', expected 'struct random_config'");
+    expect(s.getState().document).toBe(before);
+    s.undo();
+    expect(s.getState().flat?.configurations.find((c) => c.name === 'rnd1')?.config['min_max_config']).toEqual({ min: 0, max: 1000000 });
+    expect(s.getState().flat?.node_configurations['wide']).toBeDefined();
+    s.redo();
+    expect(s.getState().canRedo).toBe(false);
+    const out = s.exportUsc();
+    expect(out?.text).toContain('wide = { type = "struct random_config", config = { max = 9, min = 0 } }');
+    const file = 'flat/random/system.usc';
+    const again = await readModel([file], { read: (p) => (p === file ? out?.text : readFileSync(path.join(examples, p), 'utf8')) });
+    const composed = compose(again.roots, again.files, { catalog: s.getState().catalog });
+    expect(composed.flat && flatToJson(composed.flat)).toBe(s.exportFlat()?.text);
+  });
+});
+
+describe('a batch of commands in the store', () => {
+  it('is one undo step, and a refused batch changes nothing (no half-deleted selection, no history step)', async () => {
+    const s = createDocumentStore({ fetchText, catalogPath: 'catalog.json' });
+    await s.open('flat/random/system.usc');
+    s.moveNode('block:rnd1', { x: 5, y: 5 });
+    const before = s.getState().document;
+    expect(s.apply({ kind: 'batch', commands: [{ kind: 'deleteBlock', name: 'rnd2' }, { kind: 'deleteBlock', name: 'nope' }] })?.reason).toBe("no block 'nope'");
+    expect(s.getState().document).toBe(before);
+    expect(s.apply({ kind: 'batch', commands: [{ kind: 'deleteBlock', name: 'rnd1' }, { kind: 'deleteBlock', name: 'rnd2' }] })).toBeUndefined();
+    expect(s.getState().flat?.blocks.map((b) => b.name)).toEqual(['rnd3', 'trig']);
+    expect(s.getState().layout).toEqual({});
+    s.undo();
+    expect(s.getState().flat?.blocks.map((b) => b.name)).toEqual(['rnd1', 'rnd2', 'rnd3', 'trig']);
+    expect(s.getState().layout).toEqual({ 'block:rnd1': { x: 5, y: 5 } });
+  });
+});
+
+describe('mounting a file whose base name is no valid name', () => {
+  it('mounts it under that name made valid (a leading digit gets a _), not under the fallback "block"', async () => {
+    const files: Record<string, string> = { '2-stage.usc': 'return bd.system { blocks = { { name = "t", type = "ubx/trig" } } }\n' };
+    const s = createDocumentStore({ fetchText: async (p) => files[p] ?? fetchText(p), catalogPath: 'catalog.json' });
+    s.newSystem();
+    await new Promise((r) => setTimeout(r, 50));
+    expect(await s.mount('2-stage.usc')).toBeUndefined();
+    expect(Object.keys(s.getState().document?.root.subsystems ?? {})).toEqual(['_2-stage']);
+  });
+});
