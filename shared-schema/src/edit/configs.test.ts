@@ -107,3 +107,21 @@ describe('a value that changes the length of a connected port', () => {
     expect(on({ ...root, connections: [] }, { kind: 'setConfig', block: 'r', key: 'data_len', value: 3 }).ok).toBe(true);
   });
 });
+
+describe('an override of a key the subsystem itself removes', () => {
+  const MID: System = { subsystems: { leaf: { load: 'leaf.usc' } }, remove: { configurations: [{ name: 'leaf/rnd', keys: ['loglevel'] }] } };
+  const both = modelFilesFrom({ 'lib/leaf.usc': { system: LEAF }, 'lib/mid.usc': { system: MID } });
+  const on = (root: System, c: Command) => {
+    const { doc, current } = openDocument({ path: 'top.usc', root, files: both }, catalog);
+    return applyCommand(doc, current, c, catalog);
+  };
+  const root: System = { subsystems: { m: { load: 'lib/mid.usc' } } };
+  it('holds (the subsystem removes only what is declared at or below it), and clearing it shows the subsystem removal again', () => {
+    expect(on(root, { kind: 'clearConfig', block: 'm/leaf/rnd', key: 'loglevel' })).toMatchObject({ ok: false, refusal: { reason: "config 'loglevel' of 'm/leaf/rnd' is not set" } });
+    const set = on(root, { kind: 'setConfig', block: 'm/leaf/rnd', key: 'loglevel', value: 5 });
+    expect(set.ok && set.next.composed.flat?.configurations.find((c) => c.name === 'm/leaf/rnd')?.from).toEqual({ loglevel: '', min_max_config: 'm/leaf' });
+    const cleared = set.ok ? on(set.root, { kind: 'clearConfig', block: 'm/leaf/rnd', key: 'loglevel' }) : set;
+    expect(cleared.ok && cleared.root).toEqual({ ...root, configurations: [] });
+    expect(cleared.ok && cleared.next.composed.flat?.configurations.find((c) => c.name === 'm/leaf/rnd')?.config).toEqual({ min_max_config: { min: 0, max: 3 } });
+  });
+});
