@@ -91,7 +91,11 @@ function brokenConnection(current: ComposedDocument, next: ComposedDocument, pat
 function verify(c: SingleCommand, root: System, current: ComposedDocument, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
   const flat = next.composed.flat;
   if (catalog === undefined || flat === undefined) return undefined;
-  if (c.kind === 'useNodeConfig') return configValueProblem(flat, catalog, c.block, c.key, configPath(root, c.block, c.key));
+  if (c.kind === 'useNodeConfig') {
+    // A length config (`data_len`) set to `&name` sizes its ports by the declared length (check() and the runtime read no `&name` there).
+    const path = configPath(root, c.block, c.key);
+    return configValueProblem(flat, catalog, c.block, c.key, path) ?? brokenConnection(current, next, path);
+  }
   if (c.kind === 'addNodeConfig' || c.kind === 'setNodeConfig' || c.kind === 'removeNodeConfig') {
     // Where it is used, the (new, or now winning) node configuration must fit the config's type.
     return nodeConfigUseProblem(flat, catalog, c.name, `$.node_configurations.${c.name}`);

@@ -76,3 +76,23 @@ describe('node configurations', () => {
     expect(nodeConfigChoices(flat, undefined, 'a', 'loglevel')).toEqual(['range', 'steps', 'x']);
   });
 });
+
+describe('a node configuration for a length config of a connected port', () => {
+  it('is refused with the connection it breaks (check() and ubx-launch size the port by its declared length then)', () => {
+    const root: System = {
+      imports: ['stdtypes', 'ramp_double', 'saturation_double', 'lfds_cyclic'],
+      blocks: [{ name: 'r', type: 'ubx/ramp_double' }, { name: 's', type: 'ubx/saturation_double' }],
+      node_configurations: { len: { type: 'long', config: 2 } },
+      configurations: [{ name: 'r', config: { data_len: 2 } }, { name: 's', config: { data_len: 2 } }],
+      connections: [{ src: 'r.out', tgt: 's.in' }],
+    };
+    expect(apply(root, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' })).toEqual({
+      ok: false,
+      refusal: {
+        reason: "the change would break a connection: connection 'r.out' -> 's.in': 'r.out' is double[1] but 's.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
+        path: '$.configurations[0].config.data_len',
+      },
+    });
+    expect(apply({ ...root, connections: [] }, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' }).ok).toBe(true);
+  });
+});
