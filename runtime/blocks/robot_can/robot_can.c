@@ -337,39 +337,6 @@ static int rcan_nmt_all(ubx_block_t *b, struct rcan_info *inf, enum can_pdo_nmt 
 	return UBX_OK;
 }
 
-/* Forgets everything received before (frames queued while inactive are
- * old; at most RCAN_START_DRAIN_CALLS batches), marks every joint stale until it answers, starts the nodes. Fails
- * with UBX_ESYSTEM (logged) when the NMT start cannot be sent: then an NMT
- * stop is attempted, so no node is left started. */
-static int rcan_start(ubx_block_t *b)
-{
-	struct rcan_info *inf = b->private_data;
-	struct ubx_timespec ts;
-	int ret;
-
-	ubx_gettime(&ts);
-	for (int k = 0; k < RCAN_START_DRAIN_CALLS; k++)
-		if (recvmmsg(inf->fd, inf->rx_msg, RCAN_RECV_BATCH, MSG_DONTWAIT, NULL) < RCAN_RECV_BATCH)
-			break;
-	for (size_t i = 0; i < inf->n; i++) {
-		struct rcan_joint *j = &inf->joint[i];
-
-		j->fb_ns = INT64_MIN;
-		j->nmt_ns = ubx_ts_to_ns(&ts);
-		j->pos = j->vel = 0;
-		j->emcy = j->malformed = 0;
-		inf->cmd[i] = 0.0;
-	}
-	inf->cmd_ns = INT64_MIN;
-	inf->bus = CAN_PDO_BUS_ACTIVE;
-	inf->bad_cmd = 0;
-	inf->tx_dropped = inf->rx_errors = inf->tx_errors = inf->bus_notes = inf->bad_cmds = 0;
-	ret = rcan_nmt_all(b, inf, CAN_PDO_NMT_START);
-	if (ret)
-		rcan_nmt_all(b, inf, CAN_PDO_NMT_STOP);
-	return ret;
-}
-
 /* An error frame of the local controller: its new state, logged when it
  * changes (a note, such as a buffer overflow, on its first and every
  * 1000th time). */
@@ -390,6 +357,51 @@ static void rcan_bus_frame(ubx_block_t *b, struct rcan_info *inf, const struct c
 	else
 		ubx_err(b, "%s: controller %s: every joint in fault, commanded zero", inf->ifname, names[m->bus]);
 	inf->bus = m->bus;
+}
+
+/* Forgets everything received before (frames queued while inactive are
+ * old; at most RCAN_START_DRAIN_CALLS batches) but the controller's error
+ * frames, marks every joint stale until it answers, starts the nodes. Fails
+ * with UBX_ESYSTEM (logged) when the NMT start cannot be sent: then an NMT
+ * stop is attempted, so no node is left started. */
+static int rcan_start(ubx_block_t *b)
+{
+	struct rcan_info *inf = b->private_data;
+	struct ubx_timespec ts;
+	int ret;
+
+	ubx_gettime(&ts);
+	/* old frames go, but not the controller's state: a bus-off while
+	 * stopped still holds */
+	inf->bus = CAN_PDO_BUS_ACTIVE;
+	for (int k = 0; k < RCAN_START_DRAIN_CALLS; k++) {
+		int got = recvmmsg(inf->fd, inf->rx_msg, RCAN_RECV_BATCH, MSG_DONTWAIT, NULL);
+
+		for (int f = 0; f < got; f++) {
+			struct can_pdo_msg m;
+
+			if (can_pdo_decode(&inf->rx[f], &m) == CAN_PDO_BUS)
+				rcan_bus_frame(b, inf, &m);
+		}
+		if (got < RCAN_RECV_BATCH)
+			break;
+	}
+	for (size_t i = 0; i < inf->n; i++) {
+		struct rcan_joint *j = &inf->joint[i];
+
+		j->fb_ns = INT64_MIN;
+		j->nmt_ns = ubx_ts_to_ns(&ts);
+		j->pos = j->vel = 0;
+		j->emcy = j->malformed = 0;
+		inf->cmd[i] = 0.0;
+	}
+	inf->cmd_ns = INT64_MIN;
+	inf->bad_cmd = 0;
+	inf->tx_dropped = inf->rx_errors = inf->tx_errors = inf->bus_notes = inf->bad_cmds = 0;
+	ret = rcan_nmt_all(b, inf, CAN_PDO_NMT_START);
+	if (ret)
+		rcan_nmt_all(b, inf, CAN_PDO_NMT_STOP);
+	return ret;
 }
 
 /* Takes the frames the socket holds: at most RCAN_RECV_CALLS non-blocking

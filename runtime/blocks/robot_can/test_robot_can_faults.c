@@ -216,6 +216,20 @@ int main(int argc, char **argv)
 	BT_NEAR(pos[0], (INT32_MAX - 500) / 1000.0 + 1.0, 1e-9);
 	BT_NEAR(pos[1], (INT32_MIN + 500) / 1000.0 - 1.0, 1e-9);
 
+	/* a bus-off while the driver is stopped is still the controller's
+	 * state at the next start: the frames drained at start are old, its
+	 * error frames are not (before, the drain dropped them: [0,0]) */
+	BT_OK(ubx_block_stop(r.drv));
+	settle();
+	while (read(r.fd, &(struct can_frame){ 0 }, sizeof(struct can_frame)) > 0)
+		; /* the stop's zero commands */
+	send_error(r.fd, CAN_ERR_BUSOFF, 0);
+	settle();
+	BT_OK(ubx_block_start(r.drv));
+	EXPECT(&r, good, 2, 2, 0, 0);
+	send_error(r.fd, CAN_ERR_RESTARTED, 0);
+	EXPECT(&r, good, 0, 0, 500, -1000);
+
 	BT_OK(ubx_block_stop(r.drv));
 	close(r.fd);
 	ubx_node_destroy(r.nd);
