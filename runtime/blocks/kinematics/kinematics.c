@@ -12,7 +12,9 @@
  *   cmd_jntvel   = J^T (J J^T + damping^2 I)^-1 cmd_ee_twist
  * A step without a new cmd_ee_twist commands 0 joint velocity (no motion
  * on stale data); nothing but that 0 is written before the first
- * msr_jntpos. Conventions: docs/robot.md. */
+ * msr_jntpos, and msr_ee_pose / msr_ee_twist only in steps with a new one
+ * (a held pose re-published would hide a dead driver from cart_trajgen).
+ * Conventions: docs/robot.md. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -191,9 +193,10 @@ static void kin_step(ubx_block_t *b)
 	size_t n = inf->chain.n;
 	double quat[4], sign;
 	long got;
+	int fresh = kin_read_finite(b, inf, KIN_IN_POS, inf->q, n) > 0;
 
 	/* a short read updates its first joints, the rest stay held */
-	if (kin_read_finite(b, inf, KIN_IN_POS, inf->q, n) > 0)
+	if (fresh)
 		inf->have_pos = 1;
 	kin_read_finite(b, inf, KIN_IN_VEL, inf->qdot, n);
 	got = kin_read_finite(b, inf, KIN_IN_TWIST, inf->cmd_twist, 6);
@@ -225,8 +228,12 @@ static void kin_step(ubx_block_t *b)
 				 inf->lambda);
 		inf->singular = ret;
 	}
-	ubx_port_write_double(inf->pose_port, inf->pose, 7);
-	ubx_port_write_double(inf->twist_out_port, inf->twist, 6);
+	/* measurements only from a new msr_jntpos: held ones re-published
+	 * would look fresh downstream (cart_trajgen's stale-pose stop) */
+	if (fresh) {
+		ubx_port_write_double(inf->pose_port, inf->pose, 7);
+		ubx_port_write_double(inf->twist_out_port, inf->twist, 6);
+	}
 	ubx_port_write_double(inf->cmd_port, inf->cmd, n);
 }
 

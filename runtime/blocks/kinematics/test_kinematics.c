@@ -303,9 +303,12 @@ static void test_non_finite_inputs(ubx_node_t *nd)
 
 	kin_eval(&r, q6, NULL, tw6, pose0, NULL, cmd0);
 	for (int s = 0; s < 2; s++) {
-		kin_eval(&r, s ? qinf : qnan, NULL, tw6, pose, NULL, cmd);
-		for (int k = 0; k < 7; k++)
-			BT_CHECK(pose[k] == pose0[k]); /* the last good q held */
+		bt_buffer_write(r.pos, "double", s ? qinf : qnan, 6);
+		bt_buffer_write(r.twist_in, "double", tw6, 6);
+		BT_OK(ubx_cblock_step(r.kin));
+		/* no pose from it (kin_stale_q), the command from the last good q */
+		BT_CHECK(bt_buffer_read(r.pose, "double", pose, 7) == 0);
+		BT_CHECK(bt_buffer_read(r.cmd, "double", cmd, 6) == 6);
 		for (int k = 0; k < 6; k++)
 			BT_CHECK(cmd[k] == cmd0[k]);
 	}
@@ -328,6 +331,32 @@ static void test_non_finite_inputs(ubx_node_t *nd)
 	BT_CHECK(bt_buffer_read(f.cmd, "double", cmd, 6) == 6);
 	for (int k = 0; k < 6; k++)
 		BT_CHECK(cmd[k] == 0.0);
+}
+
+/* A step without a new msr_jntpos (the driver stopped, a queue stalled)
+ * writes no msr_ee_pose or msr_ee_twist: re-publishing the held values
+ * would look fresh to cart_trajgen, whose stale-pose stop would then never
+ * come while the arm runs on blind. cmd_jntvel still follows each twist,
+ * computed at the last q. */
+static void test_stale_q(ubx_node_t *nd)
+{
+	static const double q6[] = { 0.3, -0.4, 0.9, 0.5, -0.7, 0.2 }, tw6[] = { 0.1, -0.05, 0.02, 0.1, 0.2, -0.3 };
+	struct kin_rig r = kin_rig(nd, "stale_q", 6, urdf_file("arm6.urdf", arm6), NULL, NULL, 0.01);
+	double pose0[7], pose[7], tw[6], cmd0[6], cmd[6];
+
+	kin_eval(&r, q6, NULL, tw6, pose0, NULL, cmd0);
+	for (int s = 0; s < 3; s++) {
+		bt_buffer_write(r.twist_in, "double", tw6, 6);
+		BT_OK(ubx_cblock_step(r.kin));
+		BT_CHECK(bt_buffer_read(r.pose, "double", pose, 7) == 0);
+		BT_CHECK(bt_buffer_read(r.twist_out, "double", tw, 6) == 0);
+		BT_CHECK(bt_buffer_read(r.cmd, "double", cmd, 6) == 6);
+		for (int k = 0; k < 6; k++)
+			BT_CHECK(cmd[k] == cmd0[k]);
+	}
+	kin_eval(&r, q6, NULL, tw6, pose, NULL, cmd); /* fresh again */
+	for (int k = 0; k < 7; k++)
+		BT_CHECK(pose[k] == pose0[k]);
 }
 
 /* Near and at singularities the damped solve keeps joint speeds bounded:
@@ -514,6 +543,7 @@ int main(void)
 	test_jacobian(nd);
 	test_dls_round_trip(nd);
 	test_non_finite_inputs(nd);
+	test_stale_q(nd);
 	test_dls_singular(nd);
 	test_urdf_errors(nd);
 	ubx_node_destroy(nd);

@@ -56,6 +56,7 @@ struct robot_loop {
 	ubx_block_t *chain[3]; /* in trig order */
 	ubx_block_t *pose_obs, *done_obs;
 	ubx_block_t *pose, *twist; /* the loop's own buffers, for the faults */
+	ubx_block_t *twist_obs;
 };
 
 /* A block of type `type` named CASE_name. */
@@ -89,7 +90,8 @@ static struct robot_loop robot_loop(ubx_node_t *nd, const struct robot_case *rc)
 	ubx_block_t *pose = loop_buffer(nd, rc, "pose", "double", 7);
 	ubx_block_t *twist = loop_buffer(nd, rc, "twist", "double", 6);
 	struct robot_loop l = { { tj, sim, kin }, loop_buffer(nd, rc, "pose_obs", "double", 7),
-				loop_buffer(nd, rc, "done_obs", "int", 1), pose, twist };
+				loop_buffer(nd, rc, "done_obs", "int", 1), pose, twist,
+				loop_buffer(nd, rc, "twist_obs", "double", 6) };
 
 	bt_set_int(sim, "num_joints", rc->n);
 	bt_set_doubles(sim, "init_jntpos", rc->init_jntpos, (size_t)rc->n);
@@ -112,6 +114,7 @@ static struct robot_loop robot_loop(ubx_node_t *nd, const struct robot_case *rc)
 	bt_connect(tj, "cmd_vel", twist);
 	bt_connect(kin, "cmd_ee_twist", twist);
 	bt_connect(tj, "done", l.done_obs);
+	bt_connect(tj, "cmd_vel", l.twist_obs);
 	for (int i = 0; i < 3; i++)
 		bt_run(l.chain[i]);
 	return l;
@@ -134,32 +137,45 @@ static int robot_loop_run(const struct robot_loop *l, double pose[7])
 }
 
 /* The blocks' fault paths on the step path too (the warnings they log
- * included): a NaN twist into the kinematics and a NaN pose into the
- * generator, then 300 cycles without a pose (held, then the stop), then
- * the loop again. Returns the cycles the loop then takes to be done, or -1. */
-static int robot_loop_faults(const struct robot_loop *l, double pose[7])
+ * included), in the middle of the arm's way to its first waypoint: 250
+ * cycles, a NaN twist into the kinematics and a NaN pose into the
+ * generator, 250 more, then the driver dead for 400 cycles: kin gets no
+ * joint positions, so writes no pose, and cart_tj, after its timeout,
+ * stops the arm (its twist exactly 0 at the end). Returns 0, or -1 when
+ * the arm was not moving before, -2 when the twist did not stop. The
+ * loop then goes on (robot_loop_run) with the driver back. */
+static int robot_loop_faults(const struct robot_loop *l)
 {
 	static const double nan6[6] = { NAN, 0, 0, 0, 0, 0 }, nan7[7] = { 0, NAN, 0, 0, 0, 0, 1 };
 	ubx_block_t *tj = l->chain[0], *sim = l->chain[1], *kin = l->chain[2];
-	double scratch[7];
+	double scratch[7], tw[6] = { 0 }, moving = 0.0;
 
-	bt_buffer_write(l->twist, "double", nan6, 6);
-	ubx_cblock_step(kin);
-	bt_buffer_read(l->pose, "double", scratch, 7);
-	bt_buffer_write(l->pose, "double", nan7, 7);
-	ubx_cblock_step(tj);
-	for (int c = 0; c < 300; c++) {
+	for (int c = 0; c < 900; c++) {
+		if (c == 250) {
+			bt_buffer_write(l->twist, "double", nan6, 6);
+			ubx_cblock_step(kin);
+			bt_buffer_read(l->pose, "double", scratch, 7);
+			bt_buffer_write(l->pose, "double", nan7, 7);
+		}
 		ubx_cblock_step(tj);
-		ubx_cblock_step(sim);
-		bt_buffer_read(l->twist, "double", scratch, 6);
+		if (c < 500)
+			ubx_cblock_step(sim);
+		ubx_cblock_step(kin);
+		bt_buffer_read(l->twist_obs, "double", tw, 6);
+		if (c == 499)
+			moving = fabs(tw[0]) + fabs(tw[1]) + fabs(tw[2]);
 	}
-	ubx_cblock_step(kin);
-	return robot_loop_run(l, pose);
+	if (!(moving > 0.01))
+		return -1;
+	for (int k = 0; k < 6; k++)
+		if (tw[k] != 0.0)
+			return -2;
+	return 0;
 }
 
 struct loop_result {
 	long allocs;
-	int fault_cycles;
+	int faults;
 	int cycles[NUM_CASES];
 	double pose[NUM_CASES][7];
 };
@@ -184,9 +200,9 @@ int main(void)
 		if (steppath_forbid_syscalls(NULL) != 0)
 			_exit(3);
 		steppath_count_begin();
+		res.faults = robot_loop_faults(&loops[0]);
 		for (int i = 0; i < NUM_CASES; i++)
 			res.cycles[i] = robot_loop_run(&loops[i], res.pose[i]);
-		res.fault_cycles = robot_loop_faults(&loops[0], res.pose[0]);
 		res.allocs = steppath_count_end();
 		if (write(fds[1], &res, sizeof(res)) != sizeof(res))
 			_exit(4);
@@ -201,8 +217,11 @@ int main(void)
 	close(fds[0]);
 	if (res.allocs != 0)
 		bt_fail(__FILE__, __LINE__, "%ld allocator calls in the loops", res.allocs);
-	/* after the faults the arm is still (done) at its last waypoint */
-	BT_CHECK(res.fault_cycles >= 1);
+	/* the dead driver stopped the arm; with it back the arm got to its
+	 * last waypoint again */
+	if (res.faults)
+		bt_fail(__FILE__, __LINE__, "faults: %s",
+			res.faults == -2 ? "cart_tj did not stop without joint positions" : "the arm was not moving");
 	BT_CHECK(bt_log_contains(nd, "no msr_pos for 100 ms: stopping"));
 	/* each trajectory was done, and the tool is at its last waypoint */
 	for (int i = 0; i < NUM_CASES; i++) {
