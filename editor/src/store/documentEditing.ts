@@ -9,9 +9,13 @@ import {
   dataflowChain,
   defaultBlockName,
   documentText,
+  dropRefsTo,
   flatToJson,
   formatDiagnostic,
+  mapBlockRefs,
   relativeLoad,
+  renamedBlock,
+  renamedMount,
   uniqueName,
   type Catalog,
   type ChainItem,
@@ -107,6 +111,23 @@ function addedNodeId(before: System, after: System): string | undefined {
   return block === undefined ? undefined : `block:${block.name}`;
 }
 
+/**
+ * The deploy document after a command on the root: its references (the
+ * bound trig in a ptrig's chain, overrides, connections) follow a renamed
+ * block or mount, and go with a deleted block or an unmounted subsystem,
+ * as the root's own references do; the same document when nothing changed.
+ */
+function carriedDeploy(deploy: DeployDocument | undefined, command: Command): DeployDocument | undefined {
+  if (deploy === undefined) return undefined;
+  let system = deploy.system;
+  for (const c of command.kind === 'batch' ? command.commands : [command]) {
+    if (c.kind === 'renameBlock') system = mapBlockRefs(system, renamedBlock(c.name, c.to));
+    if (c.kind === 'renameMount') system = mapBlockRefs(system, renamedMount(c.name, c.to));
+    if (c.kind === 'deleteBlock' || c.kind === 'unmount') system = dropRefsTo(system, c.name);
+  }
+  return canonicalJson(system) === canonicalJson(deploy.system) ? deploy : { ...deploy, system };
+}
+
 export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx: EditingContext): DocumentStore {
   let history: History<Snapshot> = emptyHistory();
 
@@ -158,6 +179,8 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const id = placeId ?? addedNodeId(doc.root, r.root);
     if (at !== undefined && id !== undefined) layout = { ...layout, [id]: at };
     history = recorded(history, { root: s.document?.root ?? doc.root, layout: s.layout, deploy: s.deploy });
+    const deploy = carriedDeploy(s.deploy, command);
+    if (deploy !== s.deploy) ctx.set({ deploy });
     show({ ...doc, root: r.root }, layout, r.next);
     // A block just added is selected: the inspector shows what it needs set; a renamed selection stays selected.
     if (command.kind === 'addBlock' && id?.startsWith('block:') === true) ctx.set({ selected: id.slice('block:'.length), selectedConnection: undefined, selectedGroup: undefined });

@@ -7,6 +7,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { compose, flatToJson, readModel } from '@usc/shared-schema';
 import { describe, expect, it } from 'vitest';
+import { deployViewOf } from './deployEditing';
 import { createDocumentStore } from './documentStore';
 
 const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
@@ -62,5 +63,23 @@ describe('mounting a file whose base name is no valid name', () => {
     await new Promise((r) => setTimeout(r, 50));
     expect(await s.mount('2-stage.usc')).toBeUndefined();
     expect(Object.keys(s.getState().document?.root.subsystems ?? {})).toEqual(['_2-stage']);
+  });
+});
+
+describe('root commands and the deploy document', () => {
+  it('a renamed or deleted block is carried into the deploy document (its ptrig chain named the old one), undone with it', async () => {
+    const s = createDocumentStore({ fetchText, catalogPath: 'catalog.json' });
+    await s.open('flat/random/system.usc');
+    expect(await s.openDeploy('flat/random/deploy.usc')).toBeUndefined();
+    const chain = () => s.getState().deploy?.system.configurations?.find((c) => c.name === 'ptrig')?.config['chain0'];
+    expect(chain()).toEqual([{ b: '#trig', num_steps: 1 }]);
+    expect(s.apply({ kind: 'renameBlock', name: 'trig', to: 'tick' })).toBeUndefined();
+    expect(chain()).toEqual([{ b: '#tick', num_steps: 1 }]);
+    expect(deployViewOf(s.getState())?.problems.filter((p) => p.severity === 'error')).toEqual([]);
+    expect(s.apply({ kind: 'deleteBlock', name: 'tick' })).toBeUndefined();
+    expect(chain()).toEqual([]);
+    s.undo();
+    s.undo();
+    expect(chain()).toEqual([{ b: '#trig', num_steps: 1 }]);
   });
 });

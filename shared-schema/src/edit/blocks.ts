@@ -6,7 +6,7 @@ import { findBlockType, type Catalog } from '../catalog.js';
 import { isValidName } from '../names.js';
 import type { System } from '../system.js';
 import { checkNewName, isNameTaken, isOwnBlock, withImports, type EditContext } from './context.js';
-import { dropRefsTo, keptRefTo, mapBlockRefs, tidyRemove } from './references.js';
+import { dropRefsTo, keptRefTo, mapBlockRefs, renamedBlock, tidyRemove } from './references.js';
 import { accept, refuse, type EditResult } from './result.js';
 
 /** The modules a block type needs: its own and those of its ports' types (stdtypes, mostly). */
@@ -53,7 +53,7 @@ export function renameBlock(ctx: EditContext, args: { name: string; to: string }
   if (args.to === args.name) return accept(ctx.root);
   const bad = checkNewName(ctx, args.to, `$.blocks[${i}].name`);
   if (bad !== undefined) return bad;
-  const renamed = mapBlockRefs(ctx.root, (b) => (b === args.name ? args.to : b));
+  const renamed = mapBlockRefs(ctx.root, renamedBlock(args.name, args.to));
   return accept({ ...renamed, blocks: blocks.map((b, j) => (j === i ? { ...b, name: args.to } : b)) });
 }
 

@@ -4,7 +4,7 @@
 import { dirName, normalizePath } from '../paths.js';
 import type { System } from '../system.js';
 import { checkNewName, mountNames, type EditContext } from './context.js';
-import { dropRefsTo, keptRefTo, mapBlockRefs } from './references.js';
+import { dropRefsTo, keptRefTo, mapBlockRefs, renamedMount } from './references.js';
 import { accept, refuse, type EditResult } from './result.js';
 
 /** The `load` path that names file `to` from file `from` (both under one root): relative to from's directory. */
@@ -48,7 +48,7 @@ export function renameMount(ctx: EditContext, args: { name: string; to: string }
   const path = `$.subsystems.${args.name}`;
   const bad = checkNewName(ctx, args.to, path);
   if (bad !== undefined) return bad;
-  const moved: System = mapBlockRefs(ctx.root, (b) => (b.startsWith(`${args.name}/`) ? `${args.to}/${b.slice(args.name.length + 1)}` : b));
+  const moved: System = mapBlockRefs(ctx.root, renamedMount(args.name, args.to));
   const subs = ctx.root.subsystems;
   const renamed: System['subsystems'] = Array.isArray(subs)
     ? subs.map((m) => (m.name === args.name ? { ...m, name: args.to } : m))

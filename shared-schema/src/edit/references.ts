@@ -114,6 +114,12 @@ export function mapBlockRefs(system: System, f: RefMap): System {
   return out;
 }
 
+/** The map of a block renamed from `name` to `to`. */
+export const renamedBlock = (name: string, to: string): RefMap => (b) => (b === name ? to : b);
+
+/** The map of a mount renamed from `name` to `to`: every block below it moves along. */
+export const renamedMount = (name: string, to: string): RefMap => (b) => (b.startsWith(`${name}/`) ? `${to}/${b.slice(name.length + 1)}` : b);
+
 const under = (block: string): RefMap => (b) => (b === block || b.startsWith(`${block}/`) ? null : b);
 
 /** Drops every reference to `block` or to a block below it (a mount path). */
