@@ -317,6 +317,48 @@ static void test_stale_pose(ubx_node_t *nd)
 	BT_CHECK(cmd[0] > 0.0);
 }
 
+/* Segments of length 0 and waypoints already reached: each reached
+ * waypoint is passed in one step (at most one per step), with no motion
+ * and nothing that is not finite (d = 0 divides nothing); a single
+ * waypoint with loop = 1 where the tool already is: never done, index 0,
+ * at rest. */
+static void test_degenerate_waypoints(ubx_node_t *nd)
+{
+	static const double wp[] = { 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0.01, 0, 0, 0, 0, 0, 1 };
+	static const double pose0[] = { 0, 0, 0, 0, 0, 0, 1 };
+	struct tj_rig r = tj_rig(nd, "tj_zero", wp, 3), l = tj_rig(nd, "tj_one", wp, 1);
+	double cmd[6];
+	int index, done;
+	struct tj_run run;
+
+	bt_run(r.tj);
+	for (int s = 0; s < 2; s++) {
+		bt_buffer_write(r.msr, "double", pose0, 7);
+		BT_OK(ubx_cblock_step(r.tj));
+		BT_CHECK(bt_buffer_read(r.index, "int", &index, 1) == 1 && index == s + 1);
+		BT_CHECK(bt_buffer_read(r.cmd, "double", cmd, 6) == 6);
+		BT_CHECK(bt_buffer_read(r.done, "int", &done, 1) == 1 && done == 0);
+		/* towards A (none), then towards B (one step of max_acc dt) */
+		BT_NEAR(norm3(cmd), s ? 0.5 * 0.001 : 0.0, 1e-15);
+	}
+	ubx_block_stop(r.tj);
+	BT_OK(ubx_block_start(r.tj));
+	run = tj_loop(&r, pose0, 0.001, 0.1, 10000);
+	BT_CHECK(run.last_index == 2 && run.order_ok && run.steps < 10000);
+	BT_NEAR(run.pose[0], 0.01, 0.001);
+
+	bt_set_int(l.tj, "loop", 1);
+	bt_run(l.tj);
+	for (int s = 0; s < 5; s++) {
+		bt_buffer_write(l.msr, "double", pose0, 7);
+		BT_OK(ubx_cblock_step(l.tj));
+		BT_CHECK(bt_buffer_read(l.index, "int", &index, 1) == 1 && index == 0);
+		BT_CHECK(bt_buffer_read(l.done, "int", &done, 1) == 1 && done == 0);
+		BT_CHECK(bt_buffer_read(l.cmd, "double", cmd, 6) == 6);
+		BT_CHECK(norm3(cmd) == 0.0 && norm3(cmd + 3) == 0.0);
+	}
+}
+
 int main(void)
 {
 	ubx_node_t *nd = bt_node(modules);
@@ -327,6 +369,7 @@ int main(void)
 	test_no_pose(nd);
 	test_nan_pose(nd);
 	test_stale_pose(nd);
+	test_degenerate_waypoints(nd);
 	ubx_node_destroy(nd);
 	return 0;
 }
