@@ -6,11 +6,10 @@
 import type { JsonValue } from '../canonical.js';
 import type { Catalog } from '../catalog.js';
 import { formatPosition, hasErrors } from '../diagnostics.js';
-import type { FlatModel } from '../flat.js';
 import type { ConfigMap, System } from '../system.js';
 import { validateShape } from '../validate.js';
 import { addBlock, deleteBlock, renameBlock } from './blocks.js';
-import { chainOf, clearSchedule, isTrig, setChain, setSchedule, type ChainItem } from './chains.js';
+import { chainOf, clearSchedule, setChain, setSchedule, type ChainItem } from './chains.js';
 import { clearConfigValue, configPath, configValueProblem, setConfigValue } from './configs.js';
 import { connect, connectionProblem, deleteConnection, exportPort, setConnection } from './connections.js';
 import type { EditContext } from './context.js';
@@ -18,6 +17,7 @@ import { composeDocument, type ComposedDocument, type EditDocument } from './doc
 import { mountSubsystem, renameMount, unmountSubsystem } from './mounts.js';
 import { addNodeConfig, nodeConfigUseProblem, removeNodeConfig, setNodeConfig, useNodeConfig } from './nodeConfigs.js';
 import { restoreRemoved, type RemovedElement } from './restore.js';
+import { brokenConnection, drivenTwice, stepsItself } from './resultChecks.js';
 import type { EditResult, Refusal } from './result.js';
 
 /** One edit. */
@@ -74,19 +74,6 @@ function edit(ctx: EditContext, c: SingleCommand): EditResult {
   return (EDITS[c.kind] as (ctx: EditContext, c: SingleCommand) => EditResult)(ctx, c);
 }
 
-const PORT_CODES = new Set(['unknown-port', 'port-direction', 'port-mismatch', 'not-an-iblock']);
-
-/**
- * A connection problem the result has and the document before it had not:
- * a value that changes a port (its length or type config) under an existing
- * connection, said as the reason the value is refused.
- */
-function brokenConnection(current: ComposedDocument, next: ComposedDocument, path: string): Refusal | undefined {
-  const before = new Set(current.checked.filter((d) => PORT_CODES.has(d.code)).map((d) => d.message));
-  const found = next.checked.find((d) => PORT_CODES.has(d.code) && !before.has(d.message));
-  return found === undefined ? undefined : { reason: `the change would break a connection: ${found.message} (to change both ends, delete the connection, change them, connect again)`, path };
-}
-
 /** The catalog's objection to what the command wrote, judged on the composed result. */
 function verify(c: SingleCommand, root: System, current: ComposedDocument, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
   const flat = next.composed.flat;
@@ -116,52 +103,16 @@ function verify(c: SingleCommand, root: System, current: ComposedDocument, next:
   return undefined;
 }
 
-/**
- * An input port that `next` drives by two connections and `now` did not:
- * restoring a removed block or connection brings its connections back,
- * also into an input the user has connected anew since (connect refuses that).
- */
-function drivenTwice(now: FlatModel, next: FlatModel): Refusal | undefined {
-  const drivers = (flat: FlatModel): Map<string, string[]> => {
-    const m = new Map<string, string[]>();
-    for (const k of flat.connections) if (k.tgt !== null && k.tgt.includes('.')) m.set(k.tgt, [...(m.get(k.tgt) ?? []), k.src ?? k.type ?? '?']);
-    return m;
-  };
-  const before = drivers(now);
-  for (const [tgt, srcs] of drivers(next)) {
-    if (srcs.length > 1 && (before.get(tgt)?.length ?? 0) < srcs.length) {
-      return { reason: `input '${tgt}' would be driven by both '${srcs[0] ?? ''}' and '${srcs[1] ?? ''}'; delete one of these connections first`, path: '$' };
-    }
-  }
-  return undefined;
-}
-
-/** `T.chainN` of every trigger block of `flat` whose chain steps the trigger itself (the runtime refuses to start it). */
-function selfStepping(flat: FlatModel, catalog: Catalog | undefined): string[] {
-  return flat.configurations.flatMap((c) => {
-    if (!isTrig({ flat, catalog }, c.name)) return [];
-    return Object.entries(c.config).flatMap(([k, v]) =>
-      /^chain[0-9]+$/.test(k) && Array.isArray(v) && v.some((e) => typeof e === 'object' && !Array.isArray(e) && e['b'] === `#${c.name}`) ? [`${c.name}.${k}`] : [],
-    );
-  });
-}
-
-/** A trigger that `next` makes step itself (a chain written so, or a schedule that counts the trig among its nodes). */
-function stepsItself(current: ComposedDocument, next: ComposedDocument, catalog: Catalog | undefined): Refusal | undefined {
-  const before = new Set(current.composed.flat === undefined ? [] : selfStepping(current.composed.flat, catalog));
-  const found = next.composed.flat === undefined ? undefined : selfStepping(next.composed.flat, catalog).find((x) => !before.has(x));
-  if (found === undefined) return undefined;
-  const [trig, chain] = [found.slice(0, found.lastIndexOf('.')), found.slice(found.lastIndexOf('.') + 1)];
-  return { reason: `${chain} of '${trig}' would step '${trig}' itself: a trigger cannot step itself`, path: '$' };
-}
-
 export type ApplyResult = { ok: true; root: System; next: ComposedDocument } | { ok: false; refusal: Refusal };
 
 /**
  * Applies `command` to the document whose composition is `current`:
  * refused when the document does not compose now, when the edit refuses,
- * when the result does not compose (compose()'s first error), or when the
- * catalog refuses a connection or a value. Never throws.
+ * when the root holds a value no usc file can (null, NaN), when the result
+ * does not compose (compose()'s first error, with FILE:LINE when it is in
+ * a loaded file), when a trigger would step itself, when a restore drives
+ * an input twice, or when the catalog refuses a connection or a value
+ * (also a connection a value change breaks). Never throws.
  */
 export function applyCommand(doc: EditDocument, current: ComposedDocument, command: Command, catalog: Catalog | undefined): ApplyResult {
   if (command.kind === 'batch') return applyBatch(doc, current, command.commands, catalog);
