@@ -12,6 +12,7 @@ import {
   dropRefsTo,
   flatToJson,
   formatDiagnostic,
+  keptRefTo,
   mapBlockRefs,
   relativeLoad,
   renamedBlock,
@@ -116,16 +117,21 @@ function addedNodeId(before: System, after: System): string | undefined {
  * bound trig in a ptrig's chain, overrides, connections) follow a renamed
  * block or mount, and go with a deleted block or an unmounted subsystem,
  * as the root's own references do; the same document when nothing changed.
+ * A `#block` value of its own (no chain entry) cannot go: a refusal naming it.
  */
-function carriedDeploy(deploy: DeployDocument | undefined, command: Command): DeployDocument | undefined {
-  if (deploy === undefined) return undefined;
+function carriedDeploy(deploy: DeployDocument | undefined, command: Command): { deploy: DeployDocument | undefined } | { refusal: Refusal } {
+  if (deploy === undefined) return { deploy };
   let system = deploy.system;
   for (const c of command.kind === 'batch' ? command.commands : [command]) {
     if (c.kind === 'renameBlock') system = mapBlockRefs(system, renamedBlock(c.name, c.to));
     if (c.kind === 'renameMount') system = mapBlockRefs(system, renamedMount(c.name, c.to));
-    if (c.kind === 'deleteBlock' || c.kind === 'unmount') system = dropRefsTo(system, c.name);
+    if (c.kind === 'deleteBlock' || c.kind === 'unmount') {
+      const kept = keptRefTo(system, c.name);
+      if (kept !== undefined) return { refusal: { reason: `the deploy document ${deploy.path} still refers to it: ${kept.owner} is '${kept.ref}'; change that value first`, path: kept.path } };
+      system = dropRefsTo(system, c.name);
+    }
   }
-  return canonicalJson(system) === canonicalJson(deploy.system) ? deploy : { ...deploy, system };
+  return { deploy: canonicalJson(system) === canonicalJson(deploy.system) ? deploy : { ...deploy, system } };
 }
 
 export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx: EditingContext): DocumentStore {
@@ -167,6 +173,8 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const s = ctx.get();
     const r = applyCommand(doc, composed, command, s.catalog);
     if (!r.ok) return refuse(r.refusal, command.kind);
+    const carried = carriedDeploy(s.deploy, command);
+    if ('refusal' in carried) return refuse(carried.refusal, command.kind);
     let layout = s.layout;
     for (const one of command.kind === 'batch' ? command.commands : [command]) {
       if (one.kind === 'deleteBlock' || one.kind === 'unmount') layout = layoutWithout(layout, one.name);
@@ -179,8 +187,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const id = placeId ?? addedNodeId(doc.root, r.root);
     if (at !== undefined && id !== undefined) layout = { ...layout, [id]: at };
     history = recorded(history, { root: s.document?.root ?? doc.root, layout: s.layout, deploy: s.deploy });
-    const deploy = carriedDeploy(s.deploy, command);
-    if (deploy !== s.deploy) ctx.set({ deploy });
+    if (carried.deploy !== s.deploy) ctx.set({ deploy: carried.deploy });
     show({ ...doc, root: r.root }, layout, r.next);
     // A block just added is selected: the inspector shows what it needs set; a renamed selection stays selected.
     if (command.kind === 'addBlock' && id?.startsWith('block:') === true) ctx.set({ selected: id.slice('block:'.length), selectedConnection: undefined, selectedGroup: undefined });

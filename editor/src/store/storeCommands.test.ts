@@ -83,3 +83,20 @@ describe('root commands and the deploy document', () => {
     expect(chain()).toEqual([{ b: '#trig', num_steps: 1 }]);
   });
 });
+
+describe('deleting what the deploy document refers to by a value of its own', () => {
+  it('is refused, naming the deploy file and the value (the merge would not compose)', async () => {
+    const s = createDocumentStore({ fetchText, catalogPath: 'catalog.json' });
+    await s.open('flat/random/system.usc');
+    const text = 'return bd.system { imports = { "ptrig" }, blocks = { { name = "ptrig", type = "ubx/ptrig" } },\n  configurations = { { name = "ptrig", config = { thread_name = "#rnd3", chain0 = { { b = "#trig", num_steps = 1 } } } } } }\n';
+    expect(await s.openLocalDeploy('deploy.usc', text)).toBeUndefined();
+    const before = s.getState().document;
+    const deploy = s.getState().deploy;
+    const r = s.apply({ kind: 'deleteBlock', name: 'rnd3' });
+    expect(r?.reason).toMatch(/^the deploy document .*deploy\.usc still refers to it: config 'thread_name' of 'ptrig' is '#rnd3'; change that value first$/);
+    expect([s.getState().document, s.getState().deploy]).toEqual([before, deploy]);
+    // The one undo step is opening the deploy file: the refused delete recorded none.
+    s.undo();
+    expect([s.getState().deploy, s.getState().canUndo]).toEqual([undefined, false]);
+  });
+});
