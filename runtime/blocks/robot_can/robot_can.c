@@ -24,7 +24,9 @@
  * error active/warning or a restart, or the interface goes down (it comes
  * up error active). A command with a value that is not finite is
  * replaced by zero for every joint (it must never reach a motor: inf
- * would saturate to INT32_MAX counts/s). */
+ * would saturate to INT32_MAX counts/s). Positions and velocities are
+ * written only in steps in which a good TPDO came (a silent bus must not
+ * look like a robot standing still downstream); status in every step. */
 #include <errno.h>
 #include <math.h>
 #include <net/if.h>
@@ -75,6 +77,7 @@ struct rcan_info {
 	int64_t cmd_ns; /* receipt of the last command, INT64_MIN: none since start */
 	enum can_pdo_bus bus; /* the controller's state from its error frames (ACTIVE at start) */
 	int bad_cmd;    /* the last command had a value that is not finite */
+	int fb_new;     /* a good TPDO came in this step */
 	unsigned long bus_notes, bad_cmds;
 	ubx_port_t *p_pos, *p_vel, *p_cmd, *p_status;
 	unsigned long tx_dropped, rx_errors, tx_errors;
@@ -438,6 +441,7 @@ static int rcan_receive(ubx_block_t *b, struct rcan_info *inf, int64_t now)
 
 				j->malformed = 0;
 				j->pos = fresh ? can_pdo_unwrap(j->pos, m.pos) : m.pos;
+				inf->fb_new = 1;
 				j->vel = m.vel;
 				j->fb_ns = now;
 			}
@@ -463,6 +467,7 @@ static void rcan_step(ubx_block_t *b)
 
 	ubx_gettime(&ts);
 	now = ubx_ts_to_ns(&ts);
+	inf->fb_new = 0;
 	io_fault = rcan_receive(b, inf, now) != 0;
 	if (io_fault) {
 		int err = errno;
@@ -531,8 +536,13 @@ static void rcan_step(ubx_block_t *b)
 				 inf->ifname, inf->tx_dropped);
 		}
 	}
-	ubx_port_write_double(inf->p_pos, inf->out_pos, inf->n);
-	ubx_port_write_double(inf->p_vel, inf->out_vel, inf->n);
+	/* measurements only when one came: held ones re-published would look
+	 * like a robot standing still downstream (kinematics, cart_trajgen's
+	 * stale-pose stop); status goes out every step */
+	if (inf->fb_new) {
+		ubx_port_write_double(inf->p_pos, inf->out_pos, inf->n);
+		ubx_port_write_double(inf->p_vel, inf->out_vel, inf->n);
+	}
 	ubx_port_write_int(inf->p_status, inf->status, inf->n);
 }
 

@@ -168,6 +168,22 @@ int main(int argc, char **argv)
 	/* a finite command beyond the int32 range saturates (documented) */
 	EXPECT(&r, big, 0, 0, INT32_MAX, INT32_MIN);
 
+	/* a step without any feedback frame writes no positions or
+	 * velocities (re-published held values would look like a robot
+	 * standing still downstream); status still goes out every step */
+	{
+		int st[JOINTS];
+
+		BT_CHECK(bt_buffer_read(r.pos, "double", pos, JOINTS) == JOINTS); /* the last cycle's */
+		bt_buffer_write(r.cmd, "double", good, JOINTS);
+		BT_OK(ubx_cblock_step(r.drv));
+		BT_CHECK(bt_buffer_read(r.pos, "double", pos, JOINTS) == 0);
+		BT_CHECK(bt_buffer_read(r.st, "int", st, JOINTS) == JOINTS && st[0] == 0 && st[1] == 0);
+		settle();
+		while (read(r.fd, &(struct can_frame){ 0 }, sizeof(struct can_frame)) > 0)
+			; /* its RPDOs */
+	}
+
 	/* the controller goes bus-off: every joint in fault, commanded zero,
 	 * until it restarts */
 	send_error(r.fd, CAN_ERR_BUSOFF, 0);

@@ -150,7 +150,8 @@ struct result {
 	long allocs;
 	unsigned long sends, max_recv_per_step, bad_send_steps;
 	long ok_steps;              /* steps after which both joints were status 0 */
-	double pos_first[JOINTS];   /* at the first step with status 0 */
+	long pos_steps;             /* steps that wrote positions (new feedback) */
+	double pos_first[JOINTS];   /* the first positions written */
 	double pos_last[JOINTS];
 };
 
@@ -189,16 +190,17 @@ static void child_steps(ubx_block_t *drv, ubx_block_t *cmd, ubx_block_t *pos, ub
 			r.max_recv_per_step = recv_calls;
 		r.sends += send_calls;
 		r.bad_send_steps += send_calls != 1;
-		if (bt_buffer_read(pos, "double", p, JOINTS) == JOINTS &&
-		    bt_buffer_read(st, "int", status, JOINTS) == JOINTS) {
+		/* positions come only in steps with new feedback (joint_sim
+		 * sends every 2 ms), the status in every step */
+		if (bt_buffer_read(pos, "double", p, JOINTS) == JOINTS) {
 			memcpy(r.pos_last, p, sizeof(p));
-			if (status[0] == 0 && status[1] == 0) {
-				r.ok_steps++;
-				if (!have_first)
-					memcpy(r.pos_first, p, sizeof(p));
-				have_first = 1;
-			}
+			r.pos_steps++;
+			if (!have_first)
+				memcpy(r.pos_first, p, sizeof(p));
+			have_first = 1;
 		}
+		if (bt_buffer_read(st, "int", status, JOINTS) == JOINTS && status[0] == 0 && status[1] == 0)
+			r.ok_steps++;
 		spin_1ms();
 	}
 	counting = 0;
@@ -248,9 +250,9 @@ int main(int argc, char **argv)
 	BT_CHECK(read(fds[0], &r, sizeof(r)) == sizeof(r));
 	close(fds[0]);
 	printf("steppath: %d steps, %ld allocations, %lu sendmmsg, at most %lu recvmmsg per step, "
-	       "%ld steps ok, pos %.4f %.4f -> %.4f %.4f\n",
-	       STEPS, r.allocs, r.sends, r.max_recv_per_step, r.ok_steps, r.pos_first[0], r.pos_first[1],
-	       r.pos_last[0], r.pos_last[1]);
+	       "%ld steps ok, %ld with positions, pos %.4f %.4f -> %.4f %.4f\n",
+	       STEPS, r.allocs, r.sends, r.max_recv_per_step, r.ok_steps, r.pos_steps, r.pos_first[0],
+	       r.pos_first[1], r.pos_last[0], r.pos_last[1]);
 	if (r.allocs)
 		bt_fail(__FILE__, __LINE__, "%ld allocator calls in %d steps", r.allocs, STEPS);
 	BT_CHECK(r.sends == STEPS && r.bad_send_steps == 0);
@@ -258,6 +260,7 @@ int main(int argc, char **argv)
 	/* the driver really talked to the joints: feedback came, and moved
 	 * the way the commands said */
 	BT_CHECK(r.ok_steps > STEPS / 2);
+	BT_CHECK(r.pos_steps > STEPS / 4); /* feedback every 2 ms, steps every ~1 ms */
 	BT_CHECK(r.pos_last[0] > r.pos_first[0] && r.pos_last[1] < r.pos_first[1]);
 	BT_CHECK(bt_log_contains(nd, "controller bus-off"));
 	BT_OK(ubx_block_stop(drv));
