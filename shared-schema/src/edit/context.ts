@@ -29,9 +29,13 @@ export function mountNames(root: System): string[] {
   return Object.keys(subs);
 }
 
-/** Whether a root-level name is taken, by a block of the flat model or a mount. */
+/**
+ * Whether a root-level name is taken: by a block of the flat model, a mount
+ * of the root, or a mount that an unnamed subsystem brings (blocks below
+ * `name/`: a mount of the root by that name would replace it whole, 4.1).
+ */
 export function isNameTaken(ctx: EditContext, name: string): boolean {
-  return ctx.flat.blocks.some((b) => b.name === name) || mountNames(ctx.root).includes(name);
+  return ctx.flat.blocks.some((b) => b.name === name || b.name.startsWith(`${name}/`)) || mountNames(ctx.root).includes(name);
 }
 
 /** Why `name` cannot be a new root-level name (block or mount), refused at `path`; undefined when it can. */

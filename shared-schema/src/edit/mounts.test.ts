@@ -78,3 +78,19 @@ describe('mount and unmount', () => {
     expect(apply(root, { kind: 'unmount', name: 'a' })).toMatchObject({ ok: false });
   });
 });
+
+describe('a name taken by a mount of an unnamed subsystem', () => {
+  it('is refused for a mount, a renamed mount and a block (the root mount would replace that one whole, silently)', () => {
+    const WIRING: System = { subsystems: { x: { load: 'leaf.usc' } } };
+    const f = modelFilesFrom({ 'lib/leaf.usc': { system: { blocks: [{ name: 'rnd', type: 'ubx/random' }] } }, 'lib/wiring.usc': { system: WIRING } });
+    const on = (root: System, c: Command) => {
+      const { doc, current } = openDocument({ path: 'top.usc', root, files: f }, catalog);
+      return applyCommand(doc, current, c, catalog);
+    };
+    const root: System = { subsystems: [{ load: 'lib/wiring.usc' }, { name: 'l', load: 'lib/leaf.usc' }] };
+    expect(on(root, { kind: 'renameMount', name: 'l', to: 'x' })).toMatchObject({ ok: false, refusal: { reason: "the name 'x' is already taken" } });
+    expect(on(root, { kind: 'mount', name: 'x', load: 'lib/leaf.usc' })).toMatchObject({ ok: false, refusal: { reason: "the name 'x' is already taken" } });
+    expect(on(root, { kind: 'addBlock', type: 'ubx/random', name: 'x' })).toMatchObject({ ok: false, refusal: { reason: "the name 'x' is already taken" } });
+    expect(on(root, { kind: 'renameMount', name: 'l', to: 'y' }).ok).toBe(true);
+  });
+});
