@@ -5,7 +5,7 @@
 import { findBlockType, type Catalog } from '../catalog.js';
 import { isValidName } from '../names.js';
 import type { System } from '../system.js';
-import { checkNewName, isNameTaken, isOwnBlock, withImports, type EditContext } from './context.js';
+import { checkNewName, isOwnBlock, withImports, type EditContext } from './context.js';
 import { dropRefsTo, keptRefTo, mapBlockRefs, renamedBlock, tidyRemove } from './references.js';
 import { accept, refuse, type EditResult } from './result.js';
 
@@ -25,8 +25,9 @@ export function modulesOf(catalog: Catalog | undefined, type: string): string[] 
 /** `base`, else `base_2`, `base_3`, ...: the first root-level name not taken. */
 export function uniqueName(ctx: EditContext, base: string): string {
   const stem = isValidName(base) ? base : 'block';
-  if (!isNameTaken(ctx, stem)) return stem;
-  for (let i = 2; ; i++) if (!isNameTaken(ctx, `${stem}_${i}`)) return `${stem}_${i}`;
+  const free = (n: string): boolean => checkNewName(ctx, n, '$') === undefined;
+  if (free(stem)) return stem;
+  for (let i = 2; ; i++) if (free(`${stem}_${i}`)) return `${stem}_${i}`;
 }
 
 /** The name a new block of `type` gets by default: the type's last segment (`ubx/random` -> `random`). */

@@ -94,3 +94,21 @@ describe('a name taken by a mount of an unnamed subsystem', () => {
     expect(on(root, { kind: 'renameMount', name: 'l', to: 'y' }).ok).toBe(true);
   });
 });
+
+describe('a name the root removes', () => {
+  it('is refused: the remove entry would take the new block away again', () => {
+    const f = modelFilesFrom({ 'lib/merged.usc': { system: { imports: ['stdtypes', 'random'], blocks: [{ name: 'x', type: 'ubx/random' }, { name: 'y', type: 'ubx/random' }] } } });
+    const { doc, current } = openDocument({ path: 'top.usc', root: { subsystems: [{ load: 'lib/merged.usc' }], remove: { blocks: ['x'] } }, files: f }, catalog);
+    expect(applyCommand(doc, current, { kind: 'addBlock', type: 'ubx/random', name: 'x' }, catalog)).toEqual({
+      ok: false,
+      refusal: { reason: "the name 'x' is taken by 'x', which this system removes (an element by that name would be removed too); restore it or pick another name", path: '$.blocks[0].name' },
+    });
+    expect(applyCommand(doc, current, { kind: 'addBlock', type: 'ubx/random', name: 'z' }, catalog).ok).toBe(true);
+    const named = applyCommand(doc, current, { kind: 'addBlock', type: 'ubx/random' }, catalog);
+    expect(named.ok && named.root.blocks).toEqual([{ name: 'random', type: 'ubx/random' }]);
+    const f2 = modelFilesFrom({ 'lib/merged.usc': { system: { imports: ['stdtypes', 'random'], blocks: [{ name: 'random', type: 'ubx/random' }, { name: 'y', type: 'ubx/random' }] } } });
+    const again = openDocument({ path: 'top.usc', root: { subsystems: [{ load: 'lib/merged.usc' }], remove: { blocks: ['random'] } }, files: f2 }, catalog);
+    const auto = applyCommand(again.doc, again.current, { kind: 'addBlock', type: 'ubx/random' }, catalog);
+    expect(auto.ok && auto.root.blocks).toEqual([{ name: 'random_2', type: 'ubx/random' }]);
+  });
+});
