@@ -16,6 +16,7 @@ import type { EditContext } from './context.js';
 import { composeDocument, type ComposedDocument, type EditDocument } from './document.js';
 import { mountSubsystem, renameMount, unmountSubsystem } from './mounts.js';
 import { addNodeConfig, nodeConfigUseProblem, removeNodeConfig, setNodeConfig, useNodeConfig } from './nodeConfigs.js';
+import { tidyRemove } from './references.js';
 import { restoreRemoved, type RemovedElement } from './restore.js';
 import { brokenConnection, drivenTwice, stepsItself } from './resultChecks.js';
 import type { EditResult, Refusal } from './result.js';
@@ -118,7 +119,7 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
   if (command.kind === 'batch') return applyBatch(doc, current, command.commands, catalog);
   const flat = current.composed.flat;
   if (flat === undefined) return { ok: false, refusal: { reason: 'the document does not compose; fix or undo what is wrong first', path: '$' } };
-  const edited = edit({ root: doc.root, flat, catalog, schedules: current.composed.schedules }, command);
+  const edited = edit({ root: doc.root, flat, catalog, schedules: current.composed.schedules, lowerKeys: (block) => lowerKeys(doc, catalog, block) }, command);
   if (!edited.ok) return edited;
   // A value no usc file can hold (null, NaN, infinity) would not even write out: refused with the validator's reason.
   const shape = validateShape(edited.root).diagnostics.find((d) => d.severity === 'error');
@@ -139,6 +140,15 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
   const objection = verify(command, edited.root, current, next, catalog);
   if (objection !== undefined) return { ok: false, refusal: objection };
   return { ok: true, root: edited.root, next };
+}
+
+/** The configuration keys of `block` set below the root, composed without the root's remove.configurations entries of it. */
+function lowerKeys(doc: EditDocument, catalog: Catalog | undefined, block: string): string[] {
+  const removes = doc.root.remove?.configurations?.filter((r) => r.name !== block);
+  const root: System = { ...doc.root, remove: tidyRemove({ ...doc.root.remove, configurations: removes }) };
+  if (root.remove === undefined) delete root.remove;
+  const c = composeDocument({ ...doc, root }, catalog).composed.flat?.configurations.find((x) => x.name === block);
+  return c === undefined ? [] : Object.keys(c.config).filter((k) => c.from[k] !== '');
 }
 
 /** Each command on the result of the one before; the first refusal refuses them all (the document stays as it was). */

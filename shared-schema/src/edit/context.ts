@@ -14,6 +14,8 @@ export interface EditContext {
   catalog?: Catalog | undefined;
   /** The schedules compose() computed (their values are in `flat`, written by no configuration). */
   schedules?: readonly ComputedSchedule[] | undefined;
+  /** The configuration keys of `block` declared below the root, as they would be without the root's remove entries of it. */
+  lowerKeys?: ((block: string) => string[]) | undefined;
 }
 
 /** Whether `name` is a block the root declares itself (not inherited from a mount or an unnamed merge). */

@@ -43,3 +43,14 @@ describe('restore into an input connected anew', () => {
     expect(r).toEqual({ ok: false, refusal: { reason: "input 'l/r2.seed' would be driven by both 'a.rnd' and 'l/rnd.rnd'; delete one of these connections first", path: '$' } });
   });
 });
+
+describe('restoring one key of a removal of all of a block configuration', () => {
+  it('restores that key only: the entry goes on removing the others (it restored them all before)', () => {
+    const all: System = { subsystems: { l: { load: 'leaf.usc' } }, remove: { configurations: [{ name: 'l/rnd' }] } };
+    const r = apply(all, { kind: 'restore', what: { kind: 'configuration', name: 'l/rnd', key: 'loglevel' } });
+    expect(r.ok && r.root.remove).toEqual({ configurations: [{ name: 'l/rnd', keys: ['min_max_config'] }] });
+    expect(r.ok && r.next.composed.flat?.configurations.find((c) => c.name === 'l/rnd')?.config).toEqual({ loglevel: 1 });
+    const whole = apply(all, { kind: 'restore', what: { kind: 'configuration', name: 'l/rnd' } });
+    expect(whole.ok && whole.root.remove).toBeUndefined();
+  });
+});

@@ -26,7 +26,9 @@ export function restoreRemoved(ctx: EditContext, what: RemovedElement): EditResu
     if (!list.some(hit)) return refuse(`configuration of '${what.name}' is not removed here`, '$.remove.configurations');
     next.configurations = list.flatMap((c) => {
       if (!hit(c)) return [c];
-      const keys = what.key === undefined || c.keys === undefined ? [] : c.keys.filter((k) => k !== what.key);
+      // One key of an entry without keys (all of the block's configuration): the entry goes on removing the other keys.
+      const all = c.keys ?? (what.key === undefined ? [] : (ctx.lowerKeys?.(what.name) ?? []));
+      const keys = what.key === undefined ? [] : all.filter((k) => k !== what.key);
       return keys.length === 0 ? [] : [{ ...c, keys }];
     });
   }
