@@ -43,10 +43,12 @@ static int dep_type(const ubx_block_t *b, const char *owner, const char *ref, co
 	return UBX_OK;
 }
 
-/* The integer value of config ref, *set false when unset. It must lie in
- * lo..hi, else UBX_ECONFIG_VALUE. */
-static int dep_int(const ubx_block_t *b, const char *owner, const char *ref, long long lo, long long hi,
-		   long long *v, bool *set)
+/* The integer value of config ref, *set false when unset: the `what`
+ * ("length", "number") of owner. It must lie in lo..hi, else
+ * UBX_ECONFIG_VALUE, naming ref, its value and what it gives (a range
+ * whose top is the type's limit reads "lo or more"). */
+static int dep_int(const ubx_block_t *b, const char *owner, const char *what, const char *ref, long long lo,
+		   long long hi, long long *v, bool *set)
 {
 	const ubx_config_t *c = ubx_config_get(b, ref);
 	int ret;
@@ -55,8 +57,18 @@ static int dep_int(const ubx_block_t *b, const char *owner, const char *ref, lon
 	if (!c || c->value.len == 0)
 		return UBX_OK;
 	ret = ubx__int_value(c->type, c->value.ptr, v);
-	if (ret || *v < lo || *v > hi)
-		return ubx__fail(b->node, b->name, UBX_ECONFIG_VALUE, "%s: %s must be %lld..%lld", owner, ref, lo, hi);
+	if (ret)
+		return ubx__fail(b->node, b->name, UBX_ECONFIG_VALUE, "config '%s': not an integer (the %s of '%s')",
+				 ref, what, owner);
+	if (*v < lo || *v > hi) {
+		if (hi >= (long long)UINT32_MAX)
+			return ubx__fail(b->node, b->name, UBX_ECONFIG_VALUE,
+					 "config '%s': %lld is not a valid %s of '%s' (%lld or more)", ref, *v, what,
+					 owner, lo);
+		return ubx__fail(b->node, b->name, UBX_ECONFIG_VALUE,
+				 "config '%s': %lld is not a valid %s of '%s' (%lld..%lld)", ref, *v, what, owner, lo,
+				 hi);
+	}
 	*set = true;
 	return UBX_OK;
 }
@@ -70,14 +82,14 @@ static int config_want(const ubx_block_t *b, const ubx_proto_config_t *pc, struc
 	w->count = 1;
 	w->max = pc->max;
 	if (pc->count_config) {
-		ret = dep_int(b, pc->name, pc->count_config, 0, UBX_COUNT_MAX, &v, &set);
+		ret = dep_int(b, pc->name, "number", pc->count_config, 0, UBX_COUNT_MAX, &v, &set);
 		if (ret)
 			return ret;
 		if (set)
 			w->count = (size_t)v;
 	}
 	if (pc->len_config) {
-		ret = dep_int(b, pc->name, pc->len_config, 1, UINT32_MAX, &v, &set);
+		ret = dep_int(b, pc->name, "length", pc->len_config, 1, UINT32_MAX, &v, &set);
 		if (ret)
 			return ret;
 		if (set)
@@ -134,7 +146,7 @@ static int port_want(const ubx_block_t *b, const ubx_proto_port_t *pp, struct po
 	memset(w, 0, sizeof(*w));
 	if (pp->type_config && (ret = dep_type(b, pp->name, pp->type_config, &configured)))
 		return ret;
-	if (pp->len_config && (ret = dep_int(b, pp->name, pp->len_config, 1, SIZE_MAX / 2, &len, &len_set)))
+	if (pp->len_config && (ret = dep_int(b, pp->name, "length", pp->len_config, 1, SIZE_MAX / 2, &len, &len_set)))
 		return ret;
 	w->exists = !(pp->flags & UBX_PORT_DYN) || (pp->type_config ? configured != NULL : len_set);
 	if (ubx__proto_port_is_in(pp)) {

@@ -281,7 +281,15 @@ local function set_config(sys, b, cfg, key, v, kind, name, wkey)
     raise(sys.locate(kind, name, wkey), "%s: config '%s': at most %d values, got %d", label, key, max, len)
   end
   local rc = C.ubx_config_set(b, key, buf, len)
-  if rc ~= 0 then raise(sys.locate(kind, name, wkey), "%s: config '%s': %s", label_text(b, kind), key, core.why(sys.node, rc)) end
+  if rc ~= 0 then
+    -- the core's detail without what the message says already: the
+    -- block's name and this config's
+    local why = core.why(sys.node, rc)
+    for _, lead in ipairs({ ffi.string(b.name) .. ": ", "config '" .. key .. "': " }) do
+      if why:sub(1, #lead) == lead then why = why:sub(#lead + 1) end
+    end
+    raise(sys.locate(kind, name, wkey), "%s: config '%s': %s", label_text(b, kind), key, why)
+  end
 end
 
 -- Applies a config table to block b: first the configs others depend on
