@@ -83,10 +83,10 @@ describe('exportPort and setConnection', () => {
     });
     expect(apply(root, { kind: 'setConnection', src: 'a.rnd', tgt: 'b.seed', config: { nope: 1 } })).toMatchObject({ ok: false, refusal: { reason: "iblock type 'ubx/lfds_cyclic': unknown config 'nope'" } });
   });
-  it('refuses to change an inherited connection', () => {
+  it('refuses to change an inherited connection, without the advice to remove it and connect anew (that restores the inherited one)', () => {
     expect(apply(ROOT, { kind: 'setConnection', src: 'leaf/rnd.rnd', tgt: 'leaf/r2.seed', config: { buffer_len: 2 } })).toMatchObject({
       ok: false,
-      refusal: { reason: 'an inherited connection is changed in its own file: remove it here and connect anew' },
+      refusal: { reason: "an inherited connection's type and config belong to the file that declares it (subsystem 'leaf'); this system can only remove it" },
     });
   });
 });

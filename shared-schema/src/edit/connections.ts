@@ -101,8 +101,14 @@ export function setConnection(ctx: EditContext, args: { src: string | null; tgt:
   const own = ctx.root.connections ?? [];
   const i = own.findIndex((c) => (c.src ?? null) === args.src && (c.tgt ?? null) === args.tgt);
   if (i === -1) {
-    const inherited = ctx.flat.connections.some((c) => c.src === args.src && c.tgt === args.tgt);
-    return refuse(inherited ? 'an inherited connection is changed in its own file: remove it here and connect anew' : `no connection '${args.src ?? '-'}' -> '${args.tgt ?? '-'}'`);
+    // Removed and drawn again it is the inherited one again (connect restores it): a remove entry takes the
+    // first connection with those ends, which is the root's own (rule book 4.4), so it cannot be replaced here.
+    const inherited = ctx.flat.connections.find((c) => c.src === args.src && c.tgt === args.tgt);
+    return refuse(
+      inherited !== undefined
+        ? `an inherited connection's type and config belong to the file that declares it (subsystem '${inherited.from}'); this system can only remove it`
+        : `no connection '${args.src ?? '-'}' -> '${args.tgt ?? '-'}'`,
+    );
   }
   const c = own[i] as Connection;
   const next: Connection = { ...(c.src !== undefined ? { src: c.src } : {}), ...(c.tgt !== undefined ? { tgt: c.tgt } : {}) };
