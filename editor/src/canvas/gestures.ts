@@ -2,7 +2,7 @@
 // handle is a `connect`, a deleted selection is `deleteBlock` / `unmount`
 // / `deleteConnection`, and the layout sidecar places the nodes the user
 // moved. The commands decide own versus inherited, not the canvas.
-import type { Command, FlatModel, RemovedView } from '@usc/shared-schema';
+import type { Command, FlatModel, RemovedView, SingleCommand } from '@usc/shared-schema';
 import type { Layout } from '../store/layoutSidecar';
 import { BLOCK_IN, BLOCK_OUT, blockNodeId, connectionLabel, type CanvasEdge, type CanvasGraph, type CanvasNode } from './layout';
 
@@ -51,8 +51,8 @@ export function connectCommand(c: HandlePair): Command | undefined {
  * block, which names it), and the connections not already going with a
  * deleted node.
  */
-export function deleteCommands(nodes: readonly Pick<CanvasNode, 'id'>[], edges: readonly Pick<CanvasEdge, 'source' | 'target' | 'data'>[]): Command[] {
-  const out: Command[] = [];
+export function deleteCommands(nodes: readonly Pick<CanvasNode, 'id'>[], edges: readonly Pick<CanvasEdge, 'source' | 'target' | 'data'>[]): SingleCommand[] {
+  const out: SingleCommand[] = [];
   const gone = new Set(nodes.map((n) => n.id));
   const groups = nodes.filter((n) => n.id.startsWith(GROUP_PREFIX)).map((n) => n.id.slice(GROUP_PREFIX.length));
   // A deleted subsystem's own nodes go with it (React Flow hands them over too).

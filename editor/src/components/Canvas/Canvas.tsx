@@ -102,7 +102,10 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           if (command !== undefined) store.apply(command);
         }}
         onDelete={({ nodes: gone, edges: cut }) => {
-          for (const command of deleteCommands(gone, cut)) if (store.apply(command) !== undefined) break;
+          // A selection goes whole or not at all, as one undo step.
+          const commands = deleteCommands(gone, cut);
+          if (commands.length === 1 && commands[0] !== undefined) store.apply(commands[0]);
+          else if (commands.length > 1) store.apply({ kind: 'batch', commands });
         }}
         onNodeClick={(event, node) => {
           const on = (cls: string): boolean => event.target instanceof Element && event.target.closest(cls) !== null;
