@@ -5,6 +5,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { expect } from '@playwright/test';
 import { CatalogSchema, flatToJson, flattenFiles, formatDiagnostic } from '@usc/shared-schema';
 import { nodeFiles } from '@usc/shared-schema/node';
 
@@ -35,4 +36,21 @@ export async function composeFiles(roots: readonly string[]): Promise<string> {
   const catalog = CatalogSchema.parse(JSON.parse(readFileSync(path.join(examplesDir, 'catalog.json'), 'utf8')));
   const r = await flattenFiles(roots, nodeFiles('/'), { catalog, searchPath: [examplesDir] });
   return r.flat !== undefined ? flatToJson(r.flat) : r.diagnostics.map((d) => formatDiagnostic(d)).join('\n');
+}
+
+/**
+ * Checks an exported .usc the way a user would rely on it: `ubx-launch
+ * -validate` accepts it, and `ubx-launch -flatten` gives exactly what
+ * compose() gives for the same file and what the editor's "Export flat"
+ * wrote (`flatFile`). Returns the flat model's text.
+ */
+export async function expectRunsAsComposed(file: string, flatFile: string): Promise<string> {
+  const validated = launch(['-validate', '-c', file]);
+  expect(validated.stderr).toBe('');
+  expect(validated.status).toBe(0);
+  const flattened = launch(['-flatten', '-c', file]);
+  expect(flattened.status).toBe(0);
+  expect(flattened.stdout).toBe(await composeFiles([file]));
+  expect(flattened.stdout).toBe(readFileSync(flatFile, 'utf8'));
+  return flattened.stdout;
 }

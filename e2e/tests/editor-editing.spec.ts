@@ -8,7 +8,7 @@ import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { expect, test } from '@playwright/test';
 import { EditorPage } from '../pages/EditorPage';
-import { composeFiles, examplesDir, hasRuntime, launch, ubxLaunch } from '../pages/runtime';
+import { examplesDir, expectRunsAsComposed, hasRuntime, launch, ubxLaunch } from '../pages/runtime';
 
 const scratch = (): string => mkdtempSync(path.join(tmpdir(), 'usc-editor-'));
 
@@ -75,13 +75,7 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
   expect(text).toContain('{ name = "pipeline/sat", config = { upper_limits = 0.25 } }');
   expect(text).toContain('blocks = { "pipeline/ramp" }');
 
-  const validated = launch(['-validate', '-c', file]);
-  expect(validated.stderr).toBe('');
-  expect(validated.status).toBe(0);
-  const flattened = launch(['-flatten', '-c', file]);
-  expect(flattened.status).toBe(0);
-  expect(flattened.stdout).toBe(await composeFiles([file]));
-  expect(flattened.stdout).toBe(readFileSync(path.join(dir, 'flat.json'), 'utf8'));
+  await expectRunsAsComposed(file, path.join(dir, 'flat.json'));
 });
 
 test('an example opened, edited and exported runs with its deploy file', async ({ page }) => {

@@ -8,7 +8,7 @@ import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { expect, test } from '@playwright/test';
 import { EditorPage } from '../pages/EditorPage';
-import { composeFiles, hasRuntime, launch, ubxLaunch } from '../pages/runtime';
+import { expectRunsAsComposed, hasRuntime, ubxLaunch } from '../pages/runtime';
 
 test('a node configuration added and used in the inspector exports a .usc that ubx-launch validates and flattens as compose() does', async ({ page }) => {
   test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
@@ -52,12 +52,6 @@ test('a node configuration added and used in the inspector exports a .usc that u
   expect(text).toContain('range = { type = "struct random_config", config = { max = 150, min = 100 } }');
   expect(text).toContain('{ name = "rnd1", config = { min_max_config = "&narrow" } }');
 
-  const validated = launch(['-validate', '-c', file]);
-  expect(validated.stderr).toBe('');
-  expect(validated.status).toBe(0);
-  const flattened = launch(['-flatten', '-c', file]);
-  expect(flattened.status).toBe(0);
-  expect(flattened.stdout).toBe(await composeFiles([file]));
-  expect(flattened.stdout).toBe(readFileSync(path.join(dir, 'flat.json'), 'utf8'));
-  expect(JSON.parse(flattened.stdout).node_configurations.narrow).toEqual({ type: 'struct random_config', config: { max: 20, min: 10 }, from: '' });
+  const flattened = await expectRunsAsComposed(file, path.join(dir, 'flat.json'));
+  expect(JSON.parse(flattened).node_configurations.narrow).toEqual({ type: 'struct random_config', config: { max: 20, min: 10 }, from: '' });
 });
