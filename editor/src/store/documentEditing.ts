@@ -34,6 +34,7 @@ import type { DocumentState, DocumentStore } from './documentStore';
 import { emptyHistory, recorded, redone, undone, type History } from './history';
 import { layoutWithout, type Layout } from './layoutSidecar';
 import { FetchedFiles, type FetchText } from './readFetched';
+import { existingSelection, NO_SELECTION, selectionDeleteCommands, selectionState } from './selection';
 
 /** Where a dropped node goes, in canvas coordinates. */
 export interface Position {
@@ -58,6 +59,10 @@ export interface DocumentEditing {
   redo(): void;
   /** Keeps where the user put a node (a root-level block or subsystem), undoable. */
   moveNode(id: string, to: Position): void;
+  /** Keeps where the user put several nodes (node id to place; a multi-selection dragged), one undo step. */
+  moveNodes(to: Readonly<Record<string, Position>>): void;
+  /** Deletes the selection (selection.ts): one command, or one batch (all or none, one undo step); returns the refusal, if refused (also in `refusal`). */
+  deleteSelection(): Refusal | undefined;
   /** An empty system `untitled.usc` (its loads are relative to the served root). */
   newSystem(): void;
   /** Opens a .usc or .json file from the user's disk; what it loads is fetched from the served files. */
@@ -148,12 +153,9 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const s = ctx.get();
     const view = composedView(doc, s.catalog, s.catalogProblems, s.texts, composed);
     const flat = view.flat;
-    const selected = flat?.blocks.some((b) => b.name === s.selected) === true ? s.selected : undefined;
-    const picked = s.selectedConnection;
-    const selectedConnection = picked !== undefined && flat?.connections.some((c) => c.src === picked.src && c.tgt === picked.tgt) === true ? picked : undefined;
-    const selectedGroup = s.selectedGroup !== undefined && flat?.blocks.some((b) => b.name.startsWith(`${s.selectedGroup}/`)) === true ? s.selectedGroup : undefined;
+    const selection = selectionState(existingSelection(s.selection, flat, s.collapsed));
     const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || s.deploy !== undefined;
-    ctx.set({ ...view, layout, selected, selectedConnection, selectedGroup, dirty, canUndo: history.past.length > 0, canRedo: history.future.length > 0, refusal: undefined });
+    ctx.set({ ...view, layout, ...selection, dirty, canUndo: history.past.length > 0, canRedo: history.future.length > 0, refusal: undefined });
     autosave(ctx.get());
   };
 
@@ -190,10 +192,21 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     if (carried.deploy !== s.deploy) ctx.set({ deploy: carried.deploy });
     show({ ...doc, root: r.root }, layout, r.next);
     // A block just added is selected: the inspector shows what it needs set; a renamed selection stays selected.
-    if (command.kind === 'addBlock' && id?.startsWith('block:') === true) ctx.set({ selected: id.slice('block:'.length), selectedConnection: undefined, selectedGroup: undefined });
-    if (command.kind === 'renameBlock' && s.selected === command.name) ctx.set({ selected: command.to });
-    if (command.kind === 'renameMount' && s.selectedGroup === command.name) ctx.set({ selectedGroup: command.to });
+    if (command.kind === 'addBlock' && id?.startsWith('block:') === true) ctx.set(selectionState({ ...NO_SELECTION, blocks: [id.slice('block:'.length)] }));
+    if (command.kind === 'renameBlock' && s.selection.blocks.includes(command.name)) {
+      ctx.set(selectionState({ ...ctx.get().selection, blocks: [...ctx.get().selection.blocks, command.to] }));
+    }
+    if (command.kind === 'renameMount' && s.selection.groups.includes(command.name)) {
+      ctx.set(selectionState({ ...ctx.get().selection, groups: [...ctx.get().selection.groups, command.to] }));
+    }
     return undefined;
+  };
+
+  const moveNodes = (to: Readonly<Record<string, Position>>): void => {
+    const s = ctx.get();
+    if (s.document === undefined || Object.keys(to).length === 0) return;
+    history = recorded(history, { root: s.document.root, layout: s.layout, deploy: s.deploy });
+    show(s.document, { ...s.layout, ...to }, s.composed);
   };
 
   const step = (move: typeof undone): void => {
@@ -250,15 +263,22 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     },
     undo: () => step(undone),
     redo: () => step(redone),
-    moveNode(id, to) {
+    moveNode: (id, to) => moveNodes({ [id]: to }),
+    moveNodes,
+    deleteSelection() {
       const s = ctx.get();
-      if (s.document === undefined) return;
-      history = recorded(history, { root: s.document.root, layout: s.layout, deploy: s.deploy });
-      show(s.document, { ...s.layout, [id]: to }, s.composed);
+      if (s.flat === undefined) return undefined;
+      const commands = selectionDeleteCommands(s.selection, s.flat);
+      const [only] = commands;
+      if (only === undefined) return undefined;
+      // A selection goes whole or not at all, as one undo step.
+      const e = editable(commands.length === 1 ? only.kind : 'batch');
+      if ('reason' in e) return e;
+      return run(e.doc, e.composed, commands.length === 1 ? only : { kind: 'batch', commands }, undefined);
     },
     newSystem() {
       history = emptyHistory();
-      ctx.set({ roots: [NEW_PATH], root: NEW_PATH, origin: '', originRoot: {}, texts: {}, selected: undefined, selectedConnection: undefined, collapsed: [], source: undefined, readOnly: undefined, deploy: undefined, showDeployed: false });
+      ctx.set({ roots: [NEW_PATH], root: NEW_PATH, origin: '', originRoot: {}, texts: {}, ...selectionState(NO_SELECTION), collapsed: [], source: undefined, readOnly: undefined, deploy: undefined, showDeployed: false });
       show({ path: NEW_PATH, root: {}, files: {} }, {});
     },
     openLocal: (name, text) => fresh(ctx.read([name], { overlay: { [name]: text }, origin: `local:${name}` })),

@@ -26,6 +26,7 @@ import { addEditing, type DocumentEditing } from './documentEditing';
 import { deployEditing, type DeployDocument, type DeployEditing } from './deployEditing';
 import type { Layout } from './layoutSidecar';
 import { FetchedFiles, type FetchText } from './readFetched';
+import { allOf, existingSelection, NO_SELECTION, selectionSize, selectionState, withChanges, type ConnectionKey, type Selection, type SelectionElement } from './selection';
 
 /** A line of an opened file to show (a problem's, a declaration's). */
 export interface SourceLine {
@@ -33,13 +34,8 @@ export interface SourceLine {
   line: number;
 }
 
-/** A connection of the flat model by its ends (a flat model has no two with the same ends). */
-export interface ConnectionKey {
-  src: string | null;
-  tgt: string | null;
-}
-
 export type { Problem };
+export type { ConnectionKey, Selection, SelectionElement };
 
 export interface DocumentState {
   /** empty: nothing opened; loading: reading; ready: `flat` is set; failed: read or compose failed. */
@@ -64,11 +60,13 @@ export interface DocumentState {
   catalog: Catalog | undefined;
   /** Why the catalog is missing or was not taken, if so (part of `problems`). */
   catalogProblems: readonly Problem[];
-  /** Full name of the selected block. */
+  /** The selected blocks, subsystems and connections (selection.ts); the three fields below are set from it. */
+  selection: Selection;
+  /** Full name of the selected block, when it is all that is selected. */
   selected: string | undefined;
-  /** The selected connection (its ends as in the flat model); set only when no block is. */
+  /** The selected connection (its ends as in the flat model), when it is all that is selected. */
   selectedConnection: ConnectionKey | undefined;
-  /** The selected subsystem (its mount path); set only when no block or connection is. */
+  /** The selected subsystem (its mount path), when it is all that is selected. */
   selectedGroup: string | undefined;
   /** Mount paths of the subsystems drawn collapsed, sorted (a view setting of this document). */
   collapsed: readonly string[];
@@ -119,6 +117,10 @@ export interface DocumentStore extends DocumentEditing {
   selectConnection(key: ConnectionKey): void;
   /** Selects a subsystem by mount path; a path that is no subsystem of the flat model selects nothing. */
   selectGroup(path: string): void;
+  /** Adds elements to the selection or takes them out (the canvas's box and Ctrl+click); elements not in the flat model are not added. */
+  changeSelection(changes: readonly { element: SelectionElement; selected: boolean }[]): void;
+  /** Selects every block the canvas draws, every subsystem and every connection. */
+  selectAll(): void;
   /** Collapses an expanded subsystem, expands a collapsed one; a path that is no subsystem of the flat model changes nothing. */
   toggleCollapsed(path: string): void;
   /** Shows a line of an opened file (undefined: closes the view); a file that is not one of `texts` shows nothing. */
@@ -138,9 +140,7 @@ const EMPTY: DocumentState = {
   problems: [],
   catalog: undefined,
   catalogProblems: [],
-  selected: undefined,
-  selectedConnection: undefined,
-  selectedGroup: undefined,
+  ...selectionState(NO_SELECTION),
   collapsed: [],
   document: undefined,
   composed: undefined,
@@ -239,6 +239,11 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     });
   };
 
+  /** Selects `element` alone; one not in the flat model selects nothing. */
+  const selectOnly = (element: SelectionElement): void => {
+    set(selectionState(existingSelection(withChanges(NO_SELECTION, [{ element, selected: true }]), state.flat, state.collapsed)));
+  };
+
   const store: Omit<DocumentStore, keyof DocumentEditing> = {
     getState: () => state,
     subscribe(listener) {
@@ -253,25 +258,28 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       const isMount = path !== '' && state.flat?.blocks.some((b) => b.name.startsWith(`${path}/`)) === true;
       if (!isMount) return;
       const collapsed = state.collapsed.includes(path) ? state.collapsed.filter((p) => p !== path) : [...state.collapsed, path].sort();
-      const selected = state.selected !== undefined && collapsed.some((p) => state.selected?.startsWith(`${p}/`)) ? undefined : state.selected;
-      set({ collapsed, selected });
+      set({ collapsed, ...selectionState(existingSelection(state.selection, state.flat, collapsed)) });
     },
     showSource(at) {
       set({ source: at !== undefined && at.file in state.texts ? { file: at.file, line: at.line } : undefined });
     },
     select(name) {
       const known = name !== undefined && state.flat?.blocks.some((b) => b.name === name) === true;
-      if ((known ? name : undefined) !== state.selected || state.selectedConnection !== undefined || state.selectedGroup !== undefined) {
-        set({ selected: known ? name : undefined, selectedConnection: undefined, selectedGroup: undefined });
-      }
+      if (known) selectOnly({ kind: 'block', name });
+      else if (selectionSize(state.selection) > 0) set(selectionState(NO_SELECTION));
     },
     selectConnection(key) {
-      const found = state.flat?.connections.find((c) => c.src === key.src && c.tgt === key.tgt);
-      set({ selected: undefined, selectedGroup: undefined, selectedConnection: found === undefined ? undefined : { src: found.src, tgt: found.tgt } });
+      selectOnly({ kind: 'connection', src: key.src, tgt: key.tgt });
     },
     selectGroup(path) {
-      const known = path !== '' && state.flat?.blocks.some((b) => b.name.startsWith(`${path}/`)) === true;
-      set({ selected: undefined, selectedConnection: undefined, selectedGroup: known ? path : undefined });
+      selectOnly({ kind: 'group', path });
+    },
+    changeSelection(changes) {
+      const next = existingSelection(withChanges(state.selection, changes), state.flat, state.collapsed);
+      if (next !== state.selection) set(selectionState(next));
+    },
+    selectAll() {
+      if (state.flat !== undefined) set(selectionState(allOf(state.flat, state.collapsed)));
     },
   };
   // The palette needs the catalog before anything is opened (a new system).
