@@ -53,4 +53,42 @@ describe('catalog checks', () => {
     const noType = flat({ ...m, configurations: m.configurations.slice(1) });
     expect(check(noType, catalog).map((d) => d.message)).toContain("connection 'c.out' -> 'f.x': block 'c' (ubx/cconst) has no port 'out'");
   });
+
+  it('resolves a node configuration as a length, type or count config, as the launcher sets it', () => {
+    const m = flat({
+      blocks: [
+        { name: 'c', type: 'ubx/cconst', from: '' },
+        { name: 'f', type: 'ubx/math_double', from: '' },
+        { name: 'g', type: 'ubx/math_double', from: '' },
+        { name: 't', type: 'ubx/trig', from: '' },
+      ],
+      node_configurations: {
+        len: { type: 'long', config: 3, from: '' },
+        elem: { type: 'char', config: 'double', from: '' },
+        n: { type: 'int', config: 2, from: '' },
+      },
+      configurations: [
+        { name: 'c', config: { type_name: '&elem', data_len: '&len', value: [1, 2, 3] }, from: { type_name: '', data_len: '', value: '' } },
+        { name: 'f', config: { func: 'sin', data_len: '&len', mul: [1, 2, 3, 4] }, from: { func: '', data_len: '', mul: '' } },
+        { name: 'g', config: { func: 'cos', data_len: '&len' }, from: { func: '', data_len: '' } },
+        { name: 't', config: { num_chains: '&n', chain1: [{ b: '#g', num_steps: 1 }] }, from: { num_chains: '', chain1: '' } },
+      ],
+      connections: [
+        { src: 'c.out', tgt: 'f.x', type: 'ubx/lfds_cyclic', config: {}, from: '' },
+        { src: 'f.y', tgt: 'g.x', type: 'ubx/lfds_cyclic', config: {}, from: '' },
+      ],
+    });
+    expect(check(m, catalog).map((d) => d.message)).toEqual(["block 'f' (ubx/math_double): config 'mul': at most 3 values, got 4"]);
+    // Of another type: the error at the key, nothing of what it shapes.
+    const other = flat({
+      ...m,
+      node_configurations: { ...m.node_configurations, len: { type: 'int', config: 3, from: '' }, elem: { type: 'struct ptrig_period', config: 'double', from: '' } },
+    });
+    expect(check(other, catalog).map((d) => d.message)).toEqual([
+      "block 'c' (ubx/cconst): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
+      "block 'c' (ubx/cconst): config 'type_name': node configuration '&elem' is of type 'struct ptrig_period', expected 'char'",
+      "block 'f' (ubx/math_double): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
+      "block 'g' (ubx/math_double): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
+    ]);
+  });
 });

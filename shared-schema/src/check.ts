@@ -49,6 +49,43 @@ export function configFor(proto: CatalogBlock, key: string, config: ConfigMap): 
   return undefined;
 }
 
+/** A configuration as the shapes of its block read it (shapingConfig). */
+export interface ShapingConfig {
+  config: ConfigMap;
+  /** The keys whose `"&N"` does not resolve: dropped from `config`; what they shape is not checked. */
+  unresolved: ReadonlySet<string>;
+}
+
+const NONE: ReadonlySet<string> = new Set();
+
+/**
+ * A block's or iblock's configuration as its shapes read it: a plain
+ * config's `"&N"` value replaced by node configuration N's config when N
+ * exists with the config's type (what the launcher sets). A key whose
+ * `"&N"` does not resolve is dropped and listed in `unresolved` (its
+ * error is given at the key itself, or by compose() for an unknown N).
+ * `config` itself when it holds no `"&N"` value; values are still checked
+ * from the original configuration.
+ */
+export function shapingConfig(flat: FlatModel, proto: CatalogBlock, config: ConfigMap): ShapingConfig {
+  let out: Record<string, JsonValue> | undefined;
+  let unresolved: Set<string> | undefined;
+  for (const [k, v] of Object.entries(config)) {
+    if (typeof v !== 'string' || !v.startsWith('&')) continue;
+    const c = proto.configs.find((x) => x.name === k && x.count_config === undefined);
+    if (c === undefined || typeof c.type !== 'string' || c.type_config !== undefined) continue;
+    out ??= { ...config };
+    const n = flat.node_configurations[v.slice(1)] as FlatNodeConfiguration | undefined;
+    if (n !== undefined && n.type === c.type) {
+      out[k] = n.config;
+    } else {
+      delete out[k];
+      (unresolved ??= new Set()).add(k);
+    }
+  }
+  return { config: out ?? config, unresolved: unresolved ?? NONE };
+}
+
 interface PortShape {
   type: string | null;
   len: number;
@@ -166,6 +203,13 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
   const values = new ValueChecker(catalog);
   const configs = new Map(flat.configurations.map((c) => [c.name, c.config]));
   const types = new Map(flat.blocks.map((b) => [b.name, b.type]));
+  /** Each block's configuration as its shapes read it (shapingConfig). */
+  const shapes = new Map<string, ShapingConfig>();
+  for (const b of flat.blocks) {
+    const proto = findBlockType(catalog, b.type);
+    const config = configs.get(b.name);
+    if (proto !== undefined && config !== undefined) shapes.set(b.name, shapingConfig(flat, proto, config));
+  }
   const imports = new Set(flat.imports);
 
   /** The problem of one config value, `"&N"` resolved through the node configurations. */
@@ -197,18 +241,21 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
       add('module-not-imported', bwhere, `${head}: module '${proto.module}' is not imported`);
     }
     const config = configs.get(b.name) ?? {};
+    const { config: shaping, unresolved } = shapes.get(b.name) ?? { config: {}, unresolved: NONE };
     for (const key of Object.keys(config).sort(compareBytes)) {
       const cwhere = pos?.configuration(b.name, key);
-      const c = configFor(proto, key, config);
+      const c = configFor(proto, key, shaping);
       if (c === undefined) {
         add('unknown-config', cwhere, `${head}: unknown config '${key}'`);
         continue;
       }
-      if (c.type_config !== undefined && setString(config, c.type_config) === undefined) {
+      // Its type is a node configuration that does not resolve, reported there.
+      if (c.type_config !== undefined && unresolved.has(c.type_config)) continue;
+      if (c.type_config !== undefined && setString(shaping, c.type_config) === undefined) {
         add('config-value', cwhere, `${head}: config '${key}' needs '${c.type_config}' to be set`);
         continue;
       }
-      const problem = configProblem(c, config[key] as JsonValue, config);
+      const problem = configProblem(c, config[key] as JsonValue, shaping);
       if (problem !== undefined) add('config-value', cwhere, `${head}: config '${key}': ${problem}`);
     }
     for (const c of [...proto.configs].sort((x, y) => compareBytes(x.name, y.name))) {
@@ -221,7 +268,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
   for (const k of flat.connections) {
     const where = pos?.connection(k.src, k.tgt);
     const head = `connection '${k.src ?? 'nil'}' -> '${k.tgt ?? 'nil'}': `;
-    const problem = connectionProblem(k, catalog, types, configs, configProblem);
+    const problem = connectionProblem(k, flat, catalog, types, shapes, configProblem);
     if (problem !== undefined) add(problem.code, where, head + problem.message);
   }
 
@@ -240,9 +287,10 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
 
 function connectionProblem(
   k: FlatModel['connections'][number],
+  flat: FlatModel,
   catalog: Catalog,
   types: Map<string, string>,
-  configs: Map<string, ConfigMap>,
+  shaped: Map<string, ShapingConfig>,
   configProblem: (c: CatalogConfig, v: JsonValue, config: ConfigMap) => string | undefined,
 ): { code: DiagnosticCode; message: string } | undefined {
   const shapes: { end: string; shape: PortShape }[] = [];
@@ -256,12 +304,14 @@ function connectionProblem(
     const type = types.get(ref.block);
     const proto = type === undefined ? undefined : findBlockType(catalog, type);
     if (proto === undefined || type === undefined) continue;
-    const config = configs.get(ref.block) ?? {};
+    const { config, unresolved } = shaped.get(ref.block) ?? { config: {}, unresolved: NONE };
     if (ref.port === undefined) {
       if (proto.kind !== 'iblock') return { code: 'not-an-iblock', message: `block '${ref.block}' (${type}) is not an iblock` };
       continue;
     }
     const port = proto.ports.find((p) => p.name === ref.port);
+    // Shaped by a node configuration that does not resolve, reported at that key.
+    if (port !== undefined && [port.type_config, port.len_config].some((n) => n !== undefined && unresolved.has(n))) continue;
     const shape = port === undefined ? 'no-port' : shapeOf(port, dir, config);
     if (shape === 'no-port') return { code: 'unknown-port', message: `block '${ref.block}' (${type}) has no port '${ref.port}'` };
     if (shape === 'wrong-direction') {
@@ -279,10 +329,11 @@ function connectionProblem(
   if (k.type === undefined) return undefined;
   const iblock = findBlockType(catalog, k.type);
   if (iblock === undefined || iblock.kind !== 'iblock') return { code: 'unknown-iblock-type', message: `unknown iblock type '${k.type}'` };
+  const shaping = shapingConfig(flat, iblock, k.config).config;
   for (const key of Object.keys(k.config).sort(compareBytes)) {
-    const c = configFor(iblock, key, k.config);
+    const c = configFor(iblock, key, shaping);
     if (c === undefined) return { code: 'unknown-config', message: `iblock type '${k.type}': unknown config '${key}'` };
-    const problem = configProblem(c, k.config[key] as JsonValue, k.config);
+    const problem = configProblem(c, k.config[key] as JsonValue, shaping);
     if (problem !== undefined) return { code: 'config-value', message: `config '${key}': ${problem}` };
   }
   return undefined;

@@ -223,6 +223,39 @@ local function port_exists(p, cfg)
 	return true
 end
 
+-- The configuration cfg of a block or iblock (prototype proto) as its
+-- shapes read it: a plain config's "&N" value replaced by node
+-- configuration N's config when N exists with the config's type (what the
+-- launcher sets). Returns it (cfg itself when it holds no "&N" value: no
+-- copy) and the set of keys whose "&N" does not resolve (nil when none):
+-- those are dropped from it, and what they shape is not checked (their
+-- error is given at the key itself, or by flatten for an unknown N).
+-- Values are still checked from cfg.
+local function shaping_config(cx, proto, cfg)
+	local view, unresolved
+	for k, v in pairs(cfg) do
+		if type(v) == "string" and v:sub(1, 1) == "&" then
+			local c = proto.configs[k]
+			if c and type(c.type) == "string" and not c.type_config then
+				if not view then
+					view = {}
+					for kk, vv in pairs(cfg) do view[kk] = vv end
+				end
+				local ncs = cx.flat.node_configurations
+				local nc = ncs and ncs[v:sub(2)]
+				if nc and nc.type == c.type then
+					view[k] = nc.config
+				else
+					view[k] = nil
+					unresolved = unresolved or {}
+					unresolved[k] = true
+				end
+			end
+		end
+	end
+	return view or cfg, unresolved
+end
+
 -- The recorded position of a flat model element (blockdiagram.flatten
 -- requires this module, so it is looked up when first needed).
 local positions
@@ -232,7 +265,8 @@ local function positions_of(e)
 end
 
 -- The check of one flat model: cx = { flat, idx, diags, imports (set),
--- cfgs (block -> config), cfg_pos (block -> key -> position), blocks
+-- cfgs (block -> config), shapes and unresolved (block -> config as
+-- shapes read it and its unresolved keys, shaping_config), cfg_pos (block -> key -> position), blocks
 -- (name -> flat block), connected (set of "BLOCK.PORT.DIR", only kept
 -- when an unconn_* check needs it) }. Everything is a plain function of
 -- cx (no closures per model), and the text naming an element ("block 'x'
@@ -298,15 +332,18 @@ end
 local NO_CONFIG = {}
 
 -- Checks config key k of block b (prototype proto) with configuration cfg.
-local function check_block_config(cx, b, proto, pos, cfg, k)
+-- (shp, unres: cfg as shapes read it and its unresolved keys, shaping_config).
+local function check_block_config(cx, b, proto, pos, cfg, shp, unres, k)
 	local kpos = cx.cfg_pos[b.name][k] or pos
-	local c = find_config(proto, k, cfg)
+	local c = find_config(proto, k, shp)
 	if not c then
 		add(cx, "error", kpos, block_where(b) .. "unknown config '" .. k .. "'")
-	elseif c.type_config and not type_set(cfg[c.type_config]) then
+	elseif c.type_config and unres and unres[c.type_config] then
+		return -- its type is a node configuration that does not resolve, reported there
+	elseif c.type_config and not type_set(shp[c.type_config]) then
 		add(cx, "error", kpos, block_where(b) .. "config '" .. k .. "' needs '" .. c.type_config .. "' to be set")
 	else
-		check_config_value(cx, block_where, b, kpos, cfg, c, k, cfg[k])
+		check_config_value(cx, block_where, b, kpos, shp, c, k, cfg[k])
 	end
 end
 
@@ -322,11 +359,12 @@ local function check_block(cx, b)
 	if proto.module and not cx.imports[proto.module] then
 		add(cx, "error", pos, block_where(b) .. "module '" .. proto.module .. "' is not imported")
 	end
+	local shp, unres = cx.shapes[b.name] or NO_CONFIG, cx.unresolved[b.name]
 	local only = next(cfg)
 	if only ~= nil and next(cfg, only) == nil then
-		check_block_config(cx, b, proto, pos, cfg, only)
+		check_block_config(cx, b, proto, pos, cfg, shp, unres, only)
 	else
-		for _, k in ipairs(sorted_keys(cfg)) do check_block_config(cx, b, proto, pos, cfg, k) end
+		for _, k in ipairs(sorted_keys(cfg)) do check_block_config(cx, b, proto, pos, cfg, shp, unres, k) end
 	end
 	for _, name in ipairs(required_configs(proto)) do
 		if cfg[name] == nil then
@@ -346,9 +384,15 @@ local function check_conn_end(cx, c, pos, ref, dir, what)
 	local b = cx.blocks[bname]
 	local proto = b and cx.idx.blocks[b.type]
 	if not proto then return true end
-	local cfg = cx.cfgs[bname] or NO_CONFIG
+	local cfg = cx.shapes[bname] or NO_CONFIG
 	if pname then
 		local p = proto.ports[pname]
+		local unres = cx.unresolved[bname]
+		if p and unres and (unres[p.type_config or false] or unres[p.len_config or false]) then
+			-- shaped by a node configuration that does not resolve, reported at that key
+			if cx.connected then cx.connected[bname .. "." .. pname .. "." .. dir] = true end
+			return true
+		end
 		if not p or not port_exists(p, cfg) then
 			add(cx, "error", pos, conn_where(c) .. "block '" .. bname .. "' (" .. b.type .. ") has no port '" .. pname .. "'")
 			return false
@@ -389,12 +433,14 @@ local function check_connection(cx, c)
 		if not ib or ib.kind ~= "iblock" then
 			add(cx, "error", pos, conn_where(c) .. "unknown iblock type '" .. c.type .. "'")
 		else
-			for _, k in ipairs(sorted_keys(c.config or NO_CONFIG)) do
-				local cc = find_config(ib, k, c.config)
+			local cfg = c.config or NO_CONFIG
+			local shp = shaping_config(cx, ib, cfg)
+			for _, k in ipairs(sorted_keys(cfg)) do
+				local cc = find_config(ib, k, shp)
 				if not cc then
 					add(cx, "error", pos, conn_where(c) .. "iblock type '" .. c.type .. "': unknown config '" .. k .. "'")
 				else
-					check_config_value(cx, conn_where, c, pos, c.config, cc, k, c.config[k])
+					check_config_value(cx, conn_where, c, pos, shp, cc, k, cfg[k])
 				end
 			end
 		end
@@ -405,7 +451,7 @@ end
 local function check_unconnected(cx, b, checks)
 	local proto = cx.idx.blocks[b.type]
 	if not (proto and proto.kind == "cblock") then return end
-	local cfg = cx.cfgs[b.name] or NO_CONFIG
+	local cfg = cx.shapes[b.name] or NO_CONFIG
 	for _, p in ipairs(proto.proto.ports or {}) do
 		if port_exists(p, cfg) then
 			for _, d in ipairs({ { "in", "unconn_inports", "input" }, { "out", "unconn_outports", "output" } }) do
@@ -425,13 +471,19 @@ function M.check(flat, catalog, opts)
 	local checks = opts.checks or {}
 	local unconn = checks.unconn_inports or checks.unconn_outports
 	local cx = { flat = flat, idx = M.index(catalog), diags = {}, imports = {}, cfgs = {}, cfg_pos = {},
-		blocks = {}, connected = unconn and {} or nil }
+		shapes = {}, unresolved = {}, blocks = {}, connected = unconn and {} or nil }
 	for _, i in ipairs(flat.imports or {}) do cx.imports[i] = true end
 	for _, c in ipairs(flat.configurations or {}) do
 		cx.cfgs[c.name] = c.config
 		cx.cfg_pos[c.name] = positions_of(c) or {}
 	end
-	for _, b in ipairs(flat.blocks or {}) do cx.blocks[b.name] = b end
+	for _, b in ipairs(flat.blocks or {}) do
+		cx.blocks[b.name] = b
+		local proto = cx.idx.blocks[b.type]
+		if proto and cx.cfgs[b.name] then
+			cx.shapes[b.name], cx.unresolved[b.name] = shaping_config(cx, proto, cx.cfgs[b.name])
+		end
+	end
 
 	for _, b in ipairs(flat.blocks or {}) do check_block(cx, b) end
 	for _, c in ipairs(flat.connections or {}) do check_connection(cx, c) end

@@ -404,4 +404,39 @@ t.case("bd.check: node configuration types, lengths, required configs", function
 	t.rmtree(d)
 end)
 
+t.case("bd.check: a node configuration as a shaping config (length, type, count)", function()
+	local d = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "cconst", "math_double", "trig" },
+  blocks = { { name = "c", type = "ubx/cconst" }, { name = "f", type = "ubx/math_double" },
+    { name = "g", type = "ubx/math_double" }, { name = "t", type = "ubx/trig" } },
+  node_configurations = { len = { type = "long", config = 3 }, elem = { type = "char", config = "double" },
+    n = { type = "int", config = 2 } },
+  configurations = { { name = "c", config = { type_name = "&elem", data_len = "&len", value = { 1, 2, 3 } } },
+    { name = "f", config = { func = "sin", data_len = "&len", mul = { 1, 2, 3, 4 } } },
+    { name = "g", config = { func = "cos", data_len = "&len" } },
+    { name = "t", config = { num_chains = "&n", chain1 = { { b = "#g", num_steps = 1 } } } } },
+  connections = { { src = "c.out", tgt = "f.x" }, { src = "f.y", tgt = "g.x" } } }]] })
+	local flat = assert(flatten_in(d, { "s.usc" }))
+	local function msgs(diags)
+		local out = {}
+		for i, x in ipairs(diags) do out[i] = x.msg end
+		return table.concat(out, "\n")
+	end
+	-- mul is bounded by the resolved length; the ports are double[3] on both ends; chain1 exists
+	t.eq(msgs(bd.check(flat, catalog, { checks = { unconn_outports = true } })), table.concat({
+		"block 'f' (ubx/math_double): config 'mul': at most 3 values, got 4",
+		"block 'g' (ubx/math_double): output port 'y' is not connected",
+		"block 't' (ubx/trig): output port 'tstats' is not connected",
+	}, "\n"))
+	-- a node configuration of another type: the error at the key, nothing of what it shapes
+	flat.node_configurations.len.type = "int"
+	flat.node_configurations.elem.type = "struct ptrig_period"
+	t.eq(msgs(bd.check(flat, catalog)), table.concat({
+		"block 'c' (ubx/cconst): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
+		"block 'c' (ubx/cconst): config 'type_name': node configuration '&elem' is of type 'struct ptrig_period', expected 'char'",
+		"block 'f' (ubx/math_double): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
+		"block 'g' (ubx/math_double): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
+	}, "\n"))
+	t.rmtree(d)
+end)
+
 t.finish()
