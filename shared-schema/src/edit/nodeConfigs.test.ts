@@ -29,7 +29,7 @@ describe('node configurations', () => {
     const used = added.ok ? apply(added.root, { kind: 'useNodeConfig', block: 'a', key: 'min_max_config', name: 'range' }) : added;
     expect(used.ok && used.root.configurations).toEqual([{ name: 'a', config: { min_max_config: '&range' } }]);
     expect(used.ok && used.next.composed.flat?.node_configurations).toEqual({ range: { ...RANGE, from: '' } });
-    expect(used.ok && used.next.checked.filter((d) => d.severity === 'error')).toEqual([]);
+    expect(used.ok && used.next.checked.filter((d) => SHAPE_CODES.has(d.code))).toEqual([]);
   });
   it('refuses a value of another type, an unknown node configuration, a bad name, a name taken and an unknown type', () => {
     const root: System = { ...ROOT, node_configurations: { steps: { type: 'struct ubx_triggee', config: {} } } };
@@ -78,21 +78,57 @@ describe('node configurations', () => {
 });
 
 describe('a node configuration for a length config of a connected port', () => {
-  it('is refused with the connection it breaks (check() and ubx-launch size the port by its declared length then)', () => {
-    const root: System = {
-      imports: ['stdtypes', 'ramp_double', 'saturation_double', 'lfds_cyclic'],
-      blocks: [{ name: 'r', type: 'ubx/ramp_double' }, { name: 's', type: 'ubx/saturation_double' }],
-      node_configurations: { len: { type: 'long', config: 2 } },
-      configurations: [{ name: 'r', config: { data_len: 2 } }, { name: 's', config: { data_len: 2 } }],
-      connections: [{ src: 'r.out', tgt: 's.in' }],
-    };
-    expect(apply(root, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' })).toEqual({
+  const SHAPE_CODES = new Set(['port-mismatch', 'unknown-port', 'config-value']);
+  const root: System = {
+    imports: ['stdtypes', 'ramp_double', 'saturation_double', 'lfds_cyclic'],
+    blocks: [{ name: 'r', type: 'ubx/ramp_double' }, { name: 's', type: 'ubx/saturation_double' }],
+    node_configurations: { len: { type: 'long', config: 2 } },
+    configurations: [{ name: 'r', config: { data_len: 2 } }, { name: 's', config: { data_len: 2 } }],
+    connections: [{ src: 'r.out', tgt: 's.in' }],
+  };
+
+  it('is accepted when its value gives the length the other end has (check() and ubx-launch size the port by it)', () => {
+    const used = apply(root, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' });
+    expect(used.ok && used.root.configurations).toEqual([{ name: 'r', config: { data_len: '&len' } }, { name: 's', config: { data_len: 2 } }]);
+    expect(used.ok && used.next.checked.filter((d) => SHAPE_CODES.has(d.code))).toEqual([]);
+  });
+
+  it('is refused with the connection it breaks when its value gives another length', () => {
+    const three: System = { ...root, node_configurations: { len: { type: 'long', config: 3 } } };
+    expect(apply(three, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' })).toEqual({
       ok: false,
       refusal: {
-        reason: "the change would break a connection: connection 'r.out' -> 's.in': 'r.out' is double[1] but 's.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
+        reason: "the change would break a connection: connection 'r.out' -> 's.in': 'r.out' is double[3] but 's.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
         path: '$.configurations[0].config.data_len',
       },
     });
-    expect(apply({ ...root, connections: [] }, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' }).ok).toBe(true);
+    expect(apply({ ...three, connections: [] }, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' }).ok).toBe(true);
+  });
+
+  it('cannot change to a value that breaks a connection where it is used', () => {
+    const used: System = { ...root, configurations: [{ name: 'r', config: { data_len: '&len' } }, { name: 's', config: { data_len: 2 } }] };
+    expect(apply(used, { kind: 'setNodeConfig', name: 'len', config: 3 })).toEqual({
+      ok: false,
+      refusal: {
+        reason: "the change would break a connection: connection 'r.out' -> 's.in': 'r.out' is double[3] but 's.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
+        path: '$.node_configurations.len',
+      },
+    });
+    expect(apply({ ...used, connections: [] }, { kind: 'setNodeConfig', name: 'len', config: 3 }).ok).toBe(true);
+  });
+
+  it('as a type config (cconst type_name) types the value and the port by its value', () => {
+    const c: System = {
+      imports: ['stdtypes', 'cconst', 'math_double', 'lfds_cyclic'],
+      blocks: [{ name: 'c', type: 'ubx/cconst' }, { name: 'f', type: 'ubx/math_double' }],
+      node_configurations: { elem: { type: 'char', config: 'double' }, size: { type: 'long', config: 2 } },
+      configurations: [{ name: 'c', config: { type_name: 'double', value: 1 } }, { name: 'f', config: { func: 'sin' } }],
+      connections: [{ src: 'c.out', tgt: 'f.x' }],
+    };
+    const used = apply(c, { kind: 'useNodeConfig', block: 'c', key: 'type_name', name: 'elem' });
+    expect(used.ok && used.next.checked.filter((d) => SHAPE_CODES.has(d.code))).toEqual([]);
+    const flat = used.ok ? used.next.composed.flat : undefined;
+    expect(flat && configType(flat, catalog, 'c', 'value')).toBe('double');
+    expect(apply(c, { kind: 'useNodeConfig', block: 'c', key: 'data_len', name: 'size' }).ok).toBe(false);
   });
 });

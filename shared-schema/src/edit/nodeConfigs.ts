@@ -4,7 +4,7 @@
 // remove the root's own ones (changing an inherited one writes an override
 // of the same name in the root) and set a block's value to `&name`; the
 // catalog checks the type where a node configuration is used.
-import { check, configFor } from '../check.js';
+import { check, configFor, shapingConfig } from '../check.js';
 import { findBlockType, type Catalog } from '../catalog.js';
 import type { JsonValue } from '../canonical.js';
 import type { FlatModel } from '../flat.js';
@@ -71,7 +71,8 @@ export function configType(flat: FlatModel, catalog: Catalog | undefined, block:
   const b = flat.blocks.find((x) => x.name === block);
   const proto = catalog === undefined || b === undefined ? undefined : findBlockType(catalog, b.type);
   if (proto === undefined) return undefined;
-  const config = flat.configurations.find((c) => c.name === block)?.config ?? {};
+  // as the shapes read it: a type_config (or count_config) set to `&name` counts by its value
+  const config = shapingConfig(flat, proto, flat.configurations.find((c) => c.name === block)?.config ?? {}).config;
   const c = configFor(proto, key, config);
   if (c === undefined) return undefined;
   const named = c.type_config === undefined ? undefined : config[c.type_config];
@@ -89,7 +90,8 @@ export function nodeConfigChoices(flat: FlatModel, catalog: Catalog | undefined,
 /**
  * The catalog's objection to a use of node configuration `name` in `flat`
  * (a block value `"&name"` whose type differs, or whose value the type
- * refuses), said as the reason, or undefined.
+ * refuses; or, where it is a length or type config, a connection whose
+ * other end then has another shape), said as the reason, or undefined.
  */
 export function nodeConfigUseProblem(flat: FlatModel, catalog: Catalog, name: string, path: string): Refusal | undefined {
   const users = flat.configurations.filter((c) => Object.values(c.config).includes(`&${name}`));
@@ -97,5 +99,23 @@ export function nodeConfigUseProblem(flat: FlatModel, catalog: Catalog, name: st
   const names = new Set(users.map((c) => c.name));
   const one: FlatModel = { ...flat, blocks: flat.blocks.filter((b) => names.has(b.name)), configurations: users, connections: [] };
   const found = check(one, catalog).find((d) => d.code === 'config-value' && users.some((c) => Object.entries(c.config).some(([k, v]) => v === `&${name}` && d.message.startsWith(`block '${c.name}' `) && d.message.includes(`config '${k}':`))));
-  return found === undefined ? undefined : { reason: found.message, path };
+  if (found !== undefined) return { reason: found.message, path };
+  return shapedConnectionProblem(flat, catalog, name, users, path);
+}
+
+/** A connection at a port shaped by node configuration `name` (its users' length or type config) whose ends then disagree, as the reason, or undefined. */
+function shapedConnectionProblem(flat: FlatModel, catalog: Catalog, name: string, users: FlatModel['configurations'], path: string): Refusal | undefined {
+  const ports = new Set<string>();
+  for (const u of users) {
+    const b = flat.blocks.find((x) => x.name === u.name);
+    const proto = b === undefined ? undefined : findBlockType(catalog, b.type);
+    const keys = new Set(Object.keys(u.config).filter((k) => u.config[k] === `&${name}`));
+    for (const p of proto?.ports ?? []) {
+      if ((p.len_config !== undefined && keys.has(p.len_config)) || (p.type_config !== undefined && keys.has(p.type_config))) ports.add(`${u.name}.${p.name}`);
+    }
+  }
+  const shaped = flat.connections.filter((k) => (k.src !== null && ports.has(k.src)) || (k.tgt !== null && ports.has(k.tgt)));
+  if (shaped.length === 0) return undefined;
+  const found = check({ ...flat, connections: shaped }, catalog).find((d) => d.code === 'port-mismatch');
+  return found === undefined ? undefined : { reason: `the change would break a connection: ${found.message} (to change both ends, delete the connection, change them, connect again)`, path };
 }
