@@ -44,3 +44,16 @@ done
 [ "$count" -gt 0 ] || fail "no vectors under $vectors"
 [ "$failures" -eq 0 ] || fail "$failures of $count vectors failed"
 echo "vectors: $count ok"
+
+# Vectors whose system must also run as the checks accept it: node
+# configurations as length and type configs of connected ports ("&name"
+# shapes the ports by its value, as the launcher sets it). `-t 0` creates,
+# configures, connects, starts and stops everything.
+for name in catalog-node-config-len catalog-node-config-type-name; do
+  dir="$vectors/$name"
+  [ -f "$dir/expected.json" ] || fail "$name: no such ok vector"
+  cd "$dir"; launch -t 0 -c "$(case_args "$dir")"; cd - >/dev/null
+  [ "$RC" -eq 0 ] || fail "$name: ubx-launch -t 0 exit $RC, expected 0; stderr:
+$ERR"
+  echo "runs: $name"
+done
