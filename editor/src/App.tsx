@@ -19,6 +19,7 @@ import { Toolbar } from './components/Toolbar/Toolbar';
 import { useDocument } from './hooks/useDocument';
 import { useHashLocation } from './hooks/useHashLocation';
 import { useUndoKeys } from './hooks/useUndoKeys';
+import { useSelectionKeys } from './hooks/useSelectionKeys';
 import { deployedCanvas } from './store/deployEditing';
 import { createDocumentStore } from './store/documentStore';
 import { httpFetchText } from './store/readFetched';
@@ -66,6 +67,7 @@ export function App() {
     if (mayReplace()) follow(roots);
   };
   useUndoKeys(store);
+  useSelectionKeys(store);
   return (
     <div className="app">
       <header>

@@ -1,16 +1,19 @@
 // The canvas: the flat model of the document, laid out by canvas/layout.ts
 // with the user's own positions over it (the layout sidecar). Its gestures
 // are document commands: a palette item dropped adds a block or mounts a
-// subsystem there, a drag from handle to handle connects, Delete/Backspace
-// deletes the selection, a root-level node dragged keeps its new place.
-// Clicking a block, a subsystem or a connection selects it; a subsystem's
-// toggle collapses it.
-import { Background, Controls, MiniMap, ReactFlow, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
+// subsystem there, a drag from handle to handle connects, a root-level node
+// (or a selection of them) dragged keeps its new place. The selection is the
+// store's: clicking a block, a subsystem or a connection selects it,
+// Ctrl/Meta+click adds or takes it out, Shift+drag selects what the box
+// holds (React Flow's select changes, fed into the store); the keys are
+// useSelectionKeys'. A subsystem's toggle collapses it.
+import { Background, Controls, MiniMap, ReactFlow, type EdgeChange, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
 import { useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
-import { clearSpot, connectCommand, deleteCommands, handlePair, markOverridden, markRemoved, placeNodes } from '../../canvas/gestures';
+import { clearSpot, connectCommand, handlePair, markOverridden, markRemoved, placeNodes } from '../../canvas/gestures';
 import { blockNodeId, droppedBlockSize, groupNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
-import type { DocumentState, DocumentStore } from '../../store/documentStore';
+import type { DocumentState, DocumentStore, SelectionElement } from '../../store/documentStore';
+import { isSelected } from '../../store/selection';
 import { edgeTypes } from './FeedbackEdge';
 import { nodeTypes } from './nodes';
 
@@ -30,12 +33,14 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     return markOverridden(markRemoved(layoutFlat(doc.removed.flat, doc.catalog, { collapsed: doc.collapsed }), doc.removed), doc.flat);
   }, [doc.flat, doc.removed, doc.catalog, doc.collapsed]);
   const placed = useMemo(() => placeNodes(graph.nodes, { ...doc.layout, ...moving }), [graph, doc.layout, moving]);
-  const selectedId = doc.selected !== undefined ? blockNodeId(doc.selected) : doc.selectedGroup !== undefined ? groupNodeId(doc.selectedGroup) : undefined;
-  const nodes = useMemo(() => placed.map((n) => (n.id === selectedId ? { ...n, selected: true } : n)), [placed, selectedId]);
-  const picked = doc.selectedConnection;
+  const selection = doc.selection;
+  const nodes = useMemo(() => {
+    const ids = new Set([...selection.blocks.map(blockNodeId), ...selection.groups.map(groupNodeId)]);
+    return placed.map((n) => (ids.has(n.id) ? { ...n, selected: true } : n));
+  }, [placed, selection]);
   const edges = useMemo(
-    () => graph.edges.map((e) => (picked !== undefined && e.data?.src === picked.src && e.data?.tgt === picked.tgt ? { ...e, selected: true } : e)),
-    [graph, picked],
+    () => graph.edges.map((e) => (e.data !== undefined && isSelected(selection, { kind: 'connection', src: e.data.src, tgt: e.data.tgt }) ? { ...e, selected: true } : e)),
+    [graph, selection],
   );
   const editable = doc.document !== undefined;
   const flowKey = `${doc.root ?? ''}:${doc.status}`;
@@ -58,11 +63,28 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     else void store.mount(file, at);
   };
   const onNodesChange = (changes: NodeChange<CanvasNode>[]): void => {
+    const picked: { element: SelectionElement; selected: boolean }[] = [];
+    for (const c of changes) {
+      if (c.type !== 'select') continue;
+      const node = nodes.find((n) => n.id === c.id);
+      if (node?.type === 'block') picked.push({ element: { kind: 'block', name: node.data.name }, selected: c.selected });
+      else if (node?.type === 'subsystem') picked.push({ element: { kind: 'group', path: node.data.path }, selected: c.selected });
+    }
+    if (picked.length > 0) store.changeSelection(picked);
     for (const c of changes) {
       if (c.type !== 'position' || c.position === undefined) continue;
       const to = c.position;
       if (c.dragging === true) setMoving((m) => ({ ...m, [c.id]: to }));
     }
+  };
+
+  const onEdgesChange = (changes: EdgeChange<CanvasEdge>[]): void => {
+    const picked: { element: SelectionElement; selected: boolean }[] = [];
+    for (const c of changes) {
+      const data = c.type === 'select' ? edges.find((e) => e.id === c.id)?.data : undefined;
+      if (c.type === 'select' && data !== undefined) picked.push({ element: { kind: 'connection', src: data.src, tgt: data.tgt }, selected: c.selected });
+    }
+    if (picked.length > 0) store.changeSelection(picked);
   };
 
   return (
@@ -77,15 +99,16 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
         nodesConnectable={editable}
         edgesFocusable={false}
         elementsSelectable
-        deleteKeyCode={editable ? ['Delete', 'Backspace'] : null}
+        deleteKeyCode={null}
         onInit={(instance) => {
           flow.current = instance;
         }}
         onNodesChange={onNodesChange}
-        onNodeDragStop={(_, node) => {
-          const to = moving[node.id];
+        onEdgesChange={onEdgesChange}
+        onNodeDragStop={() => {
+          // Every node dragged along (a multi-selection) keeps its place, as one undo step.
           setMoving({});
-          if (to !== undefined) store.moveNode(node.id, to);
+          store.moveNodes(moving);
         }}
         // While a connection is dragged, a handle it would be refused at shows as invalid; dropped there, the refusal says why.
         isValidConnection={(c) => {
@@ -101,21 +124,13 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           const command = connectCommand(handlePair(state.fromHandle, state.toHandle));
           if (command !== undefined) store.apply(command);
         }}
-        onDelete={({ nodes: gone, edges: cut }) => {
-          // A selection goes whole or not at all, as one undo step.
-          const commands = deleteCommands(gone, cut);
-          if (commands.length === 1 && commands[0] !== undefined) store.apply(commands[0]);
-          else if (commands.length > 1) store.apply({ kind: 'batch', commands });
-        }}
         onNodeClick={(event, node) => {
           const on = (cls: string): boolean => event.target instanceof Element && event.target.closest(cls) !== null;
           if (node.type === 'subsystem' && on('.group-toggle')) store.toggleCollapsed(node.data.path);
           else if (node.type === 'subsystem' && on('.group-remove')) store.apply({ kind: 'unmount', name: node.data.path });
-          else if (node.type === 'subsystem') store.selectGroup(node.data.path);
           else if (node.type === 'block' && node.data.removed === true && on('.block-restore')) store.apply({ kind: 'restore', what: { kind: 'block', name: node.data.name } });
-          else store.select(node.type === 'block' ? node.data.name : undefined);
+          else if (node.type === 'end' && !(event.ctrlKey || event.metaKey)) store.select(undefined);
         }}
-        onEdgeClick={(_, edge) => edge.data && store.selectConnection(edge.data)}
         onPaneClick={() => store.select(undefined)}
         onError={reportCanvasError}
         fitView={frame}

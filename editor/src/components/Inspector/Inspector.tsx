@@ -1,10 +1,12 @@
 // The inspector: the selected block's type, where it was declared, its
 // configuration values (editable) with the system each value was set in
 // (inherited or overridden), the catalog's configs left at their defaults,
-// its ports, and for a trig its schedule; or the selected connection.
+// its ports, and for a trig its schedule; or the selected connection; or,
+// with several selected, how many and a Delete button (one batch).
 import { configFor, configNames, findBlockType, isTrig, nodeConfigChoices, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
 import type { DocumentState, DocumentStore, SourceLine } from '../../store/documentStore';
+import { selectionSize } from '../../store/selection';
 import { ScheduleView } from '../ScheduleView/ScheduleView';
 import { BlockActions } from './BlockActions';
 import { ConfigField } from './ConfigField';
@@ -18,6 +20,23 @@ export { systemLabel };
 
 export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: DocumentStore; onShow: (at: SourceLine) => void }) {
   const apply = (c: Command): Refusal | undefined => store.apply(c);
+  const count = selectionSize(doc.selection);
+  if (count > 1) {
+    const { blocks, groups, connections } = doc.selection;
+    const parts = [[blocks.length, 'block'], [groups.length, 'subsystem'], [connections.length, 'connection']] as const;
+    return (
+      <section className="inspector" data-testid="inspector">
+        <h2>Inspector</h2>
+        <h3 data-testid="inspector-selection">{count} selected</h3>
+        <p className="hint" data-testid="inspector-selection-parts">{parts.filter(([n]) => n > 0).map(([n, what]) => `${n} ${what}${n === 1 ? '' : 's'}`).join(', ')}</p>
+        {doc.document !== undefined && (
+          <button type="button" data-testid="delete-selection" onClick={() => store.deleteSelection()}>
+            Delete
+          </button>
+        )}
+      </section>
+    );
+  }
   if (doc.selectedConnection !== undefined) return <ConnectionInspector doc={doc} picked={doc.selectedConnection} onShow={onShow} onApply={apply} />;
   if (doc.selectedGroup !== undefined) return <GroupInspector doc={doc} path={doc.selectedGroup} onApply={apply} />;
   const block = doc.selected === undefined ? undefined : doc.flat?.blocks.find((b) => b.name === doc.selected);
