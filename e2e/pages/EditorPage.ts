@@ -101,6 +101,56 @@ export class EditorPage {
     await this.page.mouse.up();
   }
 
+  /** Waits until the canvas's view stops moving (the framing of a document just opened is animated), so boxes read are where the nodes stay. */
+  async steadyView(): Promise<void> {
+    const viewport = this.page.locator('.react-flow__viewport');
+    let last = '';
+    await expect
+      .poll(async () => {
+        const now = (await viewport.getAttribute('style')) ?? '';
+        const same = now === last;
+        last = now;
+        return same;
+      }, { intervals: [100] })
+      .toBe(true);
+  }
+
+  /** Shift+drags a selection box on the canvas around `names` (their bounding boxes, with a margin: `margin` px, and more, `after`, where the drag ends, since React Flow selects only what the box holds whole). */
+  async boxSelect(names: readonly string[], margin = 6, after = 24): Promise<void> {
+    await this.steadyView();
+    const boxes = await Promise.all(names.map((n) => this.block(n).boundingBox()));
+    if (boxes.some((b) => b === null)) throw new Error(`no block among ${names.join(', ')}`);
+    const all = boxes as { x: number; y: number; width: number; height: number }[];
+    const left = Math.min(...all.map((b) => b.x)) - margin;
+    const top = Math.min(...all.map((b) => b.y)) - margin;
+    const right = Math.max(...all.map((b) => b.x + b.width)) + after;
+    const bottom = Math.max(...all.map((b) => b.y + b.height)) + after;
+    await this.page.keyboard.down('Shift');
+    await this.page.mouse.move(left, top);
+    await this.page.mouse.down();
+    await this.page.mouse.move(right, bottom, { steps: 10 });
+    await this.page.mouse.up();
+    await this.page.keyboard.up('Shift');
+  }
+
+  /** Ctrl+clicks a block: adds it to the selection or takes it out. */
+  async ctrlClick(name: string): Promise<void> {
+    await this.block(name).click({ modifiers: ['Control'] });
+  }
+
+  /** Drags a block by its header by (dx, dy) screen pixels (a selected block takes the rest of the selection along). */
+  async dragBlock(name: string, dx: number, dy: number): Promise<void> {
+    await this.steadyView();
+    const box = await this.block(name).boundingBox();
+    if (box === null) throw new Error(`no block ${name}`);
+    const x = box.x + box.width / 2;
+    const y = box.y + Math.min(12, box.height / 2);
+    await this.page.mouse.move(x, y);
+    await this.page.mouse.down();
+    await this.page.mouse.move(x + dx, y + dy, { steps: 10 });
+    await this.page.mouse.up();
+  }
+
   /** Types a configuration value of the selected block into its inspector field and presses Enter. */
   async setConfig(key: string, value: string): Promise<void> {
     const input = this.configRow(key).getByTestId('config-input');
