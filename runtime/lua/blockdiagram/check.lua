@@ -165,6 +165,14 @@ function check_value(idx, v, tname, min, max, path, field)
 	return nil
 end
 
+-- The integer a length or count config's value gives: a number, or a
+-- list of one number (what the runtime sets from either); else nil.
+local function int_value(v)
+	if type(v) == "number" then return v end
+	if type(v) == "table" and #v == 1 and type(v[1]) == "number" and next(v, next(v)) == nil then return v[1] end
+	return nil
+end
+
 -- The prototype config that key k of a block with configuration cfg names
 -- (counted configs as STEM0..STEM(n-1)), or nil.
 local function find_config(proto, k, cfg)
@@ -173,8 +181,7 @@ local function find_config(proto, k, cfg)
 	for _, cc in ipairs(proto.counted) do
 		local i = k:match("^" .. cc.name:gsub("%p", "%%%0") .. "(%d+)$")
 		if i then
-			local n = cfg[cc.count_config]
-			if type(n) ~= "number" then n = 1 end
+			local n = int_value(cfg[cc.count_config]) or 1
 			if tonumber(i) < n and not (i:match("^0%d")) then return cc end
 		end
 	end
@@ -191,7 +198,7 @@ local function config_shape(c, cfg)
 	local tname = c.type
 	if c.type_config and type_set(cfg[c.type_config]) then tname = cfg[c.type_config] end
 	local max = c.max
-	if c.len_config and type(cfg[c.len_config]) == "number" then max = cfg[c.len_config] end
+	if c.len_config and int_value(cfg[c.len_config]) then max = int_value(cfg[c.len_config]) end
 	return tname, c.min, max
 end
 
@@ -201,7 +208,7 @@ local function port_shape(p, dir, cfg)
 	local d = p[dir]
 	local tname, len = d.type, d.len or 1
 	if p.type_config and type_set(cfg[p.type_config]) then tname = cfg[p.type_config] end
-	if p.len_config and type(cfg[p.len_config]) == "number" then len = cfg[p.len_config] end
+	if p.len_config and int_value(cfg[p.len_config]) then len = int_value(cfg[p.len_config]) end
 	return tname, len
 end
 
