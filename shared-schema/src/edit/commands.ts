@@ -80,7 +80,7 @@ function verify(c: SingleCommand, root: System, current: ComposedDocument, next:
   const flat = next.composed.flat;
   if (catalog === undefined || flat === undefined) return undefined;
   if (c.kind === 'useNodeConfig') {
-    // A length config (`data_len`) set to `&name` sizes its ports by the declared length (check() and the runtime read no `&name` there).
+    // A length config (`data_len`) set to `&name` sizes its ports by that node configuration's value: it must fit the connections there.
     const path = configPath(root, c.block, c.key);
     return configValueProblem(flat, catalog, c.block, c.key, path) ?? brokenConnection(current, next, path);
   }
