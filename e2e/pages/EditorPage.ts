@@ -115,6 +115,17 @@ export class EditorPage {
       .toBe(true);
   }
 
+  /** Pans the canvas by (dx, dy) screen pixels, dragging the empty pane from near its top-left corner (which must be empty). */
+  async pan(dx: number, dy: number): Promise<void> {
+    const canvas = await this.page.getByTestId('canvas').boundingBox();
+    if (canvas === null) throw new Error('no canvas');
+    await this.page.mouse.move(canvas.x + 30, canvas.y + 30);
+    await this.page.mouse.down();
+    await this.page.mouse.move(canvas.x + 30 + dx, canvas.y + 30 + dy, { steps: 8 });
+    await this.page.mouse.up();
+    await this.steadyView();
+  }
+
   /** Shift+drags a selection box on the canvas around `names` (their bounding boxes, with a margin: `margin` px, and more, `after`, where the drag ends, since React Flow selects only what the box holds whole). */
   async boxSelect(names: readonly string[], margin = 6, after = 24): Promise<void> {
     await this.steadyView();

@@ -13,6 +13,8 @@ async function openPid(editor: EditorPage): Promise<void> {
   await editor.open();
   await editor.openExample(PID);
   await expect(editor.block('trig')).toBeVisible();
+  // trig and y0 are near the left edge, where a selection box would pan the view (React Flow's autopan).
+  await editor.pan(150, 0);
 }
 
 async function topLeft(l: Locator): Promise<{ x: number; y: number }> {
@@ -99,7 +101,6 @@ test('a selection with an element that cannot be deleted is refused whole: the r
 test('dragging a multi-selection moves its nodes together, as one undo step', async ({ page }) => {
   const editor = new EditorPage(page);
   await openPid(editor);
-  await editor.steadyView();
   const trig0 = await topLeft(editor.block('trig'));
   const y00 = await topLeft(editor.block('y0'));
   const plant0 = await topLeft(editor.block('plant'));
@@ -120,5 +121,22 @@ test('dragging a multi-selection moves its nodes together, as one undo step', as
   await page.getByTestId('undo').click();
   await expect.poll(() => topLeft(editor.block('trig'))).toEqual(trig0);
   expect(await topLeft(editor.block('y0'))).toEqual(y00);
+  await expect(page.getByTestId('undo')).toBeDisabled();
+
+  // The box React Flow draws around a selection made by a box drags it too.
+  await editor.boxSelect(['trig', 'y0']);
+  const rect = page.locator('.react-flow__nodesselection-rect');
+  await expect(rect).toBeVisible();
+  const r = await rect.boundingBox();
+  if (r === null) throw new Error('no selection box');
+  await page.mouse.move(r.x + r.width / 2, r.y + r.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(r.x + r.width / 2 + 100, r.y + r.height / 2 + 40, { steps: 10 });
+  await page.mouse.up();
+  const trig2 = await topLeft(editor.block('trig'));
+  expect(trig2.x - trig0.x).toBeGreaterThan(50);
+  expect(await topLeft(editor.block('y0'))).toEqual({ x: y00.x + trig2.x - trig0.x, y: y00.y + trig2.y - trig0.y });
+  await page.getByTestId('undo').click();
+  await expect.poll(() => topLeft(editor.block('trig'))).toEqual(trig0);
   await expect(page.getByTestId('undo')).toBeDisabled();
 });

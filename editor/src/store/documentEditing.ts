@@ -204,7 +204,9 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
 
   const moveNodes = (to: Readonly<Record<string, Position>>): void => {
     const s = ctx.get();
-    if (s.document === undefined || Object.keys(to).length === 0) return;
+    // A node put back where it was is no step (React Flow may report one drop twice: a node's and the selection's).
+    const moved = Object.entries(to).some(([id, at]) => s.layout[id]?.x !== at.x || s.layout[id]?.y !== at.y);
+    if (s.document === undefined || !moved) return;
     history = recorded(history, { root: s.document.root, layout: s.layout, deploy: s.deploy });
     show(s.document, { ...s.layout, ...to }, s.composed);
   };

@@ -70,8 +70,11 @@ describe('the selection', () => {
     await s.open('flat/random/system.usc');
     s.moveNodes({ 'block:rnd1': { x: 1, y: 2 }, 'block:rnd2': { x: 3, y: 4 } });
     expect(s.getState().layout).toEqual({ 'block:rnd1': { x: 1, y: 2 }, 'block:rnd2': { x: 3, y: 4 } });
+    // The same drop reported again is no second step.
+    s.moveNodes({ 'block:rnd1': { x: 1, y: 2 } });
     s.undo();
     expect(s.getState().layout).toEqual({});
+    expect(s.getState().canUndo).toBe(false);
   });
 });
 

@@ -78,6 +78,11 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     }
   };
 
+  // Every node dragged along (a multi-selection, by a node or by the box around a selection) keeps its place, as one undo step.
+  const dropMoved = (): void => {
+    setMoving({});
+    store.moveNodes(moving);
+  };
   const onEdgesChange = (changes: EdgeChange<CanvasEdge>[]): void => {
     const picked: { element: SelectionElement; selected: boolean }[] = [];
     for (const c of changes) {
@@ -105,11 +110,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
         }}
         onNodesChange={onNodesChange}
         onEdgesChange={onEdgesChange}
-        onNodeDragStop={() => {
-          // Every node dragged along (a multi-selection) keeps its place, as one undo step.
-          setMoving({});
-          store.moveNodes(moving);
-        }}
+        onNodeDragStop={dropMoved}
+        onSelectionDragStop={dropMoved}
         // While a connection is dragged, a handle it would be refused at shows as invalid; dropped there, the refusal says why.
         isValidConnection={(c) => {
           const command = connectCommand(c);
@@ -129,7 +131,6 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           if (node.type === 'subsystem' && on('.group-toggle')) store.toggleCollapsed(node.data.path);
           else if (node.type === 'subsystem' && on('.group-remove')) store.apply({ kind: 'unmount', name: node.data.path });
           else if (node.type === 'block' && node.data.removed === true && on('.block-restore')) store.apply({ kind: 'restore', what: { kind: 'block', name: node.data.name } });
-          else if (node.type === 'end' && !(event.ctrlKey || event.metaKey)) store.select(undefined);
         }}
         onPaneClick={() => store.select(undefined)}
         onError={reportCanvasError}
