@@ -178,3 +178,13 @@ describe('layoutFlat', () => {
     expect(g.edges.map((e) => [e.source, e.sourceHandle, e.target, e.targetHandle])).toEqual([['block:a', 'out:o', 'block:b', 'in:i']]);
   });
 });
+
+describe('layoutFlat with node configurations', () => {
+  it('shapes ports by what a `&name` length config resolves to, as the runtime does', () => {
+    const vector = path.resolve(examples, '../shared-schema/vectors/catalog-node-config-len/expected.json');
+    const flat = JSON.parse(readFileSync(vector, 'utf8')) as FlatModel;
+    const sin = node(layoutFlat(flat, catalog), 'block:sin').data as BlockNodeData;
+    expect(sin.inputs.find((p) => p.name === 'x')?.len).toBe(3);
+    expect(sin.outputs.find((p) => p.name === 'y')?.len).toBe(3);
+  });
+});

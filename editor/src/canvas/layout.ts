@@ -4,7 +4,7 @@
 // nested), one edge per connection. The layout is deterministic: inside each
 // group its items (blocks, end nodes, child groups) are put in layers by
 // dataflow, left to right (see layerColumns), each group sized to hold them.
-import { compareBytes, findBlockType, parsePortRef, portShape, type Catalog, type CatalogBlock, type ConfigMap, type FlatModel } from '@usc/shared-schema';
+import { compareBytes, findBlockType, parsePortRef, portShape, shapingConfig, type Catalog, type CatalogBlock, type ConfigMap, type FlatModel } from '@usc/shared-schema';
 import type { Edge, Node } from '@xyflow/react';
 
 /** One port as the canvas shows it; `type` null: the catalog does not know it. */
@@ -204,7 +204,9 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
   const blocks = new Map<string, BlockNodeData>();
   for (const b of flat.blocks) {
     const cat = catalog && findBlockType(catalog, b.type);
-    const config = configs.get(b.name);
+    // ports are shaped by the values the runtime sets (`&name` resolved)
+    const raw = configs.get(b.name);
+    const config = cat !== undefined && raw !== undefined ? shapingConfig(flat, cat, raw).config : raw;
     blocks.set(b.name, {
       name: b.name,
       label: leafOf(b.name),

@@ -3,7 +3,7 @@
 // (inherited or overridden), the catalog's configs left at their defaults,
 // its ports, and for a trig its schedule; or the selected connection; or,
 // with several selected, how many and a Delete button (one batch).
-import { configFor, configNames, findBlockType, isTrig, nodeConfigChoices, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
+import { configFor, configNames, findBlockType, isTrig, nodeConfigChoices, shapingConfig, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
 import type { DocumentState, DocumentStore, SourceLine } from '../../store/documentStore';
 import { selectionSize } from '../../store/selection';
@@ -53,9 +53,11 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
   const config = configuration?.config ?? {};
   const cat = doc.catalog && findBlockType(doc.catalog, block.type);
   const declared = doc.positions?.block(block.name);
-  const defaults = cat === undefined ? [] : [...configNames(cat, config)].filter((k) => !(k in config)).sort();
-  const ports = (['in', 'out'] as const).flatMap((dir) => catalogPorts(cat, config, dir).map((port) => ({ dir, port })));
-  const proto = (key: string) => (cat === undefined ? undefined : configFor(cat, key, config));
+  // The shapes (counted configs, port lengths and types) follow the values the runtime sets: `&name` resolved.
+  const shaping = cat === undefined || doc.flat === undefined ? config : shapingConfig(doc.flat, cat, config).config;
+  const defaults = cat === undefined ? [] : [...configNames(cat, shaping)].filter((k) => !(k in config)).sort();
+  const ports = (['in', 'out'] as const).flatMap((dir) => catalogPorts(cat, shaping, dir).map((port) => ({ dir, port })));
+  const proto = (key: string) => (cat === undefined ? undefined : configFor(cat, key, shaping));
   const field = (key: string) => {
     const c = proto(key);
     const hint = c === undefined ? undefined : `${c.type ?? '?'}${c.max === 0 ? '[]' : c.max === 1 ? '' : `[${c.max ?? ''}]`}${(c.min ?? 0) >= 1 ? ', required' : ''}`;
