@@ -108,6 +108,15 @@ int32_t can_pdo_to_counts(double value, double scale)
 	return (int32_t)c;
 }
 
+double can_pdo_limit(double value, double max)
+{
+	if (value > max)
+		return max;
+	if (value < -max)
+		return -max;
+	return value;
+}
+
 double can_pdo_from_counts(int64_t counts, double scale)
 {
 	return (double)counts / scale;

@@ -83,6 +83,11 @@ enum can_pdo_kind can_pdo_decode(const struct can_frame *f, struct can_pdo_msg *
  * NaN gives 0. */
 int32_t can_pdo_to_counts(double value, double scale);
 
+/* value limited to -max..max (max > 0; INFINITY: no limit), the velocity
+ * limit applied before can_pdo_to_counts. NaN is returned as it is (the
+ * driver never commands one). Cannot fail. */
+double can_pdo_limit(double value, double max);
+
 /* counts / scale. */
 double can_pdo_from_counts(int64_t counts, double scale);
 

@@ -24,9 +24,12 @@
  * error active/warning or a restart, or the interface goes down (it comes
  * up error active). A command with a value that is not finite is
  * replaced by zero for every joint (it must never reach a motor: inf
- * would saturate to INT32_MAX counts/s). Positions and velocities are
- * written only in steps in which a good TPDO came (a silent bus must not
- * look like a robot standing still downstream); status in every step. */
+ * would saturate to INT32_MAX counts/s), every joint reporting fault while
+ * it is the command held. A joint's command beyond max_jntvel is limited
+ * to it (status 4, as ubx/robot_sim reports a clamped velocity). Positions
+ * and velocities are written only in steps in which a good TPDO came (a
+ * silent bus must not look like a robot standing still downstream); status
+ * in every step. */
 #include <errno.h>
 #include <math.h>
 #include <net/if.h>
@@ -56,12 +59,16 @@ enum {
 
 #define RCAN_DEFAULT_SCALE 1000.0
 
-/* Joint status values on the `status` port. */
-enum rcan_status { RCAN_OK = 0, RCAN_STALE = 1, RCAN_FAULT = 2 };
+/* Joint status values on the `status` port (the first that applies, in
+ * this order: fault, stale, clamped). They are ubx/robot_sim's where they
+ * mean the same (docs/robot.md), so either is a drop-in for the other; 3
+ * (at a position limit) is the simulation's own. */
+enum rcan_status { RCAN_OK = 0, RCAN_STALE = 1, RCAN_FAULT = 2, RCAN_VEL_CLAMPED = 4 };
 
 struct rcan_joint {
 	int node;
 	double pos_scale, vel_scale;
+	double vmax;      /* max_jntvel (rad/s), INFINITY: no limit */
 	int64_t fb_ns;    /* receipt of the last good TPDO, INT64_MIN: none since start */
 	int64_t nmt_ns;   /* the last NMT start sent to it */
 	int64_t pos;      /* position counts, unwrapped across the node's int32 wrap */
@@ -103,6 +110,9 @@ static const ubx_proto_config_t rcan_configs[] = {
 	  .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
 	{ .name = "vel_scale", .doc = "velocity counts per rad/s: one for all joints or num_joints (default 1000)",
 	  .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
+	{ .name = "max_jntvel", .doc = "velocity limit |v| (rad/s): one for all joints or num_joints, each finite "
+				       "and > 0 (default none); a command beyond it is limited, status 4",
+	  .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
 	{ .name = "timeout_ms", .doc = "feedback or command older than this: joint stale, commanded 0 (default 100)",
 	  .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST },
 	{ .name = "loglevel", .doc = "log level of the block", .type_name = "int", .max = 1 },
@@ -116,8 +126,9 @@ static const ubx_proto_port_t rcan_ports[] = {
 	  .out_len = 1, .len_config = "num_joints" },
 	{ .name = "cmd_jntvel", .doc = "commanded joint velocities (rad/s)", .in_type_name = "double",
 	  .in_len = 1, .len_config = "num_joints" },
-	{ .name = "status", .doc = "per joint: 0 ok, 1 stale feedback, 2 fault", .out_type_name = "int",
-	  .out_len = 1, .len_config = "num_joints" },
+	{ .name = "status", .doc = "per joint: 0 ok, 1 stale feedback, 2 fault (or command not finite), "
+				   "4 velocity clamped to max_jntvel",
+	  .out_type_name = "int", .out_len = 1, .len_config = "num_joints" },
 	{ 0 },
 };
 
@@ -177,21 +188,50 @@ static int rcan_node_ids(const ubx_block_t *b, struct rcan_info *inf)
 	return UBX_OK;
 }
 
-/* pos_scale or vel_scale (one value or num_joints, default 1000) into the
- * joints. Fails (logged) with UBX_ECONFIG_LEN, or UBX_ECONFIG_VALUE for a
- * value that is zero or not finite. */
-static int rcan_scales(const ubx_block_t *b, struct rcan_info *inf, const char *name, int pos)
+/* A per-joint double config (one value or num_joints, `def` when unset)
+ * into v. Fails (logged) with UBX_ECONFIG_LEN naming num_joints, or
+ * blkcfg_dvec's error. */
+static int rcan_jvec(const ubx_block_t *b, const struct rcan_info *inf, const char *name, double def, double *v)
 {
-	double v[RCAN_MAX_JOINTS];
 	const double *raw;
 	long len = ubx_config_get_double(b, name, &raw);
-	int ret;
 
 	if (len > 1 && (size_t)len != inf->n) {
 		ubx_err(b, "config %s: %ld values, expected 1 or num_joints (%zu)", name, len, inf->n);
 		return UBX_ECONFIG_LEN;
 	}
-	ret = blkcfg_dvec(b, name, RCAN_DEFAULT_SCALE, 0, v, inf->n);
+	return blkcfg_dvec(b, name, def, 0, v, inf->n);
+}
+
+/* max_jntvel into the joints: unset gives no limit (INFINITY, as
+ * ubx/robot_sim's default). Fails (logged) with rcan_jvec's errors, or
+ * UBX_ECONFIG_VALUE for a value that is not finite or not > 0 (a limit of 0
+ * would hold the joint for good: not a limit but a mistake). */
+static int rcan_vmax(const ubx_block_t *b, struct rcan_info *inf)
+{
+	double v[RCAN_MAX_JOINTS];
+	int ret = rcan_jvec(b, inf, "max_jntvel", INFINITY, v);
+	const double *raw;
+	int set = ubx_config_get_double(b, "max_jntvel", &raw) > 0;
+
+	for (size_t i = 0; !ret && i < inf->n; i++) {
+		if (set && !(v[i] > 0.0 && isfinite(v[i]))) {
+			ubx_err(b, "config max_jntvel[%zu]: %g, expected a finite number > 0 (rad/s)", i, v[i]);
+			return UBX_ECONFIG_VALUE;
+		}
+		inf->joint[i].vmax = v[i];
+	}
+	return ret;
+}
+
+/* pos_scale or vel_scale (one value or num_joints, default 1000) into the
+ * joints. Fails (logged) with rcan_jvec's errors, or UBX_ECONFIG_VALUE for
+ * a value that is zero or not finite. */
+static int rcan_scales(const ubx_block_t *b, struct rcan_info *inf, const char *name, int pos)
+{
+	double v[RCAN_MAX_JOINTS];
+	int ret = rcan_jvec(b, inf, name, RCAN_DEFAULT_SCALE, v);
+
 	for (size_t i = 0; !ret && i < inf->n; i++) {
 		if (v[i] == 0.0 || !isfinite(v[i])) {
 			ubx_err(b, "config %s[%zu]: %g, expected a finite non-zero number", name, i, v[i]);
@@ -287,6 +327,8 @@ static int rcan_init(ubx_block_t *b)
 		ret = rcan_scales(b, inf, "pos_scale", 1);
 	if (!ret)
 		ret = rcan_scales(b, inf, "vel_scale", 0);
+	if (!ret)
+		ret = rcan_vmax(b, inf);
 	if (!ret)
 		ret = rcan_int(b, "timeout_ms", RCAN_DEFAULT_TIMEOUT_MS, 1, 3600 * 1000, &timeout_ms);
 	if (!ret)
@@ -461,7 +503,7 @@ static void rcan_step(ubx_block_t *b)
 	struct rcan_info *inf = b->private_data;
 	struct ubx_timespec ts;
 	int64_t now;
-	int io_fault, cmd_fresh, sent;
+	int io_fault, cmd_fresh, cmd_bad, sent;
 	size_t count = inf->n; /* frames to send */
 	long got;
 
@@ -499,18 +541,25 @@ static void rcan_step(ubx_block_t *b)
 		inf->cmd_ns = now;
 	}
 	cmd_fresh = inf->cmd_ns != INT64_MIN && now - inf->cmd_ns <= inf->timeout_ns;
+	/* a non-finite command held (until the next command or the watchdog)
+	 * is a fault of every joint: each is commanded zero for it, and the
+	 * status must say why (as robot_sim's 2 for a non-finite command) */
+	cmd_bad = inf->bad_cmd && cmd_fresh;
 	for (size_t i = 0; i < inf->n; i++) {
 		struct rcan_joint *j = &inf->joint[i];
 		double v = 0.0;
 
-		if (io_fault || inf->bus >= CAN_PDO_BUS_PASSIVE || j->emcy || j->malformed)
+		if (io_fault || cmd_bad || inf->bus >= CAN_PDO_BUS_PASSIVE || j->emcy || j->malformed)
 			inf->status[i] = RCAN_FAULT;
 		else if (j->fb_ns == INT64_MIN || now - j->fb_ns > inf->timeout_ns)
 			inf->status[i] = RCAN_STALE;
 		else
 			inf->status[i] = RCAN_OK;
-		if (inf->status[i] == RCAN_OK && cmd_fresh)
-			v = inf->cmd[i];
+		if (inf->status[i] == RCAN_OK && cmd_fresh) {
+			v = can_pdo_limit(inf->cmd[i], j->vmax);
+			if (v != inf->cmd[i])
+				inf->status[i] = RCAN_VEL_CLAMPED;
+		}
 		/* a controller that rebooted (or came late) waits in pre-operational:
 		 * start it again, once per timeout while it stays silent */
 		if (inf->status[i] == RCAN_STALE && now - j->nmt_ns > inf->timeout_ns) {

@@ -1,4 +1,4 @@
-/* test_can_pdo.c: the robot_can frames byte by byte, their classification, and the scaling's rounding and saturation. */
+/* test_can_pdo.c: the robot_can frames byte by byte, their classification, and the scaling's rounding and saturation, the velocity limit. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -179,9 +179,28 @@ static void test_scaling(void)
 	}
 }
 
+/* The velocity limit: within it unchanged, beyond it the limit with the
+ * command's sign, INFINITY (no limit) never limits. */
+static void test_limit(void)
+{
+	CHECK(can_pdo_limit(0.5, 1.0) == 0.5);
+	CHECK(can_pdo_limit(-0.5, 1.0) == -0.5);
+	CHECK(can_pdo_limit(1.0, 1.0) == 1.0); /* at the limit: not beyond it */
+	CHECK(can_pdo_limit(-1.0, 1.0) == -1.0);
+	CHECK(can_pdo_limit(1.5, 1.0) == 1.0);
+	CHECK(can_pdo_limit(-1e12, 0.75) == -0.75);
+	CHECK(can_pdo_limit(1e300, INFINITY) == 1e300);
+	CHECK(can_pdo_limit(-1e300, INFINITY) == -1e300);
+	CHECK(isnan(can_pdo_limit(NAN, 1.0)));
+	/* limited, then scaled: 2 rad/s beyond 0.75 are 750 counts at 1000 */
+	CHECK(can_pdo_to_counts(can_pdo_limit(2.0, 0.75), 1000) == 750);
+	CHECK(can_pdo_to_counts(can_pdo_limit(-1e12, 0.75), -4096) == 3072);
+}
+
 int main(void)
 {
 	test_encode();
+	test_limit();
 	test_decode();
 	test_error_frames();
 	test_scaling();

@@ -3,6 +3,7 @@
  * Runs on the host, whose kernel may have no SocketCAN, and in the qemu
  * guest (test_qemu.sh), which has: the interface checks expect the message
  * of whichever kernel this is. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/socket.h>
@@ -69,9 +70,36 @@ static void test_shape(ubx_node_t *nd)
 	BT_CHECK(strcmp(ubx_port_get(b, "status")->out_type->name, "int") == 0);
 }
 
+/* A double config set to `len` values of v on a block of `joints` joints:
+ * init must fail with code and needle. */
+struct dcase {
+	const char *block, *config;
+	long joints;
+	double v[2];
+	size_t len;
+	int code;
+	const char *needle;
+};
+
+static const struct dcase dcases[] = {
+	{ "scale_len", "pos_scale", 3, { 1000, 2000 }, 2, UBX_ECONFIG_LEN,
+	  "config pos_scale: 2 values, expected 1 or num_joints (3)" },
+	{ "scale0", "vel_scale", 2, { 0 }, 1, UBX_ECONFIG_VALUE,
+	  "config vel_scale[0]: 0, expected a finite non-zero number" },
+	{ "vmax_len", "max_jntvel", 3, { 1, 2 }, 2, UBX_ECONFIG_LEN,
+	  "config max_jntvel: 2 values, expected 1 or num_joints (3)" },
+	{ "vmax0", "max_jntvel", 2, { 0 }, 1, UBX_ECONFIG_VALUE,
+	  "config max_jntvel[0]: 0, expected a finite number > 0 (rad/s)" },
+	{ "vmax_neg", "max_jntvel", 2, { 1, -2 }, 2, UBX_ECONFIG_VALUE,
+	  "config max_jntvel[1]: -2, expected a finite number > 0 (rad/s)" },
+	{ "vmax_inf", "max_jntvel", 2, { INFINITY }, 1, UBX_ECONFIG_VALUE,
+	  "config max_jntvel[0]: inf, expected a finite number > 0 (rad/s)" },
+	{ "vmax_nan", "max_jntvel", 2, { 1, NAN }, 2, UBX_ECONFIG_VALUE,
+	  "config max_jntvel[1]: nan, expected a finite number > 0 (rad/s)" },
+};
+
 static void test_config_errors(ubx_node_t *nd)
 {
-	static const double two[] = { 1000, 2000 }, zero = 0.0;
 	ubx_block_t *b;
 	int ids[3] = { 1, 2, 2 };
 
@@ -95,12 +123,15 @@ static void test_config_errors(ubx_node_t *nd)
 	BT_OK(ubx_config_set(b, "node_ids", ids, 1));
 	expect_init_error(b, UBX_ECONFIG_VALUE, "config node_ids[0]: 128, expected 1..127");
 
-	b = rcan(nd, "scale_len", "can0", 3);
-	bt_set_doubles(b, "pos_scale", two, 2);
-	expect_init_error(b, UBX_ECONFIG_LEN, "config pos_scale: 2 values, expected 1 or num_joints (3)");
-	b = rcan(nd, "scale0", "can0", 2);
-	bt_set_doubles(b, "vel_scale", &zero, 1);
-	expect_init_error(b, UBX_ECONFIG_VALUE, "config vel_scale[0]: 0, expected a finite non-zero number");
+	/* the per-joint double configs: the length rule, the scales non-zero,
+	 * max_jntvel finite and > 0 (unset: no limit) */
+	for (size_t k = 0; k < sizeof(dcases) / sizeof(dcases[0]); k++) {
+		const struct dcase *c = &dcases[k];
+
+		b = rcan(nd, c->block, "can0", c->joints);
+		bt_set_doubles(b, c->config, c->v, c->len);
+		expect_init_error(b, c->code, c->needle);
+	}
 	b = rcan(nd, "timeout0", "can0", 2);
 	bt_set_int(b, "timeout_ms", 0);
 	expect_init_error(b, UBX_ECONFIG_VALUE, "config timeout_ms: 0, expected 1..3600000");

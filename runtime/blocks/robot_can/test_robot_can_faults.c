@@ -1,4 +1,4 @@
-/* test_robot_can_faults.c: ubx/robot_can against a real vcan, this program playing both nodes: commands that are not finite, controller error frames (error passive, bus-off, restart) and EMCY frames, each seen in the RPDOs the driver sends and its status.
+/* test_robot_can_faults.c: ubx/robot_can against a real vcan, this program playing both nodes: commands that are not finite or beyond max_jntvel, controller error frames (error passive, bus-off, restart) and EMCY frames, each seen in the RPDOs the driver sends and its status.
  *
  * The test's own raw socket on IFACE sends the nodes' TPDOs (so both
  * joints are fresh before every step), the controller's error frames
@@ -130,6 +130,38 @@ static void cycle(struct rig *r, const double *cmd, int status[JOINTS], int32_t 
 				"[%d,%d], [%d,%d]", st_[0], st_[1], c_[0], c_[1], s0, s1, c0, c1);        \
 	} while (0)
 
+/* A second driver on the same nodes (the first stopped: it sends nothing
+ * more) with max_jntvel [1, 0.75]: a command beyond a joint's limit goes
+ * out limited to it with status 4 (robot_sim's "velocity clamped"), one at
+ * the limit unchanged with 0; fault still wins (a NaN: 2 and zero). */
+static void test_max_jntvel(struct rig *r, const char *ifname)
+{
+	static const double vmax[] = { 1.0, 0.75 }, good[] = { 0.5, -1.0 }, fast0[] = { 2.0, 0.5 };
+	static const double at[] = { 1.0, -0.75 }, big[] = { 1e12, -1e12 }, nan_cmd[] = { 0.5, NAN };
+
+	r->drv = bt_block(r->nd, "ubx/robot_can", "lim");
+	r->cmd = bt_buffer(r->nd, "lim_cmd", "double", JOINTS, 1);
+	r->st = bt_buffer(r->nd, "lim_st", "int", JOINTS, 1);
+	bt_set_str(r->drv, "interface", ifname);
+	bt_set_int(r->drv, "num_joints", JOINTS);
+	bt_set_int(r->drv, "timeout_ms", 1000);
+	bt_set_doubles(r->drv, "max_jntvel", vmax, JOINTS);
+	bt_connect(r->drv, "cmd_jntvel", r->cmd);
+	bt_connect(r->drv, "status", r->st);
+	settle();
+	while (read(r->fd, &(struct can_frame){ 0 }, sizeof(struct can_frame)) > 0)
+		; /* the first driver's stop */
+	bt_run(r->drv);
+	EXPECT(r, good, 0, 4, 500, -750);
+	EXPECT(r, NULL, 0, 4, 500, -750); /* held, and still limited */
+	EXPECT(r, fast0, 4, 0, 1000, 500);
+	EXPECT(r, at, 0, 0, 1000, -750);
+	EXPECT(r, big, 4, 4, 1000, -750); /* before: INT32_MAX, INT32_MIN */
+	EXPECT(r, nan_cmd, 2, 2, 0, 0);
+	EXPECT(r, good, 0, 4, 500, -750);
+	BT_OK(ubx_block_stop(r->drv));
+}
+
 int main(int argc, char **argv)
 {
 	static const char *const modules[] = { "robot_can", NULL };
@@ -158,14 +190,17 @@ int main(int argc, char **argv)
 
 	/* feedback and a good command: counts at vel_scale 1000 */
 	EXPECT(&r, good, 0, 0, 500, -1000);
-	/* a command that is not finite stops both joints; the next good one
-	 * goes through again */
-	EXPECT(&r, nan_cmd, 0, 0, 0, 0);
+	/* a command that is not finite stops both joints, each in fault
+	 * (status 2, as robot_sim's) while it is the command held; the next
+	 * good one goes through again */
+	EXPECT(&r, nan_cmd, 2, 2, 0, 0);
+	EXPECT(&r, NULL, 2, 2, 0, 0); /* held: still the command */
 	EXPECT(&r, good, 0, 0, 500, -1000);
-	EXPECT(&r, inf_cmd, 0, 0, 0, 0); /* before: INT32_MAX counts/s to node 2 */
+	EXPECT(&r, inf_cmd, 2, 2, 0, 0); /* before: INT32_MAX counts/s to node 2 */
 	BT_CHECK(bt_log_contains(r.nd, "cmd_jntvel not finite: every joint commanded zero"));
 	EXPECT(&r, good, 0, 0, 500, -1000);
-	/* a finite command beyond the int32 range saturates (documented) */
+	/* without max_jntvel, a finite command beyond the int32 range
+	 * saturates (documented) */
 	EXPECT(&r, big, 0, 0, INT32_MAX, INT32_MIN);
 
 	/* a step without any feedback frame writes no positions or
@@ -247,6 +282,7 @@ int main(int argc, char **argv)
 	EXPECT(&r, good, 0, 0, 500, -1000);
 
 	BT_OK(ubx_block_stop(r.drv));
+	test_max_jntvel(&r, argv[1]);
 	close(r.fd);
 	ubx_node_destroy(r.nd);
 	printf("test_robot_can_faults: ok\n");
