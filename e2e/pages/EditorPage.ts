@@ -174,4 +174,21 @@ export class EditorPage {
     const [download] = await Promise.all([this.page.waitForEvent('download'), this.page.getByTestId(button).click()]);
     await download.saveAs(file);
   }
+
+  /**
+   * The boxes (screen pixels) of the root-level nodes as React Flow draws them, by node id: the root's blocks, its
+   * subsystems (the whole group) and the iblock end nodes (in the systems tested, all at the root).
+   */
+  async rootNodeBoxes(): Promise<{ id: string; x: number; y: number; width: number; height: number }[]> {
+    await this.steadyView();
+    const nodes = this.page.locator('.react-flow__node');
+    const out: { id: string; x: number; y: number; width: number; height: number }[] = [];
+    for (const node of await nodes.all()) {
+      const id = (await node.getAttribute('data-id')) ?? '';
+      const root = id.startsWith('end:') || ((id.startsWith('block:') || id.startsWith('group:')) && !id.includes('/'));
+      const box = root ? await node.boundingBox() : null;
+      if (box !== null) out.push({ id, ...box });
+    }
+    return out;
+  }
 }

@@ -97,12 +97,6 @@ export function catalogPorts(block: CatalogBlock | undefined, config: ConfigMap 
   return out;
 }
 
-/** The size a block of `type` is drawn at before it has a configuration (for placing one that is dropped). */
-export function droppedBlockSize(catalog: Catalog | undefined, type: string): { width: number; height: number } {
-  const cat = catalog && findBlockType(catalog, type);
-  return { width: BLOCK_WIDTH, height: blockHeight(Math.max(catalogPorts(cat, undefined, 'in').length, catalogPorts(cat, undefined, 'out').length)) };
-}
-
 /** A block node's height for `rows` port rows (at least one): the header, the rows, a margin. */
 function blockHeight(rows: number): number {
   return portRowY(Math.max(rows, 1)) + PORT_ROW / 2 + 6;

@@ -3,6 +3,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { compose, flatToJson, readModel } from '@usc/shared-schema';
 import { describe, expect, it } from 'vitest';
+import { canvasGraph, placeNodes } from '../canvas/gestures';
 import { AUTOSAVE_KEY, type SaveStorage } from './autosave';
 import { createDocumentStore } from './documentStore';
 
@@ -56,6 +57,35 @@ describe('editing the document', () => {
     expect(s.preview({ kind: 'connect', src: 'setpoint.out', tgt: 'trig.active_chain' })?.reason).toBe(r?.reason);
     expect(s.preview({ kind: 'deleteBlock', name: 'y0' })).toBeUndefined();
     expect([s.getState().document, s.getState().refusal]).toEqual([before, undefined]);
+  });
+
+  it('puts a dropped block and a dropped subsystem at the nearest free spot, by the size the composed layout gives them', async () => {
+    const s = store();
+    await s.open('flat/pid/system.usc');
+    const drawn = () => {
+      const st = s.getState();
+      return placeNodes(canvasGraph(st.flat, st.removed, st.catalog, st.collapsed).nodes, st.layout).filter((n) => n.parentId === undefined);
+    };
+    const boxOf = (id: string) => {
+      const n = drawn().find((m) => m.id === id);
+      return { ...(n?.position ?? { x: NaN, y: NaN }), width: n?.width ?? 0, height: n?.height ?? 0 };
+    };
+    const overlapping = (): string[][] => {
+      const ns = drawn();
+      return ns.flatMap((a, i) => ns.slice(i + 1).filter((b) => a.position.x < b.position.x + (b.width ?? 0) && b.position.x < a.position.x + (a.width ?? 0) && a.position.y < b.position.y + (b.height ?? 0) && b.position.y < a.position.y + (a.height ?? 0)).map((b) => [a.id, b.id]));
+    };
+    const controller = boxOf('block:controller');
+    expect(s.apply({ kind: 'addBlock', type: 'ubx/ramp_double' }, { x: controller.x + 5, y: controller.y + 5 })).toBeUndefined();
+    expect(overlapping()).toEqual([]);
+    expect(s.getState().layout['block:ramp_double']).not.toEqual({ x: controller.x + 5, y: controller.y + 5 });
+    expect(await s.mount('composition/pipeline.usc', { x: controller.x, y: controller.y })).toBeUndefined();
+    expect(boxOf('group:pipeline').width).toBeGreaterThan(300);
+    expect(overlapping()).toEqual([]);
+    // Undone, the drop goes with its place; a drag still puts a node exactly where it is dropped, over another or not.
+    s.undo();
+    expect(s.getState().layout['group:pipeline']).toBeUndefined();
+    s.moveNode('block:ramp_double', { x: controller.x, y: controller.y });
+    expect(s.getState().layout['block:ramp_double']).toEqual({ x: controller.x, y: controller.y });
   });
 
   it('builds a new system: a block dropped at a place, a mounted example, a connection; exported, it composes the same', async () => {

@@ -26,6 +26,7 @@ import {
   type Refusal,
   type System,
 } from '@usc/shared-schema';
+import { canvasGraph, dropSpot } from '../canvas/gestures';
 import { clearSaved, loadDocument, saveDocument, type SaveStorage } from './autosave';
 import { mergeCatalogs, parseCatalog } from './catalogs';
 import { composedView, type Problem } from './composedView';
@@ -148,10 +149,15 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     else saveDocument(ctx.storage, { version: 1, path: s.document.path, origin: s.origin ?? '', root: s.document.root, originRoot: s.originRoot ?? {}, layout: s.layout, deploy: s.deploy });
   };
 
-  /** Shows the document `doc` with `layout` (composed already, or composed here), keeping a selection that still exists. */
-  const show = (doc: EditDocument, layout: Layout, composed?: ComposedDocument): void => {
+  /**
+   * Shows the document `doc` with `layout` (composed already, or composed here), keeping a selection that still exists;
+   * `drop`: a node just added goes to the free spot nearest to where it was dropped, among the nodes as the canvas draws
+   * them (its size, a subsystem's too, is the layout's of the composed document).
+   */
+  const show = (doc: EditDocument, given: Layout, composed?: ComposedDocument, drop?: { id: string; at: Position }): void => {
     const s = ctx.get();
     const view = composedView(doc, s.catalog, s.catalogProblems, s.texts, composed);
+    const layout = drop === undefined ? given : { ...given, [drop.id]: dropSpot(canvasGraph(view.flat, view.removed, s.catalog, s.collapsed).nodes, given, drop.id, drop.at) };
     const flat = view.flat;
     const selection = selectionState(existingSelection(s.selection, flat, s.collapsed));
     const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || s.deploy !== undefined;
@@ -187,10 +193,9 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       }
     }
     const id = placeId ?? addedNodeId(doc.root, r.root);
-    if (at !== undefined && id !== undefined) layout = { ...layout, [id]: at };
     history = recorded(history, { root: s.document?.root ?? doc.root, layout: s.layout, deploy: s.deploy });
     if (carried.deploy !== s.deploy) ctx.set({ deploy: carried.deploy });
-    show({ ...doc, root: r.root }, layout, r.next);
+    show({ ...doc, root: r.root }, layout, r.next, at !== undefined && id !== undefined ? { id, at } : undefined);
     // A block just added is selected: the inspector shows what it needs set; a renamed selection stays selected.
     if (command.kind === 'addBlock' && id?.startsWith('block:') === true) ctx.set(selectionState({ ...NO_SELECTION, blocks: [id.slice('block:'.length)] }));
     if (command.kind === 'renameBlock' && s.selection.blocks.includes(command.name)) {

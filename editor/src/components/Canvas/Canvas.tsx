@@ -1,8 +1,9 @@
 // The canvas: the flat model of the document, laid out by canvas/layout.ts
 // with the user's own positions over it (the layout sidecar). Its gestures
 // are document commands: a palette item dropped adds a block or mounts a
-// subsystem there, a drag from handle to handle connects, a root-level node
-// (or a selection of them) dragged keeps its new place. The selection is the
+// subsystem (the store puts it at the free spot nearest to the drop), a
+// drag from handle to handle connects, a root-level node (or a selection of
+// them) dragged keeps exactly its new place. The selection is the
 // store's: clicking a block, a subsystem or a connection selects it,
 // Ctrl/Meta+click adds or takes it out, Shift+drag selects what the box
 // holds (React Flow's select changes, fed into the store); the keys are
@@ -10,8 +11,8 @@
 import { Background, Controls, MiniMap, ReactFlow, type EdgeChange, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
 import { useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
-import { clearSpot, connectCommand, handlePair, markOverridden, markRemoved, placeNodes } from '../../canvas/gestures';
-import { blockNodeId, droppedBlockSize, groupNodeId, layoutFlat, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
+import { canvasGraph, connectCommand, handlePair, placeNodes } from '../../canvas/gestures';
+import { blockNodeId, groupNodeId, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
 import type { DocumentState, DocumentStore, SelectionElement } from '../../store/documentStore';
 import { isSelected } from '../../store/selection';
 import { edgeTypes } from './FeedbackEdge';
@@ -26,12 +27,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   const flow = useRef<ReactFlowInstance<CanvasNode, CanvasEdge> | null>(null);
   // Where a node is while it is dragged (the document gets the place when it is dropped).
   const [moving, setMoving] = useState<Record<string, { x: number; y: number }>>({});
-  // With removes, the model without them is laid out (a removed element keeps its place) and what they take away is marked.
-  const graph = useMemo(() => {
-    if (doc.flat === undefined) return { nodes: [], edges: [] };
-    if (doc.removed === undefined) return markOverridden(layoutFlat(doc.flat, doc.catalog, { collapsed: doc.collapsed }), doc.flat);
-    return markOverridden(markRemoved(layoutFlat(doc.removed.flat, doc.catalog, { collapsed: doc.collapsed }), doc.removed), doc.flat);
-  }, [doc.flat, doc.removed, doc.catalog, doc.collapsed]);
+  const graph = useMemo(() => canvasGraph(doc.flat, doc.removed, doc.catalog, doc.collapsed), [doc.flat, doc.removed, doc.catalog, doc.collapsed]);
   const placed = useMemo(() => placeNodes(graph.nodes, { ...doc.layout, ...moving }), [graph, doc.layout, moving]);
   const selection = doc.selection;
   const nodes = useMemo(() => {
@@ -54,9 +50,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     const file = e.dataTransfer.getData(DRAG_MOUNT_FILE);
     if (type === '' && file === '') return;
     e.preventDefault();
-    const dropped = flow.current?.screenToFlowPosition({ x: e.clientX, y: e.clientY }) ?? { x: 0, y: 0 };
-    // A block goes where it was dropped unless it would cover a node there; a subsystem's size is known only once it is read.
-    const at = type !== '' ? clearSpot(dropped, droppedBlockSize(doc.catalog, type), nodes) : dropped;
+    // The store moves the node to the free spot nearest to this one once it knows its size (a subsystem's, once its file is composed).
+    const at = flow.current?.screenToFlowPosition({ x: e.clientX, y: e.clientY }) ?? { x: 0, y: 0 };
     // Nothing open yet: the first drop starts a new system.
     if (doc.document === undefined && doc.status === 'empty') store.newSystem();
     if (type !== '') store.apply({ kind: 'addBlock', type }, at);
@@ -78,7 +73,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     }
   };
 
-  // Every node dragged along (a multi-selection, by a node or by the box around a selection) keeps its place, as one undo step.
+  // Every node dragged along (a multi-selection, by a node or by the box around a selection) keeps its place, as one undo
+  // step, exactly (a drag is never moved clear of other nodes: only a palette drop is).
   const dropMoved = (): void => {
     setMoving({});
     store.moveNodes(moving);
