@@ -45,7 +45,7 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
       <section className="inspector" data-testid="inspector">
         <h2>Inspector</h2>
         <p className="hint">{doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports, a subsystem, or a connection.'}</p>
-        {doc.flat !== undefined && <NodeConfigurations flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />}
+        {doc.flat !== undefined && <NodeConfigurations key="node-configurations" flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />}
       </section>
     );
   }
@@ -67,6 +67,8 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
   // Keys of this block the root's remove entries take away (a remove without keys takes them all).
   const removes = (doc.document?.root.remove?.configurations ?? []).filter((r) => r.name === block.name);
   const removedKeys = new Set(removes.some((r) => r.keys === undefined) ? defaults : removes.flatMap((r) => r.keys ?? []));
+  // Sibling keys below are prefixed by what they are: a block's actions and its schedule keyed by the bare
+  // name collided for a trig, and React then kept the old actions row (Delete acted on the block before).
   const trig = doc.flat !== undefined && isTrig({ flat: doc.flat, catalog: doc.catalog }, block.name);
   return (
     <section className="inspector" data-testid="inspector" data-block={block.name}>
@@ -82,7 +84,7 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
         </dd>
       </dl>
       {cat?.doc && <p className="doc">{cat.doc}</p>}
-      {doc.document !== undefined && <BlockActions key={block.name} name={block.name} own={(doc.document.root.blocks ?? []).some((b) => b.name === block.name)} apply={apply} />}
+      {doc.document !== undefined && <BlockActions key={`actions:${block.name}`} name={block.name} own={(doc.document.root.blocks ?? []).some((b) => b.name === block.name)} apply={apply} />}
       <h4>Configuration</h4>
       {Object.keys(config).length === 0 && defaults.length === 0 && <p className="hint">no configuration</p>}
       <table className="configs">
@@ -122,7 +124,7 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
           ))}
         </tbody>
       </table>
-      {trig && doc.flat !== undefined && <ScheduleView key={block.name} trig={block.name} doc={doc} store={store} />}
+      {trig && doc.flat !== undefined && <ScheduleView key={`schedule:${block.name}`} trig={block.name} doc={doc} store={store} />}
       <h4>Ports</h4>
       {ports.length === 0 && <p className="hint">{cat ? 'no ports' : 'unknown to the catalog'}</p>}
       <table className="ports">
@@ -144,7 +146,7 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
           ))}
         </tbody>
       </table>
-      {doc.flat !== undefined && <NodeConfigurations flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />}
+      {doc.flat !== undefined && <NodeConfigurations key="node-configurations" flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />}
     </section>
   );
 }
