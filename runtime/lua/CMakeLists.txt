@@ -29,7 +29,7 @@ endforeach()
 function(ubx_lua_register_run_examples)
   if(TARGET ubx-launch AND TARGET ubx-mq AND NOT UBX_BLOCKS)
     add_test(NAME lua_composition_examples_run
-      COMMAND bash "${UBX_LUA_DIR}/tests/run_examples.sh")
+      COMMAND ${UBX_ISOLATED} bash "${UBX_LUA_DIR}/tests/run_examples.sh")
     set_tests_properties(lua_composition_examples_run PROPERTIES
       ENVIRONMENT "UBX_LAUNCH=$<TARGET_FILE:ubx-launch>;UBX_MQ=$<TARGET_FILE:ubx-mq>;UBX_MODULES=${UBX_MODULE_DIR}"
       LABELS mqueue TIMEOUT 120)

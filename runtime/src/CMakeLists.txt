@@ -58,9 +58,15 @@ list(SORT UBX_CORE_TESTS)
 if(UBX_SANITIZE)
   list(REMOVE_ITEM UBX_CORE_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/test_steppath.c")
 endif()
+# test_log opens its node's log ring in /dev/shm: its own, fresh (ISOLATED).
+set(UBX_CORE_SHM_TESTS test_log)
 foreach(src ${UBX_CORE_TESTS})
   get_filename_component(name "${src}" NAME_WE)
-  ubx_add_c_test(${name} SOURCES "${src}" testutil.c)
+  set(isolated "")
+  if(name IN_LIST UBX_CORE_SHM_TESTS)
+    set(isolated ISOLATED LABELS shm)
+  endif()
+  ubx_add_c_test(${name} SOURCES "${src}" testutil.c ${isolated})
   target_compile_definitions(${name} PRIVATE
     UBX_TESTMOD_DIR="${UBX_TESTMOD_DIR}"
     UBX_TEST_SRC_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

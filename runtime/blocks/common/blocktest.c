@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/vfs.h>
 
@@ -178,15 +177,13 @@ int bt_log_contains(ubx_node_t *nd, const char *needle)
 	return s.found;
 }
 
-void bt_mqueue_mount(void)
+void bt_mqueue_require(void)
 {
 	struct statfs st;
 
 	if (statfs("/dev/mqueue", &st) == 0 && st.f_type == 0x19800202) /* MQUEUE_MAGIC */
 		return;
-	if (mkdir("/dev/mqueue", 01777) && errno != EEXIST)
-		bt_fail(__FILE__, __LINE__, "mkdir /dev/mqueue: %s", strerror(errno));
-	if (mount("none", "/dev/mqueue", "mqueue", 0, NULL) && errno != EBUSY)
-		bt_fail(__FILE__, __LINE__, "mount -t mqueue none /dev/mqueue: %s", strerror(errno));
-	fprintf(stderr, "test set-up: mounted the mqueue file system at /dev/mqueue\n");
+	bt_fail(__FILE__, __LINE__,
+		"no mqueue file system at /dev/mqueue: run the test through "
+		"runtime/tests/isolated.sh (as CTest does), which mounts one");
 }

@@ -68,9 +68,10 @@ void bt_connect(ubx_block_t *b, const char *port, ubx_block_t *iblock);
  * it) and tells whether some message contained `needle`. */
 int bt_log_contains(ubx_node_t *nd, const char *needle);
 
-/* Makes sure an mqueue file system is mounted at /dev/mqueue (mounting it,
- * we run as root, when it is not: the tests say so on stderr); exits on
- * failure. */
-void bt_mqueue_mount(void);
+/* Checks that an mqueue file system is mounted at /dev/mqueue; exits
+ * naming the set-up when not. The test does not mount one itself:
+ * runtime/tests/isolated.sh, which CTest runs it through, gives each test
+ * its own. */
+void bt_mqueue_require(void);
 
 #endif

@@ -2,4 +2,4 @@
 # compiled into tools/ubx-mq.
 ubx_add_module(mqueue SOURCES mqueue.c mq_name.c ../common/blkcfg.c LIBS rt)
 ubx_add_c_test(test_mqueue SOURCES test_mqueue.c mq_name.c ../common/blocktest.c
-  LIBS rt Threads::Threads LABELS mqueue)
+  LIBS rt Threads::Threads LABELS mqueue ISOLATED)

@@ -189,7 +189,7 @@ int main(void)
 {
 	ubx_node_t *nd;
 
-	bt_mqueue_mount();
+	bt_mqueue_require();
 	snprintf(rt_id, sizeof(rt_id), "rt%d.out", (int)getpid());
 	snprintf(rt_name, sizeof(rt_name), "/ubx:double:3:%s", rt_id);
 	snprintf(rt_file, sizeof(rt_file), "/dev/mqueue%s", rt_name);

@@ -3,17 +3,14 @@
 # UBX_MODULES; every test runs ubx-launch from the build tree.
 set -u
 
-# Every launcher test runs in its own PID, IPC and mount namespaces (we are
-# root): its message queues (/dev/mqueue, mounted fresh) cannot clash with
-# another test or a running system, and when the test ends the kernel ends
-# every process it left, so nothing outlives it. /proc is the namespace's own
-# (LeakSanitizer reads it).
+# Every launcher test runs in its own PID, IPC and mount namespaces with
+# /dev/mqueue and /dev/shm mounted fresh (runtime/tests/isolated.sh): its
+# message queues cannot clash with another test or a running system, and
+# when the test ends the kernel ends every process it left, so nothing
+# outlives it. /proc is the namespace's own (LeakSanitizer reads it).
 if [ -z "${UBX_TEST_ISOLATED:-}" ]; then
-  exec unshare --ipc --mount --pid --fork --mount-proc --propagation private \
-    env UBX_TEST_ISOLATED=1 bash "$0" "$@"
+  exec bash "$UBX_ROOT/runtime/tests/isolated.sh" bash "$0" "$@"
 fi
-mkdir -p /dev/mqueue
-mount -t mqueue none /dev/mqueue || { echo "FAIL: cannot mount /dev/mqueue" >&2; exit 1; }
 
 LAUNCH="$UBX_BUILD/bin/ubx-launch"
 MQ="$UBX_BUILD/bin/ubx-mq"

@@ -17,7 +17,8 @@
 #   -k FILE    kernel image (default: the newest /boot/vmlinuz-* that has a
 #              /lib/modules/<version>)
 # SCRIPT runs under busybox sh in the guest (/bin holds busybox's applets;
-# /proc, /sys, /dev, /dev/shm, /dev/mqueue and /tmp are mounted; lo is up);
+# /proc, /sys, /dev, /dev/shm and /dev/mqueue are mounted, /tmp is a writable
+# directory of the guest's root, which is in RAM already; lo is up);
 # its output goes to the serial console, which this script prints. When it
 # exits, the guest's init prints "qemu-run: result N" and powers off; this
 # script exits N. Without that line (a hang past -t, a kernel panic) it
@@ -88,6 +89,9 @@ cp "$busybox" "$root/bin/busybox"
 for f in "${files[@]}"; do
   [ -e "$f" ] || die "-f $f: no such file or directory"
   case "$f" in /*) ;; *) die "-f $f: give an absolute path (it is the path in the guest too)" ;; esac
+  # The guest mounts its own file systems on these: files put there would be
+  # hidden. Anywhere else (a checkout under /tmp too) is the guest's root.
+  case "$f" in /proc/* | /sys/* | /dev/*) die "-f $f: under /proc, /sys or /dev, which the guest mounts over" ;; esac
   if [ -d "$f" ]; then
     while IFS= read -r -d '' x; do put_with_libs "$x"; done < <(find "$f" \( -type f -o -type l \) -print0)
   else
@@ -124,7 +128,7 @@ mount -t devtmpfs dev /dev
 mkdir -p /dev/shm /dev/mqueue
 mount -t tmpfs shm /dev/shm
 mount -t mqueue mqueue /dev/mqueue
-mount -t tmpfs tmp /tmp
+chmod 1777 /tmp
 echo "qemu-run: init"
 while read -r ko; do insmod "/lib/modules/$ko" || echo "qemu-run: insmod $ko failed"; done </etc/modules
 ip link set up lo

@@ -8,7 +8,7 @@ install(TARGETS ubx-mq RUNTIME DESTINATION bin)
 
 # The tool against real queues held by ubx/mqueue blocks of the test itself
 # (needs the mqueue, cconst and random modules).
-ubx_add_c_test(test_ubx_mq SOURCES test_ubx_mq.c ../../blocks/common/blocktest.c LIBS rt LABELS mqueue)
+ubx_add_c_test(test_ubx_mq SOURCES test_ubx_mq.c ../../blocks/common/blocktest.c LIBS rt LABELS mqueue ISOLATED)
 target_compile_definitions(test_ubx_mq PRIVATE UBX_MQ_BIN="$<TARGET_FILE:ubx-mq>")
 add_dependencies(test_ubx_mq ubx-mq)
 
@@ -27,7 +27,7 @@ if(UBX_BLOCKS)
 endif()
 if(TARGET ubx-launch AND UBX_MQ_LAUNCH_OK)
   add_test(NAME test_ubx_mq_launch
-    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_launch.sh" $<TARGET_FILE:ubx-launch> $<TARGET_FILE:ubx-mq>)
+    COMMAND ${UBX_ISOLATED} bash "${CMAKE_CURRENT_SOURCE_DIR}/test_launch.sh" $<TARGET_FILE:ubx-launch> $<TARGET_FILE:ubx-mq>)
   set_tests_properties(test_ubx_mq_launch PROPERTIES
     ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}" TIMEOUT 120 LABELS mqueue)
 endif()

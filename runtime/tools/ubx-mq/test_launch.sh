@@ -13,11 +13,10 @@ trap 'kill "$lpid" 2>/dev/null; wait "$lpid" 2>/dev/null; rm -rf "$dir"' EXIT
 
 fail() { echo "test_launch.sh: $*" >&2; exit 1; }
 
-# the mqueue file system, for `ubx-mq list` and mq_id lookup (we are root)
-if ! grep -q " /dev/mqueue mqueue " /proc/mounts; then
-  mkdir -p /dev/mqueue && mount -t mqueue none /dev/mqueue || fail "cannot mount /dev/mqueue"
-  echo "test set-up: mounted the mqueue file system at /dev/mqueue" >&2
-fi
+# the mqueue file system, for `ubx-mq list` and mq_id lookup: CTest runs
+# this test through runtime/tests/isolated.sh, which mounts a fresh one
+grep -q " /dev/mqueue mqueue " /proc/mounts ||
+  fail "no mqueue file system at /dev/mqueue: run it through runtime/tests/isolated.sh"
 
 cat > "$dir/system.usc" <<USC
 local bd = require("blockdiagram")

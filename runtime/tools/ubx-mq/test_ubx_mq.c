@@ -161,7 +161,7 @@ int main(void)
 	int pid = (int)getpid();
 	ubx_node_t *nd;
 
-	bt_mqueue_mount();
+	bt_mqueue_require();
 	nd = bt_node(modules);
 	test_doubles(nd, pid);
 	test_struct(nd, pid);
