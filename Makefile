@@ -11,10 +11,10 @@ JOBS := $(shell nproc)
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
   luajit libluajit-5.1-dev libexpat1-dev chromium rt-tests valgrind can-utils \
   clang libclang-rt-14-dev lua5.1 time util-linux \
-  qemu-system-x86 linux-image-amd64 busybox-static
+  qemu-system-x86 linux-image-amd64 busybox-static clang-format
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
-  test-asan test-ts test-e2e bench demo clean catalog
+  test-asan test-ts test-e2e bench demo clean catalog format lint
 
 setup:
 	@bash scripts/setup.sh $(DEB_PACKAGES)
@@ -43,11 +43,26 @@ run: build
 
 test: build build-asan
 	@status=0; \
+	$(MAKE) --no-print-directory lint || status=1; \
 	$(MAKE) --no-print-directory test-runtime || status=1; \
 	$(MAKE) --no-print-directory test-asan || status=1; \
 	$(MAKE) --no-print-directory test-ts || status=1; \
 	$(MAKE) --no-print-directory test-e2e || status=1; \
 	exit $$status
+
+# One formatter per language: Prettier for TypeScript, clang-format for C
+# (.prettierrc.json, .clang-format); `make lint` fails on any file they
+# would change, and runs ESLint (typescript-eslint, import-x/no-cycle).
+C_SOURCES = $(shell git ls-files '*.c' '*.h')
+
+format: setup
+	npx prettier --write --log-level warn .
+	@clang-format -i $(C_SOURCES)
+
+lint: setup
+	npx prettier --check --log-level warn .
+	@echo "clang-format --dry-run --Werror (C sources)"; clang-format --dry-run --Werror $(C_SOURCES)
+	npx eslint --max-warnings 0 .
 
 test-runtime:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

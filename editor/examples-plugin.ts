@@ -43,7 +43,11 @@ export function examplesPlugin(examplesDir: string): Plugin {
       return undefined;
     }
   };
-  const middleware = (req: { url?: string }, res: { setHeader(k: string, v: string): void; end(b: string): void; statusCode: number }, next: () => void): void => {
+  const middleware = (
+    req: { url?: string },
+    res: { setHeader(k: string, v: string): void; end(b: string): void; statusCode: number },
+    next: () => void,
+  ): void => {
     if (!req.url?.startsWith('/examples/')) return next();
     void serve(req.url).then((found) => {
       // A missing example is a 404, not the page's SPA fallback: the editor's

@@ -106,12 +106,15 @@ export class EditorPage {
     const viewport = this.page.locator('.react-flow__viewport');
     let last = '';
     await expect
-      .poll(async () => {
-        const now = (await viewport.getAttribute('style')) ?? '';
-        const same = now === last;
-        last = now;
-        return same;
-      }, { intervals: [100] })
+      .poll(
+        async () => {
+          const now = (await viewport.getAttribute('style')) ?? '';
+          const same = now === last;
+          last = now;
+          return same;
+        },
+        { intervals: [100] },
+      )
       .toBe(true);
   }
 

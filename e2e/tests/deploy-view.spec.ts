@@ -24,7 +24,15 @@ test('a ptrig bound in the deploy view runs the exported system with its deploy.
   await expect(deploy.view.getByTestId('deploy-composable-warning')).toHaveCount(0);
 
   await deploy.startBinding('trig');
-  await deploy.fill({ 'period.sec': '0', 'period.usec': '1000', sched_policy: 'SCHED_FIFO', sched_priority: '200', autostop_steps: '200', tstats_mode: '1', tstats_profile_path: stats });
+  await deploy.fill({
+    'period.sec': '0',
+    'period.usec': '1000',
+    sched_policy: 'SCHED_FIFO',
+    sched_priority: '200',
+    autostop_steps: '200',
+    tstats_mode: '1',
+    tstats_profile_path: stats,
+  });
   await deploy.submit();
   await expect(deploy.fieldProblem('sched_priority')).toHaveText("block 'ptrig': sched_priority 200 out of range for SCHED_FIFO (1..99 expected)");
   await expect(deploy.field('sched_priority')).toHaveValue('200');
@@ -125,7 +133,7 @@ test('a deploy file from disk opens into the deploy view; the deploy document su
   // A file that does not compose with the system is refused with the reason.
   const bad = mine.replace('#trig', '#nosuch');
   await deploy.view.getByTestId('deploy-open-file-input').setInputFiles({ name: 'bad.usc', mimeType: 'text/plain', buffer: Buffer.from(bad) });
-  await expect(deploy.view.getByTestId('deploy-open-problem')).toContainText("does not compose with composition/rndchain.usc");
+  await expect(deploy.view.getByTestId('deploy-open-problem')).toContainText('does not compose with composition/rndchain.usc');
   await expect(deploy.view.getByTestId('deploy-open-problem')).toContainText('nosuch');
 
   await page.reload();

@@ -8,11 +8,17 @@ import { EditorPage } from '../pages/EditorPage';
 
 type Box = { id: string; x: number; y: number; width: number; height: number };
 
-const overlaps = (a: Omit<Box, 'id'>, b: Omit<Box, 'id'>): boolean => a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+const overlaps = (a: Omit<Box, 'id'>, b: Omit<Box, 'id'>): boolean =>
+  a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
 
 /** The pairs of root-level nodes whose boxes overlap (none, when every drop was placed clear). */
 function overlapping(boxes: readonly Box[]): string[] {
-  return boxes.flatMap((a, i) => boxes.slice(i + 1).filter((b) => overlaps(a, b)).map((b) => `${a.id} over ${b.id}`));
+  return boxes.flatMap((a, i) =>
+    boxes
+      .slice(i + 1)
+      .filter((b) => overlaps(a, b))
+      .map((b) => `${a.id} over ${b.id}`),
+  );
 }
 
 /** Where a node is drawn, relative to the canvas (the drop helpers' coordinates). */

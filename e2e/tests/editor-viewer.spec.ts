@@ -82,7 +82,9 @@ test('a bd.load of a missing file names the loading file and line', async ({ pag
   await editor.open();
   await editor.openExample('composition/deep_composition.usc');
   await expect(editor.status).toHaveAttribute('data-status', 'failed');
-  await expect(editor.problems.getByTestId('problem').first()).toContainText(/^error composition\/deep_composition\.usc:\d+: cannot find usc file 'deep_mid\.usc'/);
+  await expect(editor.problems.getByTestId('problem').first()).toContainText(
+    /^error composition\/deep_composition\.usc:\d+: cannot find usc file 'deep_mid\.usc'/,
+  );
 });
 
 test('every example opens; all but the deploy-time files compose; the canvas reports nothing', async ({ page }) => {

@@ -8,10 +8,7 @@ import { expect, test } from '@playwright/test';
 import { EditorPage } from '../pages/EditorPage';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-const target =
-  process.env.EDITOR_SCREENSHOT === '1'
-    ? path.resolve(here, '../../docs/editor.png')
-    : path.resolve(here, '../test-results/editor.png');
+const target = process.env.EDITOR_SCREENSHOT === '1' ? path.resolve(here, '../../docs/editor.png') : path.resolve(here, '../test-results/editor.png');
 
 test('screenshot of a composition example for docs/editor.png', async ({ page }) => {
   await page.setViewportSize({ width: 1400, height: 850 });

@@ -73,9 +73,15 @@ export function App() {
       <header>
         <span>usc editor</span>
         <span className="doc-title" data-testid="status" data-status={doc.status}>
-          {doc.root ?? ''} {doc.origin !== undefined && originText(doc.origin)}<em>{STATUS_TEXT[doc.status]}</em>
+          {doc.root ?? ''} {doc.origin !== undefined && originText(doc.origin)}
+          <em>{STATUS_TEXT[doc.status]}</em>
           {doc.flat && ` · ${doc.flat.blocks.length} blocks, ${doc.flat.connections.length} connections`}
-          {doc.readOnly !== undefined && doc.status === 'ready' && <em className="read-only" title={doc.readOnly}> · read-only</em>}
+          {doc.readOnly !== undefined && doc.status === 'ready' && (
+            <em className="read-only" title={doc.readOnly}>
+              {' '}
+              · read-only
+            </em>
+          )}
         </span>
         <Toolbar doc={doc} store={store} leaveAddress={leaveAddress} mayReplace={mayReplace} />
       </header>

@@ -1,8 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { examplesByFolder, fetchExampleList } from './exampleList';
 
-const respond = (status: number, body: unknown): typeof fetch =>
-  (async () => new Response(JSON.stringify(body), { status })) as typeof fetch;
+const respond = (status: number, body: unknown): typeof fetch => (async () => new Response(JSON.stringify(body), { status })) as typeof fetch;
 
 describe('fetchExampleList', () => {
   it('returns the file names the server lists', async () => {

@@ -51,12 +51,12 @@ static int launch_signals_install(void)
 }
 
 static const char *const launch_level_names[] = { "EMERG", "ALERT", "CRIT", "ERR",
-						  "WARN",  "NOTICE", "INFO", "DEBUG" };
+	"WARN", "NOTICE", "INFO", "DEBUG" };
 
 /* Log sink: one line per message on stderr, unless the message's level is
  * above *ctx (an int, the highest level printed). Never fails. */
 static void launch_log_sink(void *ctx, int level, const char *src, const char *msg,
-			    const struct ubx_timespec *ts)
+	const struct ubx_timespec *ts)
 {
 	const char *lname = (level >= 0 && level <= UBX_LOGLEVEL_DEBUG) ? launch_level_names[level] : "?";
 
@@ -125,8 +125,7 @@ static int launch_host_wait(lua_State *L)
 			return 1;
 		}
 		clock_gettime(CLOCK_MONOTONIC, &now);
-		if (seconds >= 0 && (now.tv_sec > end.tv_sec ||
-				     (now.tv_sec == end.tv_sec && now.tv_nsec >= end.tv_nsec))) {
+		if (seconds >= 0 && (now.tv_sec > end.tv_sec || (now.tv_sec == end.tv_sec && now.tv_nsec >= end.tv_nsec))) {
 			lua_pushstring(L, "timeout");
 			return 1;
 		}
@@ -187,7 +186,7 @@ static int launch_bytecode_searcher(lua_State *L)
 	for (size_t i = 0; i <= n; i++)
 		rel[i] = name[i] == '.' ? '/' : name[i];
 	if ((size_t)snprintf(src, sizeof(src), "%s/%s.lua", src_dir, rel) >= sizeof(src) ||
-	    (size_t)snprintf(bc, sizeof(bc), "%s/%s.lua", bc_dir, rel) >= sizeof(bc))
+		(size_t)snprintf(bc, sizeof(bc), "%s/%s.lua", bc_dir, rel) >= sizeof(bc))
 		return 0;
 	if (stat(src, &ss) != 0 || stat(bc, &bs) != 0 || !launch_not_older(&bs, &ss))
 		return 0;
@@ -316,7 +315,7 @@ int main(int argc, char **argv)
 	int status;
 
 	lua_dir = launch_find("UBX_LUA_DIR", UBX_LAUNCH_BUILD_LUA_DIR, UBX_LAUNCH_INSTALL_LUA_DIR,
-			      "/ubx/launcher.lua");
+		"/ubx/launcher.lua");
 	if (!lua_dir) {
 		fprintf(stderr, "ubx-launch: Lua code not found (ubx/launcher.lua under $UBX_LUA_DIR, %s or %s)\n",
 			UBX_LAUNCH_BUILD_LUA_DIR, UBX_LAUNCH_INSTALL_LUA_DIR);

@@ -97,13 +97,13 @@ int ubx_block_rm(ubx_node_t *nd, const char *name)
 		return ubx__fail(nd, name, UBX_ENOBLOCK, "no such block");
 	if (b->state != UBX_STATE_PREINIT)
 		return ubx__fail(nd, name, UBX_EINVALID_STATE, "cannot remove a block in state %s (clean it up first)",
-				 ubx_block_state_name(b->state));
+			ubx_block_state_name(b->state));
 	for (i = 0; i < bi->num_users; i++) {
 		const ubx_port_t *p = bi->users[i];
 
 		if (p->block->state == UBX_STATE_ACTIVE)
 			return ubx__fail(nd, name, UBX_EBUSY, "connected to %s.%s, which is active", p->block->name,
-					 p->name);
+				p->name);
 	}
 	ubx__iblock_forget_users(b);
 	for (i = 0; i < b->num_ports; i++)
@@ -136,10 +136,14 @@ ubx_block_t *ubx_block_at(const ubx_node_t *nd, size_t i)
 const char *ubx_block_state_name(int state)
 {
 	switch (state) {
-	case UBX_STATE_PREINIT: return "preinit";
-	case UBX_STATE_INACTIVE: return "inactive";
-	case UBX_STATE_ACTIVE: return "active";
-	default: return "unknown";
+	case UBX_STATE_PREINIT:
+		return "preinit";
+	case UBX_STATE_INACTIVE:
+		return "inactive";
+	case UBX_STATE_ACTIVE:
+		return "active";
+	default:
+		return "unknown";
 	}
 }
 
@@ -152,7 +156,7 @@ static int block_expect(ubx_block_t *b, int from, const char *op)
 	if (b->state == from)
 		return UBX_OK;
 	return ubx__fail(b->node, b->name, UBX_EINVALID_STATE, "cannot %s in state %s (needs %s)", op,
-			 ubx_block_state_name(b->state), ubx_block_state_name(from));
+		ubx_block_state_name(b->state), ubx_block_state_name(from));
 }
 
 /* Every config within its bounds: required ones (min >= 1) set, none longer
@@ -166,7 +170,7 @@ static int block_check_configs(ubx_block_t *b)
 
 		if (c->value.len == 0 && c->min > 0)
 			return ubx__fail(b->node, b->name, UBX_ECONFIG_UNSET, "required config '%s' (%s) is not set",
-					 c->name, c->type->name);
+				c->name, c->type->name);
 		if (ubx__config_check_len(c, c->value.len))
 			return UBX_ECONFIG_LEN;
 	}
@@ -192,7 +196,7 @@ static int block_hook_failed(ubx_block_t *b, const char *op, int ret, int fallba
 	const char *why = b->node->hook_msg[0] ? b->node->hook_msg : ubx_strerror(ret);
 
 	return ubx__fail(b->node, b->name, (ret > UBX__ERR_FIRST && ret < UBX__ERR_END) ? ret : fallback,
-			 "%s failed: %s", op, why);
+		"%s failed: %s", op, why);
 }
 
 /* preinit -> inactive. UBX_EINVALID_STATE, UBX_ECONFIG_UNSET,

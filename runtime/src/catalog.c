@@ -79,13 +79,27 @@ static void json_string_body(struct json *j, const char *s)
 		char esc[8];
 
 		switch (c) {
-		case '"': json_raw(j, "\\\"", 2); break;
-		case '\\': json_raw(j, "\\\\", 2); break;
-		case '\b': json_raw(j, "\\b", 2); break;
-		case '\f': json_raw(j, "\\f", 2); break;
-		case '\n': json_raw(j, "\\n", 2); break;
-		case '\r': json_raw(j, "\\r", 2); break;
-		case '\t': json_raw(j, "\\t", 2); break;
+		case '"':
+			json_raw(j, "\\\"", 2);
+			break;
+		case '\\':
+			json_raw(j, "\\\\", 2);
+			break;
+		case '\b':
+			json_raw(j, "\\b", 2);
+			break;
+		case '\f':
+			json_raw(j, "\\f", 2);
+			break;
+		case '\n':
+			json_raw(j, "\\n", 2);
+			break;
+		case '\r':
+			json_raw(j, "\\r", 2);
+			break;
+		case '\t':
+			json_raw(j, "\\t", 2);
+			break;
 		default:
 			if (c < 0x20) {
 				snprintf(esc, sizeof(esc), "\\u%04x", c);

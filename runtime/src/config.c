@@ -23,7 +23,7 @@ static void config_free(struct ubx_config_impl *ci)
 }
 
 struct ubx_config_impl *ubx__config_attach(ubx_block_t *b, const char *name, const char *doc,
-					   const ubx_proto_config_t *pc)
+	const ubx_proto_config_t *pc)
 {
 	struct ubx_config_impl *ci = calloc(1, sizeof(*ci));
 	ubx_config_t *c = ci ? &ci->pub : NULL;
@@ -74,9 +74,9 @@ int ubx__config_check_len(const ubx_config_t *c, size_t len)
 		return UBX_OK;
 	if (c->max == 0)
 		return ubx__fail(c->block->node, c->block->name, UBX_ECONFIG_LEN,
-				 "config '%s': %zu elements, expected at least %u", c->name, len, c->min);
+			"config '%s': %zu elements, expected at least %u", c->name, len, c->min);
 	return ubx__fail(c->block->node, c->block->name, UBX_ECONFIG_LEN, "config '%s': %zu elements, expected %u..%u",
-			 c->name, len, c->min, c->max);
+		c->name, len, c->min, c->max);
 }
 
 /* A copy of len elements with one zero byte after them, so that a char
@@ -104,7 +104,7 @@ static void config_apply_loglevel(ubx_block_t *b, const ubx_config_t *c)
 	long long level;
 
 	if (strcmp(c->name, "loglevel") == 0 && c->value.len > 0 &&
-	    ubx__int_value(c->type, c->value.ptr, &level) == 0 && level >= 0 && level <= INT_MAX)
+		ubx__int_value(c->type, c->value.ptr, &level) == 0 && level >= 0 && level <= INT_MAX)
 		b->loglevel = (int)level;
 }
 
@@ -126,8 +126,8 @@ static int config_replace(ubx_block_t *b, ubx_config_t *c, void *value, size_t l
 		ubx__hook_end(b);
 		if (ret)
 			ret = ubx__fail(b->node, b->name, ret < 0 ? ret : UBX_ECONFIG_VALUE,
-					"config '%s': refused by the block: %s", c->name,
-					b->node->hook_msg[0] ? b->node->hook_msg : ubx_strerror(ret));
+				"config '%s': refused by the block: %s", c->name,
+				b->node->hook_msg[0] ? b->node->hook_msg : ubx_strerror(ret));
 	}
 	if (ret) {
 		c->value = old;
@@ -156,14 +156,14 @@ int ubx_config_set(ubx_block_t *b, const char *name, const void *data, size_t le
 	c = ubx_config_get(b, name);
 	if (!c)
 		return ubx__fail(b->node, b->name, UBX_ENOCONFIG, "no config '%s' (block type %s)", name,
-				 b->proto->name);
+			b->proto->name);
 	if ((c->attrs & UBX_CONFIG_CONST) && b->state == UBX_STATE_ACTIVE)
 		return ubx__fail(b->node, b->name, UBX_ECONFIG_CONST, "config '%s' is const: stop the block first", name);
 	if (ubx__config_check_len(c, len))
 		return UBX_ECONFIG_LEN;
 	if (b->state != UBX_STATE_PREINIT && ubx__config_shapes(b, name))
 		return ubx__fail(b->node, b->name, UBX_EINVALID_STATE,
-				 "config '%s' shapes ports or configs: set it before init", name);
+			"config '%s' shapes ports or configs: set it before init", name);
 	if (b->state != UBX_STATE_PREINIT && len == c->value.len && len > 0) {
 		memcpy(c->value.ptr, data, len * c->type->size);
 	} else {
@@ -197,7 +197,7 @@ long ubx_config_data(const ubx_block_t *b, const char *name, const char *type_na
 /* UBX_EEXIST, UBX_ENOTYPE, UBX_EINVALID_STATE (active), UBX_ENOMEM; the
  * block is unchanged then. */
 int ubx_config_add(ubx_block_t *b, const char *name, const char *doc, const char *type_name,
-		   uint32_t min, uint32_t max, uint32_t attrs)
+	uint32_t min, uint32_t max, uint32_t attrs)
 {
 	const ubx_type_t *type;
 	struct ubx_config_impl *ci;
@@ -235,10 +235,10 @@ int ubx_config_rm(ubx_block_t *b, const char *name)
 			continue;
 		if (!b->configs[i]->dynamic)
 			return ubx__fail(b->node, b->name, UBX_EINVALID_ARG,
-					 "config '%s' comes from the prototype and cannot be removed", name);
+				"config '%s' comes from the prototype and cannot be removed", name);
 		if (b->state == UBX_STATE_ACTIVE)
 			return ubx__fail(b->node, b->name, UBX_EINVALID_STATE, "config '%s': cannot remove while active",
-					 name);
+				name);
 		ubx__config_detach(b, i);
 		return UBX_OK;
 	}

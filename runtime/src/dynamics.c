@@ -39,7 +39,7 @@ static int dep_type(const ubx_block_t *b, const char *owner, const char *ref, co
 	*type = ubx__type_get_n(b->node, c->value.ptr, n);
 	if (!*type)
 		return ubx__fail(b->node, b->name, UBX_ENOTYPE, "%s: %s names unknown type '%.*s'", owner, ref,
-				 (int)n, (const char *)c->value.ptr);
+			(int)n, (const char *)c->value.ptr);
 	return UBX_OK;
 }
 
@@ -48,7 +48,7 @@ static int dep_type(const ubx_block_t *b, const char *owner, const char *ref, co
  * UBX_ECONFIG_VALUE, naming ref, its value and what it gives (a range
  * whose top is the type's limit reads "lo or more"). */
 static int dep_int(const ubx_block_t *b, const char *owner, const char *what, const char *ref, long long lo,
-		   long long hi, long long *v, bool *set)
+	long long hi, long long *v, bool *set)
 {
 	const ubx_config_t *c = ubx_config_get(b, ref);
 	int ret;
@@ -59,15 +59,15 @@ static int dep_int(const ubx_block_t *b, const char *owner, const char *what, co
 	ret = ubx__int_value(c->type, c->value.ptr, v);
 	if (ret)
 		return ubx__fail(b->node, b->name, UBX_ECONFIG_VALUE, "config '%s': not an integer (the %s of '%s')",
-				 ref, what, owner);
+			ref, what, owner);
 	if (*v < lo || *v > hi) {
 		if (hi >= (long long)UINT32_MAX)
 			return ubx__fail(b->node, b->name, UBX_ECONFIG_VALUE,
-					 "config '%s': %lld is not a valid %s of '%s' (%lld or more)", ref, *v, what,
-					 owner, lo);
+				"config '%s': %lld is not a valid %s of '%s' (%lld or more)", ref, *v, what,
+				owner, lo);
 		return ubx__fail(b->node, b->name, UBX_ECONFIG_VALUE,
-				 "config '%s': %lld is not a valid %s of '%s' (%lld..%lld)", ref, *v, what, owner, lo,
-				 hi);
+			"config '%s': %lld is not a valid %s of '%s' (%lld..%lld)", ref, *v, what, owner, lo,
+			hi);
 	}
 	*set = true;
 	return UBX_OK;
@@ -106,7 +106,7 @@ static int config_want(const ubx_block_t *b, const ubx_proto_config_t *pc, struc
 	w->type = ubx_type_get(b->node, pc->type_name);
 	if (!w->type)
 		return ubx__fail(b->node, b->name, UBX_ENOTYPE, "config '%s': unknown type '%s' (module not loaded?)",
-				 pc->name, pc->type_name);
+			pc->name, pc->type_name);
 	return UBX_OK;
 }
 
@@ -120,7 +120,7 @@ static size_t port_default_len(size_t len)
  * declared type. *exists becomes false when a type is needed and none is
  * known yet (no default). */
 static int port_dir_type(const ubx_block_t *b, const ubx_proto_port_t *pp, const char *type_name,
-			 const ubx_type_t *configured, const ubx_type_t **type, bool *exists)
+	const ubx_type_t *configured, const ubx_type_t **type, bool *exists)
 {
 	*type = configured;
 	if (*type)
@@ -132,7 +132,7 @@ static int port_dir_type(const ubx_block_t *b, const ubx_proto_port_t *pp, const
 	*type = ubx_type_get(b->node, type_name);
 	if (!*type)
 		return ubx__fail(b->node, b->name, UBX_ENOTYPE, "port '%s': unknown type '%s' (module not loaded?)",
-				 pp->name, type_name);
+			pp->name, type_name);
 	return UBX_OK;
 }
 
@@ -165,7 +165,7 @@ static int port_want(const ubx_block_t *b, const ubx_proto_port_t *pp, struct po
 static bool port_matches(const ubx_port_t *p, const struct port_want *w)
 {
 	return w->exists && p->in_type == w->in_type && p->out_type == w->out_type &&
-	       p->in_len == (w->in_type ? w->in_len : 0) && p->out_len == (w->out_type ? w->out_len : 0);
+		p->in_len == (w->in_type ? w->in_len : 0) && p->out_len == (w->out_type ? w->out_len : 0);
 }
 
 static void port_set(ubx_port_t *p, const struct port_want *w)
@@ -222,7 +222,7 @@ static int shape_check(const ubx_block_t *b)
 		pi = port_instance(b, pp);
 		if (pi && ubx__port_connected(&pi->pub) && !port_matches(&pi->pub, &pw))
 			return ubx__fail(b->node, b->name, UBX_EBUSY,
-					 "port '%s' is connected and would change: configure before connecting", pp->name);
+				"port '%s' is connected and would change: configure before connecting", pp->name);
 	}
 	return UBX_OK;
 }
@@ -323,12 +323,12 @@ bool ubx__config_shapes(const ubx_block_t *b, const char *name)
 
 	for (pc = b->proto->configs; pc && pc->name; pc++)
 		if ((pc->type_config && strcmp(pc->type_config, name) == 0) ||
-		    (pc->len_config && strcmp(pc->len_config, name) == 0) ||
-		    (pc->count_config && strcmp(pc->count_config, name) == 0))
+			(pc->len_config && strcmp(pc->len_config, name) == 0) ||
+			(pc->count_config && strcmp(pc->count_config, name) == 0))
 			return true;
 	for (pp = b->proto->ports; pp && pp->name; pp++)
 		if ((pp->type_config && strcmp(pp->type_config, name) == 0) ||
-		    (pp->len_config && strcmp(pp->len_config, name) == 0))
+			(pp->len_config && strcmp(pp->len_config, name) == 0))
 			return true;
 	return false;
 }

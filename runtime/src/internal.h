@@ -40,13 +40,13 @@ struct ubx_node {
 	struct ubx_reg *types; /* items: const ubx_type_t * */
 	size_t num_types;
 	struct ubx_name_index type_index; /* name -> const ubx_type_t * */
-	struct ubx_reg *protos; /* items: const ubx_proto_t * */
+	struct ubx_reg *protos;           /* items: const ubx_proto_t * */
 	size_t num_protos;
 	struct ubx_name_index proto_index; /* name -> const ubx_proto_t * */
-	ubx_block_t **blocks; /* in creation order (ubx_block_at) */
+	ubx_block_t **blocks;              /* in creation order (ubx_block_at) */
 	size_t num_blocks;
 	struct ubx_name_index block_index; /* name -> ubx_block_t * */
-	atomic_int loglevel; /* read by every logging thread */
+	atomic_int loglevel;               /* read by every logging thread */
 	struct ubx_log_ring *log;
 	char errmsg[256]; /* detail of the last failure (ubx_node_last_error) */
 	/* While the control thread runs a block's init/start/on_config hook:
@@ -102,7 +102,7 @@ int ubx__fail(ubx_node_t *nd, const char *src, int code, const char *fmt, ...)
 /* Appends item, named name (its own name string), owned by the module
  * being loaded, and indexes it by name. UBX_ENOMEM (nothing added). */
 int ubx__reg_add(ubx_node_t *nd, struct ubx_reg **regs, size_t *num, struct ubx_name_index *ix,
-		 const void *item, const char *name);
+	const void *item, const char *name);
 /* Name of the module that registered item; "" for none or unknown. */
 const char *ubx__reg_module(const struct ubx_reg *regs, size_t num, const void *item);
 /* Removes every type and prototype registered by owner (from the index
@@ -151,7 +151,7 @@ void ubx__port_free(ubx_port_t *p);
  * ENOMEM. */
 struct ubx_port_impl *ubx__port_attach(ubx_block_t *b, const char *name, const char *doc, const ubx_proto_port_t *pp);
 struct ubx_config_impl *ubx__config_attach(ubx_block_t *b, const char *name, const char *doc,
-					   const ubx_proto_config_t *pc);
+	const ubx_proto_config_t *pc);
 /* Detaches and frees port/config i of b. */
 void ubx__port_detach(ubx_block_t *b, size_t i);
 void ubx__config_detach(ubx_block_t *b, size_t i);

@@ -80,7 +80,7 @@ struct ubx_log_ring {
 	 * drainer thread and a final drain at shutdown cannot interleave (drains
 	 * are never on the step path; writers take no lock). */
 	pthread_mutex_t reader_lock;
-	uint64_t tail;    /* this reader's next ticket */
+	uint64_t tail;        /* this reader's next ticket */
 	atomic_ulong dropped; /* messages this reader missed (read without the lock) */
 };
 
@@ -271,7 +271,7 @@ void ubx__log_write(const ubx_node_t *nd, int level, const char *src, const char
 			return;
 		}
 	} while (!atomic_compare_exchange_weak_explicit(&s->seq, &cur, 2 * t + 1, memory_order_acquire,
-							memory_order_relaxed));
+		memory_order_relaxed));
 	clock_gettime(CLOCK_REALTIME, &now); /* vDSO: no system call */
 	s->level = level;
 	s->sec = now.tv_sec;
@@ -324,7 +324,7 @@ static void log_note_hook_error(const ubx_block_t *b, const char *fmt, va_list a
 	ubx_node_t *nd = b->node;
 
 	if (atomic_load_explicit(&nd->hook_block, memory_order_acquire) == b &&
-	    pthread_equal(nd->hook_thread, pthread_self()) && nd->hook_msg[0] == '\0')
+		pthread_equal(nd->hook_thread, pthread_self()) && nd->hook_msg[0] == '\0')
 		vsnprintf(nd->hook_msg, sizeof(nd->hook_msg), fmt, ap);
 }
 
@@ -356,7 +356,7 @@ static size_t log_ring_drain(struct ubx_log_ring *r, ubx_log_sink_fn fn, void *c
 
 	if (head - r->tail > LOG_NUM_SLOTS) {
 		atomic_fetch_add_explicit(&r->dropped, (unsigned long)(head - LOG_NUM_SLOTS - r->tail),
-					  memory_order_relaxed);
+			memory_order_relaxed);
 		r->tail = head - LOG_NUM_SLOTS;
 	}
 	while (r->tail < head) {
@@ -380,7 +380,7 @@ static size_t log_ring_drain(struct ubx_log_ring *r, ubx_log_sink_fn fn, void *c
 				atomic_fetch_add_explicit(&r->dropped, 1, memory_order_relaxed);
 			}
 		} else if (seq > done ||
-			   atomic_load_explicit(&s->abandoned, memory_order_acquire) == t + 1) {
+			atomic_load_explicit(&s->abandoned, memory_order_acquire) == t + 1) {
 			atomic_fetch_add_explicit(&r->dropped, 1, memory_order_relaxed);
 		} else {
 			break; /* ticket t is still being written */
@@ -441,7 +441,7 @@ ubx_log_ring_t *ubx_log_ring_open(const char *name, int *err)
 	r->hdr = map;
 	r->slots = (struct log_slot *)(r->hdr + 1);
 	if (r->hdr->magic != LOG_MAGIC || r->hdr->version != LOG_VERSION || r->hdr->slot_size != LOG_SLOT_SIZE ||
-	    r->hdr->num_slots != LOG_NUM_SLOTS || r->map_size < log_map_size()) {
+		r->hdr->num_slots != LOG_NUM_SLOTS || r->map_size < log_map_size()) {
 		ret = UBX_EINVALID_TYPE;
 		goto fail;
 	}

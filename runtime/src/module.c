@@ -113,7 +113,7 @@ int ubx_module_load(ubx_node_t *nd, const char *import_name)
 	ret = ubx_module_find(nd, import_name, found, sizeof(found));
 	if (ret == UBX_EMODULE_NOTFOUND)
 		return ubx__fail(nd, NULL, ret, "module '%s' not found on the module path (UBX_MODULES, %s)",
-				 import_name, UBX_MODULE_DIR);
+			import_name, UBX_MODULE_DIR);
 	if (ret)
 		return ubx__fail(nd, NULL, ret, "module '%s': path too long", import_name);
 	if (!realpath(found, real))
@@ -141,8 +141,8 @@ int ubx_module_load(ubx_node_t *nd, const char *import_name)
 	memcpy(&m->cleanup, &sym, sizeof(m->cleanup));
 	if (!init) {
 		ret = ubx__fail(nd, NULL, UBX_EMODULE_LOAD,
-				"module '%s' (%s) exports no ubx_module_init (declare it UBX_MODULE_EXPORT)",
-				import_name, real);
+			"module '%s' (%s) exports no ubx_module_init (declare it UBX_MODULE_EXPORT)",
+			import_name, real);
 		module_free(m);
 		return ret;
 	}

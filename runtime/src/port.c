@@ -83,7 +83,7 @@ ubx_port_t *ubx_port_get(const ubx_block_t *b, const char *name)
 /* UBX_EEXIST, UBX_ENOTYPE, UBX_EINVALID_STATE (active), UBX_EINVALID_ARG
  * (no direction, or a length of 0), UBX_ENOMEM; the block is unchanged then. */
 int ubx_port_add(ubx_block_t *b, const char *name, const char *doc, const char *in_type_name,
-		 size_t in_len, const char *out_type_name, size_t out_len)
+	size_t in_len, const char *out_type_name, size_t out_len)
 {
 	const ubx_type_t *in_type = NULL, *out_type = NULL;
 	struct ubx_port_impl *pi;
@@ -126,10 +126,10 @@ int ubx_port_rm(ubx_block_t *b, const char *name)
 			continue;
 		if (pi->proto)
 			return ubx__fail(b->node, b->name, UBX_EINVALID_ARG,
-					 "port '%s' comes from the prototype and cannot be removed", name);
+				"port '%s' comes from the prototype and cannot be removed", name);
 		if (b->state == UBX_STATE_ACTIVE)
 			return ubx__fail(b->node, b->name, UBX_EINVALID_STATE, "port '%s': cannot remove while active",
-					 name);
+				name);
 		if (ubx__port_connected(&pi->pub))
 			return ubx__fail(b->node, b->name, UBX_EBUSY, "port '%s' is connected", name);
 		ubx__port_detach(b, i);
@@ -184,13 +184,13 @@ static int port_connect(ubx_port_t *p, ubx_block_t *iblock, bool out)
 		return ubx__fail(p->block->node, p->block->name, UBX_EPORT_DIR, "port '%s' is not an %s", p->name, dir);
 	if (iblock->kind != UBX_BLOCK_IBLOCK)
 		return ubx__fail(p->block->node, p->block->name, UBX_EWRONG_KIND,
-				 "port '%s': '%s' is not an iblock", p->name, iblock->name);
+			"port '%s': '%s' is not an iblock", p->name, iblock->name);
 	if (p->block->state == UBX_STATE_ACTIVE)
 		return ubx__fail(p->block->node, p->block->name, UBX_EINVALID_STATE,
-				 "port '%s': cannot connect while the block is active", p->name);
+			"port '%s': cannot connect while the block is active", p->name);
 	if (iblock_index(*arr, *num, iblock) >= 0)
 		return ubx__fail(p->block->node, p->block->name, UBX_EEXIST, "port '%s' is already connected to '%s'",
-				 p->name, iblock->name);
+			p->name, iblock->name);
 	if (ubx__array_push(arr, num, sizeof(iblock), &iblock))
 		return UBX_ENOMEM;
 	if (ubx__array_push(&block_impl(iblock)->users, &block_impl(iblock)->num_users, sizeof(p), &p)) {
@@ -212,7 +212,7 @@ static int port_disconnect(ubx_port_t *p, ubx_block_t *iblock, bool out)
 	num = out ? &p->num_out_iblocks : &p->num_in_iblocks;
 	if (p->block->state == UBX_STATE_ACTIVE)
 		return ubx__fail(p->block->node, p->block->name, UBX_EINVALID_STATE,
-				 "port '%s': cannot disconnect while the block is active", p->name);
+			"port '%s': cannot disconnect while the block is active", p->name);
 	i = iblock_index(*arr, *num, iblock);
 	if (i < 0)
 		return UBX_ENOENT;
@@ -287,19 +287,19 @@ int ubx_ports_connect(ubx_port_t *out, ubx_port_t *in, ubx_block_t *iblock)
 		return UBX_EINVALID_ARG;
 	if (!out->out_type)
 		return ubx__fail(out->block->node, out->block->name, UBX_EPORT_DIR, "port '%s' is not an output",
-				 out->name);
+			out->name);
 	if (!in->in_type)
 		return ubx__fail(in->block->node, in->block->name, UBX_EPORT_DIR, "port '%s' is not an input",
-				 in->name);
+			in->name);
 	if (strcmp(out->out_type->name, in->in_type->name) != 0)
 		return ubx__fail(out->block->node, out->block->name, UBX_EINVALID_TYPE,
-				 "cannot connect %s.%s (%s) to %s.%s (%s): type mismatch", out->block->name, out->name,
-				 out->out_type->name, in->block->name, in->name, in->in_type->name);
+			"cannot connect %s.%s (%s) to %s.%s (%s): type mismatch", out->block->name, out->name,
+			out->out_type->name, in->block->name, in->name, in->in_type->name);
 	if (out->out_len != in->in_len)
 		return ubx__fail(out->block->node, out->block->name, UBX_EPORT_LEN,
-				 "cannot connect %s.%s (%s[%zu]) to %s.%s (%s[%zu]): length mismatch", out->block->name,
-				 out->name, out->out_type->name, out->out_len, in->block->name, in->name,
-				 in->in_type->name, in->in_len);
+			"cannot connect %s.%s (%s[%zu]) to %s.%s (%s[%zu]): length mismatch", out->block->name,
+			out->name, out->out_type->name, out->out_len, in->block->name, in->name,
+			in->in_type->name, in->in_len);
 	ret = ubx_port_connect_out(out, iblock);
 	if (ret)
 		return ret;

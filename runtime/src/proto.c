@@ -18,7 +18,7 @@ static const ubx_proto_config_t *proto_config(const ubx_proto_t *p, const char *
  * config nor repeated) and of the kind the dependency reads: char for a
  * type_config, an integer type for len_config and count_config. */
 static int proto_check_ref(ubx_node_t *nd, const ubx_proto_t *p, const char *what, const char *role,
-			   const char *ref)
+	const char *ref)
 {
 	const ubx_proto_config_t *c;
 	bool want_char = strcmp(role, "type_config") == 0;
@@ -28,13 +28,13 @@ static int proto_check_ref(ubx_node_t *nd, const ubx_proto_t *p, const char *wha
 	c = proto_config(p, ref);
 	if (!c)
 		return ubx__fail(nd, p->name, UBX_ENOCONFIG, "%s: %s '%s' is not a config of the block", what,
-				 role, ref);
+			role, ref);
 	if (c->type_config || c->count_config || !c->type_name)
 		return ubx__fail(nd, p->name, UBX_EINVALID_ARG,
-				 "%s: %s '%s' must be a plain config (no type_config/count_config)", what, role, ref);
+			"%s: %s '%s' must be a plain config (no type_config/count_config)", what, role, ref);
 	if (want_char ? strcmp(c->type_name, "char") != 0 : !ubx__is_int_type_name(c->type_name))
 		return ubx__fail(nd, p->name, UBX_EINVALID_TYPE, "%s: %s '%s' has type '%s', expected %s", what,
-				 role, ref, c->type_name, want_char ? "char" : "an integer type");
+			role, ref, c->type_name, want_char ? "char" : "an integer type");
 	return UBX_OK;
 }
 
@@ -61,11 +61,11 @@ static int proto_check_ports(ubx_node_t *nd, const ubx_proto_t *p)
 			return ubx__fail(nd, p->name, UBX_EINVALID_ARG, "a port has an empty name");
 		if (!in && !out)
 			return ubx__fail(nd, p->name, UBX_EPORT_DIR,
-					 "port '%s': neither input nor output (give a type name, or a length with type_config)",
-					 pp->name);
+				"port '%s': neither input nor output (give a type name, or a length with type_config)",
+				pp->name);
 		if ((pp->flags & UBX_PORT_DYN) && !pp->type_config && !pp->len_config)
 			return ubx__fail(nd, p->name, UBX_EINVALID_ARG,
-					 "port '%s': UBX_PORT_DYN needs a type_config or len_config", pp->name);
+				"port '%s': UBX_PORT_DYN needs a type_config or len_config", pp->name);
 		for (q = p->ports; q != pp; q++)
 			if (strcmp(q->name, pp->name) == 0)
 				return ubx__fail(nd, p->name, UBX_EEXIST, "port '%s' is declared twice", pp->name);
@@ -88,10 +88,10 @@ static int proto_check_configs(ubx_node_t *nd, const ubx_proto_t *p)
 			return ubx__fail(nd, p->name, UBX_EINVALID_ARG, "a config has an empty name");
 		if (!c->type_name && !c->type_config)
 			return ubx__fail(nd, p->name, UBX_EINVALID_ARG, "config '%s': no type_name nor type_config",
-					 c->name);
+				c->name);
 		if (c->max != 0 && c->min > c->max && !c->len_config)
 			return ubx__fail(nd, p->name, UBX_EINVALID_ARG, "config '%s': min %u above max %u", c->name,
-					 c->min, c->max);
+				c->min, c->max);
 		for (q = p->configs; q != c; q++)
 			if (strcmp(q->name, c->name) == 0)
 				return ubx__fail(nd, p->name, UBX_EEXIST, "config '%s' is declared twice", c->name);
@@ -120,7 +120,7 @@ int ubx_proto_register(ubx_node_t *nd, const ubx_proto_t *proto)
 		return ubx__fail(nd, proto->name, UBX_EINVALID_ARG, "kind must be UBX_BLOCK_CBLOCK or UBX_BLOCK_IBLOCK");
 	if (ubx_proto_get(nd, proto->name))
 		return ubx__fail(nd, proto->name, UBX_EEXIST, "block type is already registered (by module '%s')",
-				 ubx_proto_module(nd, ubx_proto_get(nd, proto->name)));
+			ubx_proto_module(nd, ubx_proto_get(nd, proto->name)));
 	ret = proto_check_configs(nd, proto);
 	if (!ret)
 		ret = proto_check_ports(nd, proto);

@@ -6,7 +6,7 @@
 /* The registration is undone when the index cannot take it, so array and
  * index always hold the same entries. */
 int ubx__reg_add(ubx_node_t *nd, struct ubx_reg **regs, size_t *num, struct ubx_name_index *ix,
-		 const void *item, const char *name)
+	const void *item, const char *name)
 {
 	struct ubx_reg reg = { item, name, nd->loading };
 	int ret = ubx__array_push(regs, num, sizeof(reg), &reg);

@@ -13,7 +13,7 @@
 #define PER_WRITER 20000
 
 struct seq_check {
-	long next;      /* single writer: the index expected next */
+	long next; /* single writer: the index expected next */
 	size_t count;
 	long last[NUM_WRITERS]; /* threads: last index seen per writer */
 	int bad;
@@ -37,7 +37,7 @@ static void single_sink(void *ctx, int level, const char *src, const char *msg, 
 	long i;
 
 	if (sscanf(msg, "m %ld", &i) != 1 || i != c->next || strcmp(src, "single") != 0 ||
-	    level != UBX_LOGLEVEL_INFO || ts->sec == 0)
+		level != UBX_LOGLEVEL_INFO || ts->sec == 0)
 		c->bad++;
 	c->next = i + 1;
 	c->count++;
@@ -108,7 +108,7 @@ static void thread_sink(void *ctx, int level, const char *src, const char *msg, 
 	filler(expect, sizeof(expect), i);
 	snprintf(want_src, sizeof(want_src), "w%d", id);
 	if (strcmp(fill, expect) != 0 || strcmp(src, want_src) != 0 || i <= c->last[id] ||
-	    level != UBX_LOGLEVEL_NOTICE)
+		level != UBX_LOGLEVEL_NOTICE)
 		c->bad++;
 	c->last[id] = i;
 }
@@ -163,7 +163,7 @@ static void test_threads(void)
 		free(c);
 	}
 	printf("threads: %zu delivered, %lu dropped of %d\n", delivered, ubx_log_dropped(nd),
-	       NUM_WRITERS * PER_WRITER);
+		NUM_WRITERS * PER_WRITER);
 	CHECK(delivered + ubx_log_dropped(nd) == (size_t)NUM_WRITERS * PER_WRITER);
 	CHECK(delivered >= RING_SLOTS / 2); /* the final drains alone find most of a ring-full */
 	ubx_node_destroy(nd);

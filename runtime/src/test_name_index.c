@@ -64,14 +64,16 @@ static void test_slot_collisions(void)
 static void test_hash_collisions(void)
 {
 	static const char *const pairs[][2] = {
-		{ "costarring", "liquid" }, { "declinate", "macallums" }, { "altarage", "zinke" },
+		{ "costarring", "liquid" },
+		{ "declinate", "macallums" },
+		{ "altarage", "zinke" },
 	};
 	struct ubx_name_index ix = { 0 };
 	size_t i;
 
 	for (i = 0; i < UBX_ARRAY_LEN(pairs); i++) {
 		CHECK(ubx__name_hash(pairs[i][0], strlen(pairs[i][0])) ==
-		      ubx__name_hash(pairs[i][1], strlen(pairs[i][1])));
+			ubx__name_hash(pairs[i][1], strlen(pairs[i][1])));
 		CHECK_RET(NULL, ubx__name_index_add(&ix, pairs[i][0], (void *)(uintptr_t)pairs[i][0]), UBX_OK);
 		CHECK(ubx__name_index_get(&ix, pairs[i][1]) == NULL);
 		CHECK(ubx__name_index_remove(&ix, pairs[i][1]) == NULL);
@@ -99,15 +101,15 @@ int main(void)
 	CHECK(ubx__name_index_remove(&ix, "a") == NULL && ubx__name_index_remove(&ix, NULL) == NULL);
 
 	/* Insert, duplicate, lookup by prefix length, remove. */
-	CHECK_RET(NULL, ubx__name_index_add(&ix, "alpha", (void *)(uintptr_t)"A"), UBX_OK);
-	CHECK_RET(NULL, ubx__name_index_add(&ix, "alpha", (void *)(uintptr_t)"B"), UBX_EEXIST);
+	CHECK_RET(NULL, ubx__name_index_add(&ix, "alpha", (void *)(uintptr_t) "A"), UBX_OK);
+	CHECK_RET(NULL, ubx__name_index_add(&ix, "alpha", (void *)(uintptr_t) "B"), UBX_EEXIST);
 	CHECK(ix.num == 1 && strcmp(ubx__name_index_get(&ix, "alpha"), "A") == 0);
 	CHECK(ubx__name_index_get_n(&ix, buf, 5) != NULL); /* "alpha" out of "alphabet" */
 	CHECK(ubx__name_index_get_n(&ix, buf, 4) == NULL && ubx__name_index_get_n(&ix, buf, 8) == NULL);
 	CHECK(ubx__name_index_get(&ix, "alph") == NULL && ubx__name_index_get(&ix, "") == NULL);
 	CHECK(strcmp(ubx__name_index_remove(&ix, "alpha"), "A") == 0);
 	CHECK(ix.num == 0 && ubx__name_index_get(&ix, "alpha") == NULL);
-	CHECK_RET(NULL, ubx__name_index_add(&ix, "", (void *)(uintptr_t)"E"), UBX_OK); /* any string is a key */
+	CHECK_RET(NULL, ubx__name_index_add(&ix, "", (void *)(uintptr_t) "E"), UBX_OK); /* any string is a key */
 	CHECK(ubx__name_index_get(&ix, "") != NULL && ubx__name_index_remove(&ix, "") != NULL);
 
 	/* Many keys: the table grows in powers of two, at most half full,

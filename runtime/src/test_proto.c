@@ -15,7 +15,7 @@ static const ubx_proto_config_t cfgs[] = {
 /* Registers a cblock with these ports and configs; returns the result and
  * checks that a refused one is not registered. */
 static int try_register(ubx_node_t *nd, const char *name, const ubx_proto_port_t *ports,
-			const ubx_proto_config_t *configs, const char *want_msg)
+	const ubx_proto_config_t *configs, const char *want_msg)
 {
 	static ubx_proto_t protos[16];
 	static size_t used;
@@ -45,24 +45,23 @@ int main(void)
 	ubx_node_t *nd = test_node("proto", 0);
 	static const ubx_proto_port_t no_dir[] = { { .name = "p" }, { 0 } };
 	static const ubx_proto_port_t twice[] = { { .name = "p", .in_type_name = "int" },
-						  { .name = "p", .out_type_name = "int" }, { 0 } };
+		{ .name = "p", .out_type_name = "int" }, { 0 } };
 	static const ubx_proto_port_t dyn_alone[] = { { .name = "p", .in_type_name = "int", .flags = UBX_PORT_DYN },
-						      { 0 } };
+		{ 0 } };
 	static const ubx_proto_port_t bad_ref[] = { { .name = "p", .in_len = 1, .type_config = "nope" }, { 0 } };
 	static const ubx_proto_port_t not_char[] = { { .name = "p", .in_len = 1, .type_config = "n" }, { 0 } };
 	static const ubx_proto_port_t not_int[] = { { .name = "p", .in_type_name = "int", .len_config = "gain" },
-						    { 0 } };
+		{ 0 } };
 	static const ubx_proto_port_t dyn_ref[] = { { .name = "p", .in_type_name = "int", .len_config = "typed" },
-						    { 0 } };
-	static const ubx_proto_port_t good[] = { { .name = "p", .in_len = 1, .type_config = "type_name",
-						   .len_config = "n", .flags = UBX_PORT_DYN },
-						 { 0 } };
+		{ 0 } };
+	static const ubx_proto_port_t good[] = { { .name = "p", .in_len = 1, .type_config = "type_name", .len_config = "n", .flags = UBX_PORT_DYN },
+		{ 0 } };
 	static const ubx_proto_config_t no_type[] = { { .name = "c" }, { 0 } };
 	static const ubx_proto_config_t min_max[] = { { .name = "c", .type_name = "int", .min = 3, .max = 2 }, { 0 } };
 	static const ubx_proto_config_t dup[] = { { .name = "c", .type_name = "int" }, { .name = "c", .type_name = "int" },
-						  { 0 } };
+		{ 0 } };
 	static const ubx_proto_config_t count_bad[] = { { .name = "c", .type_name = "int", .count_config = "d" },
-							{ .name = "d", .type_name = "double" }, { 0 } };
+		{ .name = "d", .type_name = "double" }, { 0 } };
 	static const ubx_proto_t iblock_bad_kind = { .name = "bad/kind", .kind = 7 };
 	int err;
 
@@ -71,7 +70,7 @@ int main(void)
 	CHECK_RET(nd, try_register(nd, "bad/dyn", dyn_alone, NULL, "UBX_PORT_DYN needs"), UBX_EINVALID_ARG);
 	CHECK_RET(nd, try_register(nd, "bad/ref", bad_ref, cfgs, "type_config 'nope' is not a config"), UBX_ENOCONFIG);
 	CHECK_RET(nd, try_register(nd, "bad/char", not_char, cfgs, "type_config 'n' has type 'int', expected char"),
-		  UBX_EINVALID_TYPE);
+		UBX_EINVALID_TYPE);
 	CHECK_RET(nd, try_register(nd, "bad/int", not_int, cfgs, "expected an integer type"), UBX_EINVALID_TYPE);
 	CHECK_RET(nd, try_register(nd, "bad/dynref", dyn_ref, cfgs, "must be a plain config"), UBX_EINVALID_ARG);
 	CHECK_RET(nd, try_register(nd, "bad/notype", NULL, no_type, "no type_name nor type_config"), UBX_EINVALID_ARG);

@@ -11,12 +11,24 @@ static const struct {
 	const char *name;
 	bool is_signed;
 } ubx_int_types[] = {
-	{ "signed char", true }, { "unsigned char", false }, { "short", true },
-	{ "unsigned short", false }, { "int", true }, { "unsigned int", false },
-	{ "long", true }, { "unsigned long", false }, { "long long", true },
-	{ "unsigned long long", false }, { "int8_t", true }, { "uint8_t", false },
-	{ "int16_t", true }, { "uint16_t", false }, { "int32_t", true },
-	{ "uint32_t", false }, { "int64_t", true }, { "uint64_t", false },
+	{ "signed char", true },
+	{ "unsigned char", false },
+	{ "short", true },
+	{ "unsigned short", false },
+	{ "int", true },
+	{ "unsigned int", false },
+	{ "long", true },
+	{ "unsigned long", false },
+	{ "long long", true },
+	{ "unsigned long long", false },
+	{ "int8_t", true },
+	{ "uint8_t", false },
+	{ "int16_t", true },
+	{ "uint16_t", false },
+	{ "int32_t", true },
+	{ "uint32_t", false },
+	{ "int64_t", true },
+	{ "uint64_t", false },
 	{ "size_t", false },
 };
 
@@ -46,11 +58,30 @@ int ubx__int_value(const ubx_type_t *type, const void *ptr, long long *out)
 	if (i < 0)
 		return UBX_EINVALID_TYPE;
 	switch (type->size) {
-	case 1: { uint8_t v; memcpy(&v, ptr, 1); u = v; break; }
-	case 2: { uint16_t v; memcpy(&v, ptr, 2); u = v; break; }
-	case 4: { uint32_t v; memcpy(&v, ptr, 4); u = v; break; }
-	case 8: { memcpy(&u, ptr, 8); break; }
-	default: return UBX_EINVALID_TYPE;
+	case 1: {
+		uint8_t v;
+		memcpy(&v, ptr, 1);
+		u = v;
+		break;
+	}
+	case 2: {
+		uint16_t v;
+		memcpy(&v, ptr, 2);
+		u = v;
+		break;
+	}
+	case 4: {
+		uint32_t v;
+		memcpy(&v, ptr, 4);
+		u = v;
+		break;
+	}
+	case 8: {
+		memcpy(&u, ptr, 8);
+		break;
+	}
+	default:
+		return UBX_EINVALID_TYPE;
 	}
 	if (ubx_int_types[i].is_signed) {
 		unsigned bits = (unsigned)type->size * 8;
@@ -82,15 +113,15 @@ static int type_check_fields(ubx_node_t *nd, const ubx_type_t *t)
 
 		if (!f->name || !*f->name || !f->type_name || f->len == 0)
 			return ubx__fail(nd, NULL, UBX_EINVALID_ARG,
-					 "type '%s': field %zu needs a name, a type and a len >= 1", t->name, i);
+				"type '%s': field %zu needs a name, a type and a len >= 1", t->name, i);
 		ft = ubx_type_get(nd, f->type_name);
 		if (!ft)
 			return ubx__fail(nd, NULL, UBX_ENOTYPE,
-					 "type '%s': field '%s' has unregistered type '%s' (load its module first)",
-					 t->name, f->name, f->type_name);
+				"type '%s': field '%s' has unregistered type '%s' (load its module first)",
+				t->name, f->name, f->type_name);
 		if (f->offset > t->size || ft->size * f->len > t->size - f->offset)
 			return ubx__fail(nd, NULL, UBX_EINVALID_ARG, "type '%s': field '%s' lies outside its %zu bytes",
-					 t->name, f->name, t->size);
+				t->name, f->name, t->size);
 	}
 	return UBX_OK;
 }
@@ -102,12 +133,12 @@ int ubx_type_register(ubx_node_t *nd, const ubx_type_t *type)
 	int ret;
 
 	if (!nd || !type || !type->name || !*type->name || type->size == 0 ||
-	    (type->type_class != UBX_TYPE_BASIC && type->type_class != UBX_TYPE_STRUCT))
+		(type->type_class != UBX_TYPE_BASIC && type->type_class != UBX_TYPE_STRUCT))
 		return ubx__fail(nd, NULL, UBX_EINVALID_ARG, "type '%s': needs a name, a size and a class",
-				 type && type->name ? type->name : "(null)");
+			type && type->name ? type->name : "(null)");
 	if (ubx_type_get(nd, type->name))
 		return ubx__fail(nd, NULL, UBX_EEXIST, "type '%s' is already registered (by module '%s')",
-				 type->name, ubx_type_module(nd, ubx_type_get(nd, type->name)));
+			type->name, ubx_type_module(nd, ubx_type_get(nd, type->name)));
 	ret = type_check_fields(nd, type);
 	if (ret)
 		return ret;

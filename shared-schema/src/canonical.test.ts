@@ -3,9 +3,7 @@ import { CanonicalJsonError, canonicalJson, compareBytes } from './canonical.js'
 
 describe('canonicalJson', () => {
   it('sorts keys, writes empty containers as {} and numbers as String(n)', () => {
-    expect(canonicalJson({ b: 1, a: [], c: {}, d: [0.5, 1e21, 1e-7, -0, 3] })).toBe(
-      '{"a":{},"b":1,"c":{},"d":[0.5,1e+21,1e-7,0,3]}',
-    );
+    expect(canonicalJson({ b: 1, a: [], c: {}, d: [0.5, 1e21, 1e-7, -0, 3] })).toBe('{"a":{},"b":1,"c":{},"d":[0.5,1e+21,1e-7,0,3]}');
   });
 
   it('escapes strings as JSON.stringify does and writes null ends', () => {

@@ -29,9 +29,7 @@ describe('catalog checks', () => {
       blocks: [{ name: 'r', type: 'ubx/random', from: '' }],
       configurations: [{ name: 'r', config: { min_max_config: { min: 2 ** 40, max: 'x' } }, from: { min_max_config: '' } }],
     });
-    expect(check(bad, catalog).map((d) => d.message)).toEqual([
-      "block 'r' (ubx/random): config 'min_max_config': at max: expected a number (int), got string",
-    ]);
+    expect(check(bad, catalog).map((d) => d.message)).toEqual(["block 'r' (ubx/random): config 'min_max_config': at max: expected a number (int), got string"]);
   });
 
   it('resolves counted configs and dynamic ports', () => {
@@ -82,7 +80,11 @@ describe('catalog checks', () => {
     // Of another type: the error at the key, nothing of what it shapes.
     const other = flat({
       ...m,
-      node_configurations: { ...m.node_configurations, len: { type: 'int', config: 3, from: '' }, elem: { type: 'struct ptrig_period', config: 'double', from: '' } },
+      node_configurations: {
+        ...m.node_configurations,
+        len: { type: 'int', config: 3, from: '' },
+        elem: { type: 'struct ptrig_period', config: 'double', from: '' },
+      },
     });
     expect(check(other, catalog).map((d) => d.message)).toEqual([
       "block 'c' (ubx/cconst): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",

@@ -71,8 +71,12 @@ describe('usc CLI with executable schedule plugins', () => {
       expect(ok.err).toBe('');
       expect(ok.out).toContain('"config":{"chain0":[{"b":"#f","num_steps":2}]},"from":{"chain0":""},"name":"t"');
       expect((await usc(dir, 'flatten', '--plugin-path', '.', 'broken.usc')).err).toBe("broken.usc:3: schedule plugin 'broken' failed (exit status 3)\n");
-      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'chatty.usc')).err).toMatch(/^chatty\.usc:3: schedule plugin 'chatty' answered invalid JSON: line 1 column 1: /);
-      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'missing.usc')).err).toBe("missing.usc:3: schedule plugin 'missing' not found (plugin path: .)\n");
+      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'chatty.usc')).err).toMatch(
+        /^chatty\.usc:3: schedule plugin 'chatty' answered invalid JSON: line 1 column 1: /,
+      );
+      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'missing.usc')).err).toBe(
+        "missing.usc:3: schedule plugin 'missing' not found (plugin path: .)\n",
+      );
     } finally {
       rmSync(dir, { recursive: true, force: true });
     }

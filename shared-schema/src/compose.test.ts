@@ -94,7 +94,10 @@ describe('compose', () => {
   it('merges command-line files strongly, later files winning', () => {
     const a: System = { blocks: [{ name: 'p', type: 'ubx/trig' }], configurations: [{ name: 'p', config: { x: 1, y: 1 } }] };
     const b: System = { blocks: [{ name: 'p', type: 'ubx/ptrig' }], configurations: [{ name: 'p', config: { x: 2 } }] };
-    const r = compose(['a.json', 'b.json'], files({ 'a.json': { ...a, imports: ['trig'], node_configurations: { n: { type: 'int', config: 1 } } }, 'b.json': b }));
+    const r = compose(
+      ['a.json', 'b.json'],
+      files({ 'a.json': { ...a, imports: ['trig'], node_configurations: { n: { type: 'int', config: 1 } } }, 'b.json': b }),
+    );
     expect(r.flat?.blocks).toEqual([{ name: 'p', type: 'ubx/ptrig', from: '' }]);
     expect(r.positions.import('trig')).toEqual({ file: 'a.json', jsonPath: '$.imports[0]' });
     expect(r.positions.nodeConfiguration('n')).toEqual({ file: 'a.json', jsonPath: '$.node_configurations.n' });

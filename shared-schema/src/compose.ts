@@ -20,9 +20,7 @@ export interface Origin {
 
 /** The position of an element in the runtime's form (pins point 2, the line rule). */
 export function originWhere(o: Origin, anchor: string | undefined = o.anchor): Where {
-  return o.file.kind === 'json'
-    ? { file: o.file.path, jsonPath: o.jsonPath }
-    : { file: o.file.path, line: uscLine(o.file.text, anchor) };
+  return o.file.kind === 'json' ? { file: o.file.path, jsonPath: o.jsonPath } : { file: o.file.path, line: uscLine(o.file.text, anchor) };
 }
 
 export interface ComposeOptions {
@@ -173,8 +171,7 @@ function own(d: Decl, files: ModelFiles): { r: Reduced; unnamed: Decl[] } {
     subs.forEach((m, i) => {
       const at = [...d.prefix, 'subsystems', i];
       const where = m.name === undefined ? o(undefined, ['subsystems', i]) : o(m.name, ['subsystems', i]);
-      const decl =
-        'load' in m ? declOf(files, d.file, m.load, originWhere(where)) : { file: d.file, prefix: [...at, 'system'], system: m.system };
+      const decl = 'load' in m ? declOf(files, d.file, m.load, originWhere(where)) : { file: d.file, prefix: [...at, 'system'], system: m.system };
       if (m.name === undefined) unnamed.push(decl);
       else r.mounts.push({ v: { name: m.name, decl }, o: where });
     });
@@ -443,9 +440,7 @@ function hashRefs(v: JsonValue, visit: (ref: string, inChain: boolean) => void, 
 /** Removes chain entries `{ b = "#X", ... }` from every list inside a value. */
 function dropChainEntries(v: JsonValue, x: string): JsonValue {
   if (Array.isArray(v)) {
-    return v
-      .filter((e) => !(typeof e === 'object' && e !== null && !Array.isArray(e) && e['b'] === `#${x}`))
-      .map((e) => dropChainEntries(e, x));
+    return v.filter((e) => !(typeof e === 'object' && e !== null && !Array.isArray(e) && e['b'] === `#${x}`)).map((e) => dropChainEntries(e, x));
   }
   if (typeof v === 'object' && v !== null) {
     const out: Record<string, JsonValue> = {};
@@ -618,15 +613,30 @@ function removeBlock(c: Collected, x: string, p: string, at: Where): void {
   for (const k of c.confs) {
     if (!k.live) continue;
     if (k.block === x) refs.push({ seq: k.seq, act: () => (below(k) ? (k.live = false) : fail('removed-ref', originWhere(k.o), stillHere)) });
-    else valueRefs(k, () => k.config, (v) => (k.config = v as ConfigMap));
+    else
+      valueRefs(
+        k,
+        () => k.config,
+        (v) => (k.config = v as ConfigMap),
+      );
   }
   for (const k of c.conns) {
     if (!k.live) continue;
     if (k.srcBlock === x || k.tgtBlock === x) {
       refs.push({ seq: k.seq, act: () => (below(k) ? (k.live = false) : fail('removed-ref', originWhere(k.o), stillHere)) });
-    } else valueRefs(k, () => k.config, (v) => (k.config = v as ConfigMap));
+    } else
+      valueRefs(
+        k,
+        () => k.config,
+        (v) => (k.config = v as ConfigMap),
+      );
   }
-  for (const k of c.nodes) valueRefs(k, () => k.config, (v) => (k.config = v));
+  for (const k of c.nodes)
+    valueRefs(
+      k,
+      () => k.config,
+      (v) => (k.config = v),
+    );
   for (const s of c.scheds) {
     if (!s.live) continue;
     if (s.trig === x || s.blocks?.includes(x) === true) {
@@ -638,7 +648,12 @@ function removeBlock(c: Collected, x: string, p: string, at: Where): void {
           else s.blocks = s.blocks?.filter((n) => n !== x);
         },
       });
-    } else if (s.options !== undefined) valueRefs(s, () => s.options as ConfigMap, (v) => (s.options = v as ConfigMap));
+    } else if (s.options !== undefined)
+      valueRefs(
+        s,
+        () => s.options as ConfigMap,
+        (v) => (s.options = v as ConfigMap),
+      );
   }
   refs.sort((a, b) => a.seq - b.seq);
   for (const r of refs) r.act();
@@ -739,11 +754,7 @@ function checkCatalogFree(c: Collected, nodes: Map<string, CNode>): void {
   for (const k of conns) amp(k, k.config);
 }
 
-function buildFlat(
-  c: Collected,
-  resolved: Map<string, Map<string, { value: JsonValue; from: string }>>,
-  nodes: Map<string, CNode>,
-): FlatModel {
+function buildFlat(c: Collected, resolved: Map<string, Map<string, { value: JsonValue; from: string }>>, nodes: Map<string, CNode>): FlatModel {
   const blocks = c.blocks.filter((b) => b.live).sort((a, b) => compareBytes(a.fqn, b.fqn));
   const configurations: FlatModel['configurations'] = [];
   for (const b of blocks) {

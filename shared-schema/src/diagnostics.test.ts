@@ -8,9 +8,7 @@ import { DIAGNOSTIC_CODES, diagnostic, formatDiagnostic, uscLine, type Diagnosti
 import { flattenFiles, type FlattenOptions } from './flatten.js';
 import { memoryFiles } from './paths.js';
 
-const catalog = CatalogSchema.parse(
-  JSON.parse(readFileSync(join(dirname(fileURLToPath(import.meta.url)), '../../examples/catalog.json'), 'utf8')),
-);
+const catalog = CatalogSchema.parse(JSON.parse(readFileSync(join(dirname(fileURLToPath(import.meta.url)), '../../examples/catalog.json'), 'utf8')));
 
 const sys = (body: string): string => `return bd.system {\n${body}\n}`;
 const MD = `imports = { "stdtypes", "math_double", "trig", "random", "lfds_cyclic", "ptrig" },`;
@@ -53,7 +51,11 @@ const cases: Record<DiagnosticCode, Case> = {
     },
   },
   'duplicate-config-key': {
-    files: { 'system.usc': sys(`${MD}\nblocks = { { name = "f", type = "ubx/math_double" } },\nconfigurations = { { name = "f", config = { func = "sin" } }, { name = "f", config = { func = "cos" } } },`) },
+    files: {
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "f", type = "ubx/math_double" } },\nconfigurations = { { name = "f", config = { func = "sin" } }, { name = "f", config = { func = "cos" } } },`,
+      ),
+    },
   },
   'unknown-config-block': { files: { 'system.usc': sys('configurations = { { name = "ghost", config = { x = 1 } } }') } },
   'node-config-clash': {
@@ -64,7 +66,9 @@ const cases: Record<DiagnosticCode, Case> = {
     },
   },
   'unknown-node-config': {
-    files: { 'system.usc': sys(`${MD}\nblocks = { { name = "f", type = "ubx/math_double" } },\nconfigurations = { { name = "f", config = { func = "&nope" } } },`) },
+    files: {
+      'system.usc': sys(`${MD}\nblocks = { { name = "f", type = "ubx/math_double" } },\nconfigurations = { { name = "f", config = { func = "&nope" } } },`),
+    },
   },
   'unknown-block': { files: { 'system.usc': sys('connections = { { src = "ghost.y", type = "ubx/mqueue" } }') } },
   'duplicate-connection': {
@@ -76,11 +80,15 @@ const cases: Record<DiagnosticCode, Case> = {
   },
   'schedule-trig': { files: { 'system.usc': sys('schedules = { { trig = "nope", plugin = "dataflow" } }') } },
   'schedule-block': {
-    files: { 'system.usc': sys(`${MD}\nblocks = { { name = "t", type = "ubx/trig" } },\nschedules = { { trig = "t", plugin = "dataflow", blocks = { "ghost" } } },`) },
+    files: {
+      'system.usc': sys(`${MD}\nblocks = { { name = "t", type = "ubx/trig" } },\nschedules = { { trig = "t", plugin = "dataflow", blocks = { "ghost" } } },`),
+    },
   },
   'schedule-subsystem': {
     files: {
-      'system.usc': sys(`${MD}\nsubsystems = { s = bd.load("s.usc") },\nblocks = { { name = "t", type = "ubx/trig" } },\nschedules = { { trig = "t", plugin = "dataflow" } },`),
+      'system.usc': sys(
+        `${MD}\nsubsystems = { s = bd.load("s.usc") },\nblocks = { { name = "t", type = "ubx/trig" } },\nschedules = { { trig = "t", plugin = "dataflow" } },`,
+      ),
       's.usc': sys(`${MD}\nblocks = { { name = "f", type = "ubx/math_double" } },`),
     },
   },
@@ -107,25 +115,33 @@ const cases: Record<DiagnosticCode, Case> = {
   },
   'unknown-port': {
     files: {
-      'system.usc': sys(`${MD}\nblocks = { { name = "f", type = "ubx/math_double" }, { name = "g", type = "ubx/math_double" } },\nconnections = { { src = "f.nope", tgt = "g.x" } },`),
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "f", type = "ubx/math_double" }, { name = "g", type = "ubx/math_double" } },\nconnections = { { src = "f.nope", tgt = "g.x" } },`,
+      ),
     },
     options: { catalog },
   },
   'port-direction': {
     files: {
-      'system.usc': sys(`${MD}\nblocks = { { name = "f", type = "ubx/math_double" }, { name = "g", type = "ubx/math_double" } },\nconnections = { { src = "f.x", tgt = "g.x" } },`),
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "f", type = "ubx/math_double" }, { name = "g", type = "ubx/math_double" } },\nconnections = { { src = "f.x", tgt = "g.x" } },`,
+      ),
     },
     options: { catalog },
   },
   'port-mismatch': {
     files: {
-      'system.usc': sys(`${MD}\nblocks = { { name = "r", type = "ubx/random" }, { name = "g", type = "ubx/math_double" } },\nconfigurations = { { name = "r", config = { min_max_config = { min = 0, max = 1 } } } },\nconnections = { { src = "r.rnd", tgt = "g.x" } },`),
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "r", type = "ubx/random" }, { name = "g", type = "ubx/math_double" } },\nconfigurations = { { name = "r", config = { min_max_config = { min = 0, max = 1 } } } },\nconnections = { { src = "r.rnd", tgt = "g.x" } },`,
+      ),
     },
     options: { catalog },
   },
   'not-an-iblock': {
     files: {
-      'system.usc': sys(`${MD}\nblocks = { { name = "f", type = "ubx/math_double" }, { name = "g", type = "ubx/math_double" } },\nconnections = { { src = "f.y", tgt = "g" } },`),
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "f", type = "ubx/math_double" }, { name = "g", type = "ubx/math_double" } },\nconnections = { { src = "f.y", tgt = "g" } },`,
+      ),
     },
     options: { catalog },
   },
@@ -136,7 +152,9 @@ const cases: Record<DiagnosticCode, Case> = {
   'active-in-subsystem': {
     files: {
       'system.usc': sys('subsystems = { s = bd.load("s.usc") }'),
-      's.usc': sys(`${MD}\nblocks = { { name = "p", type = "ubx/ptrig" } },\nconfigurations = { { name = "p", config = { period = { sec = 1, usec = 0 } } } },`),
+      's.usc': sys(
+        `${MD}\nblocks = { { name = "p", type = "ubx/ptrig" } },\nconfigurations = { { name = "p", config = { period = { sec = 1, usec = 0 } } } },`,
+      ),
     },
     options: { catalog },
   },

@@ -26,10 +26,7 @@ export interface FlattenResult {
  */
 export async function flattenFiles(roots: readonly string[], provider: FileProvider, options: FlattenOptions = {}): Promise<FlattenResult> {
   const read = await readModel(roots, provider, options);
-  const ordered = (ds: Diagnostic[]): Diagnostic[] => [
-    ...ds.filter((d) => d.severity === 'error'),
-    ...ds.filter((d) => d.severity !== 'error'),
-  ];
+  const ordered = (ds: Diagnostic[]): Diagnostic[] => [...ds.filter((d) => d.severity === 'error'), ...ds.filter((d) => d.severity !== 'error')];
   if (read.diagnostics.length > 0) return { flat: undefined, diagnostics: read.diagnostics, files: read.files };
   const composed = compose(read.roots, read.files, options);
   let diagnostics = composed.diagnostics;

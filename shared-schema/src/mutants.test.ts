@@ -86,14 +86,21 @@ function runtimeAnswers(work: string, models: readonly Mutant[]): string[] {
   const answers = r.stdout.split('--end--\n').slice(0, -1);
   expect(answers).toHaveLength(models.length);
   // Paths are given to the runtime absolute: make them relative as ours are.
-  return answers.map((a, i) => a.split(`${(models[i] as Mutant).dir}/`).join('').split((models[i] as Mutant).dir).join(''));
+  return answers.map((a, i) =>
+    a
+      .split(`${(models[i] as Mutant).dir}/`)
+      .join('')
+      .split((models[i] as Mutant).dir)
+      .join(''),
+  );
 }
 
 /** Our answer in the driver's form, normalized where the VMs may differ. */
 async function ourAnswer(m: Mutant, catalog: Catalog): Promise<{ answer: string; luaError: boolean }> {
   const mine = await flattenFiles(m.files, nodeFiles(m.dir), { catalog });
   const first = mine.diagnostics.find((d) => d.severity === 'error');
-  const answer = first === undefined && mine.flat !== undefined ? `OK\n${flatToJson(mine.flat)}` : `ERR\n${first === undefined ? '' : formatDiagnostic(first)}\n`;
+  const answer =
+    first === undefined && mine.flat !== undefined ? `OK\n${flatToJson(mine.flat)}` : `ERR\n${first === undefined ? '' : formatDiagnostic(first)}\n`;
   return { answer, luaError: first?.code === 'lua-error' };
 }
 
@@ -127,7 +134,10 @@ describe('mutants of the vectors', () => {
       for (const [i, m] of all.entries()) {
         const ours = await ourAnswer(m, catalog);
         const c = compare(ours, theirs[i] as string);
-        if (c === 'differ') differ.push(`${m.name}: runtime ${JSON.stringify((theirs[i] as string).trim().slice(0, 300))} ours ${JSON.stringify(ours.answer.trim().slice(0, 300))}`);
+        if (c === 'differ')
+          differ.push(
+            `${m.name}: runtime ${JSON.stringify((theirs[i] as string).trim().slice(0, 300))} ours ${JSON.stringify(ours.answer.trim().slice(0, 300))}`,
+          );
       }
       if (process.env['USC_MUTANTS_REPORT'] !== undefined) writeFileSync(process.env['USC_MUTANTS_REPORT'], `${all.length} mutants\n${differ.join('\n')}\n`);
       expect(differ.slice(0, 10).join('\n')).toBe('');
@@ -148,7 +158,9 @@ describe('mutants of the vectors', () => {
         const ours = await ourAnswer(m, catalog);
         if (ours.answer.startsWith('OK')) flat++;
         if (compare(ours, theirs[i] as string) === 'differ') {
-          differ.push(`${m.name}: runtime ${JSON.stringify((theirs[i] as string).trim().slice(0, 200))} ours ${JSON.stringify(ours.answer.trim().slice(0, 200))}`);
+          differ.push(
+            `${m.name}: runtime ${JSON.stringify((theirs[i] as string).trim().slice(0, 200))} ours ${JSON.stringify(ours.answer.trim().slice(0, 200))}`,
+          );
         }
       }
       console.log(`config values: ${models.length} models, ${flat} flat, the rest the same first error`);
@@ -162,9 +174,40 @@ describe('mutants of the vectors', () => {
 /** Models with one block of each of some types, random config values (a fixed seed). */
 function configModels(work: string, n: number): Mutant[] {
   const values: JsonValue[] = [
-    0, 1, -1, 3, 0.5, -2.5, 2 ** 31, 2 ** 32, 2 ** 40, 2 ** 63, 1e300, 'sin', '', 'SCHED_FIFO', 'x'.repeat(70), true, false,
-    [1, 2, 3], [0.5], ['a'], {}, { min: 0, max: 5 }, { min: -1, mx: 2 }, { sec: 1, usec: 0.5 }, { sec: 1, usec: 2 },
-    [{ b: '#f' }], [{ b: '#f', num_steps: 1, every: 2 }], [{ b: 'f' }], [{ b: '#f', measure: 1 }], [{ b: '#f', x: 1 }], '#f', '&lim', '&per', [1, 'a'],
+    0,
+    1,
+    -1,
+    3,
+    0.5,
+    -2.5,
+    2 ** 31,
+    2 ** 32,
+    2 ** 40,
+    2 ** 63,
+    1e300,
+    'sin',
+    '',
+    'SCHED_FIFO',
+    'x'.repeat(70),
+    true,
+    false,
+    [1, 2, 3],
+    [0.5],
+    ['a'],
+    {},
+    { min: 0, max: 5 },
+    { min: -1, mx: 2 },
+    { sec: 1, usec: 0.5 },
+    { sec: 1, usec: 2 },
+    [{ b: '#f' }],
+    [{ b: '#f', num_steps: 1, every: 2 }],
+    [{ b: 'f' }],
+    [{ b: '#f', measure: 1 }],
+    [{ b: '#f', x: 1 }],
+    '#f',
+    '&lim',
+    '&per',
+    [1, 'a'],
   ];
   const types = ['ubx/random', 'ubx/ptrig', 'ubx/trig', 'ubx/math_double', 'ubx/cconst', 'ubx/pid', 'ubx/ramp_double', 'ubx/saturation_double', 'ubx/mqueue'];
   const protos = new Map((catalog?.blocks ?? []).map((b) => [b.type, b]));
@@ -173,7 +216,7 @@ function configModels(work: string, n: number): Mutant[] {
     seed = (seed * 1103515245 + 12345) % 2 ** 31;
     return seed % k;
   };
-  const pick = <T,>(xs: readonly T[]): T => xs[rnd(xs.length)] as T;
+  const pick = <T>(xs: readonly T[]): T => xs[rnd(xs.length)] as T;
   const out: Mutant[] = [];
   for (let i = 0; i < n; i++) {
     const type = pick(types);
@@ -198,7 +241,9 @@ function configModels(work: string, n: number): Mutant[] {
         { name: 'f', config: { func: 'sin' } },
         { name: 'g', config: { func: 'cos' } },
       ],
-      connections: [{ src: 'f.y', tgt: 'g.x', config: rnd(2) === 0 ? {} : { [pick(['buffer_len', 'type_name', 'data_len', 'allow_partial', 'nope'])]: pick(values) } }],
+      connections: [
+        { src: 'f.y', tgt: 'g.x', config: rnd(2) === 0 ? {} : { [pick(['buffer_len', 'type_name', 'data_len', 'allow_partial', 'nope'])]: pick(values) } },
+      ],
     };
     const dir = join(work, String(i));
     mkdirSync(dir);

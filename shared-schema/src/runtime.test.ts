@@ -143,7 +143,14 @@ function level(refPrefixes: readonly string[]): fc.Arbitrary<System> {
     remove: fc.oneof(
       { weight: 10, arbitrary: fc.constant({}) },
       { weight: 1, arbitrary: fc.record({ blocks: fc.tuple(localRef).map((r) => r) }) },
-      { weight: 1, arbitrary: fc.record({ configurations: fc.tuple(fc.record({ name: fc.constantFrom(...refPrefixes).map((w) => `${w}trig`), keys: fc.constant(['loglevel']) }, { requiredKeys: ['name'] })).map((r) => r) }) },
+      {
+        weight: 1,
+        arbitrary: fc.record({
+          configurations: fc
+            .tuple(fc.record({ name: fc.constantFrom(...refPrefixes).map((w) => `${w}trig`), keys: fc.constant(['loglevel']) }, { requiredKeys: ['name'] }))
+            .map((r) => r),
+        }),
+      },
     ),
     schedules: fc.array(fc.record({ trig: fc.constant('trig'), plugin: fc.constant('dataflow') }), { maxLength: 1 }),
   }) as fc.Arbitrary<System>;

@@ -67,7 +67,7 @@ class MinHeap {
   push(x: string): void {
     const a = this.a;
     a.push(x);
-    for (let i = a.length - 1; i > 0; ) {
+    for (let i = a.length - 1; i > 0;) {
       const p = (i - 1) >> 1;
       if (compareBytes(a[p] as string, a[i] as string) <= 0) break;
       [a[p], a[i]] = [a[i] as string, a[p] as string];
@@ -81,7 +81,7 @@ class MinHeap {
     const last = a.pop();
     if (a.length > 0 && last !== undefined) {
       a[0] = last;
-      for (let i = 0; ; ) {
+      for (let i = 0; ;) {
         const l = 2 * i + 1;
         const r = l + 1;
         let m = i;

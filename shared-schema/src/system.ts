@@ -17,9 +17,7 @@ const NAME_SRC = NAME_PATTERN.source.slice(1, -1);
 /** A block reference: names joined by `/`. */
 export const BlockRefSchema = z.string().regex(new RegExp(`^${NAME_SRC}(/${NAME_SRC})*$`), 'expected a block reference (names joined by /)');
 /** A connection end: `BLOCKREF.PORT` or a bare `BLOCKREF` (an iblock). */
-export const PortRefSchema = z
-  .string()
-  .regex(new RegExp(`^${NAME_SRC}(/${NAME_SRC})*(\\.${NAME_SRC})?$`), 'expected BLOCK.PORT or BLOCK');
+export const PortRefSchema = z.string().regex(new RegExp(`^${NAME_SRC}(/${NAME_SRC})*(\\.${NAME_SRC})?$`), 'expected BLOCK.PORT or BLOCK');
 
 export const BlockSchema = z.strictObject({
   name: NameSchema,
@@ -97,28 +95,14 @@ export const SystemSchema: z.ZodType<System> = z.lazy(() =>
   }),
 );
 
-const MountSchema: z.ZodType<Mount> = z.lazy(() =>
-  z.union([LoadMountSchema, SystemSchema]),
-);
+const MountSchema: z.ZodType<Mount> = z.lazy(() => z.union([LoadMountSchema, SystemSchema]));
 
 const ArrayMountSchema: z.ZodType<ArrayMount> = z.lazy(() =>
-  z.union([
-    z.strictObject({ name: NameSchema.optional(), load: z.string() }),
-    z.strictObject({ name: NameSchema.optional(), system: SystemSchema }),
-  ]),
+  z.union([z.strictObject({ name: NameSchema.optional(), load: z.string() }), z.strictObject({ name: NameSchema.optional(), system: SystemSchema })]),
 );
 
 /** The keys a system may have, in the order the writer emits them. */
-export const SYSTEM_KEYS = [
-  'imports',
-  'subsystems',
-  'blocks',
-  'node_configurations',
-  'configurations',
-  'connections',
-  'remove',
-  'schedules',
-] as const;
+export const SYSTEM_KEYS = ['imports', 'subsystems', 'blocks', 'node_configurations', 'configurations', 'connections', 'remove', 'schedules'] as const;
 
 /** One mount of a system, in declaration order (array form first order; object form sorted by name). */
 export interface MountEntry {
@@ -156,6 +140,9 @@ export function normalizeSystem(system: System): System {
   };
   return {
     ...system,
-    subsystems: [...mounts.filter((m) => m.name === undefined), ...mounts.filter((m) => m.name !== undefined).sort((a, b) => compareBytes(a.name as string, b.name as string))].map(norm),
+    subsystems: [
+      ...mounts.filter((m) => m.name === undefined),
+      ...mounts.filter((m) => m.name !== undefined).sort((a, b) => compareBytes(a.name as string, b.name as string)),
+    ].map(norm),
   };
 }

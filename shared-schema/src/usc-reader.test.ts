@@ -3,8 +3,7 @@ import { formatDiagnostic } from './diagnostics.js';
 import { memoryFiles } from './paths.js';
 import { readModel } from './usc-reader.js';
 
-const read = (files: Record<string, string>, roots = ['system.usc'], options = {}) =>
-  readModel(roots, memoryFiles(files), options);
+const read = (files: Record<string, string>, roots = ['system.usc'], options = {}) => readModel(roots, memoryFiles(files), options);
 const firstError = async (files: Record<string, string>, options = {}): Promise<string> => {
   const r = await read(files, ['system.usc'], options);
   expect(r.diagnostics.length).toBeGreaterThan(0);
@@ -49,9 +48,7 @@ return bd.system {
   });
 
   it('raises bd.load and require errors at the calling line', async () => {
-    expect(await firstError({ 'system.usc': '\nlocal s = bd.load("nope.usc")' })).toBe(
-      "system.usc:2: cannot find usc file 'nope.usc' (tried: nope.usc)",
-    );
+    expect(await firstError({ 'system.usc': '\nlocal s = bd.load("nope.usc")' })).toBe("system.usc:2: cannot find usc file 'nope.usc' (tried: nope.usc)");
     expect(await firstError({ 'system.usc': 'local io = require("io")' })).toBe(
       "system.usc:1: module 'io' is not available in usc files (only 'blockdiagram' and 'utils')",
     );
@@ -64,7 +61,9 @@ return bd.system {
   });
 
   it('raises errors of the wrapped library functions at the usc line', async () => {
-    expect(await firstError({ 'system.usc': '-- 1\nlocal x = string.format("%d", "x")' })).toMatch(/^system\.usc:2: bad argument #2 to '\?' \(number expected, got string\)$/);
+    expect(await firstError({ 'system.usc': '-- 1\nlocal x = string.format("%d", "x")' })).toMatch(
+      /^system\.usc:2: bad argument #2 to '\?' \(number expected, got string\)$/,
+    );
     expect(await firstError({ 'system.usc': '-- 1\n\nlocal x = ("x"):find(nil)' })).toMatch(/^system\.usc:3: bad argument/);
     expect(await firstError({ 'system.usc': 'local x = table.move(nil, 1, 2, 3)' })).toMatch(/^system\.usc:1: attempt to index/);
   });
@@ -91,12 +90,9 @@ return bd.system {
     expect(await firstError({ 'system.usc': 'local x = 0\nwhile true do x = x + 1 end' }, { maxSteps: 100_000 })).toMatch(
       /^system\.usc:2: step limit exceeded \(100000 instructions\)$/,
     );
-    expect(
-      await firstError(
-        { 'system.usc': 'local t = {}\nfor i = 1, 1e9 do t[i] = string.rep("x", 1000) .. i end' },
-        { maxMemory: 8 * 1024 * 1024 },
-      ),
-    ).toMatch(/^system\.usc:1: memory limit exceeded/);
+    expect(await firstError({ 'system.usc': 'local t = {}\nfor i = 1, 1e9 do t[i] = string.rep("x", 1000) .. i end' }, { maxMemory: 8 * 1024 * 1024 })).toMatch(
+      /^system\.usc:1: memory limit exceeded/,
+    );
   });
 
   it('gives utils.deepcopy and keeps copied systems systems', async () => {
@@ -161,14 +157,17 @@ describe('JSON syntax errors', () => {
 
 describe('sandbox limits cannot be caught away', () => {
   it('stops a loop that catches the step limit with pcall', async () => {
-    expect(
-      await firstError({ 'system.usc': 'while true do pcall(function() while true do end end) end' }, { maxSteps: 50_000 }),
-    ).toMatch(/^system\.usc:1: step limit exceeded/);
+    expect(await firstError({ 'system.usc': 'while true do pcall(function() while true do end end) end' }, { maxSteps: 50_000 })).toMatch(
+      /^system\.usc:1: step limit exceeded/,
+    );
   });
 
   it('stops a file when the memory limit hits while a host function hands text over', async () => {
     const fill = 'local t = {}\nfor i = 1, 5 * 1024 do t[i] = string.rep("y", 1000) .. i end\n';
-    const files = { 'system.usc': `${fill}local ok = pcall(bd.load, "big.usc")\nreturn bd.system {}`, 'big.usc': `return bd.system {}\n--${'x'.repeat(4_000_000)}` };
+    const files = {
+      'system.usc': `${fill}local ok = pcall(bd.load, "big.usc")\nreturn bd.system {}`,
+      'big.usc': `return bd.system {}\n--${'x'.repeat(4_000_000)}`,
+    };
     expect(await firstError(files, { maxMemory: 8 * 1024 * 1024 })).toBe('system.usc:1: memory limit exceeded (8388608 bytes)');
   });
 
@@ -185,9 +184,9 @@ describe('sandbox limits cannot be caught away', () => {
 
   it('stops a loop that catches the limits with xpcall', async () => {
     const handler = 'function(e) return e end';
-    expect(
-      await firstError({ 'system.usc': `while true do xpcall(function() while true do end end, ${handler}) end` }, { maxSteps: 50_000 }),
-    ).toMatch(/^system\.usc:1: step limit exceeded/);
+    expect(await firstError({ 'system.usc': `while true do xpcall(function() while true do end end, ${handler}) end` }, { maxSteps: 50_000 })).toMatch(
+      /^system\.usc:1: step limit exceeded/,
+    );
     expect(
       await firstError(
         { 'system.usc': `local t = {}\nwhile true do xpcall(function() for i = 1, 1e9 do t[#t + 1] = string.rep("x", 1000) .. i end end, ${handler}) end` },

@@ -57,12 +57,15 @@ return bd.system {
   });
 
   it('round-trips generated systems through the sandboxed reader', async () => {
-    await fc.assert(fc.asyncProperty(systemArb, async (system) => {
-      expect(validateShape(system).diagnostics).toEqual([]);
-      expect(SystemSchema.safeParse(system).success).toBe(true);
-      const back = await readBack(writeUsc(system));
-      expect(normalizeSystem(back)).toEqual(normalizeSystem(system));
-    }), { numRuns: 40 });
+    await fc.assert(
+      fc.asyncProperty(systemArb, async (system) => {
+        expect(validateShape(system).diagnostics).toEqual([]);
+        expect(SystemSchema.safeParse(system).success).toBe(true);
+        const back = await readBack(writeUsc(system));
+        expect(normalizeSystem(back)).toEqual(normalizeSystem(system));
+      }),
+      { numRuns: 40 },
+    );
   });
 });
 
@@ -115,11 +118,26 @@ const systemArb: fc.Arbitrary<System> = fc.letrec<{ s: System }>((tie) => ({
         {
           blocks: fc.array(ref, { maxLength: 2 }),
           connections: fc.array(fc.record({ src: port, tgt: port }), { maxLength: 2 }),
-          configurations: fc.array(fc.record({ name: ref, keys: fc.array(text.filter((s) => s !== ''), { minLength: 1, maxLength: 2 }) }, { requiredKeys: ['name'] }), { maxLength: 2 }),
+          configurations: fc.array(
+            fc.record(
+              {
+                name: ref,
+                keys: fc.array(
+                  text.filter((s) => s !== ''),
+                  { minLength: 1, maxLength: 2 },
+                ),
+              },
+              { requiredKeys: ['name'] },
+            ),
+            { maxLength: 2 },
+          ),
         },
         { requiredKeys: [] },
       ),
-      schedules: fc.array(fc.record({ trig: ref, plugin: fc.constant('dataflow'), blocks: fc.array(ref, { minLength: 1, maxLength: 2 }) }, { requiredKeys: ['trig', 'plugin'] }), { maxLength: 2 }),
+      schedules: fc.array(
+        fc.record({ trig: ref, plugin: fc.constant('dataflow'), blocks: fc.array(ref, { minLength: 1, maxLength: 2 }) }, { requiredKeys: ['trig', 'plugin'] }),
+        { maxLength: 2 },
+      ),
     },
     { requiredKeys: [] },
   ),

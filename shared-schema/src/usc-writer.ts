@@ -4,9 +4,7 @@
 import { compareBytes, type JsonValue } from './canonical.js';
 import { systemMounts, type System } from './system.js';
 
-const LUA_KEYWORDS = new Set(
-  'and break do else elseif end false for function goto if in local nil not or repeat return then true until while'.split(' '),
-);
+const LUA_KEYWORDS = new Set('and break do else elseif end false for function goto if in local nil not or repeat return then true until while'.split(' '));
 
 /** A Lua string literal: double quotes, control bytes as 3-digit decimal escapes. */
 export function luaString(s: string): string {
@@ -71,7 +69,19 @@ function systemBody(s: System, pad: string): string[] {
     }
     out.push(...(lines.length === 0 ? [`${pad}subsystems = {},`] : [`${pad}subsystems = {`, ...lines, `${pad}},`]));
   }
-  if (s.blocks !== undefined) out.push(...list(pad, 'blocks', s.blocks.map((b) => fields([['name', b.name], ['type', b.type]]))));
+  if (s.blocks !== undefined)
+    out.push(
+      ...list(
+        pad,
+        'blocks',
+        s.blocks.map((b) =>
+          fields([
+            ['name', b.name],
+            ['type', b.type],
+          ]),
+        ),
+      ),
+    );
   if (s.node_configurations !== undefined) {
     const n = s.node_configurations;
     out.push(
@@ -80,19 +90,43 @@ function systemBody(s: System, pad: string): string[] {
         'node_configurations',
         Object.keys(n)
           .sort(compareBytes)
-          .map((k) => `${luaKey(k)} = ${fields([['type', n[k]!.type], ['config', n[k]!.config]])}`),
+          .map(
+            (k) =>
+              `${luaKey(k)} = ${fields([
+                ['type', n[k]!.type],
+                ['config', n[k]!.config],
+              ])}`,
+          ),
       ),
     );
   }
   if (s.configurations !== undefined) {
-    out.push(...list(pad, 'configurations', s.configurations.map((c) => fields([['name', c.name], ['config', c.config]]))));
+    out.push(
+      ...list(
+        pad,
+        'configurations',
+        s.configurations.map((c) =>
+          fields([
+            ['name', c.name],
+            ['config', c.config],
+          ]),
+        ),
+      ),
+    );
   }
   if (s.connections !== undefined) {
     out.push(
       ...list(
         pad,
         'connections',
-        s.connections.map((c) => fields([['src', c.src], ['tgt', c.tgt], ['type', c.type], ['config', c.config]])),
+        s.connections.map((c) =>
+          fields([
+            ['src', c.src],
+            ['tgt', c.tgt],
+            ['type', c.type],
+            ['config', c.config],
+          ]),
+        ),
       ),
     );
   }
@@ -101,9 +135,32 @@ function systemBody(s: System, pad: string): string[] {
     const inner: string[] = [];
     const p2 = `${pad}  `;
     if (r.blocks !== undefined) inner.push(`${p2}blocks = ${luaValue(r.blocks)},`);
-    if (r.connections !== undefined) inner.push(...list(p2, 'connections', r.connections.map((c) => fields([['src', c.src], ['tgt', c.tgt]]))));
+    if (r.connections !== undefined)
+      inner.push(
+        ...list(
+          p2,
+          'connections',
+          r.connections.map((c) =>
+            fields([
+              ['src', c.src],
+              ['tgt', c.tgt],
+            ]),
+          ),
+        ),
+      );
     if (r.configurations !== undefined) {
-      inner.push(...list(p2, 'configurations', r.configurations.map((c) => fields([['name', c.name], ['keys', c.keys]]))));
+      inner.push(
+        ...list(
+          p2,
+          'configurations',
+          r.configurations.map((c) =>
+            fields([
+              ['name', c.name],
+              ['keys', c.keys],
+            ]),
+          ),
+        ),
+      );
     }
     out.push(...(inner.length === 0 ? [`${pad}remove = {},`] : [`${pad}remove = {`, ...inner, `${pad}},`]));
   }
@@ -112,7 +169,14 @@ function systemBody(s: System, pad: string): string[] {
       ...list(
         pad,
         'schedules',
-        s.schedules.map((x) => fields([['trig', x.trig], ['plugin', x.plugin], ['blocks', x.blocks], ['options', x.options]])),
+        s.schedules.map((x) =>
+          fields([
+            ['trig', x.trig],
+            ['plugin', x.plugin],
+            ['blocks', x.blocks],
+            ['options', x.options],
+          ]),
+        ),
       ),
     );
   }

@@ -12,7 +12,13 @@ const catalog = CatalogSchema.parse(JSON.parse(readFileSync(join(dirname(fileURL
 
 describe('validateShape', () => {
   it('gives the exact path of the offending item', () => {
-    const r = validateShape({ configurations: [{ name: 'a', config: {} }, { name: 'b', config: {} }, { name: 'c', config: { min_max_config: null } }] });
+    const r = validateShape({
+      configurations: [
+        { name: 'a', config: {} },
+        { name: 'b', config: {} },
+        { name: 'c', config: { min_max_config: null } },
+      ],
+    });
     expect(r.system).toBeUndefined();
     expect(r.diagnostics.map((d) => [d.code, d.path, d.jsonPath, d.message])).toEqual([
       ['bad-value', 'configurations[2].config.min_max_config', '$.configurations[2].config.min_max_config', 'invalid value of type null'],
@@ -54,7 +60,7 @@ describe('validateShape and the Zod schema', () => {
   it('never throw, and what validateShape accepts the Zod SystemSchema accepts too', () => {
     // Mostly well-formed, now and then junk: both sides of the implication get exercised.
     const junk = fc.jsonValue({ maxDepth: 2 });
-    const mostly = <T,>(good: fc.Arbitrary<T>): fc.Arbitrary<unknown> => fc.oneof({ weight: 30, arbitrary: good }, { weight: 1, arbitrary: junk });
+    const mostly = <T>(good: fc.Arbitrary<T>): fc.Arbitrary<unknown> => fc.oneof({ weight: 30, arbitrary: good }, { weight: 1, arbitrary: junk });
     const name = mostly(fc.stringMatching(/^[A-Za-z_][A-Za-z0-9_-]{0,4}$/));
     const ref = mostly(fc.stringMatching(/^[a-z]{1,3}(\/[a-z]{1,3})?(\.[a-z]{1,3})?$/));
     const blockRef = mostly(fc.stringMatching(/^[a-z]{1,3}(\/[a-z]{1,3})?$/));
@@ -66,7 +72,9 @@ describe('validateShape and the Zod schema', () => {
         node_configurations: mostly(fc.dictionary(fc.stringMatching(/^[a-z]{1,4}$/), fc.record({ type: fc.string(), config: value }))),
         configurations: mostly(fc.array(fc.record({ name: blockRef, config: mostly(fc.dictionary(fc.string(), value)) }), { maxLength: 3 })),
         connections: mostly(fc.array(fc.record({ src: ref, tgt: ref, type: mostly(fc.string()) }), { maxLength: 3 })),
-        remove: mostly(fc.record({ blocks: fc.array(blockRef), configurations: fc.array(fc.record({ name: blockRef, keys: fc.array(fc.string()) })) }, { requiredKeys: [] })),
+        remove: mostly(
+          fc.record({ blocks: fc.array(blockRef), configurations: fc.array(fc.record({ name: blockRef, keys: fc.array(fc.string()) })) }, { requiredKeys: [] }),
+        ),
         schedules: mostly(fc.array(fc.record({ trig: blockRef, plugin: fc.string() }), { maxLength: 2 })),
         subsystems: mostly(fc.dictionary(fc.stringMatching(/^[a-z]{1,4}$/), fc.oneof(fc.record({ load: fc.string() }), fc.constant({})))),
       },
@@ -79,8 +87,7 @@ describe('validateShape and the Zod schema', () => {
         if (shape.system !== undefined) {
           accepted++;
           expect(SystemSchema.safeParse(shape.system).success).toBe(true);
-        }
-        else expect(shape.diagnostics.length).toBeGreaterThan(0);
+        } else expect(shape.diagnostics.length).toBeGreaterThan(0);
       }),
       { numRuns: 500, seed: 7 },
     );

@@ -4,14 +4,7 @@
 // checks that one system allows on its own (validate()).
 import { compareBytes, type JsonValue } from './canonical.js';
 import { findBlockType, type Catalog, configNames } from './catalog.js';
-import {
-  diagnostic,
-  jsonPathString,
-  pathString,
-  uscLine,
-  type Diagnostic,
-  type DiagnosticCode,
-} from './diagnostics.js';
+import { diagnostic, jsonPathString, pathString, uscLine, type Diagnostic, type DiagnosticCode } from './diagnostics.js';
 import { isBlockRef, isValidName, parsePortRef } from './names.js';
 import {
   SYSTEM_KEYS,
@@ -163,7 +156,6 @@ function portRef(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): str
   }
   return s;
 }
-
 
 /** A config value (section 2): strings, booleans, finite numbers, lists and string-keyed tables. */
 function value(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): JsonValue | undefined {
@@ -380,15 +372,21 @@ function remove(w: Walk, v: Raw, parts: Parts): Remove | undefined {
     else out.connections = r;
   }
   if (t['configurations'] !== undefined) {
-    const r = elements(w, t['configurations'], [...parts, 'configurations'], (e) => e['name'], (e, p, anchor) => {
-      unknownKeys(w, e, ['name', 'keys'], p, anchor);
-      if (!required(w, e, ['name'], p, anchor)) return undefined;
-      const n = blockRef(w, e['name'], [...p, 'name'], anchor);
-      if (n === undefined) return undefined;
-      if (e['keys'] === undefined) return { name: n };
-      const keys = strings(w, e['keys'], [...p, 'keys'], asString, anchor ?? NO_ANCHOR);
-      return keys === undefined ? undefined : { name: n, keys };
-    });
+    const r = elements(
+      w,
+      t['configurations'],
+      [...parts, 'configurations'],
+      (e) => e['name'],
+      (e, p, anchor) => {
+        unknownKeys(w, e, ['name', 'keys'], p, anchor);
+        if (!required(w, e, ['name'], p, anchor)) return undefined;
+        const n = blockRef(w, e['name'], [...p, 'name'], anchor);
+        if (n === undefined) return undefined;
+        if (e['keys'] === undefined) return { name: n };
+        const keys = strings(w, e['keys'], [...p, 'keys'], asString, anchor ?? NO_ANCHOR);
+        return keys === undefined ? undefined : { name: n, keys };
+      },
+    );
     if (r === undefined) ok = false;
     else out.configurations = r;
   }
@@ -570,7 +568,13 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
   unknownKeys(w, t, SYSTEM_KEYS, parts, undefined);
   if (t['imports'] !== undefined) set('imports', strings(w, t['imports'], at('imports'), asString));
   if (t['blocks'] !== undefined) {
-    const blocks = elements(w, t['blocks'], at('blocks'), (e) => e['name'], (e, p, a) => block(w, e, p, a));
+    const blocks = elements(
+      w,
+      t['blocks'],
+      at('blocks'),
+      (e) => e['name'],
+      (e, p, a) => block(w, e, p, a),
+    );
     if (blocks !== undefined) {
       const seen = new Set<string>();
       blocks.forEach((b, i) => {
@@ -585,11 +589,34 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
   }
   if (t['node_configurations'] !== undefined) set('node_configurations', nodeConfigurations(w, t['node_configurations'], at('node_configurations')));
   if (t['configurations'] !== undefined) {
-    set('configurations', elements(w, t['configurations'], at('configurations'), (e) => e['name'], (e, p, a) => configuration(w, e, p, a)));
+    set(
+      'configurations',
+      elements(
+        w,
+        t['configurations'],
+        at('configurations'),
+        (e) => e['name'],
+        (e, p, a) => configuration(w, e, p, a),
+      ),
+    );
   }
-  if (t['connections'] !== undefined) set('connections', elements(w, t['connections'], at('connections'), srcOrTgt, (e, p, a) => connection(w, e, p, a)));
+  if (t['connections'] !== undefined)
+    set(
+      'connections',
+      elements(w, t['connections'], at('connections'), srcOrTgt, (e, p, a) => connection(w, e, p, a)),
+    );
   if (t['remove'] !== undefined) set('remove', remove(w, t['remove'], at('remove')));
-  if (t['schedules'] !== undefined) set('schedules', elements(w, t['schedules'], at('schedules'), (e) => e['trig'], (e, p, a) => schedule(w, e, p, a)));
+  if (t['schedules'] !== undefined)
+    set(
+      'schedules',
+      elements(
+        w,
+        t['schedules'],
+        at('schedules'),
+        (e) => e['trig'],
+        (e, p, a) => schedule(w, e, p, a),
+      ),
+    );
   if (!mountsNow && subs !== undefined) set('subsystems', subsystems(w, subs, at('subsystems')));
   if (ok && !checkNames(w, names)) ok = false;
   return ok ? out : undefined;

@@ -32,7 +32,10 @@ export async function runVector(dir: string): Promise<{ output: string; error: b
       ? catalogAt(resolve(dir, catalogFile))
       : (catalogAt(join(repo, 'examples/catalog.json')) ?? catalogAt(join(repo, 'runtime/lua/tests/fixtures/catalog.json')));
   const r = await flattenFiles(args, nodeFiles(dir), { catalog });
-  const warnings = r.diagnostics.filter((d) => d.severity === 'warning').map((d) => formatDiagnostic(d)).sort();
+  const warnings = r.diagnostics
+    .filter((d) => d.severity === 'warning')
+    .map((d) => formatDiagnostic(d))
+    .sort();
   const firstError = r.diagnostics.find((d) => d.severity === 'error');
   if (firstError !== undefined || r.flat === undefined) {
     return { output: firstError === undefined ? '(no flat model)' : formatDiagnostic(firstError), error: true, warnings };
@@ -64,7 +67,10 @@ describe('conformance vectors', () => {
       }
       const warningsFile = join(dir, 'expected-warnings.txt');
       const expectedWarnings = existsSync(warningsFile)
-        ? readFileSync(warningsFile, 'utf8').split('\n').filter((l) => l !== '').sort()
+        ? readFileSync(warningsFile, 'utf8')
+            .split('\n')
+            .filter((l) => l !== '')
+            .sort()
         : [];
       expect(r.warnings).toEqual(expectedWarnings);
     });

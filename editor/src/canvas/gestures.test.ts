@@ -4,12 +4,24 @@ import { layoutFlat, type CanvasNode } from './layout';
 
 describe('canvas gestures', () => {
   it('a drag from an output handle to an input handle is a connect of BLOCK.PORT ends', () => {
-    expect(connectCommand({ source: 'block:a', sourceHandle: 'out:rnd', target: 'block:m/b', targetHandle: 'in:seed' })).toEqual({ kind: 'connect', src: 'a.rnd', tgt: 'm/b.seed' });
-    expect(connectCommand({ source: 'block:a', sourceHandle: 'out:rnd', target: 'block:dump', targetHandle: 'in' })).toEqual({ kind: 'connect', src: 'a.rnd', tgt: 'dump' });
+    expect(connectCommand({ source: 'block:a', sourceHandle: 'out:rnd', target: 'block:m/b', targetHandle: 'in:seed' })).toEqual({
+      kind: 'connect',
+      src: 'a.rnd',
+      tgt: 'm/b.seed',
+    });
+    expect(connectCommand({ source: 'block:a', sourceHandle: 'out:rnd', target: 'block:dump', targetHandle: 'in' })).toEqual({
+      kind: 'connect',
+      src: 'a.rnd',
+      tgt: 'dump',
+    });
     expect(connectCommand({ source: 'group:m', sourceHandle: 'out', target: 'block:b', targetHandle: 'in:x' })).toBeUndefined();
     expect(connectCommand({ source: 'block:a', sourceHandle: 'in:x', target: 'block:b', targetHandle: 'in:x' })).toBeUndefined();
     // A drag may start at the input: the pair is still source first.
-    expect(connectCommand(handlePair({ nodeId: 'block:b', id: 'in:seed', type: 'target' }, { nodeId: 'block:a', id: 'out:rnd', type: 'source' }))).toEqual({ kind: 'connect', src: 'a.rnd', tgt: 'b.seed' });
+    expect(connectCommand(handlePair({ nodeId: 'block:b', id: 'in:seed', type: 'target' }, { nodeId: 'block:a', id: 'out:rnd', type: 'source' }))).toEqual({
+      kind: 'connect',
+      src: 'a.rnd',
+      tgt: 'b.seed',
+    });
   });
   it('deleting a selection deletes blocks, unmounts subsystems, and the connections not going along', () => {
     const edges = [
@@ -23,8 +35,18 @@ describe('canvas gestures', () => {
     ]);
   });
   it('places root-level nodes where the user put them; nested ones stay laid out and fixed', () => {
-    const node = (id: string, parentId?: string) => ({ id, type: id.startsWith('group:') ? 'subsystem' : 'block', position: { x: 1, y: 1 }, data: {}, ...(parentId ? { parentId } : {}) }) as unknown as CanvasNode;
-    const placed = placeNodes([node('block:a'), node('group:m'), node('block:m/b', 'group:m'), node('block:c')], { 'block:a': { x: 50, y: 60 }, 'block:m/b': { x: 9, y: 9 } });
+    const node = (id: string, parentId?: string) =>
+      ({
+        id,
+        type: id.startsWith('group:') ? 'subsystem' : 'block',
+        position: { x: 1, y: 1 },
+        data: {},
+        ...(parentId ? { parentId } : {}),
+      }) as unknown as CanvasNode;
+    const placed = placeNodes([node('block:a'), node('group:m'), node('block:m/b', 'group:m'), node('block:c')], {
+      'block:a': { x: 50, y: 60 },
+      'block:m/b': { x: 9, y: 9 },
+    });
     expect(placed.map((n) => [n.id, n.position, n.draggable])).toEqual([
       ['group:m', { x: 1, y: 1 }, true],
       ['block:a', { x: 50, y: 60 }, true],
@@ -41,8 +63,15 @@ describe('removed elements', () => {
       imports: [],
       node_configurations: {},
       configurations: [],
-      blocks: [{ name: 'm/a', type: 'x', from: 'm' }, { name: 'm/b', type: 'x', from: 'm' }, { name: 'c', type: 'x', from: '' }],
-      connections: [{ src: 'm/a.o', tgt: 'm/b.i', type: 'ubx/lfds_cyclic', config: {}, from: 'm' }, { src: 'm/b.o', tgt: 'c.i', type: 'ubx/lfds_cyclic', config: {}, from: '' }],
+      blocks: [
+        { name: 'm/a', type: 'x', from: 'm' },
+        { name: 'm/b', type: 'x', from: 'm' },
+        { name: 'c', type: 'x', from: '' },
+      ],
+      connections: [
+        { src: 'm/a.o', tgt: 'm/b.i', type: 'ubx/lfds_cyclic', config: {}, from: 'm' },
+        { src: 'm/b.o', tgt: 'c.i', type: 'ubx/lfds_cyclic', config: {}, from: '' },
+      ],
     };
     const g = markRemoved(layoutFlat(flat, undefined), { flat, blocks: ['m/a'], connections: [{ src: 'm/a.o', tgt: 'm/b.i' }] });
     expect(g.nodes.filter((n) => n.type === 'block').map((n) => [n.id, n.type === 'block' && n.data.removed === true])).toEqual([
@@ -64,8 +93,14 @@ describe('overridden blocks', () => {
       imports: [],
       node_configurations: {},
       connections: [],
-      blocks: [{ name: 'm/a', type: 'x', from: 'm' }, { name: 'm/b', type: 'x', from: 'm' }],
-      configurations: [{ name: 'm/a', config: { k: 1 }, from: { k: '' } }, { name: 'm/b', config: { k: 1 }, from: { k: 'm' } }],
+      blocks: [
+        { name: 'm/a', type: 'x', from: 'm' },
+        { name: 'm/b', type: 'x', from: 'm' },
+      ],
+      configurations: [
+        { name: 'm/a', config: { k: 1 }, from: { k: '' } },
+        { name: 'm/b', config: { k: 1 }, from: { k: 'm' } },
+      ],
     };
     const g = markOverridden(layoutFlat(flat, undefined), flat);
     expect(g.nodes.filter((n) => n.type === 'block').map((n) => [n.id, n.type === 'block' && n.data.overridden === true])).toEqual([
@@ -77,7 +112,15 @@ describe('overridden blocks', () => {
 
 describe('a drop clear of other nodes', () => {
   const box = (id: string, x: number, y: number, width = 100, height = 50, parentId?: string) =>
-    ({ id, type: id.startsWith('group:') ? 'subsystem' : 'block', position: { x, y }, width, height, data: {}, ...(parentId ? { parentId } : {}) }) as unknown as CanvasNode;
+    ({
+      id,
+      type: id.startsWith('group:') ? 'subsystem' : 'block',
+      position: { x, y },
+      width,
+      height,
+      data: {},
+      ...(parentId ? { parentId } : {}),
+    }) as unknown as CanvasNode;
   const size = { width: 100, height: 50 };
   /** Whether two nodes' rectangles share any area. */
   const overlap = (a: { x: number; y: number; width: number; height: number }, b: { x: number; y: number; width: number; height: number }): boolean =>

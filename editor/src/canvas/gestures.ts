@@ -96,7 +96,9 @@ export function markRemoved(graph: CanvasGraph, removed: RemovedView): CanvasGra
   return {
     nodes: graph.nodes.map((n) => (n.type === 'block' && blocks.has(n.id) ? { ...n, data: { ...n.data, removed: true }, selectable: false } : n)),
     edges: graph.edges.map((e) =>
-      e.ariaLabel !== undefined && connections.has(e.ariaLabel) ? { ...e, className: 'removed', ariaLabel: `removed ${e.ariaLabel}`, selectable: false, deletable: false } : e,
+      e.ariaLabel !== undefined && connections.has(e.ariaLabel)
+        ? { ...e, className: 'removed', ariaLabel: `removed ${e.ariaLabel}`, selectable: false, deletable: false }
+        : e,
     ),
   };
 }
@@ -115,7 +117,12 @@ export function markOverridden(graph: CanvasGraph, flat: FlatModel): CanvasGraph
  * them is laid out (a removed element keeps its place) and what they take
  * away is marked; blocks with overrides are marked.
  */
-export function canvasGraph(flat: FlatModel | undefined, removed: RemovedView | undefined, catalog: Catalog | undefined, collapsed: readonly string[] | undefined): CanvasGraph {
+export function canvasGraph(
+  flat: FlatModel | undefined,
+  removed: RemovedView | undefined,
+  catalog: Catalog | undefined,
+  collapsed: readonly string[] | undefined,
+): CanvasGraph {
   if (flat === undefined) return { nodes: [], edges: [] };
   if (removed === undefined) return markOverridden(layoutFlat(flat, catalog, { collapsed }), flat);
   return markOverridden(markRemoved(layoutFlat(removed.flat, catalog, { collapsed }), removed), flat);
@@ -148,7 +155,13 @@ export function clearSpot(at: { x: number; y: number }, size: { width: number; h
     .filter((n) => n.parentId === undefined)
     .map((n) => ({ x: n.position.x, y: n.position.y, width: n.width ?? 0, height: n.height ?? 0 }));
   const covers = (x: number, y: number): boolean =>
-    rects.some((r) => x < r.x + r.width + DROP_GAP - EPS && r.x < x + size.width + DROP_GAP - EPS && y < r.y + r.height + DROP_GAP - EPS && r.y < y + size.height + DROP_GAP - EPS);
+    rects.some(
+      (r) =>
+        x < r.x + r.width + DROP_GAP - EPS &&
+        r.x < x + size.width + DROP_GAP - EPS &&
+        y < r.y + r.height + DROP_GAP - EPS &&
+        r.y < y + size.height + DROP_GAP - EPS,
+    );
   if (!covers(at.x, at.y)) return { ...at };
   const xs = [at.x, ...rects.flatMap((r) => [r.x - DROP_GAP - size.width, r.x + r.width + DROP_GAP])];
   const ys = [at.y, ...rects.flatMap((r) => [r.y - DROP_GAP - size.height, r.y + r.height + DROP_GAP])];
@@ -175,5 +188,9 @@ export function dropSpot(nodes: readonly CanvasNode[], layout: Layout, id: strin
   const placed = placeNodes(nodes, layout);
   const node = placed.find((n) => n.id === id);
   if (node === undefined) return { ...at };
-  return clearSpot(at, { width: node.width ?? 0, height: node.height ?? 0 }, placed.filter((n) => n.id !== id));
+  return clearSpot(
+    at,
+    { width: node.width ?? 0, height: node.height ?? 0 },
+    placed.filter((n) => n.id !== id),
+  );
 }

@@ -9,7 +9,15 @@ const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../
 const catalog = CatalogSchema.parse(JSON.parse(readFileSync(path.join(examples, 'catalog.json'), 'utf8')));
 
 async function flatOf(file: string): Promise<FlatModel> {
-  const provider = { read: (p: string) => { try { return readFileSync(path.join(examples, p), 'utf8'); } catch { return undefined; } } };
+  const provider = {
+    read: (p: string) => {
+      try {
+        return readFileSync(path.join(examples, p), 'utf8');
+      } catch {
+        return undefined;
+      }
+    },
+  };
   const read = await readModel([file], provider);
   const { flat } = compose(read.roots, read.files, { catalog });
   if (flat === undefined) throw new Error(`${file} does not compose`);
@@ -42,18 +50,46 @@ const items = (...names: string[]) => names.map((id) => ({ id }));
 
 describe('layerColumns', () => {
   it('puts each item one column past what feeds it, independent items in the first column', () => {
-    expect(ids(layerColumns(items('c', 'b', 'a', 'z'), [['a', 'b'], ['b', 'c'], ['a', 'c']]))).toEqual([['a', 'z'], ['b'], ['c']]);
+    expect(
+      ids(
+        layerColumns(items('c', 'b', 'a', 'z'), [
+          ['a', 'b'],
+          ['b', 'c'],
+          ['a', 'c'],
+        ]),
+      ),
+    ).toEqual([['a', 'z'], ['b'], ['c']]);
   });
   it('breaks a feedback loop on its input side: the item fed from outside the loop comes first', () => {
-    const flows: [string, string][] = [['setpoint', 'controller'], ['controller', 'actuator'], ['actuator', 'plant'], ['plant', 'controller'], ['plant', 'plant']];
+    const flows: [string, string][] = [
+      ['setpoint', 'controller'],
+      ['controller', 'actuator'],
+      ['actuator', 'plant'],
+      ['plant', 'controller'],
+      ['plant', 'plant'],
+    ];
     expect(ids(layerColumns(items('actuator', 'controller', 'plant', 'setpoint'), flows))).toEqual([['setpoint'], ['controller'], ['actuator'], ['plant']]);
   });
   it('orders a column by the rows that feed it', () => {
-    const flows: [string, string][] = [['a', 'y'], ['b', 'x']];
-    expect(ids(layerColumns(items('a', 'b', 'x', 'y'), flows))).toEqual([['a', 'b'], ['y', 'x']]);
+    const flows: [string, string][] = [
+      ['a', 'y'],
+      ['b', 'x'],
+    ];
+    expect(ids(layerColumns(items('a', 'b', 'x', 'y'), flows))).toEqual([
+      ['a', 'b'],
+      ['y', 'x'],
+    ]);
   });
   it('ignores flows to unknown items and repeated flows', () => {
-    expect(ids(layerColumns(items('a', 'b'), [['a', 'b'], ['a', 'b'], ['a', 'ghost']]))).toEqual([['a'], ['b']]);
+    expect(
+      ids(
+        layerColumns(items('a', 'b'), [
+          ['a', 'b'],
+          ['a', 'b'],
+          ['a', 'ghost'],
+        ]),
+      ),
+    ).toEqual([['a'], ['b']]);
   });
 });
 
@@ -66,7 +102,10 @@ describe('layoutFlat', () => {
     expect(g.nodes.filter((n) => n.type === 'end').map((n) => n.data)).toEqual(Array(3).fill({ type: 'ubx/mqueue', label: 'mqueue' }));
     expect(g.edges).toHaveLength(10);
     const pid = node(g, 'block:controller').data as BlockNodeData;
-    expect(pid.inputs).toEqual([{ name: 'msr', type: 'double', len: 1 }, { name: 'des', type: 'double', len: 1 }]);
+    expect(pid.inputs).toEqual([
+      { name: 'msr', type: 'double', len: 1 },
+      { name: 'des', type: 'double', len: 1 },
+    ]);
     expect(pid.outputs).toEqual([{ name: 'out', type: 'double', len: 1 }]);
     const y0 = node(g, 'block:y0').data as BlockNodeData;
     expect([y0.kind, y0.blockHandles]).toEqual(['iblock', true]);
@@ -80,7 +119,10 @@ describe('layoutFlat', () => {
     const g = layoutFlat(await flatOf('flat/pid/system.usc'), catalog);
     const byEnds = (src: string, tgt: string) => g.edges.find((e) => e.data?.src === src && e.data?.tgt === tgt);
     const bottom = (id: string) => absolute(g, node(g, id)).y + (node(g, id).height as number);
-    for (const [src, tgt] of [['plant.out', 'controller.msr'], ['plant.out', 'plant.msr']] as const) {
+    for (const [src, tgt] of [
+      ['plant.out', 'controller.msr'],
+      ['plant.out', 'plant.msr'],
+    ] as const) {
       const e = byEnds(src, tgt);
       expect(e?.type).toBe('feedback');
       expect(e?.data?.below).toBeGreaterThan(Math.max(bottom(e?.source as string), bottom(e?.target as string)));
@@ -166,7 +208,10 @@ describe('layoutFlat', () => {
     const flat: FlatModel = {
       version: 1,
       imports: [],
-      blocks: [{ name: 'a', type: 'mine/x', from: '' }, { name: 'b', type: 'mine/y', from: '' }],
+      blocks: [
+        { name: 'a', type: 'mine/x', from: '' },
+        { name: 'b', type: 'mine/y', from: '' },
+      ],
       node_configurations: {},
       configurations: [],
       connections: [{ src: 'a.o', tgt: 'b.i', type: 'ubx/lfds_cyclic', config: {}, from: '' }],

@@ -4,7 +4,17 @@
 // nested), one edge per connection. The layout is deterministic: inside each
 // group its items (blocks, end nodes, child groups) are put in layers by
 // dataflow, left to right (see layerColumns), each group sized to hold them.
-import { compareBytes, findBlockType, parsePortRef, portShape, shapingConfig, type Catalog, type CatalogBlock, type ConfigMap, type FlatModel } from '@usc/shared-schema';
+import {
+  compareBytes,
+  findBlockType,
+  parsePortRef,
+  portShape,
+  shapingConfig,
+  type Catalog,
+  type CatalogBlock,
+  type ConfigMap,
+  type FlatModel,
+} from '@usc/shared-schema';
 import type { Edge, Node } from '@xyflow/react';
 
 /** One port as the canvas shows it; `type` null: the catalog does not know it. */
@@ -171,15 +181,19 @@ export function layerColumns<T extends { id: string }>(items: readonly T[], flow
   const columns: T[][] = [];
   for (const id of order) (columns[column.get(id) ?? 0] ??= []).push(byId.get(id) as T);
   const row = new Map<string, number>();
-  return columns.filter((c) => c !== undefined).map((col) => {
-    const key = new Map(col.map((it, i) => {
-      const fed = [...(preds.get(it.id) ?? [])].filter((p) => row.has(p)).map((p) => row.get(p) as number);
-      return [it.id, fed.length === 0 ? i : fed.reduce((a, b) => a + b, 0) / fed.length];
-    }));
-    const sorted = [...col].sort((a, b) => (key.get(a.id) as number) - (key.get(b.id) as number) || (rank.get(a.id) as number) - (rank.get(b.id) as number));
-    sorted.forEach((it, i) => row.set(it.id, i));
-    return sorted;
-  });
+  return columns
+    .filter((c) => c !== undefined)
+    .map((col) => {
+      const key = new Map(
+        col.map((it, i) => {
+          const fed = [...(preds.get(it.id) ?? [])].filter((p) => row.has(p)).map((p) => row.get(p) as number);
+          return [it.id, fed.length === 0 ? i : fed.reduce((a, b) => a + b, 0) / fed.length];
+        }),
+      );
+      const sorted = [...col].sort((a, b) => (key.get(a.id) as number) - (key.get(b.id) as number) || (rank.get(a.id) as number) - (rank.get(b.id) as number));
+      sorted.forEach((it, i) => row.set(it.id, i));
+      return sorted;
+    });
 }
 
 export interface CanvasGraph {
@@ -352,10 +366,27 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
       if (it.group !== undefined || it.collapsed !== undefined) {
         const path = it.group?.path ?? (it.collapsed as string);
         const data = { path, label: leafOf(path), collapsed: it.group === undefined, blocks: it.group === undefined ? (hiddenBlocks.get(path) ?? 0) : 0 };
-        nodes.push({ id: it.id, type: 'subsystem', position, ...parent, data, width: it.width, height: it.height, style: { width: it.width, height: it.height } });
+        nodes.push({
+          id: it.id,
+          type: 'subsystem',
+          position,
+          ...parent,
+          data,
+          width: it.width,
+          height: it.height,
+          style: { width: it.width, height: it.height },
+        });
         if (it.group !== undefined) emit(it.group);
       } else if (it.id.startsWith('block:')) {
-        nodes.push({ id: it.id, type: 'block', position, ...parent, data: blocks.get(it.id.slice('block:'.length)) as BlockNodeData, width: it.width, height: it.height });
+        nodes.push({
+          id: it.id,
+          type: 'block',
+          position,
+          ...parent,
+          data: blocks.get(it.id.slice('block:'.length)) as BlockNodeData,
+          width: it.width,
+          height: it.height,
+        });
       } else {
         nodes.push({ ...(endById.get(it.id) as EndNode), position, ...parent });
       }

@@ -45,7 +45,15 @@ export function loadDocument(storage: SaveStorage): SavedDocument | undefined {
     const v = JSON.parse(raw) as Partial<SavedDocument>;
     if (v.version !== 1 || typeof v.path !== 'string' || typeof v.origin !== 'string' || typeof v.root !== 'object' || v.root === null) return undefined;
     const originRoot = typeof v.originRoot === 'object' && v.originRoot !== null ? v.originRoot : {};
-    return { version: 1, path: v.path, origin: v.origin, root: v.root, originRoot, layout: typeof v.layout === 'object' && v.layout !== null ? v.layout : {}, deploy: savedDeploy(v.deploy) };
+    return {
+      version: 1,
+      path: v.path,
+      origin: v.origin,
+      root: v.root,
+      originRoot,
+      layout: typeof v.layout === 'object' && v.layout !== null ? v.layout : {},
+      deploy: savedDeploy(v.deploy),
+    };
   } catch {
     return undefined;
   }

@@ -1,7 +1,16 @@
 // What the state shows of a composed document: its flat model, positions,
 // computed schedules and problems (read, compose and catalog-check
 // diagnostics in the runtime's form, errors first), and the root's text.
-import { composeDocument, formatDiagnostic, hasErrors, removedView, type Catalog, type ComposedDocument, type Diagnostic, type EditDocument } from '@usc/shared-schema';
+import {
+  composeDocument,
+  formatDiagnostic,
+  hasErrors,
+  removedView,
+  type Catalog,
+  type ComposedDocument,
+  type Diagnostic,
+  type EditDocument,
+} from '@usc/shared-schema';
 import type { DocumentState } from './documentStore';
 
 /** One line of the problems panel: the runtime's `FILE:LINE: message` form. */
@@ -44,4 +53,3 @@ export function composedView(
     removed: flat === undefined ? undefined : removedView(doc, flat, catalog),
   };
 }
-

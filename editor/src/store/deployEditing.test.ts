@@ -46,7 +46,10 @@ describe('the deploy document in the store', () => {
     const s = store();
     await s.open('flat/pid/system.usc');
     const refused = s.applyDeploy({ kind: 'bind', trig: 'trig', config: { ...FIFO, sched_priority: 200 } });
-    expect(refused).toEqual({ reason: "block 'ptrig': sched_priority 200 out of range for SCHED_FIFO (1..99 expected)", path: '$.configurations[0].config.sched_priority' });
+    expect(refused).toEqual({
+      reason: "block 'ptrig': sched_priority 200 out of range for SCHED_FIFO (1..99 expected)",
+      path: '$.configurations[0].config.sched_priority',
+    });
     expect(s.getState().refusal?.reason).toBe(refused?.reason);
     expect([s.getState().deploy, s.getState().canUndo]).toEqual([undefined, false]);
   });
@@ -83,7 +86,12 @@ describe('the deploy document in the store', () => {
     expect(deployViewOf(s.getState())?.bindings.map((b) => [b.block, b.config['sched_priority']])).toEqual([['ptrig', 50]]);
     // The root's file has no deploy document: one beside it is a local change.
     expect(s.getState().dirty).toBe(true);
-    expect(await s.openLocalDeploy('other.usc', 'return bd.system { blocks = { { name = "p", type = "ubx/ptrig" } }, configurations = { { name = "p", config = { chain0 = { { b = "#nosuch" } } } } } }')).toMatchObject({
+    expect(
+      await s.openLocalDeploy(
+        'other.usc',
+        'return bd.system { blocks = { { name = "p", type = "ubx/ptrig" } }, configurations = { { name = "p", config = { chain0 = { { b = "#nosuch" } } } } } }',
+      ),
+    ).toMatchObject({
       reason: expect.stringContaining('does not compose with flat/pid/system.usc'),
     });
     expect(s.getState().deploy?.from).toBe('flat/pid/deploy.usc');

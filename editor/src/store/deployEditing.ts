@@ -136,7 +136,8 @@ export function deployEditing(ctx: DeployContext): DeployEditing {
   };
   const editable = (command: string): EditDocument | Refusal => {
     const s = ctx.get();
-    if (s.document === undefined || s.composed === undefined) return refuse({ reason: s.readOnly ?? 'no system is open: open one or start a new system', path: '$' }, command);
+    if (s.document === undefined || s.composed === undefined)
+      return refuse({ reason: s.readOnly ?? 'no system is open: open one or start a new system', path: '$' }, command);
     return s.document;
   };
 
@@ -159,7 +160,8 @@ export function deployEditing(ctx: DeployContext): DeployEditing {
     const deploy: DeployDocument = { path: mergedAs, system, files: read.files, from };
     const merged = composeDeploy(doc, deploy, ctx.get().catalog).composed;
     const error = merged.diagnostics.find((d) => d.severity === 'error');
-    if (error !== undefined || merged.flat === undefined) return refuse({ reason: `${path} does not compose with ${doc.path}: ${error?.message ?? 'unknown error'}`, path: '$' }, command);
+    if (error !== undefined || merged.flat === undefined)
+      return refuse({ reason: `${path} does not compose with ${doc.path}: ${error?.message ?? 'unknown error'}`, path: '$' }, command);
     ctx.commitDeploy(deploy);
     return undefined;
   };

@@ -72,7 +72,18 @@ describe('editing the document', () => {
     };
     const overlapping = (): string[][] => {
       const ns = drawn();
-      return ns.flatMap((a, i) => ns.slice(i + 1).filter((b) => a.position.x < b.position.x + (b.width ?? 0) && b.position.x < a.position.x + (a.width ?? 0) && a.position.y < b.position.y + (b.height ?? 0) && b.position.y < a.position.y + (a.height ?? 0)).map((b) => [a.id, b.id]));
+      return ns.flatMap((a, i) =>
+        ns
+          .slice(i + 1)
+          .filter(
+            (b) =>
+              a.position.x < b.position.x + (b.width ?? 0) &&
+              b.position.x < a.position.x + (a.width ?? 0) &&
+              a.position.y < b.position.y + (b.height ?? 0) &&
+              b.position.y < a.position.y + (a.height ?? 0),
+          )
+          .map((b) => [a.id, b.id]),
+      );
     };
     const controller = boxOf('block:controller');
     expect(s.apply({ kind: 'addBlock', type: 'ubx/ramp_double' }, { x: controller.x + 5, y: controller.y + 5 })).toBeUndefined();
@@ -172,10 +183,15 @@ describe('editing the document', () => {
 
   it('opens a file from disk and a catalog of ones own blocks', async () => {
     const s = store();
-    await s.openLocal('mine.usc', 'local bd = require("blockdiagram")\nreturn bd.system { subsystems = { p = bd.load("flat/pid/system.usc") }, blocks = { { name = "x", type = "my/block" } } }\n');
+    await s.openLocal(
+      'mine.usc',
+      'local bd = require("blockdiagram")\nreturn bd.system { subsystems = { p = bd.load("flat/pid/system.usc") }, blocks = { { name = "x", type = "my/block" } } }\n',
+    );
     expect(s.getState().origin).toBe('local:mine.usc');
     expect(s.getState().problems.map((p) => p.text)).toContainEqual(expect.stringContaining("unknown block type 'my/block'"));
-    expect(s.openCatalog('{"version":1,"blocks":[{"type":"my/block","kind":"cblock","ports":[{"name":"in","in":{"type":"double","len":1}}]}]}')).toBeUndefined();
+    expect(
+      s.openCatalog('{"version":1,"blocks":[{"type":"my/block","kind":"cblock","ports":[{"name":"in","in":{"type":"double","len":1}}]}]}'),
+    ).toBeUndefined();
     expect(s.getState().problems.map((p) => p.text)).not.toContainEqual(expect.stringContaining("unknown block type 'my/block'"));
     expect(s.apply({ kind: 'connect', src: 'p/setpoint.out', tgt: 'x.in' })).toBeUndefined();
     expect(s.openCatalog('[]')).toContain('not a block catalog');

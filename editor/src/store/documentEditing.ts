@@ -133,7 +133,13 @@ function carriedDeploy(deploy: DeployDocument | undefined, command: Command): { 
     if (c.kind === 'renameMount') system = mapBlockRefs(system, renamedMount(c.name, c.to));
     if (c.kind === 'deleteBlock' || c.kind === 'unmount') {
       const kept = keptRefTo(system, c.name);
-      if (kept !== undefined) return { refusal: { reason: `the deploy document ${deploy.path} still refers to it: ${kept.owner} is '${kept.ref}'; change that value first`, path: kept.path } };
+      if (kept !== undefined)
+        return {
+          refusal: {
+            reason: `the deploy document ${deploy.path} still refers to it: ${kept.owner} is '${kept.ref}'; change that value first`,
+            path: kept.path,
+          },
+        };
       system = dropRefsTo(system, c.name);
     }
   }
@@ -146,7 +152,16 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
   const autosave = (s: DocumentState): void => {
     if (ctx.storage === undefined || s.document === undefined) return;
     if (!s.dirty) clearSaved(ctx.storage);
-    else saveDocument(ctx.storage, { version: 1, path: s.document.path, origin: s.origin ?? '', root: s.document.root, originRoot: s.originRoot ?? {}, layout: s.layout, deploy: s.deploy });
+    else
+      saveDocument(ctx.storage, {
+        version: 1,
+        path: s.document.path,
+        origin: s.origin ?? '',
+        root: s.document.root,
+        originRoot: s.originRoot ?? {},
+        layout: s.layout,
+        deploy: s.deploy,
+      });
   };
 
   /**
@@ -157,7 +172,10 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
   const show = (doc: EditDocument, given: Layout, composed?: ComposedDocument, drop?: { id: string; at: Position }): void => {
     const s = ctx.get();
     const view = composedView(doc, s.catalog, s.catalogProblems, s.texts, composed);
-    const layout = drop === undefined ? given : { ...given, [drop.id]: dropSpot(canvasGraph(view.flat, view.removed, s.catalog, s.collapsed).nodes, given, drop.id, drop.at) };
+    const layout =
+      drop === undefined
+        ? given
+        : { ...given, [drop.id]: dropSpot(canvasGraph(view.flat, view.removed, s.catalog, s.collapsed).nodes, given, drop.id, drop.at) };
     const flat = view.flat;
     const selection = selectionState(existingSelection(s.selection, flat, s.collapsed));
     const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || s.deploy !== undefined;
@@ -172,7 +190,8 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
 
   const editable = (command: string): { doc: EditDocument; composed: ComposedDocument } | Refusal => {
     const s = ctx.get();
-    if (s.document === undefined || s.composed === undefined) return refuse({ reason: s.readOnly ?? 'no system is open: open one or start a new system', path: '$' }, command);
+    if (s.document === undefined || s.composed === undefined)
+      return refuse({ reason: s.readOnly ?? 'no system is open: open one or start a new system', path: '$' }, command);
     return { doc: s.document, composed: s.composed };
   };
 
@@ -285,7 +304,19 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     },
     newSystem() {
       history = emptyHistory();
-      ctx.set({ roots: [NEW_PATH], root: NEW_PATH, origin: '', originRoot: {}, texts: {}, ...selectionState(NO_SELECTION), collapsed: [], source: undefined, readOnly: undefined, deploy: undefined, showDeployed: false });
+      ctx.set({
+        roots: [NEW_PATH],
+        root: NEW_PATH,
+        origin: '',
+        originRoot: {},
+        texts: {},
+        ...selectionState(NO_SELECTION),
+        collapsed: [],
+        source: undefined,
+        readOnly: undefined,
+        deploy: undefined,
+        showDeployed: false,
+      });
       show({ path: NEW_PATH, root: {}, files: {} }, {});
     },
     openLocal: (name, text) => fresh(ctx.read([name], { overlay: { [name]: text }, origin: `local:${name}` })),

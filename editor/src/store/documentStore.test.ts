@@ -18,8 +18,7 @@ function files(extra: Record<string, string> = {}): FetchText & { fetched: strin
   return Object.assign(fetchText, { fetched });
 }
 
-const store = (fetchText: FetchText, catalogPath: string | undefined = 'catalog.json'): DocumentStore =>
-  createDocumentStore({ fetchText, catalogPath });
+const store = (fetchText: FetchText, catalogPath: string | undefined = 'catalog.json'): DocumentStore => createDocumentStore({ fetchText, catalogPath });
 
 describe('document store', () => {
   it('opens the PID example: the flat model, its files and the catalog', async () => {
@@ -51,11 +50,7 @@ describe('document store', () => {
     await s.open('composition/deep_composition.usc');
     const st = s.getState();
     expect(st.status).toBe('ready');
-    expect(Object.keys(st.files).sort()).toEqual([
-      'composition/deep_composition.usc',
-      'composition/deep_leaf.usc',
-      'composition/deep_mid.usc',
-    ]);
+    expect(Object.keys(st.files).sort()).toEqual(['composition/deep_composition.usc', 'composition/deep_leaf.usc', 'composition/deep_mid.usc']);
     expect(new Set(fetchText.fetched).size).toBe(fetchText.fetched.length);
     expect(st.flat?.blocks.find((b) => b.name === 'left/a/rnd')?.from).toBe('left/a');
     expect(st.positions?.block('left/a/rnd')?.file).toBe('composition/deep_leaf.usc');
@@ -86,7 +81,8 @@ describe('document store', () => {
   });
 
   it('shows a compose error (a connection to an unknown block) with its line', async () => {
-    const text = 'local bd = require("blockdiagram")\nreturn bd.system {\n  blocks = { { name = "r", type = "ubx/random" } },\n  connections = { { src = "r.rnd", tgt = "ghost.seed" } },\n}\n';
+    const text =
+      'local bd = require("blockdiagram")\nreturn bd.system {\n  blocks = { { name = "r", type = "ubx/random" } },\n  connections = { { src = "r.rnd", tgt = "ghost.seed" } },\n}\n';
     const s = store(files({ 'bad/compose.usc': text }));
     await s.open('bad/compose.usc');
     const st = s.getState();

@@ -26,7 +26,17 @@ import { addEditing, type DocumentEditing } from './documentEditing';
 import { deployEditing, type DeployDocument, type DeployEditing } from './deployEditing';
 import type { Layout } from './layoutSidecar';
 import { FetchedFiles, type FetchText } from './readFetched';
-import { allOf, existingSelection, NO_SELECTION, selectionSize, selectionState, withChanges, type ConnectionKey, type Selection, type SelectionElement } from './selection';
+import {
+  allOf,
+  existingSelection,
+  NO_SELECTION,
+  selectionSize,
+  selectionState,
+  withChanges,
+  type ConnectionKey,
+  type Selection,
+  type SelectionElement,
+} from './selection';
 
 /** A line of an opened file to show (a problem's, a declaration's). */
 export interface SourceLine {
@@ -193,7 +203,11 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
    */
   const read = async (
     roots: readonly string[],
-    how: { overlay?: Record<string, string>; origin: string; edited?: { root: System; originRoot: System; layout: Layout; deploy?: DeployDocument | undefined } },
+    how: {
+      overlay?: Record<string, string>;
+      origin: string;
+      edited?: { root: System; originRoot: System; layout: Layout; deploy?: DeployDocument | undefined };
+    },
   ): Promise<void> => {
     const root = roots.join(',');
     const mine = ++opening;
@@ -288,6 +302,14 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
       if (state.catalog === undefined && c.catalog !== undefined) set({ catalog: c.catalog });
     });
   }
-  const edited = addEditing(store, { get: () => state, set, read, catalog: catalogNow, fetchText: options.fetchText, wasmUri: options.wasmUri, storage: options.storage });
+  const edited = addEditing(store, {
+    get: () => state,
+    set,
+    read,
+    catalog: catalogNow,
+    fetchText: options.fetchText,
+    wasmUri: options.wasmUri,
+    storage: options.storage,
+  });
   return { ...edited, ...deployEditing({ get: () => state, set, commitDeploy: edited.commitDeploy, fetchText: options.fetchText, wasmUri: options.wasmUri }) };
 }

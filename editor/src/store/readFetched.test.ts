@@ -27,7 +27,9 @@ describe('FetchedFiles', () => {
   });
 
   it('stops when a missing file stays missing', async () => {
-    const files = new FetchedFiles(async (p) => (p === 'r.usc' ? 'local bd = require("blockdiagram")\nreturn bd.system { subsystems = { x = bd.load("gone.usc") } }\n' : undefined));
+    const files = new FetchedFiles(async (p) =>
+      p === 'r.usc' ? 'local bd = require("blockdiagram")\nreturn bd.system { subsystems = { x = bd.load("gone.usc") } }\n' : undefined,
+    );
     const read = await files.read(['r.usc']);
     expect(read.diagnostics[0]?.code).toBe('file-not-found');
   });

@@ -19,7 +19,10 @@ describe('the selection', () => {
     await s.open('flat/random/system.usc');
     s.select('rnd1');
     expect(s.getState().selected).toBe('rnd1');
-    s.changeSelection([{ element: { kind: 'block', name: 'rnd2' }, selected: true }, { element: { kind: 'block', name: 'nope' }, selected: true }]);
+    s.changeSelection([
+      { element: { kind: 'block', name: 'rnd2' }, selected: true },
+      { element: { kind: 'block', name: 'nope' }, selected: true },
+    ]);
     expect(s.getState().selection.blocks).toEqual(['rnd1', 'rnd2']);
     expect(s.getState().selected).toBeUndefined();
     s.changeSelection([{ element: { kind: 'block', name: 'rnd1' }, selected: false }]);
@@ -84,10 +87,27 @@ describe('selection helpers', () => {
     expect(withChanges(one, [{ element: { kind: 'block', name: 'a' }, selected: true }])).toBe(one);
     const flat = {
       version: 1 as const,
-      blocks: [{ name: 'a', type: 't', from: '' }, { name: 'm/x', type: 't', from: 'm' }, { name: 'm/y', type: 't', from: 'm' }, { name: 'b', type: 't', from: '' }],
-      connections: [{ src: 'm/x.o', tgt: 'm/y.i' }, { src: 'a.o', tgt: 'b.i' }, { src: 'b.o', tgt: 'm/x.i' }],
+      blocks: [
+        { name: 'a', type: 't', from: '' },
+        { name: 'm/x', type: 't', from: 'm' },
+        { name: 'm/y', type: 't', from: 'm' },
+        { name: 'b', type: 't', from: '' },
+      ],
+      connections: [
+        { src: 'm/x.o', tgt: 'm/y.i' },
+        { src: 'a.o', tgt: 'b.i' },
+        { src: 'b.o', tgt: 'm/x.i' },
+      ],
     } as unknown as Parameters<typeof selectionDeleteCommands>[1];
-    const sel = { blocks: ['m/x', 'a'], groups: ['m'], connections: [{ src: 'm/x.o', tgt: 'm/y.i' }, { src: 'a.o', tgt: 'b.i' }, { src: 'b.o', tgt: 'm/x.i' }] };
+    const sel = {
+      blocks: ['m/x', 'a'],
+      groups: ['m'],
+      connections: [
+        { src: 'm/x.o', tgt: 'm/y.i' },
+        { src: 'a.o', tgt: 'b.i' },
+        { src: 'b.o', tgt: 'm/x.i' },
+      ],
+    };
     expect(selectionDeleteCommands(sel, flat)).toEqual([
       { kind: 'unmount', name: 'm' },
       { kind: 'deleteBlock', name: 'a' },

@@ -13,7 +13,8 @@ export interface ConnectionKey {
 }
 
 /** One selectable element. */
-export type SelectionElement = { kind: 'block'; name: string } | { kind: 'group'; path: string } | { kind: 'connection'; src: string | null; tgt: string | null };
+export type SelectionElement =
+  { kind: 'block'; name: string } | { kind: 'group'; path: string } | { kind: 'connection'; src: string | null; tgt: string | null };
 
 /** Selected blocks (full names), subsystems (mount paths) and connections, each in the order it was selected. */
 export interface Selection {
@@ -84,7 +85,9 @@ export function existingSelection(s: Selection, flat: FlatModel | undefined, col
   const blocks = s.blocks.filter((b) => flat.blocks.some((x) => x.name === b) && !collapsed.some((p) => under(b, p)));
   const groups = s.groups.filter((g) => mounts.has(g));
   const connections = s.connections.filter((c) => flat.connections.some((x) => sameConnection(x, c)));
-  return blocks.length === s.blocks.length && groups.length === s.groups.length && connections.length === s.connections.length ? s : { blocks, groups, connections };
+  return blocks.length === s.blocks.length && groups.length === s.groups.length && connections.length === s.connections.length
+    ? s
+    : { blocks, groups, connections };
 }
 
 /** Everything of `flat` the canvas draws: the blocks not hidden in a `collapsed` subsystem, every subsystem, every connection. */

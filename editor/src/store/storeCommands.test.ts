@@ -22,7 +22,9 @@ describe('node configurations in the store', () => {
     expect(s.getState().flat?.configurations.find((c) => c.name === 'rnd1')?.config['min_max_config']).toBe('&wide');
     const before = s.getState().document;
     const refused = s.apply({ kind: 'setNodeConfig', name: 'wide', type: 'int', config: 3 });
-    expect(refused?.reason).toBe("block 'rnd1' (ubx/random): config 'min_max_config': node configuration '&wide' is of type 'int', expected 'struct random_config'");
+    expect(refused?.reason).toBe(
+      "block 'rnd1' (ubx/random): config 'min_max_config': node configuration '&wide' is of type 'int', expected 'struct random_config'",
+    );
     expect(s.getState().document).toBe(before);
     s.undo();
     expect(s.getState().flat?.configurations.find((c) => c.name === 'rnd1')?.config['min_max_config']).toEqual({ min: 0, max: 1000000 });
@@ -44,9 +46,25 @@ describe('a batch of commands in the store', () => {
     await s.open('flat/random/system.usc');
     s.moveNode('block:rnd1', { x: 5, y: 5 });
     const before = s.getState().document;
-    expect(s.apply({ kind: 'batch', commands: [{ kind: 'deleteBlock', name: 'rnd2' }, { kind: 'deleteBlock', name: 'nope' }] })?.reason).toBe("no block 'nope'");
+    expect(
+      s.apply({
+        kind: 'batch',
+        commands: [
+          { kind: 'deleteBlock', name: 'rnd2' },
+          { kind: 'deleteBlock', name: 'nope' },
+        ],
+      })?.reason,
+    ).toBe("no block 'nope'");
     expect(s.getState().document).toBe(before);
-    expect(s.apply({ kind: 'batch', commands: [{ kind: 'deleteBlock', name: 'rnd1' }, { kind: 'deleteBlock', name: 'rnd2' }] })).toBeUndefined();
+    expect(
+      s.apply({
+        kind: 'batch',
+        commands: [
+          { kind: 'deleteBlock', name: 'rnd1' },
+          { kind: 'deleteBlock', name: 'rnd2' },
+        ],
+      }),
+    ).toBeUndefined();
     expect(s.getState().flat?.blocks.map((b) => b.name)).toEqual(['rnd3', 'trig']);
     expect(s.getState().layout).toEqual({});
     s.undo();
@@ -88,7 +106,8 @@ describe('deleting what the deploy document refers to by a value of its own', ()
   it('is refused, naming the deploy file and the value (the merge would not compose)', async () => {
     const s = createDocumentStore({ fetchText, catalogPath: 'catalog.json' });
     await s.open('flat/random/system.usc');
-    const text = 'return bd.system { imports = { "ptrig" }, blocks = { { name = "ptrig", type = "ubx/ptrig" } },\n  configurations = { { name = "ptrig", config = { thread_name = "#rnd3", chain0 = { { b = "#trig", num_steps = 1 } } } } } }\n';
+    const text =
+      'return bd.system { imports = { "ptrig" }, blocks = { { name = "ptrig", type = "ubx/ptrig" } },\n  configurations = { { name = "ptrig", config = { thread_name = "#rnd3", chain0 = { { b = "#trig", num_steps = 1 } } } } } }\n';
     expect(await s.openLocalDeploy('deploy.usc', text)).toBeUndefined();
     const before = s.getState().document;
     const deploy = s.getState().deploy;

@@ -48,40 +48,32 @@ struct trajgen_info {
 };
 
 static const ubx_proto_config_t trajgen_configs[] = {
-	{ .name = "waypoints", .doc = "poses to visit in order, 7 values each [x y z qx qy qz qw] (required)",
-	  .type_name = "double", .min = 1 },
+	{ .name = "waypoints", .doc = "poses to visit in order, 7 values each [x y z qx qy qz qw] (required)", .type_name = "double", .min = 1 },
 	{ .name = "max_vel", .doc = "linear speed limit [m/s] (default 0.1)", .type_name = "double", .max = 1 },
 	{ .name = "max_rot_vel", .doc = "angular speed limit [rad/s] (default 0.5)", .type_name = "double", .max = 1 },
 	{ .name = "max_acc", .doc = "linear acceleration limit [m/s^2] (default 0.5)", .type_name = "double", .max = 1 },
 	{ .name = "max_rot_acc",
-	  .doc = "angular acceleration limit [rad/s^2] (default max_acc * max_rot_vel / max_vel)",
-	  .type_name = "double", .max = 1 },
-	{ .name = "tolerance", .doc = "distance at which a waypoint counts as reached [m] (default 0.001)",
-	  .type_name = "double", .max = 1 },
-	{ .name = "rot_tolerance", .doc = "angle at which a waypoint counts as reached [rad] (default 0.01)",
-	  .type_name = "double", .max = 1 },
-	{ .name = "gain", .doc = "speed per distance left near a waypoint [1/s] (default 10)", .type_name = "double",
-	  .max = 1 },
+		.doc = "angular acceleration limit [rad/s^2] (default max_acc * max_rot_vel / max_vel)",
+		.type_name = "double",
+		.max = 1 },
+	{ .name = "tolerance", .doc = "distance at which a waypoint counts as reached [m] (default 0.001)", .type_name = "double", .max = 1 },
+	{ .name = "rot_tolerance", .doc = "angle at which a waypoint counts as reached [rad] (default 0.01)", .type_name = "double", .max = 1 },
+	{ .name = "gain", .doc = "speed per distance left near a waypoint [1/s] (default 10)", .type_name = "double", .max = 1 },
 	{ .name = "dt", .doc = "time per step [s] (default 0.001)", .type_name = "double", .max = 1 },
-	{ .name = "loop", .doc = "1: after the last waypoint start again at the first (default 0)",
-	  .type_name = "uint32_t", .max = 1 },
+	{ .name = "loop", .doc = "1: after the last waypoint start again at the first (default 0)", .type_name = "uint32_t", .max = 1 },
 	{ .name = "timeout_ms", .doc = "a pose is held at most this long (simulated time), then the command "
 				       "decelerates to 0 (default 100)",
-	  .type_name = "int", .max = 1 },
+		.type_name = "int",
+		.max = 1 },
 	{ 0 },
 };
 
 static const ubx_proto_port_t trajgen_ports[] = {
-	{ .name = "msr_pos", .doc = "measured pose [x y z qx qy qz qw] in the base frame", .in_type_name = "double",
-	  .in_len = 7 },
-	{ .name = "cmd_vel", .doc = "commanded twist [vx vy vz wx wy wz] in the base frame",
-	  .out_type_name = "double", .out_len = 6 },
-	{ .name = "done", .doc = "1 once the last waypoint is reached (never with loop = 1), else 0",
-	  .out_type_name = "int", .out_len = 1 },
-	{ .name = "des_pos", .doc = "the waypoint being approached [x y z qx qy qz qw]", .out_type_name = "double",
-	  .out_len = 7 },
-	{ .name = "waypoint", .doc = "index of the waypoint being approached (0-based)", .out_type_name = "int",
-	  .out_len = 1 },
+	{ .name = "msr_pos", .doc = "measured pose [x y z qx qy qz qw] in the base frame", .in_type_name = "double", .in_len = 7 },
+	{ .name = "cmd_vel", .doc = "commanded twist [vx vy vz wx wy wz] in the base frame", .out_type_name = "double", .out_len = 6 },
+	{ .name = "done", .doc = "1 once the last waypoint is reached (never with loop = 1), else 0", .out_type_name = "int", .out_len = 1 },
+	{ .name = "des_pos", .doc = "the waypoint being approached [x y z qx qy qz qw]", .out_type_name = "double", .out_len = 7 },
+	{ .name = "waypoint", .doc = "index of the waypoint being approached (0-based)", .out_type_name = "int", .out_len = 1 },
 	{ 0 },
 };
 
@@ -166,7 +158,7 @@ static int trajgen_configure(ubx_block_t *b, struct trajgen_info *inf)
 	 * give 0.01. */
 	if (inf->gain * inf->dt > 4.0 / 27.0)
 		ubx_warn(b, "config gain: gain * dt = %g; above 0.148 the approach to a waypoint overshoots",
-			 inf->gain * inf->dt);
+			inf->gain * inf->dt);
 	inf->wp = malloc(inf->num_wp * 7 * sizeof(double));
 	if (!inf->wp)
 		return UBX_ENOMEM;
@@ -242,7 +234,7 @@ static int trajgen_start(ubx_block_t *b)
 /* One axis of the profile: err (3 values, of norm dist) the way left,
  * cmd (3 values) the last command, updated. */
 static void trajgen_profile(double cmd[3], const double err[3], double dist, double vmax, double amax, double gain,
-			    double dt)
+	double dt)
 {
 	double d0 = amax / (gain * gain);
 	double speed = fmin(vmax, dist <= d0 ? gain * dist : sqrt(2.0 * amax * (dist - 0.5 * d0)));
@@ -258,7 +250,7 @@ static void trajgen_profile(double cmd[3], const double err[3], double dist, dou
 /* The way left to waypoint wp from the measured pose: position error and
  * its norm in *dist, rotation vector and its angle in *angle. */
 static void trajgen_error(const double *wp, const double msr[7], double perr[3], double *dist, double rerr[3],
-			  double *angle)
+	double *angle)
 {
 	for (int k = 0; k < 3; k++)
 		perr[k] = wp[k] - msr[k];
@@ -276,13 +268,13 @@ static void trajgen_step(ubx_block_t *b)
 	/* a pose with a non-finite value is no pose (the command is integrated
 	 * from step to step: one NaN would stay in it for good) */
 	if (ubx_port_read_double(inf->msr_port, msr, 7) == 7 && isfinite(msr[0] + msr[1] + msr[2]) &&
-	    frame_quat_normalize(msr + 3) == 0) {
+		frame_quat_normalize(msr + 3) == 0) {
 		memcpy(inf->msr, msr, sizeof(msr));
 		inf->have_pos = 1;
 		inf->pose_age = 0;
 	} else if (inf->have_pos && inf->pose_age <= inf->hold_steps && ++inf->pose_age > inf->hold_steps) {
 		ubx_warn(b, "no msr_pos for %g ms: stopping (decelerating at max_acc) until it comes again",
-			 (double)inf->hold_steps * inf->dt * 1e3);
+			(double)inf->hold_steps * inf->dt * 1e3);
 	}
 	if (inf->have_pos && inf->pose_age > inf->hold_steps) {
 		/* blind: towards rest, within the acceleration limits */

@@ -19,9 +19,9 @@ static struct tj_rig tj_rig(ubx_node_t *nd, const char *name, const double *wp, 
 
 	r.tj = bt_block(nd, "ubx/cart_trajgen", name);
 	bt_set_doubles(r.tj, "waypoints", wp, 7 * num_wp);
-#define TJ_BUF(field, port, type, len)                                   \
-	snprintf(bn, sizeof(bn), "%s_%s", name, port);                   \
-	r.field = bt_buffer(nd, bn, type, len, 2);                        \
+#define TJ_BUF(field, port, type, len) \
+	snprintf(bn, sizeof(bn), "%s_%s", name, port); \
+	r.field = bt_buffer(nd, bn, type, len, 2); \
 	bt_connect(r.tj, port, r.field)
 	TJ_BUF(msr, "msr_pos", "double", 7);
 	TJ_BUF(cmd, "cmd_vel", "double", 6);
@@ -34,14 +34,14 @@ static struct tj_rig tj_rig(ubx_node_t *nd, const char *name, const double *wp, 
 
 /* What a run of the loop saw. */
 struct tj_run {
-	int steps;         /* until done (or the limit) */
-	int order_ok;      /* waypoint indices only ever went up by one, or back to 0 */
+	int steps;    /* until done (or the limit) */
+	int order_ok; /* waypoint indices only ever went up by one, or back to 0 */
 	int last_index;
-	int wraps;         /* times the index went back to 0 */
+	int wraps;                                             /* times the index went back to 0 */
 	double peak_vel, peak_rot_vel, peak_acc, peak_rot_acc; /* |v|, |w|, |dv|/dt, |dw|/dt */
-	int first_at_max;  /* first step with |v| >= 0.999 max_vel (-1: none) */
+	int first_at_max;                                      /* first step with |v| >= 0.999 max_vel (-1: none) */
 	double pose[7];
-	double max_x;      /* the largest x the pose had */
+	double max_x; /* the largest x the pose had */
 };
 
 static double norm3(const double *v)
@@ -87,7 +87,7 @@ static struct tj_run tj_loop(struct tj_rig *r, const double pose0[7], double dt,
 		BT_CHECK(frame_rot_from_quat(f.R, run.pose + 3) == 0);
 		if (norm3(cmd + 3) > 0.0) {
 			const double axis[3] = { cmd[3] / norm3(cmd + 3), cmd[4] / norm3(cmd + 3),
-						 cmd[5] / norm3(cmd + 3) };
+				cmd[5] / norm3(cmd + 3) };
 
 			frame_identity(&turn);
 			frame_rot_axis_angle(turn.R, axis, norm3(cmd + 3) * dt);
@@ -116,8 +116,8 @@ static double angle_between(const double *qa, const double *qb)
 static void test_profile(ubx_node_t *nd)
 {
 	static const double wp[] = { 0.3, 0, 0.5, 0, 0, 0, 1,
-				     0.3, 0, 0.5, 0, 0, 0.70710678118654752, 0.70710678118654752,
-				     0, 0.1, 0.5, 0, 0, 0, 1 };
+		0.3, 0, 0.5, 0, 0, 0.70710678118654752, 0.70710678118654752,
+		0, 0.1, 0.5, 0, 0, 0, 1 };
 	static const double pose0[] = { 0, 0, 0.5, 0, 0, 0, 1 };
 	struct tj_rig r = tj_rig(nd, "tj", wp, 3);
 	struct tj_run run;
@@ -128,7 +128,7 @@ static void test_profile(ubx_node_t *nd)
 	BT_CHECK(run.steps < 20000); /* done */
 	BT_CHECK(run.order_ok && run.last_index == 2);
 	BT_CHECK(norm3((const double[]){ run.pose[0] - wp[14], run.pose[1] - wp[15], run.pose[2] - wp[16] }) <=
-		 0.001);
+		0.001);
 	BT_CHECK(angle_between(run.pose + 3, wp + 17) <= 0.01);
 	BT_CHECK(bt_buffer_read(r.des, "double", des, 7) == 7);
 	for (int k = 0; k < 7; k++)

@@ -13,18 +13,14 @@ struct cconst_info {
 };
 
 static const ubx_proto_config_t cconst_configs[] = {
-	{ .name = "type_name", .doc = "name of the registered type of value and out", .type_name = "char",
-	  .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "data_len", .doc = "array length of value and out (default 1)", .type_name = "long",
-	  .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "value", .doc = "the constant (data_len elements of type_name)", .min = 1,
-	  .attrs = UBX_CONFIG_CONST, .type_config = "type_name", .len_config = "data_len" },
+	{ .name = "type_name", .doc = "name of the registered type of value and out", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "data_len", .doc = "array length of value and out (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "value", .doc = "the constant (data_len elements of type_name)", .min = 1, .attrs = UBX_CONFIG_CONST, .type_config = "type_name", .len_config = "data_len" },
 	{ 0 },
 };
 
 static const ubx_proto_port_t cconst_ports[] = {
-	{ .name = "out", .doc = "the value, written every step", .out_len = 1,
-	  .type_config = "type_name", .len_config = "data_len", .flags = UBX_PORT_DYN },
+	{ .name = "out", .doc = "the value, written every step", .out_len = 1, .type_config = "type_name", .len_config = "data_len", .flags = UBX_PORT_DYN },
 	{ 0 },
 };
 

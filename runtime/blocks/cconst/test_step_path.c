@@ -15,14 +15,16 @@
 #include "../common/steppath.h"
 
 static const char *const modules[] = { "cconst", "ramp_double", "saturation_double", "pid",
-				       "math_double", "random", NULL };
+	"math_double", "random", NULL };
 
 enum { STEPS = 10000 };
 
 int main(void)
 {
 	static const double one = 1.0, slope = 0.001, lo = -0.5, hi = 0.5, kp = 2.0, ki = 0.1;
-	struct { int min, max; } mm = { 0, 100 };
+	struct {
+		int min, max;
+	} mm = { 0, 100 };
 	ubx_node_t *nd = bt_node(modules);
 	ubx_block_t *k = bt_block(nd, "ubx/cconst", "k");
 	ubx_block_t *ramp = bt_block(nd, "ubx/ramp_double", "ramp");

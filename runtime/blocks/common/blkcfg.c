@@ -63,7 +63,7 @@ int blkcfg_flag(const ubx_block_t *b, const char *name, int def, int *out)
 }
 
 int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required, double *out,
-		size_t len)
+	size_t len)
 {
 	const double *v;
 	long n = ubx_config_get_double(b, name, &v);
@@ -81,12 +81,13 @@ int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required
 		return UBX_ECONFIG_LEN;
 	}
 	for (size_t i = 0; i < len; i++)
-		out[i] = n == 0 ? def : n == 1 ? v[0] : v[i];
+		out[i] = n == 0 ? def : n == 1 ? v[0]
+					       : v[i];
 	return UBX_OK;
 }
 
 void *blkcfg_alloc_dvecs(const ubx_block_t *b, size_t head, size_t num_vecs, size_t *len, double **vecs,
-			 int *err)
+	int *err)
 {
 	size_t off = (head + alignof(double) - 1) / alignof(double) * alignof(double);
 	unsigned char *p;

@@ -25,7 +25,7 @@ int blkcfg_flag(const ubx_block_t *b, const char *name, int def, int *out);
  * for every element; `len` values are copied. Any other length fails with
  * UBX_ECONFIG_LEN. Failures are logged and leave out unchanged. */
 int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required, double *out,
-		size_t len);
+	size_t len);
 
 /* The private data of a *_double block: reads data_len (as blkcfg_count,
  * default 1) into *len, then makes one zeroed allocation of `head` bytes
@@ -33,7 +33,7 @@ int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required
  * stored in *vecs. Returns NULL with *err set (the logged config error, or
  * UBX_ENOMEM). Freed by blkcfg_free_private. */
 void *blkcfg_alloc_dvecs(const ubx_block_t *b, size_t head, size_t num_vecs, size_t *len, double **vecs,
-			 int *err);
+	int *err);
 
 /* The cleanup hook of blocks whose private data is one allocation: frees
  * it. */

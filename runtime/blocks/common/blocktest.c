@@ -106,7 +106,7 @@ void bt_run(ubx_block_t *b)
 }
 
 ubx_block_t *bt_buffer(ubx_node_t *nd, const char *name, const char *type, long data_len,
-		       long buffer_len)
+	long buffer_len)
 {
 	ubx_block_t *b = bt_block(nd, "ubx/lfds_cyclic", name);
 
@@ -160,7 +160,7 @@ struct bt_log_search {
 };
 
 static void bt_log_sink(void *ctx, int level, const char *src, const char *msg,
-			const struct ubx_timespec *ts)
+	const struct ubx_timespec *ts)
 {
 	struct bt_log_search *s = ctx;
 

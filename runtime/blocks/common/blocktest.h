@@ -7,30 +7,30 @@
 #include <ubx/block.h>
 
 /* Each check that fails prints FILE:LINE and what failed, then exits 1. */
-#define BT_CHECK(cond)                                                   \
-	do {                                                             \
-		if (!(cond))                                             \
+#define BT_CHECK(cond) \
+	do { \
+		if (!(cond)) \
 			bt_fail(__FILE__, __LINE__, "check failed: %s", #cond); \
 	} while (0)
-#define BT_OK(expr)                                                              \
-	do {                                                                     \
-		int bt_ret_ = (expr);                                            \
-		if (bt_ret_)                                                     \
+#define BT_OK(expr) \
+	do { \
+		int bt_ret_ = (expr); \
+		if (bt_ret_) \
 			bt_fail(__FILE__, __LINE__, "%s: %s", #expr, ubx_strerror(bt_ret_)); \
 	} while (0)
-#define BT_ERR(expr, code)                                                              \
-	do {                                                                            \
-		int bt_ret_ = (expr);                                                   \
-		if (bt_ret_ != (code))                                                  \
-			bt_fail(__FILE__, __LINE__, "%s: got %d (%s), expected %s", #expr,      \
-				bt_ret_, ubx_strerror(bt_ret_), #code);                 \
+#define BT_ERR(expr, code) \
+	do { \
+		int bt_ret_ = (expr); \
+		if (bt_ret_ != (code)) \
+			bt_fail(__FILE__, __LINE__, "%s: got %d (%s), expected %s", #expr, \
+				bt_ret_, ubx_strerror(bt_ret_), #code); \
 	} while (0)
-#define BT_NEAR(a, b, eps)                                                                 \
-	do {                                                                               \
-		double bt_a_ = (a), bt_b_ = (b);                                            \
-		if (!(bt_a_ - bt_b_ <= (eps) && bt_b_ - bt_a_ <= (eps)))                   \
+#define BT_NEAR(a, b, eps) \
+	do { \
+		double bt_a_ = (a), bt_b_ = (b); \
+		if (!(bt_a_ - bt_b_ <= (eps) && bt_b_ - bt_a_ <= (eps))) \
 			bt_fail(__FILE__, __LINE__, "%s = %.17g, expected %s = %.17g", #a, bt_a_, \
-				#b, bt_b_);                                                \
+				#b, bt_b_); \
 	} while (0)
 
 void bt_fail(const char *file, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4), noreturn));
@@ -54,7 +54,7 @@ void bt_run(ubx_block_t *b);
 /* A started buffer iblock (ubx/lfds_cyclic) of data_len elements of type,
  * holding `buffer_len` writes. */
 ubx_block_t *bt_buffer(ubx_node_t *nd, const char *name, const char *type, long data_len,
-		       long buffer_len);
+	long buffer_len);
 
 /* Writes n elements of the buffer's type into it / reads at most n
  * (returns what the iblock's read returned). */

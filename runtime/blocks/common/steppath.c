@@ -108,7 +108,7 @@ int steppath_forbid_syscalls(const struct sock_fprog *prog)
 		BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ALLOW),
 	};
 	static const struct sock_fprog def = { sizeof(only_write_exit) / sizeof(only_write_exit[0]),
-					       only_write_exit };
+		only_write_exit };
 	struct sigaction sa;
 
 	memset(&sa, 0, sizeof(sa));

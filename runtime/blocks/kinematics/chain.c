@@ -37,7 +37,7 @@ static int chain_below(const struct urdf_model *m, long l, long base)
 /* The index of the link the config `config` names, or -1 with the
  * reason in err. */
 static long chain_named_link(const struct urdf_model *m, const char *config, const char *name, char *err,
-			     size_t size)
+	size_t size)
 {
 	long l = urdf_link_find(m, name);
 
@@ -66,7 +66,7 @@ static long chain_pick_base(const struct urdf_model *m, const char *name, char *
 		return found;
 	if (count == 0)
 		snprintf(err, size, "%s: no root link (%s)", m->path,
-			 m->num_links ? "the joints form a cycle" : "no <link> at all");
+			m->num_links ? "the joints form a cycle" : "no <link> at all");
 	else
 		snprintf(err, size, "%s: %ld root links (%s): set base_link", m->path, count, list);
 	return -1;
@@ -95,14 +95,14 @@ static long chain_pick_tip(const struct urdf_model *m, const char *name, long ba
 	if (count == 1)
 		return found;
 	snprintf(err, size, "%s: %ld leaf links below '%s'%s%s%s: set tip_link", m->path, count,
-		 m->links[base].name, count ? " (" : "", list, count ? ")" : "");
+		m->links[base].name, count ? " (" : "", list, count ? ")" : "");
 	return -1;
 }
 
 /* Folds the joints base..tip (joints[0..len), base first) into c. Returns
  * 0, or UBX_ECONFIG_VALUE with the reason in err. */
 static int chain_fold(struct chain *c, const struct urdf_model *m, const long *joints, size_t len, char *err,
-		      size_t size)
+	size_t size)
 {
 	struct frame acc, origin;
 
@@ -117,8 +117,8 @@ static int chain_fold(struct chain *c, const struct urdf_model *m, const long *j
 			continue;
 		if (c->n == CHAIN_MAX_JOINTS) {
 			snprintf(err, size, "%s: more than %d movable joints between '%s' and '%s'", m->path,
-				 CHAIN_MAX_JOINTS, m->links[m->joints[joints[0]].parent].name,
-				 m->links[m->joints[joints[len - 1]].child].name);
+				CHAIN_MAX_JOINTS, m->links[m->joints[joints[0]].parent].name,
+				m->links[m->joints[joints[len - 1]].child].name);
 			return UBX_ECONFIG_VALUE;
 		}
 		c->pre[c->n] = acc;
@@ -130,14 +130,14 @@ static int chain_fold(struct chain *c, const struct urdf_model *m, const long *j
 	c->tip = acc;
 	if (c->n == 0) {
 		snprintf(err, size, "%s: no movable joint between '%s' and '%s'", m->path,
-			 m->links[m->joints[joints[0]].parent].name, m->links[m->joints[joints[len - 1]].child].name);
+			m->links[m->joints[joints[0]].parent].name, m->links[m->joints[joints[len - 1]].child].name);
 		return UBX_ECONFIG_VALUE;
 	}
 	return UBX_OK;
 }
 
 int chain_from_urdf(struct chain *c, const struct urdf_model *m, const char *base_name, const char *tip_name,
-		    char *err, size_t size)
+	char *err, size_t size)
 {
 	long base = chain_pick_base(m, base_name, err, size), tip, l;
 	long *joints;
@@ -157,8 +157,8 @@ int chain_from_urdf(struct chain *c, const struct urdf_model *m, const char *bas
 		for (l = tip; m->links[l].parent_joint >= 0 && len <= m->num_links; len++)
 			l = m->joints[m->links[l].parent_joint].parent;
 		snprintf(err, size, "%s: link '%s' is not below base link '%s' (the chain up from '%s' ends at '%s')",
-			 m->path, m->links[tip].name, m->links[base].name, m->links[tip].name,
-			 m->links[l].name);
+			m->path, m->links[tip].name, m->links[base].name, m->links[tip].name,
+			m->links[l].name);
 		return UBX_ECONFIG_VALUE;
 	}
 	joints = malloc(m->num_links * sizeof(*joints));

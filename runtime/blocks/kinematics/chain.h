@@ -16,7 +16,7 @@
 enum { CHAIN_MAX_JOINTS = 16 };
 
 struct chain {
-	size_t n; /* movable joints */
+	size_t n;                           /* movable joints */
 	struct frame pre[CHAIN_MAX_JOINTS]; /* joint i's frame in the moving frame of joint i-1 (or the base) */
 	double axis[CHAIN_MAX_JOINTS][3];   /* unit axis in joint i's frame */
 	int prismatic[CHAIN_MAX_JOINTS];
@@ -37,7 +37,7 @@ struct chain_state {
  * file: an unknown link, several roots or leaves to choose from, a tip not
  * below base, more than CHAIN_MAX_JOINTS movable joints, none at all. */
 int chain_from_urdf(struct chain *c, const struct urdf_model *m, const char *base, const char *tip, char *err,
-		    size_t size);
+	size_t size);
 
 /* Forward kinematics at joint positions q[0..n). */
 void chain_fk(const struct chain *c, const double *q, struct chain_state *s);
@@ -53,7 +53,8 @@ void chain_jacobian(const struct chain *c, const struct chain_state *s, double *
  * of its largest diagonal: lambda 0, or lambda^2 that small, at a
  * singularity or with fewer than 6 joints); CHAIN_DLS_OVERFLOW (qdot set
  * to 0) when the result is not finite (a twist near the double range). */
-enum { CHAIN_DLS_SINGULAR = -1, CHAIN_DLS_OVERFLOW = -2 };
+enum { CHAIN_DLS_SINGULAR = -1,
+	CHAIN_DLS_OVERFLOW = -2 };
 int chain_dls(const struct chain *c, const double *J, double lambda, const double twist[6], double *qdot);
 
 /* twist[0..6) = J qdot. */

@@ -24,7 +24,7 @@ void frame_mul(struct frame *out, const struct frame *a, const struct frame *b)
 	for (int i = 0; i < 3; i++)
 		for (int j = 0; j < 3; j++)
 			r.R[3 * i + j] = a->R[3 * i] * b->R[j] + a->R[3 * i + 1] * b->R[3 + j] +
-					 a->R[3 * i + 2] * b->R[6 + j];
+				a->R[3 * i + 2] * b->R[6 + j];
 	frame_rot_apply(r.p, a->R, b->p);
 	for (int i = 0; i < 3; i++)
 		r.p[i] += a->p[i];

@@ -26,10 +26,13 @@
 #include "robot_config.h"
 #include "urdf.h"
 
-enum { KIN_PATH_MAX = 4096, KIN_NAME_MAX = 256 };
+enum { KIN_PATH_MAX = 4096,
+	KIN_NAME_MAX = 256 };
 
 /* The input ports, as bits of kin_info.bad_inputs. */
-enum { KIN_IN_POS, KIN_IN_VEL, KIN_IN_TWIST };
+enum { KIN_IN_POS,
+	KIN_IN_VEL,
+	KIN_IN_TWIST };
 
 struct kin_info {
 	ubx_port_t *pos_port, *vel_port, *twist_in_port, *pose_port, *twist_out_port, *cmd_port;
@@ -37,8 +40,8 @@ struct kin_info {
 	struct chain_state state;
 	double lambda;
 	int have_pos;
-	int have_pose; /* pose holds the last pose written */
-	int singular; /* the last DLS solve's failure (CHAIN_DLS_*), 0: it worked */
+	int have_pose;       /* pose holds the last pose written */
+	int singular;        /* the last DLS solve's failure (CHAIN_DLS_*), 0: it worked */
 	unsigned bad_inputs; /* ports whose last sample was not finite (1 << KIN_IN_*) */
 	double q[CHAIN_MAX_JOINTS], qdot[CHAIN_MAX_JOINTS], cmd[CHAIN_MAX_JOINTS];
 	double J[6 * CHAIN_MAX_JOINTS];
@@ -46,32 +49,21 @@ struct kin_info {
 };
 
 static const ubx_proto_config_t kin_configs[] = {
-	{ .name = "num_joints", .doc = "movable joints of the chain, 1..16 (required; must match the model)",
-	  .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "model", .doc = "URDF file (required; a relative path is taken from the working directory)",
-	  .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "base_link", .doc = "first link of the chain: the frame of poses and twists (default: the root link)",
-	  .type_name = "char", .attrs = UBX_CONFIG_CONST },
-	{ .name = "tip_link", .doc = "end-effector link (default: the single leaf below base_link)",
-	  .type_name = "char", .attrs = UBX_CONFIG_CONST },
-	{ .name = "damping", .doc = "damped least-squares lambda, >= 0 (default 0.01)", .type_name = "double",
-	  .max = 1 },
+	{ .name = "num_joints", .doc = "movable joints of the chain, 1..16 (required; must match the model)", .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "model", .doc = "URDF file (required; a relative path is taken from the working directory)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "base_link", .doc = "first link of the chain: the frame of poses and twists (default: the root link)", .type_name = "char", .attrs = UBX_CONFIG_CONST },
+	{ .name = "tip_link", .doc = "end-effector link (default: the single leaf below base_link)", .type_name = "char", .attrs = UBX_CONFIG_CONST },
+	{ .name = "damping", .doc = "damped least-squares lambda, >= 0 (default 0.01)", .type_name = "double", .max = 1 },
 	{ 0 },
 };
 
 static const ubx_proto_port_t kin_ports[] = {
-	{ .name = "msr_jntpos", .doc = "measured joint positions [rad or m]", .in_type_name = "double",
-	  .in_len = 1, .len_config = "num_joints" },
-	{ .name = "msr_jntvel", .doc = "measured joint velocities", .in_type_name = "double", .in_len = 1,
-	  .len_config = "num_joints" },
-	{ .name = "cmd_ee_twist", .doc = "commanded tip twist [vx vy vz wx wy wz] in the base frame [m/s, rad/s]",
-	  .in_type_name = "double", .in_len = 6 },
-	{ .name = "msr_ee_pose", .doc = "tip pose [x y z qx qy qz qw] in the base frame [m]",
-	  .out_type_name = "double", .out_len = 7 },
-	{ .name = "msr_ee_twist", .doc = "tip twist [vx vy vz wx wy wz] from msr_jntvel, in the base frame",
-	  .out_type_name = "double", .out_len = 6 },
-	{ .name = "cmd_jntvel", .doc = "joint velocities realising cmd_ee_twist (damped least squares)",
-	  .out_type_name = "double", .out_len = 1, .len_config = "num_joints" },
+	{ .name = "msr_jntpos", .doc = "measured joint positions [rad or m]", .in_type_name = "double", .in_len = 1, .len_config = "num_joints" },
+	{ .name = "msr_jntvel", .doc = "measured joint velocities", .in_type_name = "double", .in_len = 1, .len_config = "num_joints" },
+	{ .name = "cmd_ee_twist", .doc = "commanded tip twist [vx vy vz wx wy wz] in the base frame [m/s, rad/s]", .in_type_name = "double", .in_len = 6 },
+	{ .name = "msr_ee_pose", .doc = "tip pose [x y z qx qy qz qw] in the base frame [m]", .out_type_name = "double", .out_len = 7 },
+	{ .name = "msr_ee_twist", .doc = "tip twist [vx vy vz wx wy wz] from msr_jntvel, in the base frame", .out_type_name = "double", .out_len = 6 },
+	{ .name = "cmd_jntvel", .doc = "joint velocities realising cmd_ee_twist (damped least squares)", .out_type_name = "double", .out_len = 1, .len_config = "num_joints" },
 	{ 0 },
 };
 
@@ -165,7 +157,7 @@ static long kin_read_finite(ubx_block_t *b, struct kin_info *inf, int which, dou
 {
 	static const char *const names[] = { "msr_jntpos", "msr_jntvel", "cmd_ee_twist" };
 	ubx_port_t *port = which == KIN_IN_POS ? inf->pos_port : which == KIN_IN_VEL ? inf->vel_port
-									     : inf->twist_in_port;
+										     : inf->twist_in_port;
 	double v[CHAIN_MAX_JOINTS];
 	long got = ubx_port_read_double(port, v, n);
 	unsigned bit = 1u << which;
@@ -211,8 +203,7 @@ static void kin_step(ubx_block_t *b)
 	frame_quat_from_rot(quat, inf->state.tip.R);
 	/* q and -q are the same orientation: keep the sign of the last pose,
 	 * so that a consumer sees a continuous signal (w >= 0 the first time) */
-	sign = inf->have_pose && quat[0] * inf->pose[3] + quat[1] * inf->pose[4] + quat[2] * inf->pose[5] +
-						quat[3] * inf->pose[6] < 0.0 ? -1.0 : 1.0;
+	sign = inf->have_pose && quat[0] * inf->pose[3] + quat[1] * inf->pose[4] + quat[2] * inf->pose[5] + quat[3] * inf->pose[6] < 0.0 ? -1.0 : 1.0;
 	for (int k = 0; k < 4; k++)
 		inf->pose[3 + k] = sign * quat[k];
 	inf->have_pose = 1;
@@ -221,11 +212,9 @@ static void kin_step(ubx_block_t *b)
 		int ret = chain_dls(&inf->chain, inf->J, inf->lambda, inf->cmd_twist, inf->cmd);
 
 		if (ret && ret != inf->singular)
-			ubx_warn(b, ret == CHAIN_DLS_SINGULAR
-					    ? "singular Jacobian with damping %g: commanding no motion"
-					    : "cmd_ee_twist too large (joint velocities overflow), damping %g: "
-					      "commanding no motion",
-				 inf->lambda);
+			ubx_warn(b, ret == CHAIN_DLS_SINGULAR ? "singular Jacobian with damping %g: commanding no motion" : "cmd_ee_twist too large (joint velocities overflow), damping %g: "
+															    "commanding no motion",
+				inf->lambda);
 		inf->singular = ret;
 	}
 	/* measurements only from a new msr_jntpos: held ones re-published

@@ -85,7 +85,7 @@ struct kin_rig {
 /* A kinematics block with a buffer on every port; base and tip may be
  * NULL (the defaults). Not yet initialised. */
 static struct kin_rig kin_block(ubx_node_t *nd, const char *name, long n, const char *model, const char *base,
-				const char *tip)
+	const char *tip)
 {
 	struct kin_rig r = { .n = (size_t)n };
 	char bn[80];
@@ -97,9 +97,9 @@ static struct kin_rig kin_block(ubx_node_t *nd, const char *name, long n, const 
 		bt_set_str(r.kin, "base_link", base);
 	if (tip)
 		bt_set_str(r.kin, "tip_link", tip);
-#define KIN_BUF(field, port, len)                                        \
-	snprintf(bn, sizeof(bn), "%s_%s", name, port);                   \
-	r.field = bt_buffer(nd, bn, "double", len, 2);                    \
+#define KIN_BUF(field, port, len) \
+	snprintf(bn, sizeof(bn), "%s_%s", name, port); \
+	r.field = bt_buffer(nd, bn, "double", len, 2); \
 	bt_connect(r.kin, port, r.field)
 	KIN_BUF(pos, "msr_jntpos", n);
 	KIN_BUF(vel, "msr_jntvel", n);
@@ -112,7 +112,7 @@ static struct kin_rig kin_block(ubx_node_t *nd, const char *name, long n, const 
 }
 
 static struct kin_rig kin_rig(ubx_node_t *nd, const char *name, long n, const char *model, const char *base,
-			      const char *tip, double damping)
+	const char *tip, double damping)
 {
 	struct kin_rig r = kin_block(nd, name, n, model, base, tip);
 
@@ -124,7 +124,7 @@ static struct kin_rig kin_rig(ubx_node_t *nd, const char *name, long n, const ch
 /* One step at joint positions q, joint velocities qdot (NULL: none) and
  * commanded twist (NULL: none); reads the outputs (NULL: skipped). */
 static void kin_eval(struct kin_rig *r, const double *q, const double *qdot, const double *twist, double pose[7],
-		     double msr_twist[6], double *cmd)
+	double msr_twist[6], double *cmd)
 {
 	double scratch[16];
 
@@ -369,7 +369,7 @@ static void test_dls_singular(ubx_node_t *nd)
 {
 	static const double stretched[6] = { 0 }, near[6] = { 0.2, 1e-9, 1e-9, 0.3, 1e-9, -0.1 };
 	static const double tws[][6] = { { 0, 0, 0.1, 0, 0, 0 }, { 0.1, 0, 0, 0, 0, 0 }, { 0, 0.1, 0, 0.2, 0, 0 },
-					 { 0, 0, 0, 0, 0, 0.5 }, { 0.05, -0.05, 0.1, 0.3, -0.2, 0.1 } };
+		{ 0, 0, 0, 0, 0, 0.5 }, { 0.05, -0.05, 0.1, 0.3, -0.2, 0.1 } };
 	static const double huge[6] = { 1e307, 1e307, -1e307, 1e307, 1e307, 1e307 };
 	const double lambda = 0.01;
 	struct kin_rig r = kin_rig(nd, "dls_sing", 6, urdf_file("arm6.urdf", arm6), NULL, NULL, lambda);
@@ -398,7 +398,7 @@ static void test_dls_singular(ubx_node_t *nd)
 
 /* Init fails with UBX_ECONFIG_VALUE and the log names what. */
 static void expect_error(ubx_node_t *nd, const char *model, long n, const char *base, const char *tip,
-			 const char *msg, int line)
+	const char *msg, int line)
 {
 	static int count;
 	char name[32], want[512];
@@ -427,43 +427,43 @@ static void test_urdf_errors(ubx_node_t *nd)
 	snprintf(missing, sizeof(missing), "%s/missing.urdf", tmpdir);
 	expect_error(nd, missing, 3, NULL, NULL, "%s: cannot open: No such file or directory", __LINE__);
 	expect_error(nd, "no/such.urdf", 3, NULL, NULL,
-		     "%s: cannot open: No such file or directory (relative to the working directory /", __LINE__);
+		"%s: cannot open: No such file or directory (relative to the working directory /", __LINE__);
 	expect_error(nd, urdf_file("empty.urdf", ""), 3, NULL, NULL, "%s:1: no element found", __LINE__);
 	expect_error(nd,
-		     urdf_file("notxml.urdf", "<robot name=\"x\">\n  <link name=\"a\"/>\n"
-					      "  <link name=\"b\">\n  </joint>\n</robot>\n"),
-		     3, NULL, NULL, "%s:4: mismatched tag", __LINE__);
+		urdf_file("notxml.urdf", "<robot name=\"x\">\n  <link name=\"a\"/>\n"
+					 "  <link name=\"b\">\n  </joint>\n</robot>\n"),
+		3, NULL, NULL, "%s:4: mismatched tag", __LINE__);
 	expect_error(nd, urdf_file("entity.urdf", "<robot>\n\n  <link name=\"a&bogus;\"/>\n</robot>\n"), 3, NULL,
-		     NULL, "%s:3: undefined entity", __LINE__);
+		NULL, "%s:3: undefined entity", __LINE__);
 	expect_error(nd, urdf_file("root.urdf", "<?xml version=\"1.0\"?>\n<model/>\n"), 3, NULL, NULL,
-		     "%s:2: root element <model>, expected <robot>", __LINE__);
+		"%s:2: root element <model>, expected <robot>", __LINE__);
 	expect_error(nd,
-		     urdf_file("nolink.urdf", "<robot>\n <link name=\"a\"/>\n <link name=\"b\"/>\n"
-					      " <joint name=\"j1\" type=\"revolute\"><parent link=\"a\"/>\n"
-					      "  <child link=\"nolink\"/></joint>\n</robot>\n"),
-		     1, NULL, NULL, "%s:5: joint 'j1': child link 'nolink' is not defined", __LINE__);
+		urdf_file("nolink.urdf", "<robot>\n <link name=\"a\"/>\n <link name=\"b\"/>\n"
+					 " <joint name=\"j1\" type=\"revolute\"><parent link=\"a\"/>\n"
+					 "  <child link=\"nolink\"/></joint>\n</robot>\n"),
+		1, NULL, NULL, "%s:5: joint 'j1': child link 'nolink' is not defined", __LINE__);
 	expect_error(nd,
-		     urdf_file("type.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
-					    " <joint name=\"f\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
-					    "</robot>\n"),
-		     1, NULL, NULL,
-		     "%s:3: joint 'f': type 'floating' not supported (revolute, continuous, prismatic, fixed)",
-		     __LINE__);
+		urdf_file("type.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
+				       " <joint name=\"f\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+				       "</robot>\n"),
+		1, NULL, NULL,
+		"%s:3: joint 'f': type 'floating' not supported (revolute, continuous, prismatic, fixed)",
+		__LINE__);
 	expect_error(nd,
-		     urdf_file("xyz.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
-					   " <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n"
-					   "  <origin xyz=\"1 2\"/></joint>\n</robot>\n"),
-		     1, NULL, NULL, "%s:4: joint 'j': origin xyz '1 2': expected 3 numbers", __LINE__);
+		urdf_file("xyz.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
+				      " <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n"
+				      "  <origin xyz=\"1 2\"/></joint>\n</robot>\n"),
+		1, NULL, NULL, "%s:4: joint 'j': origin xyz '1 2': expected 3 numbers", __LINE__);
 	expect_error(nd,
-		     urdf_file("mimic.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
-					     " <joint name=\"m\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n"
-					     "  <mimic joint=\"x\"/></joint>\n</robot>\n"),
-		     1, NULL, NULL, "%s:4: joint 'm': <mimic> joints are not supported", __LINE__);
+		urdf_file("mimic.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
+					" <joint name=\"m\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\n"
+					"  <mimic joint=\"x\"/></joint>\n</robot>\n"),
+		1, NULL, NULL, "%s:4: joint 'm': <mimic> joints are not supported", __LINE__);
 	expect_error(nd,
-		     urdf_file("xacro.urdf", "<robot xmlns:xacro=\"urn:xacro\">\n"
-					     " <xacro:property name=\"l\" value=\"1\"/>\n</robot>\n"),
-		     1, NULL, NULL, "%s:2: <xacro:property>: a xacro file, not URDF (expand it with xacro first)",
-		     __LINE__);
+		urdf_file("xacro.urdf", "<robot xmlns:xacro=\"urn:xacro\">\n"
+					" <xacro:property name=\"l\" value=\"1\"/>\n</robot>\n"),
+		1, NULL, NULL, "%s:2: <xacro:property>: a xacro file, not URDF (expand it with xacro first)",
+		__LINE__);
 	{
 		/* two trees: a - b and c - d */
 		const char *two = urdf_file(
@@ -474,22 +474,22 @@ static void test_urdf_errors(ubx_node_t *nd)
 
 		expect_error(nd, two, 1, NULL, NULL, "%s: 2 root links ('a', 'c'): set base_link", __LINE__);
 		expect_error(nd, two, 1, "a", "d",
-			     "%s: link 'd' is not below base link 'a' (the chain up from 'd' ends at 'c')", __LINE__);
+			"%s: link 'd' is not below base link 'a' (the chain up from 'd' ends at 'c')", __LINE__);
 		expect_error(nd, two, 1, "x", NULL, "config base_link: no link 'x' in %s", __LINE__);
 		expect_error(nd, two, 1, "a", "y", "config tip_link: no link 'y' in %s", __LINE__);
 	}
 	expect_error(nd,
-		     urdf_file("cycle.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
-					     " <joint name=\"ab\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
-					     " <joint name=\"ba\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/></joint>\n"
-					     "</robot>\n"),
-		     1, NULL, NULL, "%s: no root link (the joints form a cycle)", __LINE__);
+		urdf_file("cycle.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
+					" <joint name=\"ab\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+					" <joint name=\"ba\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/></joint>\n"
+					"</robot>\n"),
+		1, NULL, NULL, "%s: no root link (the joints form a cycle)", __LINE__);
 	expect_error(nd,
-		     urdf_file("fork.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n"
-					    " <joint name=\"ab\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
-					    " <joint name=\"ac\" type=\"revolute\"><parent link=\"a\"/><child link=\"c\"/></joint>\n"
-					    "</robot>\n"),
-		     1, NULL, NULL, "%s: 2 leaf links below 'a' ('b', 'c'): set tip_link", __LINE__);
+		urdf_file("fork.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n"
+				       " <joint name=\"ab\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+				       " <joint name=\"ac\" type=\"revolute\"><parent link=\"a\"/><child link=\"c\"/></joint>\n"
+				       "</robot>\n"),
+		1, NULL, NULL, "%s: 2 leaf links below 'a' ('b', 'c'): set tip_link", __LINE__);
 	{
 		/* 17 revolute joints in a row: l0 .. l17 */
 		char text[4096];
@@ -499,18 +499,18 @@ static void test_urdf_errors(ubx_node_t *nd)
 			len += (size_t)snprintf(text + len, sizeof(text) - len, " <link name=\"l%d\"/>\n", i);
 		for (int i = 0; i < 17; i++)
 			len += (size_t)snprintf(text + len, sizeof(text) - len,
-						" <joint name=\"j%d\" type=\"revolute\"><parent link=\"l%d\"/>"
-						"<child link=\"l%d\"/></joint>\n",
-						i, i, i + 1);
+				" <joint name=\"j%d\" type=\"revolute\"><parent link=\"l%d\"/>"
+				"<child link=\"l%d\"/></joint>\n",
+				i, i, i + 1);
 		BT_CHECK(len + 12 < sizeof(text));
 		strcat(text, "</robot>\n");
 		expect_error(nd, urdf_file("long.urdf", text), 16, NULL, NULL,
-			     "%s: more than 16 movable joints between 'l0' and 'l17'", __LINE__);
+			"%s: more than 16 movable joints between 'l0' and 'l17'", __LINE__);
 	}
 	expect_error(nd, urdf_file("planar3.urdf", planar3), 2, NULL, NULL,
-		     "%s: the chain has 3 movable joints, config num_joints is 2", __LINE__);
+		"%s: the chain has 3 movable joints, config num_joints is 2", __LINE__);
 	expect_error(nd, urdf_file("planar3.urdf", planar3), 3, "l3", "tool",
-		     "%s: no movable joint between 'l3' and 'tool'", __LINE__);
+		"%s: no movable joint between 'l3' and 'tool'", __LINE__);
 }
 
 /* Removes the files urdf_file wrote and their directory (at exit, so
@@ -518,9 +518,9 @@ static void test_urdf_errors(ubx_node_t *nd)
 static void remove_tmpdir(void)
 {
 	static const char *const files[] = { "planar3.urdf", "arm6.urdf", "slider.urdf", "empty.urdf",
-					     "notxml.urdf", "entity.urdf", "root.urdf", "nolink.urdf",
-					     "type.urdf", "xyz.urdf", "two.urdf", "mimic.urdf",
-					     "xacro.urdf", "cycle.urdf", "fork.urdf", "long.urdf" };
+		"notxml.urdf", "entity.urdf", "root.urdf", "nolink.urdf",
+		"type.urdf", "xyz.urdf", "two.urdf", "mimic.urdf",
+		"xacro.urdf", "cycle.urdf", "fork.urdf", "long.urdf" };
 	char p[128];
 
 	for (size_t i = 0; i < UBX_ARRAY_LEN(files); i++) {

@@ -106,7 +106,7 @@ static int urdf_vec3(struct urdf_parse *ps, const char *attr, const char *what, 
 	return 0;
 bad:
 	urdf_fail(ps, UBX_ECONFIG_VALUE, (long)XML_GetCurrentLineNumber(ps->xp),
-		  "joint '%s': %s '%s': expected 3 numbers", ps->m->joints[ps->joint].name, what, attr);
+		"joint '%s': %s '%s': expected 3 numbers", ps->m->joints[ps->joint].name, what, attr);
 	return -1;
 }
 
@@ -124,7 +124,7 @@ static void urdf_start_link(struct urdf_parse *ps, const XML_Char **attrs, long 
 	}
 	if (urdf_link_find(m, name) >= 0) {
 		urdf_fail(ps, UBX_ECONFIG_VALUE, line, "link '%s' defined twice (first on line %ld)", name,
-			  m->links[urdf_link_find(m, name)].line);
+			m->links[urdf_link_find(m, name)].line);
 		return;
 	}
 	links = urdf_grow(m->links, &ps->cap_links, m->num_links, sizeof(*links));
@@ -158,7 +158,7 @@ static void urdf_start_joint(struct urdf_parse *ps, const XML_Char **attrs, long
 	for (size_t i = 0; i < m->num_joints; i++) {
 		if (strcmp(m->joints[i].name, name) == 0) {
 			urdf_fail(ps, UBX_ECONFIG_VALUE, line, "joint '%s' defined twice (first on line %ld)",
-				  name, m->joints[i].line);
+				name, m->joints[i].line);
 			return;
 		}
 	}
@@ -166,8 +166,8 @@ static void urdf_start_joint(struct urdf_parse *ps, const XML_Char **attrs, long
 		;
 	if (!type || t == 4) {
 		urdf_fail(ps, UBX_ECONFIG_VALUE, line,
-			  "joint '%s': type '%s' not supported (revolute, continuous, prismatic, fixed)", name,
-			  type ? type : "");
+			"joint '%s': type '%s' not supported (revolute, continuous, prismatic, fixed)", name,
+			type ? type : "");
 		return;
 	}
 	j = urdf_grow(m->joints, &ps->cap_joints, m->num_joints, sizeof(*j));
@@ -280,7 +280,7 @@ static void urdf_read(struct urdf_parse *ps, FILE *f)
 		if (XML_Parse(ps->xp, buf, (int)n, n == 0) == XML_STATUS_ERROR) {
 			if (!ps->ret) /* not stopped by a handler: expat's own error */
 				urdf_fail(ps, UBX_ECONFIG_VALUE, (long)XML_GetCurrentLineNumber(ps->xp), "%s",
-					  XML_ErrorString(XML_GetErrorCode(ps->xp)));
+					XML_ErrorString(XML_GetErrorCode(ps->xp)));
 			return;
 		}
 	} while (n > 0);
@@ -298,7 +298,7 @@ static void urdf_link_joints(struct urdf_parse *ps)
 
 		if (!r->parent || !r->child) {
 			urdf_fail(ps, UBX_ECONFIG_VALUE, j->line, "joint '%s': no <%s link=...>", j->name,
-				  r->parent ? "child" : "parent");
+				r->parent ? "child" : "parent");
 			return;
 		}
 		j->parent = urdf_link_find(m, r->parent);
@@ -307,19 +307,19 @@ static void urdf_link_joints(struct urdf_parse *ps)
 			int p = j->parent < 0;
 
 			urdf_fail(ps, UBX_ECONFIG_VALUE, p ? r->parent_line : r->child_line,
-				  "joint '%s': %s link '%s' is not defined", j->name, p ? "parent" : "child",
-				  p ? r->parent : r->child);
+				"joint '%s': %s link '%s' is not defined", j->name, p ? "parent" : "child",
+				p ? r->parent : r->child);
 			return;
 		}
 		if (j->parent == j->child) {
 			urdf_fail(ps, UBX_ECONFIG_VALUE, j->line, "joint '%s': link '%s' is its own parent",
-				  j->name, r->child);
+				j->name, r->child);
 			return;
 		}
 		if (m->links[j->child].parent_joint >= 0) {
 			urdf_fail(ps, UBX_ECONFIG_VALUE, j->line,
-				  "joint '%s': link '%s' already has the parent joint '%s' (not a tree)", j->name,
-				  r->child, m->joints[m->links[j->child].parent_joint].name);
+				"joint '%s': link '%s' already has the parent joint '%s' (not a tree)", j->name,
+				r->child, m->joints[m->links[j->child].parent_joint].name);
 			return;
 		}
 		m->links[j->child].parent_joint = (long)i;
@@ -345,7 +345,7 @@ int urdf_load(struct urdf_model *m, const char *path, char *err, size_t size)
 		 * where it was looked for */
 		if (path[0] != '/' && getcwd(cwd, sizeof(cwd)))
 			urdf_fail(&ps, UBX_ECONFIG_VALUE, 0, "cannot open: %s (relative to the working directory %s)",
-				  strerror(e), cwd);
+				strerror(e), cwd);
 		else
 			urdf_fail(&ps, UBX_ECONFIG_VALUE, 0, "cannot open: %s", strerror(e));
 	} else {

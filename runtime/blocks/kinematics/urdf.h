@@ -9,7 +9,10 @@
 
 #include <stddef.h>
 
-enum urdf_joint_type { URDF_FIXED, URDF_REVOLUTE, URDF_CONTINUOUS, URDF_PRISMATIC };
+enum urdf_joint_type { URDF_FIXED,
+	URDF_REVOLUTE,
+	URDF_CONTINUOUS,
+	URDF_PRISMATIC };
 
 struct urdf_link {
 	char *name;
@@ -21,7 +24,7 @@ struct urdf_joint {
 	char *name;
 	long line; /* of the <joint> element */
 	enum urdf_joint_type type;
-	long parent, child; /* link indices */
+	long parent, child;    /* link indices */
 	double xyz[3], rpy[3]; /* <origin>, default 0 */
 	double axis[3];        /* <axis>, unit length, default (1, 0, 0) */
 };

@@ -8,22 +8,16 @@
 #include "trig_config.h"
 
 static const ubx_proto_config_t lfds_configs[] = {
-	{ .name = "type_name", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST,
-	  .doc = "name of the registered type of the samples" },
-	{ .name = "data_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST,
-	  .doc = "elements per sample (default 1)" },
-	{ .name = "buffer_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST,
-	  .doc = "samples the ring holds (default 1); when full, a write overwrites the oldest" },
-	{ .name = "allow_partial", .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST,
-	  .doc = "1: accept writes and reads of fewer than data_len elements (default 0: refuse)" },
-	{ .name = "loglevel_overruns", .type_name = "int", .max = 1,
-	  .doc = "log level of the message for dropped samples (default 7, debug)" },
+	{ .name = "type_name", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST, .doc = "name of the registered type of the samples" },
+	{ .name = "data_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .doc = "elements per sample (default 1)" },
+	{ .name = "buffer_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .doc = "samples the ring holds (default 1); when full, a write overwrites the oldest" },
+	{ .name = "allow_partial", .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST, .doc = "1: accept writes and reads of fewer than data_len elements (default 0: refuse)" },
+	{ .name = "loglevel_overruns", .type_name = "int", .max = 1, .doc = "log level of the message for dropped samples (default 7, debug)" },
 	{ .name = NULL },
 };
 
 static const ubx_proto_port_t lfds_ports[] = {
-	{ .name = "overruns", .out_type_name = "unsigned long", .out_len = 1,
-	  .doc = "samples dropped so far (overwritten unread, or refused), written when it grows" },
+	{ .name = "overruns", .out_type_name = "unsigned long", .out_len = 1, .doc = "samples dropped so far (overwritten unread, or refused), written when it grows" },
 	{ .name = NULL },
 };
 
@@ -79,17 +73,17 @@ static int lfds_init(ubx_block_t *b)
 		goto fail;
 	}
 	if ((r = config_count(b, "data_len", 1, (long)(SIZE_MAX / 4 / inf->type->size), &data_len)) < 0 ||
-	    (r = config_count(b, "buffer_len", 1, (long)SPSC_MAX_CAP, &buffer_len)) < 0 ||
-	    (r = trig_config_scalar(b, "allow_partial", "int", &inf->allow_partial, sizeof(int))) < 0 ||
-	    (r = trig_config_scalar(b, "loglevel_overruns", "int", &inf->loglevel_overruns,
-				    sizeof(int))) < 0)
+		(r = config_count(b, "buffer_len", 1, (long)SPSC_MAX_CAP, &buffer_len)) < 0 ||
+		(r = trig_config_scalar(b, "allow_partial", "int", &inf->allow_partial, sizeof(int))) < 0 ||
+		(r = trig_config_scalar(b, "loglevel_overruns", "int", &inf->loglevel_overruns,
+			 sizeof(int))) < 0)
 		goto fail;
 	inf->data_len = (size_t)data_len;
 	r = spsc_ring_init(&inf->ring, (size_t)buffer_len, inf->data_len * inf->type->size,
-			   inf->allow_partial);
+		inf->allow_partial);
 	if (r < 0) {
 		ubx_err(b, "cannot allocate %ld samples of %zu x %s", buffer_len, inf->data_len,
-			 type_name);
+			type_name);
 		r = r == -2 ? UBX_ENOMEM : UBX_ECONFIG_VALUE;
 		goto fail;
 	}
@@ -132,7 +126,7 @@ static void lfds_write(ubx_block_t *b, const ubx_data_t *d)
 	if (d->type != inf->type || !write_len_ok(inf, d->len)) {
 		if (inf->overruns_refused++ == 0)
 			ubx_err(b, "write of %zu x %s refused (%zu x %s expected)", d->len,
-				 d->type ? d->type->name : "?", inf->data_len, inf->type->name);
+				d->type ? d->type->name : "?", inf->data_len, inf->type->name);
 		lfds_overruns_report(inf);
 		return;
 	}
@@ -150,13 +144,13 @@ static long lfds_read(ubx_block_t *b, ubx_data_t *d)
 	if (d->type != inf->type || !read_len_ok(inf, d->len)) {
 		if (inf->refused_reads++ == 0)
 			ubx_err(b, "read of %zu x %s refused (%zu x %s expected)", d->len,
-				 d->type ? d->type->name : "?", inf->data_len, inf->type->name);
+				d->type ? d->type->name : "?", inf->data_len, inf->type->name);
 		return d->type != inf->type ? UBX_EINVALID_TYPE : UBX_EPORT_LEN;
 	}
 	n = spsc_ring_read(&inf->ring, d->ptr, d->len * size, &dropped);
 	if (dropped)
 		ubx_block_log(b, inf->loglevel_overruns, "%llu samples overwritten before they were read",
-			      (unsigned long long)dropped);
+			(unsigned long long)dropped);
 	if (n < 0)
 		return 0;
 	if ((size_t)n != inf->data_len * size) /* a partial sample: divide only then */

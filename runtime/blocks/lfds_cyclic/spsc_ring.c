@@ -56,7 +56,7 @@ int spsc_ring_init(struct spsc_ring *r, size_t cap, size_t sample_max, int varia
 	bytes = (cap * r->stride + SPSC_CACHE_LINE - 1) & ~(size_t)(SPSC_CACHE_LINE - 1);
 	/* The consumer's staging copy follows the slots, on its own lines. */
 	r->slots = aligned_alloc(SPSC_CACHE_LINE,
-				 bytes + ((sample_max + SPSC_CACHE_LINE) & ~(size_t)(SPSC_CACHE_LINE - 1)));
+		bytes + ((sample_max + SPSC_CACHE_LINE) & ~(size_t)(SPSC_CACHE_LINE - 1)));
 	if (!r->slots)
 		return -2;
 	memset(r->slots, 0, bytes);
@@ -168,8 +168,8 @@ long spsc_ring_read(struct spsc_ring *r, void *out, size_t size, uint64_t *dropp
 	}
 	if (lost)
 		atomic_store_explicit(&r->dropped,
-				      atomic_load_explicit(&r->dropped, memory_order_relaxed) + lost,
-				      memory_order_relaxed);
+			atomic_load_explicit(&r->dropped, memory_order_relaxed) + lost,
+			memory_order_relaxed);
 	*dropped = lost;
 	return ret;
 }

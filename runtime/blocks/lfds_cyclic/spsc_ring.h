@@ -57,8 +57,8 @@ struct spsc_ring {
 	} prod;
 
 	_Alignas(SPSC_CACHE_LINE) struct {
-		uint64_t pos;       /* the next position to read */
-		size_t idx;         /* pos % cap */
+		uint64_t pos;           /* the next position to read */
+		size_t idx;             /* pos % cap */
 		unsigned char *staging; /* sample_max bytes: a copy checked before it is handed out */
 	} cons;
 

@@ -24,16 +24,44 @@ static const struct {
 	const char *name;
 	math_fn fn;
 } math_funcs[] = {
-	{ "abs", fabs },     { "acos", acos },   { "acosh", acosh },   { "asin", asin },
-	{ "asinh", asinh },  { "atan", atan },   { "atanh", atanh },   { "cbrt", cbrt },
-	{ "ceil", ceil },    { "cos", cos },     { "cosh", cosh },     { "erf", erf },
-	{ "erfc", erfc },    { "exp", exp },     { "exp2", exp2 },     { "expm1", expm1 },
-	{ "fabs", fabs },    { "floor", floor }, { "j0", j0 },         { "j1", j1 },
-	{ "lgamma", math_lgamma }, { "log", log }, { "log10", log10 }, { "log1p", log1p },
-	{ "log2", log2 },    { "logb", logb },   { "nearbyint", nearbyint }, { "rint", rint },
-	{ "round", round },  { "sin", sin },     { "sinh", sinh },     { "sqrt", sqrt },
-	{ "tan", tan },      { "tanh", tanh },   { "tgamma", tgamma }, { "trunc", trunc },
-	{ "y0", y0 },        { "y1", y1 },
+	{ "abs", fabs },
+	{ "acos", acos },
+	{ "acosh", acosh },
+	{ "asin", asin },
+	{ "asinh", asinh },
+	{ "atan", atan },
+	{ "atanh", atanh },
+	{ "cbrt", cbrt },
+	{ "ceil", ceil },
+	{ "cos", cos },
+	{ "cosh", cosh },
+	{ "erf", erf },
+	{ "erfc", erfc },
+	{ "exp", exp },
+	{ "exp2", exp2 },
+	{ "expm1", expm1 },
+	{ "fabs", fabs },
+	{ "floor", floor },
+	{ "j0", j0 },
+	{ "j1", j1 },
+	{ "lgamma", math_lgamma },
+	{ "log", log },
+	{ "log10", log10 },
+	{ "log1p", log1p },
+	{ "log2", log2 },
+	{ "logb", logb },
+	{ "nearbyint", nearbyint },
+	{ "rint", rint },
+	{ "round", round },
+	{ "sin", sin },
+	{ "sinh", sinh },
+	{ "sqrt", sqrt },
+	{ "tan", tan },
+	{ "tanh", tanh },
+	{ "tgamma", tgamma },
+	{ "trunc", trunc },
+	{ "y0", y0 },
+	{ "y1", y1 },
 };
 
 struct math_info {
@@ -47,21 +75,16 @@ struct math_info {
 };
 
 static const ubx_proto_config_t math_configs[] = {
-	{ .name = "func", .doc = "math.h function: sin, cos, tan, exp, log, sqrt, abs, floor, ceil, ...",
-	  .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "data_len", .doc = "array length of x and y (default 1)", .type_name = "long",
-	  .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "mul", .doc = "factor after func: one for all elements or data_len (default 1)",
-	  .type_name = "double", .len_config = "data_len" },
-	{ .name = "add", .doc = "offset after mul: one for all elements or data_len (default 0)",
-	  .type_name = "double", .len_config = "data_len" },
+	{ .name = "func", .doc = "math.h function: sin, cos, tan, exp, log, sqrt, abs, floor, ceil, ...", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "data_len", .doc = "array length of x and y (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "mul", .doc = "factor after func: one for all elements or data_len (default 1)", .type_name = "double", .len_config = "data_len" },
+	{ .name = "add", .doc = "offset after mul: one for all elements or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
 	{ 0 },
 };
 
 static const ubx_proto_port_t math_ports[] = {
 	{ .name = "x", .doc = "argument", .in_type_name = "double", .in_len = 1, .len_config = "data_len" },
-	{ .name = "y", .doc = "mul * func(x) + add", .out_type_name = "double", .out_len = 1,
-	  .len_config = "data_len" },
+	{ .name = "y", .doc = "mul * func(x) + add", .out_type_name = "double", .out_len = 1, .len_config = "data_len" },
 	{ 0 },
 };
 
@@ -93,8 +116,8 @@ static int math_init(ubx_block_t *b)
 	fn = math_fn_lookup(func);
 	if (!fn) {
 		ubx_err(b, "config func: unknown function '%s' (expected sin, cos, tan, exp, log, "
-			      "sqrt, abs, floor, ceil, ... see docs/std-blocks-notes.md)",
-			   func);
+			   "sqrt, abs, floor, ceil, ... see docs/std-blocks-notes.md)",
+			func);
 		return UBX_ECONFIG_VALUE;
 	}
 	inf = blkcfg_alloc_dvecs(b, sizeof(*inf), 3, &len, &v, &ret);

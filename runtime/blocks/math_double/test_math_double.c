@@ -8,7 +8,7 @@ static const char *const modules[] = { "math_double", NULL };
 
 /* A started math block `func` over n elements, with its in and out buffers. */
 static ubx_block_t *math_rig(ubx_node_t *nd, const char *func, long n, const double *mul,
-			     const double *add, ubx_block_t **in, ubx_block_t **out)
+	const double *add, ubx_block_t **in, ubx_block_t **out)
 {
 	char name[64];
 	ubx_block_t *m;
@@ -33,7 +33,7 @@ static ubx_block_t *math_rig(ubx_node_t *nd, const char *func, long n, const dou
 
 /* func over three inputs against the expected outputs. */
 static void check_func(ubx_node_t *nd, const char *func, const double *mul, const double *add,
-		       const double x[3], const double expect[3])
+	const double x[3], const double expect[3])
 {
 	ubx_block_t *in, *out;
 	ubx_block_t *m = math_rig(nd, func, 3, mul, add, &in, &out);
@@ -55,25 +55,25 @@ static void test_known_values(ubx_node_t *nd)
 	const double pi = acos(-1.0);
 
 	check_func(nd, "sin", &two, &one, (const double[]){ 0.0, pi / 2, pi / 6 },
-		   (const double[]){ 1.0, 3.0, 2.0 });
+		(const double[]){ 1.0, 3.0, 2.0 });
 	check_func(nd, "cos", NULL, NULL, (const double[]){ 0.0, pi, pi / 3 },
-		   (const double[]){ 1.0, -1.0, 0.5 });
+		(const double[]){ 1.0, -1.0, 0.5 });
 	check_func(nd, "sqrt", NULL, &minus, (const double[]){ 4.0, 9.0, 0.25 },
-		   (const double[]){ 1.0, 2.0, -0.5 });
+		(const double[]){ 1.0, 2.0, -0.5 });
 	check_func(nd, "exp", NULL, NULL, (const double[]){ 0.0, 1.0, log(5.0) },
-		   (const double[]){ 1.0, exp(1.0), 5.0 });
+		(const double[]){ 1.0, exp(1.0), 5.0 });
 	check_func(nd, "log", NULL, NULL, (const double[]){ 1.0, exp(2.0), 0.5 },
-		   (const double[]){ 0.0, 2.0, -log(2.0) });
+		(const double[]){ 0.0, 2.0, -log(2.0) });
 	check_func(nd, "abs", NULL, NULL, (const double[]){ -3.5, 0.0, 2.0 },
-		   (const double[]){ 3.5, 0.0, 2.0 });
+		(const double[]){ 3.5, 0.0, 2.0 });
 	check_func(nd, "floor", NULL, NULL, (const double[]){ -1.5, 1.5, 2.0 },
-		   (const double[]){ -2.0, 1.0, 2.0 });
+		(const double[]){ -2.0, 1.0, 2.0 });
 	check_func(nd, "ceil", NULL, NULL, (const double[]){ -1.5, 1.5, 2.0 },
-		   (const double[]){ -1.0, 2.0, 2.0 });
+		(const double[]){ -1.0, 2.0, 2.0 });
 	check_func(nd, "tan", NULL, NULL, (const double[]){ 0.0, pi / 4, -pi / 4 },
-		   (const double[]){ 0.0, 1.0, -1.0 });
+		(const double[]){ 0.0, 1.0, -1.0 });
 	check_func(nd, "lgamma", NULL, NULL, (const double[]){ 1.0, 2.0, 4.0 },
-		   (const double[]){ 0.0, 0.0, log(6.0) });
+		(const double[]){ 0.0, 0.0, log(6.0) });
 }
 
 /* Per-element mul/add and no output without new input. */

@@ -10,7 +10,7 @@
 static int mq_name_plain(char c)
 {
 	return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-	       c == '.' || c == '-';
+		c == '.' || c == '-';
 }
 
 /* Appends the escaped s at buf[*pos]; -1 when it does not fit in size. */
@@ -97,7 +97,7 @@ static int mq_name_unescape(const char *s, size_t n, char *out, size_t size)
 }
 
 int mq_name_parse(const char *name, char *type_name, size_t type_size, long *data_len, char *mq_id,
-		  size_t id_size)
+	size_t id_size)
 {
 	const char *type, *len, *id;
 	char *end;
@@ -112,7 +112,7 @@ int mq_name_parse(const char *name, char *type_name, size_t type_size, long *dat
 		return -1;
 	id = strchr(len + 1, ':');
 	if (!id || mq_name_unescape(type, (size_t)(len - type), type_name, type_size) ||
-	    mq_name_unescape(id + 1, strlen(id + 1), mq_id, id_size))
+		mq_name_unescape(id + 1, strlen(id + 1), mq_id, id_size))
 		return -1;
 	*data_len = strtol(len + 1, &end, 10);
 	return end == id && *data_len > 0 && type_name[0] && mq_id[0] ? 0 : -1;

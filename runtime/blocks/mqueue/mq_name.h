@@ -23,6 +23,6 @@ int mq_name_format(char *buf, size_t size, const char *type_name, long data_len,
  * type name and mq_id and its data_len. Returns 0, or -1 for a name that is
  * not ours or does not fit the buffers (outputs are then undefined). */
 int mq_name_parse(const char *name, char *type_name, size_t type_size, long *data_len, char *mq_id,
-		  size_t id_size);
+	size_t id_size);
 
 #endif

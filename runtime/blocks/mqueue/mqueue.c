@@ -29,28 +29,22 @@ struct mqueue_info {
 	mqd_t mq;
 	const ubx_type_t *type;
 	size_t data_len;
-	size_t msg_size;      /* data_len * type->size bytes */
+	size_t msg_size; /* data_len * type->size bytes */
 	int unlink;
 	int blocking;
 	unsigned long dropped; /* writes lost to a full queue or a wrong type */
 	unsigned long errors;  /* reads that failed */
 	char name[NAME_MAX + 2];
-	unsigned char buf[];   /* msg_size bytes: mq_receive needs a full-size buffer */
+	unsigned char buf[]; /* msg_size bytes: mq_receive needs a full-size buffer */
 };
 
 static const ubx_proto_config_t mqueue_configs[] = {
-	{ .name = "mq_id", .doc = "queue id, the last part of the queue name (required)",
-	  .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "type_name", .doc = "registered type of the messages (required)", .type_name = "char",
-	  .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "data_len", .doc = "elements per message (default 1)", .type_name = "long", .max = 1,
-	  .attrs = UBX_CONFIG_CONST },
-	{ .name = "buffer_len", .doc = "messages the queue holds (default 10)", .type_name = "long",
-	  .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "blocking", .doc = "1: reads wait for a message, writes for room, up to 100 ms (default 0)",
-	  .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "unlink", .doc = "1: remove the queue on cleanup (default 1)", .type_name = "uint32_t",
-	  .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "mq_id", .doc = "queue id, the last part of the queue name (required)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "type_name", .doc = "registered type of the messages (required)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "data_len", .doc = "elements per message (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "buffer_len", .doc = "messages the queue holds (default 10)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "blocking", .doc = "1: reads wait for a message, writes for room, up to 100 ms (default 0)", .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "unlink", .doc = "1: remove the queue on cleanup (default 1)", .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST },
 	{ 0 },
 };
 
@@ -72,7 +66,7 @@ static int mqueue_init(ubx_block_t *b)
 	int ret;
 
 	if (blkcfg_string(b, "mq_id", mq_id, sizeof(mq_id)) < 0 ||
-	    blkcfg_string(b, "type_name", type_name, sizeof(type_name)) < 0)
+		blkcfg_string(b, "type_name", type_name, sizeof(type_name)) < 0)
 		return UBX_ECONFIG_VALUE;
 	ret = blkcfg_count(b, "data_len", 1, &data_len);
 	if (!ret)
@@ -98,7 +92,7 @@ static int mqueue_init(ubx_block_t *b)
 	inf->blocking = blocking;
 	if (mq_name_format(inf->name, sizeof(inf->name), type_name, (long)data_len, mq_id)) {
 		ubx_err(b, "config mq_id: queue name for '%s' longer than %d characters", mq_id,
-			   NAME_MAX);
+			NAME_MAX);
 		free(inf);
 		return UBX_EOVERFLOW;
 	}
@@ -109,16 +103,16 @@ static int mqueue_init(ubx_block_t *b)
 		int e = errno;
 
 		ubx_err(b, "mq_open %s (buffer_len %zu, %zu-byte messages): %s%s", inf->name, buffer_len,
-			   inf->msg_size, strerror(e),
-			   e == EINVAL || e == EMFILE
-				   ? " (limits: /proc/sys/fs/mqueue/msg_max, msgsize_max, ulimit -q)"
-				   : "");
+			inf->msg_size, strerror(e),
+			e == EINVAL || e == EMFILE
+				? " (limits: /proc/sys/fs/mqueue/msg_max, msgsize_max, ulimit -q)"
+				: "");
 		free(inf);
 		return UBX_ESYSTEM;
 	}
 	if (mq_getattr(inf->mq, &attr) || (size_t)attr.mq_msgsize != inf->msg_size) {
 		ubx_err(b, "queue %s exists with %ld-byte messages, expected %zu", inf->name,
-			   attr.mq_msgsize, inf->msg_size);
+			attr.mq_msgsize, inf->msg_size);
 		mq_close(inf->mq);
 		free(inf);
 		return UBX_ESYSTEM;

@@ -19,7 +19,7 @@ static char rt_id[32], rt_name[64], rt_file[96], st_id[32], st_file[96];
 
 /* An mqueue block for mq_id/type/len; buffer_len and unlink as given. */
 static ubx_block_t *mq_block(ubx_node_t *nd, const char *name, const char *mq_id, const char *type,
-			     long len, long buffer_len, int unlink_on_cleanup)
+	long len, long buffer_len, int unlink_on_cleanup)
 {
 	ubx_block_t *b = bt_block(nd, "ubx/mqueue", name);
 
@@ -112,7 +112,9 @@ static void test_round_trip(ubx_node_t *nd)
 /* A struct type goes through whole. */
 static void test_struct(ubx_node_t *nd)
 {
-	struct { int min, max; } mm = { 3, 9 }, got = { 0, 0 };
+	struct {
+		int min, max;
+	} mm = { 3, 9 }, got = { 0, 0 };
 	ubx_block_t *w = mq_block(nd, "mq_sw", st_id, "struct random_config", 1, 4, 1);
 
 	bt_run(w);

@@ -22,36 +22,27 @@ struct pid_info {
 	ubx_port_t *des_port;
 	ubx_port_t *out_port;
 	size_t len;
-	int have_prev; /* e_(k-1) is valid */
-	double *kp, *ki, *kd, *lo, *hi; /* len each, one allocation */
+	int have_prev;                              /* e_(k-1) is valid */
+	double *kp, *ki, *kd, *lo, *hi;             /* len each, one allocation */
 	double *msr, *des, *out, *integ, *prev_err; /* msr, des: the held inputs */
 };
 
 enum { PID_NUM_VECS = 10 };
 
 static const ubx_proto_config_t pid_configs[] = {
-	{ .name = "Kp", .doc = "proportional gain: one for all channels or data_len (default 0)",
-	  .type_name = "double", .len_config = "data_len" },
-	{ .name = "Ki", .doc = "integral gain per step: one or data_len (default 0)",
-	  .type_name = "double", .len_config = "data_len" },
-	{ .name = "Kd", .doc = "derivative gain per step: one or data_len (default 0)",
-	  .type_name = "double", .len_config = "data_len" },
-	{ .name = "data_len", .doc = "number of channels (default 1)", .type_name = "long", .max = 1,
-	  .attrs = UBX_CONFIG_CONST },
-	{ .name = "out_min", .doc = "lower output limit with anti-windup: one or data_len (default none)",
-	  .type_name = "double", .len_config = "data_len" },
-	{ .name = "out_max", .doc = "upper output limit with anti-windup: one or data_len (default none)",
-	  .type_name = "double", .len_config = "data_len" },
+	{ .name = "Kp", .doc = "proportional gain: one for all channels or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
+	{ .name = "Ki", .doc = "integral gain per step: one or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
+	{ .name = "Kd", .doc = "derivative gain per step: one or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
+	{ .name = "data_len", .doc = "number of channels (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "out_min", .doc = "lower output limit with anti-windup: one or data_len (default none)", .type_name = "double", .len_config = "data_len" },
+	{ .name = "out_max", .doc = "upper output limit with anti-windup: one or data_len (default none)", .type_name = "double", .len_config = "data_len" },
 	{ 0 },
 };
 
 static const ubx_proto_port_t pid_ports[] = {
-	{ .name = "msr", .doc = "measured value", .in_type_name = "double", .in_len = 1,
-	  .len_config = "data_len" },
-	{ .name = "des", .doc = "desired value", .in_type_name = "double", .in_len = 1,
-	  .len_config = "data_len" },
-	{ .name = "out", .doc = "controller output", .out_type_name = "double", .out_len = 1,
-	  .len_config = "data_len" },
+	{ .name = "msr", .doc = "measured value", .in_type_name = "double", .in_len = 1, .len_config = "data_len" },
+	{ .name = "des", .doc = "desired value", .in_type_name = "double", .in_len = 1, .len_config = "data_len" },
+	{ .name = "out", .doc = "controller output", .out_type_name = "double", .out_len = 1, .len_config = "data_len" },
 	{ 0 },
 };
 
@@ -90,7 +81,7 @@ static int pid_init(ubx_block_t *b)
 	for (size_t i = 0; !ret && i < len; i++) {
 		if (inf->lo[i] > inf->hi[i]) {
 			ubx_err(b, "config out_min[%zu] (%g) > out_max[%zu] (%g)", i, inf->lo[i], i,
-				   inf->hi[i]);
+				inf->hi[i]);
 			ret = UBX_ECONFIG_VALUE;
 		}
 	}

@@ -28,26 +28,20 @@ static const ubx_type_t ptrig_period_type = UBX_STRUCT_TYPE(
 	"period of a ptrig: sec seconds plus usec microseconds");
 
 static const ubx_proto_config_t ptrig_configs[] = {
-	{ .name = "period", .type_name = "struct ptrig_period", .min = 1, .max = 1,
-	  .doc = "period of the thread: { sec = S, usec = US }" },
-	{ .name = "sched_policy", .type_name = "char",
-	  .doc = "SCHED_OTHER (default), SCHED_FIFO or SCHED_RR" },
-	{ .name = "sched_priority", .type_name = "int", .max = 1,
-	  .doc = "priority for the policy (0 for SCHED_OTHER, 1..99 for SCHED_FIFO/SCHED_RR)" },
+	{ .name = "period", .type_name = "struct ptrig_period", .min = 1, .max = 1, .doc = "period of the thread: { sec = S, usec = US }" },
+	{ .name = "sched_policy", .type_name = "char", .doc = "SCHED_OTHER (default), SCHED_FIFO or SCHED_RR" },
+	{ .name = "sched_priority", .type_name = "int", .max = 1, .doc = "priority for the policy (0 for SCHED_OTHER, 1..99 for SCHED_FIFO/SCHED_RR)" },
 	{ .name = "affinity", .type_name = "int", .doc = "CPUs the thread may run on (default: any)" },
 	{ .name = "thread_name", .type_name = "char", .doc = "name of the thread (default: block name)" },
-	{ .name = "stacksize", .type_name = "long", .max = 1,
-	  .doc = "stack size of the thread in bytes (default: the system's)" },
-	{ .name = "autostop_steps", .type_name = "long", .max = 1,
-	  .doc = "> 0: stop stepping after this many cycles" },
+	{ .name = "stacksize", .type_name = "long", .max = 1, .doc = "stack size of the thread in bytes (default: the system's)" },
+	{ .name = "autostop_steps", .type_name = "long", .max = 1, .doc = "> 0: stop stepping after this many cycles" },
 	TRIG_CHAIN_CONFIGS,
 	{ .name = NULL },
 };
 
 static const ubx_proto_port_t ptrig_ports[] = {
 	TRIG_CHAIN_PORTS,
-	{ .name = "shutdown", .in_type_name = "int", .in_len = 1,
-	  .doc = "a value other than 0 stops stepping (the block stays active until stop)" },
+	{ .name = "shutdown", .in_type_name = "int", .in_len = 1, .doc = "a value other than 0 stops stepping (the block stays active until stop)" },
 	{ .name = NULL },
 };
 
@@ -68,11 +62,11 @@ struct ptrig_info {
 	struct ptrig_attr attr;
 	ubx_port_t *p_shutdown;
 	pthread_t thread;
-	int running;           /* a thread was created and is not yet joined */
-	atomic_int stop_req;   /* stop asks the thread to leave its loop */
-	sem_t wake;            /* posted by stop: ends the thread's sleep at once */
-	atomic_long cycles;    /* cycles stepped in this run */
-	atomic_long skipped;   /* releases missed in this run (overruns) */
+	int running;         /* a thread was created and is not yet joined */
+	atomic_int stop_req; /* stop asks the thread to leave its loop */
+	sem_t wake;          /* posted by stop: ends the thread's sleep at once */
+	atomic_long cycles;  /* cycles stepped in this run */
+	atomic_long skipped; /* releases missed in this run (overruns) */
 };
 
 static const struct {
@@ -104,7 +98,7 @@ static int attr_sched(ubx_block_t *b, struct ptrig_attr *attr)
 			attr->policy = ptrig_policies[i].policy;
 	if (attr->policy < 0) {
 		ubx_err(b, "config sched_policy: \"%s\" (SCHED_OTHER, SCHED_FIFO or SCHED_RR expected)",
-			  name);
+			name);
 		return UBX_ECONFIG_VALUE;
 	}
 	attr->priority = 0;
@@ -138,7 +132,7 @@ static int attr_affinity(ubx_block_t *b, struct ptrig_attr *attr)
 	for (long i = 0; i < len; i++) {
 		if (cpus[i] < 0 || cpus[i] >= ncpu || cpus[i] >= CPU_SETSIZE) {
 			ubx_err(b, "config affinity[%ld]: CPU %d (0..%ld expected on this machine)", i,
-				  cpus[i], ncpu - 1);
+				cpus[i], ncpu - 1);
 			return UBX_ECONFIG_VALUE;
 		}
 		CPU_SET(cpus[i], &attr->cpus);
@@ -159,14 +153,14 @@ static int attr_read(ubx_block_t *b, struct ptrig_attr *attr)
 		return (int)r;
 	if (p.sec < 0 || p.usec < 0 || (p.sec == 0 && p.usec == 0) || p.sec > INT32_MAX) {
 		ubx_err(b, "config period: { sec = %ld, usec = %ld } (a positive duration expected)",
-			  p.sec, p.usec);
+			p.sec, p.usec);
 		return UBX_ECONFIG_VALUE;
 	}
 	attr->period_ns = (int64_t)p.sec * 1000000000 + (int64_t)p.usec * 1000;
 	if ((r = attr_sched(b, attr)) < 0 || (r = attr_affinity(b, attr)) < 0)
 		return (int)r;
 	if ((r = trig_config_string(b, "thread_name", attr->thread_name, sizeof(attr->thread_name))) ==
-	    UBX_EOVERFLOW)
+		UBX_EOVERFLOW)
 		ubx_err(b, "config thread_name: the kernel keeps at most 15 characters");
 	if (r < 0)
 		return (int)r;
@@ -176,16 +170,16 @@ static int attr_read(ubx_block_t *b, struct ptrig_attr *attr)
 		return (int)r;
 	if (stacksize != 0 && stacksize < PTHREAD_STACK_MIN) {
 		ubx_err(b, "config stacksize: %ld (0 or at least %ld bytes expected)", stacksize,
-			  (long)PTHREAD_STACK_MIN);
+			(long)PTHREAD_STACK_MIN);
 		return UBX_ECONFIG_VALUE;
 	}
 	attr->stacksize = (size_t)stacksize;
 	if ((r = trig_config_scalar(b, "autostop_steps", "long", &attr->autostop_steps,
-				    sizeof(long))) < 0)
+		     sizeof(long))) < 0)
 		return (int)r;
 	if (attr->autostop_steps < 0) {
 		ubx_err(b, "config autostop_steps: %ld (0: never, or > 0 expected)",
-			  attr->autostop_steps);
+			attr->autostop_steps);
 		return UBX_ECONFIG_VALUE;
 	}
 	return 0;
@@ -256,7 +250,7 @@ static void *ptrig_thread(void *arg)
 			atomic_store_explicit(&inf->skipped, skipped, memory_order_relaxed);
 			if (before == 0) /* once per run: the total comes on stop */
 				ubx_warn(b, "overrun in cycle %ld: %ld releases skipped", cycles,
-					 skipped - before);
+					skipped - before);
 		}
 		struct timespec ts = { (time_t)(next / 1000000000), (long)(next % 1000000000) };
 		while (sem_clockwait(&inf->wake, CLOCK_MONOTONIC, &ts) != 0 && errno == EINTR)
@@ -279,8 +273,8 @@ static int thread_create(ubx_block_t *b, struct ptrig_info *inf)
 		goto fail;
 	what = "sched_policy/sched_priority";
 	if ((e = pthread_attr_setinheritsched(&pa, PTHREAD_EXPLICIT_SCHED)) != 0 ||
-	    (e = pthread_attr_setschedpolicy(&pa, a->policy)) != 0 ||
-	    (e = pthread_attr_setschedparam(&pa, &sp)) != 0)
+		(e = pthread_attr_setschedpolicy(&pa, a->policy)) != 0 ||
+		(e = pthread_attr_setschedparam(&pa, &sp)) != 0)
 		goto fail_attr;
 	what = "affinity";
 	if (a->has_cpus && (e = pthread_attr_setaffinity_np(&pa, sizeof(a->cpus), &a->cpus)) != 0)
@@ -357,7 +351,7 @@ static void ptrig_stop(ubx_block_t *b)
 	}
 	if (atomic_load(&inf->skipped))
 		ubx_warn(b, "stopped after %ld cycles; %ld releases skipped by overruns",
-			 atomic_load(&inf->cycles), atomic_load(&inf->skipped));
+			atomic_load(&inf->cycles), atomic_load(&inf->skipped));
 	else
 		ubx_debug(b, "stopped after %ld cycles", atomic_load(&inf->cycles));
 	trig_chains_write_tstats(&inf->chains);

@@ -14,18 +14,14 @@ struct ramp_info {
 };
 
 static const ubx_proto_config_t ramp_configs[] = {
-	{ .name = "start", .doc = "first value: one for all elements or data_len (default 0)",
-	  .type_name = "double", .len_config = "data_len" },
-	{ .name = "slope", .doc = "increment per step: one for all elements or data_len (required)",
-	  .type_name = "double", .min = 1, .len_config = "data_len" },
-	{ .name = "data_len", .doc = "array length of out (default 1)", .type_name = "long", .max = 1,
-	  .attrs = UBX_CONFIG_CONST },
+	{ .name = "start", .doc = "first value: one for all elements or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
+	{ .name = "slope", .doc = "increment per step: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len" },
+	{ .name = "data_len", .doc = "array length of out (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
 	{ 0 },
 };
 
 static const ubx_proto_port_t ramp_ports[] = {
-	{ .name = "out", .doc = "the ramp value", .out_type_name = "double", .out_len = 1,
-	  .len_config = "data_len" },
+	{ .name = "out", .doc = "the ramp value", .out_type_name = "double", .out_len = 1, .len_config = "data_len" },
 	{ 0 },
 };
 

@@ -37,21 +37,17 @@ static const ubx_field_t random_config_fields[] = {
 
 static const ubx_type_t random_config_type =
 	UBX_STRUCT_TYPE(struct random_config, "struct random_config", random_config_fields,
-			"inclusive bounds of ubx/random's output, 0 <= min <= max");
+		"inclusive bounds of ubx/random's output, 0 <= min <= max");
 
 static const ubx_proto_config_t random_configs[] = {
-	{ .name = "min_max_config", .doc = "inclusive bounds { min, max } of rnd (required)",
-	  .type_name = "struct random_config", .min = 1, .max = 1 },
-	{ .name = "loglevel", .doc = "log level of this block (default: the node's)", .type_name = "int",
-	  .max = 1 },
+	{ .name = "min_max_config", .doc = "inclusive bounds { min, max } of rnd (required)", .type_name = "struct random_config", .min = 1, .max = 1 },
+	{ .name = "loglevel", .doc = "log level of this block (default: the node's)", .type_name = "int", .max = 1 },
 	{ 0 },
 };
 
 static const ubx_proto_port_t random_ports[] = {
-	{ .name = "seed", .doc = "reseeds the generator whenever a value arrives",
-	  .in_type_name = "unsigned int", .in_len = 1 },
-	{ .name = "rnd", .doc = "one random number per step", .out_type_name = "unsigned int",
-	  .out_len = 1 },
+	{ .name = "seed", .doc = "reseeds the generator whenever a value arrives", .in_type_name = "unsigned int", .in_len = 1 },
+	{ .name = "rnd", .doc = "one random number per step", .out_type_name = "unsigned int", .out_len = 1 },
 	{ 0 },
 };
 
@@ -113,7 +109,7 @@ static int random_init(ubx_block_t *b)
 	mm = ptr;
 	if (mm->min < 0 || mm->min > mm->max) {
 		ubx_err(b, "config min_max_config: { min = %d, max = %d }, expected 0 <= min <= max",
-			   mm->min, mm->max);
+			mm->min, mm->max);
 		return UBX_ECONFIG_VALUE;
 	}
 	inf = calloc(1, sizeof(*inf));

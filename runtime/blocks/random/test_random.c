@@ -55,8 +55,8 @@ static void test_type(ubx_node_t *nd)
 
 	BT_CHECK(t && t->type_class == UBX_TYPE_STRUCT && t->size == sizeof(struct random_config));
 	BT_CHECK(t->num_fields == 2 && strcmp(t->fields[0].name, "min") == 0 &&
-		 strcmp(t->fields[1].name, "max") == 0 &&
-		 t->fields[1].offset == offsetof(struct random_config, max));
+		strcmp(t->fields[1].name, "max") == 0 &&
+		t->fields[1].offset == offsetof(struct random_config, max));
 }
 
 /* [5, 8]: every draw in range, every value drawn. */

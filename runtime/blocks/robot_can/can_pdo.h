@@ -37,11 +37,11 @@ enum can_pdo_nmt {
 
 /* What a received frame is, for the driver. */
 enum can_pdo_kind {
-	CAN_PDO_OTHER = 0,    /* not ours: another id, RTR, extended or error frame */
-	CAN_PDO_FEEDBACK,     /* a well-formed TPDO */
-	CAN_PDO_MALFORMED,    /* a TPDO of the wrong length */
-	CAN_PDO_EMERGENCY,    /* an EMCY frame; error code 0 means "error reset" */
-	CAN_PDO_BUS,          /* an error frame of the local controller (can_pdo_msg.bus) */
+	CAN_PDO_OTHER = 0, /* not ours: another id, RTR, extended or error frame */
+	CAN_PDO_FEEDBACK,  /* a well-formed TPDO */
+	CAN_PDO_MALFORMED, /* a TPDO of the wrong length */
+	CAN_PDO_EMERGENCY, /* an EMCY frame; error code 0 means "error reset" */
+	CAN_PDO_BUS,       /* an error frame of the local controller (can_pdo_msg.bus) */
 };
 
 /* What an error frame says about the local CAN controller. */
@@ -54,12 +54,12 @@ enum can_pdo_bus {
 
 /* A decoded frame from a node. */
 struct can_pdo_msg {
-	int node;        /* 1..127, valid unless kind is CAN_PDO_OTHER */
-	int32_t pos;     /* CAN_PDO_FEEDBACK: position counts */
-	int32_t vel;     /* CAN_PDO_FEEDBACK: velocity counts */
-	uint16_t emcy;   /* CAN_PDO_EMERGENCY: the error code (CAN_PDO_EMCY_NO_CODE without one) */
+	int node;             /* 1..127, valid unless kind is CAN_PDO_OTHER */
+	int32_t pos;          /* CAN_PDO_FEEDBACK: position counts */
+	int32_t vel;          /* CAN_PDO_FEEDBACK: velocity counts */
+	uint16_t emcy;        /* CAN_PDO_EMERGENCY: the error code (CAN_PDO_EMCY_NO_CODE without one) */
 	enum can_pdo_bus bus; /* CAN_PDO_BUS: the controller's state */
-	uint8_t ctrl;    /* CAN_PDO_BUS: data[1] of a controller-problem frame (CAN_ERR_CRTL_*) */
+	uint8_t ctrl;         /* CAN_PDO_BUS: data[1] of a controller-problem frame (CAN_ERR_CRTL_*) */
 };
 
 /* Fills f with the NMT command cs for node (0: all nodes). Cannot fail. */

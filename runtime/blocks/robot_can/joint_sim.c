@@ -24,7 +24,8 @@
 
 #include "can_pdo.h"
 
-enum { SIM_MAX_NODES = 16, SIM_PERIOD_MS = 2 };
+enum { SIM_MAX_NODES = 16,
+	SIM_PERIOD_MS = 2 };
 
 struct sim_node {
 	int id, started;
@@ -70,7 +71,7 @@ static int sim_open(const char *ifname, const struct sim_node *nodes, int n)
 	for (int i = 0; i <= n; i++)
 		filter[i].can_mask = CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_SFF_MASK;
 	if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filter, (socklen_t)((size_t)(n + 1) * sizeof(filter[0]))) < 0 ||
-	    bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0) {
+		bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0) {
 		perror("joint_sim: filter/bind");
 		exit(1);
 	}
@@ -93,9 +94,9 @@ static void sim_frame(struct sim_node *nodes, int n, const struct can_frame *f)
 			if (!start)
 				s->vel = 0.0;
 		} else if (f->can_id == (canid_t)(CAN_PDO_RPDO1_BASE + s->id) && f->len == CAN_PDO_RPDO_DLC &&
-			   s->started) {
+			s->started) {
 			s->vel = (double)(int32_t)((uint32_t)f->data[0] | (uint32_t)f->data[1] << 8 |
-						   (uint32_t)f->data[2] << 16 | (uint32_t)f->data[3] << 24);
+				(uint32_t)f->data[2] << 16 | (uint32_t)f->data[3] << 24);
 		}
 	}
 	fflush(stdout);

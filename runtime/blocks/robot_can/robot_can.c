@@ -50,8 +50,8 @@
 
 enum {
 	RCAN_MAX_JOINTS = 16,
-	RCAN_RECV_BATCH = 32, /* frames per recvmmsg: two full cycles of 16 joints */
-	RCAN_RECV_CALLS = 2,  /* recvmmsg calls per step at most */
+	RCAN_RECV_BATCH = 32,        /* frames per recvmmsg: two full cycles of 16 joints */
+	RCAN_RECV_CALLS = 2,         /* recvmmsg calls per step at most */
 	RCAN_START_DRAIN_CALLS = 64, /* at start: a flooded bus cannot keep it draining */
 	RCAN_DEFAULT_TIMEOUT_MS = 100,
 	RCAN_NODE_NONE = -1,
@@ -63,28 +63,31 @@ enum {
  * this order: fault, stale, clamped). They are ubx/robot_sim's where they
  * mean the same (docs/robot.md), so either is a drop-in for the other; 3
  * (at a position limit) is the simulation's own. */
-enum rcan_status { RCAN_OK = 0, RCAN_STALE = 1, RCAN_FAULT = 2, RCAN_VEL_CLAMPED = 4 };
+enum rcan_status { RCAN_OK = 0,
+	RCAN_STALE = 1,
+	RCAN_FAULT = 2,
+	RCAN_VEL_CLAMPED = 4 };
 
 struct rcan_joint {
 	int node;
 	double pos_scale, vel_scale;
-	double vmax;      /* max_jntvel (rad/s), INFINITY: no limit */
-	int64_t fb_ns;    /* receipt of the last good TPDO, INT64_MIN: none since start */
-	int64_t nmt_ns;   /* the last NMT start sent to it */
-	int64_t pos;      /* position counts, unwrapped across the node's int32 wrap */
-	int32_t vel;      /* velocity counts */
-	int emcy;         /* a non-zero EMCY error code latched */
-	int malformed;    /* the last TPDO had the wrong length */
+	double vmax;    /* max_jntvel (rad/s), INFINITY: no limit */
+	int64_t fb_ns;  /* receipt of the last good TPDO, INT64_MIN: none since start */
+	int64_t nmt_ns; /* the last NMT start sent to it */
+	int64_t pos;    /* position counts, unwrapped across the node's int32 wrap */
+	int32_t vel;    /* velocity counts */
+	int emcy;       /* a non-zero EMCY error code latched */
+	int malformed;  /* the last TPDO had the wrong length */
 };
 
 struct rcan_info {
 	int fd;
 	size_t n; /* num_joints */
 	int64_t timeout_ns;
-	int64_t cmd_ns; /* receipt of the last command, INT64_MIN: none since start */
+	int64_t cmd_ns;       /* receipt of the last command, INT64_MIN: none since start */
 	enum can_pdo_bus bus; /* the controller's state from its error frames (ACTIVE at start) */
-	int bad_cmd;    /* the last command had a value that is not finite */
-	int fb_new;     /* a good TPDO came in this step */
+	int bad_cmd;          /* the last command had a value that is not finite */
+	int fb_new;           /* a good TPDO came in this step */
 	unsigned long bus_notes, bad_cmds;
 	ubx_port_t *p_pos, *p_vel, *p_cmd, *p_status;
 	unsigned long tx_dropped, rx_errors, tx_errors;
@@ -100,35 +103,30 @@ struct rcan_info {
 };
 
 static const ubx_proto_config_t rcan_configs[] = {
-	{ .name = "interface", .doc = "SocketCAN interface, e.g. can0 (required; must exist and be up at init)",
-	  .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "num_joints", .doc = "number of joints, 1..16 (required)", .type_name = "int", .min = 1,
-	  .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "node_ids", .doc = "CAN node id (1..127) of each joint (default 1..num_joints)",
-	  .type_name = "int", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
-	{ .name = "pos_scale", .doc = "position counts per rad: one for all joints or num_joints (default 1000)",
-	  .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
-	{ .name = "vel_scale", .doc = "velocity counts per rad/s: one for all joints or num_joints (default 1000)",
-	  .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
+	{ .name = "interface", .doc = "SocketCAN interface, e.g. can0 (required; must exist and be up at init)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "num_joints", .doc = "number of joints, 1..16 (required)", .type_name = "int", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "node_ids", .doc = "CAN node id (1..127) of each joint (default 1..num_joints)", .type_name = "int", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
+	{ .name = "pos_scale", .doc = "position counts per rad: one for all joints or num_joints (default 1000)", .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
+	{ .name = "vel_scale", .doc = "velocity counts per rad/s: one for all joints or num_joints (default 1000)", .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
 	{ .name = "max_jntvel", .doc = "velocity limit |v| (rad/s): one for all joints or num_joints, each finite "
 				       "and > 0 (default none); a command beyond it is limited, status 4",
-	  .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
-	{ .name = "timeout_ms", .doc = "feedback or command older than this: joint stale, commanded 0 (default 100)",
-	  .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST },
+		.type_name = "double",
+		.len_config = "num_joints",
+		.attrs = UBX_CONFIG_CONST },
+	{ .name = "timeout_ms", .doc = "feedback or command older than this: joint stale, commanded 0 (default 100)", .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST },
 	{ .name = "loglevel", .doc = "log level of the block", .type_name = "int", .max = 1 },
 	{ 0 },
 };
 
 static const ubx_proto_port_t rcan_ports[] = {
-	{ .name = "msr_jntpos", .doc = "measured joint positions (rad)", .out_type_name = "double",
-	  .out_len = 1, .len_config = "num_joints" },
-	{ .name = "msr_jntvel", .doc = "measured joint velocities (rad/s)", .out_type_name = "double",
-	  .out_len = 1, .len_config = "num_joints" },
-	{ .name = "cmd_jntvel", .doc = "commanded joint velocities (rad/s)", .in_type_name = "double",
-	  .in_len = 1, .len_config = "num_joints" },
+	{ .name = "msr_jntpos", .doc = "measured joint positions (rad)", .out_type_name = "double", .out_len = 1, .len_config = "num_joints" },
+	{ .name = "msr_jntvel", .doc = "measured joint velocities (rad/s)", .out_type_name = "double", .out_len = 1, .len_config = "num_joints" },
+	{ .name = "cmd_jntvel", .doc = "commanded joint velocities (rad/s)", .in_type_name = "double", .in_len = 1, .len_config = "num_joints" },
 	{ .name = "status", .doc = "per joint: 0 ok, 1 stale feedback, 2 fault (or command not finite), "
 				   "4 velocity clamped to max_jntvel",
-	  .out_type_name = "int", .out_len = 1, .len_config = "num_joints" },
+		.out_type_name = "int",
+		.out_len = 1,
+		.len_config = "num_joints" },
 	{ 0 },
 };
 
@@ -288,8 +286,8 @@ static int rcan_open(const ubx_block_t *b, struct rcan_info *inf)
 		filter[2 * i].can_mask = filter[2 * i + 1].can_mask = CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_SFF_MASK;
 	}
 	if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filter, (socklen_t)(2 * inf->n * sizeof(filter[0]))) < 0 ||
-	    setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) < 0 ||
-	    bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0) {
+		setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) < 0 ||
+		bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0) {
 		ubx_err(b, "config interface: '%s': filter or bind: %s", inf->ifname, strerror(errno));
 		goto fail;
 	}
@@ -392,7 +390,7 @@ static void rcan_bus_frame(ubx_block_t *b, struct rcan_info *inf, const struct c
 	if (m->bus == CAN_PDO_BUS_NOTE) {
 		if (inf->bus_notes++ % 1000 == 0)
 			ubx_warn(b, "%s: controller problem 0x%02x (frames may be lost; %lu times)", inf->ifname,
-				 m->ctrl, inf->bus_notes);
+				m->ctrl, inf->bus_notes);
 		return;
 	}
 	if (m->bus == inf->bus)
@@ -582,7 +580,7 @@ static void rcan_step(ubx_block_t *b)
 				inf->status[i] = RCAN_FAULT;
 		} else if (inf->tx_dropped++ % 1000 == 0) {
 			ubx_warn(b, "%s: transmit queue full, commands dropped (%lu cycles; raise txqueuelen)",
-				 inf->ifname, inf->tx_dropped);
+				inf->ifname, inf->tx_dropped);
 		}
 	}
 	/* measurements only when one came: held ones re-published would look

@@ -9,12 +9,12 @@
 
 static int failures;
 
-#define CHECK(cond)                                                              \
-	do {                                                                     \
-		if (!(cond)) {                                                   \
+#define CHECK(cond) \
+	do { \
+		if (!(cond)) { \
 			fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-			failures++;                                              \
-		}                                                                \
+			failures++; \
+		} \
 	} while (0)
 
 static int bytes_are(const struct can_frame *f, const uint8_t *want, int len)

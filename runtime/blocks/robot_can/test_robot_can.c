@@ -83,19 +83,19 @@ struct dcase {
 
 static const struct dcase dcases[] = {
 	{ "scale_len", "pos_scale", 3, { 1000, 2000 }, 2, UBX_ECONFIG_LEN,
-	  "config pos_scale: 2 values, expected 1 or num_joints (3)" },
+		"config pos_scale: 2 values, expected 1 or num_joints (3)" },
 	{ "scale0", "vel_scale", 2, { 0 }, 1, UBX_ECONFIG_VALUE,
-	  "config vel_scale[0]: 0, expected a finite non-zero number" },
+		"config vel_scale[0]: 0, expected a finite non-zero number" },
 	{ "vmax_len", "max_jntvel", 3, { 1, 2 }, 2, UBX_ECONFIG_LEN,
-	  "config max_jntvel: 2 values, expected 1 or num_joints (3)" },
+		"config max_jntvel: 2 values, expected 1 or num_joints (3)" },
 	{ "vmax0", "max_jntvel", 2, { 0 }, 1, UBX_ECONFIG_VALUE,
-	  "config max_jntvel[0]: 0, expected a finite number > 0 (rad/s)" },
+		"config max_jntvel[0]: 0, expected a finite number > 0 (rad/s)" },
 	{ "vmax_neg", "max_jntvel", 2, { 1, -2 }, 2, UBX_ECONFIG_VALUE,
-	  "config max_jntvel[1]: -2, expected a finite number > 0 (rad/s)" },
+		"config max_jntvel[1]: -2, expected a finite number > 0 (rad/s)" },
 	{ "vmax_inf", "max_jntvel", 2, { INFINITY }, 1, UBX_ECONFIG_VALUE,
-	  "config max_jntvel[0]: inf, expected a finite number > 0 (rad/s)" },
+		"config max_jntvel[0]: inf, expected a finite number > 0 (rad/s)" },
 	{ "vmax_nan", "max_jntvel", 2, { 1, NAN }, 2, UBX_ECONFIG_VALUE,
-	  "config max_jntvel[1]: nan, expected a finite number > 0 (rad/s)" },
+		"config max_jntvel[1]: nan, expected a finite number > 0 (rad/s)" },
 };
 
 static void test_config_errors(ubx_node_t *nd)
@@ -106,11 +106,11 @@ static void test_config_errors(ubx_node_t *nd)
 	expect_init_error(rcan(nd, "no_if", NULL, 2), UBX_ECONFIG_UNSET, "interface");
 	expect_init_error(rcan(nd, "no_n", "can0", 0), UBX_ECONFIG_UNSET, "num_joints");
 	expect_init_error(rcan(nd, "n17", "can0", 17), UBX_ECONFIG_VALUE,
-			  "config num_joints: 17, expected 1..16");
+		"config num_joints: 17, expected 1..16");
 	b = rcan(nd, "n0", "can0", 0);
 	BT_ERR(ubx_config_set(b, "num_joints", &(int){ 0 }, 1), UBX_ECONFIG_VALUE); /* a port length of 0: the core refuses */
 	expect_init_error(rcan(nd, "longif", "can_interface_name_too_long", 1), UBX_EOVERFLOW,
-			  "config interface: longer than 15 characters");
+		"config interface: longer than 15 characters");
 
 	b = rcan(nd, "dup", "can0", 3);
 	BT_OK(ubx_config_set(b, "node_ids", ids, 3));
@@ -142,16 +142,16 @@ static void test_interface_errors(ubx_node_t *nd)
 {
 	if (!have_socketcan()) {
 		expect_init_error(rcan(nd, "nocan", "can7", 2), UBX_ESYSTEM,
-				  "config interface: can7: no SocketCAN in this kernel");
+			"config interface: can7: no SocketCAN in this kernel");
 		return;
 	}
 	expect_init_error(rcan(nd, "missing", "can7", 2), UBX_ECONFIG_VALUE,
-			  "config interface: no network interface 'can7'");
+		"config interface: no network interface 'can7'");
 	expect_init_error(rcan(nd, "notcan", "lo", 2), UBX_ECONFIG_VALUE,
-			  "config interface: 'lo' is not a CAN interface");
+		"config interface: 'lo' is not a CAN interface");
 	if (access("/sys/class/net/vcan_down", F_OK) == 0) /* made by test_qemu.sh, never set up */
 		expect_init_error(rcan(nd, "down", "vcan_down", 2), UBX_ECONFIG_VALUE,
-				  "config interface: 'vcan_down' is down (ip link set up vcan_down)");
+			"config interface: 'vcan_down' is down (ip link set up vcan_down)");
 }
 
 int main(void)

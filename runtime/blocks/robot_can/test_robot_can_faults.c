@@ -29,7 +29,7 @@ enum { JOINTS = 2 };
 struct rig {
 	ubx_node_t *nd;
 	ubx_block_t *drv, *cmd, *st, *pos;
-	int fd; /* the nodes' side */
+	int fd;                 /* the nodes' side */
 	int32_t fb_pos[JOINTS]; /* the position counts the nodes send */
 };
 
@@ -113,21 +113,22 @@ static void cycle(struct rig *r, const double *cmd, int status[JOINTS], int32_t 
 		/* only RPDOs to nodes 1, 2 pass the filter (little-endian int32) */
 		BT_CHECK(f.len == CAN_PDO_RPDO_DLC);
 		counts[(f.can_id & 0x7f) - 1] = (int32_t)((uint32_t)f.data[0] | (uint32_t)f.data[1] << 8 |
-							  (uint32_t)f.data[2] << 16 | (uint32_t)f.data[3] << 24);
+			(uint32_t)f.data[2] << 16 | (uint32_t)f.data[3] << 24);
 		got++;
 	}
 	BT_CHECK(got == JOINTS);
 }
 
 /* cycle(), then the status and counts must be as given. */
-#define EXPECT(r, cmd, s0, s1, c0, c1)                                                                  \
-	do {                                                                                             \
-		int st_[JOINTS];                                                                         \
-		int32_t c_[JOINTS];                                                                      \
-		cycle(r, cmd, st_, c_);                                                                  \
-		if (st_[0] != (s0) || st_[1] != (s1) || c_[0] != (c0) || c_[1] != (c1))                  \
-			bt_fail(__FILE__, __LINE__, "status [%d,%d], RPDO counts [%d,%d]; expected "      \
-				"[%d,%d], [%d,%d]", st_[0], st_[1], c_[0], c_[1], s0, s1, c0, c1);        \
+#define EXPECT(r, cmd, s0, s1, c0, c1) \
+	do { \
+		int st_[JOINTS]; \
+		int32_t c_[JOINTS]; \
+		cycle(r, cmd, st_, c_); \
+		if (st_[0] != (s0) || st_[1] != (s1) || c_[0] != (c0) || c_[1] != (c1)) \
+			bt_fail(__FILE__, __LINE__, "status [%d,%d], RPDO counts [%d,%d]; expected " \
+						    "[%d,%d], [%d,%d]", \
+				st_[0], st_[1], c_[0], c_[1], s0, s1, c0, c1); \
 	} while (0)
 
 /* A second driver on the same nodes (the first stopped: it sends nothing

@@ -36,7 +36,11 @@
 #include "../common/steppath.h"
 #include "can_pdo.h"
 
-enum { JOINTS = 2, STEPS = 1000, RECV_BATCH = 32, RECV_CALLS = 2, BACKLOG = 3 * RECV_BATCH };
+enum { JOINTS = 2,
+	STEPS = 1000,
+	RECV_BATCH = 32,
+	RECV_CALLS = 2,
+	BACKLOG = 3 * RECV_BATCH };
 
 static volatile int counting;
 static volatile unsigned long recv_calls, send_calls;
@@ -149,9 +153,9 @@ static void queue_backlog(const char *ifname)
 struct result {
 	long allocs;
 	unsigned long sends, max_recv_per_step, bad_send_steps;
-	long ok_steps;              /* steps after which both joints were status 0 */
-	long pos_steps;             /* steps that wrote positions (new feedback) */
-	double pos_first[JOINTS];   /* the first positions written */
+	long ok_steps;            /* steps after which both joints were status 0 */
+	long pos_steps;           /* steps that wrote positions (new feedback) */
+	double pos_first[JOINTS]; /* the first positions written */
 	double pos_last[JOINTS];
 };
 
@@ -168,7 +172,7 @@ static void spin_1ms(void)
 }
 
 static void child_steps(ubx_block_t *drv, ubx_block_t *cmd, ubx_block_t *pos, ubx_block_t *st, int fd,
-			int out)
+	int out)
 {
 	static const double vel[JOINTS] = { 0.5, -1.0 }, bad[JOINTS] = { NAN, -1.0 };
 	struct result r = { 0 };
@@ -251,8 +255,8 @@ int main(int argc, char **argv)
 	close(fds[0]);
 	printf("steppath: %d steps, %ld allocations, %lu sendmmsg, at most %lu recvmmsg per step, "
 	       "%ld steps ok, %ld with positions, pos %.4f %.4f -> %.4f %.4f\n",
-	       STEPS, r.allocs, r.sends, r.max_recv_per_step, r.ok_steps, r.pos_steps, r.pos_first[0],
-	       r.pos_first[1], r.pos_last[0], r.pos_last[1]);
+		STEPS, r.allocs, r.sends, r.max_recv_per_step, r.ok_steps, r.pos_steps, r.pos_first[0],
+		r.pos_first[1], r.pos_last[0], r.pos_last[1]);
 	if (r.allocs)
 		bt_fail(__FILE__, __LINE__, "%ld allocator calls in %d steps", r.allocs, STEPS);
 	BT_CHECK(r.sends == STEPS && r.bad_send_steps == 0);

@@ -73,7 +73,7 @@ int main(int argc, char **argv)
 	static const double qd6[] = { 0.1, 0.2, -0.1, 0.3, 0.0, -0.2 }, tw[] = { 0.05, -0.02, 0.01, 0.1, 0.0, -0.1 };
 	static const double pose[] = { 0.4, 0.1, 0.3, 0.70710678118654752, 0.70710678118654752, 0, 0 };
 	static const double wp[] = { 0.45, 0.15, 0.35, 0.70710678118654752, 0.70710678118654752, 0, 0,
-				     0.45, -0.15, 0.35, 0.5, 0.86602540378443865, 0, 0 };
+		0.45, -0.15, 0.35, 0.5, 0.86602540378443865, 0, 0 };
 	long cycles = argc > 1 ? strtol(argv[1], NULL, 10) : 200000;
 	ubx_node_t *nd = bt_node(modules);
 	ubx_block_t *math, *kin, *tj, *sim;

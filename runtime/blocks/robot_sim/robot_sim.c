@@ -42,33 +42,25 @@ struct robot_sim_info {
 };
 
 static const ubx_proto_config_t robot_sim_configs[] = {
-	{ .name = "num_joints", .doc = "number of joints, 1..16 (required): the length of every port",
-	  .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "init_jntpos", .doc = "joint positions at start [rad or m]: one for all or num_joints (default 0)",
-	  .type_name = "double", .len_config = "num_joints" },
-	{ .name = "dt", .doc = "integration step per block step [s] (default 0.001)", .type_name = "double",
-	  .max = 1 },
-	{ .name = "max_jntvel", .doc = "velocity limit |v| [rad/s or m/s]: one for all or num_joints (default none)",
-	  .type_name = "double", .len_config = "num_joints" },
-	{ .name = "pos_limits_lower", .doc = "lower position limits: one for all or num_joints (default none)",
-	  .type_name = "double", .len_config = "num_joints" },
-	{ .name = "pos_limits_upper", .doc = "upper position limits: one for all or num_joints (default none)",
-	  .type_name = "double", .len_config = "num_joints" },
-	{ .name = "timeout_ms", .doc = "a command is held at most this long (simulated time), then 0 (default 100)",
-	  .type_name = "int", .max = 1 },
+	{ .name = "num_joints", .doc = "number of joints, 1..16 (required): the length of every port", .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "init_jntpos", .doc = "joint positions at start [rad or m]: one for all or num_joints (default 0)", .type_name = "double", .len_config = "num_joints" },
+	{ .name = "dt", .doc = "integration step per block step [s] (default 0.001)", .type_name = "double", .max = 1 },
+	{ .name = "max_jntvel", .doc = "velocity limit |v| [rad/s or m/s]: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints" },
+	{ .name = "pos_limits_lower", .doc = "lower position limits: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints" },
+	{ .name = "pos_limits_upper", .doc = "upper position limits: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints" },
+	{ .name = "timeout_ms", .doc = "a command is held at most this long (simulated time), then 0 (default 100)", .type_name = "int", .max = 1 },
 	{ 0 },
 };
 
 static const ubx_proto_port_t robot_sim_ports[] = {
-	{ .name = "cmd_jntvel", .doc = "commanded joint velocities", .in_type_name = "double", .in_len = 1,
-	  .len_config = "num_joints" },
-	{ .name = "msr_jntpos", .doc = "joint positions after the step", .out_type_name = "double",
-	  .out_len = 1, .len_config = "num_joints" },
-	{ .name = "msr_jntvel", .doc = "joint velocities applied in the step", .out_type_name = "double",
-	  .out_len = 1, .len_config = "num_joints" },
+	{ .name = "cmd_jntvel", .doc = "commanded joint velocities", .in_type_name = "double", .in_len = 1, .len_config = "num_joints" },
+	{ .name = "msr_jntpos", .doc = "joint positions after the step", .out_type_name = "double", .out_len = 1, .len_config = "num_joints" },
+	{ .name = "msr_jntvel", .doc = "joint velocities applied in the step", .out_type_name = "double", .out_len = 1, .len_config = "num_joints" },
 	{ .name = "status", .doc = "per joint: 0 ok, 2 fault (command not finite), 3 at a position limit, "
 				   "4 velocity clamped",
-	  .out_type_name = "int", .out_len = 1, .len_config = "num_joints" },
+		.out_type_name = "int",
+		.out_len = 1,
+		.len_config = "num_joints" },
 	{ 0 },
 };
 

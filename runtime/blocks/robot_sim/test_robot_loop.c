@@ -33,24 +33,55 @@ struct robot_case {
  * 0.4 + 1.6 + (pi - 2) add up to pi). */
 static const double arm6_init[] = { 0, 0.4, 1.6, 0, 1.1415926535897931, 0 };
 static const double arm6_wp[] = {
-	0.45, 0.15, 0.35, 0.70710678118654752, 0.70710678118654752, 0, 0,
-	0.45, -0.15, 0.35, 0.5, 0.86602540378443865, 0, 0,
-	0.5, 0, 0.45, 0.70710678118654752, 0.70710678118654752, 0, 0,
+	0.45,
+	0.15,
+	0.35,
+	0.70710678118654752,
+	0.70710678118654752,
+	0,
+	0,
+	0.45,
+	-0.15,
+	0.35,
+	0.5,
+	0.86602540378443865,
+	0,
+	0,
+	0.5,
+	0,
+	0.45,
+	0.70710678118654752,
+	0.70710678118654752,
+	0,
+	0,
 };
 /* robot_basic.usc's planar arm (3 joints < 6: the DLS leaves the
  * directions it cannot move in alone) through poses in its plane z = 0.1,
  * turned about z by 0.5 and -0.3 rad: q = (0, 0, sin(yaw/2), cos(yaw/2)). */
 static const double planar3_init[] = { 0.3, 0.6, 0.4 };
 static const double planar3_wp[] = {
-	0.6, 0.3, 0.1, 0, 0, 0.24740395925452294, 0.96891242171064473,
-	0.8, -0.2, 0.1, 0, 0, -0.14943813247359922, 0.98877107793604224,
+	0.6,
+	0.3,
+	0.1,
+	0,
+	0,
+	0.24740395925452294,
+	0.96891242171064473,
+	0.8,
+	-0.2,
+	0.1,
+	0,
+	0,
+	-0.14943813247359922,
+	0.98877107793604224,
 };
 static const struct robot_case cases[] = {
 	{ "arm6", UBX_ROBOT_MODELS "/arm6.urdf", 6, arm6_init, arm6_wp, 3 },
 	{ "planar3", UBX_ROBOT_MODELS "/planar3.urdf", 3, planar3_init, planar3_wp, 2 },
 };
 
-enum { NUM_CASES = 2, MAX_CYCLES = 20000 };
+enum { NUM_CASES = 2,
+	MAX_CYCLES = 20000 };
 
 struct robot_loop {
 	ubx_block_t *chain[3]; /* in trig order */
@@ -70,7 +101,7 @@ static ubx_block_t *loop_block(ubx_node_t *nd, const struct robot_case *rc, cons
 
 /* A buffer of n elements of type named CASE_name. */
 static ubx_block_t *loop_buffer(ubx_node_t *nd, const struct robot_case *rc, const char *name, const char *type,
-				long n)
+	long n)
 {
 	char full[64];
 
@@ -90,8 +121,8 @@ static struct robot_loop robot_loop(ubx_node_t *nd, const struct robot_case *rc)
 	ubx_block_t *pose = loop_buffer(nd, rc, "pose", "double", 7);
 	ubx_block_t *twist = loop_buffer(nd, rc, "twist", "double", 6);
 	struct robot_loop l = { { tj, sim, kin }, loop_buffer(nd, rc, "pose_obs", "double", 7),
-				loop_buffer(nd, rc, "done_obs", "int", 1), pose, twist,
-				loop_buffer(nd, rc, "twist_obs", "double", 6) };
+		loop_buffer(nd, rc, "done_obs", "int", 1), pose, twist,
+		loop_buffer(nd, rc, "twist_obs", "double", 6) };
 
 	bt_set_int(sim, "num_joints", rc->n);
 	bt_set_doubles(sim, "init_jntpos", rc->init_jntpos, (size_t)rc->n);

@@ -15,19 +15,15 @@ struct sat_info {
 };
 
 static const ubx_proto_config_t sat_configs[] = {
-	{ .name = "data_len", .doc = "array length of in and out (default 1)", .type_name = "long",
-	  .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "lower_limits", .doc = "lower bounds: one for all elements or data_len (required)",
-	  .type_name = "double", .min = 1, .len_config = "data_len" },
-	{ .name = "upper_limits", .doc = "upper bounds: one for all elements or data_len (required)",
-	  .type_name = "double", .min = 1, .len_config = "data_len" },
+	{ .name = "data_len", .doc = "array length of in and out (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "lower_limits", .doc = "lower bounds: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len" },
+	{ .name = "upper_limits", .doc = "upper bounds: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len" },
 	{ 0 },
 };
 
 static const ubx_proto_port_t sat_ports[] = {
 	{ .name = "in", .doc = "signal", .in_type_name = "double", .in_len = 1, .len_config = "data_len" },
-	{ .name = "out", .doc = "signal clamped to the limits", .out_type_name = "double", .out_len = 1,
-	  .len_config = "data_len" },
+	{ .name = "out", .doc = "signal clamped to the limits", .out_type_name = "double", .out_len = 1, .len_config = "data_len" },
 	{ 0 },
 };
 
@@ -53,7 +49,7 @@ static int sat_init(ubx_block_t *b)
 	for (size_t i = 0; !ret && i < len; i++) {
 		if (inf->lower[i] > inf->upper[i]) {
 			ubx_err(b, "config lower_limits[%zu] (%g) > upper_limits[%zu] (%g)", i,
-				   inf->lower[i], i, inf->upper[i]);
+				inf->lower[i], i, inf->upper[i]);
 			ret = UBX_ECONFIG_VALUE;
 		}
 	}

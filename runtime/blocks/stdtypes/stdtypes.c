@@ -15,10 +15,10 @@ static const ubx_field_t tstat_fields[] = {
 /* Registered in this order: struct ubx_tstat's fields need their types. */
 static const ubx_type_t stdtypes_types[] = {
 	UBX_BASIC_TYPES(STDTYPES_BASIC)
-	UBX_BASIC_TYPE(ubx_block_t *, "ubx_block_t*",
-		       "a block, as trigger chains hold it (the launcher writes one for \"#name\")"),
+		UBX_BASIC_TYPE(ubx_block_t *, "ubx_block_t*",
+			"a block, as trigger chains hold it (the launcher writes one for \"#name\")"),
 	UBX_STRUCT_TYPE(struct ubx_tstat, "struct ubx_tstat", tstat_fields,
-			"timing statistics of a block or a trigger chain: step count and durations"),
+		"timing statistics of a block or a trigger chain: step count and durations"),
 };
 
 /* Fails like ubx_type_register (UBX_EEXIST when another module registered

@@ -9,8 +9,8 @@ int main(void)
 	ubx_node_t *nd = test_node("stdtypes", 0);
 	const ubx_type_t *t;
 
-#define CHECK_BASIC(suffix, ctype, tname)                                        \
-	t = ubx_type_get(nd, tname);                                             \
+#define CHECK_BASIC(suffix, ctype, tname) \
+	t = ubx_type_get(nd, tname); \
 	CHECK(t && t->size == sizeof(ctype) && t->type_class == UBX_TYPE_BASIC); \
 	CHECK(strcmp(ubx_type_module(nd, t), "stdtypes") == 0);
 	UBX_BASIC_TYPES(CHECK_BASIC)
@@ -23,11 +23,11 @@ int main(void)
 	CHECK(t && t->type_class == UBX_TYPE_STRUCT && t->size == sizeof(struct ubx_tstat));
 	CHECK(t->num_fields == 5);
 	CHECK(strcmp(t->fields[0].name, "id") == 0 && strcmp(t->fields[0].type_name, "char") == 0 &&
-	      t->fields[0].len == 64 && t->fields[0].offset == 0);
+		t->fields[0].len == 64 && t->fields[0].offset == 0);
 	CHECK(strcmp(t->fields[1].name, "cnt") == 0 && strcmp(t->fields[1].type_name, "uint64_t") == 0 &&
-	      t->fields[1].offset == offsetof(struct ubx_tstat, cnt));
+		t->fields[1].offset == offsetof(struct ubx_tstat, cnt));
 	CHECK(strcmp(t->fields[4].name, "sum_ns") == 0 && t->fields[4].len == 1 &&
-	      t->fields[4].offset == offsetof(struct ubx_tstat, sum_ns));
+		t->fields[4].offset == offsetof(struct ubx_tstat, sum_ns));
 
 	/* A second load is a no-op; a second node loads it independently. */
 	CHECK_RET(nd, ubx_module_load(nd, "stdtypes"), UBX_OK);

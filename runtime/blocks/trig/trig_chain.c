@@ -59,12 +59,12 @@ static int triggee_check(const ubx_block_t *b, size_t c, size_t i, const struct 
 	}
 	if (t->b->kind != UBX_BLOCK_CBLOCK) {
 		ubx_err(b, "config chain%zu[%zu]: block %s is an iblock (only cblocks can be stepped)", c,
-			 i, t->b->name);
+			i, t->b->name);
 		return UBX_ECONFIG_VALUE;
 	}
 	if (t->num_steps < -1) {
 		ubx_err(b, "config chain%zu[%zu]: num_steps %d (-1, 0 or more expected)", c, i,
-			 t->num_steps);
+			t->num_steps);
 		return UBX_ECONFIG_VALUE;
 	}
 	if (t->every < 0) {
@@ -130,7 +130,7 @@ static int chain_configure(struct trig_chains *tc, size_t c)
 	len = chain_config(b, c, name, &ptr);
 	if (len < 0) {
 		ubx_err(b, "config %s (%s expected): %s", name, TRIG_TRIGGEE_TYPE,
-			 ubx_strerror((int)len));
+			ubx_strerror((int)len));
 		return (int)len;
 	}
 	if (len == 0)
@@ -178,11 +178,11 @@ static int scalars_configure(struct trig_chains *tc, int *num_chains)
 		return r;
 	if (tc->tstats_mode < TRIG_TSTATS_OFF || tc->tstats_mode > TRIG_TSTATS_BLOCK) {
 		ubx_err(b, "config tstats_mode: %d (0 off, 1 whole chain, 2 per block expected)",
-			 tc->tstats_mode);
+			tc->tstats_mode);
 		return UBX_ECONFIG_VALUE;
 	}
 	if ((r = trig_config_scalar(b, "tstats_skip_first", "unsigned int", &skip_first,
-				    sizeof(skip_first))) < 0)
+		     sizeof(skip_first))) < 0)
 		return r;
 	tc->skip_first = skip_first;
 	if ((r = trig_config_scalar(b, "tstats_output_rate", "double", &rate, sizeof(rate))) < 0)
@@ -391,7 +391,7 @@ int trig_chains_write_tstats(const struct trig_chains *tc)
 		return 0;
 	}
 	return trig_tstats_write(tc->owner, tc->profile_path, tc->owner->name, tc->tstats,
-				 tc->num_tstats);
+		tc->num_tstats);
 }
 
 void trig_chains_release(struct trig_chains *tc)

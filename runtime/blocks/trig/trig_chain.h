@@ -35,26 +35,23 @@ enum trig_tstats_mode {
 };
 
 /* Config and port entries of every trigger (in prototype initialisers). */
-#define TRIG_CHAIN_CONFIGS                                                                          \
-	{ .name = "num_chains", .type_name = "int", .max = 1,                                      \
-	  .doc = "number of chains (chain0..chainN-1), default 1" },                                \
-	{ .name = "chain", .type_name = TRIG_TRIGGEE_TYPE, .count_config = "num_chains",            \
-	  .doc = "blocks to step in order: { b = \"#blk\", num_steps = 1, every = 1 }" },          \
-	{ .name = "tstats_mode", .type_name = "int", .max = 1,                                     \
-	  .doc = "timing statistics: 0 off (default), 1 whole cycle, 2 per block and cycle" },      \
-	{ .name = "tstats_profile_path", .type_name = "char",                                      \
-	  .doc = "directory for <block>.tstats (CSV), written on stop" },                          \
-	{ .name = "tstats_output_rate", .type_name = "double", .max = 1,                           \
-	  .doc = "seconds between writes of the statistics to port tstats (0: never)" },           \
-	{ .name = "tstats_skip_first", .type_name = "unsigned int", .max = 1,                      \
-	  .doc = "number of first cycles left out of the statistics" },                             \
-	{ .name = "loglevel", .type_name = "int", .max = 1, .doc = "log level of this block" }
+#define TRIG_CHAIN_CONFIGS \
+	{ .name = "num_chains", .type_name = "int", .max = 1, .doc = "number of chains (chain0..chainN-1), default 1" }, \
+		{ .name = "chain", .type_name = TRIG_TRIGGEE_TYPE, .count_config = "num_chains", .doc = "blocks to step in order: { b = \"#blk\", num_steps = 1, every = 1 }" }, \
+		{ .name = "tstats_mode", .type_name = "int", .max = 1, .doc = "timing statistics: 0 off (default), 1 whole cycle, 2 per block and cycle" }, \
+		{ .name = "tstats_profile_path", .type_name = "char", .doc = "directory for <block>.tstats (CSV), written on stop" }, \
+		{ .name = "tstats_output_rate", .type_name = "double", .max = 1, .doc = "seconds between writes of the statistics to port tstats (0: never)" }, \
+		{ .name = "tstats_skip_first", .type_name = "unsigned int", .max = 1, .doc = "number of first cycles left out of the statistics" }, \
+	{ \
+		.name = "loglevel", .type_name = "int", .max = 1, .doc = "log level of this block" \
+	}
 
-#define TRIG_CHAIN_PORTS                                                                            \
-	{ .name = "active_chain", .in_type_name = "int", .in_len = 1,                              \
-	  .doc = "switches to chain N (0..num_chains-1) from the next cycle on" },                  \
-	{ .name = "tstats", .out_type_name = "struct ubx_tstat", .out_len = 1,                     \
-	  .doc = "timing statistics, every tstats_output_rate seconds" }
+#define TRIG_CHAIN_PORTS \
+	{ .name = "active_chain", .in_type_name = "int", .in_len = 1, .doc = "switches to chain N (0..num_chains-1) from the next cycle on" }, \
+	{ \
+		.name = "tstats", .out_type_name = "struct ubx_tstat", .out_len = 1, \
+		.doc = "timing statistics, every tstats_output_rate seconds" \
+	}
 
 /* A chain entry as the step path uses it: disabled entries are gone, the
  * defaults resolved, the block's step hook looked up once. `run` > 0 marks
@@ -64,9 +61,9 @@ enum trig_tstats_mode {
 struct trig_entry {
 	ubx_block_t *b;
 	void (*step)(ubx_block_t *b); /* b's hook (a no-op when it has none) */
-	unsigned int num_steps;  /* >= 1 */
-	unsigned int every;      /* >= 1 */
-	unsigned int countdown;  /* cycles to skip before the next step */
+	unsigned int num_steps;       /* >= 1 */
+	unsigned int every;           /* >= 1 */
+	unsigned int countdown;       /* cycles to skip before the next step */
 	unsigned int run;
 	struct ubx_tstat *tstat; /* this block's statistics (mode 2) or NULL */
 };

@@ -6,7 +6,7 @@
 #include <ubx/block.h>
 
 int trig_config_scalar(const ubx_block_t *b, const char *name, const char *type_name, void *out,
-		       size_t size)
+	size_t size)
 {
 	const void *ptr;
 	long len = ubx_config_data(b, name, type_name, &ptr);

@@ -11,7 +11,7 @@
  * untouched: it keeps the caller's default), or a negative ubx_err after
  * logging it (no such config, wrong type). */
 int trig_config_scalar(const ubx_block_t *b, const char *name, const char *type_name, void *out,
-		       size_t size);
+	size_t size);
 
 /* The value of char config `name` as a NUL-terminated copy in buf (at most
  * size bytes). Returns its length, 0 when unset or empty (buf = ""), or a

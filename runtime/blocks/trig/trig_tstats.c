@@ -48,7 +48,7 @@ static int mkdir_parents(char *path)
 }
 
 int trig_tstats_write(const ubx_block_t *b, const char *dir, const char *name,
-		      const struct ubx_tstat *rows, size_t num_rows)
+	const struct ubx_tstat *rows, size_t num_rows)
 {
 	char path[4096];
 	FILE *f;

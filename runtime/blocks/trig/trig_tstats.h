@@ -29,7 +29,7 @@ static inline void trig_tstat_add(struct ubx_tstat *s, int64_t ns)
  * a '/' in NAME implies. Returns 0, or UBX_ESYSTEM after logging the file
  * and the reason as block b. */
 int trig_tstats_write(const ubx_block_t *b, const char *dir, const char *name,
-		      const struct ubx_tstat *rows, size_t num_rows);
+	const struct ubx_tstat *rows, size_t num_rows);
 
 /* Logs the rows at level info as block b (when no directory is set). */
 void trig_tstats_log(const ubx_block_t *b, const struct ubx_tstat *rows, size_t num_rows);

@@ -44,29 +44,29 @@ void ubx_block_log(const ubx_block_t *b, int level, const char *fmt, ...) __attr
 
 /* The basic types stdtypes registers: X(suffix, C type, registered name).
  * The typed accessors below and stdtypes itself are expanded from it. */
-#define UBX_BASIC_TYPES(X)                                                  \
-	X(char, char, "char")                                               \
-	X(schar, signed char, "signed char")                                \
-	X(uchar, unsigned char, "unsigned char")                            \
-	X(short, short, "short")                                            \
-	X(ushort, unsigned short, "unsigned short")                         \
-	X(int, int, "int")                                                  \
-	X(uint, unsigned int, "unsigned int")                               \
-	X(long, long, "long")                                               \
-	X(ulong, unsigned long, "unsigned long")                            \
-	X(longlong, long long, "long long")                                 \
-	X(ulonglong, unsigned long long, "unsigned long long")              \
-	X(float, float, "float")                                            \
-	X(double, double, "double")                                         \
-	X(int8, int8_t, "int8_t")                                           \
-	X(uint8, uint8_t, "uint8_t")                                        \
-	X(int16, int16_t, "int16_t")                                        \
-	X(uint16, uint16_t, "uint16_t")                                     \
-	X(int32, int32_t, "int32_t")                                        \
-	X(uint32, uint32_t, "uint32_t")                                     \
-	X(int64, int64_t, "int64_t")                                        \
-	X(uint64, uint64_t, "uint64_t")                                     \
-	X(size, size_t, "size_t")                                           \
+#define UBX_BASIC_TYPES(X) \
+	X(char, char, "char") \
+	X(schar, signed char, "signed char") \
+	X(uchar, unsigned char, "unsigned char") \
+	X(short, short, "short") \
+	X(ushort, unsigned short, "unsigned short") \
+	X(int, int, "int") \
+	X(uint, unsigned int, "unsigned int") \
+	X(long, long, "long") \
+	X(ulong, unsigned long, "unsigned long") \
+	X(longlong, long long, "long long") \
+	X(ulonglong, unsigned long long, "unsigned long long") \
+	X(float, float, "float") \
+	X(double, double, "double") \
+	X(int8, int8_t, "int8_t") \
+	X(uint8, uint8_t, "uint8_t") \
+	X(int16, int16_t, "int16_t") \
+	X(uint16, uint16_t, "uint16_t") \
+	X(int32, int32_t, "int32_t") \
+	X(uint32, uint32_t, "uint32_t") \
+	X(int64, int64_t, "int64_t") \
+	X(uint64, uint64_t, "uint64_t") \
+	X(size, size_t, "size_t") \
 	X(bool, bool, "bool")
 
 #define UBX_ARRAY_LEN(a) (sizeof(a) / sizeof((a)[0]))
@@ -82,12 +82,22 @@ void ubx_block_log(const ubx_block_t *b, int level, const char *fmt, ...) __attr
  *   static const ubx_type_t limits_type =
  *       UBX_STRUCT_TYPE(struct limits, "struct limits", limits_fields, "doc");
  */
-#define UBX_FIELD(stype, member, type_name) { #member, type_name, offsetof(stype, member), 1 }
+#define UBX_FIELD(stype, member, type_name) \
+	{ \
+#member, type_name, offsetof(stype, member), 1 \
+	}
 #define UBX_FIELD_ARRAY(stype, member, type_name) \
-	{ #member, type_name, offsetof(stype, member), UBX_MEMBER_LEN(stype, member) }
+	{ \
+#member, type_name, offsetof(stype, member), UBX_MEMBER_LEN(stype, member) \
+	}
 #define UBX_STRUCT_TYPE(stype, name, fields, doc) \
-	{ name, UBX_TYPE_STRUCT, sizeof(stype), doc, fields, UBX_ARRAY_LEN(fields) }
-#define UBX_BASIC_TYPE(ctype, name, doc) { name, UBX_TYPE_BASIC, sizeof(ctype), doc, NULL, 0 }
+	{ \
+		name, UBX_TYPE_STRUCT, sizeof(stype), doc, fields, UBX_ARRAY_LEN(fields) \
+	}
+#define UBX_BASIC_TYPE(ctype, name, doc) \
+	{ \
+		name, UBX_TYPE_BASIC, sizeof(ctype), doc, NULL, 0 \
+	}
 
 /* Registers n types in order; stops at the first failure and returns it
  * (the module's init returns it too, and the core drops what was done). */
@@ -113,22 +123,22 @@ static inline int ubx_types_register(ubx_node_t *nd, const ubx_type_t *types, si
  *     ubx_port_read/ubx_port_write with the element type checked by the
  *     compiler (step path safe).
  * A char config is always NUL-terminated: ubx_config_get_char gives a C string. */
-#define UBX_TYPED_ACCESSORS(suffix, ctype, tname)                                                     \
-	static inline long ubx_config_get_##suffix(const ubx_block_t *b, const char *name,         \
-						    const ctype **val)                             \
-	{                                                                                            \
-		const void *ptr = NULL;                                                              \
-		long len = ubx_config_data(b, name, tname, &ptr);                                    \
-		*val = (const ctype *)ptr;                                                           \
-		return len;                                                                          \
-	}                                                                                            \
-	static inline long ubx_port_read_##suffix(ubx_port_t *p, ctype *buf, size_t len)           \
-	{                                                                                            \
-		return ubx_port_read(p, buf, len);                                                   \
-	}                                                                                            \
-	static inline void ubx_port_write_##suffix(ubx_port_t *p, const ctype *buf, size_t len)    \
-	{                                                                                            \
-		ubx_port_write(p, buf, len);                                                         \
+#define UBX_TYPED_ACCESSORS(suffix, ctype, tname) \
+	static inline long ubx_config_get_##suffix(const ubx_block_t *b, const char *name, \
+		const ctype **val) \
+	{ \
+		const void *ptr = NULL; \
+		long len = ubx_config_data(b, name, tname, &ptr); \
+		*val = (const ctype *)ptr; \
+		return len; \
+	} \
+	static inline long ubx_port_read_##suffix(ubx_port_t *p, ctype *buf, size_t len) \
+	{ \
+		return ubx_port_read(p, buf, len); \
+	} \
+	static inline void ubx_port_write_##suffix(ubx_port_t *p, const ctype *buf, size_t len) \
+	{ \
+		ubx_port_write(p, buf, len); \
 	}
 UBX_BASIC_TYPES(UBX_TYPED_ACCESSORS)
 #undef UBX_TYPED_ACCESSORS

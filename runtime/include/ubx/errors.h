@@ -7,32 +7,32 @@
 #ifndef UBX_ERRORS_H
 #define UBX_ERRORS_H
 
-#define UBX_ERROR_TABLE(ERR)                                                  \
-	ERR(EINVALID_ARG, "invalid argument")                                 \
-	ERR(ENOMEM, "out of memory")                                          \
-	ERR(EEXIST, "already exists")                                         \
-	ERR(ENOENT, "not found")                                              \
-	ERR(EINVALID_STATE, "invalid state for this operation")               \
-	ERR(EINVALID_TYPE, "type mismatch")                                   \
-	ERR(ENOTYPE, "unknown type")                                          \
-	ERR(ENOPROTO, "unknown block type")                                   \
-	ERR(ENOBLOCK, "no such block")                                        \
-	ERR(ENOPORT, "no such port")                                          \
-	ERR(ENOCONFIG, "no such config")                                      \
-	ERR(ECONFIG_LEN, "config length out of its min/max bounds")           \
-	ERR(ECONFIG_CONST, "config is const and the block is active")         \
-	ERR(ECONFIG_UNSET, "required config is not set")                      \
-	ERR(ECONFIG_VALUE, "invalid config value")                            \
-	ERR(EPORT_DIR, "port has no such direction")                          \
-	ERR(EPORT_LEN, "port array length mismatch")                          \
-	ERR(EWRONG_KIND, "operation not supported by this kind of block")     \
-	ERR(EMODULE_NOTFOUND, "module not found on the module path")          \
-	ERR(EMODULE_LOAD, "module could not be loaded")                       \
-	ERR(EMODULE_INIT, "module init failed")                               \
-	ERR(EBLOCK_INIT, "block init hook failed")                            \
-	ERR(EBLOCK_START, "block start hook failed")                          \
-	ERR(EBUSY, "still in use")                                            \
-	ERR(ESYSTEM, "system call failed")                                    \
+#define UBX_ERROR_TABLE(ERR) \
+	ERR(EINVALID_ARG, "invalid argument") \
+	ERR(ENOMEM, "out of memory") \
+	ERR(EEXIST, "already exists") \
+	ERR(ENOENT, "not found") \
+	ERR(EINVALID_STATE, "invalid state for this operation") \
+	ERR(EINVALID_TYPE, "type mismatch") \
+	ERR(ENOTYPE, "unknown type") \
+	ERR(ENOPROTO, "unknown block type") \
+	ERR(ENOBLOCK, "no such block") \
+	ERR(ENOPORT, "no such port") \
+	ERR(ENOCONFIG, "no such config") \
+	ERR(ECONFIG_LEN, "config length out of its min/max bounds") \
+	ERR(ECONFIG_CONST, "config is const and the block is active") \
+	ERR(ECONFIG_UNSET, "required config is not set") \
+	ERR(ECONFIG_VALUE, "invalid config value") \
+	ERR(EPORT_DIR, "port has no such direction") \
+	ERR(EPORT_LEN, "port array length mismatch") \
+	ERR(EWRONG_KIND, "operation not supported by this kind of block") \
+	ERR(EMODULE_NOTFOUND, "module not found on the module path") \
+	ERR(EMODULE_LOAD, "module could not be loaded") \
+	ERR(EMODULE_INIT, "module init failed") \
+	ERR(EBLOCK_INIT, "block init hook failed") \
+	ERR(EBLOCK_START, "block start hook failed") \
+	ERR(EBUSY, "still in use") \
+	ERR(ESYSTEM, "system call failed") \
 	ERR(EOVERFLOW, "value does not fit")
 
 #endif

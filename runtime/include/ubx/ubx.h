@@ -40,7 +40,7 @@ enum ubx_err {
 	UBX_OK = 0,
 	UBX__ERR_FIRST = -1000, /* codes count up from -999 */
 	UBX_ERROR_TABLE(UBX_ERR_ENUM_ENTRY)
-	UBX__ERR_END
+		UBX__ERR_END
 };
 #undef UBX_ERR_ENUM_ENTRY
 
@@ -50,7 +50,7 @@ const char *ubx_strerror(int err);
 
 /* ---- forward declarations ---------------------------------------------- */
 
-typedef struct ubx_node ubx_node_t; /* opaque */
+typedef struct ubx_node ubx_node_t;     /* opaque */
 typedef struct ubx_module ubx_module_t; /* opaque */
 typedef struct ubx_block ubx_block_t;
 typedef struct ubx_type ubx_type_t;
@@ -360,7 +360,7 @@ long ubx_config_data(const ubx_block_t *b, const char *name, const char *type_na
 
 /* Adds or removes a config of the block's own (from on_config or init). */
 int ubx_config_add(ubx_block_t *b, const char *name, const char *doc, const char *type_name,
-		   uint32_t min, uint32_t max, uint32_t attrs);
+	uint32_t min, uint32_t max, uint32_t attrs);
 int ubx_config_rm(ubx_block_t *b, const char *name);
 
 /* ---- ports and connections --------------------------------------------------- */
@@ -369,7 +369,7 @@ ubx_port_t *ubx_port_get(const ubx_block_t *b, const char *name);
 
 /* Adds or removes a port of the block's own (from on_config or init). */
 int ubx_port_add(ubx_block_t *b, const char *name, const char *doc, const char *in_type_name,
-		 size_t in_len, const char *out_type_name, size_t out_len);
+	size_t in_len, const char *out_type_name, size_t out_len);
 int ubx_port_rm(ubx_block_t *b, const char *name);
 
 /* Connects an output port to an iblock (writes go into it) / an iblock to an
@@ -444,7 +444,7 @@ int ubx_node_loglevel(const ubx_node_t *nd);
 /* Drains the ring: calls fn for every message written since the last drain
  * (not step path: the launcher's drainer thread and ubx-log call it). */
 typedef void (*ubx_log_sink_fn)(void *ctx, int level, const char *src, const char *msg,
-				const struct ubx_timespec *ts);
+	const struct ubx_timespec *ts);
 size_t ubx_log_drain(ubx_node_t *nd, ubx_log_sink_fn fn, void *ctx);
 
 /* Messages ubx_log_drain has missed: writers lapped it (the ring holds the

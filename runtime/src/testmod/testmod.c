@@ -44,8 +44,7 @@ static const ubx_proto_port_t cblock_ports[] = {
 	{ .name = "in", .doc = "input", .in_type_name = "double", .in_len = 1 },
 	{ .name = "out", .doc = "gain * in", .out_type_name = "double", .out_len = 1 },
 	{ .name = "vin", .doc = "data_len doubles", .in_type_name = "double", .len_config = "data_len" },
-	{ .name = "dyn", .doc = "exists once type_name is set", .out_len = 1, .type_config = "type_name",
-	  .len_config = "data_len", .flags = UBX_PORT_DYN },
+	{ .name = "dyn", .doc = "exists once type_name is set", .out_len = 1, .type_config = "type_name", .len_config = "data_len", .flags = UBX_PORT_DYN },
 	{ .name = "pt", .doc = "points", .in_type_name = "struct test_point", .out_type_name = "struct test_point" },
 	{ 0 },
 };
@@ -174,15 +173,9 @@ static long buffer_read(ubx_block_t *i, ubx_data_t *d)
 }
 
 static const ubx_proto_t test_protos[] = {
-	{ .name = "test/cblock", .doc = "out = gain * in; every hook logs", .license = "MIT",
-	  .kind = UBX_BLOCK_CBLOCK, .ports = cblock_ports, .configs = cblock_configs,
-	  .on_config = cblock_on_config, .init = cblock_init, .start = cblock_start, .stop = cblock_stop,
-	  .cleanup = cblock_cleanup, .step = cblock_step },
-	{ .name = "test/buffer", .doc = "holds the last write; a read takes it once", .license = "MIT",
-	  .kind = UBX_BLOCK_IBLOCK, .configs = buffer_configs, .init = buffer_init, .cleanup = buffer_cleanup,
-	  .read = buffer_read, .write = buffer_write },
-	{ .name = "test/trigger", .doc = "attributes only; escapes: \"q\" \\ \t\n\x01 é", .kind = UBX_BLOCK_CBLOCK,
-	  .attrs = UBX_BLOCK_ATTR_TRIGGER | UBX_BLOCK_ATTR_ACTIVE },
+	{ .name = "test/cblock", .doc = "out = gain * in; every hook logs", .license = "MIT", .kind = UBX_BLOCK_CBLOCK, .ports = cblock_ports, .configs = cblock_configs, .on_config = cblock_on_config, .init = cblock_init, .start = cblock_start, .stop = cblock_stop, .cleanup = cblock_cleanup, .step = cblock_step },
+	{ .name = "test/buffer", .doc = "holds the last write; a read takes it once", .license = "MIT", .kind = UBX_BLOCK_IBLOCK, .configs = buffer_configs, .init = buffer_init, .cleanup = buffer_cleanup, .read = buffer_read, .write = buffer_write },
+	{ .name = "test/trigger", .doc = "attributes only; escapes: \"q\" \\ \t\n\x01 é", .kind = UBX_BLOCK_CBLOCK, .attrs = UBX_BLOCK_ATTR_TRIGGER | UBX_BLOCK_ATTR_ACTIVE },
 };
 
 UBX_MODULE_EXPORT int ubx_module_init(ubx_node_t *nd)

@@ -94,7 +94,7 @@ static void test_node_exit(void)
 			_exit(1);
 		ubx_log(nd, UBX_LOGLEVEL_ERR, "child", "last words");
 		if (write(from_child[1], ubx_node_log_shm(nd), strlen(ubx_node_log_shm(nd))) < 0 ||
-		    read(to_child[0], &go, 1) != 1)
+			read(to_child[0], &go, 1) != 1)
 			_exit(1);
 		ubx_node_destroy(nd);
 		_exit(0);

@@ -101,7 +101,7 @@ static void print_text(const ubx_node_t *nd)
 		printf("  %-28s %3zu bytes  [%s]\n", t->name, t->size, ubx_type_module(nd, t));
 		for (f = 0; f < t->num_fields; f++)
 			printf("      %s: %s[%zu] @%zu\n", t->fields[f].name, t->fields[f].type_name, t->fields[f].len,
-			       t->fields[f].offset);
+				t->fields[f].offset);
 	}
 	for (i = 0; i < ubx_num_protos(nd); i++) {
 		const ubx_proto_t *p = ubx_proto_at(nd, i);
@@ -109,9 +109,9 @@ static void print_text(const ubx_node_t *nd)
 		const ubx_proto_config_t *pc;
 
 		printf("\n%s (%s%s%s) [%s]\n  %s\n", p->name, p->kind == UBX_BLOCK_IBLOCK ? "iblock" : "cblock",
-		       (p->attrs & UBX_BLOCK_ATTR_TRIGGER) ? ", trigger" : "",
-		       (p->attrs & UBX_BLOCK_ATTR_ACTIVE) ? ", active" : "", ubx_proto_module(nd, p),
-		       p->doc ? p->doc : "");
+			(p->attrs & UBX_BLOCK_ATTR_TRIGGER) ? ", trigger" : "",
+			(p->attrs & UBX_BLOCK_ATTR_ACTIVE) ? ", active" : "", ubx_proto_module(nd, p),
+			p->doc ? p->doc : "");
 		for (pp = p->ports; pp && pp->name; pp++) {
 			printf("  port %s:", pp->name);
 			if (pp->in_type_name || (pp->type_config && pp->in_len))
@@ -126,7 +126,7 @@ static void print_text(const ubx_node_t *nd)
 		}
 		for (pc = p->configs; pc && pc->name; pc++) {
 			printf("  config %s%s: %s [%u..", pc->name, pc->count_config ? "<n>" : "",
-			       pc->type_name ? pc->type_name : "(type_config)", pc->min);
+				pc->type_name ? pc->type_name : "(type_config)", pc->min);
 			if (pc->max)
 				printf("%u]", pc->max);
 			else

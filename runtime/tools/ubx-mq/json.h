@@ -5,16 +5,22 @@
 #include <stddef.h>
 #include <stdio.h>
 
-enum json_kind { JSON_NULL, JSON_FALSE, JSON_TRUE, JSON_NUMBER, JSON_STRING, JSON_ARRAY, JSON_OBJECT };
+enum json_kind { JSON_NULL,
+	JSON_FALSE,
+	JSON_TRUE,
+	JSON_NUMBER,
+	JSON_STRING,
+	JSON_ARRAY,
+	JSON_OBJECT };
 
 /* A parsed value. Numbers keep their literal, so that integers are converted
  * exactly (strtoll/strtoull) rather than through a double. */
 struct json {
 	enum json_kind kind;
-	char *text;          /* NUMBER: the literal; STRING: the decoded UTF-8 */
-	size_t text_len;     /* STRING: bytes in text (it may contain NUL) */
-	char *key;           /* a member of an OBJECT: its name */
-	struct json *items;  /* ARRAY elements / OBJECT members */
+	char *text;         /* NUMBER: the literal; STRING: the decoded UTF-8 */
+	size_t text_len;    /* STRING: bytes in text (it may contain NUL) */
+	char *key;          /* a member of an OBJECT: its name */
+	struct json *items; /* ARRAY elements / OBJECT members */
 	size_t num_items;
 };
 

@@ -142,12 +142,26 @@ static int json_parse_string(struct json_parser *p, char **out, size_t *out_len)
 		}
 		c = (unsigned char)p->s[p->pos++];
 		switch (c) {
-		case '"': case '\\': case '/': buf[n++] = (char)c; break;
-		case 'b': buf[n++] = '\b'; break;
-		case 'f': buf[n++] = '\f'; break;
-		case 'n': buf[n++] = '\n'; break;
-		case 'r': buf[n++] = '\r'; break;
-		case 't': buf[n++] = '\t'; break;
+		case '"':
+		case '\\':
+		case '/':
+			buf[n++] = (char)c;
+			break;
+		case 'b':
+			buf[n++] = '\b';
+			break;
+		case 'f':
+			buf[n++] = '\f';
+			break;
+		case 'n':
+			buf[n++] = '\n';
+			break;
+		case 'r':
+			buf[n++] = '\r';
+			break;
+		case 't':
+			buf[n++] = '\t';
+			break;
 		case 'u':
 			if (json_hex4(p, &u)) {
 				free(buf);

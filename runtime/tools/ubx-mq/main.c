@@ -36,7 +36,7 @@ static int mq_usage(void)
 	      "       ubx-mq read NAME [-n COUNT]\n"
 	      "       ubx-mq write NAME VALUE\n"
 	      "NAME: an mq_id or a queue name /ubx:<type>:<data_len>:<mq_id>; VALUE: JSON\n",
-	      stderr);
+		stderr);
 	return 1;
 }
 
@@ -62,7 +62,7 @@ static int mq_cmd_list(void)
 	if (!mq_find_mounted())
 		return mq_fail("the mqueue file system is not mounted at %s; mount it with: "
 			       "mount -t mqueue none /dev/mqueue",
-			       mq_find_dir());
+			mq_find_dir());
 	all = mq_find_all(&n);
 	if (!all && errno)
 		return mq_fail("%s: %s", mq_find_dir(), strerror(errno));
@@ -78,7 +78,7 @@ static int mq_cmd_list(void)
 			mq_close(q);
 		}
 		printf("%-32s %-28s %8ld %9s  %s\n", all[i].mq_id, all[i].type_name, all[i].data_len, msgs,
-		       all[i].name);
+			all[i].name);
 	}
 	free(all);
 	return 0;
@@ -87,7 +87,7 @@ static int mq_cmd_list(void)
 /* Opens the queue `arg` and the node that knows its type. Returns 0, or 1
  * after printing the error. */
 static int mq_open_typed(const char *arg, int oflag, struct mq_entry *e, mqd_t *q, ubx_node_t **nd,
-			 const ubx_type_t **t, struct mq_attr *attr)
+	const ubx_type_t **t, struct mq_attr *attr)
 {
 	char err[512];
 	int ret = 0;
@@ -106,10 +106,10 @@ static int mq_open_typed(const char *arg, int oflag, struct mq_entry *e, mqd_t *
 	if (!*t)
 		ret = mq_fail("%s: type '%s' is not registered by any module on the module path "
 			      "(set UBX_MODULES)",
-			      e->name, e->type_name);
+			e->name, e->type_name);
 	else if (mq_getattr(*q, attr) || (size_t)attr->mq_msgsize != (*t)->size * (size_t)e->data_len)
 		ret = mq_fail("%s: messages of %ld bytes, but %ld x %s is %zu bytes", e->name, attr->mq_msgsize,
-			      e->data_len, e->type_name, (*t)->size * (size_t)e->data_len);
+			e->data_len, e->type_name, (*t)->size * (size_t)e->data_len);
 	if (ret) {
 		ubx_node_destroy(*nd);
 		mq_close(*q);
@@ -149,7 +149,7 @@ static int mq_cmd_read(const char *arg, long count)
 		}
 		/* a queue of data_len 1 carries plain values, longer ones arrays */
 		ret = value_json_print(stdout, nd, t, buf, (size_t)n / t->size, e.data_len > 1, err,
-				       sizeof(err));
+			sizeof(err));
 		if (ret)
 			ret = mq_fail("%s: %s", e.name, err);
 		fputc('\n', stdout);
@@ -188,7 +188,7 @@ static int mq_cmd_write(const char *arg, const char *text)
 		ret = mq_fail("%s: %s (the queue holds %ld x %s)", e.name, err, e.data_len, e.type_name);
 	else if (mq_send(q, buf, (size_t)n * t->size, 0))
 		ret = mq_fail("%s: %s", e.name,
-			      errno == EAGAIN ? "queue is full (nobody reads it?)" : strerror(errno));
+			errno == EAGAIN ? "queue is full (nobody reads it?)" : strerror(errno));
 	free(buf);
 	json_free(v);
 	ubx_node_destroy(nd);

@@ -47,7 +47,7 @@ struct mq_entry *mq_find_all(size_t *n)
 		struct mq_entry e;
 
 		if (mq_name_parse(de->d_name, e.type_name, sizeof(e.type_name), &e.data_len, e.mq_id,
-				  sizeof(e.mq_id)))
+			    sizeof(e.mq_id)))
 			continue;
 		snprintf(e.name, sizeof(e.name), "/%s", de->d_name);
 		if (*n == cap) {
@@ -74,9 +74,9 @@ int mq_find_queue(const char *arg, struct mq_entry *out, char *err, size_t errsi
 
 	if (arg[0] == '/' || strncmp(arg, MQ_NAME_PREFIX, strlen(MQ_NAME_PREFIX)) == 0) {
 		if (mq_name_parse(arg, out->type_name, sizeof(out->type_name), &out->data_len, out->mq_id,
-				  sizeof(out->mq_id))) {
+			    sizeof(out->mq_id))) {
 			snprintf(err, errsize, "%s: not a ubx queue name (expected /%s<type>:<data_len>:<mq_id>)",
-				 arg, MQ_NAME_PREFIX);
+				arg, MQ_NAME_PREFIX);
 			return -1;
 		}
 		snprintf(out->name, sizeof(out->name), "%s%s", arg[0] == '/' ? "" : "/", arg);
@@ -84,9 +84,9 @@ int mq_find_queue(const char *arg, struct mq_entry *out, char *err, size_t errsi
 	}
 	if (!mq_find_mounted()) {
 		snprintf(err, errsize,
-			 "%s: cannot look up an mq_id: the mqueue file system is not mounted at %s "
-			 "(mount it with: mount -t mqueue none /dev/mqueue), or give the full queue name",
-			 arg, mq_find_dir());
+			"%s: cannot look up an mq_id: the mqueue file system is not mounted at %s "
+			"(mount it with: mount -t mqueue none /dev/mqueue), or give the full queue name",
+			arg, mq_find_dir());
 		return -1;
 	}
 	all = mq_find_all(&n);
@@ -102,7 +102,7 @@ int mq_find_queue(const char *arg, struct mq_entry *out, char *err, size_t errsi
 		return 0;
 	if (hits)
 		snprintf(err, errsize, "%s: %zu queues have this mq_id, give the full name (ubx-mq list)", arg,
-			 hits);
+			hits);
 	else
 		snprintf(err, errsize, "%s: no such queue (ubx-mq list shows the queues)", arg);
 	return -1;

@@ -39,7 +39,7 @@ static int run(const char *fmt, ...)
 }
 
 static ubx_block_t *mq_block(ubx_node_t *nd, const char *name, const char *mq_id, const char *type,
-			     long len)
+	long len)
 {
 	ubx_block_t *b = bt_block(nd, "ubx/mqueue", name);
 
@@ -95,7 +95,9 @@ static void test_doubles(ubx_node_t *nd, int pid)
 /* A struct type, decoded through the reflection of the random module. */
 static void test_struct(ubx_node_t *nd, int pid)
 {
-	struct { int min, max; } mm = { 5, 6 }, got = { 0, 0 };
+	struct {
+		int min, max;
+	} mm = { 5, 6 }, got = { 0, 0 };
 	char id[64];
 	ubx_block_t *q;
 

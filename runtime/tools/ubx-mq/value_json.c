@@ -10,21 +10,43 @@
 
 /* How the bytes of a basic type are read: the kind from its name, the width
  * from the registered size. */
-enum vj_kind { VJ_SIGNED, VJ_UNSIGNED, VJ_FLOAT, VJ_CHAR, VJ_BOOL };
+enum vj_kind { VJ_SIGNED,
+	VJ_UNSIGNED,
+	VJ_FLOAT,
+	VJ_CHAR,
+	VJ_BOOL };
 
 static const struct {
 	const char *name;
 	enum vj_kind kind;
 } vj_basic[] = {
-	{ "char", VJ_CHAR },          { "signed char", VJ_SIGNED },   { "unsigned char", VJ_UNSIGNED },
-	{ "short", VJ_SIGNED },       { "unsigned short", VJ_UNSIGNED }, { "int", VJ_SIGNED },
-	{ "unsigned int", VJ_UNSIGNED }, { "long", VJ_SIGNED },       { "unsigned long", VJ_UNSIGNED },
-	{ "long long", VJ_SIGNED },   { "unsigned long long", VJ_UNSIGNED }, { "float", VJ_FLOAT },
-	{ "double", VJ_FLOAT },       { "bool", VJ_BOOL },            { "_Bool", VJ_BOOL },
-	{ "int8_t", VJ_SIGNED },      { "int16_t", VJ_SIGNED },       { "int32_t", VJ_SIGNED },
-	{ "int64_t", VJ_SIGNED },     { "uint8_t", VJ_UNSIGNED },     { "uint16_t", VJ_UNSIGNED },
-	{ "uint32_t", VJ_UNSIGNED },  { "uint64_t", VJ_UNSIGNED },    { "size_t", VJ_UNSIGNED },
-	{ "ssize_t", VJ_SIGNED },     { "intptr_t", VJ_SIGNED },      { "uintptr_t", VJ_UNSIGNED },
+	{ "char", VJ_CHAR },
+	{ "signed char", VJ_SIGNED },
+	{ "unsigned char", VJ_UNSIGNED },
+	{ "short", VJ_SIGNED },
+	{ "unsigned short", VJ_UNSIGNED },
+	{ "int", VJ_SIGNED },
+	{ "unsigned int", VJ_UNSIGNED },
+	{ "long", VJ_SIGNED },
+	{ "unsigned long", VJ_UNSIGNED },
+	{ "long long", VJ_SIGNED },
+	{ "unsigned long long", VJ_UNSIGNED },
+	{ "float", VJ_FLOAT },
+	{ "double", VJ_FLOAT },
+	{ "bool", VJ_BOOL },
+	{ "_Bool", VJ_BOOL },
+	{ "int8_t", VJ_SIGNED },
+	{ "int16_t", VJ_SIGNED },
+	{ "int32_t", VJ_SIGNED },
+	{ "int64_t", VJ_SIGNED },
+	{ "uint8_t", VJ_UNSIGNED },
+	{ "uint16_t", VJ_UNSIGNED },
+	{ "uint32_t", VJ_UNSIGNED },
+	{ "uint64_t", VJ_UNSIGNED },
+	{ "size_t", VJ_UNSIGNED },
+	{ "ssize_t", VJ_SIGNED },
+	{ "intptr_t", VJ_SIGNED },
+	{ "uintptr_t", VJ_UNSIGNED },
 };
 
 static void vj_err(char *err, size_t errsize, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -61,10 +83,18 @@ static int64_t vj_load_signed(const void *p, size_t size)
 	int64_t i64;
 
 	switch (size) {
-	case 1: memcpy(&i8, p, 1); return i8;
-	case 2: memcpy(&i16, p, 2); return i16;
-	case 4: memcpy(&i32, p, 4); return i32;
-	default: memcpy(&i64, p, 8); return i64;
+	case 1:
+		memcpy(&i8, p, 1);
+		return i8;
+	case 2:
+		memcpy(&i16, p, 2);
+		return i16;
+	case 4:
+		memcpy(&i32, p, 4);
+		return i32;
+	default:
+		memcpy(&i64, p, 8);
+		return i64;
 	}
 }
 
@@ -77,10 +107,18 @@ static uint64_t vj_load_unsigned(const void *p, size_t size)
 	uint64_t u64;
 
 	switch (size) {
-	case 1: memcpy(&u8, p, 1); return u8;
-	case 2: memcpy(&u16, p, 2); return u16;
-	case 4: memcpy(&u32, p, 4); return u32;
-	default: memcpy(&u64, p, 8); return u64;
+	case 1:
+		memcpy(&u8, p, 1);
+		return u8;
+	case 2:
+		memcpy(&u16, p, 2);
+		return u16;
+	case 4:
+		memcpy(&u32, p, 4);
+		return u32;
+	default:
+		memcpy(&u64, p, 8);
+		return u64;
 	}
 }
 
@@ -92,19 +130,27 @@ static void vj_store(void *p, size_t size, uint64_t v)
 	uint32_t u32 = (uint32_t)v;
 
 	switch (size) {
-	case 1: memcpy(p, &u8, 1); break;
-	case 2: memcpy(p, &u16, 2); break;
-	case 4: memcpy(p, &u32, 4); break;
-	default: memcpy(p, &v, 8); break;
+	case 1:
+		memcpy(p, &u8, 1);
+		break;
+	case 2:
+		memcpy(p, &u16, 2);
+		break;
+	case 4:
+		memcpy(p, &u32, 4);
+		break;
+	default:
+		memcpy(p, &v, 8);
+		break;
 	}
 }
 
 static int vj_print_one(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, const unsigned char *p,
-			char *err, size_t errsize);
+	char *err, size_t errsize);
 
 /* len elements: char arrays as strings, one element bare, else an array. */
 static int vj_print_elems(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, const unsigned char *p,
-			  size_t len, int bare_single, char *err, size_t errsize)
+	size_t len, int bare_single, char *err, size_t errsize)
 {
 	if (len > 1 && t->type_class == UBX_TYPE_BASIC && vj_kind_of(t) == VJ_CHAR) {
 		json_print_string(f, (const char *)p, strnlen((const char *)p, len));
@@ -124,7 +170,7 @@ static int vj_print_elems(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, co
 }
 
 static int vj_print_one(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, const unsigned char *p,
-			char *err, size_t errsize)
+	char *err, size_t errsize)
 {
 	if (t->type_class == UBX_TYPE_STRUCT) {
 		fputc('{', f);
@@ -134,7 +180,7 @@ static int vj_print_one(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, cons
 
 			if (!ft) {
 				vj_err(err, errsize, "%s: field %s has the unregistered type %s", t->name,
-				       fl->name, fl->type_name);
+					fl->name, fl->type_name);
 				return -1;
 			}
 			if (i)
@@ -180,14 +226,14 @@ static int vj_print_one(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, cons
 }
 
 int value_json_print(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, const void *p, size_t len,
-		     int as_array, char *err, size_t errsize)
+	int as_array, char *err, size_t errsize)
 {
 	return vj_print_elems(f, nd, t, p, len, !as_array, err, errsize);
 }
 
 /* Integer literal text into the size bytes at p, range-checked. */
 static int vj_read_int(const struct json *v, int kind, size_t size, void *p, const char *what, char *err,
-		       size_t errsize)
+	size_t errsize)
 {
 	char *end;
 	unsigned bits = (unsigned)size * 8;
@@ -216,12 +262,12 @@ static int vj_read_int(const struct json *v, int kind, size_t size, void *p, con
 }
 
 static int vj_read_one(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, unsigned char *p,
-		       const char *what, char *err, size_t errsize);
+	const char *what, char *err, size_t errsize);
 
 /* Elements of t from v (an array, or one value when bare ones are allowed)
  * into room for max; returns the count or -1. */
 static long vj_read_elems(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v,
-			  unsigned char *p, size_t max, const char *what, char *err, size_t errsize)
+	unsigned char *p, size_t max, const char *what, char *err, size_t errsize)
 {
 	if (v->kind == JSON_STRING && t->type_class == UBX_TYPE_BASIC && vj_kind_of(t) == VJ_CHAR) {
 		if (v->text_len > max) {
@@ -249,7 +295,7 @@ static long vj_read_elems(const ubx_node_t *nd, const ubx_type_t *t, const struc
 }
 
 static int vj_read_struct(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, unsigned char *p,
-			  const char *what, char *err, size_t errsize)
+	const char *what, char *err, size_t errsize)
 {
 	for (size_t m = 0; m < v->num_items; m++) {
 		const struct json *mv = &v->items[m];
@@ -267,7 +313,7 @@ static int vj_read_struct(const ubx_node_t *nd, const ubx_type_t *t, const struc
 		ft = ubx_type_get(nd, fl->type_name);
 		if (!ft) {
 			vj_err(err, errsize, "%s: field %s has the unregistered type %s", what, fl->name,
-			       fl->type_name);
+				fl->type_name);
 			return -1;
 		}
 		snprintf(fwhat, sizeof(fwhat), "%s.%s", what, fl->name);
@@ -278,14 +324,14 @@ static int vj_read_struct(const ubx_node_t *nd, const ubx_type_t *t, const struc
 }
 
 static int vj_read_one(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, unsigned char *p,
-		       const char *what, char *err, size_t errsize)
+	const char *what, char *err, size_t errsize)
 {
 	int kind;
 
 	if (t->type_class == UBX_TYPE_STRUCT) {
 		if (v->kind != JSON_OBJECT) {
 			vj_err(err, errsize, "%s: expected an object for %s, got %s", what, t->name,
-			       json_kind_name(v->kind));
+				json_kind_name(v->kind));
 			return -1;
 		}
 		return vj_read_struct(nd, t, v, p, what, err, errsize);
@@ -301,7 +347,7 @@ static int vj_read_one(const ubx_node_t *nd, const ubx_type_t *t, const struct j
 	}
 	if (v->kind != JSON_NUMBER) {
 		vj_err(err, errsize, "%s: expected a number for %s, got %s", what, t->name,
-		       json_kind_name(v->kind));
+			json_kind_name(v->kind));
 		return -1;
 	}
 	if (kind == VJ_FLOAT) {
@@ -320,7 +366,7 @@ static int vj_read_one(const ubx_node_t *nd, const ubx_type_t *t, const struct j
 }
 
 long value_json_read(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, void *p,
-		     size_t max, char *err, size_t errsize)
+	size_t max, char *err, size_t errsize)
 {
 	memset(p, 0, max * t->size);
 	return vj_read_elems(nd, t, v, p, max, "value", err, errsize);

@@ -16,7 +16,7 @@
  * their fields. Returns 0, or -1 with a message in err for a type it cannot
  * decode (an unknown basic type, a field of an unregistered type). */
 int value_json_print(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, const void *p, size_t len,
-		     int as_array, char *err, size_t errsize);
+	int as_array, char *err, size_t errsize);
 
 /* Fills p (room for max elements of t, zeroed first) from v: a number, a
  * string for char, an object for a struct (missing fields stay 0), or an
@@ -24,6 +24,6 @@ int value_json_print(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, const v
  * naming the offending part ("field max: expected a number, got string") in
  * err for a value that does not fit the type. */
 long value_json_read(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, void *p,
-		     size_t max, char *err, size_t errsize);
+	size_t max, char *err, size_t errsize);
 
 #endif

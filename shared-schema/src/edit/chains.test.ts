@@ -13,7 +13,11 @@ import { dataflowChain } from './commands.js';
 const files = modelFilesFrom({});
 const ROOT: System = {
   imports: ['stdtypes', 'random', 'trig', 'lfds_cyclic'],
-  blocks: [{ name: 'b', type: 'ubx/random' }, { name: 'a', type: 'ubx/random' }, { name: 'trig', type: 'ubx/trig' }],
+  blocks: [
+    { name: 'b', type: 'ubx/random' },
+    { name: 'a', type: 'ubx/random' },
+    { name: 'trig', type: 'ubx/trig' },
+  ],
   connections: [{ src: 'b.rnd', tgt: 'a.seed' }],
 };
 const start = (root: System) => openDocument({ path: 'top.usc', root, files }, catalog);
@@ -23,7 +27,11 @@ const apply = (root: System, c: Command) => {
 };
 
 describe('chain list helpers', () => {
-  const items = [{ block: 'a', num_steps: 1 }, { block: 'b', num_steps: 1 }, { block: 'c', num_steps: 1 }];
+  const items = [
+    { block: 'a', num_steps: 1 },
+    { block: 'b', num_steps: 1 },
+    { block: 'c', num_steps: 1 },
+  ];
   it('add, move, remove and update entries', () => {
     expect(chainAdd(items, 'd', 1).map((i) => i.block)).toEqual(['a', 'd', 'b', 'c']);
     expect(chainMove(items, 2, 0).map((i) => i.block)).toEqual(['c', 'a', 'b']);
@@ -35,8 +43,25 @@ describe('chain list helpers', () => {
 
 describe('setChain', () => {
   it('writes the chain as the trig configuration', () => {
-    const r = apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'a', num_steps: 1 }, { block: 'b', num_steps: 2, every: 4 }] });
-    expect(r.ok && r.root.configurations).toEqual([{ name: 'trig', config: { chain0: [{ b: '#a', num_steps: 1 }, { b: '#b', num_steps: 2, every: 4 }] } }]);
+    const r = apply(ROOT, {
+      kind: 'setChain',
+      trig: 'trig',
+      items: [
+        { block: 'a', num_steps: 1 },
+        { block: 'b', num_steps: 2, every: 4 },
+      ],
+    });
+    expect(r.ok && r.root.configurations).toEqual([
+      {
+        name: 'trig',
+        config: {
+          chain0: [
+            { b: '#a', num_steps: 1 },
+            { b: '#b', num_steps: 2, every: 4 },
+          ],
+        },
+      },
+    ]);
   });
   it('refuses a chain the catalog refuses (num_steps not an integer)', () => {
     expect(apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'a', num_steps: 1.5 }] })).toMatchObject({
@@ -47,7 +72,10 @@ describe('setChain', () => {
 
   it('refuses a block that is no trigger, an unknown entry and a trig computed by a schedule', () => {
     expect(apply(ROOT, { kind: 'setChain', trig: 'a', items: [] })).toMatchObject({ ok: false, refusal: { reason: "'a' is not a trigger block" } });
-    expect(apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'x', num_steps: 1 }] })).toMatchObject({ ok: false, refusal: { reason: "chain entry 1: no block 'x'" } });
+    expect(apply(ROOT, { kind: 'setChain', trig: 'trig', items: [{ block: 'x', num_steps: 1 }] })).toMatchObject({
+      ok: false,
+      refusal: { reason: "chain entry 1: no block 'x'" },
+    });
     const scheduled = { ...ROOT, schedules: [{ trig: 'trig', plugin: 'dataflow' }] };
     expect(apply(scheduled, { kind: 'setChain', trig: 'trig', items: [] })).toMatchObject({ ok: false, refusal: { path: '$.schedules[0]' } });
   });
@@ -59,27 +87,55 @@ describe('schedules', () => {
     const r = apply(withChain, { kind: 'setSchedule', trig: 'trig' });
     expect(r.ok && r.root.schedules).toEqual([{ trig: 'trig', plugin: 'dataflow' }]);
     expect(r.ok && r.root.configurations).toEqual([{ name: 'trig', config: { tstats_mode: 1 } }]);
-    expect(r.ok && r.next.composed.schedules[0]?.chains['chain0']).toEqual([{ b: '#b', num_steps: 1 }, { b: '#a', num_steps: 1 }]);
+    expect(r.ok && r.next.composed.schedules[0]?.chains['chain0']).toEqual([
+      { b: '#b', num_steps: 1 },
+      { b: '#a', num_steps: 1 },
+    ]);
     const cleared = r.ok ? apply(r.root, { kind: 'clearSchedule', trig: 'trig' }) : r;
     expect(cleared.ok && cleared.root.schedules).toBeUndefined();
   });
   it('computes the dataflow order without changing the document', () => {
     const { doc } = start(ROOT);
-    expect(dataflowChain(doc, catalog, 'trig')).toEqual([{ block: 'b', num_steps: 1 }, { block: 'a', num_steps: 1 }]);
+    expect(dataflowChain(doc, catalog, 'trig')).toEqual([
+      { block: 'b', num_steps: 1 },
+      { block: 'a', num_steps: 1 },
+    ]);
     expect(doc.root.schedules).toBeUndefined();
   });
 });
 
 describe('a trigger stepping itself (the runtime refuses to start it)', () => {
-  const LEAF: System = { imports: ['stdtypes', 'random', 'trig'], blocks: [{ name: 'rnd', type: 'ubx/random' }, { name: 'trig', type: 'ubx/trig' }], configurations: [{ name: 'trig', config: { chain0: [{ b: '#rnd', num_steps: 1 }] } }] };
+  const LEAF: System = {
+    imports: ['stdtypes', 'random', 'trig'],
+    blocks: [
+      { name: 'rnd', type: 'ubx/random' },
+      { name: 'trig', type: 'ubx/trig' },
+    ],
+    configurations: [{ name: 'trig', config: { chain0: [{ b: '#rnd', num_steps: 1 }] } }],
+  };
   const leaf = modelFilesFrom({ 'leaf.usc': { system: LEAF } });
   const on = (root: System, c: Command) => {
     const { doc, current } = openDocument({ path: 'top.usc', root, files: leaf }, catalog);
     return applyCommand(doc, current, c, catalog);
   };
-  const root: System = { subsystems: { l: { load: 'leaf.usc' } }, blocks: [{ name: 'a', type: 'ubx/random' }, { name: 't', type: 'ubx/trig' }] };
+  const root: System = {
+    subsystems: { l: { load: 'leaf.usc' } },
+    blocks: [
+      { name: 'a', type: 'ubx/random' },
+      { name: 't', type: 'ubx/trig' },
+    ],
+  };
   it('refuses a chain with the trig in it', () => {
-    expect(on(root, { kind: 'setChain', trig: 't', items: [{ block: 'a', num_steps: 1 }, { block: 't', num_steps: 1 }] })).toEqual({
+    expect(
+      on(root, {
+        kind: 'setChain',
+        trig: 't',
+        items: [
+          { block: 'a', num_steps: 1 },
+          { block: 't', num_steps: 1 },
+        ],
+      }),
+    ).toEqual({
       ok: false,
       refusal: { reason: "chain0 of 't' would step 't' itself: a trigger cannot step itself", path: '$' },
     });
@@ -94,7 +150,14 @@ describe('a trigger stepping itself (the runtime refuses to start it)', () => {
 });
 
 describe('clearing a computed chain', () => {
-  const STAGE: System = { imports: ['stdtypes', 'random', 'trig'], blocks: [{ name: 'rnd', type: 'ubx/random' }, { name: 'trig', type: 'ubx/trig' }], schedules: [{ trig: 'trig', plugin: 'dataflow' }] };
+  const STAGE: System = {
+    imports: ['stdtypes', 'random', 'trig'],
+    blocks: [
+      { name: 'rnd', type: 'ubx/random' },
+      { name: 'trig', type: 'ubx/trig' },
+    ],
+    schedules: [{ trig: 'trig', plugin: 'dataflow' }],
+  };
   const stage = modelFilesFrom({ 'stage.usc': { system: STAGE } });
   const on = (root: System, c: Command) => {
     const { doc, current } = openDocument({ path: 'top.usc', root, files: stage }, catalog);

@@ -69,7 +69,8 @@ export function setChain(ctx: EditContext, args: { trig: string; chain?: string 
   const chain = args.chain ?? 'chain0';
   if (!isTrig(ctx, args.trig)) return refuse(`'${args.trig}' is not a trigger block`);
   const s = (ctx.root.schedules ?? []).findIndex((x) => x.trig === args.trig);
-  if (s !== -1 && chain === 'chain0') return refuse(`chain0 of '${args.trig}' is computed by a schedule; clear the schedule to write it by hand`, `$.schedules[${s}]`);
+  if (s !== -1 && chain === 'chain0')
+    return refuse(`chain0 of '${args.trig}' is computed by a schedule; clear the schedule to write it by hand`, `$.schedules[${s}]`);
   const missing = args.items.findIndex((i) => !ctx.flat.blocks.some((b) => b.name === i.block));
   if (missing !== -1) return refuse(`chain entry ${missing + 1}: no block '${args.items[missing]?.block ?? ''}'`);
   return setConfigValue(ctx, { block: args.trig, key: chain, value: chainValue(args.items) });
@@ -84,7 +85,9 @@ export function setSchedule(ctx: EditContext, args: { trig: string; plugin?: str
   const schedules = at === -1 ? [...list, entry] : list.map((x, i) => (i === at ? entry : x));
   // A chain0 the root wrote by hand would clash with the computed one (the first wins, with a warning): it goes.
   const configurations = (ctx.root.configurations ?? [])
-    .map((c) => (c.name === args.trig && 'chain0' in c.config ? { name: c.name, config: Object.fromEntries(Object.entries(c.config).filter(([k]) => k !== 'chain0')) } : c))
+    .map((c) =>
+      c.name === args.trig && 'chain0' in c.config ? { name: c.name, config: Object.fromEntries(Object.entries(c.config).filter(([k]) => k !== 'chain0')) } : c,
+    )
     .filter((c) => Object.keys(c.config).length > 0);
   return accept({ ...ctx.root, schedules, configurations });
 }

@@ -32,7 +32,19 @@ describe('applyCommand', () => {
     expect(doc.root).toBe(root);
   });
   it('works without a catalog (no port or value checks)', () => {
-    const { doc, current } = openDocument({ path: 'top.usc', root: { blocks: [{ name: 'a', type: 'x' }, { name: 'b', type: 'y' }] }, files }, undefined);
+    const { doc, current } = openDocument(
+      {
+        path: 'top.usc',
+        root: {
+          blocks: [
+            { name: 'a', type: 'x' },
+            { name: 'b', type: 'y' },
+          ],
+        },
+        files,
+      },
+      undefined,
+    );
     const r = applyCommand(doc, current, { kind: 'connect', src: 'a.o', tgt: 'b.i' }, undefined);
     expect(r.ok && r.root.connections).toEqual([{ src: 'a.o', tgt: 'b.i' }]);
   });
@@ -51,16 +63,46 @@ describe('applyCommand: a value no usc file can hold', () => {
 });
 
 describe('applyCommand: a batch', () => {
-  const root: System = { imports: ['stdtypes', 'random'], blocks: [{ name: 'a', type: 'ubx/random' }, { name: 'b', type: 'ubx/random' }, { name: 'c', type: 'ubx/random' }], connections: [{ src: 'a.rnd', tgt: 'b.seed' }] };
+  const root: System = {
+    imports: ['stdtypes', 'random'],
+    blocks: [
+      { name: 'a', type: 'ubx/random' },
+      { name: 'b', type: 'ubx/random' },
+      { name: 'c', type: 'ubx/random' },
+    ],
+    connections: [{ src: 'a.rnd', tgt: 'b.seed' }],
+  };
   it('applies every command on the result of the one before', () => {
     const { doc, current } = openDocument({ path: 'top.usc', root, files }, catalog);
-    const r = applyCommand(doc, current, { kind: 'batch', commands: [{ kind: 'deleteBlock', name: 'a' }, { kind: 'deleteBlock', name: 'c' }] }, catalog);
+    const r = applyCommand(
+      doc,
+      current,
+      {
+        kind: 'batch',
+        commands: [
+          { kind: 'deleteBlock', name: 'a' },
+          { kind: 'deleteBlock', name: 'c' },
+        ],
+      },
+      catalog,
+    );
     expect(r.ok && r.root).toEqual({ imports: ['stdtypes', 'random'], blocks: [{ name: 'b', type: 'ubx/random' }], connections: [] });
     expect(r.ok && r.next.composed.flat?.blocks.map((b) => b.name)).toEqual(['b']);
   });
   it('refuses all of it when one is refused (a multiple selection deleted is not half deleted)', () => {
     const { doc, current } = openDocument({ path: 'top.usc', root, files }, catalog);
-    const r = applyCommand(doc, current, { kind: 'batch', commands: [{ kind: 'deleteBlock', name: 'a' }, { kind: 'deleteBlock', name: 'nope' }] }, catalog);
+    const r = applyCommand(
+      doc,
+      current,
+      {
+        kind: 'batch',
+        commands: [
+          { kind: 'deleteBlock', name: 'a' },
+          { kind: 'deleteBlock', name: 'nope' },
+        ],
+      },
+      catalog,
+    );
     expect(r).toEqual({ ok: false, refusal: { reason: "no block 'nope'", path: '$' } });
   });
 });

@@ -7,7 +7,11 @@ import { applyCommand, type Command } from './commands.js';
 import { openDocument } from './document.js';
 
 const catalog = CatalogSchema.parse(JSON.parse(readFileSync(new URL('../../../examples/catalog.json', import.meta.url), 'utf8')));
-const LEAF: System = { imports: ['stdtypes', 'random'], blocks: [{ name: 'rnd', type: 'ubx/random' }], configurations: [{ name: 'rnd', config: { min_max_config: { min: 0, max: 3 }, loglevel: 3 } }] };
+const LEAF: System = {
+  imports: ['stdtypes', 'random'],
+  blocks: [{ name: 'rnd', type: 'ubx/random' }],
+  configurations: [{ name: 'rnd', config: { min_max_config: { min: 0, max: 3 }, loglevel: 3 } }],
+};
 const files = modelFilesFrom({ 'lib/leaf.usc': { system: LEAF } });
 const apply = (root: System, c: Command) => {
   const { doc, current } = openDocument({ path: 'top.usc', root, files }, catalog);
@@ -30,17 +34,32 @@ describe('setConfig', () => {
   it('refuses values the catalog type does not allow, with the path of the value', () => {
     expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'min_max_config', value: 'x' })).toEqual({
       ok: false,
-      refusal: { reason: "block 'a' (ubx/random): config 'min_max_config': expected a table of the fields of struct random_config, got string", path: '$.configurations[0].config.min_max_config' },
+      refusal: {
+        reason: "block 'a' (ubx/random): config 'min_max_config': expected a table of the fields of struct random_config, got string",
+        path: '$.configurations[0].config.min_max_config',
+      },
     });
-    expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'min_max_config', value: [{ min: 1 }, { min: 2 }] })).toMatchObject({ ok: false, refusal: { reason: "block 'a' (ubx/random): config 'min_max_config': at most 1 values, got 2" } });
+    expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'min_max_config', value: [{ min: 1 }, { min: 2 }] })).toMatchObject({
+      ok: false,
+      refusal: { reason: "block 'a' (ubx/random): config 'min_max_config': at most 1 values, got 2" },
+    });
     expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'loglevel', value: 1.5 })).toMatchObject({ ok: false });
-    expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'nope', value: 1 })).toMatchObject({ ok: false, refusal: { reason: "block 'a' (ubx/random): unknown config 'nope'" } });
+    expect(apply(ROOT, { kind: 'setConfig', block: 'a', key: 'nope', value: 1 })).toMatchObject({
+      ok: false,
+      refusal: { reason: "block 'a' (ubx/random): unknown config 'nope'" },
+    });
   });
 });
 
 describe('clearConfig', () => {
   it('drops an own value or an override (the inherited value shows again)', () => {
-    const root: System = { ...ROOT, configurations: [{ name: 'leaf/rnd', config: { loglevel: 7 } }, { name: 'a', config: { loglevel: 1 } }] };
+    const root: System = {
+      ...ROOT,
+      configurations: [
+        { name: 'leaf/rnd', config: { loglevel: 7 } },
+        { name: 'a', config: { loglevel: 1 } },
+      ],
+    };
     const r = apply(root, { kind: 'clearConfig', block: 'leaf/rnd', key: 'loglevel' });
     expect(r.ok && r.root.configurations).toEqual([{ name: 'a', config: { loglevel: 1 } }]);
     expect(r.ok && r.next.composed.flat?.configurations.find((c) => c.name === 'leaf/rnd')?.config['loglevel']).toBe(3);
@@ -52,7 +71,10 @@ describe('clearConfig', () => {
     expect(more.ok && more.root.remove).toEqual({ configurations: [{ name: 'leaf/rnd', keys: ['loglevel', 'min_max_config'] }] });
   });
   it('refuses a value that is not set', () => {
-    expect(apply(ROOT, { kind: 'clearConfig', block: 'a', key: 'loglevel' })).toEqual({ ok: false, refusal: { reason: "config 'loglevel' of 'a' is not set", path: '$' } });
+    expect(apply(ROOT, { kind: 'clearConfig', block: 'a', key: 'loglevel' })).toEqual({
+      ok: false,
+      refusal: { reason: "config 'loglevel' of 'a' is not set", path: '$' },
+    });
   });
 });
 
@@ -75,13 +97,20 @@ describe('setConfig of a key the root removes', () => {
     const all: System = { ...ROOT, remove: { configurations: [{ name: 'leaf/rnd' }] } };
     expect(apply(all, { kind: 'setConfig', block: 'leaf/rnd', key: 'loglevel', value: 5 })).toEqual({
       ok: false,
-      refusal: { reason: "this system removes all configuration of 'leaf/rnd' (so a value set here would be removed too); restore it first", path: '$.remove.configurations[0]' },
+      refusal: {
+        reason: "this system removes all configuration of 'leaf/rnd' (so a value set here would be removed too); restore it first",
+        path: '$.remove.configurations[0]',
+      },
     });
   });
 });
 
 describe('a value that changes the length of a connected port', () => {
-  const SAT: System = { imports: ['stdtypes', 'saturation_double'], blocks: [{ name: 'sat', type: 'ubx/saturation_double' }], configurations: [{ name: 'sat', config: { data_len: 2 } }] };
+  const SAT: System = {
+    imports: ['stdtypes', 'saturation_double'],
+    blocks: [{ name: 'sat', type: 'ubx/saturation_double' }],
+    configurations: [{ name: 'sat', config: { data_len: 2 } }],
+  };
   const satFiles = modelFilesFrom({ 'sat.usc': { system: SAT } });
   const on = (root: System, c: Command) => {
     const { doc, current } = openDocument({ path: 'top.usc', root, files: satFiles }, catalog);
@@ -97,10 +126,20 @@ describe('a value that changes the length of a connected port', () => {
   it('is refused with the connection it would break, on either end, across the subsystem boundary', () => {
     expect(on(root, { kind: 'setConfig', block: 'r', key: 'data_len', value: 3 })).toMatchObject({
       ok: false,
-      refusal: { reason: "the change would break a connection: connection 'r.out' -> 's/sat.in': 'r.out' is double[3] but 's/sat.in' is double[2] (to change both ends, delete the connection, change them, connect again)", path: '$.configurations[0].config.data_len' },
+      refusal: {
+        reason:
+          "the change would break a connection: connection 'r.out' -> 's/sat.in': 'r.out' is double[3] but 's/sat.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
+        path: '$.configurations[0].config.data_len',
+      },
     });
-    expect(on(root, { kind: 'setConfig', block: 's/sat', key: 'data_len', value: 3 })).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("'s/sat.in' is double[3]") } });
-    expect(on(root, { kind: 'clearConfig', block: 'r', key: 'data_len' })).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("'r.out' is double[1]") } });
+    expect(on(root, { kind: 'setConfig', block: 's/sat', key: 'data_len', value: 3 })).toMatchObject({
+      ok: false,
+      refusal: { reason: expect.stringContaining("'s/sat.in' is double[3]") },
+    });
+    expect(on(root, { kind: 'clearConfig', block: 'r', key: 'data_len' })).toMatchObject({
+      ok: false,
+      refusal: { reason: expect.stringContaining("'r.out' is double[1]") },
+    });
   });
   it('is taken when the length stays what the connection has, or without a connection', () => {
     expect(on(root, { kind: 'setConfig', block: 'r', key: 'data_len', value: 2 }).ok).toBe(true);
@@ -117,11 +156,16 @@ describe('an override of a key the subsystem itself removes', () => {
   };
   const root: System = { subsystems: { m: { load: 'lib/mid.usc' } } };
   it('holds (the subsystem removes only what is declared at or below it), and clearing it shows the subsystem removal again', () => {
-    expect(on(root, { kind: 'clearConfig', block: 'm/leaf/rnd', key: 'loglevel' })).toMatchObject({ ok: false, refusal: { reason: "config 'loglevel' of 'm/leaf/rnd' is not set" } });
+    expect(on(root, { kind: 'clearConfig', block: 'm/leaf/rnd', key: 'loglevel' })).toMatchObject({
+      ok: false,
+      refusal: { reason: "config 'loglevel' of 'm/leaf/rnd' is not set" },
+    });
     const set = on(root, { kind: 'setConfig', block: 'm/leaf/rnd', key: 'loglevel', value: 5 });
     expect(set.ok && set.next.composed.flat?.configurations.find((c) => c.name === 'm/leaf/rnd')?.from).toEqual({ loglevel: '', min_max_config: 'm/leaf' });
     const cleared = set.ok ? on(set.root, { kind: 'clearConfig', block: 'm/leaf/rnd', key: 'loglevel' }) : set;
     expect(cleared.ok && cleared.root).toEqual({ ...root, configurations: [] });
-    expect(cleared.ok && cleared.next.composed.flat?.configurations.find((c) => c.name === 'm/leaf/rnd')?.config).toEqual({ min_max_config: { min: 0, max: 3 } });
+    expect(cleared.ok && cleared.next.composed.flat?.configurations.find((c) => c.name === 'm/leaf/rnd')?.config).toEqual({
+      min_max_config: { min: 0, max: 3 },
+    });
   });
 });

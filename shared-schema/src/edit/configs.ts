@@ -20,7 +20,10 @@ export function setConfigValue(ctx: EditContext, args: { block: string; key: str
   const removes = ctx.root.remove?.configurations ?? [];
   const all = removes.findIndex((r) => r.name === args.block && r.keys === undefined);
   if (all !== -1) {
-    return refuse(`this system removes all configuration of '${args.block}' (so a value set here would be removed too); restore it first`, `$.remove.configurations[${all}]`);
+    return refuse(
+      `this system removes all configuration of '${args.block}' (so a value set here would be removed too); restore it first`,
+      `$.remove.configurations[${all}]`,
+    );
   }
   const list = ctx.root.configurations ?? [];
   let at = list.findIndex((c) => c.name === args.block && args.key in c.config);
@@ -47,7 +50,11 @@ export function clearConfigValue(ctx: EditContext, args: { block: string; key: s
   const list = ctx.root.configurations ?? [];
   if (list.some((c) => c.name === args.block && args.key in c.config)) {
     const next = list
-      .map((c) => (c.name === args.block && args.key in c.config ? { name: c.name, config: Object.fromEntries(Object.entries(c.config).filter(([k]) => k !== args.key)) } : c))
+      .map((c) =>
+        c.name === args.block && args.key in c.config
+          ? { name: c.name, config: Object.fromEntries(Object.entries(c.config).filter(([k]) => k !== args.key)) }
+          : c,
+      )
       .filter((c) => c.name !== args.block || Object.keys(c.config).length > 0);
     const out: System = { ...ctx.root, configurations: next };
     return accept(out);
@@ -83,7 +90,9 @@ export function configValueProblem(flat: FlatModel, catalog: Catalog, block: str
   if (b === undefined || conf === undefined || !(key in conf.config)) return undefined;
   const one: FlatModel = { ...flat, blocks: [b], configurations: [conf], connections: [] };
   const found = check(one, catalog).find(
-    (d) => (d.code === 'config-value' || d.code === 'unknown-config') && (d.message.includes(`config '${key}':`) || d.message.endsWith(`config '${key}'`) || d.message.includes(`config '${key}' needs`)),
+    (d) =>
+      (d.code === 'config-value' || d.code === 'unknown-config') &&
+      (d.message.includes(`config '${key}':`) || d.message.endsWith(`config '${key}'`) || d.message.includes(`config '${key}' needs`)),
   );
   return found === undefined ? undefined : { reason: found.message, path };
 }

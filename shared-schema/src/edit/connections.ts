@@ -40,7 +40,12 @@ export function connect(ctx: EditContext, args: { src: string; tgt: string }): E
   const toPort = parsePortRef(args.tgt)?.port !== undefined;
   const driver = toPort ? ctx.flat.connections.find((c) => c.tgt === args.tgt) : ctx.flat.connections.find((c) => c.src === args.src && c.tgt === args.tgt);
   if (driver !== undefined) {
-    return refuse(driver.src === args.src ? `'${args.src}' is already connected to '${args.tgt}'` : `input '${args.tgt}' is already driven by '${driver.src ?? driver.type ?? '?'}'`, `${path}.tgt`);
+    return refuse(
+      driver.src === args.src
+        ? `'${args.src}' is already connected to '${args.tgt}'`
+        : `input '${args.tgt}' is already driven by '${driver.src ?? driver.type ?? '?'}'`,
+      `${path}.tgt`,
+    );
   }
   // The root's remove entry would delete an own connection with these ends (the first in collection
   // order is the root's own, rule book 4.4) and leave the inherited one: drawing it again restores it.
@@ -67,7 +72,8 @@ export function connectionProblem(flat: FlatModel, catalog: Catalog, src: string
 
 /** Deletes a connection by its ends: the root's own one, or an inherited one by a `remove` entry. */
 export function deleteConnection(ctx: EditContext, args: { src: string | null; tgt: string | null }): EditResult {
-  const same = (c: { src?: string | null | undefined; tgt?: string | null | undefined }): boolean => (c.src ?? null) === args.src && (c.tgt ?? null) === args.tgt;
+  const same = (c: { src?: string | null | undefined; tgt?: string | null | undefined }): boolean =>
+    (c.src ?? null) === args.src && (c.tgt ?? null) === args.tgt;
   const own = ctx.root.connections ?? [];
   if (own.some(same)) return accept({ ...ctx.root, connections: own.filter((c) => !same(c)) });
   const flat = ctx.flat.connections.find(same);
@@ -88,8 +94,13 @@ export function exportPort(ctx: EditContext, args: { src: string; type?: string 
   if (!ctx.flat.blocks.some((b) => b.name === ref.block)) return refuse(`unknown block '${ref.block}'`, `${path}.src`);
   const type = args.type ?? DEFAULT_EXPORT_TYPE;
   const removed = removedAt(ctx, args.src, null);
-  if (removed !== -1) return refuse(`this system removes the connection '${args.src}' -> nil; restore it instead (an export written here would be removed too)`, `$.remove.connections[${removed}]`);
-  if (ctx.flat.connections.some((c) => c.src === args.src && c.tgt === null && c.type === type)) return refuse(`'${args.src}' is already exported to a ${type}`, `${path}.src`);
+  if (removed !== -1)
+    return refuse(
+      `this system removes the connection '${args.src}' -> nil; restore it instead (an export written here would be removed too)`,
+      `$.remove.connections[${removed}]`,
+    );
+  if (ctx.flat.connections.some((c) => c.src === args.src && c.tgt === null && c.type === type))
+    return refuse(`'${args.src}' is already exported to a ${type}`, `${path}.src`);
   const proto = ctx.catalog === undefined ? undefined : findBlockType(ctx.catalog, type);
   if (ctx.catalog !== undefined && proto?.kind !== 'iblock') return refuse(`unknown iblock type '${type}'`, `${path}.type`);
   const root = proto?.module === undefined ? ctx.root : withImports(ctx.root, [proto.module]);
@@ -97,7 +108,10 @@ export function exportPort(ctx: EditContext, args: { src: string; type?: string 
 }
 
 /** Sets the iblock type (undefined: the default) and config (undefined or empty: none) of one of the root's own connections. */
-export function setConnection(ctx: EditContext, args: { src: string | null; tgt: string | null; type?: string | undefined; config?: ConfigMap | undefined }): EditResult {
+export function setConnection(
+  ctx: EditContext,
+  args: { src: string | null; tgt: string | null; type?: string | undefined; config?: ConfigMap | undefined },
+): EditResult {
   const own = ctx.root.connections ?? [];
   const i = own.findIndex((c) => (c.src ?? null) === args.src && (c.tgt ?? null) === args.tgt);
   if (i === -1) {

@@ -1,7 +1,17 @@
 import { describe, expect, it } from 'vitest';
 import { isNameTaken, isOwnBlock, mountNames, withImports } from './context.js';
 
-const flat = { version: 1 as const, imports: [], node_configurations: {}, configurations: [], connections: [], blocks: [{ name: 'a', type: 'x', from: '' }, { name: 'u', type: 'x', from: '' }] };
+const flat = {
+  version: 1 as const,
+  imports: [],
+  node_configurations: {},
+  configurations: [],
+  connections: [],
+  blocks: [
+    { name: 'a', type: 'x', from: '' },
+    { name: 'u', type: 'x', from: '' },
+  ],
+};
 
 describe('edit context', () => {
   it('tells own blocks from those an unnamed merge brings, and knows the mounts in either form', () => {

@@ -46,7 +46,11 @@ export function checkNewName(ctx: EditContext, name: string, path: string): Edit
   if (isNameTaken(ctx, name)) return refuse(`the name '${name}' is already taken`, path);
   // A root-level element the root removes keeps its name: an own one by that name would be removed too.
   const removed = (ctx.root.remove?.blocks ?? []).find((b) => b === name || b.startsWith(`${name}/`));
-  if (removed !== undefined) return refuse(`the name '${name}' is taken by '${removed}', which this system removes (an element by that name would be removed too); restore it or pick another name`, path);
+  if (removed !== undefined)
+    return refuse(
+      `the name '${name}' is taken by '${removed}', which this system removes (an element by that name would be removed too); restore it or pick another name`,
+      path,
+    );
   return undefined;
 }
 

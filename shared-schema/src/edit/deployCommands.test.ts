@@ -43,7 +43,9 @@ describe('bind', () => {
     expect(r.ok && r.deploy).toEqual({
       imports: ['ptrig', 'stdtypes'],
       blocks: [{ name: 'ptrig', type: 'ubx/ptrig' }],
-      configurations: [{ name: 'ptrig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 10, autostop_steps: 200, chain0: [{ b: '#trig', num_steps: 1 }] } }],
+      configurations: [
+        { name: 'ptrig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 10, autostop_steps: 200, chain0: [{ b: '#trig', num_steps: 1 }] } },
+      ],
     });
     expect(r.ok && r.next.composed.flat?.blocks.find((b) => b.name === 'ptrig')).toMatchObject({ type: 'ubx/ptrig', from: '' });
     expect(r.ok && r.next.checked.filter((d) => d.severity === 'error')).toEqual([]);
@@ -52,16 +54,33 @@ describe('bind', () => {
   });
   it('writes what the usc writer writes, which the runtime reads', () => {
     const r = run(bindFifo);
-    expect(r.ok && writeUsc(r.deploy)).toContain('{ name = "ptrig", config = { autostop_steps = 200, chain0 = { { b = "#trig", num_steps = 1 } }, period = { sec = 0, usec = 1000 }, sched_policy = "SCHED_FIFO", sched_priority = 10 } }');
+    expect(r.ok && writeUsc(r.deploy)).toContain(
+      '{ name = "ptrig", config = { autostop_steps = 200, chain0 = { { b = "#trig", num_steps = 1 } }, period = { sec = 0, usec = 1000 }, sched_policy = "SCHED_FIFO", sched_priority = 10 } }',
+    );
   });
   it('refuses an unknown trig, a block that is no candidate and a trig bound already', () => {
-    expect(run({ kind: 'bind', trig: 'nosuch', config: PERIOD })).toEqual({ ok: false, refusal: { reason: "unknown trig 'nosuch'", path: '$.configurations[0].config.chain0' } });
-    expect(run({ kind: 'bind', trig: 'plant', config: PERIOD })).toMatchObject({ ok: false, refusal: { reason: "'plant' is not a trigger candidate (a passive trigger that no other trigger steps)" } });
-    expect(run(bindFifo, { ...bindFifo, name: 'p2' })).toEqual({ ok: false, refusal: { reason: "'trig' is already bound to 'ptrig'", path: '$.configurations[1].config.chain0' } });
+    expect(run({ kind: 'bind', trig: 'nosuch', config: PERIOD })).toEqual({
+      ok: false,
+      refusal: { reason: "unknown trig 'nosuch'", path: '$.configurations[0].config.chain0' },
+    });
+    expect(run({ kind: 'bind', trig: 'plant', config: PERIOD })).toMatchObject({
+      ok: false,
+      refusal: { reason: "'plant' is not a trigger candidate (a passive trigger that no other trigger steps)" },
+    });
+    expect(run(bindFifo, { ...bindFifo, name: 'p2' })).toEqual({
+      ok: false,
+      refusal: { reason: "'trig' is already bound to 'ptrig'", path: '$.configurations[1].config.chain0' },
+    });
   });
   it('refuses a type that is no active trigger, and a name taken', () => {
-    expect(run({ kind: 'bind', trig: 'trig', type: 'ubx/trig', config: {} })).toEqual({ ok: false, refusal: { reason: "'ubx/trig' is not an active trigger (TRIGGER and ACTIVE attributes)", path: '$.blocks[0].type' } });
-    expect(run({ kind: 'bind', trig: 'trig', type: 'ubx/nope', config: {} })).toMatchObject({ ok: false, refusal: { reason: "unknown block type 'ubx/nope'" } });
+    expect(run({ kind: 'bind', trig: 'trig', type: 'ubx/trig', config: {} })).toEqual({
+      ok: false,
+      refusal: { reason: "'ubx/trig' is not an active trigger (TRIGGER and ACTIVE attributes)", path: '$.blocks[0].type' },
+    });
+    expect(run({ kind: 'bind', trig: 'trig', type: 'ubx/nope', config: {} })).toMatchObject({
+      ok: false,
+      refusal: { reason: "unknown block type 'ubx/nope'" },
+    });
     expect(run({ ...bindFifo, name: 'plant' })).toEqual({ ok: false, refusal: { reason: "the name 'plant' is already taken", path: '$.blocks[0].name' } });
   });
   it('refuses a priority out of range for the policy, with the path of the value', () => {
@@ -69,20 +88,38 @@ describe('bind', () => {
       ok: false,
       refusal: { reason: "block 'ptrig': sched_priority 200 out of range for SCHED_FIFO (1..99 expected)", path: '$.configurations[0].config.sched_priority' },
     });
-    expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_RR' } })).toMatchObject({ ok: false, refusal: { reason: "block 'ptrig': sched_priority must be set for SCHED_RR (1..99)" } });
-    expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_priority: 5 } })).toMatchObject({ ok: false, refusal: { reason: "block 'ptrig': sched_priority 5 out of range for SCHED_OTHER (0 expected)" } });
+    expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_RR' } })).toMatchObject({
+      ok: false,
+      refusal: { reason: "block 'ptrig': sched_priority must be set for SCHED_RR (1..99)" },
+    });
+    expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_priority: 5 } })).toMatchObject({
+      ok: false,
+      refusal: { reason: "block 'ptrig': sched_priority 5 out of range for SCHED_OTHER (0 expected)" },
+    });
   });
   it('refuses values of the wrong catalog type before the rules look at them', () => {
     expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_priority: 'high' } })).toEqual({
       ok: false,
-      refusal: { reason: "block 'ptrig' (ubx/ptrig): config 'sched_priority': expected a number (int), got string", path: '$.configurations[0].config.sched_priority' },
+      refusal: {
+        reason: "block 'ptrig' (ubx/ptrig): config 'sched_priority': expected a number (int), got string",
+        path: '$.configurations[0].config.sched_priority',
+      },
     });
-    expect(run({ kind: 'bind', trig: 'trig', config: { period: { sec: 0, msec: 1 } } })).toMatchObject({ ok: false, refusal: { reason: "block 'ptrig' (ubx/ptrig): config 'period': at msec: struct ptrig_period has no field 'msec'" } });
-    expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, nope: 1 } })).toMatchObject({ ok: false, refusal: { reason: "block 'ptrig' (ubx/ptrig): unknown config 'nope'" } });
+    expect(run({ kind: 'bind', trig: 'trig', config: { period: { sec: 0, msec: 1 } } })).toMatchObject({
+      ok: false,
+      refusal: { reason: "block 'ptrig' (ubx/ptrig): config 'period': at msec: struct ptrig_period has no field 'msec'" },
+    });
+    expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, nope: 1 } })).toMatchObject({
+      ok: false,
+      refusal: { reason: "block 'ptrig' (ubx/ptrig): unknown config 'nope'" },
+    });
   });
   it('without a catalog, still keeps the rules', () => {
     const none = (c: DeployCommand) => applyDeployCommand(doc, { path: PATH, system: {} }, c, undefined);
-    expect(none({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 0 } })).toMatchObject({ ok: false, refusal: { path: '$.configurations[0].config.sched_priority' } });
+    expect(none({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 0 } })).toMatchObject({
+      ok: false,
+      refusal: { path: '$.configurations[0].config.sched_priority' },
+    });
     expect(none(bindFifo)).toMatchObject({ ok: true, deploy: { imports: ['ptrig'] } });
   });
 });
@@ -90,7 +127,9 @@ describe('bind', () => {
 describe('rebind and unbind', () => {
   it('changes the values, keeping the chain', () => {
     const r = run(bindFifo, { kind: 'rebind', block: 'ptrig', config: { period: { sec: 0, usec: 2000 }, sched_policy: 'SCHED_OTHER', sched_priority: 0 } });
-    expect(r.ok && r.deploy.configurations).toEqual([{ name: 'ptrig', config: { period: { sec: 0, usec: 2000 }, sched_policy: 'SCHED_OTHER', sched_priority: 0, chain0: [{ b: '#trig', num_steps: 1 }] } }]);
+    expect(r.ok && r.deploy.configurations).toEqual([
+      { name: 'ptrig', config: { period: { sec: 0, usec: 2000 }, sched_policy: 'SCHED_OTHER', sched_priority: 0, chain0: [{ b: '#trig', num_steps: 1 }] } },
+    ]);
   });
   it('keeps the chains a file wrote while the trig stays; another trig gets a chain0 of its own', () => {
     const deploy: System = {
@@ -99,12 +138,23 @@ describe('rebind and unbind', () => {
       configurations: [{ name: 'p', config: { ...PERIOD, num_chains: 2, chain0: [{ b: '#trig', num_steps: 2 }], chain1: [{ b: '#trig', num_steps: 1 }] } }],
     };
     const r = apply(deploy, { kind: 'rebind', block: 'p', config: { period: { sec: 1, usec: 0 }, num_chains: 2 } });
-    expect(r.ok && r.deploy.configurations).toEqual([{ name: 'p', config: { period: { sec: 1, usec: 0 }, num_chains: 2, chain0: [{ b: '#trig', num_steps: 2 }], chain1: [{ b: '#trig', num_steps: 1 }] } }]);
-    expect(apply(deploy, { kind: 'rebind', block: 'p', trig: 'plant', config: PERIOD })).toMatchObject({ ok: false, refusal: { reason: "'plant' is not a trigger candidate (a passive trigger that no other trigger steps)" } });
+    expect(r.ok && r.deploy.configurations).toEqual([
+      { name: 'p', config: { period: { sec: 1, usec: 0 }, num_chains: 2, chain0: [{ b: '#trig', num_steps: 2 }], chain1: [{ b: '#trig', num_steps: 1 }] } },
+    ]);
+    expect(apply(deploy, { kind: 'rebind', block: 'p', trig: 'plant', config: PERIOD })).toMatchObject({
+      ok: false,
+      refusal: { reason: "'plant' is not a trigger candidate (a passive trigger that no other trigger steps)" },
+    });
   });
   it('refuses a change that breaks a rule, and a block the deploy document does not bind', () => {
-    expect(run(bindFifo, { kind: 'rebind', block: 'ptrig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 100 } })).toMatchObject({ ok: false, refusal: { path: '$.configurations[0].config.sched_priority' } });
-    expect(run(bindFifo, { kind: 'rebind', block: 'trig', config: PERIOD })).toMatchObject({ ok: false, refusal: { reason: "'trig' is declared in the system, not in the deploy document" } });
+    expect(run(bindFifo, { kind: 'rebind', block: 'ptrig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 100 } })).toMatchObject({
+      ok: false,
+      refusal: { path: '$.configurations[0].config.sched_priority' },
+    });
+    expect(run(bindFifo, { kind: 'rebind', block: 'trig', config: PERIOD })).toMatchObject({
+      ok: false,
+      refusal: { reason: "'trig' is declared in the system, not in the deploy document" },
+    });
     expect(run({ kind: 'unbind', block: 'nosuch' })).toMatchObject({ ok: false, refusal: { reason: "no binding 'nosuch' in the deploy document" } });
   });
   it('unbinds: the block, its configuration, its connections and its module go', () => {
@@ -122,8 +172,14 @@ describe('exportPort at deploy time', () => {
     expect(ok.ok && ok.deploy).toEqual({ imports: ['mqueue'], connections: [{ src: 'controller.out', type: 'ubx/mqueue' }] });
   });
   it('refuses a port that is no output, with compose() or the catalog saying why', () => {
-    expect(run({ kind: 'exportPort', src: 'plant.msr' })).toMatchObject({ ok: false, refusal: { reason: "port 'plant.msr' is not an output", path: '$.connections[0]' } });
-    expect(run({ kind: 'deleteConnection', src: 'plant.out', tgt: null })).toMatchObject({ ok: false, refusal: { reason: "no connection 'plant.out' -> '-' in the deploy document" } });
+    expect(run({ kind: 'exportPort', src: 'plant.msr' })).toMatchObject({
+      ok: false,
+      refusal: { reason: "port 'plant.msr' is not an output", path: '$.connections[0]' },
+    });
+    expect(run({ kind: 'deleteConnection', src: 'plant.out', tgt: null })).toMatchObject({
+      ok: false,
+      refusal: { reason: "no connection 'plant.out' -> '-' in the deploy document" },
+    });
   });
   it('drops a connection of its own', () => {
     const r = run({ kind: 'exportPort', src: 'controller.out' }, { kind: 'deleteConnection', src: 'controller.out', tgt: null });
@@ -133,12 +189,20 @@ describe('exportPort at deploy time', () => {
 
 describe('compose() of [system, deploy] decides', () => {
   it('refuses a result that does not compose, with its message', () => {
-    const deploy: System = { imports: ['ptrig'], blocks: [{ name: 'x', type: 'ubx/ptrig' }], configurations: [{ name: 'x', config: { chain0: [{ b: '#gone' }] } }] };
+    const deploy: System = {
+      imports: ['ptrig'],
+      blocks: [{ name: 'x', type: 'ubx/ptrig' }],
+      configurations: [{ name: 'x', config: { chain0: [{ b: '#gone' }] } }],
+    };
     expect(apply(deploy, bindFifo)).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("'gone'") } });
     expect(apply({}, { kind: 'exportPort', src: 'gone.out' })).toMatchObject({ ok: false, refusal: { reason: "unknown block 'gone'" } });
   });
   it('a binding whose trig the system no longer has can still be unbound', () => {
-    const deploy: System = { imports: ['ptrig'], blocks: [{ name: 'x', type: 'ubx/ptrig' }], configurations: [{ name: 'x', config: { chain0: [{ b: '#gone' }] } }] };
+    const deploy: System = {
+      imports: ['ptrig'],
+      blocks: [{ name: 'x', type: 'ubx/ptrig' }],
+      configurations: [{ name: 'x', config: { chain0: [{ b: '#gone' }] } }],
+    };
     expect(apply(deploy, { kind: 'unbind', block: 'x' })).toMatchObject({ ok: true, deploy: { blocks: [], configurations: [] } });
   });
 });

@@ -194,7 +194,8 @@ export type DeployApplyResult = { ok: true; deploy: System; next: ComposedDocume
  */
 export function applyDeployCommand(doc: EditDocument, deploy: DeployFile, command: DeployCommand, catalog: Catalog | undefined): DeployApplyResult {
   const system = composeDocument(doc, catalog).composed;
-  if (system.flat === undefined || hasErrors(system.diagnostics)) return { ok: false, refusal: { reason: 'the system does not compose; fix or undo what is wrong first', path: '$' } };
+  if (system.flat === undefined || hasErrors(system.diagnostics))
+    return { ok: false, refusal: { reason: 'the system does not compose; fix or undo what is wrong first', path: '$' } };
   // A deploy document the system no longer composes with (its trig deleted) can still be changed: the result decides.
   const merged = composeDeploy(doc, deploy, catalog).composed;
   const now = merged.flat !== undefined && !hasErrors(merged.diagnostics) ? merged.flat : system.flat;

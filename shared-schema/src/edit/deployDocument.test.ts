@@ -56,7 +56,11 @@ describe('triggerCandidates', () => {
     const files = modelFilesFrom({
       'lib.usc': { system: { imports: ['trig'], blocks: [{ name: 't', type: 'ubx/trig' }] } },
     });
-    const root: System = { subsystems: { a: { load: 'lib.usc' }, b: { load: 'lib.usc' } }, blocks: [{ name: 'top', type: 'ubx/trig' }], configurations: [{ name: 'top', config: { chain0: [{ b: '#a/t' }] } }] };
+    const root: System = {
+      subsystems: { a: { load: 'lib.usc' }, b: { load: 'lib.usc' } },
+      blocks: [{ name: 'top', type: 'ubx/trig' }],
+      configurations: [{ name: 'top', config: { chain0: [{ b: '#a/t' }] } }],
+    };
     const flat = composeDocument({ path: 'root.usc', root, files }, catalog).composed.flat!;
     expect(triggerCandidates(flat, catalog).map((c) => [c.name, c.from])).toEqual([
       ['b/t', 'b'],
@@ -80,7 +84,13 @@ describe('composeDeploy', () => {
 describe('composableWarnings', () => {
   it('warns of an active block in the composition, at the root or in a subsystem', () => {
     const files = modelFilesFrom({ 'sub.usc': { system: { imports: ['ptrig'], blocks: [{ name: 'p', type: 'ubx/ptrig' }] } } });
-    const root: System = { subsystems: { s: { load: 'sub.usc' } }, blocks: [{ name: 'q', type: 'ubx/ptrig' }, { name: 't', type: 'ubx/trig' }] };
+    const root: System = {
+      subsystems: { s: { load: 'sub.usc' } },
+      blocks: [
+        { name: 'q', type: 'ubx/ptrig' },
+        { name: 't', type: 'ubx/trig' },
+      ],
+    };
     const flat = composeDocument({ path: 'root.usc', root, files }, catalog).composed.flat!;
     expect(composableWarnings(flat, catalog).map((w) => w.message)).toEqual([
       "block 'q' (ubx/ptrig) is active but declared in the composition; bind it at deploy time instead, so that the system stays composable",

@@ -56,7 +56,8 @@ export function bindingRuleProblem(config: ConfigMap): { reason: string; key: st
     return { key: 'thread_name', reason: `thread_name '${name}': the kernel keeps at most ${THREAD_NAME_MAX} characters` };
   }
   const stack = scalar(config['stacksize']);
-  if (isInt(stack) && stack !== 0 && stack < STACK_MIN) return { key: 'stacksize', reason: `stacksize ${stack}: 0 (the default) or at least ${STACK_MIN} bytes expected` };
+  if (isInt(stack) && stack !== 0 && stack < STACK_MIN)
+    return { key: 'stacksize', reason: `stacksize ${stack}: 0 (the default) or at least ${STACK_MIN} bytes expected` };
   const autostop = scalar(config['autostop_steps']);
   if (isInt(autostop) && autostop < 0) return { key: 'autostop_steps', reason: `autostop_steps ${autostop}: 0 (never) or a number of cycles expected` };
   const affinity = config['affinity'];

@@ -3,7 +3,13 @@ import type { System } from '../system.js';
 import { modelFilesFrom } from '../usc-reader.js';
 import { composeDocument, documentFiles, removedView } from './document.js';
 
-const LEAF: System = { blocks: [{ name: 'a', type: 'x' }, { name: 'b', type: 'x' }], connections: [{ src: 'a.o', tgt: 'b.i' }] };
+const LEAF: System = {
+  blocks: [
+    { name: 'a', type: 'x' },
+    { name: 'b', type: 'x' },
+  ],
+  connections: [{ src: 'a.o', tgt: 'b.i' }],
+};
 const files = modelFilesFrom({ 'leaf.usc': { system: LEAF } });
 
 describe('the document', () => {
@@ -11,7 +17,9 @@ describe('the document', () => {
     const read = modelFilesFrom({ 'top.usc': { system: { blocks: [] }, text: '-- mine\nreturn bd.system { blocks = {} }\n' } });
     const root = read['top.usc']?.system as System;
     expect(documentFiles({ path: 'top.usc', root, files: read })['top.usc']?.text).toContain('-- mine');
-    expect(documentFiles({ path: 'top.usc', root: { blocks: [] }, files: read })['top.usc']?.text).toBe('local bd = require("blockdiagram")\n\nreturn bd.system {\n  blocks = {},\n}\n');
+    expect(documentFiles({ path: 'top.usc', root: { blocks: [] }, files: read })['top.usc']?.text).toBe(
+      'local bd = require("blockdiagram")\n\nreturn bd.system {\n  blocks = {},\n}\n',
+    );
   });
   it('tells what the root removes: blocks and connections, from the flat model without its removes', () => {
     const doc = { path: 'top.usc', root: { subsystems: { l: { load: 'leaf.usc' } }, remove: { blocks: ['l/a'] } }, files };

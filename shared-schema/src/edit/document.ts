@@ -67,7 +67,13 @@ export function loadCycle(files: ModelFiles, root: string): string[] | undefined
   return walk(root, []);
 }
 
-const NO_POSITIONS = { block: () => undefined, configuration: () => undefined, connection: () => undefined, import: () => undefined, nodeConfiguration: () => undefined };
+const NO_POSITIONS = {
+  block: () => undefined,
+  configuration: () => undefined,
+  connection: () => undefined,
+  import: () => undefined,
+  nodeConfiguration: () => undefined,
+};
 
 /** compose() and, with a catalog, check() of the document; a load cycle is the reader's include-cycle error. Never throws. */
 export function composeDocument(doc: EditDocument, catalog: Catalog | undefined): ComposedDocument {

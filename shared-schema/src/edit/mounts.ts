@@ -9,7 +9,9 @@ import { accept, refuse, type EditResult } from './result.js';
 
 /** The `load` path that names file `to` from file `from` (both under one root): relative to from's directory. */
 export function relativeLoad(from: string, to: string): string {
-  const fromDir = dirName(normalizePath(from)).split('/').filter((s) => s !== '');
+  const fromDir = dirName(normalizePath(from))
+    .split('/')
+    .filter((s) => s !== '');
   const target = normalizePath(to).split('/');
   let common = 0;
   while (common < fromDir.length && common < target.length - 1 && fromDir[common] === target[common]) common++;
@@ -30,7 +32,8 @@ export function mountSubsystem(ctx: EditContext, args: { name: string; load: str
 export function unmountSubsystem(ctx: EditContext, args: { name: string }): EditResult {
   if (!mountNames(ctx.root).includes(args.name)) return refuse(`'${args.name}' is not a subsystem mounted by this system`);
   const kept = keptRefTo(ctx.root, args.name);
-  if (kept !== undefined) return refuse(`'${kept.ref.slice(1)}' of subsystem '${args.name}' is still referenced by ${kept.owner}; change that value first`, kept.path);
+  if (kept !== undefined)
+    return refuse(`'${kept.ref.slice(1)}' of subsystem '${args.name}' is still referenced by ${kept.owner}; change that value first`, kept.path);
   const cleaned: System = dropRefsTo(ctx.root, args.name);
   const subs = ctx.root.subsystems;
   let rest: System['subsystems'];

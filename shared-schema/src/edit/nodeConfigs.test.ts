@@ -35,13 +35,28 @@ describe('node configurations', () => {
     const root: System = { ...ROOT, node_configurations: { steps: { type: 'struct ubx_triggee', config: {} } } };
     expect(apply(root, { kind: 'useNodeConfig', block: 'a', key: 'min_max_config', name: 'steps' })).toEqual({
       ok: false,
-      refusal: { reason: "block 'a' (ubx/random): config 'min_max_config': node configuration '&steps' is of type 'struct ubx_triggee', expected 'struct random_config'", path: '$.configurations[0].config.min_max_config' },
+      refusal: {
+        reason: "block 'a' (ubx/random): config 'min_max_config': node configuration '&steps' is of type 'struct ubx_triggee', expected 'struct random_config'",
+        path: '$.configurations[0].config.min_max_config',
+      },
     });
-    expect(apply(root, { kind: 'useNodeConfig', block: 'a', key: 'min_max_config', name: 'nope' })).toEqual({ ok: false, refusal: { reason: "no node configuration 'nope'", path: '$.node_configurations.nope' } });
+    expect(apply(root, { kind: 'useNodeConfig', block: 'a', key: 'min_max_config', name: 'nope' })).toEqual({
+      ok: false,
+      refusal: { reason: "no node configuration 'nope'", path: '$.node_configurations.nope' },
+    });
     expect(apply(root, { kind: 'addNodeConfig', name: 'end-1', ...RANGE }).ok).toBe(true);
-    expect(apply(root, { kind: 'addNodeConfig', name: '1x', ...RANGE })).toMatchObject({ ok: false, refusal: { reason: "invalid name '1x' (expected [A-Za-z_][A-Za-z0-9_-]*)" } });
-    expect(apply(root, { kind: 'addNodeConfig', name: 'steps', ...RANGE })).toMatchObject({ ok: false, refusal: { reason: "this system has a node configuration 'steps' already" } });
-    expect(apply(root, { kind: 'addNodeConfig', name: 'x', type: 'struct nope', config: {} })).toEqual({ ok: false, refusal: { reason: "unknown type 'struct nope'", path: '$.node_configurations.x.type' } });
+    expect(apply(root, { kind: 'addNodeConfig', name: '1x', ...RANGE })).toMatchObject({
+      ok: false,
+      refusal: { reason: "invalid name '1x' (expected [A-Za-z_][A-Za-z0-9_-]*)" },
+    });
+    expect(apply(root, { kind: 'addNodeConfig', name: 'steps', ...RANGE })).toMatchObject({
+      ok: false,
+      refusal: { reason: "this system has a node configuration 'steps' already" },
+    });
+    expect(apply(root, { kind: 'addNodeConfig', name: 'x', type: 'struct nope', config: {} })).toEqual({
+      ok: false,
+      refusal: { reason: "unknown type 'struct nope'", path: '$.node_configurations.x.type' },
+    });
   });
   it('the one closest to the root wins: a node configuration of the root overrides a subsystem one of the same name', () => {
     const root: System = { subsystems: { l: { load: 'leaf.usc' } } };
@@ -52,15 +67,24 @@ describe('node configurations', () => {
     const back = over.ok ? apply(over.root, { kind: 'removeNodeConfig', name: 'lim' }) : over;
     expect(back.ok && back.root).toEqual(root);
     expect(back.ok && back.next.composed.flat?.node_configurations['lim']?.from).toBe('l');
-    expect(apply(root, { kind: 'removeNodeConfig', name: 'lim' })).toMatchObject({ ok: false, refusal: { reason: "node configuration 'lim' is declared in subsystem 'l': it is changed by overriding it here" } });
+    expect(apply(root, { kind: 'removeNodeConfig', name: 'lim' })).toMatchObject({
+      ok: false,
+      refusal: { reason: "node configuration 'lim' is declared in subsystem 'l': it is changed by overriding it here" },
+    });
   });
   it('refuses a change that does not fit where it is used: another type, or a value its type refuses', () => {
     const root: System = { subsystems: { l: { load: 'leaf.usc' } } };
     expect(apply(root, { kind: 'setNodeConfig', name: 'lim', type: 'double', config: 1 })).toMatchObject({
       ok: false,
-      refusal: { reason: "block 'l/rnd' (ubx/random): config 'min_max_config': node configuration '&lim' is of type 'double', expected 'struct random_config'", path: '$.node_configurations.lim' },
+      refusal: {
+        reason: "block 'l/rnd' (ubx/random): config 'min_max_config': node configuration '&lim' is of type 'double', expected 'struct random_config'",
+        path: '$.node_configurations.lim',
+      },
     });
-    expect(apply(root, { kind: 'addNodeConfig', name: 'lim', type: 'struct random_config', config: { min: 'x' } })).toMatchObject({ ok: false, refusal: { reason: expect.stringContaining("config 'min_max_config': at min:") } });
+    expect(apply(root, { kind: 'addNodeConfig', name: 'lim', type: 'struct random_config', config: { min: 'x' } })).toMatchObject({
+      ok: false,
+      refusal: { reason: expect.stringContaining("config 'min_max_config': at min:") },
+    });
   });
   it('refuses removing one that a value still uses (compose() reason)', () => {
     const root: System = { ...ROOT, node_configurations: { range: RANGE }, configurations: [{ name: 'a', config: { min_max_config: '&range' } }] };
@@ -81,15 +105,24 @@ describe('a node configuration for a length config of a connected port', () => {
   const SHAPE_CODES = new Set(['port-mismatch', 'unknown-port', 'config-value']);
   const root: System = {
     imports: ['stdtypes', 'ramp_double', 'saturation_double', 'lfds_cyclic'],
-    blocks: [{ name: 'r', type: 'ubx/ramp_double' }, { name: 's', type: 'ubx/saturation_double' }],
+    blocks: [
+      { name: 'r', type: 'ubx/ramp_double' },
+      { name: 's', type: 'ubx/saturation_double' },
+    ],
     node_configurations: { len: { type: 'long', config: 2 } },
-    configurations: [{ name: 'r', config: { data_len: 2 } }, { name: 's', config: { data_len: 2 } }],
+    configurations: [
+      { name: 'r', config: { data_len: 2 } },
+      { name: 's', config: { data_len: 2 } },
+    ],
     connections: [{ src: 'r.out', tgt: 's.in' }],
   };
 
   it('is accepted when its value gives the length the other end has (check() and ubx-launch size the port by it)', () => {
     const used = apply(root, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' });
-    expect(used.ok && used.root.configurations).toEqual([{ name: 'r', config: { data_len: '&len' } }, { name: 's', config: { data_len: 2 } }]);
+    expect(used.ok && used.root.configurations).toEqual([
+      { name: 'r', config: { data_len: '&len' } },
+      { name: 's', config: { data_len: 2 } },
+    ]);
     expect(used.ok && used.next.checked.filter((d) => SHAPE_CODES.has(d.code))).toEqual([]);
   });
 
@@ -98,7 +131,8 @@ describe('a node configuration for a length config of a connected port', () => {
     expect(apply(three, { kind: 'useNodeConfig', block: 'r', key: 'data_len', name: 'len' })).toEqual({
       ok: false,
       refusal: {
-        reason: "the change would break a connection: connection 'r.out' -> 's.in': 'r.out' is double[3] but 's.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
+        reason:
+          "the change would break a connection: connection 'r.out' -> 's.in': 'r.out' is double[3] but 's.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
         path: '$.configurations[0].config.data_len',
       },
     });
@@ -106,11 +140,18 @@ describe('a node configuration for a length config of a connected port', () => {
   });
 
   it('cannot change to a value that breaks a connection where it is used', () => {
-    const used: System = { ...root, configurations: [{ name: 'r', config: { data_len: '&len' } }, { name: 's', config: { data_len: 2 } }] };
+    const used: System = {
+      ...root,
+      configurations: [
+        { name: 'r', config: { data_len: '&len' } },
+        { name: 's', config: { data_len: 2 } },
+      ],
+    };
     expect(apply(used, { kind: 'setNodeConfig', name: 'len', config: 3 })).toEqual({
       ok: false,
       refusal: {
-        reason: "the change would break a connection: connection 'r.out' -> 's.in': 'r.out' is double[3] but 's.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
+        reason:
+          "the change would break a connection: connection 'r.out' -> 's.in': 'r.out' is double[3] but 's.in' is double[2] (to change both ends, delete the connection, change them, connect again)",
         path: '$.node_configurations.len',
       },
     });
@@ -120,9 +161,15 @@ describe('a node configuration for a length config of a connected port', () => {
   it('as a type config (cconst type_name) types the value and the port by its value', () => {
     const c: System = {
       imports: ['stdtypes', 'cconst', 'math_double', 'lfds_cyclic'],
-      blocks: [{ name: 'c', type: 'ubx/cconst' }, { name: 'f', type: 'ubx/math_double' }],
+      blocks: [
+        { name: 'c', type: 'ubx/cconst' },
+        { name: 'f', type: 'ubx/math_double' },
+      ],
       node_configurations: { elem: { type: 'char', config: 'double' }, size: { type: 'long', config: 2 } },
-      configurations: [{ name: 'c', config: { type_name: 'double', value: 1 } }, { name: 'f', config: { func: 'sin' } }],
+      configurations: [
+        { name: 'c', config: { type_name: 'double', value: 1 } },
+        { name: 'f', config: { func: 'sin' } },
+      ],
       connections: [{ src: 'c.out', tgt: 'f.x' }],
     };
     const used = apply(c, { kind: 'useNodeConfig', block: 'c', key: 'type_name', name: 'elem' });

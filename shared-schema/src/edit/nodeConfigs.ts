@@ -52,7 +52,12 @@ export function removeNodeConfig(ctx: EditContext, args: { name: string }): Edit
   const own = ctx.root.node_configurations ?? {};
   if (own[args.name] === undefined) {
     const from = ctx.flat.node_configurations[args.name]?.from;
-    return refuse(from === undefined ? `no node configuration '${args.name}'` : `node configuration '${args.name}' is declared in subsystem '${from}': it is changed by overriding it here`, pathOf(args.name));
+    return refuse(
+      from === undefined
+        ? `no node configuration '${args.name}'`
+        : `node configuration '${args.name}' is declared in subsystem '${from}': it is changed by overriding it here`,
+      pathOf(args.name),
+    );
   }
   const rest = Object.fromEntries(Object.entries(own).filter(([k]) => k !== args.name));
   const out: System = { ...ctx.root, node_configurations: rest };
@@ -98,7 +103,13 @@ export function nodeConfigUseProblem(flat: FlatModel, catalog: Catalog, name: st
   if (users.length === 0) return undefined;
   const names = new Set(users.map((c) => c.name));
   const one: FlatModel = { ...flat, blocks: flat.blocks.filter((b) => names.has(b.name)), configurations: users, connections: [] };
-  const found = check(one, catalog).find((d) => d.code === 'config-value' && users.some((c) => Object.entries(c.config).some(([k, v]) => v === `&${name}` && d.message.startsWith(`block '${c.name}' `) && d.message.includes(`config '${k}':`))));
+  const found = check(one, catalog).find(
+    (d) =>
+      d.code === 'config-value' &&
+      users.some((c) =>
+        Object.entries(c.config).some(([k, v]) => v === `&${name}` && d.message.startsWith(`block '${c.name}' `) && d.message.includes(`config '${k}':`)),
+      ),
+  );
   if (found !== undefined) return { reason: found.message, path };
   return shapedConnectionProblem(flat, catalog, name, users, path);
 }
@@ -117,5 +128,7 @@ function shapedConnectionProblem(flat: FlatModel, catalog: Catalog, name: string
   const shaped = flat.connections.filter((k) => (k.src !== null && ports.has(k.src)) || (k.tgt !== null && ports.has(k.tgt)));
   if (shaped.length === 0) return undefined;
   const found = check({ ...flat, connections: shaped }, catalog).find((d) => d.code === 'port-mismatch');
-  return found === undefined ? undefined : { reason: `the change would break a connection: ${found.message} (to change both ends, delete the connection, change them, connect again)`, path };
+  return found === undefined
+    ? undefined
+    : { reason: `the change would break a connection: ${found.message} (to change both ends, delete the connection, change them, connect again)`, path };
 }

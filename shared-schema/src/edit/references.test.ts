@@ -5,9 +5,22 @@ import { dropRefsTo, mapBlockRefs, tidyRemove } from './references.js';
 const ROOT: System = {
   configurations: [
     { name: 'a', config: { target: '#b', list: ['#b', 'b'] } },
-    { name: 't', config: { chain0: [{ b: '#b', num_steps: 1 }, { b: '#m/x', num_steps: 2 }], chain1: [{ b: '#b' }] } },
+    {
+      name: 't',
+      config: {
+        chain0: [
+          { b: '#b', num_steps: 1 },
+          { b: '#m/x', num_steps: 2 },
+        ],
+        chain1: [{ b: '#b' }],
+      },
+    },
   ],
-  connections: [{ src: 'b.out', tgt: 'm/x.in', type: 'ubx/lfds_cyclic', config: { buffer_len: 2 } }, { src: 'b.out', type: 'ubx/mqueue' }, { src: 'c.o', tgt: 'a.i' }],
+  connections: [
+    { src: 'b.out', tgt: 'm/x.in', type: 'ubx/lfds_cyclic', config: { buffer_len: 2 } },
+    { src: 'b.out', type: 'ubx/mqueue' },
+    { src: 'c.o', tgt: 'a.i' },
+  ],
   schedules: [{ trig: 't', plugin: 'dataflow', blocks: ['b', 'c'] }],
   remove: { blocks: ['m/y'], connections: [{ src: 'm/x.o', tgt: 'b.i' }], configurations: [{ name: 'm/x', keys: ['k'] }] },
 };
@@ -17,9 +30,22 @@ describe('block references of a root', () => {
     const r = mapBlockRefs(ROOT, (b) => (b === 'b' ? 'bee' : b));
     expect(r.configurations).toEqual([
       { name: 'a', config: { target: '#bee', list: ['#bee', 'b'] } },
-      { name: 't', config: { chain0: [{ b: '#bee', num_steps: 1 }, { b: '#m/x', num_steps: 2 }], chain1: [{ b: '#bee' }] } },
+      {
+        name: 't',
+        config: {
+          chain0: [
+            { b: '#bee', num_steps: 1 },
+            { b: '#m/x', num_steps: 2 },
+          ],
+          chain1: [{ b: '#bee' }],
+        },
+      },
     ]);
-    expect(r.connections?.map((c) => [c.src, c.tgt])).toEqual([['bee.out', 'm/x.in'], ['bee.out', undefined], ['c.o', 'a.i']]);
+    expect(r.connections?.map((c) => [c.src, c.tgt])).toEqual([
+      ['bee.out', 'm/x.in'],
+      ['bee.out', undefined],
+      ['c.o', 'a.i'],
+    ]);
     expect(r.connections?.[0]).toEqual({ src: 'bee.out', tgt: 'm/x.in', type: 'ubx/lfds_cyclic', config: { buffer_len: 2 } });
     expect(r.schedules).toEqual([{ trig: 't', plugin: 'dataflow', blocks: ['bee', 'c'] }]);
     expect(r.remove?.connections).toEqual([{ src: 'm/x.o', tgt: 'bee.i' }]);

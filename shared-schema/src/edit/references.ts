@@ -106,7 +106,10 @@ export function mapBlockRefs(system: System, f: RefMap): System {
       });
     }
     if (r.connections !== undefined) {
-      remove.connections = r.connections.map((c) => mapConnection(c, f)).filter(present).map(connectionEnds);
+      remove.connections = r.connections
+        .map((c) => mapConnection(c, f))
+        .filter(present)
+        .map(connectionEnds);
     }
     out.remove = tidyRemove(remove);
     if (out.remove === undefined) delete out.remove;
@@ -115,12 +118,21 @@ export function mapBlockRefs(system: System, f: RefMap): System {
 }
 
 /** The map of a block renamed from `name` to `to`. */
-export const renamedBlock = (name: string, to: string): RefMap => (b) => (b === name ? to : b);
+export const renamedBlock =
+  (name: string, to: string): RefMap =>
+  (b) =>
+    b === name ? to : b;
 
 /** The map of a mount renamed from `name` to `to`: every block below it moves along. */
-export const renamedMount = (name: string, to: string): RefMap => (b) => (b.startsWith(`${name}/`) ? `${to}/${b.slice(name.length + 1)}` : b);
+export const renamedMount =
+  (name: string, to: string): RefMap =>
+  (b) =>
+    b.startsWith(`${name}/`) ? `${to}/${b.slice(name.length + 1)}` : b;
 
-const under = (block: string): RefMap => (b) => (b === block || b.startsWith(`${block}/`) ? null : b);
+const under =
+  (block: string): RefMap =>
+  (b) =>
+    b === block || b.startsWith(`${block}/`) ? null : b;
 
 /** Drops every reference to `block` or to a block below it (a mount path). */
 export function dropRefsTo(system: System, block: string): System {
@@ -162,10 +174,24 @@ function keptIn(v: JsonValue, f: RefMap, path: string): { ref: string; path: str
  */
 export function keptRef(system: System, f: RefMap): KeptRef | undefined {
   const places: [JsonValue, string, string][] = [
-    ...(system.configurations ?? []).flatMap((c, i) => Object.entries(c.config).map(([k, v]): [JsonValue, string, string] => [v, `$.configurations[${i}].config.${k}`, `config '${k}' of '${c.name}'`])),
-    ...(system.connections ?? []).map((c, i): [JsonValue, string, string] => [c.config ?? {}, `$.connections[${i}].config`, `the config of connection '${c.src ?? 'nil'}' -> '${c.tgt ?? 'nil'}'`]),
-    ...Object.entries(system.node_configurations ?? {}).map(([n, c]): [JsonValue, string, string] => [c.config, `$.node_configurations.${n}.config`, `node configuration '${n}'`]),
-    ...(system.schedules ?? []).map((sc, i): [JsonValue, string, string] => [sc.options ?? {}, `$.schedules[${i}].options`, `the options of the schedule of '${sc.trig}'`]),
+    ...(system.configurations ?? []).flatMap((c, i) =>
+      Object.entries(c.config).map(([k, v]): [JsonValue, string, string] => [v, `$.configurations[${i}].config.${k}`, `config '${k}' of '${c.name}'`]),
+    ),
+    ...(system.connections ?? []).map((c, i): [JsonValue, string, string] => [
+      c.config ?? {},
+      `$.connections[${i}].config`,
+      `the config of connection '${c.src ?? 'nil'}' -> '${c.tgt ?? 'nil'}'`,
+    ]),
+    ...Object.entries(system.node_configurations ?? {}).map(([n, c]): [JsonValue, string, string] => [
+      c.config,
+      `$.node_configurations.${n}.config`,
+      `node configuration '${n}'`,
+    ]),
+    ...(system.schedules ?? []).map((sc, i): [JsonValue, string, string] => [
+      sc.options ?? {},
+      `$.schedules[${i}].options`,
+      `the options of the schedule of '${sc.trig}'`,
+    ]),
   ];
   for (const [v, path, owner] of places) {
     const found = keptIn(v, f, path);

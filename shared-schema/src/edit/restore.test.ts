@@ -7,7 +7,15 @@ import { applyCommand, type Command } from './commands.js';
 import { openDocument } from './document.js';
 
 const catalog = CatalogSchema.parse(JSON.parse(readFileSync(new URL('../../../examples/catalog.json', import.meta.url), 'utf8')));
-const LEAF: System = { imports: ['stdtypes', 'random'], blocks: [{ name: 'rnd', type: 'ubx/random' }, { name: 'r2', type: 'ubx/random' }], configurations: [{ name: 'rnd', config: { loglevel: 1, min_max_config: { min: 0, max: 1 } } }], connections: [{ src: 'rnd.rnd', tgt: 'r2.seed' }] };
+const LEAF: System = {
+  imports: ['stdtypes', 'random'],
+  blocks: [
+    { name: 'rnd', type: 'ubx/random' },
+    { name: 'r2', type: 'ubx/random' },
+  ],
+  configurations: [{ name: 'rnd', config: { loglevel: 1, min_max_config: { min: 0, max: 1 } } }],
+  connections: [{ src: 'rnd.rnd', tgt: 'r2.seed' }],
+};
 const files = modelFilesFrom({ 'leaf.usc': { system: LEAF } });
 const apply = (root: System, c: Command) => {
   const { doc, current } = openDocument({ path: 'top.usc', root, files }, catalog);
@@ -40,7 +48,10 @@ describe('restore into an input connected anew', () => {
     const connected = apply(root, { kind: 'connect', src: 'a.rnd', tgt: 'l/r2.seed' });
     expect(connected.ok).toBe(true);
     const r = connected.ok ? apply(connected.root, { kind: 'restore', what: { kind: 'block', name: 'l/rnd' } }) : connected;
-    expect(r).toEqual({ ok: false, refusal: { reason: "input 'l/r2.seed' would be driven by both 'a.rnd' and 'l/rnd.rnd'; delete one of these connections first", path: '$' } });
+    expect(r).toEqual({
+      ok: false,
+      refusal: { reason: "input 'l/r2.seed' would be driven by both 'a.rnd' and 'l/rnd.rnd'; delete one of these connections first", path: '$' },
+    });
   });
 });
 

@@ -22,7 +22,8 @@ export function restoreRemoved(ctx: EditContext, what: RemovedElement): EditResu
     next.connections = (r.connections ?? []).filter((c) => !same(c));
   } else {
     const list = r.configurations ?? [];
-    const hit = (c: { name: string; keys?: string[] | undefined }): boolean => c.name === what.name && (what.key === undefined || c.keys === undefined || c.keys.includes(what.key));
+    const hit = (c: { name: string; keys?: string[] | undefined }): boolean =>
+      c.name === what.name && (what.key === undefined || c.keys === undefined || c.keys.includes(what.key));
     if (!list.some(hit)) return refuse(`configuration of '${what.name}' is not removed here`, '$.remove.configurations');
     next.configurations = list.flatMap((c) => {
       if (!hit(c)) return [c];

@@ -19,7 +19,9 @@ const PORT_CODES = new Set(['unknown-port', 'port-direction', 'port-mismatch', '
 export function brokenConnection(current: ComposedDocument, next: ComposedDocument, path: string): Refusal | undefined {
   const before = new Set(current.checked.filter((d) => PORT_CODES.has(d.code)).map((d) => d.message));
   const found = next.checked.find((d) => PORT_CODES.has(d.code) && !before.has(d.message));
-  return found === undefined ? undefined : { reason: `the change would break a connection: ${found.message} (to change both ends, delete the connection, change them, connect again)`, path };
+  return found === undefined
+    ? undefined
+    : { reason: `the change would break a connection: ${found.message} (to change both ends, delete the connection, change them, connect again)`, path };
 }
 
 /**
@@ -47,7 +49,9 @@ function selfStepping(flat: FlatModel, catalog: Catalog | undefined): string[] {
   return flat.configurations.flatMap((c) => {
     if (!isTrig({ flat, catalog }, c.name)) return [];
     return Object.entries(c.config).flatMap(([k, v]) =>
-      /^chain[0-9]+$/.test(k) && Array.isArray(v) && v.some((e) => typeof e === 'object' && !Array.isArray(e) && e['b'] === `#${c.name}`) ? [`${c.name}.${k}`] : [],
+      /^chain[0-9]+$/.test(k) && Array.isArray(v) && v.some((e) => typeof e === 'object' && !Array.isArray(e) && e['b'] === `#${c.name}`)
+        ? [`${c.name}.${k}`]
+        : [],
     );
   });
 }
@@ -60,4 +64,3 @@ export function stepsItself(current: ComposedDocument, next: ComposedDocument, c
   const [trig, chain] = [found.slice(0, found.lastIndexOf('.')), found.slice(found.lastIndexOf('.') + 1)];
   return { reason: `${chain} of '${trig}' would step '${trig}' itself: a trigger cannot step itself`, path: '$' };
 }
-

@@ -29,9 +29,13 @@ function commandsFor(doc: EditDocument, flat: NonNullable<ReturnType<typeof comp
   const inheritedValue = flat.configurations.find((c) => Object.values(c.from).some((f) => f !== ''));
   const trig = flat.blocks.find((b) => b.type === 'ubx/trig' && own.has(b.name));
   const withLoglevel = flat.blocks.find((b) => b.type === 'ubx/random');
-  const out: Command[] = [{ kind: 'addBlock', type: 'ubx/random' }, { kind: 'setConfig', block: 'random', key: 'min_max_config', value: { min: 1, max: 2 } }];
+  const out: Command[] = [
+    { kind: 'addBlock', type: 'ubx/random' },
+    { kind: 'setConfig', block: 'random', key: 'min_max_config', value: { min: 1, max: 2 } },
+  ];
   if (withLoglevel !== undefined) out.push({ kind: 'setConfig', block: withLoglevel.name, key: 'loglevel', value: 2 });
-  if (inheritedValue !== undefined) out.push({ kind: 'clearConfig', block: inheritedValue.name, key: Object.keys(inheritedValue.from).find((k) => inheritedValue.from[k] !== '') as string });
+  if (inheritedValue !== undefined)
+    out.push({ kind: 'clearConfig', block: inheritedValue.name, key: Object.keys(inheritedValue.from).find((k) => inheritedValue.from[k] !== '') as string });
   if (inherited !== undefined) out.push({ kind: 'deleteBlock', name: inherited.name });
   const first = flat.connections[0];
   if (first !== undefined) out.push({ kind: 'deleteConnection', src: first.src, tgt: first.tgt });
@@ -40,7 +44,8 @@ function commandsFor(doc: EditDocument, flat: NonNullable<ReturnType<typeof comp
   // Node configurations: a new one used by a block, an existing one changed (an override when inherited).
   out.push({ kind: 'addNodeConfig', name: 'edit_range', type: 'struct random_config', config: { min: 2, max: 9 } });
   out.push({ kind: 'useNodeConfig', block: 'random', key: 'min_max_config', name: 'edit_range' });
-  for (const [name, n] of Object.entries(flat.node_configurations)) if (n.type === 'struct random_config') out.push({ kind: 'setNodeConfig', name, config: { min: 1, max: 4 } });
+  for (const [name, n] of Object.entries(flat.node_configurations))
+    if (n.type === 'struct random_config') out.push({ kind: 'setNodeConfig', name, config: { min: 1, max: 4 } });
   return out;
 }
 
@@ -55,7 +60,12 @@ describe('commands on the examples, exported and read back', () => {
       expect(flat).toBeDefined();
       let applied = 0;
       for (const command of commandsFor(doc, flat as NonNullable<typeof flat>)) {
-        const r = applyCommand(doc, current, command.kind === 'mount' ? { ...command, load: path.startsWith('composition/') ? 'pipeline.usc' : '../../composition/pipeline.usc' } : command, catalog);
+        const r = applyCommand(
+          doc,
+          current,
+          command.kind === 'mount' ? { ...command, load: path.startsWith('composition/') ? 'pipeline.usc' : '../../composition/pipeline.usc' } : command,
+          catalog,
+        );
         if (!r.ok) continue;
         applied++;
         doc = { ...doc, root: r.root };
@@ -102,7 +112,15 @@ describe('the round trip of names that need quoting, unicode and the cases revie
       { kind: 'useNodeConfig', block: 'nil', key: 'min_max_config', name: 'then' },
       { kind: 'setConfig', block: 'end/sine', key: 'func', value: 'cos' },
       { kind: 'setConfig', block: 'local', key: 'tstats_profile_path', value: 'Grüße ✓ 😀 \u0001\u007f "q" \\ end' },
-      { kind: 'setChain', trig: 'local', items: [{ block: 'nil', num_steps: 1 }, { block: 'end/trig', num_steps: 1 }, { block: 'a-b/trig', num_steps: 2 }] },
+      {
+        kind: 'setChain',
+        trig: 'local',
+        items: [
+          { block: 'nil', num_steps: 1 },
+          { block: 'end/trig', num_steps: 1 },
+          { block: 'a-b/trig', num_steps: 2 },
+        ],
+      },
       { kind: 'deleteBlock', name: 'a-b/debug' },
       { kind: 'renameMount', name: 'end', to: 'repeat' },
       { kind: 'renameBlock', name: 'nil', to: 'and' },

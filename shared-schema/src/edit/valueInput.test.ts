@@ -51,7 +51,7 @@ describe('parseValueInput: what the usc writer writes reads back', () => {
     expect(parseValueInput('{ [1] = 2 }')).toMatchObject({ ok: false });
   });
   it('reads every value as luaValue writes it', () => {
-    for (const v of [{ 'a-b': 'x\u0002y', end: [1, -0.5, true], 'ключ': 'Grüße ✓' }, ['\t\n', { nil: [] }]]) {
+    for (const v of [{ 'a-b': 'x\u0002y', end: [1, -0.5, true], ключ: 'Grüße ✓' }, ['\t\n', { nil: [] }]]) {
       expect(parseValueInput(luaValue(v))).toEqual({ ok: true, value: v });
     }
   });

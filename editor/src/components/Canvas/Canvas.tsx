@@ -35,7 +35,10 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     return placed.map((n) => (ids.has(n.id) ? { ...n, selected: true } : n));
   }, [placed, selection]);
   const edges = useMemo(
-    () => graph.edges.map((e) => (e.data !== undefined && isSelected(selection, { kind: 'connection', src: e.data.src, tgt: e.data.tgt }) ? { ...e, selected: true } : e)),
+    () =>
+      graph.edges.map((e) =>
+        e.data !== undefined && isSelected(selection, { kind: 'connection', src: e.data.src, tgt: e.data.tgt }) ? { ...e, selected: true } : e,
+      ),
     [graph, selection],
   );
   const editable = doc.document !== undefined;
@@ -89,7 +92,17 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   };
 
   return (
-    <div className="canvas-drop" data-testid="canvas" onDragOver={(e) => { if (droppable) { e.preventDefault(); e.dataTransfer.dropEffect = 'copy'; } }} onDrop={onDrop}>
+    <div
+      className="canvas-drop"
+      data-testid="canvas"
+      onDragOver={(e) => {
+        if (droppable) {
+          e.preventDefault();
+          e.dataTransfer.dropEffect = 'copy';
+        }
+      }}
+      onDrop={onDrop}
+    >
       <ReactFlow
         key={flowKey}
         nodes={nodes}
@@ -126,7 +139,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           const on = (cls: string): boolean => event.target instanceof Element && event.target.closest(cls) !== null;
           if (node.type === 'subsystem' && on('.group-toggle')) store.toggleCollapsed(node.data.path);
           else if (node.type === 'subsystem' && on('.group-remove')) store.apply({ kind: 'unmount', name: node.data.path });
-          else if (node.type === 'block' && node.data.removed === true && on('.block-restore')) store.apply({ kind: 'restore', what: { kind: 'block', name: node.data.name } });
+          else if (node.type === 'block' && node.data.removed === true && on('.block-restore'))
+            store.apply({ kind: 'restore', what: { kind: 'block', name: node.data.name } });
         }}
         onPaneClick={() => store.select(undefined)}
         onError={reportCanvasError}

@@ -4,7 +4,18 @@
 // Port handles show the port's type and length on hover; dragging from an
 // output to an input connects them (the canvas turns it into a command).
 import { Handle, Position, type NodeProps } from '@xyflow/react';
-import { BLOCK_IN, BLOCK_OUT, inHandle, isSmallBlock, outHandle, portRowY, type BlockNode as BlockNodeType, type EndNode as EndNodeType, type GroupNode as GroupNodeType, type PortView } from '../../canvas/layout';
+import {
+  BLOCK_IN,
+  BLOCK_OUT,
+  inHandle,
+  isSmallBlock,
+  outHandle,
+  portRowY,
+  type BlockNode as BlockNodeType,
+  type EndNode as EndNodeType,
+  type GroupNode as GroupNodeType,
+  type PortView,
+} from '../../canvas/layout';
 
 function portTitle(p: PortView): string {
   return p.type === null ? `${p.name}: not in the catalog` : `${p.name}: ${p.type}${p.len === 1 ? '' : `[${p.len}]`}`;
@@ -23,7 +34,13 @@ function PortRow({ port, index, side }: { port: PortView; index: number; side: '
         data-testid="handle"
         data-handle={`${side}:${port.name}`}
       />
-      <span className={`port port-${side}${port.type === null ? ' untyped' : ''}`} style={{ top }} title={portTitle(port)} data-testid="port" data-port={`${side}:${port.name}`}>
+      <span
+        className={`port port-${side}${port.type === null ? ' untyped' : ''}`}
+        style={{ top }}
+        title={portTitle(port)}
+        data-testid="port"
+        data-port={`${side}:${port.name}`}
+      >
         {port.name}
       </span>
     </>
@@ -62,7 +79,8 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
           {data.from === '' ? 'root' : `from ${data.from}`}
           {data.overridden === true && (
             <span className="overridden" data-testid="overridden" title="some of its configuration is set above its own system">
-              {' '}· overridden
+              {' '}
+              · overridden
             </span>
           )}
         </div>
@@ -81,9 +99,20 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
 /** A subsystem; its label's toggle (handled by the canvas's node click) collapses and expands it. */
 export function GroupNode({ data, selected }: NodeProps<GroupNodeType>) {
   return (
-    <div className={`group-node${data.collapsed ? ' collapsed' : ''}${selected ? ' selected' : ''}`} data-testid="subsystem-node" data-path={data.path} data-collapsed={data.collapsed}>
+    <div
+      className={`group-node${data.collapsed ? ' collapsed' : ''}${selected ? ' selected' : ''}`}
+      data-testid="subsystem-node"
+      data-path={data.path}
+      data-collapsed={data.collapsed}
+    >
       <div className="group-label" title={`subsystem mounted at ${data.path}`}>
-        <button type="button" className="group-toggle" data-testid="subsystem-toggle" aria-expanded={!data.collapsed} aria-label={`${data.collapsed ? 'expand' : 'collapse'} ${data.path}`}>
+        <button
+          type="button"
+          className="group-toggle"
+          data-testid="subsystem-toggle"
+          aria-expanded={!data.collapsed}
+          aria-label={`${data.collapsed ? 'expand' : 'collapse'} ${data.path}`}
+        >
           {data.collapsed ? '▸' : '▾'}
         </button>
         {data.path}

@@ -30,7 +30,14 @@ function FieldInput({ field, texts, setText }: { field: BindingField; texts: Rec
         {(field.fields ?? []).map((name) => (
           <label key={name}>
             {name}{' '}
-            <input {...common} data-field={name} aria-label={`${field.key}.${name}`} inputMode="numeric" value={texts[`${field.key}.${name}`] ?? ''} onChange={(e) => setText(`${field.key}.${name}`, e.target.value)} />
+            <input
+              {...common}
+              data-field={name}
+              aria-label={`${field.key}.${name}`}
+              inputMode="numeric"
+              value={texts[`${field.key}.${name}`] ?? ''}
+              onChange={(e) => setText(`${field.key}.${name}`, e.target.value)}
+            />
           </label>
         ))}
       </span>
@@ -48,7 +55,15 @@ function FieldInput({ field, texts, setText }: { field: BindingField; texts: Rec
       </select>
     );
   }
-  return <input {...common} placeholder="default" inputMode={field.input === 'text' ? 'text' : 'numeric'} value={texts[field.key] ?? ''} onChange={(e) => setText(field.key, e.target.value)} />;
+  return (
+    <input
+      {...common}
+      placeholder="default"
+      inputMode={field.input === 'text' ? 'text' : 'numeric'}
+      value={texts[field.key] ?? ''}
+      onChange={(e) => setText(field.key, e.target.value)}
+    />
+  );
 }
 
 export function BindingForm({ trig, types, catalog, binding, onSubmit, onCancel }: BindingFormProps) {

@@ -62,10 +62,19 @@ export function DeployView({ doc, store }: { doc: DocumentState; store: Document
     <div className="deploy-view" data-testid="deploy-view">
       <h2>Deployment</h2>
       <p className="hint">
-        Threads and priorities are bound here, in <code>{view.path}</code>, merged after the system (<code>ubx-launch -c {doc.document.path.slice(doc.document.path.lastIndexOf('/') + 1)},{view.path.slice(view.path.lastIndexOf('/') + 1)}</code>): the composition stays reusable.
+        Threads and priorities are bound here, in <code>{view.path}</code>, merged after the system (
+        <code>
+          ubx-launch -c {doc.document.path.slice(doc.document.path.lastIndexOf('/') + 1)},{view.path.slice(view.path.lastIndexOf('/') + 1)}
+        </code>
+        ): the composition stays reusable.
       </p>
       <div className="deploy-actions">
-        <button type="button" data-testid="deploy-open-beside" onClick={() => void opened(store.openDeploy(view.path))} title={`open ${view.path} (the served file) into the deploy view`}>
+        <button
+          type="button"
+          data-testid="deploy-open-beside"
+          onClick={() => void opened(store.openDeploy(view.path))}
+          title={`open ${view.path} (the served file) into the deploy view`}
+        >
           Open {view.path.slice(view.path.lastIndexOf('/') + 1)}
         </button>
         <button type="button" data-testid="deploy-open-file" onClick={() => file.current?.click()}>
@@ -90,7 +99,14 @@ export function DeployView({ doc, store }: { doc: DocumentState; store: Document
       </div>
       <ProblemNote text={openProblem} testId="deploy-open-problem" />
       <label className="deploy-show">
-        <input type="checkbox" data-testid="deploy-show-merged" checked={doc.showDeployed} disabled={view.merged === undefined} onChange={(e) => store.setShowDeployed(e.target.checked)} /> canvas shows the system with the deploy document merged (read-only)
+        <input
+          type="checkbox"
+          data-testid="deploy-show-merged"
+          checked={doc.showDeployed}
+          disabled={view.merged === undefined}
+          onChange={(e) => store.setShowDeployed(e.target.checked)}
+        />{' '}
+        canvas shows the system with the deploy document merged (read-only)
       </label>
 
       {view.warnings.length > 0 && (
@@ -187,7 +203,12 @@ export function DeployView({ doc, store }: { doc: DocumentState; store: Document
             </option>
           ))}
         </select>
-        <button type="button" data-testid="deploy-export-add" disabled={exportSrc === ''} onClick={() => store.applyDeploy({ kind: 'exportPort', src: exportSrc }) === undefined && setExportSrc('')}>
+        <button
+          type="button"
+          data-testid="deploy-export-add"
+          disabled={exportSrc === ''}
+          onClick={() => store.applyDeploy({ kind: 'exportPort', src: exportSrc }) === undefined && setExportSrc('')}
+        >
           → mqueue
         </button>
       </div>

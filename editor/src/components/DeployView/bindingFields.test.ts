@@ -32,16 +32,38 @@ describe('bindingFields', () => {
 
 describe('fieldValues and fieldTexts', () => {
   it('make a config of what was typed (empty fields unset) and show it again', () => {
-    const texts = { 'period.sec': '0', 'period.usec': '1000', sched_policy: 'SCHED_FIFO', sched_priority: '10', affinity: '0, 1', thread_name: 'ctl', autostop_steps: '' };
+    const texts = {
+      'period.sec': '0',
+      'period.usec': '1000',
+      sched_policy: 'SCHED_FIFO',
+      sched_priority: '10',
+      affinity: '0, 1',
+      thread_name: 'ctl',
+      autostop_steps: '',
+    };
     const r = fieldValues(fields, texts);
-    expect(r).toEqual({ ok: true, config: { period: { sec: 0, usec: 1000 }, sched_policy: 'SCHED_FIFO', sched_priority: 10, affinity: [0, 1], thread_name: 'ctl' } });
-    expect(r.ok && fieldTexts(fields, r.config)).toMatchObject({ 'period.sec': '0', 'period.usec': '1000', sched_priority: '10', affinity: '0, 1', thread_name: 'ctl', autostop_steps: '' });
+    expect(r).toEqual({
+      ok: true,
+      config: { period: { sec: 0, usec: 1000 }, sched_policy: 'SCHED_FIFO', sched_priority: 10, affinity: [0, 1], thread_name: 'ctl' },
+    });
+    expect(r.ok && fieldTexts(fields, r.config)).toMatchObject({
+      'period.sec': '0',
+      'period.usec': '1000',
+      sched_priority: '10',
+      affinity: '0, 1',
+      thread_name: 'ctl',
+      autostop_steps: '',
+    });
     expect(fieldValues(fields, { affinity: '{ 2, 3 }' })).toEqual({ ok: true, config: { affinity: [2, 3] } });
   });
   it('say why text is no value, per field', () => {
     expect(fieldValues(fields, { sched_priority: 'high', 'period.usec': '1ms', affinity: 'a, b' })).toEqual({
       ok: false,
-      problems: { period: "period.usec: '1ms' is not a number", sched_priority: "'high' is not a number (int)", affinity: "'a, b' is not a list of numbers (int[])" },
+      problems: {
+        period: "period.usec: '1ms' is not a number",
+        sched_priority: "'high' is not a number (int)",
+        affinity: "'a, b' is not a list of numbers (int[])",
+      },
     });
   });
 });

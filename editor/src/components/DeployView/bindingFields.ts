@@ -36,7 +36,8 @@ export function bindingFields(proto: CatalogBlock, catalog: Catalog | undefined)
 /** What the user typed: one text per field, a struct's as `key.field`. */
 export type FieldTexts = Readonly<Record<string, string>>;
 
-const valueText = (v: JsonValue | undefined): string => (v === undefined ? '' : typeof v === 'string' ? v : Array.isArray(v) ? v.map(valueText).join(', ') : JSON.stringify(v));
+const valueText = (v: JsonValue | undefined): string =>
+  v === undefined ? '' : typeof v === 'string' ? v : Array.isArray(v) ? v.map(valueText).join(', ') : JSON.stringify(v);
 
 /** The texts that show a binding's values. */
 export function fieldTexts(fields: readonly BindingField[], config: ConfigMap): Record<string, string> {
@@ -58,7 +59,10 @@ function numberOf(text: string): number | undefined {
 }
 
 /** The config map of the texts (empty fields are not set), or the problem of each field that holds no value. */
-export function fieldValues(fields: readonly BindingField[], texts: FieldTexts): { ok: true; config: ConfigMap } | { ok: false; problems: Record<string, string> } {
+export function fieldValues(
+  fields: readonly BindingField[],
+  texts: FieldTexts,
+): { ok: true; config: ConfigMap } | { ok: false; problems: Record<string, string> } {
   const config: ConfigMap = {};
   const problems: Record<string, string> = {};
   for (const f of fields) {
@@ -84,9 +88,18 @@ export function fieldValues(fields: readonly BindingField[], texts: FieldTexts):
       else config[f.key] = n;
     } else {
       // A list: `0, 1`, or a Lua table / JSON array.
-      const parsed = /^\s*[[{]/.test(t) ? parseValueInput(t) : { ok: true as const, value: t.split(/[\s,]+/).filter((x) => x !== '').map((x) => numberOf(x) ?? x) };
+      const parsed = /^\s*[[{]/.test(t)
+        ? parseValueInput(t)
+        : {
+            ok: true as const,
+            value: t
+              .split(/[\s,]+/)
+              .filter((x) => x !== '')
+              .map((x) => numberOf(x) ?? x),
+          };
       if (!parsed.ok) problems[f.key] = parsed.reason;
-      else if (Array.isArray(parsed.value) && parsed.value.some((x) => typeof x !== 'number')) problems[f.key] = `'${t.trim()}' is not a list of numbers (${f.type})`;
+      else if (Array.isArray(parsed.value) && parsed.value.some((x) => typeof x !== 'number'))
+        problems[f.key] = `'${t.trim()}' is not a list of numbers (${f.type})`;
       else config[f.key] = parsed.value;
     }
   }

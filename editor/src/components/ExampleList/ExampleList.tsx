@@ -10,11 +10,13 @@ export function ExampleList({ opened, onOpen }: { opened: readonly string[]; onO
   const [examples, setExamples] = useState<[string, string[]][]>([]);
   const [error, setError] = useState<string | null>(null);
   const [merging, setMerging] = useState<ReadonlySet<string>>(new Set());
-  const toggleMerge = (folder: string): void =>
-    setMerging((m) => (m.has(folder) ? new Set([...m].filter((f) => f !== folder)) : new Set([...m, folder])));
+  const toggleMerge = (folder: string): void => setMerging((m) => (m.has(folder) ? new Set([...m].filter((f) => f !== folder)) : new Set([...m, folder])));
 
   useEffect(() => {
-    fetchExampleList().then((names) => setExamples(examplesByFolder(names)), (e: unknown) => setError(String(e)));
+    fetchExampleList().then(
+      (names) => setExamples(examplesByFolder(names)),
+      (e: unknown) => setError(String(e)),
+    );
   }, []);
 
   return (
@@ -38,7 +40,14 @@ export function ExampleList({ opened, onOpen }: { opened: readonly string[]; onO
                   const roots = merge && name !== deploy ? [name, deploy] : [name];
                   return (
                     <li key={name}>
-                      <button type="button" data-testid="example-item" data-name={name} title={roots.join(',')} className={opened[0] === name ? 'opened' : undefined} onClick={() => onOpen(roots)}>
+                      <button
+                        type="button"
+                        data-testid="example-item"
+                        data-name={name}
+                        title={roots.join(',')}
+                        className={opened[0] === name ? 'opened' : undefined}
+                        onClick={() => onOpen(roots)}
+                      >
                         {name.slice(folder === '' ? 0 : folder.length + 1)}
                       </button>
                     </li>

@@ -16,7 +16,14 @@ export function BlockActions({ name, own, apply }: { name: string; own: boolean;
       {own && (
         <label>
           name{' '}
-          <input value={draft} data-testid="rename-input" aria-label="block name" onChange={(e) => setDraft(e.target.value)} onBlur={rename} onKeyDown={(e) => e.key === 'Enter' && rename()} />
+          <input
+            value={draft}
+            data-testid="rename-input"
+            aria-label="block name"
+            onChange={(e) => setDraft(e.target.value)}
+            onBlur={rename}
+            onKeyDown={(e) => e.key === 'Enter' && rename()}
+          />
         </label>
       )}
       <button type="button" className="danger" data-testid="delete-block" onClick={() => apply({ kind: 'deleteBlock', name })}>

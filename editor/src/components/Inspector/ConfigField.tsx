@@ -66,7 +66,14 @@ export function ConfigField({ block, configKey, value, isString, typeHint, apply
         onBlur={commit}
       />
       {value !== undefined && !readOnly && (
-        <button type="button" className="clear" title="clear this value (an inherited one is removed here)" aria-label={`clear ${configKey}`} data-testid="config-clear" onClick={() => apply({ kind: 'clearConfig', block, key: configKey })}>
+        <button
+          type="button"
+          className="clear"
+          title="clear this value (an inherited one is removed here)"
+          aria-label={`clear ${configKey}`}
+          data-testid="config-clear"
+          onClick={() => apply({ kind: 'clearConfig', block, key: configKey })}
+        >
           ×
         </button>
       )}
@@ -91,7 +98,11 @@ export function ConfigField({ block, configKey, value, isString, typeHint, apply
           ))}
         </select>
       )}
-      {problem !== undefined && <div className="field-problem" data-testid="config-problem">{problem}</div>}
+      {problem !== undefined && (
+        <div className="field-problem" data-testid="config-problem">
+          {problem}
+        </div>
+      )}
     </div>
   );
 }

@@ -6,7 +6,17 @@ import { canonicalJson, parseValueInput, type Catalog, type Command, type Config
 import { useState } from 'react';
 
 /** `declaredType`: the type the root writes (undefined: the default, which a change of the config leaves unwritten). */
-export function ConnectionFields({ connection, declaredType, catalog, apply }: { connection: FlatConnection; declaredType: string | undefined; catalog: Catalog | undefined; apply: (c: Command) => Refusal | undefined }) {
+export function ConnectionFields({
+  connection,
+  declaredType,
+  catalog,
+  apply,
+}: {
+  connection: FlatConnection;
+  declaredType: string | undefined;
+  catalog: Catalog | undefined;
+  apply: (c: Command) => Refusal | undefined;
+}) {
   const shown = Object.keys(connection.config).length === 0 ? '' : canonicalJson(connection.config);
   const [draft, setDraft] = useState<string | undefined>(undefined);
   const [problem, setProblem] = useState<string | undefined>(undefined);
@@ -28,7 +38,11 @@ export function ConnectionFields({ connection, declaredType, catalog, apply }: {
     <div className="connection-fields">
       <label>
         iblock type{' '}
-        <select value={connection.type ?? ''} data-testid="connection-type" onChange={(e) => set(e.target.value === '' ? undefined : e.target.value, connection.config)}>
+        <select
+          value={connection.type ?? ''}
+          data-testid="connection-type"
+          onChange={(e) => set(e.target.value === '' ? undefined : e.target.value, connection.config)}
+        >
           {connection.type === undefined && <option value="">(the iblock end itself)</option>}
           {[...new Set([...(connection.type === undefined ? [] : [connection.type]), ...iblocks])].map((t) => (
             <option key={t} value={t}>
@@ -49,7 +63,11 @@ export function ConnectionFields({ connection, declaredType, catalog, apply }: {
           onKeyDown={(e) => e.key === 'Enter' && commitConfig()}
         />
       </label>
-      {problem !== undefined && <div className="field-problem" data-testid="connection-problem">{problem}</div>}
+      {problem !== undefined && (
+        <div className="field-problem" data-testid="connection-problem">
+          {problem}
+        </div>
+      )}
     </div>
   );
 }

@@ -6,7 +6,17 @@ import { ConnectionFields } from './ConnectionFields';
 import type { ConnectionKey, DocumentState, SourceLine } from '../../store/documentStore';
 import { DeclaredAt } from './DeclaredAt';
 
-export function ConnectionInspector({ doc, picked, onShow, onApply }: { doc: DocumentState; picked: ConnectionKey; onShow: (at: SourceLine) => void; onApply: (c: Command) => Refusal | undefined }) {
+export function ConnectionInspector({
+  doc,
+  picked,
+  onShow,
+  onApply,
+}: {
+  doc: DocumentState;
+  picked: ConnectionKey;
+  onShow: (at: SourceLine) => void;
+  onApply: (c: Command) => Refusal | undefined;
+}) {
   const c = doc.flat?.connections.find((x) => x.src === picked.src && x.tgt === picked.tgt);
   if (c === undefined) return null;
   const declared = doc.positions?.connection(c.src, c.tgt);
@@ -31,7 +41,9 @@ export function ConnectionInspector({ doc, picked, onShow, onApply }: { doc: Doc
         <dt>config</dt>
         <dd data-testid="inspector-config">{Object.keys(c.config).length === 0 ? 'none' : canonicalJson(c.config)}</dd>
       </dl>
-      {own !== undefined && <ConnectionFields key={`${c.src ?? ''}->${c.tgt ?? ''}`} connection={c} declaredType={own.type} catalog={doc.catalog} apply={onApply} />}
+      {own !== undefined && (
+        <ConnectionFields key={`${c.src ?? ''}->${c.tgt ?? ''}`} connection={c} declaredType={own.type} catalog={doc.catalog} apply={onApply} />
+      )}
       {doc.document !== undefined && (
         <button type="button" className="danger" data-testid="delete-connection" onClick={() => onApply({ kind: 'deleteConnection', src: c.src, tgt: c.tgt })}>
           {c.from === '' ? 'Delete connection' : 'Remove here (inherited)'}

@@ -14,7 +14,15 @@ function MountName({ path, onApply }: { path: string; onApply: (c: Command) => R
   return (
     <div className="block-actions">
       <label>
-        name <input value={draft} data-testid="rename-mount" aria-label="mount name" onChange={(e) => setDraft(e.target.value)} onBlur={rename} onKeyDown={(e) => e.key === 'Enter' && rename()} />
+        name{' '}
+        <input
+          value={draft}
+          data-testid="rename-mount"
+          aria-label="mount name"
+          onChange={(e) => setDraft(e.target.value)}
+          onBlur={rename}
+          onKeyDown={(e) => e.key === 'Enter' && rename()}
+        />
       </label>
       {problem !== undefined && <div className="field-problem">{problem}</div>}
     </div>
@@ -31,7 +39,11 @@ export function GroupInspector({ doc, path, onApply }: { doc: DocumentState; pat
       <h3 data-testid="inspector-name">{path}</h3>
       <dl>
         <dt>subsystem</dt>
-        <dd data-testid="inspector-from">{own !== undefined ? `mounted here${own.load !== undefined ? ` from ${own.load}` : ' (inline)'}` : `inherited (mounted in ${parent === '' ? 'an unnamed merge' : parent})`}</dd>
+        <dd data-testid="inspector-from">
+          {own !== undefined
+            ? `mounted here${own.load !== undefined ? ` from ${own.load}` : ' (inline)'}`
+            : `inherited (mounted in ${parent === '' ? 'an unnamed merge' : parent})`}
+        </dd>
         <dt>blocks</dt>
         <dd>{blocks}</dd>
       </dl>

@@ -3,7 +3,17 @@
 // (inherited or overridden), the catalog's configs left at their defaults,
 // its ports, and for a trig its schedule; or the selected connection; or,
 // with several selected, how many and a Delete button (one batch).
-import { configFor, configNames, findBlockType, isTrig, nodeConfigChoices, shapingConfig, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
+import {
+  configFor,
+  configNames,
+  findBlockType,
+  isTrig,
+  nodeConfigChoices,
+  shapingConfig,
+  type Command,
+  type ConfigValue,
+  type Refusal,
+} from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
 import type { DocumentState, DocumentStore, SourceLine } from '../../store/documentStore';
 import { selectionSize } from '../../store/selection';
@@ -23,12 +33,21 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
   const count = selectionSize(doc.selection);
   if (count > 1) {
     const { blocks, groups, connections } = doc.selection;
-    const parts = [[blocks.length, 'block'], [groups.length, 'subsystem'], [connections.length, 'connection']] as const;
+    const parts = [
+      [blocks.length, 'block'],
+      [groups.length, 'subsystem'],
+      [connections.length, 'connection'],
+    ] as const;
     return (
       <section className="inspector" data-testid="inspector">
         <h2>Inspector</h2>
         <h3 data-testid="inspector-selection">{count} selected</h3>
-        <p className="hint" data-testid="inspector-selection-parts">{parts.filter(([n]) => n > 0).map(([n, what]) => `${n} ${what}${n === 1 ? '' : 's'}`).join(', ')}</p>
+        <p className="hint" data-testid="inspector-selection-parts">
+          {parts
+            .filter(([n]) => n > 0)
+            .map(([n, what]) => `${n} ${what}${n === 1 ? '' : 's'}`)
+            .join(', ')}
+        </p>
         {doc.document !== undefined && (
           <button type="button" data-testid="delete-selection" onClick={() => store.deleteSelection()}>
             Delete
@@ -44,8 +63,12 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
     return (
       <section className="inspector" data-testid="inspector">
         <h2>Inspector</h2>
-        <p className="hint">{doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports, a subsystem, or a connection.'}</p>
-        {doc.flat !== undefined && <NodeConfigurations key="node-configurations" flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />}
+        <p className="hint">
+          {doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports, a subsystem, or a connection.'}
+        </p>
+        {doc.flat !== undefined && (
+          <NodeConfigurations key="node-configurations" flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />
+        )}
       </section>
     );
   }
@@ -60,9 +83,22 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
   const proto = (key: string) => (cat === undefined ? undefined : configFor(cat, key, shaping));
   const field = (key: string) => {
     const c = proto(key);
-    const hint = c === undefined ? undefined : `${c.type ?? '?'}${c.max === 0 ? '[]' : c.max === 1 ? '' : `[${c.max ?? ''}]`}${(c.min ?? 0) >= 1 ? ', required' : ''}`;
+    const hint =
+      c === undefined ? undefined : `${c.type ?? '?'}${c.max === 0 ? '[]' : c.max === 1 ? '' : `[${c.max ?? ''}]`}${(c.min ?? 0) >= 1 ? ', required' : ''}`;
     const choices = doc.flat === undefined ? [] : nodeConfigChoices(doc.flat, doc.catalog, block.name, key);
-    return <ConfigField key={`${block.name}:${key}`} block={block.name} configKey={key} value={config[key] as ConfigValue | undefined} isString={c?.type === 'char'} typeHint={hint} apply={apply} readOnly={doc.document === undefined} nodeConfigs={choices} />;
+    return (
+      <ConfigField
+        key={`${block.name}:${key}`}
+        block={block.name}
+        configKey={key}
+        value={config[key] as ConfigValue | undefined}
+        isString={c?.type === 'char'}
+        typeHint={hint}
+        apply={apply}
+        readOnly={doc.document === undefined}
+        nodeConfigs={choices}
+      />
+    );
   };
   // Keys of this block the root's remove entries take away (a remove without keys takes them all).
   const removes = (doc.document?.root.remove?.configurations ?? []).filter((r) => r.name === block.name);
@@ -76,7 +112,10 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
       <h3 data-testid="inspector-name">{block.name}</h3>
       <dl>
         <dt>type</dt>
-        <dd data-testid="inspector-type">{block.type}{cat ? ` (${cat.kind})` : ' (not in the catalog)'}</dd>
+        <dd data-testid="inspector-type">
+          {block.type}
+          {cat ? ` (${cat.kind})` : ' (not in the catalog)'}
+        </dd>
         <dt>declared in</dt>
         <dd data-testid="inspector-from">
           {block.from === '' ? 'root' : `subsystem ${block.from} (inherited)`}
@@ -84,26 +123,31 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
         </dd>
       </dl>
       {cat?.doc && <p className="doc">{cat.doc}</p>}
-      {doc.document !== undefined && <BlockActions key={`actions:${block.name}`} name={block.name} own={(doc.document.root.blocks ?? []).some((b) => b.name === block.name)} apply={apply} />}
+      {doc.document !== undefined && (
+        <BlockActions key={`actions:${block.name}`} name={block.name} own={(doc.document.root.blocks ?? []).some((b) => b.name === block.name)} apply={apply} />
+      )}
       <h4>Configuration</h4>
       {Object.keys(config).length === 0 && defaults.length === 0 && <p className="hint">no configuration</p>}
       <table className="configs">
         <tbody>
-          {Object.keys(config).sort().map((key) => {
-            const from = configuration?.from[key] ?? '';
-            const override = from !== block.from;
-            return (
-              <tr key={key} data-testid="config-row" data-key={key}>
-                <th>{key}</th>
-                <td>
-                  {field(key)}
-                  <div className={`provenance${override ? ' override' : ''}`} data-testid="config-from">
-                    set in {systemLabel(from)}{override ? ' (override)' : ''}
-                  </div>
-                </td>
-              </tr>
-            );
-          })}
+          {Object.keys(config)
+            .sort()
+            .map((key) => {
+              const from = configuration?.from[key] ?? '';
+              const override = from !== block.from;
+              return (
+                <tr key={key} data-testid="config-row" data-key={key}>
+                  <th>{key}</th>
+                  <td>
+                    {field(key)}
+                    <div className={`provenance${override ? ' override' : ''}`} data-testid="config-from">
+                      set in {systemLabel(from)}
+                      {override ? ' (override)' : ''}
+                    </div>
+                  </td>
+                </tr>
+              );
+            })}
           {defaults.map((key) => (
             <tr key={key} className="default" data-testid="config-row" data-key={key}>
               <th>{key}</th>
@@ -137,7 +181,13 @@ export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: D
               <td>len {port.len}</td>
               <td>
                 {dir === 'out' && doc.document !== undefined && (
-                  <button type="button" className="link" title="export this port to a POSIX message queue (read it with ubx-mq)" data-testid="export-port" onClick={() => apply({ kind: 'exportPort', src: `${block.name}.${port.name}` })}>
+                  <button
+                    type="button"
+                    className="link"
+                    title="export this port to a POSIX message queue (read it with ubx-mq)"
+                    data-testid="export-port"
+                    onClick={() => apply({ kind: 'exportPort', src: `${block.name}.${port.name}` })}
+                  >
                     → mqueue
                   </button>
                 )}

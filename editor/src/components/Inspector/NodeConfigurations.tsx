@@ -7,7 +7,19 @@ import { canonicalJson, parseValueInput, type Catalog, type Command, type FlatMo
 import { useState } from 'react';
 import { systemLabel } from './systemLabel';
 
-function NodeConfigValue({ name, value, isString, apply, readOnly }: { name: string; value: string; isString: boolean; apply: (c: Command) => Refusal | undefined; readOnly: boolean }) {
+function NodeConfigValue({
+  name,
+  value,
+  isString,
+  apply,
+  readOnly,
+}: {
+  name: string;
+  value: string;
+  isString: boolean;
+  apply: (c: Command) => Refusal | undefined;
+  readOnly: boolean;
+}) {
   const [draft, setDraft] = useState<string | undefined>(undefined);
   const [problem, setProblem] = useState<string | undefined>(undefined);
   const commit = (): void => {
@@ -36,7 +48,11 @@ function NodeConfigValue({ name, value, isString, apply, readOnly }: { name: str
           }
         }}
       />
-      {problem !== undefined && <div className="field-problem" data-testid="node-config-problem">{problem}</div>}
+      {problem !== undefined && (
+        <div className="field-problem" data-testid="node-config-problem">
+          {problem}
+        </div>
+      )}
     </div>
   );
 }
@@ -58,7 +74,14 @@ function AddNodeConfig({ catalog, apply }: { catalog: Catalog | undefined; apply
   };
   return (
     <div className="config-field" data-testid="node-config-add-form">
-      <input className="value-input" value={name} placeholder="name" aria-label="new node configuration name" data-testid="node-config-new-name" onChange={(e) => setName(e.target.value)} />
+      <input
+        className="value-input"
+        value={name}
+        placeholder="name"
+        aria-label="new node configuration name"
+        data-testid="node-config-new-name"
+        onChange={(e) => setName(e.target.value)}
+      />
       <select value={type} aria-label="new node configuration type" data-testid="node-config-new-type" onChange={(e) => setType(e.target.value)}>
         <option value="">type…</option>
         {(catalog?.types ?? []).map((t) => (
@@ -79,12 +102,26 @@ function AddNodeConfig({ catalog, apply }: { catalog: Catalog | undefined; apply
       <button type="button" data-testid="node-config-add" onClick={add}>
         Add
       </button>
-      {problem !== undefined && <div className="field-problem" data-testid="node-config-problem">{problem}</div>}
+      {problem !== undefined && (
+        <div className="field-problem" data-testid="node-config-problem">
+          {problem}
+        </div>
+      )}
     </div>
   );
 }
 
-export function NodeConfigurations({ flat, root, catalog, apply }: { flat: FlatModel; root: System | undefined; catalog: Catalog | undefined; apply: (c: Command) => Refusal | undefined }) {
+export function NodeConfigurations({
+  flat,
+  root,
+  catalog,
+  apply,
+}: {
+  flat: FlatModel;
+  root: System | undefined;
+  catalog: Catalog | undefined;
+  apply: (c: Command) => Refusal | undefined;
+}) {
   const names = Object.keys(flat.node_configurations).sort();
   return (
     <div className="node-configs" data-testid="node-configs">

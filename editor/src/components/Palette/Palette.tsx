@@ -17,13 +17,18 @@ function dragging(kind: string, value: string) {
 
 /** `onAdd`: adds a block type or mounts a file without a drop (no position given). */
 export function Palette({ catalog, onAdd }: { catalog: Catalog | undefined; onAdd: (item: { type: string } | { file: string }) => void }) {
-  const onEnter = (item: { type: string } | { file: string }) => (e: KeyboardEvent<HTMLElement>): void => {
-    if (e.key === 'Enter') onAdd(item);
-  };
+  const onEnter =
+    (item: { type: string } | { file: string }) =>
+    (e: KeyboardEvent<HTMLElement>): void => {
+      if (e.key === 'Enter') onAdd(item);
+    };
   const [query, setQuery] = useState('');
   const [systems, setSystems] = useState<string[]>([]);
   useEffect(() => {
-    fetchExampleList().then((names) => setSystems(mountableExamples(names)), () => setSystems([]));
+    fetchExampleList().then(
+      (names) => setSystems(mountableExamples(names)),
+      () => setSystems([]),
+    );
   }, []);
   const groups = paletteGroups(catalog, query);
   const q = query.trim().toLowerCase();
@@ -31,7 +36,14 @@ export function Palette({ catalog, onAdd }: { catalog: Catalog | undefined; onAd
   return (
     <section className="palette" data-testid="palette">
       <h2>Palette</h2>
-      <input type="search" placeholder="search blocks and systems" value={query} onChange={(e) => setQuery(e.target.value)} data-testid="palette-search" aria-label="search the palette" />
+      <input
+        type="search"
+        placeholder="search blocks and systems"
+        value={query}
+        onChange={(e) => setQuery(e.target.value)}
+        data-testid="palette-search"
+        aria-label="search the palette"
+      />
       {catalog === undefined && <p className="hint">no block catalog: open one</p>}
       {groups.map(([module, blocks]) => (
         <div key={module} className="palette-group">

@@ -2,7 +2,11 @@ import { describe, expect, it } from 'vitest';
 import { mountableExamples, paletteGroups } from './paletteGroups';
 
 const block = (type: string, module: string, doc = '') => ({ type, module, kind: 'cblock' as const, attrs: [], ports: [], configs: [], doc });
-const catalog = { version: 1 as const, types: [], blocks: [block('ubx/trig', 'trig'), block('ubx/random', 'random', 'uniform random numbers'), block('ubx/ptrig', 'ptrig'), block('my/x', 'random')] };
+const catalog = {
+  version: 1 as const,
+  types: [],
+  blocks: [block('ubx/trig', 'trig'), block('ubx/random', 'random', 'uniform random numbers'), block('ubx/ptrig', 'ptrig'), block('my/x', 'random')],
+};
 
 describe('paletteGroups', () => {
   it('groups the block types by module, both sorted', () => {

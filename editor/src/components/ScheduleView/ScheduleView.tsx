@@ -39,11 +39,36 @@ export function ScheduleView({ trig, doc, store }: { trig: string; doc: Document
             <code>{it.block}</code>
             {editable ? (
               <span className="chain-edit">
-                steps <input className="num" aria-label={`num_steps of ${it.block}`} defaultValue={it.num_steps} onBlur={(e) => { const n = intOf(e.target.value); if (n !== undefined && n !== it.num_steps) write(chainUpdate(items, i, { num_steps: n })); }} />
-                every <input className="num" aria-label={`every of ${it.block}`} defaultValue={it.every ?? ''} placeholder="1" onBlur={(e) => { const n = intOf(e.target.value); if (n !== it.every) write(chainUpdate(items, i, { every: n })); }} />
-                <button type="button" aria-label={`move ${it.block} up`} disabled={i === 0} onClick={() => write(chainMove(items, i, i - 1))}>↑</button>
-                <button type="button" aria-label={`move ${it.block} down`} disabled={i === items.length - 1} onClick={() => write(chainMove(items, i, i + 1))}>↓</button>
-                <button type="button" aria-label={`remove ${it.block} from the chain`} onClick={() => write(chainRemove(items, i))}>×</button>
+                steps{' '}
+                <input
+                  className="num"
+                  aria-label={`num_steps of ${it.block}`}
+                  defaultValue={it.num_steps}
+                  onBlur={(e) => {
+                    const n = intOf(e.target.value);
+                    if (n !== undefined && n !== it.num_steps) write(chainUpdate(items, i, { num_steps: n }));
+                  }}
+                />
+                every{' '}
+                <input
+                  className="num"
+                  aria-label={`every of ${it.block}`}
+                  defaultValue={it.every ?? ''}
+                  placeholder="1"
+                  onBlur={(e) => {
+                    const n = intOf(e.target.value);
+                    if (n !== it.every) write(chainUpdate(items, i, { every: n }));
+                  }}
+                />
+                <button type="button" aria-label={`move ${it.block} up`} disabled={i === 0} onClick={() => write(chainMove(items, i, i - 1))}>
+                  ↑
+                </button>
+                <button type="button" aria-label={`move ${it.block} down`} disabled={i === items.length - 1} onClick={() => write(chainMove(items, i, i + 1))}>
+                  ↓
+                </button>
+                <button type="button" aria-label={`remove ${it.block} from the chain`} onClick={() => write(chainRemove(items, i))}>
+                  ×
+                </button>
               </span>
             ) : (
               <span className="hint"> ×{it.num_steps}</span>
@@ -56,11 +81,31 @@ export function ScheduleView({ trig, doc, store }: { trig: string; doc: Document
           <select value={adding} onChange={(e) => setAdding(e.target.value)} aria-label="block to add to the chain" data-testid="chain-add-block">
             <option value="">add a block…</option>
             {candidates.map((n) => (
-              <option key={n} value={n}>{n}</option>
+              <option key={n} value={n}>
+                {n}
+              </option>
             ))}
           </select>
-          <button type="button" disabled={adding === ''} data-testid="chain-add" onClick={() => { write(chainAdd(items, adding)); setAdding(''); }}>Add</button>
-          <button type="button" data-testid="chain-compute" title="fill the chain with the order the dataflow plugin computes" onClick={() => { const chain = store.dataflowChain(trig); if (chain) write(chain); }}>
+          <button
+            type="button"
+            disabled={adding === ''}
+            data-testid="chain-add"
+            onClick={() => {
+              write(chainAdd(items, adding));
+              setAdding('');
+            }}
+          >
+            Add
+          </button>
+          <button
+            type="button"
+            data-testid="chain-compute"
+            title="fill the chain with the order the dataflow plugin computes"
+            onClick={() => {
+              const chain = store.dataflowChain(trig);
+              if (chain) write(chain);
+            }}
+          >
             Compute from dataflow
           </button>
         </div>

@@ -19,7 +19,12 @@ export function SourceView({ at, text, onClose }: { at: SourceLine; text: string
       </h2>
       <ol>
         {text.split('\n').map((line, i) => (
-          <li key={i} ref={i + 1 === at.line ? current : undefined} className={i + 1 === at.line ? 'current' : undefined} data-testid={i + 1 === at.line ? 'source-line-current' : undefined}>
+          <li
+            key={i}
+            ref={i + 1 === at.line ? current : undefined}
+            className={i + 1 === at.line ? 'current' : undefined}
+            data-testid={i + 1 === at.line ? 'source-line-current' : undefined}
+          >
             <code>{line === '' ? ' ' : line}</code>
           </li>
         ))}

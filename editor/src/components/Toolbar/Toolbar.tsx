@@ -19,16 +19,51 @@ function readChosen(then: (name: string, text: string) => void) {
  * the opened one (the address no longer names it); `mayReplace`: whether the
  * opened one may be replaced (asked while it has local changes).
  */
-export function Toolbar({ doc, store, leaveAddress, mayReplace }: { doc: DocumentState; store: DocumentStore; leaveAddress: () => void; mayReplace: () => boolean }) {
+export function Toolbar({
+  doc,
+  store,
+  leaveAddress,
+  mayReplace,
+}: {
+  doc: DocumentState;
+  store: DocumentStore;
+  leaveAddress: () => void;
+  mayReplace: () => boolean;
+}) {
   const system = useRef<HTMLInputElement>(null);
   const catalog = useRef<HTMLInputElement>(null);
   const exported = store.exportUsc();
   return (
     <nav className="toolbar" aria-label="document">
-      <button type="button" onClick={() => { if (mayReplace()) { leaveAddress(); store.newSystem(); } }} data-testid="new-system">New system</button>
-      <button type="button" onClick={() => mayReplace() && system.current?.click()} data-testid="open-file">Open file</button>
-      <input ref={system} type="file" accept=".usc,.json" hidden data-testid="open-file-input" onChange={readChosen((name, text) => { leaveAddress(); void store.openLocal(name, text); })} />
-      <button type="button" onClick={() => catalog.current?.click()} data-testid="open-catalog">Open catalog</button>
+      <button
+        type="button"
+        onClick={() => {
+          if (mayReplace()) {
+            leaveAddress();
+            store.newSystem();
+          }
+        }}
+        data-testid="new-system"
+      >
+        New system
+      </button>
+      <button type="button" onClick={() => mayReplace() && system.current?.click()} data-testid="open-file">
+        Open file
+      </button>
+      <input
+        ref={system}
+        type="file"
+        accept=".usc,.json"
+        hidden
+        data-testid="open-file-input"
+        onChange={readChosen((name, text) => {
+          leaveAddress();
+          void store.openLocal(name, text);
+        })}
+      />
+      <button type="button" onClick={() => catalog.current?.click()} data-testid="open-catalog">
+        Open catalog
+      </button>
       <input
         ref={catalog}
         type="file"
@@ -38,19 +73,42 @@ export function Toolbar({ doc, store, leaveAddress, mayReplace }: { doc: Documen
         onChange={readChosen((name, text) => store.openCatalog(text, name))}
       />
       <span className="sep" />
-      <button type="button" onClick={store.undo} disabled={!doc.canUndo} title="undo (Ctrl+Z)" data-testid="undo">Undo</button>
-      <button type="button" onClick={store.redo} disabled={!doc.canRedo} title="redo (Ctrl+Shift+Z)" data-testid="redo">Redo</button>
+      <button type="button" onClick={store.undo} disabled={!doc.canUndo} title="undo (Ctrl+Z)" data-testid="undo">
+        Undo
+      </button>
+      <button type="button" onClick={store.redo} disabled={!doc.canRedo} title="redo (Ctrl+Shift+Z)" data-testid="redo">
+        Redo
+      </button>
       <span className="sep" />
-      <button type="button" disabled={exported === undefined} onClick={() => exported && downloadText(exported)} data-testid="export-usc" title="the root system as a .usc file, with its mounts, overrides and removes">
+      <button
+        type="button"
+        disabled={exported === undefined}
+        onClick={() => exported && downloadText(exported)}
+        data-testid="export-usc"
+        title="the root system as a .usc file, with its mounts, overrides and removes"
+      >
         Export .usc
       </button>
-      <button type="button" disabled={doc.flat === undefined} onClick={() => { const f = store.exportFlat(); if (f) downloadText(f, 'application/json'); }} data-testid="export-flat" title="the flat model (canonical JSON, as ubx-launch -flatten prints it)">
+      <button
+        type="button"
+        disabled={doc.flat === undefined}
+        onClick={() => {
+          const f = store.exportFlat();
+          if (f) downloadText(f, 'application/json');
+        }}
+        data-testid="export-flat"
+        title="the flat model (canonical JSON, as ubx-launch -flatten prints it)"
+      >
         Export flat
       </button>
       {doc.dirty && (
         <>
-          <span className="dirty" data-testid="dirty" title="local changes (autosaved in this browser)">● modified</span>
-          <button type="button" onClick={store.discardLocal} data-testid="discard">Discard local changes</button>
+          <span className="dirty" data-testid="dirty" title="local changes (autosaved in this browser)">
+            ● modified
+          </span>
+          <button type="button" onClick={store.discardLocal} data-testid="discard">
+            Discard local changes
+          </button>
         </>
       )}
     </nav>

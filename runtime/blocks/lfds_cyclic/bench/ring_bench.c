@@ -42,7 +42,7 @@ static ubx_block_t *ring_new(ubx_node_t *nd, const char *name, long bytes, long 
 	ubx_block_t *q = bench_block(nd, "ubx/lfds_cyclic", name);
 
 	if (ubx_config_set(q, "type_name", "uint8_t", 8) || ubx_config_set(q, "data_len", &bytes, 1) ||
-	    ubx_config_set(q, "buffer_len", &buffer_len, 1) || ubx_block_init(q) || ubx_block_start(q))
+		ubx_config_set(q, "buffer_len", &buffer_len, 1) || ubx_block_init(q) || ubx_block_start(q))
 		bench_die("lfds_cyclic set-up failed");
 	return q;
 }
@@ -62,7 +62,8 @@ static double bench_memcpy(size_t bytes, size_t slots, long samples)
 		uint8_t *slot = ring + (size_t)i % slots * bytes;
 		in[0] = (uint8_t)i;
 		memcpy(slot, in, bytes);
-		__asm__ volatile("" ::: "memory");
+		__asm__ volatile("" ::
+					 : "memory");
 		memcpy(out, slot, bytes);
 		sink = out[0];
 	}
@@ -145,7 +146,7 @@ static void *producer_run(void *arg)
 /* Delivered M samples/s; *dropped: the fraction not delivered. window: see
  * struct producer. */
 static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, long window,
-				double *dropped)
+	double *dropped)
 {
 	struct producer p = { q, bytes, samples, window, 0, 0, 0 };
 	uint64_t *out = calloc(1, bytes < 8 ? 8 : bytes);
@@ -162,7 +163,7 @@ static double bench_two_threads(ubx_block_t *q, size_t bytes, long samples, long
 	CPU_ZERO(&cpu0);
 	CPU_SET(0, &cpu0);
 	if (pthread_attr_init(&pa) != 0 || pthread_attr_setaffinity_np(&pa, sizeof(cpu0), &cpu0) != 0 ||
-	    pthread_create(&th, &pa, producer_run, &p) != 0)
+		pthread_create(&th, &pa, producer_run, &p) != 0)
 		bench_die("pthread_create failed");
 	pthread_attr_destroy(&pa);
 	t0 = now_s();
@@ -197,18 +198,17 @@ int main(int argc, char **argv)
 	if (WANT("memcpy"))
 		printf("memcpy %.3f\n", bench_memcpy((size_t)bytes, (size_t)buffer_len, samples));
 	if (WANT("one_thread"))
-		printf("one_thread %.3f\n", bench_one_thread(ring_new(nd, "q1", bytes, buffer_len),
-							     (size_t)bytes, samples));
+		printf("one_thread %.3f\n", bench_one_thread(ring_new(nd, "q1", bytes, buffer_len), (size_t)bytes, samples));
 	if (WANT("two_threads")) {
 		rate = bench_two_threads(ring_new(nd, "q2", bytes, buffer_len), (size_t)bytes,
-					 samples, buffer_len > 1 ? buffer_len / 2 : 1, &dropped);
+			samples, buffer_len > 1 ? buffer_len / 2 : 1, &dropped);
 		if (dropped != 0.0)
 			bench_die("two_threads: %.4f of the samples dropped, none expected", dropped);
 		printf("two_threads %.3f\n", rate);
 	}
 	if (WANT("two_threads_free")) {
 		rate = bench_two_threads(ring_new(nd, "q3", bytes, buffer_len), (size_t)bytes,
-					 samples, 0, &dropped);
+			samples, 0, &dropped);
 		printf("two_threads_free %.3f\n", rate);
 		printf("dropped %.4f\n", dropped);
 	}

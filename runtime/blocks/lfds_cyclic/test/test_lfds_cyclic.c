@@ -12,7 +12,7 @@ static const char *const modules[] = { "lfds_cyclic", NULL };
 
 /* An initialised and started ring of buffer_len x data_len x type. */
 static ubx_block_t *ring_new(ubx_node_t *nd, const char *name, const char *type, long data_len,
-			     long buffer_len, int allow_partial)
+	long buffer_len, int allow_partial)
 {
 	ubx_block_t *q = tu_block(nd, "ubx/lfds_cyclic", name);
 
@@ -254,7 +254,7 @@ static void stress(long buffer_len, int paced)
 {
 	ubx_node_t *nd = tu_node(modules);
 	struct stress s = { ring_new(nd, "q", "uint64_t", STRESS_LEN, buffer_len, 0),
-			    paced ? buffer_len : 0, 0, 0 };
+		paced ? buffer_len : 0, 0, 0 };
 	ubx_block_t *sink = overruns_sink(nd, s.q);
 	uint64_t v[STRESS_LEN], received = 0, gaps = 0;
 	int64_t last = -1;
@@ -282,7 +282,7 @@ static void stress(long buffer_len, int paced)
 	CHECK_OK(ubx_block_stop(s.q)); /* reports the reader's last drops */
 	unsigned long dropped = overruns(sink);
 	printf("stress buffer_len %ld%s: %llu received, %lu dropped\n", buffer_len,
-	       paced ? " paced" : "", (unsigned long long)received, dropped);
+		paced ? " paced" : "", (unsigned long long)received, dropped);
 	if (paced)
 		CHECK(dropped == 0);
 	CHECK(received > 0);

@@ -8,7 +8,7 @@
 #define STAMP_MAX 65536
 
 struct stamp_log {
-	atomic_long count;     /* steps so far (may exceed STAMP_MAX) */
+	atomic_long count;       /* steps so far (may exceed STAMP_MAX) */
 	int64_t t_ns[STAMP_MAX]; /* ubx_gettime of each step */
 };
 

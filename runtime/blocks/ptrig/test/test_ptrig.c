@@ -43,12 +43,12 @@ static ubx_block_t *ptrig_new(ubx_node_t *nd, const char *name, long usec, ubx_b
 
 /* Every record was made by the thread as configured, in time order. */
 static void check_records(const struct probe_journal *j, long n, int policy, int prio,
-			  uint64_t cpus, const char *thread)
+	uint64_t cpus, const char *thread)
 {
 	for (long i = 0; i < n; i++) {
 		const struct probe_record *r = &j->rec[i];
 		if (r->policy != policy || r->priority != prio || r->cpus != cpus ||
-		    strcmp(r->thread, thread) != 0) {
+			strcmp(r->thread, thread) != 0) {
 			fprintf(stderr,
 				"record %ld: policy %d prio %d cpus %#llx thread \"%s\", expected "
 				"%d %d %#llx \"%s\"\n",
@@ -99,7 +99,7 @@ static void test_fifo(void)
 	CHECK(atomic_load(&j->count) == autostop);
 	check_records(j, autostop, SCHED_FIFO, prio, 1ull << cpu, "ptrig_fifo");
 	printf("fifo: %ld cycles over %.3f ms\n", autostop,
-	       (double)(j->rec[autostop - 1].t_ns - j->rec[0].t_ns) / 1e6);
+		(double)(j->rec[autostop - 1].t_ns - j->rec[0].t_ns) / 1e6);
 	tu_log_has(nd, NULL);
 	ubx_node_destroy(nd);
 }
@@ -200,7 +200,7 @@ static void test_overrun(void)
 /* A start that the settings make fail: an error naming the config, the
  * block stays inactive and nothing was stepped. */
 static void expect_start_error(const char *policy, int prio, int cpu, long usec, long stack,
-			       const char *thread, const char *msg)
+	const char *thread, const char *msg)
 {
 	ubx_node_t *nd = tu_node(modules);
 	ubx_block_t *p, *pt = ptrig_new(nd, "pt", usec, &p);

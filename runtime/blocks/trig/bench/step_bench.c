@@ -60,8 +60,8 @@ int main(int argc, char **argv)
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	printf("cycles_total %ld\n", cycles + cycles / 10 + 1);
 	printf("ns_per_cycle %.3f\n",
-	       ((double)(t1.tv_sec - t0.tv_sec) * 1e9 + (double)(t1.tv_nsec - t0.tv_nsec)) /
-		       (double)cycles);
+		((double)(t1.tv_sec - t0.tv_sec) * 1e9 + (double)(t1.tv_nsec - t0.tv_nsec)) /
+			(double)cycles);
 	ubx_node_destroy(nd);
 	free(chain);
 	return 0;

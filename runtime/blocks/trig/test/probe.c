@@ -19,8 +19,7 @@ __attribute__((visibility("default"))) struct probe_journal probe_journal;
 
 static const ubx_proto_config_t probe_configs[] = {
 	{ .name = "id", .type_name = "int", .max = 1, .doc = "written into each record" },
-	{ .name = "sleep_us", .type_name = "int", .max = 1,
-	  .doc = "sleeps this long in each step (an overrunning block)" },
+	{ .name = "sleep_us", .type_name = "int", .max = 1, .doc = "sleeps this long in each step (an overrunning block)" },
 	{ .name = NULL },
 };
 

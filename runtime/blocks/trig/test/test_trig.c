@@ -61,7 +61,11 @@ static void test_chain_semantics(void)
 
 	probes_new(nd, p);
 	struct ubx_triggee chain[] = {
-		{ p[1], 0, 0 }, { p[2], 3, 1 }, { p[3], 1, 2 }, { p[4], -1, 0 }, { p[5], 1, 3 },
+		{ p[1], 0, 0 },
+		{ p[2], 3, 1 },
+		{ p[3], 1, 2 },
+		{ p[4], -1, 0 },
+		{ p[5], 1, 3 },
 	};
 	CHECK_OK(ubx_config_set(t, "chain0", chain, 5));
 	start_all(&p[1], 5);
@@ -93,8 +97,16 @@ static void test_plain_runs(void)
 
 	probes_new(nd, p);
 	struct ubx_triggee chain[] = {
-		{ p[1], 1, 0 }, { p[2], 0, 1 }, { p[3], 1, 0 }, { p[4], 1, 0 }, { p[5], 1, 0 },
-		{ p[1], 2, 0 }, { p[2], 1, 0 }, { p[3], 1, 0 }, { p[4], -1, 0 }, { p[5], 1, 0 },
+		{ p[1], 1, 0 },
+		{ p[2], 0, 1 },
+		{ p[3], 1, 0 },
+		{ p[4], 1, 0 },
+		{ p[5], 1, 0 },
+		{ p[1], 2, 0 },
+		{ p[2], 1, 0 },
+		{ p[3], 1, 0 },
+		{ p[4], -1, 0 },
+		{ p[5], 1, 0 },
 	};
 	CHECK_OK(ubx_config_set(t, "chain0", chain, 10));
 	start_all(&p[1], 5);

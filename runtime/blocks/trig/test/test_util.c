@@ -63,7 +63,7 @@ struct log_search {
 };
 
 static void log_sink(void *ctx, int level, const char *src, const char *msg,
-		     const struct ubx_timespec *ts)
+	const struct ubx_timespec *ts)
 {
 	struct log_search *s = ctx;
 

@@ -11,24 +11,24 @@
 #include "probe.h"
 
 /* Fails the test (exit 1) with file, line and the condition. */
-#define CHECK(cond)                                                                     \
-	do {                                                                             \
-		if (!(cond)) {                                                           \
+#define CHECK(cond) \
+	do { \
+		if (!(cond)) { \
 			fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, \
-				#cond);                                                  \
-			exit(1);                                                         \
-		}                                                                        \
+				#cond); \
+			exit(1); \
+		} \
 	} while (0)
 
 /* Fails the test unless the ubx call returned 0. */
-#define CHECK_OK(call)                                                                       \
-	do {                                                                                  \
-		int r_ = (call);                                                              \
-		if (r_ != 0) {                                                                \
-			fprintf(stderr, "%s:%d: %s: %s\n", __FILE__, __LINE__, #call,         \
-				ubx_strerror(r_));                                            \
-			exit(1);                                                              \
-		}                                                                             \
+#define CHECK_OK(call) \
+	do { \
+		int r_ = (call); \
+		if (r_ != 0) { \
+			fprintf(stderr, "%s:%d: %s: %s\n", __FILE__, __LINE__, #call, \
+				ubx_strerror(r_)); \
+			exit(1); \
+		} \
 	} while (0)
 
 /* A node with stdtypes, the given modules (NULL-terminated) and the probe
