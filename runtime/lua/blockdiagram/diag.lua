@@ -1,6 +1,8 @@
 -- Diagnostics and source positions: the FILE:LINE rule of
 -- docs/composition-rules.md section 0, computed lazily (text search is
 -- only paid for when a diagnostic is reported).
+local null = require("blockdiagram.json_write").null
+
 local M = {}
 
 local sources = {} -- file path -> contents (false: unreadable)
@@ -133,8 +135,14 @@ function M.where(pos)
 end
 
 -- A diagnostic table for msg at pos (pos may be nil: no location).
-function M.make(level, pos, msg)
-	local d = { level = level, msg = msg }
+-- subject (optional) names what the diagnostic is about, as data the
+-- editor's commands and tests decide on instead of the message text
+-- (docs/composition-rules.md section 0): { block = FQN, key = CONFIG KEY,
+-- connection = { src = END, tgt = END } (json null: an absent end),
+-- node_config = NAME }; code (optional) is the stable code of
+-- shared-schema's DIAGNOSTIC_CODES.
+function M.make(level, pos, msg, subject, code)
+	local d = { level = level, msg = msg, subject = subject, code = code }
 	local where = M.where(pos)
 	if pos and pos.file then
 		d.file = pos.file
@@ -146,8 +154,15 @@ function M.make(level, pos, msg)
 end
 
 -- Raises an error diagnostic (caught by bd.flatten).
-function M.raise(pos, msg)
-	error(M.make("error", pos, msg), 0)
+function M.raise(pos, msg, subject, code)
+	error(M.make("error", pos, msg, subject, code), 0)
+end
+
+-- A subject about a connection by its ends (nil: an absent end).
+function M.connection(src, tgt)
+	if src == nil then src = null end
+	if tgt == nil then tgt = null end
+	return { connection = { src = src, tgt = tgt } }
 end
 
 -- A diagnostic for any value caught by pcall: our own tables pass, Lua
@@ -172,6 +187,7 @@ function M.promote(diags)
 	for i, d in ipairs(diags) do
 		if d.level == "warning" then
 			d = { level = "error", file = d.file, line = d.line, jpath = d.jpath, msg = d.msg,
+				subject = d.subject, code = d.code,
 				text = d.text:gsub(": warning: ", ": ", 1):gsub("^warning: ", "", 1) }
 			diags[i] = d
 		end
