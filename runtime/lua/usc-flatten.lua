@@ -33,7 +33,7 @@ if #files == 0 then usage() end
 if catalog_path then
 	local cat, err = bd.read_catalog(catalog_path)
 	if not cat then
-		io.stderr:write("usc-flatten: ", err, "\n")
+		io.stderr:write("usc-flatten: ", require("blockdiagram.diag").printable(err), "\n")
 		os.exit(1)
 	end
 	opts.catalog = cat
@@ -48,8 +48,9 @@ local subjects = subjects_path and assert(io.open(subjects_path, "wb"))
 local encode = require("blockdiagram.json_write").encode
 for _, level in ipairs({ "error", "warning" }) do
 	for _, d in ipairs(diags) do
+		-- control bytes escaped, as ubx-launch prints them (docs/launcher.md)
 		if d.level == level then
-			io.stderr:write(d.text, "\n")
+			io.stderr:write(require("blockdiagram.diag").printable(d.text), "\n")
 			if subjects then subjects:write(d.text, "\t", encode(d.subject or {}), "\n") end
 		end
 	end

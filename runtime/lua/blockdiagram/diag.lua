@@ -11,9 +11,7 @@ local sources = {} -- file path -> contents (false: unreadable)
 local function source(file)
 	local s = sources[file]
 	if s == nil then
-		local f = io.open(file, "rb")
-		s = f and f:read("*a") or false
-		if f then f:close() end
+		s = require("blockdiagram.file").read(file) or false
 		sources[file] = s
 	end
 	return s
@@ -169,9 +167,34 @@ end
 -- error strings (already "FILE:LINE: msg") become an error diagnostic.
 function M.from_error(e)
 	if type(e) == "table" and e.level then return e end
-	local text = tostring(e)
+	if M.odd_error(e) then return M.make("error", nil, M.odd_error(e)) end
+	local text = e
 	local file, line, msg = text:match("^(.-):(%d+): (.*)$")
 	return { level = "error", file = file, line = tonumber(line), msg = msg or text, text = text }
+end
+
+-- s with every control byte (newline and tab too) written as \DDD, also
+-- the C1 controls (UTF-8 \194\128..\194\159): a message quoting a
+-- file's bytes cannot move the cursor or recolour a terminal, and is one
+-- line (docs/launcher.md, "Limits"; the TypeScript reader does the same).
+-- keep_newlines: newlines stay (a message of several lines of our own).
+function M.printable(s, keep_newlines)
+	s = tostring(s)
+	if not s:find("[%z\1-\31\127\194]") then return s end
+	local controls = keep_newlines and "[%z\1-\9\11-\31\127]" or "[%z\1-\31\127]"
+	s = s:gsub(controls, function(c) return ("\\%03d"):format(c:byte()) end)
+	return (s:gsub("\194([\128-\159])", function(c) return ("\\194\\%03d"):format(c:byte()) end))
+end
+
+-- The message of an error value that is not a message: LuaJIT's "not
+-- enough memory" and error() called with a table, nil or a number
+-- (tostring gave "table: 0x55..."). nil for an ordinary message or a
+-- diagnostic.
+function M.odd_error(e)
+	if e == "not enough memory" then return "out of memory (the Lua heap of a launch is limited, docs/launcher.md)" end
+	if type(e) == "table" and e.level then return nil end -- a diagnostic
+	if type(e) ~= "string" then return "error object is a " .. type(e) .. " value" end
+	return nil
 end
 
 -- True when the list of diagnostics holds an error.
