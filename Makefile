@@ -11,10 +11,10 @@ JOBS := $(shell nproc)
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
   luajit libluajit-5.1-dev libexpat1-dev chromium rt-tests valgrind can-utils \
   clang libclang-rt-14-dev lua5.1 time util-linux \
-  qemu-system-x86 linux-image-amd64 busybox-static clang-format
+  qemu-system-x86 linux-image-amd64 busybox-static systemd dpkg-dev clang-format
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
-  test-asan test-ts test-e2e bench demo clean catalog format lint
+  test-asan test-ts test-e2e bench demo clean catalog install package format lint
 
 setup:
 	@bash scripts/setup.sh $(DEB_PACKAGES)
@@ -77,6 +77,16 @@ test-ts:
 
 test-e2e:
 	UBX_BUILD=$(BUILD) npm run test --workspace @usc/e2e
+
+# The runtime installed under PREFIX (relocatable: docs/install.md), and
+# the Debian packages ubx and ubx-dev in build/packages.
+PREFIX ?= /usr/local
+install: setup build-runtime
+	cmake --install $(BUILD) --prefix $(PREFIX)
+
+package: setup build-runtime
+	cd $(BUILD) && cpack --config CPackConfig.cmake
+	@ls $(BUILD)/packages/*.deb
 
 bench: build
 	@bash bench/run.sh $(BUILD)

@@ -1,6 +1,8 @@
 # The usc runtime: C11 core library (libubx), standard block modules,
 # the LuaJIT launcher and tools. Binaries land in <build>/bin, modules and
-# libraries in <build>/lib, so the build tree is itself a usable install.
+# libraries in <build>/lib, the Lua code in <build>/share/ubx/lua (a link),
+# so the build tree has the layout of an install (cmake --install, make
+# package: packaging/, docs/install.md) and runs as one.
 cmake_minimum_required(VERSION 3.20)
 project(ubx_runtime VERSION 0.1.0 LANGUAGES C)
 
@@ -23,7 +25,11 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${UBX_OUTPUT_DIR}/lib")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${UBX_OUTPUT_DIR}/lib")
 set(UBX_MODULE_DIR "${UBX_OUTPUT_DIR}/lib/ubx/modules")
 set(UBX_LUA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/lua")
-set(UBX_INSTALL_MODULE_DIR "${CMAKE_INSTALL_PREFIX}/lib/ubx/modules")
+# An install is relocatable: programs find libubx beside them, the rest is
+# found at run time relative to the program or library (never a path fixed
+# here). What is not named otherwise belongs to the runtime package.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 
 # A strict warning set, errors on any warning; the same flags for gcc and clang.
 add_compile_options(
@@ -49,7 +55,7 @@ include(cmake/UbxModule.cmake)
 set(UBX_BLOCKS "" CACHE STRING "Block folders to build (empty: all)")
 
 # One CMakeLists.txt per part; each standard block lives in blocks/<name>/.
-foreach(part src lua launcher tools tests)
+foreach(part src lua launcher tools tests packaging)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()

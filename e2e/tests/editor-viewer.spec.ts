@@ -101,7 +101,8 @@ test('every example opens; all but the deploy-time files compose; the canvas rep
   for (const name of names) {
     await editor.openExample(name);
     // deploy.usc binds an activity to a system (`-c system.usc,deploy.usc`): alone, its trig reference is unknown.
-    if (name.endsWith('/deploy.usc')) {
+    // The out-of-tree block's system needs that block's own catalog (Open catalog), not in examples/catalog.json.
+    if (name.endsWith('/deploy.usc') || name.startsWith('out-of-tree-block/')) {
       await expect(editor.problems.getByTestId('problem').first()).toContainText(`${name}:`);
     } else {
       await expect(editor.status, name).toHaveAttribute('data-status', 'ready');

@@ -1,9 +1,12 @@
 # Helpers every part of the runtime uses, so that modules and tests are built
-# the same way everywhere.
+# the same way everywhere. Installed with the runtime (lib/cmake/ubx), they
+# build blocks out of tree too: find_package(ubx) includes this file with
+# UBX_LIBRARY set to the imported ubx::ubx.
 #
 #   ubx_add_module(NAME SOURCES a.c b.c [LIBS x y])
 #       builds NAME.so into ${UBX_MODULE_DIR} (the import name is NAME:
-#       `imports = { "NAME" }`), linked against libubx.
+#       `imports = { "NAME" }`), linked against libubx; installs it to
+#       PREFIX/lib/ubx/modules, where it finds the libubx beside it.
 #   ubx_add_c_test(NAME SOURCES t.c [LIBS x] [LABELS l] [ENV K=V ...] [ISOLATED])
 #       builds a test program and registers it with CTest; UBX_MODULES points
 #       at the build tree's module directory. ISOLATED: the test uses
@@ -14,7 +17,17 @@
 #       namespaces with both mounted fresh (runtime/tests/isolated.sh), so
 #       that it needs nothing an earlier test or the machine set up.
 
-set(UBX_ISOLATED bash "${CMAKE_CURRENT_LIST_DIR}/../tests/isolated.sh")
+if(EXISTS "${CMAKE_CURRENT_LIST_DIR}/../tests/isolated.sh")
+  set(UBX_ISOLATED bash "${CMAKE_CURRENT_LIST_DIR}/../tests/isolated.sh")
+endif()
+# The library modules link: the target in this tree, ubx::ubx out of it.
+if(NOT UBX_LIBRARY)
+  set(UBX_LIBRARY ubx)
+endif()
+# Out of tree, modules go to BUILD/modules (UBX_MODULES=BUILD/modules).
+if(NOT UBX_MODULE_DIR)
+  set(UBX_MODULE_DIR "${CMAKE_BINARY_DIR}/modules")
+endif()
 
 function(ubx_add_module name)
   cmake_parse_arguments(M "" "" "SOURCES;LIBS" ${ARGN})
@@ -22,8 +35,9 @@ function(ubx_add_module name)
   set_target_properties(${name} PROPERTIES
     PREFIX ""
     LIBRARY_OUTPUT_DIRECTORY "${UBX_MODULE_DIR}"
-    C_VISIBILITY_PRESET hidden)
-  target_link_libraries(${name} PRIVATE ubx ${M_LIBS})
+    C_VISIBILITY_PRESET hidden
+    INSTALL_RPATH "$ORIGIN/../..")
+  target_link_libraries(${name} PRIVATE ${UBX_LIBRARY} ${M_LIBS})
   install(TARGETS ${name} LIBRARY DESTINATION lib/ubx/modules)
 endfunction()
 
@@ -31,7 +45,7 @@ function(ubx_add_c_test name)
   cmake_parse_arguments(T "ISOLATED" "" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
-  target_link_libraries(${name} PRIVATE ubx ${T_LIBS})
+  target_link_libraries(${name} PRIVATE ${UBX_LIBRARY} ${T_LIBS})
   if(T_ISOLATED)
     add_test(NAME ${name} COMMAND ${UBX_ISOLATED} $<TARGET_FILE:${name}>)
   else()

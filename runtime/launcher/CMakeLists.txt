@@ -3,14 +3,13 @@
 # resolves the core's symbols in the process (ffi.C).
 add_executable(ubx-launch ubx-launch.c)
 target_link_libraries(ubx-launch PRIVATE ubx PkgConfig::LUAJIT Threads::Threads)
-# The Lua code and the FFI-clean header are looked up in the build tree first
-# (so the build tree runs without installing), then in the install prefix.
-target_compile_definitions(ubx-launch PRIVATE
-  UBX_LAUNCH_VERSION="${PROJECT_VERSION}"
-  UBX_LAUNCH_BUILD_LUA_DIR="${UBX_LUA_DIR}"
-  UBX_LAUNCH_BUILD_CDEF="${UBX_OUTPUT_DIR}/lib/ubx/ubx_cdef.h"
-  UBX_LAUNCH_INSTALL_LUA_DIR="${CMAKE_INSTALL_PREFIX}/share/ubx/lua"
-  UBX_LAUNCH_INSTALL_CDEF="${CMAKE_INSTALL_PREFIX}/lib/ubx/ubx_cdef.h")
+# ubx-launch finds the Lua code and the FFI-clean header relative to its
+# own location at run time (PREFIX/bin -> PREFIX/share/ubx/lua,
+# PREFIX/lib/ubx/ubx_cdef.h): the build tree has the same layout, its
+# share/ubx/lua a link to the sources, so that an edit runs at once.
+target_compile_definitions(ubx-launch PRIVATE UBX_LAUNCH_VERSION="${PROJECT_VERSION}")
+file(MAKE_DIRECTORY "${UBX_OUTPUT_DIR}/share/ubx")
+file(CREATE_LINK "${UBX_LUA_DIR}" "${UBX_OUTPUT_DIR}/share/ubx/lua" SYMBOLIC)
 # The Lua code precompiled (luajit -b -g: line numbers and chunk names kept,
 # so messages are the same) into the build tree: loading the sources of
 # blockdiagram took ~2.3 ms of a launch, the bytecode ~0.3 ms. ubx-launch
@@ -35,10 +34,11 @@ if(UBX_LUAJIT)
   add_custom_target(ubx_launch_bytecode ALL DEPENDS ${ubx_launch_bc})
   add_dependencies(ubx-launch ubx_launch_bytecode)
 endif()
-target_compile_definitions(ubx-launch PRIVATE UBX_LAUNCH_BUILD_BC_DIR="${UBX_LAUNCH_BC_DIR}")
 # The generated cdef must exist before the launcher can run.
 if(TARGET ubx_cdef)
   add_dependencies(ubx-launch ubx_cdef)
 endif()
+# The precompiled copy stays in the build tree: its chunk names are the
+# build machine's source paths.
 install(TARGETS ubx-launch RUNTIME DESTINATION bin)
 install(DIRECTORY "${UBX_LUA_DIR}/" DESTINATION share/ubx/lua FILES_MATCHING PATTERN "*.lua" PATTERN tests EXCLUDE)

@@ -11,8 +11,10 @@
  *   host.signalled()                -> true once SIGINT/SIGTERM arrived
  * `node` is the node's address as a number (tonumber(ffi.cast("uintptr_t",
  * nd))) or nil; seconds < 0 waits for a signal only.
- * Running the build tree's Lua code, it loads the build's precompiled copy
- * of a module when that is not older than the source (faster to load). */
+ * It finds its Lua code relative to its own location (PREFIX/bin ->
+ * PREFIX/share/ubx/lua) and loads the precompiled copy of a module
+ * (PREFIX/lib/ubx/lua-bc) when that is not older than the source (faster
+ * to load). */
 #include <errno.h>
 #include <lauxlib.h>
 #include <lua.h>
@@ -141,21 +143,38 @@ static const luaL_Reg launch_host_funcs[] = {
 	{ NULL, NULL },
 };
 
-/* The first existing path of the environment variable `env`, the build tree
- * path and the install path, tested with `probe` appended. NULL if none. */
-static const char *launch_find(const char *env, const char *build, const char *install, const char *probe)
+/* The install prefix this program runs from: the parent of the directory
+ * of /proc/self/exe (PREFIX/bin/ubx-launch), found at run time so that an
+ * installed tree works wherever it was copied to; the build tree has the
+ * same layout (build/bin, build/lib/ubx, build/share/ubx/lua). Writes it to
+ * buf; -1 when it cannot be told. */
+static int launch_prefix(char *buf, size_t size)
 {
-	const char *cands[3] = { getenv(env), build, install };
-	char buf[4096];
+	ssize_t n = readlink("/proc/self/exe", buf, size - 1);
+	char *slash;
 
-	for (size_t i = 0; i < 3; i++) {
-		if (!cands[i] || !cands[i][0])
-			continue;
-		snprintf(buf, sizeof(buf), "%s%s", cands[i], probe);
-		if (access(buf, R_OK) == 0)
-			return cands[i];
+	if (n <= 0 || (size_t)n >= size - 1)
+		return -1;
+	buf[n] = '\0';
+	for (int i = 0; i < 2; i++) {
+		slash = strrchr(buf, '/');
+		if (!slash)
+			return -1;
+		*slash = '\0';
 	}
-	return NULL;
+	return 0;
+}
+
+/* `$env` when set and non-empty, else PREFIX/rel, in buf. */
+static const char *launch_path(char *buf, size_t size, const char *env, const char *prefix, const char *rel)
+{
+	const char *v = getenv(env);
+
+	if (v && v[0])
+		snprintf(buf, size, "%s", v);
+	else
+		snprintf(buf, size, "%s/%s", prefix, rel);
+	return buf;
 }
 
 /* Whether file a was modified at or after file b (nanoseconds). */
@@ -198,14 +217,14 @@ static int launch_bytecode_searcher(lua_State *L)
 }
 
 /* Puts launch_bytecode_searcher second in package.loaders (after the
- * preload one) when the Lua code is the build tree's own and its
- * precompiled copy exists; otherwise leaves the searchers as they are. */
-static void launch_bytecode_install(lua_State *L, const char *lua_dir)
+ * preload one) when the precompiled copy bc_dir (PREFIX/lib/ubx/lua-bc)
+ * exists; otherwise leaves the searchers as they are. */
+static void launch_bytecode_install(lua_State *L, const char *lua_dir, const char *bc_dir)
 {
 	struct stat st;
 	size_t n;
 
-	if (strcmp(lua_dir, UBX_LAUNCH_BUILD_LUA_DIR) != 0 || stat(UBX_LAUNCH_BUILD_BC_DIR, &st) != 0)
+	if (stat(bc_dir, &st) != 0)
 		return;
 	lua_getglobal(L, "package");
 	lua_getfield(L, -1, "loaders");
@@ -215,7 +234,7 @@ static void launch_bytecode_install(lua_State *L, const char *lua_dir)
 		lua_rawseti(L, -2, (int)i + 1);
 	}
 	lua_pushstring(L, lua_dir);
-	lua_pushstring(L, UBX_LAUNCH_BUILD_BC_DIR);
+	lua_pushstring(L, bc_dir);
 	lua_pushcclosure(L, launch_bytecode_searcher, 2);
 	lua_rawseti(L, -2, 2);
 	lua_pop(L, 2);
@@ -309,26 +328,30 @@ static void *launch_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
 
 int main(int argc, char **argv)
 {
-	const char *lua_dir, *cdef_dir;
-	char cdef[4096], path[8192];
+	char prefix[4096], lua_dir[4160], cdef[4160], bc_dir[4160], path[16384];
 	lua_State *L;
 	int status;
 
-	lua_dir = launch_find("UBX_LUA_DIR", UBX_LAUNCH_BUILD_LUA_DIR, UBX_LAUNCH_INSTALL_LUA_DIR,
-		"/ubx/launcher.lua");
-	if (!lua_dir) {
-		fprintf(stderr, "ubx-launch: Lua code not found (ubx/launcher.lua under $UBX_LUA_DIR, %s or %s)\n",
-			UBX_LAUNCH_BUILD_LUA_DIR, UBX_LAUNCH_INSTALL_LUA_DIR);
+	if (launch_prefix(prefix, sizeof(prefix)) < 0) {
+		fprintf(stderr, "ubx-launch: cannot tell where it is installed (/proc/self/exe)\n");
 		return 1;
 	}
-	/* The cdef candidates are files; probe them with an empty suffix. */
-	cdef_dir = launch_find("UBX_CDEF", UBX_LAUNCH_BUILD_CDEF, UBX_LAUNCH_INSTALL_CDEF, "");
-	if (!cdef_dir) {
-		fprintf(stderr, "ubx-launch: ubx_cdef.h not found ($UBX_CDEF, %s or %s)\n",
-			UBX_LAUNCH_BUILD_CDEF, UBX_LAUNCH_INSTALL_CDEF);
+	/* The Lua code and the FFI-clean header: $UBX_LUA_DIR and $UBX_CDEF,
+	 * else beside this program. The precompiled Lua is used only for the
+	 * prefix's own Lua code. */
+	launch_path(lua_dir, sizeof(lua_dir), "UBX_LUA_DIR", prefix, "share/ubx/lua");
+	launch_path(cdef, sizeof(cdef), "UBX_CDEF", prefix, "lib/ubx/ubx_cdef.h");
+	snprintf(bc_dir, sizeof(bc_dir), "%s/lib/ubx/lua-bc", prefix);
+	snprintf(path, sizeof(path), "%s/ubx/launcher.lua", lua_dir);
+	if (access(path, R_OK) != 0) {
+		fprintf(stderr, "ubx-launch: Lua code not found: %s (set UBX_LUA_DIR to the folder with ubx/launcher.lua)\n",
+			path);
 		return 1;
 	}
-	snprintf(cdef, sizeof(cdef), "%s", cdef_dir);
+	if (access(cdef, R_OK) != 0) {
+		fprintf(stderr, "ubx-launch: ubx_cdef.h not found: %s (set UBX_CDEF to the file)\n", cdef);
+		return 1;
+	}
 	if (launch_signals_install() < 0) {
 		perror("ubx-launch: sigaction");
 		return 1;
@@ -351,7 +374,9 @@ int main(int argc, char **argv)
 	lua_pushstring(L, path);
 	lua_setfield(L, -2, "path");
 	lua_pop(L, 1);
-	launch_bytecode_install(L, lua_dir);
+	snprintf(path, sizeof(path), "%s/share/ubx/lua", prefix);
+	if (strcmp(lua_dir, path) == 0)
+		launch_bytecode_install(L, lua_dir, bc_dir);
 	launch_host_push(L, lua_dir, cdef);
 	status = launch_run(L, argc, argv);
 	/* No lua_close: the process ends here, the Lua side has destroyed the

@@ -2,19 +2,19 @@
 # beside the code; testmod/ holds modules built only for them.
 set(UBX_CORE_SOURCES
   array.c error.c node.c module.c registry.c type.c proto.c block.c config.c
-  dynamics.c port.c time.c log.c catalog.c name_index.c)
+  dynamics.c port.c time.c log.c catalog.c name_index.c module_dir.c)
 
 add_library(ubx SHARED ${UBX_CORE_SOURCES})
-target_include_directories(ubx PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/../include")
-target_compile_definitions(ubx PRIVATE
-  UBX_MODULE_DIR="${UBX_MODULE_DIR}"
-  UBX_INSTALL_MODULE_DIR="${UBX_INSTALL_MODULE_DIR}")
+target_include_directories(ubx PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/../include>" "$<INSTALL_INTERFACE:include>")
 target_link_libraries(ubx PUBLIC Threads::Threads dl rt)
 set_target_properties(ubx PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
   LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/libubx.map")
 target_link_options(ubx PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libubx.map")
-install(TARGETS ubx LIBRARY DESTINATION lib)
-install(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/../include/ubx" DESTINATION include)
+# libubx.so.0 for the runtime, the libubx.so link and the headers for
+# building against it (the dev package; the CMake package exports ubx::ubx).
+install(TARGETS ubx EXPORT ubxTargets LIBRARY DESTINATION lib COMPONENT runtime NAMELINK_COMPONENT dev)
+install(DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/../include/ubx" DESTINATION include COMPONENT dev)
 
 # The LuaJIT FFI declarations: ubx.h through the preprocessor with UBX_FFI
 # (no system headers, no macros left), for the Lua layer's ffi.cdef.

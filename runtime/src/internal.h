@@ -84,6 +84,9 @@ struct ubx_config_impl {
 
 /* Appends elem (elem_size bytes) to *arr of *num elements. Returns
  * UBX_ENOMEM and leaves the array unchanged when it cannot grow. */
+/* The module directory beside the library (LIBDIR/ubx/modules, found at
+ * run time): 0, or -1 when it cannot be told or does not fit in size. */
+int ubx__module_dir_default(char *buf, size_t size);
 int ubx__array_push(void *arr, size_t *num, size_t elem_size, const void *elem);
 /* Removes element i, keeping the order of the rest. Never fails. */
 void ubx__array_remove(void *arr, size_t *num, size_t elem_size, size_t i);

@@ -111,9 +111,14 @@ int ubx_module_load(ubx_node_t *nd, const char *import_name)
 	if (module_by_name_or_path(nd, import_name, NULL))
 		return UBX_OK;
 	ret = ubx_module_find(nd, import_name, found, sizeof(found));
-	if (ret == UBX_EMODULE_NOTFOUND)
+	if (ret == UBX_EMODULE_NOTFOUND) {
+		char dir[PATH_MAX];
+
+		if (ubx__module_dir_default(dir, sizeof(dir)))
+			snprintf(dir, sizeof(dir), "LIBDIR/ubx/modules");
 		return ubx__fail(nd, NULL, ret, "module '%s' not found on the module path (UBX_MODULES, %s)",
-			import_name, UBX_MODULE_DIR);
+			import_name, dir);
+	}
 	if (ret)
 		return ubx__fail(nd, NULL, ret, "module '%s': path too long", import_name);
 	if (!realpath(found, real))

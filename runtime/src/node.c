@@ -1,5 +1,6 @@
 /* node.c: a node (the container of modules, types and blocks), its module
  * path, log level and the detail of its last failure. */
+#include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -42,16 +43,16 @@ static int node_add_dir_list(ubx_node_t *nd, const char *list)
 	return UBX_OK;
 }
 
-/* The module path is fixed here, in priority order: UBX_MODULES, the build
- * tree, the install prefix (ubx_node_add_module_dir prepends later). */
+/* The module path is fixed here, in priority order: UBX_MODULES, then the
+ * modules that come with libubx (beside it, found at run time: the build
+ * tree's or an install's); ubx_node_add_module_dir prepends later. */
 static int node_init_module_path(ubx_node_t *nd)
 {
+	char dir[PATH_MAX];
 	int ret = node_add_dir_list(nd, getenv("UBX_MODULES"));
 
-	if (!ret)
-		ret = node_add_dir_list(nd, UBX_MODULE_DIR);
-	if (!ret && strcmp(UBX_MODULE_DIR, UBX_INSTALL_MODULE_DIR) != 0)
-		ret = node_add_dir_list(nd, UBX_INSTALL_MODULE_DIR);
+	if (!ret && ubx__module_dir_default(dir, sizeof(dir)) == 0)
+		ret = node_add_dir_list(nd, dir);
 	return ret;
 }
 

@@ -9,7 +9,7 @@ if(TARGET ubx-launch)
   get_filename_component(UBX_REPO_ROOT "${CMAKE_SOURCE_DIR}/.." ABSOLUTE)
   set(UBX_LAUNCH_TEST_ENV
     "UBX_BUILD=${UBX_OUTPUT_DIR}" "UBX_ROOT=${UBX_REPO_ROOT}" "UBX_MODULES=${UBX_MODULE_DIR}")
-  set(UBX_LAUNCH_TESTS bad lifecycle validate)
+  set(UBX_LAUNCH_TESTS bad lifecycle validate mlockall)
   if(EXISTS "${UBX_REPO_ROOT}/shared-schema/vectors")
     list(APPEND UBX_LAUNCH_TESTS vectors)
   endif()
@@ -24,6 +24,8 @@ if(TARGET ubx-launch)
       ENVIRONMENT "${UBX_LAUNCH_TEST_ENV}"
       TIMEOUT 300)
   endforeach()
+  # mlockall would lock the sanitizers' shadow memory too (terabytes).
+  set_tests_properties(launch_mlockall PROPERTIES LABELS no-sanitize)
 
   # The instantiation layer on its own, without blockdiagram's checks in
   # front: plain luajit with libubx loaded through the FFI. Under ASan the

@@ -316,7 +316,6 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
         readOnly: undefined,
         deploy: undefined,
         showDeployed: false,
-        opened: ctx.get().opened + 1,
       });
       show({ path: NEW_PATH, root: {}, files: {} }, {});
     },
@@ -344,7 +343,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       const s = ctx.get();
       if (s.document === undefined) return;
       history = emptyHistory();
-      ctx.set({ deploy: undefined, opened: s.opened + 1 });
+      ctx.set({ deploy: undefined });
       show({ ...s.document, root: s.originRoot ?? {} }, {});
     },
     dismissRefusal: () => ctx.set({ refusal: undefined }),

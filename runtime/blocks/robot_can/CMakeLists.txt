@@ -28,7 +28,7 @@ if(UBX_QEMU AND NOT UBX_BLOCKS AND TARGET ubx-launch AND TARGET ubx-mq)
   add_test(NAME robot_can_qemu
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_qemu.sh")
   set_tests_properties(robot_can_qemu PROPERTIES
-    ENVIRONMENT "UBX_BUILD=${UBX_OUTPUT_DIR};UBX_LUA_DIR=${UBX_LUA_DIR};UBX_QEMU_RUN=${CMAKE_SOURCE_DIR}/tests/qemu/qemu-run.sh"
+    ENVIRONMENT "UBX_BUILD=${UBX_OUTPUT_DIR};UBX_QEMU_RUN=${CMAKE_SOURCE_DIR}/tests/qemu/qemu-run.sh"
     LABELS "qemu;no-sanitize" TIMEOUT 120)
 endif()
 

@@ -246,7 +246,8 @@ struct ubx_block {
 /* ---- node ------------------------------------------------------------------ */
 
 /* A node with the given name. Module path: UBX_MODULES (colon-separated)
- * first, then the build tree, then the install prefix. Returns NULL and sets
+ * first, then LIBDIR/ubx/modules beside this libubx (found at run time:
+ * the build tree's or an install's). Returns NULL and sets
  * *err on failure. */
 ubx_node_t *ubx_node_create(const char *name, int *err);
 

@@ -47,6 +47,15 @@ declare()
 M.C = library()
 local C = M.C
 
+-- Locks the process's memory, present and future (mlockall MCL_CURRENT |
+-- MCL_FUTURE: no page fault on a real-time thread's path). Returns true, or
+-- nil and the reason (a memlock limit too small, no privilege).
+function M.mlockall()
+  pcall(ffi.cdef, "int mlockall(int flags); char *strerror(int errnum);")
+  if ffi.C.mlockall(1 + 2) == 0 then return true end
+  return nil, ffi.string(ffi.C.strerror(ffi.errno()))
+end
+
 -- The text of an error code.
 function M.strerror(code)
   return ffi.string(C.ubx_strerror(code))

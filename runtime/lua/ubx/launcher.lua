@@ -18,6 +18,8 @@ usage: ubx-launch -c FILE[,FILE...] [options]
   -t SECONDS         run for SECONDS, then stop (default: until SIGINT/SIGTERM)
   -loglevel N        the node's log level (0 EMERG .. 7 DEBUG; default 6)
   -s                 copy the log to stderr
+  -mlockall          lock all memory before init (no page faults once running;
+                     needs CAP_IPC_LOCK or a memlock limit that is large enough)
   -werror            treat warnings as errors
   -check LIST        extra checks: unconn_inports,unconn_outports,composable
   -h                 this help
@@ -26,11 +28,8 @@ usage: ubx-launch -c FILE[,FILE...] [options]
 
 local CHECKS = { unconn_inports = true, unconn_outports = true, composable = true }
 
--- One message on stderr, its control bytes escaped (a file's bytes quoted
--- in it cannot drive the terminal); a diagnostic is one line, the
--- launcher's own messages may have several.
-local function eprint(s, one_line)
-  io.stderr:write(require("blockdiagram.diag").printable(s, not one_line), "\n")
+local function eprint(s)
+  io.stderr:write(s, "\n")
 end
 
 local function split_commas(s)
@@ -117,6 +116,7 @@ function M.parse_args(args)
       elseif a == "-flatten" then o.flatten = true
       elseif a == "-nostart" then o.nostart = true
       elseif a == "-s" then o.drain = true
+      elseif a == "-mlockall" then o.mlockall = true
       elseif a == "-werror" then o.werror = true
       elseif a == "-h" or a == "--help" or a == "-help" then o.help = true
       elseif a == "-version" or a == "--version" then o.version = true
@@ -160,8 +160,8 @@ local function report(diags, werror)
     -- a diagnostic is { level = "error"|"warning", text = "FILE:LINE: msg", ... }
     if d.level == "error" then errors[#errors + 1] = d.text else warnings[#warnings + 1] = d.text end
   end
-  for _, t in ipairs(errors) do eprint(t, true) end
-  for _, t in ipairs(warnings) do eprint(t, true) end
+  for _, t in ipairs(errors) do eprint(t) end
+  for _, t in ipairs(warnings) do eprint(t) end
   return #errors + (werror and #warnings or 0)
 end
 
@@ -360,6 +360,13 @@ function M.main(args)
     return finish(0)
   end
 
+  if o.mlockall then
+    local locked, lerr = core.mlockall()
+    if not locked then
+      return finish(1, "ubx-launch: -mlockall: cannot lock the memory: " .. lerr ..
+        " (raise the memlock limit: ulimit -l, LimitMEMLOCK= of the service)")
+    end
+  end
   ok, msg = guard(system, system.init, sys)
   if not ok then return finish(1, msg) end
   if not o.nostart then

@@ -5,8 +5,9 @@
 #
 # usage: qemu-run.sh [-f PATH]... [-m MODULE]... [-t SECONDS] [-a auto|kvm|tcg]
 #                    [-k VMLINUZ] -- SCRIPT [ARG...]
-#   -f PATH    put PATH (a file, or a directory with everything under it) into
-#              the guest at the same absolute path; every ELF file among them
+#   -f PATH    put PATH (a file, or a directory with everything under it,
+#              links followed) into the guest at the same absolute path
+#              (anywhere but /proc, /sys, /dev); every ELF file among them
 #              brings the shared libraries ldd names (with the dynamic loader)
 #   -m MODULE  load the kernel module (modprobe's name: vcan, can_raw) and
 #              what it depends on, from /lib/modules/<kernel version>
@@ -93,7 +94,8 @@ for f in "${files[@]}"; do
   # hidden. Anywhere else (a checkout under /tmp too) is the guest's root.
   case "$f" in /proc/* | /sys/* | /dev/*) die "-f $f: under /proc, /sys or /dev, which the guest mounts over" ;; esac
   if [ -d "$f" ]; then
-    while IFS= read -r -d '' x; do put_with_libs "$x"; done < <(find "$f" \( -type f -o -type l \) -print0)
+    # -L: a linked directory (the build tree's share/ubx/lua) brings its files
+    while IFS= read -r -d '' x; do put_with_libs "$x"; done < <(find -L "$f" -type f -print0)
   else
     put_with_libs "$f"
   fi

@@ -16,7 +16,7 @@ static void usage(FILE *out)
 	fprintf(out, "usage: ubx-modinfo [-json] [MODULE...]\n"
 		     "  Prints the types and block types of the modules (import names, or\n"
 		     "  paths of .so files); without MODULE, of every module on the module\n"
-		     "  path (UBX_MODULES, then the build tree, then the install prefix).\n"
+		     "  path (UBX_MODULES, then the modules beside libubx).\n"
 		     "  -json  the block catalog as JSON (docs/catalog.md)\n");
 }
 
