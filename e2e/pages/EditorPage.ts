@@ -56,6 +56,40 @@ export class EditorPage {
     return this.page.locator(`.react-flow__edge[aria-label="connection ${src ?? '-'} -> ${tgt ?? '-'}"]`);
   }
 
+  /**
+   * Clicks a connection where its own line is the topmost thing under the pointer (its middle may lie under another
+   * edge or node): a point along its path found in the page, then a real click there.
+   */
+  async clickConnection(src: string | null, tgt: string | null, modifiers: ('Control' | 'Meta' | 'Shift')[] = []): Promise<void> {
+    const point = await this.connection(src, tgt).evaluate((edge) => {
+      const path = edge.querySelector('path.react-flow__edge-path');
+      if (!(path instanceof SVGPathElement)) return undefined;
+      const length = path.getTotalLength();
+      const m = path.getScreenCTM();
+      if (m === null) return undefined;
+      // From the middle outwards, 5 % steps.
+      for (const f of [0.5, 0.45, 0.55, 0.4, 0.6, 0.35, 0.65, 0.3, 0.7, 0.25, 0.75, 0.2, 0.8, 0.15, 0.85, 0.1, 0.9, 0.05, 0.95]) {
+        const p = path.getPointAtLength(length * f);
+        const x = m.a * p.x + m.c * p.y + m.e;
+        const y = m.b * p.x + m.d * p.y + m.f;
+        if (document.elementFromPoint(x, y)?.closest('.react-flow__edge') === edge) return { x, y };
+      }
+      return undefined;
+    });
+    if (point === undefined) throw new Error(`no point of connection ${src ?? '-'} -> ${tgt ?? '-'} is clear to click`);
+    for (const k of modifiers) await this.page.keyboard.down(k);
+    await this.page.mouse.click(point.x, point.y);
+    for (const k of modifiers) await this.page.keyboard.up(k);
+  }
+
+  /** Clicks a subsystem's label (its middle, clear of its collapse toggle and its unmount button). */
+  async clickGroup(path: string, modifiers: ('Control' | 'Meta' | 'Shift')[] = []): Promise<void> {
+    const label = this.group(path).locator('.group-label').first();
+    const box = await label.boundingBox();
+    if (box === null) throw new Error(`no label of ${path}`);
+    await label.click({ modifiers, position: { x: box.width / 2, y: box.height / 2 } });
+  }
+
   group(path: string): Locator {
     return this.page.locator(`[data-testid="subsystem-node"][data-path="${path}"]`);
   }

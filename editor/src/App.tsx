@@ -96,7 +96,7 @@ export function App() {
       </aside>
       <main>
         <div className="canvas">
-          <ErrorBoundary resetKey={doc.root ?? ''}>
+          <ErrorBoundary resetKey={`${doc.opened}`}>
             <Canvas doc={deployedCanvas(doc)} store={store} />
             <DeployMarks doc={doc} />
           </ErrorBoundary>
@@ -109,7 +109,7 @@ export function App() {
           <RefusalToast refusal={doc.refusal} onClose={store.dismissRefusal} />
         </div>
         {doc.source && (
-          <ErrorBoundary resetKey={doc.root ?? ''}>
+          <ErrorBoundary resetKey={`${doc.opened}`}>
             <SourceView at={doc.source} text={doc.texts[doc.source.file] ?? ''} onClose={() => store.showSource(undefined)} />
           </ErrorBoundary>
         )}
@@ -118,13 +118,13 @@ export function App() {
       <aside className="side-panel">
         <SidePanelTabs
           inspector={
-            <ErrorBoundary resetKey={doc.root ?? ''}>
+            <ErrorBoundary resetKey={`${doc.opened}`}>
               <Inspector doc={doc} store={store} onShow={store.showSource} />
             </ErrorBoundary>
           }
           deploy={
-            <ErrorBoundary resetKey={doc.root ?? ''}>
-              <DeployView doc={doc} store={store} />
+            <ErrorBoundary resetKey={`${doc.opened}`}>
+              <DeployView key={doc.opened} doc={doc} store={store} />
             </ErrorBoundary>
           }
         />

@@ -116,6 +116,28 @@ static void test_fan_out_and_first_with_data(ubx_node_t *nd)
 	CHECK(ubx_port_read(in, &r, 1) == 0);
 }
 
+/* Two iblocks holding different values: a read takes the first iblock's
+ * (in the order they were connected), the next read the second's. Written
+ * by two sources so that the order of the reads is observable. */
+static void test_first_iblock_first(ubx_node_t *nd)
+{
+	ubx_block_t *sa = cblock(nd, "fa"), *sb = cblock(nd, "fb"), *dst = cblock(nd, "fdst");
+	ubx_block_t *i1 = buffer(nd, "fi1", "double"), *i2 = buffer(nd, "fi2", "double");
+	ubx_port_t *in = ubx_port_get(dst, "in");
+	double one = 1, two = 2, r = 0;
+
+	CHECK_RET(nd, ubx_port_connect_out(ubx_port_get(sa, "out"), i1), UBX_OK);
+	CHECK_RET(nd, ubx_port_connect_out(ubx_port_get(sb, "out"), i2), UBX_OK);
+	CHECK_RET(nd, ubx_port_connect_in(in, i1), UBX_OK);
+	CHECK_RET(nd, ubx_port_connect_in(in, i2), UBX_OK);
+	/* Written in the other order: the read order follows the connections. */
+	ubx_port_write(ubx_port_get(sb, "out"), &two, 1);
+	ubx_port_write(ubx_port_get(sa, "out"), &one, 1);
+	CHECK(ubx_port_read(in, &r, 1) == 1 && r == 1);
+	CHECK(ubx_port_read(in, &r, 1) == 1 && r == 2);
+	CHECK(ubx_port_read(in, &r, 1) == 0);
+}
+
 /* src.out -> a -> mid.in, mid.out = gain * in -> b -> dst.in */
 static void test_step_chain(ubx_node_t *nd)
 {
@@ -162,6 +184,7 @@ int main(void)
 
 	test_refused(nd);
 	test_fan_out_and_first_with_data(nd);
+	test_first_iblock_first(nd);
 	test_step_chain(nd);
 	test_own_ports(nd);
 	ubx_node_destroy(nd);

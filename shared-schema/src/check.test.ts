@@ -32,6 +32,36 @@ describe('catalog checks', () => {
     expect(check(bad, catalog).map((d) => d.message)).toEqual(["block 'r' (ubx/random): config 'min_max_config': at max: expected a number (int), got string"]);
   });
 
+  it('gives each diagnostic its subject: the block and key, or the connection by its ends', () => {
+    const bad = flat({
+      blocks: [
+        { name: 'r', type: 'ubx/random', from: '' },
+        { name: 'f', type: 'ubx/math_double', from: '' },
+      ],
+      configurations: [
+        { name: 'r', config: { maxx: 1 }, from: { maxx: '' } },
+        { name: 'f', config: { func: 3 }, from: { func: '' } },
+      ],
+      connections: [{ src: 'r.rnd', tgt: 'f.x', type: 'ubx/lfds_cyclic', config: { buffer_size: 1 }, from: '' }],
+    });
+    expect(check(bad, catalog).map((d) => [d.code, d.subject])).toEqual([
+      ['unknown-config', { block: 'r', key: 'maxx' }],
+      ['required-config', { block: 'r', key: 'min_max_config' }],
+      ['config-value', { block: 'f', key: 'func' }],
+      ['port-mismatch', { connection: { src: 'r.rnd', tgt: 'f.x' } }],
+    ]);
+    const ibad = flat({
+      ...bad,
+      blocks: [{ name: 'f', type: 'ubx/math_double', from: '' }],
+      configurations: [],
+      connections: [{ src: 'f.y', tgt: null, type: 'ubx/mqueue', config: { blocking: -1 }, from: '' }],
+    });
+    expect(check(ibad, catalog).map((d) => [d.code, d.subject])).toEqual([
+      ['required-config', { block: 'f', key: 'func' }],
+      ['config-value', { connection: { src: 'f.y', tgt: null }, key: 'blocking' }],
+    ]);
+  });
+
   it('resolves counted configs and dynamic ports', () => {
     const trig = catalog.blocks.find((b) => b.type === 'ubx/trig')!;
     expect(configFor(trig, 'chain1', { num_chains: 2 })?.name).toBe('chain');

@@ -4,7 +4,7 @@
 // configs, and active blocks in subsystems.
 import { compareBytes, type JsonValue } from './canonical.js';
 import { findBlockType, hasAttr, type Catalog, type CatalogBlock, type CatalogConfig, type CatalogPort, type CatalogType } from './catalog.js';
-import { diagnostic, type Diagnostic, type DiagnosticCode, type Where } from './diagnostics.js';
+import { connectionSubject, diagnostic, type Diagnostic, type DiagnosticCode, type Subject, type Where } from './diagnostics.js';
 import type { FlatModel, FlatNodeConfiguration } from './flat.js';
 import type { ConfigMap } from './system.js';
 import { parsePortRef } from './names.js';
@@ -195,8 +195,8 @@ class ValueChecker {
 export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions = {}): Diagnostic[] {
   const out: Diagnostic[] = [];
   const pos = options.positions;
-  const add = (code: DiagnosticCode, where: Where | undefined, message: string): void => {
-    const d = diagnostic(code, '', message, where ?? {});
+  const add = (code: DiagnosticCode, where: Where | undefined, message: string, subject: Subject): void => {
+    const d = diagnostic(code, '', message, where ?? {}, subject);
     if (options.werror === true) d.severity = 'error';
     out.push(d);
   };
@@ -233,34 +233,35 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
     const proto = findBlockType(catalog, b.type);
     const bwhere = pos?.block(b.name);
     if (proto === undefined) {
-      add('unknown-block-type', bwhere, `block '${b.name}': unknown block type '${b.type}'`);
+      add('unknown-block-type', bwhere, `block '${b.name}': unknown block type '${b.type}'`, { block: b.name });
       continue;
     }
     const head = `block '${b.name}' (${b.type})`;
     if (proto.module !== undefined && proto.module !== '' && !imports.has(proto.module)) {
-      add('module-not-imported', bwhere, `${head}: module '${proto.module}' is not imported`);
+      add('module-not-imported', bwhere, `${head}: module '${proto.module}' is not imported`, { block: b.name });
     }
     const config = configs.get(b.name) ?? {};
     const { config: shaping, unresolved } = shapes.get(b.name) ?? { config: {}, unresolved: NONE };
     for (const key of Object.keys(config).sort(compareBytes)) {
       const cwhere = pos?.configuration(b.name, key);
+      const subject = { block: b.name, key };
       const c = configFor(proto, key, shaping);
       if (c === undefined) {
-        add('unknown-config', cwhere, `${head}: unknown config '${key}'`);
+        add('unknown-config', cwhere, `${head}: unknown config '${key}'`, subject);
         continue;
       }
       // Its type is a node configuration that does not resolve, reported there.
       if (c.type_config !== undefined && unresolved.has(c.type_config)) continue;
       if (c.type_config !== undefined && setString(shaping, c.type_config) === undefined) {
-        add('config-value', cwhere, `${head}: config '${key}' needs '${c.type_config}' to be set`);
+        add('config-value', cwhere, `${head}: config '${key}' needs '${c.type_config}' to be set`, subject);
         continue;
       }
       const problem = configProblem(c, config[key] as JsonValue, shaping);
-      if (problem !== undefined) add('config-value', cwhere, `${head}: config '${key}': ${problem}`);
+      if (problem !== undefined) add('config-value', cwhere, `${head}: config '${key}': ${problem}`, subject);
     }
     for (const c of [...proto.configs].sort((x, y) => compareBytes(x.name, y.name))) {
       if ((c.min ?? 0) >= 1 && c.type_config === undefined && c.count_config === undefined && config[c.name] === undefined) {
-        add('required-config', bwhere, `${head}: required config '${c.name}' is not set`);
+        add('required-config', bwhere, `${head}: required config '${c.name}' is not set`, { block: b.name, key: c.name });
       }
     }
   }
@@ -269,7 +270,8 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
     const where = pos?.connection(k.src, k.tgt);
     const head = `connection '${k.src ?? 'nil'}' -> '${k.tgt ?? 'nil'}': `;
     const problem = connectionProblem(k, flat, catalog, types, shapes, configProblem);
-    if (problem !== undefined) add(problem.code, where, head + problem.message);
+    if (problem !== undefined)
+      add(problem.code, where, head + problem.message, connectionSubject(k.src, k.tgt, problem.key === undefined ? {} : { key: problem.key }));
   }
 
   for (const b of flat.blocks) {
@@ -279,6 +281,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
         'active-in-subsystem',
         pos?.block(b.name),
         `block '${b.name}' (${b.type}) is active but declared in subsystem '${b.from}'; active blocks belong to deploy-time files`,
+        { block: b.name },
       );
     }
   }
@@ -292,7 +295,7 @@ function connectionProblem(
   types: Map<string, string>,
   shaped: Map<string, ShapingConfig>,
   configProblem: (c: CatalogConfig, v: JsonValue, config: ConfigMap) => string | undefined,
-): { code: DiagnosticCode; message: string } | undefined {
+): { code: DiagnosticCode; message: string; key?: string } | undefined {
   const shapes: { end: string; shape: PortShape }[] = [];
   for (const [end, dir] of [
     [k.src, 'out'],
@@ -332,9 +335,9 @@ function connectionProblem(
   const shaping = shapingConfig(flat, iblock, k.config).config;
   for (const key of Object.keys(k.config).sort(compareBytes)) {
     const c = configFor(iblock, key, shaping);
-    if (c === undefined) return { code: 'unknown-config', message: `iblock type '${k.type}': unknown config '${key}'` };
+    if (c === undefined) return { code: 'unknown-config', message: `iblock type '${k.type}': unknown config '${key}'`, key };
     const problem = configProblem(c, k.config[key] as JsonValue, shaping);
-    if (problem !== undefined) return { code: 'config-value', message: `config '${key}': ${problem}` };
+    if (problem !== undefined) return { code: 'config-value', message: `config '${key}': ${problem}`, key };
   }
   return undefined;
 }

@@ -3,7 +3,17 @@
 // warnings as the runtime's `ubx-launch -flatten`).
 import { canonicalJson, compareBytes, type JsonValue } from './canonical.js';
 import type { Catalog } from './catalog.js';
-import { diagnostic, formatPosition, jsonPathString, uscLine, type Diagnostic, type DiagnosticCode, type Where } from './diagnostics.js';
+import {
+  connectionSubject,
+  diagnostic,
+  formatPosition,
+  jsonPathString,
+  uscLine,
+  type Diagnostic,
+  type DiagnosticCode,
+  type Subject,
+  type Where,
+} from './diagnostics.js';
 import type { FlatConnection, FlatModel } from './flat.js';
 import { isAtOrBelow, joinFqn, parsePortRef, pathDepth } from './names.js';
 import { SchedulePluginError, type SchedulePlugin, type ScheduleRequest } from './plugin.js';
@@ -102,8 +112,8 @@ class Stop extends Error {
   }
 }
 
-function fail(code: DiagnosticCode, where: Where, message: string, path = ''): never {
-  throw new Stop(diagnostic(code, path, message, where));
+function fail(code: DiagnosticCode, where: Where, message: string, subject?: Subject): never {
+  throw new Stop(diagnostic(code, '', message, where, subject));
 }
 
 function connAnchor(c: { src?: string | undefined; tgt?: string | undefined }, prefix: (string | number)[], i: number, list: string) {
@@ -356,6 +366,7 @@ function collect(r: Reduced, p: string, files: ModelFiles, c: Collected): void {
         '',
         `configuration key '${w.key}' of block '${joinFqn(p, w.ref)}' is set twice in one system; the first wins`,
         originWhere(w.o),
+        { block: joinFqn(p, w.ref), key: w.key },
       ),
     );
   }
@@ -557,7 +568,12 @@ function applyRemovals(c: Collected): void {
     else if (r.kind === 'connections') {
       const x = c.conns.find((k) => k.live && k.src === r.src && k.tgt === r.tgt && isAtOrBelow(k.from, p));
       if (x === undefined) {
-        fail('remove-missing', at, `remove: no connection '${endText(r.src ?? null)}' -> '${endText(r.tgt ?? null)}' at or below this system`);
+        fail(
+          'remove-missing',
+          at,
+          `remove: no connection '${endText(r.src ?? null)}' -> '${endText(r.tgt ?? null)}' at or below this system`,
+          connectionSubject(r.src ?? null, r.tgt ?? null),
+        );
       }
       x.live = false;
     } else {
@@ -565,7 +581,7 @@ function applyRemovals(c: Collected): void {
       const entries = c.confs.filter((k) => k.live && k.block === x && isAtOrBelow(k.from, p));
       if (r.keys === undefined) {
         if (!entries.some((k) => Object.keys(k.config).length > 0)) {
-          fail('remove-missing', at, `remove: block '${x}' has no configuration at or below this system`);
+          fail('remove-missing', at, `remove: block '${x}' has no configuration at or below this system`, { block: x });
         }
         for (const k of entries) k.live = false;
       } else {
@@ -578,7 +594,7 @@ function applyRemovals(c: Collected): void {
               delete k.config[key];
             }
           }
-          if (!had) fail('remove-missing', at, `remove: block '${x}' has no configuration key '${key}' at or below this system`);
+          if (!had) fail('remove-missing', at, `remove: block '${x}' has no configuration key '${key}' at or below this system`, { block: x, key });
         }
       }
     }
@@ -587,7 +603,7 @@ function applyRemovals(c: Collected): void {
 
 function removeBlock(c: Collected, x: string, p: string, at: Where): void {
   const b = c.blocks.find((k) => k.live && k.fqn === x && isAtOrBelow(k.from, p));
-  if (b === undefined) fail('remove-missing', at, `remove: no block '${x}' at or below this system`);
+  if (b === undefined) fail('remove-missing', at, `remove: no block '${x}' at or below this system`, { block: x });
   b.live = false;
   const stillHere = `block '${x}' was removed at ${formatPosition(at)} but is still referenced here`;
   type Ref = { seq: number; act: () => void };
@@ -605,14 +621,14 @@ function removeBlock(c: Collected, x: string, p: string, at: Where): void {
     refs.push({
       seq: owner.seq,
       act: () => {
-        if (other) fail('removed-ref', originWhere(owner.o, writtenRef(x, owner.from)), stillHere);
+        if (other) fail('removed-ref', originWhere(owner.o, writtenRef(x, owner.from)), stillHere, { block: x });
         set(dropChainEntries(get(), x));
       },
     });
   };
   for (const k of c.confs) {
     if (!k.live) continue;
-    if (k.block === x) refs.push({ seq: k.seq, act: () => (below(k) ? (k.live = false) : fail('removed-ref', originWhere(k.o), stillHere)) });
+    if (k.block === x) refs.push({ seq: k.seq, act: () => (below(k) ? (k.live = false) : fail('removed-ref', originWhere(k.o), stillHere, { block: x })) });
     else
       valueRefs(
         k,
@@ -623,7 +639,7 @@ function removeBlock(c: Collected, x: string, p: string, at: Where): void {
   for (const k of c.conns) {
     if (!k.live) continue;
     if (k.srcBlock === x || k.tgtBlock === x) {
-      refs.push({ seq: k.seq, act: () => (below(k) ? (k.live = false) : fail('removed-ref', originWhere(k.o), stillHere)) });
+      refs.push({ seq: k.seq, act: () => (below(k) ? (k.live = false) : fail('removed-ref', originWhere(k.o), stillHere, { block: x })) });
     } else
       valueRefs(
         k,
@@ -643,7 +659,7 @@ function removeBlock(c: Collected, x: string, p: string, at: Where): void {
       refs.push({
         seq: s.seq,
         act: () => {
-          if (!below(s)) fail('removed-ref', originWhere(s.o), stillHere);
+          if (!below(s)) fail('removed-ref', originWhere(s.o), stillHere, { block: x });
           if (s.trig === x) s.live = false;
           else s.blocks = s.blocks?.filter((n) => n !== x);
         },
@@ -663,7 +679,7 @@ function removeBlock(c: Collected, x: string, p: string, at: Where): void {
 function checkConfigTargets(c: Collected): void {
   const blocks = new Set(c.blocks.filter((b) => b.live).map((b) => b.fqn));
   for (const k of c.confs) {
-    if (k.live && !blocks.has(k.block)) fail('unknown-config-block', originWhere(k.o), `configuration of unknown block '${k.block}'`);
+    if (k.live && !blocks.has(k.block)) fail('unknown-config-block', originWhere(k.o), `configuration of unknown block '${k.block}'`, { block: k.block });
   }
 }
 
@@ -700,6 +716,7 @@ function resolveNodes(c: Collected): Map<string, CNode> {
           '',
           `node configuration '${n.name}' is also declared in '${loser.from}'; the one from '${winner.from}' wins`,
           originWhere(loser.o),
+          { node_config: n.name },
         ),
       );
     }
@@ -717,7 +734,8 @@ function checkCatalogFree(c: Collected, nodes: Map<string, CNode>): void {
       [k.src, k.srcBlock],
       [k.tgt, k.tgtBlock],
     ] as const) {
-      if (b !== null && !blocks.has(b)) fail('unknown-block', originWhere(k.o), `connection end '${end}': unknown block '${b}'`);
+      if (b !== null && !blocks.has(b))
+        fail('unknown-block', originWhere(k.o), `connection end '${end}': unknown block '${b}'`, connectionSubject(k.src, k.tgt, { block: b }));
     }
   }
   for (const owner of c.valued) {
@@ -725,7 +743,7 @@ function checkCatalogFree(c: Collected, nodes: Map<string, CNode>): void {
     const v = 'config' in owner ? owner.config : (owner.options ?? {});
     hashRefs(v as JsonValue, (ref) => {
       if (!blocks.has(ref)) {
-        fail('unknown-block', originWhere(owner.o, writtenRef(ref, owner.from)), `reference '#${ref}': unknown block '${ref}'`);
+        fail('unknown-block', originWhere(owner.o, writtenRef(ref, owner.from)), `reference '#${ref}': unknown block '${ref}'`, { block: ref });
       }
     });
   }
@@ -738,6 +756,7 @@ function checkCatalogFree(c: Collected, nodes: Map<string, CNode>): void {
         'duplicate-connection',
         originWhere(k.o),
         `duplicate connection '${endText(k.src)}' -> '${endText(k.tgt)}' (also declared at ${formatPosition(originWhere(first.o))})`,
+        connectionSubject(k.src, k.tgt),
       );
     }
     seen.set(key, k);
@@ -746,7 +765,7 @@ function checkCatalogFree(c: Collected, nodes: Map<string, CNode>): void {
     for (const key of Object.keys(config).sort(compareBytes)) {
       const v = config[key];
       if (typeof v === 'string' && v.startsWith('&') && !nodes.has(v.slice(1))) {
-        fail('unknown-node-config', originWhere(owner.o, v), `unknown node configuration '${v}'`);
+        fail('unknown-node-config', originWhere(owner.o, v), `unknown node configuration '${v}'`, { node_config: v.slice(1) });
       }
     }
   };
@@ -850,15 +869,15 @@ function runSchedules(
   for (const s of [...c.scheds].filter((x) => x.live).sort(byDepthThenPath)) {
     const at = originWhere(s.o);
     const p = s.from;
-    if (!byName.has(s.trig)) fail('schedule-trig', at, `schedule: unknown trig block '${s.trig}'`);
+    if (!byName.has(s.trig)) fail('schedule-trig', at, `schedule: unknown trig block '${s.trig}'`, { block: s.trig });
     const prefix = `schedule of '${s.trig}': `;
     if (s.plugin !== 'dataflow' && options.plugins?.[s.plugin] === undefined) {
-      fail('schedule-plugin', at, `schedule plugin '${s.plugin}' not found (plugin path: ${(options.pluginPath ?? []).join(':')})`);
+      fail('schedule-plugin', at, `schedule plugin '${s.plugin}' not found (plugin path: ${(options.pluginPath ?? []).join(':')})`, { block: s.trig });
     }
     let nodes: string[];
     if (s.blocks !== undefined) {
       nodes = [...new Set(s.blocks)];
-      for (const n of nodes) if (!byName.has(n)) fail('schedule-block', at, `${prefix}unknown block '${n}'`);
+      for (const n of nodes) if (!byName.has(n)) fail('schedule-block', at, `${prefix}unknown block '${n}'`, { block: s.trig });
     } else {
       nodes = (byFrom.get(p) ?? [])
         .filter((b) => {
@@ -870,7 +889,9 @@ function runSchedules(
         const trigs = (byFrom.get(m) ?? []).filter((b) => b.type === 'ubx/trig');
         if (trigs.length !== 1) {
           const how = trigs.length === 0 ? 'no' : 'several';
-          fail('schedule-subsystem', at, `${prefix}subsystem '${m}' has ${how} ubx/trig at its top level; list the blocks to schedule in 'blocks'`);
+          fail('schedule-subsystem', at, `${prefix}subsystem '${m}' has ${how} ubx/trig at its top level; list the blocks to schedule in 'blocks'`, {
+            block: s.trig,
+          });
         }
         nodes.push((trigs[0] as CBlock).fqn);
       }
@@ -901,7 +922,7 @@ function runSchedules(
     if (s.plugin === 'dataflow') {
       const r = dataflow(nodes, edges);
       for (const [m, n] of r.ignored) {
-        c.warnings.push(diagnostic('schedule-cycle', '', `${prefix}cycle: ignoring edge '${m}' -> '${n}'`, at));
+        c.warnings.push(diagnostic('schedule-cycle', '', `${prefix}cycle: ignoring edge '${m}' -> '${n}'`, at, { block: s.trig }));
       }
       answer = { chain0: r.chain0 };
     } else {
@@ -914,7 +935,10 @@ function runSchedules(
       const explicit = (confsOf.get(s.trig) ?? []).some((k) => k.from === p && key in k.config);
       if (explicit) {
         c.warnings.push(
-          diagnostic('duplicate-config-key', '', `configuration key '${key}' of block '${s.trig}' is set twice in one system; the first wins`, at),
+          diagnostic('duplicate-config-key', '', `configuration key '${key}' of block '${s.trig}' is set twice in one system; the first wins`, at, {
+            block: s.trig,
+            key,
+          }),
         );
         continue;
       }
@@ -933,11 +957,11 @@ function callPlugin(s: CSched, flat: FlatModel, options: ComposeOptions, at: Whe
   try {
     answer = plugin({ system: flat, request });
   } catch (e) {
-    if (e instanceof SchedulePluginError) fail('schedule-plugin', at, `schedule plugin '${s.plugin}' ${e.message}`);
-    fail('schedule-plugin', at, `schedule plugin '${s.plugin}' failed: ${e instanceof Error ? e.message : String(e)}`);
+    if (e instanceof SchedulePluginError) fail('schedule-plugin', at, `schedule plugin '${s.plugin}' ${e.message}`, { block: s.trig });
+    fail('schedule-plugin', at, `schedule plugin '${s.plugin}' failed: ${e instanceof Error ? e.message : String(e)}`, { block: s.trig });
   }
   const problem = scheduleProblem(answer, blocks);
-  if (problem !== undefined) fail('schedule-plugin', at, `schedule plugin '${s.plugin}' answered an invalid schedule: ${problem}`);
+  if (problem !== undefined) fail('schedule-plugin', at, `schedule plugin '${s.plugin}' answered an invalid schedule: ${problem}`, { block: s.trig });
   return answer as Record<string, JsonValue>;
 }
 

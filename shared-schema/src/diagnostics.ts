@@ -60,6 +60,22 @@ export const DIAGNOSTIC_CODES = {
 export type DiagnosticCode = keyof typeof DIAGNOSTIC_CODES;
 export type Severity = 'error' | 'warning';
 
+/**
+ * What a diagnostic is about, as data (rule book section 0): the editor's
+ * commands and the tests decide on these fields, never on the message
+ * text. The runtime's diagnostics carry the same subject (blockdiagram.diag).
+ */
+export interface Subject {
+  /** A block, by its fully qualified name: the one declared, configured or named. */
+  block?: string | undefined;
+  /** A config key of that block, or of the connection's iblock. */
+  key?: string | undefined;
+  /** A connection, by its ends in the flat model (null: an absent end). */
+  connection?: { src: string | null; tgt: string | null } | undefined;
+  /** A node configuration, by its name (without `&`). */
+  node_config?: string | undefined;
+}
+
 export interface Diagnostic {
   code: DiagnosticCode;
   severity: Severity;
@@ -75,6 +91,8 @@ export interface Diagnostic {
   jsonPath?: string | undefined;
   /** Validation errors in a .usc file name the item by its 1-based Lua path: `blocks[2].typ`. */
   luaPath?: string | undefined;
+  /** What it is about (absent: the file or system as a whole). */
+  subject?: Subject | undefined;
 }
 
 export interface Where {
@@ -84,8 +102,9 @@ export interface Where {
   luaPath?: string | undefined;
 }
 
-export function diagnostic(code: DiagnosticCode, path: string, message: string, where: Where = {}): Diagnostic {
+export function diagnostic(code: DiagnosticCode, path: string, message: string, where: Where = {}, subject?: Subject): Diagnostic {
   const d: Diagnostic = { code, severity: DIAGNOSTIC_CODES[code], path, message };
+  if (subject !== undefined) d.subject = subject;
   if (where.file !== undefined) d.file = where.file;
   if (where.line !== undefined) d.line = where.line;
   if (where.jsonPath !== undefined) d.jsonPath = where.jsonPath;
@@ -111,6 +130,22 @@ export function formatDiagnostic(d: Diagnostic, werror = false): string {
   if (d.file === undefined) return msg;
   if (d.line === undefined && d.jsonPath === undefined) return `${d.file}: ${msg}`;
   return `${formatPosition(d)}: ${msg}`;
+}
+
+/** The subject of a diagnostic about the connection `src -> tgt`. */
+export function connectionSubject(src: string | null, tgt: string | null, more: Omit<Subject, 'connection'> = {}): Subject {
+  return { ...more, connection: { src, tgt } };
+}
+
+/** Whether diagnostic `d` is about the connection `src -> tgt`. */
+export function isAboutConnection(d: Diagnostic, src: string | null, tgt: string | null): boolean {
+  const c = d.subject?.connection;
+  return c !== undefined && c.src === src && c.tgt === tgt;
+}
+
+/** Whether diagnostic `d` is about config `key` of block `block`. */
+export function isAboutConfig(d: Diagnostic, block: string, key: string): boolean {
+  return d.subject?.block === block && d.subject.key === key && d.subject.connection === undefined;
 }
 
 export function hasErrors(ds: readonly Diagnostic[]): boolean {

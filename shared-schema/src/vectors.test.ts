@@ -4,8 +4,9 @@ import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import { canonicalJson } from './canonical.js';
 import { CatalogSchema, type Catalog } from './catalog.js';
-import { formatDiagnostic } from './diagnostics.js';
+import { formatDiagnostic, type Diagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
 import { nodeFiles } from './node/files.js';
@@ -22,8 +23,19 @@ function catalogAt(path: string): Catalog | undefined {
   return c;
 }
 
-/** What a harness computes for one vector: the flat bytes or the first error line, and the warnings. */
-export async function runVector(dir: string): Promise<{ output: string; error: boolean; warnings: string[] }> {
+/**
+ * `TEXT<tab>SUBJECT` for each diagnostic a vector compares (the first
+ * error, then the warnings sorted by text), as the Lua harness writes
+ * expected-subjects.txt; undefined when none of them names a subject.
+ */
+function subjectLines(shown: Diagnostic[]): string | undefined {
+  const lines = shown.map((d) => ({ text: formatDiagnostic(d), subject: canonicalJson(d.subject ?? {}) }));
+  if (lines.every((l) => l.subject === '{}')) return undefined;
+  return lines.map((l) => `${l.text}\t${l.subject}\n`).join('');
+}
+
+/** What a harness computes for one vector: the flat bytes or the first error line, the warnings and the subjects of both. */
+export async function runVector(dir: string): Promise<{ output: string; error: boolean; warnings: string[]; subjects: string | undefined }> {
   const read = (f: string): string | undefined => (existsSync(join(dir, f)) ? readFileSync(join(dir, f), 'utf8') : undefined);
   const args = (read('args') ?? 'system.usc').trim().split(',');
   const catalogFile = read('catalog')?.trim();
@@ -32,15 +44,15 @@ export async function runVector(dir: string): Promise<{ output: string; error: b
       ? catalogAt(resolve(dir, catalogFile))
       : (catalogAt(join(repo, 'examples/catalog.json')) ?? catalogAt(join(repo, 'runtime/lua/tests/fixtures/catalog.json')));
   const r = await flattenFiles(args, nodeFiles(dir), { catalog });
-  const warnings = r.diagnostics
-    .filter((d) => d.severity === 'warning')
-    .map((d) => formatDiagnostic(d))
-    .sort();
+  const warned = r.diagnostics.filter((d) => d.severity === 'warning');
+  const byText = new Map(warned.map((d) => [formatDiagnostic(d), d]));
+  const warnings = warned.map((d) => formatDiagnostic(d)).sort();
   const firstError = r.diagnostics.find((d) => d.severity === 'error');
+  const subjects = subjectLines([...(firstError === undefined ? [] : [firstError]), ...warnings.map((w) => byText.get(w) as Diagnostic)]);
   if (firstError !== undefined || r.flat === undefined) {
-    return { output: firstError === undefined ? '(no flat model)' : formatDiagnostic(firstError), error: true, warnings };
+    return { output: firstError === undefined ? '(no flat model)' : formatDiagnostic(firstError), error: true, warnings, subjects };
   }
-  return { output: flatToJson(r.flat), error: false, warnings };
+  return { output: flatToJson(r.flat), error: false, warnings, subjects };
 }
 
 const vectors = existsSync(vectorsDir)
@@ -73,6 +85,8 @@ describe('conformance vectors', () => {
             .sort()
         : [];
       expect(r.warnings).toEqual(expectedWarnings);
+      const subjectsFile = join(dir, 'expected-subjects.txt');
+      expect(r.subjects).toBe(existsSync(subjectsFile) ? readFileSync(subjectsFile, 'utf8') : undefined);
     });
   }
 });

@@ -316,6 +316,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
         readOnly: undefined,
         deploy: undefined,
         showDeployed: false,
+        opened: ctx.get().opened + 1,
       });
       show({ path: NEW_PATH, root: {}, files: {} }, {});
     },
@@ -343,7 +344,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       const s = ctx.get();
       if (s.document === undefined) return;
       history = emptyHistory();
-      ctx.set({ deploy: undefined });
+      ctx.set({ deploy: undefined, opened: s.opened + 1 });
       show({ ...s.document, root: s.originRoot ?? {} }, {});
     },
     dismissRefusal: () => ctx.set({ refusal: undefined }),

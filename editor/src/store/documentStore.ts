@@ -104,6 +104,11 @@ export interface DocumentState {
   deploy: DeployDocument | undefined;
   /** The canvas draws the root with the deploy document merged. */
   showDeployed: boolean;
+  /**
+   * How many documents the store has shown (each file opened, new system, restore and discard counts one): what a
+   * component holds for one document (a draft, a form, a reason) is keyed by it, so none of it stays for the next.
+   */
+  opened: number;
 }
 
 export interface DocumentStoreOptions {
@@ -165,6 +170,7 @@ const EMPTY: DocumentState = {
   refusal: undefined,
   deploy: undefined,
   showDeployed: false,
+  opened: 0,
 };
 
 /** The reason a `-c` merge is not edited: which file would an edit go to? */
@@ -211,7 +217,7 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
   ): Promise<void> => {
     const root = roots.join(',');
     const mine = ++opening;
-    set({ ...EMPTY, status: 'loading', roots, root, catalog: state.catalog, catalogProblems: state.catalogProblems });
+    set({ ...EMPTY, status: 'loading', roots, root, catalog: state.catalog, catalogProblems: state.catalogProblems, opened: state.opened + 1 });
     const cat = await catalogNow();
     const done = (next: Partial<DocumentState>): void => {
       if (mine === opening) set({ catalog: state.catalog ?? cat.catalog, catalogProblems: cat.problems, ...next });

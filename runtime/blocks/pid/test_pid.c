@@ -91,6 +91,27 @@ static void test_antiwindup(ubx_node_t *nd)
 	BT_NEAR(out, 1.0, 0.0);
 }
 
+/* The mirror image at the lower limit: e = -1 drives the output to -2,
+ * where the integral stops, so one step of e = +1 brings it up to -1. An
+ * integral that kept winding below the limit would hold the output at -2. */
+static void test_antiwindup_lower(ubx_node_t *nd)
+{
+	static const double ki = 1.0, hi = 2.0, lo = -2.0, zero = 0.0, one = 1.0, minus_one = -1.0;
+	struct pid_rig r = pid_rig(nd, "pid_awl", 1);
+	double out;
+
+	bt_set_doubles(r.pid, "Ki", &ki, 1);
+	bt_set_doubles(r.pid, "out_min", &lo, 1);
+	bt_set_doubles(r.pid, "out_max", &hi, 1);
+	bt_run(r.pid);
+	for (int k = 1; k <= 5; k++) {
+		BT_CHECK(pid_cycle(&r, &zero, &minus_one, &out, 1) == 1);
+		BT_NEAR(out, k < 2 ? -k : -2.0, 0.0);
+	}
+	BT_CHECK(pid_cycle(&r, &zero, &one, &out, 1) == 1);
+	BT_NEAR(out, -1.0, 0.0);
+}
+
 /* The plant of examples/flat/pid: Ki = a, out fed back to msr through a
  * buffer; starts although msr has no data in the first step, and follows
  * y_k = 1 - (1 - a)^k for des = 1. */
@@ -140,6 +161,7 @@ int main(void)
 
 	test_known_values(nd);
 	test_antiwindup(nd);
+	test_antiwindup_lower(nd);
 	test_feedback(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);

@@ -15,6 +15,7 @@
 #include <ubx/block.h>
 
 #include "ptrig.h"
+#include "release.h"
 #include "trig_chain.h"
 #include "trig_config.h"
 
@@ -192,22 +193,6 @@ static int64_t mono_ns(void)
 	return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
 }
 
-/* The release after `prev` for a thread that is done at `now`: the next
- * period boundary, or, after an overrun, the first boundary still ahead
- * (keeping the phase; missed releases are skipped, not run in a burst).
- * Adds the number skipped to *skipped. */
-static int64_t release_next(int64_t prev, int64_t period, int64_t now, long *skipped)
-{
-	int64_t next = prev + period;
-
-	if (next < now) {
-		int64_t missed = (now - next) / period + 1;
-		*skipped += (long)missed;
-		next += missed * period;
-	}
-	return next;
-}
-
 /* Reads port shutdown: does it ask to stop? */
 static int shutdown_requested(struct ptrig_info *inf)
 {
@@ -245,7 +230,7 @@ static void *ptrig_thread(void *arg)
 			break;
 		}
 		long before = skipped;
-		next = release_next(next, inf->attr.period_ns, mono_ns(), &skipped);
+		next = ptrig_release_next(next, inf->attr.period_ns, mono_ns(), &skipped);
 		if (skipped != before) {
 			atomic_store_explicit(&inf->skipped, skipped, memory_order_relaxed);
 			if (before == 0) /* once per run: the total comes on stop */

@@ -263,6 +263,12 @@ local function shaping_config(cx, proto, cfg)
 	return view or cfg, unresolved
 end
 
+-- An end of a flat connection, nil when absent (JSON null).
+local function end_of(e)
+	if e == json_write.null then return nil end
+	return e
+end
+
 -- The recorded position of a flat model element (blockdiagram.flatten
 -- requires this module, so it is looked up when first needed).
 local positions
@@ -278,19 +284,22 @@ end
 -- when an unconn_* check needs it) }. Everything is a plain function of
 -- cx (no closures per model), and the text naming an element ("block 'x'
 -- (type): ") is only built for a diagnostic.
-local function add(cx, level, pos, msg)
-	cx.diags[#cx.diags + 1] = diag.make(level, pos, msg)
+local function add(cx, level, pos, msg, subject, code)
+	cx.diags[#cx.diags + 1] = diag.make(level, pos, msg, subject, code)
+end
+
+-- The subject of a diagnostic about config k of element el: a block's
+-- (el.name) or a connection's (its ends).
+local function config_subject(el, k)
+	if el.name then return { block = el.name, key = k } end
+	local s = diag.connection(end_of(el.src), end_of(el.tgt))
+	s.key = k
+	return s
 end
 
 -- "block 'NAME' (TYPE): ", the start of a block's diagnostics.
 local function block_where(b)
 	return "block '" .. b.name .. "' (" .. b.type .. "): "
-end
-
--- An end of a flat connection, nil when absent (JSON null).
-local function end_of(e)
-	if e == json_write.null then return nil end
-	return e
 end
 
 -- "connection 'SRC' -> 'TGT': ", the start of a connection's diagnostics.
@@ -309,17 +318,18 @@ local function check_config_value(cx, where, el, pos, cfg, c, k, v)
 		if not nc then return end -- flatten reports it
 		if nc.type ~= tname then
 			add(cx, "error", pos, where(el) .. "config '" .. k .. "': node configuration '" .. v .. "' is of type '"
-				.. nc.type .. "', expected '" .. tname .. "'")
+				.. nc.type .. "', expected '" .. tname .. "'", config_subject(el, k), "config-value")
 			return
 		end
 		v = nc.config
 	end
 	if c.type_config and not cx.idx.types[tname] then
-		add(cx, "error", pos, where(el) .. "config '" .. k .. "': unknown type '" .. tname .. "' (from '" .. c.type_config .. "')")
+		add(cx, "error", pos, where(el) .. "config '" .. k .. "': unknown type '" .. tname .. "' (from '" .. c.type_config .. "')",
+			config_subject(el, k), "config-value")
 		return
 	end
 	local p = check_value(cx.idx, v, tname, min, max, "")
-	if p then add(cx, "error", pos, where(el) .. "config '" .. k .. "': " .. p) end
+	if p then add(cx, "error", pos, where(el) .. "config '" .. k .. "': " .. p, config_subject(el, k), "config-value") end
 end
 
 -- The required configs of a block type (min >= 1, a fixed type), sorted;
@@ -344,11 +354,12 @@ local function check_block_config(cx, b, proto, pos, cfg, shp, unres, k)
 	local kpos = cx.cfg_pos[b.name][k] or pos
 	local c = find_config(proto, k, shp)
 	if not c then
-		add(cx, "error", kpos, block_where(b) .. "unknown config '" .. k .. "'")
+		add(cx, "error", kpos, block_where(b) .. "unknown config '" .. k .. "'", { block = b.name, key = k }, "unknown-config")
 	elseif c.type_config and unres and unres[c.type_config] then
 		return -- its type is a node configuration that does not resolve, reported there
 	elseif c.type_config and not type_set(shp[c.type_config]) then
-		add(cx, "error", kpos, block_where(b) .. "config '" .. k .. "' needs '" .. c.type_config .. "' to be set")
+		add(cx, "error", kpos, block_where(b) .. "config '" .. k .. "' needs '" .. c.type_config .. "' to be set",
+			{ block = b.name, key = k }, "config-value")
 	else
 		check_config_value(cx, block_where, b, kpos, shp, c, k, cfg[k])
 	end
@@ -360,11 +371,13 @@ local function check_block(cx, b)
 	local proto = cx.idx.blocks[b.type]
 	local cfg = cx.cfgs[b.name] or NO_CONFIG
 	if not proto then
-		add(cx, "error", pos, "block '" .. b.name .. "': unknown block type '" .. b.type .. "'")
+		add(cx, "error", pos, "block '" .. b.name .. "': unknown block type '" .. b.type .. "'", { block = b.name },
+			"unknown-block-type")
 		return
 	end
 	if proto.module and not cx.imports[proto.module] then
-		add(cx, "error", pos, block_where(b) .. "module '" .. proto.module .. "' is not imported")
+		add(cx, "error", pos, block_where(b) .. "module '" .. proto.module .. "' is not imported", { block = b.name },
+			"module-not-imported")
 	end
 	local shp, unres = cx.shapes[b.name] or NO_CONFIG, cx.unresolved[b.name]
 	local only = next(cfg)
@@ -375,7 +388,8 @@ local function check_block(cx, b)
 	end
 	for _, name in ipairs(required_configs(proto)) do
 		if cfg[name] == nil then
-			add(cx, "error", pos, block_where(b) .. "required config '" .. name .. "' is not set")
+			add(cx, "error", pos, block_where(b) .. "required config '" .. name .. "' is not set",
+				{ block = b.name, key = name }, "required-config")
 		end
 	end
 end
@@ -401,16 +415,19 @@ local function check_conn_end(cx, c, pos, ref, dir, what)
 			return true
 		end
 		if not p or not port_exists(p, cfg) then
-			add(cx, "error", pos, conn_where(c) .. "block '" .. bname .. "' (" .. b.type .. ") has no port '" .. pname .. "'")
+			add(cx, "error", pos, conn_where(c) .. "block '" .. bname .. "' (" .. b.type .. ") has no port '" .. pname .. "'",
+				diag.connection(end_of(c.src), end_of(c.tgt)), "unknown-port")
 			return false
 		elseif not p[dir] then
-			add(cx, "error", pos, conn_where(c) .. "port '" .. ref .. "' is not " .. what)
+			add(cx, "error", pos, conn_where(c) .. "port '" .. ref .. "' is not " .. what,
+				diag.connection(end_of(c.src), end_of(c.tgt)), "port-direction")
 			return false
 		end
 		if cx.connected then cx.connected[bname .. "." .. pname .. "." .. dir] = true end
 		return true, port_shape(p, dir, cfg)
 	elseif proto.kind ~= "iblock" then
-		add(cx, "error", pos, conn_where(c) .. "block '" .. bname .. "' (" .. b.type .. ") is not an iblock")
+		add(cx, "error", pos, conn_where(c) .. "block '" .. bname .. "' (" .. b.type .. ") is not an iblock",
+			diag.connection(end_of(c.src), end_of(c.tgt)), "not-an-iblock")
 		return false
 	end
 	return true
@@ -431,21 +448,23 @@ local function check_connection(cx, c)
 		end
 		if stype ~= ttype or slen ~= tlen then
 			add(cx, "error", pos, conn_where(c) .. "'" .. src .. "' is " .. stype .. "[" .. slen
-				.. "] but '" .. tgt .. "' is " .. ttype .. "[" .. tlen .. "]")
+				.. "] but '" .. tgt .. "' is " .. ttype .. "[" .. tlen .. "]", diag.connection(src, tgt), "port-mismatch")
 			return
 		end
 	end
 	if c.type then
 		local ib = cx.idx.blocks[c.type]
 		if not ib or ib.kind ~= "iblock" then
-			add(cx, "error", pos, conn_where(c) .. "unknown iblock type '" .. c.type .. "'")
+			add(cx, "error", pos, conn_where(c) .. "unknown iblock type '" .. c.type .. "'", diag.connection(src, tgt),
+				"unknown-iblock-type")
 		else
 			local cfg = c.config or NO_CONFIG
 			local shp = shaping_config(cx, ib, cfg)
 			for _, k in ipairs(sorted_keys(cfg)) do
 				local cc = find_config(ib, k, shp)
 				if not cc then
-					add(cx, "error", pos, conn_where(c) .. "iblock type '" .. c.type .. "': unknown config '" .. k .. "'")
+					add(cx, "error", pos, conn_where(c) .. "iblock type '" .. c.type .. "': unknown config '" .. k .. "'",
+						config_subject(c, k), "unknown-config")
 				else
 					check_config_value(cx, conn_where, c, pos, shp, cc, k, cfg[k])
 				end
@@ -464,7 +483,7 @@ local function check_unconnected(cx, b, checks)
 			for _, d in ipairs({ { "in", "unconn_inports", "input" }, { "out", "unconn_outports", "output" } }) do
 				if p[d[1]] and checks[d[2]] and not cx.connected[b.name .. "." .. p.name .. "." .. d[1]] then
 					add(cx, "warning", positions_of(b), "block '" .. b.name .. "' (" .. b.type .. "): " .. d[3]
-						.. " port '" .. p.name .. "' is not connected")
+						.. " port '" .. p.name .. "' is not connected", { block = b.name }, "unconnected-port")
 				end
 			end
 		end
@@ -499,7 +518,7 @@ function M.check(flat, catalog, opts)
 		local proto = cx.idx.blocks[b.type]
 		if proto and proto.active and b.from ~= "" then
 			add(cx, "warning", positions_of(b), "block '" .. b.name .. "' (" .. b.type .. ") is active but declared in subsystem '"
-				.. b.from .. "'; active blocks belong to deploy-time files")
+				.. b.from .. "'; active blocks belong to deploy-time files", { block = b.name }, "active-in-subsystem")
 		end
 	end
 

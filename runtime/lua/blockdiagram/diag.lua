@@ -1,6 +1,8 @@
 -- Diagnostics and source positions: the FILE:LINE rule of
 -- docs/composition-rules.md section 0, computed lazily (text search is
 -- only paid for when a diagnostic is reported).
+local null = require("blockdiagram.json_write").null
+
 local M = {}
 
 local sources = {} -- file path -> contents (false: unreadable)
@@ -9,9 +11,7 @@ local sources = {} -- file path -> contents (false: unreadable)
 local function source(file)
 	local s = sources[file]
 	if s == nil then
-		local f = io.open(file, "rb")
-		s = f and f:read("*a") or false
-		if f then f:close() end
+		s = require("blockdiagram.file").read(file) or false
 		sources[file] = s
 	end
 	return s
@@ -133,8 +133,14 @@ function M.where(pos)
 end
 
 -- A diagnostic table for msg at pos (pos may be nil: no location).
-function M.make(level, pos, msg)
-	local d = { level = level, msg = msg }
+-- subject (optional) names what the diagnostic is about, as data the
+-- editor's commands and tests decide on instead of the message text
+-- (docs/composition-rules.md section 0): { block = FQN, key = CONFIG KEY,
+-- connection = { src = END, tgt = END } (json null: an absent end),
+-- node_config = NAME }; code (optional) is the stable code of
+-- shared-schema's DIAGNOSTIC_CODES.
+function M.make(level, pos, msg, subject, code)
+	local d = { level = level, msg = msg, subject = subject, code = code }
 	local where = M.where(pos)
 	if pos and pos.file then
 		d.file = pos.file
@@ -146,17 +152,49 @@ function M.make(level, pos, msg)
 end
 
 -- Raises an error diagnostic (caught by bd.flatten).
-function M.raise(pos, msg)
-	error(M.make("error", pos, msg), 0)
+function M.raise(pos, msg, subject, code)
+	error(M.make("error", pos, msg, subject, code), 0)
+end
+
+-- A subject about a connection by its ends (nil: an absent end).
+function M.connection(src, tgt)
+	if src == nil then src = null end
+	if tgt == nil then tgt = null end
+	return { connection = { src = src, tgt = tgt } }
 end
 
 -- A diagnostic for any value caught by pcall: our own tables pass, Lua
 -- error strings (already "FILE:LINE: msg") become an error diagnostic.
 function M.from_error(e)
 	if type(e) == "table" and e.level then return e end
-	local text = tostring(e)
+	if M.odd_error(e) then return M.make("error", nil, M.odd_error(e)) end
+	local text = e
 	local file, line, msg = text:match("^(.-):(%d+): (.*)$")
 	return { level = "error", file = file, line = tonumber(line), msg = msg or text, text = text }
+end
+
+-- s with every control byte (newline and tab too) written as \DDD, also
+-- the C1 controls (UTF-8 \194\128..\194\159): a message quoting a
+-- file's bytes cannot move the cursor or recolour a terminal, and is one
+-- line (docs/launcher.md, "Limits"; the TypeScript reader does the same).
+-- keep_newlines: newlines stay (a message of several lines of our own).
+function M.printable(s, keep_newlines)
+	s = tostring(s)
+	if not s:find("[%z\1-\31\127\194]") then return s end
+	local controls = keep_newlines and "[%z\1-\9\11-\31\127]" or "[%z\1-\31\127]"
+	s = s:gsub(controls, function(c) return ("\\%03d"):format(c:byte()) end)
+	return (s:gsub("\194([\128-\159])", function(c) return ("\\194\\%03d"):format(c:byte()) end))
+end
+
+-- The message of an error value that is not a message: LuaJIT's "not
+-- enough memory" and error() called with a table, nil or a number
+-- (tostring gave "table: 0x55..."). nil for an ordinary message or a
+-- diagnostic.
+function M.odd_error(e)
+	if e == "not enough memory" then return "out of memory (the Lua heap of a launch is limited, docs/launcher.md)" end
+	if type(e) == "table" and e.level then return nil end -- a diagnostic
+	if type(e) ~= "string" then return "error object is a " .. type(e) .. " value" end
+	return nil
 end
 
 -- True when the list of diagnostics holds an error.
@@ -172,6 +210,7 @@ function M.promote(diags)
 	for i, d in ipairs(diags) do
 		if d.level == "warning" then
 			d = { level = "error", file = d.file, line = d.line, jpath = d.jpath, msg = d.msg,
+				subject = d.subject, code = d.code,
 				text = d.text:gsub(": warning: ", ": ", 1):gsub("^warning: ", "", 1) }
 			diags[i] = d
 		end

@@ -182,8 +182,8 @@ local function removes_blocks(S)
 	return false
 end
 
-local function warn(st, pos, msg)
-	st.warnings[#st.warnings + 1] = diag.make("warning", pos, msg)
+local function warn(st, pos, msg, subject, code)
+	st.warnings[#st.warnings + 1] = diag.make("warning", pos, msg, subject, code)
 end
 
 -- Records that `ref` refers to the block fqn `target` (for removal).
@@ -246,7 +246,7 @@ end
 local function collect(st, S, p, d)
 	for _, dup in ipairs(S.dups) do
 		warn(st, dup.pos, "configuration key '" .. dup.key .. "' of block '" .. join(p, dup.ref)
-			.. "' is set twice in one system; the first wins")
+			.. "' is set twice in one system; the first wins", { block = join(p, dup.ref), key = dup.key }, "duplicate-config-key")
 	end
 	for _, i in ipairs(S.imports) do
 		if not st.imports[i.name] then st.imports[i.name] = i.pos end
@@ -364,7 +364,7 @@ local function remove_block(st, r)
 	local x = join(p, e.ref)
 	local b = st.blocks[x]
 	if not b or b.deleted or not at_or_below(b.from, p) then
-		diag.raise(e.pos, "remove: no block '" .. x .. "' at or below this system")
+		diag.raise(e.pos, "remove: no block '" .. x .. "' at or below this system", { block = x }, "remove-missing")
 	end
 	b.deleted = true
 	for _, ref in ipairs(st.refs[x] or {}) do
@@ -382,7 +382,7 @@ local function remove_block(st, r)
 			end
 			if kept then
 				diag.raise(ref.rec.pos, "block '" .. x
-					.. "' was removed at " .. diag.where(e.pos) .. " but is still referenced here")
+					.. "' was removed at " .. diag.where(e.pos) .. " but is still referenced here", { block = x }, "removed-ref")
 			end
 		end
 	end
@@ -400,7 +400,7 @@ local function remove_connection(st, r)
 		end
 	end
 	diag.raise(e.pos, "remove: no connection '" .. end_text(src) .. "' -> '" .. end_text(tgt)
-		.. "' at or below this system")
+		.. "' at or below this system", diag.connection(src, tgt), "remove-missing")
 end
 
 -- 4.4 remove.configurations; raises when nothing is there to remove.
@@ -418,7 +418,8 @@ local function remove_configuration(st, r)
 			c.deleted = true
 		end
 		if not any then
-			diag.raise(e.pos, "remove: block '" .. x .. "' has no configuration at or below this system")
+			diag.raise(e.pos, "remove: block '" .. x .. "' has no configuration at or below this system", { block = x },
+				"remove-missing")
 		end
 		return
 	end
@@ -429,7 +430,7 @@ local function remove_configuration(st, r)
 		end
 		if not any then
 			diag.raise(e.pos, "remove: block '" .. x .. "' has no configuration key '" .. k
-				.. "' at or below this system")
+				.. "' at or below this system", { block = x, key = k }, "remove-missing")
 		end
 	end
 end
@@ -464,7 +465,8 @@ local function resolve_configs(st)
 	for _, c in ipairs(st.cfgs) do
 		if not c.deleted then
 			if not block_live(st, c.target) then
-				diag.raise(c.pos, "configuration of unknown block '" .. c.target .. "'")
+				diag.raise(c.pos, "configuration of unknown block '" .. c.target .. "'", { block = c.target },
+					"unknown-config-block")
 			end
 			local r = resolved(st, c.target)
 			for k, v in pairs(c.values) do
@@ -486,7 +488,7 @@ local function resolve_node_configs(st)
 		if loser and loser.depth == winner.depth and loser.from ~= winner.from
 			and json_write.encode({ loser.type, loser.config }) ~= json_write.encode({ winner.type, winner.config }) then
 			warn(st, loser.pos, "node configuration '" .. n.name .. "' is also declared in '" .. loser.from
-				.. "'; the one from '" .. winner.from .. "' wins")
+				.. "'; the one from '" .. winner.from .. "' wins", { node_config = n.name }, "node-config-clash")
 		end
 	end
 end
@@ -495,7 +497,9 @@ end
 -- block exists.
 local function check_end(st, c, e, x)
 	if e and not block_live(st, x) then
-		diag.raise(c.pos, "connection end '" .. e .. "': unknown block '" .. x .. "'")
+		local subject = diag.connection(c.src, c.tgt)
+		subject.block = x
+		diag.raise(c.pos, "connection end '" .. e .. "': unknown block '" .. x .. "'", subject, "unknown-block")
 	end
 end
 
@@ -516,7 +520,8 @@ local function check_node_refs(st, values, pos)
 	for _, k in ipairs(sorted_keys(values)) do
 		local v = values[k]
 		if unknown_node_ref(st, v) then
-			diag.raise(diag.pos(pos.file, v, pos.jpath), "unknown node configuration '" .. v .. "'")
+			diag.raise(diag.pos(pos.file, v, pos.jpath), "unknown node configuration '" .. v .. "'",
+				{ node_config = v:sub(2) }, "unknown-node-config")
 		end
 	end
 end
@@ -531,7 +536,8 @@ local function check_refs(st)
 	end
 	for _, h in ipairs(st.hashes) do
 		if not h.dead and not h.owner.deleted and not block_live(st, h.target) then
-			diag.raise(h.pos, "reference '#" .. h.target .. "': unknown block '" .. h.target .. "'")
+			diag.raise(h.pos, "reference '#" .. h.target .. "': unknown block '" .. h.target .. "'", { block = h.target },
+				"unknown-block")
 		end
 	end
 	local seen = {}
@@ -541,7 +547,8 @@ local function check_refs(st)
 			local first = seen[key]
 			if first then
 				diag.raise(c.pos, "duplicate connection '" .. end_text(c.src) .. "' -> '" .. end_text(c.tgt)
-					.. "' (also declared at " .. diag.where(first.pos) .. ")")
+					.. "' (also declared at " .. diag.where(first.pos) .. ")", diag.connection(c.src, c.tgt),
+					"duplicate-connection")
 			end
 			seen[key] = c
 		end
@@ -662,7 +669,9 @@ local function schedule_graph(st, s, catalog)
 	end
 	if s.blocks then
 		for _, x in ipairs(s.blocks) do
-			if not block_live(st, x) then diag.raise(s.pos, "schedule of '" .. s.trig .. "': unknown block '" .. x .. "'") end
+			if not block_live(st, x) then
+				diag.raise(s.pos, "schedule of '" .. s.trig .. "': unknown block '" .. x .. "'", { block = s.trig }, "schedule-block")
+			end
 			add(x)
 		end
 	else
@@ -677,7 +686,8 @@ local function schedule_graph(st, s, catalog)
 			end
 			if #trigs ~= 1 then
 				diag.raise(s.pos, "schedule of '" .. s.trig .. "': subsystem '" .. m .. "' has "
-					.. (#trigs == 0 and "no" or "several") .. " ubx/trig at its top level; list the blocks to schedule in 'blocks'")
+					.. (#trigs == 0 and "no" or "several") .. " ubx/trig at its top level; list the blocks to schedule in 'blocks'",
+					{ block = s.trig }, "schedule-subsystem")
 			end
 			add(trigs[1])
 		end
@@ -778,30 +788,32 @@ local function run_schedules(st)
 	for _, s in ipairs(st.scheds) do
 		if not s.deleted then
 			if not block_live(st, s.trig) then
-				diag.raise(s.pos, "schedule: unknown trig block '" .. s.trig .. "'")
+				diag.raise(s.pos, "schedule: unknown trig block '" .. s.trig .. "'", { block = s.trig }, "schedule-trig")
 			end
 			s.trig_from = s.from
 			local result
 			if s.plugin == "dataflow" then
 				local nodes, edges = schedule_graph(st, s, catalog)
 				result = { chain0 = schedule.dataflow(nodes, edges, function(a, b)
-					warn(st, s.pos, "schedule of '" .. s.trig .. "': cycle: ignoring edge '" .. a .. "' -> '" .. b .. "'")
+					warn(st, s.pos, "schedule of '" .. s.trig .. "': cycle: ignoring edge '" .. a .. "' -> '" .. b .. "'",
+						{ block = s.trig }, "schedule-cycle")
 				end) }
 			else
 				local dirs = plugin_dirs(opts)
 				local kind, path = schedule.find(s.plugin, dirs)
 				if not kind then
 					diag.raise(s.pos, "schedule plugin '" .. s.plugin .. "' not found (plugin path: "
-						.. table.concat(dirs, ":") .. ")")
+						.. table.concat(dirs, ":") .. ")", { block = s.trig }, "schedule-plugin")
 				end
 				flat = flat or build_flat(st)
 				local request = { trig = s.trig, plugin = s.plugin, from = s.from, blocks = s.blocks,
 					options = s.options }
 				local ans, err = schedule.run(s.plugin, kind, path, request, flat, opts.plugin_timeout or 10)
-				if not ans then diag.raise(s.pos, err) end
+				if not ans then diag.raise(s.pos, err, { block = s.trig }, "schedule-plugin") end
 				local bad = schedule.check_answer(ans, function(x) return block_live(st, x) end)
 				if bad then
-					diag.raise(s.pos, "schedule plugin '" .. s.plugin .. "' answered an invalid schedule: " .. bad)
+					diag.raise(s.pos, "schedule plugin '" .. s.plugin .. "' answered an invalid schedule: " .. bad,
+						{ block = s.trig }, "schedule-plugin")
 				end
 				result = ans
 			end
@@ -810,7 +822,7 @@ local function run_schedules(st)
 				local w = r.win[k]
 				if w ~= nil and w.from == s.from then
 					warn(st, s.pos, "configuration key '" .. k .. "' of block '" .. s.trig
-						.. "' is set twice in one system; the first wins")
+						.. "' is set twice in one system; the first wins", { block = s.trig, key = k }, "duplicate-config-key")
 				elseif w == nil or s.depth < w.depth then
 					r.values[k], r.win[k] = result[k], s
 				end

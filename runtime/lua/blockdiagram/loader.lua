@@ -2,6 +2,7 @@
 -- UBX_USC_PATH), include-cycle detection, the restricted environment of
 -- Lua usc files and the reading of .json models (rules section 1).
 local diag = require("blockdiagram.diag")
+local file = require("blockdiagram.file")
 local json_read = require("blockdiagram.json_read")
 local json_write = require("blockdiagram.json_write")
 local system = require("blockdiagram.system")
@@ -45,7 +46,7 @@ local function resolve(d, p)
 end
 
 -- While bd.flatten loads its files, what is known about each: path ->
--- { readable = bool, text = contents, make = chunk maker (see chunk_of) }.
+-- { kind, size (kind_of), text = contents, make = chunk maker (see chunk_of) }.
 -- usc files cannot write files, so none changes while they are loaded; a
 -- file mounted many times is looked up, read and compiled once. nil
 -- outside a flatten (then every bd.load looks again).
@@ -69,20 +70,25 @@ local function known_file(f)
 	return k
 end
 
--- Whether f is a file that can be opened for reading (not a directory:
--- only a directory opens with a trailing "/").
-local function readable(f)
+-- What f is (blockdiagram.file.kind: "file" and its size, "directory",
+-- "missing", or a kind that is never read, e.g. "FIFO"), looked up once
+-- per flatten.
+local function kind_of(f)
 	local k = known_file(f)
-	if k and k.readable ~= nil then return k.readable end
-	local ok = false
-	local h = io.open(f, "rb")
-	if h then
-		h:close()
-		local d = io.open(f .. "/", "rb")
-		if d then d:close() else ok = true end
-	end
-	if k then k.readable = ok end
-	return ok
+	if k and k.kind ~= nil then return k.kind, k.size end
+	local kind, size = file.kind(f)
+	if k then k.kind, k.size = kind, size end
+	return kind, size
+end
+
+-- nil when f is a regular file that can be read (within the size limit),
+-- else the problem: nil, "missing" for nothing (or a directory) there, or
+-- "PATH: not a regular file (FIFO)" / "PATH: file too large (...)".
+local function unreadable(f)
+	local kind, size = kind_of(f)
+	if kind == "missing" or kind == "directory" then return "missing" end
+	local problem = file.problem(kind, size)
+	return problem and (f .. ": " .. problem)
 end
 
 -- The candidates for bd.load(path) called from the file `caller`.
@@ -96,19 +102,23 @@ function M.candidates(path, caller)
 	return c
 end
 
--- The first readable candidate, or nil and the "cannot find" message.
+-- The first readable candidate, or nil and the "cannot find" message; a
+-- candidate that exists but is not read (a FIFO, a device, too large)
+-- is the error itself rather than skipped.
 local function find(path, caller)
 	local by_caller = found and found[caller or ""]
 	if by_caller and by_caller[path] then return by_caller[path] end
 	local c = M.candidates(path, caller)
 	for _, f in ipairs(c) do
-		if readable(f) then
+		local problem = unreadable(f)
+		if not problem then
 			if found then
 				if not by_caller then by_caller = {}; found[caller or ""] = by_caller end
 				by_caller[path] = f
 			end
 			return f
 		end
+		if problem ~= "missing" then return nil, problem end
 	end
 	return nil, "cannot find usc file '" .. path .. "' (tried: " .. table.concat(c, ", ") .. ")"
 end
@@ -138,8 +148,17 @@ if not ok_new then new_table = function() return {} end end
 
 local function usc_print(...)
 	local parts = {}
-	for i = 1, select("#", ...) do parts[i] = tostring((select(i, ...))) end
+	for i = 1, select("#", ...) do parts[i] = diag.printable(tostring((select(i, ...)))) end
 	io.stderr:write(table.concat(parts, "\t"), "\n")
+end
+
+-- getmetatable as usc files see it: a string's metatable is the one of
+-- every string in the process (its __index is the string library the
+-- flattener itself calls), so it is not handed out; other values as usual.
+local raw_getmetatable = getmetatable
+local function usc_getmetatable(v)
+	if type(v) == "string" then return nil end
+	return raw_getmetatable(v)
 end
 
 local function usc_require(name)
@@ -184,7 +203,7 @@ local LAZY_LIBS = {
 			local done = done_set(env)
 			if done[k] then return nil end
 			done[k] = true
-			local v = _G[k]
+			local v = k == "getmetatable" and usc_getmetatable or _G[k]
 			rawset(env, k, v)
 			return v
 		end
@@ -213,9 +232,8 @@ end
 local function read_text(f)
 	local k = known_file(f)
 	if k and k.text then return k.text end
-	local h = assert(io.open(f, "rb"))
-	local text = h:read("*a")
-	h:close()
+	local text, err = file.read(f)
+	if not text then error(err, 0) end
 	if k then k.text = text end
 	return text
 end
@@ -256,11 +274,44 @@ local function run_lua(f)
 	return t
 end
 
+-- The file and line of the innermost frame, from stack level `from` on
+-- (of the caller), that runs a usc file being loaded; nil when none does.
+local function innermost_usc_line(from)
+	local loading = {}
+	for _, f in ipairs(stack) do loading[f] = true end
+	for level = from + 1, 64 do
+		local info = debug.getinfo(level, "Sl")
+		if not info then break end
+		local src = info.source
+		if src:sub(1, 1) == "@" and loading[src:sub(2)] and info.currentline > 0 then
+			return src:sub(2), info.currentline
+		end
+	end
+	return nil
+end
+
+-- The error handler of running a file: an error value that is no message
+-- (error({}), error(nil), LuaJIT's "not enough memory") becomes the
+-- diagnostic "FILE:LINE: error object is a table value" (diag.odd_error),
+-- placed at the innermost line of a usc file being loaded where it was
+-- raised (FILE:1 when there is none); anything else passes unchanged.
+local function placed_odd_error(e)
+	local odd = diag.odd_error(e)
+	if not odd then return e end
+	if e == "not enough memory" then collectgarbage() end
+	local file, line = innermost_usc_line(2)
+	if not file then file, line = stack[#stack], 1 end
+	local where = file .. ":" .. line
+	return { level = "error", file = file, line = line, msg = odd, text = where .. ": " .. odd }
+end
+
 -- Loads the file f (normalized, readable): pushes it on the loading
 -- stack, runs it, pops it. Errors propagate (the stack is unwound).
 local function run(f)
 	stack[#stack + 1] = f
-	local ok, res = pcall(f:match("%.json$") and run_json or run_lua, f)
+	local runner = f:match("%.json$") and run_json or run_lua
+	-- (Lua 5.1's xpcall passes no arguments)
+	local ok, res = xpcall(function() return runner(f) end, placed_odd_error)
 	stack[#stack] = nil
 	if not ok then error(res, 0) end
 	return res
@@ -359,16 +410,8 @@ end
 -- that file is left on the stack: then the file being run, line 1. Never a
 -- position inside the runtime's own Lua files.
 local function raise_at_caller(msg)
-	local loading = {}
-	for _, f in ipairs(stack) do loading[f] = true end
-	for level = 3, 64 do
-		local info = debug.getinfo(level, "Sl")
-		if not info then break end
-		local src = info.source
-		if src:sub(1, 1) == "@" and loading[src:sub(2)] and info.currentline > 0 then
-			error(src:sub(2) .. ":" .. info.currentline .. ": " .. msg, 0)
-		end
-	end
+	local file, line = innermost_usc_line(3)
+	if file then error(file .. ":" .. line .. ": " .. msg, 0) end
 	local f = M.current_file()
 	error((f and (f .. ":1: ") or "") .. msg, 0)
 end
@@ -387,7 +430,9 @@ end
 -- Loads a file named on the command line (path as given, normalized).
 function M.load_root(path)
 	local f = M.normalize(path)
-	if not readable(f) then diag.raise(nil, "cannot find usc file '" .. path .. "'") end
+	local problem = unreadable(f)
+	if problem == "missing" then diag.raise(nil, "cannot find usc file '" .. path .. "'") end
+	if problem then diag.raise(nil, problem) end
 	return run(f)
 end
 

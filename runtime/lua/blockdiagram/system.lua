@@ -64,6 +64,10 @@ end
 
 local typename = json_write.typename
 
+-- The deepest nesting of tables in a config value: JSON's limit
+-- (blockdiagram.json_read), so a usc value has a JSON form.
+local MAX_VALUE_DEPTH = require("blockdiagram.json_read").MAX_DEPTH
+
 -- Context of one validation: ctx.file, ctx.json (bool), ctx.jbase.
 -- Item paths are strings: Lua style "blocks[2].typ" (1-based) or JSON
 -- "$.blocks[1].typ" (0-based). Validation runs twice per element (when a
@@ -166,16 +170,29 @@ local function check_value(ctx, anchor, v, base, k1, k2, k3)
 			fail(ctx, anchor, path_of(ctx, base, k1, k2, k3),
 				"invalid value: a table must be a list (keys 1..n) or have only string keys")
 		end
+		-- the tables being checked, innermost last: a value that contains
+		-- itself or nests deeper than JSON may is refused here, before any
+		-- recursive walk (copy, encode) of it would overflow the stack
+		local open = ctx.open_values
+		if not open then open = { n = 0 }; ctx.open_values = open end
+		if open[v] then
+			fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "invalid value: a table that contains itself")
+		end
+		if open.n >= MAX_VALUE_DEPTH then
+			fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "nested deeper than " .. MAX_VALUE_DEPTH .. " levels")
+		end
+		open[v], open.n = true, open.n + 1
 		if kind == "array" then
 			for i = 1, #v do check_value(ctx, anchor, v[i], append(ctx, base, k1, k2, k3, i)) end
-			return kind
-		end
-		local only = M.single_key(v)
-		if only ~= nil then
-			check_value(ctx, anchor, v[only], append(ctx, base, k1, k2, k3, only))
 		else
-			for _, k in ipairs(sorted_keys(v)) do check_value(ctx, anchor, v[k], append(ctx, base, k1, k2, k3, k)) end
+			local only = M.single_key(v)
+			if only ~= nil then
+				check_value(ctx, anchor, v[only], append(ctx, base, k1, k2, k3, only))
+			else
+				for _, k in ipairs(sorted_keys(v)) do check_value(ctx, anchor, v[k], append(ctx, base, k1, k2, k3, k)) end
+			end
 		end
+		open[v], open.n = nil, open.n - 1
 		return kind
 	elseif t ~= "boolean" then
 		fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "invalid value of type " .. t)

@@ -1,7 +1,8 @@
 -- Runs every conformance vector (shared-schema/vectors/NAME/) through
 -- usc-flatten.lua, with the vector directory as working directory, and
 -- compares the flat model, the first error line and the sorted warnings
--- (docs/composition-rules.md section 10). --update rewrites the expected
+-- (docs/composition-rules.md section 10), and the subjects of these
+-- diagnostics (expected-subjects.txt). --update rewrites the expected
 -- files instead (review the diff!).
 --   luajit run_vectors.lua [--update] [VECTORS_DIR] [NAME...]
 local here = arg[0]:match("^(.*)/[^/]*$") or "."
@@ -60,15 +61,16 @@ for _, name in ipairs(names) do
 	local vdir = dir .. "/" .. name
 	local args = read(vdir .. "/args")
 	args = args and args:match("^%s*(.-)%s*$") or "system.usc"
-	local out, err = os.tmpname(), os.tmpname()
+	local out, err, subj = os.tmpname(), os.tmpname(), os.tmpname()
 	local cmd = "cd " .. q(vdir) .. " && env -u UBX_PLUGIN_PATH -u UBX_USC_PATH " .. luajit .. " "
-		.. q(lua_dir .. "/usc-flatten.lua") .. " --catalog " .. q(catalog_for(vdir)) .. " " .. q(args)
+		.. q(lua_dir .. "/usc-flatten.lua") .. " --catalog " .. q(catalog_for(vdir)) .. " --subjects " .. q(subj) .. " " .. q(args)
 		.. " >" .. q(out) .. " 2>" .. q(err) .. "; echo $? >" .. q(out .. ".rc")
 	os.execute(cmd)
-	local stdout, stderr = read(out), read(err)
+	local stdout, stderr, subjects = read(out), read(err), read(subj) or ""
 	local rc = tonumber(read(out .. ".rc"))
 	os.remove(out)
 	os.remove(err)
+	os.remove(subj)
 	os.remove(out .. ".rc")
 	local errors, warnings = {}, {}
 	for line in stderr:gmatch("[^\n]+") do
@@ -80,14 +82,31 @@ for _, name in ipairs(names) do
 	end
 	table.sort(warnings)
 	local wtext = #warnings > 0 and (table.concat(warnings, "\n") .. "\n") or nil
+	-- the subject of each diagnostic compared (the first error, the sorted
+	-- warnings): "TEXT<tab>SUBJECT" lines, kept when one names something
+	local subject_of = {}
+	for line in subjects:gmatch("[^\n]+") do
+		local text, s = line:match("^(.*)\t([^\t]*)$")
+		if text and subject_of[text] == nil then subject_of[text] = s end
+	end
+	local stext, named, shown = {}, false, { errors[1] }
+	for _, w in ipairs(warnings) do shown[#shown + 1] = w end
+	for _, t in ipairs(shown) do
+		local s = subject_of[t] or "{}"
+		if s ~= "{}" then named = true end
+		stext[#stext + 1] = t .. "\t" .. s .. "\n"
+	end
+	stext = named and table.concat(stext) or nil
 	count = count + 1
 	if update then
 		os.remove(vdir .. "/expected.json")
 		os.remove(vdir .. "/expected-error.txt")
 		os.remove(vdir .. "/expected-warnings.txt")
+		os.remove(vdir .. "/expected-subjects.txt")
 		if #errors > 0 then write(vdir .. "/expected-error.txt", errors[1] .. "\n")
 		else write(vdir .. "/expected.json", stdout) end
 		if wtext then write(vdir .. "/expected-warnings.txt", wtext) end
+		if stext then write(vdir .. "/expected-subjects.txt", stext) end
 		print("updated " .. name .. (#errors > 0 and (": " .. errors[1]) or ""))
 	else
 		local problems = {}
@@ -109,6 +128,10 @@ for _, name in ipairs(names) do
 		if wtext ~= read(vdir .. "/expected-warnings.txt") then
 			problems[#problems + 1] = "warnings differ:\n  expected: " .. tostring(read(vdir .. "/expected-warnings.txt"))
 				.. "\n  got:      " .. tostring(wtext)
+		end
+		if stext ~= read(vdir .. "/expected-subjects.txt") then
+			problems[#problems + 1] = "subjects differ:\n  expected: " .. tostring(read(vdir .. "/expected-subjects.txt"))
+				.. "\n  got:      " .. tostring(stext)
 		end
 		if #problems > 0 then
 			failures = failures + 1

@@ -374,6 +374,38 @@ t.case("bd.check: unconnected ports on request, werror", function()
 	t.rmtree(d)
 end)
 
+t.case("diagnostics carry their subject and code as data", function()
+	local d = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "random", "math_double" },
+  blocks = { { name = "r", type = "ubx/random" }, { name = "f", type = "ubx/math_double" } },
+  configurations = { { name = "r", config = { maxx = 1 } }, { name = "f", config = { func = 3 } } },
+  connections = { { src = "r.rnd", tgt = "f.x" } } }]] })
+	local flat = assert(flatten_in(d, { "s.usc" }))
+	local got = {}
+	for _, x in ipairs(bd.check(flat, catalog)) do
+		local s = x.subject
+		local c = s.connection
+		got[#got + 1] = x.code .. " " .. tostring(s.block) .. " " .. tostring(s.key)
+			.. (c and (" " .. tostring(c.src) .. "->" .. tostring(c.tgt)) or "")
+	end
+	t.eq(table.concat(got, "\n"), table.concat({
+		"config-value f func",
+		"unknown-config r maxx",
+		"required-config r min_max_config",
+		"port-mismatch nil nil r.rnd->f.x",
+	}, "\n"))
+	-- a flattening error: the removed connection, by its ends (an absent end is JSON null)
+	local e = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "math_double" },
+  blocks = { { name = "f", type = "ubx/math_double" } },
+  remove = { connections = { { src = "f.y" } } } }]] })
+	local _, diags = flatten_in(e, { "s.usc" })
+	local x = diags[#diags]
+	t.eq(x.code, "remove-missing")
+	t.eq(x.subject.connection.src, "f.y")
+	t.eq(x.subject.connection.tgt, require("blockdiagram.json_write").null)
+	t.rmtree(d)
+	t.rmtree(e)
+end)
+
 t.case("bd.check: a block type of a module that is not imported (full catalog only)", function()
 	local d = t.tree({ ["s.usc"] = [[return bd.system {
   imports = { "stdtypes" },

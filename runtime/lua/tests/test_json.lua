@@ -79,4 +79,53 @@ t.case("round trip of the catalog fixture", function()
 	t.eq(w.encode(assert(r.decode(once))), once)
 end)
 
+t.case("reader: long numbers in linear time, out-of-range numbers refused", function()
+	-- 400,000 digits: a backtracking pattern took minutes on this
+	local digits = string.rep("7", 400000)
+	t.eq(r.decode("[0." .. digits .. "]")[1], tonumber("0." .. digits))
+	t.eq(r.decode("-" .. string.rep("1", 300) .. "e-300") < 0, true)
+	for _, s in ipairs({ digits, "1e400", "-1e400", "1.5e" .. digits }) do
+		t.eq(select(2, r.decode(s)), "line 1 column 1: number out of range", s:sub(1, 12))
+	end
+	for _, s in ipairs({ "1e", "1E+", "-", "-01", "1.e5", ".5" }) do
+		t.eq(select(2, r.decode(s)), "line 1 column 1: unexpected character", s)
+	end
+end)
+
+t.case("reader: nesting deeper than MAX_DEPTH refused with its JSON path", function()
+	t.eq(r.MAX_DEPTH, 200)
+	local ok = string.rep("[", 200) .. string.rep("]", 200)
+	t.truthy(r.decode(ok), "200 levels")
+	local v, err, where = r.decode(string.rep("[", 100000))
+	t.eq(v, nil)
+	t.eq(err, "nested deeper than 200 levels")
+	t.eq(where, "$" .. string.rep("[0]", 200))
+	v, err, where = r.decode('{"a": [1, {"b": ' .. string.rep("{\"c\":", 300))
+	t.eq(where, "$.a[1].b" .. string.rep(".c", 197))
+	local path = os.tmpname()
+	local f = assert(io.open(path, "wb"))
+	f:write(string.rep("[", 1000))
+	f:close()
+	t.eq(select(2, r.read_file(path)), path .. ": $" .. string.rep("[0]", 200) .. ": nested deeper than 200 levels")
+	os.remove(path)
+end)
+
+t.case("read_file: only regular files, at most MAX_BYTES", function()
+	local file = require("blockdiagram.file")
+	t.eq(select(2, r.read_file("/nonexistent/x.json")), "/nonexistent/x.json: cannot open the file")
+	local path = os.tmpname()
+	local f = assert(io.open(path, "wb"))
+	f:write("[", string.rep(" ", file.MAX_BYTES), "]")
+	f:close()
+	t.eq(select(2, r.read_file(path)),
+		path .. ": larger than 16777216 bytes (the limit for usc and JSON files)")
+	os.remove(path)
+	if not pcall(require, "ffi") then return end -- plain Lua 5.1 cannot tell a FIFO before opening it
+	t.eq(select(2, r.read_file("/dev/zero")), "/dev/zero: not a regular file")
+	os.remove(path)
+	assert(os.execute("mkfifo '" .. path .. "'") == 0)
+	t.eq(select(2, r.read_file(path)), path .. ": not a regular file")
+	os.remove(path)
+end)
+
 t.finish()

@@ -28,8 +28,11 @@ usage: ubx-launch -c FILE[,FILE...] [options]
 
 local CHECKS = { unconn_inports = true, unconn_outports = true, composable = true }
 
-local function eprint(s)
-  io.stderr:write(s, "\n")
+-- One message on stderr, its control bytes escaped (a file's bytes quoted
+-- in it cannot drive the terminal); a diagnostic is one line, the
+-- launcher's own messages may have several.
+local function eprint(s, one_line)
+  io.stderr:write(require("blockdiagram.diag").printable(s, not one_line), "\n")
 end
 
 local function split_commas(s)
@@ -160,8 +163,8 @@ local function report(diags, werror)
     -- a diagnostic is { level = "error"|"warning", text = "FILE:LINE: msg", ... }
     if d.level == "error" then errors[#errors + 1] = d.text else warnings[#warnings + 1] = d.text end
   end
-  for _, t in ipairs(errors) do eprint(t) end
-  for _, t in ipairs(warnings) do eprint(t) end
+  for _, t in ipairs(errors) do eprint(t, true) end
+  for _, t in ipairs(warnings) do eprint(t, true) end
   return #errors + (werror and #warnings or 0)
 end
 

@@ -26,11 +26,16 @@ fail() {
 # Runs ubx-launch with a guard timeout; sets RC, OUT (stdout) and ERR (stderr).
 launch() {
   set +e
-  timeout -k 5 60 "$LAUNCH" "$@" >"$TMP/out" 2>"$TMP/err"
+  timeout -k 5 "${BAD_TIMEOUT:-60}" "$LAUNCH" "$@" >"$TMP/out" 2>"$TMP/err"
   RC=$?
   set -e
   OUT="$(cat "$TMP/out")"
   ERR="$(cat "$TMP/err")"
+}
+
+# What a run left in /dev/shm and /dev/mqueue (empty when nothing).
+leftovers() {
+  ls -A /dev/shm /dev/mqueue 2>/dev/null | grep -v -e '^/dev/' -e '^$' || true
 }
 
 # The -c list of a case or vector directory: its `args` file, else system.usc.

@@ -169,3 +169,22 @@ describe('an override of a key the subsystem itself removes', () => {
     });
   });
 });
+
+describe('configValueProblem decides on the diagnostic subject', () => {
+  it("never takes another key's problem whose message quotes this key", async () => {
+    const { configValueProblem } = await import('./configs.js');
+    const flat = {
+      version: 1 as const,
+      imports: ['stdtypes', 'trig'],
+      blocks: [{ name: 't', type: 'ubx/trig', from: '' }],
+      node_configurations: {},
+      // chain0's bad block reference is a string holding "config 'loglevel':"
+      configurations: [{ name: 't', config: { loglevel: 3, chain0: [{ b: "config 'loglevel':" }] }, from: { loglevel: '', chain0: '' } }],
+      connections: [],
+    };
+    expect(configValueProblem(flat, catalog, 't', 'loglevel', '$')).toBeUndefined();
+    expect(configValueProblem(flat, catalog, 't', 'chain0', '$')?.reason).toBe(
+      "block 't' (ubx/trig): config 'chain0': at [1].b: expected a block reference \"#name\", got 'config 'loglevel':'",
+    );
+  });
+});

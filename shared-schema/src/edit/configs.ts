@@ -5,6 +5,7 @@
 // entry. Values are checked against the catalog's config type and lengths.
 import type { JsonValue } from '../canonical.js';
 import { check } from '../check.js';
+import { isAboutConfig } from '../diagnostics.js';
 import type { Catalog } from '../catalog.js';
 import type { FlatModel } from '../flat.js';
 import type { Configuration, System } from '../system.js';
@@ -89,11 +90,7 @@ export function configValueProblem(flat: FlatModel, catalog: Catalog, block: str
   const conf = flat.configurations.find((c) => c.name === block);
   if (b === undefined || conf === undefined || !(key in conf.config)) return undefined;
   const one: FlatModel = { ...flat, blocks: [b], configurations: [conf], connections: [] };
-  const found = check(one, catalog).find(
-    (d) =>
-      (d.code === 'config-value' || d.code === 'unknown-config') &&
-      (d.message.includes(`config '${key}':`) || d.message.endsWith(`config '${key}'`) || d.message.includes(`config '${key}' needs`)),
-  );
+  const found = check(one, catalog).find((d) => (d.code === 'config-value' || d.code === 'unknown-config') && isAboutConfig(d, block, key));
   return found === undefined ? undefined : { reason: found.message, path };
 }
 

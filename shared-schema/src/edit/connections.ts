@@ -6,6 +6,7 @@
 // connection: the root's own one is dropped, an inherited one gets a
 // `remove` entry.
 import { check } from '../check.js';
+import { isAboutConnection } from '../diagnostics.js';
 import type { ConfigMap, Connection } from '../system.js';
 import { findBlockType, type Catalog } from '../catalog.js';
 import type { FlatModel } from '../flat.js';
@@ -65,9 +66,11 @@ export function connect(ctx: EditContext, args: { src: string; tgt: string }): E
 export function connectionProblem(flat: FlatModel, catalog: Catalog, src: string | null, tgt: string | null, path: string): Refusal | undefined {
   const k = flat.connections.find((c) => c.src === src && c.tgt === tgt);
   if (k === undefined) return undefined;
+  const found = check({ ...flat, connections: [k] }, catalog).find((d) => isAboutConnection(d, src, tgt));
+  if (found === undefined) return undefined;
+  // the reason is the message without the connection it names (the refusal is about that connection)
   const head = `connection '${src ?? 'nil'}' -> '${tgt ?? 'nil'}': `;
-  const found = check({ ...flat, connections: [k] }, catalog).find((d) => d.message.startsWith(head));
-  return found === undefined ? undefined : { reason: found.message.slice(head.length), path };
+  return { reason: found.message.startsWith(head) ? found.message.slice(head.length) : found.message, path };
 }
 
 /** Deletes a connection by its ends: the root's own one, or an inherited one by a `remove` entry. */

@@ -21,6 +21,7 @@ const apply = (root: System, c: Command) => {
 };
 const ROOT: System = { imports: ['stdtypes', 'random'], blocks: [{ name: 'a', type: 'ubx/random' }] };
 const RANGE = { type: 'struct random_config', config: { min: 5, max: 6 } };
+const SHAPE_CODES = new Set(['port-mismatch', 'unknown-port', 'config-value']);
 
 describe('node configurations', () => {
   it('adds one to the root and sets a value to &name', () => {
@@ -102,7 +103,6 @@ describe('node configurations', () => {
 });
 
 describe('a node configuration for a length config of a connected port', () => {
-  const SHAPE_CODES = new Set(['port-mismatch', 'unknown-port', 'config-value']);
   const root: System = {
     imports: ['stdtypes', 'ramp_double', 'saturation_double', 'lfds_cyclic'],
     blocks: [

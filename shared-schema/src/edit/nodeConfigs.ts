@@ -6,6 +6,7 @@
 // catalog checks the type where a node configuration is used.
 import { check, configFor, shapingConfig } from '../check.js';
 import { findBlockType, type Catalog } from '../catalog.js';
+import { isAboutConfig } from '../diagnostics.js';
 import type { JsonValue } from '../canonical.js';
 import type { FlatModel } from '../flat.js';
 import { isValidName } from '../names.js';
@@ -104,11 +105,7 @@ export function nodeConfigUseProblem(flat: FlatModel, catalog: Catalog, name: st
   const names = new Set(users.map((c) => c.name));
   const one: FlatModel = { ...flat, blocks: flat.blocks.filter((b) => names.has(b.name)), configurations: users, connections: [] };
   const found = check(one, catalog).find(
-    (d) =>
-      d.code === 'config-value' &&
-      users.some((c) =>
-        Object.entries(c.config).some(([k, v]) => v === `&${name}` && d.message.startsWith(`block '${c.name}' `) && d.message.includes(`config '${k}':`)),
-      ),
+    (d) => d.code === 'config-value' && users.some((c) => Object.entries(c.config).some(([k, v]) => v === `&${name}` && isAboutConfig(d, c.name, k))),
   );
   if (found !== undefined) return { reason: found.message, path };
   return shapedConnectionProblem(flat, catalog, name, users, path);

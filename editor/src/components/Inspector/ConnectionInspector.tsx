@@ -1,30 +1,27 @@
 // The inspector of a connection: its ends, its iblock type and config
 // (editable for the root's own connections), and the system that declared
 // it (with the file and line).
-import { canonicalJson, type Command, type Refusal } from '@usc/shared-schema';
+import { canonicalJson, type Command, type FlatConnection, type Refusal } from '@usc/shared-schema';
 import { ConnectionFields } from './ConnectionFields';
-import type { ConnectionKey, DocumentState, SourceLine } from '../../store/documentStore';
+import type { DocumentState, SourceLine } from '../../store/documentStore';
 import { DeclaredAt } from './DeclaredAt';
 
 export function ConnectionInspector({
   doc,
-  picked,
+  connection: c,
   onShow,
   onApply,
 }: {
   doc: DocumentState;
-  picked: ConnectionKey;
+  connection: FlatConnection;
   onShow: (at: SourceLine) => void;
   onApply: (c: Command) => Refusal | undefined;
 }) {
-  const c = doc.flat?.connections.find((x) => x.src === picked.src && x.tgt === picked.tgt);
-  if (c === undefined) return null;
   const declared = doc.positions?.connection(c.src, c.tgt);
   // The root's own connection (editable), as the root writes it.
   const own = doc.document?.root.connections?.find((k) => (k.src ?? null) === c.src && (k.tgt ?? null) === c.tgt);
   return (
-    <section className="inspector" data-testid="inspector" data-connection={`${c.src ?? ''}->${c.tgt ?? ''}`}>
-      <h2>Inspector</h2>
+    <>
       <h3 data-testid="inspector-name">connection</h3>
       <dl>
         <dt>from port</dt>
@@ -41,14 +38,12 @@ export function ConnectionInspector({
         <dt>config</dt>
         <dd data-testid="inspector-config">{Object.keys(c.config).length === 0 ? 'none' : canonicalJson(c.config)}</dd>
       </dl>
-      {own !== undefined && (
-        <ConnectionFields key={`${c.src ?? ''}->${c.tgt ?? ''}`} connection={c} declaredType={own.type} catalog={doc.catalog} apply={onApply} />
-      )}
+      {own !== undefined && <ConnectionFields connection={c} declaredType={own.type} catalog={doc.catalog} apply={onApply} />}
       {doc.document !== undefined && (
         <button type="button" className="danger" data-testid="delete-connection" onClick={() => onApply({ kind: 'deleteConnection', src: c.src, tgt: c.tgt })}>
           {c.from === '' ? 'Delete connection' : 'Remove here (inherited)'}
         </button>
       )}
-    </section>
+    </>
   );
 }

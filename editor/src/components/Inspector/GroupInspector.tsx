@@ -34,8 +34,7 @@ export function GroupInspector({ doc, path, onApply }: { doc: DocumentState; pat
   const blocks = doc.flat?.blocks.filter((b) => b.name.startsWith(`${path}/`)).length ?? 0;
   const parent = path.includes('/') ? path.slice(0, path.lastIndexOf('/')) : '';
   return (
-    <section className="inspector" data-testid="inspector" data-group={path}>
-      <h2>Inspector</h2>
+    <>
       <h3 data-testid="inspector-name">{path}</h3>
       <dl>
         <dt>subsystem</dt>
@@ -47,12 +46,12 @@ export function GroupInspector({ doc, path, onApply }: { doc: DocumentState; pat
         <dt>blocks</dt>
         <dd>{blocks}</dd>
       </dl>
-      {own !== undefined && <MountName key={path} path={path} onApply={onApply} />}
+      {own !== undefined && <MountName path={path} onApply={onApply} />}
       {own !== undefined && (
         <button type="button" className="danger" data-testid="unmount" onClick={() => onApply({ kind: 'unmount', name: path })}>
           Unmount
         </button>
       )}
-    </section>
+    </>
   );
 }

@@ -1,202 +1,53 @@
-// The inspector: the selected block's type, where it was declared, its
-// configuration values (editable) with the system each value was set in
-// (inherited or overridden), the catalog's configs left at their defaults,
-// its ports, and for a trig its schedule; or the selected connection; or,
-// with several selected, how many and a Delete button (one batch).
-import {
-  configFor,
-  configNames,
-  findBlockType,
-  isTrig,
-  nodeConfigChoices,
-  shapingConfig,
-  type Command,
-  type ConfigValue,
-  type Refusal,
-} from '@usc/shared-schema';
-import { catalogPorts } from '../../canvas/layout';
+// The inspector of the selection: a block (BlockInspector), a connection,
+// a subsystem, or, with several selected, how many and a Delete button
+// (one batch); the node configurations below. Each element's part is
+// mounted once per element and per document (keyed by what it shows and
+// by `doc.opened`), so no field, draft or reason typed for one element
+// stays on screen, or acts, for another.
+import type { Command, Refusal } from '@usc/shared-schema';
 import type { DocumentState, DocumentStore, SourceLine } from '../../store/documentStore';
 import { selectionSize } from '../../store/selection';
-import { ScheduleView } from '../ScheduleView/ScheduleView';
-import { BlockActions } from './BlockActions';
-import { ConfigField } from './ConfigField';
+import { BlockInspector } from './BlockInspector';
 import { ConnectionInspector } from './ConnectionInspector';
-import { DeclaredAt } from './DeclaredAt';
 import { GroupInspector } from './GroupInspector';
 import { NodeConfigurations } from './NodeConfigurations';
+import { SelectionSummary } from './SelectionSummary';
 import { systemLabel } from './systemLabel';
 
 export { systemLabel };
 
 export function Inspector({ doc, store, onShow }: { doc: DocumentState; store: DocumentStore; onShow: (at: SourceLine) => void }) {
   const apply = (c: Command): Refusal | undefined => store.apply(c);
-  const count = selectionSize(doc.selection);
-  if (count > 1) {
-    const { blocks, groups, connections } = doc.selection;
-    const parts = [
-      [blocks.length, 'block'],
-      [groups.length, 'subsystem'],
-      [connections.length, 'connection'],
-    ] as const;
+  if (selectionSize(doc.selection) > 1) {
     return (
       <section className="inspector" data-testid="inspector">
         <h2>Inspector</h2>
-        <h3 data-testid="inspector-selection">{count} selected</h3>
-        <p className="hint" data-testid="inspector-selection-parts">
-          {parts
-            .filter(([n]) => n > 0)
-            .map(([n, what]) => `${n} ${what}${n === 1 ? '' : 's'}`)
-            .join(', ')}
-        </p>
-        {doc.document !== undefined && (
-          <button type="button" data-testid="delete-selection" onClick={() => store.deleteSelection()}>
-            Delete
-          </button>
-        )}
+        <SelectionSummary selection={doc.selection} onDelete={doc.document === undefined ? undefined : () => store.deleteSelection()} />
       </section>
     );
   }
-  if (doc.selectedConnection !== undefined) return <ConnectionInspector doc={doc} picked={doc.selectedConnection} onShow={onShow} onApply={apply} />;
-  if (doc.selectedGroup !== undefined) return <GroupInspector doc={doc} path={doc.selectedGroup} onApply={apply} />;
+  const picked = doc.selectedConnection;
+  const connection = picked === undefined ? undefined : doc.flat?.connections.find((x) => x.src === picked.src && x.tgt === picked.tgt);
+  const group = doc.selectedGroup;
   const block = doc.selected === undefined ? undefined : doc.flat?.blocks.find((b) => b.name === doc.selected);
-  if (block === undefined) {
-    return (
-      <section className="inspector" data-testid="inspector">
-        <h2>Inspector</h2>
+  const connectionId = connection === undefined ? undefined : `${connection.src ?? ''}->${connection.tgt ?? ''}`;
+  return (
+    <section className="inspector" data-testid="inspector" data-block={block?.name} data-group={group} data-connection={connectionId}>
+      <h2>Inspector</h2>
+      {connection !== undefined ? (
+        <ConnectionInspector key={`connection:${doc.opened}:${connectionId}`} doc={doc} connection={connection} onShow={onShow} onApply={apply} />
+      ) : group !== undefined ? (
+        <GroupInspector key={`group:${doc.opened}:${group}`} doc={doc} path={group} onApply={apply} />
+      ) : block !== undefined ? (
+        <BlockInspector key={`block:${doc.opened}:${block.name}`} block={block} doc={doc} store={store} onShow={onShow} apply={apply} />
+      ) : (
         <p className="hint">
           {doc.flat === undefined ? 'Open an example from the list.' : 'Click a block to see its configuration and ports, a subsystem, or a connection.'}
         </p>
-        {doc.flat !== undefined && (
-          <NodeConfigurations key="node-configurations" flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />
-        )}
-      </section>
-    );
-  }
-  const configuration = doc.flat?.configurations.find((c) => c.name === block.name);
-  const config = configuration?.config ?? {};
-  const cat = doc.catalog && findBlockType(doc.catalog, block.type);
-  const declared = doc.positions?.block(block.name);
-  // The shapes (counted configs, port lengths and types) follow the values the runtime sets: `&name` resolved.
-  const shaping = cat === undefined || doc.flat === undefined ? config : shapingConfig(doc.flat, cat, config).config;
-  const defaults = cat === undefined ? [] : [...configNames(cat, shaping)].filter((k) => !(k in config)).sort();
-  const ports = (['in', 'out'] as const).flatMap((dir) => catalogPorts(cat, shaping, dir).map((port) => ({ dir, port })));
-  const proto = (key: string) => (cat === undefined ? undefined : configFor(cat, key, shaping));
-  const field = (key: string) => {
-    const c = proto(key);
-    const hint =
-      c === undefined ? undefined : `${c.type ?? '?'}${c.max === 0 ? '[]' : c.max === 1 ? '' : `[${c.max ?? ''}]`}${(c.min ?? 0) >= 1 ? ', required' : ''}`;
-    const choices = doc.flat === undefined ? [] : nodeConfigChoices(doc.flat, doc.catalog, block.name, key);
-    return (
-      <ConfigField
-        key={`${block.name}:${key}`}
-        block={block.name}
-        configKey={key}
-        value={config[key] as ConfigValue | undefined}
-        isString={c?.type === 'char'}
-        typeHint={hint}
-        apply={apply}
-        readOnly={doc.document === undefined}
-        nodeConfigs={choices}
-      />
-    );
-  };
-  // Keys of this block the root's remove entries take away (a remove without keys takes them all).
-  const removes = (doc.document?.root.remove?.configurations ?? []).filter((r) => r.name === block.name);
-  const removedKeys = new Set(removes.some((r) => r.keys === undefined) ? defaults : removes.flatMap((r) => r.keys ?? []));
-  // Sibling keys below are prefixed by what they are: a block's actions and its schedule keyed by the bare
-  // name collided for a trig, and React then kept the old actions row (Delete acted on the block before).
-  const trig = doc.flat !== undefined && isTrig({ flat: doc.flat, catalog: doc.catalog }, block.name);
-  return (
-    <section className="inspector" data-testid="inspector" data-block={block.name}>
-      <h2>Inspector</h2>
-      <h3 data-testid="inspector-name">{block.name}</h3>
-      <dl>
-        <dt>type</dt>
-        <dd data-testid="inspector-type">
-          {block.type}
-          {cat ? ` (${cat.kind})` : ' (not in the catalog)'}
-        </dd>
-        <dt>declared in</dt>
-        <dd data-testid="inspector-from">
-          {block.from === '' ? 'root' : `subsystem ${block.from} (inherited)`}
-          <DeclaredAt where={declared} onShow={onShow} />
-        </dd>
-      </dl>
-      {cat?.doc && <p className="doc">{cat.doc}</p>}
-      {doc.document !== undefined && (
-        <BlockActions key={`actions:${block.name}`} name={block.name} own={(doc.document.root.blocks ?? []).some((b) => b.name === block.name)} apply={apply} />
       )}
-      <h4>Configuration</h4>
-      {Object.keys(config).length === 0 && defaults.length === 0 && <p className="hint">no configuration</p>}
-      <table className="configs">
-        <tbody>
-          {Object.keys(config)
-            .sort()
-            .map((key) => {
-              const from = configuration?.from[key] ?? '';
-              const override = from !== block.from;
-              return (
-                <tr key={key} data-testid="config-row" data-key={key}>
-                  <th>{key}</th>
-                  <td>
-                    {field(key)}
-                    <div className={`provenance${override ? ' override' : ''}`} data-testid="config-from">
-                      set in {systemLabel(from)}
-                      {override ? ' (override)' : ''}
-                    </div>
-                  </td>
-                </tr>
-              );
-            })}
-          {defaults.map((key) => (
-            <tr key={key} className="default" data-testid="config-row" data-key={key}>
-              <th>{key}</th>
-              <td>
-                {field(key)}
-                {removedKeys.has(key) ? (
-                  <div className="provenance override" data-testid="config-from">
-                    removed here{' '}
-                    <button type="button" className="link" onClick={() => apply({ kind: 'restore', what: { kind: 'configuration', name: block.name, key } })}>
-                      restore
-                    </button>
-                  </div>
-                ) : (
-                  <div className="provenance">not set</div>
-                )}
-              </td>
-            </tr>
-          ))}
-        </tbody>
-      </table>
-      {trig && doc.flat !== undefined && <ScheduleView key={`schedule:${block.name}`} trig={block.name} doc={doc} store={store} />}
-      <h4>Ports</h4>
-      {ports.length === 0 && <p className="hint">{cat ? 'no ports' : 'unknown to the catalog'}</p>}
-      <table className="ports">
-        <tbody>
-          {ports.map(({ dir, port }) => (
-            <tr key={`${dir}:${port.name}`} data-testid="port-row" data-port={`${dir}:${port.name}`}>
-              <th>{port.name}</th>
-              <td>{dir === 'in' ? 'input' : 'output'}</td>
-              <td>{port.type ?? '?'}</td>
-              <td>len {port.len}</td>
-              <td>
-                {dir === 'out' && doc.document !== undefined && (
-                  <button
-                    type="button"
-                    className="link"
-                    title="export this port to a POSIX message queue (read it with ubx-mq)"
-                    data-testid="export-port"
-                    onClick={() => apply({ kind: 'exportPort', src: `${block.name}.${port.name}` })}
-                  >
-                    → mqueue
-                  </button>
-                )}
-              </td>
-            </tr>
-          ))}
-        </tbody>
-      </table>
-      {doc.flat !== undefined && <NodeConfigurations key="node-configurations" flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />}
+      {doc.flat !== undefined && (
+        <NodeConfigurations key={`node-configurations:${doc.opened}`} flat={doc.flat} root={doc.document?.root} catalog={doc.catalog} apply={apply} />
+      )}
     </section>
   );
 }

@@ -35,7 +35,7 @@ export function ScheduleView({ trig, doc, store }: { trig: string; doc: Document
       {items.length === 0 && <p className="hint">the chain is empty</p>}
       <ol className="chain">
         {items.map((it, i) => (
-          <li key={`${i}:${it.block}`} data-testid="chain-entry" data-block={it.block}>
+          <li key={`${i}:${it.block}:${it.num_steps}:${it.every ?? ''}`} data-testid="chain-entry" data-block={it.block}>
             <code>{it.block}</code>
             {editable ? (
               <span className="chain-edit">

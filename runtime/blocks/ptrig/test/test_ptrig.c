@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "ptrig.h"
+#include "release.h"
 #include "test_util.h"
 #include "trig_chain.h"
 
@@ -197,6 +198,25 @@ static void test_overrun(void)
 	ubx_node_destroy(nd);
 }
 
+/* The release rule after an overrun, without timing: releases stay on the
+ * grid start + k * period (the phase is kept), every boundary already past
+ * is counted as skipped, and a cycle done in time skips nothing. */
+static void test_release_phase(void)
+{
+	const int64_t period = 1000, start = 123;
+	long skipped = 0;
+
+	CHECK(ptrig_release_next(start, period, start + 10, &skipped) == start + period && skipped == 0);
+	/* done exactly at the boundary: that release is still ahead or now */
+	CHECK(ptrig_release_next(start, period, start + period, &skipped) == start + period && skipped == 0);
+	/* done 3.5 periods late: releases 1..3 are past, the next is the 4th */
+	CHECK(ptrig_release_next(start, period, start + 3500, &skipped) == start + 4 * period);
+	CHECK(skipped == 3);
+	/* later cycles keep the phase and add to the count */
+	CHECK(ptrig_release_next(start + 4 * period, period, start + 6 * period + 1, &skipped) == start + 7 * period);
+	CHECK(skipped == 5);
+}
+
 /* A start that the settings make fail: an error naming the config, the
  * block stays inactive and nothing was stepped. */
 static void expect_start_error(const char *policy, int prio, int cpu, long usec, long stack,
@@ -245,6 +265,7 @@ int main(void)
 	char cmd[64];
 
 	CHECK(mkdtemp(dir) != NULL);
+	test_release_phase();
 	test_fifo();
 	test_rr_shutdown_restart();
 	test_other_stop_tstats(dir);
