@@ -1,5 +1,5 @@
 // Hands a file to the browser as a download (the user's own copy of the export).
-import type { Download } from './store/documentEditing';
+import type { Download } from './store/state';
 
 export function downloadText(d: Download, type = 'text/plain'): void {
   const url = URL.createObjectURL(new Blob([d.text], { type }));

@@ -1,9 +1,11 @@
 // Canvas gestures as document commands (no React): a drag from handle to
 // handle is a `connect`, a deleted selection is `deleteBlock` / `unmount`
 // / `deleteConnection`, and the layout sidecar places the nodes the user
-// moved. The commands decide own versus inherited, not the canvas.
+// moved (drop placement itself is dropPlacement.ts, on plain boxes). The
+// commands decide own versus inherited, not the canvas.
 import type { Catalog, Command, FlatModel, RemovedView, SingleCommand } from '@usc/shared-schema';
-import type { Layout } from '../store/layoutSidecar';
+import type { Box } from './dropPlacement';
+import type { Layout } from './layoutSidecar';
 import { BLOCK_IN, BLOCK_OUT, blockNodeId, connectionLabel, layoutFlat, type CanvasEdge, type CanvasGraph, type CanvasNode } from './layout';
 
 /** A React Flow connection: the nodes and handles a drag joined. */
@@ -128,69 +130,14 @@ export function canvasGraph(
   return markOverridden(markRemoved(layoutFlat(removed.flat, catalog, { collapsed }), removed), flat);
 }
 
-interface Rect {
-  x: number;
-  y: number;
-  width: number;
-  height: number;
-}
-
-/** The gap kept between a dropped node and the ones it would cover. */
-const DROP_GAP = 16;
-/** Rounding slack: a spot computed flush with a node's gap is free. */
-const EPS = 1e-6;
-
 /**
- * Where a node of `size` dropped at `at` (its top-left corner) goes so that
- * it covers no root-level node (nor comes within DROP_GAP of one): `at` when
- * it is free, else the free spot nearest to it. The nearest free spot lies
- * on the edge of a node's rectangle grown by the gap, so it is found among
- * the spots whose x is `at.x` or flush left or right of a node and whose y
- * is `at.y` or flush above or below one; of those free, the nearest (ties:
- * the upper, then the left one). Deterministic, pure; nested nodes are
- * inside their root-level group, which counts whole.
+ * The root-level nodes (blocks, subsystem groups, iblock ends) as plain
+ * boxes where the canvas draws them (`layout`: the user's positions over
+ * the laid-out ones), for drop placement; nested nodes are inside their
+ * root-level group, which counts whole.
  */
-export function clearSpot(at: { x: number; y: number }, size: { width: number; height: number }, nodes: readonly CanvasNode[]): { x: number; y: number } {
-  const rects: Rect[] = nodes
+export function rootBoxes(nodes: readonly CanvasNode[], layout: Layout): Box[] {
+  return placeNodes(nodes, layout)
     .filter((n) => n.parentId === undefined)
-    .map((n) => ({ x: n.position.x, y: n.position.y, width: n.width ?? 0, height: n.height ?? 0 }));
-  const covers = (x: number, y: number): boolean =>
-    rects.some(
-      (r) =>
-        x < r.x + r.width + DROP_GAP - EPS &&
-        r.x < x + size.width + DROP_GAP - EPS &&
-        y < r.y + r.height + DROP_GAP - EPS &&
-        r.y < y + size.height + DROP_GAP - EPS,
-    );
-  if (!covers(at.x, at.y)) return { ...at };
-  const xs = [at.x, ...rects.flatMap((r) => [r.x - DROP_GAP - size.width, r.x + r.width + DROP_GAP])];
-  const ys = [at.y, ...rects.flatMap((r) => [r.y - DROP_GAP - size.height, r.y + r.height + DROP_GAP])];
-  let best: { x: number; y: number; d: number } | undefined;
-  for (const y of ys) {
-    for (const x of xs) {
-      const d = (x - at.x) ** 2 + (y - at.y) ** 2;
-      if (best !== undefined && (d > best.d || (d === best.d && (y > best.y || (y === best.y && x >= best.x))))) continue;
-      if (!covers(x, y)) best = { x, y, d };
-    }
-  }
-  // Right of the rightmost node is always free, so there is a best.
-  return best === undefined ? { ...at } : { x: best.x, y: best.y };
-}
-
-/**
- * Where the node `id` just added (a block, or a subsystem whose size the
- * layout gave it once its file was composed) goes when dropped at `at`:
- * the free spot nearest to `at` among the other root-level nodes where the
- * canvas draws them (`nodes`: the graph with the node in it, `layout` the
- * user's positions). `at` when the graph does not hold the node.
- */
-export function dropSpot(nodes: readonly CanvasNode[], layout: Layout, id: string, at: { x: number; y: number }): { x: number; y: number } {
-  const placed = placeNodes(nodes, layout);
-  const node = placed.find((n) => n.id === id);
-  if (node === undefined) return { ...at };
-  return clearSpot(
-    at,
-    { width: node.width ?? 0, height: node.height ?? 0 },
-    placed.filter((n) => n.id !== id),
-  );
+    .map((n) => ({ id: n.id, x: n.position.x, y: n.position.y, width: n.width ?? 0, height: n.height ?? 0 }));
 }

@@ -3,8 +3,7 @@
 // read back on reload. The files it loads are not saved: they are fetched
 // again (they are the examples' own files, which no edit changes).
 import type { System } from '@usc/shared-schema';
-import { savedDeploy, type DeployDocument } from './deployEditing';
-import type { Layout } from './layoutSidecar';
+import type { DeployDocument, Layout } from './state';
 
 /** The part of the Web Storage API the autosave uses (localStorage; a Map in tests). */
 export interface SaveStorage {
@@ -25,6 +24,14 @@ export interface SavedDocument {
   layout: Layout;
   /** The deploy document beside the root, if any. */
   deploy?: DeployDocument | undefined;
+}
+
+/** A deploy document as autosaved, or undefined when `v` is none (an older save, a hand edit). */
+export function savedDeploy(v: unknown): DeployDocument | undefined {
+  if (typeof v !== 'object' || v === null) return undefined;
+  const d = v as Partial<DeployDocument>;
+  if (typeof d.path !== 'string' || typeof d.system !== 'object' || d.system === null) return undefined;
+  return { path: d.path, system: d.system, from: typeof d.from === 'string' ? d.from : '' };
 }
 
 export const AUTOSAVE_KEY = 'usc-editor:document';

@@ -11,16 +11,7 @@ import {
   type Diagnostic,
   type EditDocument,
 } from '@usc/shared-schema';
-import type { DocumentState } from './documentStore';
-
-/** One line of the problems panel: the runtime's `FILE:LINE: message` form. */
-export interface Problem {
-  severity: 'error' | 'warning';
-  text: string;
-  /** The file and line it names, when it names a line of a file. */
-  file?: string | undefined;
-  line?: number | undefined;
-}
+import type { DocumentState, Problem } from './state';
 
 export function problemOf(d: Diagnostic): Problem {
   return { severity: d.severity, text: formatDiagnostic(d), file: d.file, line: d.line };

@@ -23,34 +23,13 @@ import {
   type DeployCommand,
   type EditDocument,
   type FlatModel,
-  type ModelFiles,
   type Refusal,
-  type System,
   type TriggerCandidate,
 } from '@usc/shared-schema';
-import { byErrorsFirst, problemOf, type Problem } from './composedView';
-import type { Download } from './documentEditing';
-import type { DocumentState } from './documentStore';
+import { byErrorsFirst, problemOf } from './composedView';
 import { FetchedFiles, type FetchText } from './readFetched';
-
-/** The deploy-time file of the document. */
-export interface DeployDocument {
-  /** Where it is merged from: beside the root file (its base name is the export's name). */
-  path: string;
-  system: System;
-  /** What it loads itself, as read. */
-  files?: ModelFiles | undefined;
-  /** Where it came from: a served file's path, `local:NAME` (from disk), `` (started here). */
-  from: string;
-}
-
-/** A deploy document as autosaved, or undefined when `v` is none (an older save, a hand edit). */
-export function savedDeploy(v: unknown): DeployDocument | undefined {
-  if (typeof v !== 'object' || v === null) return undefined;
-  const d = v as Partial<DeployDocument>;
-  if (typeof d.path !== 'string' || typeof d.system !== 'object' || d.system === null) return undefined;
-  return { path: d.path, system: d.system, from: typeof d.from === 'string' ? d.from : '' };
-}
+import { editable as editableTarget, refuse as recordRefusal, type StateAccess } from './refusals';
+import type { DeployDocument, DocumentState, Download, Problem } from './state';
 
 /** What the deploy view shows of the document and its deploy document. */
 export interface DeployView {
@@ -117,9 +96,7 @@ export interface DeployEditing {
   setShowDeployed(on: boolean): void;
 }
 
-export interface DeployContext {
-  get(): DocumentState;
-  set(next: Partial<DocumentState>): void;
+export interface DeployContext extends StateAccess {
   /** Replaces the deploy document as one step of the history (documentEditing.ts). */
   commitDeploy(deploy: DeployDocument | undefined): void;
   fetchText: FetchText;
@@ -130,15 +107,11 @@ const dirOf = (path: string): string => path.slice(0, path.lastIndexOf('/') + 1)
 const baseName = (path: string): string => path.slice(path.lastIndexOf('/') + 1);
 
 export function deployEditing(ctx: DeployContext): DeployEditing {
-  const refuse = (refusal: Refusal, command: string): Refusal => {
-    ctx.set({ refusal: { ...refusal, command } });
-    return refusal;
-  };
+  const refuse = (refusal: Refusal, command: string): Refusal => recordRefusal(ctx, refusal, command);
+  /** The root document deploy commands are checked against, or the refusal (recorded). */
   const editable = (command: string): EditDocument | Refusal => {
-    const s = ctx.get();
-    if (s.document === undefined || s.composed === undefined)
-      return refuse({ reason: s.readOnly ?? 'no system is open: open one or start a new system', path: '$' }, command);
-    return s.document;
+    const target = editableTarget(ctx, command);
+    return 'reason' in target ? target : target.doc;
   };
 
   /** Reads a deploy file (through `fetch`), checks that it composes with the system and commits it. */

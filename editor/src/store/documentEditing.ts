@@ -26,28 +26,17 @@ import {
   type Refusal,
   type System,
 } from '@usc/shared-schema';
-import { canvasGraph, dropSpot } from '../canvas/gestures';
+import { dropSpot } from '../canvas/dropPlacement';
+import { canvasGraph, rootBoxes } from '../canvas/gestures';
+import { layoutWithout } from '../canvas/layoutSidecar';
 import { clearSaved, loadDocument, saveDocument, type SaveStorage } from './autosave';
 import { mergeCatalogs, parseCatalog } from './catalogs';
-import { composedView, type Problem } from './composedView';
-import type { DeployDocument } from './deployEditing';
-import type { DocumentState, DocumentStore } from './documentStore';
+import { composedView } from './composedView';
 import { emptyHistory, recorded, redone, undone, type History } from './history';
-import { layoutWithout, type Layout } from './layoutSidecar';
 import { FetchedFiles, type FetchText } from './readFetched';
-import { existingSelection, NO_SELECTION, selectionDeleteCommands, selectionState } from './selection';
-
-/** Where a dropped node goes, in canvas coordinates. */
-export interface Position {
-  x: number;
-  y: number;
-}
-
-/** A file to download. */
-export interface Download {
-  name: string;
-  text: string;
-}
+import { editable as editableTarget, editTarget, refuse as recordRefusal, type EditTarget, type StateAccess } from './refusals';
+import { existingSelection, selectionDeleteCommands, selectionState } from './selection';
+import { NO_SELECTION, type DeployDocument, type DocumentState, type Download, type Layout, type Position, type Problem, type ReadHow } from './state';
 
 export interface DocumentEditing {
   /** Applies a command; `at` places the node it adds. Returns the refusal, if refused (also in `refusal`). */
@@ -85,15 +74,7 @@ export interface DocumentEditing {
   commitDeploy(deploy: DeployDocument | undefined): void;
 }
 
-interface ReadHow {
-  overlay?: Record<string, string>;
-  origin: string;
-  edited?: { root: System; originRoot: System; layout: Layout; deploy?: DeployDocument | undefined };
-}
-
-export interface EditingContext {
-  get(): DocumentState;
-  set(next: Partial<DocumentState>): void;
+export interface EditingContext extends StateAccess {
   read(roots: readonly string[], how: ReadHow): Promise<void>;
   catalog(): Promise<{ catalog: Catalog | undefined; problems: Problem[] }>;
   fetchText: FetchText;
@@ -146,7 +127,13 @@ function carriedDeploy(deploy: DeployDocument | undefined, command: Command): { 
   return { deploy: canonicalJson(system) === canonicalJson(deploy.system) ? deploy : { ...deploy, system } };
 }
 
-export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx: EditingContext): DocumentStore {
+/** What the editing half needs of the store it is added to: opening, which it follows with a fresh history. */
+export interface Opening {
+  open(roots: string | readonly string[]): Promise<void>;
+}
+
+/** `base` with editing added (its `open` followed by a fresh history and the autosave). */
+export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B & DocumentEditing {
   let history: History<Snapshot> = emptyHistory();
 
   const autosave = (s: DocumentState): void => {
@@ -175,7 +162,7 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     const layout =
       drop === undefined
         ? given
-        : { ...given, [drop.id]: dropSpot(canvasGraph(view.flat, view.removed, s.catalog, s.collapsed).nodes, given, drop.id, drop.at) };
+        : { ...given, [drop.id]: dropSpot(rootBoxes(canvasGraph(view.flat, view.removed, s.catalog, s.collapsed).nodes, given), drop.id, drop.at) };
     const flat = view.flat;
     const selection = selectionState(existingSelection(s.selection, flat, s.collapsed));
     const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || s.deploy !== undefined;
@@ -183,17 +170,8 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
     autosave(ctx.get());
   };
 
-  const refuse = (refusal: Refusal, command: string): Refusal => {
-    ctx.set({ refusal: { ...refusal, command } });
-    return refusal;
-  };
-
-  const editable = (command: string): { doc: EditDocument; composed: ComposedDocument } | Refusal => {
-    const s = ctx.get();
-    if (s.document === undefined || s.composed === undefined)
-      return refuse({ reason: s.readOnly ?? 'no system is open: open one or start a new system', path: '$' }, command);
-    return { doc: s.document, composed: s.composed };
-  };
+  const refuse = (refusal: Refusal, command: string): Refusal => recordRefusal(ctx, refusal, command);
+  const editable = (command: string): EditTarget | Refusal => editableTarget(ctx, command);
 
   /** Applies `command` to `doc` (the current document, maybe with more files loaded); records the step. */
   const run = (doc: EditDocument, composed: ComposedDocument, command: Command, at: Position | undefined, placeId?: string): Refusal | undefined => {
@@ -261,9 +239,9 @@ export function addEditing(base: Omit<DocumentStore, keyof DocumentEditing>, ctx
       return run(e.doc, e.composed, command, at);
     },
     preview(command) {
-      const s = ctx.get();
-      if (s.document === undefined || s.composed === undefined) return { reason: s.readOnly ?? 'no system is open', path: '$' };
-      const r = applyCommand(s.document, s.composed, command, s.catalog);
+      const target = editTarget(ctx.get());
+      if ('reason' in target) return target;
+      const r = applyCommand(target.doc, target.composed, command, ctx.get().catalog);
       return r.ok ? undefined : r.refusal;
     },
     async mount(file, at, name) {

@@ -4,112 +4,15 @@
 // Components subscribe to it (useSyncExternalStore). Every edit is a
 // command of shared-schema's edit/ applied here (documentEditing.ts), so
 // undo/redo, autosave and export see the same document.
-import {
-  check,
-  compose,
-  hasErrors,
-  type Catalog,
-  type ComposedDocument,
-  type ComputedSchedule,
-  type EditDocument,
-  type FlatModel,
-  type FlatPositions,
-  type ModelFiles,
-  type Refusal,
-  type RemovedView,
-  type System,
-} from '@usc/shared-schema';
+import { check, compose, hasErrors, type Catalog, type EditDocument } from '@usc/shared-schema';
 import type { SaveStorage } from './autosave';
-import { byErrorsFirst, composedView, problemOf, type Problem } from './composedView';
+import { byErrorsFirst, composedView, problemOf } from './composedView';
 import { parseCatalog } from './catalogs';
 import { addEditing, type DocumentEditing } from './documentEditing';
-import { deployEditing, type DeployDocument, type DeployEditing } from './deployEditing';
-import type { Layout } from './layoutSidecar';
+import { deployEditing, type DeployEditing } from './deployEditing';
 import { FetchedFiles, type FetchText } from './readFetched';
-import {
-  allOf,
-  existingSelection,
-  NO_SELECTION,
-  selectionSize,
-  selectionState,
-  withChanges,
-  type ConnectionKey,
-  type Selection,
-  type SelectionElement,
-} from './selection';
-
-/** A line of an opened file to show (a problem's, a declaration's). */
-export interface SourceLine {
-  file: string;
-  line: number;
-}
-
-export type { Problem };
-export type { ConnectionKey, Selection, SelectionElement };
-
-export interface DocumentState {
-  /** empty: nothing opened; loading: reading; ready: `flat` is set; failed: read or compose failed. */
-  status: 'empty' | 'loading' | 'ready' | 'failed';
-  /** The opened root files (paths under the served root), later ones merged over earlier ones as `ubx-launch -c a.usc,b.usc` does. */
-  roots: readonly string[];
-  /** The roots as the runtime's `-c` list names them: `a.usc,b.usc`. */
-  root: string | undefined;
-  /** Every file of the opened model (the root, as edited, and what it loads). */
-  files: ModelFiles;
-  /** The text of every fetched file, read or not (a file that failed to read is here, not in `files`); the root's is what an export writes. */
-  texts: Readonly<Record<string, string>>;
-  /** The line the source view shows, if any. */
-  source: SourceLine | undefined;
-  flat: FlatModel | undefined;
-  /** Where each flat element was declared (file and line). */
-  positions: FlatPositions | undefined;
-  /** The schedules compose() computed (trig, level, chains). */
-  schedules: readonly ComputedSchedule[];
-  /** Read, compose and catalog-check diagnostics, errors first. */
-  problems: Problem[];
-  catalog: Catalog | undefined;
-  /** Why the catalog is missing or was not taken, if so (part of `problems`). */
-  catalogProblems: readonly Problem[];
-  /** The selected blocks, subsystems and connections (selection.ts); the three fields below are set from it. */
-  selection: Selection;
-  /** Full name of the selected block, when it is all that is selected. */
-  selected: string | undefined;
-  /** The selected connection (its ends as in the flat model), when it is all that is selected. */
-  selectedConnection: ConnectionKey | undefined;
-  /** The selected subsystem (its mount path), when it is all that is selected. */
-  selectedGroup: string | undefined;
-  /** Mount paths of the subsystems drawn collapsed, sorted (a view setting of this document). */
-  collapsed: readonly string[];
-  /** The editable document; undefined when nothing is open, while reading, or for a `-c` merge. */
-  document: EditDocument | undefined;
-  /** compose() and check() of `document` (what commands are applied to). */
-  composed: ComposedDocument | undefined;
-  /** What the root's remove entries take away (drawn as removed), if it removes anything. */
-  removed: RemovedView | undefined;
-  /** Why the opened model cannot be edited, when it cannot. */
-  readOnly: string | undefined;
-  /** Where the document came from: a served file's path, `local:NAME` (opened from disk), `` (a new system). */
-  origin: string | undefined;
-  /** The root as it came from its origin. */
-  originRoot: System | undefined;
-  /** Positions the user gave nodes (beside the usc, never in it). */
-  layout: Layout;
-  /** The document differs from where it came from (root or layout). */
-  dirty: boolean;
-  canUndo: boolean;
-  canRedo: boolean;
-  /** The last command that was refused and why (the document stayed as it was). */
-  refusal: (Refusal & { command: string }) | undefined;
-  /** The deploy-time file merged after the root (`-c root.usc,deploy.usc`), if any (deployEditing.ts). */
-  deploy: DeployDocument | undefined;
-  /** The canvas draws the root with the deploy document merged. */
-  showDeployed: boolean;
-  /**
-   * How many documents the store has shown (each file opened, new system, restore and discard counts one): what a
-   * component holds for one document (a draft, a form, a reason) is keyed by it, so none of it stays for the next.
-   */
-  opened: number;
-}
+import { allOf, existingSelection, selectionSize, selectionState, withChanges } from './selection';
+import { EMPTY_STATE, NO_SELECTION, type ConnectionKey, type DocumentState, type Problem, type ReadHow, type SelectionElement, type SourceLine } from './state';
 
 export interface DocumentStoreOptions {
   fetchText: FetchText;
@@ -121,6 +24,7 @@ export interface DocumentStoreOptions {
   storage?: SaveStorage | undefined;
 }
 
+/** The store as components use it: the state, opening, the selection and view settings, and editing (documentEditing.ts). */
 export interface DocumentStore extends DocumentEditing {
   getState(): DocumentState;
   subscribe(listener: () => void): () => void;
@@ -142,42 +46,11 @@ export interface DocumentStore extends DocumentEditing {
   showSource(at: SourceLine | undefined): void;
 }
 
-const EMPTY: DocumentState = {
-  status: 'empty',
-  roots: [],
-  root: undefined,
-  files: {},
-  texts: {},
-  source: undefined,
-  flat: undefined,
-  positions: undefined,
-  schedules: [],
-  problems: [],
-  catalog: undefined,
-  catalogProblems: [],
-  ...selectionState(NO_SELECTION),
-  collapsed: [],
-  document: undefined,
-  composed: undefined,
-  removed: undefined,
-  readOnly: undefined,
-  origin: undefined,
-  originRoot: undefined,
-  layout: {},
-  dirty: false,
-  canUndo: false,
-  canRedo: false,
-  refusal: undefined,
-  deploy: undefined,
-  showDeployed: false,
-  opened: 0,
-};
-
 /** The reason a `-c` merge is not edited: which file would an edit go to? */
 const MERGE_READ_ONLY = 'a -c merge of several files is shown read-only: open the system alone to edit it';
 
 export function createDocumentStore(options: DocumentStoreOptions): DocumentStore & DeployEditing {
-  let state: DocumentState = EMPTY;
+  let state: DocumentState = EMPTY_STATE;
   const listeners = new Set<() => void>();
   let opening = 0;
   let catalog: Promise<{ catalog: Catalog | undefined; problems: Problem[] }> | undefined;
@@ -207,17 +80,10 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
    * the result; with one root, it becomes the editable document. `edited`
    * replaces the root system read (a restored autosave).
    */
-  const read = async (
-    roots: readonly string[],
-    how: {
-      overlay?: Record<string, string>;
-      origin: string;
-      edited?: { root: System; originRoot: System; layout: Layout; deploy?: DeployDocument | undefined };
-    },
-  ): Promise<void> => {
+  const read = async (roots: readonly string[], how: ReadHow): Promise<void> => {
     const root = roots.join(',');
     const mine = ++opening;
-    set({ ...EMPTY, status: 'loading', roots, root, catalog: state.catalog, catalogProblems: state.catalogProblems, opened: state.opened + 1 });
+    set({ ...EMPTY_STATE, status: 'loading', roots, root, catalog: state.catalog, catalogProblems: state.catalogProblems, opened: state.opened + 1 });
     const cat = await catalogNow();
     const done = (next: Partial<DocumentState>): void => {
       if (mine === opening) set({ catalog: state.catalog ?? cat.catalog, catalogProblems: cat.problems, ...next });

@@ -7,7 +7,8 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { createDocumentStore } from './documentStore';
-import { NO_SELECTION, selectionDeleteCommands, withChanges } from './selection';
+import { selectionDeleteCommands, withChanges } from './selection';
+import { NO_SELECTION } from './state';
 
 const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
 const fetchText = async (p: string): Promise<string | undefined> => fs.readFile(path.join(examples, p), 'utf8').catch(() => undefined);

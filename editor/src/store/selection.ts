@@ -5,32 +5,7 @@
 import type { FlatModel, SingleCommand } from '@usc/shared-schema';
 import { deleteCommands } from '../canvas/gestures';
 import { blockNodeId, groupNodeId } from '../canvas/layout';
-
-/** A connection of the flat model by its ends (a flat model has no two with the same ends). */
-export interface ConnectionKey {
-  src: string | null;
-  tgt: string | null;
-}
-
-/** One selectable element. */
-export type SelectionElement =
-  { kind: 'block'; name: string } | { kind: 'group'; path: string } | { kind: 'connection'; src: string | null; tgt: string | null };
-
-/** Selected blocks (full names), subsystems (mount paths) and connections, each in the order it was selected. */
-export interface Selection {
-  blocks: readonly string[];
-  groups: readonly string[];
-  connections: readonly ConnectionKey[];
-}
-
-export const NO_SELECTION: Selection = { blocks: [], groups: [], connections: [] };
-
-/** The single-selection fields of the state: the only element when exactly one is selected. */
-export interface SingleSelection {
-  selected: string | undefined;
-  selectedConnection: ConnectionKey | undefined;
-  selectedGroup: string | undefined;
-}
+import { NO_SELECTION, type ConnectionKey, type Selection, type SelectionElement, type SingleSelection } from './state';
 
 export const selectionSize = (s: Selection): number => s.blocks.length + s.groups.length + s.connections.length;
 

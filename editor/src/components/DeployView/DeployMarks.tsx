@@ -2,7 +2,7 @@
 // draws the merge: a style keyed by the block nodes' data-name, so the
 // canvas's own node components need not know of deploy documents.
 import { deployViewOf } from '../../store/deployEditing';
-import type { DocumentState } from '../../store/documentStore';
+import type { DocumentState } from '../../store/state';
 
 export function DeployMarks({ doc }: { doc: DocumentState }) {
   const view = doc.showDeployed ? deployViewOf(doc) : undefined;

@@ -8,7 +8,8 @@ import { findBlockType, hasAttr, luaValue, portShape, type Catalog, type ConfigM
 import { useRef, useState, type ChangeEvent } from 'react';
 import { downloadText } from '../../download';
 import { deployViewOf, type DeployEditing } from '../../store/deployEditing';
-import type { DocumentState, DocumentStore } from '../../store/documentStore';
+import type { DocumentStore } from '../../store/documentStore';
+import type { DocumentState } from '../../store/state';
 import { BindingForm } from './BindingForm';
 import { ProblemNote } from './ProblemNote';
 import './deployView.css';

@@ -17,7 +17,8 @@ import {
   type Refusal,
 } from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
-import type { DocumentState, DocumentStore, SourceLine } from '../../store/documentStore';
+import type { DocumentStore } from '../../store/documentStore';
+import type { DocumentState, SourceLine } from '../../store/state';
 import { ScheduleView } from '../ScheduleView/ScheduleView';
 import { BlockActions } from './BlockActions';
 import { ConfigField } from './ConfigField';

@@ -3,7 +3,7 @@
 // it (with the file and line).
 import { canonicalJson, type Command, type FlatConnection, type Refusal } from '@usc/shared-schema';
 import { ConnectionFields } from './ConnectionFields';
-import type { DocumentState, SourceLine } from '../../store/documentStore';
+import type { DocumentState, SourceLine } from '../../store/state';
 import { DeclaredAt } from './DeclaredAt';
 
 export function ConnectionInspector({

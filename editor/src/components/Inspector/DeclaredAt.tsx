@@ -1,7 +1,7 @@
 // Where an element was declared (FILE:LINE from compose()'s positions), as a
 // link that shows the line in the source view.
 import { formatPosition, type Where } from '@usc/shared-schema';
-import type { SourceLine } from '../../store/documentStore';
+import type { SourceLine } from '../../store/state';
 
 /** Where an element was declared, as a link that shows the line (a JSON path stays text). */
 export function DeclaredAt({ where, onShow }: { where: Where | undefined; onShow: (at: SourceLine) => void }) {

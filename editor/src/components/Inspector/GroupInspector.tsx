@@ -3,7 +3,7 @@
 // holds, and for the root's own mounts a name field and "Unmount".
 import { systemMounts, type Command, type Refusal } from '@usc/shared-schema';
 import { useState } from 'react';
-import type { DocumentState } from '../../store/documentStore';
+import type { DocumentState } from '../../store/state';
 
 function MountName({ path, onApply }: { path: string; onApply: (c: Command) => Refusal | undefined }) {
   const [draft, setDraft] = useState(path);

@@ -5,7 +5,8 @@
 // by `doc.opened`), so no field, draft or reason typed for one element
 // stays on screen, or acts, for another.
 import type { Command, Refusal } from '@usc/shared-schema';
-import type { DocumentState, DocumentStore, SourceLine } from '../../store/documentStore';
+import type { DocumentStore } from '../../store/documentStore';
+import type { DocumentState, SourceLine } from '../../store/state';
 import { selectionSize } from '../../store/selection';
 import { BlockInspector } from './BlockInspector';
 import { ConnectionInspector } from './ConnectionInspector';

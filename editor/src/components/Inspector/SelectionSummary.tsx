@@ -1,6 +1,6 @@
 // With several elements selected: how many (blocks, subsystems,
 // connections) and a Delete button that deletes them as one batch.
-import type { Selection } from '../../store/selection';
+import type { Selection } from '../../store/state';
 import { selectionSize } from '../../store/selection';
 
 export function SelectionSummary({ selection, onDelete }: { selection: Selection; onDelete: (() => void) | undefined }) {

@@ -1,7 +1,7 @@
 // The problems of the opened model (read, compose and catalog-check
 // diagnostics) as the runtime prints them: FILE:LINE: message; clicking
 // one that names a line shows it.
-import type { Problem, SourceLine } from '../../store/documentStore';
+import type { Problem, SourceLine } from '../../store/state';
 
 /** `onShow`: show the line a problem names in the source view. */
 export function ProblemsPanel({ problems, onShow }: { problems: readonly Problem[]; onShow: (at: SourceLine) => void }) {

@@ -1,6 +1,6 @@
 // Why the last command was refused (the document stayed as it was), until
 // the next command or the close button.
-import type { DocumentState } from '../../store/documentStore';
+import type { DocumentState } from '../../store/state';
 
 export function RefusalToast({ refusal, onClose }: { refusal: DocumentState['refusal']; onClose: () => void }) {
   if (refusal === undefined) return null;

@@ -4,7 +4,8 @@
 // of the root (dataflow), whose computed order is shown.
 import { chainAdd, chainMove, chainOf, chainRemove, chainUpdate, type ChainItem } from '@usc/shared-schema';
 import { useState } from 'react';
-import type { DocumentState, DocumentStore } from '../../store/documentStore';
+import type { DocumentStore } from '../../store/documentStore';
+import type { DocumentState } from '../../store/state';
 
 function intOf(text: string): number | undefined {
   const n = Number(text);

@@ -1,7 +1,7 @@
 // One opened file's text with line numbers, the line a problem or a
 // declaration names marked and scrolled into view.
 import { useEffect, useRef } from 'react';
-import type { SourceLine } from '../../store/documentStore';
+import type { SourceLine } from '../../store/state';
 
 export function SourceView({ at, text, onClose }: { at: SourceLine; text: string; onClose: () => void }) {
   const current = useRef<HTMLLIElement>(null);

@@ -3,7 +3,8 @@
 // going back to the file the document came from; the dirty marker.
 import { useRef, type ChangeEvent } from 'react';
 import { downloadText } from '../../download';
-import type { DocumentState, DocumentStore } from '../../store/documentStore';
+import type { DocumentStore } from '../../store/documentStore';
+import type { DocumentState } from '../../store/state';
 
 /** Reads the chosen file's text and hands it on; the input is emptied so the same file can be chosen again. */
 function readChosen(then: (name: string, text: string) => void) {
