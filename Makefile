@@ -14,23 +14,29 @@ DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
   qemu-system-x86 linux-image-amd64 busybox-static systemd dpkg-dev clang-format
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
-  test-asan test-ts test-e2e bench demo clean catalog install package format lint
+  test-asan test-ts test-shared-schema test-editor test-e2e bench demo clean catalog install package format lint golden
 
 setup:
 	@bash scripts/setup.sh $(DEB_PACKAGES)
 
 build: setup build-runtime build-ts
 
+# Configured again on every build (about a second): a tool some tests need
+# that was missing at the first configure is looked for again, and with
+# UBX_REQUIRE_ALL_TESTS a missing one stops the build with its reason
+# instead of leaving its tests out (runtime/cmake/UbxTestTool.cmake).
 build-runtime:
 	@if [ ! -f $(BUILD)/build.ninja ] && [ ! -f $(BUILD)/Makefile ]; then \
-	  cmake -S runtime -B $(BUILD) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null; fi
+	  cmake -S runtime -B $(BUILD) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUBX_REQUIRE_ALL_TESTS=ON >/dev/null; \
+	else cmake -S runtime -B $(BUILD) -DUBX_REQUIRE_ALL_TESTS=ON >/dev/null; fi
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The sanitizer build uses clang, the main build gcc: every test runs with
 # both compilers' warnings as errors, and once under ASan+UBSan.
 build-asan:
 	@if [ ! -f $(BUILD_ASAN)/build.ninja ] && [ ! -f $(BUILD_ASAN)/Makefile ]; then \
-	  CC=clang cmake -S runtime -B $(BUILD_ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DUBX_SANITIZE=ON >/dev/null; fi
+	  CC=clang cmake -S runtime -B $(BUILD_ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DUBX_SANITIZE=ON -DUBX_REQUIRE_ALL_TESTS=ON >/dev/null; \
+	else cmake -S runtime -B $(BUILD_ASAN) -DUBX_REQUIRE_ALL_TESTS=ON >/dev/null; fi
 	cmake --build $(BUILD_ASAN) -j $(JOBS)
 
 build-ts:
@@ -41,13 +47,20 @@ run: build
 	@echo "usc editor: http://localhost:5173"
 	npm run dev --workspace @usc/editor
 
+# Every suite runs even when one fails; each one's output is kept in
+# build/test-logs/ and scripts/test-summary.sh ends with what ran, what was
+# skipped and why, and what was left out at configure time (under CI=true
+# a skip or a test left out is a failure).
+TEST_LOGS := $(BUILD)/test-logs
+TEST_SUITES := lint test-runtime test-asan test-shared-schema test-editor test-e2e
+
 test: build build-asan
-	@status=0; \
-	$(MAKE) --no-print-directory lint || status=1; \
-	$(MAKE) --no-print-directory test-runtime || status=1; \
-	$(MAKE) --no-print-directory test-asan || status=1; \
-	$(MAKE) --no-print-directory test-ts || status=1; \
-	$(MAKE) --no-print-directory test-e2e || status=1; \
+	@mkdir -p $(TEST_LOGS); rm -f $(TEST_LOGS)/*.log; status=0; \
+	for t in $(TEST_SUITES); do \
+	  $(MAKE) --no-print-directory $$t 2>&1 | tee $(TEST_LOGS)/$$t.log; \
+	  [ $${PIPESTATUS[0]} -eq 0 ] || { status=1; echo "$$t: FAILED" >> $(TEST_LOGS)/failed.txt; }; \
+	done; \
+	bash scripts/test-summary.sh $(TEST_LOGS) $(BUILD) $(BUILD_ASAN) || status=1; \
 	exit $$status
 
 # One formatter per language: Prettier for TypeScript, clang-format for C
@@ -71,8 +84,12 @@ test-asan:
 	cd $(BUILD_ASAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --output-on-failure -j $(JOBS) -LE no-sanitize
 
-test-ts:
+test-ts: test-shared-schema test-editor
+
+test-shared-schema:
 	npm run test --workspace @usc/shared-schema
+
+test-editor:
 	npm run test --workspace @usc/editor
 
 test-e2e:
@@ -87,6 +104,11 @@ install: setup build-runtime
 package: setup build-runtime
 	cd $(BUILD) && cpack --config CPackConfig.cmake
 	@ls $(BUILD)/packages/*.deb
+
+# Golden files are rewritten only here, after a deliberate change; no test
+# and no environment variable can make a test rewrite what it compares.
+golden: build-runtime
+	cmake --build $(BUILD) --target catalog-golden
 
 bench: build
 	@bash bench/run.sh $(BUILD)

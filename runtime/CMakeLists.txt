@@ -49,6 +49,7 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 include(cmake/UbxModule.cmake)
+include(cmake/UbxTestTool.cmake)
 
 # UBX_BLOCKS: the block folders to build (default: every folder under
 # blocks/). Setting it lets one part be built while another is in progress.
@@ -74,3 +75,6 @@ foreach(dir ${UBX_BLOCK_DIRS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The tests a missing optional tool left out (cmake/UbxTestTool.cmake).
+ubx_write_tests_left_out()

@@ -5,7 +5,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { expect } from '@playwright/test';
+import { expect, test } from '@playwright/test';
 import { CatalogSchema, flatToJson, flattenFiles, formatDiagnostic } from '@usc/shared-schema';
 import { nodeFiles } from '@usc/shared-schema/node';
 
@@ -14,6 +14,21 @@ export const examplesDir = path.join(repo, 'examples');
 const build = process.env.UBX_BUILD ?? path.join(repo, 'build');
 export const ubxLaunch = path.join(build, 'bin/ubx-launch');
 export const hasRuntime = existsSync(ubxLaunch);
+
+/** Is this a CI run (CI set, and not "false" or "0"), where a skipped test counts as a failure? */
+const underCi = (): boolean => !['', 'false', '0', undefined].includes(process.env.CI);
+
+/**
+ * Called first in a test that runs the runtime: without a built ubx-launch
+ * the test is skipped with the reason, and under CI it fails instead, so
+ * the runtime's half of the e2e tests never vanishes silently there.
+ */
+export function requireRuntime(): void {
+  if (hasRuntime) return;
+  const reason = `needs ${ubxLaunch} (make build)`;
+  if (underCi()) throw new Error(`${reason}: under CI a skipped test is a failure`);
+  test.skip(true, reason);
+}
 
 export interface Run {
   status: number | null;

@@ -12,10 +12,10 @@ import path from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
 import { DeployPage } from '../pages/DeployPage';
 import { EditorPage } from '../pages/EditorPage';
-import { examplesDir, hasRuntime, launch, ubxLaunch } from '../pages/runtime';
+import { examplesDir, launch, requireRuntime } from '../pages/runtime';
 
 test('a ptrig bound in the deploy view runs the exported system with its deploy.usc', async ({ page }) => {
-  test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
+  requireRuntime();
   const dir = mkdtempSync(path.join(tmpdir(), 'usc-deploy-'));
   const stats = path.join(dir, 'tstats');
   const { editor, deploy } = await openInDeployView(page, 'flat/pid/system.usc');

@@ -8,12 +8,12 @@ import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { expect, test } from '@playwright/test';
 import { EditorPage } from '../pages/EditorPage';
-import { examplesDir, expectRunsAsComposed, hasRuntime, launch, ubxLaunch } from '../pages/runtime';
+import { examplesDir, expectRunsAsComposed, launch, requireRuntime } from '../pages/runtime';
 
 const scratch = (): string => mkdtempSync(path.join(tmpdir(), 'usc-editor-'));
 
 test('a system built by gestures exports a .usc that ubx-launch validates and flattens as compose() does', async ({ page }) => {
-  test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
+  requireRuntime();
   const editor = new EditorPage(page);
   await editor.open();
   await page.getByTestId('new-system').click();
@@ -79,7 +79,7 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
 });
 
 test('an example opened, edited and exported runs with its deploy file', async ({ page }) => {
-  test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
+  requireRuntime();
   const editor = new EditorPage(page);
   await editor.open();
   await editor.openExample('flat/pid/system.usc');

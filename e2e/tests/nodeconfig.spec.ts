@@ -8,10 +8,10 @@ import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { expect, test } from '@playwright/test';
 import { EditorPage } from '../pages/EditorPage';
-import { expectRunsAsComposed, hasRuntime, ubxLaunch } from '../pages/runtime';
+import { expectRunsAsComposed, requireRuntime } from '../pages/runtime';
 
 test('a node configuration added and used in the inspector exports a .usc that ubx-launch validates and flattens as compose() does', async ({ page }) => {
-  test.skip(!hasRuntime, `needs ${ubxLaunch} (make build)`);
+  requireRuntime();
   const editor = new EditorPage(page);
   await editor.open();
   await editor.openExample('flat/random/system.usc');

@@ -3,7 +3,7 @@
 # luajit, and with lua5.1 when present (the code keeps to the subset both
 # share). They are not C, so they carry the no-sanitize label.
 find_program(UBX_LUAJIT luajit REQUIRED)
-find_program(UBX_LUA51 lua5.1)
+ubx_test_tool(UBX_LUA51 lua5.1 "lua51_*")
 
 set(UBX_LUA_TESTS test_json test_utils test_compose check_examples test_robustness)
 set(UBX_LUA_VMS "lua=${UBX_LUAJIT}")

@@ -73,9 +73,14 @@ foreach(src ${UBX_CORE_TESTS})
   add_dependencies(${name} ubx_testmods)
 endforeach()
 
+# `cmake --build build --target catalog-golden` (make golden) rewrites
+# test_catalog's golden file after a deliberate change; no test run can.
+add_custom_target(catalog-golden COMMAND test_catalog --write-golden DEPENDS test_catalog
+  COMMENT "rewriting runtime/src/testmod/catalog.golden.json")
+
 # The catalog is written as JSON.stringify(catalog, null, 2) + "\n" writes
 # it: checked on the golden file by JavaScript itself.
-find_program(NODE_EXECUTABLE node)
+ubx_test_tool(NODE_EXECUTABLE node catalog_json_stringify)
 if(NODE_EXECUTABLE)
   add_test(NAME catalog_json_stringify
     COMMAND ${NODE_EXECUTABLE} -e "const s=require('fs').readFileSync(process.argv[1],'utf8');if(JSON.stringify(JSON.parse(s),null,2)+'\\n'!==s){console.error(process.argv[1]+': not in JSON.stringify(x, null, 2) form');process.exit(1)}"

@@ -1,5 +1,6 @@
 /* test_catalog.c: the block catalog JSON of stdtypes + testmod against a
- * golden file (UBX_UPDATE_GOLDEN=1 rewrites it after a deliberate change). */
+ * golden file. Only `test_catalog --write-golden` (the build target
+ * catalog-golden, never CTest) rewrites it, after a deliberate change. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,17 +29,21 @@ static char *read_file(const char *path)
 	return buf;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
 	ubx_node_t *nd = test_node("catalog", 1);
 	char *json = ubx_node_catalog_json(nd), *golden;
 	size_t i;
 
 	CHECK(json);
-	if (getenv("UBX_UPDATE_GOLDEN")) {
+	if (argc == 2 && strcmp(argv[1], "--write-golden") == 0) {
 		FILE *f = fopen(GOLDEN, "wb");
 
 		CHECK(f && fputs(json, f) >= 0 && fclose(f) == 0);
+		printf("test_catalog: wrote %s\n", GOLDEN);
+	} else if (argc != 1) {
+		fprintf(stderr, "usage: test_catalog [--write-golden]\n");
+		return 2;
 	}
 	golden = read_file(GOLDEN);
 	CHECK(golden);

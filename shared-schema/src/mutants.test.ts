@@ -9,6 +9,7 @@ import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import { unavailable } from '../test-support/unavailable.js';
 import type { JsonValue } from './canonical.js';
 import { CatalogSchema, type Catalog } from './catalog.js';
 import { formatDiagnostic } from './diagnostics.js';
@@ -121,7 +122,7 @@ const catalog = runnable ? CatalogSchema.parse(JSON.parse(readFileSync(catalogPa
 
 describe('mutants of the vectors', () => {
   if (!runnable || catalog === undefined) {
-    it.skip('needs luajit, runtime/lua and examples/catalog.json: skipped', () => {});
+    unavailable('needs luajit, runtime/lua and examples/catalog.json: skipped');
     return;
   }
   it('give the same answer in compose() and in the runtime flattener', async () => {

@@ -9,6 +9,7 @@ import fc from 'fast-check';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import { unavailable } from '../test-support/unavailable.js';
 import { CatalogSchema } from './catalog.js';
 import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
@@ -91,7 +92,7 @@ function cases(): { name: string; cwd: string; files: string[] }[] {
 
 describe('compose() against the runtime flattener', () => {
   if (rt === undefined) {
-    it.skip('needs build/bin/ubx-launch (or luajit and runtime/lua/usc-flatten.lua): not found, comparison skipped', () => {});
+    unavailable('needs build/bin/ubx-launch (or luajit and runtime/lua/usc-flatten.lua): not found, comparison skipped');
     return;
   }
   console.log(`comparing compose() with ${rt.name}`);
@@ -165,7 +166,7 @@ const model = fc.record({
 
 describe('compose() and the runtime flattener on random models', () => {
   if (rt === undefined) {
-    it.skip('needs the runtime flattener: skipped', () => {});
+    unavailable('needs the runtime flattener: skipped');
     return;
   }
   it('agree byte for byte or on the first error line', async () => {

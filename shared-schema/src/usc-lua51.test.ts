@@ -11,6 +11,7 @@ import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import { unavailable } from '../test-support/unavailable.js';
 import { CatalogSchema } from './catalog.js';
 import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson, type FlatModel } from './flat.js';
@@ -216,7 +217,7 @@ function firstLine(r: { status: number | null; stdout: string; stderr: string })
 
 describe('the same cases flattened by the runtime', () => {
   if (runtimeFlatten === undefined) {
-    it.skip('needs build/bin/ubx-launch (or luajit): not found, comparison skipped', () => {});
+    unavailable('needs build/bin/ubx-launch (or luajit): not found, comparison skipped');
     return;
   }
   for (const [name, text] of Object.entries(CASES)) {
@@ -332,7 +333,7 @@ const EXPRESSIONS = [
 
 describe('the sandbox against LuaJIT itself', () => {
   if (!hasLuajit) {
-    it.skip('needs luajit: not found, comparison skipped', () => {});
+    unavailable('needs luajit: not found, comparison skipped');
     return;
   }
   it('prints every expression as LuaJIT does', async () => {

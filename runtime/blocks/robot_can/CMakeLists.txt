@@ -23,7 +23,7 @@ set_target_properties(joint_sim test_robot_can_steppath test_robot_can_faults PR
 # (runtime/tests/qemu/qemu-run.sh). Not under ASan: the guest has no
 # sanitizer runtime set up, and the step-path check replaces malloc. Its
 # system needs other blocks (cconst, ptrig, mqueue): only in a full build.
-find_program(UBX_QEMU qemu-system-x86_64)
+ubx_test_tool(UBX_QEMU qemu-system-x86_64 robot_can_qemu)
 if(UBX_QEMU AND NOT UBX_BLOCKS AND TARGET ubx-launch AND TARGET ubx-mq)
   add_test(NAME robot_can_qemu
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_qemu.sh")
