@@ -202,7 +202,8 @@ describe('editing the document', () => {
     await s.open('flat/pid/system.usc');
     const chain = s.dataflowChain('trig');
     // A feedback loop (plant -> controller -> actuator -> plant): Kahn's order breaks it at the first name in byte order.
-    expect(chain?.map((c) => c.block)).toEqual(['setpoint', 'actuator', 'plant', 'controller']);
+    expect(chain.ok && chain.items.map((c) => c.block)).toEqual(['setpoint', 'actuator', 'plant', 'controller']);
+    expect(s.dataflowChain('plant')).toMatchObject({ ok: false, refusal: { reason: "'plant' is not a trigger block" } });
     expect(s.getState().document?.root.schedules).toBeUndefined();
   });
 });

@@ -19,7 +19,7 @@ import {
   renamedMount,
   uniqueName,
   type Catalog,
-  type ChainItem,
+  type ComputedChain,
   type Command,
   type ComposedDocument,
   type EditDocument,
@@ -68,8 +68,8 @@ export interface DocumentEditing {
   exportUsc(): Download | undefined;
   /** The flat model's canonical JSON (what `ubx-launch -flatten` prints). */
   exportFlat(): Download | undefined;
-  /** The chain0 the dataflow plugin would compute for `trig`. */
-  dataflowChain(trig: string): ChainItem[] | undefined;
+  /** The chain0 the dataflow plugin would compute for `trig` (over `blocks` when given), or why it cannot; nothing changes. */
+  dataflowChain(trig: string, blocks?: readonly string[]): ComputedChain;
   /** Replaces the deploy document (deployEditing.ts) as one undoable step. */
   commitDeploy(deploy: DeployDocument | undefined): void;
 }
@@ -334,9 +334,9 @@ export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B &
       const s = ctx.get();
       return s.flat === undefined ? undefined : { name: `${stem(s.document?.path ?? s.root ?? 'system')}.flat.json`, text: flatToJson(s.flat) };
     },
-    dataflowChain(trig) {
-      const s = ctx.get();
-      return s.document === undefined ? undefined : dataflowChain(s.document, s.catalog, trig);
+    dataflowChain(trig, blocks) {
+      const target = editTarget(ctx.get());
+      return 'reason' in target ? { ok: false, refusal: target } : dataflowChain(target.doc, ctx.get().catalog, trig, blocks);
     },
     commitDeploy(deploy) {
       const s = ctx.get();

@@ -96,11 +96,92 @@ describe('schedules', () => {
   });
   it('computes the dataflow order without changing the document', () => {
     const { doc } = start(ROOT);
-    expect(dataflowChain(doc, catalog, 'trig')).toEqual([
-      { block: 'b', num_steps: 1 },
-      { block: 'a', num_steps: 1 },
-    ]);
+    expect(dataflowChain(doc, catalog, 'trig')).toEqual({
+      ok: true,
+      items: [
+        { block: 'b', num_steps: 1 },
+        { block: 'a', num_steps: 1 },
+      ],
+    });
     expect(doc.root.schedules).toBeUndefined();
+  });
+  it('writes the blocks to schedule and the plugin options, and orders only the listed blocks', () => {
+    const r = apply(ROOT, { kind: 'setSchedule', trig: 'trig', blocks: ['a', 'b'], options: { note: 'x' } });
+    expect(r.ok && r.root.schedules).toEqual([{ trig: 'trig', plugin: 'dataflow', blocks: ['a', 'b'], options: { note: 'x' } }]);
+    expect(r.ok && r.next.composed.schedules[0]?.chains['chain0']).toEqual([
+      { b: '#b', num_steps: 1 },
+      { b: '#a', num_steps: 1 },
+    ]);
+    // Replaced whole: the next setSchedule says what the entry is (empty options are not written).
+    const again = r.ok ? apply(r.root, { kind: 'setSchedule', trig: 'trig', blocks: ['a'], options: {} }) : r;
+    expect(again.ok && again.root.schedules).toEqual([{ trig: 'trig', plugin: 'dataflow', blocks: ['a'] }]);
+    const { doc } = start(ROOT);
+    expect(dataflowChain(doc, catalog, 'trig', ['a'])).toEqual({ ok: true, items: [{ block: 'a', num_steps: 1 }] });
+  });
+  it('refuses what no schedule can hold, at the JSON path of the entry', () => {
+    const scheduled: System = { ...ROOT, schedules: [{ trig: 'trig', plugin: 'dataflow' }] };
+    expect(apply(ROOT, { kind: 'setSchedule', trig: 'trig', blocks: ['a', 'nope'] })).toEqual({
+      ok: false,
+      refusal: { reason: "schedule of 'trig': no block 'nope'", path: '$.schedules[0].blocks[1]' },
+    });
+    expect(apply(ROOT, { kind: 'setSchedule', trig: 'trig', blocks: ['a', 'b', 'a'] })).toEqual({
+      ok: false,
+      refusal: { reason: "schedule of 'trig': 'a' is listed twice", path: '$.schedules[0].blocks[2]' },
+    });
+    expect(apply(scheduled, { kind: 'setSchedule', trig: 'trig', options: [1] as never })).toMatchObject({
+      ok: false,
+      refusal: { path: '$.schedules[0].options' },
+    });
+    expect(apply(ROOT, { kind: 'setSchedule', trig: 'trig', plugin: ' ' })).toMatchObject({ ok: false, refusal: { path: '$.schedules[0].plugin' } });
+    expect(apply(ROOT, { kind: 'setSchedule', trig: 'a' })).toMatchObject({ ok: false, refusal: { reason: "'a' is not a trigger block" } });
+    // A plugin the editor does not have is compose()'s refusal.
+    expect(apply(ROOT, { kind: 'setSchedule', trig: 'trig', plugin: 'mine' })).toMatchObject({
+      ok: false,
+      refusal: { reason: "schedule plugin 'mine' not found (plugin path: )" },
+    });
+  });
+});
+
+describe('a schedule over a subsystem whose trig is removed', () => {
+  const LEAF: System = {
+    imports: ['stdtypes', 'random', 'trig'],
+    blocks: [
+      { name: 'rnd', type: 'ubx/random' },
+      { name: 'trig', type: 'ubx/trig' },
+    ],
+    configurations: [{ name: 'trig', config: { chain0: [{ b: '#rnd', num_steps: 1 }] } }],
+  };
+  const leaf = modelFilesFrom({ 'leaf.usc': { system: LEAF } });
+  const root: System = {
+    subsystems: { l: { load: 'leaf.usc' } },
+    blocks: [
+      { name: 'a', type: 'ubx/random' },
+      { name: 't', type: 'ubx/trig' },
+    ],
+    connections: [{ src: 'a.rnd', tgt: 'l/rnd.seed' }],
+    remove: { blocks: ['l/trig'] },
+  };
+  const opened = () => openDocument({ path: 'top.usc', root, files: leaf }, catalog);
+  const reason = "schedule of 't': subsystem 'l' has no ubx/trig at its top level; list the blocks to schedule in 'blocks'";
+  it('computes nothing over the level, with the reason that says to list the blocks', () => {
+    const { doc, current } = opened();
+    expect(applyCommand(doc, current, { kind: 'setSchedule', trig: 't' }, catalog)).toMatchObject({ ok: false, refusal: { reason } });
+    expect(dataflowChain(doc, catalog, 't')).toMatchObject({ ok: false, refusal: { reason } });
+  });
+  it("schedules the listed blocks, the subsystem's among them, in dataflow order", () => {
+    const { doc, current } = opened();
+    const r = applyCommand(doc, current, { kind: 'setSchedule', trig: 't', blocks: ['l/rnd', 'a'] }, catalog);
+    expect(r.ok && r.next.composed.schedules[0]?.chains['chain0']).toEqual([
+      { b: '#a', num_steps: 1 },
+      { b: '#l/rnd', num_steps: 1 },
+    ]);
+    expect(dataflowChain(doc, catalog, 't', ['l/rnd', 'a'])).toEqual({
+      ok: true,
+      items: [
+        { block: 'a', num_steps: 1 },
+        { block: 'l/rnd', num_steps: 1 },
+      ],
+    });
   });
 });
 

@@ -5,7 +5,7 @@
 import type { JsonValue } from '../canonical.js';
 import { findBlockType, hasAttr } from '../catalog.js';
 import type { FlatModel } from '../flat.js';
-import type { Schedule, System } from '../system.js';
+import type { ConfigMap, Schedule, System } from '../system.js';
 import { setConfigValue } from './configs.js';
 import type { EditContext } from './context.js';
 import { accept, refuse, type EditResult } from './result.js';
@@ -76,12 +76,43 @@ export function setChain(ctx: EditContext, args: { trig: string; chain?: string 
   return setConfigValue(ctx, { block: args.trig, key: chain, value: chainValue(args.items) });
 }
 
-/** Sets (or replaces) the root's schedule of `trig`: the dataflow plugin over every block of its level, or `blocks`. */
-export function setSchedule(ctx: EditContext, args: { trig: string; plugin?: string | undefined; blocks?: string[] | undefined }): EditResult {
+/** What a `schedules` entry of the root says, as a setSchedule command gives it (`blocks`, `options` absent: not written). */
+export interface ScheduleArgs {
+  trig: string;
+  plugin?: string | undefined;
+  blocks?: readonly string[] | undefined;
+  options?: ConfigMap | undefined;
+}
+
+/**
+ * Sets (or replaces, whole) the root's schedule of `trig`: a plugin
+ * (default `dataflow`) over every block of its level, or over `blocks`, with
+ * the plugin's `options`. Refused for a block that is no trigger, a plugin
+ * without a name, a listed block that is none of the flat model's or is
+ * listed twice, and options that are no table of named values; each at the
+ * JSON path of the entry as it would be written.
+ */
+export function setSchedule(ctx: EditContext, args: ScheduleArgs): EditResult {
   if (!isTrig(ctx, args.trig)) return refuse(`'${args.trig}' is not a trigger block`);
-  const entry: Schedule = { trig: args.trig, plugin: args.plugin ?? 'dataflow', ...(args.blocks !== undefined ? { blocks: args.blocks } : {}) };
   const list = ctx.root.schedules ?? [];
   const at = list.findIndex((x) => x.trig === args.trig);
+  const path = `$.schedules[${at === -1 ? list.length : at}]`;
+  const plugin = args.plugin ?? 'dataflow';
+  if (plugin.trim() === '') return refuse('a schedule needs a plugin: its name (dataflow is built in)', `${path}.plugin`);
+  const blocks = args.blocks ?? [];
+  for (const [i, b] of blocks.entries()) {
+    if (!ctx.flat.blocks.some((x) => x.name === b)) return refuse(`schedule of '${args.trig}': no block '${b}'`, `${path}.blocks[${i}]`);
+    if (blocks.indexOf(b) !== i) return refuse(`schedule of '${args.trig}': '${b}' is listed twice`, `${path}.blocks[${i}]`);
+  }
+  if (args.options !== undefined && (typeof args.options !== 'object' || args.options === null || Array.isArray(args.options))) {
+    return refuse('the options of a schedule are a table of named values, e.g. { chain = 0 }', `${path}.options`);
+  }
+  const entry: Schedule = {
+    trig: args.trig,
+    plugin,
+    ...(args.blocks !== undefined ? { blocks: [...args.blocks] } : {}),
+    ...(args.options !== undefined && Object.keys(args.options).length > 0 ? { options: args.options } : {}),
+  };
   const schedules = at === -1 ? [...list, entry] : list.map((x, i) => (i === at ? entry : x));
   // A chain0 the root wrote by hand would clash with the computed one (the first wins, with a warning): it goes.
   const configurations = (ctx.root.configurations ?? [])
@@ -90,6 +121,11 @@ export function setSchedule(ctx: EditContext, args: { trig: string; plugin?: str
     )
     .filter((c) => Object.keys(c.config).length > 0);
   return accept({ ...ctx.root, schedules, configurations });
+}
+
+/** The root's own schedule of `trig`, if it has one. */
+export function scheduleOf(root: System, trig: string): Schedule | undefined {
+  return (root.schedules ?? []).find((x) => x.trig === trig);
 }
 
 export function clearSchedule(ctx: EditContext, args: { trig: string }): EditResult {

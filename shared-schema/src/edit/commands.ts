@@ -37,7 +37,7 @@ export type SingleCommand =
   | { kind: 'setConnection'; src: string | null; tgt: string | null; type?: string | undefined; config?: ConfigMap | undefined }
   | { kind: 'restore'; what: RemovedElement }
   | { kind: 'setChain'; trig: string; chain?: string | undefined; items: ChainItem[] }
-  | { kind: 'setSchedule'; trig: string; blocks?: string[] | undefined }
+  | { kind: 'setSchedule'; trig: string; plugin?: string | undefined; blocks?: string[] | undefined; options?: ConfigMap | undefined }
   | { kind: 'clearSchedule'; trig: string }
   | { kind: 'addNodeConfig'; name: string; type: string; config: JsonValue }
   | { kind: 'setNodeConfig'; name: string; type?: string | undefined; config?: JsonValue | undefined }
@@ -164,12 +164,20 @@ function applyBatch(doc: EditDocument, current: ComposedDocument, commands: read
   return { ok: true, root, next };
 }
 
-/** The chain0 the dataflow plugin computes for `trig` (what "compute from dataflow" fills the chain with); undefined when it cannot. */
-export function dataflowChain(doc: EditDocument, catalog: Catalog | undefined, trig: string): ChainItem[] | undefined {
-  const now = composeDocument(doc, catalog).composed.flat;
-  if (now === undefined) return undefined;
-  const scheduled = setSchedule({ root: doc.root, flat: now, catalog }, { trig });
-  if (!scheduled.ok) return undefined;
-  const flat = composeDocument({ ...doc, root: scheduled.root }, catalog).composed.flat;
-  return flat === undefined ? undefined : chainOf(flat, trig);
+/** The chain a plugin computes, or why it cannot be computed (compose()'s reason, at the JSON path of the entry). */
+export type ComputedChain = { ok: true; items: ChainItem[] } | { ok: false; refusal: Refusal };
+
+/**
+ * The chain0 the dataflow plugin computes for `trig` (what "compute from
+ * dataflow" fills the chain with), over `blocks` when given, else over
+ * every block of the trig's level; the document does not change. Refused,
+ * with the reason, as setSchedule would be (a subsystem with no trig at its
+ * top level: list the blocks; a block that is none; a cycle is no refusal).
+ */
+export function dataflowChain(doc: EditDocument, catalog: Catalog | undefined, trig: string, blocks?: readonly string[]): ComputedChain {
+  const current = composeDocument(doc, catalog);
+  const r = applyCommand(doc, current, { kind: 'setSchedule', trig, ...(blocks !== undefined ? { blocks: [...blocks] } : {}) }, catalog);
+  if (!r.ok) return r;
+  const flat = r.next.composed.flat;
+  return flat === undefined ? { ok: false, refusal: { reason: 'the result does not compose', path: '$' } } : { ok: true, items: chainOf(flat, trig) };
 }
