@@ -168,9 +168,11 @@ static int block_check_configs(ubx_block_t *b)
 	for (i = 0; i < b->num_configs; i++) {
 		const ubx_config_t *c = b->configs[i];
 
-		if (c->value.len == 0 && c->min > 0)
-			return ubx__fail(b->node, b->name, UBX_ECONFIG_UNSET, "required config '%s' (%s) is not set",
-				c->name, c->type->name);
+		if (c->value.len == 0 && c->min > 0) {
+			ubx__fail(b->node, b->name, UBX_ECONFIG_UNSET, "required config '%s' (%s) is not set", c->name,
+				c->type->name);
+			return ubx__fail_about(b->node, c->name, UBX_ECONFIG_UNSET);
+		}
 		if (ubx__config_check_len(c, c->value.len))
 			return UBX_ECONFIG_LEN;
 	}
@@ -194,9 +196,10 @@ static int block_run_hook(ubx_block_t *b, int (*hook)(ubx_block_t *))
 static int block_hook_failed(ubx_block_t *b, const char *op, int ret, int fallback)
 {
 	const char *why = b->node->hook_msg[0] ? b->node->hook_msg : ubx_strerror(ret);
-
-	return ubx__fail(b->node, b->name, (ret > UBX__ERR_FIRST && ret < UBX__ERR_END) ? ret : fallback,
+	int code = ubx__fail(b->node, b->name, (ret > UBX__ERR_FIRST && ret < UBX__ERR_END) ? ret : fallback,
 		"%s failed: %s", op, why);
+
+	return b->node->hook_config[0] ? ubx__fail_about(b->node, b->node->hook_config, code) : code;
 }
 
 /* preinit -> inactive. UBX_EINVALID_STATE, UBX_ECONFIG_UNSET,

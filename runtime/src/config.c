@@ -73,10 +73,12 @@ int ubx__config_check_len(const ubx_config_t *c, size_t len)
 	if (len >= c->min && (c->max == 0 || len <= c->max))
 		return UBX_OK;
 	if (c->max == 0)
-		return ubx__fail(c->block->node, c->block->name, UBX_ECONFIG_LEN,
-			"config '%s': %zu elements, expected at least %u", c->name, len, c->min);
-	return ubx__fail(c->block->node, c->block->name, UBX_ECONFIG_LEN, "config '%s': %zu elements, expected %u..%u",
-		c->name, len, c->min, c->max);
+		ubx__fail(c->block->node, c->block->name, UBX_ECONFIG_LEN, "config '%s': %zu elements, expected at least %u",
+			c->name, len, c->min);
+	else
+		ubx__fail(c->block->node, c->block->name, UBX_ECONFIG_LEN, "config '%s': %zu elements, expected %u..%u",
+			c->name, len, c->min, c->max);
+	return ubx__fail_about(c->block->node, c->name, UBX_ECONFIG_LEN);
 }
 
 /* A copy of len elements with one zero byte after them, so that a char

@@ -49,12 +49,15 @@ struct ubx_node {
 	atomic_int loglevel;               /* read by every logging thread */
 	struct ubx_log_ring *log;
 	char errmsg[256]; /* detail of the last failure (ubx_node_last_error) */
+	/* The config that failure is about ("" none: ubx_node_last_error_config). */
+	char err_config[64];
 	/* While the control thread runs a block's init/start/on_config hook:
 	 * that block and thread, and the first error the block logs there,
 	 * which becomes the detail of the hook's failure. */
 	_Atomic(const ubx_block_t *) hook_block;
 	pthread_t hook_thread;
 	char hook_msg[200];
+	char hook_config[64]; /* the config hook_msg is about ("" none) */
 };
 
 /* A port or config and the prototype entry it comes from (NULL: added by the
@@ -99,6 +102,11 @@ char *ubx__strdup(const char *s);
  * with src as origin, and returns code. nd may be NULL (then only returns). */
 int ubx__fail(ubx_node_t *nd, const char *src, int code, const char *fmt, ...)
 	__attribute__((format(printf, 4, 5)));
+
+/* Says that the failure just recorded by ubx__fail is about config `name`
+ * (ubx_node_last_error_config); a name that does not fit is not kept.
+ * Returns code. */
+int ubx__fail_about(ubx_node_t *nd, const char *name, int code);
 
 /* ---- registry.c ---- */
 

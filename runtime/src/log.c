@@ -304,6 +304,7 @@ void ubx__hook_begin(ubx_block_t *b)
 	ubx_node_t *nd = b->node;
 
 	nd->hook_msg[0] = '\0';
+	nd->hook_config[0] = '\0';
 	nd->hook_thread = pthread_self();
 	atomic_store_explicit(&nd->hook_block, b, memory_order_release);
 }
@@ -311,6 +312,35 @@ void ubx__hook_begin(ubx_block_t *b)
 void ubx__hook_end(ubx_block_t *b)
 {
 	atomic_store_explicit(&b->node->hook_block, NULL, memory_order_relaxed);
+}
+
+/* The config a block's hook error msg is about, into out ("" none): msg
+ * begins "config NAME" or "config 'NAME'", then ':', '[', ' ' or the end,
+ * and NAME is a config of b (ubx_node_last_error_config). */
+static void hook_note_config(const ubx_block_t *b, const char *msg, char *out, size_t size)
+{
+	static const char lead[] = "config ";
+	const char *name = msg + sizeof(lead) - 1;
+	size_t n;
+
+	out[0] = '\0';
+	if (strncmp(msg, lead, sizeof(lead) - 1) != 0)
+		return;
+	if (*name == '\'') {
+		const char *end = strchr(++name, '\'');
+
+		if (!end)
+			return;
+		n = (size_t)(end - name);
+	} else {
+		n = strcspn(name, ":[ ");
+	}
+	if (n == 0 || n >= size)
+		return;
+	memcpy(out, name, n);
+	out[n] = '\0';
+	if (!ubx_config_get(b, out))
+		out[0] = '\0';
 }
 
 /* Keeps the first error a block logs from its own hook in the control
@@ -324,8 +354,10 @@ static void log_note_hook_error(const ubx_block_t *b, const char *fmt, va_list a
 	ubx_node_t *nd = b->node;
 
 	if (atomic_load_explicit(&nd->hook_block, memory_order_acquire) == b &&
-		pthread_equal(nd->hook_thread, pthread_self()) && nd->hook_msg[0] == '\0')
+		pthread_equal(nd->hook_thread, pthread_self()) && nd->hook_msg[0] == '\0') {
 		vsnprintf(nd->hook_msg, sizeof(nd->hook_msg), fmt, ap);
+		hook_note_config(b, nd->hook_msg, nd->hook_config, sizeof(nd->hook_config));
+	}
 }
 
 void ubx_block_log(const ubx_block_t *b, int level, const char *fmt, ...)

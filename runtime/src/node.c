@@ -173,6 +173,18 @@ const char *ubx_node_last_error(const ubx_node_t *nd)
 	return nd->errmsg;
 }
 
+const char *ubx_node_last_error_config(const ubx_node_t *nd)
+{
+	return nd->err_config;
+}
+
+int ubx__fail_about(ubx_node_t *nd, const char *name, int code)
+{
+	if (nd && name && strlen(name) < sizeof(nd->err_config))
+		strcpy(nd->err_config, name);
+	return code;
+}
+
 int ubx__fail(ubx_node_t *nd, const char *src, int code, const char *fmt, ...)
 {
 	va_list ap;
@@ -180,6 +192,7 @@ int ubx__fail(ubx_node_t *nd, const char *src, int code, const char *fmt, ...)
 
 	if (!nd)
 		return code;
+	nd->err_config[0] = '\0';
 	n = src ? snprintf(nd->errmsg, sizeof(nd->errmsg), "%s: ", src) : 0;
 	if (n < 0 || (size_t)n >= sizeof(nd->errmsg))
 		n = 0;

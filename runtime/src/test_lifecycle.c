@@ -41,6 +41,7 @@ int main(void)
 	CHECK_RET(nd, ubx_cblock_step(b), UBX_EINVALID_STATE);
 	CHECK_RET(nd, ubx_block_init(b), UBX_ECONFIG_UNSET);
 	CHECK(strstr(ubx_node_last_error(nd), "c: required config 'gain' (double) is not set") != NULL);
+	CHECK(strcmp(ubx_node_last_error_config(nd), "gain") == 0);
 	CHECK(b->state == UBX_STATE_PREINIT);
 	CHECK_RET(nd, ubx_config_set(b, "gain", &gain, 1), UBX_OK);
 
@@ -50,6 +51,18 @@ int main(void)
 	CHECK(b->state == UBX_STATE_PREINIT);
 	/* The detail is the block's own first error. */
 	CHECK(strcmp(ubx_node_last_error(nd), "c: init failed: init asked to fail (fail = 1)") == 0);
+	CHECK(strcmp(ubx_node_last_error_config(nd), "") == 0);
+	/* A hook's error that begins "config NAME" is about that config, when the block has it. */
+	{
+		const int about_gain = 3, about_none = 4;
+
+		CHECK_RET(nd, ubx_config_set(b, "fail", &about_gain, 1), UBX_OK);
+		CHECK_RET(nd, ubx_block_init(b), UBX_ECONFIG_VALUE);
+		CHECK(strcmp(ubx_node_last_error_config(nd), "gain") == 0);
+		CHECK_RET(nd, ubx_config_set(b, "fail", &about_none, 1), UBX_OK);
+		CHECK_RET(nd, ubx_block_init(b), UBX_ECONFIG_VALUE);
+		CHECK(strcmp(ubx_node_last_error_config(nd), "") == 0);
+	}
 	CHECK_RET(nd, ubx_config_set(b, "fail", &fail_start, 1), UBX_OK);
 	CHECK(test_log_contains(nd, "hook init"));
 

@@ -70,12 +70,12 @@ describe('usc CLI with executable schedule plugins', () => {
       const ok = await usc(dir, 'flatten', '--plugin-path', '.', 'fixed.usc');
       expect(ok.err).toBe('');
       expect(ok.out).toContain('"config":{"chain0":[{"b":"#f","num_steps":2}]},"from":{"chain0":""},"name":"t"');
-      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'broken.usc')).err).toBe("broken.usc:3: schedule plugin 'broken' failed (exit status 3)\n");
+      expect((await usc(dir, 'flatten', '--plugin-path', '.', 'broken.usc')).err).toBe("broken.usc:5: schedule plugin 'broken' failed (exit status 3)\n");
       expect((await usc(dir, 'flatten', '--plugin-path', '.', 'chatty.usc')).err).toMatch(
-        /^chatty\.usc:3: schedule plugin 'chatty' answered invalid JSON: line 1 column 1: /,
+        /^chatty\.usc:5: schedule plugin 'chatty' answered invalid JSON: line 1 column 1: /,
       );
       expect((await usc(dir, 'flatten', '--plugin-path', '.', 'missing.usc')).err).toBe(
-        "missing.usc:3: schedule plugin 'missing' not found (plugin path: .)\n",
+        "missing.usc:5: schedule plugin 'missing' not found (plugin path: .)\n",
       );
     } finally {
       rmSync(dir, { recursive: true, force: true });

@@ -105,3 +105,29 @@ describe('compose', () => {
     expect(r.flat?.configurations[0]?.config).toEqual({ x: 2, y: 1 });
   });
 });
+
+describe('positions of elements named like an imported module', () => {
+  it("a block 'trig' is declared at its line in blocks and its values at their keys, not at the imports line", async () => {
+    const { readModel } = await import('./usc-reader.js');
+    const { memoryFiles } = await import('./paths.js');
+    const text = [
+      'return bd.system {',
+      '  imports = { "stdtypes", "trig", "cart_trajgen" },',
+      '  blocks = {',
+      '    { name = "trig", type = "ubx/trig" },',
+      '    { name = "cart_trajgen", type = "ubx/cart_trajgen" },',
+      '  },',
+      '  configurations = {',
+      '    { name = "trig", config = {',
+      '        loglevel = 3 } },',
+      '  },',
+      '}',
+    ].join('\n');
+    const read = await readModel(['s.usc'], memoryFiles({ 's.usc': text }));
+    const r = compose(['s.usc'], read.files);
+    expect(r.positions.block('trig')).toEqual({ file: 's.usc', line: 4 });
+    expect(r.positions.block('cart_trajgen')).toEqual({ file: 's.usc', line: 5 });
+    expect(r.positions.configuration('trig', 'loglevel')).toEqual({ file: 's.usc', line: 9 });
+    expect(r.positions.import('trig')).toEqual({ file: 's.usc', line: 2 });
+  });
+});

@@ -21,16 +21,38 @@ import { dataflow } from './schedule.js';
 import type { ModelFile, ModelFiles } from './usc-reader.js';
 import type { Block, ConfigMap, Connection, Schedule, System } from './system.js';
 
-/** Where an element was declared: its file, JSON path and line anchor. */
+/** Where an element was declared: its file, JSON path and line anchor (with the list that declares it and how many before it there share the anchor). */
 export interface Origin {
   file: ModelFile;
   jsonPath: string;
   anchor: string | undefined;
+  section?: string | undefined;
+  nth?: number | undefined;
 }
 
-/** The position of an element in the runtime's form (pins point 2, the line rule). */
-export function originWhere(o: Origin, anchor: string | undefined = o.anchor): Where {
-  return o.file.kind === 'json' ? { file: o.file.path, jsonPath: o.jsonPath } : { file: o.file.path, line: uscLine(o.file.text, anchor) };
+/**
+ * The position of an element in the runtime's form (rule book section 0,
+ * the line rule): of the element itself, of the value of config `key` of a
+ * configuration entry, or of another string written in it (`anchor`: a
+ * `#ref` or `&name`, searched in the whole file).
+ */
+export function originWhere(o: Origin, anchor?: string, key?: string): Where {
+  if (o.file.kind === 'json') return { file: o.file.path, jsonPath: o.jsonPath };
+  const at = anchor !== undefined ? anchor : { anchor: o.anchor, section: o.section, nth: o.nth, key };
+  return { file: o.file.path, line: uscLine(o.file.text, at) };
+}
+
+/** The system keys whose elements' anchors the line rule searches from the key on. */
+type Section = 'imports' | 'blocks' | 'configurations' | 'schedules' | 'remove';
+
+/** For each element of a list, how many before it have the same anchor (the line rule's nth). */
+function nths(anchors: readonly unknown[]): number[] {
+  const seen = new Map<unknown, number>();
+  return anchors.map((a) => {
+    const n = seen.get(a) ?? 0;
+    seen.set(a, n + 1);
+    return n;
+  });
 }
 
 export interface ComposeOptions {
@@ -133,14 +155,21 @@ function declOf(files: ModelFiles, from: ModelFile, load: string, where: Where):
 /** The elements one declared system holds, with origins; set-twice keys dropped (4.5). */
 function own(d: Decl, files: ModelFiles): { r: Reduced; unnamed: Decl[] } {
   const s = d.system;
-  const o = (anchor: string | undefined, parts: (string | number)[]): Origin => ({
+  const o = (anchor: string | undefined, parts: (string | number)[], section?: Section, nth = 0): Origin => ({
     file: d.file,
     anchor,
     jsonPath: jsonPathString([...d.prefix, ...parts]),
+    ...(section === undefined ? {} : { section, ...(nth === 0 ? {} : { nth }) }),
   });
+  const importN = nths(s.imports ?? []);
+  const blockN = nths((s.blocks ?? []).map((b) => b.name));
+  const scheduleN = nths((s.schedules ?? []).map((x) => x.trig));
+  const removeBlockN = nths(s.remove?.blocks ?? []);
+  const removeConnN = nths((s.remove?.connections ?? []).map((x) => x.src ?? x.tgt));
+  const removeConfN = nths((s.remove?.configurations ?? []).map((x) => x.name));
   const r: Reduced = {
-    imports: (s.imports ?? []).map((v, i) => ({ v, o: o(v, ['imports', i]) })),
-    blocks: (s.blocks ?? []).map((v, i) => ({ v, o: o(v.name, ['blocks', i, 'name']) })),
+    imports: (s.imports ?? []).map((v, i) => ({ v, o: o(v, ['imports', i], 'imports', importN[i]) })),
+    blocks: (s.blocks ?? []).map((v, i) => ({ v, o: o(v.name, ['blocks', i, 'name'], 'blocks', blockN[i]) })),
     nodeConfs: Object.keys(s.node_configurations ?? {}).map((name) => {
       const n = (s.node_configurations ?? {})[name]!;
       return { v: { name, type: n.type, config: n.config }, o: o(name, ['node_configurations', name]) };
@@ -150,19 +179,21 @@ function own(d: Decl, files: ModelFiles): { r: Reduced; unnamed: Decl[] } {
       const a = connAnchor(v, d.prefix, i, 'connections');
       return { v, o: { file: d.file, ...a } };
     }),
-    removeBlocks: (s.remove?.blocks ?? []).map((v, i) => ({ v, o: o(v, ['remove', 'blocks', i]) })),
+    removeBlocks: (s.remove?.blocks ?? []).map((v, i) => ({ v, o: o(v, ['remove', 'blocks', i], 'remove', removeBlockN[i]) })),
     removeConns: (s.remove?.connections ?? []).map((v, i) => {
       const a = connAnchor(v, d.prefix, i, 'remove.connections');
-      return { v, o: { file: d.file, ...a } };
+      const nth = removeConnN[i] ?? 0;
+      return { v, o: { file: d.file, ...a, section: 'remove', ...(nth === 0 ? {} : { nth }) } };
     }),
-    removeConfs: (s.remove?.configurations ?? []).map((v, i) => ({ v, o: o(v.name, ['remove', 'configurations', i, 'name']) })),
-    schedules: (s.schedules ?? []).map((v, i) => ({ v, o: o(v.trig, ['schedules', i, 'trig']) })),
+    removeConfs: (s.remove?.configurations ?? []).map((v, i) => ({ v, o: o(v.name, ['remove', 'configurations', i, 'name'], 'remove', removeConfN[i]) })),
+    schedules: (s.schedules ?? []).map((v, i) => ({ v, o: o(v.trig, ['schedules', i, 'trig'], 'schedules', scheduleN[i]) })),
     mounts: [],
     pending: [],
   };
   const seen = new Map<string, Set<string>>();
+  const configN = nths((s.configurations ?? []).map((c) => c.name));
   (s.configurations ?? []).forEach((c, i) => {
-    const origin = o(c.name, ['configurations', i, 'name']);
+    const origin = o(c.name, ['configurations', i, 'name'], 'configurations', configN[i]);
     const keys = seen.get(c.name) ?? new Set<string>();
     seen.set(c.name, keys);
     const config: ConfigMap = {};
@@ -511,7 +542,8 @@ export function compose(roots: string | readonly string[], files: ModelFiles, op
     },
     configuration: (name, key) => {
       const r = resolved.get(name)?.get(key);
-      return r === undefined ? undefined : originWhere(r.o);
+      // a configuration's value at its key's line; a schedule's at the schedule
+      return r === undefined ? undefined : originWhere(r.o, undefined, r.o.section === 'configurations' ? key : undefined);
     },
     connection: (src, tgt) => {
       const x = c.conns.find((k) => k.live && k.src === src && k.tgt === tgt);

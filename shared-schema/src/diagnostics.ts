@@ -175,16 +175,63 @@ function lineAt(text: string, index: number): number {
   return line;
 }
 
+/** Where an element sits for the line rule: its anchor, the system key whose list declares it and how many before it there have the same anchor; a config key for a configuration's value. */
+export interface LineAnchor {
+  anchor: string | undefined;
+  section?: string | undefined;
+  nth?: number | undefined;
+  key?: string | undefined;
+}
+
+/** The index of the first `word` written as a table key in text from `from` on (not after a letter, digit or _, then spaces and one `=`), or -1; `stop`: -1 unless before it. */
+function findTableKey(text: string, word: string, from: number, stop = -1): number {
+  const escaped = word.replace(/[.*+?^${}()|[\]\\/-]/g, '\\$&');
+  const re = new RegExp(`(?<![A-Za-z0-9_])${escaped}[ \\t\\n\\v\\f\\r]*=`, 'g');
+  re.lastIndex = from;
+  for (let m = re.exec(text); m !== null; m = re.exec(text)) {
+    const end = m.index + m[0].length;
+    if (text[end] === '=') {
+      re.lastIndex = end + 1;
+      continue;
+    }
+    return stop !== -1 && m.index >= stop ? -1 : m.index;
+  }
+  return -1;
+}
+
+/** The index of the first `"anchor"` from `from` on, else of the first `'anchor'`, or -1. */
+function findAnchorFrom(text: string, anchor: string, from: number): number {
+  const at = text.indexOf(`"${anchor}"`, from);
+  return at !== -1 ? at : text.indexOf(`'${anchor}'`, from);
+}
+
 /**
  * The line of an element in a .usc file (rule book section 0, the line
- * rule): the first line containing `"anchor"`, else `'anchor'`, else the
- * first line containing `bd.system`, else 1.
+ * rule): the first line containing `"anchor"`, else `'anchor'`, searched
+ * from the first `section =` table key on when there is a section,
+ * skipping `nth` there, else (no section, or not found after it) in the
+ * whole file; else the first line containing `bd.system`, else 1. With a
+ * config key: the first line from the anchor on, before the next `name =`,
+ * that writes `key =`, else the anchor's line.
  */
-export function uscLine(text: string, anchor: string | undefined): number {
+export function uscLine(text: string, at: string | undefined | LineAnchor): number {
+  const { anchor, section, nth, key } = typeof at === 'object' ? at : { anchor: at, section: undefined, nth: undefined, key: undefined };
   if (anchor !== undefined) {
-    let at = text.indexOf(`"${anchor}"`);
-    if (at === -1) at = text.indexOf(`'${anchor}'`);
-    if (at !== -1) return lineAt(text, at);
+    let i = -1;
+    const from = section === undefined ? -1 : findTableKey(text, section, 0);
+    if (from !== -1) {
+      i = findAnchorFrom(text, anchor, from);
+      for (let n = 0; n < (nth ?? 0) && i !== -1; n++) i = findAnchorFrom(text, anchor, i + 1);
+    }
+    if (i === -1) {
+      i = text.indexOf(`"${anchor}"`);
+      if (i === -1) i = text.indexOf(`'${anchor}'`);
+    }
+    if (i !== -1 && key !== undefined) {
+      const k = findTableKey(text, key, i + 1, findTableKey(text, 'name', i + 1));
+      if (k !== -1) i = k;
+    }
+    if (i !== -1) return lineAt(text, i);
   }
   const sys = text.indexOf('bd.system');
   return sys === -1 ? 1 : lineAt(text, sys);

@@ -46,6 +46,9 @@ type Raw = unknown;
 interface Walk {
   ctx: SourceContext;
   diags: Diagnostic[];
+  /** While an element of a system's imports, blocks, configurations or schedules is validated: that key and how many before it share its anchor (the line rule). */
+  section?: string | undefined;
+  nth?: number | undefined;
 }
 
 const NAME_HINT = '(expected [A-Za-z_][A-Za-z0-9_-]*)';
@@ -79,7 +82,7 @@ function report(w: Walk, code: DiagnosticCode, parts: Parts, anchor: string | un
       ? { file: ctx.file, jsonPath: jsonPathString([...(ctx.jsonPrefix ?? []), ...parts]) }
       : {
           file: ctx.file,
-          line: ctx.text === undefined ? undefined : uscLine(ctx.text, anchor),
+          line: ctx.text === undefined ? undefined : uscLine(ctx.text, { anchor, section: w.section, nth: w.nth }),
           luaPath: pathString(parts, 1),
         };
   w.diags.push(diagnostic(code, pathString(parts), message, where));
@@ -235,23 +238,42 @@ function strings(w: Walk, v: Raw, parts: Parts, check: typeof blockRef | typeof 
   return ok ? out : undefined;
 }
 
+/** Runs `f` with w.section and w.nth set for element `anchor` of list `section` (seen: the anchors before it). */
+function inSection<T>(w: Walk, section: string | undefined, seen: Map<string, number>, anchor: string | undefined, f: () => T): T {
+  if (section === undefined) return f();
+  const nth = anchor === undefined ? undefined : (seen.get(anchor) ?? 0);
+  if (anchor !== undefined) seen.set(anchor, (nth ?? 0) + 1);
+  w.section = section;
+  w.nth = nth === 0 ? undefined : nth;
+  try {
+    return f();
+  } finally {
+    w.section = undefined;
+    w.nth = undefined;
+  }
+}
+
 function elements<T>(
   w: Walk,
   v: Raw,
   parts: Parts,
   anchorKey: (t: Record<string, Raw>) => Raw,
   one: (t: Record<string, Raw>, parts: Parts, anchor: string | undefined) => T | undefined,
+  section?: string,
 ): T[] | undefined {
   const list = asList(w, v, parts, undefined);
   if (list === undefined) return undefined;
   const out: T[] = [];
   let ok = true;
+  const seen = new Map<string, number>();
   list.forEach((x, i) => {
     const p = [...parts, i];
     const a = isObj(x) ? anchorKey(x) : undefined;
     const anchor = typeof a === 'string' ? a : undefined;
-    const t = asTable(w, x, p, anchor);
-    const r = t === undefined ? undefined : one(t, p, anchor);
+    const r = inSection(w, section, seen, anchor, () => {
+      const t = asTable(w, x, p, anchor);
+      return t === undefined ? undefined : one(t, p, anchor);
+    });
     if (r === undefined) ok = false;
     else out.push(r);
   });
@@ -364,10 +386,17 @@ function remove(w: Walk, v: Raw, parts: Parts): Remove | undefined {
     else out.blocks = r;
   }
   if (t['connections'] !== undefined) {
-    const r = elements(w, t['connections'], [...parts, 'connections'], srcOrTgt, (e, p, anchor) => {
-      unknownKeys(w, e, ['src', 'tgt'], p, anchor);
-      return ends(w, e, p, anchor);
-    });
+    const r = elements(
+      w,
+      t['connections'],
+      [...parts, 'connections'],
+      srcOrTgt,
+      (e, p, anchor) => {
+        unknownKeys(w, e, ['src', 'tgt'], p, anchor);
+        return ends(w, e, p, anchor);
+      },
+      'remove',
+    );
     if (r === undefined) ok = false;
     else out.connections = r;
   }
@@ -386,6 +415,7 @@ function remove(w: Walk, v: Raw, parts: Parts): Remove | undefined {
         const keys = strings(w, e['keys'], [...p, 'keys'], asString, anchor ?? NO_ANCHOR);
         return keys === undefined ? undefined : { name: n, keys };
       },
+      'remove',
     );
     if (r === undefined) ok = false;
     else out.configurations = r;
@@ -574,14 +604,18 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
       at('blocks'),
       (e) => e['name'],
       (e, p, a) => block(w, e, p, a),
+      'blocks',
     );
     if (blocks !== undefined) {
       const seen = new Set<string>();
+      const before = new Map<string, number>();
       blocks.forEach((b, i) => {
-        if (seen.has(b.name)) {
-          report(w, 'duplicate-block', [...at('blocks'), i], b.name, `duplicate block '${b.name}'`);
-          ok = false;
-        }
+        inSection(w, 'blocks', before, b.name, () => {
+          if (seen.has(b.name)) {
+            report(w, 'duplicate-block', [...at('blocks'), i], b.name, `duplicate block '${b.name}'`);
+            ok = false;
+          }
+        });
         seen.add(b.name);
       });
     }
@@ -597,6 +631,7 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
         at('configurations'),
         (e) => e['name'],
         (e, p, a) => configuration(w, e, p, a),
+        'configurations',
       ),
     );
   }
@@ -615,6 +650,7 @@ function systemAt(w: Walk, v: Raw, parts: Parts): System | undefined {
         at('schedules'),
         (e) => e['trig'],
         (e, p, a) => schedule(w, e, p, a),
+        'schedules',
       ),
     );
   if (!mountsNow && subs !== undefined) set('subsystems', subsystems(w, subs, at('subsystems')));

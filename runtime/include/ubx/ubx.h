@@ -263,6 +263,15 @@ const char *ubx_node_name(const ubx_node_t *nd);
  * logs it as an error). */
 const char *ubx_node_last_error(const ubx_node_t *nd);
 
+/* The config of a block that last failure is about, "" when it is about
+ * none: set by the core's own config checks (a required config not set, a
+ * length out of range) and when a block's init/start/on_config hook fails
+ * after logging, as its first error there, a message that begins
+ * "config NAME" or "config 'NAME'" (then ':', '[', ' ' or the end) where
+ * NAME is one of its configs. The launcher reports such a failure where
+ * the config's value was written. */
+const char *ubx_node_last_error_config(const ubx_node_t *nd);
+
 /* Prepends a directory to the module path. */
 int ubx_node_add_module_dir(ubx_node_t *nd, const char *dir);
 

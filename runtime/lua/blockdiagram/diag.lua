@@ -86,24 +86,62 @@ local function find_quoted(file, s, anchor, q)
 	return idx[anchor]
 end
 
--- The line rule: first line holding "anchor", else 'anchor', else the
--- first line holding bd.system, else 1. Remembered per file and anchor.
-function M.line_of(file, anchor)
+-- The offset of the first `word` written as a table key in s from init
+-- on (not preceded by a letter, digit or _, then spaces and one "="), or
+-- nil. stop: give up at that offset (nil: the end).
+local function find_table_key(s, word, init, stop)
+	local pat = "%f[%w_]" .. word:gsub("%p", "%%%0") .. "%s*="
+	local i, j = s:find(pat, init)
+	while i and s:sub(j + 1, j + 1) == "=" do i, j = s:find(pat, j + 1) end
+	if i and stop and i >= stop then return nil end
+	return i
+end
+
+-- The offset of the first "anchor" (else 'anchor') in s from init on.
+local function find_anchor_from(s, anchor, init)
+	return s:find('"' .. anchor .. '"', init, true) or s:find("'" .. anchor .. "'", init, true)
+end
+
+-- The line rule (docs/composition-rules.md section 0): the first line
+-- holding "anchor", else 'anchor', searched from the first `section =`
+-- table key on when there is a section, skipping the nth first there (an
+-- element with the anchor of n earlier ones of its list); when there is
+-- no section or the anchor does not follow, the first in the whole file (a
+-- block named like a module is found in `blocks`, not in `imports`); else
+-- the first line holding bd.system, else 1. With a config key: the first
+-- line from the anchor on, before the next `name =`, that writes `key =`,
+-- else the anchor's line. Remembered per file and (section, nth, anchor,
+-- key).
+function M.line_of(file, anchor, section, key, nth)
 	local s = source(file)
 	if not s then return 1 end
 	local in_file = lines[file]
 	if not in_file then in_file = {}; lines[file] = in_file end
-	local key = anchor == nil and NO_ANCHOR or anchor
-	local line = in_file[key]
+	local id = anchor == nil and NO_ANCHOR or anchor
+	if (section or key) and anchor then
+		id = (section or "") .. "\0" .. (nth or 0) .. "\0" .. anchor .. "\0" .. (key or "")
+	end
+	local line = in_file[id]
 	if line then return line end
 	local i
 	if anchor then
-		searches[file] = (searches[file] or 0) + 1
-		i = find_quoted(file, s, anchor, '"') or find_quoted(file, s, anchor, "'")
+		anchor = tostring(anchor)
+		local from = section and find_table_key(s, section, 1)
+		if from then
+			i = find_anchor_from(s, anchor, from)
+			for _ = 1, nth or 0 do i = i and find_anchor_from(s, anchor, i + 1) end
+		end
+		if not i then
+			searches[file] = (searches[file] or 0) + 1
+			i = find_quoted(file, s, anchor, '"') or find_quoted(file, s, anchor, "'")
+		end
+		if i and key then
+			i = find_table_key(s, key, i + 1, find_table_key(s, "name", i + 1)) or i
+		end
 	end
 	i = i or s:find("bd.system", 1, true)
 	line = i and line_at(file, s, i) or 1
-	in_file[key] = line
+	in_file[id] = line
 	return line
 end
 
@@ -112,24 +150,50 @@ end
 -- elements again and again: one table per place, not one per mount.
 local interned = {}
 
--- A position: { file, anchor } for Lua files, { file, jpath } for JSON.
-function M.pos(file, anchor, jpath)
+-- A position: { file, anchor, section } for Lua files (section: the
+-- system key whose list declares the element, for the line rule), { file,
+-- jpath } for JSON.
+function M.pos(file, anchor, jpath, section, nth)
 	if jpath ~= nil or file == nil or (anchor ~= nil and type(anchor) ~= "string") then
 		return { file = file, anchor = anchor, jpath = jpath }
 	end
 	local in_file = interned[file]
 	if not in_file then in_file = {}; interned[file] = in_file end
-	local key = anchor == nil and NO_ANCHOR or anchor
-	local p = in_file[key]
-	if not p then p = { file = file, anchor = anchor }; in_file[key] = p end
+	local id = anchor == nil and NO_ANCHOR or anchor
+	if section and anchor then id = section .. "\0" .. (nth or 0) .. "\0" .. anchor end
+	local p = in_file[id]
+	if not p then
+		p = { file = file, anchor = anchor, section = section, nth = section and nth ~= 0 and nth or nil }
+		in_file[id] = p
+	end
 	return p
+end
+
+-- The position of the value of config `key` of the configuration entry at
+-- pos: its own line in a Lua file (the line rule's key search); a JSON
+-- entry's position as it is.
+function M.key_pos(pos, key)
+	if not pos or pos.jpath or not pos.file or pos.anchor == nil then return pos end
+	local keyed = pos.keyed
+	if not keyed then keyed = {}; pos.keyed = keyed end
+	local p = keyed[key]
+	if not p then
+		p = { file = pos.file, anchor = pos.anchor, section = pos.section, nth = pos.nth, key = key }
+		keyed[key] = p
+	end
+	return p
+end
+
+-- The line of a position in a Lua file.
+local function pos_line(pos)
+	return M.line_of(pos.file, pos.anchor, pos.section, pos.key, pos.nth)
 end
 
 -- "FILE:LINE" or "FILE: JPATH" (or nil) for a position.
 function M.where(pos)
 	if not pos or not pos.file then return nil end
 	if pos.jpath then return pos.file .. ": " .. pos.jpath end
-	return pos.file .. ":" .. M.line_of(pos.file, pos.anchor)
+	return pos.file .. ":" .. pos_line(pos)
 end
 
 -- A diagnostic table for msg at pos (pos may be nil: no location).
@@ -144,7 +208,7 @@ function M.make(level, pos, msg, subject, code)
 	local where = M.where(pos)
 	if pos and pos.file then
 		d.file = pos.file
-		if pos.jpath then d.jpath = pos.jpath else d.line = M.line_of(pos.file, pos.anchor) end
+		if pos.jpath then d.jpath = pos.jpath else d.line = pos_line(pos) end
 	end
 	local lead = level == "warning" and "warning: " or ""
 	d.text = where and (where .. ": " .. lead .. msg) or (lead .. msg)

@@ -601,7 +601,8 @@ local function build_flat(st, final)
 			local pos = {}
 			for k, v in pairs(r.values) do
 				local w = r.win[k]
-				c.config[k], c.from[k], pos[k] = v, w.from, w.pos
+				-- a configuration's value at its key's line; a schedule's at the schedule
+				c.config[k], c.from[k], pos[k] = v, w.from, w.values and diag.key_pos(w.pos, k) or w.pos
 			end
 			M.positions[c] = pos
 			flat.configurations[#flat.configurations + 1] = c

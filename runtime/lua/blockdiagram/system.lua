@@ -102,13 +102,17 @@ end
 -- Raises the validation error `problem` at item `path` (rules section 2).
 local function fail(ctx, anchor, path, problem)
 	if ctx.json then diag.raise(diag.pos(ctx.file, nil, path), problem) end
-	diag.raise(diag.pos(ctx.file, anchor), path .. ": " .. problem)
+	diag.raise(diag.pos(ctx.file, anchor, nil, ctx.section, ctx.nth), path .. ": " .. problem)
 end
 
--- The position of an element at base.k1.k2.k3 (its item path only in JSON).
+-- The position of an element at base.k1.k2.k3 (its item path only in JSON;
+-- in Lua the section of the list being validated, ctx.section).
 local function position(ctx, anchor, base, k1, k2, k3)
-	return diag.pos(ctx.file, anchor, ctx.json and path_of(ctx, base, k1, k2, k3) or nil)
+	if ctx.json then return diag.pos(ctx.file, anchor, path_of(ctx, base, k1, k2, k3)) end
+	return diag.pos(ctx.file, anchor, nil, ctx.section, ctx.nth)
 end
+
+
 
 -- Whether v is a list (keys 1..n) or empty.
 local function is_list(v)
@@ -254,16 +258,25 @@ end
 -- key `key` of table `tbl` (tbl at base.k1), once it is checked to be a
 -- table with only `allowed` keys and the `required` ones; p is the list's
 -- path (S is nil when only validating).
-local function each_element(ctx, S, tbl, key, anchor_of, allowed, required, fn, base, k1)
+local function each_element(ctx, S, tbl, key, anchor_of, allowed, required, fn, base, section)
 	local list = tbl[key]
 	if list == nil then return end
-	local p = path_of(ctx, base, k1, key)
+	local p = path_of(ctx, base, key)
 	expect(ctx, nil, list, "a list", p)
+	ctx.section = section
+	-- how many earlier elements of the list have each anchor (the line rule's nth)
+	local earlier = ctx.section and {}
 	for i, e in ipairs(list) do
 		local anchor = type(e) == "table" and anchor_of(e) or nil
+		if earlier and type(anchor) == "string" then
+			ctx.nth = earlier[anchor] or 0
+			earlier[anchor] = ctx.nth + 1
+		end
 		element(ctx, anchor, e, allowed, required, p, i)
 		fn(ctx, S, e, anchor, p, i)
+		ctx.nth = nil
 	end
+	ctx.section = nil
 end
 
 -- The ends of a connection (declared or to remove) at p[i]; returns its position.
@@ -452,13 +465,17 @@ function M.normalize(t, ctx)
 	if t.imports ~= nil then
 		list_of_strings(ctx, nil, t.imports, nil, base, "imports")
 		if S then
+			local earlier = {}
 			for i, v in ipairs(t.imports) do
+				ctx.section, ctx.nth = "imports", earlier[v] or 0
+				earlier[v] = ctx.nth + 1
 				S.imports[i] = { name = v, pos = position(ctx, v, base, "imports", i) }
+				ctx.section, ctx.nth = nil, nil
 			end
 		end
 	end
 
-	each_element(ctx, S, t, "blocks", by_name, BLOCK_KEYS, BLOCK_REQUIRED, block_element, base)
+	each_element(ctx, S, t, "blocks", by_name, BLOCK_KEYS, BLOCK_REQUIRED, block_element, base, "blocks")
 
 	if t.node_configurations ~= nil then
 		local p = key_path(ctx, base, "node_configurations")
@@ -481,7 +498,7 @@ function M.normalize(t, ctx)
 		end
 	end
 
-	each_element(ctx, S, t, "configurations", by_name, CONFIG_KEYS, CONFIG_REQUIRED, config_element, base)
+	each_element(ctx, S, t, "configurations", by_name, CONFIG_KEYS, CONFIG_REQUIRED, config_element, base, "configurations")
 	each_element(ctx, S, t, "connections", by_ends, CONNECTION_KEYS, NONE, connection_element, base)
 
 	if t.remove ~= nil then
@@ -492,18 +509,22 @@ function M.normalize(t, ctx)
 		if r.blocks ~= nil then
 			list_of_strings(ctx, nil, r.blocks, self_ref_check, p, "blocks")
 			if S then
+				local earlier = {}
 				for i, v in ipairs(r.blocks) do
+					ctx.section, ctx.nth = "remove", earlier[v] or 0
+					earlier[v] = ctx.nth + 1
 					S.removes.blocks[i] = { ref = v, pos = position(ctx, v, p, "blocks", i) }
+					ctx.section, ctx.nth = nil, nil
 				end
 			end
 		end
 		each_element(ctx, S, r, "connections", by_ends, REMOVE_CONNECTION_KEYS, NONE,
-			remove_connection_element, p)
+			remove_connection_element, p, "remove")
 		each_element(ctx, S, r, "configurations", by_name, REMOVE_CONFIG_KEYS, NAME_REQUIRED,
-			remove_config_element, p)
+			remove_config_element, p, "remove")
 	end
 
-	each_element(ctx, S, t, "schedules", by_trig, SCHEDULE_KEYS, SCHEDULE_REQUIRED, schedule_element, base)
+	each_element(ctx, S, t, "schedules", by_trig, SCHEDULE_KEYS, SCHEDULE_REQUIRED, schedule_element, base, "schedules")
 
 	if t.subsystems ~= nil then
 		local p = key_path(ctx, base, "subsystems")

@@ -156,7 +156,8 @@ t.case("werror turns warnings into errors", function()
 	flat, diags = flatten_in(d, { "s.usc" }, { werror = true })
 	t.eq(flat, nil)
 	t.eq(diags[1].level, "error")
-	t.eq(diags[1].text, d .. "/s.usc:2: configuration key 'func' of block 'f' is set twice in one system; the first wins")
+	-- at the second entry (the one whose key is dropped)
+	t.eq(diags[1].text, d .. "/s.usc:3: configuration key 'func' of block 'f' is set twice in one system; the first wins")
 	t.rmtree(d)
 end)
 
@@ -166,7 +167,8 @@ t.case("positions and bd.locate name the declaring file and line", function()
 	local flat = assert(flatten_in(d, { "s.usc" }))
 	t.eq(bd.locate(flat, "block", "s/f"), d .. "/sub.usc:4")
 	t.eq(bd.locate(flat, "configuration", "s/f", "mul"), d .. "/s.usc:4")
-	t.eq(bd.locate(flat, "configuration", "s/f", "func"), d .. "/sub.usc:4")
+	-- a value at its configuration entry, not at the block's declaration
+	t.eq(bd.locate(flat, "configuration", "s/f", "func"), d .. "/sub.usc:5")
 	t.eq(bd.locate(flat, "connection", "s/f.y", "s/f.x"), d .. "/sub.usc:6")
 	t.eq(bd.locate(flat, "import", "math_double"), d .. "/sub.usc:2")
 	t.eq(bd.locate(flat, "block", "nope"), nil)
@@ -220,7 +222,7 @@ t.case("removal: a remaining #ref that is not a chain entry is an error", functi
   configurations = { { name = "a", config = { tstats_profile_path = "#b" } } },
   remove = { blocks = { "b" } } }]] })
 	local _, diags = flatten_in(d, { "s.usc" })
-	t.eq(first_error(diags), d .. "/s.usc:3: block 'b' was removed at " .. d .. "/s.usc:2 but is still referenced here")
+	t.eq(first_error(diags), d .. "/s.usc:3: block 'b' was removed at " .. d .. "/s.usc:4 but is still referenced here")
 	t.rmtree(d)
 end)
 
@@ -237,7 +239,7 @@ t.case("schedules: a subsystem with several trigs must be listed", function()
 	local d = t.tree({ ["sub.usc"] = "return bd.system { blocks = { { name = 't1', type = 'ubx/trig' }, { name = 't2', type = 'ubx/trig' } } }",
 		["s.usc"] = "return bd.system { subsystems = { s = bd.load('sub.usc') }, blocks = { { name = 'trig', type = 'ubx/trig' } },\n schedules = { { trig = 'trig', plugin = 'dataflow' } } }" })
 	local _, diags = flatten_in(d, { "s.usc" })
-	t.eq(first_error(diags), d .. "/s.usc:1: schedule of 'trig': subsystem 's' has several ubx/trig at its top level; list the blocks to schedule in 'blocks'")
+	t.eq(first_error(diags), d .. "/s.usc:2: schedule of 'trig': subsystem 's' has several ubx/trig at its top level; list the blocks to schedule in 'blocks'")
 	t.rmtree(d)
 end)
 

@@ -67,6 +67,12 @@ function M.last_error(nd)
   return p ~= nil and ffi.string(p) or ""
 end
 
+-- The config of a block the node's last failure is about ("" none).
+function M.last_error_config(nd)
+  local p = C.ubx_node_last_error_config(nd)
+  return p ~= nil and ffi.string(p) or ""
+end
+
 -- The text of a failed core call on node nd: the node's detail of its last
 -- failure (every failing core call that names a block, config, port or
 -- module records one; lookups record nothing), else the code's text.

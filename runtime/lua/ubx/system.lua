@@ -58,6 +58,11 @@ function S.new(nd, flat, opts)
     created = {},    -- every block this instantiation made, in creation order
     started = {},    -- blocks started, in start order
     protos = {},     -- block type -> { deps = { config name -> true } }
+    -- block fqn -> config key -> the position of the value that won (the
+    -- one opts.position gives a configuration entry; kept by S.configure
+    -- so that an init failure about a config is placed where its value was
+    -- written after the model's configurations are let go of).
+    config_pos = {},
   }
   -- A place to report: searched only when an error is raised (see raise).
   sys.locate = function(kind, name, key) return { opts.locate, sys, kind, name, key } end
@@ -344,6 +349,7 @@ function S.configure(sys)
       raise(sys.locate("configuration", entry.name), "configuration of unknown block '%s'", entry.name)
     end
     apply_configs(sys, b, entry.config or {}, "configuration", entry.name)
+    sys.config_pos[entry.name] = sys.position(entry)
   end
 end
 
@@ -523,13 +529,24 @@ local function hook_why(sys, b, rc, phase)
   return why
 end
 
+-- Where the failure of block b is reported: where the value of the config
+-- it is about (ubx_node_last_error_config) was written, when the model set
+-- one, else where b was declared.
+local function failure_where(sys, b)
+  local key = core.last_error_config(sys.node)
+  local at = key ~= "" and sys.config_pos[ffi.string(b.name)]
+  local pos = at and at[key]
+  if pos and pos.file ~= nil and sys.where_of then return sys.where_of(pos) end
+  return block_where(sys, b)
+end
+
 -- Initialises every block (iblocks first).
 function S.init(sys)
   S.check_required(sys)
   for _, b in ipairs(start_order(sys)) do
     -- The hook's reason is in the block's log (printed after the error).
     local rc = C.ubx_block_init(b)
-    if rc ~= 0 then raise(block_where(sys, b), "%s: init failed: %s", label_of(b), hook_why(sys, b, rc, "init")) end
+    if rc ~= 0 then raise(failure_where(sys, b), "%s: init failed: %s", label_of(b), hook_why(sys, b, rc, "init")) end
   end
 end
 
@@ -547,8 +564,9 @@ function S.start(sys)
   for _, b in ipairs(start_order(sys)) do
     local rc = C.ubx_block_start(b)
     if rc ~= 0 then
+      local where, why = failure_where(sys, b), hook_why(sys, b, rc, "start")
       S.stop(sys)
-      raise(block_where(sys, b), "%s: start failed: %s", label_of(b), hook_why(sys, b, rc, "start"))
+      raise(where, "%s: start failed: %s", label_of(b), why)
     end
     sys.started[#sys.started + 1] = b
   end

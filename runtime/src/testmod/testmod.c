@@ -69,6 +69,15 @@ static int cblock_on_config(ubx_block_t *b, const char *name)
 static int cblock_init(ubx_block_t *b)
 {
 	ubx_info(b, "hook init");
+	/* 3, 4: an error about a config of the block, and one naming none */
+	if (config_int(b, "fail") == 3) {
+		ubx_err(b, "config gain: refused (fail = 3)");
+		return UBX_ECONFIG_VALUE;
+	}
+	if (config_int(b, "fail") == 4) {
+		ubx_err(b, "config 'nosuch': not a config of this block (fail = 4)");
+		return UBX_ECONFIG_VALUE;
+	}
 	if (config_int(b, "fail") != 1)
 		return UBX_OK;
 	ubx_err(b, "init asked to fail (fail = %d)", 1);
