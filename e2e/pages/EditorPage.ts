@@ -154,13 +154,25 @@ export class EditorPage {
 
   /** Pans the canvas by (dx, dy) screen pixels, dragging the empty pane from near its top-left corner (which must be empty). */
   async pan(dx: number, dy: number): Promise<void> {
-    const canvas = await this.page.getByTestId('canvas').boundingBox();
-    if (canvas === null) throw new Error('no canvas');
-    await this.page.mouse.move(canvas.x + 30, canvas.y + 30);
+    const at = await this.emptyPanePoint();
+    await this.page.mouse.move(at.x, at.y);
     await this.page.mouse.down();
-    await this.page.mouse.move(canvas.x + 30 + dx, canvas.y + 30 + dy, { steps: 8 });
+    await this.page.mouse.move(at.x + dx, at.y + dy, { steps: 8 });
     await this.page.mouse.up();
     await this.steadyView();
+  }
+
+  /** A point of the canvas near its top-left corner with nothing drawn under it (a drag there pans, it moves no node). */
+  async emptyPanePoint(): Promise<{ x: number; y: number }> {
+    return this.page.evaluate(() => {
+      const pane = document.querySelector('.react-flow__pane');
+      if (pane === null) throw new Error('no canvas pane');
+      const r = pane.getBoundingClientRect();
+      for (let y = r.top + 30; y < r.bottom - 30; y += 10) {
+        for (let x = r.left + 30; x < r.left + r.width / 2; x += 10) if (document.elementFromPoint(x, y) === pane) return { x, y };
+      }
+      throw new Error('no empty point on the canvas');
+    });
   }
 
   /** Shift+drags a selection box on the canvas around `names` (their bounding boxes, with a margin: `margin` px, and more, `after`, where the drag ends, since React Flow selects only what the box holds whole). */

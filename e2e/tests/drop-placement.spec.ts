@@ -58,7 +58,9 @@ test('a block dropped onto a block and a subsystem dropped onto the blocks are p
   expect(overlapping(all)).toEqual([]);
 
   // A drag is not a drop from the palette: the block goes exactly where it is put, over the plant. (React Flow starts a
-  // drag once the pointer has moved past its threshold, from there: a first small move starts it.)
+  // drag once the pointer has moved past its threshold, from there: a first small move starts it.) Framed, the nodes lie
+  // at the canvas's edges, where a drag pans the view: one step zoomed out, they do not.
+  await page.getByRole('button', { name: 'Zoom Out' }).click();
   await editor.steadyView();
   const ramp = await editor.block('ramp_double').boundingBox();
   const plant = await editor.block('plant').boundingBox();

@@ -6,7 +6,7 @@
 import type { Catalog, Command, FlatModel, RemovedView, SingleCommand } from '@usc/shared-schema';
 import type { Box } from './dropPlacement';
 import type { Layout } from './layoutSidecar';
-import { BLOCK_IN, BLOCK_OUT, blockNodeId, connectionLabel, layoutFlat, type CanvasEdge, type CanvasGraph, type CanvasNode } from './layout';
+import { BLOCK_IN, BLOCK_OUT, blockNodeId, connectionLabel, layoutFlat, type CanvasEdge, type CanvasGraph, type CanvasNode, type LaidOutGraph } from './layout';
 
 /** A React Flow connection: the nodes and handles a drag joined. */
 export interface HandlePair {
@@ -117,17 +117,20 @@ export function markOverridden(graph: CanvasGraph, flat: FlatModel): CanvasGraph
  * The graph the canvas draws of a composed document (the canvas and the
  * store's drop placement use the same): with removes, the model without
  * them is laid out (a removed element keeps its place) and what they take
- * away is marked; blocks with overrides are marked.
+ * away is marked; blocks with overrides are marked. The nodes the user
+ * placed (`layout`) are left out of the layout; `pending` lists the levels
+ * ELK has yet to lay out (levelLayout.ts).
  */
 export function canvasGraph(
   flat: FlatModel | undefined,
   removed: RemovedView | undefined,
   catalog: Catalog | undefined,
   collapsed: readonly string[] | undefined,
-): CanvasGraph {
-  if (flat === undefined) return { nodes: [], edges: [] };
-  if (removed === undefined) return markOverridden(layoutFlat(flat, catalog, { collapsed }), flat);
-  return markOverridden(markRemoved(layoutFlat(removed.flat, catalog, { collapsed }), removed), flat);
+  layout: Layout = {},
+): LaidOutGraph {
+  if (flat === undefined) return { nodes: [], edges: [], pending: [] };
+  const laid = layoutFlat(removed?.flat ?? flat, catalog, { collapsed, pinned: layout });
+  return { ...markOverridden(removed === undefined ? laid : markRemoved(laid, removed), flat), pending: laid.pending };
 }
 
 /**

@@ -16,6 +16,18 @@ import {
   type FlatModel,
 } from '@usc/shared-schema';
 import type { Edge, Node } from '@xyflow/react';
+import {
+  cachedPlacement,
+  GROUP_HEADER,
+  GROUP_PAD,
+  levelKey,
+  type LevelEdge,
+  type LevelGraph,
+  type LevelItem,
+  type LevelPlacement,
+  type LevelPort,
+  type Point,
+} from './levelLayout';
 
 /** One port as the canvas shows it; `type` null: the catalog does not know it. */
 export interface PortView {
@@ -49,8 +61,12 @@ export type BlockNode = Node<BlockNodeData, 'block'>;
 export type GroupNode = Node<GroupNodeData, 'subsystem'>;
 export type EndNode = Node<EndNodeData, 'end'>;
 export type CanvasNode = BlockNode | GroupNode | EndNode;
-/** `below`: for a feedback edge (type `feedback`, its target not right of its source), the canvas y it runs back along, under both nodes. */
-export type CanvasEdgeData = { src: string | null; tgt: string | null; type: string | undefined; below?: number };
+/**
+ * `route`: for an edge ELK routed (type `routed`), its points from the source handle to the target handle, relative to
+ * the source handle; `below`: for a feedback edge not routed by ELK (type `feedback`, its target not right of its
+ * source), the canvas y it runs back along, under both nodes.
+ */
+export type CanvasEdgeData = { src: string | null; tgt: string | null; type: string | undefined; below?: number; route?: readonly Point[] };
 export type CanvasEdge = Edge<CanvasEdgeData>;
 
 // Geometry shared with the node components (they draw handles at these rows).
@@ -59,8 +75,12 @@ export const BLOCK_HEADER = 58;
 export const PORT_ROW = 18;
 export const SMALL_WIDTH = 130;
 export const SMALL_HEIGHT = 44;
-const GROUP_PAD = 14;
-const GROUP_HEADER = 30;
+/** Width of one character of a port label (12 px monospace) and of the `from ...` line (11 px), with some slack. */
+const PORT_CHAR = 7.5;
+const FROM_CHAR = 6.4;
+/** Room beside the labels: the padding on both sides and the gap between an input's and an output's label. */
+const PORT_PAD = 10;
+const PORT_GAP = 20;
 const LAYER_GAP = 56;
 const ROW_GAP = 18;
 const FEEDBACK_DROP = 14;
@@ -107,6 +127,17 @@ export function catalogPorts(block: CatalogBlock | undefined, config: ConfigMap 
   return out;
 }
 
+/**
+ * A block node's width: its port rows hold the longest input label beside the longest output label, and its `from`
+ * line (with `· overridden`) fits on one line; at least BLOCK_WIDTH.
+ */
+export function blockWidth(b: Pick<BlockNodeData, 'inputs' | 'outputs' | 'from'>): number {
+  const longest = (ports: readonly PortView[]): number => Math.max(0, ...ports.map((p) => p.name.length));
+  const ports = 2 * PORT_PAD + PORT_GAP + PORT_CHAR * (longest(b.inputs) + longest(b.outputs));
+  const from = 2 * PORT_PAD + FROM_CHAR * `${b.from === '' ? 'root' : `from ${b.from}`} · overridden`.length;
+  return Math.ceil(Math.max(BLOCK_WIDTH, ports, from));
+}
+
 /** A block node's height for `rows` port rows (at least one): the header, the rows, a margin. */
 function blockHeight(rows: number): number {
   return portRowY(Math.max(rows, 1)) + PORT_ROW / 2 + 6;
@@ -116,6 +147,8 @@ interface Item {
   id: string;
   width: number;
   height: number;
+  /** Its handles as ELK sees them (an expanded group's are found per level, where connections cross its border). */
+  ports: LevelPort[];
   /** For an expanded group: its own items, laid out inside it. */
   group?: Level;
   /** For a collapsed group: its mount path. */
@@ -201,13 +234,26 @@ export interface CanvasGraph {
   edges: CanvasEdge[];
 }
 
+/** The graph, and the levels ELK has not laid out yet (drawn by layerColumns meanwhile), children first. */
+export interface LaidOutGraph extends CanvasGraph {
+  pending: LevelGraph[];
+}
+
 export interface LayoutOptions {
   /** Mount paths of the subsystems drawn collapsed. */
   collapsed?: readonly string[] | undefined;
+  /** Where the user placed root-level nodes (the layout sidecar): left out of the layout, they move no other node. */
+  pinned?: Readonly<Record<string, Point>> | undefined;
+  /** ELK's placement of a level by its key (levelLayout.ts); omitted: the memo of ELK's results. */
+  placement?: ((key: string) => LevelPlacement | undefined) | undefined;
 }
 
-/** Nodes and edges of `flat`; `catalog` gives ports and block kinds (without it blocks show no ports). Pure. */
-export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, options: LayoutOptions = {}): CanvasGraph {
+/**
+ * Nodes and edges of `flat`; `catalog` gives ports and block kinds (without it blocks show no ports). Each level (the
+ * root, each expanded subsystem) is placed as ELK placed a level of its key, or, until ELK has, in columns
+ * (layerColumns). Pure, given the placements.
+ */
+export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, options: LayoutOptions = {}): LaidOutGraph {
   const configs = new Map(flat.configurations.map((c) => [c.name, c.config]));
   const blocks = new Map<string, BlockNodeData>();
   for (const b of flat.blocks) {
@@ -271,10 +317,21 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
     });
   });
 
-  const sizeOf = (id: string): { width: number; height: number } => {
+  /** A node's size and handles: a block's port rows (inputs left, outputs right), an iblock's or end's handles at its middle. */
+  const itemOf = (id: string): Item => {
     const b = id.startsWith('block:') ? blocks.get(id.slice('block:'.length)) : undefined;
-    if (b === undefined || isSmallBlock(b)) return { width: SMALL_WIDTH, height: SMALL_HEIGHT };
-    return { width: BLOCK_WIDTH, height: blockHeight(Math.max(b.inputs.length, b.outputs.length)) };
+    const middle = (height: number): LevelPort[] => [
+      { id: BLOCK_IN, side: 'WEST', y: height / 2 },
+      { id: BLOCK_OUT, side: 'EAST', y: height / 2 },
+    ];
+    if (b === undefined || isSmallBlock(b)) return { id, width: SMALL_WIDTH, height: SMALL_HEIGHT, ports: middle(SMALL_HEIGHT) };
+    const height = blockHeight(Math.max(b.inputs.length, b.outputs.length));
+    const ports: LevelPort[] = [
+      ...b.inputs.map((p, i): LevelPort => ({ id: inHandle(p.name), side: 'WEST', y: portRowY(i) })),
+      ...b.outputs.map((p, i): LevelPort => ({ id: outHandle(p.name), side: 'EAST', y: portRowY(i) })),
+      ...(b.blockHandles ? middle(height) : []),
+    ];
+    return { id, width: blockWidth(b), height, ports };
   };
 
   // The tree of mount paths, each level with its direct items.
@@ -284,7 +341,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
     if (l === undefined) {
       l = { path, items: [] };
       levels.set(path, l);
-      if (path !== '') levelOf(mountOf(path)).items.push({ id: groupNodeId(path), width: 0, height: 0, group: l });
+      if (path !== '') levelOf(mountOf(path)).items.push({ id: groupNodeId(path), width: 0, height: 0, ports: [], group: l });
     }
     return l;
   };
@@ -304,12 +361,17 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
   for (const [id, path] of mountOfNode) {
     const c = path === '' ? undefined : collapsedAt(path);
     if (c === undefined) {
-      levelOf(path).items.push({ id, ...sizeOf(id) });
+      levelOf(path).items.push(itemOf(id));
       continue;
     }
     const gid = groupNodeId(c);
     shownAs.set(id, gid);
-    if (!hiddenBlocks.has(c)) levelOf(mountOf(c)).items.push({ id: gid, width: BLOCK_WIDTH, height: SMALL_HEIGHT + 8, collapsed: c });
+    const height = SMALL_HEIGHT + 8;
+    const ports: LevelPort[] = [
+      { id: BLOCK_IN, side: 'WEST', y: height / 2 },
+      { id: BLOCK_OUT, side: 'EAST', y: height / 2 },
+    ];
+    if (!hiddenBlocks.has(c)) levelOf(mountOf(c)).items.push({ id: gid, width: BLOCK_WIDTH, height, ports, collapsed: c });
     hiddenBlocks.set(c, (hiddenBlocks.get(c) ?? 0) + (id.startsWith('block:') ? 1 : 0));
   }
 
@@ -323,22 +385,81 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
     return groupNodeId(prefix + child);
   };
 
-  const positions = new Map<string, { x: number; y: number }>();
-  /** Lays out a level's items from (x0, y0); returns the extent they take. */
-  const place = (level: Level, x0: number, y0: number): { width: number; height: number } => {
+  const positions = new Map<string, Point>();
+  const pending: LevelGraph[] = [];
+  const pendingKeys = new Set<string>();
+  const placementOf = options.placement ?? cachedPlacement;
+  const pinned = options.pinned ?? {};
+  /** ELK's route of an edge between two items of one level (blocks, ends), relative to that level's origin. */
+  const routes = new Map<string, readonly Point[]>();
+  /** A node id relative to the mount path `path` (`block:c0/r1` at `c0` is `block:r1`). */
+  const relativeTo = (path: string, id: string): string => {
+    const colon = id.indexOf(':');
+    const name = id.slice(colon + 1);
+    return path !== '' && name.startsWith(`${path}/`) ? id.slice(0, colon + 1) + name.slice(path.length + 1) : id;
+  };
+  /** Lays out a level's items from (x0, y0); returns the extent they take and the level's key. */
+  const place = (level: Level, x0: number, y0: number): { width: number; height: number; key: string } => {
+    const childKeys = new Map<string, string>();
     for (const it of level.items) {
       if (it.group === undefined) continue;
       const inner = place(it.group, GROUP_PAD, GROUP_HEADER + GROUP_PAD / 2);
       it.width = inner.width + 2 * GROUP_PAD;
       it.height = inner.height + GROUP_HEADER + GROUP_PAD;
+      it.ports = [];
+      childKeys.set(it.id, inner.key);
     }
+    // Nodes the user placed are not laid out: they stay where they were put, and moving one moves no other.
+    const laid = level.items.filter((it) => !(level.path === '' && it.id in pinned));
+    const byId = new Map(laid.map((it) => [it.id, it]));
+    const rel = (id: string): string => relativeTo(level.path, id);
+    /** The port of item `it` that an edge's end at node `node`, handle `handle` goes through. */
+    const portAt = (it: Item, node: string, handle: string | null | undefined, side: 'WEST' | 'EAST'): string => {
+      if (it.group === undefined) return it.collapsed !== undefined ? (side === 'WEST' ? BLOCK_IN : BLOCK_OUT) : (handle ?? '');
+      const id = `${side === 'WEST' ? 'i' : 'o'}:${relativeTo(it.group.path, node)}.${handle ?? ''}`;
+      if (!it.ports.some((p) => p.id === id)) it.ports.push({ id, side });
+      return id;
+    };
     const flows: [string, string][] = [];
+    const levelEdges: LevelEdge[] = [];
+    const direct = new Map<string, string>();
+    const taken = new Set<string>();
     for (const e of edges) {
       const a = itemAt(level, e.source);
       const b = itemAt(level, e.target);
-      if (a !== undefined && b !== undefined && a !== b) flows.push([a, b]);
+      const ia = a === undefined ? undefined : byId.get(a);
+      const ib = b === undefined ? undefined : byId.get(b);
+      if (ia === undefined || ib === undefined || a === b) continue;
+      flows.push([ia.id, ib.id]);
+      const sourcePort = portAt(ia, e.source, e.sourceHandle, 'EAST');
+      const targetPort = portAt(ib, e.target, e.targetHandle, 'WEST');
+      let id = `${rel(ia.id)}|${sourcePort}|${rel(ib.id)}|${targetPort}`;
+      while (taken.has(id)) id += "'";
+      taken.add(id);
+      levelEdges.push({ id, source: rel(ia.id), sourcePort, target: rel(ib.id), targetPort });
+      if (ia.id === e.source && ib.id === e.target) direct.set(e.id, id);
     }
-    const columns = layerColumns(level.items, flows);
+    const levelItems: LevelItem[] = laid.map((it) => ({ id: rel(it.id), width: it.width, height: it.height, ports: it.ports, child: childKeys.get(it.id) }));
+    const key = levelKey(levelItems, levelEdges);
+    for (const it of level.items) if (!byId.has(it.id)) positions.set(it.id, { x: x0, y: y0 });
+    const placement = placementOf(key);
+    if (placement !== undefined) {
+      for (const it of laid) {
+        const p = placement.positions[rel(it.id)] ?? { x: 0, y: 0 };
+        positions.set(it.id, { x: x0 + p.x, y: y0 + p.y });
+      }
+      for (const [edge, id] of direct) {
+        const route = placement.routes[id];
+        if (route !== undefined) routes.set(edge, route);
+      }
+      return { width: placement.width, height: placement.height, key };
+    }
+    if (!pendingKeys.has(key)) {
+      pendingKeys.add(key);
+      pending.push({ key, items: levelItems, edges: levelEdges });
+    }
+    // Until ELK has laid it out: in columns by dataflow.
+    const columns = layerColumns(laid, flows);
     let x = x0;
     let height = 0;
     for (const column of columns) {
@@ -350,9 +471,11 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
       height = Math.max(height, y - ROW_GAP - y0);
       x += Math.max(...column.map((i) => i.width)) + LAYER_GAP;
     }
-    return { width: Math.max(0, x - LAYER_GAP - x0), height };
+    return { width: Math.max(0, x - LAYER_GAP - x0), height, key };
   };
-  place(levelOf(''), 0, 0);
+  const root = levelOf('');
+  place(root, 0, 0);
+  clearOfPinned(root.items, positions, pinned);
 
   // Parents before their children, as React Flow wants them.
   const nodes: CanvasNode[] = [];
@@ -406,7 +529,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
         ...(target === undefined ? {} : { target, targetHandle: BLOCK_IN }),
       });
   }
-  // Edges whose target is not right of their source run back under both nodes.
+  // An edge ELK routed follows its route; one whose target is not right of its source runs back under both nodes.
   const boxes = new Map<string, { x: number; y: number; bottom: number; right: number }>();
   for (const n of nodes) {
     const p = n.parentId === undefined ? undefined : boxes.get(n.parentId);
@@ -416,11 +539,37 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
   }
   let loops = 0;
   for (const e of shown) {
+    const route = routes.get(e.id);
+    const first = route?.[0];
+    if (route !== undefined && first !== undefined && e.source !== e.target) {
+      e.type = 'routed';
+      e.data = { ...(e.data as CanvasEdgeData), route: route.map((p) => ({ x: p.x - first.x, y: p.y - first.y })) };
+      continue;
+    }
     const s = boxes.get(e.source);
     const t = boxes.get(e.target);
     if (s === undefined || t === undefined || t.x >= s.right) continue;
     e.type = 'feedback';
     e.data = { ...(e.data as CanvasEdgeData), below: Math.max(s.bottom, t.bottom) + FEEDBACK_DROP + FEEDBACK_SPREAD * (loops++ % 4) };
   }
-  return { nodes, edges: shown };
+  return { nodes, edges: shown, pending };
+}
+
+/** The gap kept between laid-out root-level nodes and the ones the user placed (less than a drop keeps: a node dropped clear of the others moves none). */
+const PINNED_GAP = 8;
+
+/**
+ * Root-level nodes the layout placed go below the ones the user placed when any of them would cover one (a ptrig
+ * merged beside a trig the user moved, a block added without a drop into a system built by drops): the layout's
+ * arrangement is kept, shifted as a whole.
+ */
+function clearOfPinned(items: readonly Item[], positions: Map<string, Point>, pinned: Readonly<Record<string, Point>>): void {
+  const rect = (it: Item, at: Point | undefined) => ({ x: at?.x ?? 0, y: at?.y ?? 0, w: it.width, h: it.height });
+  const fixed = items.filter((it) => it.id in pinned).map((it) => rect(it, pinned[it.id]));
+  const auto = items.filter((it) => !(it.id in pinned)).map((it) => ({ id: it.id, ...rect(it, positions.get(it.id)) }));
+  const covers = (a: { x: number; y: number; w: number; h: number }, b: { x: number; y: number; w: number; h: number }): boolean =>
+    a.x < b.x + b.w + PINNED_GAP && b.x < a.x + a.w + PINNED_GAP && a.y < b.y + b.h + PINNED_GAP && b.y < a.y + a.h + PINNED_GAP;
+  if (!auto.some((a) => fixed.some((f) => covers(a, f)))) return;
+  const dy = Math.max(...fixed.map((f) => f.y + f.h)) + PINNED_GAP - Math.min(...auto.map((a) => a.y));
+  for (const a of auto) positions.set(a.id, { x: a.x, y: a.y + dy });
 }

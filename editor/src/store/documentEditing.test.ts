@@ -64,7 +64,7 @@ describe('editing the document', () => {
     await s.open('flat/pid/system.usc');
     const drawn = () => {
       const st = s.getState();
-      return placeNodes(canvasGraph(st.flat, st.removed, st.catalog, st.collapsed).nodes, st.layout).filter((n) => n.parentId === undefined);
+      return placeNodes(canvasGraph(st.flat, st.removed, st.catalog, st.collapsed, st.layout).nodes, st.layout).filter((n) => n.parentId === undefined);
     };
     const boxOf = (id: string) => {
       const n = drawn().find((m) => m.id === id);

@@ -159,10 +159,18 @@ export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B &
   const show = (doc: EditDocument, given: Layout, composed?: ComposedDocument, drop?: { id: string; at: Position }): void => {
     const s = ctx.get();
     const view = composedView(doc, s.catalog, s.catalogProblems, s.texts, composed);
+    // The dropped node is drawn where the user puts it, so it is left out of the layout of the others (it moves none of them).
     const layout =
       drop === undefined
         ? given
-        : { ...given, [drop.id]: dropSpot(rootBoxes(canvasGraph(view.flat, view.removed, s.catalog, s.collapsed).nodes, given), drop.id, drop.at) };
+        : {
+            ...given,
+            [drop.id]: dropSpot(
+              rootBoxes(canvasGraph(view.flat, view.removed, s.catalog, s.collapsed, { ...given, [drop.id]: drop.at }).nodes, given),
+              drop.id,
+              drop.at,
+            ),
+          };
     const flat = view.flat;
     const selection = selectionState(existingSelection(s.selection, flat, s.collapsed));
     const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || s.deploy !== undefined;

@@ -7,17 +7,30 @@
 // store's: clicking a block, a subsystem or a connection selects it,
 // Ctrl/Meta+click adds or takes it out, Shift+drag selects what the box
 // holds (React Flow's select changes, fed into the store); the keys are
-// useSelectionKeys'. A subsystem's toggle collapses it.
+// useSelectionKeys'. A subsystem's toggle collapses it. ELK lays the
+// levels out in a worker (useLevelLayout): until it has answered for a
+// document, a spinner shows and the last graph laid out stays drawn; only
+// the nodes and edges in view are rendered, and those that did not change
+// keep their objects (keepUnchanged), so an edit re-renders what it changed.
 import { Background, Controls, MiniMap, ReactFlow, type EdgeChange, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
-import { useMemo, useRef, useState, type DragEvent } from 'react';
+import { useEffect, useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
 import { canvasGraph, connectCommand, handlePair, placeNodes } from '../../canvas/gestures';
-import { blockNodeId, groupNodeId, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
+import { blockNodeId, groupNodeId, type CanvasEdge, type CanvasGraph, type CanvasNode } from '../../canvas/layout';
+import { keepUnchanged } from '../../canvas/unchanged';
 import type { DocumentStore } from '../../store/documentStore';
 import type { DocumentState, SelectionElement } from '../../store/state';
 import { isSelected } from '../../store/selection';
 import { edgeTypes } from './FeedbackEdge';
 import { nodeTypes } from './nodes';
+import { boxesOf, FAR_ZOOM, hitTest, Overview, OVERVIEW_NODES } from './Overview';
+import { layoutRunner, useLayoutVersion } from './useLevelLayout';
+
+/** The least zoom: "fit view" shows every node of a 4,000-block system (about 0.06 on a laptop's screen). */
+export const MIN_ZOOM = 0.02;
+const NO_GRAPH: CanvasGraph = { nodes: [], edges: [] };
+/** Hidden nodes (under the overview) count: "fit view" frames every node. */
+const FIT = { padding: 0.05, maxZoom: 1.2, minZoom: MIN_ZOOM, includeHiddenNodes: true };
 
 /** React Flow's own problems (an edge to a handle that is not drawn, ...): logged in every build, not only in development, so the e2e tests see them. */
 function reportCanvasError(code: string, message: string): void {
@@ -28,25 +41,56 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   const flow = useRef<ReactFlowInstance<CanvasNode, CanvasEdge> | null>(null);
   // Where a node is while it is dragged (the document gets the place when it is dropped).
   const [moving, setMoving] = useState<Record<string, { x: number; y: number }>>({});
-  const graph = useMemo(() => canvasGraph(doc.flat, doc.removed, doc.catalog, doc.collapsed), [doc.flat, doc.removed, doc.catalog, doc.collapsed]);
+  const layoutVersion = useLayoutVersion();
+  const laidOut = useMemo(
+    () => canvasGraph(doc.flat, doc.removed, doc.catalog, doc.collapsed, doc.layout),
+    // layoutVersion: placements arrived from ELK, the same document is drawn with them
+    [doc.flat, doc.removed, doc.catalog, doc.collapsed, doc.layout, layoutVersion],
+  );
+  useEffect(() => layoutRunner.run(laidOut.pending), [laidOut]);
+  const settled = layoutRunner.settled(laidOut.pending);
+  const flowKey = `${doc.root ?? ''}:${doc.status}`;
+  // While ELK lays out, the last graph laid out for this document stays drawn (none for a document just opened).
+  const lastSettled = useRef<{ key: string; graph: CanvasGraph }>({ key: '', graph: NO_GRAPH });
+  if (settled) lastSettled.current = { key: flowKey, graph: laidOut };
+  const graph = settled ? laidOut : lastSettled.current.key === flowKey ? lastSettled.current.graph : NO_GRAPH;
   const placed = useMemo(() => placeNodes(graph.nodes, { ...doc.layout, ...moving }), [graph, doc.layout, moving]);
   const selection = doc.selection;
+  const shownNodes = useRef<CanvasNode[]>([]);
   const nodes = useMemo(() => {
     const ids = new Set([...selection.blocks.map(blockNodeId), ...selection.groups.map(groupNodeId)]);
-    return placed.map((n) => (ids.has(n.id) ? { ...n, selected: true } : n));
+    return (shownNodes.current = keepUnchanged(
+      shownNodes.current,
+      placed.map((n) => (ids.has(n.id) ? { ...n, selected: true } : n)),
+    ));
   }, [placed, selection]);
+  const shownEdges = useRef<CanvasEdge[]>([]);
   const edges = useMemo(
     () =>
-      graph.edges.map((e) =>
-        e.data !== undefined && isSelected(selection, { kind: 'connection', src: e.data.src, tgt: e.data.tgt }) ? { ...e, selected: true } : e,
-      ),
+      (shownEdges.current = keepUnchanged(
+        shownEdges.current,
+        graph.edges.map((e) =>
+          e.data !== undefined && isSelected(selection, { kind: 'connection', src: e.data.src, tgt: e.data.tgt }) ? { ...e, selected: true } : e,
+        ),
+      )),
     [graph, selection],
   );
+  // Zoomed out over a large system, an overview draws the nodes and edges (React Flow keeps them, hidden).
+  const [zoomedOut, setZoomedOut] = useState(false);
+  const overview = zoomedOut && nodes.length > OVERVIEW_NODES;
+  const flowNodes = useMemo(() => (overview ? nodes.map((n) => ({ ...n, hidden: true })) : nodes), [nodes, overview]);
+  const flowEdges = useMemo(() => (overview ? edges.map((e) => ({ ...e, hidden: true })) : edges), [edges, overview]);
+  const boxes = useMemo(() => (overview ? boxesOf(nodes) : []), [nodes, overview]);
   const editable = doc.document !== undefined;
-  const flowKey = `${doc.root ?? ''}:${doc.status}`;
-  // Framed once per document, when it opens with something to frame; a new system never is (its first drop stays
-  // under the pointer instead of being zoomed to, and its blocks are where the user put them).
-  const frame = useMemo(() => graph.nodes.length > 0 && doc.origin !== '', [flowKey]); // on purpose only per document, not per edit
+  // Framed once per document, when its layout is first drawn with something to frame; a new system never is (its
+  // first drop stays under the pointer instead of being zoomed to, and its blocks are where the user put them).
+  const framed = useRef('');
+  const frame = settled && graph.nodes.length > 0 && doc.origin !== '' && framed.current !== flowKey;
+  useEffect(() => {
+    if (!frame || flow.current === null) return;
+    framed.current = flowKey;
+    void flow.current.fitView(FIT);
+  });
   const droppable = editable || doc.status === 'empty';
 
   const onDrop = (e: DragEvent<HTMLDivElement>): void => {
@@ -79,9 +123,13 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
 
   // Every node dragged along (a multi-selection, by a node or by the box around a selection) keeps its place, as one undo
   // step, exactly (a drag is never moved clear of other nodes: only a palette drop is).
+  // The other root-level nodes are kept where they are drawn too: a node the user placed is left out of the layout, and
+  // the others must not move for it.
   const dropMoved = (): void => {
     setMoving({});
-    store.moveNodes(moving);
+    if (Object.keys(moving).length === 0) return;
+    const drawn = Object.fromEntries(placed.filter((n) => n.parentId === undefined && n.type !== 'end').map((n) => [n.id, n.position]));
+    store.moveNodes({ ...drawn, ...moving });
   };
   const onEdgesChange = (changes: EdgeChange<CanvasEdge>[]): void => {
     const picked: { element: SelectionElement; selected: boolean }[] = [];
@@ -106,8 +154,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     >
       <ReactFlow
         key={flowKey}
-        nodes={nodes}
-        edges={edges}
+        nodes={flowNodes}
+        edges={flowEdges}
         nodeTypes={nodeTypes}
         edgeTypes={edgeTypes}
         nodesDraggable={editable}
@@ -143,16 +191,28 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           else if (node.type === 'block' && node.data.removed === true && on('.block-restore'))
             store.apply({ kind: 'restore', what: { kind: 'block', name: node.data.name } });
         }}
-        onPaneClick={() => store.select(undefined)}
+        onPaneClick={(event) => {
+          // In the overview, a click on a box selects what it draws.
+          const at = overview ? flow.current?.screenToFlowPosition({ x: event.clientX, y: event.clientY }) : undefined;
+          const hit = at === undefined ? undefined : hitTest(boxes, at.x, at.y);
+          if (hit?.kind === 'block') store.select(hit.id.slice('block:'.length));
+          else if (hit?.kind === 'subsystem') store.selectGroup(hit.id.slice('group:'.length));
+          else store.select(undefined);
+        }}
+        onMove={(_, viewport) => setZoomedOut(viewport.zoom < FAR_ZOOM)}
         onError={reportCanvasError}
-        fitView={frame}
-        fitViewOptions={{ padding: 0.05, maxZoom: 1.2 }}
-        minZoom={0.1}
+        onlyRenderVisibleElements={nodes.length > OVERVIEW_NODES}
+        minZoom={MIN_ZOOM}
       >
         <Background />
-        <Controls showInteractive={false} />
-        <MiniMap pannable zoomable style={{ width: 160, height: 100 }} />
+        <Controls showInteractive={false} fitViewOptions={FIT} />
+        {overview ? <Overview boxes={boxes} edges={edges} /> : <MiniMap pannable zoomable style={{ width: 160, height: 100 }} />}
       </ReactFlow>
+      {!settled && (
+        <div className="layout-running" data-testid="layout-running" role="status">
+          <span className="spinner" aria-hidden="true" /> laying out…
+        </div>
+      )}
     </div>
   );
 }

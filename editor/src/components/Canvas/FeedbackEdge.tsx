@@ -3,6 +3,7 @@
 // canvas y the layout gave it under both nodes, into the target from the left.
 import { BaseEdge, type EdgeProps } from '@xyflow/react';
 import type { CanvasEdge } from '../../canvas/layout';
+import { RoutedEdge } from './RoutedEdge';
 
 const LEAD = 16; // px the edge runs straight out of and into its handles
 
@@ -12,4 +13,4 @@ export function FeedbackEdge({ sourceX, sourceY, targetX, targetY, data, markerE
   return <BaseEdge path={path} markerEnd={markerEnd} style={style} interactionWidth={interactionWidth} />;
 }
 
-export const edgeTypes = { feedback: FeedbackEdge };
+export const edgeTypes = { feedback: FeedbackEdge, routed: RoutedEdge };

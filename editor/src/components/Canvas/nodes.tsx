@@ -3,7 +3,10 @@
 // (its mount path as label) and the small node of a connection's iblock end.
 // Port handles show the port's type and length on hover; dragging from an
 // output to an input connects them (the canvas turns it into a command).
-import { Handle, Position, type NodeProps } from '@xyflow/react';
+// Zoomed out below FAR_ZOOM, where no label can be read, a block draws its
+// name and its handles only: far fewer elements to paint while panning.
+import { Handle, Position, useStore, type NodeProps } from '@xyflow/react';
+import { FAR_ZOOM } from './Overview';
 import {
   BLOCK_IN,
   BLOCK_OUT,
@@ -21,7 +24,10 @@ function portTitle(p: PortView): string {
   return p.type === null ? `${p.name}: not in the catalog` : `${p.name}: ${p.type}${p.len === 1 ? '' : `[${p.len}]`}`;
 }
 
-function PortRow({ port, index, side }: { port: PortView; index: number; side: 'in' | 'out' }) {
+/** Below FAR_ZOOM a block's type, origin and port labels are left out (12 px text would be under 4 px). */
+const isFar = (s: { transform: [number, number, number] }): boolean => s.transform[2] < FAR_ZOOM;
+
+function PortRow({ port, index, side, far }: { port: PortView; index: number; side: 'in' | 'out'; far: boolean }) {
   const top = portRowY(index);
   return (
     <>
@@ -34,15 +40,17 @@ function PortRow({ port, index, side }: { port: PortView; index: number; side: '
         data-testid="handle"
         data-handle={`${side}:${port.name}`}
       />
-      <span
-        className={`port port-${side}${port.type === null ? ' untyped' : ''}`}
-        style={{ top }}
-        title={portTitle(port)}
-        data-testid="port"
-        data-port={`${side}:${port.name}`}
-      >
-        {port.name}
-      </span>
+      {!far && (
+        <span
+          className={`port port-${side}${port.type === null ? ' untyped' : ''}`}
+          style={{ top }}
+          title={portTitle(port)}
+          data-testid="port"
+          data-port={`${side}:${port.name}`}
+        >
+          {port.name}
+        </span>
+      )}
     </>
   );
 }
@@ -60,12 +68,14 @@ function BlockHandles({ connectable = true }: { connectable?: boolean }) {
 export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
   const small = isSmallBlock(data);
   const removed = data.removed === true;
+  const far = useStore(isFar);
   return (
     <div
-      className={`block-node kind-${data.kind}${small ? ' small' : ''}${data.from === '' ? '' : ' inherited'}${selected ? ' selected' : ''}${removed ? ' removed' : ''}`}
+      className={`block-node kind-${data.kind}${small ? ' small' : ''}${data.from === '' ? '' : ' inherited'}${selected ? ' selected' : ''}${removed ? ' removed' : ''}${data.overridden === true ? ' overridden' : ''}${far ? ' far' : ''}`}
       data-testid={removed ? 'removed-node' : 'block-node'}
       data-name={data.name}
       data-from={data.from}
+      data-overridden={data.overridden === true}
     >
       {removed && (
         <button type="button" className="block-restore" title={`removed here: restore ${data.name}`} aria-label={`restore ${data.name}`}>
@@ -73,8 +83,8 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
         </button>
       )}
       <div className="block-title">{data.label}</div>
-      <div className="block-type">{data.type}</div>
-      {!small && (
+      {!far && <div className="block-type">{data.type}</div>}
+      {!small && !far && (
         <div className="block-from">
           {data.from === '' ? 'root' : `from ${data.from}`}
           {data.overridden === true && (
@@ -86,10 +96,10 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
         </div>
       )}
       {data.inputs.map((p, i) => (
-        <PortRow key={`in:${p.name}`} port={p} index={i} side="in" />
+        <PortRow key={`in:${p.name}`} port={p} index={i} side="in" far={far} />
       ))}
       {data.outputs.map((p, i) => (
-        <PortRow key={`out:${p.name}`} port={p} index={i} side="out" />
+        <PortRow key={`out:${p.name}`} port={p} index={i} side="out" far={far} />
       ))}
       {data.blockHandles && <BlockHandles />}
     </div>

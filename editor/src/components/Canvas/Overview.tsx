@@ -1,0 +1,176 @@
+// The canvas zoomed out over a large system: below FAR_ZOOM no label can be
+// read, and thousands of DOM nodes would be repainted on every frame of a
+// pan, so the nodes and edges are drawn as boxes and lines on one <canvas>
+// instead (React Flow draws none of them then), redrawn for each viewport;
+// a small second canvas stands in for the minimap. A click on a box
+// selects its block or subsystem (the canvas hit-tests it: `hitTest`).
+import { useStore } from '@xyflow/react';
+import { useEffect, useMemo, useRef } from 'react';
+import { portRowY, type BlockNodeData, type CanvasEdge, type CanvasNode } from '../../canvas/layout';
+
+/** Below this zoom a system of more than OVERVIEW_NODES nodes is drawn as an overview. */
+export const FAR_ZOOM = 0.3;
+export const OVERVIEW_NODES = 300;
+
+export interface Box {
+  id: string;
+  kind: 'block' | 'subsystem' | 'end';
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+  selected: boolean;
+  overridden: boolean;
+  inherited: boolean;
+  /** Where its edges attach, relative to the box: by handle id. */
+  handles: Map<string, number>;
+}
+
+/** The nodes' boxes on the canvas (children are placed relative to their parent), parents first. */
+export function boxesOf(nodes: readonly CanvasNode[]): Box[] {
+  const at = new Map<string, { x: number; y: number }>();
+  const out: Box[] = [];
+  for (const n of nodes) {
+    const p = n.parentId === undefined ? undefined : at.get(n.parentId);
+    const x = (p?.x ?? 0) + n.position.x;
+    const y = (p?.y ?? 0) + n.position.y;
+    at.set(n.id, { x, y });
+    const handles = new Map<string, number>();
+    if (n.type === 'block') {
+      const d = n.data as BlockNodeData;
+      d.inputs.forEach((port, i) => handles.set(`in:${port.name}`, portRowY(i)));
+      d.outputs.forEach((port, i) => handles.set(`out:${port.name}`, portRowY(i)));
+    }
+    out.push({
+      id: n.id,
+      kind: n.type ?? 'block',
+      x,
+      y,
+      width: n.width ?? 0,
+      height: n.height ?? 0,
+      selected: n.selected === true,
+      overridden: n.type === 'block' && (n.data as BlockNodeData).overridden === true,
+      inherited: n.type === 'block' && (n.data as BlockNodeData).from !== '',
+      handles,
+    });
+  }
+  return out;
+}
+
+/** The box at canvas point (x, y): the innermost (a block before the subsystem around it). */
+export function hitTest(boxes: readonly Box[], x: number, y: number): Box | undefined {
+  for (let i = boxes.length - 1; i >= 0; i--) {
+    const b = boxes[i] as Box;
+    if (x >= b.x && x <= b.x + b.width && y >= b.y && y <= b.y + b.height) return b;
+  }
+  return undefined;
+}
+
+type View = { x: number; y: number; zoom: number; width: number; height: number };
+
+/** Draws the boxes and edges in view; answers how many nodes it drew. */
+function draw(
+  ctx: CanvasRenderingContext2D,
+  boxes: readonly Box[],
+  lines: readonly (readonly [number, number, number, number])[],
+  view: View,
+  scale: number,
+): number {
+  ctx.setTransform(scale, 0, 0, scale, 0, 0);
+  ctx.clearRect(0, 0, view.width, view.height);
+  ctx.setTransform(scale * view.zoom, 0, 0, scale * view.zoom, scale * view.x, scale * view.y);
+  const left = -view.x / view.zoom;
+  const top = -view.y / view.zoom;
+  const right = left + view.width / view.zoom;
+  const bottom = top + view.height / view.zoom;
+  const line = 1 / view.zoom;
+  let drawn = 0;
+  for (const b of boxes) {
+    if (b.x > right || b.y > bottom || b.x + b.width < left || b.y + b.height < top) continue;
+    drawn++;
+    if (b.kind === 'subsystem') {
+      ctx.fillStyle = 'rgba(237, 233, 254, 0.35)';
+      ctx.strokeStyle = b.selected ? '#2563eb' : '#7c3aed';
+    } else if (b.kind === 'end') {
+      ctx.fillStyle = '#fefce8';
+      ctx.strokeStyle = '#ca8a04';
+    } else {
+      ctx.fillStyle = b.inherited ? '#f8fafc' : '#ffffff';
+      ctx.strokeStyle = b.selected ? '#2563eb' : b.overridden ? '#b45309' : '#6b7280';
+    }
+    ctx.lineWidth = (b.selected ? 3 : 1.5) * line;
+    ctx.fillRect(b.x, b.y, b.width, b.height);
+    ctx.strokeRect(b.x, b.y, b.width, b.height);
+  }
+  ctx.strokeStyle = '#64748b';
+  ctx.lineWidth = line;
+  ctx.beginPath();
+  for (const [x1, y1, x2, y2] of lines) {
+    if (Math.max(x1, x2) < left || Math.min(x1, x2) > right || Math.max(y1, y2) < top || Math.min(y1, y2) > bottom) continue;
+    ctx.moveTo(x1, y1);
+    ctx.lineTo(x2, y2);
+  }
+  ctx.stroke();
+  return drawn;
+}
+
+/** Each edge as a line from its source handle to its target handle. */
+function linesOf(boxes: readonly Box[], edges: readonly CanvasEdge[]): [number, number, number, number][] {
+  const byId = new Map(boxes.map((b) => [b.id, b]));
+  const out: [number, number, number, number][] = [];
+  for (const e of edges) {
+    const s = byId.get(e.source);
+    const t = byId.get(e.target);
+    if (s === undefined || t === undefined) continue;
+    const sy = s.handles.get(e.sourceHandle ?? '') ?? s.height / 2;
+    const ty = t.handles.get(e.targetHandle ?? '') ?? t.height / 2;
+    out.push([s.x + s.width, s.y + sy, t.x, t.y + ty]);
+  }
+  return out;
+}
+
+const MINIMAP = { width: 160, height: 100 };
+
+export function Overview({ boxes, edges }: { boxes: readonly Box[]; edges: readonly CanvasEdge[] }) {
+  const [x, y, zoom] = useStore((s) => s.transform);
+  const width = useStore((s) => s.width);
+  const height = useStore((s) => s.height);
+  const main = useRef<HTMLCanvasElement>(null);
+  const mini = useRef<HTMLCanvasElement>(null);
+  const lines = useMemo(() => linesOf(boxes, edges), [boxes, edges]);
+  const extent = useMemo(() => {
+    const xs = boxes.flatMap((b) => [b.x, b.x + b.width]);
+    const ys = boxes.flatMap((b) => [b.y, b.y + b.height]);
+    return { x: Math.min(0, ...xs), y: Math.min(0, ...ys), width: Math.max(1, ...xs) - Math.min(0, ...xs), height: Math.max(1, ...ys) - Math.min(0, ...ys) };
+  }, [boxes]);
+  useEffect(() => {
+    const scale = window.devicePixelRatio || 1;
+    const c = main.current;
+    const ctx = c?.getContext('2d');
+    if (c !== null && ctx != null) {
+      c.width = Math.round(width * scale);
+      c.height = Math.round(height * scale);
+      const drawn = draw(ctx, boxes, lines, { x, y, zoom, width, height }, scale);
+      c.dataset.drawn = String(drawn);
+    }
+    const m = mini.current;
+    const mctx = m?.getContext('2d');
+    if (m !== null && mctx != null) {
+      m.width = MINIMAP.width * scale;
+      m.height = MINIMAP.height * scale;
+      const z = Math.min(MINIMAP.width / extent.width, MINIMAP.height / extent.height);
+      const view = { x: -extent.x * z, y: -extent.y * z, zoom: z, width: MINIMAP.width, height: MINIMAP.height };
+      draw(mctx, boxes, [], view, scale);
+      mctx.setTransform(scale, 0, 0, scale, 0, 0);
+      mctx.strokeStyle = '#2563eb';
+      mctx.lineWidth = 1.5;
+      mctx.strokeRect(view.x + (-x / zoom) * z, view.y + (-y / zoom) * z, (width / zoom) * z, (height / zoom) * z);
+    }
+  }, [boxes, lines, x, y, zoom, width, height, extent]);
+  return (
+    <>
+      <canvas ref={main} className="canvas-overview" data-testid="canvas-overview" data-nodes={boxes.length} style={{ width, height }} />
+      <canvas ref={mini} className="canvas-overview-minimap" data-testid="overview-minimap" style={MINIMAP} />
+    </>
+  );
+}
