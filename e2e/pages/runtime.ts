@@ -36,14 +36,42 @@ export interface Run {
   stderr: string;
 }
 
-/** Runs `ubx-launch ARGS` (at most 30 s) with the build's modules and the examples on UBX_USC_PATH. */
-export function launch(args: readonly string[]): Run {
-  const r = spawnSync(ubxLaunch, args, {
-    encoding: 'utf8',
-    timeout: 30_000,
-    env: { ...process.env, UBX_MODULES: path.join(build, 'lib/ubx/modules'), UBX_USC_PATH: examplesDir },
-  });
+const runtimeEnv = (): NodeJS.ProcessEnv => ({ ...process.env, UBX_MODULES: path.join(build, 'lib/ubx/modules'), UBX_USC_PATH: examplesDir });
+
+/** Runs `ubx-launch ARGS` (at most 30 s) with the build's modules and the examples on UBX_USC_PATH, in `cwd` when given. */
+export function launch(args: readonly string[], cwd?: string): Run {
+  const r = spawnSync(ubxLaunch, args, { encoding: 'utf8', timeout: 30_000, env: runtimeEnv(), cwd });
   return { status: r.status, stdout: r.stdout, stderr: r.stderr };
+}
+
+/** What a run watched through a message queue gave: the first sample, one of the last, the launcher's exit status. */
+export interface WatchedRun {
+  first: unknown;
+  last: unknown;
+  status: number;
+  stderr: string;
+}
+
+/**
+ * Runs `ubx-launch -c FILES -t SECONDS` in `cwd` and reads the mqueue
+ * `mqId` with ubx-mq meanwhile (pages/run-watching.sh), in private
+ * namespaces with a fresh /dev/mqueue (runtime/tests/isolated.sh).
+ */
+export function runWatching(cwd: string, files: string, seconds: number, mqId: string): WatchedRun {
+  const script = path.join(repo, 'e2e/pages/run-watching.sh');
+  const r = spawnSync('bash', [path.join(repo, 'runtime/tests/isolated.sh'), 'bash', script, path.dirname(ubxLaunch), cwd, String(seconds), mqId, files], {
+    encoding: 'utf8',
+    timeout: 60_000,
+    env: runtimeEnv(),
+  });
+  if (r.error !== undefined) throw r.error;
+  const line = (key: string): string =>
+    r.stdout
+      .split('\n')
+      .find((l) => l.startsWith(`${key} `))
+      ?.slice(key.length + 1) ?? '';
+  const json = (text: string): unknown => (text === '' ? undefined : JSON.parse(text));
+  return { first: json(line('first')), last: json(line('last')), status: Number(line('status') || -1), stderr: r.stderr };
 }
 
 /** compose() and the catalog checks of `roots` (as ubx-launch -flatten does): the canonical bytes, or the diagnostics. */

@@ -1,0 +1,134 @@
+// The design's scenario on the robot files, by gestures only (mouse and
+// keyboard, no store calls): a new system; robot/robot_basic.usc dragged
+// from the palette and mounted as `basic`; ubx/cart_trajgen (named cart_tj)
+// and a trig added; basic/kin.msr_ee_pose -> cart_tj.msr_pos and
+// cart_tj.cmd_vel -> basic/kin.cmd_ee_twist connected across the
+// subsystem's boundary; basic/kin's model and a basic/robot_drv value
+// overridden; an inherited block deleted (a remove entry), restored,
+// undone, redone; the top trig's chain written in its schedule panel; a 1 kHz
+// SCHED_FIFO ptrig bound in the Deploy tab with the end-effector pose
+// exported to an mqueue; both files exported into a fresh folder outside
+// examples/. There `ubx-launch -validate` exits 0, and a 2 s run moves the
+// arm: the pose read with ubx-mq changes.
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { expect, test } from '@playwright/test';
+import { DeployPage } from '../pages/DeployPage';
+import { EditorPage } from '../pages/EditorPage';
+import { examplesDir, launch, requireRuntime, runWatching } from '../pages/runtime';
+
+// Until model paths are read relative to the file that wrote them, the override names the model absolutely.
+const MODEL = path.join(examplesDir, 'robot/models/planar3.urdf');
+// A pose of the planar arm's tool (z = 0.1, turned about z only) away from where init_jntpos puts it.
+const WAYPOINT = '{ 0.6, 0.5, 0.1, 0, 0, 0.6052, 0.7961 }';
+
+test('the robot scenario by gestures: composed, overridden, scheduled, deployed, exported, validated and run', async ({ page }) => {
+  test.setTimeout(120_000);
+  requireRuntime();
+  await page.setViewportSize({ width: 1400, height: 850 });
+  const editor = new EditorPage(page);
+  const deploy = new DeployPage(page);
+  await editor.open();
+  await page.getByTestId('new-system').click();
+  await expect(editor.status).toContainText('untitled.usc');
+
+  // The subsystem, renamed `basic` in its inspector.
+  await editor.dropSystem('robot/robot_basic.usc', 420, 40);
+  await expect(editor.group('robot_basic')).toBeVisible();
+  await editor.clickGroup('robot_basic');
+  await editor.inspector.getByTestId('rename-mount').fill('basic');
+  await editor.inspector.getByTestId('rename-mount').press('Enter');
+  await expect(editor.group('basic')).toBeVisible();
+  await expect(editor.block('basic/kin')).toHaveAttribute('data-from', 'basic');
+
+  // The trajectory generator (selected when dropped: renamed cart_tj) and a trig.
+  await editor.dropBlock('ubx/cart_trajgen', 40, 40);
+  await expect(editor.inspector).toHaveAttribute('data-block', 'cart_trajgen');
+  await editor.inspector.getByTestId('rename-input').fill('cart_tj');
+  await editor.inspector.getByTestId('rename-input').press('Enter');
+  await expect(editor.block('cart_tj')).toBeVisible();
+  await editor.dropBlock('ubx/trig', 40, 330);
+  await expect(editor.block('trig')).toBeVisible();
+  await editor.fitView();
+  await editor.steadyView();
+
+  // Across the subsystem's boundary, both ways.
+  await editor.connect(['basic/kin', 'msr_ee_pose'], ['cart_tj', 'msr_pos']);
+  await expect(editor.connection('basic/kin.msr_ee_pose', 'cart_tj.msr_pos')).toBeVisible();
+  await editor.connect(['cart_tj', 'cmd_vel'], ['basic/kin', 'cmd_ee_twist']);
+  await expect(editor.connection('cart_tj.cmd_vel', 'basic/kin.cmd_ee_twist')).toBeVisible();
+  await expect(page.getByTestId('refusal')).toHaveCount(0);
+
+  // Overrides of the subsystem's values, and the generator's waypoint.
+  await editor.block('basic/kin').click();
+  await editor.setConfig('model', MODEL);
+  await expect(editor.configRow('model').getByTestId('config-from')).toHaveText('set in root (override)');
+  await editor.block('basic/robot_drv').click();
+  await editor.setConfig('max_jntvel', '1.2');
+  await expect(editor.configRow('max_jntvel').getByTestId('config-from')).toHaveText('set in root (override)');
+  await editor.block('cart_tj').click();
+  await editor.setConfig('waypoints', WAYPOINT);
+  await expect(editor.configRow('waypoints').getByTestId('config-problem')).toHaveCount(0);
+
+  // An inherited block deleted (a remove entry), restored, undone (removed again), redone (restored again).
+  await editor.block('basic/trig').click();
+  await page.keyboard.press('Delete');
+  await expect(editor.removedBlock('basic/trig')).toBeVisible();
+  const removedTrig = page.locator('[data-testid="removed-item"][data-label="block basic/trig"]');
+  await removedTrig.getByRole('button', { name: 'restore' }).click();
+  await expect(editor.block('basic/trig')).toBeVisible();
+  await expect(removedTrig).toHaveCount(0);
+  await page.keyboard.press('Control+z');
+  await expect(editor.removedBlock('basic/trig')).toBeVisible();
+  await page.keyboard.press('Control+Shift+z');
+  await expect(editor.block('basic/trig')).toBeVisible();
+  await expect(editor.removedBlock('basic/trig')).toHaveCount(0);
+
+  // The top trig scheduled by hand: the generator, then the subsystem's trig (the dataflow plugin would break the
+  // feedback loop the other way round, with a warning).
+  await editor.block('trig').click();
+  const schedule = editor.inspector.getByTestId('schedule');
+  await expect(schedule).toHaveAttribute('data-mode', 'hand');
+  for (const b of ['cart_tj', 'basic/trig']) {
+    await schedule.getByTestId('chain-add-block').selectOption(b);
+    await schedule.getByTestId('chain-add').click();
+  }
+  await expect(schedule.getByTestId('chain-entry')).toHaveText([/cart_tj/, /basic\/trig/]);
+
+  // Deployment: a 1 kHz SCHED_FIFO ptrig stepping the trig, and the end-effector pose to an mqueue.
+  await deploy.show();
+  await deploy.startBinding('trig');
+  await deploy.fill({ 'period.sec': '0', 'period.usec': '1000', sched_policy: 'SCHED_FIFO', sched_priority: '50' });
+  await deploy.submit();
+  await expect(deploy.binding('ptrig')).toContainText('ubx/ptrig');
+  await deploy.view.getByTestId('deploy-export-src').selectOption('basic/kin.msr_ee_pose');
+  await deploy.view.getByTestId('deploy-export-add').click();
+  await expect(deploy.view.locator('[data-testid="deploy-export-port"][data-src="basic/kin.msr_ee_pose"]')).toBeVisible();
+
+  // Both files into a fresh folder outside examples/.
+  const dir = mkdtempSync(path.join(tmpdir(), 'usc-robot-'));
+  expect(path.relative(examplesDir, dir).startsWith('..')).toBe(true);
+  await editor.exportTo('export-usc', path.join(dir, 'untitled.usc'));
+  await deploy.exportTo(path.join(dir, 'deploy.usc'));
+  const system = readFileSync(path.join(dir, 'untitled.usc'), 'utf8');
+  expect(system).toContain('basic = bd.load("robot/robot_basic.usc")');
+  expect(system).toContain('{ src = "basic/kin.msr_ee_pose", tgt = "cart_tj.msr_pos" }');
+  expect(system).toContain('{ src = "cart_tj.cmd_vel", tgt = "basic/kin.cmd_ee_twist" }');
+  expect(system).toContain('{ name = "trig", config = { chain0 = { { b = "#cart_tj", num_steps = 1 }, { b = "#basic/trig", num_steps = 1 } } } }');
+  expect(readFileSync(path.join(dir, 'deploy.usc'), 'utf8')).toContain('sched_policy = "SCHED_FIFO"');
+
+  const validated = launch(['-c', 'untitled.usc,deploy.usc', '-validate'], dir);
+  expect(validated.stderr).toBe('');
+  expect(validated.status).toBe(0);
+
+  const run = runWatching(dir, 'untitled.usc,deploy.usc', 2, 'basic/kin.msr_ee_pose');
+  expect(run.stderr).toBe('');
+  expect(run.status).toBe(0);
+  const first = run.first as number[];
+  const last = run.last as number[];
+  expect(first).toHaveLength(7);
+  expect(last).toHaveLength(7);
+  // The tool moved towards the waypoint: more than 5 cm in the plane.
+  expect(Math.hypot((last[0] ?? 0) - (first[0] ?? 0), (last[1] ?? 0) - (first[1] ?? 0))).toBeGreaterThan(0.05);
+});
