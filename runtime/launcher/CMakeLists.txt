@@ -1,7 +1,7 @@
 # ubx-launch: the C host that embeds LuaJIT and runs the Lua launcher
 # (runtime/lua/ubx/launcher.lua). It links libubx so that the FFI binding
 # resolves the core's symbols in the process (ffi.C).
-add_executable(ubx-launch ubx-launch.c)
+add_executable(ubx-launch ubx-launch.c launch_signal.c)
 target_link_libraries(ubx-launch PRIVATE ubx PkgConfig::LUAJIT Threads::Threads)
 # ubx-launch finds the Lua code and the FFI-clean header relative to its
 # own location at run time (PREFIX/bin -> PREFIX/share/ubx/lua,

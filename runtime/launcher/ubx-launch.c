@@ -8,7 +8,14 @@
  *   host.wait(seconds, node, drain) -> "signal" | "timeout"
  *   host.drain(node[, maxlevel])    -> number of log messages drained
  *                                      (those above maxlevel are dropped)
- *   host.signalled()                -> true once SIGINT/SIGTERM arrived
+ *   host.signalled()                -> "SIGTERM" (the signal) once SIGINT,
+ *                                      SIGTERM, SIGHUP or SIGPIPE arrived, else false
+ *   host.loading(file[, node])       -> enters (leaves, file nil) the loading
+ *                                      phase, where a signal exits at once
+ *                                      (launch_signal.h)
+ *   host.heap_limit(megabytes)      -> limits the Lua heap
+ *   host.remove_stale()             -> {{name, pid}...}: log rings of nodes
+ *                                      no longer running, removed
  * `node` is the node's address as a number (tonumber(ffi.cast("uintptr_t",
  * nd))) or nil; seconds < 0 waits for a signal only.
  * It finds its Lua code relative to its own location (PREFIX/bin ->
@@ -30,27 +37,7 @@
 
 #include "ubx/ubx.h"
 
-/* Set by the handler, read by host.wait: the handler does nothing else. */
-static volatile sig_atomic_t launch_signalled;
-
-static void launch_on_signal(int sig)
-{
-	launch_signalled = sig;
-}
-
-/* Installs the SIGINT/SIGTERM handler. Returns -1 (errno set) on failure. */
-static int launch_signals_install(void)
-{
-	struct sigaction sa;
-
-	memset(&sa, 0, sizeof(sa));
-	sa.sa_handler = launch_on_signal;
-	sigemptyset(&sa.sa_mask);
-	/* No SA_RESTART: a signal cuts the sleep in host.wait short. */
-	if (sigaction(SIGINT, &sa, NULL) < 0 || sigaction(SIGTERM, &sa, NULL) < 0)
-		return -1;
-	return 0;
-}
+#include "launch_signal.h"
 
 static const char *const launch_level_names[] = { "EMERG", "ALERT", "CRIT", "ERR",
 	"WARN", "NOTICE", "INFO", "DEBUG" };
@@ -90,10 +77,64 @@ static int launch_host_drain(lua_State *L)
 	return 1;
 }
 
-/* host.signalled(): whether SIGINT or SIGTERM has arrived. */
+/* host.signalled(): the name of the signal that asked to stop ("SIGTERM",
+ * launch_signal.h), or false. */
 static int launch_host_signalled(lua_State *L)
 {
-	lua_pushboolean(L, launch_signalled != 0);
+	int sig = launch_signal_pending();
+
+	if (sig)
+		lua_pushstring(L, launch_signal_name(sig));
+	else
+		lua_pushboolean(L, 0);
+	return 1;
+}
+
+/* host.loading(file[, node]): enters the loading phase (a signal ends the
+ * process naming file, removing the node's log ring), or leaves it (nil). */
+static int launch_host_loading(lua_State *L)
+{
+	ubx_node_t *nd = launch_node_arg(L, 2);
+
+	launch_signal_loading(luaL_optstring(L, 1, NULL), nd ? ubx_node_log_shm(nd) : NULL);
+	return 0;
+}
+
+/* The Lua heap's size and limit in bytes (launch_alloc; 0: no limit).
+ * Once an allocation has failed at the limit, LAUNCH_HEAP_RESERVE more
+ * are allowed until the heap is below the limit again: the error that
+ * reports it (a message, its place, the unwinding) needs memory too. */
+#define LAUNCH_HEAP_RESERVE ((size_t)32 * 1024 * 1024)
+static size_t launch_heap_used, launch_heap_limit = (size_t)1024 * 1024 * 1024;
+static int launch_heap_over;
+
+/* host.heap_limit(megabytes): the most the Lua heap may grow to; beyond
+ * it an allocation fails and Lua raises "not enough memory". */
+static int launch_host_heap_limit(lua_State *L)
+{
+	launch_heap_limit = (size_t)luaL_checknumber(L, 1) * 1024 * 1024;
+	return 0;
+}
+
+/* Adds one {name, pid} of a log ring removed to the table on top. */
+static void launch_stale_add(void *ctx, const char *shm_name, int pid)
+{
+	lua_State *L = ctx;
+
+	lua_createtable(L, 0, 2);
+	lua_pushstring(L, shm_name);
+	lua_setfield(L, -2, "name");
+	lua_pushinteger(L, pid);
+	lua_setfield(L, -2, "pid");
+	lua_rawseti(L, -2, (int)lua_objlen(L, -2) + 1);
+}
+
+/* host.remove_stale(): removes the log rings of nodes no longer running
+ * (ubx_log_remove_stale) and returns them as a list of {name, pid}. */
+static int launch_host_remove_stale(lua_State *L)
+{
+	lua_newtable(L);
+	ubx_log_remove_stale(launch_stale_add, L);
 	return 1;
 }
 
@@ -122,7 +163,7 @@ static int launch_host_wait(lua_State *L)
 
 		if (drain && nd)
 			ubx_log_drain(nd, launch_log_sink, &launch_all_levels);
-		if (launch_signalled) {
+		if (launch_signal_pending()) {
 			lua_pushstring(L, "signal");
 			return 1;
 		}
@@ -140,6 +181,9 @@ static const luaL_Reg launch_host_funcs[] = {
 	{ "wait", launch_host_wait },
 	{ "drain", launch_host_drain },
 	{ "signalled", launch_host_signalled },
+	{ "loading", launch_host_loading },
+	{ "heap_limit", launch_host_heap_limit },
+	{ "remove_stale", launch_host_remove_stale },
 	{ NULL, NULL },
 };
 
@@ -317,13 +361,31 @@ static int launch_panic(lua_State *L)
  * Failure: NULL (LuaJIT raises "not enough memory"). */
 static void *launch_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
 {
+	void *p;
+
 	(void)ud;
-	(void)osize;
+	if (!ptr)
+		osize = 0;
 	if (nsize == 0) {
 		free(ptr);
+		launch_heap_used -= osize;
 		return NULL;
 	}
-	return realloc(ptr, nsize);
+	/* The limit (host.heap_limit, docs/launcher.md "Limits"): a usc file
+	 * that allocates without end fails with "not enough memory" at its
+	 * line instead of taking the machine's memory. Shrinking never fails. */
+	if (nsize > osize && launch_heap_limit &&
+		launch_heap_used - osize + nsize > launch_heap_limit + (launch_heap_over ? LAUNCH_HEAP_RESERVE : 0)) {
+		launch_heap_over = 1;
+		return NULL;
+	}
+	p = realloc(ptr, nsize);
+	if (p) {
+		launch_heap_used = launch_heap_used - osize + nsize;
+		if (launch_heap_used < launch_heap_limit)
+			launch_heap_over = 0;
+	}
+	return p;
 }
 
 int main(int argc, char **argv)

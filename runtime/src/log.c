@@ -17,8 +17,10 @@
  * t; a seq beyond it means the writers lapped the reader (dropped); a copy
  * is kept only if seq did not change while copying (a seqlock).
  */
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -437,6 +439,51 @@ unsigned long ubx_log_dropped(const ubx_node_t *nd)
 const char *ubx_node_log_shm(const ubx_node_t *nd)
 {
 	return nd->log ? nd->log->shm_name : "";
+}
+
+/* Where shm_open keeps its objects (glibc: a tmpfs at /dev/shm). */
+#define LOG_SHM_DIR "/dev/shm"
+
+/* The creator's PID of the ring `name` (its header), or 0 when unreadable. */
+static int log_shm_pid(const char *name)
+{
+	struct log_header hdr;
+	int fd = shm_open(name, O_RDONLY, 0);
+	ssize_t n;
+
+	if (fd < 0)
+		return 0;
+	n = read(fd, &hdr, sizeof(hdr));
+	close(fd);
+	return n == (ssize_t)sizeof(hdr) && hdr.magic == LOG_MAGIC ? hdr.pid : 0;
+}
+
+size_t ubx_log_remove_stale(ubx_log_stale_fn fn, void *ctx)
+{
+	DIR *d = opendir(LOG_SHM_DIR);
+	struct dirent *de;
+	size_t removed = 0;
+
+	if (!d)
+		return 0;
+	while ((de = readdir(d))) {
+		char name[NAME_MAX + 2];
+		int pid;
+
+		/* LOG_SHM_PREFIX without its '/' */
+		if (strncmp(de->d_name, &LOG_SHM_PREFIX[1], sizeof(LOG_SHM_PREFIX) - 2) != 0)
+			continue;
+		snprintf(name, sizeof(name), "/%s", de->d_name);
+		pid = log_shm_pid(name);
+		/* a ring whose header is not complete is being created: in use */
+		if (!pid || log_shm_in_use(name) || shm_unlink(name) != 0)
+			continue;
+		removed++;
+		if (fn)
+			fn(ctx, name, pid);
+	}
+	closedir(d);
+	return removed;
 }
 
 /* Attaches read-only to a ring. On failure returns NULL with *err set:

@@ -1,6 +1,7 @@
 /* mq_name.c: formatting and parsing the self-describing queue names of ubx/mqueue. */
 #include "mq_name.h"
 
+#include <errno.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -45,6 +46,8 @@ int mq_name_format(char *buf, size_t size, const char *type_name, long data_len,
 		return -1;
 	pos = (size_t)n;
 	if (mq_name_escape(buf, size, &pos, type_name))
+		return -1;
+	if (data_len < 1 || data_len > MQ_NAME_MAX_MSG_SIZE)
 		return -1;
 	n = snprintf(buf + pos, size - pos, ":%ld:", data_len);
 	if (n < 0 || (size_t)n >= size - pos)
@@ -114,6 +117,9 @@ int mq_name_parse(const char *name, char *type_name, size_t type_size, long *dat
 	if (!id || mq_name_unescape(type, (size_t)(len - type), type_name, type_size) ||
 		mq_name_unescape(id + 1, strlen(id + 1), mq_id, id_size))
 		return -1;
+	if (len[1] < '0' || len[1] > '9')
+		return -1; /* strtol would take a sign or spaces */
+	errno = 0;
 	*data_len = strtol(len + 1, &end, 10);
-	return end == id && *data_len > 0 && type_name[0] && mq_id[0] ? 0 : -1;
+	return end == id && errno == 0 && *data_len > 0 && *data_len <= MQ_NAME_MAX_MSG_SIZE && type_name[0] && mq_id[0] ? 0 : -1;
 }

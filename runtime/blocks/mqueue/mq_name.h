@@ -14,14 +14,21 @@
 /* The prefix of our queues, without the leading '/' (as in /dev/mqueue). */
 #define MQ_NAME_PREFIX "ubx:"
 
+/* The largest message of a queue (Linux's hard limit of msgsize_max,
+ * 16 MiB): data_len * the type's size never exceeds it, so a data_len in a
+ * name is at most this too; a larger one (a forged name near 2^61, where
+ * data_len * size would wrap) is not one of our names. */
+#define MQ_NAME_MAX_MSG_SIZE (16 * 1024 * 1024)
+
 /* Writes the queue name (with the leading '/') to buf. Returns 0, or -1 when
  * it needs more than size bytes or more than NAME_MAX characters after the
  * '/' (the limit of mq_open). */
 int mq_name_format(char *buf, size_t size, const char *type_name, long data_len, const char *mq_id);
 
 /* Splits a queue name (with or without the leading '/') into its unescaped
- * type name and mq_id and its data_len. Returns 0, or -1 for a name that is
- * not ours or does not fit the buffers (outputs are then undefined). */
+ * type name and mq_id and its data_len (1 .. MQ_NAME_MAX_MSG_SIZE). Returns
+ * 0, or -1 for a name that is not ours or does not fit the buffers (outputs
+ * are then undefined). */
 int mq_name_parse(const char *name, char *type_name, size_t type_size, long *data_len, char *mq_id,
 	size_t id_size);
 

@@ -10,6 +10,9 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <mqueue.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -19,14 +22,34 @@
 
 #include "../common/blkcfg.h"
 #include "mq_name.h"
+#include "mq_owner.h"
 
 enum { MQUEUE_DEFAULT_BUFFER_LEN = 10 }; /* Linux's default fs.mqueue.msg_max */
 
 /* The longest a blocking read or write waits (docs/mqueue.md). */
 #define MQUEUE_WAIT_NS 100000000L
 
+/* The queues this process uses, each with one descriptor of its own that
+ * holds the owner lock (mq_owner.h) for all of the process's users: two
+ * iblocks of one node may name the same queue (a loopback), which is not a
+ * second instance. POSIX record locks belong to the process and go when
+ * any of its descriptors of the queue is closed, so the lock is taken again
+ * after every close while users remain. Only init and cleanup touch the
+ * list (under the mutex): never the step path. */
+struct mqueue_claim {
+	struct mqueue_claim *next;
+	mqd_t lock_q;
+	int users;
+	int unlinked; /* removed already: never again (the name may be another's by now) */
+	char name[NAME_MAX + 2];
+};
+
+static struct mqueue_claim *mqueue_claims;
+static pthread_mutex_t mqueue_claims_lock = PTHREAD_MUTEX_INITIALIZER;
+
 struct mqueue_info {
 	mqd_t mq;
+	struct mqueue_claim *claim;
 	const ubx_type_t *type;
 	size_t data_len;
 	size_t msg_size; /* data_len * type->size bytes */
@@ -50,9 +73,158 @@ static const ubx_proto_config_t mqueue_configs[] = {
 
 static const ubx_proto_port_t mqueue_ports[] = { { 0 } };
 
-/* Opens (creating when needed) the queue. Fails, logged, with
- * UBX_ENOTYPE for an unknown type_name, UBX_EOVERFLOW for a name beyond
- * NAME_MAX, UBX_ESYSTEM when mq_open fails (with the reason and the limits
+/* This process's claim of the queue `name`, or NULL. Under the mutex. */
+static struct mqueue_claim *mqueue_claim_find(const char *name)
+{
+	for (struct mqueue_claim *c = mqueue_claims; c; c = c->next) {
+		if (strcmp(c->name, name) == 0)
+			return c;
+	}
+	return NULL;
+}
+
+/* Logs mq_open's failure with the reason and the limits that apply. */
+static void mqueue_open_error(ubx_block_t *b, const struct mqueue_info *inf, size_t buffer_len, int e)
+{
+	ubx_err(b, "mq_open %s (buffer_len %zu, %zu-byte messages): %s%s", inf->name, buffer_len,
+		inf->msg_size, strerror(e),
+		e == EINVAL || e == EMFILE
+			? " (limits: /proc/sys/fs/mqueue/msg_max, msgsize_max, ulimit -q)"
+			: "");
+}
+
+/* Opens the queue for the first user in this process and claims it:
+ * creates it, or opens the one that exists when no other running process
+ * owns it. One left by an instance no longer running is removed and made
+ * anew (unlink = 1: its owner would have removed it, had it ended
+ * cleanly), or taken over with its messages (unlink = 0). Returns the
+ * descriptor and sets *claim_q (the lock's own descriptor), or -1 after
+ * logging why: another running process owns it (*ret UBX_EEXIST, its PID
+ * named), mq_open failed (UBX_ESYSTEM). */
+static mqd_t mqueue_open_claimed(ubx_block_t *b, const struct mqueue_info *inf, struct mq_attr *attr,
+	int flags, size_t buffer_len, mqd_t *claim_q, int *ret)
+{
+	mqd_t q = mq_open(inf->name, O_RDWR | O_CREAT | O_EXCL | flags, 0660, attr);
+	pid_t owner;
+
+	*ret = UBX_ESYSTEM;
+	if (q == (mqd_t)-1 && errno == EEXIST) {
+		q = mq_open(inf->name, O_RDWR | flags);
+		owner = q == (mqd_t)-1 ? -1 : mq_owner_of(q);
+		if (owner > 0) {
+			ubx_err(b, "queue %s is owned by the running process %d (another instance of this "
+				   "system?): stop it, or give this one other mq_ids",
+				inf->name, (int)owner);
+			mq_close(q);
+			*ret = UBX_EEXIST;
+			return (mqd_t)-1;
+		}
+		if (q != (mqd_t)-1 && inf->unlink) {
+			mq_close(q);
+			mq_unlink(inf->name);
+			q = mq_open(inf->name, O_RDWR | O_CREAT | O_EXCL | flags, 0660, attr);
+			ubx_notice(b, "removed queue %s, left by an instance that is no longer running",
+				inf->name);
+		} else if (q != (mqd_t)-1) {
+			ubx_notice(b, "took over queue %s and its messages, left by an instance that is no "
+				      "longer running (unlink = 0)",
+				inf->name);
+		}
+	}
+	if (q == (mqd_t)-1) {
+		mqueue_open_error(b, inf, buffer_len, errno);
+		return (mqd_t)-1;
+	}
+	*claim_q = mq_open(inf->name, O_RDWR | O_NONBLOCK);
+	owner = *claim_q == (mqd_t)-1 ? -1 : mq_owner_claim(*claim_q);
+	if (owner != 0) {
+		if (owner > 0)
+			ubx_err(b, "queue %s is owned by the running process %d (another instance of this "
+				   "system?): stop it, or give this one other mq_ids",
+				inf->name, (int)owner);
+		else
+			ubx_err(b, "queue %s: cannot lock it: %s", inf->name, strerror(errno));
+		if (*claim_q != (mqd_t)-1)
+			mq_close(*claim_q);
+		mq_close(q);
+		*ret = owner > 0 ? UBX_EEXIST : UBX_ESYSTEM;
+		return (mqd_t)-1;
+	}
+	*ret = UBX_OK;
+	return q;
+}
+
+/* Opens the queue for this block: the process's claim when it has one,
+ * else a new one (mqueue_open_claimed). Returns UBX_OK with inf->mq and
+ * inf->claim set, or the error (logged). */
+static int mqueue_open(ubx_block_t *b, struct mqueue_info *inf, struct mq_attr *attr, size_t buffer_len)
+{
+	int flags = inf->blocking ? 0 : O_NONBLOCK;
+	struct mqueue_claim *c;
+	mqd_t claim_q = (mqd_t)-1;
+	int ret = UBX_OK;
+
+	pthread_mutex_lock(&mqueue_claims_lock);
+	c = mqueue_claim_find(inf->name);
+	if (c) {
+		inf->mq = mq_open(inf->name, O_RDWR | flags);
+		if (inf->mq == (mqd_t)-1) {
+			mqueue_open_error(b, inf, buffer_len, errno);
+			ret = UBX_ESYSTEM;
+		}
+	} else {
+		inf->mq = mqueue_open_claimed(b, inf, attr, flags, buffer_len, &claim_q, &ret);
+		c = ret ? NULL : calloc(1, sizeof(*c));
+		if (!ret && !c) {
+			mq_close(inf->mq);
+			mq_close(claim_q);
+			ret = UBX_ENOMEM;
+		}
+		if (c) {
+			c->lock_q = claim_q;
+			snprintf(c->name, sizeof(c->name), "%s", inf->name);
+			c->next = mqueue_claims;
+			mqueue_claims = c;
+		}
+	}
+	if (!ret) {
+		c->users++;
+		inf->claim = c;
+	}
+	pthread_mutex_unlock(&mqueue_claims_lock);
+	return ret;
+}
+
+/* Closes this block's descriptor and, with unlink, removes the queue (the
+ * process's other users keep what they have open); the last user of the
+ * process drops the claim. Only an owner ever unlinks, and once. */
+static void mqueue_close(struct mqueue_info *inf, int do_unlink)
+{
+	struct mqueue_claim *c = inf->claim, **pp;
+
+	pthread_mutex_lock(&mqueue_claims_lock);
+	mq_close(inf->mq);
+	if (do_unlink && !c->unlinked) {
+		mq_unlink(c->name);
+		c->unlinked = 1;
+	}
+	if (--c->users > 0) {
+		mq_owner_claim(c->lock_q); /* the close dropped the process's lock */
+	} else {
+		for (pp = &mqueue_claims; *pp != c; pp = &(*pp)->next)
+			;
+		*pp = c->next;
+		mq_close(c->lock_q);
+		free(c);
+	}
+	pthread_mutex_unlock(&mqueue_claims_lock);
+}
+
+/* Opens (creating when needed) the queue and claims it for this process
+ * (docs/mqueue.md, "Ownership"). Fails, logged, with UBX_ENOTYPE for an
+ * unknown type_name, UBX_EOVERFLOW for a name beyond NAME_MAX or a message
+ * beyond MQ_NAME_MAX_MSG_SIZE, UBX_EEXIST when another running process owns
+ * the queue, UBX_ESYSTEM when mq_open fails (with the reason and the limits
  * that apply) or an existing queue has another message size, and the config
  * errors of blkcfg. Nothing stays open on failure. */
 static int mqueue_init(ubx_block_t *b)
@@ -82,6 +254,12 @@ static int mqueue_init(ubx_block_t *b)
 		ubx_err(b, "config type_name: unknown type '%s' (is its module imported?)", type_name);
 		return UBX_ENOTYPE;
 	}
+	/* checked before it is multiplied: data_len near 2^61 would wrap */
+	if (type->size == 0 || data_len > MQ_NAME_MAX_MSG_SIZE / type->size) {
+		ubx_err(b, "config data_len: %zu x %s is more than a queue's largest message (%d bytes)",
+			data_len, type_name, MQ_NAME_MAX_MSG_SIZE);
+		return UBX_EOVERFLOW;
+	}
 	inf = calloc(1, sizeof(*inf) + data_len * type->size);
 	if (!inf)
 		return UBX_ENOMEM;
@@ -98,22 +276,15 @@ static int mqueue_init(ubx_block_t *b)
 	}
 	attr.mq_maxmsg = (long)buffer_len;
 	attr.mq_msgsize = (long)inf->msg_size;
-	inf->mq = mq_open(inf->name, O_RDWR | O_CREAT | (blocking ? 0 : O_NONBLOCK), 0660, &attr);
-	if (inf->mq == (mqd_t)-1) {
-		int e = errno;
-
-		ubx_err(b, "mq_open %s (buffer_len %zu, %zu-byte messages): %s%s", inf->name, buffer_len,
-			inf->msg_size, strerror(e),
-			e == EINVAL || e == EMFILE
-				? " (limits: /proc/sys/fs/mqueue/msg_max, msgsize_max, ulimit -q)"
-				: "");
+	ret = mqueue_open(b, inf, &attr, buffer_len);
+	if (ret) {
 		free(inf);
-		return UBX_ESYSTEM;
+		return ret;
 	}
 	if (mq_getattr(inf->mq, &attr) || (size_t)attr.mq_msgsize != inf->msg_size) {
 		ubx_err(b, "queue %s exists with %ld-byte messages, expected %zu", inf->name,
 			attr.mq_msgsize, inf->msg_size);
-		mq_close(inf->mq);
+		mqueue_close(inf, 0); /* not ours to remove */
 		free(inf);
 		return UBX_ESYSTEM;
 	}
@@ -141,14 +312,13 @@ static void mqueue_stop(ubx_block_t *b)
 			inf->name, inf->dropped, inf->errors);
 }
 
-/* Closes the queue and, with unlink, removes it (errors are moot here). */
+/* Closes the queue and, when this process owns it and no other block of
+ * it uses it, with unlink removes it (errors are moot here). */
 static void mqueue_cleanup(ubx_block_t *b)
 {
 	struct mqueue_info *inf = b->private_data;
 
-	mq_close(inf->mq);
-	if (inf->unlink)
-		mq_unlink(inf->name);
+	mqueue_close(inf, inf->unlink);
 	free(inf);
 	b->private_data = NULL;
 }

@@ -466,6 +466,13 @@ unsigned long ubx_log_dropped(const ubx_node_t *nd);
  * the ring is private because shared memory was unavailable. */
 const char *ubx_node_log_shm(const ubx_node_t *nd);
 
+/* Removes every log ring in /dev/shm whose node is no longer running (no
+ * process holds its lock; a ring being created is left alone), of any node
+ * name, calling fn(ctx, shm_name, pid of its creator) for each removed.
+ * Returns how many were removed; rings that cannot be read are skipped. */
+typedef void (*ubx_log_stale_fn)(void *ctx, const char *shm_name, int pid);
+size_t ubx_log_remove_stale(ubx_log_stale_fn fn, void *ctx);
+
 /* Reading another process's log ring (ubx-log). `name` is a shm name
  * ("/ubx-log-robot") or a node name ("robot"). A reader starts at the oldest
  * message the ring holds and keeps its own position. Open returns NULL and

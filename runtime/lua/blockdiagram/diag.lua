@@ -255,7 +255,7 @@ end
 -- (tostring gave "table: 0x55..."). nil for an ordinary message or a
 -- diagnostic.
 function M.odd_error(e)
-	if e == "not enough memory" then return "out of memory (the Lua heap of a launch is limited, docs/launcher.md)" end
+	if e == "not enough memory" then return "out of memory (ubx-launch gives the Lua code at most -luamem MB, 1024 by default)" end
 	if type(e) == "table" and e.level then return nil end -- a diagnostic
 	if type(e) ~= "string" then return "error object is a " .. type(e) .. " value" end
 	return nil

@@ -13,6 +13,10 @@ local M = {}
 local stack = {}      -- normalized paths of the files being loaded
 M.usc_path = {}       -- extra directories (opts.usc_path), before UBX_USC_PATH
 M.module = nil        -- the blockdiagram module, set by blockdiagram.lua
+-- Called with each file as its loading begins, and with the file loaded
+-- before it (nil after the outermost) as it ends: ubx-launch names the
+-- file in "interrupted while loading FILE". nil: nobody asks.
+M.on_file = nil
 
 -- The file being executed (innermost), or nil outside any load.
 function M.current_file()
@@ -291,14 +295,14 @@ local function innermost_usc_line(from)
 end
 
 -- The error handler of running a file: an error value that is no message
--- (error({}), error(nil), LuaJIT's "not enough memory") becomes the
+-- (error({}), error(nil); LuaJIT's "not enough memory" skips handlers, see
+-- run) becomes the
 -- diagnostic "FILE:LINE: error object is a table value" (diag.odd_error),
 -- placed at the innermost line of a usc file being loaded where it was
 -- raised (FILE:1 when there is none); anything else passes unchanged.
 local function placed_odd_error(e)
 	local odd = diag.odd_error(e)
 	if not odd then return e end
-	if e == "not enough memory" then collectgarbage() end
 	local file, line = innermost_usc_line(2)
 	if not file then file, line = stack[#stack], 1 end
 	local where = file .. ":" .. line
@@ -309,10 +313,19 @@ end
 -- stack, runs it, pops it. Errors propagate (the stack is unwound).
 local function run(f)
 	stack[#stack + 1] = f
+	if M.on_file then M.on_file(f) end
 	local runner = f:match("%.json$") and run_json or run_lua
 	-- (Lua 5.1's xpcall passes no arguments)
 	local ok, res = xpcall(function() return runner(f) end, placed_odd_error)
 	stack[#stack] = nil
+	if M.on_file then M.on_file(stack[#stack]) end
+	if res == "not enough memory" then
+		-- a memory error skips the handler: placed here, at the file, once
+		-- what the file built is garbage
+		res = nil
+		collectgarbage()
+		res = diag.make("error", diag.pos(f, nil), diag.odd_error("not enough memory"))
+	end
 	if not ok then error(res, 0) end
 	return res
 end

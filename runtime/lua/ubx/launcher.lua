@@ -17,6 +17,7 @@ usage: ubx-launch -c FILE[,FILE...] [options]
   -nostart           create, configure and init, but do not start
   -t SECONDS         run for SECONDS, then stop (default: until SIGINT/SIGTERM)
   -loglevel N        the node's log level (0 EMERG .. 7 DEBUG; default 6)
+  -luamem MB         the most memory the Lua code may use (default 1024)
   -s                 copy the log to stderr
   -mlockall          lock all memory before init (no page faults once running;
                      needs CAP_IPC_LOCK or a memlock limit that is large enough)
@@ -133,6 +134,12 @@ function M.parse_args(args)
         if not o.loglevel or o.loglevel < 0 or o.loglevel > 7 or o.loglevel % 1 ~= 0 then
           error({ usage = "-loglevel: 0..7 expected, got '" .. s .. "'" }, 0)
         end
+      elseif a == "-luamem" then
+        local s = value(a)
+        o.luamem = tonumber(s)
+        if not o.luamem or o.luamem < 1 or o.luamem % 1 ~= 0 then
+          error({ usage = "-luamem: a number of megabytes >= 1 expected, got '" .. s .. "'" }, 0)
+        end
       elseif a == "-check" then
         for _, c in ipairs(split_commas(value(a))) do
           if not CHECKS[c] then error({ usage = "-check: unknown check '" .. c .. "' (unconn_inports, unconn_outports, composable)" }, 0) end
@@ -247,6 +254,16 @@ local function guard(system, fn, ...)
   error(err, 0)
 end
 
+-- Removes the log rings of nodes that are no longer running (a crash, a
+-- SIGKILL) and says so; their queues are replaced when a ubx/mqueue of
+-- this launch opens them (docs/mqueue.md).
+local function report_stale(host)
+  if not host.remove_stale then return end
+  for _, r in ipairs(host.remove_stale()) do
+    eprint("ubx-launch: removed the log ring " .. r.name .. " of PID " .. r.pid .. ", which is no longer running")
+  end
+end
+
 -- The collector keeps LuaJIT's default pace. Memory: Lua and the core
 -- share the process's heap (ubx-launch.c), and the launcher collects at
 -- the points where much of the heap has just become garbage (after
@@ -264,8 +281,22 @@ function M.main(args)
   if o.help then io.stdout:write(USAGE) return 0 end
   if o.version then print("ubx-launch " .. tostring(host.version or "?")) return 0 end
 
+  if host.heap_limit then host.heap_limit(o.luamem or 1024) end
+  report_stale(host)
+
   local bd = require("blockdiagram")
+  -- While the files load and flatten, a signal ends the process at once
+  -- (the usc code may never return to look at a flag), naming the file
+  -- being loaded; nothing exists yet that needs cleaning up but, in the
+  -- second flatten, the node's log ring, which the handler removes.
+  local loader = require("blockdiagram.loader")
+  local all_files = #o.files > 0 and table.concat(o.files, ",") or "-a"
+  local loading_node
+  local function loading(f) if host.loading then host.loading(f or all_files, loading_node) end end
+  loader.on_file = loading
+  loading(all_files)
   local flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror })
+  if host.loading then host.loading(nil) end
   -- Warnings are printed once, from the flatten that counts.
   local fatal = (not flat) or has_error(diags, o.werror)
   if fatal or not needs_catalog(flat) then
@@ -285,6 +316,7 @@ function M.main(args)
   -- After an error its warnings and errors in the log follow it (even
   -- without -s): a block's hook logs the reason it failed.
   local function finish(code, msg)
+    if host.loading then host.loading(nil) end
     if msg then eprint(msg) end
     if host.drain and o.drain then
       host.drain(addr)
@@ -312,7 +344,10 @@ function M.main(args)
   -- warnings are what the second flatten would give).
   if needs_catalog(flat) then
     if M.catalog_changes(flat, catalog) then
+      loading_node = addr
+      loading(all_files)
       flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror, catalog = catalog })
+      host.loading(nil)
       if not flat then report(diags, o.werror) return finish(1) end
       sys.flat = flat
     end
@@ -320,6 +355,13 @@ function M.main(args)
   end
   local cdiags = bd.check(flat, catalog, { werror = o.werror, checks = o.checks })
   if report(cdiags, o.werror) > 0 then return finish(1) end
+  -- A signal in a phase after loading is seen at the phase's end: the
+  -- node is destroyed (whatever exists stopped and removed), exit 1.
+  local function interrupted(phase)
+    local sig = host.signalled and host.signalled()
+    if sig then return finish(1, "ubx-launch: interrupted while " .. phase .. " " .. all_files .. " (" .. sig .. ")") end
+  end
+  if interrupted("checking") then return 1 end
 
   if o.flatten then
     -- the flatten's and the check's garbage first: the JSON text reuses it
@@ -357,6 +399,7 @@ function M.main(args)
     if o.validate then system.check_required(sys) end
   end)
   if not ok then return finish(1, msg) end
+  if interrupted("instantiating") then return 1 end
   drain()
   if o.validate then
     print(table.concat(o.files, ",") .. ": valid")
@@ -372,6 +415,8 @@ function M.main(args)
   end
   ok, msg = guard(system, system.init, sys)
   if not ok then return finish(1, msg) end
+  -- From here on a signal is the normal way to stop: host.wait returns at
+  -- once, and the system stops and is cleaned up (exit 0).
   if not o.nostart then
     ok, msg = guard(system, system.start, sys)
     if not ok then return finish(1, msg) end

@@ -23,6 +23,7 @@ launch_signalled() {
   local dir="$1" pid i
   shift
   set +e
+  rm -f "$TMP/err" # the previous run's `ready` must not count
   (cd "$dir" && exec timeout -k 5 "$BAD_SECONDS" "$LAUNCH" "$@") >"$TMP/out" 2>"$TMP/err" &
   pid=$!
   for i in $(seq 1 400); do

@@ -2,7 +2,8 @@
 # The queue-name convention is compiled in from the mqueue block, so the two
 # cannot disagree.
 add_executable(ubx-mq main.c mq_find.c json_parse.c json_print.c value_json.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../blocks/mqueue/mq_name.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/../../blocks/mqueue/mq_name.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/../../blocks/mqueue/mq_owner.c)
 target_link_libraries(ubx-mq PRIVATE ubx m rt)
 install(TARGETS ubx-mq RUNTIME DESTINATION bin)
 

@@ -1,8 +1,11 @@
 /* main.c: ubx-mq, reading and writing the POSIX message queues of ubx/mqueue blocks from a shell.
  *
  *   ubx-mq list                  our queues: mq_id, type, data_len, messages
- *   ubx-mq read NAME [-n N]      each message as one line of JSON
- *   ubx-mq write NAME VALUE      VALUE as JSON: number, array, object, string
+ *   ubx-mq read NAME [-n N]      each message as one line of JSON; ends
+ *                                (exit 1) once the queue is empty and no
+ *                                running process owns it any more
+ *   ubx-mq write NAME VALUE [--allow-nonfinite]
+ *                                VALUE as JSON: number, array, object, string
  *
  * NAME is an mq_id or a full queue name (docs/mqueue.md). Every error names
  * the queue and exits 1. */
@@ -14,9 +17,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <ubx/ubx.h>
 
+#include "../../blocks/mqueue/mq_name.h"
+#include "../../blocks/mqueue/mq_owner.h"
 #include "json.h"
 #include "mq_find.h"
 #include "value_json.h"
@@ -34,7 +40,7 @@ static int mq_usage(void)
 {
 	fputs("usage: ubx-mq list\n"
 	      "       ubx-mq read NAME [-n COUNT]\n"
-	      "       ubx-mq write NAME VALUE\n"
+	      "       ubx-mq write NAME VALUE [--allow-nonfinite]\n"
 	      "NAME: an mq_id or a queue name /ubx:<type>:<data_len>:<mq_id>; VALUE: JSON\n",
 		stderr);
 	return 1;
@@ -107,6 +113,10 @@ static int mq_open_typed(const char *arg, int oflag, struct mq_entry *e, mqd_t *
 		ret = mq_fail("%s: type '%s' is not registered by any module on the module path "
 			      "(set UBX_MODULES)",
 			e->name, e->type_name);
+	/* data_len is at most MQ_NAME_MAX_MSG_SIZE (mq_name_parse): no wrap */
+	else if ((*t)->size > MQ_NAME_MAX_MSG_SIZE / (size_t)e->data_len)
+		ret = mq_fail("%s: %ld x %s is more than a queue's largest message (%d bytes)", e->name,
+			e->data_len, e->type_name, MQ_NAME_MAX_MSG_SIZE);
 	else if (mq_getattr(*q, attr) || (size_t)attr->mq_msgsize != (*t)->size * (size_t)e->data_len)
 		ret = mq_fail("%s: messages of %ld bytes, but %ld x %s is %zu bytes", e->name, attr->mq_msgsize,
 			e->data_len, e->type_name, (*t)->size * (size_t)e->data_len);
@@ -115,6 +125,35 @@ static int mq_open_typed(const char *arg, int oflag, struct mq_entry *e, mqd_t *
 		mq_close(*q);
 	}
 	return ret;
+}
+
+/* Receives one message into buf, waiting in slices of MQ_READ_SLICE_NS;
+ * between slices, a queue that no running process owns (a node killed
+ * with SIGKILL left it) ends the wait, since no message can come: returns
+ * the size, -2 for such a queue found empty, -1 (errno; EINTR for a
+ * signal) on failure. */
+#define MQ_READ_SLICE_NS 200000000L
+static ssize_t mq_read_one(mqd_t q, char *buf, size_t size)
+{
+	for (;;) {
+		struct timespec ts;
+		ssize_t n;
+
+		clock_gettime(CLOCK_REALTIME, &ts);
+		ts.tv_nsec += MQ_READ_SLICE_NS;
+		if (ts.tv_nsec >= 1000000000L) {
+			ts.tv_sec++;
+			ts.tv_nsec -= 1000000000L;
+		}
+		n = mq_timedreceive(q, buf, size, NULL, &ts);
+		if (n >= 0 || errno != ETIMEDOUT)
+			return n;
+		if (mq_owner_of(q) == 0) {
+			/* a last message may have come just before the owner ended */
+			n = mq_timedreceive(q, buf, size, NULL, &ts);
+			return n >= 0 ? n : -2;
+		}
+	}
 }
 
 /* `read`: prints count messages (count < 0: until a signal). Exit status 0,
@@ -140,8 +179,14 @@ static int mq_cmd_read(const char *arg, long count)
 		ret = mq_fail("%s: out of memory", e.name);
 	for (long i = 0; !ret && (count < 0 || i < count) && !mq_interrupted; i++) {
 		char err[256];
-		ssize_t n = mq_receive(q, buf, (size_t)attr.mq_msgsize, NULL);
+		ssize_t n = mq_read_one(q, buf, (size_t)attr.mq_msgsize);
 
+		if (n == -2) {
+			ret = mq_fail("%s: no running process owns the queue any more (it was left by one "
+				      "that ended; nothing more will come): remove it with rm /dev/mqueue%s",
+				e.name, e.name);
+			break;
+		}
 		if (n < 0) {
 			if (errno != EINTR)
 				ret = mq_fail("%s: %s", e.name, strerror(errno));
@@ -163,7 +208,7 @@ static int mq_cmd_read(const char *arg, long count)
 
 /* `write`: sends one message without waiting. Exit status 0, or 1 after
  * printing the error (bad JSON, value does not fit, queue full). */
-static int mq_cmd_write(const char *arg, const char *text)
+static int mq_cmd_write(const char *arg, const char *text, int nonfinite)
 {
 	const ubx_type_t *t;
 	struct mq_entry e;
@@ -184,7 +229,7 @@ static int mq_cmd_write(const char *arg, const char *text)
 		ret = mq_fail("%s: VALUE is not JSON: %s", e.name, err);
 	else if (!buf)
 		ret = mq_fail("%s: out of memory", e.name);
-	else if ((n = value_json_read(nd, t, v, buf, (size_t)e.data_len, err, sizeof(err))) < 0)
+	else if ((n = value_json_read(nd, t, v, buf, (size_t)e.data_len, nonfinite, err, sizeof(err))) < 0)
 		ret = mq_fail("%s: %s (the queue holds %ld x %s)", e.name, err, e.data_len, e.type_name);
 	else if (mq_send(q, buf, (size_t)n * t->size, 0))
 		ret = mq_fail("%s: %s", e.name,
@@ -215,6 +260,8 @@ int main(int argc, char **argv)
 		return mq_cmd_read(argv[2], count);
 	}
 	if (argc == 4 && strcmp(argv[1], "write") == 0)
-		return mq_cmd_write(argv[2], argv[3]);
+		return mq_cmd_write(argv[2], argv[3], 0);
+	if (argc == 5 && strcmp(argv[1], "write") == 0 && strcmp(argv[4], "--allow-nonfinite") == 0)
+		return mq_cmd_write(argv[2], argv[3], 1);
 	return mq_usage();
 }

@@ -56,4 +56,10 @@ got=$(timeout 20 "$mq" read "$id_out" -n 1) || fail "read failed"
 # a wrong value is refused, naming the queue
 err=$("$mq" write "$id_in" '{"x": 1}' 2>&1) && fail "write of an object into doubles succeeded"
 case $err in *"/ubx:double:2:$id_in"*) ;; *) fail "error does not name the queue: $err" ;; esac
+# a number beyond a double (inf once read) is refused, unless asked for
+err=$("$mq" write "$id_in" '[1e999, 0]' 2>&1) && fail "write of 1e999 succeeded"
+case $err in *"value[0]: 1e999 is beyond double (not finite; --allow-nonfinite writes it)"*) ;; *) fail "write 1e999: $err" ;; esac
+"$mq" write "$id_in" '[-1e999, 0.5]' --allow-nonfinite || fail "write of -1e999 --allow-nonfinite failed"
+got=$(timeout 20 "$mq" read "$id_out" -n 1) || fail "read failed"
+[ "$got" = "[-1,0.5]" ] || fail "expected [-1,0.5] (-inf saturated), got '$got'"
 echo "ok"

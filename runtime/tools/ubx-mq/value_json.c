@@ -2,7 +2,9 @@
 #include "value_json.h"
 
 #include <errno.h>
+#include <float.h>
 #include <inttypes.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -262,12 +264,12 @@ static int vj_read_int(const struct json *v, int kind, size_t size, void *p, con
 }
 
 static int vj_read_one(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, unsigned char *p,
-	const char *what, char *err, size_t errsize);
+	const char *what, char *err, size_t errsize, int nonfinite);
 
 /* Elements of t from v (an array, or one value when bare ones are allowed)
  * into room for max; returns the count or -1. */
 static long vj_read_elems(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v,
-	unsigned char *p, size_t max, const char *what, char *err, size_t errsize)
+	unsigned char *p, size_t max, const char *what, char *err, size_t errsize, int nonfinite)
 {
 	if (v->kind == JSON_STRING && t->type_class == UBX_TYPE_BASIC && vj_kind_of(t) == VJ_CHAR) {
 		if (v->text_len > max) {
@@ -279,7 +281,7 @@ static long vj_read_elems(const ubx_node_t *nd, const ubx_type_t *t, const struc
 		return (long)(v->text_len < max ? v->text_len + 1 : v->text_len);
 	}
 	if (v->kind != JSON_ARRAY)
-		return vj_read_one(nd, t, v, p, what, err, errsize) ? -1 : 1;
+		return vj_read_one(nd, t, v, p, what, err, errsize, nonfinite) ? -1 : 1;
 	if (v->num_items > max) {
 		vj_err(err, errsize, "%s: %zu elements, room for %zu", what, v->num_items, max);
 		return -1;
@@ -288,14 +290,14 @@ static long vj_read_elems(const ubx_node_t *nd, const ubx_type_t *t, const struc
 		char item[160];
 
 		snprintf(item, sizeof(item), "%s[%zu]", what, i);
-		if (vj_read_one(nd, t, &v->items[i], p + i * t->size, item, err, errsize))
+		if (vj_read_one(nd, t, &v->items[i], p + i * t->size, item, err, errsize, nonfinite))
 			return -1;
 	}
 	return (long)v->num_items;
 }
 
 static int vj_read_struct(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, unsigned char *p,
-	const char *what, char *err, size_t errsize)
+	const char *what, char *err, size_t errsize, int nonfinite)
 {
 	for (size_t m = 0; m < v->num_items; m++) {
 		const struct json *mv = &v->items[m];
@@ -317,14 +319,14 @@ static int vj_read_struct(const ubx_node_t *nd, const ubx_type_t *t, const struc
 			return -1;
 		}
 		snprintf(fwhat, sizeof(fwhat), "%s.%s", what, fl->name);
-		if (vj_read_elems(nd, ft, mv, p + fl->offset, fl->len, fwhat, err, errsize) < 0)
+		if (vj_read_elems(nd, ft, mv, p + fl->offset, fl->len, fwhat, err, errsize, nonfinite) < 0)
 			return -1;
 	}
 	return 0;
 }
 
 static int vj_read_one(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, unsigned char *p,
-	const char *what, char *err, size_t errsize)
+	const char *what, char *err, size_t errsize, int nonfinite)
 {
 	int kind;
 
@@ -334,7 +336,7 @@ static int vj_read_one(const ubx_node_t *nd, const ubx_type_t *t, const struct j
 				json_kind_name(v->kind));
 			return -1;
 		}
-		return vj_read_struct(nd, t, v, p, what, err, errsize);
+		return vj_read_struct(nd, t, v, p, what, err, errsize, nonfinite);
 	}
 	kind = vj_kind_of(t);
 	if (kind < 0) {
@@ -352,22 +354,29 @@ static int vj_read_one(const ubx_node_t *nd, const ubx_type_t *t, const struct j
 	}
 	if (kind == VJ_FLOAT) {
 		double d = strtod(v->text, NULL);
+		int is_float = t->size == sizeof(float);
+		/* beyond FLT_MAX the conversion is undefined: made inf explicitly */
+		float fv = !isfinite(d) || fabs(d) <= FLT_MAX ? (float)d : (d > 0 ? INFINITY : -INFINITY);
 
-		if (t->size == sizeof(float)) {
-			float fv = (float)d;
-
-			memcpy(p, &fv, sizeof(fv));
-		} else {
-			memcpy(p, &d, sizeof(d));
+		/* JSON has no infinity, but 1e999 (or 1e39 for a float) becomes
+		 * one: a controller input that is never finite again */
+		if (!nonfinite && (is_float ? !isfinite(fv) : !isfinite(d))) {
+			vj_err(err, errsize, "%s: %.40s is beyond %s (not finite; --allow-nonfinite writes it)",
+				what, v->text, t->name);
+			return -1;
 		}
+		if (is_float)
+			memcpy(p, &fv, sizeof(fv));
+		else
+			memcpy(p, &d, sizeof(d));
 		return 0;
 	}
 	return vj_read_int(v, kind == VJ_BOOL ? VJ_UNSIGNED : kind, t->size, p, what, err, errsize);
 }
 
 long value_json_read(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, void *p,
-	size_t max, char *err, size_t errsize)
+	size_t max, int nonfinite, char *err, size_t errsize)
 {
 	memset(p, 0, max * t->size);
-	return vj_read_elems(nd, t, v, p, max, "value", err, errsize);
+	return vj_read_elems(nd, t, v, p, max, "value", err, errsize, nonfinite);
 }

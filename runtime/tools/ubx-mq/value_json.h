@@ -22,8 +22,9 @@ int value_json_print(FILE *f, const ubx_node_t *nd, const ubx_type_t *t, const v
  * string for char, an object for a struct (missing fields stay 0), or an
  * array of those. Returns the number of elements, or -1 with a message
  * naming the offending part ("field max: expected a number, got string") in
- * err for a value that does not fit the type. */
+ * err for a value that does not fit the type, also for a number that is not
+ * finite as its float or double (1e999) unless `nonfinite` is set. */
 long value_json_read(const ubx_node_t *nd, const ubx_type_t *t, const struct json *v, void *p,
-	size_t max, char *err, size_t errsize);
+	size_t max, int nonfinite, char *err, size_t errsize);
 
 #endif
