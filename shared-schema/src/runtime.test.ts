@@ -77,8 +77,12 @@ function cases(): { name: string; cwd: string; files: string[] }[] {
       .flatMap((n) => (statSync(join(d, n)).isDirectory() ? walk(join(d, n)) : n.endsWith('.usc') || n.endsWith('.json') ? [join(d, n)] : []));
   const ex = join(repo, 'examples');
   if (existsSync(ex)) {
+    // examples/out-of-tree-block imports a module built outside this tree (its
+    // own catalog, docs/install.md): not in examples/catalog.json, and not on
+    // the runtime's module path; packaging_out_of_tree runs it.
+    const outOfTree = join(ex, 'out-of-tree-block');
     for (const f of walk(ex)) {
-      if (f === catalogPath) continue;
+      if (f === catalogPath || f.startsWith(outOfTree + '/')) continue;
       const rel = relative(repo, f);
       out.push({ name: `example ${rel}`, cwd: repo, files: [rel] });
       const deploy = join(dirname(f), 'deploy.usc');
