@@ -34,6 +34,37 @@ static int chain_below(const struct urdf_model *m, long l, long base)
 	return 0;
 }
 
+enum { CHAIN_PARENT = 1,
+	CHAIN_BELOW = 2,
+	CHAIN_NOT_BELOW = 4 };
+
+/* chain_below for every leaf in linear time overall: the answer is kept
+ * in state[] (CHAIN_BELOW / CHAIN_NOT_BELOW) for every link passed on the
+ * way up, so no link is walked twice. A walk longer than num_links is a
+ * cycle: not below. */
+static int chain_below_memo(const struct urdf_model *m, long l, long base, unsigned char *state)
+{
+	long start = l, up;
+	size_t steps = 0;
+	int below = 0;
+
+	for (; l >= 0 && steps <= m->num_links; steps++) {
+		if (l == base || (state[l] & CHAIN_BELOW)) {
+			below = 1;
+			break;
+		}
+		if (state[l] & CHAIN_NOT_BELOW)
+			break;
+		l = m->links[l].parent_joint < 0 ? -1 : m->joints[m->links[l].parent_joint].parent;
+	}
+	/* the same links again, marked (as far as the walk went) */
+	for (l = start, up = 0; l >= 0 && (size_t)up < steps; up++) {
+		state[l] |= below ? CHAIN_BELOW : CHAIN_NOT_BELOW;
+		l = m->links[l].parent_joint < 0 ? -1 : m->joints[m->links[l].parent_joint].parent;
+	}
+	return below;
+}
+
 /* The index of the link the config `config` names, or -1 with the
  * reason in err. */
 static long chain_named_link(const struct urdf_model *m, const char *config, const char *name, char *err,
@@ -79,19 +110,25 @@ static long chain_pick_tip(const struct urdf_model *m, const char *name, long ba
 	char list[160] = "";
 	long found = -1, count = 0;
 
+	unsigned char *state; /* per link: bit 0 a parent of some joint, bits 1-2 below base (CHAIN_*) */
+
 	if (name && *name)
 		return chain_named_link(m, "tip_link", name, err, size);
+	state = calloc(m->num_links ? m->num_links : 1, 1);
+	if (!state) {
+		snprintf(err, size, "%s: out of memory", m->path);
+		return -1;
+	}
+	for (size_t j = 0; j < m->num_joints; j++)
+		state[m->joints[j].parent] |= CHAIN_PARENT;
 	for (size_t i = 0; i < m->num_links; i++) {
-		int leaf = 1;
-
-		for (size_t j = 0; j < m->num_joints && leaf; j++)
-			leaf = m->joints[j].parent != (long)i;
-		if (leaf && chain_below(m, (long)i, base)) {
+		if (!(state[i] & CHAIN_PARENT) && chain_below_memo(m, (long)i, base, state)) {
 			found = (long)i;
 			count++;
 			chain_list_add(list, sizeof(list), m->links[i].name);
 		}
 	}
+	free(state);
 	if (count == 1)
 		return found;
 	snprintf(err, size, "%s: %ld leaf links below '%s'%s%s%s: set tip_link", m->path, count,

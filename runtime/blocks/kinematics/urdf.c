@@ -5,6 +5,7 @@
 #include <expat.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,9 +20,20 @@ struct urdf_ref {
 	long parent_line, child_line;
 };
 
+/* Names to indices while a file is read (links, joints): open addressing
+ * over FNV-1a hashes, so that reading n links and joints is linear (a
+ * search per name made 40,000 links take 20 s). slots[k] is an index + 1,
+ * 0 when free; the table is at most half full. */
+struct urdf_index {
+	size_t *slots;
+	size_t cap; /* a power of two, or 0 */
+	size_t count;
+};
+
 struct urdf_parse {
 	XML_Parser xp;
 	struct urdf_model *m;
+	struct urdf_index link_names, joint_names;
 	struct urdf_ref *refs; /* one per joint */
 	size_t cap_links, cap_joints, cap_refs;
 	int depth;  /* of the element being read: <robot> is 1 */
@@ -110,6 +122,67 @@ bad:
 	return -1;
 }
 
+static size_t urdf_hash(const char *s)
+{
+	uint64_t h = 1469598103934665603ull;
+
+	for (; *s; s++)
+		h = (h ^ (unsigned char)*s) * 1099511628211ull;
+	return (size_t)h;
+}
+
+/* The slot of `name` in idx (its entry, or the free slot where it would
+ * go); names[i] is entry i's name. idx must have room (cap > 0). */
+static size_t *urdf_index_slot(const struct urdf_index *idx, const char *name, char *const *names,
+	size_t stride)
+{
+	size_t k = urdf_hash(name) & (idx->cap - 1);
+
+	for (;; k = (k + 1) & (idx->cap - 1)) {
+		size_t e = idx->slots[k];
+
+		if (!e || strcmp(*(char *const *)((const char *)names + (e - 1) * stride), name) == 0)
+			return &idx->slots[k];
+	}
+}
+
+/* The index of `name` in the array `names` (stride bytes apart) through
+ * idx, or -1. */
+static long urdf_index_find(const struct urdf_index *idx, const char *name, char *const *names, size_t stride)
+{
+	size_t e = idx->cap ? *urdf_index_slot(idx, name, names, stride) : 0;
+
+	return e ? (long)(e - 1) : -1;
+}
+
+/* Adds entry i (not in idx yet) named names[i]. Returns 0, -1 out of memory. */
+static int urdf_index_add(struct urdf_index *idx, size_t i, char *const *names, size_t stride)
+{
+	if (2 * (idx->count + 1) > idx->cap) {
+		struct urdf_index grown = { NULL, idx->cap ? 2 * idx->cap : 64, 0 };
+
+		grown.slots = calloc(grown.cap, sizeof(*grown.slots));
+		if (!grown.slots)
+			return -1;
+		for (size_t k = 0; k < idx->cap; k++) {
+			size_t e = idx->slots[k];
+
+			if (e)
+				*urdf_index_slot(&grown, *(char *const *)((const char *)names + (e - 1) * stride),
+					names, stride) = e;
+		}
+		grown.count = idx->count;
+		free(idx->slots);
+		*idx = grown;
+	}
+	*urdf_index_slot(idx, *(char *const *)((const char *)names + i * stride), names, stride) = i + 1;
+	idx->count++;
+	return 0;
+}
+
+#define URDF_LINK_NAMES(m) (&(m)->links[0].name), sizeof(struct urdf_link)
+#define URDF_JOINT_NAMES(m) (&(m)->joints[0].name), sizeof(struct urdf_joint)
+
 /* A <link> under <robot>. Fails (recorded) without a name, for a name
  * defined before, or when out of memory. */
 static void urdf_start_link(struct urdf_parse *ps, const XML_Char **attrs, long line)
@@ -117,20 +190,24 @@ static void urdf_start_link(struct urdf_parse *ps, const XML_Char **attrs, long 
 	struct urdf_model *m = ps->m;
 	const char *name = urdf_attr(attrs, "name");
 	struct urdf_link *links;
+	long first;
 
 	if (!name || !*name) {
 		urdf_fail(ps, UBX_ECONFIG_VALUE, line, "<link> without a name");
 		return;
 	}
-	if (urdf_link_find(m, name) >= 0) {
+	if (m->num_links && (first = urdf_index_find(&ps->link_names, name, URDF_LINK_NAMES(m))) >= 0) {
 		urdf_fail(ps, UBX_ECONFIG_VALUE, line, "link '%s' defined twice (first on line %ld)", name,
-			m->links[urdf_link_find(m, name)].line);
+			m->links[first].line);
 		return;
 	}
 	links = urdf_grow(m->links, &ps->cap_links, m->num_links, sizeof(*links));
 	if (links)
 		m->links = links;
-	if (!links || !(links[m->num_links].name = strdup(name))) {
+	if (!links || !(links[m->num_links].name = strdup(name)) ||
+		urdf_index_add(&ps->link_names, m->num_links, URDF_LINK_NAMES(m))) {
+		if (links)
+			free(links[m->num_links].name);
 		urdf_fail(ps, UBX_ENOMEM, line, "out of memory");
 		return;
 	}
@@ -149,18 +226,17 @@ static void urdf_start_joint(struct urdf_parse *ps, const XML_Char **attrs, long
 	const char *name = urdf_attr(attrs, "name"), *type = urdf_attr(attrs, "type");
 	struct urdf_joint *j;
 	struct urdf_ref *refs;
+	long first;
 	size_t t;
 
 	if (!name || !*name) {
 		urdf_fail(ps, UBX_ECONFIG_VALUE, line, "<joint> without a name");
 		return;
 	}
-	for (size_t i = 0; i < m->num_joints; i++) {
-		if (strcmp(m->joints[i].name, name) == 0) {
-			urdf_fail(ps, UBX_ECONFIG_VALUE, line, "joint '%s' defined twice (first on line %ld)",
-				name, m->joints[i].line);
-			return;
-		}
+	if (m->num_joints && (first = urdf_index_find(&ps->joint_names, name, URDF_JOINT_NAMES(m))) >= 0) {
+		urdf_fail(ps, UBX_ECONFIG_VALUE, line, "joint '%s' defined twice (first on line %ld)", name,
+			m->joints[first].line);
+		return;
 	}
 	for (t = 0; type && t < 4 && strcmp(type, types[t]) != 0; t++)
 		;
@@ -176,7 +252,10 @@ static void urdf_start_joint(struct urdf_parse *ps, const XML_Char **attrs, long
 	refs = j ? urdf_grow(ps->refs, &ps->cap_refs, m->num_joints, sizeof(*refs)) : NULL;
 	if (refs)
 		ps->refs = refs;
-	if (!refs || !(m->joints[m->num_joints].name = strdup(name))) {
+	if (!refs || !(m->joints[m->num_joints].name = strdup(name)) ||
+		urdf_index_add(&ps->joint_names, m->num_joints, URDF_JOINT_NAMES(m))) {
+		if (refs)
+			free(m->joints[m->num_joints].name);
 		urdf_fail(ps, UBX_ENOMEM, line, "out of memory");
 		return;
 	}
@@ -301,8 +380,8 @@ static void urdf_link_joints(struct urdf_parse *ps)
 				r->parent ? "child" : "parent");
 			return;
 		}
-		j->parent = urdf_link_find(m, r->parent);
-		j->child = urdf_link_find(m, r->child);
+		j->parent = m->num_links ? urdf_index_find(&ps->link_names, r->parent, URDF_LINK_NAMES(m)) : -1;
+		j->child = m->num_links ? urdf_index_find(&ps->link_names, r->child, URDF_LINK_NAMES(m)) : -1;
 		if (j->parent < 0 || j->child < 0) {
 			int p = j->parent < 0;
 
@@ -368,6 +447,8 @@ int urdf_load(struct urdf_model *m, const char *path, char *err, size_t size)
 		free(ps.refs[i].child);
 	}
 	free(ps.refs);
+	free(ps.link_names.slots);
+	free(ps.joint_names.slots);
 	if (ps.ret)
 		urdf_free(m);
 	return ps.ret;
