@@ -10,8 +10,15 @@ build="$1" seconds="${2:-3}"
 cd "$(dirname "$0")/.."
 export UBX_MODULES="$build/lib/ubx/modules"
 
+# ubx-mq finds the queues through the mqueue file system: on a fresh
+# machine it is not mounted yet (root mounts it, as a robot PC's set-up would).
 if ! grep -q " /dev/mqueue mqueue " /proc/mounts; then
-  echo "demo: the mqueue file system is not mounted; ubx-mq needs it: mount -t mqueue none /dev/mqueue" >&2
+  if [ "$(id -u)" -eq 0 ] && mkdir -p /dev/mqueue && mount -t mqueue none /dev/mqueue; then
+    echo "demo: mounted the mqueue file system at /dev/mqueue (ubx-mq reads the queues there)"
+  else
+    echo "demo: the mqueue file system is not mounted; ubx-mq needs it: mount -t mqueue none /dev/mqueue" >&2
+    exit 1
+  fi
 fi
 
 echo "demo: ubx-launch -t $seconds -c examples/flat/pid/system.usc,examples/flat/pid/deploy.usc"
