@@ -146,7 +146,7 @@ describe('mutants of the vectors', () => {
     } finally {
       rmSync(work, { recursive: true, force: true });
     }
-  }, 120_000);
+  }, 600_000); // a bound for a loaded machine (it took 100-210 s beside a parallel build), not a speed check
 
   it('agree on the catalog checks of random config values', async () => {
     const work = mkdtempSync(join(tmpdir(), 'c-'));
@@ -169,7 +169,7 @@ describe('mutants of the vectors', () => {
     } finally {
       rmSync(work, { recursive: true, force: true });
     }
-  }, 120_000);
+  }, 600_000);
 });
 
 /** Models with one block of each of some types, random config values (a fixed seed). */

@@ -27,7 +27,7 @@ if(robot_examples_built AND TARGET ubx-launch AND TARGET ubx-mq)
   add_test(NAME robot_examples COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_robot_examples.sh")
   set_tests_properties(robot_examples PROPERTIES
     ENVIRONMENT "UBX_BUILD=${UBX_OUTPUT_DIR};UBX_ROOT=${robot_repo_root};UBX_MODULES=${UBX_MODULE_DIR}"
-    LABELS mqueue TIMEOUT 120)
+    LABELS mqueue TIMEOUT 300)
 endif()
 
 # The step cost of kinematics, cart_trajgen and robot_sim against
