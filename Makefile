@@ -14,7 +14,8 @@ DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
   qemu-system-x86 linux-image-amd64 busybox-static systemd dpkg-dev clang-format
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
-  test-asan test-ts test-shared-schema test-editor test-e2e bench demo clean catalog install package format lint golden
+  test-asan test-ts test-shared-schema test-editor test-e2e bench demo clean catalog install package format lint golden \
+  fuzz
 
 setup:
 	@bash scripts/setup.sh $(DEB_PACKAGES)
@@ -83,6 +84,13 @@ test-runtime:
 test-asan:
 	cd $(BUILD_ASAN) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --output-on-failure -j $(JOBS) -LE no-sanitize
+
+# The libFuzzer harnesses (runtime/cmake/UbxFuzz.cmake; make test runs each
+# for 20 s inside test-asan) for FUZZ_SECONDS each, two at a time.
+FUZZ_SECONDS ?= 60
+fuzz: build-asan
+	cd $(BUILD_ASAN) && UBX_FUZZ_SECONDS=$(FUZZ_SECONDS) ASAN_OPTIONS=detect_leaks=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L fuzz
 
 test-ts: test-shared-schema test-editor
 

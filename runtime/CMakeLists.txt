@@ -50,6 +50,7 @@ find_package(Threads REQUIRED)
 enable_testing()
 include(cmake/UbxModule.cmake)
 include(cmake/UbxTestTool.cmake)
+include(cmake/UbxFuzz.cmake)
 
 # UBX_BLOCKS: the block folders to build (default: every folder under
 # blocks/). Setting it lets one part be built while another is in progress.

@@ -42,6 +42,19 @@
 static const char *const launch_level_names[] = { "EMERG", "ALERT", "CRIT", "ERR",
 	"WARN", "NOTICE", "INFO", "DEBUG" };
 
+/* Writes s to f with its control bytes (0x00-0x1f, 0x7f) as \DDD. */
+static void launch_print_escaped(FILE *f, const char *s)
+{
+	for (; *s; s++) {
+		unsigned char c = (unsigned char)*s;
+
+		if (c < 0x20 || c == 0x7f)
+			fprintf(f, "\\%03u", c);
+		else
+			fputc(c, f);
+	}
+}
+
 /* Log sink: one line per message on stderr, unless the message's level is
  * above *ctx (an int, the highest level printed). Never fails. */
 static void launch_log_sink(void *ctx, int level, const char *src, const char *msg,
@@ -51,8 +64,12 @@ static void launch_log_sink(void *ctx, int level, const char *src, const char *m
 
 	if (level > *(const int *)ctx)
 		return;
-	fprintf(stderr, "[%lld.%06lld] %s %s: %s\n", (long long)ts->sec, (long long)(ts->nsec / 1000),
-		lname, src ? src : "", msg);
+	fprintf(stderr, "[%lld.%06lld] %s ", (long long)ts->sec, (long long)(ts->nsec / 1000), lname);
+	/* a block's message may quote a file's bytes: control bytes as \DDD */
+	launch_print_escaped(stderr, src ? src : "");
+	fputs(": ", stderr);
+	launch_print_escaped(stderr, msg);
+	fputc('\n', stderr);
 }
 
 /* The node argument of the host functions: NULL when nil or 0. */

@@ -36,3 +36,8 @@ function(ubx_lua_register_run_examples)
   endif()
 endfunction()
 cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL ubx_lua_register_run_examples)
+
+# The JSON reader under libFuzzer, through LuaJIT (sanitizer build only).
+ubx_add_fuzzer(json_read SOURCES tests/fuzz_json_read.c LIBS PkgConfig::LUAJIT
+  DEFINES UBX_FUZZ_LUA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/json_read")

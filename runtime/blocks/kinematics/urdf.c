@@ -58,9 +58,22 @@ static void urdf_fail(struct urdf_parse *ps, int code, long line, const char *fm
 	n = line > 0 ? snprintf(ps->err, ps->size, "%s:%ld: ", ps->m->path, line)
 		     : snprintf(ps->err, ps->size, "%s: ", ps->m->path);
 	if (n >= 0 && (size_t)n < ps->size) {
+		char msg[512];
+		size_t o = (size_t)n;
+
 		va_start(ap, fmt);
-		vsnprintf(ps->err + n, ps->size - (size_t)n, fmt, ap);
+		vsnprintf(msg, sizeof(msg), fmt, ap);
 		va_end(ap);
+		/* names from the file may hold control bytes: \DDD, one line */
+		for (const char *c = msg; *c && o + 5 < ps->size; c++) {
+			unsigned char b = (unsigned char)*c;
+
+			if (b < 0x20 || b == 0x7f)
+				o += (size_t)snprintf(ps->err + o, ps->size - o, "\\%03u", b);
+			else
+				ps->err[o++] = (char)b;
+		}
+		ps->err[o] = '\0';
 	}
 	if (ps->xp)
 		XML_StopParser(ps->xp, XML_FALSE);
@@ -131,32 +144,45 @@ static size_t urdf_hash(const char *s)
 	return (size_t)h;
 }
 
+/* The name of entry i of a model's links or joints. */
+typedef const char *(*urdf_name_fn)(const struct urdf_model *m, size_t i);
+
+static const char *urdf_link_name(const struct urdf_model *m, size_t i)
+{
+	return m->links[i].name;
+}
+
+static const char *urdf_joint_name(const struct urdf_model *m, size_t i)
+{
+	return m->joints[i].name;
+}
+
 /* The slot of `name` in idx (its entry, or the free slot where it would
- * go); names[i] is entry i's name. idx must have room (cap > 0). */
-static size_t *urdf_index_slot(const struct urdf_index *idx, const char *name, char *const *names,
-	size_t stride)
+ * go); name_of(m, i) is entry i's name. idx must have room (cap > 0). */
+static size_t *urdf_index_slot(const struct urdf_index *idx, const char *name, const struct urdf_model *m,
+	urdf_name_fn name_of)
 {
 	size_t k = urdf_hash(name) & (idx->cap - 1);
 
 	for (;; k = (k + 1) & (idx->cap - 1)) {
 		size_t e = idx->slots[k];
 
-		if (!e || strcmp(*(char *const *)((const char *)names + (e - 1) * stride), name) == 0)
+		if (!e || strcmp(name_of(m, e - 1), name) == 0)
 			return &idx->slots[k];
 	}
 }
 
-/* The index of `name` in the array `names` (stride bytes apart) through
- * idx, or -1. */
-static long urdf_index_find(const struct urdf_index *idx, const char *name, char *const *names, size_t stride)
+/* The index of the entry called `name` through idx, or -1. */
+static long urdf_index_find(const struct urdf_index *idx, const char *name, const struct urdf_model *m,
+	urdf_name_fn name_of)
 {
-	size_t e = idx->cap ? *urdf_index_slot(idx, name, names, stride) : 0;
+	size_t e = idx->cap ? *urdf_index_slot(idx, name, m, name_of) : 0;
 
 	return e ? (long)(e - 1) : -1;
 }
 
-/* Adds entry i (not in idx yet) named names[i]. Returns 0, -1 out of memory. */
-static int urdf_index_add(struct urdf_index *idx, size_t i, char *const *names, size_t stride)
+/* Adds entry i (not in idx yet). Returns 0, -1 out of memory. */
+static int urdf_index_add(struct urdf_index *idx, size_t i, const struct urdf_model *m, urdf_name_fn name_of)
 {
 	if (2 * (idx->count + 1) > idx->cap) {
 		struct urdf_index grown = { NULL, idx->cap ? 2 * idx->cap : 64, 0 };
@@ -168,20 +194,19 @@ static int urdf_index_add(struct urdf_index *idx, size_t i, char *const *names, 
 			size_t e = idx->slots[k];
 
 			if (e)
-				*urdf_index_slot(&grown, *(char *const *)((const char *)names + (e - 1) * stride),
-					names, stride) = e;
+				*urdf_index_slot(&grown, name_of(m, e - 1), m, name_of) = e;
 		}
 		grown.count = idx->count;
 		free(idx->slots);
 		*idx = grown;
 	}
-	*urdf_index_slot(idx, *(char *const *)((const char *)names + i * stride), names, stride) = i + 1;
+	*urdf_index_slot(idx, name_of(m, i), m, name_of) = i + 1;
 	idx->count++;
 	return 0;
 }
 
-#define URDF_LINK_NAMES(m) (&(m)->links[0].name), sizeof(struct urdf_link)
-#define URDF_JOINT_NAMES(m) (&(m)->joints[0].name), sizeof(struct urdf_joint)
+#define URDF_LINK_NAMES(m) (m), urdf_link_name
+#define URDF_JOINT_NAMES(m) (m), urdf_joint_name
 
 /* A <link> under <robot>. Fails (recorded) without a name, for a name
  * defined before, or when out of memory. */

@@ -44,3 +44,7 @@ if(NOT UBX_BLOCKS AND TARGET ubx-launch)
   set_tests_properties(robot_can_example_validate PROPERTIES
     WORKING_DIRECTORY "${UBX_RCAN_EXAMPLE}" ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}" TIMEOUT 60)
 endif()
+
+# The wire protocol's decoding under libFuzzer (sanitizer build only).
+ubx_add_fuzzer(can_pdo SOURCES fuzz_can_pdo.c can_pdo.c
+  CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/can_pdo")

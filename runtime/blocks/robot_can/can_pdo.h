@@ -54,7 +54,7 @@ enum can_pdo_bus {
 
 /* A decoded frame from a node. */
 struct can_pdo_msg {
-	int node;             /* 1..127, valid unless kind is CAN_PDO_OTHER */
+	int node;             /* 1..127, valid for FEEDBACK, MALFORMED and EMERGENCY */
 	int32_t pos;          /* CAN_PDO_FEEDBACK: position counts */
 	int32_t vel;          /* CAN_PDO_FEEDBACK: velocity counts */
 	uint16_t emcy;        /* CAN_PDO_EMERGENCY: the error code (CAN_PDO_EMCY_NO_CODE without one) */

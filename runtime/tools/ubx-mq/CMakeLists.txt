@@ -32,3 +32,13 @@ if(TARGET ubx-launch AND UBX_MQ_LAUNCH_OK)
   set_tests_properties(test_ubx_mq_launch PROPERTIES
     ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}" TIMEOUT 120 LABELS mqueue)
 endif()
+
+# libFuzzer harnesses of the JSON reader and the value encoding (sanitizer
+# build only), each with its seed corpus under fuzz/.
+ubx_add_fuzzer(mq_json SOURCES fuzz_json.c json_parse.c json_print.c LIBS m
+  CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/json")
+ubx_add_fuzzer(value_json SOURCES fuzz_value_json.c json_parse.c json_print.c value_json.c LIBS ubx m
+  CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/value_json")
+if(TARGET fuzz_value_json)
+  set_tests_properties(fuzz_value_json PROPERTIES ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}")
+endif()

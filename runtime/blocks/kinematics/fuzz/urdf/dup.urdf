@@ -1,0 +1,2 @@
+<robot>
+<link name="a"/><link name="a"/></robot>

@@ -1,0 +1,1 @@
+<robot><joint name="j" type="prismatic"><parent link="a"/><child link="a"/><mimic joint="k"/></joint><link name="a"/></robot>
