@@ -52,6 +52,9 @@ export type BlockNodeData = {
   removed?: boolean;
   /** Some of its configuration is set above its own system (see gestures.markOverridden). */
   overridden?: boolean;
+  /** Where a cycle of its top trigger steps it (`3`, `trig·3`), and said in words (see triggerMarks.markSteps). */
+  step?: string;
+  stepTitle?: string;
 };
 /** A subsystem: expanded, it holds its nodes; collapsed, it stands for them (`blocks` of them) with one handle each side. */
 export type GroupNodeData = { path: string; label: string; collapsed: boolean; blocks: number };

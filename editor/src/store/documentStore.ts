@@ -40,6 +40,8 @@ export interface DocumentStore extends DocumentEditing {
   changeSelection(changes: readonly { element: SelectionElement; selected: boolean }[]): void;
   /** Selects every block the canvas draws, every subsystem and every connection. */
   selectAll(): void;
+  /** Whether the canvas draws the trigger relations as dotted edges. */
+  setShowTriggers(on: boolean): void;
   /** Collapses an expanded subsystem, expands a collapsed one; a path that is no subsystem of the flat model changes nothing. */
   toggleCollapsed(path: string): void;
   /** Shows a line of an opened file (undefined: closes the view); a file that is not one of `texts` shows nothing. */
@@ -83,7 +85,16 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
   const read = async (roots: readonly string[], how: ReadHow): Promise<void> => {
     const root = roots.join(',');
     const mine = ++opening;
-    set({ ...EMPTY_STATE, status: 'loading', roots, root, catalog: state.catalog, catalogProblems: state.catalogProblems, opened: state.opened + 1 });
+    set({
+      ...EMPTY_STATE,
+      status: 'loading',
+      roots,
+      root,
+      catalog: state.catalog,
+      catalogProblems: state.catalogProblems,
+      opened: state.opened + 1,
+      showTriggers: state.showTriggers,
+    });
     const cat = await catalogNow();
     const done = (next: Partial<DocumentState>): void => {
       if (mine === opening) set({ catalog: state.catalog ?? cat.catalog, catalogProblems: cat.problems, ...next });
@@ -139,6 +150,9 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     open: (opened) => {
       const roots = typeof opened === 'string' ? [opened] : [...opened];
       return read(roots, { origin: roots.join(',') });
+    },
+    setShowTriggers(on) {
+      set({ showTriggers: on });
     },
     toggleCollapsed(path) {
       const isMount = path !== '' && state.flat?.blocks.some((b) => b.name.startsWith(`${path}/`)) === true;

@@ -147,6 +147,8 @@ export interface DocumentState {
   deploy: DeployDocument | undefined;
   /** The canvas draws the root with the deploy document merged. */
   showDeployed: boolean;
+  /** The canvas draws the trigger relations (trig -> what its chain steps) as dotted edges; kept from one document to the next. */
+  showTriggers: boolean;
   /**
    * How many documents the store has shown (each file opened, new system, restore and discard counts one): what a
    * component holds for one document (a draft, a form, a reason) is keyed by it, so none of it stays for the next.
@@ -186,5 +188,6 @@ export const EMPTY_STATE: DocumentState = {
   refusal: undefined,
   deploy: undefined,
   showDeployed: false,
+  showTriggers: false,
   opened: 0,
 };

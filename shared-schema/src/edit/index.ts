@@ -9,6 +9,7 @@ export * from './configs.js';
 export * from './connections.js';
 export * from './restore.js';
 export * from './chains.js';
+export * from './stepOrder.js';
 export * from './nodeConfigs.js';
 export * from './commands.js';
 export * from './valueInput.js';

@@ -12,11 +12,15 @@
 // document, a spinner shows and the last graph laid out stays drawn; only
 // the nodes and edges in view are rendered, and those that did not change
 // keep their objects (keepUnchanged), so an edit re-renders what it changed.
-import { Background, Controls, MiniMap, ReactFlow, type EdgeChange, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
+// Each block a trigger steps shows its place in the cycle; a toggle draws
+// the trigger relations as dotted edges (canvas/triggerMarks.ts).
+import { Background, Controls, MiniMap, Panel, ReactFlow, type EdgeChange, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
+import { stepOrder, type FlatModel } from '@usc/shared-schema';
 import { useEffect, useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
 import { canvasGraph, connectCommand, handlePair, placeNodes } from '../../canvas/gestures';
 import { blockNodeId, groupNodeId, type CanvasEdge, type CanvasGraph, type CanvasNode } from '../../canvas/layout';
+import { markSteps, triggerEdges } from '../../canvas/triggerMarks';
 import { keepUnchanged } from '../../canvas/unchanged';
 import type { DocumentStore } from '../../store/documentStore';
 import type { DocumentState, SelectionElement } from '../../store/state';
@@ -29,6 +33,7 @@ import { layoutRunner, useLayoutVersion } from './useLevelLayout';
 /** The least zoom: "fit view" shows every node of a 4,000-block system (about 0.06 on a laptop's screen). */
 export const MIN_ZOOM = 0.02;
 const NO_GRAPH: CanvasGraph = { nodes: [], edges: [] };
+const EMPTY_FLAT: FlatModel = { version: 1, imports: [], blocks: [], node_configurations: {}, configurations: [], connections: [] };
 /** Hidden nodes (under the overview) count: "fit view" frames every node. */
 const FIT = { padding: 0.05, maxZoom: 1.2, minZoom: MIN_ZOOM, includeHiddenNodes: true };
 
@@ -54,7 +59,10 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   const lastSettled = useRef<{ key: string; graph: CanvasGraph }>({ key: '', graph: NO_GRAPH });
   if (settled) lastSettled.current = { key: flowKey, graph: laidOut };
   const graph = settled ? laidOut : lastSettled.current.key === flowKey ? lastSettled.current.graph : NO_GRAPH;
-  const placed = useMemo(() => placeNodes(graph.nodes, { ...doc.layout, ...moving }), [graph, doc.layout, moving]);
+  // The step order of the model drawn (a number on each stepped block; the trigger relations on request).
+  const order = useMemo(() => stepOrder(doc.flat ?? EMPTY_FLAT, doc.catalog), [doc.flat, doc.catalog]);
+  const placed = useMemo(() => markSteps(placeNodes(graph.nodes, { ...doc.layout, ...moving }), order), [graph, doc.layout, moving, order]);
+  const triggers = useMemo(() => (doc.showTriggers ? triggerEdges(placed, order, doc.collapsed) : []), [doc.showTriggers, placed, order, doc.collapsed]);
   const selection = doc.selection;
   const shownNodes = useRef<CanvasNode[]>([]);
   const nodes = useMemo(() => {
@@ -67,13 +75,13 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   const shownEdges = useRef<CanvasEdge[]>([]);
   const edges = useMemo(
     () =>
-      (shownEdges.current = keepUnchanged(
-        shownEdges.current,
-        graph.edges.map((e) =>
+      (shownEdges.current = keepUnchanged(shownEdges.current, [
+        ...graph.edges.map((e) =>
           e.data !== undefined && isSelected(selection, { kind: 'connection', src: e.data.src, tgt: e.data.tgt }) ? { ...e, selected: true } : e,
         ),
-      )),
-    [graph, selection],
+        ...triggers,
+      ])),
+    [graph, selection, triggers],
   );
   // Zoomed out over a large system, an overview draws the nodes and edges (React Flow keeps them, hidden).
   const [zoomedOut, setZoomedOut] = useState(false);
@@ -205,6 +213,12 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
         minZoom={MIN_ZOOM}
       >
         <Background />
+        <Panel position="top-left" className="canvas-toggles">
+          <label title="dotted edges from each trig to the blocks and trigs its chain steps; the numbers are the order one cycle steps them">
+            <input type="checkbox" data-testid="show-triggers" checked={doc.showTriggers} onChange={(e) => store.setShowTriggers(e.target.checked)} /> trigger
+            relations
+          </label>
+        </Panel>
         <Controls showInteractive={false} fitViewOptions={FIT} />
         {overview ? <Overview boxes={boxes} edges={edges} /> : <MiniMap pannable zoomable style={{ width: 160, height: 100 }} />}
       </ReactFlow>

@@ -7,6 +7,7 @@
 // name and its handles only: far fewer elements to paint while panning.
 import { Handle, Position, useStore, type NodeProps } from '@xyflow/react';
 import { FAR_ZOOM } from './Overview';
+import { STEPPED_HANDLE, STEPS_HANDLE } from '../../canvas/triggerMarks';
 import {
   BLOCK_IN,
   BLOCK_OUT,
@@ -83,6 +84,11 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
         </button>
       )}
       <div className="block-title">{data.label}</div>
+      {data.step !== undefined && (
+        <span className="step-badge" data-testid="step-order" title={data.stepTitle}>
+          {data.step}
+        </span>
+      )}
       {!far && <div className="block-type">{data.type}</div>}
       {!small && !far && (
         <div className="block-from">
@@ -102,7 +108,18 @@ export function BlockNode({ data, selected }: NodeProps<BlockNodeType>) {
         <PortRow key={`out:${p.name}`} port={p} index={i} side="out" far={far} />
       ))}
       {data.blockHandles && <BlockHandles />}
+      <StepHandles />
     </div>
+  );
+}
+
+/** Where trigger relations (dotted, drawn on request) leave a trig and reach what it steps; not for connecting. */
+function StepHandles() {
+  return (
+    <>
+      <Handle type="source" position={Position.Bottom} id={STEPS_HANDLE} isConnectable={false} className="step-handle" />
+      <Handle type="target" position={Position.Top} id={STEPPED_HANDLE} isConnectable={false} className="step-handle" />
+    </>
   );
 }
 
