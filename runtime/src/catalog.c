@@ -249,6 +249,8 @@ static void catalog_config(struct json *j, const ubx_proto_config_t *pc)
 	json_str(j, "doc", pc->doc ? pc->doc : "");
 	if (pc->attrs & UBX_CONFIG_CONST)
 		json_true(j, "const");
+	if (pc->attrs & UBX_CONFIG_FILE)
+		json_true(j, "file");
 	json_opt_str(j, "type_config", pc->type_config);
 	json_opt_str(j, "len_config", pc->len_config);
 	json_opt_str(j, "count_config", pc->count_config);

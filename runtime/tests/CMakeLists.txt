@@ -9,7 +9,7 @@ if(TARGET ubx-launch)
   get_filename_component(UBX_REPO_ROOT "${CMAKE_SOURCE_DIR}/.." ABSOLUTE)
   set(UBX_LAUNCH_TEST_ENV
     "UBX_BUILD=${UBX_OUTPUT_DIR}" "UBX_ROOT=${UBX_REPO_ROOT}" "UBX_MODULES=${UBX_MODULE_DIR}")
-  set(UBX_LAUNCH_TESTS bad lifecycle validate mlockall)
+  set(UBX_LAUNCH_TESTS bad lifecycle validate mlockall file_paths)
   if(EXISTS "${UBX_REPO_ROOT}/shared-schema/vectors")
     list(APPEND UBX_LAUNCH_TESTS vectors)
   endif()

@@ -48,6 +48,8 @@ export const CatalogConfigSchema = z.looseObject({
   max: z.number().int().nonnegative().optional(),
   /** Refused while the block is active. */
   const: z.boolean().optional(),
+  /** The value names an input file: resolved against the folder of the file that set it (rule book 4.9). */
+  file: z.boolean().optional(),
   /** The value's type is named by that config; exists only once it is set. */
   type_config: z.string().optional(),
   /** The value's max length is that integer config's value. */

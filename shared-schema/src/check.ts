@@ -11,6 +11,12 @@ import { parsePortRef } from './names.js';
 
 export interface CheckOptions {
   werror?: boolean | undefined;
+  /**
+   * Whether the input file a file config names (its value as compose()
+   * resolved it, rule book 4.9) can be read: the runtime's -validate opens
+   * it, the editor asks the served tree. Without, such files are not checked.
+   */
+  readable?: ((path: string) => boolean) | undefined;
   /** Positions of flat elements (compose() gives them); without, messages carry none. */
   positions?:
     | {
@@ -256,8 +262,19 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
         add('config-value', cwhere, `${head}: config '${key}' needs '${c.type_config}' to be set`, subject);
         continue;
       }
-      const problem = configProblem(c, config[key] as JsonValue, shaping);
+      const value = config[key] as JsonValue;
+      const problem = configProblem(c, value, shaping);
       if (problem !== undefined) add('config-value', cwhere, `${head}: config '${key}': ${problem}`, subject);
+      else if (
+        c.file === true &&
+        options.readable !== undefined &&
+        typeof value === 'string' &&
+        value !== '' &&
+        !value.startsWith('&') &&
+        !options.readable(value)
+      ) {
+        add('config-file', cwhere, `${head}: config '${key}': cannot read file '${value}'`, subject);
+      }
     }
     for (const c of [...proto.configs].sort((x, y) => compareBytes(x.name, y.name))) {
       if ((c.min ?? 0) >= 1 && c.type_config === undefined && c.count_config === undefined && config[c.name] === undefined) {

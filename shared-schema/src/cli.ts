@@ -7,7 +7,7 @@ import { formatDiagnostic, hasErrors, type Diagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
 import { isAbsolute, join } from 'node:path';
-import { nodeFiles } from './node/files.js';
+import { nodeFiles, nodeReadable } from './node/files.js';
 import { executablePlugins } from './node/plugins.js';
 import { readModel } from './usc-reader.js';
 import { writeJsonModel, writeUsc } from './usc-writer.js';
@@ -102,6 +102,7 @@ export async function main(argv: readonly string[], io: CliIo): Promise<number> 
   );
   const options = {
     catalog,
+    readable: nodeReadable(io.cwd),
     werror: args.werror,
     searchPath,
     print: (l: string) => io.err(`${l}\n`),

@@ -18,6 +18,7 @@ import type { FlatConnection, FlatModel } from './flat.js';
 import { isAtOrBelow, joinFqn, parsePortRef, pathDepth } from './names.js';
 import { SchedulePluginError, type SchedulePlugin, type ScheduleRequest } from './plugin.js';
 import { dataflow } from './schedule.js';
+import { resolveFileConfigs } from './fileConfigs.js';
 import type { ModelFile, ModelFiles } from './usc-reader.js';
 import type { Block, ConfigMap, Connection, Schedule, System } from './system.js';
 
@@ -582,7 +583,18 @@ export function compose(roots: string | readonly string[], files: ModelFiles, op
     checkCatalogFree(c, nodeWinners);
     const flat = (): FlatModel => buildFlat(c, resolved, nodeWinners);
     runSchedules(c, resolved, flat(), options, schedules);
-    return finish(undefined, flat());
+    const f = flat();
+    // input files named by configs: relative to the file that set them (4.9)
+    const fileOf = (w: Where | undefined): string | undefined => w?.file;
+    return finish(
+      undefined,
+      options.catalog === undefined
+        ? f
+        : resolveFileConfigs(f, options.catalog, {
+            configuration: (name, key) => fileOf(positions.configuration(name, key)),
+            connection: (src, tgt) => fileOf(positions.connection(src, tgt)),
+          }),
+    );
   } catch (e) {
     if (e instanceof Stop) return finish(e.diag);
     throw e;

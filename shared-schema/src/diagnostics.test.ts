@@ -113,6 +113,14 @@ const cases: Record<DiagnosticCode, Case> = {
     files: { 'system.usc': sys(`${MD}\nblocks = { { name = "t", type = "ubx/trig" } },\nconfigurations = { { name = "t", config = { num_chains = 0.5 } } },`) },
     options: { catalog },
   },
+  'config-file': {
+    files: {
+      'system.usc': sys(
+        `imports = { "stdtypes", "kinematics" },\nblocks = { { name = "k", type = "ubx/kinematics" } },\nconfigurations = { { name = "k", config = { num_joints = 3, model = "nope.urdf" } } },`,
+      ),
+    },
+    options: { catalog, readable: () => false },
+  },
   'unknown-port': {
     files: {
       'system.usc': sys(

@@ -49,6 +49,7 @@ export const DIAGNOSTIC_CODES = {
   'unknown-config': 'error',
   'required-config': 'error',
   'config-value': 'error',
+  'config-file': 'error',
   'unknown-port': 'error',
   'port-direction': 'error',
   'port-mismatch': 'error',

@@ -10,6 +10,8 @@ import { readModel, type ModelFiles, type ReadOptions } from './usc-reader.js';
 
 export interface FlattenOptions extends ReadOptions, ComposeOptions {
   catalog?: Catalog | undefined;
+  /** Whether an input file a file config names can be read (check's `readable`; the CLI reads the disk). */
+  readable?: ((path: string) => boolean) | undefined;
 }
 
 export interface FlattenResult {
@@ -31,7 +33,10 @@ export async function flattenFiles(roots: readonly string[], provider: FileProvi
   const composed = compose(read.roots, read.files, options);
   let diagnostics = composed.diagnostics;
   if (composed.flat !== undefined && options.catalog !== undefined) {
-    diagnostics = [...diagnostics, ...check(composed.flat, options.catalog, { werror: options.werror, positions: composed.positions })];
+    diagnostics = [
+      ...diagnostics,
+      ...check(composed.flat, options.catalog, { werror: options.werror, positions: composed.positions, readable: options.readable }),
+    ];
   }
   const flat = hasErrors(diagnostics) ? undefined : composed.flat;
   return { flat, diagnostics: ordered(diagnostics), files: read.files };

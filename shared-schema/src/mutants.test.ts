@@ -15,7 +15,7 @@ import { CatalogSchema, type Catalog } from './catalog.js';
 import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
-import { nodeFiles } from './node/files.js';
+import { nodeFiles, nodeReadable } from './node/files.js';
 import type { System } from './system.js';
 import { writeUsc } from './usc-writer.js';
 
@@ -98,7 +98,7 @@ function runtimeAnswers(work: string, models: readonly Mutant[]): string[] {
 
 /** Our answer in the driver's form, normalized where the VMs may differ. */
 async function ourAnswer(m: Mutant, catalog: Catalog): Promise<{ answer: string; luaError: boolean }> {
-  const mine = await flattenFiles(m.files, nodeFiles(m.dir), { catalog });
+  const mine = await flattenFiles(m.files, nodeFiles(m.dir), { catalog, readable: nodeReadable(m.dir) });
   const first = mine.diagnostics.find((d) => d.severity === 'error');
   const answer =
     first === undefined && mine.flat !== undefined ? `OK\n${flatToJson(mine.flat)}` : `ERR\n${first === undefined ? '' : formatDiagnostic(first)}\n`;

@@ -14,7 +14,7 @@ import { CatalogSchema } from './catalog.js';
 import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
-import { nodeFiles } from './node/files.js';
+import { nodeFiles, nodeReadable } from './node/files.js';
 import type { JsonValue } from './canonical.js';
 import type { System } from './system.js';
 import { writeUsc } from './usc-writer.js';
@@ -53,7 +53,7 @@ const rt = runner();
 const catalog = existsSync(catalogPath) ? CatalogSchema.parse(JSON.parse(readFileSync(catalogPath, 'utf8'))) : undefined;
 
 async function ours(cwd: string, files: string[]): Promise<{ ok: boolean; out: string }> {
-  const r = await flattenFiles(files, nodeFiles(cwd), { catalog });
+  const r = await flattenFiles(files, nodeFiles(cwd), { catalog, readable: nodeReadable(cwd) });
   const first = r.diagnostics.find((d) => d.severity === 'error');
   if (first !== undefined || r.flat === undefined) return { ok: false, out: first === undefined ? '' : formatDiagnostic(first) };
   return { ok: true, out: flatToJson(r.flat) };

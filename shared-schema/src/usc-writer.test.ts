@@ -5,6 +5,7 @@ import { fileURLToPath } from 'node:url';
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import type { JsonValue } from './canonical.js';
+import { CatalogSchema } from './catalog.js';
 import { memoryFiles } from './paths.js';
 import { normalizeSystem, SystemSchema, type System } from './system.js';
 import { readModel } from './usc-reader.js';
@@ -13,6 +14,8 @@ import { flattenFiles } from './flatten.js';
 import { nodeFiles } from './node/files.js';
 import { luaString, writeJsonModel, writeUsc } from './usc-writer.js';
 import { validateShape } from './validate.js';
+
+const catalog = CatalogSchema.parse(JSON.parse(readFileSync(join(dirname(fileURLToPath(import.meta.url)), '../../examples/catalog.json'), 'utf8')));
 
 async function readBack(text: string): Promise<System> {
   const r = await readModel(['system.usc'], memoryFiles({ 'system.usc': text, 'lib/x.usc': 'return bd.system {}' }));
@@ -160,7 +163,8 @@ describe('usc writer on the vectors', () => {
         for (const f of Object.values(read.files)) {
           writeFileSync(join(dir, f.path), f.kind === 'usc' ? writeUsc(f.system) : writeJsonModel(f.system));
         }
-        const r = await flattenFiles(args, nodeFiles(dir));
+        // with the catalog the vectors are made with (it resolves input file paths, rule book 4.9)
+        const r = await flattenFiles(args, nodeFiles(dir), { catalog });
         expect(r.flat === undefined ? r.diagnostics : flatToJson(r.flat), name).toEqual(readFileSync(join(src, 'expected.json'), 'utf8'));
         checked++;
       }

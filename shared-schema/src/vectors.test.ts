@@ -9,7 +9,7 @@ import { CatalogSchema, type Catalog } from './catalog.js';
 import { formatDiagnostic, type Diagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
-import { nodeFiles } from './node/files.js';
+import { nodeFiles, nodeReadable } from './node/files.js';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const vectorsDir = resolve(here, '../vectors');
@@ -43,7 +43,7 @@ export async function runVector(dir: string): Promise<{ output: string; error: b
     catalogFile !== undefined
       ? catalogAt(resolve(dir, catalogFile))
       : (catalogAt(join(repo, 'examples/catalog.json')) ?? catalogAt(join(repo, 'runtime/lua/tests/fixtures/catalog.json')));
-  const r = await flattenFiles(args, nodeFiles(dir), { catalog });
+  const r = await flattenFiles(args, nodeFiles(dir), { catalog, readable: nodeReadable(dir) });
   const warned = r.diagnostics.filter((d) => d.severity === 'warning');
   const byText = new Map(warned.map((d) => [formatDiagnostic(d), d]));
   const warnings = warned.map((d) => formatDiagnostic(d)).sort();

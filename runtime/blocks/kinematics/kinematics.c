@@ -1,7 +1,8 @@
 /* kinematics.c: ubx/kinematics, forward and damped least-squares inverse velocity kinematics of a serial chain read from a URDF file.
  *
- * Init reads the URDF (config model; a relative path is taken from the
- * working directory, as microblx does), picks the chain base_link ..
+ * Init reads the URDF (config model, an input file: the composition layer
+ * resolves a relative path against the folder of the usc file that set it,
+ * so the block opens what it is given), picks the chain base_link ..
  * tip_link and checks its movable joints against num_joints (which the
  * ports' lengths follow, so -validate and the editor know them without the
  * file). Each step then, without allocating:
@@ -50,7 +51,7 @@ struct kin_info {
 
 static const ubx_proto_config_t kin_configs[] = {
 	{ .name = "num_joints", .doc = "movable joints of the chain, 1..16 (required; must match the model)", .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "model", .doc = "URDF file (required; a relative path is taken from the working directory)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "model", .doc = "URDF file (required; a relative path is taken from the folder of the usc file that sets it)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST | UBX_CONFIG_FILE },
 	{ .name = "base_link", .doc = "first link of the chain: the frame of poses and twists (default: the root link)", .type_name = "char", .attrs = UBX_CONFIG_CONST },
 	{ .name = "tip_link", .doc = "end-effector link (default: the single leaf below base_link)", .type_name = "char", .attrs = UBX_CONFIG_CONST },
 	{ .name = "damping", .doc = "damped least-squares lambda, >= 0 (default 0.01)", .type_name = "double", .max = 1 },

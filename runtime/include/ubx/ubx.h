@@ -103,6 +103,10 @@ enum ubx_block_state {
 
 enum ubx_config_attr {
 	UBX_CONFIG_CONST = 1 << 0, /* refused while the block is active */
+	/* The value names an input file: a relative path is taken from the
+	 * folder of the usc file that set it (composition-rules section 4.9),
+	 * and -validate checks that it can be read. */
+	UBX_CONFIG_FILE = 1 << 1,
 };
 
 enum ubx_port_flag {

@@ -72,7 +72,7 @@ local function is_list(v)
 	return type(v) == "table" and json_write.table_kind(v) == "array"
 end
 
-local check_value
+local check_value, check_file
 
 -- Checks one element (not an array) of type `tname`; returns a problem or nil.
 local function check_elem(idx, v, tname, path, flen)
@@ -307,8 +307,27 @@ local function conn_where(c)
 	return "connection '" .. (end_of(c.src) or "nil") .. "' -> '" .. (end_of(c.tgt) or "nil") .. "': "
 end
 
+-- Whether the file at path can be read (a directory cannot).
+local function readable(path)
+	local f = io.open(path, "rb")
+	if not f then return false end
+	local _, err = f:read(1)
+	f:close()
+	return err == nil
+end
+
+-- Checks that the input file a file config k of block b names (its value
+-- v, resolved by flatten: rules section 4.9) can be read.
+function check_file(cx, b, pos, k, v)
+	if type(v) ~= "string" or v == "" or v:sub(1, 1) == "&" then return end
+	if not cx.readable(v) then
+		add(cx, "error", pos, block_where(b) .. "config '" .. k .. "': cannot read file '" .. v .. "'",
+			{ block = b.name, key = k }, "config-file")
+	end
+end
+
 -- Checks value v of config k (prototype c) of an element (where(el) names
--- it) with configuration cfg.
+-- it) with configuration cfg; returns true when it has no problem.
 local function check_config_value(cx, where, el, pos, cfg, c, k, v)
 	local tname, min, max = config_shape(c, cfg)
 	if type(tname) ~= "string" then return end -- its type_config has a bad value, reported there
@@ -330,6 +349,7 @@ local function check_config_value(cx, where, el, pos, cfg, c, k, v)
 	end
 	local p = check_value(cx.idx, v, tname, min, max, "")
 	if p then add(cx, "error", pos, where(el) .. "config '" .. k .. "': " .. p, config_subject(el, k), "config-value") end
+	return p == nil
 end
 
 -- The required configs of a block type (min >= 1, a fixed type), sorted;
@@ -360,8 +380,8 @@ local function check_block_config(cx, b, proto, pos, cfg, shp, unres, k)
 	elseif c.type_config and not type_set(shp[c.type_config]) then
 		add(cx, "error", kpos, block_where(b) .. "config '" .. k .. "' needs '" .. c.type_config .. "' to be set",
 			{ block = b.name, key = k }, "config-value")
-	else
-		check_config_value(cx, block_where, b, kpos, shp, c, k, cfg[k])
+	elseif check_config_value(cx, block_where, b, kpos, shp, c, k, cfg[k]) and c.file then
+		check_file(cx, b, kpos, k, cfg[k])
 	end
 end
 
@@ -491,12 +511,15 @@ local function check_unconnected(cx, b, checks)
 end
 
 -- Checks the flat model against the catalog. opts: werror, checks (a set:
--- unconn_inports, unconn_outports). Returns the diagnostics.
+-- unconn_inports, unconn_outports), readable (path -> whether the input
+-- file a file config names can be read; default: opened and read here,
+-- relative to the working directory). Returns the diagnostics.
 function M.check(flat, catalog, opts)
 	opts = opts or {}
 	local checks = opts.checks or {}
 	local unconn = checks.unconn_inports or checks.unconn_outports
 	local cx = { flat = flat, idx = M.index(catalog), diags = {}, imports = {}, cfgs = {}, cfg_pos = {},
+		readable = opts.readable or readable,
 		shapes = {}, unresolved = {}, blocks = {}, connected = unconn and {} or nil }
 	for _, i in ipairs(flat.imports or {}) do cx.imports[i] = true end
 	for _, c in ipairs(flat.configurations or {}) do

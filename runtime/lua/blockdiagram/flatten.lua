@@ -892,6 +892,8 @@ function M.flatten(files, opts)
 		return nil, diags
 	end
 	if opts.werror and diag.has_errors(diags) then return nil, diags end
+	-- input files named by configs: relative to the file that set them (4.9)
+	if opts.catalog then require("blockdiagram.file_configs").resolve(res, opts.catalog) end
 	return res, diags
 end
 

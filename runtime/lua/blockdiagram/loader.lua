@@ -31,6 +31,7 @@ function M.normalize(p)
 	for seg in p:gmatch("[^/]+") do
 		if seg == ".." and #out > 0 and out[#out] ~= ".." then
 			out[#out] = nil
+		elseif seg == ".." and abs then -- "/.." is "/"
 		elseif seg ~= "." and seg ~= "" then
 			out[#out + 1] = seg
 		end

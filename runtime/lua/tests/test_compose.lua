@@ -376,6 +376,16 @@ t.case("bd.check: unconnected ports on request, werror", function()
 	t.rmtree(d)
 end)
 
+t.case("file configs: the path rule (the same cases as shared-schema's fileConfigs.test.ts)", function()
+	local join = require("blockdiagram.file_configs").join
+	t.eq(join("lib/arm.usc", "models/a.urdf"), "lib/models/a.urdf")
+	t.eq(join("arm.usc", "./models/../a.urdf"), "a.urdf")
+	t.eq(join("../lib/arm.usc", "../m.urdf"), "../m.urdf")
+	t.eq(join("/opt/lib/arm.usc", "m.urdf"), "/opt/lib/m.urdf")
+	t.eq(join("/arm.usc", "../../m.urdf"), "/m.urdf")
+	t.eq(join("a//b/./c.usc", "m//x.urdf"), "a/b/m/x.urdf")
+end)
+
 t.case("diagnostics carry their subject and code as data", function()
 	local d = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "random", "math_double" },
   blocks = { { name = "r", type = "ubx/random" }, { name = "f", type = "ubx/math_double" } },

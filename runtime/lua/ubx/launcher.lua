@@ -353,6 +353,9 @@ function M.main(args)
     end
     if report(diags, o.werror) > 0 then return finish(1) end
   end
+  -- input files named by configs, relative to the file that set them (the
+  -- flatten without the catalog could not tell which configs name files)
+  require("blockdiagram.file_configs").resolve(flat, catalog)
   local cdiags = bd.check(flat, catalog, { werror = o.werror, checks = o.checks })
   if report(cdiags, o.werror) > 0 then return finish(1) end
   -- A signal in a phase after loading is seen at the phase's end: the

@@ -1,6 +1,6 @@
 // A FileProvider over the local file system, for Node (the CLI, tests):
 // paths are resolved against `base` (the directory the tool runs in).
-import { readFileSync, statSync } from 'node:fs';
+import { accessSync, constants, readFileSync, statSync } from 'node:fs';
 import { isAbsolute, join } from 'node:path';
 import type { FileProvider } from '../paths.js';
 
@@ -15,5 +15,19 @@ export function nodeFiles(base: string = process.cwd()): FileProvider {
         return undefined;
       }
     },
+  };
+}
+
+/** Whether the file at `path` (resolved against `base`) is a regular file that can be read: what the runtime's -validate asks of an input file (check's `readable`). */
+export function nodeReadable(base: string = process.cwd()): (path: string) => boolean {
+  return (path) => {
+    const full = isAbsolute(path) ? path : join(base, path);
+    try {
+      if (!statSync(full).isFile()) return false;
+      accessSync(full, constants.R_OK);
+      return true;
+    } catch {
+      return false;
+    }
   };
 }
