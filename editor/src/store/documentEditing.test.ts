@@ -44,6 +44,24 @@ describe('editing the document', () => {
     expect(s.getState().flat?.configurations.find((c) => c.name === 'left/a/rnd')?.config['loglevel']).toBe(4);
   });
 
+  it('counts every document it shows (opened, new, discarded), so what components hold for one is keyed apart from the next', async () => {
+    const s = store();
+    await s.open('flat/pid/system.usc');
+    const first = s.getState().opened;
+    await s.open('flat/pid/system.usc');
+    expect(s.getState().opened).toBe(first + 1);
+    expect(s.apply({ kind: 'setConfig', block: 'plant', key: 'Ki', value: 0.3 })).toBeUndefined();
+    expect(s.getState().opened).toBe(first + 1);
+    s.discardLocal();
+    expect(s.getState().opened).toBe(first + 2);
+    s.newSystem();
+    expect(s.getState().opened).toBe(first + 3);
+    // The trigger relations setting is the user's, kept from one document to the next.
+    s.setShowTriggers(true);
+    await s.open('robot/robot_cart.usc');
+    expect(s.getState().showTriggers).toBe(true);
+  });
+
   it('keeps the document when a command is refused, and says why', async () => {
     const s = store();
     await s.open('flat/pid/system.usc');
