@@ -10,7 +10,7 @@
 // exported to an mqueue; both files exported into a fresh folder outside
 // examples/. There `ubx-launch -validate` exits 0, and a 2 s run moves the
 // arm: the pose read with ubx-mq changes.
-import { mkdtempSync, readFileSync } from 'node:fs';
+import { copyFileSync, mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { expect, test } from '@playwright/test';
@@ -18,8 +18,10 @@ import { DeployPage } from '../pages/DeployPage';
 import { EditorPage } from '../pages/EditorPage';
 import { examplesDir, launch, requireRuntime, runWatching } from '../pages/runtime';
 
-// Until model paths are read relative to the file that wrote them, the override names the model absolutely.
-const MODEL = path.join(examplesDir, 'robot/models/planar3.urdf');
+// The root's override names its model relative to the root's file, and the model is laid beside the export (a
+// relative input file is read from the folder of the file that set it; run from that folder, also from the working
+// directory): the exported folder is self-contained, wherever it is.
+const MODEL = 'planar3.urdf';
 // A pose of the planar arm's tool (z = 0.1, turned about z only) away from where init_jntpos puts it.
 const WAYPOINT = '{ 0.6, 0.5, 0.1, 0, 0, 0.6052, 0.7961 }';
 
@@ -113,10 +115,14 @@ test('the robot scenario by gestures: composed, overridden, scheduled, deployed,
   await deploy.exportTo(path.join(dir, 'deploy.usc'));
   const system = readFileSync(path.join(dir, 'untitled.usc'), 'utf8');
   expect(system).toContain('basic = bd.load("robot/robot_basic.usc")');
+  expect(system).toContain(`{ name = "basic/kin", config = { model = "${MODEL}" } }`);
   expect(system).toContain('{ src = "basic/kin.msr_ee_pose", tgt = "cart_tj.msr_pos" }');
   expect(system).toContain('{ src = "cart_tj.cmd_vel", tgt = "basic/kin.cmd_ee_twist" }');
   expect(system).toContain('{ name = "trig", config = { chain0 = { { b = "#cart_tj", num_steps = 1 }, { b = "#basic/trig", num_steps = 1 } } } }');
   expect(readFileSync(path.join(dir, 'deploy.usc'), 'utf8')).toContain('sched_policy = "SCHED_FIFO"');
+
+  // The user's model, beside the file that names it.
+  copyFileSync(path.join(examplesDir, 'robot/models/planar3.urdf'), path.join(dir, MODEL));
 
   const validated = launch(['-c', 'untitled.usc,deploy.usc', '-validate'], dir);
   expect(validated.stderr).toBe('');
