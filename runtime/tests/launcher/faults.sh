@@ -64,6 +64,7 @@ launch -t 1 -c "$pid_sys,$pid_dep"
 expect_rc 1 "the second instance"
 expect_err "is owned by the running process $first (another instance of this system?)" "second instance"
 kill -0 "$first" || fail "the first instance ended"
+"$MQ" list | grep -q " $first  /ubx:double:1:plant.out" || fail "ubx-mq list does not name the owner $first: $("$MQ" list)"
 [ -e "$plant_q" ] || fail "the second instance removed the first's queue"
 timeout 10 "$MQ" read plant.out -n 2 >/dev/null || fail "the first's queue gives no data"
 
@@ -78,6 +79,7 @@ expect_err "1e999 is beyond double (not finite; --allow-nonfinite writes it)" "w
 kill -KILL "$first"
 wait "$first" 2>/dev/null || true
 [ -e "$plant_q" ] || fail "SIGKILL: no queue left (the test needs one)"
+"$MQ" list | grep -q " none  /ubx:double:1:plant.out" || fail "ubx-mq list shows an owner of the stale queue: $("$MQ" list)"
 compgen -G "/dev/shm/ubx-log-*" >/dev/null || fail "SIGKILL: no log ring left (the test needs one)"
 capture timeout 20 "$MQ" read plant.out -n 30
 expect_rc 1 "read of a stale queue (124: it blocked)"

@@ -1,6 +1,7 @@
 /* main.c: ubx-mq, reading and writing the POSIX message queues of ubx/mqueue blocks from a shell.
  *
- *   ubx-mq list                  our queues: mq_id, type, data_len, messages
+ *   ubx-mq list                  our queues: mq_id, type, data_len, messages,
+ *                                the owner's PID
  *   ubx-mq read NAME [-n N]      each message as one line of JSON; ends
  *                                (exit 1) once the queue is empty and no
  *                                running process owns it any more
@@ -72,19 +73,26 @@ static int mq_cmd_list(void)
 	all = mq_find_all(&n);
 	if (!all && errno)
 		return mq_fail("%s: %s", mq_find_dir(), strerror(errno));
-	printf("%-32s %-28s %8s %9s  %s\n", "MQ_ID", "TYPE", "DATA_LEN", "MSGS", "QUEUE");
+	printf("%-32s %-28s %8s %9s %7s  %s\n", "MQ_ID", "TYPE", "DATA_LEN", "MSGS", "OWNER", "QUEUE");
 	for (size_t i = 0; i < n; i++) {
 		struct mq_attr attr;
-		char msgs[32] = "?";
+		char msgs[32] = "?", owner[24] = "?";
 		mqd_t q = mq_open(all[i].name, O_RDONLY | O_NONBLOCK);
 
 		if (q != (mqd_t)-1) {
+			pid_t pid = mq_owner_of(q);
+
 			if (mq_getattr(q, &attr) == 0)
 				snprintf(msgs, sizeof(msgs), "%ld/%ld", attr.mq_curmsgs, attr.mq_maxmsg);
+			/* "none": left by an instance that ended (docs/mqueue.md) */
+			if (pid > 0)
+				snprintf(owner, sizeof(owner), "%d", (int)pid);
+			else if (pid == 0)
+				snprintf(owner, sizeof(owner), "none");
 			mq_close(q);
 		}
-		printf("%-32s %-28s %8ld %9s  %s\n", all[i].mq_id, all[i].type_name, all[i].data_len, msgs,
-			all[i].name);
+		printf("%-32s %-28s %8ld %9s %7s  %s\n", all[i].mq_id, all[i].type_name, all[i].data_len, msgs,
+			owner, all[i].name);
 	}
 	free(all);
 	return 0;

@@ -81,7 +81,10 @@ static void test_doubles(ubx_node_t *nd, int pid)
 
 	BT_CHECK(run("list") == 0);
 	snprintf(line, sizeof(line), "/ubx:double:3:%s", id);
-	BT_CHECK(strstr(out, line) && strstr(out, "MQ_ID"));
+	BT_CHECK(strstr(out, line) && strstr(out, "MQ_ID") && strstr(out, "OWNER"));
+	/* the blocks of this process own the queue */
+	snprintf(line, sizeof(line), " %d  /ubx:double:3:%s", (int)getpid(), id);
+	BT_CHECK(strstr(out, line));
 
 	/* errors name the queue and exit 1 */
 	BT_CHECK(run("write %s '{\"min\": 1}'", id) == 1 && strstr(out, id) && strstr(out, "expected a number"));
