@@ -26,6 +26,17 @@ const apply = (root: System, c: Command) => {
   return applyCommand(doc, current, c, catalog);
 };
 
+/** A subsystem whose trig steps its one block. */
+const LEAF: System = {
+  imports: ['stdtypes', 'random', 'trig'],
+  blocks: [
+    { name: 'rnd', type: 'ubx/random' },
+    { name: 'trig', type: 'ubx/trig' },
+  ],
+  configurations: [{ name: 'trig', config: { chain0: [{ b: '#rnd', num_steps: 1 }] } }],
+};
+const leaf = modelFilesFrom({ 'leaf.usc': { system: LEAF } });
+
 describe('chain list helpers', () => {
   const items = [
     { block: 'a', num_steps: 1 },
@@ -143,15 +154,6 @@ describe('schedules', () => {
 });
 
 describe('a schedule over a subsystem whose trig is removed', () => {
-  const LEAF: System = {
-    imports: ['stdtypes', 'random', 'trig'],
-    blocks: [
-      { name: 'rnd', type: 'ubx/random' },
-      { name: 'trig', type: 'ubx/trig' },
-    ],
-    configurations: [{ name: 'trig', config: { chain0: [{ b: '#rnd', num_steps: 1 }] } }],
-  };
-  const leaf = modelFilesFrom({ 'leaf.usc': { system: LEAF } });
   const root: System = {
     subsystems: { l: { load: 'leaf.usc' } },
     blocks: [
@@ -186,15 +188,6 @@ describe('a schedule over a subsystem whose trig is removed', () => {
 });
 
 describe('a trigger stepping itself (the runtime refuses to start it)', () => {
-  const LEAF: System = {
-    imports: ['stdtypes', 'random', 'trig'],
-    blocks: [
-      { name: 'rnd', type: 'ubx/random' },
-      { name: 'trig', type: 'ubx/trig' },
-    ],
-    configurations: [{ name: 'trig', config: { chain0: [{ b: '#rnd', num_steps: 1 }] } }],
-  };
-  const leaf = modelFilesFrom({ 'leaf.usc': { system: LEAF } });
   const on = (root: System, c: Command) => {
     const { doc, current } = openDocument({ path: 'top.usc', root, files: leaf }, catalog);
     return applyCommand(doc, current, c, catalog);
