@@ -115,6 +115,31 @@ test('a multi-selection in between: the single element selected after it is the 
   await expect(editor.group('basic')).toBeVisible();
 });
 
+test('a multi-selection, then a connection, then the subsystem: each inspector acts on its own element alone', async ({ page }) => {
+  const editor = await openCart(page);
+  await page.keyboard.press('Control+a');
+  await expect(page.getByTestId('inspector-selection')).toContainText('selected');
+  await editor.clickConnection('basic/kin.msr_ee_pose', 'cart_tj.msr_pos');
+  await expect(page.getByTestId('inspector-selection')).toHaveCount(0);
+  await expect(editor.inspector).toHaveAttribute('data-connection', 'basic/kin.msr_ee_pose->cart_tj.msr_pos');
+  await expect(editor.inspector.getByTestId('delete-connection')).toHaveCount(1);
+  await editor.inspector.getByTestId('delete-connection').click();
+  await expect(editor.connection('basic/kin.msr_ee_pose', 'cart_tj.msr_pos')).toHaveCount(0);
+  await expect(editor.connection('cart_tj.cmd_vel', 'basic/kin.cmd_ee_twist')).toBeVisible();
+  await expect(editor.block('cart_tj')).toBeVisible();
+
+  await editor.block('trig').click();
+  await editor.ctrlClick('cart_tj');
+  await expect(page.getByTestId('inspector-selection')).toHaveText('2 selected');
+  await editor.clickGroup('basic');
+  await expect(editor.inspector).toHaveAttribute('data-group', 'basic');
+  await expect(editor.inspector.getByTestId('unmount')).toHaveCount(1);
+  await editor.inspector.getByTestId('unmount').click();
+  await expect(editor.group('basic')).toHaveCount(0);
+  await expect(editor.block('trig')).toBeVisible();
+  await expect(editor.block('cart_tj')).toBeVisible();
+});
+
 test('subsystems: a block, then the subsystem, then a block again; each action acts on what is shown', async ({ page }) => {
   const editor = await openCart(page);
   await editor.block('trig').click();
