@@ -187,30 +187,37 @@ for (const arg of sizeArgs) {
     `${label} blocks: pan ${panFps.toFixed(1)} fps (${(panFps / emptyPan).toFixed(2)}x), zoom ${zoomFps.toFixed(1)} fps (${(zoomFps / emptyZoom).toFixed(2)}x)`,
   );
 
-  // Zoomed in by the wheel at the canvas's centre until labels read (zoom >= 1); the block nearest the centre is clicked.
+  // Zoomed in by the wheel: at the canvas's centre until blocks are drawn as such (zoom >= 0.35), then at the block
+  // nearest to the centre until its labels read (zoom >= 1); that block is clicked.
   await page.getByRole('button', { name: 'Fit View' }).click();
   const pane = await page.locator('.react-flow__pane').boundingBox();
-  await page.mouse.move(pane.x + pane.width / 2, pane.y + pane.height / 2);
-  for (let i = 0; i < 60; i++) {
-    const zoom = await page.evaluate(() => new DOMMatrix(getComputedStyle(document.querySelector('.react-flow__viewport')).transform).a);
-    if (zoom >= 1) break;
-    await page.mouse.wheel(0, -200);
-    await page.waitForTimeout(30);
-  }
-  await page.locator('[data-testid="block-node"]').first().waitFor();
-  const target = await page.evaluate(
-    ({ x, y }) => {
-      let best;
-      for (const b of document.querySelectorAll('[data-testid="block-node"]')) {
-        const r = b.getBoundingClientRect();
-        const d = (r.x + r.width / 2 - x) ** 2 + (r.y + r.height / 2 - y) ** 2;
-        if (b.getAttribute('data-name').includes('/r') && (best === undefined || d < best.d)) best = { d, name: b.getAttribute('data-name') };
-      }
-      return best.name;
-    },
-    { x: pane.x + pane.width / 2, y: pane.y + pane.height / 2 },
-  );
+  const centre = { x: pane.x + pane.width / 2, y: pane.y + pane.height / 2 };
+  const zoomTo = async (at, least) => {
+    for (let i = 0; i < 80; i++) {
+      const zoom = await page.evaluate(() => new DOMMatrix(getComputedStyle(document.querySelector('.react-flow__viewport')).transform).a);
+      if (zoom >= least) return;
+      const p = typeof at === 'function' ? await at() : at;
+      await page.mouse.move(p.x, p.y);
+      await page.mouse.wheel(0, -150);
+      await page.waitForTimeout(30);
+    }
+  };
+  await zoomTo(centre, 0.35);
+  await page.locator('[data-testid="block-node"]').first().waitFor({ timeout: 60_000 });
+  const target = await page.evaluate(({ x, y }) => {
+    let best;
+    for (const b of document.querySelectorAll('[data-testid="block-node"]')) {
+      const r = b.getBoundingClientRect();
+      const d = (r.x + r.width / 2 - x) ** 2 + (r.y + r.height / 2 - y) ** 2;
+      if (b.getAttribute('data-name').includes('/r') && (best === undefined || d < best.d)) best = { d, name: b.getAttribute('data-name') };
+    }
+    return best.name;
+  }, centre);
   const block = page.locator(`[data-testid="block-node"][data-name="${target}"]`);
+  await zoomTo(async () => {
+    const r = await block.boundingBox();
+    return { x: r.x + r.width / 2, y: r.y + r.height / 2 };
+  }, 1);
   const b = await block.boundingBox();
   const click = await timed(
     page,

@@ -388,6 +388,24 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
     return groupNodeId(prefix + child);
   };
 
+  // Each edge is laid out at one level: where its ends' mount paths meet (above, both ends are in one item; below,
+  // one end is outside).
+  const meet = (a: string, b: string): string => {
+    if (a === b) return a;
+    const as = a === '' ? [] : a.split('/');
+    const bs = b === '' ? [] : b.split('/');
+    let i = 0;
+    while (i < as.length && i < bs.length && as[i] === bs[i]) i++;
+    return as.slice(0, i).join('/');
+  };
+  const edgesAt = new Map<string, CanvasEdge[]>();
+  for (const e of edges) {
+    const at = meet(mountOfNode.get(e.source) ?? '', mountOfNode.get(e.target) ?? '');
+    const list = edgesAt.get(at);
+    if (list === undefined) edgesAt.set(at, [e]);
+    else list.push(e);
+  }
+
   const positions = new Map<string, Point>();
   const pending: LevelGraph[] = [];
   const pendingKeys = new Set<string>();
@@ -427,7 +445,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
     const levelEdges: LevelEdge[] = [];
     const direct = new Map<string, string>();
     const taken = new Set<string>();
-    for (const e of edges) {
+    for (const e of edgesAt.get(level.path) ?? []) {
       const a = itemAt(level, e.source);
       const b = itemAt(level, e.target);
       const ia = a === undefined ? undefined : byId.get(a);

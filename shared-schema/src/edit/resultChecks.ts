@@ -46,13 +46,14 @@ export function drivenTwice(now: FlatModel, next: FlatModel): Refusal | undefine
 
 /** `T.chainN` of every trigger block of `flat` whose chain steps the trigger itself (the runtime refuses to start it). */
 function selfStepping(flat: FlatModel, catalog: Catalog | undefined): string[] {
+  // The chains first, the (slower) trigger test only for a block whose chain names it: linear in the model's size.
   return flat.configurations.flatMap((c) => {
-    if (!isTrig({ flat, catalog }, c.name)) return [];
-    return Object.entries(c.config).flatMap(([k, v]) =>
+    const chains = Object.entries(c.config).flatMap(([k, v]) =>
       /^chain[0-9]+$/.test(k) && Array.isArray(v) && v.some((e) => typeof e === 'object' && !Array.isArray(e) && e['b'] === `#${c.name}`)
         ? [`${c.name}.${k}`]
         : [],
     );
+    return chains.length > 0 && isTrig({ flat, catalog }, c.name) ? chains : [];
   });
 }
 

@@ -14,7 +14,7 @@
 // keep their objects (keepUnchanged), so an edit re-renders what it changed.
 // Each block a trigger steps shows its place in the cycle; a toggle draws
 // the trigger relations as dotted edges (canvas/triggerMarks.ts).
-import { Background, Controls, MiniMap, Panel, ReactFlow, type EdgeChange, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
+import { Background, ControlButton, Controls, MiniMap, Panel, ReactFlow, type EdgeChange, type NodeChange, type ReactFlowInstance } from '@xyflow/react';
 import { stepOrder, type FlatModel } from '@usc/shared-schema';
 import { useEffect, useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
@@ -27,7 +27,8 @@ import type { DocumentState, SelectionElement } from '../../store/state';
 import { isSelected } from '../../store/selection';
 import { edgeTypes } from './FeedbackEdge';
 import { nodeTypes } from './nodes';
-import { boxesOf, FAR_ZOOM, hitTest, Overview, OVERVIEW_NODES } from './Overview';
+import { boxesOf, hitTest } from '../../canvas/overviewBoxes';
+import { FAR_ZOOM, Overview, OVERVIEW_NODES } from './Overview';
 import { layoutRunner, useLayoutVersion } from './useLevelLayout';
 
 /** The least zoom: "fit view" shows every node of a 4,000-block system (about 0.06 on a laptop's screen). */
@@ -94,10 +95,20 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   // first drop stays under the pointer instead of being zoomed to, and its blocks are where the user put them).
   const framed = useRef('');
   const frame = settled && graph.nodes.length > 0 && doc.origin !== '' && framed.current !== flowKey;
+  // "Fit view" asked for by its control (counted, so each click frames once).
+  const [fitAsked, askFit] = useState(0);
+  const fitDone = useRef(0);
   useEffect(() => {
-    if (!frame || flow.current === null) return;
-    framed.current = flowKey;
-    void flow.current.fitView(FIT);
+    if ((!frame && fitAsked === fitDone.current) || flow.current === null) return;
+    // A large system is framed zoomed out: the overview takes over first, so React Flow never mounts every node at once.
+    if (nodes.length > OVERVIEW_NODES && !zoomedOut) {
+      setZoomedOut(true);
+      return;
+    }
+    if (frame) framed.current = flowKey;
+    fitDone.current = fitAsked;
+    const instance = flow.current;
+    void instance.fitView(FIT).then(() => setZoomedOut(instance.getZoom() < FAR_ZOOM));
   });
   const droppable = editable || doc.status === 'empty';
 
@@ -219,7 +230,13 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
             relations
           </label>
         </Panel>
-        <Controls showInteractive={false} fitViewOptions={FIT} />
+        <Controls showInteractive={false} showFitView={false}>
+          <ControlButton className="react-flow__controls-fitview" onClick={() => askFit((n) => n + 1)} title="Fit View" aria-label="Fit View">
+            <svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 32 30" aria-hidden="true">
+              <path d="M3.692 4.63c0-.53.4-.938.939-.938h5.215V0H4.708C2.13 0 0 2.054 0 4.63v5.216h3.692V4.631zM27.354 0h-5.2v3.692h5.17c.53 0 .984.4.984.939v5.215H32V4.631A4.624 4.624 0 0027.354 0zm.954 24.83c0 .532-.4.94-.939.94h-5.215v3.768h5.215c2.577 0 4.631-2.13 4.631-4.707v-5.139h-3.692v5.139zm-23.677.94c-.531 0-.939-.4-.939-.94v-5.138H0v5.139c0 2.577 2.13 4.707 4.708 4.707h5.138V25.77H4.631z" />
+            </svg>
+          </ControlButton>
+        </Controls>
         {overview ? <Overview boxes={boxes} edges={edges} /> : <MiniMap pannable zoomable style={{ width: 160, height: 100 }} />}
       </ReactFlow>
       {!settled && (

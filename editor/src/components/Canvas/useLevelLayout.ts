@@ -21,6 +21,22 @@ worker.onerror = (e) => {
   waiting.clear();
 };
 
+// A first small layout while nothing is open warms ELK's code up (the first layout of a session is several times slower).
+worker.postMessage({
+  id: 0,
+  levels: [
+    {
+      key: 'warm-up',
+      items: [
+        { id: 'a', width: 170, height: 80, ports: [{ id: 'o', side: 'EAST', y: 60 }] },
+        { id: 'b', width: 170, height: 80, ports: [{ id: 'i', side: 'WEST', y: 60 }] },
+      ],
+      edges: [{ id: 'e', source: 'a', sourcePort: 'o', target: 'b', targetPort: 'i' }],
+    },
+  ],
+  known: [],
+} satisfies LayoutRequest);
+
 export const layoutRunner = createLayoutRunner(
   (levels: LevelGraph[], known: [string, LevelPlacement][]) =>
     new Promise((resolve, reject) => {
