@@ -15,7 +15,7 @@ DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
   test-asan test-ts test-shared-schema test-editor test-e2e bench demo clean catalog install package format lint golden \
-  fuzz
+  fuzz fuzz-ts
 
 setup:
 	@bash scripts/setup.sh $(DEB_PACKAGES)
@@ -117,6 +117,13 @@ package: setup build-runtime
 # and no environment variable can make a test rewrite what it compares.
 golden: build-runtime
 	cmake --build $(BUILD) --target catalog-golden
+
+# The usc reader's fast-check run (shared-schema/fuzz/README.md) is part
+# of `fuzz`; make test runs it for about 30 s.
+fuzz: fuzz-ts
+
+fuzz-ts: build-ts
+	cd shared-schema && USC_FUZZ_SECONDS=$(FUZZ_SECONDS) npx vitest run src/usc-reader.fuzz.test.ts
 
 bench: build
 	@bash bench/run.sh $(BUILD)

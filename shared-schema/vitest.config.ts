@@ -6,5 +6,7 @@ export default defineConfig({
     // The reader starts a WebAssembly Lua VM per read and the differential
     // tests run the runtime's flattener: generous on a loaded 2-core machine.
     testTimeout: 30_000,
+    // The Node reader's worker thread runs the built dist/.
+    globalSetup: ['test-support/build-dist.ts'],
   },
 });

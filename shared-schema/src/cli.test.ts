@@ -82,3 +82,33 @@ describe('usc CLI with executable schedule plugins', () => {
     }
   });
 });
+
+describe('usc CLI on hostile files', () => {
+  it('prints no raw control bytes, refuses what is no regular file, exits 1', async () => {
+    const { mkdtempSync, writeFileSync, rmSync } = await import('node:fs');
+    const { execFileSync } = await import('node:child_process');
+    const { tmpdir } = await import('node:os');
+    const dir = mkdtempSync(join(tmpdir(), 'usc-hostile-'));
+    try {
+      writeFileSync(join(dir, 'esc.usc'), 'print("\\27[2J", 1)\nerror("\\27[31mred")\n');
+      writeFileSync(
+        join(dir, 'key.usc'),
+        'return bd.system { blocks = { { name = "a", type = "t" } }, configurations = { { name = "a", config = { ["\\27]0;x"] = 1 } } } }\n',
+      );
+      writeFileSync(join(dir, 'deep.json'), `{ "blocks": ${'['.repeat(100_000)}${']'.repeat(100_000)} }`);
+      execFileSync('mkfifo', [join(dir, 'fifo.usc')]);
+      writeFileSync(join(dir, 'loads-fifo.usc'), '-- a FIFO would block the reader for ever\nreturn bd.system { subsystems = { f = bd.load("fifo.usc") } }\n');
+      const esc = await usc(dir, 'validate', 'esc.usc');
+      expect(esc).toEqual({ code: 1, out: '', err: '\\027[2J\t1\nesc.usc:2: \\027[31mred\n' });
+      const key = await usc(dir, 'validate', '--catalog', join(vectors, '../../examples/catalog.json'), 'key.usc');
+      expect(key.code).toBe(1);
+      expect(key.err).not.toMatch(/\u001b/);
+      const deep = await usc(dir, 'validate', 'deep.json');
+      expect(deep.err).toBe(`deep.json: $.blocks${'[0]'.repeat(199)}: nested deeper than 200 levels\n`);
+      expect(await usc(dir, 'validate', 'loads-fifo.usc')).toEqual({ code: 1, out: '', err: 'loads-fifo.usc:2: fifo.usc: not a regular file\n' });
+      expect((await usc(dir, 'flatten', 'fifo.usc')).err).toBe('fifo.usc: not a regular file\n');
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
+  });
+});

@@ -5,11 +5,13 @@ import type { JsonValue } from './canonical.js';
 import { compose } from './compose.js';
 import { formatDiagnostic, hasErrors, type Diagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
-import { flattenFiles } from './flatten.js';
+import { flattenRead } from './flatten.js';
 import { isAbsolute, join } from 'node:path';
 import { nodeFiles, nodeReadable } from './node/files.js';
+import { nodeReader } from './node/isolated.js';
 import { executablePlugins } from './node/plugins.js';
-import { readModel } from './usc-reader.js';
+import { printable } from './printable.js';
+import type { ReadResult } from './usc-reader.js';
 import { writeJsonModel, writeUsc } from './usc-writer.js';
 
 export interface CliIo {
@@ -55,7 +57,12 @@ function parseArgs(argv: readonly string[]): Args | string {
 }
 
 function loadCatalog(path: string, io: CliIo): Catalog | string {
-  const text = nodeFiles(io.cwd).read(path);
+  let text: string | undefined;
+  try {
+    text = nodeFiles(io.cwd).read(path);
+  } catch (e) {
+    return `${path}: ${e instanceof Error ? e.message : String(e)}`;
+  }
   if (text === undefined) return `cannot read catalog '${path}'`;
   try {
     const r = CatalogSchema.safeParse(JSON.parse(text));
@@ -66,7 +73,8 @@ function loadCatalog(path: string, io: CliIo): Catalog | string {
 }
 
 function report(ds: readonly Diagnostic[], io: CliIo, werror: boolean): boolean {
-  for (const d of ds) io.err(`${formatDiagnostic(d, werror)}\n`);
+  // Names and keys from a usc file reach compose's and check's messages too: no raw control bytes on a terminal.
+  for (const d of ds) io.err(`${printable(formatDiagnostic(d, werror))}\n`);
   return hasErrors(ds);
 }
 
@@ -96,7 +104,24 @@ export async function main(argv: readonly string[], io: CliIo): Promise<number> 
     catalog = c;
   }
   const searchPath = [...args.uscPath, ...(io.env['UBX_USC_PATH'] ?? '').split(':').filter((d) => d !== '')];
-  const provider = nodeFiles(io.cwd);
+  // The usc files run in a worker thread that the reader's watchdog can stop (time and memory limits).
+  const reader = nodeReader({ cwd: io.cwd });
+  const readFiles = async (files: readonly string[]): Promise<ReadResult> =>
+    (await reader.read(files, undefined, { searchPath, print: (l) => io.err(`${l}\n`) })).result;
+  try {
+    return await runCommand(command, args, io, readFiles, { catalog, searchPath });
+  } finally {
+    reader.close();
+  }
+}
+
+async function runCommand(
+  command: string,
+  args: Args,
+  io: CliIo,
+  readFiles: (files: readonly string[]) => Promise<ReadResult>,
+  { catalog, searchPath }: { catalog: Catalog | undefined; searchPath: string[] },
+): Promise<number> {
   const pluginPath = [...args.pluginPath, ...(io.env['UBX_PLUGIN_PATH'] ?? '').split(':').filter((d) => d !== '')].map((d) =>
     isAbsolute(d) ? d : join(io.cwd, d),
   );
@@ -105,7 +130,6 @@ export async function main(argv: readonly string[], io: CliIo): Promise<number> 
     readable: nodeReadable(io.cwd),
     werror: args.werror,
     searchPath,
-    print: (l: string) => io.err(`${l}\n`),
     plugins: executablePlugins(pluginPath),
     pluginPath: [...args.pluginPath, ...(io.env['UBX_PLUGIN_PATH'] ?? '').split(':').filter((d) => d !== '')],
   };
@@ -113,14 +137,14 @@ export async function main(argv: readonly string[], io: CliIo): Promise<number> 
     case 'validate': {
       let bad = false;
       for (const file of args.files) {
-        const r = await flattenFiles([file], provider, options);
+        const r = flattenRead(await readFiles([file]), options);
         if (report(r.diagnostics, io, args.werror)) bad = true;
         else io.out(`${file}: ok\n`);
       }
       return bad ? 1 : 0;
     }
     case 'flatten': {
-      const r = await flattenFiles(args.files, provider, options);
+      const r = flattenRead(await readFiles(args.files), options);
       const bad = report(r.diagnostics, io, args.werror);
       if (bad || r.flat === undefined) return 1;
       io.out(flatToJson(r.flat));
@@ -135,14 +159,14 @@ export async function main(argv: readonly string[], io: CliIo): Promise<number> 
         io.err('usc: convert takes one FILE\n');
         return 2;
       }
-      const r = await readModel(args.files, provider, options);
+      const r = await readFiles(args.files);
       if (report(r.diagnostics, io, false)) return 1;
       const system = r.files[r.roots[0] as string]?.system ?? {};
       io.out(args.to === 'usc' ? writeUsc(system) : writeJsonModel(system));
       return 0;
     }
     case 'schedule': {
-      const read = await readModel(args.files, provider, options);
+      const read = await readFiles(args.files);
       if (report(read.diagnostics, io, false)) return 1;
       const r = compose(read.roots, read.files, options);
       if (report(r.diagnostics, io, args.werror)) return 1;

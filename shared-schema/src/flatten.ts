@@ -6,7 +6,7 @@ import { compose, type ComposeOptions } from './compose.js';
 import { formatDiagnostic, hasErrors, type Diagnostic } from './diagnostics.js';
 import type { FlatModel } from './flat.js';
 import type { FileProvider } from './paths.js';
-import { readModel, type ModelFiles, type ReadOptions } from './usc-reader.js';
+import { readModel, type ModelFiles, type ReadOptions, type ReadResult } from './usc-reader.js';
 
 export interface FlattenOptions extends ReadOptions, ComposeOptions {
   catalog?: Catalog | undefined;
@@ -27,7 +27,11 @@ export interface FlattenResult {
  * with options.catalog, runs the catalog checks. Never throws for bad input.
  */
 export async function flattenFiles(roots: readonly string[], provider: FileProvider, options: FlattenOptions = {}): Promise<FlattenResult> {
-  const read = await readModel(roots, provider, options);
+  return flattenRead(await readModel(roots, provider, options), options);
+}
+
+/** flattenFiles after the read: composes what `read` gave (or passes its error on) and checks it. */
+export function flattenRead(read: ReadResult, options: FlattenOptions = {}): FlattenResult {
   const ordered = (ds: Diagnostic[]): Diagnostic[] => [...ds.filter((d) => d.severity === 'error'), ...ds.filter((d) => d.severity !== 'error')];
   if (read.diagnostics.length > 0) return { flat: undefined, diagnostics: read.diagnostics, files: read.files };
   const composed = compose(read.roots, read.files, options);

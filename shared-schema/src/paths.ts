@@ -1,7 +1,12 @@
 // File paths as bd.load resolves them (composition.md section 3), without
 // node:path so that the same code runs in the browser.
 
-/** Reads a file the model names; undefined when it does not exist. Synchronous by design. */
+/**
+ * Reads a file the model names; undefined when it does not exist.
+ * Synchronous by design. It may throw an Error whose message says why an
+ * existing file cannot be read (`not a regular file`, too large): the
+ * reader reports it at the file.
+ */
 export interface FileProvider {
   read(path: string): string | undefined;
 }
@@ -31,10 +36,17 @@ export function joinPath(dir: string, path: string): string {
   return normalizePath(`${dir}/${path}`);
 }
 
+/** The paths `bd.load(path)` in `fromFile` tries, in order: relative to the directory of `fromFile`, then along `searchPath` (UBX_USC_PATH entries). */
+export function loadCandidates(path: string, fromFile: string, searchPath: readonly string[] = []): string[] {
+  const candidates = [joinPath(dirName(fromFile), path)];
+  if (!path.startsWith('/')) for (const dir of searchPath) if (dir !== '') candidates.push(joinPath(dir, path));
+  return candidates;
+}
+
 /**
- * Where `bd.load(path)` in `fromFile` finds its file: relative to the
- * directory of `fromFile`, then along `searchPath` (UBX_USC_PATH entries).
- * Returns the resolved path and text, or undefined when none exists.
+ * Where `bd.load(path)` in `fromFile` finds its file: the first of
+ * loadCandidates that exists. Returns the resolved path and text, or
+ * undefined when none exists.
  */
 export function resolveLoad(
   path: string,
@@ -42,9 +54,7 @@ export function resolveLoad(
   provider: FileProvider,
   searchPath: readonly string[] = [],
 ): { path: string; text: string } | undefined {
-  const candidates = [joinPath(dirName(fromFile), path)];
-  if (!path.startsWith('/')) for (const dir of searchPath) if (dir !== '') candidates.push(joinPath(dir, path));
-  for (const c of candidates) {
+  for (const c of loadCandidates(path, fromFile, searchPath)) {
     const text = provider.read(c);
     if (text !== undefined) return { path: c, text };
   }

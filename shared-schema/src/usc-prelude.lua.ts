@@ -2,10 +2,18 @@
 // environment a .usc file runs in, `bd` and `utils`, and the serializer that
 // hands the returned system to JavaScript as JSON. Runs in Lua 5.1 (the VM
 // of the reader) and gives usc files the libraries as LuaJIT 2.1 has them.
+import { MAX_NESTING } from './limits.js';
+import { USC_GUARD } from './usc-guard.lua.js';
+
 export const USC_PRELUDE = String.raw`
-local host_resolve, host_text, host_print, host_system, host_json, host_limited, host_utils =
-  HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_UTILS
-HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_UTILS = nil, nil, nil, nil, nil, nil, nil
+local host_resolve, host_text, host_print, host_system, host_json, host_limited, host_utils, host_charge, host_running =
+  HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_UTILS, HOST_CHARGE, HOST_RUNNING
+HOST_RESOLVE, HOST_TEXT, HOST_PRINT, HOST_SYSTEM, HOST_JSON, HOST_LIMITED, HOST_UTILS, HOST_CHARGE, HOST_RUNNING = nil, nil, nil, nil, nil, nil, nil, nil, nil
+-- Tables deeper than this from the file's system are not serialized (tagged
+-- $type deep): JSON.parse and the checks in JavaScript stay far from their
+-- stack's end, and the check of section 2 (MAX_NESTING per value) refuses
+-- a value long before.
+local SERIALIZED_NESTING = ${5 * MAX_NESTING}
 local type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget =
   type, pairs, ipairs, next, tostring, select, error, setmetatable, getmetatable, rawget
 local loadstring, setfenv, xpcall, getinfo, collect = loadstring, setfenv, xpcall, debug.getinfo, collectgarbage
@@ -177,7 +185,7 @@ function string.format(fmt, ...)
   out[#out + 1] = ssub(fmt, at)
   return tconcat(out)
 end
-
+${USC_GUARD}
 local results, order = {}, {}
 local ser
 
@@ -195,7 +203,7 @@ local make_env
 
 local function serialize(t)
   local out = {}
-  ser(t, out, {}, true)
+  ser(t, out, {}, true, 0)
   return tconcat(out)
 end
 
@@ -282,11 +290,13 @@ local function evaluate(file, text)
   if not chunk then error(err, 0) end
   setfenv(chunk, make_env())
   stack[#stack + 1] = file
+  host_running(file)
   local result = chunk()
   if type(result) ~= "table" or not is_system(result) then
     error(host_system(nil, file), 0)
   end
   stack[#stack] = nil
+  if stack[#stack] then host_running(stack[#stack]) end
   if results[file] == nil then
     results[file] = result
     order[#order + 1] = file
@@ -336,27 +346,18 @@ local function require_(name)
 end
 
 local function print_(...)
-  local parts = {}
-  for i = 1, select("#", ...) do parts[i] = tostring((select(i, ...))) end
-  host_print(tconcat(parts, "\t"))
+  local n = select("#", ...)
+  for i = 1, n do host_print(tostring((select(i, ...))), i < n and "more" or nil) end
+  if n == 0 then host_print("", nil) end
 end
 
+-- The copies usc files get, made after usc-guard wrapped the functions.
 local safe_string, safe_table, safe_math = copy(string), copy(table), copy(math)
--- Pattern matching runs in C, where the step limit cannot count: refuse
--- subjects and patterns whose backtracking could run for minutes (about
--- #s ^ (repetitions + 1) steps). Set on the string table itself, which is
--- also what s:find(...) reaches through the string metatable.
-for _, name in ipairs({ "find", "match", "gmatch", "gsub" }) do
-  local f = string[name]
-  string[name] = function(s, pattern, init, plain)
-    if type(s) == "string" and type(pattern) == "string" and not (name == "find" and plain) then
-      local _, repetitions = sgsub(sgsub(pattern, "%%.", ""), "[%*%+%-%?]", "")
-      if #s > 1 and (#s) ^ (repetitions + 1) > 1e9 then
-        error(usc_position(1) .. "string." .. name .. ": pattern too costly for the usc sandbox (" .. #s .. " bytes, " .. repetitions .. " repetitions)", 0)
-      end
-    end
-    return lib_call(f, s, pattern, init, plain)
-  end
+-- The string metatable is shared by every file of the read (and by utils'
+-- s:method calls): a usc file never gets it (nil, as in the runtime).
+local function getmetatable_(v)
+  if type(v) == "string" then return nil end
+  return getmetatable(v)
 end
 -- pcall and xpcall for usc code: errors of the sandbox's limits are passed
 -- on, so that a loop around pcall cannot outlive them. xpcall passes its
@@ -380,7 +381,7 @@ local base = {
   assert = assert, error = error, ipairs = ipairs, next = next, pairs = pairs, pcall = pcall_,
   print = print_, select = select, tonumber = tonumber, tostring = tostring, type = type,
   unpack = unpack, xpcall = xpcall_, setmetatable = setmetatable,
-  getmetatable = getmetatable, rawequal = rawequal, rawget = rawget, rawset = rawset,
+  getmetatable = getmetatable_, rawequal = rawequal, rawget = rawget, rawset = rawset,
   bd = bd, require = require_,
 }
 make_env = function()
@@ -397,7 +398,7 @@ local function esc(s)
   return '"' .. sgsub(s, '[%c"\\]', function(c) return escapes[c] or sformat("\\u%04x", sbyte(c)) end) .. '"'
 end
 
-ser = function(v, out, visiting, top)
+ser = function(v, out, visiting, top, depth)
   local tv = type(v)
   if tv == "string" then
     out[#out + 1] = esc(v)
@@ -415,6 +416,8 @@ ser = function(v, out, visiting, top)
       return
     end
     if visiting[v] then out[#out + 1] = '{"$type":"cycle"}' return end
+    if depth >= SERIALIZED_NESTING then out[#out + 1] = '{"$type":"deep"}' return end
+    depth = depth + 1
     visiting[v] = true
     local n, count, strings = #v, 0, true
     for k in next, v do
@@ -427,7 +430,7 @@ ser = function(v, out, visiting, top)
       out[#out + 1] = "["
       for i = 1, n do
         if i > 1 then out[#out + 1] = "," end
-        ser(v[i], out, visiting)
+        ser(v[i], out, visiting, false, depth)
       end
       out[#out + 1] = "]"
     elseif strings then
@@ -437,7 +440,7 @@ ser = function(v, out, visiting, top)
         if not first then out[#out + 1] = "," end
         first = false
         out[#out + 1] = esc(k) .. ":"
-        ser(x, out, visiting)
+        ser(x, out, visiting, false, depth)
       end
       out[#out + 1] = "}"
     else
@@ -447,10 +450,10 @@ ser = function(v, out, visiting, top)
         if not first then out[#out + 1] = "," end
         first = false
         out[#out + 1] = "["
-        if type(k) == "string" or type(k) == "number" then ser(k, out, visiting)
+        if type(k) == "string" or type(k) == "number" then ser(k, out, visiting, false, depth)
         else out[#out + 1] = '{"$type":' .. esc(type(k)) .. "}" end
         out[#out + 1] = ","
-        ser(x, out, visiting)
+        ser(x, out, visiting, false, depth)
         out[#out + 1] = "]"
       end
       out[#out + 1] = "]}"
@@ -497,7 +500,7 @@ function usc_read(root, chain)
   for i, file in ipairs(order) do
     if i > 1 then out[#out + 1] = "," end
     out[#out + 1] = esc(file) .. ":"
-    ser(results[file], out, {}, true)
+    ser(results[file], out, {}, true, 0)
   end
   out[#out + 1] = "}"
   return "J" .. tconcat(out)

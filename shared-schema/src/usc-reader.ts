@@ -5,7 +5,10 @@
 // VM and what the sandbox allows.
 import { LuaApi, LuaGlobal } from 'wasmoon-lua5.1';
 import { diagnostic, formatDiagnostic, uscLine, type Diagnostic } from './diagnostics.js';
-import { normalizePath, resolveLoad, joinPath, dirName, type FileProvider } from './paths.js';
+import { parseJsonText } from './json-text.js';
+import { DEFAULT_MAX_MEMORY, DEFAULT_MAX_STEPS, DEFAULT_MAX_TIME, MAX_FILE_BYTES, TOO_LARGE, secondsText } from './limits.js';
+import { normalizePath, resolveLoad, loadCandidates, type FileProvider } from './paths.js';
+import { printable } from './printable.js';
 import { systemMounts, type System } from './system.js';
 import { USC_PRELUDE } from './usc-prelude.lua.js';
 import { USC_UTILS } from './usc-utils.lua.js';
@@ -28,10 +31,14 @@ export type ModelFiles = Record<string, ModelFile>;
 export interface ReadOptions {
   /** UBX_USC_PATH entries, searched after the loading file's directory. */
   searchPath?: readonly string[] | undefined;
-  /** Lua instructions a read may execute (all files together). Default 20,000,000. */
+  /** Lua instructions a read may execute (all files together), a byte of library work counting as one. Default 20,000,000. */
   maxSteps?: number | undefined;
   /** Bytes the Lua VM may allocate. Default 64 MiB. */
   maxMemory?: number | undefined;
+  /** Milliseconds the read may take, checked between Lua instructions. Default 10,000 (the worker's watchdog also stops C work). */
+  maxTime?: number | undefined;
+  /** Called with each file as its reading begins, and with the loading file again when a load returns (the worker's watchdog names it). */
+  onFile?: ((path: string) => void) | undefined;
   /** Where `print` in a usc file goes (the runtime writes to stderr). Default: dropped. */
   print?: ((line: string) => void) | undefined;
   /** URL or path of the Lua VM's wasm file; a bundler gives it (`wasmoon-lua5.1/dist/liblua5.1.wasm?url`). */
@@ -46,11 +53,10 @@ export interface ReadResult {
   diagnostics: Diagnostic[];
 }
 
-export const DEFAULT_MAX_STEPS = 20_000_000;
-export const DEFAULT_MAX_MEMORY = 64 * 1024 * 1024;
 const HOOK_EVERY = 1000;
 const LUA_MASKCOUNT = 8;
 const LUA_ERRMEM = 4;
+const LUA_TNUMBER = 3;
 const LUA_TSTRING = 4;
 
 /** The wasm module, instantiated once per URL; every read makes its own Lua state in it. */
@@ -85,7 +91,7 @@ function codeOf(message: string): Diagnostic['code'] {
   if (message.startsWith('cannot find usc file')) return 'file-not-found';
   if (message.startsWith('include cycle')) return 'include-cycle';
   if (message.startsWith('module ')) return 'unknown-module';
-  if (message.startsWith('step limit exceeded') || message.startsWith('memory limit exceeded')) return 'lua-limit';
+  if (message.startsWith('step limit exceeded') || message.startsWith('memory limit exceeded') || message.startsWith('took longer than')) return 'lua-limit';
   if (message.startsWith('the file does not return a system')) return 'not-a-system';
   return 'lua-error';
 }
@@ -97,90 +103,24 @@ function lineDiagnostic(text: string, known: Diagnostic | undefined): Diagnostic
   return diagnostic(codeOf(p.message), '', p.message, p);
 }
 
-/**
- * Where JSON text first goes wrong: a small recursive-descent scan (JSON.parse
- * does not say where in every engine). Returns the offset and the reason.
- */
-function jsonErrorAt(text: string): { at: number; reason: string } {
-  let i = 0;
-  const ws = (): void => {
-    while (i < text.length && ' \t\n\r'.includes(text[i] as string)) i++;
-  };
-  const fail = (reason: string): never => {
-    throw { at: i, reason };
-  };
-  const lit = (word: string): void => {
-    if (text.startsWith(word, i)) i += word.length;
-    else fail('unexpected character');
-  };
-  const str = (): void => {
-    i++;
-    while (i < text.length && text[i] !== '"') {
-      if (text.charCodeAt(i) < 0x20) fail('control character in string');
-      i += text[i] === '\\' ? 2 : 1;
-    }
-    if (i >= text.length) fail('unterminated string');
-    i++;
-  };
-  const value = (): void => {
-    ws();
-    const c = text[i];
-    if (c === '{') {
-      i++;
-      ws();
-      if (text[i] === '}') return void i++;
-      for (;;) {
-        ws();
-        if (text[i] !== '"') fail('expected a string key');
-        str();
-        ws();
-        if (text[i] !== ':') fail("expected ':'");
-        i++;
-        value();
-        ws();
-        if (text[i] === ',') i++;
-        else if (text[i] === '}') return void i++;
-        else fail("expected ',' or '}'");
-      }
-    }
-    if (c === '[') {
-      i++;
-      ws();
-      if (text[i] === ']') return void i++;
-      for (;;) {
-        value();
-        ws();
-        if (text[i] === ',') i++;
-        else if (text[i] === ']') return void i++;
-        else fail("expected ',' or ']'");
-      }
-    }
-    if (c === '"') return str();
-    if (c === 't') return lit('true');
-    if (c === 'f') return lit('false');
-    if (c === 'n') return lit('null');
-    const m = /^-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?/.exec(text.slice(i, i + 400));
-    if (m === null || m[0] === '') fail(i >= text.length ? 'unexpected end of input' : 'unexpected character');
-    i += (m as RegExpExecArray)[0].length;
-  };
-  try {
-    value();
-    ws();
-    if (i < text.length) fail('unexpected text after the value');
-  } catch (e) {
-    if (typeof e === 'object' && e !== null && 'at' in e) return e as { at: number; reason: string };
-    throw e;
-  }
-  return { at: text.length, reason: 'invalid JSON' };
+/** The message of a read that ran out of time (in the VM, or stopped by the worker's watchdog). */
+export function timeLimitMessage(maxTime: number): string {
+  return `took longer than ${secondsText(maxTime)} (the usc reader's time limit)`;
 }
 
-/** `invalid JSON: line L column C: REASON` (rule book 2b), L and C 1-based. */
-export function jsonSyntaxMessage(text: string): string {
-  const { at, reason } = jsonErrorAt(text);
-  const before = text.slice(0, at);
-  const line = before.split('\n').length;
-  const column = at - before.lastIndexOf('\n');
-  return `invalid JSON: line ${line} column ${column}: ${reason}`;
+/** UTF-8 bytes of a string (a file's size, when the provider gave text). */
+function utf8Bytes(text: string): number {
+  let n = text.length;
+  for (let i = 0; i < text.length; i++) {
+    const c = text.charCodeAt(i);
+    if (c >= 0xd800 && c <= 0xdbff) {
+      // a surrogate pair: two units, four bytes
+      n += 2;
+      i++;
+    } else if (c >= 0x800) n += 2;
+    else if (c >= 0x80) n += 1;
+  }
+  return n;
 }
 
 /** Everything one read shares: the provider, the files read so far, the VM. */
@@ -189,35 +129,68 @@ class Reading {
   readonly texts = new Map<string, string>();
   lastProblem: Diagnostic | undefined;
   steps = 0;
-  /** Set once the step limit is hit: the sandbox's pcall then passes every error on. */
+  /** Set once the step or time limit is hit: the sandbox's pcall then passes every error on. */
   limited = false;
+  /** The arguments of a print(...) call so far. */
+  readonly printing: string[] = [];
+  /** performance.now() past which the read stops. */
+  readonly deadline: number;
+  /** Why files that exist could not be read (the provider's error, or their size). */
+  private readonly refused = new Map<string, string>();
 
   constructor(
     readonly provider: FileProvider,
     readonly options: ReadOptions,
-  ) {}
+  ) {
+    this.deadline = performance.now() + (options.maxTime ?? DEFAULT_MAX_TIME);
+  }
+
+  /** A file's text from the provider; undefined when it does not exist or is refused (see refused). */
+  private fetch(path: string): string | undefined {
+    const known = this.texts.get(path);
+    if (known !== undefined) return known;
+    let text: string | undefined;
+    try {
+      text = this.provider.read(path);
+    } catch (e) {
+      this.refused.set(path, e instanceof Error ? e.message : String(e));
+      return undefined;
+    }
+    if (text !== undefined && text.length > MAX_FILE_BYTES / 3 && utf8Bytes(text) > MAX_FILE_BYTES) {
+      this.refused.set(path, TOO_LARGE);
+      return undefined;
+    }
+    return text;
+  }
 
   text(path: string): string {
-    const t = this.texts.get(path) ?? this.provider.read(path);
+    const t = this.fetch(path);
     if (t === undefined) throw new Error(`usc reader: ${path} vanished while reading`);
     this.texts.set(path, t);
     return t;
   }
 
-  resolve(path: string, fromFile: string | undefined): { path: string } | { message: string } {
-    if (fromFile === undefined) {
-      const p = normalizePath(path);
-      return this.provider.read(p) === undefined ? { message: `cannot find usc file '${path}' (tried: ${p})` } : { path: p };
+  /** A root file: its path, or the diagnostic of why it cannot be read. */
+  root(given: string): { path: string } | { diagnostic: Diagnostic } {
+    const p = normalizePath(given);
+    if (this.fetch(p) !== undefined) return { path: p };
+    const why = this.refused.get(p);
+    if (why !== undefined) return { diagnostic: diagnostic('file-not-found', '', why, { file: p }) };
+    return { diagnostic: diagnostic('file-not-found', '', `cannot find usc file '${given}' (tried: ${p})`) };
+  }
+
+  /** Where `bd.load(path)` in fromFile finds its file (the first candidate that exists), or why it does not. */
+  resolve(path: string, fromFile: string): { path: string } | { message: string } {
+    const tried = loadCandidates(path, fromFile, this.options.searchPath ?? []);
+    for (const candidate of tried) {
+      const text = this.fetch(candidate);
+      const why = this.refused.get(candidate);
+      if (why !== undefined) return { message: `${candidate}: ${why}` };
+      if (text === undefined) continue;
+      this.texts.set(candidate, text);
+      this.pendingLoads(fromFile)[path] = candidate;
+      return { path: candidate };
     }
-    const search = this.options.searchPath ?? [];
-    const found = resolveLoad(path, fromFile, { read: (p) => this.texts.get(p) ?? this.provider.read(p) }, search);
-    if (found !== undefined) {
-      this.texts.set(found.path, found.text);
-      this.pendingLoads(fromFile)[path] = found.path;
-      return { path: found.path };
-    }
-    const tried = [joinPath(dirName(fromFile), path)];
-    if (!path.startsWith('/')) for (const d of search) if (d !== '') tried.push(joinPath(d, path));
     return { message: `cannot find usc file '${path}' (tried: ${tried.join(', ')})` };
   }
 
@@ -247,24 +220,16 @@ class Reading {
    */
   readJson(path: string, chain: readonly string[]): Diagnostic | undefined {
     const text = this.text(path);
-    let raw: unknown;
-    try {
-      raw = JSON.parse(text);
-    } catch (e) {
-      const message = e instanceof RangeError ? 'invalid JSON: nested too deeply' : jsonSyntaxMessage(text);
-      return diagnostic('json-syntax', '', message, { file: path });
-    }
+    this.options.onFile?.(path);
+    const parsed = parseJsonText(text);
+    if (!('value' in parsed)) return diagnostic('json-syntax', '', parsed.message, { file: path, jsonPath: parsed.jsonPath });
+    const raw = parsed.value;
     const onLoad = (load: string, jsonPath: string): Diagnostic | undefined => this.loadFrom(path, load, jsonPath, [...chain, path]);
-    let shape: ReturnType<typeof validateShape>;
-    try {
-      shape = validateShape(raw, { mode: 'json', file: path, text, onLoad });
-    } catch (e) {
-      // Only a value nested deeper than the JavaScript stack gets here.
-      if (!(e instanceof RangeError)) throw e;
-      return diagnostic('bad-value', '', 'invalid value: nested too deeply', { file: path, jsonPath: '$' });
-    }
+    const shape = validateShape(raw, { mode: 'json', file: path, text, onLoad });
     if (shape.system === undefined) return shape.diagnostics[0];
     this.addFile(path, 'json', shape.system);
+    const loader = chain[chain.length - 1];
+    if (loader !== undefined) this.options.onFile?.(loader);
     return undefined;
   }
 
@@ -312,7 +277,10 @@ type HostFunction = (a: string | null, b: string | null) => string | boolean | u
  */
 function hostFunction(api: LuaApi, L: number, name: string, fn: HostFunction): number {
   const pointer = api.module.addFunction((state: number) => {
-    const arg = (i: number): string | null => (api.lua_type(state, i) === LUA_TSTRING ? api.lua_tolstring(state, i, null) : null);
+    const arg = (i: number): string | null => {
+      const t = api.lua_type(state, i);
+      return t === LUA_TSTRING || t === LUA_TNUMBER ? api.lua_tolstring(state, i, null) : null;
+    };
     let result: ReturnType<HostFunction>;
     try {
       result = fn(arg(1), arg(2));
@@ -350,13 +318,19 @@ async function createVm(reading: Reading): Promise<Vm> {
   const host: Record<string, HostFunction> = {
     HOST_TEXT: (path) => reading.text(path ?? ''),
     HOST_LIMITED: () => reading.limited,
-    HOST_PRINT: (line) => {
-      reading.options.print?.(line ?? '');
+    // print(...) of a usc file: each argument (made printable), then the line when `more` is nil.
+    HOST_PRINT: (part, more) => {
+      reading.printing.push(printable(part ?? ''));
+      if (more === null) reading.options.print?.(reading.printing.splice(0).join('\t'));
       return undefined;
     },
     HOST_RESOLVE: (path, from) => {
-      const r = reading.resolve(path ?? '', from ?? undefined);
+      const r = reading.resolve(path ?? '', from ?? '');
       return 'path' in r ? `P${r.path}` : `E${r.message}`;
+    },
+    HOST_RUNNING: (file) => {
+      reading.options.onFile?.(file ?? '');
+      return undefined;
     },
     HOST_SYSTEM: (json, file) => {
       const text = reading.text(file ?? '');
@@ -369,6 +343,7 @@ async function createVm(reading: Reading): Promise<Vm> {
         return formatDiagnostic(d);
       }
       const ctx: SourceContext = { mode: 'lua', file: file ?? '', text };
+      // The serializer's JSON nests at most MAX_NESTING levels (deeper tables are tagged), which JSON.parse and validateShape handle.
       const shape = validateShape(JSON.parse(json), ctx);
       const first = shape.diagnostics[0];
       if (first === undefined) return undefined;
@@ -383,23 +358,36 @@ async function createVm(reading: Reading): Promise<Vm> {
     },
   };
   const pointers = Object.entries(host).map(([name, fn]) => hostFunction(api, L, name, fn));
+  const maxSteps = reading.options.maxSteps ?? DEFAULT_MAX_STEPS;
+  const maxTime = reading.options.maxTime ?? DEFAULT_MAX_TIME;
+  // Ends the read with MESSAGE at the innermost usc line: the prelude's
+  // usc_step_limit puts it in front (the hook may fire in the prelude's
+  // functions or in utils). Does not return (lua_error unwinds).
+  const stop = (L: number, message: string): void => {
+    reading.limited = true;
+    api.lua_getglobal(L, 'usc_step_limit');
+    api.lua_pushstring(L, message);
+    api.lua_call(L, 1, 1);
+    api.lua_error(L);
+  };
+  const spend = (L: number, steps: number): void => {
+    reading.steps += steps;
+    if (reading.steps > maxSteps) stop(L, `step limit exceeded (${maxSteps} instructions)`);
+    else if (performance.now() > reading.deadline) stop(L, timeLimitMessage(maxTime));
+  };
+  const hook = api.module.addFunction((L: number) => spend(L, HOOK_EVERY), 'vii');
+  // HOST_CHARGE(n): the prelude's cost guard pays for library work in C (usc-guard.lua.ts).
+  const charge = api.module.addFunction((L: number) => {
+    spend(L, api.lua_tonumber(L, 1));
+    return 0;
+  }, 'ii');
+  api.lua_pushcclosure(L, charge, 0);
+  api.lua_setglobal(L, 'HOST_CHARGE');
+  pointers.push(charge);
   // The prelude (trusted, a fixed cost) runs before the limits are set.
   g.loadString(USC_PRELUDE, '=usc-prelude');
   g.runSync();
   g.setMemoryMax(reading.options.maxMemory ?? DEFAULT_MAX_MEMORY);
-  const maxSteps = reading.options.maxSteps ?? DEFAULT_MAX_STEPS;
-  const hook = api.module.addFunction((L: number) => {
-    reading.steps += HOOK_EVERY;
-    if (reading.steps > maxSteps) {
-      reading.limited = true;
-      // The prelude's usc_step_limit puts the innermost usc line in front
-      // (the hook may fire in the prelude's functions or in utils).
-      api.lua_getglobal(L, 'usc_step_limit');
-      api.lua_pushstring(L, `step limit exceeded (${maxSteps} instructions)`);
-      api.lua_call(L, 1, 1);
-      api.lua_error(L);
-    }
-  }, 'vii');
   api.lua_sethook(g.address, hook, LUA_MASKCOUNT, HOOK_EVERY);
   return {
     // Called on the main state, also from within a host function (a .usc
@@ -446,19 +434,29 @@ export async function readModel(paths: readonly string[], provider: FileProvider
   const vm = await createVm(reading);
   reading.vm = vm;
   const roots: string[] = [];
+  const failed = (d: Diagnostic): ReadResult => ({ roots, files: reading.files, diagnostics: [printableDiagnostic(d)] });
   try {
     for (const given of paths) {
-      const r = reading.resolve(given, undefined);
-      if ('message' in r) return { roots, files: reading.files, diagnostics: [diagnostic('file-not-found', '', r.message)] };
+      const r = reading.root(given);
+      if ('diagnostic' in r) return failed(r.diagnostic);
       roots.push(r.path);
       reading.text(r.path);
       const d = reading.read(r.path, []);
-      if (d !== undefined) return { roots, files: reading.files, diagnostics: [d] };
+      if (d !== undefined) return failed(d);
     }
     return { roots, files: reading.files, diagnostics: [] };
   } finally {
     vm.close();
   }
+}
+
+/** D with its texts printable (a usc file's bytes reach messages, keys and paths). */
+function printableDiagnostic(d: Diagnostic): Diagnostic {
+  const out: Diagnostic = { ...d, message: printable(d.message), path: printable(d.path) };
+  if (d.file !== undefined) out.file = printable(d.file);
+  if (d.luaPath !== undefined) out.luaPath = printable(d.luaPath);
+  if (d.jsonPath !== undefined) out.jsonPath = printable(d.jsonPath);
+  return out;
 }
 
 /** `load` paths a system and its inline subsystems name, in order. */

@@ -2,6 +2,7 @@
 // references of what a .usc or .json file declares, reported as data with
 // the exact messages the runtime's bd.system raises. Also the catalog
 // checks that one system allows on its own (validate()).
+import { MAX_NESTING } from './limits.js';
 import { compareBytes, type JsonValue } from './canonical.js';
 import { findBlockType, type Catalog, configNames } from './catalog.js';
 import { diagnostic, jsonPathString, pathString, uscLine, type Diagnostic, type DiagnosticCode } from './diagnostics.js';
@@ -160,8 +161,12 @@ function portRef(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): str
   return s;
 }
 
-/** A config value (section 2): strings, booleans, finite numbers, lists and string-keyed tables. */
-function value(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): JsonValue | undefined {
+/**
+ * A config value (section 2): strings, booleans, finite numbers, lists and
+ * string-keyed tables, nested at most MAX_NESTING tables deep, `depth`
+ * being that of v (a config table is 1, as the runtime counts).
+ */
+function value(w: Walk, v: Raw, parts: Parts, anchor: string | undefined, depth = 1): JsonValue | undefined {
   if (typeof v === 'string') {
     if (v.startsWith('#') && !isBlockRef(v.slice(1))) {
       report(w, 'bad-block-ref', parts, v, `invalid block reference '${v}'`);
@@ -184,26 +189,36 @@ function value(w: Walk, v: Raw, parts: Parts, anchor: string | undefined): JsonV
     report(w, 'bad-table', parts, anchor, 'invalid value: a table must be a list (keys 1..n) or have only string keys');
     return undefined;
   }
+  // The reader's serializer tags a table that contains itself.
+  if (t === '$type' && luaType(w, v) === 'cycle') {
+    report(w, 'bad-value', parts, anchor, 'invalid value: a table that contains itself');
+    return undefined;
+  }
+  if ((Array.isArray(v) || (isObj(v) && t === undefined) || luaType(w, v) === 'deep') && depth > MAX_NESTING) {
+    report(w, 'bad-value', parts, anchor, `nested deeper than ${MAX_NESTING} levels`);
+    return undefined;
+  }
   if (Array.isArray(v)) {
     const out: JsonValue[] = [];
     let ok = true;
     v.forEach((x, i) => {
-      const r = value(w, x, [...parts, i], anchor);
+      const r = value(w, x, [...parts, i], anchor, depth + 1);
       if (r === undefined) ok = false;
       else out.push(r);
     });
     return ok ? out : undefined;
   }
-  if (isObj(v) && t === undefined) return configMap(w, v, parts, anchor);
+  if (isObj(v) && t === undefined) return configMap(w, v, parts, anchor, depth);
   report(w, 'bad-value', parts, anchor, `invalid value of type ${luaType(w, v)}`);
   return undefined;
 }
 
-function configMap(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string | undefined): ConfigMap | undefined {
+/** A string-keyed table of values at `depth` (see value). */
+function configMap(w: Walk, t: Record<string, Raw>, parts: Parts, anchor: string | undefined, depth = 1): ConfigMap | undefined {
   const out: ConfigMap = {};
   let ok = true;
   for (const k of Object.keys(t)) {
-    const r = value(w, t[k], [...parts, k], anchor);
+    const r = value(w, t[k], [...parts, k], anchor, depth + 1);
     if (r === undefined) ok = false;
     else out[k] = r;
   }

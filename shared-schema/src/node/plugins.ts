@@ -6,7 +6,7 @@ import { spawnSync } from 'node:child_process';
 import { accessSync, constants, statSync } from 'node:fs';
 import { join } from 'node:path';
 import { canonicalJson } from '../canonical.js';
-import { jsonSyntaxMessage } from '../usc-reader.js';
+import { jsonSyntaxMessage } from '../json-text.js';
 import { SchedulePluginError, type SchedulePlugin } from '../plugin.js';
 
 function executable(path: string): boolean {
