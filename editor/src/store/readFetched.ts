@@ -3,8 +3,11 @@
 // by design: each pass reads with the files fetched so far and notes the
 // paths the reader asked for but did not have; those are fetched and the read
 // runs again, until a pass asks for nothing new. A bd.load computed at run
-// time is found the same way as a literal one.
-import { normalizePath, readModel, type ReadOptions, type ReadResult } from '@usc/shared-schema';
+// time is found the same way as a literal one. In the browser each pass
+// runs in the page's reader worker (isolatedRead.ts), given the texts
+// fetched so far.
+import { normalizePath, readModel, type ReadOptions, type ReadResult, type WorkerReadOptions } from '@usc/shared-schema';
+import { pageReader } from './isolatedRead';
 
 /** A file's text by its path under the served root; undefined when it does not exist. */
 export type FetchText = (path: string) => Promise<string | undefined>;
@@ -27,9 +30,18 @@ export class FetchedFiles {
    * when fetchText rejects (a network error); a missing file is the reader's
    * `file-not-found` diagnostic.
    */
-  async read(roots: readonly string[], options: ReadOptions = {}): Promise<ReadResult> {
+  async read(roots: readonly string[], options: WorkerReadOptions = {}): Promise<ReadResult> {
     await this.fetchAll(roots.map(normalizePath));
+    const isolated = pageReader();
     for (;;) {
+      if (isolated !== undefined) {
+        const texts: Record<string, string | null> = {};
+        for (const [path, text] of this.cache) texts[path] = text ?? null;
+        const { result, asked } = await isolated.read(roots, texts, options);
+        if (asked.length === 0) return result;
+        await this.fetchAll(asked);
+        continue;
+      }
       const asked = new Set<string>();
       const provider = {
         read: (path: string): string | undefined => {
@@ -38,7 +50,7 @@ export class FetchedFiles {
           return this.cache.get(p);
         },
       };
-      const result = await readModel(roots, provider, options);
+      const result = await readModel(roots, provider, options satisfies ReadOptions);
       if (asked.size === 0) return result;
       await this.fetchAll([...asked]);
     }
