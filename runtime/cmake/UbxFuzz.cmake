@@ -17,8 +17,10 @@ function(ubx_add_fuzzer name)
   if(F_DEFINES)
     target_compile_definitions(fuzz_${name} PRIVATE ${F_DEFINES})
   endif()
+  # isolated (tests/isolated.sh): a harness with a node has a log ring in
+  # /dev/shm, which a crash would leave behind
   add_test(NAME fuzz_${name}
-    COMMAND bash "${PROJECT_SOURCE_DIR}/tests/fuzz_run.sh" $<TARGET_FILE:fuzz_${name}> "${F_CORPUS}")
+    COMMAND ${UBX_ISOLATED} bash "${PROJECT_SOURCE_DIR}/tests/fuzz_run.sh" $<TARGET_FILE:fuzz_${name}> "${F_CORPUS}")
   # the script bounds the run itself (UBX_FUZZ_SECONDS); the time-out is
   # a guard for make fuzz's long runs
   set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT 864000)

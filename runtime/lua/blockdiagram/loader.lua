@@ -166,9 +166,29 @@ local function usc_getmetatable(v)
 	return raw_getmetatable(v)
 end
 
+-- A read-only view of the module table t (named `what` in the error): a
+-- usc file sees the blockdiagram and utils modules the launcher itself
+-- calls, and one that assigned bd.check = nil broke the launch with an
+-- internal error (and every later file would see it). One view per table.
+local views = setmetatable({}, { __mode = "k" })
+local function read_only(t, what)
+	local v = views[t]
+	if not v then
+		v = setmetatable({}, {
+			__index = t,
+			__newindex = function(_, k)
+				error("the " .. what .. " module is read-only (field '" .. tostring(k) .. "')", 2)
+			end,
+			__metatable = false,
+		})
+		views[t] = v
+	end
+	return v
+end
+
 local function usc_require(name)
-	if name == "blockdiagram" then return M.module end
-	if name == "utils" then return utils end
+	if name == "blockdiagram" then return read_only(M.module, "blockdiagram") end
+	if name == "utils" then return read_only(utils, "utils") end
 	error("module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 2)
 end
 
@@ -228,7 +248,7 @@ local LAZY_LIBS = {
 local function environment()
 	local env = new_table(0, 4)
 	env.print = usc_print
-	env.bd = M.module
+	env.bd = read_only(M.module, "blockdiagram")
 	env.require = usc_require
 	return setmetatable(env, LAZY_LIBS)
 end

@@ -18,9 +18,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 static const char *const fuzz_types[] = { "double", "float", "int", "uint8_t", "int64_t", "uint64_t",
 	"char", "struct ubx_tstat" };
 
+static ubx_node_t *nd; /* one for every input, destroyed at exit (its log ring) */
+
+static void fuzz_destroy(void)
+{
+	ubx_node_destroy(nd);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-	static ubx_node_t *nd;
 	static FILE *sink;
 	const ubx_type_t *t;
 	struct json *v;
@@ -35,6 +41,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		nd = ubx_node_create("fuzz", &ret);
 		if (!nd || ubx_module_load(nd, "stdtypes") < 0 || !(sink = fopen("/dev/null", "w")))
 			abort();
+		atexit(fuzz_destroy);
 	}
 	if (size < 1)
 		return 0;
