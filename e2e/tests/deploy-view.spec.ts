@@ -34,7 +34,9 @@ test('a ptrig bound in the deploy view runs the exported system with its deploy.
     tstats_profile_path: stats,
   });
   await deploy.submit();
-  await expect(deploy.fieldProblem('sched_priority')).toHaveText("block 'ptrig': sched_priority 200 out of range for SCHED_FIFO (1..99 expected)");
+  await expect(deploy.fieldProblem('sched_priority')).toHaveText(
+    "block 'ptrig' (ubx/ptrig): config 'sched_priority': 200, expected 1..99 (when sched_policy is \"SCHED_FIFO\")",
+  );
   await expect(deploy.field('sched_priority')).toHaveValue('200');
   await expect(deploy.binding('ptrig')).toHaveCount(0);
   // Text that is no number is refused by the form itself, kept as typed.

@@ -2,7 +2,7 @@
 # beside the code; testmod/ holds modules built only for them.
 set(UBX_CORE_SOURCES
   array.c error.c node.c module.c registry.c type.c proto.c block.c config.c
-  dynamics.c port.c time.c log.c catalog.c name_index.c module_dir.c)
+  dynamics.c port.c time.c log.c catalog.c name_index.c module_dir.c constraint.c number.c)
 
 add_library(ubx SHARED ${UBX_CORE_SOURCES})
 target_include_directories(ubx PUBLIC

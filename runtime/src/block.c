@@ -203,7 +203,7 @@ static int block_hook_failed(ubx_block_t *b, const char *op, int ret, int fallba
 }
 
 /* preinit -> inactive. UBX_EINVALID_STATE, UBX_ECONFIG_UNSET,
- * UBX_ECONFIG_LEN, or the init hook's error (UBX_EBLOCK_INIT when it is not
+ * UBX_ECONFIG_LEN, UBX_ECONFIG_VALUE (a declared constraint), or the init hook's error (UBX_EBLOCK_INIT when it is not
  * a ubx_err); the detail is in ubx_node_last_error. */
 int ubx_block_init(ubx_block_t *b)
 {
@@ -211,6 +211,8 @@ int ubx_block_init(ubx_block_t *b)
 
 	if (!ret)
 		ret = block_check_configs(b);
+	if (!ret)
+		ret = ubx__block_check_constraints(b);
 	if (ret)
 		return ret;
 	if (b->proto->init && (ret = block_run_hook(b, b->proto->init)) != 0)

@@ -239,6 +239,77 @@ static void catalog_port(struct json *j, const ubx_proto_port_t *pp)
 	json_close(j, "}");
 }
 
+/* A number as JavaScript writes it (constraint bounds may be negative or
+ * fractional). */
+static void json_number(struct json *j, const char *key, double v)
+{
+	char num[32];
+
+	json_key(j, key);
+	json_item(j);
+	ubx__js_number(v, num, sizeof(num));
+	json_cstr(j, num);
+}
+
+/* A NULL-ended list of strings as an array. */
+static void json_strings(struct json *j, const char *key, const char *const *list)
+{
+	json_key(j, key);
+	json_open(j, "[");
+	for (; list && *list; list++)
+		json_str(j, NULL, *list);
+	json_close(j, "]");
+}
+
+static const char *const check_kinds[] = { NULL, "range", "one_of", "length", "order", "unique" };
+
+/* CHECK (docs/catalog.md): members in this order, each only when it
+ * applies. */
+static void catalog_check(struct json *j, const ubx_proto_check_t *ck)
+{
+	uint32_t f = ck->flags;
+
+	json_open(j, "{");
+	json_str(j, "kind", check_kinds[ck->kind]);
+	json_opt_str(j, "field", ck->field);
+	if (ck->kind == UBX_CHECK_RANGE) {
+		if (f & UBX_CHECK_MIN)
+			json_number(j, "min", ck->min);
+		if (f & UBX_CHECK_MAX)
+			json_number(j, "max", ck->max);
+		if (f & UBX_CHECK_MIN_OPEN)
+			json_true(j, "min_open");
+		if (f & UBX_CHECK_MAX_OPEN)
+			json_true(j, "max_open");
+		if (f & UBX_CHECK_OR_ZERO)
+			json_true(j, "or_zero");
+		if (f & UBX_CHECK_NONZERO)
+			json_true(j, "nonzero");
+	}
+	if (ck->kind == UBX_CHECK_ONE_OF)
+		json_strings(j, "values", ck->values);
+	if (ck->kind == UBX_CHECK_LENGTH) {
+		json_opt_str(j, "of", ck->of);
+		json_opt_str(j, "like", ck->like);
+		if (ck->multiple_of)
+			json_uint(j, "multiple_of", ck->multiple_of);
+		if (f & UBX_CHECK_OR_ONE)
+			json_true(j, "or_one");
+	}
+	if (ck->kind == UBX_CHECK_ORDER) {
+		json_opt_str(j, "not_above", ck->not_above);
+		json_opt_str(j, "not_below", ck->not_below);
+	}
+	if (ck->when_config) {
+		json_key(j, "when");
+		json_open(j, "{");
+		json_str(j, "config", ck->when_config);
+		json_strings(j, "in", ck->when_in);
+		json_close(j, "}");
+	}
+	json_close(j, "}");
+}
+
 static void catalog_config(struct json *j, const ubx_proto_config_t *pc)
 {
 	json_open(j, "{");
@@ -254,6 +325,17 @@ static void catalog_config(struct json *j, const ubx_proto_config_t *pc)
 	json_opt_str(j, "type_config", pc->type_config);
 	json_opt_str(j, "len_config", pc->len_config);
 	json_opt_str(j, "count_config", pc->count_config);
+	if (pc->def && strcmp(pc->type_name, "char") == 0)
+		json_str(j, "default", pc->def);
+	else if (pc->def)
+		json_number(j, "default", strtod(pc->def, NULL));
+	if (pc->checks && pc->checks->kind) {
+		json_key(j, "checks");
+		json_open(j, "[");
+		for (const ubx_proto_check_t *ck = pc->checks; ck->kind; ck++)
+			catalog_check(j, ck);
+		json_close(j, "]");
+	}
 	json_close(j, "}");
 }
 

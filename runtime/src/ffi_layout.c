@@ -14,6 +14,7 @@ int main(void)
 	SIZE(ubx_type_t);
 	SIZE(ubx_proto_port_t);
 	SIZE(ubx_proto_config_t);
+	SIZE(ubx_proto_check_t);
 	SIZE(ubx_data_t);
 	SIZE(ubx_proto_t);
 	SIZE(ubx_port_t);
@@ -25,6 +26,9 @@ int main(void)
 	OFF(ubx_type_t, num_fields);
 	OFF(ubx_proto_port_t, flags);
 	OFF(ubx_proto_config_t, count_config);
+	OFF(ubx_proto_config_t, checks);
+	OFF(ubx_proto_check_t, max);
+	OFF(ubx_proto_check_t, when_in);
 	OFF(ubx_proto_t, write);
 	OFF(ubx_port_t, stat_writes);
 	OFF(ubx_config_t, value);

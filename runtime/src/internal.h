@@ -48,7 +48,7 @@ struct ubx_node {
 	struct ubx_name_index block_index; /* name -> ubx_block_t * */
 	atomic_int loglevel;               /* read by every logging thread */
 	struct ubx_log_ring *log;
-	char errmsg[256]; /* detail of the last failure (ubx_node_last_error) */
+	char errmsg[1024]; /* detail of the last failure (ubx_node_last_error) */
 	/* The config that failure is about ("" none: ubx_node_last_error_config). */
 	char err_config[64];
 	/* While the control thread runs a block's init/start/on_config hook:
@@ -186,6 +186,21 @@ bool ubx__port_connected(const ubx_port_t *p);
 int ubx__block_shape(ubx_block_t *b);
 /* Whether another port or config of b's prototype depends on config name. */
 bool ubx__config_shapes(const ubx_block_t *b, const char *name);
+
+/* ---- constraint.c ---- */
+
+/* The declared constraints of b's configs (ubx_proto_check_t) on their
+ * values: UBX_ECONFIG_VALUE or UBX_ECONFIG_LEN for the first that does not
+ * hold, with "config 'NAME': PROBLEM" in ubx_node_last_error. */
+int ubx__block_check_constraints(ubx_block_t *b);
+/* Whether p declares its defaults and checks well (what they name exists,
+ * with a fitting type). UBX_EINVALID_ARG / UBX_ENOCONFIG (logged). */
+int ubx__proto_check_constraints(ubx_node_t *nd, const ubx_proto_t *p);
+
+/* ---- number.c ---- */
+
+/* x as JavaScript's String(x) writes it. */
+void ubx__js_number(double x, char *buf, size_t size);
 
 /* ---- log.c ---- */
 

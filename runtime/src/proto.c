@@ -124,6 +124,8 @@ int ubx_proto_register(ubx_node_t *nd, const ubx_proto_t *proto)
 	ret = proto_check_configs(nd, proto);
 	if (!ret)
 		ret = proto_check_ports(nd, proto);
+	if (!ret)
+		ret = ubx__proto_check_constraints(nd, proto);
 	if (ret)
 		return ret;
 	return ubx__reg_add(nd, &nd->protos, &nd->num_protos, &nd->proto_index, proto, proto->name);

@@ -39,6 +39,14 @@ if(TARGET ubx-launch)
     set_tests_properties(launch_instantiate PROPERTIES
       ENVIRONMENT "UBX_CDEF=${UBX_OUTPUT_DIR}/lib/ubx/ubx_cdef.h;UBX_LIB=$<TARGET_FILE:ubx>;UBX_MODULES=${UBX_MODULE_DIR}"
       LABELS no-sanitize TIMEOUT 60)
+    # The core's init check of declared constraints against bd.check's
+    # messages on the constraint-* vectors.
+    add_test(NAME launch_init_constraints
+      COMMAND ${UBX_LUAJIT} "${CMAKE_CURRENT_SOURCE_DIR}/launcher/test_init_constraints.lua" "${UBX_LUA_DIR}"
+        "${UBX_REPO_ROOT}/shared-schema/vectors")
+    set_tests_properties(launch_init_constraints PROPERTIES
+      ENVIRONMENT "UBX_CDEF=${UBX_OUTPUT_DIR}/lib/ubx/ubx_cdef.h;UBX_LIB=$<TARGET_FILE:ubx>;UBX_MODULES=${UBX_MODULE_DIR}"
+      LABELS no-sanitize TIMEOUT 60)
   endif()
 
   # examples/catalog.json is generated from every module; only a full build

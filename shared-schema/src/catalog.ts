@@ -39,6 +39,33 @@ export const CatalogPortSchema = z.looseObject({
 });
 export type CatalogPort = z.infer<typeof CatalogPortSchema>;
 
+/** A constraint on a config's value (docs/catalog.md, CHECK; checked by constraints.ts). */
+export const CatalogCheckSchema = z.looseObject({
+  kind: z.enum(['range', 'one_of', 'length', 'order', 'unique']),
+  /** Applies to that field of each (struct) element. */
+  field: z.string().optional(),
+  /** range: bounds (inclusive unless *_open), 0 also accepted (or_zero) or refused (nonzero). */
+  min: z.number().optional(),
+  max: z.number().optional(),
+  min_open: z.literal(true).optional(),
+  max_open: z.literal(true).optional(),
+  or_zero: z.literal(true).optional(),
+  nonzero: z.literal(true).optional(),
+  /** one_of: the allowed strings. */
+  values: z.array(z.string()).optional(),
+  /** length: the value of that integer config, the length of that config, a multiple; or_one: one value too. */
+  of: z.string().optional(),
+  like: z.string().optional(),
+  multiple_of: z.number().int().positive().optional(),
+  or_one: z.literal(true).optional(),
+  /** order: each value <= / >= the matching one of that config (with field: that field). */
+  not_above: z.string().optional(),
+  not_below: z.string().optional(),
+  /** Applies only while that (char) config's value or default is one of `in`. */
+  when: z.object({ config: z.string(), in: z.array(z.string()) }).optional(),
+});
+export type CatalogCheck = z.infer<typeof CatalogCheckSchema>;
+
 export const CatalogConfigSchema = z.looseObject({
   name: z.string(),
   type: z.string().nullable().optional(),
@@ -56,6 +83,10 @@ export const CatalogConfigSchema = z.looseObject({
   len_config: z.string().optional(),
   /** Repeated as NAME0..NAME(n-1), n being that config's value (default 1). */
   count_config: z.string().optional(),
+  /** What init takes while unset (a number or a string); the checks hold it to them. */
+  default: z.union([z.number(), z.string()]).optional(),
+  /** Constraints on the value, checked by -validate, check(), the editor and the block's init alike. */
+  checks: z.array(CatalogCheckSchema).optional(),
 });
 export type CatalogConfig = z.infer<typeof CatalogConfigSchema>;
 

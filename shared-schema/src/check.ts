@@ -4,6 +4,7 @@
 // configs, and active blocks in subsystems.
 import { compareBytes, type JsonValue } from './canonical.js';
 import { findBlockType, hasAttr, type Catalog, type CatalogBlock, type CatalogConfig, type CatalogPort, type CatalogType } from './catalog.js';
+import { checksDefault, constraintProblem } from './constraints.js';
 import { connectionSubject, diagnostic, type Diagnostic, type DiagnosticCode, type Subject, type Where } from './diagnostics.js';
 import type { FlatModel, FlatNodeConfiguration } from './flat.js';
 import type { ConfigMap } from './system.js';
@@ -90,6 +91,11 @@ export function shapingConfig(flat: FlatModel, proto: CatalogBlock, config: Conf
     }
   }
   return { config: out ?? config, unresolved: unresolved ?? NONE };
+}
+
+/** The plain (not counted) config `name` of a block type. */
+function plainConfig(proto: CatalogBlock, name: string): CatalogConfig | undefined {
+  return proto.configs.find((c) => c.name === name && c.count_config === undefined);
 }
 
 interface PortShape {
@@ -219,7 +225,13 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
   const imports = new Set(flat.imports);
 
   /** The problem of one config value, `"&N"` resolved through the node configurations. */
-  const configProblem = (c: CatalogConfig, v: JsonValue, config: ConfigMap): string | undefined => {
+  const configProblem = (
+    proto: CatalogBlock,
+    c: CatalogConfig,
+    v: JsonValue,
+    config: ConfigMap,
+    unresolved: ReadonlySet<string> = NONE,
+  ): string | undefined => {
     const named = setString(config, c.type_config);
     if (c.type_config !== undefined && named !== undefined && !values.hasType(named)) return `unknown type '${named}' (from '${c.type_config}')`;
     const type = named ?? c.type ?? undefined;
@@ -232,7 +244,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
       value = n.config;
     }
     const max = setInt(config, c.len_config) ?? c.max ?? 0;
-    return values.value(value, type, c.min ?? 0, max, '');
+    return values.value(value, type, c.min ?? 0, max, '') ?? constraintProblem(c, value, type, (name) => plainConfig(proto, name), config, unresolved);
   };
 
   for (const b of flat.blocks) {
@@ -263,7 +275,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
         continue;
       }
       const value = config[key] as JsonValue;
-      const problem = configProblem(c, value, shaping);
+      const problem = configProblem(proto, c, value, shaping, unresolved);
       if (problem !== undefined) add('config-value', cwhere, `${head}: config '${key}': ${problem}`, subject);
       else if (
         c.file === true &&
@@ -276,10 +288,17 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
         add('config-file', cwhere, `${head}: config '${key}': cannot read file '${value}'`, subject);
       }
     }
-    for (const c of [...proto.configs].sort((x, y) => compareBytes(x.name, y.name))) {
+    const byName = [...proto.configs].sort((x, y) => compareBytes(x.name, y.name));
+    for (const c of byName) {
       if ((c.min ?? 0) >= 1 && c.type_config === undefined && c.count_config === undefined && config[c.name] === undefined) {
         add('required-config', bwhere, `${head}: required config '${c.name}' is not set`, { block: b.name, key: c.name });
       }
+    }
+    // An unset config with a default is held to its checks as that default (as init holds it).
+    for (const c of byName) {
+      if (c.count_config !== undefined || config[c.name] !== undefined || !checksDefault(c)) continue;
+      const problem = constraintProblem(c, undefined, c.type, (name) => plainConfig(proto, name), shaping, unresolved);
+      if (problem !== undefined) add('config-value', bwhere, `${head}: config '${c.name}': ${problem}`, { block: b.name, key: c.name });
     }
   }
 
@@ -311,7 +330,7 @@ function connectionProblem(
   catalog: Catalog,
   types: Map<string, string>,
   shaped: Map<string, ShapingConfig>,
-  configProblem: (c: CatalogConfig, v: JsonValue, config: ConfigMap) => string | undefined,
+  configProblem: (proto: CatalogBlock, c: CatalogConfig, v: JsonValue, config: ConfigMap) => string | undefined,
 ): { code: DiagnosticCode; message: string; key?: string } | undefined {
   const shapes: { end: string; shape: PortShape }[] = [];
   for (const [end, dir] of [
@@ -353,7 +372,7 @@ function connectionProblem(
   for (const key of Object.keys(k.config).sort(compareBytes)) {
     const c = configFor(iblock, key, shaping);
     if (c === undefined) return { code: 'unknown-config', message: `iblock type '${k.type}': unknown config '${key}'`, key };
-    const problem = configProblem(c, k.config[key] as JsonValue, shaping);
+    const problem = configProblem(iblock, c, k.config[key] as JsonValue, shaping);
     if (problem !== undefined) return { code: 'config-value', message: `config '${key}': ${problem}`, key };
   }
   return undefined;

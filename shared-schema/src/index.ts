@@ -22,5 +22,4 @@ export * from './usc-writer.js';
 export * from './json-schema.js';
 export * from './edit/index.js';
 export * from './edit/deployDocument.js';
-export * from './edit/deployRules.js';
 export * from './edit/deployCommands.js';

@@ -42,7 +42,8 @@ function mutants(work: string): Mutant[] {
   const out: Mutant[] = [];
   for (const name of readdirSync(vectors).sort()) {
     const src = join(vectors, name);
-    if (!statSync(src).isDirectory()) continue;
+    // a vector with a catalog of its own is for compose() alone (the runtime has only its real modules)
+    if (!statSync(src).isDirectory() || existsSync(join(src, 'catalog'))) continue;
     const args = existsSync(join(src, 'args')) ? readFileSync(join(src, 'args'), 'utf8').trim().split(',') : ['system.usc'];
     const inputs = readdirSync(src).filter((f) => (f.endsWith('.usc') || f.endsWith('.json')) && f !== 'expected.json');
     for (const file of inputs.sort()) {

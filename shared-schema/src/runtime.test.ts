@@ -66,7 +66,8 @@ function cases(): { name: string; cwd: string; files: string[] }[] {
   if (existsSync(vdir)) {
     for (const n of readdirSync(vdir).sort()) {
       const dir = join(vdir, n);
-      if (!statSync(dir).isDirectory()) continue;
+      // A vector with a catalog of its own checks compose() alone: the runtime has only its real modules (vectors.sh skips it too).
+      if (!statSync(dir).isDirectory() || existsSync(join(dir, 'catalog'))) continue;
       const args = existsSync(join(dir, 'args')) ? readFileSync(join(dir, 'args'), 'utf8').trim() : 'system.usc';
       out.push({ name: `vector ${n}`, cwd: dir, files: args.split(',') });
     }

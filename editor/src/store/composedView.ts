@@ -14,7 +14,13 @@ import {
 import type { DocumentState, Problem } from './state';
 
 export function problemOf(d: Diagnostic): Problem {
-  return { severity: d.severity, text: formatDiagnostic(d), file: d.file, line: d.line };
+  return { severity: d.severity, text: formatDiagnostic(d), file: d.file, line: d.line, subject: d.subject };
+}
+
+/** The message of the first error about config `key` of `block` (a value the catalog or its declared constraints refuse), if any. */
+export function configFlag(problems: readonly Problem[], block: string, key: string): string | undefined {
+  const p = problems.find((x) => x.severity === 'error' && x.subject?.block === block && x.subject.key === key && x.subject.connection === undefined);
+  return p?.text;
 }
 
 export function byErrorsFirst(ps: Problem[]): Problem[] {

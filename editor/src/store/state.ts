@@ -12,6 +12,7 @@ import type {
   ModelFiles,
   Refusal,
   RemovedView,
+  Subject,
   System,
 } from '@usc/shared-schema';
 import type { Layout } from '../canvas/layoutSidecar';
@@ -31,6 +32,8 @@ export interface Problem {
   /** The file and line it names, when it names a line of a file. */
   file?: string | undefined;
   line?: number | undefined;
+  /** What it is about (the diagnostic's subject): the inspector flags a config field by it. */
+  subject?: Subject | undefined;
 }
 
 /** A connection of the flat model by its ends (a flat model has no two with the same ends). */

@@ -8,6 +8,7 @@ import { fileURLToPath } from 'node:url';
 import { compose, flatToJson, readModel } from '@usc/shared-schema';
 import { describe, expect, it } from 'vitest';
 import { deployViewOf } from './deployEditing';
+import { configFlag } from './composedView';
 import { createDocumentStore } from './documentStore';
 
 const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
@@ -117,5 +118,25 @@ describe('deleting what the deploy document refers to by a value of its own', ()
     // The one undo step is opening the deploy file: the refused delete recorded none.
     s.undo();
     expect([s.getState().deploy, s.getState().canUndo]).toEqual([undefined, false]);
+  });
+});
+
+describe('declared constraints in the store (what init would refuse, before anything is exported)', () => {
+  it('refuses a value that breaks its own constraint, and flags one another value made wrong, at its field', async () => {
+    const s = createDocumentStore({ fetchText, catalogPath: 'catalog.json' });
+    await s.open('robot/robot_basic.usc');
+    const before = s.getState().document;
+    const refused = s.apply({ kind: 'setConfig', block: 'robot_drv', key: 'init_jntpos', value: [1, 2] });
+    expect(refused?.reason).toBe("block 'robot_drv' (ubx/robot_sim): config 'init_jntpos': 2 values, expected 1 or num_joints (3)");
+    expect(s.getState().document).toBe(before);
+    expect(configFlag(s.getState().problems, 'robot_drv', 'init_jntpos')).toBeUndefined();
+    // an upper limit below the start position: accepted (it is a fine value itself); init_jntpos is flagged with the reason
+    expect(s.apply({ kind: 'setConfig', block: 'robot_drv', key: 'pos_limits_upper', value: 0.5 })).toBeUndefined();
+    expect(configFlag(s.getState().problems, 'robot_drv', 'init_jntpos')).toMatch(
+      /robot_basic\.usc:\d+: block 'robot_drv' \(ubx\/robot_sim\): config 'init_jntpos': at \[2\]: 0\.6, expected <= pos_limits_upper \(0\.5\)$/,
+    );
+    expect(configFlag(s.getState().problems, 'robot_drv', 'pos_limits_upper')).toBeUndefined();
+    s.undo();
+    expect(configFlag(s.getState().problems, 'robot_drv', 'init_jntpos')).toBeUndefined();
   });
 });

@@ -47,24 +47,29 @@ struct trajgen_info {
 	double cmd[6]; /* the last command: v, w */
 };
 
+/* A limit, tolerance or time: finite (JSON has no other) and > 0. */
+#define POSITIVE UBX_CHECKS(UBX_ABOVE(0))
+
 static const ubx_proto_config_t trajgen_configs[] = {
-	{ .name = "waypoints", .doc = "poses to visit in order, 7 values each [x y z qx qy qz qw] (required)", .type_name = "double", .min = 1 },
-	{ .name = "max_vel", .doc = "linear speed limit [m/s] (default 0.1)", .type_name = "double", .max = 1 },
-	{ .name = "max_rot_vel", .doc = "angular speed limit [rad/s] (default 0.5)", .type_name = "double", .max = 1 },
-	{ .name = "max_acc", .doc = "linear acceleration limit [m/s^2] (default 0.5)", .type_name = "double", .max = 1 },
+	{ .name = "waypoints", .doc = "poses to visit in order, 7 values each [x y z qx qy qz qw] (required)", .type_name = "double", .min = 1, .checks = UBX_CHECKS(UBX_LEN_MULTIPLE_OF(7)) },
+	{ .name = "max_vel", .doc = "linear speed limit [m/s] (default 0.1)", .type_name = "double", .max = 1, .def = "0.1", .checks = POSITIVE },
+	{ .name = "max_rot_vel", .doc = "angular speed limit [rad/s] (default 0.5)", .type_name = "double", .max = 1, .def = "0.5", .checks = POSITIVE },
+	{ .name = "max_acc", .doc = "linear acceleration limit [m/s^2] (default 0.5)", .type_name = "double", .max = 1, .def = "0.5", .checks = POSITIVE },
 	{ .name = "max_rot_acc",
 		.doc = "angular acceleration limit [rad/s^2] (default max_acc * max_rot_vel / max_vel)",
 		.type_name = "double",
-		.max = 1 },
-	{ .name = "tolerance", .doc = "distance at which a waypoint counts as reached [m] (default 0.001)", .type_name = "double", .max = 1 },
-	{ .name = "rot_tolerance", .doc = "angle at which a waypoint counts as reached [rad] (default 0.01)", .type_name = "double", .max = 1 },
-	{ .name = "gain", .doc = "speed per distance left near a waypoint [1/s] (default 10)", .type_name = "double", .max = 1 },
-	{ .name = "dt", .doc = "time per step [s] (default 0.001)", .type_name = "double", .max = 1 },
-	{ .name = "loop", .doc = "1: after the last waypoint start again at the first (default 0)", .type_name = "uint32_t", .max = 1 },
+		.max = 1,
+		.checks = POSITIVE },
+	{ .name = "tolerance", .doc = "distance at which a waypoint counts as reached [m] (default 0.001)", .type_name = "double", .max = 1, .def = "0.001", .checks = POSITIVE },
+	{ .name = "rot_tolerance", .doc = "angle at which a waypoint counts as reached [rad] (default 0.01)", .type_name = "double", .max = 1, .def = "0.01", .checks = POSITIVE },
+	{ .name = "gain", .doc = "speed per distance left near a waypoint [1/s] (default 10)", .type_name = "double", .max = 1, .def = "10", .checks = POSITIVE },
+	{ .name = "dt", .doc = "time per step [s] (default 0.001)", .type_name = "double", .max = 1, .def = "0.001", .checks = POSITIVE },
+	{ .name = "loop", .doc = "1: after the last waypoint start again at the first (default 0)", .type_name = "uint32_t", .max = 1, .def = "0", .checks = UBX_CHECKS(UBX_RANGE(0, 1)) },
 	{ .name = "timeout_ms", .doc = "a pose is held at most this long (simulated time), then the command "
 				       "decelerates to 0 (default 100)",
 		.type_name = "int",
-		.max = 1 },
+		.max = 1,
+		ROBOT_TIMEOUT_MS_CHECKS },
 	{ 0 },
 };
 
@@ -87,7 +92,7 @@ static int trajgen_count(const ubx_block_t *b, size_t *num_wp)
 	if (len < 0)
 		return (int)len;
 	if (len % 7) {
-		ubx_err(b, "config waypoints: %ld values, expected a multiple of 7 (x y z qx qy qz qw per pose)", len);
+		ubx_err(b, "config 'waypoints': %ld values, expected a multiple of 7", len);
 		return UBX_ECONFIG_LEN;
 	}
 	*num_wp = (size_t)len / 7;

@@ -187,7 +187,7 @@ static void test_config_errors(ubx_node_t *nd)
 
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_UNSET);
 	BT_ERR(ubx_config_set(b, "waypoints", eight, 8), UBX_ECONFIG_LEN);
-	BT_CHECK(bt_log_contains(nd, "config waypoints: 8 values, expected a multiple of 7"));
+	BT_CHECK(bt_log_contains(nd, "config 'waypoints': 8 values, expected a multiple of 7"));
 	bt_set_doubles(b, "waypoints", zeroq, 7);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
 	BT_CHECK(bt_log_contains(nd, "config waypoints: pose 0 (values 0..6) has a quaternion of length 0"));
@@ -213,7 +213,7 @@ static void test_config_errors(ubx_node_t *nd)
 	}
 	bt_set_doubles(b, "max_vel", &neg, 1);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
-	BT_CHECK(bt_log_contains(nd, "config max_vel: -0.1, expected a finite value > 0"));
+	BT_CHECK(bt_log_contains(nd, "config 'max_vel': -0.1, expected > 0"));
 	BT_CHECK(b->state == UBX_STATE_PREINIT);
 }
 

@@ -58,7 +58,7 @@ static void test_config_errors(ubx_node_t *nd)
 	/* value shorter than data_len */
 	bt_set_doubles(c, "value", two, 2);
 	BT_ERR(ubx_block_init(c), UBX_ECONFIG_LEN);
-	BT_CHECK(bt_log_contains(nd, "value: 2 elements, expected data_len (3)"));
+	BT_CHECK(bt_log_contains(nd, "config 'value': 2 values, expected data_len (3)"));
 	BT_CHECK(c->state == UBX_STATE_PREINIT);
 	/* data_len < 1: refused by the core or by init */
 	{

@@ -16,8 +16,8 @@ struct iconst_info {
 
 static const ubx_proto_config_t iconst_configs[] = {
 	{ .name = "type_name", .doc = "name of the registered type of value", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "data_len", .doc = "array length of value (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "value", .doc = "the constant (data_len elements of type_name)", .min = 1, .attrs = UBX_CONFIG_CONST, .type_config = "type_name", .len_config = "data_len" },
+	{ .name = "data_len", .doc = "array length of value (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1" },
+	{ .name = "value", .doc = "the constant (data_len elements of type_name)", .min = 1, .attrs = UBX_CONFIG_CONST, .type_config = "type_name", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_OF("data_len")) },
 	{ 0 },
 };
 

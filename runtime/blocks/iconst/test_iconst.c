@@ -48,7 +48,7 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_int(k, "data_len", 4);
 	bt_set_doubles(k, "value", v, 3);
 	BT_ERR(ubx_block_init(k), UBX_ECONFIG_LEN);
-	BT_CHECK(bt_log_contains(nd, "value: 3 elements, expected data_len (4)"));
+	BT_CHECK(bt_log_contains(nd, "config 'value': 3 values, expected data_len (4)"));
 	BT_CHECK(k->state == UBX_STATE_PREINIT);
 }
 

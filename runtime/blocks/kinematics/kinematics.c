@@ -50,11 +50,11 @@ struct kin_info {
 };
 
 static const ubx_proto_config_t kin_configs[] = {
-	{ .name = "num_joints", .doc = "movable joints of the chain, 1..16 (required; must match the model)", .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "num_joints", .doc = "movable joints of the chain, 1..16 (required; must match the model)", .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST, ROBOT_NUM_JOINTS_CHECKS },
 	{ .name = "model", .doc = "URDF file (required; a relative path is taken from the folder of the usc file that sets it)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST | UBX_CONFIG_FILE },
 	{ .name = "base_link", .doc = "first link of the chain: the frame of poses and twists (default: the root link)", .type_name = "char", .attrs = UBX_CONFIG_CONST },
 	{ .name = "tip_link", .doc = "end-effector link (default: the single leaf below base_link)", .type_name = "char", .attrs = UBX_CONFIG_CONST },
-	{ .name = "damping", .doc = "damped least-squares lambda, >= 0 (default 0.01)", .type_name = "double", .max = 1 },
+	{ .name = "damping", .doc = "damped least-squares lambda, >= 0 (default 0.01)", .type_name = "double", .max = 1, .def = "0.01", .checks = UBX_CHECKS(UBX_AT_LEAST(0)) },
 	{ 0 },
 };
 

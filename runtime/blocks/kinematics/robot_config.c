@@ -12,7 +12,7 @@ int robot_num_joints(const ubx_block_t *b, size_t *n)
 	int ret = blkcfg_count(b, "num_joints", 0, n);
 
 	if (!ret && *n > ROBOT_MAX_JOINTS) {
-		ubx_err(b, "config num_joints: %zu, expected 1..%d", *n, ROBOT_MAX_JOINTS);
+		ubx_err(b, "config 'num_joints': %zu, expected 1..%d", *n, ROBOT_MAX_JOINTS);
 		ret = UBX_ECONFIG_VALUE;
 	}
 	return ret;

@@ -8,6 +8,12 @@
 
 enum { ROBOT_MAX_JOINTS = 16 };
 
+/* The declared checks of the configs the robot blocks share (what
+ * robot_num_joints and robot_timeout_steps check), for their config
+ * entries. */
+#define ROBOT_NUM_JOINTS_CHECKS .checks = UBX_CHECKS(UBX_RANGE(1, ROBOT_MAX_JOINTS))
+#define ROBOT_TIMEOUT_MS_CHECKS .def = "100", .checks = UBX_CHECKS(UBX_AT_LEAST(0))
+
 /* The config num_joints (long, 1..16) into *n. Fails (logged, naming the
  * config) with UBX_ECONFIG_VALUE outside 1..16 or unset, or the error of
  * ubx_config_get_long. */

@@ -9,8 +9,8 @@
 
 static const ubx_proto_config_t lfds_configs[] = {
 	{ .name = "type_name", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST, .doc = "name of the registered type of the samples" },
-	{ .name = "data_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .doc = "elements per sample (default 1)" },
-	{ .name = "buffer_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .doc = "samples the ring holds (default 1); when full, a write overwrites the oldest" },
+	{ .name = "data_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1", .checks = UBX_CHECKS(UBX_AT_LEAST(1)), .doc = "elements per sample (default 1)" },
+	{ .name = "buffer_len", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1", .checks = UBX_CHECKS(UBX_RANGE(1, SPSC_MAX_CAP)), .doc = "samples the ring holds (default 1); when full, a write overwrites the oldest" },
 	{ .name = "allow_partial", .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST, .doc = "1: accept writes and reads of fewer than data_len elements (default 0: refuse)" },
 	{ .name = "loglevel_overruns", .type_name = "int", .max = 1, .doc = "log level of the message for dropped samples (default 7, debug)" },
 	{ .name = NULL },

@@ -19,50 +19,28 @@ static double math_lgamma(double x)
 }
 
 /* The functions `func` may name: one-argument functions of math.h, "abs"
- * being an alias of fabs (docs/std-blocks-notes.md). */
+ * being an alias of fabs (docs/std-blocks-notes.md). X(name, function):
+ * expanded into the lookup table and the config's declared one_of. */
+/* clang-format off */
+#define MATH_FUNCS(X)                                                                              \
+	X(abs, fabs) X(acos, acos) X(acosh, acosh) X(asin, asin) X(asinh, asinh) X(atan, atan)     \
+	X(atanh, atanh) X(cbrt, cbrt) X(ceil, ceil) X(cos, cos) X(cosh, cosh) X(erf, erf)          \
+	X(erfc, erfc) X(exp, exp) X(exp2, exp2) X(expm1, expm1) X(fabs, fabs) X(floor, floor)      \
+	X(j0, j0) X(j1, j1) X(lgamma, math_lgamma) X(log, log) X(log10, log10) X(log1p, log1p)     \
+	X(log2, log2) X(logb, logb) X(nearbyint, nearbyint) X(rint, rint) X(round, round)         \
+	X(sin, sin) X(sinh, sinh) X(sqrt, sqrt) X(tan, tan) X(tanh, tanh) X(tgamma, tgamma)        \
+	X(trunc, trunc) X(y0, y0) X(y1, y1)
+/* clang-format on */
+
+#define MATH_FUNC_ENTRY(name, fn) { #name, fn },
+#define MATH_FUNC_NAME(name, fn) #name,
+
 static const struct {
 	const char *name;
 	math_fn fn;
-} math_funcs[] = {
-	{ "abs", fabs },
-	{ "acos", acos },
-	{ "acosh", acosh },
-	{ "asin", asin },
-	{ "asinh", asinh },
-	{ "atan", atan },
-	{ "atanh", atanh },
-	{ "cbrt", cbrt },
-	{ "ceil", ceil },
-	{ "cos", cos },
-	{ "cosh", cosh },
-	{ "erf", erf },
-	{ "erfc", erfc },
-	{ "exp", exp },
-	{ "exp2", exp2 },
-	{ "expm1", expm1 },
-	{ "fabs", fabs },
-	{ "floor", floor },
-	{ "j0", j0 },
-	{ "j1", j1 },
-	{ "lgamma", math_lgamma },
-	{ "log", log },
-	{ "log10", log10 },
-	{ "log1p", log1p },
-	{ "log2", log2 },
-	{ "logb", logb },
-	{ "nearbyint", nearbyint },
-	{ "rint", rint },
-	{ "round", round },
-	{ "sin", sin },
-	{ "sinh", sinh },
-	{ "sqrt", sqrt },
-	{ "tan", tan },
-	{ "tanh", tanh },
-	{ "tgamma", tgamma },
-	{ "trunc", trunc },
-	{ "y0", y0 },
-	{ "y1", y1 },
-};
+} math_funcs[] = { MATH_FUNCS(MATH_FUNC_ENTRY) };
+
+static const char *const math_func_names[] = { MATH_FUNCS(MATH_FUNC_NAME) NULL };
 
 struct math_info {
 	ubx_port_t *x_port;
@@ -75,10 +53,10 @@ struct math_info {
 };
 
 static const ubx_proto_config_t math_configs[] = {
-	{ .name = "func", .doc = "math.h function: sin, cos, tan, exp, log, sqrt, abs, floor, ceil, ...", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "data_len", .doc = "array length of x and y (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "mul", .doc = "factor after func: one for all elements or data_len (default 1)", .type_name = "double", .len_config = "data_len" },
-	{ .name = "add", .doc = "offset after mul: one for all elements or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
+	{ .name = "func", .doc = "math.h function: sin, cos, tan, exp, log, sqrt, abs, floor, ceil, ...", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST, .checks = UBX_CHECKS({ .kind = UBX_CHECK_ONE_OF, .values = math_func_names }) },
+	{ .name = "data_len", .doc = "array length of x and y (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1" },
+	{ .name = "mul", .doc = "factor after func: one for all elements or data_len (default 1)", .type_name = "double", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
+	{ .name = "add", .doc = "offset after mul: one for all elements or data_len (default 0)", .type_name = "double", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
 	{ 0 },
 };
 

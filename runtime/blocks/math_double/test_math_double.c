@@ -107,7 +107,7 @@ static void test_config_errors(ubx_node_t *nd)
 	BT_CHECK(ubx_block_init(m) != 0); /* func is required */
 	bt_set_str(m, "func", "sine");
 	BT_ERR(ubx_block_init(m), UBX_ECONFIG_VALUE);
-	BT_CHECK(bt_log_contains(nd, "unknown function 'sine'"));
+	BT_CHECK(bt_log_contains(nd, "config 'func': \"sine\", expected one of \"abs\", \"acos\""));
 	bt_set_str(m, "func", "sin");
 	bt_set_int(m, "data_len", 4);
 	bt_set_doubles(m, "mul", three, 3);

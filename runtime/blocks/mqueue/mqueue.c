@@ -64,10 +64,10 @@ struct mqueue_info {
 static const ubx_proto_config_t mqueue_configs[] = {
 	{ .name = "mq_id", .doc = "queue id, the last part of the queue name (required)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
 	{ .name = "type_name", .doc = "registered type of the messages (required)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "data_len", .doc = "elements per message (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "buffer_len", .doc = "messages the queue holds (default 10)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "blocking", .doc = "1: reads wait for a message, writes for room, up to 100 ms (default 0)", .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "unlink", .doc = "1: remove the queue on cleanup (default 1)", .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "data_len", .doc = "elements per message (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1", .checks = UBX_CHECKS(UBX_AT_LEAST(1)) },
+	{ .name = "buffer_len", .doc = "messages the queue holds (default 10)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "10", .checks = UBX_CHECKS(UBX_AT_LEAST(1)) },
+	{ .name = "blocking", .doc = "1: reads wait for a message, writes for room, up to 100 ms (default 0)", .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "0", .checks = UBX_CHECKS(UBX_RANGE(0, 1)) },
+	{ .name = "unlink", .doc = "1: remove the queue on cleanup (default 1)", .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1", .checks = UBX_CHECKS(UBX_RANGE(0, 1)) },
 	{ 0 },
 };
 

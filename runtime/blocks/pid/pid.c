@@ -30,12 +30,12 @@ struct pid_info {
 enum { PID_NUM_VECS = 10 };
 
 static const ubx_proto_config_t pid_configs[] = {
-	{ .name = "Kp", .doc = "proportional gain: one for all channels or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
-	{ .name = "Ki", .doc = "integral gain per step: one or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
-	{ .name = "Kd", .doc = "derivative gain per step: one or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
-	{ .name = "data_len", .doc = "number of channels (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "out_min", .doc = "lower output limit with anti-windup: one or data_len (default none)", .type_name = "double", .len_config = "data_len" },
-	{ .name = "out_max", .doc = "upper output limit with anti-windup: one or data_len (default none)", .type_name = "double", .len_config = "data_len" },
+	{ .name = "Kp", .doc = "proportional gain: one for all channels or data_len (default 0)", .type_name = "double", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
+	{ .name = "Ki", .doc = "integral gain per step: one or data_len (default 0)", .type_name = "double", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
+	{ .name = "Kd", .doc = "derivative gain per step: one or data_len (default 0)", .type_name = "double", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
+	{ .name = "data_len", .doc = "number of channels (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1" },
+	{ .name = "out_min", .doc = "lower output limit with anti-windup: one or data_len (default none)", .type_name = "double", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len"), UBX_NOT_ABOVE("out_max")) },
+	{ .name = "out_max", .doc = "upper output limit with anti-windup: one or data_len (default none)", .type_name = "double", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
 	{ 0 },
 };
 

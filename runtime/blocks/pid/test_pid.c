@@ -147,7 +147,7 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_int(p, "data_len", 3);
 	bt_set_doubles(p, "Kp", three, 2);
 	BT_ERR(ubx_block_init(p), UBX_ECONFIG_LEN);
-	BT_CHECK(bt_log_contains(nd, "Kp: 2 values, expected 1 or data_len (3)"));
+	BT_CHECK(bt_log_contains(nd, "config 'Kp': 2 values, expected 1 or data_len (3)"));
 	bt_set_doubles(p, "Kp", three, 3);
 	bt_set_doubles(p, "out_min", &lo, 1);
 	bt_set_doubles(p, "out_max", &hi, 1);

@@ -28,14 +28,19 @@ static const ubx_type_t ptrig_period_type = UBX_STRUCT_TYPE(
 	struct ptrig_period, "struct ptrig_period", ptrig_period_fields,
 	"period of a ptrig: sec seconds plus usec microseconds");
 
+/* The smallest stack size a ptrig accepts anywhere (glibc's
+ * PTHREAD_STACK_MIN on x86-64; start checks this machine's, which may be
+ * larger). */
+#define PTRIG_STACK_MIN 16384
+
 static const ubx_proto_config_t ptrig_configs[] = {
-	{ .name = "period", .type_name = "struct ptrig_period", .min = 1, .max = 1, .doc = "period of the thread: { sec = S, usec = US }" },
-	{ .name = "sched_policy", .type_name = "char", .doc = "SCHED_OTHER (default), SCHED_FIFO or SCHED_RR" },
-	{ .name = "sched_priority", .type_name = "int", .max = 1, .doc = "priority for the policy (0 for SCHED_OTHER, 1..99 for SCHED_FIFO/SCHED_RR)" },
-	{ .name = "affinity", .type_name = "int", .doc = "CPUs the thread may run on (default: any)" },
-	{ .name = "thread_name", .type_name = "char", .doc = "name of the thread (default: block name)" },
-	{ .name = "stacksize", .type_name = "long", .max = 1, .doc = "stack size of the thread in bytes (default: the system's)" },
-	{ .name = "autostop_steps", .type_name = "long", .max = 1, .doc = "> 0: stop stepping after this many cycles" },
+	{ .name = "period", .type_name = "struct ptrig_period", .min = 1, .max = 1, .checks = UBX_CHECKS(UBX_RANGE(0, INT32_MAX, .field = "sec"), UBX_AT_LEAST(0, .field = "usec")), .doc = "period of the thread: { sec = S, usec = US }; { sec = 0, usec = 0 }: free-running" },
+	{ .name = "sched_policy", .type_name = "char", .def = "SCHED_OTHER", .checks = UBX_CHECKS(UBX_ONE_OF("SCHED_OTHER", "SCHED_FIFO", "SCHED_RR")), .doc = "SCHED_OTHER (default), SCHED_FIFO or SCHED_RR" },
+	{ .name = "sched_priority", .type_name = "int", .max = 1, .def = "0", .checks = UBX_CHECKS(UBX_RANGE(0, 0, .when_config = "sched_policy", .when_in = UBX_VALUES("SCHED_OTHER")), UBX_RANGE(1, 99, .when_config = "sched_policy", .when_in = UBX_VALUES("SCHED_FIFO", "SCHED_RR"))), .doc = "priority for the policy (0 for SCHED_OTHER, 1..99 for SCHED_FIFO/SCHED_RR)" },
+	{ .name = "affinity", .type_name = "int", .checks = UBX_CHECKS(UBX_RANGE(0, CPU_SETSIZE - 1)), .doc = "CPUs the thread may run on (default: any; each must exist on the machine at start)" },
+	{ .name = "thread_name", .type_name = "char", .max = 16, .doc = "name of the thread, at most 15 characters (the kernel's limit; default: block name)" },
+	{ .name = "stacksize", .type_name = "long", .max = 1, .def = "0", .checks = UBX_CHECKS({ .kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_MIN | UBX_CHECK_OR_ZERO, .min = PTRIG_STACK_MIN }), .doc = "stack size of the thread in bytes (default 0: the system's; this machine may need more)" },
+	{ .name = "autostop_steps", .type_name = "long", .max = 1, .def = "0", .checks = UBX_CHECKS(UBX_AT_LEAST(0)), .doc = "> 0: stop stepping after this many cycles" },
 	TRIG_CHAIN_CONFIGS,
 	{ .name = NULL },
 };
@@ -132,8 +137,7 @@ static int attr_affinity(ubx_block_t *b, struct ptrig_attr *attr)
 	attr->has_cpus = len > 0;
 	for (long i = 0; i < len; i++) {
 		if (cpus[i] < 0 || cpus[i] >= ncpu || cpus[i] >= CPU_SETSIZE) {
-			ubx_err(b, "config affinity[%ld]: CPU %d (0..%ld expected on this machine)", i,
-				cpus[i], ncpu - 1);
+			ubx_err(b, "config affinity[%ld]: CPU %d is not on this machine", i + 1, cpus[i]);
 			return UBX_ECONFIG_VALUE;
 		}
 		CPU_SET(cpus[i], &attr->cpus);
@@ -152,8 +156,8 @@ static int attr_read(ubx_block_t *b, struct ptrig_attr *attr)
 	memset(attr, 0, sizeof(*attr));
 	if ((r = trig_config_scalar(b, "period", "struct ptrig_period", &p, sizeof(p))) < 0)
 		return (int)r;
-	if (p.sec < 0 || p.usec < 0 || (p.sec == 0 && p.usec == 0) || p.sec > INT32_MAX) {
-		ubx_err(b, "config period: { sec = %ld, usec = %ld } (a positive duration expected)",
+	if (p.sec < 0 || p.usec < 0 || p.sec > INT32_MAX) {
+		ubx_err(b, "config period: { sec = %ld, usec = %ld } (a duration >= 0 expected)",
 			p.sec, p.usec);
 		return UBX_ECONFIG_VALUE;
 	}
@@ -201,7 +205,8 @@ static int shutdown_requested(struct ptrig_info *inf)
 }
 
 /* The thread: steps the chain, then sleeps until the next absolute release
- * time (so the period does not drift with the step's duration). The sleep
+ * time (so the period does not drift with the step's duration); with a
+ * period of 0 (free-running, as microblx) it steps again at once. The sleep
  * is a wait on the `wake` semaphore until that time: stop() posts it, so the
  * thread leaves at once even in a long period and always by returning,
  * never by cancellation (a cancelled thread unwinds past frames that
@@ -229,6 +234,8 @@ static void *ptrig_thread(void *arg)
 			ubx_info(b, "shutdown requested after %ld cycles: stepping stopped", cycles);
 			break;
 		}
+		if (inf->attr.period_ns == 0)
+			continue;
 		long before = skipped;
 		next = ptrig_release_next(next, inf->attr.period_ns, mono_ns(), &skipped);
 		if (skipped != before) {

@@ -2,7 +2,8 @@
 #ifndef UBX_PTRIG_H
 #define UBX_PTRIG_H
 
-/* The thread's period: sec seconds plus usec microseconds (> 0 in all). */
+/* The thread's period: sec seconds plus usec microseconds (each >= 0; both
+ * 0: free-running, the chain is stepped again as soon as it returns). */
 struct ptrig_period {
 	long sec;
 	long usec;

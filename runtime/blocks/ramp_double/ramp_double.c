@@ -14,9 +14,9 @@ struct ramp_info {
 };
 
 static const ubx_proto_config_t ramp_configs[] = {
-	{ .name = "start", .doc = "first value: one for all elements or data_len (default 0)", .type_name = "double", .len_config = "data_len" },
-	{ .name = "slope", .doc = "increment per step: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len" },
-	{ .name = "data_len", .doc = "array length of out (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
+	{ .name = "start", .doc = "first value: one for all elements or data_len (default 0)", .type_name = "double", .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
+	{ .name = "slope", .doc = "increment per step: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
+	{ .name = "data_len", .doc = "array length of out (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1" },
 	{ 0 },
 };
 

@@ -38,7 +38,7 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_int(r, "data_len", 3);
 	bt_set_doubles(r, "slope", two, 2);
 	BT_ERR(ubx_block_init(r), UBX_ECONFIG_LEN);
-	BT_CHECK(bt_log_contains(nd, "slope: 2 values, expected 1 or data_len (3)"));
+	BT_CHECK(bt_log_contains(nd, "config 'slope': 2 values, expected 1 or data_len (3)"));
 	BT_CHECK(r->state == UBX_STATE_PREINIT);
 }
 

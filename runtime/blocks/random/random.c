@@ -40,7 +40,7 @@ static const ubx_type_t random_config_type =
 		"inclusive bounds of ubx/random's output, 0 <= min <= max");
 
 static const ubx_proto_config_t random_configs[] = {
-	{ .name = "min_max_config", .doc = "inclusive bounds { min, max } of rnd (required)", .type_name = "struct random_config", .min = 1, .max = 1 },
+	{ .name = "min_max_config", .doc = "inclusive bounds { min, max } of rnd (required)", .type_name = "struct random_config", .min = 1, .max = 1, .checks = UBX_CHECKS(UBX_AT_LEAST(0, .field = "min"), UBX_NOT_ABOVE("max", .field = "min")) },
 	{ .name = "loglevel", .doc = "log level of this block (default: the node's)", .type_name = "int", .max = 1 },
 	{ 0 },
 };

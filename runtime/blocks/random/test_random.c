@@ -110,7 +110,7 @@ static void test_config_errors(ubx_node_t *nd)
 	BT_CHECK(ubx_block_init(b) != 0); /* min_max_config is required */
 	BT_OK(ubx_config_set(b, "min_max_config", &bad, 1));
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
-	BT_CHECK(bt_log_contains(nd, "{ min = 10, max = 3 }, expected 0 <= min <= max"));
+	BT_CHECK(bt_log_contains(nd, "config 'min_max_config': at min: 10, expected <= max (3)"));
 	BT_OK(ubx_config_set(b, "min_max_config", &neg, 1));
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
 	BT_CHECK(b->state == UBX_STATE_PREINIT);

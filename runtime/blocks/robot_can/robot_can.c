@@ -104,16 +104,17 @@ struct rcan_info {
 
 static const ubx_proto_config_t rcan_configs[] = {
 	{ .name = "interface", .doc = "SocketCAN interface, e.g. can0 (required; must exist and be up at init)", .type_name = "char", .min = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "num_joints", .doc = "number of joints, 1..16 (required)", .type_name = "int", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "node_ids", .doc = "CAN node id (1..127) of each joint (default 1..num_joints)", .type_name = "int", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
-	{ .name = "pos_scale", .doc = "position counts per rad: one for all joints or num_joints (default 1000)", .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
-	{ .name = "vel_scale", .doc = "velocity counts per rad/s: one for all joints or num_joints (default 1000)", .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST },
+	{ .name = "num_joints", .doc = "number of joints, 1..16 (required)", .type_name = "int", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST, .checks = UBX_CHECKS(UBX_RANGE(1, RCAN_MAX_JOINTS)) },
+	{ .name = "node_ids", .doc = "CAN node id (1..127) of each joint (default 1..num_joints)", .type_name = "int", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST, .checks = UBX_CHECKS(UBX_LEN_OF("num_joints"), UBX_RANGE(CAN_PDO_NODE_MIN, CAN_PDO_NODE_MAX), UBX_UNIQUE()) },
+	{ .name = "pos_scale", .doc = "position counts per rad: one for all joints or num_joints (default 1000)", .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST, .def = "1000", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("num_joints"), UBX_NONZERO()) },
+	{ .name = "vel_scale", .doc = "velocity counts per rad/s: one for all joints or num_joints (default 1000)", .type_name = "double", .len_config = "num_joints", .attrs = UBX_CONFIG_CONST, .def = "1000", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("num_joints"), UBX_NONZERO()) },
 	{ .name = "max_jntvel", .doc = "velocity limit |v| (rad/s): one for all joints or num_joints, each finite "
 				       "and > 0 (default none); a command beyond it is limited, status 4",
 		.type_name = "double",
 		.len_config = "num_joints",
-		.attrs = UBX_CONFIG_CONST },
-	{ .name = "timeout_ms", .doc = "feedback or command older than this: joint stale, commanded 0 (default 100)", .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST },
+		.attrs = UBX_CONFIG_CONST,
+		.checks = UBX_CHECKS(UBX_LEN_ONE_OR("num_joints"), UBX_ABOVE(0)) },
+	{ .name = "timeout_ms", .doc = "feedback or command older than this: joint stale, commanded 0 (default 100)", .type_name = "int", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "100", .checks = UBX_CHECKS(UBX_RANGE(1, 3600 * 1000)) },
 	{ .name = "loglevel", .doc = "log level of the block", .type_name = "int", .max = 1 },
 	{ 0 },
 };

@@ -83,19 +83,19 @@ struct dcase {
 
 static const struct dcase dcases[] = {
 	{ "scale_len", "pos_scale", 3, { 1000, 2000 }, 2, UBX_ECONFIG_LEN,
-		"config pos_scale: 2 values, expected 1 or num_joints (3)" },
+		"config 'pos_scale': 2 values, expected 1 or num_joints (3)" },
 	{ "scale0", "vel_scale", 2, { 0 }, 1, UBX_ECONFIG_VALUE,
-		"config vel_scale[0]: 0, expected a finite non-zero number" },
+		"config 'vel_scale': 0, expected a number other than 0" },
 	{ "vmax_len", "max_jntvel", 3, { 1, 2 }, 2, UBX_ECONFIG_LEN,
-		"config max_jntvel: 2 values, expected 1 or num_joints (3)" },
+		"config 'max_jntvel': 2 values, expected 1 or num_joints (3)" },
 	{ "vmax0", "max_jntvel", 2, { 0 }, 1, UBX_ECONFIG_VALUE,
-		"config max_jntvel[0]: 0, expected a finite number > 0 (rad/s)" },
+		"config 'max_jntvel': 0, expected > 0" },
 	{ "vmax_neg", "max_jntvel", 2, { 1, -2 }, 2, UBX_ECONFIG_VALUE,
-		"config max_jntvel[1]: -2, expected a finite number > 0 (rad/s)" },
+		"config 'max_jntvel': at [2]: -2, expected > 0" },
 	{ "vmax_inf", "max_jntvel", 2, { INFINITY }, 1, UBX_ECONFIG_VALUE,
-		"config max_jntvel[0]: inf, expected a finite number > 0 (rad/s)" },
+		"config 'max_jntvel': Infinity, expected > 0" },
 	{ "vmax_nan", "max_jntvel", 2, { 1, NAN }, 2, UBX_ECONFIG_VALUE,
-		"config max_jntvel[1]: nan, expected a finite number > 0 (rad/s)" },
+		"config 'max_jntvel': at [2]: NaN, expected > 0" },
 };
 
 static void test_config_errors(ubx_node_t *nd)
@@ -106,7 +106,7 @@ static void test_config_errors(ubx_node_t *nd)
 	expect_init_error(rcan(nd, "no_if", NULL, 2), UBX_ECONFIG_UNSET, "interface");
 	expect_init_error(rcan(nd, "no_n", "can0", 0), UBX_ECONFIG_UNSET, "num_joints");
 	expect_init_error(rcan(nd, "n17", "can0", 17), UBX_ECONFIG_VALUE,
-		"config num_joints: 17, expected 1..16");
+		"config 'num_joints': 17, expected 1..16");
 	b = rcan(nd, "n0", "can0", 0);
 	BT_ERR(ubx_config_set(b, "num_joints", &(int){ 0 }, 1), UBX_ECONFIG_VALUE); /* a port length of 0: the core refuses */
 	expect_init_error(rcan(nd, "longif", "can_interface_name_too_long", 1), UBX_EOVERFLOW,
@@ -114,14 +114,14 @@ static void test_config_errors(ubx_node_t *nd)
 
 	b = rcan(nd, "dup", "can0", 3);
 	BT_OK(ubx_config_set(b, "node_ids", ids, 3));
-	expect_init_error(b, UBX_ECONFIG_VALUE, "config node_ids[2]: node 2 already used by joint 1");
+	expect_init_error(b, UBX_ECONFIG_VALUE, "config 'node_ids': at [3]: 2, expected no value twice (also at [2])");
 	b = rcan(nd, "ids_len", "can0", 3);
 	BT_OK(ubx_config_set(b, "node_ids", ids, 2));
-	expect_init_error(b, UBX_ECONFIG_LEN, "config node_ids: 2 values, expected num_joints (3)");
+	expect_init_error(b, UBX_ECONFIG_LEN, "config 'node_ids': 2 values, expected num_joints (3)");
 	b = rcan(nd, "id128", "can0", 1);
 	ids[0] = 128;
 	BT_OK(ubx_config_set(b, "node_ids", ids, 1));
-	expect_init_error(b, UBX_ECONFIG_VALUE, "config node_ids[0]: 128, expected 1..127");
+	expect_init_error(b, UBX_ECONFIG_VALUE, "config 'node_ids': 128, expected 1..127");
 
 	/* the per-joint double configs: the length rule, the scales non-zero,
 	 * max_jntvel finite and > 0 (unset: no limit) */
@@ -134,7 +134,7 @@ static void test_config_errors(ubx_node_t *nd)
 	}
 	b = rcan(nd, "timeout0", "can0", 2);
 	bt_set_int(b, "timeout_ms", 0);
-	expect_init_error(b, UBX_ECONFIG_VALUE, "config timeout_ms: 0, expected 1..3600000");
+	expect_init_error(b, UBX_ECONFIG_VALUE, "config 'timeout_ms': 0, expected 1..3600000");
 }
 
 /* A missing interface, and one that is not CAN ("lo"). */

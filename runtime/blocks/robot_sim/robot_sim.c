@@ -42,13 +42,13 @@ struct robot_sim_info {
 };
 
 static const ubx_proto_config_t robot_sim_configs[] = {
-	{ .name = "num_joints", .doc = "number of joints, 1..16 (required): the length of every port", .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "init_jntpos", .doc = "joint positions at start [rad or m]: one for all or num_joints (default 0)", .type_name = "double", .len_config = "num_joints" },
-	{ .name = "dt", .doc = "integration step per block step [s] (default 0.001)", .type_name = "double", .max = 1 },
-	{ .name = "max_jntvel", .doc = "velocity limit |v| [rad/s or m/s]: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints" },
-	{ .name = "pos_limits_lower", .doc = "lower position limits: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints" },
-	{ .name = "pos_limits_upper", .doc = "upper position limits: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints" },
-	{ .name = "timeout_ms", .doc = "a command is held at most this long (simulated time), then 0 (default 100)", .type_name = "int", .max = 1 },
+	{ .name = "num_joints", .doc = "number of joints, 1..16 (required): the length of every port", .type_name = "long", .min = 1, .max = 1, .attrs = UBX_CONFIG_CONST, ROBOT_NUM_JOINTS_CHECKS },
+	{ .name = "init_jntpos", .doc = "joint positions at start [rad or m]: one for all or num_joints (default 0)", .type_name = "double", .len_config = "num_joints", .def = "0", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("num_joints"), UBX_NOT_BELOW("pos_limits_lower"), UBX_NOT_ABOVE("pos_limits_upper")) },
+	{ .name = "dt", .doc = "integration step per block step [s] (default 0.001)", .type_name = "double", .max = 1, .def = "0.001", .checks = UBX_CHECKS(UBX_ABOVE(0)) },
+	{ .name = "max_jntvel", .doc = "velocity limit |v| [rad/s or m/s]: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("num_joints"), UBX_AT_LEAST(0)) },
+	{ .name = "pos_limits_lower", .doc = "lower position limits: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("num_joints"), UBX_NOT_ABOVE("pos_limits_upper")) },
+	{ .name = "pos_limits_upper", .doc = "upper position limits: one for all or num_joints (default none)", .type_name = "double", .len_config = "num_joints", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("num_joints")) },
+	{ .name = "timeout_ms", .doc = "a command is held at most this long (simulated time), then 0 (default 100)", .type_name = "int", .max = 1, ROBOT_TIMEOUT_MS_CHECKS },
 	{ 0 },
 };
 

@@ -32,7 +32,7 @@ bad() {
 bad '{ name = "r/basic/kin", config = { num_joints = 5 } }' \
   "'r/basic/kin.cmd_jntvel' is double[5] but 'r/basic/robot_drv.cmd_jntvel' is double[6]"
 bad '{ name = "r/basic/kin", config = { num_joints = 17 } }, { name = "r/basic/robot_drv", config = { num_joints = 17 } }' \
-  "num_joints: 17, expected 1..16"
+  "config 'num_joints': 17, expected 1..16"
 
 # poses FILE: the pose lines ubx-mq printed, as "x y z qx qy qz qw".
 poses() { tr -d '[]' <"$1" | tr ',' ' '; }

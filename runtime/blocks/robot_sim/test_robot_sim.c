@@ -179,25 +179,25 @@ static void test_config_errors(ubx_node_t *nd)
 
 	/* num_joints is checked when set (so -validate sees it) */
 	BT_ERR(ubx_config_set(b, "num_joints", &seventeen, 1), UBX_ECONFIG_VALUE);
-	BT_CHECK(bt_log_contains(nd, "config num_joints: 17, expected 1..16"));
+	BT_CHECK(bt_log_contains(nd, "config 'num_joints': 17, expected 1..16"));
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_UNSET); /* required */
 	bt_set_int(b, "num_joints", 3);
 	bt_set_doubles(b, "init_jntpos", two, 2);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_LEN);
-	BT_CHECK(bt_log_contains(nd, "config init_jntpos: 2 values, expected 1 or num_joints (3)"));
+	BT_CHECK(bt_log_contains(nd, "config 'init_jntpos': 2 values, expected 1 or num_joints (3)"));
 	bt_set_doubles(b, "init_jntpos", &out, 1);
 	bt_set_doubles(b, "pos_limits_lower", &lo, 1);
 	bt_set_doubles(b, "pos_limits_upper", &hi, 1);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
-	BT_CHECK(bt_log_contains(nd, "config init_jntpos[0]: 1.5, outside the position limits [0, 1]"));
+	BT_CHECK(bt_log_contains(nd, "config 'init_jntpos': 1.5, expected <= pos_limits_upper (1)"));
 	bt_set_doubles(b, "init_jntpos", &lo, 1);
 	bt_set_doubles(b, "dt", &neg, 1);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
-	BT_CHECK(bt_log_contains(nd, "config dt: -1, expected a time step > 0 s"));
+	BT_CHECK(bt_log_contains(nd, "config 'dt': -1, expected > 0"));
 	bt_set_doubles(b, "dt", &good_dt, 1);
 	bt_set_int(b, "timeout_ms", -5);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
-	BT_CHECK(bt_log_contains(nd, "config timeout_ms: -5, expected >= 0"));
+	BT_CHECK(bt_log_contains(nd, "config 'timeout_ms': -5, expected >= 0"));
 	BT_CHECK(b->state == UBX_STATE_PREINIT);
 }
 

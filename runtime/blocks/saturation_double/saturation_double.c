@@ -15,9 +15,9 @@ struct sat_info {
 };
 
 static const ubx_proto_config_t sat_configs[] = {
-	{ .name = "data_len", .doc = "array length of in and out (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST },
-	{ .name = "lower_limits", .doc = "lower bounds: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len" },
-	{ .name = "upper_limits", .doc = "upper bounds: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len" },
+	{ .name = "data_len", .doc = "array length of in and out (default 1)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1" },
+	{ .name = "lower_limits", .doc = "lower bounds: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len"), UBX_NOT_ABOVE("upper_limits")) },
+	{ .name = "upper_limits", .doc = "upper bounds: one for all elements or data_len (required)", .type_name = "double", .min = 1, .len_config = "data_len", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("data_len")) },
 	{ 0 },
 };
 

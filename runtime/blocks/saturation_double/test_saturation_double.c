@@ -81,7 +81,7 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_doubles(s, "lower_limits", &lo, 1);
 	bt_set_doubles(s, "upper_limits", &hi, 1);
 	BT_ERR(ubx_block_init(s), UBX_ECONFIG_VALUE);
-	BT_CHECK(bt_log_contains(nd, "lower_limits[0] (1) > upper_limits[0] (0)"));
+	BT_CHECK(bt_log_contains(nd, "config 'lower_limits': 1, expected <= upper_limits (0)"));
 	bt_set_int(s, "data_len", 4);
 	bt_set_doubles(s, "upper_limits", four, 4);
 	/* four upper limits for data_len 2: refused when set or at init */

@@ -10,7 +10,6 @@
 #include "trig_config.h"
 #include "trig_tstats.h"
 
-#define TRIG_MAX_CHAINS 1024
 
 static const ubx_field_t triggee_fields[] = {
 	UBX_FIELD(struct ubx_triggee, b, "ubx_block_t*"),

@@ -15,7 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include <ubx/ubx.h>
+#include <ubx/block.h>
 
 /* One entry of a chain as it is configured: `{ b = "#blk", num_steps, every }`.
  * num_steps: 0 or 1 step once per cycle, -1 disables the entry, N > 1 steps N
@@ -28,6 +28,9 @@ struct ubx_triggee {
 
 #define TRIG_TRIGGEE_TYPE "struct ubx_triggee"
 
+/* Chains a trigger may have (num_chains). */
+#define TRIG_MAX_CHAINS 1024
+
 enum trig_tstats_mode {
 	TRIG_TSTATS_OFF = 0,
 	TRIG_TSTATS_CHAIN = 1, /* the duration of each whole cycle */
@@ -36,11 +39,11 @@ enum trig_tstats_mode {
 
 /* Config and port entries of every trigger (in prototype initialisers). */
 #define TRIG_CHAIN_CONFIGS \
-	{ .name = "num_chains", .type_name = "int", .max = 1, .doc = "number of chains (chain0..chainN-1), default 1" }, \
-		{ .name = "chain", .type_name = TRIG_TRIGGEE_TYPE, .count_config = "num_chains", .doc = "blocks to step in order: { b = \"#blk\", num_steps = 1, every = 1 }" }, \
-		{ .name = "tstats_mode", .type_name = "int", .max = 1, .doc = "timing statistics: 0 off (default), 1 whole cycle, 2 per block and cycle" }, \
+	{ .name = "num_chains", .type_name = "int", .max = 1, .def = "1", .checks = UBX_CHECKS(UBX_RANGE(1, TRIG_MAX_CHAINS)), .doc = "number of chains (chain0..chainN-1), default 1" }, \
+		{ .name = "chain", .type_name = TRIG_TRIGGEE_TYPE, .count_config = "num_chains", .checks = UBX_CHECKS(UBX_AT_LEAST(-1, .field = "num_steps"), UBX_AT_LEAST(0, .field = "every")), .doc = "blocks to step in order: { b = \"#blk\", num_steps = 1, every = 1 }" }, \
+		{ .name = "tstats_mode", .type_name = "int", .max = 1, .def = "0", .checks = UBX_CHECKS(UBX_RANGE(TRIG_TSTATS_OFF, TRIG_TSTATS_BLOCK)), .doc = "timing statistics: 0 off (default), 1 whole cycle, 2 per block and cycle" }, \
 		{ .name = "tstats_profile_path", .type_name = "char", .doc = "directory for <block>.tstats (CSV), written on stop" }, \
-		{ .name = "tstats_output_rate", .type_name = "double", .max = 1, .doc = "seconds between writes of the statistics to port tstats (0: never)" }, \
+		{ .name = "tstats_output_rate", .type_name = "double", .max = 1, .checks = UBX_CHECKS({ .kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_MIN | UBX_CHECK_MAX | UBX_CHECK_MAX_OPEN, .min = 0, .max = 1e9 }), .doc = "seconds between writes of the statistics to port tstats (0: never)" }, \
 		{ .name = "tstats_skip_first", .type_name = "unsigned int", .max = 1, .doc = "number of first cycles left out of the statistics" }, \
 	{ \
 		.name = "loglevel", .type_name = "int", .max = 1, .doc = "log level of this block" \

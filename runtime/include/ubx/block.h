@@ -112,6 +112,76 @@ static inline int ubx_types_register(ubx_node_t *nd, const ubx_type_t *types, si
 	return UBX_OK;
 }
 
+/* ---- config constraints -------------------------------------------------------- */
+
+/* The checks of a config, declared next to it (ubx.h, ubx_proto_check_t):
+ *   { .name = "sched_priority", .type_name = "int", .max = 1, .def = "0",
+ *     .checks = UBX_CHECKS(UBX_RANGE(0, 0, .when_config = "sched_policy",
+ *                                    .when_in = UBX_VALUES("SCHED_OTHER"))) },
+ * Each check macro takes optional designated initializers (.field,
+ * .when_config, .when_in, .flags) after its own arguments. */
+#define UBX_CHECKS(...) ((const ubx_proto_check_t[]){ __VA_ARGS__, { 0 } })
+#define UBX_VALUES(...) ((const char *const[]){ __VA_ARGS__, NULL })
+/* lo <= x <= hi */
+#define UBX_RANGE(lo, hi, ...) \
+	{ \
+		.kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_MIN | UBX_CHECK_MAX, .min = (lo), .max = (hi), __VA_ARGS__ \
+	}
+/* x >= lo */
+#define UBX_AT_LEAST(lo, ...) \
+	{ \
+		.kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_MIN, .min = (lo), __VA_ARGS__ \
+	}
+/* x > lo */
+#define UBX_ABOVE(lo, ...) \
+	{ \
+		.kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_MIN | UBX_CHECK_MIN_OPEN, .min = (lo), __VA_ARGS__ \
+	}
+/* x != 0 */
+#define UBX_NONZERO(...) \
+	{ \
+		.kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_NONZERO, __VA_ARGS__ \
+	}
+/* the string is one of the arguments */
+#define UBX_ONE_OF(...) \
+	{ \
+		.kind = UBX_CHECK_ONE_OF, .values = UBX_VALUES(__VA_ARGS__) \
+	}
+/* as many values as integer config cfg says (UBX_LEN_ONE_OR: or one for all) */
+#define UBX_LEN_OF(cfg, ...) \
+	{ \
+		.kind = UBX_CHECK_LENGTH, .of = (cfg), __VA_ARGS__ \
+	}
+#define UBX_LEN_ONE_OR(cfg, ...) \
+	{ \
+		.kind = UBX_CHECK_LENGTH, .flags = UBX_CHECK_OR_ONE, .of = (cfg), __VA_ARGS__ \
+	}
+/* as many values as config cfg has */
+#define UBX_LEN_LIKE(cfg, ...) \
+	{ \
+		.kind = UBX_CHECK_LENGTH, .like = (cfg), __VA_ARGS__ \
+	}
+/* a multiple of n values */
+#define UBX_LEN_MULTIPLE_OF(n, ...) \
+	{ \
+		.kind = UBX_CHECK_LENGTH, .multiple_of = (n), __VA_ARGS__ \
+	}
+/* each value <= (>=) the matching one of config cfg (with .field: of that
+ * field of the same element) */
+#define UBX_NOT_ABOVE(cfg, ...) \
+	{ \
+		.kind = UBX_CHECK_ORDER, .not_above = (cfg), __VA_ARGS__ \
+	}
+#define UBX_NOT_BELOW(cfg, ...) \
+	{ \
+		.kind = UBX_CHECK_ORDER, .not_below = (cfg), __VA_ARGS__ \
+	}
+/* no value twice */
+#define UBX_UNIQUE(...) \
+	{ \
+		.kind = UBX_CHECK_UNIQUE, __VA_ARGS__ \
+	}
+
 /* ---- typed configs and ports -------------------------------------------------- */
 
 /* For each basic type, e.g. double:

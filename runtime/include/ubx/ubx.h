@@ -138,6 +138,52 @@ typedef struct ubx_proto_port {
 	uint32_t flags; /* enum ubx_port_flag */
 } ubx_proto_port_t;
 
+/* Constraints on a config's value (docs/catalog.md, CHECK), declared next
+ * to the config and checked alike by the core in ubx_block_init, by
+ * `ubx-launch -validate`, by shared-schema's check() and by the editor,
+ * each with the same message. An unset value is checked as its `def`
+ * (ubx_proto_config_t) when it has one, else not at all. */
+enum ubx_check_kind {
+	UBX_CHECK_RANGE = 1,  /* each number within min/max (flags say which) */
+	UBX_CHECK_ONE_OF = 2, /* the string is one of `values` */
+	UBX_CHECK_LENGTH = 3, /* the number of values: `of`, `like`, `multiple_of` */
+	UBX_CHECK_ORDER = 4,  /* each number <= `not_above` / >= `not_below` */
+	UBX_CHECK_UNIQUE = 5, /* no number twice */
+};
+
+enum ubx_check_flag {
+	UBX_CHECK_MIN = 1 << 0,      /* RANGE: min applies */
+	UBX_CHECK_MAX = 1 << 1,      /* RANGE: max applies */
+	UBX_CHECK_MIN_OPEN = 1 << 2, /* RANGE: > min instead of >= */
+	UBX_CHECK_MAX_OPEN = 1 << 3, /* RANGE: < max instead of <= */
+	UBX_CHECK_OR_ZERO = 1 << 4,  /* RANGE: 0 is accepted too (a "use the default" 0) */
+	UBX_CHECK_NONZERO = 1 << 5,  /* RANGE: 0 is refused */
+	UBX_CHECK_OR_ONE = 1 << 6,   /* LENGTH: one value (for every element) is accepted too */
+};
+
+/* One constraint. `field` applies it to that field of each (struct)
+ * element instead of the element; `when_config`/`when_in` (a NULL-ended
+ * list of strings) make it apply only while that char config's value (or
+ * default) is one of them. ORDER's `not_above`/`not_below` name another
+ * config of the block, or with `field` another field of the same element;
+ * LENGTH's `of` names an integer config whose value the length must be,
+ * `like` a config whose length it must be. A list ends with kind 0. */
+typedef struct ubx_proto_check {
+	int kind;       /* enum ubx_check_kind */
+	uint32_t flags; /* enum ubx_check_flag */
+	const char *field;
+	double min;
+	double max;
+	const char *const *values; /* ONE_OF: NULL-ended */
+	const char *of;
+	const char *like;
+	uint32_t multiple_of;
+	const char *not_above;
+	const char *not_below;
+	const char *when_config;
+	const char *const *when_in; /* NULL-ended */
+} ubx_proto_check_t;
+
 /* A config of a prototype. min/max bound the array length of the value:
  * min 1 makes it required (init fails while unset), max 0 is unbounded.
  *
@@ -158,6 +204,11 @@ typedef struct ubx_proto_config {
 	const char *type_config;
 	const char *len_config;
 	const char *count_config;
+	/* What init takes when the config is unset, as text ("SCHED_OTHER",
+	 * "0", "0.001"; a scalar number or a string), for the catalog and the
+	 * checks; NULL: none declared. */
+	const char *def;
+	const ubx_proto_check_t *checks; /* NULL or a list ending with kind 0 */
 } ubx_proto_config_t;
 
 /* The data a port carries or an iblock buffers: `len` elements of `type`. */
@@ -341,7 +392,8 @@ size_t ubx_num_blocks(const ubx_node_t *nd);
 ubx_block_t *ubx_block_at(const ubx_node_t *nd, size_t i);
 
 /* Transitions, each checking the current state first:
- *   init:    preinit  -> inactive  (checks required configs and their bounds)
+ *   init:    preinit  -> inactive  (checks required configs, their bounds
+ *            and their declared constraints, then runs the hook)
  *   start:   inactive -> active
  *   stop:    active   -> inactive
  *   cleanup: inactive -> preinit

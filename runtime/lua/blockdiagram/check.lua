@@ -3,6 +3,7 @@
 -- fields too), port names, directions, types and lengths on both ends of
 -- every connection with the catalog's dynamics, composability
 -- (rules section 9).
+local constraints = require("blockdiagram.constraints")
 local diag = require("blockdiagram.diag")
 local json_read = require("blockdiagram.json_read")
 local json_write = require("blockdiagram.json_write")
@@ -348,6 +349,7 @@ local function check_config_value(cx, where, el, pos, cfg, c, k, v)
 		return
 	end
 	local p = check_value(cx.idx, v, tname, min, max, "")
+	if not p then p = constraints.problem(c, v, tname, cx.idx.blocks[el.type].configs, cfg, cx.unresolved[el.name or false]) end
 	if p then add(cx, "error", pos, where(el) .. "config '" .. k .. "': " .. p, config_subject(el, k), "config-value") end
 	return p == nil
 end
@@ -364,6 +366,20 @@ local function required_configs(proto)
 	table.sort(req)
 	proto.required = req
 	return req
+end
+
+-- The configs of a block type whose unset value is checked as its
+-- declared default, sorted; cached in its index entry.
+local function default_checked(proto)
+	local list = proto.default_checked
+	if list then return list end
+	list = {}
+	for name, c in pairs(proto.configs) do
+		if constraints.checks_default(c) then list[#list + 1] = name end
+	end
+	table.sort(list)
+	proto.default_checked = list
+	return list
 end
 
 local NO_CONFIG = {}
@@ -410,6 +426,16 @@ local function check_block(cx, b)
 		if cfg[name] == nil then
 			add(cx, "error", pos, block_where(b) .. "required config '" .. name .. "' is not set",
 				{ block = b.name, key = name }, "required-config")
+		end
+	end
+	for _, name in ipairs(default_checked(proto)) do
+		local c = proto.configs[name]
+		if cfg[name] == nil then
+			local p = constraints.problem(c, nil, c.type, proto.configs, shp, unres)
+			if p then
+				add(cx, "error", pos, block_where(b) .. "config '" .. name .. "': " .. p, { block = b.name, key = name },
+					"config-value")
+			end
 		end
 	end
 end

@@ -524,7 +524,9 @@ end
 -- the block logged in its hook) without its "NAME: PHASE failed: " lead.
 local function hook_why(sys, b, rc, phase)
   local why = core.why(sys.node, rc)
-  local lead = ffi.string(b.name) .. ": " .. phase .. " failed: "
+  local name = ffi.string(b.name) .. ": "
+  if why:sub(1, #name) == name then why = why:sub(#name + 1) end
+  local lead = phase .. " failed: "
   if why:sub(1, #lead) == lead then why = why:sub(#lead + 1) end
   return why
 end

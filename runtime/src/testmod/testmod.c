@@ -181,9 +181,34 @@ static long buffer_read(ubx_block_t *i, ubx_data_t *d)
 	return (long)n;
 }
 
+/* ---- test/checked: every kind of declared constraint (constraint.c) ---- */
+
+static const ubx_proto_config_t checked_configs[] = {
+	{ .name = "policy", .doc = "A (default) or B", .type_name = "char", .def = "A", .checks = UBX_CHECKS(UBX_ONE_OF("A", "B")) },
+	{ .name = "level",
+		.doc = "0 for A, 1..9 for B",
+		.type_name = "int",
+		.max = 1,
+		.def = "0",
+		.checks = UBX_CHECKS(UBX_RANGE(0, 0, .when_config = "policy", .when_in = UBX_VALUES("A")), UBX_RANGE(1, 9, .when_config = "policy", .when_in = UBX_VALUES("B"))) },
+	{ .name = "ratio",
+		.doc = "open bounds",
+		.type_name = "double",
+		.checks = UBX_CHECKS({ .kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_MIN | UBX_CHECK_MAX | UBX_CHECK_MIN_OPEN | UBX_CHECK_MAX_OPEN, .min = -0.5, .max = 2.5e-7 }) },
+	{ .name = "size", .doc = "0 or >= 1e21", .type_name = "double", .max = 1, .checks = UBX_CHECKS({ .kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_MIN | UBX_CHECK_OR_ZERO, .min = 1e21 }) },
+	{ .name = "scale", .doc = "not 0", .type_name = "double", .checks = UBX_CHECKS(UBX_NONZERO()) },
+	{ .name = "n", .doc = "length of vals", .type_name = "long", .max = 1, .def = "2" },
+	{ .name = "vals", .doc = "1 or n, <= hi, unique", .type_name = "double", .checks = UBX_CHECKS(UBX_LEN_ONE_OR("n"), UBX_NOT_ABOVE("hi"), UBX_UNIQUE()) },
+	{ .name = "hi", .doc = "as many as vals", .type_name = "double", .checks = UBX_CHECKS(UBX_LEN_LIKE("vals")) },
+	{ .name = "triples", .doc = "a multiple of 3", .type_name = "int", .checks = UBX_CHECKS(UBX_LEN_MULTIPLE_OF(3)) },
+	{ .name = "pts", .doc = "x >= 0, x <= y", .type_name = "struct test_point", .checks = UBX_CHECKS(UBX_AT_LEAST(0, .field = "x"), UBX_NOT_ABOVE("y", .field = "x"), { .kind = UBX_CHECK_ONE_OF, .field = "tag", .values = UBX_VALUES("a", "b") }) },
+	{ 0 },
+};
+
 static const ubx_proto_t test_protos[] = {
 	{ .name = "test/cblock", .doc = "out = gain * in; every hook logs", .license = "MIT", .kind = UBX_BLOCK_CBLOCK, .ports = cblock_ports, .configs = cblock_configs, .on_config = cblock_on_config, .init = cblock_init, .start = cblock_start, .stop = cblock_stop, .cleanup = cblock_cleanup, .step = cblock_step },
 	{ .name = "test/buffer", .doc = "holds the last write; a read takes it once", .license = "MIT", .kind = UBX_BLOCK_IBLOCK, .configs = buffer_configs, .init = buffer_init, .cleanup = buffer_cleanup, .read = buffer_read, .write = buffer_write },
+	{ .name = "test/checked", .doc = "declared constraints", .kind = UBX_BLOCK_CBLOCK, .configs = checked_configs },
 	{ .name = "test/trigger", .doc = "attributes only; escapes: \"q\" \\ \t\n\x01 é", .kind = UBX_BLOCK_CBLOCK, .attrs = UBX_BLOCK_ATTR_TRIGGER | UBX_BLOCK_ATTR_ACTIVE },
 };
 

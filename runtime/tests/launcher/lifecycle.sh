@@ -124,7 +124,7 @@ cd "$UBX_ROOT/runtime/tests/bad/init_fails"
 launch -t 0 -c system.usc
 cd - >/dev/null
 expect_rc 1 "init failure"
-case "$ERR" in *"ERR f: config func: unknown function 'no_such_function'"*) ;; *) fail "init failure: no log: $ERR" ;; esac
+case "$ERR" in *"ERR f: config waypoints: pose 0 (values 0..6) has a quaternion of length 0"*) ;; *) fail "init failure: no log: $ERR" ;; esac
 
 # -flatten prints the canonical flat model: one line of JSON.
 launch -flatten -c "$pid_sys,$pid_dep"

@@ -284,11 +284,11 @@ do
   local flat = model {
     blocks = { { name = "p", type = "ubx/ptrig" }, { name = "t", type = "ubx/trig" }, { name = "r", type = "ubx/random" } },
     configurations = { rnd("r"), { name = "t", config = { chain0 = { { b = "#r" } } } },
-      { name = "p", config = { period = { sec = 0, usec = 2000 }, sched_policy = "SCHED_FIFO", sched_priority = 200,
+      { name = "p", config = { period = { sec = 0, usec = 2000 }, affinity = { 1000 },
                                chain0 = { { b = "#t" } } } } },
   }
   local msg, nd, sys = run(flat, { "import", "create", "configure", "connect", "init", "start" })
-  check(msg and msg:find("L:p: block 'p' (ubx/ptrig): start failed: config sched_priority: 200", 1, true),
+  check(msg and msg:find("L:p: block 'p' (ubx/ptrig): start failed: config affinity[1]: CPU 1000 is not on this machine", 1, true),
         "start failure message: " .. tostring(msg))
   check(#sys.started == 0, "start failure: nothing left started")
   check(state(nd, "t") == C.UBX_STATE_INACTIVE and state(nd, "r") == C.UBX_STATE_INACTIVE,

@@ -94,6 +94,24 @@ export function configValueProblem(flat: FlatModel, catalog: Catalog, block: str
   return found === undefined ? undefined : { reason: found.message, path };
 }
 
+/**
+ * The catalog's first objection to any config value of `block` in `flat`
+ * (type, lengths, declared constraints; an unset config's default is held
+ * to its constraints too), with the key it is about; undefined when none.
+ * Required configs not yet set are not an objection.
+ */
+export function blockValueProblem(flat: FlatModel, catalog: Catalog, block: string): { reason: string; key: string } | undefined {
+  const b = flat.blocks.find((x) => x.name === block);
+  if (b === undefined) return undefined;
+  const conf = flat.configurations.find((c) => c.name === block);
+  const one: FlatModel = { ...flat, blocks: [b], configurations: conf === undefined ? [] : [conf], connections: [] };
+  for (const d of check(one, catalog)) {
+    const key = d.subject?.key;
+    if ((d.code === 'config-value' || d.code === 'unknown-config') && d.subject?.block === block && key !== undefined) return { reason: d.message, key };
+  }
+  return undefined;
+}
+
 /** The JSON path of `key` of `block` in the root's configurations (where the value was written). */
 export function configPath(root: System, block: string, key: string): string {
   const i = (root.configurations ?? []).findIndex((c) => c.name === block && key in c.config);

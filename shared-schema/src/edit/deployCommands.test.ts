@@ -4,12 +4,12 @@ import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { CatalogSchema, type Catalog } from '../catalog.js';
 import { nodeFiles } from '../node/files.js';
+import type { JsonValue } from '../canonical.js';
 import type { System } from '../system.js';
 import { readModel } from '../usc-reader.js';
 import { writeUsc } from '../usc-writer.js';
 import { triggerCandidates } from './deployDocument.js';
 import { applyDeployCommand, type DeployCommand } from './deployCommands.js';
-import { bindingRuleProblem } from './deployRules.js';
 import { composeDocument, type EditDocument } from './document.js';
 
 const examples = resolve(dirname(fileURLToPath(import.meta.url)), '../../../examples');
@@ -86,15 +86,21 @@ describe('bind', () => {
   it('refuses a priority out of range for the policy, with the path of the value', () => {
     expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 200 } })).toEqual({
       ok: false,
-      refusal: { reason: "block 'ptrig': sched_priority 200 out of range for SCHED_FIFO (1..99 expected)", path: '$.configurations[0].config.sched_priority' },
+      refusal: {
+        reason: `block 'ptrig' (ubx/ptrig): config 'sched_priority': 200, expected 1..99 (when sched_policy is "SCHED_FIFO")`,
+        path: '$.configurations[0].config.sched_priority',
+      },
     });
     expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_RR' } })).toMatchObject({
       ok: false,
-      refusal: { reason: "block 'ptrig': sched_priority must be set for SCHED_RR (1..99)" },
+      refusal: {
+        reason: `block 'ptrig' (ubx/ptrig): config 'sched_priority': default 0, expected 1..99 (when sched_policy is "SCHED_RR")`,
+        path: '$.configurations[0].config.sched_priority',
+      },
     });
     expect(run({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_priority: 5 } })).toMatchObject({
       ok: false,
-      refusal: { reason: "block 'ptrig': sched_priority 5 out of range for SCHED_OTHER (0 expected)" },
+      refusal: { reason: `block 'ptrig' (ubx/ptrig): config 'sched_priority': 5, expected 0..0 (when sched_policy is "SCHED_OTHER")` },
     });
   });
   it('refuses values of the wrong catalog type before the rules look at them', () => {
@@ -114,12 +120,9 @@ describe('bind', () => {
       refusal: { reason: "block 'ptrig' (ubx/ptrig): unknown config 'nope'" },
     });
   });
-  it('without a catalog, still keeps the rules', () => {
+  it('without a catalog, has no declared constraints to hold values to', () => {
     const none = (c: DeployCommand) => applyDeployCommand(doc, { path: PATH, system: {} }, c, undefined);
-    expect(none({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 0 } })).toMatchObject({
-      ok: false,
-      refusal: { path: '$.configurations[0].config.sched_priority' },
-    });
+    expect(none({ kind: 'bind', trig: 'trig', config: { ...PERIOD, sched_policy: 'SCHED_FIFO', sched_priority: 0 } })).toMatchObject({ ok: true });
     expect(none(bindFifo)).toMatchObject({ ok: true, deploy: { imports: ['ptrig'] } });
   });
 });
@@ -207,15 +210,24 @@ describe('compose() of [system, deploy] decides', () => {
   });
 });
 
-describe('bindingRuleProblem', () => {
-  it('knows the bounds ptrig checks in init', () => {
-    expect(bindingRuleProblem({ period: { sec: 0, usec: 0 } })?.key).toBe('period');
-    expect(bindingRuleProblem({ thread_name: 'a_very_long_thread_name' })?.key).toBe('thread_name');
-    expect(bindingRuleProblem({ stacksize: 100 })?.key).toBe('stacksize');
-    expect(bindingRuleProblem({ autostop_steps: -1 })?.key).toBe('autostop_steps');
-    expect(bindingRuleProblem({ affinity: [0, -1] })?.key).toBe('affinity');
-    expect(bindingRuleProblem({ tstats_mode: 3 })?.key).toBe('tstats_mode');
-    expect(bindingRuleProblem({ sched_policy: 'SCHED_BATCH' })?.key).toBe('sched_policy');
-    expect(bindingRuleProblem({ sched_policy: 'SCHED_FIFO', sched_priority: [99], stacksize: 0, affinity: 1, tstats_mode: 2 })).toBeUndefined();
+describe('the declared constraints of ptrig (the catalog, as its init checks them)', () => {
+  const refusedAt = (config: Record<string, JsonValue>): string | undefined => {
+    const r = applyDeployCommand(doc, { path: PATH, system: {} }, { kind: 'bind', trig: 'trig', config }, catalog);
+    return r.ok ? undefined : r.refusal.path;
+  };
+  it('refuses each value init would refuse, at its key', () => {
+    expect(refusedAt({ period: { sec: 0, usec: -1 } })).toBe('$.configurations[0].config.period');
+    expect(refusedAt({ ...PERIOD, thread_name: 'a_very_long_thread_name' })).toBe('$.configurations[0].config.thread_name');
+    expect(refusedAt({ ...PERIOD, stacksize: 100 })).toBe('$.configurations[0].config.stacksize');
+    expect(refusedAt({ ...PERIOD, autostop_steps: -1 })).toBe('$.configurations[0].config.autostop_steps');
+    expect(refusedAt({ ...PERIOD, affinity: [0, -1] })).toBe('$.configurations[0].config.affinity');
+    expect(refusedAt({ ...PERIOD, tstats_mode: 3 })).toBe('$.configurations[0].config.tstats_mode');
+    expect(refusedAt({ ...PERIOD, sched_policy: 'SCHED_BATCH' })).toBe('$.configurations[0].config.sched_policy');
+  });
+  it('accepts values at the edges, and a free-running period', () => {
+    expect(
+      refusedAt({ period: { sec: 0, usec: 0 }, sched_policy: 'SCHED_FIFO', sched_priority: [99], stacksize: 0, affinity: 1, tstats_mode: 2 }),
+    ).toBeUndefined();
+    expect(refusedAt({ ...PERIOD, stacksize: 16384 })).toBeUndefined();
   });
 });

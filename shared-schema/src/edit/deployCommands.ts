@@ -1,18 +1,18 @@
 // The deploy view's commands as data, and applyDeployCommand(): the edit
 // on the deploy document, then compose() of [system, deploy] (the `-c`
-// merge); a result that does not compose, a value the catalog refuses or
-// one that breaks the design's rules (deployRules.ts) is a refusal and
-// the deploy document stays as it was.
+// merge); a result that does not compose or a value the catalog refuses
+// (its types, lengths and declared constraints: ptrig's policy, priority
+// per policy, period, stack size, ...) is a refusal and the deploy
+// document stays as it was.
 import type { Catalog } from '../catalog.js';
 import { hasErrors } from '../diagnostics.js';
 import type { FlatModel } from '../flat.js';
 import type { ConfigMap, Configuration, System } from '../system.js';
 import { defaultBlockName, modulesOf, uniqueName } from './blocks.js';
-import { configValueProblem } from './configs.js';
+import { blockValueProblem } from './configs.js';
 import { connectionProblem, deleteConnection, exportPort } from './connections.js';
 import { checkNewName, withImports, type EditContext } from './context.js';
 import { composeDeploy, deployBindings, triggerCandidates, triggerKind, type DeployFile } from './deployDocument.js';
-import { bindingRuleProblem } from './deployRules.js';
 import { composeDocument, type ComposedDocument, type EditDocument } from './document.js';
 import { dropRefsTo } from './references.js';
 import { accept, refuse, type EditResult, type Refusal } from './result.js';
@@ -153,7 +153,7 @@ function boundBlock(before: System, after: System, c: DeployCommand): string | u
   return (after.blocks ?? []).find((b) => !had.has(b.name))?.name;
 }
 
-/** The catalog's and the rules' objection to what the command wrote, judged on the merged result. */
+/** The catalog's objection to what the command wrote, judged on the merged result. */
 function verify(c: DeployCommand, before: System, after: System, merged: FlatModel, catalog: Catalog | undefined): Refusal | undefined {
   if (c.kind === 'exportPort') {
     const i = (after.connections ?? []).length - 1;
@@ -162,16 +162,9 @@ function verify(c: DeployCommand, before: System, after: System, merged: FlatMod
   const block = boundBlock(before, after, c);
   if (block === undefined) return undefined;
   const at = configIndex(after, block);
-  const config = (after.configurations ?? [])[at]?.config ?? {};
   const keyPath = (key: string): string => `$.configurations[${at}].config.${key}`;
-  if (catalog !== undefined) {
-    for (const key of Object.keys(config)) {
-      const problem = configValueProblem(merged, catalog, block, key, keyPath(key));
-      if (problem !== undefined) return problem;
-    }
-  }
-  const broken = bindingRuleProblem(config);
-  return broken === undefined ? undefined : { reason: `block '${block}': ${broken.reason}`, path: keyPath(broken.key) };
+  const problem = catalog === undefined ? undefined : blockValueProblem(merged, catalog, block);
+  return problem === undefined ? undefined : { reason: problem.reason, path: keyPath(problem.key) };
 }
 
 /** compose()'s first error as a refusal (its JSON path, else `$`). */

@@ -1,10 +1,11 @@
 // The binding form's fields, typed per the catalog (no React): one field
 // per config of the active trigger type (a struct config is one input per
-// struct field, sched_policy a choice of the design's policies), the text
-// of a value for a field, and the value of the typed text or why it is
-// none. The values are then checked by the deploy commands (catalog types,
-// bounds, the design's rules).
-import { parseValueInput, SCHED_POLICIES, type Catalog, type CatalogBlock, type ConfigMap, type JsonValue } from '@usc/shared-schema';
+// struct field, a string config with a declared one_of, such as
+// sched_policy, a choice of its values), the text of a value for a field,
+// and the value of the typed text or why it is none. The values are then
+// checked by the deploy commands (catalog types, bounds, declared
+// constraints).
+import { parseValueInput, type Catalog, type CatalogBlock, type ConfigMap, type JsonValue } from '@usc/shared-schema';
 
 export interface BindingField {
   key: string;
@@ -25,7 +26,8 @@ export function bindingFields(proto: CatalogBlock, catalog: Catalog | undefined)
     .map((c) => {
       const type = c.type ?? '';
       const base = { key: c.name, type: (c.max ?? 0) === 1 || type === 'char' ? type : `${type}[]`, doc: c.doc };
-      if (c.name === 'sched_policy') return { ...base, input: 'choice', choices: SCHED_POLICIES };
+      const oneOf = c.checks?.find((k) => k.kind === 'one_of' && k.field === undefined && k.when === undefined);
+      if (type === 'char' && oneOf?.values !== undefined) return { ...base, input: 'choice', choices: oneOf.values };
       const struct = catalog?.types.find((t) => t.name === type && t.kind === 'struct');
       if (struct !== undefined) return { ...base, input: 'struct', fields: (struct.fields ?? []).map((f) => f.name) };
       if (type === 'char') return { ...base, input: 'text' };

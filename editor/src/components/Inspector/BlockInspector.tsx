@@ -17,6 +17,7 @@ import {
   type Refusal,
 } from '@usc/shared-schema';
 import { catalogPorts } from '../../canvas/layout';
+import { configFlag } from '../../store/composedView';
 import type { DocumentStore } from '../../store/documentStore';
 import type { DocumentState, SourceLine } from '../../store/state';
 import { ScheduleView } from '../ScheduleView/ScheduleView';
@@ -63,6 +64,8 @@ export function BlockInspector({
         apply={apply}
         readOnly={doc.document === undefined}
         nodeConfigs={choices}
+        flagged={configFlag(doc.problems, block.name, key)}
+        defaultValue={c?.default}
       />
     );
   };

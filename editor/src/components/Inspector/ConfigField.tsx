@@ -1,7 +1,10 @@
 // One configuration value in the inspector, editable: typed as JSON or a
 // Lua table (`{ min = 1, max = 9 }`; bare text for a string config), set
 // on Enter or when the field is left. Input that is no value, or a value
-// the catalog refuses, shows the reason and the field keeps what was typed.
+// the catalog refuses (types, lengths, declared constraints), shows the
+// reason and the field keeps what was typed; a value that stands but is
+// wrong now (another value broke a constraint it is under) is flagged with
+// the reason, before anything is exported.
 // A value can use a node configuration of its type instead ("&name").
 import { canonicalJson, parseValueInput, type Command, type ConfigValue, type Refusal } from '@usc/shared-schema';
 import { useState, type KeyboardEvent } from 'react';
@@ -24,9 +27,13 @@ export interface ConfigFieldProps {
   readOnly: boolean;
   /** Names of the node configurations this value can use (of its type), offered as "use node configuration". */
   nodeConfigs?: readonly string[] | undefined;
+  /** Why the value as it stands is refused (check() of the document: a declared constraint another value broke, as SCHED_FIFO makes priority 0 wrong), shown while nothing is typed. */
+  flagged?: string | undefined;
+  /** The catalog's declared default (what init takes while unset), shown as the placeholder. */
+  defaultValue?: number | string | undefined;
 }
 
-export function ConfigField({ block, configKey, value, isString, typeHint, apply, readOnly, nodeConfigs = [] }: ConfigFieldProps) {
+export function ConfigField({ block, configKey, value, isString, typeHint, apply, readOnly, nodeConfigs = [], flagged, defaultValue }: ConfigFieldProps) {
   const shown = valueText(value, isString);
   const [draft, setDraft] = useState<string | undefined>(undefined);
   const [problem, setProblem] = useState<string | undefined>(undefined);
@@ -50,16 +57,17 @@ export function ConfigField({ block, configKey, value, isString, typeHint, apply
       setProblem(undefined);
     }
   };
+  const flag = problem === undefined && draft === undefined ? flagged : undefined;
   return (
     <div className="config-field">
       <input
-        className={`value-input${problem === undefined ? '' : ' invalid'}`}
+        className={`value-input${problem === undefined && flag === undefined ? '' : ' invalid'}`}
         value={text}
-        placeholder="default"
+        placeholder={defaultValue === undefined ? 'default' : `default ${String(defaultValue)}`}
         disabled={readOnly}
         title={typeHint}
         aria-label={`config ${configKey}`}
-        aria-invalid={problem !== undefined}
+        aria-invalid={problem !== undefined || flag !== undefined}
         data-testid="config-input"
         onChange={(e) => setDraft(e.target.value)}
         onKeyDown={onKey}
@@ -101,6 +109,11 @@ export function ConfigField({ block, configKey, value, isString, typeHint, apply
       {problem !== undefined && (
         <div className="field-problem" data-testid="config-problem">
           {problem}
+        </div>
+      )}
+      {flag !== undefined && (
+        <div className="field-problem" data-testid="config-flag">
+          {flag}
         </div>
       )}
     </div>

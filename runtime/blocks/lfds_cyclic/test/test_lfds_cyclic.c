@@ -196,11 +196,11 @@ static void test_config_errors(void)
 	tu_set_str(q, "type_name", "int");
 	CHECK_OK(ubx_config_set(q, "buffer_len", &zero, 1));
 	CHECK(ubx_block_init(q) != 0);
-	CHECK(tu_log_has(nd, "config buffer_len: 0"));
+	CHECK(tu_log_has(nd, "config 'buffer_len': 0, expected 1..1073741824"));
 	CHECK_OK(ubx_config_set(q, "buffer_len", &one, 1));
 	CHECK_OK(ubx_config_set(q, "data_len", &neg, 1));
 	CHECK(ubx_block_init(q) != 0);
-	CHECK(tu_log_has(nd, "config data_len: -3"));
+	CHECK(tu_log_has(nd, "config 'data_len': -3, expected >= 1"));
 	CHECK(q->state == UBX_STATE_PREINIT);
 	CHECK_OK(ubx_config_set(q, "data_len", &one, 1));
 	CHECK_OK(ubx_block_init(q));

@@ -217,10 +217,34 @@ static void test_release_phase(void)
 	CHECK(skipped == 5);
 }
 
-/* A start that the settings make fail: an error naming the config, the
- * block stays inactive and nothing was stepped. */
-static void expect_start_error(const char *policy, int prio, int cpu, long usec, long stack,
-	const char *thread, const char *msg)
+/* period { sec = 0, usec = 0 }: free-running, each cycle right after the
+ * previous one, without a sleep; stop still ends it at once. */
+static void test_free_running(void)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p, *pt = ptrig_new(nd, "pt", 0, &p);
+	long n;
+	struct probe_journal *j;
+
+	CHECK_OK(ubx_block_init(pt));
+	j = tu_journal_reset();
+	CHECK_OK(ubx_block_start(pt));
+	wait_records(j, 500);
+	CHECK_OK(ubx_block_stop(pt));
+	n = atomic_load(&j->count);
+	sleep_ms(5);
+	CHECK(atomic_load(&j->count) == n); /* stopped: no more steps */
+	check_records(j, n < PROBE_MAX_RECORDS ? n : PROBE_MAX_RECORDS, SCHED_OTHER, 0, own_cpus(), "pt");
+	CHECK(!tu_log_has(nd, "releases skipped"));
+	ubx_node_destroy(nd);
+}
+
+/* Settings that make init (declared constraints: the message -validate
+ * gives too) or start (what only this machine knows) fail: an error naming
+ * the config, the block stays in its state and nothing was stepped.
+ * prio < -1000 leaves sched_priority unset. */
+static void expect_error(int at_init, const char *policy, int prio, int cpu, long usec, long stack,
+	const char *msg)
 {
 	ubx_node_t *nd = tu_node(modules);
 	ubx_block_t *p, *pt = ptrig_new(nd, "pt", usec, &p);
@@ -228,35 +252,56 @@ static void expect_start_error(const char *policy, int prio, int cpu, long usec,
 
 	if (policy)
 		tu_set_str(pt, "sched_policy", policy);
-	CHECK_OK(ubx_config_set(pt, "sched_priority", &prio, 1));
+	if (prio >= -1000)
+		CHECK_OK(ubx_config_set(pt, "sched_priority", &prio, 1));
 	if (cpu >= 0)
 		CHECK_OK(ubx_config_set(pt, "affinity", &cpu, 1));
 	CHECK_OK(ubx_config_set(pt, "stacksize", &stack, 1));
-	if (thread)
-		tu_set_str(pt, "thread_name", thread);
-	CHECK_OK(ubx_block_init(pt));
 	j = tu_journal_reset();
-	CHECK(ubx_block_start(pt) != 0);
-	CHECK(pt->state == UBX_STATE_INACTIVE);
+	if (at_init) {
+		CHECK(ubx_block_init(pt) == UBX_ECONFIG_VALUE);
+		CHECK(pt->state == UBX_STATE_PREINIT);
+		if (strcmp(ubx_node_last_error(nd), msg) != 0) {
+			fprintf(stderr, "init error \"%s\", expected \"%s\"\n", ubx_node_last_error(nd), msg);
+			exit(1);
+		}
+	} else {
+		CHECK_OK(ubx_block_init(pt));
+		CHECK(ubx_block_start(pt) != 0);
+		CHECK(pt->state == UBX_STATE_INACTIVE);
+		if (!tu_log_has(nd, msg)) {
+			fprintf(stderr, "log has no \"%s\"\n", msg);
+			exit(1);
+		}
+	}
 	sleep_ms(5);
 	CHECK(atomic_load(&j->count) == 0);
-	if (!tu_log_has(nd, msg)) {
-		fprintf(stderr, "log has no \"%s\"\n", msg);
-		exit(1);
-	}
 	ubx_node_destroy(nd);
 }
 
-static void test_start_errors(void)
+static void test_setting_errors(void)
 {
-	expect_start_error("SCHED_BOGUS", 0, -1, 1000, 0, NULL, "config sched_policy: \"SCHED_BOGUS\"");
-	expect_start_error("SCHED_FIFO", 100, -1, 1000, 0, NULL, "config sched_priority: 100 (1..99");
-	expect_start_error("SCHED_FIFO", 0, -1, 1000, 0, NULL, "config sched_priority: 0 (1..99");
-	expect_start_error(NULL, 5, -1, 1000, 0, NULL, "config sched_priority: 5 (0..0 expected for SCHED_OTHER)");
-	expect_start_error(NULL, 0, 4096, 1000, 0, NULL, "config affinity[0]: CPU 4096");
-	expect_start_error(NULL, 0, -1, 0, 0, NULL, "config period");
-	expect_start_error(NULL, 0, -1, 1000, 100, NULL, "config stacksize: 100");
-	expect_start_error(NULL, 0, -1, 1000, 0, "a_thread_name_too_long", "thread_name");
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *pt = tu_block(nd, "ubx/ptrig", "pt");
+	const char *name = "a_thread_name_too_long";
+
+	expect_error(1, "SCHED_BOGUS", 0, -1, 1000, 0,
+		"pt: config 'sched_policy': \"SCHED_BOGUS\", expected one of \"SCHED_OTHER\", \"SCHED_FIFO\", \"SCHED_RR\"");
+	expect_error(1, "SCHED_FIFO", 100, -1, 1000, 0,
+		"pt: config 'sched_priority': 100, expected 1..99 (when sched_policy is \"SCHED_FIFO\")");
+	expect_error(1, "SCHED_RR", 0, -1, 1000, 0,
+		"pt: config 'sched_priority': 0, expected 1..99 (when sched_policy is \"SCHED_RR\")");
+	expect_error(1, "SCHED_FIFO", -2000, -1, 1000, 0,
+		"pt: config 'sched_priority': default 0, expected 1..99 (when sched_policy is \"SCHED_FIFO\")");
+	expect_error(1, NULL, 5, -1, 1000, 0,
+		"pt: config 'sched_priority': 5, expected 0..0 (when sched_policy is \"SCHED_OTHER\")");
+	expect_error(1, NULL, 0, 4096, 1000, 0, "pt: config 'affinity': 4096, expected 0..1023");
+	expect_error(1, NULL, 0, -1, -1, 0, "pt: config 'period': at usec: -1, expected >= 0");
+	expect_error(1, NULL, 0, -1, 1000, 100, "pt: config 'stacksize': 100, expected 0 or >= 16384");
+	expect_error(0, NULL, 0, 1000, 1000, 0, "config affinity[1]: CPU 1000 is not on this machine");
+	/* the kernel's 15 characters: refused when set */
+	CHECK(ubx_config_set(pt, "thread_name", name, strlen(name) + 1) == UBX_ECONFIG_LEN);
+	ubx_node_destroy(nd);
 }
 
 int main(void)
@@ -270,7 +315,8 @@ int main(void)
 	test_rr_shutdown_restart();
 	test_other_stop_tstats(dir);
 	test_overrun();
-	test_start_errors();
+	test_free_running();
+	test_setting_errors();
 	snprintf(cmd, sizeof(cmd), "rm -rf %s", dir);
 	CHECK(system(cmd) == 0);
 	printf("test_ptrig: ok\n");

@@ -311,8 +311,8 @@ static void test_config_errors(void)
 	ubx_block_t *iblock = (ubx_block_t *)1;
 
 	expect_bad_entry((struct ubx_triggee){ NULL, 1, 0 }, 0, "chain0[0]: b is unset");
-	expect_bad_entry((struct ubx_triggee){ some, -2, 0 }, 0, "chain0[0]: num_steps -2");
-	expect_bad_entry((struct ubx_triggee){ some, 1, -1 }, 0, "chain0[0]: every -1");
+	expect_bad_entry((struct ubx_triggee){ some, -2, 0 }, 0, "config 'chain0': at num_steps: -2, expected >= -1");
+	expect_bad_entry((struct ubx_triggee){ some, 1, -1 }, 0, "config 'chain0': at every: -1, expected >= 0");
 	expect_bad_entry((struct ubx_triggee){ NULL, 1, 0 }, 1, "cannot step itself");
 	expect_bad_entry((struct ubx_triggee){ iblock, 1, 0 }, 0, "is an iblock");
 
@@ -321,7 +321,7 @@ static void test_config_errors(void)
 	int mode = 3;
 	CHECK_OK(ubx_config_set(t, "tstats_mode", &mode, 1));
 	CHECK(ubx_block_init(t) != 0);
-	CHECK(tu_log_has(nd, "config tstats_mode: 3"));
+	CHECK(tu_log_has(nd, "config 'tstats_mode': 3, expected 0..2"));
 	ubx_node_destroy(nd);
 
 	/* -1 disables an entry: its block is not even looked at. */
