@@ -436,7 +436,7 @@ int ubx__block_check_constraints(ubx_block_t *b)
 
 		if (pc && pc->checks && !config_checks_hold(b, c, pc->checks, msg, &code))
 			return ubx__fail_about(b->node, c->name,
-					       ubx__fail(b->node, b->name, code, "config '%s': %s", c->name, msg));
+				ubx__fail(b->node, b->name, code, "config '%s': %s", c->name, msg));
 	}
 	return UBX_OK;
 }
