@@ -47,7 +47,7 @@ describe('the deploy document in the store', () => {
     await s.open('flat/pid/system.usc');
     const refused = s.applyDeploy({ kind: 'bind', trig: 'trig', config: { ...FIFO, sched_priority: 200 } });
     expect(refused).toEqual({
-      reason: "block 'ptrig': sched_priority 200 out of range for SCHED_FIFO (1..99 expected)",
+      reason: `block 'ptrig' (ubx/ptrig): config 'sched_priority': 200, expected 1..99 (when sched_policy is "SCHED_FIFO")`,
       path: '$.configurations[0].config.sched_priority',
     });
     expect(s.getState().refusal?.reason).toBe(refused?.reason);
