@@ -24,7 +24,9 @@ if (url === undefined || sizeArgs.length === 0) {
   console.error('usage: node editor-page.mjs URL LEAF_BLOCKS...');
   process.exit(1);
 }
-const emit = (metric, value, unit) => console.log(JSON.stringify({ bench: 'editor-page', metric, value: Number(Number(value).toPrecision(4)), unit }));
+// A figure not measured is null.
+const emit = (metric, value, unit) =>
+  console.log(JSON.stringify({ bench: 'editor-page', metric, value: Number.isFinite(value) ? Number(Number(value).toPrecision(4)) : null, unit }));
 const log = (...a) => console.error('editor-page:', ...a);
 
 const browser = await chromium.launch({
@@ -187,62 +189,70 @@ for (const arg of sizeArgs) {
     `${label} blocks: pan ${panFps.toFixed(1)} fps (${(panFps / emptyPan).toFixed(2)}x), zoom ${zoomFps.toFixed(1)} fps (${(zoomFps / emptyZoom).toFixed(2)}x)`,
   );
 
-  // Zoomed in by the wheel: at the canvas's centre until blocks are drawn as such (zoom >= 0.35), then at the block
-  // nearest to the centre until its labels read (zoom >= 1); that block is clicked.
-  await page.getByRole('button', { name: 'Fit View' }).click();
-  const pane = await page.locator('.react-flow__pane').boundingBox();
-  const centre = { x: pane.x + pane.width / 2, y: pane.y + pane.height / 2 };
-  const zoomTo = async (at, least) => {
-    for (let i = 0; i < 80; i++) {
-      const zoom = await page.evaluate(() => new DOMMatrix(getComputedStyle(document.querySelector('.react-flow__viewport')).transform).a);
-      if (zoom >= least) return;
-      const p = typeof at === 'function' ? await at() : at;
-      await page.mouse.move(p.x, p.y);
-      await page.mouse.wheel(0, -150);
-      await page.waitForTimeout(30);
-    }
-  };
-  await zoomTo(centre, 0.35);
-  await page.locator('[data-testid="block-node"]').first().waitFor({ timeout: 60_000 });
-  const target = await page.evaluate(({ x, y }) => {
-    let best;
-    for (const b of document.querySelectorAll('[data-testid="block-node"]')) {
-      const r = b.getBoundingClientRect();
-      const d = (r.x + r.width / 2 - x) ** 2 + (r.y + r.height / 2 - y) ** 2;
-      if (b.getAttribute('data-name').includes('/r') && (best === undefined || d < best.d)) best = { d, name: b.getAttribute('data-name') };
-    }
-    return best.name;
-  }, centre);
-  const block = page.locator(`[data-testid="block-node"][data-name="${target}"]`);
-  await zoomTo(async () => {
-    const r = await block.boundingBox();
-    return { x: r.x + r.width / 2, y: r.y + r.height / 2 };
-  }, 1);
-  const b = await block.boundingBox();
-  const click = await timed(
-    page,
-    'pointerdown',
-    (n) => document.querySelector('[data-testid="inspector"] h3')?.textContent?.includes(n) === true,
-    target,
-    () => page.mouse.click(b.x + b.width / 2, b.y + 12),
-  );
-  emit(`click_${label}_blocks_inspector_time`, click, 'ms');
+  // A gesture that does not finish (a block not found, a change not shown within a minute) is reported with its
+  // figures as null, the reason on stderr: the other sizes and benchmarks still run.
+  try {
+    // Zoomed in by the wheel: at the canvas's centre until blocks are drawn as such (zoom >= 0.35), then at the block
+    // nearest to the centre until its labels read (zoom >= 1); that block is clicked.
+    await page.getByRole('button', { name: 'Fit View' }).click();
+    const pane = await page.locator('.react-flow__pane').boundingBox();
+    const centre = { x: pane.x + pane.width / 2, y: pane.y + pane.height / 2 };
+    const zoomTo = async (at, least) => {
+      for (let i = 0; i < 80; i++) {
+        const zoom = await page.evaluate(() => new DOMMatrix(getComputedStyle(document.querySelector('.react-flow__viewport')).transform).a);
+        if (zoom >= least) return;
+        const p = typeof at === 'function' ? await at() : at;
+        await page.mouse.move(p.x, p.y);
+        await page.mouse.wheel(0, -150);
+        await page.waitForTimeout(30);
+      }
+    };
+    await zoomTo(centre, 0.35);
+    await page.getByTestId('canvas-overview').waitFor({ state: 'detached', timeout: 60_000 });
+    await page.locator('[data-testid="block-node"]').first().waitFor({ timeout: 60_000 });
+    const target = await page.evaluate(({ x, y }) => {
+      let best;
+      for (const b of document.querySelectorAll('[data-testid="block-node"]')) {
+        const r = b.getBoundingClientRect();
+        const d = (r.x + r.width / 2 - x) ** 2 + (r.y + r.height / 2 - y) ** 2;
+        if (b.getAttribute('data-name').includes('/r') && (best === undefined || d < best.d)) best = { d, name: b.getAttribute('data-name') };
+      }
+      return best.name;
+    }, centre);
+    const block = page.locator(`[data-testid="block-node"][data-name="${target}"]`);
+    await zoomTo(async () => {
+      const r = await block.boundingBox();
+      return { x: r.x + r.width / 2, y: r.y + r.height / 2 };
+    }, 1);
+    const b = await block.boundingBox();
+    const click = await timed(
+      page,
+      'pointerdown',
+      (n) => document.querySelector('[data-testid="inspector"] h3')?.textContent?.includes(n) === true,
+      target,
+      () => page.mouse.click(b.x + b.width / 2, b.y + 12),
+    );
+    emit(`click_${label}_blocks_inspector_time`, click, 'ms');
 
-  const field = page.locator('[data-testid="inspector"] [data-testid="config-row"][data-key="min_max_config"] input');
-  await field.fill('{ min = 3, max = 7 }');
-  const overridden = (n) => document.querySelector(`[data-testid="block-node"][data-name="${n}"]`)?.getAttribute('data-overridden') === 'true';
-  const override = await timed(page, 'keydown', overridden, target, () => field.press('Enter'));
-  emit(`override_${label}_blocks_time`, override, 'ms');
-  await page.locator('.react-flow__pane').click({ position: { x: 5, y: 5 } });
-  const undo = await timed(
-    page,
-    'keydown',
-    (n) => document.querySelector(`[data-testid="block-node"][data-name="${n}"]`)?.getAttribute('data-overridden') === 'false',
-    target,
-    () => page.keyboard.press('Control+z'),
-  );
-  emit(`undo_${label}_blocks_time`, undo, 'ms');
-  log(`${label} blocks: click to inspector ${click.toFixed(0)} ms, override ${override.toFixed(0)} ms, undo ${undo.toFixed(0)} ms`);
+    const field = page.locator('[data-testid="inspector"] [data-testid="config-row"][data-key="min_max_config"] input');
+    await field.fill('{ min = 3, max = 7 }');
+    const overridden = (n) => document.querySelector(`[data-testid="block-node"][data-name="${n}"]`)?.getAttribute('data-overridden') === 'true';
+    const override = await timed(page, 'keydown', overridden, target, () => field.press('Enter'));
+    emit(`override_${label}_blocks_time`, override, 'ms');
+    await page.locator('.react-flow__pane').click({ position: { x: 5, y: 5 } });
+    const undo = await timed(
+      page,
+      'keydown',
+      (n) => document.querySelector(`[data-testid="block-node"][data-name="${n}"]`)?.getAttribute('data-overridden') === 'false',
+      target,
+      () => page.keyboard.press('Control+z'),
+    );
+    emit(`undo_${label}_blocks_time`, undo, 'ms');
+    log(`${label} blocks: click to inspector ${click.toFixed(0)} ms, override ${override.toFixed(0)} ms, undo ${undo.toFixed(0)} ms`);
+  } catch (e) {
+    log(`${label} blocks: click, override and undo not measured: ${e instanceof Error ? e.message.split('\n')[0] : String(e)}`);
+    for (const m of ['click_%_blocks_inspector_time', 'override_%_blocks_time', 'undo_%_blocks_time']) emit(m.replace('%', label), NaN, 'ms');
+  }
   await page.close();
 }
 await browser.close();
