@@ -150,9 +150,12 @@ boot() {
   local -a accel_args=(-accel tcg)
   [ "$acc" = kvm ] && accel_args=(-enable-kvm -cpu host)
   : >"$log"
+  # no_timer_check: on a loaded host TCG runs the guest so slowly that the
+  # kernel's IO-APIC timer check fails and panics ("IO-APIC + timer doesn't
+  # work!"); the emulated timer works, only the check's timing does not.
   qemu-system-x86_64 "${accel_args[@]}" -m 512M -smp 1 -nographic -no-reboot -net none \
     -kernel "$kernel" -initrd "$work/initrd" \
-    -append "console=ttyS0 panic=-1 quiet loglevel=3 mitigations=off rdinit=/init" </dev/null >"$log" 2>&1 &
+    -append "console=ttyS0 panic=-1 quiet loglevel=3 mitigations=off no_timer_check rdinit=/init" </dev/null >"$log" 2>&1 &
   qemu_pid=$!
   for ((i = 0; i < limit * 10; i++)); do
     if ! kill -0 "$qemu_pid" 2>/dev/null; then break; fi
