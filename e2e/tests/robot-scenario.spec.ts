@@ -18,9 +18,8 @@ import { DeployPage } from '../pages/DeployPage';
 import { EditorPage } from '../pages/EditorPage';
 import { examplesDir, launch, requireRuntime, runWatching } from '../pages/runtime';
 
-// The root's override names its model relative to the root's file, and the model is laid beside the export (a
-// relative input file is read from the folder of the file that set it; run from that folder, also from the working
-// directory): the exported folder is self-contained, wherever it is.
+// The root's override names its model relative to the root's file (an input file is read from the folder of the file
+// that set it, composition-rules 4.9), and the model is laid beside the export: the folder runs wherever it is.
 const MODEL = 'planar3.urdf';
 // A pose of the planar arm's tool (z = 0.1, turned about z only) away from where init_jntpos puts it.
 const WAYPOINT = '{ 0.6, 0.5, 0.1, 0, 0, 0.6052, 0.7961 }';
