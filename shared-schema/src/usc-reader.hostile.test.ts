@@ -115,6 +115,13 @@ const cases: Record<string, HostileCase> = {
     files: usc(`local t = {}\nfor i = 1, 198 do t = { t } end\n${withConfig('t')}`),
     expected: '',
   },
+  'both call forms are the one guarded function': {
+    files: usc(
+      'for _, f in ipairs({ "find", "match", "gmatch", "gsub", "upper", "lower", "reverse", "sub", "format", "rep" }) do\n' +
+        '  assert(string[f] == ("")[f], f)\nend\nreturn bd.system {}',
+    ),
+    expected: '',
+  },
   'a tampered string metatable is the file own': {
     files: {
       's.usc': `${BD}assert(getmetatable("") == nil)\nreturn bd.system { subsystems = { b = bd.load("b.usc") } }`,
