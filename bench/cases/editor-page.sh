@@ -11,9 +11,10 @@ if [ ! -f "$root/editor/dist/index.html" ]; then
   npm run build --workspace @usc/editor >/dev/null
 fi
 cd "$root/editor"
-npx vite preview --port "$port" --strictPort --bypass-lock >/dev/null 2>&1 &
+# In a session of its own, so that the whole server (npx/vite and what it starts) goes at the end.
+setsid "$root/node_modules/.bin/vite" preview --port "$port" --strictPort --bypass-lock >/dev/null 2>&1 &
 server=$!
-trap 'kill "$server" 2>/dev/null || true' EXIT
+trap 'kill -- -"$server" 2>/dev/null || true' EXIT
 for _ in $(seq 1 100); do
   if node -e "fetch('http://127.0.0.1:$port/').then((r) => process.exit(r.ok ? 0 : 1), () => process.exit(1))"; then break; fi
   sleep 0.2
