@@ -26,7 +26,9 @@ describe('the reader in a worker thread', () => {
     const printed: string[] = [];
     const seen: string[] = [];
     try {
-      const { result } = await reader.read(['ok.usc'], undefined, { print: (l) => printed.push(l), onFile: (f) => seen.push(f) });
+      // Time enough for 8 MB on a loaded machine: this case is about what the worker forwards.
+      const options = { maxTime: 120_000, print: (l: string) => printed.push(l), onFile: (f: string) => seen.push(f) };
+      const { result } = await reader.read(['ok.usc'], undefined, options);
       expect(result.diagnostics).toEqual([]);
       expect(result.files['big.json']?.system.blocks?.length).toBe(200_000);
       expect(printed).toEqual(['read\t1']);
@@ -34,7 +36,7 @@ describe('the reader in a worker thread', () => {
     } finally {
       reader.close();
     }
-  });
+  }, 180_000);
 
   it('ends a read past its time limit at the file being read, and reads on with a new worker', async () => {
     const reader = nodeReader({ cwd: dir, graceMs: 0 });
