@@ -44,7 +44,7 @@ static int config_count(ubx_block_t *b, const char *name, long def, long max, lo
 	if ((r = trig_config_scalar(b, name, "long", out, sizeof(*out))) < 0)
 		return r;
 	if (*out < 1 || *out > max) {
-		ubx_err(b, "config %s: %ld (1..%ld expected)", name, *out, max);
+		ubx_err(b, "config '%s': %ld, expected 1..%ld", name, *out, max);
 		return UBX_ECONFIG_VALUE;
 	}
 	return 0;

@@ -103,7 +103,7 @@ static int attr_sched(ubx_block_t *b, struct ptrig_attr *attr)
 		if (strcmp(name, ptrig_policies[i].name) == 0)
 			attr->policy = ptrig_policies[i].policy;
 	if (attr->policy < 0) {
-		ubx_err(b, "config sched_policy: \"%s\" (SCHED_OTHER, SCHED_FIFO or SCHED_RR expected)",
+		ubx_err(b, "config 'sched_policy': \"%s\", expected one of \"SCHED_OTHER\", \"SCHED_FIFO\", \"SCHED_RR\"",
 			name);
 		return UBX_ECONFIG_VALUE;
 	}
@@ -113,8 +113,9 @@ static int attr_sched(ubx_block_t *b, struct ptrig_attr *attr)
 	lo = sched_get_priority_min(attr->policy);
 	hi = sched_get_priority_max(attr->policy);
 	if (attr->priority < lo || attr->priority > hi) {
-		ubx_err(b, "config sched_priority: %d (%d..%d expected for %s)", attr->priority, lo, hi,
-			name);
+		/* the declared check's words, with this system's range */
+		ubx_err(b, "config 'sched_priority': %s%d, expected %d..%d (when sched_policy is \"%s\")",
+			r == 0 ? "default " : "", attr->priority, lo, hi, name);
 		return UBX_ECONFIG_VALUE;
 	}
 	return 0;
@@ -157,8 +158,10 @@ static int attr_read(ubx_block_t *b, struct ptrig_attr *attr)
 	if ((r = trig_config_scalar(b, "period", "struct ptrig_period", &p, sizeof(p))) < 0)
 		return (int)r;
 	if (p.sec < 0 || p.usec < 0 || p.sec > INT32_MAX) {
-		ubx_err(b, "config period: { sec = %ld, usec = %ld } (a duration >= 0 expected)",
-			p.sec, p.usec);
+		if (p.sec < 0 || p.sec > INT32_MAX)
+			ubx_err(b, "config 'period': at sec: %ld, expected 0..%ld", p.sec, (long)INT32_MAX);
+		else
+			ubx_err(b, "config 'period': at usec: %ld, expected >= 0", p.usec);
 		return UBX_ECONFIG_VALUE;
 	}
 	attr->period_ns = (int64_t)p.sec * 1000000000 + (int64_t)p.usec * 1000;
@@ -174,7 +177,7 @@ static int attr_read(ubx_block_t *b, struct ptrig_attr *attr)
 	if ((r = trig_config_scalar(b, "stacksize", "long", &stacksize, sizeof(stacksize))) < 0)
 		return (int)r;
 	if (stacksize != 0 && stacksize < PTHREAD_STACK_MIN) {
-		ubx_err(b, "config stacksize: %ld (0 or at least %ld bytes expected)", stacksize,
+		ubx_err(b, "config 'stacksize': %ld, expected 0 or >= %ld", stacksize,
 			(long)PTHREAD_STACK_MIN);
 		return UBX_ECONFIG_VALUE;
 	}
@@ -183,7 +186,7 @@ static int attr_read(ubx_block_t *b, struct ptrig_attr *attr)
 		     sizeof(long))) < 0)
 		return (int)r;
 	if (attr->autostop_steps < 0) {
-		ubx_err(b, "config autostop_steps: %ld (0: never, or > 0 expected)",
+		ubx_err(b, "config 'autostop_steps': %ld, expected >= 0",
 			attr->autostop_steps);
 		return UBX_ECONFIG_VALUE;
 	}

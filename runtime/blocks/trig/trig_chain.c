@@ -170,13 +170,13 @@ static int scalars_configure(struct trig_chains *tc, int *num_chains)
 	if ((r = trig_config_scalar(b, "num_chains", "int", num_chains, sizeof(int))) < 0)
 		return r;
 	if (*num_chains < 1 || *num_chains > TRIG_MAX_CHAINS) {
-		ubx_err(b, "config num_chains: %d (1..%d expected)", *num_chains, TRIG_MAX_CHAINS);
+		ubx_err(b, "config 'num_chains': %d, expected 1..%d", *num_chains, TRIG_MAX_CHAINS);
 		return UBX_ECONFIG_VALUE;
 	}
 	if ((r = trig_config_scalar(b, "tstats_mode", "int", &tc->tstats_mode, sizeof(int))) < 0)
 		return r;
 	if (tc->tstats_mode < TRIG_TSTATS_OFF || tc->tstats_mode > TRIG_TSTATS_BLOCK) {
-		ubx_err(b, "config tstats_mode: %d (0 off, 1 whole chain, 2 per block expected)",
+		ubx_err(b, "config 'tstats_mode': %d, expected 0..2",
 			tc->tstats_mode);
 		return UBX_ECONFIG_VALUE;
 	}
