@@ -6,7 +6,7 @@
 import { findBlockType, type Catalog } from './catalog.js';
 import type { FlatModel } from './flat.js';
 import { normalizePath } from './paths.js';
-import type { ConfigMap } from './system.js';
+import type { ConfigMap, System } from './system.js';
 
 /** Whether `v` is a path to resolve: a non-empty string, not absolute, not a node configuration `&name` (taken as written). */
 function isRelative(v: unknown): v is string {
@@ -34,6 +34,31 @@ function resolveConfig(config: ConfigMap, keys: readonly string[], fileOf: (key:
     out[k] = joinFileValue(file, v);
   }
   return out ?? config;
+}
+
+/** An input file a root names relatively: its value (relative to the root's folder wherever the root is put) and where the served tree holds it. */
+export interface RootInputFile {
+  path: string;
+  served: string;
+}
+
+/**
+ * The input files the root system itself names by a relative path (its own
+ * configurations' values of file configs): what must lie beside an
+ * exported copy of the root, at `path` from its folder, for it to run there
+ * (the subsystems' own files are found beside them). `rootPath`: the root's
+ * path in the served tree. Sorted by path, each once.
+ */
+export function rootInputFiles(root: System, rootPath: string, flat: FlatModel, catalog: Catalog): RootInputFile[] {
+  const types = new Map(flat.blocks.map((b) => [b.name, b.type]));
+  const out = new Map<string, RootInputFile>();
+  for (const c of root.configurations ?? []) {
+    for (const k of fileConfigNames(catalog, types.get(c.name))) {
+      const v = c.config[k];
+      if (isRelative(v)) out.set(normalizePath(v), { path: normalizePath(v), served: joinFileValue(rootPath, v) });
+    }
+  }
+  return [...out.values()].sort((a, b) => (a.path < b.path ? -1 : a.path > b.path ? 1 : 0));
 }
 
 /** Where values were written: the file of the entry whose value of `key` won, of a connection's declaration. */

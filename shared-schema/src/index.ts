@@ -17,6 +17,7 @@ export * from './schedule.js';
 export * as schedule from './schedule.js';
 export * from './compose.js';
 export * from './check.js';
+export * from './fileConfigs.js';
 export * from './flatten.js';
 export * from './usc-writer.js';
 export * from './json-schema.js';

@@ -10,12 +10,14 @@ import {
   defaultBlockName,
   documentText,
   dropRefsTo,
+  exportedRoot,
   flatToJson,
   formatDiagnostic,
   keptRefTo,
   mapBlockRefs,
   relativeLoad,
   renamedBlock,
+  rootInputFiles,
   renamedMount,
   uniqueName,
   type Catalog,
@@ -335,8 +337,13 @@ export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B &
     },
     dismissRefusal: () => ctx.set({ refusal: undefined }),
     exportUsc() {
-      const doc = ctx.get().document;
-      return doc === undefined ? undefined : { name: baseName(doc.path), text: documentText(doc.path, doc.root) };
+      const s = ctx.get();
+      const doc = s.document;
+      if (doc === undefined) return undefined;
+      const inputFiles = s.flat !== undefined && s.catalog !== undefined ? rootInputFiles(doc.root, doc.path, s.flat, s.catalog) : [];
+      // run where it is put, with the served tree on UBX_USC_PATH; its own input files laid beside it
+      const text = documentText(doc.path, exportedRoot(doc.root, doc.path));
+      return { name: baseName(doc.path), text, ...(inputFiles.length > 0 ? { inputFiles } : {}) };
     },
     exportFlat() {
       const s = ctx.get();

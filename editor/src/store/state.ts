@@ -83,6 +83,8 @@ export interface Position {
 export interface Download {
   name: string;
   text: string;
+  /** Input files the root names relatively (rule book 4.9): to lie at `path` beside the download, copied from `served`. */
+  inputFiles?: readonly { path: string; served: string }[];
 }
 
 /** How a document is read: `overlay` texts in place of served files, where it came from, and an edited root (a restored autosave). */

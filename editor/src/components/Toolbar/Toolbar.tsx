@@ -1,10 +1,10 @@
 // The header's commands: a new system, opening the user's own .usc or
 // catalog file, undo/redo, export (the root usc, or the flat JSON), and
 // going back to the file the document came from; the dirty marker.
-import { useRef, type ChangeEvent } from 'react';
+import { useRef, useState, type ChangeEvent } from 'react';
 import { downloadText } from '../../download';
 import type { DocumentStore } from '../../store/documentStore';
-import type { DocumentState } from '../../store/state';
+import type { DocumentState, Download } from '../../store/state';
 
 /** Reads the chosen file's text and hands it on; the input is emptied so the same file can be chosen again. */
 function readChosen(then: (name: string, text: string) => void) {
@@ -34,6 +34,8 @@ export function Toolbar({
   const system = useRef<HTMLInputElement>(null);
   const catalog = useRef<HTMLInputElement>(null);
   const exported = store.exportUsc();
+  // The last export's input files, said until the next export (how to lay them out beside the download).
+  const [laidOut, setLaidOut] = useState<Download | undefined>(undefined);
   return (
     <nav className="toolbar" aria-label="document">
       <button
@@ -84,12 +86,30 @@ export function Toolbar({
       <button
         type="button"
         disabled={exported === undefined}
-        onClick={() => exported && downloadText(exported)}
+        onClick={() => {
+          if (!exported) return;
+          downloadText(exported);
+          setLaidOut(exported.inputFiles === undefined ? undefined : exported);
+        }}
         data-testid="export-usc"
         title="the root system as a .usc file, with its mounts, overrides and removes"
       >
         Export .usc
       </button>
+      {laidOut?.inputFiles !== undefined && (
+        <span className="export-layout" data-testid="export-layout" role="status">
+          {laidOut.name} names input files relative to its folder; put beside it:{' '}
+          {laidOut.inputFiles.map((f, i) => (
+            <span key={f.path} data-testid="export-layout-file" data-path={f.path} data-served={f.served}>
+              {i > 0 ? ', ' : ''}
+              <code>{f.path}</code> (examples/{f.served})
+            </span>
+          ))}{' '}
+          <button type="button" onClick={() => setLaidOut(undefined)} aria-label="dismiss">
+            ×
+          </button>
+        </span>
+      )}
       <button
         type="button"
         disabled={doc.flat === undefined}
