@@ -85,3 +85,8 @@ void ubx__js_number(double x, char *buf, size_t size)
 	if (size > 0)
 		buf[at] = '\0';
 }
+
+void ubx_number_text(double x, char *buf, size_t size)
+{
+	ubx__js_number(x, buf, size);
+}

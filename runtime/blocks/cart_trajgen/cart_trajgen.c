@@ -113,9 +113,12 @@ static int trajgen_positive(const ubx_block_t *b, const char *name, double def, 
 {
 	const double *v;
 
+	char x[32];
+
 	*out = ubx_config_get_double(b, name, &v) > 0 ? *v : def;
 	if (!(*out > 0.0) || !isfinite(*out)) {
-		ubx_err(b, "config %s: %g, expected a finite value > 0", name, *out);
+		ubx_number_text(*out, x, sizeof(x));
+		ubx_err(b, "config '%s': %s, expected > 0", name, x); /* the declared check's words */
 		return UBX_ECONFIG_VALUE;
 	}
 	return UBX_OK;

@@ -115,7 +115,10 @@ static int kin_init(ubx_block_t *b)
 	ret = robot_num_joints(b, &n);
 	inf->lambda = ubx_config_get_double(b, "damping", &damping) > 0 ? *damping : 0.01;
 	if (!ret && !(inf->lambda >= 0.0 && isfinite(inf->lambda))) {
-		ubx_err(b, "config damping: %g, expected a finite value >= 0", inf->lambda);
+		char x[32];
+
+		ubx_number_text(inf->lambda, x, sizeof(x));
+		ubx_err(b, "config 'damping': %s, expected >= 0", x); /* the declared check's words */
 		ret = UBX_ECONFIG_VALUE;
 	}
 	if (!ret)

@@ -82,23 +82,34 @@ static int robot_sim_jvec(const ubx_block_t *b, const char *name, double def, do
  * UBX_ECONFIG_VALUE (logged) naming the joint. */
 static int robot_sim_check(const ubx_block_t *b, const struct robot_sim_info *inf)
 {
+	char x[32], y[32];
+
+	/* in the words of the declared checks, which init made first (this
+	 * check sees the per-joint values, so it always names the joint, from 1) */
+	ubx_number_text(inf->dt, x, sizeof(x));
 	if (!(inf->dt > 0.0) || !isfinite(inf->dt)) {
-		ubx_err(b, "config dt: %g, expected a time step > 0 s", inf->dt);
+		ubx_err(b, "config 'dt': %s, expected > 0", x);
 		return UBX_ECONFIG_VALUE;
 	}
 	for (size_t i = 0; i < inf->n; i++) {
 		if (!(inf->vmax[i] >= 0.0)) {
-			ubx_err(b, "config max_jntvel[%zu]: %g, expected >= 0", i, inf->vmax[i]);
+			ubx_number_text(inf->vmax[i], x, sizeof(x));
+			ubx_err(b, "config 'max_jntvel': at [%zu]: %s, expected >= 0", i + 1, x);
 			return UBX_ECONFIG_VALUE;
 		}
 		if (!(inf->lower[i] <= inf->upper[i])) {
-			ubx_err(b, "config pos_limits_lower[%zu] (%g) > pos_limits_upper[%zu] (%g)", i,
-				inf->lower[i], i, inf->upper[i]);
+			ubx_number_text(inf->lower[i], x, sizeof(x));
+			ubx_number_text(inf->upper[i], y, sizeof(y));
+			ubx_err(b, "config 'pos_limits_lower': at [%zu]: %s, expected <= pos_limits_upper[%zu] (%s)", i + 1,
+				x, i + 1, y);
 			return UBX_ECONFIG_VALUE;
 		}
 		if (!(inf->init[i] >= inf->lower[i] && inf->init[i] <= inf->upper[i])) {
-			ubx_err(b, "config init_jntpos[%zu]: %g, outside the position limits [%g, %g]", i,
-				inf->init[i], inf->lower[i], inf->upper[i]);
+			int below = inf->init[i] < inf->lower[i];
+			ubx_number_text(inf->init[i], x, sizeof(x));
+			ubx_number_text(below ? inf->lower[i] : inf->upper[i], y, sizeof(y));
+			ubx_err(b, "config 'init_jntpos': at [%zu]: %s, expected %s pos_limits_%s[%zu] (%s)", i + 1, x,
+				below ? ">=" : "<=", below ? "lower" : "upper", i + 1, y);
 			return UBX_ECONFIG_VALUE;
 		}
 	}

@@ -358,6 +358,12 @@ const char *ubx_module_name(const ubx_node_t *nd, size_t i);
 int ubx_type_register(ubx_node_t *nd, const ubx_type_t *type);
 int ubx_proto_register(ubx_node_t *nd, const ubx_proto_t *proto);
 
+/* A number as JavaScript's String(x) writes it (the catalog's and the
+ * constraint messages' numbers: "0.001", "1e-7", "Infinity"), into buf
+ * (NUL-terminated, cut at size). For a block's own check to say what the
+ * declared one says. */
+void ubx_number_text(double x, char *buf, size_t size);
+
 /* ---- block catalog ------------------------------------------------------------ */
 
 /* The block catalog (docs/catalog.md) of every loaded module as JSON: types
