@@ -196,7 +196,11 @@ test("the user's own .usc and catalog open from disk; a trig's chain is filled f
   const catalog = { version: 1, blocks: [{ type: 'my/gain', module: 'trig', kind: 'cblock', ports: [{ name: 'in', in: { type: 'double', len: 1 } }] }] };
   await page.getByTestId('open-catalog-input').setInputFiles({ name: 'mine.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(catalog)) });
   await expect(page.locator('[data-testid="palette-block"][data-type="my/gain"]')).toBeVisible();
-  await expect(editor.problems).toHaveCount(0);
+  // t's chain is empty: nothing steps the blocks (a warning each, at the block's line)
+  const unstepped = (name: string, type: string): string =>
+    `warning: block '${name}' (${type}) is stepped by no trigger: no chain reached from a top-level trigger steps it`;
+  await expect(editor.problems.getByTestId('problem').filter({ hasText: unstepped('gain', 'my/gain') })).toContainText('mine.usc:5:');
+  await expect(editor.problems).toContainText(unstepped('pipe/trig', 'ubx/trig'));
   await expect(editor.handle('gain', 'in:in')).toHaveAttribute('title', 'in: double');
   // A double click in the palette adds a block without a drop; it is selected.
   await page.locator('[data-testid="palette-block"][data-type="my/gain"]').dblclick();
@@ -208,10 +212,13 @@ test("the user's own .usc and catalog open from disk; a trig's chain is filled f
   await editor.block('t').click();
   await page.getByTestId('chain-compute').click();
   await expect(page.getByTestId('chain-entry')).toHaveText([/pipe\/trig/, /gain/]);
+  await expect(editor.problems).toHaveCount(0);
   await page.getByRole('button', { name: 'move gain up' }).click();
   await expect(page.getByTestId('chain-entry')).toHaveText([/gain/, /pipe\/trig/]);
   await page.getByRole('button', { name: 'remove gain from the chain' }).click();
   await expect(page.getByTestId('chain-entry')).toHaveText([/pipe\/trig/]);
+  // the file as written now: gain's line moved
+  await expect(editor.problems.getByTestId('problem')).toHaveText([/^warning mine\.usc:\d+: warning: block 'gain' \(my\/gain\) is stepped by no trigger/]);
   await expect(editor.configRow('chain0').getByTestId('config-input')).toHaveValue('[{"b":"#pipe/trig","num_steps":1}]');
 
   // A subsystem selected and deleted by the key is unmounted, with the root's references into it (the connection, the chain entry).

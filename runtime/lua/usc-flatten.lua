@@ -3,24 +3,28 @@
 -- --subjects FILE also writes each diagnostic's subject there, one line
 -- each in the order printed: its text, a tab, the subject as canonical JSON
 -- (the conformance harness compares them).
---   luajit usc-flatten.lua [--catalog FILE] [--werror] [--plugin-path DIR]... [--subjects FILE] FILE[,FILE...]
+--   luajit usc-flatten.lua [--catalog FILE] [--werror] [--check LIST] [--plugin-path DIR]... [--subjects FILE] FILE[,FILE...]
+-- (--check: bd.check's checks, as ubx-launch -check takes them)
 local here = (arg and arg[0] or ""):match("^(.*)/[^/]*$") or "."
 package.path = here .. "/?.lua;" .. package.path
 
 local bd = require("blockdiagram")
 
 local function usage()
-	io.stderr:write("usage: luajit usc-flatten.lua [--catalog FILE] [--werror] [--plugin-path DIR]... [--subjects FILE] FILE[,FILE...]\n")
+	io.stderr:write("usage: luajit usc-flatten.lua [--catalog FILE] [--werror] [--check LIST] [--plugin-path DIR]... [--subjects FILE] FILE[,FILE...]\n")
 	os.exit(2)
 end
 
-local files, opts, catalog_path, subjects_path = {}, { plugin_path = {} }, nil, nil
+local files, opts, catalog_path, subjects_path = {}, { plugin_path = {}, checks = {} }, nil, nil
 local i = 1
 while i <= #arg do
 	local a = arg[i]
 	if a == "--catalog" then i = i + 1; catalog_path = arg[i] or usage()
 	elseif a == "--werror" then opts.werror = true
 	elseif a == "--subjects" then i = i + 1; subjects_path = arg[i] or usage()
+	elseif a == "--check" then
+		i = i + 1
+		for c in (arg[i] or usage()):gmatch("[^,]+") do opts.checks[c] = true end
 	elseif a == "--plugin-path" then i = i + 1; opts.plugin_path[#opts.plugin_path + 1] = arg[i] or usage()
 	elseif a:sub(1, 2) == "--" then usage()
 	else

@@ -18,18 +18,21 @@ const flat = (over: Partial<FlatModel>): FlatModel => ({
   ...over,
 });
 
+/** check() but its "stepped by no trigger" warnings: these models have no trigger (chains.test.ts and the vectors test those). */
+const checkStepped = (m: FlatModel, c = catalog): ReturnType<typeof check> => check(m, c).filter((d) => d.code !== 'unstepped-block');
+
 describe('catalog checks', () => {
   it('passes a correct model and checks values by type', () => {
     const ok = flat({
       blocks: [{ name: 'r', type: 'ubx/random', from: '' }],
       configurations: [{ name: 'r', config: { min_max_config: { min: 0, max: 10 } }, from: { min_max_config: '' } }],
     });
-    expect(check(ok, catalog)).toEqual([]);
+    expect(checkStepped(ok)).toEqual([]);
     const bad = flat({
       blocks: [{ name: 'r', type: 'ubx/random', from: '' }],
       configurations: [{ name: 'r', config: { min_max_config: { min: 2 ** 40, max: 'x' } }, from: { min_max_config: '' } }],
     });
-    expect(check(bad, catalog).map((d) => d.message)).toEqual(["block 'r' (ubx/random): config 'min_max_config': at max: expected a number (int), got string"]);
+    expect(checkStepped(bad).map((d) => d.message)).toEqual(["block 'r' (ubx/random): config 'min_max_config': at max: expected a number (int), got string"]);
   });
 
   it('gives each diagnostic its subject: the block and key, or the connection by its ends', () => {
@@ -44,7 +47,7 @@ describe('catalog checks', () => {
       ],
       connections: [{ src: 'r.rnd', tgt: 'f.x', type: 'ubx/lfds_cyclic', config: { buffer_size: 1 }, from: '' }],
     });
-    expect(check(bad, catalog).map((d) => [d.code, d.subject])).toEqual([
+    expect(checkStepped(bad).map((d) => [d.code, d.subject])).toEqual([
       ['unknown-config', { block: 'r', key: 'maxx' }],
       ['required-config', { block: 'r', key: 'min_max_config' }],
       ['config-value', { block: 'f', key: 'func' }],
@@ -56,7 +59,7 @@ describe('catalog checks', () => {
       configurations: [],
       connections: [{ src: 'f.y', tgt: null, type: 'ubx/mqueue', config: { blocking: -1 }, from: '' }],
     });
-    expect(check(ibad, catalog).map((d) => [d.code, d.subject])).toEqual([
+    expect(checkStepped(ibad).map((d) => [d.code, d.subject])).toEqual([
       ['required-config', { block: 'f', key: 'func' }],
       ['config-value', { connection: { src: 'f.y', tgt: null }, key: 'blocking' }],
     ]);
@@ -77,9 +80,9 @@ describe('catalog checks', () => {
       ],
       connections: [{ src: 'c.out', tgt: 'f.x', type: 'ubx/lfds_cyclic', config: {}, from: '' }],
     });
-    expect(check(m, catalog)).toEqual([]);
+    expect(checkStepped(m)).toEqual([]);
     const noType = flat({ ...m, configurations: m.configurations.slice(1) });
-    expect(check(noType, catalog).map((d) => d.message)).toContain("connection 'c.out' -> 'f.x': block 'c' (ubx/cconst) has no port 'out'");
+    expect(checkStepped(noType).map((d) => d.message)).toContain("connection 'c.out' -> 'f.x': block 'c' (ubx/cconst) has no port 'out'");
   });
 
   it('resolves a node configuration as a length, type or count config, as the launcher sets it', () => {
@@ -106,7 +109,7 @@ describe('catalog checks', () => {
         { src: 'f.y', tgt: 'g.x', type: 'ubx/lfds_cyclic', config: {}, from: '' },
       ],
     });
-    expect(check(m, catalog).map((d) => d.message)).toEqual(["block 'f' (ubx/math_double): config 'mul': at most 3 values, got 4"]);
+    expect(checkStepped(m).map((d) => d.message)).toEqual(["block 'f' (ubx/math_double): config 'mul': at most 3 values, got 4"]);
     // Of another type: the error at the key, nothing of what it shapes.
     const other = flat({
       ...m,
@@ -116,7 +119,7 @@ describe('catalog checks', () => {
         elem: { type: 'struct ptrig_period', config: 'double', from: '' },
       },
     });
-    expect(check(other, catalog).map((d) => d.message)).toEqual([
+    expect(checkStepped(other).map((d) => d.message)).toEqual([
       "block 'c' (ubx/cconst): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
       "block 'c' (ubx/cconst): config 'type_name': node configuration '&elem' is of type 'struct ptrig_period', expected 'char'",
       "block 'f' (ubx/math_double): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",

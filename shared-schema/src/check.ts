@@ -1,7 +1,9 @@
 // Catalog checks of a flat model (rule book section 9, the runtime's
 // bd.check): block types, imports, config names and values, required
 // configs, port names, directions, types and lengths, iblock types and
-// configs, and active blocks in subsystems.
+// configs, active blocks in subsystems (and, checked as composable, at the
+// top level), trigger chains (chains.ts).
+import { checkChains } from './chains.js';
 import { compareBytes, type JsonValue } from './canonical.js';
 import { findBlockType, hasAttr, type Catalog, type CatalogBlock, type CatalogConfig, type CatalogPort, type CatalogType } from './catalog.js';
 import { checksDefault, constraintProblem } from './constraints.js';
@@ -18,6 +20,8 @@ export interface CheckOptions {
    * it, the editor asks the served tree. Without, such files are not checked.
    */
   readable?: ((path: string) => boolean) | undefined;
+  /** The model is a subsystem-to-be (`-check composable`): its active blocks are reported. */
+  composable?: boolean | undefined;
   /** Positions of flat elements (compose() gives them); without, messages carry none. */
   positions?:
     | {
@@ -200,9 +204,27 @@ class ValueChecker {
 }
 
 /**
+ * The warning of an active block in a composition: in a subsystem always,
+ * at the top level when the model is checked as composable.
+ */
+export function activeBlockWarning(b: { name: string; type: string; from: string }): { code: DiagnosticCode; message: string } {
+  if (b.from !== '') {
+    return {
+      code: 'active-in-subsystem',
+      message: `block '${b.name}' (${b.type}) is active but declared in subsystem '${b.from}'; active blocks belong to deploy-time files`,
+    };
+  }
+  return {
+    code: 'active-in-composable',
+    message: `block '${b.name}' (${b.type}) is active but declared in the composition; bind it at deploy time instead, so that the system stays composable`,
+  };
+}
+
+/**
  * The catalog checks of rule book section 9 on a flat model, all of them,
  * in its order: blocks (type, module import, config keys, required
- * configs), then connections, then composability. Never throws.
+ * configs), then connections, then composability, then trigger chains.
+ * Never throws.
  */
 export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions = {}): Diagnostic[] {
   const out: Diagnostic[] = [];
@@ -312,15 +334,21 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
 
   for (const b of flat.blocks) {
     const proto = findBlockType(catalog, b.type);
-    if (proto !== undefined && hasAttr(proto, 'active') && b.from !== '') {
-      add(
-        'active-in-subsystem',
-        pos?.block(b.name),
-        `block '${b.name}' (${b.type}) is active but declared in subsystem '${b.from}'; active blocks belong to deploy-time files`,
-        { block: b.name },
-      );
+    if (proto !== undefined && hasAttr(proto, 'active') && (b.from !== '' || options.composable === true)) {
+      const w = activeBlockWarning(b);
+      add(w.code, pos?.block(b.name), w.message, { block: b.name });
     }
   }
+  checkChains({
+    flat,
+    catalog,
+    configs,
+    shaping: (name) => shapes.get(name)?.config,
+    configFor,
+    block: (name) => pos?.block(name),
+    configuration: (name, key) => pos?.configuration(name, key),
+    add,
+  });
   return out;
 }
 

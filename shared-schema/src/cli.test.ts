@@ -31,7 +31,10 @@ describe('usc CLI', () => {
     expect(r.code).toBe(1);
     expect(r.err).toMatch(/^system\.usc:\d+: blocks\[\d\]\.\w+: unknown key/);
     const cat = await usc(join(vectors, 'catalog-required'), 'validate', '--catalog', '../../../examples/catalog.json', 'system.usc');
-    expect(cat.err).toBe("system.usc:4: block 'rnd' (ubx/random): required config 'min_max_config' is not set\n");
+    expect(cat.err).toBe(
+      "system.usc:4: block 'rnd' (ubx/random): required config 'min_max_config' is not set\n" +
+        "system.usc:4: warning: block 'rnd' (ubx/random) is stepped by no trigger: no chain reached from a top-level trigger steps it\n",
+    );
   });
 
   it('validates good files, converts and prints schedules', async () => {

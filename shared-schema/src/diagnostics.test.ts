@@ -166,6 +166,44 @@ const cases: Record<DiagnosticCode, Case> = {
     },
     options: { catalog },
   },
+  'active-in-composable': {
+    files: {
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "p", type = "ubx/ptrig" } },\nconfigurations = { { name = "p", config = { period = { sec = 1, usec = 0 } } } },`,
+      ),
+    },
+    options: { catalog, composable: true },
+  },
+  'trigger-cycle': {
+    files: {
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "t", type = "ubx/trig" }, { name = "u", type = "ubx/trig" } },\nconfigurations = { { name = "t", config = { chain0 = { { b = "#u" } } } }, { name = "u", config = { chain0 = { { b = "#t" } } } } },`,
+      ),
+    },
+    options: { catalog },
+  },
+  'chain-steps-twice': {
+    files: {
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "t", type = "ubx/trig" }, { name = "f", type = "ubx/math_double" } },\nconfigurations = { { name = "f", config = { func = "sin" } }, { name = "t", config = { chain0 = { { b = "#f" }, { b = "#f" } } } } },`,
+      ),
+    },
+    options: { catalog },
+  },
+  'chain-num-steps-zero': {
+    files: {
+      'system.usc': sys(
+        `${MD}\nblocks = { { name = "t", type = "ubx/trig" }, { name = "f", type = "ubx/math_double" } },\nconfigurations = { { name = "f", config = { func = "sin" } }, { name = "t", config = { chain0 = { { b = "#f", num_steps = 0 } } } } },`,
+      ),
+    },
+    options: { catalog },
+  },
+  'unstepped-block': {
+    files: {
+      'system.usc': sys(`${MD}\nblocks = { { name = "f", type = "ubx/math_double" } },\nconfigurations = { { name = "f", config = { func = "sin" } } },`),
+    },
+    options: { catalog },
+  },
 };
 
 describe('diagnostic codes', () => {

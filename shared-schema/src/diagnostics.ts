@@ -56,6 +56,11 @@ export const DIAGNOSTIC_CODES = {
   'not-an-iblock': 'error',
   'unknown-iblock-type': 'error',
   'active-in-subsystem': 'warning',
+  'active-in-composable': 'warning',
+  'trigger-cycle': 'error',
+  'chain-steps-twice': 'warning',
+  'chain-num-steps-zero': 'warning',
+  'unstepped-block': 'warning',
 } as const;
 
 export type DiagnosticCode = keyof typeof DIAGNOSTIC_CODES;

@@ -12,6 +12,8 @@ export interface FlattenOptions extends ReadOptions, ComposeOptions {
   catalog?: Catalog | undefined;
   /** Whether an input file a file config names can be read (check's `readable`; the CLI reads the disk). */
   readable?: ((path: string) => boolean) | undefined;
+  /** Check the model as a subsystem-to-be (`-check composable`). */
+  composable?: boolean | undefined;
 }
 
 export interface FlattenResult {
@@ -39,7 +41,12 @@ export function flattenRead(read: ReadResult, options: FlattenOptions = {}): Fla
   if (composed.flat !== undefined && options.catalog !== undefined) {
     diagnostics = [
       ...diagnostics,
-      ...check(composed.flat, options.catalog, { werror: options.werror, positions: composed.positions, readable: options.readable }),
+      ...check(composed.flat, options.catalog, {
+        werror: options.werror,
+        composable: options.composable,
+        positions: composed.positions,
+        readable: options.readable,
+      }),
     ];
   }
   const flat = hasErrors(diagnostics) ? undefined : composed.flat;

@@ -43,7 +43,10 @@ export async function runVector(dir: string): Promise<{ output: string; error: b
     catalogFile !== undefined
       ? catalogAt(resolve(dir, catalogFile))
       : (catalogAt(join(repo, 'examples/catalog.json')) ?? catalogAt(join(repo, 'runtime/lua/tests/fixtures/catalog.json')));
-  const r = await flattenFiles(args, nodeFiles(dir), { catalog, readable: nodeReadable(dir) });
+  // flags: ubx-launch's -werror and -check composable
+  const flags = (read('flags') ?? '').split('\n')[0]!.split(/\s+/);
+  const composable = flags.some((f, i) => flags[i - 1] === '-check' && f.split(',').includes('composable'));
+  const r = await flattenFiles(args, nodeFiles(dir), { catalog, readable: nodeReadable(dir), werror: flags.includes('-werror'), composable });
   const warned = r.diagnostics.filter((d) => d.severity === 'warning');
   const byText = new Map(warned.map((d) => [formatDiagnostic(d), d]));
   const warnings = warned.map((d) => formatDiagnostic(d)).sort();

@@ -34,6 +34,36 @@ describe('document store', () => {
     expect(st.problems).toEqual([]);
   });
 
+  it('lists the trigger chain problems: blocks stepped by no trigger, cycles, active blocks in the composition', async () => {
+    const unstepped = [
+      'return bd.system {',
+      '  imports = { "stdtypes", "trig", "ptrig", "pid" },',
+      '  blocks = { { name = "p", type = "ubx/ptrig" }, { name = "t", type = "ubx/trig" }, { name = "u", type = "ubx/trig" },',
+      '    { name = "x", type = "ubx/pid" } },',
+      '  configurations = { { name = "p", config = { period = { sec = 1, usec = 0 }, chain0 = { { b = "#t" } } } },',
+      '    { name = "t", config = { chain0 = { { b = "#u" } } } },',
+      '    { name = "u", config = { chain0 = { { b = "#t" } } } } },',
+      '}',
+    ].join('\n');
+    const s = store(files({ 'mine/cycle.usc': unstepped }));
+    await s.open('mine/cycle.usc');
+    expect(s.getState().problems).toEqual([
+      { severity: 'error', text: "mine/cycle.usc:7: block 'u' (ubx/trig): chain0 steps 't': trigger cycle t -> u -> t", file: 'mine/cycle.usc', line: 7 },
+      {
+        severity: 'warning',
+        text: "mine/cycle.usc:3: warning: block 'p' (ubx/ptrig) is active but declared in the composition; bind it at deploy time instead, so that the system stays composable",
+        file: 'mine/cycle.usc',
+        line: 3,
+      },
+      {
+        severity: 'warning',
+        text: "mine/cycle.usc:4: warning: block 'x' (ubx/pid) is stepped by no trigger: no chain reached from an active block steps it",
+        file: 'mine/cycle.usc',
+        line: 4,
+      },
+    ]);
+  });
+
   it('merges a deploy-time file over a system, as ubx-launch -c system.usc,deploy.usc', async () => {
     const s = store(files());
     await s.open(['flat/pid/system.usc', 'flat/pid/deploy.usc']);

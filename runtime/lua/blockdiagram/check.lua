@@ -1,8 +1,9 @@
 -- Checks of a flat model against the block catalog (docs/catalog.md):
 -- block types, imports, config names, value types and lengths (struct
 -- fields too), port names, directions, types and lengths on both ends of
--- every connection with the catalog's dynamics, composability
--- (rules section 9).
+-- every connection with the catalog's dynamics, composability, trigger
+-- chains (rules section 9).
+local chains = require("blockdiagram.chains")
 local constraints = require("blockdiagram.constraints")
 local diag = require("blockdiagram.diag")
 local json_read = require("blockdiagram.json_read")
@@ -536,10 +537,15 @@ local function check_unconnected(cx, b, checks)
 	end
 end
 
+-- What blockdiagram.chains needs of this module.
+local CHAINS_API = { add = add, position = positions_of, find_config = find_config }
+
 -- Checks the flat model against the catalog. opts: werror, checks (a set:
--- unconn_inports, unconn_outports), readable (path -> whether the input
--- file a file config names can be read; default: opened and read here,
--- relative to the working directory). Returns the diagnostics.
+-- unconn_inports, unconn_outports, composable: the model is a
+-- subsystem-to-be, its active blocks are reported), readable (path ->
+-- whether the input file a file config names can be read; default: opened
+-- and read here, relative to the working directory). Returns the
+-- diagnostics.
 function M.check(flat, catalog, opts)
 	opts = opts or {}
 	local checks = opts.checks or {}
@@ -568,8 +574,13 @@ function M.check(flat, catalog, opts)
 		if proto and proto.active and b.from ~= "" then
 			add(cx, "warning", positions_of(b), "block '" .. b.name .. "' (" .. b.type .. ") is active but declared in subsystem '"
 				.. b.from .. "'; active blocks belong to deploy-time files", { block = b.name }, "active-in-subsystem")
+		elseif proto and proto.active and checks.composable then
+			add(cx, "warning", positions_of(b), "block '" .. b.name .. "' (" .. b.type .. ") is active but declared in the"
+				.. " composition; bind it at deploy time instead, so that the system stays composable", { block = b.name },
+				"active-in-composable")
 		end
 	end
+	chains.check(cx, CHAINS_API)
 
 	if unconn then
 		for _, b in ipairs(flat.blocks or {}) do check_unconnected(cx, b, checks) end

@@ -61,9 +61,12 @@ for _, name in ipairs(names) do
 	local vdir = dir .. "/" .. name
 	local args = read(vdir .. "/args")
 	args = args and args:match("^%s*(.-)%s*$") or "system.usc"
+	-- flags: ubx-launch's -werror and -check LIST, as usc-flatten takes them
+	local flags = read(vdir .. "/flags")
+	flags = flags and (" " .. flags:match("^[^\n]*"):gsub("%-werror", "--werror"):gsub("%-check", "--check")) or ""
 	local out, err, subj = os.tmpname(), os.tmpname(), os.tmpname()
 	local cmd = "cd " .. q(vdir) .. " && env -u UBX_PLUGIN_PATH -u UBX_USC_PATH " .. luajit .. " "
-		.. q(lua_dir .. "/usc-flatten.lua") .. " --catalog " .. q(catalog_for(vdir)) .. " --subjects " .. q(subj) .. " " .. q(args)
+		.. q(lua_dir .. "/usc-flatten.lua") .. " --catalog " .. q(catalog_for(vdir)) .. " --subjects " .. q(subj) .. flags .. " " .. q(args)
 		.. " >" .. q(out) .. " 2>" .. q(err) .. "; echo $? >" .. q(out .. ".rc")
 	os.execute(cmd)
 	local stdout, stderr, subjects = read(out), read(err), read(subj) or ""

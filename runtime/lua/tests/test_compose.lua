@@ -361,17 +361,27 @@ t.case("a missing plugin lists the plugin path", function()
 	t.rmtree(d)
 end)
 
+-- The diagnostics of bd.check but its "stepped by no trigger" warnings
+-- (the systems of these cases have no trigger; the vectors test those).
+local function check_stepped(flat, cat, opts)
+	local out = {}
+	for _, x in ipairs(bd.check(flat, cat, opts)) do
+		if not x.msg:find(") is stepped by no trigger: ", 1, true) then out[#out + 1] = x end
+	end
+	return out
+end
+
 t.case("bd.check: unconnected ports on request, werror", function()
 	local d = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "math_double" },
   blocks = { { name = "f", type = "ubx/math_double" } },
   configurations = { { name = "f", config = { func = "sin" } } } }]] })
 	local flat = assert(flatten_in(d, { "s.usc" }))
-	t.eq(#bd.check(flat, catalog), 0)
-	local diags = bd.check(flat, catalog, { checks = { unconn_inports = true, unconn_outports = true } })
+	t.eq(#check_stepped(flat, catalog), 0)
+	local diags = check_stepped(flat, catalog, { checks = { unconn_inports = true, unconn_outports = true } })
 	t.eq(#diags, 2)
 	t.eq(diags[1].text, d .. "/s.usc:2: warning: block 'f' (ubx/math_double): input port 'x' is not connected")
 	t.eq(diags[2].msg, "block 'f' (ubx/math_double): output port 'y' is not connected")
-	diags = bd.check(flat, catalog, { werror = true, checks = { unconn_inports = true } })
+	diags = check_stepped(flat, catalog, { werror = true, checks = { unconn_inports = true } })
 	t.eq(diags[1].level, "error")
 	t.rmtree(d)
 end)
@@ -404,6 +414,8 @@ t.case("diagnostics carry their subject and code as data", function()
 		"unknown-config r maxx",
 		"required-config r min_max_config",
 		"port-mismatch nil nil r.rnd->f.x",
+		"unstepped-block f nil",
+		"unstepped-block r nil",
 	}, "\n"))
 	-- a flattening error: the removed connection, by its ends (an absent end is JSON null)
 	local e = t.tree({ ["s.usc"] = [[return bd.system { imports = { "stdtypes", "math_double" },
@@ -424,7 +436,7 @@ t.case("bd.check: a block type of a module that is not imported (full catalog on
   blocks = { { name = "f", type = "ubx/math_double" } },
   configurations = { { name = "f", config = { func = "sin" } } } }]] })
 	local flat = assert(flatten_in(d, { "s.usc" }))
-	local diags = bd.check(flat, catalog)
+	local diags = check_stepped(flat, catalog)
 	t.eq(#diags, 1)
 	t.eq(diags[1].text, d .. "/s.usc:3: block 'f' (ubx/math_double): module 'math_double' is not imported")
 	t.rmtree(d)
@@ -437,7 +449,7 @@ t.case("bd.check: node configuration types, lengths, required configs", function
   configurations = { { name = "r", config = { min_max_config = "&lim" } },
     { name = "p", config = { data_len = 2, Kp = { 1, 2, 3 } } } } }]] })
 	local flat = assert(flatten_in(d, { "s.usc" }))
-	local diags = bd.check(flat, catalog)
+	local diags = check_stepped(flat, catalog)
 	local msgs = {}
 	for i, x in ipairs(diags) do msgs[i] = x.msg end
 	t.eq(table.concat(msgs, "\n"), table.concat({
@@ -466,7 +478,7 @@ t.case("bd.check: a node configuration as a shaping config (length, type, count)
 		return table.concat(out, "\n")
 	end
 	-- mul is bounded by the resolved length; the ports are double[3] on both ends; chain1 exists
-	t.eq(msgs(bd.check(flat, catalog, { checks = { unconn_outports = true } })), table.concat({
+	t.eq(msgs(check_stepped(flat, catalog, { checks = { unconn_outports = true } })), table.concat({
 		"block 'f' (ubx/math_double): config 'mul': at most 3 values, got 4",
 		"block 'g' (ubx/math_double): output port 'y' is not connected",
 		"block 't' (ubx/trig): output port 'tstats' is not connected",
@@ -474,13 +486,30 @@ t.case("bd.check: a node configuration as a shaping config (length, type, count)
 	-- a node configuration of another type: the error at the key, nothing of what it shapes
 	flat.node_configurations.len.type = "int"
 	flat.node_configurations.elem.type = "struct ptrig_period"
-	t.eq(msgs(bd.check(flat, catalog)), table.concat({
+	t.eq(msgs(check_stepped(flat, catalog)), table.concat({
 		"block 'c' (ubx/cconst): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
 		"block 'c' (ubx/cconst): config 'type_name': node configuration '&elem' is of type 'struct ptrig_period', expected 'char'",
 		"block 'f' (ubx/math_double): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
 		"block 'g' (ubx/math_double): config 'data_len': node configuration '&len' is of type 'int', expected 'long'",
 	}, "\n"))
 	t.rmtree(d)
+end)
+
+t.case("bd.check: trigger chains nested and cyclic far deeper than a recursion could go", function()
+	local n = 20000
+	local flat = { version = 1, imports = { "stdtypes", "trig", "pid" }, blocks = {}, node_configurations = {},
+		configurations = {}, connections = {} }
+	for i = 0, n - 1 do
+		flat.blocks[i + 1] = { name = "t" .. i, type = "ubx/trig", from = "" }
+		flat.configurations[i + 1] = { name = "t" .. i, config = { chain0 = { { b = "#" .. (i + 1 < n and ("t" .. (i + 1)) or "x") } } } }
+	end
+	flat.blocks[n + 1] = { name = "x", type = "ubx/pid", from = "" }
+	t.eq(#bd.check(flat, catalog), 0)
+	flat.configurations[n].config.chain0[2] = { b = "#t0" }
+	local diags = bd.check(flat, catalog)
+	t.eq(#diags, 1)
+	-- the text of a long cycle stays short
+	t.eq(diags[1].msg, "block 't19999' (ubx/trig): chain0 steps 't0': trigger cycle t0 -> t1 -> t2 -> (19995 more) -> t19998 -> t19999 -> t0")
 end)
 
 t.finish()

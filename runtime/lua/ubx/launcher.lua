@@ -297,10 +297,13 @@ function M.main(args)
   loading(all_files)
   local flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror })
   if host.loading then host.loading(nil) end
-  -- Warnings are printed once, from the flatten that counts.
-  local fatal = (not flat) or has_error(diags, o.werror)
-  if fatal or not needs_catalog(flat) then
-    if report(diags, o.werror) > 0 or not flat then return 1 end
+  -- Warnings are printed once, from the flatten that counts, together with
+  -- the catalog check's diagnostics: errors first (as usc-flatten prints
+  -- them), so an error of the check is the first line after warnings of
+  -- the flatten.
+  if (not flat) or has_error(diags, o.werror) then
+    report(diags, o.werror)
+    return 1
   end
 
   local core = require("ubx.core")
@@ -327,37 +330,42 @@ function M.main(args)
     return code
   end
 
+  -- An error before the check: its message, then the flatten's warnings.
+  local function fail(msg)
+    eprint(msg)
+    report(diags, false)
+    return finish(1)
+  end
+
   local sys = system.new(nd, flat, { locate = make_locate(bd, o.files), null = bd.null,
                                      position = bd.position, where = bd.where })
   local ok, msg = guard(system, system.import, sys)
-  if not ok then return finish(1, msg) end
+  if not ok then return fail(msg) end
 
   local cat_text, cerr = core.catalog_json(nd)
-  if not cat_text then return finish(1, "ubx-launch: " .. cerr) end
+  if not cat_text then return fail("ubx-launch: " .. cerr) end
   -- decoded with the composition layer's own reader
   local catalog, jerr = require("blockdiagram.json_read").decode(cat_text)
-  if not catalog then return finish(1, "ubx-launch: block catalog: " .. jerr) end
+  if not catalog then return fail("ubx-launch: block catalog: " .. jerr) end
   -- Schedules take block kinds from the catalog, which needs the imports,
   -- which need a flat model: when the model has types outside the standard
   -- set bd knows without one, flatten again with the catalog, unless the
   -- catalog classifies them as bd did (then the first flat model and its
   -- warnings are what the second flatten would give).
-  if needs_catalog(flat) then
-    if M.catalog_changes(flat, catalog) then
-      loading_node = addr
-      loading(all_files)
-      flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror, catalog = catalog })
-      host.loading(nil)
-      if not flat then report(diags, o.werror) return finish(1) end
-      sys.flat = flat
-    end
-    if report(diags, o.werror) > 0 then return finish(1) end
+  if needs_catalog(flat) and M.catalog_changes(flat, catalog) then
+    loading_node = addr
+    loading(all_files)
+    flat, diags = bd.flatten(o.files, { extra = o.extra, werror = o.werror, catalog = catalog })
+    host.loading(nil)
+    if not flat or has_error(diags, o.werror) then report(diags, o.werror) return finish(1) end
+    sys.flat = flat
   end
   -- input files named by configs, relative to the file that set them (the
   -- flatten without the catalog could not tell which configs name files)
   require("blockdiagram.file_configs").resolve(flat, catalog)
   local cdiags = bd.check(flat, catalog, { werror = o.werror, checks = o.checks })
-  if report(cdiags, o.werror) > 0 then return finish(1) end
+  for _, d in ipairs(cdiags) do diags[#diags + 1] = d end
+  if report(diags, o.werror) > 0 then return finish(1) end
   -- A signal in a phase after loading is seen at the phase's end: the
   -- node is destroyed (whatever exists stopped and removed), exit 1.
   local function interrupted(phase)

@@ -57,4 +57,45 @@ case "$ERR" in *"warning: block 'trig' (ubx/trig): output port 'tstats' is not c
   *) fail "-check unconn_outports: $ERR" ;; esac
 launch -validate -werror -check unconn_outports -c "$EXAMPLES/pid/system.usc"
 expect_rc 1 "-check unconn_outports -werror"
+# A block no trigger steps: a warning, exit 0 (valid); an error with -werror.
+cat >unstepped.usc <<'USC'
+local bd = require("blockdiagram")
+return bd.system {
+  imports = { "stdtypes", "trig", "pid" },
+  blocks = { { name = "trig", type = "ubx/trig" }, { name = "controller", type = "ubx/pid" } },
+}
+USC
+launch -validate -c unstepped.usc
+expect_rc 0 "unstepped block"
+[ "$OUT" = "unstepped.usc: valid" ] || fail "unstepped block: printed '$OUT'"
+[ "$ERR" = "unstepped.usc:4: warning: block 'controller' (ubx/pid) is stepped by no trigger: no chain reached from a top-level trigger steps it" ] ||
+  fail "unstepped block: $ERR"
+launch -validate -werror -c unstepped.usc
+expect_rc 1 "unstepped block -werror"
+# -check composable: the composable example stays clean; an active block
+# in the checked file is reported (it used to pass without a word).
+launch -validate -check composable -c "$EXAMPLES/pid/system.usc"
+expect_rc 0 "-check composable pid"
+[ -z "$ERR" ] || fail "-check composable pid: $ERR"
+cat >sub.usc <<'USC'
+local bd = require("blockdiagram")
+return bd.system {
+  imports = { "stdtypes", "trig", "ptrig", "pid" },
+  blocks = { { name = "trig", type = "ubx/trig" }, { name = "thread", type = "ubx/ptrig" },
+             { name = "controller", type = "ubx/pid" } },
+  configurations = {
+    { name = "trig", config = { chain0 = { { b = "#controller" } } } },
+    { name = "thread", config = { period = { sec = 0, usec = 1000 }, chain0 = { { b = "#trig" } } } },
+  },
+}
+USC
+launch -validate -c sub.usc
+expect_rc 0 "a ptrig without -check composable"
+[ -z "$ERR" ] || fail "a ptrig without -check composable: $ERR"
+launch -validate -check composable -c sub.usc
+expect_rc 0 "-check composable sub.usc"
+[ "$ERR" = "sub.usc:4: warning: block 'thread' (ubx/ptrig) is active but declared in the composition; bind it at deploy time instead, so that the system stays composable" ] ||
+  fail "-check composable sub.usc: $ERR"
+launch -validate -werror -check composable -c sub.usc
+expect_rc 1 "-check composable -werror sub.usc"
 echo "validate ok"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # vectors.sh: the conformance vectors (shared-schema/vectors/NAME/, layout in
 # docs/composition-rules.md section 10): `ubx-launch -flatten -c ARGS` run in
-# the vector directory must print expected.json byte for byte, or fail with
+# the vector directory (with the options in `flags`, when there is one) must
+# print expected.json byte for byte, or fail with
 # exit 1 and the first stderr line equal to expected-error.txt.
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
@@ -19,7 +20,10 @@ for dir in "$vectors"/*/; do
     continue
   fi
   count=$((count + 1))
-  cd "$dir"; launch -flatten -c "$args"; cd - >/dev/null
+  flags=""
+  [ -f "$dir/flags" ] && flags="$(head -n1 "$dir/flags")"
+  # shellcheck disable=SC2086
+  cd "$dir"; launch -flatten $flags -c "$args"; cd - >/dev/null
   if [ -f "$dir/expected.json" ]; then
     if [ "$RC" -ne 0 ]; then
       printf 'FAIL: %s: exit %d, expected 0; stderr:\n%s\n' "$name" "$RC" "$ERR" >&2

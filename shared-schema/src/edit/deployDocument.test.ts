@@ -94,7 +94,7 @@ describe('composableWarnings', () => {
     const flat = composeDocument({ path: 'root.usc', root, files }, catalog).composed.flat!;
     expect(composableWarnings(flat, catalog).map((w) => w.message)).toEqual([
       "block 'q' (ubx/ptrig) is active but declared in the composition; bind it at deploy time instead, so that the system stays composable",
-      "block 's/p' (ubx/ptrig) is active but declared in the composition (subsystem 's'); bind it at deploy time instead, so that the system stays composable",
+      "block 's/p' (ubx/ptrig) is active but declared in subsystem 's'; active blocks belong to deploy-time files",
     ]);
   });
   it('is quiet for a composable system', async () => {

@@ -4,7 +4,7 @@
 // triggers (a ubx/ptrig: a thread with a period and a priority) to the top
 // of each schedule and may export ports to mqueues, so that the
 // composition itself holds no thread and stays reusable.
-import { check } from '../check.js';
+import { activeBlockWarning, check } from '../check.js';
 import { findBlockType, hasAttr, type Catalog } from '../catalog.js';
 import { compose } from '../compose.js';
 import type { JsonValue } from '../canonical.js';
@@ -124,13 +124,13 @@ export interface ComposableWarning {
   message: string;
 }
 
-/** The active blocks of the composed system `flat` (before any deploy file), each with the warning the deploy view shows. */
+/** The active blocks of the composed system `flat` (before any deploy file), each with check()'s warning of it as composable (the deploy view shows them). */
 export function composableWarnings(flat: FlatModel, catalog: Catalog | undefined): ComposableWarning[] {
   return flat.blocks
     .filter((b) => triggerKind(catalog, b.type).active)
     .map((b) => ({
       block: b.name,
       type: b.type,
-      message: `block '${b.name}' (${b.type}) is active but declared in the composition${b.from === '' ? '' : ` (subsystem '${b.from}')`}; bind it at deploy time instead, so that the system stays composable`,
+      message: activeBlockWarning(b).message,
     }));
 }

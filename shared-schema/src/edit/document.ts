@@ -75,7 +75,7 @@ const NO_POSITIONS = {
   nodeConfiguration: () => undefined,
 };
 
-/** compose() and, with a catalog, check() of the document; a load cycle is the reader's include-cycle error. Never throws. */
+/** compose() and, with a catalog, check() of the document as composable; a load cycle is the reader's include-cycle error. Never throws. */
 export function composeDocument(doc: EditDocument, catalog: Catalog | undefined): ComposedDocument {
   const files = documentFiles(doc);
   const cycle = loadCycle(files, doc.path);
@@ -84,7 +84,9 @@ export function composeDocument(doc: EditDocument, catalog: Catalog | undefined)
     return { files, composed: { flat: undefined, diagnostics: [d], positions: NO_POSITIONS, schedules: [] }, checked: [] };
   }
   const composed = compose(doc.path, files, { catalog });
-  const checked = composed.flat !== undefined && catalog !== undefined ? check(composed.flat, catalog, { positions: composed.positions }) : [];
+  // The document is a composition: threads are bound in its deploy document (-check composable).
+  const checked =
+    composed.flat !== undefined && catalog !== undefined ? check(composed.flat, catalog, { positions: composed.positions, composable: true }) : [];
   return { files, composed, checked };
 }
 
