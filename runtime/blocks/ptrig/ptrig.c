@@ -315,6 +315,8 @@ static int ptrig_start(ubx_block_t *b)
 
 	if ((r = attr_read(b, &inf->attr)) < 0)
 		return r;
+	if ((r = trig_chains_check_cycle(b)) < 0)
+		return r;
 	trig_chains_reset(&inf->chains);
 	atomic_store(&inf->stop_req, 0);
 	atomic_store(&inf->cycles, 0);

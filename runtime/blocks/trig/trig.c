@@ -31,8 +31,13 @@ static int trig_init(ubx_block_t *b)
 	return 0;
 }
 
+/* Refuses a trigger cycle (chains may have changed since init). */
 static int trig_start(ubx_block_t *b)
 {
+	int r = trig_chains_check_cycle(b);
+
+	if (r < 0)
+		return r;
 	trig_chains_reset(b->private_data);
 	return 0;
 }

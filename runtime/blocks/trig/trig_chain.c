@@ -8,6 +8,7 @@
 #include <ubx/block.h>
 
 #include "trig_config.h"
+#include "trig_cycle.h"
 #include "trig_tstats.h"
 
 
@@ -229,6 +230,8 @@ int trig_chains_configure(struct trig_chains *tc, ubx_block_t *b)
 		if ((r = chain_configure(tc, c)) < 0)
 			goto fail;
 	trig_tstat_init(&tc->tstats[tc->num_tstats++], b->name);
+	if ((r = trig_chains_check_cycle(b)) < 0)
+		goto fail;
 	trig_chains_reset(tc);
 	return 0;
 fail:
@@ -238,12 +241,30 @@ fail:
 	return r;
 }
 
+int trig_chains_check_cycle(ubx_block_t *b)
+{
+	char cycle[256];
+	int r = trig_cycle_find(b, cycle, sizeof(cycle));
+
+	if (r == 0)
+		return 0;
+	if (r < 0) {
+		ubx_err(b, "out of memory while looking for trigger cycles");
+		return r;
+	}
+	ubx_err(b, "trigger cycle %s: a trigger stepped while it steps would never return",
+		cycle);
+	return UBX_ECONFIG_VALUE;
+}
+
 void trig_chains_reset(struct trig_chains *tc)
 {
 	struct ubx_timespec now;
 
 	tc->active = 0;
 	tc->cycles = 0;
+	tc->stepping = 0;
+	tc->reentered = 0;
 	for (size_t c = 0; c < tc->num_chains; c++)
 		for (size_t i = 0; i < tc->chains[c].num_entries; i++)
 			tc->chains[c].entries[i].countdown = 0;
@@ -305,8 +326,12 @@ static inline int entry_due(struct trig_entry *e)
 /* Steps the entries of chain ch that are due this cycle. */
 static void chain_run(struct trig_chain *ch)
 {
-	struct trig_entry *e = ch->entries, *end = ch->entries + ch->num_entries;
+	struct trig_entry *e, *end;
 
+	if (ch->num_entries == 0) /* entries is NULL: no pointer arithmetic on it */
+		return;
+	e = ch->entries;
+	end = e + ch->num_entries;
 	while (e < end) {
 		if (e->run) {
 			struct trig_entry *run_end = e + e->run, *run_last = run_end - 1;
@@ -331,8 +356,12 @@ static void chain_run(struct trig_chain *ch)
  * cycle's start time). */
 static void chain_run_timed(struct trig_chain *ch, int64_t t0)
 {
-	struct trig_entry *e = ch->entries, *end = ch->entries + ch->num_entries;
+	struct trig_entry *e, *end;
 
+	if (ch->num_entries == 0)
+		return;
+	e = ch->entries;
+	end = e + ch->num_entries;
 	for (; e < end; e++) {
 		int64_t t1;
 		if (!entry_due(e))
@@ -352,7 +381,8 @@ static void tstats_output(struct trig_chains *tc)
 		ubx_port_write(tc->p_tstats, &tc->tstats[i], 1);
 }
 
-void trig_chains_step(struct trig_chains *tc)
+/* One cycle of tc, not entered twice (trig_chains_step). */
+static void chains_step(struct trig_chains *tc)
 {
 	struct trig_chain *ch;
 	int64_t t0, t1;
@@ -381,8 +411,23 @@ void trig_chains_step(struct trig_chains *tc)
 	}
 }
 
+void trig_chains_step(struct trig_chains *tc)
+{
+	if (tc->stepping) {
+		tc->reentered++;
+		return;
+	}
+	tc->stepping = 1;
+	chains_step(tc);
+	tc->stepping = 0;
+}
+
 int trig_chains_write_tstats(const struct trig_chains *tc)
 {
+	if (tc->reentered)
+		ubx_warn(tc->owner,
+			"stepped %llu times while stepping (a trigger cycle): those steps were skipped",
+			(unsigned long long)tc->reentered);
 	if (tc->tstats_mode == TRIG_TSTATS_OFF)
 		return 0;
 	if (!tc->profile_path) {

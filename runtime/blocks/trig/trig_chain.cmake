@@ -6,7 +6,7 @@
 if(NOT TARGET ubx_trig_chain)
   set(_trig_dir "${CMAKE_CURRENT_LIST_DIR}")
   add_library(ubx_trig_chain STATIC
-    ${_trig_dir}/trig_chain.c ${_trig_dir}/trig_config.c ${_trig_dir}/trig_tstats.c)
+    ${_trig_dir}/trig_chain.c ${_trig_dir}/trig_config.c ${_trig_dir}/trig_cycle.c ${_trig_dir}/trig_tstats.c)
   target_include_directories(ubx_trig_chain PUBLIC ${_trig_dir})
   target_link_libraries(ubx_trig_chain PUBLIC ubx)
   set_target_properties(ubx_trig_chain PROPERTIES C_VISIBILITY_PRESET hidden)

@@ -95,6 +95,12 @@ struct trig_chains {
 
 	ubx_port_t *p_active_chain;
 	ubx_port_t *p_tstats;
+
+	/* Set while a cycle steps: a cycle entered again (a trigger cycle the
+	 * checks at init and start could not see) returns at once and is
+	 * counted, instead of recursing until the stack overflows. */
+	int stepping;
+	uint64_t reentered;
 };
 
 /* Registers struct ubx_triggee unless the node has it already (trig and
@@ -107,12 +113,18 @@ int trig_types_register(ubx_node_t *nd);
  * and entry), returns a negative ubx_err and leaves tc empty. */
 int trig_chains_configure(struct trig_chains *tc, ubx_block_t *b);
 
+/* Refuses a trigger cycle reachable from trigger b (trig_cycle.h): returns
+ * 0, or UBX_ECONFIG_VALUE after logging the cycle (UBX_ENOMEM). Called by
+ * trig_chains_configure and by each trigger's start. Not step path. */
+int trig_chains_check_cycle(ubx_block_t *b);
+
 /* Resets the per-run state: chain 0 active, every countdown, statistics.
  * Cannot fail. */
 void trig_chains_reset(struct trig_chains *tc);
 
 /* One cycle: reads port active_chain, steps the active chain, accounts the
- * time and writes port tstats when due. Step path safe. */
+ * time and writes port tstats when due. A call while a cycle of tc is
+ * still stepping (a trigger cycle) returns at once. Step path safe. */
 void trig_chains_step(struct trig_chains *tc);
 
 /* Writes the statistics of the run to <tstats_profile_path>/<block>.tstats

@@ -1,4 +1,4 @@
-/* test_trig.c: ubx/trig: chain order, num_steps/every/-1, chain switching, tstats file and port, config errors. */
+/* test_trig.c: ubx/trig: chain order, num_steps/every/-1, chain switching, tstats file and port, config errors, trigger cycles, empty chains. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -335,6 +335,67 @@ static void test_config_errors(void)
 	ubx_node_destroy(nd);
 }
 
+/* Two trigs stepping each other (set by C code, no Lua check in front):
+ * init refuses each, naming the cycle; a cycle formed after init is
+ * refused at start; one the checks cannot see (a config changed without
+ * a new init) is stepped once and returns, never recursing. */
+static void test_trigger_cycles(void)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *t = tu_block(nd, "ubx/trig", "t");
+	ubx_block_t *u = tu_block(nd, "ubx/trig", "u");
+	ubx_block_t *p = tu_probe(nd, "p1", 1);
+	struct ubx_triggee to_u = { u, 1, 0 }, to_t = { t, 1, 0 }, to_p = { p, 1, 0 };
+	struct probe_journal *j;
+
+	CHECK_OK(ubx_config_set(t, "chain0", &to_u, 1));
+	CHECK_OK(ubx_config_set(u, "chain0", &to_t, 1));
+	CHECK(ubx_block_init(t) != 0);
+	CHECK(tu_log_has(nd, "trigger cycle t -> u -> t"));
+	CHECK(ubx_block_init(u) != 0);
+	CHECK(tu_log_has(nd, "trigger cycle u -> t -> u"));
+	CHECK(t->state == UBX_STATE_PREINIT);
+
+	/* A disabled entry closes no cycle. */
+	to_t.num_steps = -1;
+	CHECK_OK(ubx_config_set(u, "chain0", &to_t, 1));
+	CHECK_OK(ubx_block_init(t));
+	CHECK_OK(ubx_block_init(u));
+	/* Enabled after init: start refuses it, nothing runs. */
+	to_t.num_steps = 1;
+	CHECK_OK(ubx_config_set(u, "chain0", &to_t, 1));
+	CHECK(ubx_block_start(u) != 0);
+	CHECK(tu_log_has(nd, "trigger cycle u -> t -> u"));
+
+	/* t's config no longer steps u (t keeps the chain it read at init), u
+	 * re-read with its chain to t: the configs have no cycle, the chains
+	 * do. Stepping t steps u, whose step of t returns at once. */
+	CHECK_OK(ubx_config_set(t, "chain0", &to_p, 1));
+	CHECK_OK(ubx_block_cleanup(u));
+	CHECK_OK(ubx_block_init(u));
+	start_all(&p, 1);
+	CHECK_OK(ubx_block_start(u));
+	CHECK_OK(ubx_block_start(t));
+	CHECK_OK(ubx_cblock_step(t));
+	CHECK(u->stat_num_steps == 1);
+	CHECK(t->stat_num_steps == 2); /* the step from u counted, its chain not run again */
+	CHECK_OK(ubx_block_stop(t));
+	CHECK(tu_log_has(nd, "stepped 1 times while stepping (a trigger cycle)"));
+	ubx_node_destroy(nd);
+
+	/* An empty chain (unset or {}) is valid and steps nothing, also timed. */
+	nd = tu_node(modules);
+	t = tu_block(nd, "ubx/trig", "t");
+	int mode = 2;
+	CHECK_OK(ubx_config_set(t, "tstats_mode", &mode, 1));
+	start_all(&t, 1);
+	j = tu_journal_reset();
+	for (int c = 0; c < 3; c++)
+		CHECK_OK(ubx_cblock_step(t));
+	CHECK_JOURNAL(j, "");
+	ubx_node_destroy(nd);
+}
+
 int main(void)
 {
 	char dir[] = "/tmp/test_trig_XXXXXX";
@@ -346,6 +407,7 @@ int main(void)
 	test_tstats_blocks(dir);
 	test_tstats_chain(dir);
 	test_config_errors();
+	test_trigger_cycles();
 	{
 		char cmd[64];
 		snprintf(cmd, sizeof(cmd), "rm -rf %s", dir);
