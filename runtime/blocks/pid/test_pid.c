@@ -71,12 +71,15 @@ static void test_known_values(ubx_node_t *nd)
 	BT_NEAR(out[1], expect[0][1], 1e-12);
 }
 
-/* Pure I controller, e = 1, limited to 2: the integral stops at 2, so one
- * step of e = -1 brings the output down to 1 at once. */
-static void test_antiwindup(ubx_node_t *nd)
+/* Pure I controller limited to [-2, 2], driven by e = s (s = 1: toward the
+ * upper limit, s = -1: toward the lower one): the integral stops at the
+ * limit, so one step of e = -s brings the output back to s at once. An
+ * integral that kept winding past the limit would hold the output there. */
+static void antiwindup(ubx_node_t *nd, const char *name, double s)
 {
-	static const double ki = 1.0, hi = 2.0, lo = -2.0, zero = 0.0, one = 1.0, two = 2.0;
-	struct pid_rig r = pid_rig(nd, "pid_aw", 1);
+	static const double ki = 1.0, hi = 2.0, lo = -2.0, zero = 0.0;
+	const double toward = s, back = -s;
+	struct pid_rig r = pid_rig(nd, name, 1);
 	double out;
 
 	bt_set_doubles(r.pid, "Ki", &ki, 1);
@@ -84,32 +87,17 @@ static void test_antiwindup(ubx_node_t *nd)
 	bt_set_doubles(r.pid, "out_max", &hi, 1);
 	bt_run(r.pid);
 	for (int k = 1; k <= 5; k++) {
-		BT_CHECK(pid_cycle(&r, &zero, &one, &out, 1) == 1);
-		BT_NEAR(out, k < 2 ? k : 2.0, 0.0);
+		BT_CHECK(pid_cycle(&r, &zero, &toward, &out, 1) == 1);
+		BT_NEAR(out, s * (k < 2 ? k : 2.0), 0.0);
 	}
-	BT_CHECK(pid_cycle(&r, &two, &one, &out, 1) == 1);
-	BT_NEAR(out, 1.0, 0.0);
+	BT_CHECK(pid_cycle(&r, &zero, &back, &out, 1) == 1);
+	BT_NEAR(out, s, 0.0);
 }
 
-/* The mirror image at the lower limit: e = -1 drives the output to -2,
- * where the integral stops, so one step of e = +1 brings it up to -1. An
- * integral that kept winding below the limit would hold the output at -2. */
-static void test_antiwindup_lower(ubx_node_t *nd)
+static void test_antiwindup(ubx_node_t *nd)
 {
-	static const double ki = 1.0, hi = 2.0, lo = -2.0, zero = 0.0, one = 1.0, minus_one = -1.0;
-	struct pid_rig r = pid_rig(nd, "pid_awl", 1);
-	double out;
-
-	bt_set_doubles(r.pid, "Ki", &ki, 1);
-	bt_set_doubles(r.pid, "out_min", &lo, 1);
-	bt_set_doubles(r.pid, "out_max", &hi, 1);
-	bt_run(r.pid);
-	for (int k = 1; k <= 5; k++) {
-		BT_CHECK(pid_cycle(&r, &zero, &minus_one, &out, 1) == 1);
-		BT_NEAR(out, k < 2 ? -k : -2.0, 0.0);
-	}
-	BT_CHECK(pid_cycle(&r, &zero, &one, &out, 1) == 1);
-	BT_NEAR(out, -1.0, 0.0);
+	antiwindup(nd, "pid_aw_upper", 1.0);
+	antiwindup(nd, "pid_aw_lower", -1.0);
 }
 
 /* The plant of examples/flat/pid: Ki = a, out fed back to msr through a
@@ -161,7 +149,6 @@ int main(void)
 
 	test_known_values(nd);
 	test_antiwindup(nd);
-	test_antiwindup_lower(nd);
 	test_feedback(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
