@@ -48,8 +48,12 @@ test('a block dropped onto a block and a subsystem dropped onto the blocks are p
   expect(overlapping(boxes)).toEqual([]);
 
   // A subsystem dropped onto the blocks (between the controller and the actuator): its group goes clear of them all.
-  const actuator = await onCanvas(editor, editor.block('actuator'));
-  await editor.dropSystem('composition/pipeline.usc', (controller.x + actuator.x) / 2, (controller.y + actuator.y) / 2 + 10);
+  // Measured again, framed: the new block's problems (a required config, a block no trigger steps) opened the
+  // problems panel, which took the bottom of the canvas, where the controller was.
+  await editor.fitView();
+  await editor.steadyView();
+  const [ctl, actuator] = [await onCanvas(editor, editor.block('controller')), await onCanvas(editor, editor.block('actuator'))];
+  await editor.dropSystem('composition/pipeline.usc', (ctl.x + actuator.x) / 2, (ctl.y + actuator.y) / 2 + 10);
   await expect(editor.group('pipeline')).toBeVisible();
   await expect(editor.block('pipeline/sine')).toBeVisible();
   await editor.fitView();

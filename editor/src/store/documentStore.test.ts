@@ -48,18 +48,26 @@ describe('document store', () => {
     const s = store(files({ 'mine/cycle.usc': unstepped }));
     await s.open('mine/cycle.usc');
     expect(s.getState().problems).toEqual([
-      { severity: 'error', text: "mine/cycle.usc:7: block 'u' (ubx/trig): chain0 steps 't': trigger cycle t -> u -> t", file: 'mine/cycle.usc', line: 7 },
+      {
+        severity: 'error',
+        text: "mine/cycle.usc:7: block 'u' (ubx/trig): chain0 steps 't': trigger cycle t -> u -> t",
+        file: 'mine/cycle.usc',
+        line: 7,
+        subject: { block: 'u', key: 'chain0' },
+      },
       {
         severity: 'warning',
         text: "mine/cycle.usc:3: warning: block 'p' (ubx/ptrig) is active but declared in the composition; bind it at deploy time instead, so that the system stays composable",
         file: 'mine/cycle.usc',
         line: 3,
+        subject: { block: 'p' },
       },
       {
         severity: 'warning',
         text: "mine/cycle.usc:4: warning: block 'x' (ubx/pid) is stepped by no trigger: no chain reached from an active block steps it",
         file: 'mine/cycle.usc',
         line: 4,
+        subject: { block: 'x' },
       },
     ]);
   });

@@ -77,8 +77,8 @@ echo "positions: $p1 at $t1 s, $p2 at $t2 s"
 echo "$p1 $p2 $t1 $t2" | tr -d '[]' | tr ',' ' ' | awk '{
   d0 = $3 - $1; d1 = $4 - $2; dt = $6 - $5
   # both joints integrate over the same interval: their ratio is the
-  # commands ratio (-1.0 / 0.5) up to the few cycles by which the two
-  # nodes' last answers differ (under TCG on a loaded host that was 7 % of
+  # commands ratio (-1.0 / 0.5) up to the few cycles by which the last
+  # answers of the two nodes differ (under TCG on a loaded host 7 % of
   # one second); the rate is loosely 0.5 rad/s
   if (!(d0 > 0 && d1 < 0 && d1 / d0 > -2.3 && d1 / d0 < -1.7 && d0 / dt > 0.25 && d0 / dt < 1.0)) exit 1
 }' || fail "positions do not follow the commanded velocity [0.5,-1]: $p1 -> $p2 in $t1..$t2 s"

@@ -33,7 +33,7 @@ struct walk {
 	const ubx_node_t *nd;
 	struct block_index *index; /* sorted by pointer */
 	size_t num_blocks;
-	signed char *state;        /* 0 not seen, 1 on the path, 2 done */
+	signed char *state; /* 0 not seen, 1 on the path, 2 done */
 	struct frame *stack;
 	size_t depth;
 };
@@ -43,7 +43,7 @@ struct walk {
 static int passive_trigger(const ubx_block_t *b)
 {
 	return b->proto && (b->proto->attrs & UBX_BLOCK_ATTR_TRIGGER) &&
-	       !(b->proto->attrs & UBX_BLOCK_ATTR_ACTIVE);
+		!(b->proto->attrs & UBX_BLOCK_ATTR_ACTIVE);
 }
 
 /* The index of block b in the node, or -1 when b is none of its blocks. */
@@ -103,7 +103,7 @@ static void cycle_text(const struct walk *w, size_t from, char *buf, size_t size
 	for (size_t k = from; k <= w->depth && off < size; k++) {
 		size_t i = k < w->depth ? w->stack[k].block : w->stack[from].block;
 		int n = snprintf(buf + off, size - off, k == from ? "%s" : " -> %s",
-				 ubx_block_at(w->nd, i)->name);
+			ubx_block_at(w->nd, i)->name);
 		off += n > 0 ? (size_t)n : 0;
 	}
 	if (off >= size && size > 4)
