@@ -24,8 +24,8 @@ function catalogAt(path: string): Catalog | undefined {
 }
 
 /**
- * `TEXT<tab>SUBJECT` for each diagnostic a vector compares (the first
- * error, then the warnings sorted by text), as the Lua harness writes
+ * `TEXT<tab>SUBJECT` for each diagnostic a vector compares (every error in
+ * the order found, then the warnings sorted by text), as the Lua harness writes
  * expected-subjects.txt; undefined when none of them names a subject.
  */
 function subjectLines(shown: Diagnostic[]): string | undefined {
@@ -34,7 +34,7 @@ function subjectLines(shown: Diagnostic[]): string | undefined {
   return lines.map((l) => `${l.text}\t${l.subject}\n`).join('');
 }
 
-/** What a harness computes for one vector: the flat bytes or the first error line, the warnings and the subjects of both. */
+/** What a harness computes for one vector: the flat bytes or every error line, the warnings and the subjects of both. */
 export async function runVector(dir: string): Promise<{ output: string; error: boolean; warnings: string[]; subjects: string | undefined }> {
   const read = (f: string): string | undefined => (existsSync(join(dir, f)) ? readFileSync(join(dir, f), 'utf8') : undefined);
   const args = (read('args') ?? 'system.usc').trim().split(',');
@@ -50,13 +50,18 @@ export async function runVector(dir: string): Promise<{ output: string; error: b
   const warned = r.diagnostics.filter((d) => d.severity === 'warning');
   const byText = new Map(warned.map((d) => [formatDiagnostic(d), d]));
   const warnings = warned.map((d) => formatDiagnostic(d)).sort();
-  const firstError = r.diagnostics.find((d) => d.severity === 'error');
-  const subjects = subjectLines([...(firstError === undefined ? [] : [firstError]), ...warnings.map((w) => byText.get(w) as Diagnostic)]);
-  if (firstError !== undefined || r.flat === undefined) {
-    return { output: firstError === undefined ? '(no flat model)' : formatDiagnostic(firstError), error: true, warnings, subjects };
+  const errors = r.diagnostics.filter((d) => d.severity === 'error');
+  const subjects = subjectLines([...errors, ...warnings.map((w) => byText.get(w) as Diagnostic)]);
+  if (errors.length > 0 || r.flat === undefined) {
+    return { output: errors.length === 0 ? '(no flat model)\n' : errors.map((e) => `${formatDiagnostic(e)}\n`).join(''), error: true, warnings, subjects };
   }
   return { output: flatToJson(r.flat), error: false, warnings, subjects };
 }
+
+/** The section numbers of the rule book (`## 4. Flattening` is 4, `### 4.5 Configurations` is 4.5, `### 2b. JSON models` is 2b). */
+const ruleSections = new Set(
+  [...readFileSync(join(repo, 'docs/composition-rules.md'), 'utf8').matchAll(/^#{2,3} ([0-9]+[a-z]?(?:\.[0-9]+)?)\.? /gm)].map((m) => m[1] as string),
+);
 
 const vectors = existsSync(vectorsDir)
   ? readdirSync(vectorsDir)
@@ -69,17 +74,31 @@ describe('conformance vectors', () => {
     expect(vectors.length).toBeGreaterThan(0);
   });
 
+  it('each says what it checks and why, citing the rule book', () => {
+    const problems: string[] = [];
+    for (const name of vectors) {
+      const about = join(vectorsDir, name, 'about.md');
+      if (!existsSync(about)) {
+        problems.push(`${name}: no about.md`);
+        continue;
+      }
+      const cited = [...readFileSync(about, 'utf8').matchAll(/§([0-9]+[a-z]?(?:\.[0-9]+)?)/g)].map((m) => m[1] as string);
+      if (cited.length === 0) problems.push(`${name}: about.md cites no section (§N)`);
+      for (const c of cited) if (!ruleSections.has(c)) problems.push(`${name}: about.md cites §${c}, which docs/composition-rules.md does not have`);
+    }
+    expect(problems).toEqual([]);
+  });
+
   for (const name of vectors) {
     it(name, async () => {
       const dir = join(vectorsDir, name);
       const r = await runVector(dir);
       const expectedJson = join(dir, 'expected.json');
-      if (existsSync(expectedJson)) {
-        expect(r.output).toBe(readFileSync(expectedJson, 'utf8'));
-      } else {
-        const expected = readFileSync(join(dir, 'expected-error.txt'), 'utf8').split('\n')[0];
-        expect(r.output).toBe(expected);
-      }
+      const expectedError = join(dir, 'expected-error.txt');
+      // exactly one of the two: a vector with neither (or both) fails, never passes on nothing
+      expect([existsSync(expectedJson), existsSync(expectedError)].filter(Boolean), `${name}: expected.json or expected-error.txt`).toHaveLength(1);
+      expect(r.error, r.output).toBe(existsSync(expectedError));
+      expect(r.output).toBe(readFileSync(r.error ? expectedError : expectedJson, 'utf8'));
       const warningsFile = join(dir, 'expected-warnings.txt');
       const expectedWarnings = existsSync(warningsFile)
         ? readFileSync(warningsFile, 'utf8')

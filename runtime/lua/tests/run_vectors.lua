@@ -1,9 +1,11 @@
 -- Runs every conformance vector (shared-schema/vectors/NAME/) through
 -- usc-flatten.lua, with the vector directory as working directory, and
--- compares the flat model, the first error line and the sorted warnings
--- (docs/composition-rules.md section 10), and the subjects of these
--- diagnostics (expected-subjects.txt). --update rewrites the expected
--- files instead (review the diff!).
+-- compares the flat model or every error line (in the order printed), the
+-- sorted warnings (docs/composition-rules.md section 11), and the subjects
+-- of these diagnostics (expected-subjects.txt). A vector without
+-- expected.json or expected-error.txt, or with both, fails. --update
+-- rewrites the expected files instead (for a new rule only: expected files
+-- are reasoned from the rule book, and the diff is reviewed line by line).
 --   luajit run_vectors.lua [--update] [VECTORS_DIR] [NAME...]
 local here = arg[0]:match("^(.*)/[^/]*$") or "."
 local function abs(p)
@@ -92,7 +94,9 @@ for _, name in ipairs(names) do
 		local text, s = line:match("^(.*)\t([^\t]*)$")
 		if text and subject_of[text] == nil then subject_of[text] = s end
 	end
-	local stext, named, shown = {}, false, { errors[1] }
+	local etext = #errors > 0 and (table.concat(errors, "\n") .. "\n") or nil
+	local stext, named, shown = {}, false, {}
+	for _, e in ipairs(errors) do shown[#shown + 1] = e end
 	for _, w in ipairs(warnings) do shown[#shown + 1] = w end
 	for _, t in ipairs(shown) do
 		local s = subject_of[t] or "{}"
@@ -106,7 +110,7 @@ for _, name in ipairs(names) do
 		os.remove(vdir .. "/expected-error.txt")
 		os.remove(vdir .. "/expected-warnings.txt")
 		os.remove(vdir .. "/expected-subjects.txt")
-		if #errors > 0 then write(vdir .. "/expected-error.txt", errors[1] .. "\n")
+		if etext then write(vdir .. "/expected-error.txt", etext)
 		else write(vdir .. "/expected.json", stdout) end
 		if wtext then write(vdir .. "/expected-warnings.txt", wtext) end
 		if stext then write(vdir .. "/expected-subjects.txt", stext) end
@@ -114,18 +118,18 @@ for _, name in ipairs(names) do
 	else
 		local problems = {}
 		local exp_err = read(vdir .. "/expected-error.txt")
-		if rc ~= (exp_err and 1 or 0) then
+		local exp = read(vdir .. "/expected.json")
+		if (exp == nil) == (exp_err == nil) then
+			problems[#problems + 1] = exp and "both expected.json and expected-error.txt" or "no expected.json or expected-error.txt"
+		elseif rc ~= (exp_err and 1 or 0) then
 			problems[#problems + 1] = "exit status " .. tostring(rc) .. ", expected " .. (exp_err and 1 or 0)
 		end
 		if exp_err then
-			if errors[1] ~= exp_err:match("^[^\n]*") then
-				problems[#problems + 1] = "first error\n  expected: " .. exp_err:match("^[^\n]*")
-					.. "\n  got:      " .. tostring(errors[1])
+			if etext ~= exp_err then
+				problems[#problems + 1] = "errors differ\n  expected: " .. exp_err .. "  got:      " .. tostring(etext)
 			end
-		else
-			local exp = read(vdir .. "/expected.json")
-			if not exp then problems[#problems + 1] = "no expected.json or expected-error.txt"
-			elseif #errors > 0 then problems[#problems + 1] = "unexpected error: " .. errors[1]
+		elseif exp then
+			if #errors > 0 then problems[#problems + 1] = "unexpected error: " .. errors[1]
 			elseif stdout ~= exp then problems[#problems + 1] = "flat model differs:\n  expected: " .. exp .. "  got:      " .. stdout end
 		end
 		if wtext ~= read(vdir .. "/expected-warnings.txt") then
