@@ -29,14 +29,14 @@ int trig_types_register(ubx_node_t *nd)
 	return ubx_type_register(nd, &triggee_type);
 }
 
-/* Is t a block of b's node? Guards against a garbage pointer in a config
- * written by C code (the launcher only writes real blocks). */
+/* Is t a block of b's node? Guards against a config written by C code
+ * that names a block of another node (the launcher only writes blocks of
+ * this one). The node's name index answers in constant time: a scan of
+ * its blocks per entry made a launch quadratic (a trig per system). t must
+ * be a live block of some node, as any ubx_block_t * given to the API. */
 static int node_has_block(const ubx_block_t *b, const ubx_block_t *t)
 {
-	for (size_t i = 0; i < ubx_num_blocks(b->node); i++)
-		if (ubx_block_at(b->node, i) == t)
-			return 1;
-	return 0;
+	return t->node == b->node && ubx_block_get(b->node, t->name) == t;
 }
 
 /* Checks one configured entry; returns 1 when it is to be stepped, 0 when it

@@ -324,6 +324,21 @@ static void test_config_errors(void)
 	CHECK(tu_log_has(nd, "config 'tstats_mode': 3, expected 0..2"));
 	ubx_node_destroy(nd);
 
+	/* A block of another node is refused, also when this node has a
+	 * block of the same name (found by name, compared by pointer). */
+	nd = tu_node(modules);
+	ubx_node_t *other = tu_node(modules);
+	t = tu_block(nd, "ubx/trig", "t");
+	ubx_block_t *mine = tu_probe(nd, "p", 1);
+	struct ubx_triggee foreign[] = { { mine, 1, 0 }, { tu_probe(other, "p", 2), 1, 0 } };
+	CHECK_OK(ubx_config_set(t, "chain0", foreign, 2));
+	CHECK(ubx_block_init(t) != 0);
+	CHECK(tu_log_has(nd, "config chain0[1]: b is not a block of this node"));
+	CHECK_OK(ubx_config_set(t, "chain0", foreign, 1));
+	CHECK_OK(ubx_block_init(t));
+	ubx_node_destroy(other);
+	ubx_node_destroy(nd);
+
 	/* -1 disables an entry: its block is not even looked at. */
 	nd = tu_node(modules);
 	t = tu_block(nd, "ubx/trig", "t");
