@@ -36,7 +36,7 @@ build-runtime:
 # both compilers' warnings as errors, and once under ASan+UBSan.
 build-asan:
 	@if [ ! -f $(BUILD_ASAN)/build.ninja ] && [ ! -f $(BUILD_ASAN)/Makefile ]; then \
-	  CC=clang cmake -S runtime -B $(BUILD_ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DUBX_SANITIZE=ON -DUBX_REQUIRE_ALL_TESTS=ON >/dev/null; \
+	  CC=clang CXX=clang++ cmake -S runtime -B $(BUILD_ASAN) $(CMAKE_GEN) -DCMAKE_BUILD_TYPE=Debug -DUBX_SANITIZE=ON -DUBX_REQUIRE_ALL_TESTS=ON >/dev/null; \
 	else cmake -S runtime -B $(BUILD_ASAN) -DUBX_REQUIRE_ALL_TESTS=ON >/dev/null; fi
 	cmake --build $(BUILD_ASAN) -j $(JOBS)
 
@@ -67,7 +67,7 @@ test: build build-asan
 # One formatter per language: Prettier for TypeScript, clang-format for C
 # (.prettierrc.json, .clang-format); `make lint` fails on any file they
 # would change, and runs ESLint (typescript-eslint, import-x/no-cycle).
-C_SOURCES = $(shell git ls-files '*.c' '*.h')
+C_SOURCES = $(shell git ls-files '*.c' '*.h' '*.cpp')
 
 format: setup
 	npx prettier --write --log-level warn .

@@ -6,6 +6,17 @@
 cmake_minimum_required(VERSION 3.20)
 project(ubx_runtime VERSION 0.1.0 LANGUAGES C)
 
+# C++ is for blocks written in C++ (blocks/cppdemo); the compiler of the
+# same family as the C one, so that the sanitizer build links one runtime.
+if(NOT CMAKE_CXX_COMPILER AND NOT DEFINED ENV{CXX} AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+  find_program(UBX_CLANGXX NAMES clang++ REQUIRED)
+  set(CMAKE_CXX_COMPILER "${UBX_CLANGXX}")
+endif()
+enable_language(CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
@@ -31,11 +42,13 @@ set(UBX_LUA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/lua")
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 
-# A strict warning set, errors on any warning; the same flags for gcc and clang.
+# A strict warning set, errors on any warning; the same flags for gcc and
+# clang (the C-only ones only for C).
 add_compile_options(
-  -Wall -Wextra -Werror -Wshadow -Wmissing-prototypes -Wstrict-prototypes
-  -Wpointer-arith -Wcast-align -Wwrite-strings -Wundef -Wformat=2
-  -Wold-style-definition -Wvla -Wno-unused-parameter)
+  -Wall -Wextra -Werror -Wshadow -Wpointer-arith -Wcast-align -Wwrite-strings
+  -Wundef -Wformat=2 -Wvla -Wno-unused-parameter
+  $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes> $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes>
+  $<$<COMPILE_LANGUAGE:C>:-Wold-style-definition>)
 add_compile_definitions(_GNU_SOURCE)
 
 if(UBX_SANITIZE)

@@ -3,10 +3,13 @@
 # build blocks out of tree too: find_package(ubx) includes this file with
 # UBX_LIBRARY set to the imported ubx::ubx.
 #
-#   ubx_add_module(NAME SOURCES a.c b.c [LIBS x y])
+#   ubx_add_module(NAME SOURCES a.c b.cpp [LIBS x y] [DEFINES K=V ...])
 #       builds NAME.so into ${UBX_MODULE_DIR} (the import name is NAME:
 #       `imports = { "NAME" }`), linked against libubx; installs it to
 #       PREFIX/lib/ubx/modules, where it finds the libubx beside it.
+#       Sources may be C or C++ (a C++ module needs the CXX language
+#       enabled). DEFINES builds one source several times as different
+#       modules (ramp_int8, ramp_double, ... from ramp.c).
 #   ubx_add_c_test(NAME SOURCES t.c [LIBS x] [LABELS l] [ENV K=V ...] [ISOLATED])
 #       builds a test program and registers it with CTest; UBX_MODULES points
 #       at the build tree's module directory. ISOLATED: the test uses
@@ -30,13 +33,17 @@ if(NOT UBX_MODULE_DIR)
 endif()
 
 function(ubx_add_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(M "" "" "SOURCES;LIBS;DEFINES" ${ARGN})
   add_library(${name} MODULE ${M_SOURCES})
   set_target_properties(${name} PROPERTIES
     PREFIX ""
     LIBRARY_OUTPUT_DIRECTORY "${UBX_MODULE_DIR}"
     C_VISIBILITY_PRESET hidden
+    CXX_VISIBILITY_PRESET hidden
     INSTALL_RPATH "$ORIGIN/../..")
+  if(M_DEFINES)
+    target_compile_definitions(${name} PRIVATE ${M_DEFINES})
+  endif()
   target_link_libraries(${name} PRIVATE ${UBX_LIBRARY} ${M_LIBS})
   install(TARGETS ${name} LIBRARY DESTINATION lib/ubx/modules)
 endfunction()

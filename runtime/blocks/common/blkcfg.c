@@ -2,6 +2,8 @@
 #include "blkcfg.h"
 
 #include <stdalign.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -62,11 +64,12 @@ int blkcfg_flag(const ubx_block_t *b, const char *name, int def, int *out)
 	return UBX_OK;
 }
 
-int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required, double *out,
-	size_t len)
+int blkcfg_vec(const ubx_block_t *b, const char *name, const char *type_name, size_t size,
+	const void *def, int required, void *out, size_t len)
 {
-	const double *v;
-	long n = ubx_config_get_double(b, name, &v);
+	const void *v = NULL;
+	long n = ubx_config_data(b, name, type_name, &v);
+	unsigned char *o = out;
 
 	if (n < 0) {
 		ubx_err(b, "config %s: %s", name, ubx_strerror((int)n));
@@ -80,27 +83,58 @@ int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required
 		ubx_err(b, "config %s: %ld values, expected 1 or data_len (%zu)", name, n, len);
 		return UBX_ECONFIG_LEN;
 	}
-	for (size_t i = 0; i < len; i++)
-		out[i] = n == 0 ? def : n == 1 ? v[0]
-					       : v[i];
+	if (n > 1) {
+		memcpy(out, v, len * size);
+		return UBX_OK;
+	}
+	for (size_t i = 0; i < len; i++) {
+		if (n == 1)
+			memcpy(o + i * size, v, size);
+		else if (def)
+			memcpy(o + i * size, def, size);
+		else
+			memset(o + i * size, 0, size);
+	}
 	return UBX_OK;
 }
 
-void *blkcfg_alloc_dvecs(const ubx_block_t *b, size_t head, size_t num_vecs, size_t *len, double **vecs,
-	int *err)
+int blkcfg_dvec(const ubx_block_t *b, const char *name, double def, int required, double *out,
+	size_t len)
 {
-	size_t off = (head + alignof(double) - 1) / alignof(double) * alignof(double);
+	return blkcfg_vec(b, name, "double", sizeof(double), &def, required, out, len);
+}
+
+void *blkcfg_alloc_vecs(const ubx_block_t *b, size_t head, size_t size, size_t num_vecs, size_t *len,
+	void **vecs, int *err)
+{
+	const size_t align = alignof(max_align_t);
+	size_t off = (head + align - 1) / align * align;
 	unsigned char *p;
 
 	*err = blkcfg_count(b, "data_len", 1, len);
 	if (*err)
 		return NULL;
-	p = calloc(1, off + num_vecs * *len * sizeof(double));
+	if (*len > (SIZE_MAX - off) / (num_vecs * size)) {
+		ubx_err(b, "config data_len: %zu, too large", *len);
+		*err = UBX_ECONFIG_VALUE;
+		return NULL;
+	}
+	p = calloc(1, off + num_vecs * *len * size);
 	if (!p) {
 		*err = UBX_ENOMEM;
 		return NULL;
 	}
-	*vecs = (double *)(void *)(p + off);
+	*vecs = p + off;
+	return p;
+}
+
+void *blkcfg_alloc_dvecs(const ubx_block_t *b, size_t head, size_t num_vecs, size_t *len, double **vecs,
+	int *err)
+{
+	void *v = NULL;
+	void *p = blkcfg_alloc_vecs(b, head, sizeof(double), num_vecs, len, &v, err);
+
+	*vecs = v;
 	return p;
 }
 

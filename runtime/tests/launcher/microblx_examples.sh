@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# microblx_examples.sh: runs the microblx-style systems of examples/microblx
+# (microblx's usc syntax, a ptrig of their own) and reads what their blocks
+# wrote back through `ubx-mq read`: a queue that is full drops new writes,
+# so its first values are the blocks' first outputs. Each system then stops
+# on SIGTERM with exit 0.
+set -euo pipefail
+. "$(dirname "$0")/lib.sh"
+DIR="$UBX_ROOT/examples/microblx"
+
+# start USC LAST_QUEUE: runs USC in the background until LAST_QUEUE has data.
+start() {
+  local usc="$1" queue="$2" i
+  "$LAUNCH" -c "$DIR/$usc" >"$TMP/out" 2>"$TMP/err" &
+  BG=$!
+  for i in $(seq 1 400); do
+    if "$MQ" list 2>/dev/null | grep -q "^$queue " &&
+      [ -n "$(timeout 10 "$MQ" read "$queue" -n 1 2>/dev/null || true)" ]; then return 0; fi
+    kill -0 "$BG" 2>/dev/null || fail "$usc exited early; stderr: $(cat "$TMP/err")"
+    sleep 0.05
+  done
+  fail "$usc: no data in $queue; stderr: $(cat "$TMP/err")"
+}
+
+stop() {
+  local usc="$1" rc
+  kill -TERM "$BG"
+  set +e
+  wait "$BG"
+  rc=$?
+  set -e
+  [ "$rc" -eq 0 ] || fail "$usc: exit $rc after SIGTERM; stderr: $(cat "$TMP/err")"
+}
+
+# expect USC QUEUE "V1 V2 ...": the queue's next values are exactly these.
+expect() {
+  local usc="$1" queue="$2" want="$3" got
+  got="$(timeout 10 "$MQ" read "$queue" -n "$(wc -w <<<"$want")" | tr '\n' ' ' | sed 's/ $//')"
+  [ "$got" = "$want" ] || fail "$usc: $queue gave '$got', expected '$want'"
+}
+
+# Ramps of every type; the integer ones wrap around modulo 2^N. The first
+# value of each was read by start() for sat_int64 only.
+start ramps.usc sat_int64.out
+expect ramps.usc ramp_float.out "0 0.25 0.5 0.75"
+expect ramps.usc ramp_double.out "[0,10] [0.5,9.5] [1,9]"
+expect ramps.usc ramp_int8.out "120 125 -126 -121"
+expect ramps.usc ramp_int16.out "-32768 -31768 -30768"
+expect ramps.usc ramp_int32.out "-5 -4 -3 -2"
+expect ramps.usc ramp_int64.out "0 1000000000000 2000000000000"
+expect ramps.usc ramp_uint8.out "3 2 1 0 255 254"
+expect ramps.usc ramp_uint16.out "65530 65531 65532 65533 65534 65535 0 1"
+expect ramps.usc ramp_uint32.out "0 7 14"
+expect ramps.usc ramp_uint64.out "0 3 6"
+expect ramps.usc sat_float.out "0 0.25 0.5"
+expect ramps.usc sat_double.out "[0,10] [0.5,9.5] [1,9]"
+expect ramps.usc sat_int32.out "-3 -3 -3 -2 -1 0 1 2"
+expect ramps.usc sat_int64.out "1000000000000 2000000000000 3000000000000 4000000000000 5000000000000 5000000000000"
+stop ramps.usc
+echo "ok   ramps.usc"
