@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Runs every benchmark and writes bench/results.json: a JSON list of
-# {"bench","metric","value","unit"}. A benchmark is an executable
-# bench/cases/*.sh that prints one such JSON object per line on stdout; it is
-# given the build directory as its first argument. Figures are ratios against
-# a baseline measured in the same run wherever a case has one.
+# {"bench","metric","value","unit","reference"} (and, for a median of
+# rounds, "rounds" and "spread" [low, high]; bench/README.md). A benchmark
+# is an executable bench/cases/*.sh that prints one such JSON object per
+# line on stdout; it is given the build directory as its first argument.
+# "reference" says what the figure is compared with, measured in the same
+# run (or that it is an absolute figure); a row without one gets
+# "not stated by the case" and a warning.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="${1:-$here/../build}"
@@ -28,9 +31,16 @@ const rows = lines.map((l, i) => {
   for (const k of ["bench", "metric", "value", "unit"]) {
     if (!(k in r)) throw new Error(`bench row ${i + 1}: missing "${k}": ${l}`);
   }
+  if (!("reference" in r)) {
+    console.error(`bench: ${r.bench} ${r.metric}: no reference stated`);
+    r.reference = "not stated by the case";
+  }
   return r;
 });
 fs.writeFileSync(process.argv[2], JSON.stringify(rows, null, 2) + "\n");
-for (const r of rows) console.log(`${r.bench}  ${r.metric} = ${r.value} ${r.unit}`);
+for (const r of rows) {
+  const spread = r.spread ? ` (${r.rounds} rounds, ${r.spread[0]}..${r.spread[1]})` : "";
+  console.log(`${r.bench}  ${r.metric} = ${r.value} ${r.unit}${spread}  [vs ${r.reference}]`);
+}
 ' "$tmp" "$out"
 echo "bench: wrote $out" >&2
