@@ -1,13 +1,15 @@
 /* test_step_path.c: the standard cblocks step without allocating or making a system call.
  *
  * The blocks (cconst, ramp_double, saturation_double, pid, math_double,
- * random, chained through real ubx/lfds_cyclic buffers) are set up and
- * started, then a forked child traps every system call but write and exit
+ * random, chained through real ubx/lfds_cyclic buffers; a ramp of every
+ * other type, the other saturations, and threshold fed through a
+ * ubx/simple_fifo) are set up and started, then a forked child traps every system call but write and exit
  * (common/steppath: the trap names the call) and steps them many times
  * while the allocator's calls are counted. Not under ASan (it replaces
  * malloc). */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,7 +17,57 @@
 #include "../common/steppath.h"
 
 static const char *const modules[] = { "cconst", "ramp_double", "saturation_double", "pid",
-	"math_double", "random", NULL };
+	"math_double", "random", "ramp_float", "ramp_int8", "ramp_int16", "ramp_int32", "ramp_int64",
+	"ramp_uint8", "ramp_uint16", "ramp_uint32", "ramp_uint64", "saturation_float", "saturation_int32",
+	"saturation_int64", "threshold", "simple_fifo", NULL };
+
+/* The ramps of the other types, each into a buffer of its type. */
+static const struct {
+	const char *type, *elem;
+} typed_ramps[] = {
+	{ "ubx/ramp_float", "float" },
+	{ "ubx/ramp_int8", "int8_t" },
+	{ "ubx/ramp_int16", "int16_t" },
+	{ "ubx/ramp_int32", "int32_t" },
+	{ "ubx/ramp_int64", "int64_t" },
+	{ "ubx/ramp_uint8", "uint8_t" },
+	{ "ubx/ramp_uint16", "uint16_t" },
+	{ "ubx/ramp_uint32", "uint32_t" },
+	{ "ubx/ramp_uint64", "uint64_t" },
+};
+enum { NUM_TYPED = sizeof(typed_ramps) / sizeof(typed_ramps[0]) };
+
+/* The saturations of the other types, fed by the ramp of their type. */
+static const struct {
+	const char *type;
+	size_t ramp; /* index in typed_ramps */
+} typed_sats[] = { { "ubx/saturation_float", 0 }, { "ubx/sat_int32", 3 }, { "ubx/sat_int64", 4 } };
+enum { NUM_SATS = sizeof(typed_sats) / sizeof(typed_sats[0]) };
+
+/* One value of the ramp's type whatever it is: 1 (slope) in every byte
+ * width, as a config wants it. */
+static void set_one(ubx_block_t *b, const char *config, const char *elem)
+{
+	union {
+		float f;
+		int8_t i8;
+		int16_t i16;
+		int32_t i32;
+		int64_t i64;
+	} u;
+
+	if (elem[0] == 'f')
+		u.f = 1.0f;
+	else if (strstr(elem, "8_"))
+		u.i8 = 1;
+	else if (strstr(elem, "16_"))
+		u.i16 = 1;
+	else if (strstr(elem, "32_"))
+		u.i32 = 1;
+	else
+		u.i64 = 1;
+	BT_OK(ubx_config_set(b, config, &u, 1));
+}
 
 enum { STEPS = 10000 };
 
@@ -38,7 +90,15 @@ int main(void)
 	ubx_block_t *b_sat = bt_buffer(nd, "b_sat", "double", 1, 2);
 	ubx_block_t *b_sin = bt_buffer(nd, "b_sin", "double", 1, 2);
 	ubx_block_t *b_rnd = bt_buffer(nd, "b_rnd", "unsigned int", 1, 2);
-	ubx_block_t *chain[] = { k, ramp, pid, sat, sin, rnd };
+	ubx_block_t *thr = bt_block(nd, "ubx/threshold", "thr");
+	ubx_block_t *fifo = bt_block(nd, "ubx/simple_fifo", "fifo");
+	ubx_block_t *b_state = bt_buffer(nd, "b_state", "int", 1, 2);
+	ubx_block_t *b_event = bt_buffer(nd, "b_event", "struct thres_event", 1, 2);
+	ubx_block_t *chain[6 + NUM_TYPED + NUM_SATS + 1] = { k, ramp, pid, sat, sin, rnd };
+	size_t num_chain = 6;
+	struct {
+		int state;
+	} thr_res = { -1 };
 	struct {
 		unsigned long calls; /* allocator calls while stepping */
 		long n;              /* elements read from the last buffer */
@@ -67,7 +127,42 @@ int main(void)
 	BT_OK(ubx_config_set(rnd, "min_max_config", &mm, 1));
 	bt_connect(rnd, "seed", b_rnd);
 	bt_connect(rnd, "rnd", b_rnd);
-	for (size_t i = 0; i < UBX_ARRAY_LEN(chain); i++)
+	for (size_t i = 0; i < NUM_TYPED; i++) {
+		char name[32];
+		ubx_block_t *r, *buf;
+
+		snprintf(name, sizeof(name), "r%zu", i);
+		r = bt_block(nd, typed_ramps[i].type, name);
+		snprintf(name, sizeof(name), "b_r%zu", i);
+		buf = bt_buffer(nd, name, typed_ramps[i].elem, 1, 2);
+		set_one(r, "slope", typed_ramps[i].elem);
+		bt_connect(r, "out", buf);
+		chain[num_chain++] = r;
+	}
+	for (size_t i = 0; i < NUM_SATS; i++) {
+		const char *elem = typed_ramps[typed_sats[i].ramp].elem;
+		char name[32];
+		ubx_block_t *s = bt_block(nd, typed_sats[i].type, typed_sats[i].type + 4), *out;
+
+		snprintf(name, sizeof(name), "b_r%zu", typed_sats[i].ramp);
+		bt_connect(s, "in", ubx_block_get(nd, name));
+		snprintf(name, sizeof(name), "b_s%zu", i);
+		out = bt_buffer(nd, name, elem, 1, 2);
+		set_one(s, "upper_limits", elem);
+		set_one(s, "lower_limits", elem);
+		bt_connect(s, "out", out);
+		chain[num_chain++] = s;
+	}
+	/* threshold reads the sine through a simple_fifo (its read and write on
+	 * the step path too); the sine comes from b_sin as well */
+	bt_run(fifo);
+	bt_connect(sin, "y", fifo);
+	bt_set_doubles(thr, "threshold", &slope, 1);
+	bt_connect(thr, "in", fifo);
+	bt_connect(thr, "state", b_state);
+	bt_connect(thr, "event", b_event);
+	chain[num_chain++] = thr;
+	for (size_t i = 0; i < num_chain; i++)
 		bt_run(chain[i]);
 	BT_CHECK(pipe(fds) == 0);
 	fflush(NULL);
@@ -79,11 +174,14 @@ int main(void)
 			_exit(2);
 		steppath_count_begin();
 		for (int s = 0; s < STEPS; s++)
-			for (size_t i = 0; i < UBX_ARRAY_LEN(chain); i++)
+			for (size_t i = 0; i < num_chain; i++)
 				ubx_cblock_step(chain[i]);
 		res.calls = (unsigned long)steppath_count_end();
 		res.n = bt_buffer_read(b_sin, "double", &res.y, 1);
-		if (write(fds[1], &res, sizeof(res)) != sizeof(res))
+		if (bt_buffer_read(b_state, "int", &thr_res.state, 1) != 1)
+			thr_res.state = -2;
+		if (write(fds[1], &res, sizeof(res)) != sizeof(res) ||
+			write(fds[1], &thr_res, sizeof(thr_res)) != sizeof(thr_res))
 			_exit(3);
 		_exit(0);
 	}
@@ -93,12 +191,15 @@ int main(void)
 		bt_fail(__FILE__, __LINE__, "a step made a system call (named above)");
 	BT_CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0);
 	BT_CHECK(read(fds[0], &res, sizeof(res)) == sizeof(res));
+	BT_CHECK(read(fds[0], &thr_res, sizeof(thr_res)) == sizeof(thr_res));
 	close(fds[0]);
 	if (res.calls)
 		bt_fail(__FILE__, __LINE__, "%lu allocator calls in %d steps", res.calls,
 			STEPS);
 	/* the chain really ran: sin of a value saturated to [-0.5, 0.5] came out */
 	BT_CHECK(res.n == 1 && res.y >= -0.4795 && res.y <= 0.4795 && res.y != 0.0);
+	/* and the threshold saw it through the fifo */
+	BT_CHECK(thr_res.state == 0 || thr_res.state == 1);
 	ubx_node_destroy(nd);
 	return 0;
 }

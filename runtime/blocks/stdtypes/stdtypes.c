@@ -1,5 +1,7 @@
 /* stdtypes.c: module stdtypes, the basic C types under their C names, the
- * block pointer trigger chains carry, and struct ubx_tstat. */
+ * block pointer trigger chains carry, struct ubx_tstat and struct
+ * ubx_timespec (a time stamp in a struct, as ubx/threshold's events hold it;
+ * microblx's stdtypes has it too). */
 #include <ubx/block.h>
 
 #define STDTYPES_BASIC(suffix, ctype, tname) UBX_BASIC_TYPE(ctype, tname, "C " tname),
@@ -12,6 +14,11 @@ static const ubx_field_t tstat_fields[] = {
 	UBX_FIELD(struct ubx_tstat, sum_ns, "int64_t"),
 };
 
+static const ubx_field_t timespec_fields[] = {
+	UBX_FIELD(struct ubx_timespec, sec, "int64_t"),
+	UBX_FIELD(struct ubx_timespec, nsec, "int64_t"),
+};
+
 /* Registered in this order: struct ubx_tstat's fields need their types. */
 static const ubx_type_t stdtypes_types[] = {
 	UBX_BASIC_TYPES(STDTYPES_BASIC)
@@ -19,6 +26,8 @@ static const ubx_type_t stdtypes_types[] = {
 			"a block, as trigger chains hold it (the launcher writes one for \"#name\")"),
 	UBX_STRUCT_TYPE(struct ubx_tstat, "struct ubx_tstat", tstat_fields,
 		"timing statistics of a block or a trigger chain: step count and durations"),
+	UBX_STRUCT_TYPE(struct ubx_timespec, "struct ubx_timespec", timespec_fields,
+		"a time: seconds and nanoseconds (ubx_gettime: CLOCK_MONOTONIC)"),
 };
 
 /* Fails like ubx_type_register (UBX_EEXIST when another module registered

@@ -8,14 +8,17 @@ set -euo pipefail
 . "$(dirname "$0")/lib.sh"
 DIR="$UBX_ROOT/examples/microblx"
 
-# start USC LAST_QUEUE: runs USC in the background until LAST_QUEUE has data.
+# start USC QUEUE: runs USC in the background until QUEUE has data; its
+# first value is taken and kept in FIRST.
 start() {
   local usc="$1" queue="$2" i
   "$LAUNCH" -c "$DIR/$usc" >"$TMP/out" 2>"$TMP/err" &
   BG=$!
   for i in $(seq 1 400); do
-    if "$MQ" list 2>/dev/null | grep -q "^$queue " &&
-      [ -n "$(timeout 10 "$MQ" read "$queue" -n 1 2>/dev/null || true)" ]; then return 0; fi
+    if "$MQ" list 2>/dev/null | grep -q "^$queue "; then
+      FIRST="$(timeout 10 "$MQ" read "$queue" -n 1 2>/dev/null || true)"
+      [ -z "$FIRST" ] || return 0
+    fi
     kill -0 "$BG" 2>/dev/null || fail "$usc exited early; stderr: $(cat "$TMP/err")"
     sleep 0.05
   done
@@ -39,9 +42,9 @@ expect() {
   [ "$got" = "$want" ] || fail "$usc: $queue gave '$got', expected '$want'"
 }
 
-# Ramps of every type; the integer ones wrap around modulo 2^N. The first
-# value of each was read by start() for sat_int64 only.
+# Ramps of every type; the integer ones wrap around modulo 2^N.
 start ramps.usc sat_int64.out
+[ "$FIRST" = 0 ] || fail "ramps.usc: sat_int64.out began with '$FIRST', expected 0"
 expect ramps.usc ramp_float.out "0 0.25 0.5 0.75"
 expect ramps.usc ramp_double.out "[0,10] [0.5,9.5] [1,9]"
 expect ramps.usc ramp_int8.out "120 125 -126 -121"
@@ -58,3 +61,20 @@ expect ramps.usc sat_int32.out "-3 -3 -3 -2 -1 0 1 2"
 expect ramps.usc sat_int64.out "1000000000000 2000000000000 3000000000000 4000000000000 5000000000000 5000000000000"
 stop ramps.usc
 echo "ok   ramps.usc"
+
+# microblx's threshold chain: sin(0.05 k) rises above 0.8, then falls
+# back; the events come in that order, the falling one later.
+start threshold.usc thres.event
+case "$FIRST" in '{"dir":1,"ts":{"sec":'*) ;; *) fail "threshold.usc: first event '$FIRST', expected dir 1" ;; esac
+got="$(timeout 10 "$MQ" read thres.event -n 1)"
+case "$got" in '{"dir":0,"ts":{"sec":'*) ;; *) fail "threshold.usc: second event '$got', expected dir 0" ;; esac
+stop threshold.usc
+echo "ok   threshold.usc"
+
+# A simple_fifo between a ramp and a saturation passes every value in order.
+start fifo.usc sat.out
+[ "$FIRST" = 2 ] || fail "fifo.usc: sat.out began with '$FIRST', expected 2"
+expect fifo.usc sat.out "2 2 3 4 5 5 5"
+expect fifo.usc ramp.out "0 1 2 3 4 5 6 7"
+stop fifo.usc
+echo "ok   fifo.usc"
