@@ -193,7 +193,7 @@ local ser
 -- usc-utils.lua.ts), run with just what it uses.
 local utils_chunk = loadstring(host_utils, "=utils")
 setfenv(utils_chunk, {
-  type = type, pairs = pairs, ipairs = ipairs, next = next, tostring = tostring,
+  type = type, pairs = pairs, ipairs = ipairs, next = next, tostring = tostring, error = error, select = select,
   setmetatable = setmetatable, getmetatable = getmetatable, string = string, table = table,
 })
 local utils = utils_chunk()

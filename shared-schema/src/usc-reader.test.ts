@@ -130,15 +130,25 @@ return bd.system { subsystems = { x = base, y = copy } }`,
 });
 
 describe('usc reader compatibility helpers', () => {
+  it("names a bad argument to a utils helper at the usc file's line", async () => {
+    const r = await read({
+      'system.usc': `local utils = require("utils")
+local parts = utils.split(5, ",")
+return bd.system {}`,
+    });
+    expect(r.diagnostics.map((d) => formatDiagnostic(d))).toEqual(["system.usc:2: bad argument #1 to 'utils.split' (string expected, got number)"]);
+  });
+
   it('writes numbers with tostring as Lua 5.1 does and offers the runtime utils', async () => {
     const r = await read({
       'system.usc': `local utils = require("utils")
 local names = utils.map(function(v) return "b" .. tostring(v / 2) end, { 2, 4 })
 local parts = utils.split("a,,b", ",")
 assert(#parts == 3 and parts[2] == "", "split keeps empty pieces")
-assert(utils.foldr(function(v, acc) return acc .. v end, "", { "x", "y" }) == "yx")
+assert(utils.foldr(function(acc, v) return acc .. v end, "", { "x", "y" }) == "xy")
+assert(utils.exec == nil and utils.file_exists == nil, "no I/O helpers in the editor")
 assert(utils.strip("  s ") == "s")
-assert(utils.tab2str({ b = 1, a = "x" }) == '{a="x", b=1}')
+assert(utils.tab2str({ b = 1, a = "x" }) == '{a="x",b=1}')
 assert(utils.sorted_keys({ b = 1, a = 2 })[1] == "a")
 assert(utils.table_merge({ a = 1 }, { b = 2 }).b == 2)
 return bd.system { blocks = { { name = names[1], type = "t" }, { name = names[2], type = "t" } } }`,

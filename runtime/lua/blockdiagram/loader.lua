@@ -6,7 +6,7 @@ local file = require("blockdiagram.file")
 local json_read = require("blockdiagram.json_read")
 local json_write = require("blockdiagram.json_write")
 local system = require("blockdiagram.system")
-local utils = require("utils")
+local utils_io = require("utils_io")
 
 local M = {}
 
@@ -188,7 +188,7 @@ end
 
 local function usc_require(name)
 	if name == "blockdiagram" then return read_only(M.module, "blockdiagram") end
-	if name == "utils" then return read_only(utils, "utils") end
+	if name == "utils" then return read_only(utils_io, "utils") end
 	error("module '" .. tostring(name) .. "' is not available in usc files (only 'blockdiagram' and 'utils')", 2)
 end
 

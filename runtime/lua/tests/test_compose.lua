@@ -72,6 +72,15 @@ t.case("usc files run without io, os, load or debug; globals stay per file", fun
 	t.rmtree(d)
 end)
 
+t.case("usc files in the runtime get uutils' I/O helpers beside the pure ones", function()
+	local d = t.tree({ ["s.usc"] = "local utils = require('utils')\n"
+		.. "assert(utils.exec('echo hi') == 'hi' and utils.file_exists('s.usc') ~= nil and utils.fill(1, 2)[2] == 1)\n"
+		.. "return bd.system {}" })
+	local flat, diags = flatten_in(d, { "s.usc" })
+	t.truthy(flat, diags[1] and diags[1].text)
+	t.rmtree(d)
+end)
+
 t.case("each file has its own string, table and math and its own globals, made when first named", function()
 	local d = t.tree({
 		["s.usc"] = "string.mine = 1\nlocal n = 0\nfor _ in pairs(math) do n = n + 1 end\n"
