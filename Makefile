@@ -11,11 +11,12 @@ JOBS := $(shell nproc)
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
   luajit libluajit-5.1-dev libexpat1-dev chromium rt-tests valgrind can-utils \
   clang libclang-rt-14-dev lua5.1 time util-linux \
-  qemu-system-x86 linux-image-amd64 busybox-static systemd dpkg-dev clang-format
+  qemu-system-x86 linux-image-amd64 busybox-static systemd dpkg-dev clang-format \
+  stress-ng
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
   test-asan test-ts test-shared-schema test-editor test-e2e bench demo clean catalog install package format lint golden \
-  fuzz fuzz-ts
+  fuzz fuzz-ts stress-test
 
 setup:
 	@bash scripts/setup.sh $(DEB_PACKAGES)
@@ -124,6 +125,12 @@ fuzz: fuzz-ts
 
 fuzz-ts: build-ts
 	cd shared-schema && USC_FUZZ_SECONDS=$(FUZZ_SECONDS) npx vitest run src/usc-reader.fuzz.test.ts
+
+# The system tests (robot, example, ptrig, launch, qemu) STRESS_RUNS times
+# (default 10) beside stress-ng --cpu 2: they wait for events, not times,
+# so load makes them slower, never red (scripts/stress-tests.sh).
+stress-test: setup build-runtime
+	@bash scripts/stress-tests.sh $(BUILD)
 
 bench: build
 	@bash bench/run.sh $(BUILD)

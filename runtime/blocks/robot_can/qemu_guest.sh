@@ -17,21 +17,22 @@ fail() {
 # The newest value of a one-message queue: the second of two reads (the first
 # may have waited in the queue since it emptied last).
 latest() {
-  timeout 5 "$MQ" read "$1" -n 2 | tail -n 1
-}
-
-# Waits (at most ~5 s) until queue $1 shows the value $2.
-wait_value() {
-  i=0
-  while [ "$i" -lt 50 ]; do
-    [ "$(latest "$1")" = "$2" ] && return 0
-    sleep 0.1
-    i=$((i + 1))
-  done
-  fail "$1 is $(latest "$1"), expected $2"
+  timeout 30 "$MQ" read "$1" -n 2 | tail -n 1
 }
 
 uptime_s() { cut -d' ' -f1 /proc/uptime; }
+
+# Waits until queue $1 shows the value $2: an event, with a bound (60 s of
+# the guest's uptime) only for a run where it never comes; TCG on a loaded
+# host makes the guest slow, not wrong.
+wait_value() {
+  end=$(($(uptime_s | cut -d. -f1) + 60))
+  while [ "$(uptime_s | cut -d. -f1)" -lt "$end" ]; do
+    [ "$(latest "$1")" = "$2" ] && return 0
+    sleep 0.1
+  done
+  fail "$1 is $(latest "$1"), expected $2 (60 s)"
+}
 
 # start_sim LOG IFACE NODE...: joint_sim in the background (pid in SIM),
 # once its socket is bound (it says so), so that no NMT start is missed.
@@ -42,7 +43,7 @@ start_sim() {
   SIM=$!
   i=0
   until grep -q "nodes on" "$log"; do
-    [ "$i" -lt 100 ] || fail "joint_sim did not start: $(cat "$log")"
+    [ "$i" -lt 1200 ] || fail "joint_sim did not start: $(cat "$log")"
     sleep 0.05
     i=$((i + 1))
   done
@@ -69,25 +70,31 @@ L=$!
 wait_value drv.status "[0,0]"
 [ "$(latest drv.msr_jntvel)" = "[0.5,-1]" ] || fail "msr_jntvel $(latest drv.msr_jntvel), expected [0.5,-1]"
 p1="$(latest drv.msr_jntpos)"
-t1="$(uptime_s)"
-sleep 3 # long against the skew of the two nodes' last answers on a loaded emulated guest
-p2="$(latest drv.msr_jntpos)"
-t2="$(uptime_s)"
-echo "positions: $p1 at $t1 s, $p2 at $t2 s"
-echo "$p1 $p2 $t1 $t2" | tr -d '[]' | tr ',' ' ' | awk '{
-  d0 = $3 - $1; d1 = $4 - $2; dt = $6 - $5
-  # both joints integrate over the same interval: their ratio is the
-  # commands ratio (-1.0 / 0.5) up to the few cycles by which the last
-  # answers of the two nodes differ (under TCG on a loaded host 7 % of
-  # one second); the rate is loosely 0.5 rad/s
-  if (!(d0 > 0 && d1 < 0 && d1 / d0 > -2.3 && d1 / d0 < -1.7 && d0 / dt > 0.25 && d0 / dt < 1.0)) exit 1
-}' || fail "positions do not follow the commanded velocity [0.5,-1]: $p1 -> $p2 in $t1..$t2 s"
+# Counts, not time: wait until joint 1 has moved 1.5 rad from p1 (3 s of
+# the simulator's clock at 0.5 rad/s; the bound, 120 s of guest uptime, is
+# only for a run where it never moves), then joint 2 must have moved
+# -2 times as far: both integrate the same interval, up to the few cycles
+# by which the two nodes' last answers differ (15 %).
+moved() {
+  p2="$(latest drv.msr_jntpos)"
+  echo "$p1 $p2" | tr -d '[]' | tr ',' ' ' | awk '{ exit !($3 - $1 >= 1.5) }'
+}
+end=$(($(uptime_s | cut -d. -f1) + 120))
+until moved; do
+  [ "$(uptime_s | cut -d. -f1)" -lt "$end" ] || fail "joint 1 did not move 1.5 rad in 120 s: $p1 -> $p2"
+  sleep 0.1
+done
+echo "positions: $p1 -> $p2"
+echo "$p1 $p2" | tr -d '[]' | tr ',' ' ' | awk '{
+  d0 = $3 - $1; d1 = $4 - $2
+  if (!(d0 > 0 && d1 < 0 && d1 / d0 > -2.3 && d1 / d0 < -1.7)) exit 1
+}' || fail "positions do not follow the commanded velocity [0.5,-1]: $p1 -> $p2"
 
 # 4. the simulator stops answering: stale, and zero velocity commanded
 kill -TERM "$SIM"
 wait "$SIM"
 wait_value drv.status "[1,1]"
-candump -n 4 -T 1000 vcan0,201:7FF,202:7FF >/tmp/rpdo.log || fail "candump"
+candump -n 4 -T 10000 vcan0,201:7FF,202:7FF >/tmp/rpdo.log || fail "candump"
 [ "$(grep -c '\[4\]  00 00 00 00' /tmp/rpdo.log)" -eq 4 ] || fail "stale joints not commanded zero: $(cat /tmp/rpdo.log)"
 
 # 5. controllers that come back (rebooted: pre-operational) are started

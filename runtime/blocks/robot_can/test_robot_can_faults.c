@@ -14,7 +14,6 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/socket.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <linux/can.h>
@@ -83,11 +82,41 @@ static void send_emcy(int fd, int node, uint16_t code, int len)
 	send_frame(fd, &f);
 }
 
-/* Gives the kernel a moment to deliver what was sent (vcan loops back in
- * a softirq, normally before write returns). */
+/* The marker of settle(): an id no node uses (heartbeats end at 0x77f). */
+enum { MARKER_ID = 0x7ff };
+
+/* A raw socket receiving only its own marker frames. */
+static int witness_socket(const char *ifname)
+{
+	struct can_filter filter = { .can_id = MARKER_ID, .can_mask = CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_SFF_MASK };
+	struct sockaddr_can addr = { .can_family = AF_CAN };
+	int one = 1, fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+
+	BT_CHECK(fd >= 0);
+	BT_CHECK(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &filter, sizeof(filter)) == 0);
+	BT_CHECK(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &one, sizeof(one)) == 0);
+	addr.can_ifindex = (int)if_nametoindex(ifname);
+	BT_CHECK(addr.can_ifindex > 0);
+	BT_CHECK(bind(fd, (struct sockaddr *)&addr, sizeof(addr)) == 0);
+	return fd;
+}
+
+static int witness_fd = -1;
+
+/* Waits until every frame sent so far (by this program and by the driver)
+ * is delivered to every socket: vcan delivers in order, each frame to all
+ * its sockets at once, so a marker sent now and received back means all
+ * before it are in their sockets' queues. An event, not a time: the guest
+ * on a loaded host may run the kernel's receive softirq late; the 60 s
+ * bound is for a frame that never comes. */
 static void settle(void)
 {
-	nanosleep(&(struct timespec){ 0, 2000000 }, NULL);
+	struct can_frame f = { .can_id = MARKER_ID, .len = 0 };
+
+	send_frame(witness_fd, &f);
+	if (poll(&(struct pollfd){ witness_fd, POLLIN, 0 }, 1, 60000) != 1)
+		bt_fail(__FILE__, __LINE__, "the marker frame did not come back in 60 s");
+	BT_CHECK(read(witness_fd, &f, sizeof(f)) == (ssize_t)sizeof(f) && f.can_id == MARKER_ID);
 }
 
 /* One cycle: fresh TPDOs from both nodes, the command `cmd` (NULL: none)
@@ -108,7 +137,7 @@ static void cycle(struct rig *r, const double *cmd, int status[JOINTS], int32_t 
 	BT_OK(ubx_cblock_step(r->drv));
 	BT_CHECK(bt_buffer_read(r->st, "int", status, JOINTS) == JOINTS);
 	counts[0] = counts[1] = INT32_MIN;
-	while (got < JOINTS && poll(&(struct pollfd){ r->fd, POLLIN, 0 }, 1, 1000) == 1) {
+	while (got < JOINTS && poll(&(struct pollfd){ r->fd, POLLIN, 0 }, 1, 60000) == 1) {
 		BT_CHECK(read(r->fd, &f, sizeof(f)) == (ssize_t)sizeof(f));
 		/* only RPDOs to nodes 1, 2 pass the filter (little-endian int32) */
 		BT_CHECK(f.len == CAN_PDO_RPDO_DLC);
@@ -187,6 +216,7 @@ int main(int argc, char **argv)
 	bt_connect(r.drv, "status", r.st);
 	bt_connect(r.drv, "msr_jntpos", r.pos);
 	r.fd = nodes_socket(argv[1]);
+	witness_fd = witness_socket(argv[1]);
 	bt_run(r.drv);
 
 	/* feedback and a good command: counts at vel_scale 1000 */
@@ -285,6 +315,7 @@ int main(int argc, char **argv)
 	BT_OK(ubx_block_stop(r.drv));
 	test_max_jntvel(&r, argv[1]);
 	close(r.fd);
+	close(witness_fd);
 	ubx_node_destroy(r.nd);
 	printf("test_robot_can_faults: ok\n");
 	return 0;

@@ -11,7 +11,10 @@
  * (interposed: the program exports them) count. Needs vcan0 up and
  * joint_sim answering nodes 1 and 2 (test_qemu.sh runs it in the guest).
  * The busy-waiting child shares the guest's CPU with joint_sim, so feedback
- * may now and then be late: the test asks for most steps to see it, not all.
+ * may be late, the more so on a loaded host: the child steps until it has
+ * seen events, not for a time: at least MIN_STEPS steps and then until
+ * FEEDBACK_MIN steps brought positions and FEEDBACK_MIN had both joints
+ * fresh (bounded by LIMIT_S seconds only for a run where they never come).
  * A backlog of 3 batches queued before the first step makes the driver meet
  * its bound of 2 recvmmsg calls (the rest waits for the next step).
  * usage: test_robot_can_steppath IFACE */
@@ -37,7 +40,10 @@
 #include "can_pdo.h"
 
 enum { JOINTS = 2,
-	STEPS = 1000,
+	MIN_STEPS = 1000,
+	BAD_STEP = MIN_STEPS / 2, /* the step given a command that is not finite */
+	FEEDBACK_MIN = 200,
+	LIMIT_S = 60,
 	RECV_BATCH = 32,
 	RECV_CALLS = 2,
 	BACKLOG = 3 * RECV_BATCH };
@@ -152,6 +158,7 @@ static void queue_backlog(const char *ifname)
 
 struct result {
 	long allocs;
+	long steps;
 	unsigned long sends, max_recv_per_step, bad_send_steps;
 	long ok_steps;            /* steps after which both joints were status 0 */
 	long pos_steps;           /* steps that wrote positions (new feedback) */
@@ -176,19 +183,25 @@ static void child_steps(ubx_block_t *drv, ubx_block_t *cmd, ubx_block_t *pos, ub
 {
 	static const double vel[JOINTS] = { 0.5, -1.0 }, bad[JOINTS] = { NAN, -1.0 };
 	struct result r = { 0 };
+	struct ubx_timespec t0, t;
 	int have_first = 0;
 
 	if (allow_only_driver_io(fd) != 0)
 		_exit(3);
 	steppath_count_begin();
 	counting = 1;
-	for (int s = 0; s < STEPS; s++) {
+	ubx_gettime(&t0);
+	for (long s = 0;; s++) {
 		double p[JOINTS];
 		int status[JOINTS];
 
+		ubx_gettime(&t);
+		if (s >= MIN_STEPS && ((r.pos_steps >= FEEDBACK_MIN && r.ok_steps >= FEEDBACK_MIN) || ubx_ts_to_ns(&t) - ubx_ts_to_ns(&t0) > LIMIT_S * 1000000000LL))
+			break;
+		r.steps++;
 		recv_calls = send_calls = 0;
 		/* one command that is not finite: its handling and log as well */
-		bt_buffer_write(cmd, "double", s == STEPS / 2 ? bad : vel, JOINTS);
+		bt_buffer_write(cmd, "double", s == BAD_STEP ? bad : vel, JOINTS);
 		ubx_cblock_step(drv);
 		if (recv_calls > r.max_recv_per_step)
 			r.max_recv_per_step = recv_calls;
@@ -253,18 +266,18 @@ int main(int argc, char **argv)
 	BT_CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 	BT_CHECK(read(fds[0], &r, sizeof(r)) == sizeof(r));
 	close(fds[0]);
-	printf("steppath: %d steps, %ld allocations, %lu sendmmsg, at most %lu recvmmsg per step, "
+	printf("steppath: %ld steps, %ld allocations, %lu sendmmsg, at most %lu recvmmsg per step, "
 	       "%ld steps ok, %ld with positions, pos %.4f %.4f -> %.4f %.4f\n",
-		STEPS, r.allocs, r.sends, r.max_recv_per_step, r.ok_steps, r.pos_steps, r.pos_first[0],
+		r.steps, r.allocs, r.sends, r.max_recv_per_step, r.ok_steps, r.pos_steps, r.pos_first[0],
 		r.pos_first[1], r.pos_last[0], r.pos_last[1]);
 	if (r.allocs)
-		bt_fail(__FILE__, __LINE__, "%ld allocator calls in %d steps", r.allocs, STEPS);
-	BT_CHECK(r.sends == STEPS && r.bad_send_steps == 0);
+		bt_fail(__FILE__, __LINE__, "%ld allocator calls in %ld steps", r.allocs, r.steps);
+	BT_CHECK(r.sends == (unsigned long)r.steps && r.bad_send_steps == 0);
 	BT_CHECK(r.max_recv_per_step == RECV_CALLS); /* the backlog met the bound */
 	/* the driver really talked to the joints: feedback came, and moved
 	 * the way the commands said */
-	BT_CHECK(r.ok_steps > STEPS / 2);
-	BT_CHECK(r.pos_steps > STEPS / 4); /* feedback every 2 ms, steps every ~1 ms */
+	BT_CHECK(r.ok_steps >= FEEDBACK_MIN);
+	BT_CHECK(r.pos_steps >= FEEDBACK_MIN);
 	BT_CHECK(r.pos_last[0] > r.pos_first[0] && r.pos_last[1] < r.pos_first[1]);
 	BT_CHECK(bt_log_contains(nd, "controller bus-off"));
 	BT_OK(ubx_block_stop(drv));

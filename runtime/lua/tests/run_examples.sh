@@ -19,8 +19,13 @@ trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 tag="comp$$"
 
+# queue_listed ID: ubx-mq lists a queue of that mq_id.
+queue_listed() { "$UBX_MQ" list 2>/dev/null | grep -q "$1"; }
+
 # run EXAMPLE "PORT MIN MAX" ...: exports each PORT to a queue, runs the
-# example with deploy.usc, reads 5 values of each and checks MIN <= v <= MAX.
+# example with deploy.usc until SIGTERM, reads 5 values of each and checks
+# MIN <= v <= MAX. Each wait is for an event (the queue listed, 5 values
+# read) with a generous bound: a loaded machine makes it slower, not wrong.
 run() {
   local example="$1"; shift
   local conns="" i=0 spec port
@@ -30,22 +35,23 @@ run() {
     i=$((i + 1))
   done
   printf 'return bd.system { imports = { "mqueue" }, connections = { %s } }\n' "$conns" >"$tmp/export.usc"
-  "$UBX_LAUNCH" -c "$examples/$example.usc,$examples/deploy.usc,$tmp/export.usc" -t 8 \
+  "$UBX_LAUNCH" -c "$examples/$example.usc,$examples/deploy.usc,$tmp/export.usc" \
     >"$tmp/out" 2>"$tmp/err" &
   pid=$!
   i=0
   for spec in "$@"; do
     local lo hi n=0 v
     read -r port lo hi <<<"$spec"
-    for _ in $(seq 1 100); do
-      "$UBX_MQ" list 2>/dev/null | grep -q "${tag}_$i" && break
+    local end=$((SECONDS + 60))
+    until queue_listed "${tag}_$i"; do
+      [ "$SECONDS" -lt "$end" ] || fail "$example: no queue ${tag}_$i for $port after 60 s; stderr: $(cat "$tmp/err")"
       sleep 0.05
     done
     while read -r v; do
       awk -v v="$v" -v lo="$lo" -v hi="$hi" 'BEGIN { exit !(v >= lo && v <= hi) }' \
         || fail "$example: $port gave $v, expected [$lo, $hi]; stderr: $(cat "$tmp/err")"
       n=$((n + 1))
-    done < <(timeout 10 "$UBX_MQ" read "${tag}_$i" -n 5 || true)
+    done < <(timeout 60 "$UBX_MQ" read "${tag}_$i" -n 5 || true)
     [ "$n" -eq 5 ] || fail "$example: $port gave $n values, expected 5; stderr: $(cat "$tmp/err")"
     i=$((i + 1))
   done

@@ -13,7 +13,7 @@
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
 corpus="$UBX_ROOT/runtime/tests/bad"
-BAD_SECONDS=20
+BAD_SECONDS=60
 failures=0
 count=0
 
@@ -26,10 +26,7 @@ launch_signalled() {
   rm -f "$TMP/err" # the previous run's `ready` must not count
   (cd "$dir" && exec timeout -k 5 "$BAD_SECONDS" "$LAUNCH" "$@") >"$TMP/out" 2>"$TMP/err" &
   pid=$!
-  for i in $(seq 1 400); do
-    grep -q '^ready$' "$TMP/err" 2>/dev/null && break
-    sleep 0.05
-  done
+  wait_until "$BAD_SECONDS" grep -q '^ready$' "$TMP/err" 2>/dev/null
   # $pid is timeout's; the launcher is its child
   kill -"$SIG" "$(pgrep -P "$pid")" 2>/dev/null || true
   wait "$pid"

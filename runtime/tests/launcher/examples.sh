@@ -7,16 +7,14 @@
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
 
+has_data() { [ -e "/dev/mqueue/$1" ] && ! grep -q '^QSIZE:0 ' "/dev/mqueue/$1"; }
+
 # Runs an example in the background until its first queue has data.
 run_example() {
-  local ex="$1" queue="$2" i
+  local ex="$1" queue="$2"
   "$LAUNCH" -c "$EXAMPLES/$ex/system.usc,$EXAMPLES/$ex/deploy.usc" >"$TMP/$ex.out" 2>"$TMP/$ex.err" &
   BG=$!
-  for i in $(seq 1 200); do
-    if [ -e "/dev/mqueue/$queue" ] && ! grep -q '^QSIZE:0 ' "/dev/mqueue/$queue"; then return 0; fi
-    sleep 0.05
-  done
-  fail "$ex: no data in $queue; stderr: $(cat "$TMP/$ex.err")"
+  wait_until 60 has_data "$queue" || fail "$ex: no data in $queue; stderr: $(cat "$TMP/$ex.err")"
 }
 
 stop_example() {
@@ -29,13 +27,13 @@ stop_example() {
   [ "$rc" -eq 0 ] || fail "$ex: exit $rc after SIGTERM; stderr: $(cat "$TMP/$ex.err")"
 }
 
-# read_values MQ_ID N: N values, one per line (ubx-mq prints JSON numbers).
+# read_values MQ_ID N: N values, one per line (ubx-mq prints JSON numbers);
+# it waits for them (the bound is for a run that never writes).
 read_values() {
-  timeout 10 "$MQ" read "$1" -n "$2" || fail "ubx-mq read $1 failed"
+  timeout 60 "$MQ" read "$1" -n "$2" || fail "ubx-mq read $1 failed"
 }
 
 run_example pid "ubx:double:1:plant.out"
-sleep 1
 mapfile -t sp < <(read_values setpoint.out 3)
 mapfile -t plant < <(read_values plant.out 5)
 stop_example pid
@@ -48,7 +46,6 @@ awk -v a="${plant[0]}" -v e="${plant[4]}" 'BEGIN { exit !(e > a && e < 2) }' ||
   fail "pid: plant does not follow the setpoint: ${plant[*]}"
 
 run_example random "ubx:unsigned+int:1:rnd3.rnd"
-sleep 0.5
 mapfile -t rnd < <(read_values rnd3.rnd 5)
 stop_example random
 [ "${#rnd[@]}" -eq 5 ] || fail "random: short read: ${rnd[*]}"

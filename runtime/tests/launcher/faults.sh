@@ -66,7 +66,7 @@ expect_err "is owned by the running process $first (another instance of this sys
 kill -0 "$first" || fail "the first instance ended"
 "$MQ" list | grep -q " $first  /ubx:double:1:plant.out" || fail "ubx-mq list does not name the owner $first: $("$MQ" list)"
 [ -e "$plant_q" ] || fail "the second instance removed the first's queue"
-timeout 10 "$MQ" read plant.out -n 2 >/dev/null || fail "the first's queue gives no data"
+timeout 60 "$MQ" read plant.out -n 2 >/dev/null || fail "the first's queue gives no data"
 
 # ubx-mq write: 1e999 is not written into a controller input
 # (--allow-nonfinite: tools/ubx-mq/test_launch.sh).
@@ -81,7 +81,7 @@ wait "$first" 2>/dev/null || true
 [ -e "$plant_q" ] || fail "SIGKILL: no queue left (the test needs one)"
 "$MQ" list | grep -q " none  /ubx:double:1:plant.out" || fail "ubx-mq list shows an owner of the stale queue: $("$MQ" list)"
 compgen -G "/dev/shm/ubx-log-*" >/dev/null || fail "SIGKILL: no log ring left (the test needs one)"
-capture timeout 20 "$MQ" read plant.out -n 30
+capture timeout 60 "$MQ" read plant.out -n 30
 expect_rc 1 "read of a stale queue (124: it blocked)"
 expect_err "no running process owns the queue any more" "read of a stale queue"
 

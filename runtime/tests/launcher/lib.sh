@@ -50,13 +50,21 @@ expect_rc() {
 $ERR"
 }
 
-# Waits (at most ~10 s) until a file matching the glob exists.
-wait_for() {
-  local glob="$1" i
-  for i in $(seq 1 200); do
-    # shellcheck disable=SC2086
-    if compgen -G "$glob" >/dev/null; then return 0; fi
+# wait_until SECONDS CMD...: runs CMD every 0.05 s until it succeeds;
+# returns 1 when SECONDS of wall-clock time pass first. The bound is
+# generous on purpose (a loaded 2-core machine): a test waits for an event,
+# never for a time, and the bound only ends a run whose event never comes.
+wait_until() {
+  local end=$((SECONDS + $1))
+  shift
+  until "$@"; do
+    [ "$SECONDS" -lt "$end" ] || return 1
     sleep 0.05
   done
-  return 1
+}
+
+# Waits (at most 60 s) until a file matching the glob exists.
+wait_for() {
+  # shellcheck disable=SC2086
+  wait_until 60 compgen -G "$1"
 }

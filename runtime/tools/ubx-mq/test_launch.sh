@@ -37,11 +37,13 @@ return bd.system {
 }
 USC
 
-"$launch" -t 30 -c "$dir/system.usc" > "$dir/launch.log" 2>&1 &
+"$launch" -c "$dir/system.usc" > "$dir/launch.log" 2>&1 &
 lpid=$!
 
-# ready when both queues exist (at most 20 s)
-for _ in $(seq 200); do
+# ready when both queues exist (at most 60 s: a bound for a run that never
+# gets there, not a timing; the launcher runs until the trap stops it)
+end=$((SECONDS + 60))
+while [ "$SECONDS" -lt "$end" ]; do
   "$mq" list 2>/dev/null | grep -q "/ubx:double:2:$id_out" &&
     "$mq" list 2>/dev/null | grep -q "/ubx:double:2:$id_in" && break
   kill -0 "$lpid" 2>/dev/null || { cat "$dir/launch.log" >&2; fail "ubx-launch exited early"; }
@@ -50,7 +52,7 @@ done
 "$mq" list | grep -q "/ubx:double:2:$id_in" || { cat "$dir/launch.log" >&2; fail "queues never appeared"; }
 
 "$mq" write "$id_in" '[3.5, -0.25]' || fail "write failed"
-got=$(timeout 20 "$mq" read "$id_out" -n 1) || fail "read failed"
+got=$(timeout 60 "$mq" read "$id_out" -n 1) || fail "read failed"
 [ "$got" = "[1,-0.25]" ] || fail "expected [1,-0.25], got '$got'"
 
 # a wrong value is refused, naming the queue
@@ -60,6 +62,6 @@ case $err in *"/ubx:double:2:$id_in"*) ;; *) fail "error does not name the queue
 err=$("$mq" write "$id_in" '[1e999, 0]' 2>&1) && fail "write of 1e999 succeeded"
 case $err in *"value[0]: 1e999 is beyond double (not finite; --allow-nonfinite writes it)"*) ;; *) fail "write 1e999: $err" ;; esac
 "$mq" write "$id_in" '[-1e999, 0.5]' --allow-nonfinite || fail "write of -1e999 --allow-nonfinite failed"
-got=$(timeout 20 "$mq" read "$id_out" -n 1) || fail "read failed"
+got=$(timeout 60 "$mq" read "$id_out" -n 1) || fail "read failed"
 [ "$got" = "[-1,0.5]" ] || fail "expected [-1,0.5] (-inf saturated), got '$got'"
 echo "ok"

@@ -19,12 +19,42 @@ static void sleep_ms(long ms)
 	nanosleep(&ts, NULL);
 }
 
-/* Waits (at most 10 s) until the journal has n records. */
+static int64_t now_ns(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
+}
+
+/* The tests wait for events (records made, a log line), never for a time:
+ * WAIT_LIMIT_NS only ends a run whose event never comes, and is generous
+ * because a loaded 2-core machine makes every event late. */
+enum { WAIT_LIMIT_S = 60 };
+
+/* Waits until the journal has n records. */
 static void wait_records(const struct probe_journal *j, long n)
 {
-	for (int i = 0; i < 10000 && atomic_load(&j->count) < n; i++)
+	int64_t end = now_ns() + (int64_t)WAIT_LIMIT_S * 1000000000;
+
+	while (atomic_load(&j->count) < n && now_ns() < end)
 		sleep_ms(1);
 	CHECK(atomic_load(&j->count) >= n);
+}
+
+/* Waits until the node's log has a message containing needle (the log is
+ * drained to stderr on the way). */
+static void wait_log(ubx_node_t *nd, const char *needle)
+{
+	int64_t end = now_ns() + (int64_t)WAIT_LIMIT_S * 1000000000;
+	int found;
+
+	while (!(found = tu_log_has(nd, needle)) && now_ns() < end)
+		sleep_ms(1);
+	if (!found) {
+		fprintf(stderr, "no log line \"%s\" in %d s\n", needle, WAIT_LIMIT_S);
+		exit(1);
+	}
 }
 
 /* A ptrig "pt" stepping one probe, with the given period in microseconds. */
@@ -94,8 +124,9 @@ static void test_fifo(void)
 	j = tu_journal_reset();
 	CHECK_OK(ubx_block_start(pt));
 	CHECK(pt->state == UBX_STATE_ACTIVE);
-	wait_records(j, autostop);
-	sleep_ms(20); /* 20 more periods: autostop holds */
+	/* logged by the thread as it leaves its loop: no step after it */
+	wait_log(nd, "autostop after 40 cycles: stepping stopped");
+	CHECK(atomic_load(&j->count) == autostop);
 	CHECK_OK(ubx_block_stop(pt));
 	CHECK(atomic_load(&j->count) == autostop);
 	check_records(j, autostop, SCHED_FIFO, prio, 1ull << cpu, "ptrig_fifo");
@@ -131,14 +162,13 @@ static void test_rr_shutdown_restart(void)
 	CHECK_OK(ubx_block_start(pt));
 	wait_records(j, 10);
 	ubx_port_write(ubx_port_get(src, "out"), &one, 1);
-	sleep_ms(20);
+	/* logged by the thread as it leaves its loop, naming its cycles */
+	wait_log(nd, "shutdown requested after");
 	n = atomic_load(&j->count);
-	sleep_ms(20);
-	CHECK(atomic_load(&j->count) == n); /* no more steps after shutdown */
 	CHECK(pt->state == UBX_STATE_ACTIVE);
 	CHECK_OK(ubx_block_stop(pt));
+	CHECK(atomic_load(&j->count) == n); /* no more steps after shutdown */
 	check_records(j, n, SCHED_RR, prio, 1ull << cpu, "ptrig_with_a_lo");
-	CHECK(tu_log_has(nd, "shutdown requested"));
 
 	j = tu_journal_reset();
 	CHECK_OK(ubx_block_start(pt));
@@ -232,7 +262,7 @@ static void test_free_running(void)
 	wait_records(j, 500);
 	CHECK_OK(ubx_block_stop(pt));
 	n = atomic_load(&j->count);
-	sleep_ms(5);
+	sleep_ms(5);                        /* not a wait: room for a thread left running (a bug) to step */
 	CHECK(atomic_load(&j->count) == n); /* stopped: no more steps */
 	check_records(j, n < PROBE_MAX_RECORDS ? n : PROBE_MAX_RECORDS, SCHED_OTHER, 0, own_cpus(), "pt");
 	CHECK(!tu_log_has(nd, "releases skipped"));
@@ -274,7 +304,7 @@ static void expect_error(int at_init, const char *policy, int prio, int cpu, lon
 			exit(1);
 		}
 	}
-	sleep_ms(5);
+	sleep_ms(5); /* not a wait: room for a thread started anyway (a bug) to step */
 	CHECK(atomic_load(&j->count) == 0);
 	ubx_node_destroy(nd);
 }
