@@ -238,6 +238,51 @@ static void test_no_pose(ubx_node_t *nd)
 		BT_CHECK(cmd[k] == 0.0);
 }
 
+/* One step; reads what it wrote (every output, every step: the rings
+ * hold two, so an unread one would be read a step late). */
+static void tj_step(struct tj_rig *r, double cmd[6], int *done, int *index)
+{
+	BT_OK(ubx_cblock_step(r->tj));
+	BT_CHECK(bt_buffer_read(r->cmd, "double", cmd, 6) == 6);
+	BT_CHECK(bt_buffer_read(r->done, "int", done, 1) == 1);
+	BT_CHECK(bt_buffer_read(r->index, "int", index, 1) == 1);
+}
+
+/* A read of fewer than 7 elements is no pose (a position with the last
+ * orientation, or none, is not a measurement): before any pose the
+ * command stays 0; after a good pose far from the waypoint, short reads
+ * of a position at the waypoint reach nothing (no done, the command still
+ * towards it). */
+static void test_short_pose(ubx_node_t *nd)
+{
+	static const double wp[] = { 1, 0, 0, 0, 0, 0, 1 }, at_wp[] = { 1, 0, 0 };
+	static const double far[] = { 0, 0, 0, 0, 0, 0, 1 };
+	struct tj_rig r = tj_rig(nd, "tj_short", wp, 1);
+	ubx_block_t *msr = bt_partial_buffer(nd, "tj_short_pmsr", "double", 7, 2);
+	double cmd[6];
+	int done, index;
+
+	bt_connect(r.tj, "msr_pos", msr); /* the first iblock, r.msr, stays empty */
+	bt_run(r.tj);
+	bt_buffer_write(msr, "double", at_wp, 3);
+	tj_step(&r, cmd, &done, &index);
+	for (int k = 0; k < 6; k++)
+		BT_CHECK(cmd[k] == 0.0);
+	BT_CHECK(done == 0);
+	bt_buffer_write(msr, "double", far, 7);
+	tj_step(&r, cmd, &done, &index);
+	BT_CHECK(cmd[0] > 0.0 && done == 0);
+	for (int s = 0; s < 3; s++) {
+		bt_buffer_write(msr, "double", at_wp, 3);
+		tj_step(&r, cmd, &done, &index);
+		BT_CHECK(done == 0 && index == 0 && cmd[0] > 0.0);
+	}
+	/* a whole pose there is reached */
+	bt_buffer_write(msr, "double", wp, 7);
+	tj_step(&r, cmd, &done, &index);
+	BT_CHECK(done == 1);
+}
+
 /* A pose that is not finite is no pose: one NaN position (a glitch
  * upstream) must not poison the command, which is integrated from step to
  * step; the generator goes on from the last good pose and, with good poses
@@ -367,6 +412,7 @@ int main(void)
 	test_loop_and_configs(nd);
 	test_config_errors(nd);
 	test_no_pose(nd);
+	test_short_pose(nd);
 	test_nan_pose(nd);
 	test_stale_pose(nd);
 	test_degenerate_waypoints(nd);

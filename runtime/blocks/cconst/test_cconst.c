@@ -44,6 +44,41 @@ static void test_int_default_len(ubx_node_t *nd)
 	BT_CHECK(bt_buffer_read(buf, "int", &out, 1) == 1 && out == -42);
 }
 
+/* While active, value, type_name and data_len are const (the step writes
+ * from value's own storage): a change is refused and the output stays;
+ * after stop the change is taken, at the next start. An unconnected out
+ * is no error. */
+static void test_const_while_active(ubx_node_t *nd)
+{
+	static const double v[] = { 1.0, 2.0 }, w[] = { 3.0, 4.0 };
+	ubx_block_t *c = bt_block(nd, "ubx/cconst", "c_const");
+	ubx_block_t *buf = bt_buffer(nd, "buf_const", "double", 2, 1);
+	ubx_block_t *alone = bt_block(nd, "ubx/cconst", "c_alone");
+	double out[2];
+	long three = 3;
+
+	bt_set_str(c, "type_name", "double");
+	bt_set_int(c, "data_len", 2);
+	bt_set_doubles(c, "value", v, 2);
+	bt_connect(c, "out", buf);
+	bt_run(c);
+	BT_ERR(ubx_config_set(c, "value", w, 2), UBX_ECONFIG_CONST);
+	BT_ERR(ubx_config_set(c, "data_len", &three, 1), UBX_ECONFIG_CONST);
+	BT_CHECK(ubx_config_set(c, "type_name", "int", 4) == UBX_ECONFIG_CONST);
+	BT_OK(ubx_cblock_step(c));
+	BT_CHECK(bt_buffer_read(buf, "double", out, 2) == 2 && out[0] == 1.0 && out[1] == 2.0);
+	BT_OK(ubx_block_stop(c));
+	bt_set_doubles(c, "value", w, 2);
+	BT_OK(ubx_block_start(c));
+	BT_OK(ubx_cblock_step(c));
+	BT_CHECK(bt_buffer_read(buf, "double", out, 2) == 2 && out[0] == 3.0 && out[1] == 4.0);
+
+	bt_set_str(alone, "type_name", "double");
+	bt_set_doubles(alone, "value", v, 1);
+	bt_run(alone);
+	BT_OK(ubx_cblock_step(alone));
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	static const double two[] = { 1, 2 };
@@ -74,6 +109,7 @@ int main(void)
 
 	test_doubles(nd);
 	test_int_default_len(nd);
+	test_const_while_active(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;

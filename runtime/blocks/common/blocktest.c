@@ -117,6 +117,19 @@ ubx_block_t *bt_buffer(ubx_node_t *nd, const char *name, const char *type, long 
 	return b;
 }
 
+ubx_block_t *bt_partial_buffer(ubx_node_t *nd, const char *name, const char *type, long data_len,
+	long buffer_len)
+{
+	ubx_block_t *b = bt_block(nd, "ubx/lfds_cyclic", name);
+
+	bt_set_str(b, "type_name", type);
+	bt_set_int(b, "data_len", data_len);
+	bt_set_int(b, "buffer_len", buffer_len);
+	bt_set_int(b, "allow_partial", 1);
+	bt_run(b);
+	return b;
+}
+
 /* The data descriptor of n elements of `type` at p. */
 static ubx_data_t bt_data(ubx_block_t *buf, const char *type, const void *p, size_t n)
 {

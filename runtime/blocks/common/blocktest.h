@@ -56,6 +56,11 @@ void bt_run(ubx_block_t *b);
 ubx_block_t *bt_buffer(ubx_node_t *nd, const char *name, const char *type, long data_len,
 	long buffer_len);
 
+/* bt_buffer with allow_partial = 1: writes and reads of fewer than
+ * data_len elements pass (what a short read of a port needs). */
+ubx_block_t *bt_partial_buffer(ubx_node_t *nd, const char *name, const char *type, long data_len,
+	long buffer_len);
+
 /* Writes n elements of the buffer's type into it / reads at most n
  * (returns what the iblock's read returned). */
 void bt_buffer_write(ubx_block_t *buf, const char *type, const void *src, size_t n);

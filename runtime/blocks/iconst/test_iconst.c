@@ -37,6 +37,31 @@ static void test_read_through_port(ubx_node_t *nd)
 	}
 }
 
+/* Reads before init and after cleanup bring nothing (not the config's
+ * storage); a reader asking for more than data_len gets data_len; a value
+ * set after init does not change what reads return (a private copy) until
+ * the next init. */
+static void test_reads_off_path(ubx_node_t *nd)
+{
+	static const double v[] = { 0.25, -0.5 }, w[] = { 9.0, 9.0 };
+	ubx_block_t *k = bt_block(nd, "ubx/iconst", "k_off");
+	double out[5] = { 0, 0, 0, 0, 7.0 };
+
+	bt_set_str(k, "type_name", "double");
+	bt_set_int(k, "data_len", 2);
+	bt_set_doubles(k, "value", v, 2);
+	BT_CHECK(bt_buffer_read(k, "double", out, 2) == 0);
+	BT_OK(ubx_block_init(k));
+	BT_CHECK(bt_buffer_read(k, "double", out, 5) == 2);
+	BT_CHECK(out[0] == 0.25 && out[1] == -0.5 && out[2] == 0.0 && out[4] == 7.0);
+	BT_CHECK(ubx_config_set(k, "value", w, 2) == 0);
+	BT_CHECK(bt_buffer_read(k, "double", out, 2) == 2 && out[0] == 0.25 && out[1] == -0.5);
+	BT_OK(ubx_block_cleanup(k));
+	BT_CHECK(bt_buffer_read(k, "double", out, 2) == 0);
+	BT_OK(ubx_block_init(k));
+	BT_CHECK(bt_buffer_read(k, "double", out, 2) == 2 && out[0] == 9.0 && out[1] == 9.0);
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	static const double v[] = { 1, 2, 3 };
@@ -57,6 +82,7 @@ int main(void)
 	ubx_node_t *nd = bt_node(modules);
 
 	test_read_through_port(nd);
+	test_reads_off_path(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;

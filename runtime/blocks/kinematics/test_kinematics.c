@@ -359,6 +359,53 @@ static void test_stale_q(ubx_node_t *nd)
 		BT_CHECK(pose[k] == pose0[k]);
 }
 
+/* Short reads: msr_jntpos of fewer than num_joints elements updates its
+ * first joints, the others keep their held values (planar arm at 90, -90,
+ * 90 deg, then one element 0: link angles 0, -90, 0 deg put the tool at
+ * (1 + 0 + 0.5, 0 - 0.8 + 0), not turned); a cmd_ee_twist of fewer than
+ * 6 elements is no twist: cmd_jntvel is zero (a solve over a half-new
+ * twist would move the arm), a whole one moves it again. */
+static void test_partial_reads(ubx_node_t *nd)
+{
+	static const double qa[] = { PI_2, -PI_2, PI_2 }, zero = 0.0, damping = 0.01;
+	static const double id[] = { 0, 0, 0, 1 }, yaw90[] = { 0, 0, SQRT1_2, SQRT1_2 };
+	static const double half[] = { 0.1, 0.0, 0.0 }, whole[] = { 0.1, 0.0, 0.0, 0.0, 0.0, 0.0 };
+	ubx_block_t *k = bt_block(nd, "ubx/kinematics", "kin_partial");
+	ubx_block_t *pos = bt_partial_buffer(nd, "kin_partial_pos", "double", 3, 2);
+	ubx_block_t *tw = bt_partial_buffer(nd, "kin_partial_tw", "double", 6, 2);
+	ubx_block_t *pose_out = bt_buffer(nd, "kin_partial_pose", "double", 7, 2);
+	ubx_block_t *cmd_out = bt_buffer(nd, "kin_partial_cmd", "double", 3, 1); /* the latest */
+	double pose[7], cmd[3], moved = 0.0;
+
+	bt_set_int(k, "num_joints", 3);
+	bt_set_str(k, "model", urdf_file("planar3.urdf", planar3));
+	bt_set_doubles(k, "damping", &damping, 1);
+	bt_connect(k, "msr_jntpos", pos);
+	bt_connect(k, "cmd_ee_twist", tw);
+	bt_connect(k, "msr_ee_pose", pose_out);
+	bt_connect(k, "cmd_jntvel", cmd_out);
+	bt_run(k);
+	bt_buffer_write(pos, "double", qa, 3);
+	BT_OK(ubx_cblock_step(k));
+	BT_CHECK(bt_buffer_read(pose_out, "double", pose, 7) == 7);
+	check_pose(pose, 0.8, 1.5, 0.0, yaw90, __LINE__);
+	bt_buffer_write(pos, "double", &zero, 1);
+	BT_OK(ubx_cblock_step(k));
+	BT_CHECK(bt_buffer_read(pose_out, "double", pose, 7) == 7);
+	check_pose(pose, 1.5, -0.8, 0.0, id, __LINE__);
+
+	bt_buffer_write(tw, "double", half, 3);
+	BT_OK(ubx_cblock_step(k));
+	BT_CHECK(bt_buffer_read(cmd_out, "double", cmd, 3) == 3);
+	BT_CHECK(cmd[0] == 0.0 && cmd[1] == 0.0 && cmd[2] == 0.0);
+	bt_buffer_write(tw, "double", whole, 6);
+	BT_OK(ubx_cblock_step(k));
+	BT_CHECK(bt_buffer_read(cmd_out, "double", cmd, 3) == 3);
+	for (int i = 0; i < 3; i++)
+		moved += fabs(cmd[i]);
+	BT_CHECK(moved > 0.01);
+}
+
 /* Near and at singularities the damped solve keeps joint speeds bounded:
  * each singular value s of J maps to s / (s^2 + damping^2) <= 1 / (2
  * damping), so |cmd_jntvel| <= |twist| / (2 damping), finite whatever the
@@ -584,6 +631,7 @@ int main(void)
 	test_dls_round_trip(nd);
 	test_non_finite_inputs(nd);
 	test_stale_q(nd);
+	test_partial_reads(nd);
 	test_dls_singular(nd);
 	test_urdf_errors(nd);
 	test_urdf_large(nd);

@@ -99,6 +99,58 @@ static void test_vectors(ubx_node_t *nd)
 	BT_CHECK(bt_buffer_read(out, "double", y, 2) == 0);
 }
 
+/* A read of fewer elements than data_len: y has exactly those elements,
+ * each with its own mul and add (a full-length write would pass the
+ * previous sample's third element on; the wrong index its neighbour's). */
+static void test_partial_read(ubx_node_t *nd)
+{
+	static const double mul[] = { 1.0, 10.0, 100.0 }, add[] = { 0.0, 1.0, 2.0 };
+	static const double x3[] = { 1.0, 4.0, 9.0 }, x2[] = { 16.0, 25.0 };
+	ubx_block_t *m = bt_block(nd, "ubx/math_double", "m_partial");
+	ubx_block_t *in = bt_partial_buffer(nd, "in_partial", "double", 3, 2);
+	ubx_block_t *out = bt_partial_buffer(nd, "out_partial", "double", 3, 2);
+	double y[3] = { 0, 0, 0 };
+
+	bt_set_str(m, "func", "sqrt");
+	bt_set_int(m, "data_len", 3);
+	bt_set_doubles(m, "mul", mul, 3);
+	bt_set_doubles(m, "add", add, 3);
+	bt_connect(m, "x", in);
+	bt_connect(m, "y", out);
+	bt_run(m);
+	bt_buffer_write(in, "double", x3, 3);
+	BT_OK(ubx_cblock_step(m));
+	BT_CHECK(bt_buffer_read(out, "double", y, 3) == 3);
+	BT_CHECK(y[0] == 1.0 && y[1] == 21.0 && y[2] == 302.0);
+	bt_buffer_write(in, "double", x2, 2);
+	BT_OK(ubx_cblock_step(m));
+	y[2] = -1.0;
+	BT_CHECK(bt_buffer_read(out, "double", y, 3) == 2);
+	BT_CHECK(y[0] == 4.0 && y[1] == 51.0 && y[2] == -1.0);
+}
+
+/* Unconnected x (or an empty iblock): nothing is written; an unconnected
+ * y is no error. */
+static void test_unconnected(ubx_node_t *nd)
+{
+	ubx_block_t *m = bt_block(nd, "ubx/math_double", "m_alone");
+	ubx_block_t *out = bt_buffer(nd, "out_alone", "double", 1, 2);
+	ubx_block_t *n = bt_block(nd, "ubx/math_double", "m_no_out");
+	ubx_block_t *in = bt_buffer(nd, "in_no_out", "double", 1, 2);
+	double y, x = 2.0;
+
+	bt_set_str(m, "func", "exp");
+	bt_connect(m, "y", out);
+	bt_run(m);
+	BT_OK(ubx_cblock_step(m));
+	BT_CHECK(bt_buffer_read(out, "double", &y, 1) == 0);
+	bt_set_str(n, "func", "exp");
+	bt_connect(n, "x", in);
+	bt_run(n);
+	bt_buffer_write(in, "double", &x, 1);
+	BT_OK(ubx_cblock_step(n));
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	static const double three[] = { 1, 2, 3 };
@@ -112,7 +164,23 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_int(m, "data_len", 4);
 	bt_set_doubles(m, "mul", three, 3);
 	BT_ERR(ubx_block_init(m), UBX_ECONFIG_LEN);
+	BT_CHECK(bt_log_contains(nd, "config 'mul': 3 values, expected 1 or data_len (4)"));
 	BT_CHECK(m->state == UBX_STATE_PREINIT);
+	bt_set_doubles(m, "mul", three, 1);
+	bt_set_doubles(m, "add", three, 2);
+	BT_ERR(ubx_block_init(m), UBX_ECONFIG_LEN);
+	BT_CHECK(bt_log_contains(nd, "config 'add': 2 values, expected 1 or data_len (4)"));
+	/* a prefix of a name is not that name */
+	bt_set_doubles(m, "add", three, 1);
+	bt_set_str(m, "func", "si");
+	BT_ERR(ubx_block_init(m), UBX_ECONFIG_VALUE);
+	{
+		long zero = 0;
+
+		bt_set_str(m, "func", "sin");
+		BT_CHECK(ubx_config_set(m, "data_len", &zero, 1) != 0 || ubx_block_init(m) != 0);
+		BT_CHECK(m->state == UBX_STATE_PREINIT);
+	}
 }
 
 int main(void)
@@ -121,6 +189,8 @@ int main(void)
 
 	test_known_values(nd);
 	test_vectors(nd);
+	test_partial_read(nd);
+	test_unconnected(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;

@@ -127,6 +127,106 @@ static void test_feedback(ubx_node_t *nd)
 	}
 }
 
+/* A pure I controller with Ki < 0 limited to [-2, 2]: e = -1 drives the
+ * output up, and the integral must stop there too (the condition is the
+ * sign of Ki * e, not of e: with e's, it would wind on to 5 and hold the
+ * output at 2 when e turns). */
+static void test_antiwindup_negative_ki(ubx_node_t *nd)
+{
+	static const double ki = -1.0, hi = 2.0, lo = -2.0, zero = 0.0, one = 1.0, minus = -1.0;
+	struct pid_rig r = pid_rig(nd, "pid_aw_negki", 1);
+	double out;
+
+	bt_set_doubles(r.pid, "Ki", &ki, 1);
+	bt_set_doubles(r.pid, "out_min", &lo, 1);
+	bt_set_doubles(r.pid, "out_max", &hi, 1);
+	bt_run(r.pid);
+	for (int k = 1; k <= 5; k++) {
+		BT_CHECK(pid_cycle(&r, &one, &zero, &out, 1) == 1); /* e = -1 */
+		BT_NEAR(out, k < 2 ? k : 2.0, 0.0);
+	}
+	BT_CHECK(pid_cycle(&r, &minus, &zero, &out, 1) == 1); /* e = 1 */
+	BT_NEAR(out, 1.0, 0.0);
+}
+
+/* Limits per channel: each channel is clamped to its own; a channel with
+ * only out_max set is unlimited below (out_min's default is none, not 0). */
+static void test_channel_limits(ubx_node_t *nd)
+{
+	static const double kp = 1.0, lo[] = { -1.0, -10.0 }, hi[] = { 1.0, 10.0 };
+	static const double zero[] = { 0.0, 0.0 }, up[] = { 5.0, 5.0 }, down[] = { -50.0, -5.0 };
+	struct pid_rig r = pid_rig(nd, "pid_lim", 2);
+	struct pid_rig h = pid_rig(nd, "pid_hi_only", 1);
+	double out[2];
+
+	bt_set_doubles(r.pid, "Kp", &kp, 1);
+	bt_set_doubles(r.pid, "out_min", lo, 2);
+	bt_set_doubles(r.pid, "out_max", hi, 2);
+	bt_run(r.pid);
+	BT_CHECK(pid_cycle(&r, zero, up, out, 2) == 2);
+	BT_CHECK(out[0] == 1.0 && out[1] == 5.0);
+	BT_CHECK(pid_cycle(&r, zero, down, out, 2) == 2);
+	BT_CHECK(out[0] == -1.0 && out[1] == -5.0);
+
+	bt_set_doubles(h.pid, "Kp", &kp, 1);
+	bt_set_doubles(h.pid, "out_max", hi, 1);
+	bt_run(h.pid);
+	BT_CHECK(pid_cycle(&h, zero, down, out, 1) == 1 && out[0] == -50.0);
+	BT_CHECK(pid_cycle(&h, zero, up, out, 1) == 1 && out[0] == 1.0);
+}
+
+/* A read of fewer elements than data_len replaces only the elements it
+ * brought: the others keep their held value (not 0, not stale garbage). */
+static void test_partial_read(ubx_node_t *nd)
+{
+	static const double kp = 1.0, msr[] = { 1.0, 2.0 }, zero[] = { 0.0, 0.0 }, five = 5.0;
+	ubx_block_t *p = bt_block(nd, "ubx/pid", "pid_partial");
+	ubx_block_t *m = bt_partial_buffer(nd, "pid_partial_msr", "double", 2, 4);
+	ubx_block_t *d = bt_partial_buffer(nd, "pid_partial_des", "double", 2, 4);
+	ubx_block_t *o = bt_buffer(nd, "pid_partial_out", "double", 2, 4);
+	double out[2];
+
+	bt_set_int(p, "data_len", 2);
+	bt_set_doubles(p, "Kp", &kp, 1);
+	bt_connect(p, "msr", m);
+	bt_connect(p, "des", d);
+	bt_connect(p, "out", o);
+	bt_run(p);
+	bt_buffer_write(m, "double", msr, 2);
+	bt_buffer_write(d, "double", zero, 2);
+	BT_OK(ubx_cblock_step(p));
+	BT_CHECK(bt_buffer_read(o, "double", out, 2) == 2 && out[0] == -1.0 && out[1] == -2.0);
+	bt_buffer_write(m, "double", &five, 1); /* msr[0] only */
+	BT_OK(ubx_cblock_step(p));
+	BT_CHECK(bt_buffer_read(o, "double", out, 2) == 2);
+	BT_CHECK(out[0] == -5.0 && out[1] == -2.0);
+}
+
+/* Unconnected inputs read as held zeros, an empty iblock the same; an
+ * unconnected output is no error: the block steps. */
+static void test_unconnected(ubx_node_t *nd)
+{
+	static const double kp = 3.0, ki = 1.0;
+	ubx_block_t *p = bt_block(nd, "ubx/pid", "pid_alone");
+	ubx_block_t *empty = bt_buffer(nd, "pid_alone_msr", "double", 1, 1);
+	ubx_block_t *o = bt_buffer(nd, "pid_alone_out", "double", 1, 1);
+	ubx_block_t *q = bt_block(nd, "ubx/pid", "pid_no_out");
+	double out = -1.0;
+
+	bt_set_doubles(p, "Kp", &kp, 1);
+	bt_set_doubles(p, "Ki", &ki, 1);
+	bt_connect(p, "msr", empty);
+	bt_connect(p, "out", o);
+	bt_run(p);
+	for (int k = 0; k < 3; k++) {
+		BT_OK(ubx_cblock_step(p));
+		BT_CHECK(bt_buffer_read(o, "double", &out, 1) == 1 && out == 0.0);
+	}
+	bt_set_doubles(q, "Kp", &kp, 1);
+	bt_run(q);
+	BT_OK(ubx_cblock_step(q));
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	static const double three[] = { 1, 2, 3 }, lo = 1.0, hi = -1.0;
@@ -140,7 +240,31 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_doubles(p, "out_min", &lo, 1);
 	bt_set_doubles(p, "out_max", &hi, 1);
 	BT_ERR(ubx_block_init(p), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config 'out_min': 1, expected <= out_max (-1)"));
 	BT_CHECK(p->state == UBX_STATE_PREINIT);
+	/* per channel: only channel 2's pair is crossed */
+	{
+		static const double los[] = { 0.0, 0.0, 5.0 }, his[] = { 1.0, 1.0, 2.0 };
+
+		bt_set_doubles(p, "out_min", los, 3);
+		bt_set_doubles(p, "out_max", his, 3);
+		BT_ERR(ubx_block_init(p), UBX_ECONFIG_VALUE);
+		BT_CHECK(bt_log_contains(nd, "config 'out_min': at [3]: 5, expected <= out_max[3] (2)"));
+		/* equal limits are allowed: a constant output */
+		bt_set_doubles(p, "out_min", his, 3);
+		BT_OK(ubx_block_init(p));
+		BT_OK(ubx_block_cleanup(p));
+	}
+	/* Ki of the wrong length, and data_len 0 */
+	bt_set_doubles(p, "Ki", three, 2);
+	BT_ERR(ubx_block_init(p), UBX_ECONFIG_LEN);
+	BT_CHECK(bt_log_contains(nd, "config 'Ki': 2 values, expected 1 or data_len (3)"));
+	{
+		long zero = 0;
+
+		BT_CHECK(ubx_config_set(p, "data_len", &zero, 1) != 0 || ubx_block_init(p) != 0);
+		BT_CHECK(p->state == UBX_STATE_PREINIT);
+	}
 }
 
 int main(void)
@@ -149,6 +273,10 @@ int main(void)
 
 	test_known_values(nd);
 	test_antiwindup(nd);
+	test_antiwindup_negative_ki(nd);
+	test_channel_limits(nd);
+	test_partial_read(nd);
+	test_unconnected(nd);
 	test_feedback(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
