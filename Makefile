@@ -12,11 +12,11 @@ DEB_PACKAGES := build-essential cmake ninja-build pkg-config git \
   luajit libluajit-5.1-dev libexpat1-dev chromium rt-tests valgrind can-utils \
   clang libclang-rt-14-dev lua5.1 time util-linux \
   qemu-system-x86 linux-image-amd64 busybox-static systemd dpkg-dev clang-format \
-  stress-ng
+  stress-ng gcovr
 
 .PHONY: setup build build-runtime build-asan build-ts run test test-runtime \
   test-asan test-ts test-shared-schema test-editor test-e2e bench demo clean catalog install package format lint golden \
-  fuzz fuzz-ts stress-test
+  fuzz fuzz-ts stress-test coverage mutation test-mutation-sample
 
 setup:
 	@bash scripts/setup.sh $(DEB_PACKAGES)
@@ -132,6 +132,24 @@ fuzz-ts: build-ts
 stress-test: setup build-runtime
 	@bash scripts/stress-tests.sh $(BUILD)
 
+# Line and branch coverage (gcovr over a --coverage build in build-cov,
+# Vitest's v8 coverage): coverage/summary.txt, checked against the targets
+# (docs/testing.md).
+coverage: setup build-ts
+	@nice -n 10 bash coverage/run.sh
+
+# The mutation runs (Stryker for the TypeScript, mutation/runtime_mutants.py
+# for the runtime's C and Lua): hours on 2 cores, so never part of make
+# test; mutation/report.txt says the scores (docs/testing.md: slices,
+# samples, how to read it).
+mutation: setup build build-ts
+	@nice -n 10 bash mutation/run.sh
+
+# A fixed seeded sample of mutants of every area, a few minutes: fails when
+# its score is below the area's target.
+test-mutation-sample:
+	@nice -n 10 bash mutation/sample.sh
+
 bench: build
 	@bash bench/run.sh $(BUILD)
 
@@ -139,4 +157,4 @@ demo: build
 	@bash scripts/demo.sh $(BUILD) 3
 
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN) shared-schema/dist editor/dist
+	rm -rf $(BUILD) $(BUILD_ASAN) $(ROOT)/build-cov $(ROOT)/build-mut shared-schema/dist editor/dist

@@ -12,5 +12,7 @@ export default defineConfig({
   preview: { port: 5173, strictPort: true, host: '127.0.0.1' },
   // One bundle: React Flow, Zod and the Lua VM's glue (wasmoon-lua5.1, with lodash) are most of it (about 260 kB gzip).
   build: { outDir: 'dist', emptyOutDir: true, chunkSizeWarningLimit: 900 },
-  test: { include: ['src/**/*.test.ts', 'src/**/*.test.tsx', '*.test.ts'] },
+  // root: this folder, also when Vitest is started from elsewhere (Stryker
+  // runs from the repository root: mutation/stryker/).
+  test: { root: here, include: ['src/**/*.test.ts', 'src/**/*.test.tsx', '*.test.ts'] },
 });

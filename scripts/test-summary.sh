@@ -37,6 +37,8 @@ for log in "$logs"/*.log; do
     skipped=$(num skipped "$tail")
     line="$(num passed "$tail") passed, $(num failed "$tail") failed, $skipped skipped"
     grep -E '^ +- +[0-9]+ ' <<<"$text" | sed 's/^ */    skipped: /'
+  elif grep -q '^mutation sample:' <<<"$text"; then # mutation/sample.sh
+    line=$(grep '^mutation sample:' <<<"$text" | tail -1 | sed 's/^mutation sample: //')
   else
     line="ran"
   fi

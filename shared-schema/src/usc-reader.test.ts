@@ -90,10 +90,18 @@ return bd.system {
     expect(await firstError({ 'system.usc': 'local x = 0\nwhile true do x = x + 1 end' }, { maxSteps: 100_000 })).toMatch(
       /^system\.usc:2: step limit exceeded \(100000 instructions\)$/,
     );
-    expect(await firstError({ 'system.usc': 'local t = {}\nfor i = 1, 1e9 do t[i] = string.rep("x", 1000) .. i end' }, { maxMemory: 8 * 1024 * 1024 })).toMatch(
-      /^system\.usc:1: memory limit exceeded/,
-    );
-  });
+    expect(
+      await firstError(
+        { 'system.usc': 'local t = {}\nfor i = 1, 1e9 do t[i] = string.rep("x", 1000) .. i end' },
+        {
+          maxMemory: 8 * 1024 * 1024,
+          // The memory limit is what this checks: on a loaded machine (or
+          // under a mutation run's instrumentation) 10 s may come first.
+          maxTime: 120_000,
+        },
+      ),
+    ).toMatch(/^system\.usc:1: memory limit exceeded/);
+  }, 150_000);
 
   it('gives utils.deepcopy and keeps copied systems systems', async () => {
     const r = await read({

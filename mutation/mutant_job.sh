@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# mutant_job.sh FILE MUTANT BUILD LIMIT TEST...: inside in_overlay.sh,
+# puts the mutated copy MUTANT in place of FILE, builds BUILD (ninja makes
+# only what depends on FILE) and runs the tests one by one (the order
+# given: fastest first), each with LIMIT seconds, stopping at the first
+# that fails. Exit: 0 survived, 1 killed, 2 timed out, 3 build failed.
+set -uo pipefail
+file=$1 mutant=$2 build=$3 limit=$4
+shift 4
+cp "$mutant" "$file"
+if ! out=$(cmake --build "$build" -j 1 2>&1); then
+  echo "build failed: $(grep -m1 -E 'error' <<<"$out")"
+  exit 3
+fi
+for t in "$@"; do
+  out=$(cd "$build" && timeout -k 5 "$((limit + 10))" ctest -R "^$t\$" --timeout "$limit" 2>&1)
+  rc=$?
+  if [ $rc -eq 124 ] || [ $rc -eq 137 ] || grep -q '\*\*\*Timeout' <<<"$out"; then
+    echo "timeout: $t"
+    exit 2
+  fi
+  if [ $rc -ne 0 ] || ! grep -q '100% tests passed' <<<"$out"; then
+    echo "killed by: $t"
+    exit 1
+  fi
+done
+echo "survived: ${*}"
+exit 0

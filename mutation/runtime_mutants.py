@@ -1,0 +1,281 @@
+#!/usr/bin/env python3
+"""Mutation testing of the runtime's C and Lua (runtime/src, runtime/blocks,
+runtime/lua) with the operators of operators.py, one mutant at a time.
+
+Each mutant runs in a mount namespace (in_overlay.sh) over a snapshot of
+the work tree and its build folder: the mutated file is written there, the
+build folder is rebuilt incrementally and the tests that cover the mutated
+line run, fastest first, until one fails. Which tests: for C, the coverage
+map of coverage_map.py (the tests that ran the line; for a line gcov does
+not count, such as a block's config table, the tests that ran the file);
+without a map, or for Lua, the tests of the area's rule (AREA_TESTS).
+Results go to build-mut/results/AREA.jsonl, one line per mutant, so a run
+can be split in slices and resumed; `report` summarises them.
+
+  runtime_mutants.py run AREA [--sample N] [--seed S] [--slice K/M]
+                     [--build DIR] [--map FILE] [--results FILE]
+  runtime_mutants.py report [--results FILE...] [--out FILE]
+  runtime_mutants.py list AREA"""
+import argparse
+import glob
+import json
+import os
+import random
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(__file__))
+from operators import mutants_of  # noqa: E402
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+HERE = os.path.join(ROOT, "mutation")
+MUT = os.path.join(ROOT, "build-mut")
+TARGETS = {"src": 75.0, "blocks": 75.0, "lua": None}
+EQUIVALENT = os.path.join(HERE, "equivalent.txt")
+# Tests never run for a mutant: the qemu guest runs its own build, the
+# packaging tests install and package the whole runtime (minutes each).
+NEVER = re.compile(r"^(robot_can_qemu|packaging_.*|lua51_.*)$")
+
+
+def area_files(area):
+    if area == "src":
+        files = glob.glob(os.path.join(ROOT, "runtime/src/*.c"))
+        files = [f for f in files if not re.search(r"/(test_[^/]*|testutil|bench_[^/]*|ffi_layout)\.c$", f)]
+    elif area == "blocks":
+        files = glob.glob(os.path.join(ROOT, "runtime/blocks/*/*.c"))
+        files = [f for f in files if not re.search(r"/(test_[^/]*|blocktest|fuzz_[^/]*)\.c$", f)]
+    elif area == "lua":
+        files = glob.glob(os.path.join(ROOT, "runtime/lua/*.lua")) + glob.glob(os.path.join(ROOT, "runtime/lua/*/*.lua"))
+        files = [f for f in files if "/tests/" not in f]
+    else:
+        raise SystemExit(f"runtime_mutants: unknown area {area!r} (src, blocks or lua)")
+    return sorted(os.path.relpath(f, ROOT) for f in files)
+
+
+def area_tests(area, file, all_tests):
+    """The tests of the area's rule (no coverage map, or Lua): a block's own
+    tests (the CMake folder it is in), the core's unit tests, or every test
+    that runs the Lua layer (all but the C unit tests)."""
+    if area == "blocks":
+        d = os.path.dirname(file)
+        cm = open(os.path.join(ROOT, d, "CMakeLists.txt")).read() if os.path.exists(os.path.join(ROOT, d, "CMakeLists.txt")) else ""
+        own = set(re.findall(r"(?:ubx_add_c_test|add_test)\(\s*(?:NAME\s+)?(\w+)", cm))
+        return [t for t in all_tests if t in own]
+    if area == "src":
+        core = {os.path.basename(f)[:-2] for f in glob.glob(os.path.join(ROOT, "runtime/src/test_*.c"))}
+        return [t for t in all_tests if t in core]
+    c_units = {os.path.basename(f)[:-2] for f in glob.glob(os.path.join(ROOT, "runtime/**/test_*.c"), recursive=True)}
+    return [t for t in all_tests if t not in c_units]
+
+
+def load_equivalent():
+    """id -> (line text, reason) from equivalent.txt: ID<TAB>TEXT<TAB>REASON."""
+    out = {}
+    if os.path.exists(EQUIVALENT):
+        for line in open(EQUIVALENT):
+            if line.strip() and not line.startswith("#"):
+                mid, text, reason = line.rstrip("\n").split("\t", 2)
+                out[mid] = (text, reason)
+    return out
+
+
+def mutants(area):
+    equivalent, out = load_equivalent(), []
+    for f in area_files(area):
+        text = open(os.path.join(ROOT, f)).read()
+        lines = text.splitlines()
+        for m in mutants_of(f, text):
+            eq = equivalent.get(m.id)
+            if eq and eq[0] == lines[m.line - 1].strip():
+                continue  # equivalent, with its reason in equivalent.txt
+            out.append(m)
+    return out
+
+
+def select(area, all_mutants, sample, seed, slice_):
+    chosen = all_mutants
+    if sample:
+        chosen = random.Random(seed).sample(all_mutants, min(sample, len(all_mutants)))
+        chosen.sort(key=lambda m: (m.file, m.line, m.col, m.op))
+    if slice_:
+        k, n = (int(x) for x in slice_.split("/"))
+        chosen = [m for i, m in enumerate(chosen) if i % n == k - 1]
+    return chosen
+
+
+def snapshot(build):
+    """A copy of the work tree's sources and of the build folder, the lower
+    layer of every mutant's overlay: edits made in the work tree while a
+    run goes on do not reach it."""
+    # Outside the work tree: overlayfs refuses a layer inside another.
+    snap = tempfile.mkdtemp(prefix="ubx-mutation-snap.")
+    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"], cwd=ROOT, check=True,
+                           capture_output=True).stdout.split(b"\0")
+    tar = subprocess.Popen(["tar", "-C", ROOT, "--null", "--ignore-failed-read", "-T", "-", "-cf", "-"],
+                           stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    untar = subprocess.Popen(["tar", "-C", snap, "-xf", "-"], stdin=tar.stdout)
+    tar.stdin.write(b"\0".join(f for f in files if f))
+    tar.stdin.close()
+    tar.stdout.close()
+    untar.wait()
+    tar.wait()
+    rel = os.path.relpath(build, ROOT)
+    subprocess.run(["cp", "-a", build, os.path.join(snap, rel)], check=True)
+    return snap
+
+
+def ctest_names(build):
+    out = subprocess.run(["ctest", "--show-only=json-v1"], cwd=build, check=True, capture_output=True, text=True)
+    return [t["name"] for t in json.loads(out.stdout)["tests"] if not NEVER.match(t["name"])]
+
+
+def tests_for(area, m, cov, all_tests):
+    if cov and area != "lua":
+        per_line = cov["lines"].get(m.file, {}).get(str(m.line))
+        if per_line is None and m.line not in set(cov.get("counted", {}).get(m.file, ())):
+            per_line = cov["files"].get(m.file, [])
+        chosen = [t for t in (per_line or []) if t in all_tests]
+    else:
+        chosen = area_tests(area, m.file, all_tests)
+    times = cov["tests"] if cov else {}
+    return sorted(chosen, key=lambda t: (times.get(t, 10.0), t))
+
+
+def run_mutant(m, tests, build, snap, times):
+    lines = open(os.path.join(ROOT, m.file)).read().splitlines(keepends=True)
+    with tempfile.NamedTemporaryFile("w", suffix=os.path.splitext(m.file)[1], delete=False) as f:
+        f.writelines(m.apply(lines))
+        mutant_path = f.name
+    limit = int(max(20, 3 * max([times.get(t, 10.0) for t in tests] or [10.0])))
+    budget = 600 + sum(limit + 15 for _ in tests)
+    cmd = ["unshare", "--mount", "--pid", "--fork", "--kill-child", "--propagation", "private",
+           "bash", os.path.join(HERE, "in_overlay.sh"), ROOT, snap,
+           "bash", os.path.join(HERE, "mutant_job.sh"), m.file, mutant_path, build, str(limit)] + tests
+    start = time.monotonic()
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        out, _ = p.communicate(timeout=budget)
+        status = {0: "survived", 1: "killed", 2: "timeout", 3: "build-error"}.get(p.returncode, "error")
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, 9)
+        out, _ = p.communicate()
+        status = "timeout"
+    os.unlink(mutant_path)
+    return status, out.strip().splitlines()[-1:] if out.strip() else [], time.monotonic() - start
+
+
+def cmd_run(a):
+    build = os.path.abspath(a.build)
+    results = a.results or os.path.join(MUT, "results", f"{a.area}.jsonl")
+    os.makedirs(os.path.dirname(results), exist_ok=True)
+    done = set()
+    if os.path.exists(results):
+        done = {json.loads(line)["id"] for line in open(results) if line.strip()}
+    cov = json.load(open(a.map)) if a.map != "none" and os.path.exists(a.map) else None
+    if a.map != "none" and not cov:
+        print(f"runtime_mutants: no coverage map at {a.map}: the area's test rule selects", file=sys.stderr)
+    all_tests = ctest_names(build)
+    todo = [m for m in select(a.area, mutants(a.area), a.sample, a.seed, a.slice) if m.id not in done]
+    print(f"runtime_mutants: {a.area}: {len(todo)} mutants to run ({len(done)} already in {os.path.relpath(results, ROOT)})",
+          flush=True)
+    if not todo:
+        return 0
+    snap = snapshot(build)
+    started = time.monotonic()
+    try:
+        run_all(a, todo, cov, all_tests, build, snap, results)
+    finally:
+        shutil.rmtree(snap, ignore_errors=True)
+    print(f"runtime_mutants: {a.area}: {len(todo)} mutants in {time.monotonic() - started:.0f} s")
+    return 0
+
+
+def run_all(a, todo, cov, all_tests, build, snap, results):
+    with open(results, "a") as out:
+        for i, m in enumerate(todo, 1):
+            tests = tests_for(a.area, m, cov, all_tests)
+            if not tests:
+                status, detail, took = "no-coverage", [], 0.0
+            else:
+                status, detail, took = run_mutant(m, tests, build, snap, cov["tests"] if cov else {})
+            rec = {"id": m.id, "file": m.file, "line": m.line, "op": m.op, "old": m.old, "new": m.new,
+                   "status": status, "detail": detail, "tests": len(tests), "seconds": round(took, 1)}
+            out.write(json.dumps(rec) + "\n")
+            out.flush()
+            print(f"[{i}/{len(todo)}] {status:11} {m.id} {m.old.strip()!r} -> {m.new.strip()!r} ({took:.0f} s)", flush=True)
+
+
+def score(recs):
+    counted = [r for r in recs if r["status"] in ("killed", "timeout", "survived", "no-coverage")]
+    detected = sum(r["status"] in ("killed", "timeout") for r in counted)
+    return (100.0 * detected / len(counted) if counted else 0.0), detected, len(counted)
+
+
+def cmd_report(a):
+    paths = a.results or sorted(glob.glob(os.path.join(MUT, "results", "*.jsonl")))
+    lines = []
+    summary = {}
+    for path in paths:
+        area = os.path.basename(path).split(".")[0]
+        recs = [json.loads(line) for line in open(path) if line.strip()]
+        s, detected, n = score(recs)
+        counts = {k: sum(r["status"] == k for r in recs)
+                  for k in ("killed", "timeout", "survived", "no-coverage", "build-error", "error")}
+        target = TARGETS.get(area)
+        verdict = "" if target is None else f"  target >= {target:.0f} %: {'met' if s >= target else 'MISSED'}"
+        total = len(mutants(area)) if area in TARGETS else 0
+        lines.append(f"runtime/{area}: score {s:.1f} % ({detected}/{n} detected; {len(recs)} of {total} mutants run)"
+                     f"{verdict}")
+        lines.append("    " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+        lines.append(f"    {sum(r['seconds'] for r in recs):.0f} s of mutant runs")
+        for r in recs:
+            if r["status"] in ("survived", "no-coverage"):
+                lines.append(f"    {r['status']}: {r['file']}:{r['line']} {r['op']} {r['old'].strip()!r} -> {r['new'].strip()!r}")
+        summary[area] = {"score": round(s, 2), "detected": detected, "counted": n, "run": len(recs),
+                         "mutants": total, "counts": counts, "target": target,
+                         "met": None if target is None else s >= target}
+    text = "\n".join(lines) + "\n"
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write(text)
+        with open(os.path.splitext(a.out)[0] + ".json", "w") as f:
+            json.dump(summary, f, indent=2, sort_keys=True)
+            f.write("\n")
+    print(text, end="")
+    missed = [k for k, v in summary.items() if v["met"] is False]
+    return 1 if (a.fail_below and missed) else 0
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("area")
+    r.add_argument("--sample", type=int, default=0)
+    r.add_argument("--seed", type=int, default=13)
+    r.add_argument("--slice")
+    r.add_argument("--build", default=os.path.join(ROOT, "build"))
+    r.add_argument("--map", default=os.path.join(ROOT, "build-cov", "mutation-map.json"))
+    r.add_argument("--results")
+    rep = sub.add_parser("report")
+    rep.add_argument("--results", nargs="*")
+    rep.add_argument("--out")
+    rep.add_argument("--fail-below", action="store_true")
+    ls = sub.add_parser("list")
+    ls.add_argument("area")
+    a = p.parse_args()
+    if a.cmd == "run":
+        return cmd_run(a)
+    if a.cmd == "report":
+        return cmd_report(a)
+    for m in mutants(a.area):
+        print(f"{m.id}\t{m.old.strip()!r} -> {m.new.strip()!r}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

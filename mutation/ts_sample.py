@@ -1,0 +1,39 @@
+#!/usr/bin/env python3
+"""A seeded random sample of code lines of a TypeScript area, as Stryker's
+--mutate ranges (file:LINE-LINE, comma-separated): the CI sample
+(sample.sh) tests the mutants Stryker makes on those lines. Lines that are
+blank, comments, imports or type declarations are not drawn (Stryker makes
+no mutant there).
+  ts_sample.py AREA N SEED"""
+import glob
+import os
+import random
+import re
+import sys
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+AREAS = {"shared-schema": "shared-schema/src", "editor-store": "editor/src/store"}
+SKIP = re.compile(r"^\s*($|//|/\*|\*|import |export (type|interface) |type |interface |[}\])]+[;,]?$)")
+
+
+def code_lines(area):
+    out = []
+    for path in sorted(glob.glob(os.path.join(ROOT, AREAS[area], "**", "*.ts"), recursive=True)):
+        if path.endswith(".test.ts") or path.endswith(".lua.ts"):
+            continue
+        rel = os.path.relpath(path, ROOT)
+        for no, line in enumerate(open(path), 1):
+            if not SKIP.match(line):
+                out.append((rel, no))
+    return out
+
+
+def main():
+    area, n, seed = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+    lines = code_lines(area)
+    chosen = sorted(random.Random(seed).sample(lines, min(n, len(lines))))
+    print(",".join(f"{f}:{ln}-{ln}" for f, ln in chosen))
+
+
+if __name__ == "__main__":
+    main()
