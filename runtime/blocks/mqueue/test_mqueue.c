@@ -168,6 +168,46 @@ static void test_blocking(ubx_node_t *nd)
 	BT_OK(ubx_block_cleanup(w));
 }
 
+/* One write is one message of what was written: a write of fewer than
+ * data_len elements gives a message of those (the reader gets 2, not 3
+ * with a stale third), a longer one is cut at data_len; a write of another
+ * type is dropped and counted; the counts are per run (a restart that
+ * drops nothing reports nothing). */
+static void test_lengths_and_drops(ubx_node_t *nd)
+{
+	static const double four[] = { 1.0, 2.0, 3.0, 4.0 }, two[] = { 7.0, 8.0 };
+	char id[32];
+	ubx_block_t *w, *r;
+	double out[4] = { 0, 0, -1.0, -1.0 };
+	int i = 5;
+
+	snprintf(id, sizeof(id), "len%d", (int)getpid());
+	w = mq_block(nd, "mq_len_w", id, "double", 3, 4, 1);
+	r = mq_block(nd, "mq_len_r", id, "double", 3, 4, 0);
+	bt_run(w);
+	bt_run(r);
+	bt_buffer_write(w, "double", four, 3);
+	bt_buffer_write(w, "double", two, 2);
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 3 && out[2] == 3.0);
+	out[2] = -1.0;
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 2);
+	BT_CHECK(out[0] == 7.0 && out[1] == 8.0 && out[2] == -1.0);
+	bt_buffer_write(w, "double", four, 4);
+	BT_CHECK(bt_buffer_read(r, "double", out, 4) == 3 && out[2] == 3.0 && out[3] == -1.0);
+	bt_buffer_write(w, "int", &i, 1);
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 0);
+	BT_OK(ubx_block_stop(w));
+	BT_CHECK(bt_log_contains(nd, "1 writes dropped, 0 reads failed"));
+	BT_OK(ubx_block_start(w));
+	bt_buffer_write(w, "double", two, 2);
+	BT_CHECK(bt_buffer_read(r, "double", out, 3) == 2);
+	BT_OK(ubx_block_stop(w));
+	BT_CHECK(!bt_log_contains(nd, "writes dropped"));
+	BT_OK(ubx_block_stop(r));
+	BT_OK(ubx_block_cleanup(r));
+	BT_OK(ubx_block_cleanup(w));
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	ubx_block_t *b = bt_block(nd, "ubx/mqueue", "mq_err");
@@ -180,7 +220,16 @@ static void test_config_errors(ubx_node_t *nd)
 	bt_set_str(b, "type_name", "double");
 	bt_set_int(b, "blocking", 2);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config 'blocking': 2, expected 0..1"));
 	bt_set_int(b, "blocking", 0);
+	bt_set_int(b, "unlink", 3);
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config 'unlink': 3, expected 0..1"));
+	bt_set_int(b, "unlink", 1);
+	bt_set_int(b, "data_len", 0);
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config 'data_len': 0, expected >= 1"));
+	bt_set_int(b, "data_len", 1);
 	bt_set_int(b, "buffer_len", 1L << 40); /* beyond any queue limit */
 	BT_ERR(ubx_block_init(b), UBX_ESYSTEM);
 	BT_CHECK(bt_log_contains(nd, "mq_open /ubx:double:1:rt"));
@@ -203,6 +252,7 @@ int main(void)
 	test_round_trip(nd);
 	test_struct(nd);
 	test_blocking(nd);
+	test_lengths_and_drops(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;

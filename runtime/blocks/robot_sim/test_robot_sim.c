@@ -171,6 +171,59 @@ static void test_extreme_dt(ubx_node_t *nd)
 	BT_CHECK(pos == 2e6 && vel == 0.0);
 }
 
+/* Per-joint limits: each joint meets its own (max_jntvel 0.1 and 1,
+ * limits [0, 0.05] and [-1, 1]; dt 0.1). A short cmd_jntvel read replaces
+ * only the joints it brought: joint 1 keeps its command (2 joints, then
+ * one element). An unconnected cmd_jntvel leaves the robot at rest. */
+static void test_per_joint_and_partial(ubx_node_t *nd)
+{
+	static const double vmax[] = { 0.1, 1.0 }, lo[] = { 0.0, -1.0 }, hi[] = { 0.05, 1.0 }, dt = 0.1;
+	static const double cmd[] = { 0.5, 0.5 }, one = -0.2, init[] = { 0.01, 0.0 };
+	struct sim_rig r = sim_rig(nd, "sim_joints", 2);
+	ubx_block_t *p = bt_block(nd, "ubx/robot_sim", "sim_partial");
+	ubx_block_t *pcmd = bt_partial_buffer(nd, "sim_partial_cmd", "double", 2, 2);
+	ubx_block_t *ppos = bt_buffer(nd, "sim_partial_pos", "double", 2, 1);
+	ubx_block_t *alone = bt_block(nd, "ubx/robot_sim", "sim_alone");
+	ubx_block_t *apos = bt_buffer(nd, "sim_alone_pos", "double", 1, 1);
+	double pos[2], vel[2];
+	int st[2];
+
+	bt_set_doubles(r.sim, "max_jntvel", vmax, 2);
+	bt_set_doubles(r.sim, "pos_limits_lower", lo, 2);
+	bt_set_doubles(r.sim, "pos_limits_upper", hi, 2);
+	bt_set_doubles(r.sim, "init_jntpos", init, 2);
+	bt_set_doubles(r.sim, "dt", &dt, 1);
+	bt_run(r.sim);
+	sim_cycle(&r, cmd, pos, vel, st, 2);
+	BT_NEAR(pos[0], 0.02, 1e-12); /* clamped to 0.1: +0.01 */
+	BT_NEAR(pos[1], 0.05, 1e-12); /* within 1: +0.05 */
+	BT_CHECK(st[0] == 4 && st[1] == 0);
+	for (int k = 0; k < 3; k++)
+		sim_cycle(&r, cmd, pos, vel, st, 2);
+	BT_NEAR(pos[0], 0.05, 1e-12); /* its own upper limit */
+	BT_NEAR(pos[1], 0.2, 1e-12);
+	BT_CHECK(st[0] == 3 && st[1] == 0);
+
+	bt_set_int(p, "num_joints", 2);
+	bt_set_doubles(p, "dt", &dt, 1);
+	bt_connect(p, "cmd_jntvel", pcmd);
+	bt_connect(p, "msr_jntpos", ppos);
+	bt_run(p);
+	bt_buffer_write(pcmd, "double", cmd, 2);
+	BT_OK(ubx_cblock_step(p));
+	bt_buffer_write(pcmd, "double", &one, 1);
+	BT_OK(ubx_cblock_step(p));
+	BT_CHECK(bt_buffer_read(ppos, "double", pos, 2) == 2);
+	BT_NEAR(pos[0], 0.05 - 0.02, 1e-12);
+	BT_NEAR(pos[1], 0.05 + 0.05, 1e-12);
+
+	bt_set_int(alone, "num_joints", 1);
+	bt_connect(alone, "msr_jntpos", apos);
+	bt_run(alone);
+	BT_OK(ubx_cblock_step(alone));
+	BT_CHECK(bt_buffer_read(apos, "double", pos, 1) == 1 && pos[0] == 0.0);
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	static const double two[] = { 1.0, 2.0 }, lo = 0.0, hi = 1.0, out = 1.5, neg = -1.0, good_dt = 0.001;
@@ -199,6 +252,26 @@ static void test_config_errors(ubx_node_t *nd)
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
 	BT_CHECK(bt_log_contains(nd, "config 'timeout_ms': -5, expected >= 0"));
 	BT_CHECK(b->state == UBX_STATE_PREINIT);
+	bt_set_int(b, "timeout_ms", 100);
+	bt_set_doubles(b, "max_jntvel", &neg, 1);
+	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config 'max_jntvel': -1, expected >= 0"));
+	/* per joint: the joint named, from 1 */
+	{
+		static const double vm[] = { 1.0, 1.0, -2.0 }, los[] = { 0.0, 0.5, 0.0 }, his[] = { 1.0, 0.25, 1.0 };
+
+		bt_set_doubles(b, "max_jntvel", vm, 3);
+		BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+		BT_CHECK(bt_log_contains(nd, "config 'max_jntvel': at [3]: -2, expected >= 0"));
+		bt_set_doubles(b, "max_jntvel", vm, 1);
+		bt_set_doubles(b, "pos_limits_lower", los, 3);
+		bt_set_doubles(b, "pos_limits_upper", his, 3);
+		/* crossed limits hold no position: init_jntpos's check (declared
+		 * first) is the one that names joint 2 */
+		BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
+		BT_CHECK(bt_log_contains(nd, "config 'init_jntpos': 0, expected >= pos_limits_lower[2] (0.5)"));
+	}
+	BT_CHECK(b->state == UBX_STATE_PREINIT);
 }
 
 int main(void)
@@ -209,6 +282,7 @@ int main(void)
 	test_clamping(nd);
 	test_no_hold(nd);
 	test_extreme_dt(nd);
+	test_per_joint_and_partial(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);
 	return 0;
