@@ -234,6 +234,18 @@ static void test_config_errors(ubx_node_t *nd)
 	BT_ERR(ubx_block_init(b), UBX_ESYSTEM);
 	BT_CHECK(bt_log_contains(nd, "mq_open /ubx:double:1:rt"));
 	BT_CHECK(b->state == UBX_STATE_PREINIT);
+	/* the failed init left no queue behind, and a good one after it works */
+	{
+		char file[128];
+
+		snprintf(file, sizeof(file), "/dev/mqueue/ubx:double:1:%s", rt_id);
+		BT_CHECK(access(file, F_OK) != 0);
+		bt_set_int(b, "buffer_len", 2);
+		BT_OK(ubx_block_init(b));
+		BT_CHECK(access(file, F_OK) == 0);
+		BT_OK(ubx_block_cleanup(b));
+		BT_CHECK(access(file, F_OK) != 0);
+	}
 }
 
 int main(void)

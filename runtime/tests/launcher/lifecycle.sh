@@ -25,14 +25,11 @@ start_bg() {
   wait_for "$plant_q" || { kill -KILL "$BG" 2>/dev/null; fail "no queue $plant_q; stderr: $(cat "$TMP/bg.err")"; }
 }
 
+has_data() { [ "$(qsize "$plant_q")" -gt 0 ]; }
+
 # Waits until the queue has messages (a running ptrig writes them).
 wait_data() {
-  local i
-  for i in $(seq 1 200); do
-    [ "$(qsize "$plant_q")" -gt 0 ] && return 0
-    sleep 0.05
-  done
-  fail "$1: no data in $plant_q"
+  wait_until 60 has_data || fail "$1: no data in $plant_q"
 }
 
 stop_bg() {

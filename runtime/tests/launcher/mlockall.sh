@@ -6,7 +6,7 @@
 . "$(dirname "$0")/lib.sh"
 set -e
 sys="$EXAMPLES/pid/system.usc"
-"$LAUNCH" -mlockall -c "$sys" -t 10 >"$TMP/out" 2>"$TMP/err" &
+"$LAUNCH" -mlockall -c "$sys" >"$TMP/out" 2>"$TMP/err" & # runs until the SIGTERM below
 bg=$!
 wait_for "/dev/mqueue/ubx:double:1:plant.out" || fail "the system did not start: $(cat "$TMP/err")"
 locked="$(awk '/^VmLck:/ {print $2}' "/proc/$bg/status")"
