@@ -283,6 +283,46 @@ static void test_short_pose(ubx_node_t *nd)
 	BT_CHECK(done == 1);
 }
 
+/* One step of a fresh generator (waypoint wp, tolerance tol and
+ * rot_tolerance rtol, 0: the defaults) at pose; whether it was done. */
+static int tj_reached(ubx_node_t *nd, const char *name, const double wp[7], double tol, double rtol,
+	const double pose[7])
+{
+	struct tj_rig r = tj_rig(nd, name, wp, 1);
+	double cmd[6];
+	int done, index;
+
+	if (tol > 0)
+		bt_set_doubles(r.tj, "tolerance", &tol, 1);
+	if (rtol > 0)
+		bt_set_doubles(r.tj, "rot_tolerance", &rtol, 1);
+	bt_run(r.tj);
+	bt_buffer_write(r.msr, "double", pose, 7);
+	tj_step(&r, cmd, &done, &index);
+	return done;
+}
+
+/* tolerance and rot_tolerance decide what is reached, each on its own
+ * part of the pose, both limits inclusive: 0.25 m off (exact in binary) is
+ * reached at tolerance 0.25, not at 0.2 or the default 0.001; 0.1 rad off
+ * about z is reached at rot_tolerance 0.2, not at the default 0.01, nor
+ * by a large tolerance (the angle is not a distance). */
+static void test_tolerances(ubx_node_t *nd)
+{
+	static const double wp[] = { 0.5, 0, 0, 0, 0, 0, 1 }, off[] = { 0.25, 0, 0, 0, 0, 0, 1 };
+	double turned[7] = { 0.5, 0, 0, 0, 0, 0, 0 };
+
+	turned[5] = sin(0.05); /* 0.1 rad about z */
+	turned[6] = cos(0.05);
+	BT_CHECK(tj_reached(nd, "tj_tol_at", wp, 0.25, 0, off) == 1);
+	BT_CHECK(tj_reached(nd, "tj_tol_below", wp, 0.2, 0, off) == 0);
+	BT_CHECK(tj_reached(nd, "tj_tol_default", wp, 0, 0, off) == 0);
+	BT_CHECK(tj_reached(nd, "tj_rtol_wide", wp, 0, 0.2, turned) == 1);
+	BT_CHECK(tj_reached(nd, "tj_rtol_default", wp, 0, 0, turned) == 0);
+	BT_CHECK(tj_reached(nd, "tj_rtol_not_tol", wp, 0.5, 0, turned) == 0);
+	BT_CHECK(tj_reached(nd, "tj_tol_not_rtol", wp, 0, 0.5, off) == 0);
+}
+
 /* A pose that is not finite is no pose: one NaN position (a glitch
  * upstream) must not poison the command, which is integrated from step to
  * step; the generator goes on from the last good pose and, with good poses
@@ -413,6 +453,7 @@ int main(void)
 	test_config_errors(nd);
 	test_no_pose(nd);
 	test_short_pose(nd);
+	test_tolerances(nd);
 	test_nan_pose(nd);
 	test_stale_pose(nd);
 	test_degenerate_waypoints(nd);

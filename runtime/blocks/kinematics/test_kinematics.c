@@ -406,6 +406,32 @@ static void test_partial_reads(ubx_node_t *nd)
 	BT_CHECK(moved > 0.01);
 }
 
+/* damping: below 0 refused with the declared message; its value is the
+ * one used: at q = (0.3, 0.6, 0.4) on the planar arm the same twist
+ * gives slower joints with 10 times the damping (|J^T (J J^T + l^2)^-1 v|
+ * falls with l), not the same speeds. */
+static void test_damping(ubx_node_t *nd)
+{
+	static const double q[] = { 0.3, 0.6, 0.4 }, tw[] = { 0.1, 0.05, 0, 0, 0, 0.2 }, neg = -0.5;
+	const char *model = urdf_file("planar3.urdf", planar3);
+	struct kin_rig lo = kin_rig(nd, "damp_lo", 3, model, NULL, NULL, 0.01);
+	struct kin_rig hi = kin_rig(nd, "damp_hi", 3, model, NULL, NULL, 0.5);
+	struct kin_rig bad = kin_block(nd, "damp_bad", 3, model, NULL, NULL);
+	double cmd_lo[3], cmd_hi[3], n_lo = 0, n_hi = 0;
+
+	kin_eval(&lo, q, NULL, tw, NULL, NULL, cmd_lo);
+	kin_eval(&hi, q, NULL, tw, NULL, NULL, cmd_hi);
+	for (int i = 0; i < 3; i++) {
+		n_lo += cmd_lo[i] * cmd_lo[i];
+		n_hi += cmd_hi[i] * cmd_hi[i];
+	}
+	BT_CHECK(n_hi < 0.9 * n_lo);
+	bt_set_doubles(bad.kin, "damping", &neg, 1);
+	BT_ERR(ubx_block_init(bad.kin), UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "config 'damping': -0.5, expected >= 0"));
+	BT_CHECK(bad.kin->state == UBX_STATE_PREINIT);
+}
+
 /* Near and at singularities the damped solve keeps joint speeds bounded:
  * each singular value s of J maps to s / (s^2 + damping^2) <= 1 / (2
  * damping), so |cmd_jntvel| <= |twist| / (2 damping), finite whatever the
@@ -632,6 +658,7 @@ int main(void)
 	test_non_finite_inputs(nd);
 	test_stale_q(nd);
 	test_partial_reads(nd);
+	test_damping(nd);
 	test_dls_singular(nd);
 	test_urdf_errors(nd);
 	test_urdf_large(nd);
