@@ -50,6 +50,10 @@ add_compile_options(
   $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes> $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes>
   $<$<COMPILE_LANGUAGE:C>:-Wold-style-definition>)
 add_compile_definitions(_GNU_SOURCE)
+# Calls into libubx from modules and programs (ubx_port_write on every
+# block step) go through the GOT directly instead of a PLT stub: one jump
+# less per call, and no lazy binding on the step path.
+add_compile_options(-fno-plt)
 
 if(UBX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -11,6 +11,11 @@ target_link_libraries(ubx PUBLIC Threads::Threads dl rt)
 set_target_properties(ubx PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
   LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/libubx.map")
 target_link_options(ubx PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libubx.map")
+# The core's calls to its own public functions (ubx_port_write from the
+# typed wrappers, ubx_cblock_step from the launcher's paths) bind inside
+# the library: direct calls, not through the PLT (nothing interposes them).
+target_compile_options(ubx PRIVATE -fno-semantic-interposition)
+target_link_options(ubx PRIVATE "-Wl,-Bsymbolic-functions")
 # libubx.so.0 for the runtime, the libubx.so link and the headers for
 # building against it (the dev package; the CMake package exports ubx::ubx).
 install(TARGETS ubx EXPORT ubxTargets LIBRARY DESTINATION lib COMPONENT runtime NAMELINK_COMPONENT dev)

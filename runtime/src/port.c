@@ -310,21 +310,15 @@ int ubx_ports_connect(ubx_port_t *out, ubx_port_t *in, ubx_block_t *iblock)
 }
 
 /* Step path: no allocation, lock or system call. An iblock that is not
- * active is passed over (its buffer may not exist). */
-long ubx_port_read(ubx_port_t *p, void *buf, size_t len)
+ * active is passed over (its buffer may not exist). The loops over the
+ * iblocks are functions of their own, so that a port without any (often
+ * an output nobody reads) costs a few instructions and no stack frame:
+ * the unconnected write was 26 of a block step's 40. */
+__attribute__((noinline)) static long port_read_iblocks(ubx_port_t *p, void *buf, size_t len)
 {
-	ubx_data_t d;
-	size_t i;
+	ubx_data_t d = { .type = p->in_type, .len = len < p->in_len ? len : p->in_len, .ptr = buf };
 
-	if (!p || !p->in_type)
-		return UBX_EPORT_DIR;
-	if (!buf)
-		return UBX_EINVALID_ARG;
-	d.type = p->in_type;
-	d.len = len < p->in_len ? len : p->in_len;
-	d.ptr = buf;
-	p->stat_reads++;
-	for (i = 0; i < p->num_in_iblocks; i++) {
+	for (size_t i = 0; i < p->num_in_iblocks; i++) {
 		ubx_block_t *ib = p->in_iblocks[i];
 		long n;
 
@@ -337,23 +331,40 @@ long ubx_port_read(ubx_port_t *p, void *buf, size_t len)
 	return 0;
 }
 
-/* Step path. At most the port's length is written; a port that is not an
- * output writes nothing. */
-void ubx_port_write(ubx_port_t *p, const void *buf, size_t len)
+long ubx_port_read(ubx_port_t *p, void *buf, size_t len)
 {
-	ubx_data_t d;
-	size_t i;
+	if (!p || !p->in_type)
+		return UBX_EPORT_DIR;
+	if (!buf)
+		return UBX_EINVALID_ARG;
+	p->stat_reads++;
+	if (p->num_in_iblocks == 0)
+		return 0;
+	return port_read_iblocks(p, buf, len);
+}
 
-	if (!p || !p->out_type || !buf)
-		return;
-	d.type = p->out_type;
-	d.len = len < p->out_len ? len : p->out_len;
-	d.ptr = (void *)(uintptr_t)buf; /* ubx_data_t is shared with read; write never modifies it */
-	p->stat_writes++;
-	for (i = 0; i < p->num_out_iblocks; i++) {
+__attribute__((noinline)) static void port_write_iblocks(ubx_port_t *p, const void *buf, size_t len)
+{
+	/* ubx_data_t is shared with read; write never modifies it */
+	ubx_data_t d = { .type = p->out_type,
+		.len = len < p->out_len ? len : p->out_len,
+		.ptr = (void *)(uintptr_t)buf };
+
+	for (size_t i = 0; i < p->num_out_iblocks; i++) {
 		ubx_block_t *ib = p->out_iblocks[i];
 
 		if (ib->state == UBX_STATE_ACTIVE && ib->proto->write)
 			ib->proto->write(ib, &d);
 	}
+}
+
+/* Step path. At most the port's length is written; a port that is not an
+ * output writes nothing. */
+void ubx_port_write(ubx_port_t *p, const void *buf, size_t len)
+{
+	if (!p || !p->out_type || !buf)
+		return;
+	p->stat_writes++;
+	if (p->num_out_iblocks != 0)
+		port_write_iblocks(p, buf, len);
 }

@@ -157,6 +157,28 @@ static void test_step_chain(ubx_node_t *nd)
 	CHECK(ubx_port_read(ubx_port_get(dst, "in"), &r, 1) == 0);
 }
 
+/* block.h's ubx_port_write handles a port without iblocks itself and
+ * agrees with the library's (called as (ubx_port_write), no macro): a
+ * write is counted on an output, not on an input nor without a buffer. */
+static void test_unconnected_write(ubx_node_t *nd)
+{
+	ubx_block_t *b = cblock(nd, "unconn");
+	ubx_port_t *out = ubx_port_get(b, "out"), *in = ubx_port_get(b, "in");
+	double v = 1;
+
+	CHECK(out->num_out_iblocks == 0 && out->stat_writes == 0);
+	ubx_port_write(out, &v, 1);
+	(ubx_port_write)(out, &v, 1);
+	CHECK(out->stat_writes == 2);
+	ubx_port_write(out, NULL, 1);
+	(ubx_port_write)(out, NULL, 1);
+	ubx_port_write(in, &v, 1);
+	(ubx_port_write)(in, &v, 1);
+	ubx_port_write(NULL, &v, 1);
+	(ubx_port_write)(NULL, &v, 1);
+	CHECK(out->stat_writes == 2 && in->stat_writes == 0);
+}
+
 static void test_own_ports(ubx_node_t *nd)
 {
 	ubx_block_t *b = cblock(nd, "own");
@@ -186,6 +208,7 @@ int main(void)
 	test_fan_out_and_first_with_data(nd);
 	test_first_iblock_first(nd);
 	test_step_chain(nd);
+	test_unconnected_write(nd);
 	test_own_ports(nd);
 	ubx_node_destroy(nd);
 	return 0;

@@ -334,14 +334,17 @@ static void chain_run(struct trig_chain *ch)
 	end = e + ch->num_entries;
 	while (e < end) {
 		if (e->run) {
-			struct trig_entry *run_end = e + e->run, *run_last = run_end - 1;
-			/* Two per iteration: the loop's own cost is a fifth of a
-			 * block step, halving it is worth the lines. */
-			for (; e < run_last; e += 2) {
+			struct trig_entry *run_end = e + e->run;
+			/* Four per iteration: the loop's own three instructions
+			 * were a seventh of a block step, a quarter of them is
+			 * worth the lines. */
+			for (; run_end - e >= 4; e += 4) {
 				entry_step(e);
 				entry_step(e + 1);
+				entry_step(e + 2);
+				entry_step(e + 3);
 			}
-			if (e < run_end)
+			while (e < run_end)
 				entry_step(e++);
 			continue;
 		}

@@ -182,6 +182,24 @@ static inline int ubx_types_register(ubx_node_t *nd, const ubx_type_t *types, si
 		.kind = UBX_CHECK_UNIQUE, __VA_ARGS__ \
 	}
 
+/* ---- the step path's port write ---------------------------------------------- */
+
+/* ubx_port_write as blocks call it: a port no iblock is connected to (an
+ * output nobody reads) is handled here, in the block's own step function,
+ * with no call into libubx (it counts the write, as ubx_port_write does);
+ * any other goes to ubx_port_write. A block step then costs one call, the
+ * trigger's call of the step hook (docs/runtime-core.md, "Step path"). */
+static inline void ubx_port_write_inline(ubx_port_t *p, const void *buf, size_t len)
+{
+	if (p && p->num_out_iblocks == 0) {
+		if (p->out_type && buf)
+			p->stat_writes++;
+		return;
+	}
+	ubx_port_write(p, buf, len);
+}
+#define ubx_port_write(p, buf, len) ubx_port_write_inline(p, buf, len)
+
 /* ---- typed configs and ports -------------------------------------------------- */
 
 /* For each basic type, e.g. double:
