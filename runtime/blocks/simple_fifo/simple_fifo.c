@@ -21,7 +21,11 @@
 
 #include <ubx/block.h>
 
-enum { FIFO_DROP_NEW = 1, FIFO_DROP_OLD = 2, FIFO_READ_TRIES = 8 };
+enum {
+	FIFO_DROP_NEW = 1,
+	FIFO_DROP_OLD = 2,
+	FIFO_READ_TRIES = 8, /* a read's copies before it gives up (a writer dropping old data overtook each) */
+};
 
 struct fifo_info {
 	unsigned char *ring;

@@ -89,8 +89,8 @@ static void test_types(ubx_node_t *nd)
 	int32_t i = 7;
 
 	BT_CHECK(bt_buffer_read(f, "double", &y, 1) == 0); /* no type yet, no data */
-	bt_buffer_write(f, "double", &x, 1);                /* the first write sets it */
-	bt_buffer_write(f, "int32_t", &i, 1);               /* another type: dropped */
+	bt_buffer_write(f, "double", &x, 1);               /* the first write sets it */
+	bt_buffer_write(f, "int32_t", &i, 1);              /* another type: dropped */
 	BT_CHECK(bt_log_contains(nd, "write of 1 int32_t dropped: the fifo holds another type"));
 	BT_CHECK(bt_buffer_read(f, "int32_t", &i, 1) == UBX_EINVALID_TYPE);
 	BT_CHECK(bt_buffer_read(f, "double", &y, 1) == 1 && y == 1.5);

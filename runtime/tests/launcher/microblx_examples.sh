@@ -78,3 +78,27 @@ expect fifo.usc sat.out "2 2 3 4 5 5 5"
 expect fifo.usc ramp.out "0 1 2 3 4 5 6 7"
 stop fifo.usc
 echo "ok   fifo.usc"
+
+# A luablock: Lua sent to exec_str runs in the block (0 back), a failing
+# piece says 1, and a step that raises leaves the block (and the process)
+# running: exec_str still answers, and SIGTERM stops it with exit 0.
+"$LAUNCH" -c "$DIR/luablock.usc" -s >"$TMP/out" 2>"$TMP/err" &
+BG=$!
+for i in $(seq 1 400); do
+  "$MQ" list 2>/dev/null | grep -q "^lb.result " && break
+  kill -0 "$BG" 2>/dev/null || fail "luablock.usc exited early; stderr: $(cat "$TMP/err")"
+  sleep 0.05
+done
+lua_exec() {
+  "$MQ" write lb.code "$1" || fail "luablock.usc: ubx-mq write $1 failed"
+  timeout 10 "$MQ" read lb.result -n 1
+}
+[ "$(lua_exec '"assert(steps > 0)"')" = 0 ] || fail "luablock.usc: the Lua step did not run; $(cat "$TMP/err")"
+[ "$(lua_exec '"error(\"no\")"')" = 1 ] || fail "luablock.usc: a failing exec_str did not say 1"
+[ "$(lua_exec '"function step(b) error(\"boom\") end"')" = 0 ] || fail "luablock.usc: redefining step failed"
+[ "$(lua_exec '"n_then = steps"')" = 0 ] || fail "luablock.usc: exec_str after a failed step"
+[ "$(lua_exec '"assert(steps == n_then)"')" = 0 ] || fail "luablock.usc: the step ran in the error state"
+stop luablock.usc
+grep -q "Lua step: exec_str:1: boom; error state" "$TMP/out" "$TMP/err" ||
+  fail "luablock.usc: the step's error was not logged; $(cat "$TMP/out" "$TMP/err")"
+echo "ok   luablock.usc"
