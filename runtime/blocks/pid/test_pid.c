@@ -227,6 +227,35 @@ static void test_unconnected(ubx_node_t *nd)
 	BT_OK(ubx_cblock_step(q));
 }
 
+/* msr on two iblocks, as in examples/flat/pid (the plant's own output
+ * first, its initial value second): the first that has data is read; when
+ * it is empty, the second; when both have data, the first, not the last. */
+static void test_first_iblock(ubx_node_t *nd)
+{
+	static const double kp = 1.0, zero = 0.0, a = 1.0, b = 2.0;
+	ubx_block_t *p = bt_block(nd, "ubx/pid", "pid_two_in");
+	ubx_block_t *first = bt_buffer(nd, "pid_two_in_1", "double", 1, 1);
+	ubx_block_t *second = bt_buffer(nd, "pid_two_in_2", "double", 1, 1);
+	ubx_block_t *des = bt_buffer(nd, "pid_two_in_des", "double", 1, 1);
+	ubx_block_t *o = bt_buffer(nd, "pid_two_in_out", "double", 1, 1);
+	double out;
+
+	bt_set_doubles(p, "Kp", &kp, 1);
+	bt_connect(p, "msr", first);
+	bt_connect(p, "msr", second);
+	bt_connect(p, "des", des);
+	bt_connect(p, "out", o);
+	bt_run(p);
+	bt_buffer_write(des, "double", &zero, 1);
+	bt_buffer_write(second, "double", &b, 1);
+	BT_OK(ubx_cblock_step(p));
+	BT_CHECK(bt_buffer_read(o, "double", &out, 1) == 1 && out == -2.0);
+	bt_buffer_write(first, "double", &a, 1);
+	bt_buffer_write(second, "double", &b, 1);
+	BT_OK(ubx_cblock_step(p));
+	BT_CHECK(bt_buffer_read(o, "double", &out, 1) == 1 && out == -1.0);
+}
+
 static void test_config_errors(ubx_node_t *nd)
 {
 	static const double three[] = { 1, 2, 3 }, lo = 1.0, hi = -1.0;
@@ -277,6 +306,7 @@ int main(void)
 	test_channel_limits(nd);
 	test_partial_read(nd);
 	test_unconnected(nd);
+	test_first_iblock(nd);
 	test_feedback(nd);
 	test_config_errors(nd);
 	ubx_node_destroy(nd);

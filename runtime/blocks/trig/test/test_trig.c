@@ -165,6 +165,45 @@ static void test_chain_switch(void)
 	ubx_node_destroy(nd);
 }
 
+/* Both ends of active_chain: num_chains (one past the last) and -1 are
+ * ignored like any bad index, the trig stays on its chain; the last
+ * index, num_chains - 1, is taken. */
+static void test_chain_switch_limits(void)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p1 = tu_probe(nd, "p1", 1), *p2 = tu_probe(nd, "p2", 2), *src = tu_probe(nd, "src", 9);
+	ubx_block_t *t = tu_block(nd, "ubx/trig", "t");
+	ubx_block_t *q = tu_block(nd, "ubx/lfds_cyclic", "q");
+	struct probe_journal *j;
+	int two = 2, v;
+
+	CHECK_OK(ubx_config_set(t, "num_chains", &two, 1));
+	struct ubx_triggee c0[] = { { p1, 1, 0 } };
+	struct ubx_triggee c1[] = { { p2, 1, 0 } };
+	CHECK_OK(ubx_config_set(t, "chain0", c0, 1));
+	CHECK_OK(ubx_config_set(t, "chain1", c1, 1));
+	tu_set_str(q, "type_name", "int");
+	CHECK_OK(ubx_block_init(q));
+	CHECK_OK(ubx_block_start(q));
+	CHECK_OK(ubx_ports_connect(ubx_port_get(src, "out"), ubx_port_get(t, "active_chain"), q));
+	ubx_block_t *bs[] = { p1, p2, src, t };
+	start_all(bs, 4);
+	j = tu_journal_reset();
+	v = 2;
+	ubx_port_write(ubx_port_get(src, "out"), &v, 1);
+	CHECK_OK(ubx_cblock_step(t));
+	CHECK(tu_log_has(nd, "active_chain 2 ignored"));
+	v = 1;
+	ubx_port_write(ubx_port_get(src, "out"), &v, 1);
+	CHECK_OK(ubx_cblock_step(t));
+	v = -1;
+	ubx_port_write(ubx_port_get(src, "out"), &v, 1);
+	CHECK_OK(ubx_cblock_step(t));
+	CHECK(tu_log_has(nd, "active_chain -1 ignored"));
+	CHECK_JOURNAL(j, "1 2 2");
+	ubx_node_destroy(nd);
+}
+
 /* Reads a whole file into buf (NUL-terminated). */
 static void read_file(const char *path, char *buf, size_t size)
 {
@@ -307,6 +346,41 @@ static void expect_bad_entry(struct ubx_triggee e, int self, const char *msg)
 
 static void test_config_errors(void)
 {
+	/* num_chains: both limits (1 and TRIG_MAX_CHAINS pass, 0 and one more
+	 * are refused, naming the range); tstats_output_rate below 0 */
+	{
+		static const int counts[] = { 0, 1, TRIG_MAX_CHAINS, TRIG_MAX_CHAINS + 1 };
+		double rate = -1.0;
+
+		for (int k = 0; k < 4; k++) {
+			ubx_node_t *nd = tu_node(modules);
+			ubx_block_t *t = tu_block(nd, "ubx/trig", "t");
+			int ok = counts[k] >= 1 && counts[k] <= TRIG_MAX_CHAINS;
+			char want[64];
+
+			snprintf(want, sizeof(want), "config 'num_chains': %d, expected 1..%d", counts[k], TRIG_MAX_CHAINS);
+			if (ok) {
+				CHECK_OK(ubx_config_set(t, "num_chains", &counts[k], 1));
+				CHECK_OK(ubx_block_init(t));
+			} else {
+				CHECK(ubx_config_set(t, "num_chains", &counts[k], 1) != 0 || ubx_block_init(t) != 0);
+				CHECK(t->state == UBX_STATE_PREINIT);
+				if (!tu_log_has(nd, want)) {
+					fprintf(stderr, "log has no \"%s\"\n", want);
+					exit(1);
+				}
+			}
+			ubx_node_destroy(nd);
+		}
+		ubx_node_t *nd = tu_node(modules);
+		ubx_block_t *t = tu_block(nd, "ubx/trig", "t");
+
+		CHECK_OK(ubx_config_set(t, "tstats_output_rate", &rate, 1));
+		CHECK(ubx_block_init(t) != 0);
+		CHECK(tu_log_has(nd, "tstats_output_rate"));
+		ubx_node_destroy(nd);
+	}
+
 	ubx_block_t *some = (ubx_block_t *)2; /* replaced by a real probe */
 	ubx_block_t *iblock = (ubx_block_t *)1;
 
@@ -419,6 +493,7 @@ int main(void)
 	test_chain_semantics();
 	test_plain_runs();
 	test_chain_switch();
+	test_chain_switch_limits();
 	test_tstats_blocks(dir);
 	test_tstats_chain(dir);
 	test_config_errors();
