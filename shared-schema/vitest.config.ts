@@ -6,7 +6,7 @@ export default defineConfig({
     // This folder, also when Vitest is started from elsewhere (Stryker runs
     // from the repository root: mutation/stryker/).
     root: fileURLToPath(new URL('.', import.meta.url)),
-    include: ['src/**/*.test.ts'],
+    include: ['src/**/*.test.ts', 'test-support/**/*.test.ts'],
     // The reader starts a WebAssembly Lua VM per read and the differential
     // tests run the runtime's flattener: generous on a loaded 2-core machine.
     testTimeout: 30_000,

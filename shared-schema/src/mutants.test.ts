@@ -2,13 +2,17 @@
 // replaced in turn, each table key renamed, as
 // runtime/lua/tests/test_robustness.lua makes them),
 // flattened by compose() and by the runtime's Lua flattener (one luajit
-// process for all): the same flat bytes or the same first error line.
+// process for all): the same flat bytes or the same first error line; and
+// every flat model they make holds the reference checker's properties
+// (test-support/reference-checker.ts, written from the rule book alone).
 import { spawnSync } from 'node:child_process';
 import { cpSync, existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import { fileConfigKeys } from '../test-support/file-config-keys.js';
+import { referenceProblems } from '../test-support/reference-checker.js';
 import { unavailable } from '../test-support/unavailable.js';
 import type { JsonValue } from './canonical.js';
 import { CatalogSchema, type Catalog } from './catalog.js';
@@ -16,6 +20,7 @@ import { formatDiagnostic } from './diagnostics.js';
 import { flatToJson } from './flat.js';
 import { flattenFiles } from './flatten.js';
 import { nodeFiles, nodeReadable } from './node/files.js';
+import { normalizePath } from './paths.js';
 import type { System } from './system.js';
 import { writeUsc } from './usc-writer.js';
 
@@ -97,13 +102,20 @@ function runtimeAnswers(work: string, models: readonly Mutant[]): string[] {
   );
 }
 
-/** Our answer in the driver's form, normalized where the VMs may differ. */
-async function ourAnswer(m: Mutant, catalog: Catalog): Promise<{ answer: string; luaError: boolean }> {
+const fileKeys = fileConfigKeys(catalogPath);
+
+/**
+ * Our answer in the driver's form, normalized where the VMs may differ,
+ * and what the reference checker finds wrong with our flat model (when
+ * there is one).
+ */
+async function ourAnswer(m: Mutant, catalog: Catalog): Promise<{ answer: string; luaError: boolean; problems: string[] }> {
   const mine = await flattenFiles(m.files, nodeFiles(m.dir), { catalog, readable: nodeReadable(m.dir) });
   const first = mine.diagnostics.find((d) => d.severity === 'error');
   const answer =
     first === undefined && mine.flat !== undefined ? `OK\n${flatToJson(mine.flat)}` : `ERR\n${first === undefined ? '' : formatDiagnostic(first)}\n`;
-  return { answer, luaError: first?.code === 'lua-error' };
+  const problems = mine.flat === undefined ? [] : referenceProblems(m.files.map(normalizePath), mine.files, mine.flat, fileKeys);
+  return { answer, luaError: first?.code === 'lua-error', problems: problems.map((p) => `${m.name}: ${p}`) };
 }
 
 /**
@@ -133,8 +145,12 @@ describe('mutants of the vectors', () => {
       const all = mutants(work);
       const theirs = runtimeAnswers(work, all);
       const differ: string[] = [];
+      const wrong: string[] = [];
+      let checked = 0;
       for (const [i, m] of all.entries()) {
         const ours = await ourAnswer(m, catalog);
+        if (ours.answer.startsWith('OK')) checked++;
+        wrong.push(...ours.problems);
         const c = compare(ours, theirs[i] as string);
         if (c === 'differ')
           differ.push(
@@ -142,8 +158,11 @@ describe('mutants of the vectors', () => {
           );
       }
       if (process.env['USC_MUTANTS_REPORT'] !== undefined) writeFileSync(process.env['USC_MUTANTS_REPORT'], `${all.length} mutants\n${differ.join('\n')}\n`);
+      console.log(`mutants: ${all.length}, ${checked} flat models held to the reference checker`);
       expect(differ.slice(0, 10).join('\n')).toBe('');
+      expect(wrong.slice(0, 10)).toEqual([]);
       expect(all.length).toBeGreaterThan(2000);
+      expect(checked).toBeGreaterThan(100);
     } finally {
       rmSync(work, { recursive: true, force: true });
     }
@@ -155,9 +174,11 @@ describe('mutants of the vectors', () => {
       const models = configModels(work, 400);
       const theirs = runtimeAnswers(work, models);
       const differ: string[] = [];
+      const wrong: string[] = [];
       let flat = 0;
       for (const [i, m] of models.entries()) {
         const ours = await ourAnswer(m, catalog);
+        wrong.push(...ours.problems);
         if (ours.answer.startsWith('OK')) flat++;
         if (compare(ours, theirs[i] as string) === 'differ') {
           differ.push(
@@ -167,6 +188,7 @@ describe('mutants of the vectors', () => {
       }
       console.log(`config values: ${models.length} models, ${flat} flat, the rest the same first error`);
       expect(differ.slice(0, 10).join('\n')).toBe('');
+      expect(wrong.slice(0, 10)).toEqual([]);
     } finally {
       rmSync(work, { recursive: true, force: true });
     }

@@ -9,6 +9,8 @@ import fc from 'fast-check';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import { fileConfigKeys } from '../test-support/file-config-keys.js';
+import { referenceProblems } from '../test-support/reference-checker.js';
 import { unavailable } from '../test-support/unavailable.js';
 import { CatalogSchema } from './catalog.js';
 import { formatDiagnostic } from './diagnostics.js';
@@ -52,10 +54,14 @@ function runner(): Runner | undefined {
 const rt = runner();
 const catalog = existsSync(catalogPath) ? CatalogSchema.parse(JSON.parse(readFileSync(catalogPath, 'utf8'))) : undefined;
 
-async function ours(cwd: string, files: string[]): Promise<{ ok: boolean; out: string }> {
+const fileKeys = fileConfigKeys(catalogPath);
+
+async function ours(cwd: string, files: string[], problems: string[] = []): Promise<{ ok: boolean; out: string }> {
   const r = await flattenFiles(files, nodeFiles(cwd), { catalog, readable: nodeReadable(cwd) });
   const first = r.diagnostics.find((d) => d.severity === 'error');
   if (first !== undefined || r.flat === undefined) return { ok: false, out: first === undefined ? '' : formatDiagnostic(first) };
+  // what the reference checker (written from the rule book alone) finds wrong with it
+  problems.push(...referenceProblems(files, r.files, r.flat, fileKeys));
   return { ok: true, out: flatToJson(r.flat) };
 }
 
@@ -104,13 +110,18 @@ describe('compose() against the runtime flattener', () => {
   for (const c of cases()) {
     it(c.name, async () => {
       const theirs = rt.run(c.cwd, c.files);
-      const mine = await ours(c.cwd, c.files);
+      const problems: string[] = [];
+      const mine = await ours(c.cwd, c.files, problems);
       expect(mine).toEqual(theirs);
+      expect(problems).toEqual([]);
     });
   }
 });
 
-/* Differential test: random three-file models, written as usc, flattened by both. */
+/*
+ * Differential test: random three-file models, written as usc, flattened by
+ * both; every flat model also held to the reference checker.
+ */
 
 const blockName = fc.constantFrom('a', 'b', 'c', 'trig');
 const typeOf: Record<string, string> = { a: 'ubx/math_double', b: 'ubx/math_double', c: 'ubx/random', trig: 'ubx/trig' };
@@ -185,8 +196,10 @@ describe('compose() and the runtime flattener on random models', () => {
           writeFileSync(join(dir, 'mid.usc'), writeUsc({ ...m.mid, subsystems: { l: { load: 'leaf.usc' } } }));
           writeFileSync(join(dir, 'leaf.usc'), writeUsc(m.leaf));
           const theirs = rt.run(dir, ['system.usc']);
-          const mine = await ours(dir, ['system.usc']);
+          const problems: string[] = [];
+          const mine = await ours(dir, ['system.usc'], problems);
           expect(mine).toEqual(theirs);
+          expect(problems).toEqual([]);
           outcomes.push(theirs.ok);
         }),
         { numRuns: 200, seed: 20261212 },
