@@ -63,6 +63,7 @@ function M.join(path, name)
 end
 
 local typename = json_write.typename
+local byte, huge = string.byte, math.huge
 
 -- The deepest nesting of tables in a config value: JSON's limit
 -- (blockdiagram.json_read), so a usc value has a JSON form.
@@ -155,6 +156,39 @@ local function element(ctx, anchor, v, allowed, required, base, k1, k2)
 	end
 end
 
+-- Whether the entries of table v (of table kind `kind`, nested `depth`
+-- tables deep) pass check_value: the same rules, without sorting keys or
+-- building paths. Values nearly always pass; only when one does not does
+-- check_value walk in its own order (sorted keys) to name the first
+-- problem, so the error is the same. A table that contains itself nests
+-- too deep here and is left to check_value too.
+local valid_entries
+local function valid_value(v, depth)
+	local t = typename(v)
+	if t == "string" then
+		return byte(v) ~= 35 or M.valid_ref(v:sub(2)) -- 35: "#"
+	elseif t == "number" then
+		return v == v and v ~= huge and v ~= -huge
+	elseif t == "table" then
+		local kind = json_write.table_kind(v)
+		return kind ~= nil and depth < MAX_VALUE_DEPTH and valid_entries(v, kind, depth + 1)
+	end
+	return t == "boolean"
+end
+
+function valid_entries(v, kind, depth)
+	if kind == "array" then
+		for i = 1, #v do
+			if not valid_value(v[i], depth) then return false end
+		end
+	else
+		for _, x in pairs(v) do
+			if not valid_value(x, depth) then return false end
+		end
+	end
+	return true
+end
+
 -- Checks a config value at base.k1.k2.k3 (and everything inside it):
 -- strings, booleans, finite numbers, list or string-keyed tables. Also
 -- checks the syntax of "#ref" strings. Returns the table kind of a table.
@@ -179,6 +213,7 @@ local function check_value(ctx, anchor, v, base, k1, k2, k3)
 		-- recursive walk (copy, encode) of it would overflow the stack
 		local open = ctx.open_values
 		if not open then open = { n = 0 }; ctx.open_values = open end
+		if open.n < MAX_VALUE_DEPTH and valid_entries(v, kind, open.n + 1) then return kind end
 		if open[v] then
 			fail(ctx, anchor, path_of(ctx, base, k1, k2, k3), "invalid value: a table that contains itself")
 		end

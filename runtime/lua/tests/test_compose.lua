@@ -521,4 +521,13 @@ t.case("bd.check: trigger chains nested and cyclic far deeper than a recursion c
 	t.eq(diags[1].msg, "block 't19999' (ubx/trig): chain0 steps 't0': trigger cycle t0 -> t1 -> t2 -> (19995 more) -> t19998 -> t19999 -> t0")
 end)
 
+t.case("a config value with several problems: the first in key order is named, nested or not", function()
+	local d = t.tree({ ["s.usc"] = 'return bd.system { blocks = { { name = "f", type = "ubx/math_double" } },\n'
+		.. '  configurations = { { name = "f", config = { z = 0/0, m = { { q = "#bad ref" }, 2 }, a = { b = true, c = 1/0 } } } } }\n' })
+	local flat, diags = flatten_in(d, { "s.usc" })
+	t.eq(flat, nil, "flat")
+	t.truthy(first_error(diags):find("configurations[1].config.a.c: invalid number (NaN or infinity)", 1, true), first_error(diags))
+	t.rmtree(d)
+end)
+
 t.finish()
