@@ -1,6 +1,8 @@
 /* mq_name.c: formatting and parsing the self-describing queue names of ubx/mqueue. */
 #include "mq_name.h"
 
+#include "md5.h"
+
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
@@ -122,4 +124,45 @@ int mq_name_parse(const char *name, char *type_name, size_t type_size, long *dat
 	errno = 0;
 	*data_len = strtol(len + 1, &end, 10);
 	return end == id && errno == 0 && *data_len > 0 && *data_len <= MQ_NAME_MAX_MSG_SIZE && type_name[0] && mq_id[0] ? 0 : -1;
+}
+
+int mq_name_format_microblx(char *buf, size_t size, const char *type_name, long data_len, const char *mq_id)
+{
+	char hash[MD5_HEX_LEN + 1];
+	int n;
+
+	if (!mq_id[0] || strchr(mq_id, '/') || data_len < 1 || data_len > MQ_NAME_MAX_MSG_SIZE)
+		return -1;
+	md5_hex(type_name, hash);
+	n = snprintf(buf, size, "/" MQ_NAME_MICROBLX_PREFIX "%s_%ld_%s", hash, data_len, mq_id);
+	return n < 0 || (size_t)n >= size || n - 1 > NAME_MAX ? -1 : 0;
+}
+
+int mq_name_parse_microblx(const char *name, char *hash, long *data_len, char *mq_id, size_t id_size)
+{
+	const char *p, *id;
+	char *end;
+
+	if (name[0] == '/')
+		name++;
+	if (strncmp(name, MQ_NAME_MICROBLX_PREFIX, strlen(MQ_NAME_MICROBLX_PREFIX)) != 0)
+		return -1;
+	p = name + strlen(MQ_NAME_MICROBLX_PREFIX);
+	for (int i = 0; i < MD5_HEX_LEN; i++) {
+		if (!((p[i] >= '0' && p[i] <= '9') || (p[i] >= 'a' && p[i] <= 'f')))
+			return -1;
+	}
+	if (p[MD5_HEX_LEN] != '_' || p[MD5_HEX_LEN + 1] < '0' || p[MD5_HEX_LEN + 1] > '9')
+		return -1;
+	errno = 0;
+	*data_len = strtol(p + MD5_HEX_LEN + 1, &end, 10);
+	if (errno || *end != '_' || *data_len < 1 || *data_len > MQ_NAME_MAX_MSG_SIZE)
+		return -1;
+	id = end + 1;
+	if (!id[0] || strchr(id, '/') || strlen(id) >= id_size)
+		return -1;
+	memcpy(hash, p, MD5_HEX_LEN);
+	hash[MD5_HEX_LEN] = '\0';
+	strcpy(mq_id, id);
+	return 0;
 }

@@ -1,6 +1,7 @@
 /* mq_name.h: the queue names of ubx/mqueue, which carry type name, data_len and mq_id (docs/mqueue.md).
  *
  *   /ubx:<type>:<data_len>:<mq_id>     e.g. /ubx:unsigned+int:1:rnd.rnd
+ *   /ubx_<md5 of type>_<data_len>_<mq_id>   microblx's (mq_naming "microblx")
  *
  * <type> and <mq_id> are escaped: letters, digits and "_.-" stay, a space
  * becomes '+', every other byte %XX (two upper-case hex digits). So the
@@ -31,5 +32,20 @@ int mq_name_format(char *buf, size_t size, const char *type_name, long data_len,
  * are then undefined). */
 int mq_name_parse(const char *name, char *type_name, size_t type_size, long *data_len, char *mq_id,
 	size_t id_size);
+
+/* microblx's queue names: the prefix (without the '/'), then the type
+ * name's md5 as 32 lower-case hex digits, data_len and the mq_id as it is. */
+#define MQ_NAME_MICROBLX_PREFIX "ubx_"
+
+/* Writes microblx's name of the queue to buf: /ubx_<md5 hex>_<data_len>_<mq_id>.
+ * Returns 0, or -1 when mq_id is empty or holds a '/' (microblx does not
+ * escape it, and POSIX forbids it), data_len is out of range, or the name
+ * needs more than size bytes or NAME_MAX characters. */
+int mq_name_format_microblx(char *buf, size_t size, const char *type_name, long data_len, const char *mq_id);
+
+/* Splits microblx's queue name (with or without the '/') into the type
+ * hash (33 bytes: 32 hex digits and a NUL), data_len and mq_id. Returns 0,
+ * or -1 for a name that is not of this form or whose mq_id does not fit. */
+int mq_name_parse_microblx(const char *name, char *hash, long *data_len, char *mq_id, size_t id_size);
 
 #endif

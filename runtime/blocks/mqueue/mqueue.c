@@ -2,7 +2,9 @@
  *
  * One message is one write: at most data_len elements of type_name. The
  * queue is named after type, length and mq_id (mq_name.h, docs/mqueue.md) so
- * that ubx-mq can decode it without being told. Reads and writes are one
+ * that ubx-mq can decode it without being told; or, with mq_naming
+ * "microblx" (or UBX_MQ_NAMING=microblx for every queue of the process), as
+ * microblx names it, for microblx's tools and programs. Reads and writes are one
  * mq_receive/mq_send each: a system call that does not wait, or with
  * `blocking` waits at most MQUEUE_WAIT_NS, so that a trigger thread stuck
  * on a silent queue still sees its stop. */
@@ -68,6 +70,7 @@ static const ubx_proto_config_t mqueue_configs[] = {
 	{ .name = "buffer_len", .doc = "messages the queue holds (default 10)", .type_name = "long", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "10", .checks = UBX_CHECKS(UBX_AT_LEAST(1)) },
 	{ .name = "blocking", .doc = "1: reads wait for a message, writes for room, up to 100 ms (default 0)", .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "0", .checks = UBX_CHECKS(UBX_RANGE(0, 1)) },
 	{ .name = "unlink", .doc = "1: remove the queue on cleanup (default 1)", .type_name = "uint32_t", .max = 1, .attrs = UBX_CONFIG_CONST, .def = "1", .checks = UBX_CHECKS(UBX_RANGE(0, 1)) },
+	{ .name = "mq_naming", .doc = "queue name: ubx (/ubx:<type>:<len>:<mq_id>) or microblx (/ubx_<md5 of type>_<len>_<mq_id>); unset: $UBX_MQ_NAMING, else ubx", .type_name = "char", .attrs = UBX_CONFIG_CONST, .checks = UBX_CHECKS(UBX_ONE_OF("ubx", "microblx")) },
 	{ 0 },
 };
 
@@ -220,6 +223,50 @@ static void mqueue_close(struct mqueue_info *inf, int do_unlink)
 	pthread_mutex_unlock(&mqueue_claims_lock);
 }
 
+/* The queue name for this block into inf->name: in the naming its
+ * mq_naming config asks for, else the one $UBX_MQ_NAMING names, else ours.
+ * Returns UBX_OK, or logs and returns UBX_ECONFIG_VALUE for an unknown
+ * naming or an mq_id microblx's naming cannot carry, UBX_EOVERFLOW for a
+ * name beyond NAME_MAX, or the error reading the config. */
+static int mqueue_name(ubx_block_t *b, struct mqueue_info *inf, const char *type_name, const char *mq_id)
+{
+	char naming[16];
+	const char *from = "config mq_naming";
+	long n = blkcfg_string(b, "mq_naming", naming, sizeof(naming));
+	const char *env = getenv("UBX_MQ_NAMING");
+
+	if (n < 0)
+		return (int)n; /* logged */
+	if (n == 0 && env && env[0]) {
+		from = "UBX_MQ_NAMING";
+		n = (long)snprintf(naming, sizeof(naming), "%s", env);
+	}
+	if (n == 0 || strcmp(naming, "ubx") == 0) {
+		if (mq_name_format(inf->name, sizeof(inf->name), type_name, (long)inf->data_len, mq_id)) {
+			ubx_err(b, "config mq_id: queue name for '%s' longer than %d characters", mq_id,
+				NAME_MAX);
+			return UBX_EOVERFLOW;
+		}
+		return UBX_OK;
+	}
+	if (strcmp(naming, "microblx") != 0) {
+		ubx_err(b, "%s: unknown queue naming '%s' (expected ubx or microblx)", from, naming);
+		return UBX_ECONFIG_VALUE;
+	}
+	if (strchr(mq_id, '/')) {
+		ubx_err(b, "config mq_id: '%s' holds a '/', which microblx's queue names (%s) cannot carry: "
+			   "give an mq_id without it",
+			mq_id, from);
+		return UBX_ECONFIG_VALUE;
+	}
+	if (mq_name_format_microblx(inf->name, sizeof(inf->name), type_name, (long)inf->data_len, mq_id)) {
+		ubx_err(b, "config mq_id: microblx's queue name for '%s' longer than %d characters", mq_id,
+			NAME_MAX);
+		return UBX_EOVERFLOW;
+	}
+	return UBX_OK;
+}
+
 /* Opens (creating when needed) the queue and claims it for this process
  * (docs/mqueue.md, "Ownership"). Fails, logged, with UBX_ENOTYPE for an
  * unknown type_name, UBX_EOVERFLOW for a name beyond NAME_MAX or a message
@@ -268,11 +315,10 @@ static int mqueue_init(ubx_block_t *b)
 	inf->msg_size = data_len * type->size;
 	inf->unlink = do_unlink;
 	inf->blocking = blocking;
-	if (mq_name_format(inf->name, sizeof(inf->name), type_name, (long)data_len, mq_id)) {
-		ubx_err(b, "config mq_id: queue name for '%s' longer than %d characters", mq_id,
-			NAME_MAX);
+	ret = mqueue_name(b, inf, type_name, mq_id);
+	if (ret) {
 		free(inf);
-		return UBX_EOVERFLOW;
+		return ret;
 	}
 	attr.mq_maxmsg = (long)buffer_len;
 	attr.mq_msgsize = (long)inf->msg_size;

@@ -5,10 +5,12 @@
 #include <mqueue.h>
 #include <pthread.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "../common/blocktest.h"
+#include "md5.h"
 #include "mq_name.h"
 
 static const char *const modules[] = { "mqueue", "cconst", NULL };
@@ -53,6 +55,106 @@ static void test_names(void)
 	memset(longid, 'a', sizeof(longid) - 1);
 	longid[sizeof(longid) - 1] = '\0';
 	BT_CHECK(mq_name_format(buf, sizeof(buf), "double", 1, longid) == -1);
+
+	/* microblx's: md5 of the type name ("double": e8cd7da0...) */
+	{
+		char hash[33];
+
+		BT_OK(mq_name_format_microblx(buf, sizeof(buf), "double", 3, "plant_out"));
+		BT_CHECK(strcmp(buf, "/ubx_e8cd7da078a86726031ad64f35f5a6c0_3_plant_out") == 0);
+		BT_OK(mq_name_parse_microblx(buf, hash, &len, id, sizeof(id)));
+		BT_CHECK(strcmp(hash, "e8cd7da078a86726031ad64f35f5a6c0") == 0 && len == 3 &&
+			strcmp(id, "plant_out") == 0);
+		/* the id may hold '_' (microblx's mq_ids often do) and ':' */
+		BT_OK(mq_name_parse_microblx("ubx_13a3acbbb0d74c3a9161089cacf4b1cc_1_a_b:c", hash, &len, id,
+			sizeof(id)));
+		BT_CHECK(strcmp(id, "a_b:c") == 0 && len == 1);
+		BT_CHECK(mq_name_format_microblx(buf, sizeof(buf), "double", 1, "sub/blk.out") == -1);
+		BT_CHECK(mq_name_format_microblx(buf, sizeof(buf), "double", 1, "") == -1);
+		BT_CHECK(mq_name_format_microblx(buf, sizeof(buf), "double", 1, longid) == -1);
+		BT_CHECK(mq_name_parse_microblx("/ubx_E8CD7DA078A86726031AD64F35F5A6C0_1_x", hash, &len, id,
+				 sizeof(id)) == -1);
+		BT_CHECK(mq_name_parse_microblx("/ubx_e8cd7da078a86726031ad64f35f5a6c0_0_x", hash, &len, id,
+				 sizeof(id)) == -1);
+		BT_CHECK(mq_name_parse_microblx("/ubx_e8cd7da078a86726031ad64f35f5a6c0_1_", hash, &len, id,
+				 sizeof(id)) == -1);
+		BT_CHECK(mq_name_parse_microblx("/ubx_e8cd7da078a86726031ad64f35f5a6c0_+1_x", hash, &len, id,
+				 sizeof(id)) == -1);
+		BT_CHECK(mq_name_parse_microblx("/ubx:double:1:x", hash, &len, id, sizeof(id)) == -1);
+		BT_CHECK(mq_name_parse("/ubx_e8cd7da078a86726031ad64f35f5a6c0_1_x", type, sizeof(type), &len, id,
+				 sizeof(id)) == -1);
+	}
+}
+
+/* md5 against RFC 1321's test suite, across the padding's block edges. */
+static void test_md5(void)
+{
+	static const struct {
+		const char *in, *hex;
+	} rfc[] = {
+		{ "", "d41d8cd98f00b204e9800998ecf8427e" },
+		{ "a", "0cc175b9c0f1b6a831c399e269772661" },
+		{ "abc", "900150983cd24fb0d6963f7d28e17f72" },
+		{ "message digest", "f96b697d7cb7938d525a2f31aaf161d0" },
+		{ "abcdefghijklmnopqrstuvwxyz", "c3fcd3d76192e4007dfb496cca67e13b" },
+		{ "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789",
+			"d174ab98d277d9f5a5611c2c9f419d9f" },
+		{ "12345678901234567890123456789012345678901234567890123456789012345678901234567890",
+			"57edf4a22be3c955ac49da2e2107b67a" },
+	};
+	char hex[33];
+
+	for (size_t i = 0; i < sizeof(rfc) / sizeof(rfc[0]); i++) {
+		md5_hex(rfc[i].in, hex);
+		BT_CHECK(strcmp(hex, rfc[i].hex) == 0);
+	}
+}
+
+/* mq_naming "microblx", and UBX_MQ_NAMING for the blocks that do not set
+ * it; bad values and an mq_id with '/' fail init, naming the cause. */
+static void test_microblx_naming(ubx_node_t *nd)
+{
+	char id[48], file[128];
+	ubx_block_t *b;
+
+	snprintf(id, sizeof(id), "mbx%d", (int)getpid());
+	b = mq_block(nd, "mq_mbx", id, "double", 2, 2, 1);
+	bt_set_str(b, "mq_naming", "microblx");
+	bt_run(b);
+	snprintf(file, sizeof(file), "/dev/mqueue/ubx_e8cd7da078a86726031ad64f35f5a6c0_2_%s", id);
+	BT_CHECK(access(file, F_OK) == 0);
+	BT_OK(ubx_block_stop(b));
+	BT_OK(ubx_block_cleanup(b));
+	BT_CHECK(access(file, F_OK) != 0);
+
+	setenv("UBX_MQ_NAMING", "microblx", 1);
+	b = mq_block(nd, "mq_env", id, "double", 2, 2, 1);
+	bt_run(b);
+	BT_CHECK(access(file, F_OK) == 0);
+	BT_OK(ubx_block_stop(b));
+	BT_OK(ubx_block_cleanup(b));
+	/* the block's own config wins over the environment */
+	b = mq_block(nd, "mq_env_ubx", id, "double", 2, 2, 1);
+	bt_set_str(b, "mq_naming", "ubx");
+	bt_run(b);
+	snprintf(file, sizeof(file), "/dev/mqueue/ubx:double:2:%s", id);
+	BT_CHECK(access(file, F_OK) == 0);
+	BT_OK(ubx_block_stop(b));
+	BT_OK(ubx_block_cleanup(b));
+
+	setenv("UBX_MQ_NAMING", "mbx", 1);
+	b = mq_block(nd, "mq_env_bad", id, "double", 2, 2, 1);
+	BT_CHECK(ubx_block_init(b) == UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "UBX_MQ_NAMING: unknown queue naming 'mbx' (expected ubx or microblx)"));
+	unsetenv("UBX_MQ_NAMING");
+
+	b = mq_block(nd, "mq_slash", "sub/blk.out", "double", 1, 2, 1);
+	bt_set_str(b, "mq_naming", "microblx");
+	BT_CHECK(ubx_block_init(b) == UBX_ECONFIG_VALUE);
+	BT_CHECK(bt_log_contains(nd, "holds a '/'"));
+	b = mq_block(nd, "mq_badcfg", id, "double", 1, 2, 1);
+	bt_set_str(b, "mq_naming", "md5");
+	BT_CHECK(ubx_block_init(b) != UBX_OK);
 }
 
 /* cconst -> writer mqueue -> POSIX queue -> reader mqueue (another block
@@ -266,6 +368,8 @@ int main(void)
 	test_blocking(nd);
 	test_lengths_and_drops(nd);
 	test_config_errors(nd);
+	test_md5();
+	test_microblx_naming(nd);
 	ubx_node_destroy(nd);
 	return 0;
 }

@@ -3,6 +3,7 @@
 # cannot disagree.
 add_executable(ubx-mq main.c mq_find.c json_parse.c json_print.c value_json.c
   ${CMAKE_CURRENT_SOURCE_DIR}/../../blocks/mqueue/mq_name.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/../../blocks/mqueue/md5.c
   ${CMAKE_CURRENT_SOURCE_DIR}/../../blocks/mqueue/mq_owner.c)
 target_link_libraries(ubx-mq PRIVATE ubx m rt)
 install(TARGETS ubx-mq RUNTIME DESTINATION bin)
@@ -30,6 +31,11 @@ if(TARGET ubx-launch AND UBX_MQ_LAUNCH_OK)
   add_test(NAME test_ubx_mq_launch
     COMMAND ${UBX_ISOLATED} bash "${CMAKE_CURRENT_SOURCE_DIR}/test_launch.sh" $<TARGET_FILE:ubx-launch> $<TARGET_FILE:ubx-mq>)
   set_tests_properties(test_ubx_mq_launch PROPERTIES
+    ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}" TIMEOUT 120 LABELS mqueue)
+  # the same with the node naming its queues as microblx does
+  add_test(NAME test_ubx_mq_launch_microblx
+    COMMAND ${UBX_ISOLATED} bash "${CMAKE_CURRENT_SOURCE_DIR}/test_launch.sh" $<TARGET_FILE:ubx-launch> $<TARGET_FILE:ubx-mq> microblx)
+  set_tests_properties(test_ubx_mq_launch_microblx PROPERTIES
     ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR}" TIMEOUT 120 LABELS mqueue)
 endif()
 

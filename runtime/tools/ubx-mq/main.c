@@ -8,8 +8,8 @@
  *   ubx-mq write NAME VALUE [--allow-nonfinite]
  *                                VALUE as JSON: number, array, object, string
  *
- * NAME is an mq_id or a full queue name (docs/mqueue.md). Every error names
- * the queue and exits 1. */
+ * NAME is an mq_id or a full queue name (docs/mqueue.md), in our naming or
+ * in microblx's. Every error names the queue and exits 1. */
 #include <errno.h>
 #include <fcntl.h>
 #include <mqueue.h>
@@ -42,7 +42,8 @@ static int mq_usage(void)
 	fputs("usage: ubx-mq list\n"
 	      "       ubx-mq read NAME [-n COUNT]\n"
 	      "       ubx-mq write NAME VALUE [--allow-nonfinite]\n"
-	      "NAME: an mq_id or a queue name /ubx:<type>:<data_len>:<mq_id>; VALUE: JSON\n",
+	      "NAME: an mq_id or a queue name /ubx:<type>:<data_len>:<mq_id> (or microblx's\n"
+	      "      /ubx_<md5 of the type name>_<data_len>_<mq_id>); VALUE: JSON\n",
 		stderr);
 	return 1;
 }
@@ -64,6 +65,7 @@ static int mq_fail(const char *fmt, ...)
 static int mq_cmd_list(void)
 {
 	struct mq_entry *all;
+	ubx_node_t *nd = NULL;
 	size_t n;
 
 	if (!mq_find_mounted())
@@ -75,6 +77,16 @@ static int mq_cmd_list(void)
 		return mq_fail("%s: %s", mq_find_dir(), strerror(errno));
 	printf("%-32s %-28s %8s %9s %7s  %s\n", "MQ_ID", "TYPE", "DATA_LEN", "MSGS", "OWNER", "QUEUE");
 	for (size_t i = 0; i < n; i++) {
+		/* microblx's names carry a hash: the type is looked up in the
+		 * modules, and shown as md5:<hash> when none registers it */
+		if (all[i].hash[0]) {
+			int ret = 0;
+
+			if (!nd)
+				nd = ubx_node_create("ubx-mq", &ret);
+			if (!nd || !mq_find_type_of(nd, &all[i]))
+				snprintf(all[i].type_name, sizeof(all[i].type_name), "md5:%s", all[i].hash);
+		}
 		struct mq_attr attr;
 		char msgs[32] = "?", owner[24] = "?";
 		mqd_t q = mq_open(all[i].name, O_RDONLY | O_NONBLOCK);
@@ -95,6 +107,8 @@ static int mq_cmd_list(void)
 			owner, all[i].name);
 	}
 	free(all);
+	if (nd)
+		ubx_node_destroy(nd);
 	return 0;
 }
 
@@ -116,8 +130,12 @@ static int mq_open_typed(const char *arg, int oflag, struct mq_entry *e, mqd_t *
 		mq_close(*q);
 		return mq_fail("%s: cannot create a node: %s", e->name, ubx_strerror(ret));
 	}
-	*t = mq_find_type(*nd, e->type_name);
-	if (!*t)
+	*t = mq_find_type_of(*nd, e);
+	if (!*t && e->hash[0])
+		ret = mq_fail("%s: no module on the module path registers a type whose name has the md5 %s "
+			      "(set UBX_MODULES)",
+			e->name, e->hash);
+	else if (!*t)
 		ret = mq_fail("%s: type '%s' is not registered by any module on the module path "
 			      "(set UBX_MODULES)",
 			e->name, e->type_name);

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/vfs.h>
 
+#include "../../blocks/mqueue/md5.h"
 #include "../../blocks/mqueue/mq_name.h"
 
 /* The f_type statfs reports for the mqueue file system (linux/magic.h). */
@@ -25,6 +26,24 @@ int mq_find_mounted(void)
 	struct statfs st;
 
 	return statfs(mq_find_dir(), &st) == 0 && st.f_type == MQ_FIND_MQUEUE_MAGIC;
+}
+
+/* Splits a queue name (with or without '/') of either naming into e.
+ * Returns 0, or -1 when it is neither. */
+static int mq_find_parse(const char *name, struct mq_entry *e)
+{
+	const char *bare = name[0] == '/' ? name + 1 : name;
+
+	if (mq_name_parse(bare, e->type_name, sizeof(e->type_name), &e->data_len, e->mq_id,
+		    sizeof(e->mq_id)) == 0) {
+		e->hash[0] = '\0';
+	} else if (mq_name_parse_microblx(bare, e->hash, &e->data_len, e->mq_id, sizeof(e->mq_id)) == 0) {
+		e->type_name[0] = '\0';
+	} else {
+		return -1;
+	}
+	snprintf(e->name, sizeof(e->name), "/%s", bare);
+	return 0;
 }
 
 /* qsort order of entries: by queue name. */
@@ -46,10 +65,8 @@ struct mq_entry *mq_find_all(size_t *n)
 	while ((de = readdir(d))) {
 		struct mq_entry e;
 
-		if (mq_name_parse(de->d_name, e.type_name, sizeof(e.type_name), &e.data_len, e.mq_id,
-			    sizeof(e.mq_id)))
+		if (mq_find_parse(de->d_name, &e))
 			continue;
-		snprintf(e.name, sizeof(e.name), "/%s", de->d_name);
 		if (*n == cap) {
 			size_t ncap = cap ? 2 * cap : 16;
 			struct mq_entry *na = realloc(all, ncap * sizeof(*na));
@@ -72,15 +89,18 @@ int mq_find_queue(const char *arg, struct mq_entry *out, char *err, size_t errsi
 	struct mq_entry *all;
 	size_t n, hits = 0;
 
-	if (arg[0] == '/' || strncmp(arg, MQ_NAME_PREFIX, strlen(MQ_NAME_PREFIX)) == 0) {
-		if (mq_name_parse(arg, out->type_name, sizeof(out->type_name), &out->data_len, out->mq_id,
-			    sizeof(out->mq_id))) {
-			snprintf(err, errsize, "%s: not a ubx queue name (expected /%s<type>:<data_len>:<mq_id>)",
-				arg, MQ_NAME_PREFIX);
+	/* a full name; "ubx_..." that is not one of microblx's names may be an mq_id */
+	if (arg[0] == '/' || strncmp(arg, MQ_NAME_PREFIX, strlen(MQ_NAME_PREFIX)) == 0 ||
+		strncmp(arg, MQ_NAME_MICROBLX_PREFIX, strlen(MQ_NAME_MICROBLX_PREFIX)) == 0) {
+		if (mq_find_parse(arg, out) == 0)
+			return 0;
+		if (arg[0] == '/' || strncmp(arg, MQ_NAME_PREFIX, strlen(MQ_NAME_PREFIX)) == 0) {
+			snprintf(err, errsize,
+				"%s: not a ubx queue name (expected /%s<type>:<data_len>:<mq_id>, or "
+				"microblx's /%s<md5 of the type name>_<data_len>_<mq_id>)",
+				arg, MQ_NAME_PREFIX, MQ_NAME_MICROBLX_PREFIX);
 			return -1;
 		}
-		snprintf(out->name, sizeof(out->name), "%s%s", arg[0] == '/' ? "" : "/", arg);
-		return 0;
 	}
 	if (!mq_find_mounted()) {
 		snprintf(err, errsize,
@@ -129,20 +149,52 @@ static void mq_find_load_dir(ubx_node_t *nd, const char *dir)
 	closedir(d);
 }
 
-const ubx_type_t *mq_find_type(ubx_node_t *nd, const char *type_name)
+/* The registered type called name, or (name NULL) whose name's md5 is hash. */
+static const ubx_type_t *mq_find_registered(ubx_node_t *nd, const char *name, const char *hash)
+{
+	char h[MD5_HEX_LEN + 1];
+
+	if (name)
+		return ubx_type_get(nd, name);
+	for (size_t i = 0; i < ubx_num_types(nd); i++) {
+		const ubx_type_t *t = ubx_type_at(nd, i);
+
+		md5_hex(t->name, h);
+		if (strcmp(h, hash) == 0)
+			return t;
+	}
+	return NULL;
+}
+
+/* The type by name or by hash: stdtypes first, then the module path. */
+static const ubx_type_t *mq_find_search(ubx_node_t *nd, const char *name, const char *hash)
 {
 	const ubx_type_t *t;
 	size_t before;
 
 	ubx_module_load(nd, "stdtypes");
-	t = ubx_type_get(nd, type_name);
+	t = mq_find_registered(nd, name, hash);
 	/* A module registering a struct needs the types of its fields first:
 	 * load in rounds until a round adds no module. */
-	do {
+	while (!t) {
 		before = ubx_num_modules(nd);
-		for (size_t i = 0; !t && i < ubx_node_num_module_dirs(nd); i++)
+		for (size_t i = 0; i < ubx_node_num_module_dirs(nd); i++)
 			mq_find_load_dir(nd, ubx_node_module_dir(nd, i));
-		t = ubx_type_get(nd, type_name);
-	} while (!t && ubx_num_modules(nd) > before);
+		t = mq_find_registered(nd, name, hash);
+		if (ubx_num_modules(nd) == before)
+			break;
+	}
+	return t;
+}
+
+const ubx_type_t *mq_find_type_of(ubx_node_t *nd, struct mq_entry *e)
+{
+	const ubx_type_t *t;
+
+	if (!e->hash[0])
+		return mq_find_search(nd, e->type_name, NULL);
+	t = mq_find_search(nd, NULL, e->hash);
+	if (t)
+		snprintf(e->type_name, sizeof(e->type_name), "%s", t->name);
 	return t;
 }

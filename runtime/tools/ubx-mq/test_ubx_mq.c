@@ -147,6 +147,58 @@ static void test_string(ubx_node_t *nd, int pid)
 	BT_CHECK(run("write %s '\"0123456789abcdefX\"'", id) == 1 && strstr(out, "room for 16"));
 }
 
+/* microblx's queue names (mq_naming "microblx"): listed with the type found
+ * by its md5, read and written by mq_id and by full name, a struct too. */
+static void test_microblx_names(ubx_node_t *nd, int pid)
+{
+	struct {
+		int min, max;
+	} mm = { 3, 4 }, got_mm = { 0, 0 };
+	char id[64], sid[64], line[256];
+	double got = 0, v = 2.25;
+	ubx_block_t *q, *s;
+
+	snprintf(id, sizeof(id), "mbx%d_dbl", pid);
+	snprintf(sid, sizeof(sid), "mbx%d_cfg", pid);
+	q = bt_block(nd, "ubx/mqueue", "q_mbx");
+	bt_set_str(q, "mq_id", id);
+	bt_set_str(q, "type_name", "double");
+	bt_set_str(q, "mq_naming", "microblx");
+	bt_run(q);
+	s = bt_block(nd, "ubx/mqueue", "q_mbx_cfg");
+	bt_set_str(s, "mq_id", sid);
+	bt_set_str(s, "type_name", "struct random_config");
+	bt_set_str(s, "mq_naming", "microblx");
+	bt_run(s);
+
+	BT_CHECK(run("list") == 0);
+	/* md5("double") = e8cd7da078a86726031ad64f35f5a6c0 */
+	snprintf(line, sizeof(line), "/ubx_e8cd7da078a86726031ad64f35f5a6c0_1_%s", id);
+	BT_CHECK(strstr(out, line) && strstr(out, "double"));
+	snprintf(line, sizeof(line), "struct random_config");
+	BT_CHECK(strstr(out, line) && strstr(out, sid));
+
+	bt_buffer_write(q, "double", &v, 1);
+	BT_CHECK(run("read %s -n 1", id) == 0 && strcmp(out, "2.25\n") == 0);
+	BT_CHECK(run("write ubx_e8cd7da078a86726031ad64f35f5a6c0_1_%s -1.5", id) == 0);
+	BT_CHECK(bt_buffer_read(q, "double", &got, 1) == 1 && got == -1.5);
+	BT_CHECK(run("write %s '{\"min\": 1}'", id) == 1 && strstr(out, "expected a number"));
+
+	bt_buffer_write(s, "struct random_config", &mm, 1);
+	BT_CHECK(run("read %s -n 1", sid) == 0 && strcmp(out, "{\"min\":3,\"max\":4}\n") == 0);
+	BT_CHECK(run("write %s '{\"min\": 8, \"max\": 9}'", sid) == 0);
+	BT_CHECK(bt_buffer_read(s, "struct random_config", &got_mm, 1) == 1 && got_mm.min == 8 && got_mm.max == 9);
+
+	/* a hash no registered type has: named, exit 1 */
+	BT_CHECK(run("read /ubx_00000000000000000000000000000000_1_nosuch%d -n 1", pid) == 1 &&
+		strstr(out, "No such file"));
+	BT_CHECK(run("read /ubx_e8cd7da078a8672_1_x -n 1") == 1 && strstr(out, "not a ubx queue name"));
+	/* an mq_id that only looks like the prefix is still an mq_id */
+	BT_CHECK(run("read ubx_nosuch%d -n 1", pid) == 1 && strstr(out, "no such queue"));
+	BT_OK(ubx_block_stop(q));
+	BT_OK(ubx_block_stop(s));
+}
+
 static void test_lookup_errors(int pid)
 {
 	BT_CHECK(run("read nosuch%d -n 1", pid) == 1 && strstr(out, "no such queue"));
@@ -172,6 +224,7 @@ int main(void)
 	test_struct(nd, pid);
 	test_uint(nd, pid);
 	test_string(nd, pid);
+	test_microblx_names(nd, pid);
 	test_lookup_errors(pid);
 	ubx_node_destroy(nd); /* unlinks the queues (unlink defaults to 1) */
 	return 0;
