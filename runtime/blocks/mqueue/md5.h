@@ -4,7 +4,8 @@
 
 #include <stddef.h>
 
-enum { MD5_DIGEST_LEN = 16, MD5_HEX_LEN = 2 * MD5_DIGEST_LEN };
+enum { MD5_DIGEST_LEN = 16,
+	MD5_HEX_LEN = 2 * MD5_DIGEST_LEN };
 
 /* The 16-byte digest of data[0..len). Never fails. */
 void md5_digest(const void *data, size_t len, unsigned char out[MD5_DIGEST_LEN]);
