@@ -15,6 +15,7 @@ local M = {}
 -- a type name, or several joined by " or " ("table or nil").
 local function check(v, i, name, kind)
 	local tv = type(v)
+	if tv == kind then return v end -- the one kind named (most calls), without a pattern walk
 	for k in kind:gmatch("[%a]+") do
 		if k == tv then return v end
 	end
