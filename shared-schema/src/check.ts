@@ -229,8 +229,9 @@ export function activeBlockWarning(b: { name: string; type: string; from: string
 export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions = {}): Diagnostic[] {
   const out: Diagnostic[] = [];
   const pos = options.positions;
-  const add = (code: DiagnosticCode, where: Where | undefined, message: string, subject: Subject): void => {
-    const d = diagnostic(code, '', message, where ?? {}, subject);
+  // Positions are looked up only for a diagnostic (a search of the file's text each): most elements have none.
+  const add = (code: DiagnosticCode, where: Where | undefined | (() => Where | undefined), message: string, subject: Subject): void => {
+    const d = diagnostic(code, '', message, (typeof where === 'function' ? where() : where) ?? {}, subject);
     if (options.werror === true) d.severity = 'error';
     out.push(d);
   };
@@ -271,7 +272,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
 
   for (const b of flat.blocks) {
     const proto = findBlockType(catalog, b.type);
-    const bwhere = pos?.block(b.name);
+    const bwhere = (): Where | undefined => pos?.block(b.name);
     if (proto === undefined) {
       add('unknown-block-type', bwhere, `block '${b.name}': unknown block type '${b.type}'`, { block: b.name });
       continue;
@@ -283,7 +284,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
     const config = configs.get(b.name) ?? {};
     const { config: shaping, unresolved } = shapes.get(b.name) ?? { config: {}, unresolved: NONE };
     for (const key of Object.keys(config).sort(compareBytes)) {
-      const cwhere = pos?.configuration(b.name, key);
+      const cwhere = (): Where | undefined => pos?.configuration(b.name, key);
       const subject = { block: b.name, key };
       const c = configFor(proto, key, shaping);
       if (c === undefined) {
@@ -325,7 +326,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
   }
 
   for (const k of flat.connections) {
-    const where = pos?.connection(k.src, k.tgt);
+    const where = (): Where | undefined => pos?.connection(k.src, k.tgt);
     const head = `connection '${k.src ?? 'nil'}' -> '${k.tgt ?? 'nil'}': `;
     const problem = connectionProblem(k, flat, catalog, types, shapes, configProblem);
     if (problem !== undefined)

@@ -536,9 +536,17 @@ export function compose(roots: string | readonly string[], files: ModelFiles, op
   const c: Collected = { imports: new Map(), blocks: [], confs: [], conns: [], nodes: [], removes: [], scheds: [], warnings: [], seq: 0, valued: [] };
   const resolved = new Map<string, Map<string, { value: JsonValue; from: string; o: Origin }>>();
   let winners = new Map<string, CNode>();
+  // The live blocks and connections by name, made at the first question (after the removals: liveness is final then);
+  // check() asks for every element of a large model.
+  let liveBlocks: Map<string, CBlock> | undefined;
+  let liveConns: Map<string, CConn> | undefined;
   const positions: FlatPositions = {
     block: (name) => {
-      const b = c.blocks.find((x) => x.live && x.fqn === name);
+      if (liveBlocks === undefined) {
+        liveBlocks = new Map();
+        for (const x of c.blocks) if (x.live && !liveBlocks.has(x.fqn)) liveBlocks.set(x.fqn, x);
+      }
+      const b = liveBlocks.get(name);
       return b === undefined ? undefined : originWhere(b.o);
     },
     configuration: (name, key) => {
@@ -547,7 +555,14 @@ export function compose(roots: string | readonly string[], files: ModelFiles, op
       return r === undefined ? undefined : originWhere(r.o, undefined, r.o.section === 'configurations' ? key : undefined);
     },
     connection: (src, tgt) => {
-      const x = c.conns.find((k) => k.live && k.src === src && k.tgt === tgt);
+      if (liveConns === undefined) {
+        liveConns = new Map();
+        for (const k of c.conns) {
+          const key = connKey({ src: k.src ?? undefined, tgt: k.tgt ?? undefined });
+          if (k.live && !liveConns.has(key)) liveConns.set(key, k);
+        }
+      }
+      const x = liveConns.get(connKey({ src: src ?? undefined, tgt: tgt ?? undefined }));
       return x === undefined ? undefined : originWhere(x.o);
     },
     import: (name) => {
