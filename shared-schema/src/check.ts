@@ -22,6 +22,8 @@ export interface CheckOptions {
   readable?: ((path: string) => boolean) | undefined;
   /** The model is a subsystem-to-be (`-check composable`): its active blocks are reported. */
   composable?: boolean | undefined;
+  /** Only the connection checks (what a value change can break under a connection: the editor's refusal of it). */
+  connectionsOnly?: boolean | undefined;
   /** Positions of flat elements (compose() gives them); without, messages carry none. */
   positions?:
     | {
@@ -270,7 +272,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
     return values.value(value, type, c.min ?? 0, max, '') ?? constraintProblem(c, value, type, (name) => plainConfig(proto, name), config, unresolved);
   };
 
-  for (const b of flat.blocks) {
+  for (const b of options.connectionsOnly === true ? [] : flat.blocks) {
     const proto = findBlockType(catalog, b.type);
     const bwhere = (): Where | undefined => pos?.block(b.name);
     if (proto === undefined) {
@@ -333,6 +335,7 @@ export function check(flat: FlatModel, catalog: Catalog, options: CheckOptions =
       add(problem.code, where, head + problem.message, connectionSubject(k.src, k.tgt, problem.key === undefined ? {} : { key: problem.key }));
   }
 
+  if (options.connectionsOnly === true) return out;
   for (const b of flat.blocks) {
     const proto = findBlockType(catalog, b.type);
     if (proto !== undefined && hasAttr(proto, 'active') && (b.from !== '' || options.composable === true)) {

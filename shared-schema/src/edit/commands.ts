@@ -13,6 +13,7 @@ import { chainOf, clearSchedule, setChain, setSchedule, type ChainItem } from '.
 import { clearConfigValue, configPath, configValueProblem, setConfigValue } from './configs.js';
 import { connect, connectionProblem, deleteConnection, exportPort, setConnection } from './connections.js';
 import type { EditContext } from './context.js';
+import type { ComposeCache } from './composeCache.js';
 import { composeDocument, type ComposedDocument, type EditDocument } from './document.js';
 import { mountSubsystem, renameMount, unmountSubsystem } from './mounts.js';
 import { addNodeConfig, nodeConfigUseProblem, removeNodeConfig, setNodeConfig, useNodeConfig } from './nodeConfigs.js';
@@ -115,16 +116,25 @@ export type ApplyResult = { ok: true; root: System; next: ComposedDocument } | {
  * an input twice, or when the catalog refuses a connection or a value
  * (also a connection a value change breaks). Never throws.
  */
-export function applyCommand(doc: EditDocument, current: ComposedDocument, command: Command, catalog: Catalog | undefined): ApplyResult {
-  if (command.kind === 'batch') return applyBatch(doc, current, command.commands, catalog);
+export function applyCommand(
+  doc: EditDocument,
+  current: ComposedDocument,
+  command: Command,
+  catalog: Catalog | undefined,
+  cache?: ComposeCache<ComposedDocument>,
+): ApplyResult {
+  if (command.kind === 'batch') return applyBatch(doc, current, command.commands, catalog, cache);
   const flat = current.composed.flat;
   if (flat === undefined) return { ok: false, refusal: { reason: 'the document does not compose; fix or undo what is wrong first', path: '$' } };
-  const edited = edit({ root: doc.root, flat, catalog, schedules: current.composed.schedules, lowerKeys: (block) => lowerKeys(doc, catalog, block) }, command);
+  const edited = edit(
+    { root: doc.root, flat, catalog, schedules: current.composed.schedules, lowerKeys: (block) => lowerKeys(doc, catalog, block, cache) },
+    command,
+  );
   if (!edited.ok) return edited;
   // A value no usc file can hold (null, NaN, infinity) would not even write out: refused with the validator's reason.
   const shape = validateShape(edited.root).diagnostics.find((d) => d.severity === 'error');
   if (shape !== undefined) return { ok: false, refusal: { reason: shape.message, path: shape.jsonPath ?? '$' } };
-  const next = composeDocument({ ...doc, root: edited.root }, catalog);
+  const next = composeDocument({ ...doc, root: edited.root }, catalog, cache);
   const error = next.composed.diagnostics.find((d) => d.severity === 'error');
   if (next.composed.flat === undefined || hasErrors(next.composed.diagnostics)) {
     // An error in a loaded file (a subsystem's own reference to what the edit removes) says where it is.
@@ -143,20 +153,26 @@ export function applyCommand(doc: EditDocument, current: ComposedDocument, comma
 }
 
 /** The configuration keys of `block` set below the root, composed without the root's remove.configurations entries of it. */
-function lowerKeys(doc: EditDocument, catalog: Catalog | undefined, block: string): string[] {
+function lowerKeys(doc: EditDocument, catalog: Catalog | undefined, block: string, cache: ComposeCache<ComposedDocument> | undefined): string[] {
   const removes = doc.root.remove?.configurations?.filter((r) => r.name !== block);
   const root: System = { ...doc.root, remove: tidyRemove({ ...doc.root.remove, configurations: removes }) };
   if (root.remove === undefined) delete root.remove;
-  const c = composeDocument({ ...doc, root }, catalog).composed.flat?.configurations.find((x) => x.name === block);
+  const c = composeDocument({ ...doc, root }, catalog, cache).composed.flat?.configurations.find((x) => x.name === block);
   return c === undefined ? [] : Object.keys(c.config).filter((k) => c.from[k] !== '');
 }
 
 /** Each command on the result of the one before; the first refusal refuses them all (the document stays as it was). */
-function applyBatch(doc: EditDocument, current: ComposedDocument, commands: readonly SingleCommand[], catalog: Catalog | undefined): ApplyResult {
+function applyBatch(
+  doc: EditDocument,
+  current: ComposedDocument,
+  commands: readonly SingleCommand[],
+  catalog: Catalog | undefined,
+  cache: ComposeCache<ComposedDocument> | undefined,
+): ApplyResult {
   let root = doc.root;
   let next = current;
   for (const c of commands) {
-    const r = applyCommand({ ...doc, root }, next, c, catalog);
+    const r = applyCommand({ ...doc, root }, next, c, catalog, cache);
     if (!r.ok) return r;
     root = r.root;
     next = r.next;
@@ -174,9 +190,15 @@ export type ComputedChain = { ok: true; items: ChainItem[] } | { ok: false; refu
  * with the reason, as setSchedule would be (a subsystem with no trig at its
  * top level: list the blocks; a block that is none; a cycle is no refusal).
  */
-export function dataflowChain(doc: EditDocument, catalog: Catalog | undefined, trig: string, blocks?: readonly string[]): ComputedChain {
-  const current = composeDocument(doc, catalog);
-  const r = applyCommand(doc, current, { kind: 'setSchedule', trig, ...(blocks !== undefined ? { blocks: [...blocks] } : {}) }, catalog);
+export function dataflowChain(
+  doc: EditDocument,
+  catalog: Catalog | undefined,
+  trig: string,
+  blocks?: readonly string[],
+  cache?: ComposeCache<ComposedDocument>,
+): ComputedChain {
+  const current = composeDocument(doc, catalog, cache);
+  const r = applyCommand(doc, current, { kind: 'setSchedule', trig, ...(blocks !== undefined ? { blocks: [...blocks] } : {}) }, catalog, cache);
   if (!r.ok) return r;
   const flat = r.next.composed.flat;
   return flat === undefined ? { ok: false, refusal: { reason: 'the result does not compose', path: '$' } } : { ok: true, items: chainOf(flat, trig) };

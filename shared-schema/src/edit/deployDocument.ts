@@ -4,7 +4,7 @@
 // triggers (a ubx/ptrig: a thread with a period and a priority) to the top
 // of each schedule and may export ports to mqueues, so that the
 // composition itself holds no thread and stays reusable.
-import { activeBlockWarning, check } from '../check.js';
+import { activeBlockWarning } from '../check.js';
 import { findBlockType, hasAttr, type Catalog } from '../catalog.js';
 import { compose } from '../compose.js';
 import type { JsonValue } from '../canonical.js';
@@ -12,7 +12,7 @@ import type { FlatModel } from '../flat.js';
 import type { ConfigMap, System } from '../system.js';
 import { modelFilesFrom, type ModelFiles } from '../usc-reader.js';
 import { writeUsc } from '../usc-writer.js';
-import { documentFiles, type ComposedDocument, type EditDocument } from './document.js';
+import { composedDocument, documentFiles, type ComposedDocument, type EditDocument } from './document.js';
 
 /** The deploy-time file: its path (beside the system, by default) and its system. */
 export interface DeployFile {
@@ -32,9 +32,7 @@ export function deployPathFor(systemPath: string): string {
 export function composeDeploy(doc: EditDocument, deploy: DeployFile, catalog: Catalog | undefined): ComposedDocument {
   const own = modelFilesFrom({ [deploy.path]: { system: deploy.system, text: writeUsc(deploy.system), kind: 'usc' } }, doc.searchPath ?? []);
   const files: ModelFiles = { ...deploy.files, ...documentFiles(doc), ...own };
-  const composed = compose([doc.path, deploy.path], files, { catalog });
-  const checked = composed.flat !== undefined && catalog !== undefined ? check(composed.flat, catalog, { positions: composed.positions }) : [];
-  return { files, composed, checked };
+  return composedDocument(files, compose([doc.path, deploy.path], files, { catalog }), catalog, false);
 }
 
 /** What kind of trigger a block type is: the catalog's TRIGGER and ACTIVE attributes, else the standard trig types. */

@@ -9,6 +9,7 @@ import type { FlatModel } from '../flat.js';
 import type { System } from '../system.js';
 import { modelFilesFrom, type ModelFiles } from '../usc-reader.js';
 import { writeJsonModel, writeUsc } from '../usc-writer.js';
+import type { ComposeCache } from './composeCache.js';
 
 export interface EditDocument {
   /** The root file's path (its `load` paths are relative to it). */
@@ -30,12 +31,11 @@ export function documentText(path: string, root: System): string {
  * while it is the system read from `path`, else written out (so positions
  * name lines of what an export writes).
  */
-export function documentFiles(doc: EditDocument): ModelFiles {
+export function documentFiles(doc: EditDocument, rootText?: string): ModelFiles {
   const entries: Record<string, { system: System; text: string; kind: 'usc' | 'json' }> = {};
   for (const f of Object.values(doc.files)) entries[f.path] = { system: f.system, text: f.text, kind: f.kind };
-  const read = doc.files[doc.path];
-  if (read === undefined || read.system !== doc.root) {
-    entries[doc.path] = { system: doc.root, text: documentText(doc.path, doc.root), kind: doc.path.endsWith('.json') ? 'json' : 'usc' };
+  if (!isAsRead(doc)) {
+    entries[doc.path] = { system: doc.root, text: rootText ?? documentText(doc.path, doc.root), kind: doc.path.endsWith('.json') ? 'json' : 'usc' };
   }
   return modelFilesFrom(entries, doc.searchPath ?? []);
 }
@@ -43,8 +43,33 @@ export function documentFiles(doc: EditDocument): ModelFiles {
 export interface ComposedDocument {
   files: ModelFiles;
   composed: ComposeResult;
-  /** The catalog checks of the flat model (empty without a catalog or a flat model). */
-  checked: Diagnostic[];
+  /** The catalog checks of the flat model (empty without a catalog or a flat model); made when first read. */
+  readonly checked: Diagnostic[];
+  /** The connection checks alone (check()'s `connectionsOnly`; what a value change can break); made when first read. */
+  readonly connectionChecks: Diagnostic[];
+}
+
+/**
+ * A composed document whose catalog checks are made when first asked for
+ * (then kept): an edit needs only the connection checks, and the editor
+ * shows the others a frame later. `composable`: checked as `-check composable`.
+ */
+export function composedDocument(files: ModelFiles, composed: ComposeResult, catalog: Catalog | undefined, composable: boolean): ComposedDocument {
+  const flat = composed.flat;
+  const run = (connectionsOnly: boolean): Diagnostic[] =>
+    flat !== undefined && catalog !== undefined ? check(flat, catalog, { positions: composed.positions, composable, connectionsOnly }) : [];
+  let checked: Diagnostic[] | undefined;
+  let connectionChecks: Diagnostic[] | undefined;
+  return {
+    files,
+    composed,
+    get checked() {
+      return (checked ??= run(false));
+    },
+    get connectionChecks() {
+      return (connectionChecks ??= run(true));
+    },
+  };
 }
 
 /**
@@ -75,19 +100,32 @@ const NO_POSITIONS = {
   nodeConfiguration: () => undefined,
 };
 
-/** compose() and, with a catalog, check() of the document as composable; a load cycle is the reader's include-cycle error. Never throws. */
-export function composeDocument(doc: EditDocument, catalog: Catalog | undefined): ComposedDocument {
-  const files = documentFiles(doc);
+/** Whether the root is the system read from its file (its positions are the file's lines), not an edited one. */
+function isAsRead(doc: EditDocument): boolean {
+  return doc.files[doc.path]?.system === doc.root;
+}
+
+/**
+ * compose() and, with a catalog, check() of the document as composable (the
+ * checks made when first read); a load cycle is the reader's include-cycle
+ * error. With a cache, a document composed before is not composed again.
+ * Never throws.
+ */
+export function composeDocument(doc: EditDocument, catalog: Catalog | undefined, cache?: ComposeCache<ComposedDocument>): ComposedDocument {
+  if (cache === undefined) return composeFiles(doc, documentFiles(doc), catalog);
+  const text = isAsRead(doc) ? undefined : documentText(doc.path, doc.root);
+  const key = `${doc.path}\u0000${(doc.searchPath ?? []).join('\u0000')}\u0001${text === undefined ? 'as read' : `written\u0001${text}`}`;
+  return cache.get(doc.files, catalog, key, () => composeFiles(doc, documentFiles(doc, text), catalog));
+}
+
+function composeFiles(doc: EditDocument, files: ModelFiles, catalog: Catalog | undefined): ComposedDocument {
   const cycle = loadCycle(files, doc.path);
   if (cycle !== undefined) {
     const d = diagnostic('include-cycle', '', `include cycle: ${cycle.join(' -> ')}`, { file: doc.path });
-    return { files, composed: { flat: undefined, diagnostics: [d], positions: NO_POSITIONS, schedules: [] }, checked: [] };
+    return composedDocument(files, { flat: undefined, diagnostics: [d], positions: NO_POSITIONS, schedules: [] }, catalog, true);
   }
-  const composed = compose(doc.path, files, { catalog });
   // The document is a composition: threads are bound in its deploy document (-check composable).
-  const checked =
-    composed.flat !== undefined && catalog !== undefined ? check(composed.flat, catalog, { positions: composed.positions, composable: true }) : [];
-  return { files, composed, checked };
+  return composedDocument(files, compose(doc.path, files, { catalog }), catalog, true);
 }
 
 /** A document and its composition, from the root system and the files it loads. */
@@ -109,11 +147,11 @@ export interface RemovedView {
  * those of removed blocks). Undefined when the root removes nothing or the
  * model does not compose without its removes.
  */
-export function removedView(doc: EditDocument, flat: FlatModel, catalog: Catalog | undefined): RemovedView | undefined {
+export function removedView(doc: EditDocument, flat: FlatModel, catalog: Catalog | undefined, cache?: ComposeCache<ComposedDocument>): RemovedView | undefined {
   if (doc.root.remove === undefined) return undefined;
   const root: System = { ...doc.root };
   delete root.remove;
-  const whole = composeDocument({ ...doc, root }, catalog).composed;
+  const whole = composeDocument({ ...doc, root }, catalog, cache).composed;
   if (whole.flat === undefined || hasErrors(whole.diagnostics)) return undefined;
   const kept = new Set(flat.blocks.map((b) => b.name));
   const keptConnection = new Set(flat.connections.map((c) => `${c.src ?? ''}->${c.tgt ?? ''}`));

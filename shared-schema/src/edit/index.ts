@@ -2,6 +2,7 @@
 export * from './result.js';
 export * from './context.js';
 export * from './document.js';
+export * from './composeCache.js';
 export * from './exportRoot.js';
 export * from './references.js';
 export * from './blocks.js';

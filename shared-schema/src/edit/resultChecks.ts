@@ -17,8 +17,8 @@ const PORT_CODES = new Set(['unknown-port', 'port-direction', 'port-mismatch', '
  * connection, said as the reason the value is refused.
  */
 export function brokenConnection(current: ComposedDocument, next: ComposedDocument, path: string): Refusal | undefined {
-  const before = new Set(current.checked.filter((d) => PORT_CODES.has(d.code)).map((d) => d.message));
-  const found = next.checked.find((d) => PORT_CODES.has(d.code) && !before.has(d.message));
+  const before = new Set(current.connectionChecks.filter((d) => PORT_CODES.has(d.code)).map((d) => d.message));
+  const found = next.connectionChecks.find((d) => PORT_CODES.has(d.code) && !before.has(d.message));
   return found === undefined
     ? undefined
     : { reason: `the change would break a connection: ${found.message} (to change both ends, delete the connection, change them, connect again)`, path };
