@@ -24,11 +24,26 @@ import { deployedCanvas } from './store/deployEditing';
 import { createDocumentStore } from './store/documentStore';
 import { httpFetchText } from './store/readFetched';
 
+/** `work` after the next paint (a task queued from the frame's callback), or within 250 ms when no frame comes (a hidden tab). */
+function afterPaint(work: () => void): void {
+  let done = false;
+  const once = (): void => {
+    if (!done) {
+      done = true;
+      work();
+    }
+  };
+  requestAnimationFrame(() => setTimeout(once, 0));
+  setTimeout(once, 250);
+}
+
 const store = createDocumentStore({
   fetchText: httpFetchText(`${import.meta.env.BASE_URL}examples/`),
   catalogPath: 'catalog.json',
   wasmUri,
   storage: window.localStorage,
+  // An edit is drawn first; the catalog checks (the problems panel, the inspector's flags) follow a frame later.
+  defer: afterPaint,
 });
 // Before the first render, so the address does not open its file over the restored document.
 const restoring = store.restoreSaved();

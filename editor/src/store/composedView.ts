@@ -7,6 +7,7 @@ import {
   hasErrors,
   removedView,
   type Catalog,
+  type ComposeCache,
   type ComposedDocument,
   type Diagnostic,
   type EditDocument,
@@ -27,13 +28,22 @@ export function byErrorsFirst(ps: Problem[]): Problem[] {
   return [...ps.filter((p) => p.severity === 'error'), ...ps.filter((p) => p.severity !== 'error')];
 }
 
-/** The state parts that follow from composing a document: the flat model, positions, problems, the root's text. */
+/** The problems of a composed document: compose()'s diagnostics and the catalog checks (made here when not made yet), errors first, then `extra`. */
+export function problemsOf(composed: ComposedDocument, extra: readonly Problem[]): Problem[] {
+  return byErrorsFirst([...[...composed.composed.diagnostics, ...composed.checked].map(problemOf), ...extra]);
+}
+
+/**
+ * The state parts that follow from composing a document: the flat model, positions, the root's text, what its
+ * removes take away; not its problems, which need the catalog checks (problemsOf: the store sets them after the
+ * document is drawn).
+ */
 export function composedView(
   doc: EditDocument,
   catalog: Catalog | undefined,
-  extra: readonly Problem[],
   texts: Readonly<Record<string, string>>,
-  composed: ComposedDocument = composeDocument(doc, catalog),
+  cache: ComposeCache<ComposedDocument> | undefined,
+  composed: ComposedDocument = composeDocument(doc, catalog, cache),
 ): Partial<DocumentState> {
   const c = composed.composed;
   const flat = hasErrors(c.diagnostics) ? undefined : c.flat;
@@ -44,9 +54,8 @@ export function composedView(
     flat,
     positions: c.positions,
     schedules: c.schedules,
-    problems: byErrorsFirst([...[...c.diagnostics, ...composed.checked].map(problemOf), ...extra]),
     document: doc,
     composed,
-    removed: flat === undefined ? undefined : removedView(doc, flat, catalog),
+    removed: flat === undefined ? undefined : removedView(doc, flat, catalog, cache),
   };
 }

@@ -23,6 +23,7 @@ import {
   type Catalog,
   type ComputedChain,
   type Command,
+  type ComposeCache,
   type ComposedDocument,
   type EditDocument,
   type Refusal,
@@ -82,6 +83,10 @@ export interface EditingContext extends StateAccess {
   fetchText: FetchText;
   wasmUri: string | undefined;
   storage: SaveStorage | undefined;
+  /** The store's compositions by content (an undo, a redo, a preview asked again is not composed again). */
+  cache: ComposeCache<ComposedDocument>;
+  /** Sets the problems of a composed document (its catalog checks) once it is drawn. */
+  checkLater(composed: ComposedDocument): void;
 }
 
 interface Snapshot {
@@ -160,7 +165,7 @@ export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B &
    */
   const show = (doc: EditDocument, given: Layout, composed?: ComposedDocument, drop?: { id: string; at: Position }): void => {
     const s = ctx.get();
-    const view = composedView(doc, s.catalog, s.catalogProblems, s.texts, composed);
+    const view = composedView(doc, s.catalog, s.texts, ctx.cache, composed);
     // The dropped node is drawn where the user puts it, so it is left out of the layout of the others (it moves none of them).
     const layout =
       drop === undefined
@@ -177,6 +182,7 @@ export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B &
     const selection = selectionState(existingSelection(s.selection, flat, s.collapsed));
     const dirty = canonicalJson(doc.root) !== canonicalJson(s.originRoot ?? {}) || Object.keys(layout).length > 0 || s.deploy !== undefined;
     ctx.set({ ...view, layout, ...selection, dirty, canUndo: history.past.length > 0, canRedo: history.future.length > 0, refusal: undefined });
+    if (view.composed !== undefined && view.composed !== s.composed) ctx.checkLater(view.composed);
     autosave(ctx.get());
   };
 
@@ -186,7 +192,7 @@ export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B &
   /** Applies `command` to `doc` (the current document, maybe with more files loaded); records the step. */
   const run = (doc: EditDocument, composed: ComposedDocument, command: Command, at: Position | undefined, placeId?: string): Refusal | undefined => {
     const s = ctx.get();
-    const r = applyCommand(doc, composed, command, s.catalog);
+    const r = applyCommand(doc, composed, command, s.catalog, ctx.cache);
     if (!r.ok) return refuse(r.refusal, command.kind);
     const carried = carriedDeploy(s.deploy, command);
     if ('refusal' in carried) return refuse(carried.refusal, command.kind);
@@ -251,7 +257,7 @@ export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B &
     preview(command) {
       const target = editTarget(ctx.get());
       if ('reason' in target) return target;
-      const r = applyCommand(target.doc, target.composed, command, ctx.get().catalog);
+      const r = applyCommand(target.doc, target.composed, command, ctx.get().catalog, ctx.cache);
       return r.ok ? undefined : r.refusal;
     },
     async mount(file, at, name) {
@@ -351,7 +357,7 @@ export function addEditing<B extends Opening>(base: B, ctx: EditingContext): B &
     },
     dataflowChain(trig, blocks) {
       const target = editTarget(ctx.get());
-      return 'reason' in target ? { ok: false, refusal: target } : dataflowChain(target.doc, ctx.get().catalog, trig, blocks);
+      return 'reason' in target ? { ok: false, refusal: target } : dataflowChain(target.doc, ctx.get().catalog, trig, blocks, ctx.cache);
     },
     commitDeploy(deploy) {
       const s = ctx.get();

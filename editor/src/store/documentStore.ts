@@ -4,9 +4,9 @@
 // Components subscribe to it (useSyncExternalStore). Every edit is a
 // command of shared-schema's edit/ applied here (documentEditing.ts), so
 // undo/redo, autosave and export see the same document.
-import { check, compose, hasErrors, type Catalog, type EditDocument } from '@usc/shared-schema';
+import { check, compose, ComposeCache, hasErrors, type Catalog, type ComposedDocument, type EditDocument } from '@usc/shared-schema';
 import type { SaveStorage } from './autosave';
-import { byErrorsFirst, composedView, problemOf } from './composedView';
+import { byErrorsFirst, composedView, problemOf, problemsOf } from './composedView';
 import { parseCatalog } from './catalogs';
 import { addEditing, type DocumentEditing } from './documentEditing';
 import { deployEditing, type DeployEditing } from './deployEditing';
@@ -22,6 +22,11 @@ export interface DocumentStoreOptions {
   wasmUri?: string | undefined;
   /** Where the document is autosaved (localStorage); omitted: not saved. */
   storage?: SaveStorage | undefined;
+  /**
+   * Runs the catalog checks of a document once it is drawn (the browser: after the next paint, so an edit is shown
+   * first and the problems follow a frame later); omitted: at once.
+   */
+  defer?: ((work: () => void) => void) | undefined;
 }
 
 /** The store as components use it: the state, opening, the selection and view settings, and editing (documentEditing.ts). */
@@ -61,6 +66,14 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     state = { ...state, ...next };
     for (const l of listeners) l();
   };
+  // Compositions by content: an undo or redo, a preview asked again, is not composed again.
+  const cache = new ComposeCache<ComposedDocument>();
+  const defer = options.defer ?? ((work: () => void) => work());
+  /** Sets the problems of `composed` (its catalog checks made) once it is drawn, if it is still the state's. */
+  const checkLater = (composed: ComposedDocument): void =>
+    defer(() => {
+      if (state.composed === composed) set({ problems: problemsOf(composed, state.catalogProblems) });
+    });
 
   const loadCatalog = async (): Promise<{ catalog: Catalog | undefined; problems: Problem[] }> => {
     const path = options.catalogPath;
@@ -117,9 +130,10 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     if (result.roots.length === 1 && only !== undefined) {
       const readRoot = result.files[only]?.system ?? {};
       const doc: EditDocument = { path: only, root: how.edited?.root ?? readRoot, files: result.files };
-      const view = composedView(doc, cataloged, cat.problems, fetched.texts());
+      const view = composedView(doc, cataloged, fetched.texts(), cache);
       const originRoot = how.edited?.originRoot ?? readRoot;
       done({ ...view, origin: how.origin, originRoot, layout: how.edited?.layout ?? {}, deploy: how.edited?.deploy, dirty: how.edited !== undefined });
+      if (mine === opening && view.composed !== undefined) checkLater(view.composed);
       return;
     }
     const composed = compose(result.roots, result.files, { catalog: cataloged });
@@ -196,6 +210,8 @@ export function createDocumentStore(options: DocumentStoreOptions): DocumentStor
     fetchText: options.fetchText,
     wasmUri: options.wasmUri,
     storage: options.storage,
+    cache,
+    checkLater,
   });
   return { ...edited, ...deployEditing({ get: () => state, set, commitDeploy: edited.commitDeploy, fetchText: options.fetchText, wasmUri: options.wasmUri }) };
 }

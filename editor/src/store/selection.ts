@@ -41,14 +41,35 @@ export function withChanges(s: Selection, changes: readonly { element: Selection
   return blocks === s.blocks && groups === s.groups && connections === s.connections ? s : { blocks, groups, connections };
 }
 
+/** What a selection is checked against, made once per flat model (a click must not walk a large model). */
+interface FlatNames {
+  mounts: string[];
+  mountSet: Set<string>;
+  blocks: Set<string>;
+  connections: Set<string>;
+}
+const namesOf = new WeakMap<FlatModel, FlatNames>();
+const connectionName = (c: { src: string | null; tgt: string | null }): string =>
+  `${c.src ?? ''}\u0000${c.tgt ?? ''}\u0000${c.src === null ? 0 : 1}${c.tgt === null ? 0 : 1}`;
+
+function flatNames(flat: FlatModel): FlatNames {
+  let names = namesOf.get(flat);
+  if (names === undefined) {
+    const paths = new Set<string>();
+    for (const b of flat.blocks) {
+      const parts = b.name.split('/');
+      for (let i = 1; i < parts.length; i++) paths.add(parts.slice(0, i).join('/'));
+    }
+    const mounts = [...paths].sort();
+    names = { mounts, mountSet: new Set(mounts), blocks: new Set(flat.blocks.map((b) => b.name)), connections: new Set(flat.connections.map(connectionName)) };
+    namesOf.set(flat, names);
+  }
+  return names;
+}
+
 /** Mount paths of the subsystems of `flat` (every path a block's full name lies under), parents first. */
 export function mountPaths(flat: FlatModel): string[] {
-  const paths = new Set<string>();
-  for (const b of flat.blocks) {
-    const parts = b.name.split('/');
-    for (let i = 1; i < parts.length; i++) paths.add(parts.slice(0, i).join('/'));
-  }
-  return [...paths].sort();
+  return [...flatNames(flat).mounts];
 }
 
 const under = (name: string, path: string): boolean => name.startsWith(`${path}/`);
@@ -56,10 +77,11 @@ const under = (name: string, path: string): boolean => name.startsWith(`${path}/
 /** The part of `s` that is still in `flat` (undefined: nothing), blocks hidden in a `collapsed` subsystem taken out. */
 export function existingSelection(s: Selection, flat: FlatModel | undefined, collapsed: readonly string[] = []): Selection {
   if (flat === undefined) return selectionSize(s) === 0 ? s : NO_SELECTION;
-  const mounts = new Set(mountPaths(flat));
-  const blocks = s.blocks.filter((b) => flat.blocks.some((x) => x.name === b) && !collapsed.some((p) => under(b, p)));
-  const groups = s.groups.filter((g) => mounts.has(g));
-  const connections = s.connections.filter((c) => flat.connections.some((x) => sameConnection(x, c)));
+  if (selectionSize(s) === 0) return s;
+  const names = flatNames(flat);
+  const blocks = s.blocks.filter((b) => names.blocks.has(b) && !collapsed.some((p) => under(b, p)));
+  const groups = s.groups.filter((g) => names.mountSet.has(g));
+  const connections = s.connections.filter((c) => names.connections.has(connectionName(c)));
   return blocks.length === s.blocks.length && groups.length === s.groups.length && connections.length === s.connections.length
     ? s
     : { blocks, groups, connections };

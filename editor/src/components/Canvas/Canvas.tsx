@@ -21,6 +21,7 @@ import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
 import { canvasGraph, connectCommand, handlePair, placeNodes } from '../../canvas/gestures';
 import { blockNodeId, groupNodeId, type CanvasEdge, type CanvasGraph, type CanvasNode } from '../../canvas/layout';
 import { markSteps, triggerEdges } from '../../canvas/triggerMarks';
+import { recentMemo } from '../../canvas/recentMemo';
 import { keepUnchanged } from '../../canvas/unchanged';
 import type { DocumentStore } from '../../store/documentStore';
 import type { DocumentState, SelectionElement } from '../../store/state';
@@ -48,10 +49,15 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   // Where a node is while it is dragged (the document gets the place when it is dropped).
   const [moving, setMoving] = useState<Record<string, { x: number; y: number }>>({});
   const layoutVersion = useLayoutVersion();
+  // The last few graphs by their inputs: an undo draws the graph built for that flat model before.
+  const graphs = useRef(recentMemo<ReturnType<typeof canvasGraph>>()).current;
   const laidOut = useMemo(
-    () => canvasGraph(doc.flat, doc.removed, doc.catalog, doc.collapsed, doc.layout),
+    () =>
+      graphs([doc.flat, doc.removed, doc.catalog, doc.collapsed, doc.layout, layoutVersion], () =>
+        canvasGraph(doc.flat, doc.removed, doc.catalog, doc.collapsed, doc.layout),
+      ),
     // layoutVersion: placements arrived from ELK, the same document is drawn with them
-    [doc.flat, doc.removed, doc.catalog, doc.collapsed, doc.layout, layoutVersion],
+    [graphs, doc.flat, doc.removed, doc.catalog, doc.collapsed, doc.layout, layoutVersion],
   );
   useEffect(() => layoutRunner.run(laidOut.pending), [laidOut]);
   const settled = layoutRunner.settled(laidOut.pending);
@@ -61,7 +67,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   if (settled) lastSettled.current = { key: flowKey, graph: laidOut };
   const graph = settled ? laidOut : lastSettled.current.key === flowKey ? lastSettled.current.graph : NO_GRAPH;
   // The step order of the model drawn (a number on each stepped block; the trigger relations on request).
-  const order = useMemo(() => stepOrder(doc.flat ?? EMPTY_FLAT, doc.catalog), [doc.flat, doc.catalog]);
+  const orders = useRef(recentMemo<ReturnType<typeof stepOrder>>()).current;
+  const order = useMemo(() => orders([doc.flat, doc.catalog], () => stepOrder(doc.flat ?? EMPTY_FLAT, doc.catalog)), [orders, doc.flat, doc.catalog]);
   const placed = useMemo(() => markSteps(placeNodes(graph.nodes, { ...doc.layout, ...moving }), order), [graph, doc.layout, moving, order]);
   const triggers = useMemo(() => (doc.showTriggers ? triggerEdges(placed, order, doc.collapsed) : []), [doc.showTriggers, placed, order, doc.collapsed]);
   const selection = doc.selection;
