@@ -150,8 +150,9 @@ mutation: setup build build-ts
 test-mutation-sample:
 	@nice -n 10 bash mutation/sample.sh
 
+# CASES="editor-page ...": only those cases, their rows replaced in bench/results.json.
 bench: build
-	@bash bench/run.sh $(BUILD)
+	@CASES="$(CASES)" bash bench/run.sh $(BUILD)
 
 demo: build
 	@bash scripts/demo.sh $(BUILD) 3

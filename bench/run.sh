@@ -7,6 +7,8 @@
 # "reference" says what the figure is compared with, measured in the same
 # run (or that it is an absolute figure); a row without one gets
 # "not stated by the case" and a warning.
+# CASES="editor-page ..." (case names): only those run, and the rows they
+# print replace the rows of the same benches in bench/results.json.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="${1:-$here/../build}"
@@ -16,6 +18,7 @@ trap 'rm -f "$tmp"' EXIT
 
 shopt -s nullglob
 for case in "$here"/cases/*.sh; do
+  if [ -n "${CASES:-}" ] && ! [[ " $CASES " == *" $(basename "$case" .sh) "* ]]; then continue; fi
   echo "bench: $(basename "$case")" >&2
   if ! bash "$case" "$build" >>"$tmp"; then
     echo "bench: $(basename "$case") failed" >&2
@@ -37,10 +40,13 @@ const rows = lines.map((l, i) => {
   }
   return r;
 });
-fs.writeFileSync(process.argv[2], JSON.stringify(rows, null, 2) + "\n");
+// Only some cases run: the other benches keep their rows.
+const ran = new Set(rows.map((r) => r.bench));
+const kept = process.argv[3] !== "" && fs.existsSync(process.argv[2]) ? JSON.parse(fs.readFileSync(process.argv[2], "utf8")).filter((r) => !ran.has(r.bench)) : [];
+fs.writeFileSync(process.argv[2], JSON.stringify([...kept, ...rows], null, 2) + "\n");
 for (const r of rows) {
   const spread = r.spread ? ` (${r.rounds} rounds, ${r.spread[0]}..${r.spread[1]})` : "";
   console.log(`${r.bench}  ${r.metric} = ${r.value} ${r.unit}${spread}  [vs ${r.reference}]`);
 }
-' "$tmp" "$out"
+' "$tmp" "$out" "${CASES:-}"
 echo "bench: wrote $out" >&2
