@@ -19,7 +19,7 @@ test('a system built by gestures exports a .usc that ubx-launch validates and fl
   await page.getByTestId('new-system').click();
   await expect(editor.status).toContainText('untitled.usc');
 
-  await page.getByTestId('palette-search').fill('ramp');
+  await page.getByTestId('palette-search').fill('ramp_double');
   await expect(page.getByTestId('palette-block')).toHaveCount(1);
   await editor.dropBlock('ubx/ramp_double', 30, 30);
   await page.getByTestId('palette-search').fill('');
