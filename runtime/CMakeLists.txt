@@ -43,12 +43,14 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 
 # A strict warning set, errors on any warning; the same flags for gcc and
-# clang (the C-only ones only for C).
+# clang (the C-only ones only for C; C++ omits fields of a designated
+# initializer as C does without g++ warning of each, as C compilers don't).
 add_compile_options(
   -Wall -Wextra -Werror -Wshadow -Wpointer-arith -Wcast-align -Wwrite-strings
   -Wundef -Wformat=2 -Wvla -Wno-unused-parameter
   $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes> $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes>
-  $<$<COMPILE_LANGUAGE:C>:-Wold-style-definition>)
+  $<$<COMPILE_LANGUAGE:C>:-Wold-style-definition>
+  $<$<COMPILE_LANGUAGE:CXX>:-Wno-missing-field-initializers>)
 add_compile_definitions(_GNU_SOURCE)
 # Calls into libubx from modules and programs (ubx_port_write on every
 # block step) go through the GOT directly instead of a PLT stub: one jump
@@ -57,6 +59,9 @@ add_compile_options(-fno-plt)
 
 if(UBX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # UBSan's vptr check needs its C++ runtime, which the C programs that
+  # load a C++ module (ubx-launch, the tests) do not link.
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize=vptr>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -2,8 +2,8 @@
  *
  * The blocks (cconst, ramp_double, saturation_double, pid, math_double,
  * random, chained through real ubx/lfds_cyclic buffers; a ramp of every
- * other type, the other saturations, and threshold fed through a
- * ubx/simple_fifo) are set up and started, then a forked child traps every system call but write and exit
+ * other type, the other saturations, threshold fed through a
+ * ubx/simple_fifo, and the C++ cppdemo) are set up and started, then a forked child traps every system call but write and exit
  * (common/steppath: the trap names the call) and steps them many times
  * while the allocator's calls are counted. Not under ASan (it replaces
  * malloc). */
@@ -19,7 +19,7 @@
 static const char *const modules[] = { "cconst", "ramp_double", "saturation_double", "pid",
 	"math_double", "random", "ramp_float", "ramp_int8", "ramp_int16", "ramp_int32", "ramp_int64",
 	"ramp_uint8", "ramp_uint16", "ramp_uint32", "ramp_uint64", "saturation_float", "saturation_int32",
-	"saturation_int64", "threshold", "simple_fifo", NULL };
+	"saturation_int64", "threshold", "simple_fifo", "cppdemo", NULL };
 
 /* The ramps of the other types, each into a buffer of its type. */
 static const struct {
@@ -94,7 +94,10 @@ int main(void)
 	ubx_block_t *fifo = bt_block(nd, "ubx/simple_fifo", "fifo");
 	ubx_block_t *b_state = bt_buffer(nd, "b_state", "int", 1, 2);
 	ubx_block_t *b_event = bt_buffer(nd, "b_event", "struct thres_event", 1, 2);
-	ubx_block_t *chain[6 + NUM_TYPED + NUM_SATS + 1] = { k, ramp, pid, sat, sin, rnd };
+	ubx_block_t *cpp = bt_block(nd, "ubx/cppdemo", "cpp");
+	ubx_block_t *b_cpp = bt_buffer(nd, "b_cpp", "unsigned int", 1, 2);
+	ubx_block_t *b_demo = bt_buffer(nd, "b_demo", "struct cpp_demo_type", 1, 2);
+	ubx_block_t *chain[6 + NUM_TYPED + NUM_SATS + 2] = { k, ramp, pid, sat, sin, rnd };
 	size_t num_chain = 6;
 	struct {
 		int state;
@@ -162,6 +165,11 @@ int main(void)
 	bt_connect(thr, "state", b_state);
 	bt_connect(thr, "event", b_event);
 	chain[num_chain++] = thr;
+	/* cppdemo reads the random numbers */
+	bt_connect(cpp, "foo", b_rnd);
+	bt_connect(cpp, "bar", b_cpp);
+	bt_connect(cpp, "demo", b_demo);
+	chain[num_chain++] = cpp;
 	for (size_t i = 0; i < num_chain; i++)
 		bt_run(chain[i]);
 	BT_CHECK(pipe(fds) == 0);

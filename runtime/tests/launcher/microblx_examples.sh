@@ -102,3 +102,12 @@ stop luablock.usc
 grep -q "Lua step: exec_str:1: boom; error state" "$TMP/out" "$TMP/err" ||
   fail "luablock.usc: the step's error was not logged; $(cat "$TMP/out" "$TMP/err")"
 echo "ok   luablock.usc"
+
+# The C++ block: 21 from the iconst, times 2; its first demo holds one input.
+start cppdemo.usc cpp.bar
+[ "$FIRST" = 42 ] || fail "cppdemo.usc: cpp.bar began with '$FIRST', expected 42"
+expect cppdemo.usc cpp.bar "42 42"
+got="$(timeout 10 "$MQ" read cpp.demo -n 1)"
+case "$got" in '{"id":"cpp","data":[21,0,'*) ;; *) fail "cppdemo.usc: cpp.demo gave '${got:0:80}'" ;; esac
+stop cppdemo.usc
+echo "ok   cppdemo.usc"
