@@ -16,11 +16,12 @@ until "$bin/ubx-mq" list 2>/dev/null | grep -qF "$mq"; do
   sleep 0.02
 done
 # A queue holds the oldest samples not read yet (a full one drops new ones): one read takes the first written.
-first=$(timeout 1 "$bin/ubx-mq" read "$mq" -n 1 2>/dev/null)
+# The limits are upper bounds for a loaded machine (a read returns as soon as it has its samples).
+first=$(timeout 10 "$bin/ubx-mq" read "$mq" -n 1 2>/dev/null)
 last=
 while kill -0 "$pid" 2>/dev/null; do
   # Draining more than the queue holds ends on the newest samples.
-  s=$(timeout 0.5 "$bin/ubx-mq" read "$mq" -n 40 2>/dev/null | tail -n 1)
+  s=$(timeout 2 "$bin/ubx-mq" read "$mq" -n 40 2>/dev/null | tail -n 1)
   [ -n "$s" ] && last=$s
 done
 wait "$pid"

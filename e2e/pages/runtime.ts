@@ -1,7 +1,7 @@
 // The built runtime for e2e tests: ubx-launch on a file the editor
 // exported (its modules from the build tree, bd.load finding the examples
 // along UBX_USC_PATH), and compose() of the same file in Node to compare.
-import { spawnSync } from 'node:child_process';
+import { spawn } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -38,10 +38,41 @@ export interface Run {
 
 const runtimeEnv = (): NodeJS.ProcessEnv => ({ ...process.env, UBX_MODULES: path.join(build, 'lib/ubx/modules'), UBX_USC_PATH: examplesDir });
 
-/** Runs `ubx-launch ARGS` (at most 30 s) with the build's modules and the examples on UBX_USC_PATH, in `cwd` when given. */
-export function launch(args: readonly string[], cwd?: string): Run {
-  const r = spawnSync(ubxLaunch, args, { encoding: 'utf8', timeout: 30_000, env: runtimeEnv(), cwd });
-  return { status: r.status, stdout: r.stdout, stderr: r.stderr };
+/**
+ * Runs a program to its end without blocking the test's event loop (Playwright's timers and its connection to the
+ * browser go on meanwhile): its output, its exit status; past `limitMs` it is killed and the run fails naming it.
+ */
+export function runProgram(program: string, args: readonly string[], options: { cwd?: string | undefined; limitMs: number }): Promise<Run> {
+  return new Promise((resolve, reject) => {
+    const child = spawn(program, args, { cwd: options.cwd, env: runtimeEnv(), stdio: ['ignore', 'pipe', 'pipe'] });
+    let stdout = '';
+    let stderr = '';
+    child.stdout.setEncoding('utf8').on('data', (d: string) => (stdout += d));
+    child.stderr.setEncoding('utf8').on('data', (d: string) => (stderr += d));
+    const timer = setTimeout(() => {
+      child.kill('SIGKILL');
+      reject(new Error(`${path.basename(program)} ${args.join(' ')} did not end within ${options.limitMs / 1000} s; its output so far:\n${stdout}${stderr}`));
+    }, options.limitMs);
+    child.on('error', (e) => {
+      clearTimeout(timer);
+      reject(e);
+    });
+    child.on('close', (status) => {
+      clearTimeout(timer);
+      resolve({ status, stdout, stderr });
+    });
+  });
+}
+
+const isolated = path.join(repo, 'runtime/tests/isolated.sh');
+
+/**
+ * Runs `ubx-launch ARGS` (at most 60 s) with the build's modules and the examples on UBX_USC_PATH, in `cwd` when given,
+ * in private namespaces with a fresh /dev/shm and /dev/mqueue (runtime/tests/isolated.sh): a log ring or queue another
+ * run on the machine left is not seen (nor reported on stderr), and this run leaves none.
+ */
+export function launch(args: readonly string[], cwd?: string): Promise<Run> {
+  return runProgram('bash', [isolated, ubxLaunch, ...args], { cwd, limitMs: 60_000 });
 }
 
 /** What a run watched through a message queue gave: the first sample, one of the last, the launcher's exit status. */
@@ -57,14 +88,11 @@ export interface WatchedRun {
  * `mqId` with ubx-mq meanwhile (pages/run-watching.sh), in private
  * namespaces with a fresh /dev/mqueue (runtime/tests/isolated.sh).
  */
-export function runWatching(cwd: string, files: string, seconds: number, mqId: string): WatchedRun {
+export async function runWatching(cwd: string, files: string, seconds: number, mqId: string): Promise<WatchedRun> {
   const script = path.join(repo, 'e2e/pages/run-watching.sh');
-  const r = spawnSync('bash', [path.join(repo, 'runtime/tests/isolated.sh'), 'bash', script, path.dirname(ubxLaunch), cwd, String(seconds), mqId, files], {
-    encoding: 'utf8',
-    timeout: 60_000,
-    env: runtimeEnv(),
+  const r = await runProgram('bash', [isolated, 'bash', script, path.dirname(ubxLaunch), cwd, String(seconds), mqId, files], {
+    limitMs: 60_000 + seconds * 1000,
   });
-  if (r.error !== undefined) throw r.error;
   const line = (key: string): string =>
     r.stdout
       .split('\n')
@@ -88,10 +116,10 @@ export async function composeFiles(roots: readonly string[]): Promise<string> {
  * wrote (`flatFile`). Returns the flat model's text.
  */
 export async function expectRunsAsComposed(file: string, flatFile: string): Promise<string> {
-  const validated = launch(['-validate', '-c', file]);
+  const validated = await launch(['-validate', '-c', file]);
   expect(validated.stderr).toBe('');
   expect(validated.status).toBe(0);
-  const flattened = launch(['-flatten', '-c', file]);
+  const flattened = await launch(['-flatten', '-c', file]);
   expect(flattened.status).toBe(0);
   expect(flattened.stdout).toBe(await composeFiles([file]));
   expect(flattened.stdout).toBe(readFileSync(flatFile, 'utf8'));

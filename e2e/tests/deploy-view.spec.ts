@@ -72,7 +72,7 @@ test('a ptrig bound in the deploy view runs the exported system with its deploy.
   const text = readFileSync(deployFile, 'utf8');
   expect(text).toContain('{ name = "ptrig", type = "ubx/ptrig" }');
   expect(text).toContain('chain0 = { { b = "#trig", num_steps = 1 } }');
-  const run = launch(['-c', `${system},${deployFile}`, '-t', '2']);
+  const run = await launch(['-c', `${system},${deployFile}`, '-t', '2']);
   expect(run.stderr).not.toMatch(/error/i);
   expect(run.status).toBe(0);
   // The ptrig wrote its statistics on stop: one row, its cycles stopped at autostop_steps.
@@ -111,6 +111,42 @@ test("an example's deploy.usc opens into the deploy view and is changed there", 
   await deploy.binding('ptrig').getByTestId('binding-unbind').click();
   await expect(deploy.binding('ptrig')).toHaveCount(0);
   await expect(deploy.candidate('trig')).toHaveAttribute('data-bound', 'false');
+});
+
+test('the merged canvas draws the bound ptrig beside the trig it steps, not on it, also after the user moved the trig', async ({ page }) => {
+  await page.setViewportSize({ width: 1400, height: 850 });
+  const { editor, deploy } = await openInDeployView(page, 'robot/robot_cart.usc');
+  await deploy.startBinding('trig');
+  await deploy.fill({ 'period.sec': '0', 'period.usec': '1000', sched_policy: 'SCHED_FIFO', sched_priority: '50' });
+  await deploy.submit();
+  await expect(deploy.binding('ptrig')).toContainText('ubx/ptrig');
+  const merged = deploy.view.getByTestId('deploy-show-merged');
+
+  /** The boxes of the root-level nodes on the merged canvas (the ptrig among them): no two overlap. */
+  const expectApart = async (): Promise<void> => {
+    await merged.check();
+    await expect(editor.block('ptrig')).toBeVisible();
+    await expect(page.getByTestId('layout-running')).toHaveCount(0);
+    const boxes = await editor.rootNodeBoxes();
+    expect(boxes.map((b) => b.id)).toEqual(expect.arrayContaining(['block:ptrig', 'block:trig']));
+    const overlapping = boxes.flatMap((a, i) =>
+      boxes
+        .slice(i + 1)
+        .filter((b) => a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height)
+        .map((b) => `${a.id} / ${b.id}`),
+    );
+    expect(overlapping).toEqual([]);
+  };
+  await expectApart();
+
+  // The trig moved by the user (by its header, on the system's own canvas), then the merge drawn again.
+  await merged.uncheck();
+  await expect(editor.block('ptrig')).toHaveCount(0);
+  await editor.steadyView();
+  const before = await editor.block('trig').boundingBox();
+  await editor.dragBlock('trig', 160, 40);
+  await expect.poll(async () => (await editor.block('trig').boundingBox())?.x ?? 0).toBeGreaterThan((before?.x ?? 0) + 100);
+  await expectApart();
 });
 
 test('an active block in the composition itself is warned of in the deploy view', async ({ page }) => {

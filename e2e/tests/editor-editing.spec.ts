@@ -117,7 +117,7 @@ test('an example opened, edited and exported runs with its deploy file', async (
   expect(text).toContain('{ src = "setpoint.out", tgt = "controller.des", config = { buffer_len = 4 } }');
   expect(text).toContain('{ src = "actuator.out", type = "ubx/mqueue" }');
   expect(text).not.toContain('{ src = "setpoint.out", type = "ubx/mqueue" }');
-  const run = launch(['-t', '1', '-c', `${file},${path.join(examplesDir, 'flat/pid/deploy.usc')}`]);
+  const run = await launch(['-t', '1', '-c', `${file},${path.join(examplesDir, 'flat/pid/deploy.usc')}`]);
   expect(run.stderr).not.toMatch(/error/i);
   expect(run.status).toBe(0);
 });

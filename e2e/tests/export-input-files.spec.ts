@@ -30,7 +30,7 @@ test('the export of robot_cart.usc runs from the folder it was exported to, its 
   await expect(files.first()).toHaveAttribute('data-served', 'robot/models/arm6.urdf');
 
   // Not laid out yet: the model is looked for beside the export, and -validate says where it was set.
-  const missing = launch(['-c', 'robot_cart.usc', '-validate'], dir);
+  const missing = await launch(['-c', 'robot_cart.usc', '-validate'], dir);
   expect(missing.status).toBe(1);
   expect(missing.stderr.split('\n')[0]).toMatch(
     /^robot_cart\.usc:\d+: block 'basic\/kin' \(ubx\/kinematics\): config 'model': cannot read file 'models\/arm6\.urdf'$/,
@@ -42,10 +42,10 @@ test('the export of robot_cart.usc runs from the folder it was exported to, its 
     mkdirSync(path.dirname(at), { recursive: true });
     copyFileSync(path.join(examplesDir, (await f.getAttribute('data-served')) ?? ''), at);
   }
-  const validated = launch(['-c', 'robot_cart.usc', '-validate'], dir);
+  const validated = await launch(['-c', 'robot_cart.usc', '-validate'], dir);
   expect(validated.stderr).toBe('');
   expect(validated.status).toBe(0);
-  const run = launch(['-c', 'robot_cart.usc', '-t', '1', '-a', 'name=p1,type=ubx/ptrig,tgt=trig,config={period={sec=0,usec=1000}}'], dir);
+  const run = await launch(['-c', 'robot_cart.usc', '-t', '1', '-a', 'name=p1,type=ubx/ptrig,tgt=trig,config={period={sec=0,usec=1000}}'], dir);
   expect(run.stderr).not.toContain('cannot open');
   expect(run.status).toBe(0);
 });

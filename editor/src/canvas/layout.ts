@@ -87,7 +87,18 @@ const PORT_GAP = 20;
 const LAYER_GAP = 56;
 const ROW_GAP = 18;
 const FEEDBACK_DROP = 14;
-const FEEDBACK_SPREAD = 6;
+/** The least distance between the horizontal runs of two edges that share an x range (so each can be clicked). */
+const FEEDBACK_SPREAD = 8;
+/** How far a feedback edge runs straight out of and into its handles (FeedbackEdge draws it so). */
+export const FEEDBACK_LEAD = 16;
+
+/**
+ * The stacking order, explicit (React Flow's `zIndexMode="manual"`): subsystem groups by depth at the bottom, every
+ * edge above every group (an edge inside a subsystem is drawn over its box), every block and end node above every
+ * edge, so no edge, nor its hit area, ever covers a block: a click on a block reaches it.
+ */
+export const EDGE_Z = 1000;
+export const NODE_Z = 2000;
 
 export const blockNodeId = (name: string): string => `block:${name}`;
 export const groupNodeId = (path: string): string => `group:${path}`;
@@ -317,6 +328,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
       targetHandle: tgt.handle,
       data: { src: c.src, tgt: c.tgt, type: c.type },
       ariaLabel: connectionLabel(c.src, c.tgt),
+      zIndex: EDGE_Z,
     });
   });
 
@@ -411,8 +423,8 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
   const pendingKeys = new Set<string>();
   const placementOf = options.placement ?? cachedPlacement;
   const pinned = options.pinned ?? {};
-  /** ELK's route of an edge between two items of one level (blocks, ends), relative to that level's origin. */
-  const routes = new Map<string, readonly Point[]>();
+  /** ELK's route of an edge between two items of one level (blocks, ends), relative to that level's origin, and where ELK put its source. */
+  const routes = new Map<string, { points: readonly Point[]; source: Point }>();
   /** A node id relative to the mount path `path` (`block:c0/r1` at `c0` is `block:r1`). */
   const relativeTo = (path: string, id: string): string => {
     const colon = id.indexOf(':');
@@ -462,7 +474,8 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
     }
     const levelItems: LevelItem[] = laid.map((it) => ({ id: rel(it.id), width: it.width, height: it.height, ports: it.ports, child: childKeys.get(it.id) }));
     const key = levelKey(levelItems, levelEdges);
-    for (const it of level.items) if (!byId.has(it.id)) positions.set(it.id, { x: x0, y: y0 });
+    // A node the user placed is where they put it (its edges, a loop's run below it, follow that place).
+    for (const it of level.items) if (!byId.has(it.id)) positions.set(it.id, pinned[it.id] ?? { x: x0, y: y0 });
     const placement = placementOf(key);
     if (placement !== undefined) {
       for (const it of laid) {
@@ -471,7 +484,8 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
       }
       for (const [edge, id] of direct) {
         const route = placement.routes[id];
-        if (route !== undefined) routes.set(edge, route);
+        const source = placement.positions[id.slice(0, id.indexOf('|'))];
+        if (route !== undefined && source !== undefined) routes.set(edge, { points: route, source });
       }
       return { width: placement.width, height: placement.height, key };
     }
@@ -503,6 +517,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
   const endById = new Map(ends.map((e) => [e.id, e]));
   const emit = (level: Level): void => {
     const parentId = level.path === '' ? undefined : groupNodeId(level.path);
+    const depth = level.path === '' ? 0 : level.path.split('/').length;
     const sorted = [...level.items].sort((a, b) => (a.id < b.id ? -1 : a.id > b.id ? 1 : 0));
     for (const it of sorted) {
       const position = positions.get(it.id) ?? { x: 0, y: 0 };
@@ -519,6 +534,7 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
           width: it.width,
           height: it.height,
           style: { width: it.width, height: it.height },
+          zIndex: depth,
         });
         if (it.group !== undefined) emit(it.group);
       } else if (it.id.startsWith('block:')) {
@@ -530,9 +546,10 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
           data: blocks.get(it.id.slice('block:'.length)) as BlockNodeData,
           width: it.width,
           height: it.height,
+          zIndex: NODE_Z,
         });
       } else {
-        nodes.push({ ...(endById.get(it.id) as EndNode), position, ...parent });
+        nodes.push({ ...(endById.get(it.id) as EndNode), position, ...parent, zIndex: NODE_Z });
       }
     }
   };
@@ -551,29 +568,92 @@ export function layoutFlat(flat: FlatModel, catalog: Catalog | undefined, option
       });
   }
   // An edge ELK routed follows its route; one whose target is not right of its source runs back under both nodes.
-  const boxes = new Map<string, { x: number; y: number; bottom: number; right: number }>();
+  const boxes = new Map<string, Box>();
   for (const n of nodes) {
     const p = n.parentId === undefined ? undefined : boxes.get(n.parentId);
-    const x = (p?.x ?? 0) + n.position.x;
-    const y = (p?.y ?? 0) + n.position.y;
-    boxes.set(n.id, { x, y, bottom: y + (n.height ?? 0), right: x + (n.width ?? 0) });
+    const x = (p?.left ?? 0) + n.position.x;
+    const y = (p?.top ?? 0) + n.position.y;
+    boxes.set(n.id, { left: x, top: y, bottom: y + (n.height ?? 0), right: x + (n.width ?? 0) });
   }
-  let loops = 0;
+  /** The horizontal runs drawn so far (ELK's routes, feedback edges placed), which a feedback edge keeps clear of. */
+  const runs: Run[] = [];
+  const loops: CanvasEdge[] = [];
   for (const e of shown) {
     const route = routes.get(e.id);
-    const first = route?.[0];
+    const first = route?.points[0];
     if (route !== undefined && first !== undefined && e.source !== e.target) {
       e.type = 'routed';
-      e.data = { ...(e.data as CanvasEdgeData), route: route.map((p) => ({ x: p.x - first.x, y: p.y - first.y })) };
+      e.data = { ...(e.data as CanvasEdgeData), route: route.points.map((p) => ({ x: p.x - first.x, y: p.y - first.y })) };
+      const s = boxes.get(e.source);
+      if (s !== undefined) runs.push(...horizontalRuns(route.points, { x: s.left - route.source.x, y: s.top - route.source.y }));
       continue;
     }
     const s = boxes.get(e.source);
     const t = boxes.get(e.target);
-    if (s === undefined || t === undefined || t.x >= s.right) continue;
+    if (s === undefined || t === undefined || t.left >= s.right) continue;
+    loops.push(e);
+  }
+  /** The mount path of the level a node is laid out at. */
+  const levelPathOf = (id: string): string => (id.startsWith('group:') ? mountOf(id.slice('group:'.length)) : (mountOfNode.get(id) ?? ''));
+  for (const e of loops) {
+    const s = boxes.get(e.source) as Box;
+    const t = boxes.get(e.target) as Box;
+    // Below the items of the level where its ends meet that hold them (a subsystem's whole box, so it runs clear of the
+    // routes inside it), and of every item of that level it would pass through, on a run no other edge takes.
+    const level = levels.get(meet(levelPathOf(e.source), levelPathOf(e.target)));
+    const holders = (level?.items ?? []).map((it) => boxes.get(it.id)).filter((b): b is Box => b !== undefined);
+    const holding = (b: Box): Box => holders.find((h) => h.left <= b.left && h.right >= b.right && h.top <= b.top && h.bottom >= b.bottom) ?? b;
+    const from = t.left - FEEDBACK_LEAD;
+    const to = s.right + FEEDBACK_LEAD;
+    const below = clearRun(Math.max(holding(s).bottom, holding(t).bottom) + FEEDBACK_DROP, from, to, holders, runs);
+    runs.push({ y: below, from, to });
     e.type = 'feedback';
-    e.data = { ...(e.data as CanvasEdgeData), below: Math.max(s.bottom, t.bottom) + FEEDBACK_DROP + FEEDBACK_SPREAD * (loops++ % 4) };
+    e.data = { ...(e.data as CanvasEdgeData), below };
   }
   return { nodes, edges: shown, pending };
+}
+
+interface Box {
+  left: number;
+  top: number;
+  right: number;
+  bottom: number;
+}
+
+/** A horizontal stretch of an edge, in canvas coordinates. */
+interface Run {
+  y: number;
+  from: number;
+  to: number;
+}
+
+/** The horizontal stretches of an ELK route, moved by `by` (from its level's frame to the canvas). */
+function horizontalRuns(route: readonly Point[], by: Point): Run[] {
+  const out: Run[] = [];
+  for (let i = 1; i < route.length; i++) {
+    const a = route[i - 1] as Point;
+    const b = route[i] as Point;
+    if (Math.abs(a.y - b.y) < 1) out.push({ y: a.y + by.y, from: Math.min(a.x, b.x) + by.x, to: Math.max(a.x, b.x) + by.x });
+  }
+  return out;
+}
+
+/**
+ * The first y at or below `y` where a horizontal run from `from` to `to` passes through none of `boxes` (with the drop's
+ * margin) and keeps FEEDBACK_SPREAD from every run of `runs` it shares an x range with.
+ */
+function clearRun(y: number, from: number, to: number, boxes: readonly Box[], runs: readonly Run[]): number {
+  for (let at = y, tries = 0; tries < 1000; tries++) {
+    const box = boxes.find((b) => b.left < to && b.right > from && b.top - FEEDBACK_DROP < at && b.bottom + FEEDBACK_DROP > at);
+    if (box !== undefined) {
+      at = box.bottom + FEEDBACK_DROP;
+      continue;
+    }
+    const run = runs.find((r) => r.from < to && r.to > from && Math.abs(r.y - at) < FEEDBACK_SPREAD);
+    if (run === undefined) return at;
+    at = run.y + FEEDBACK_SPREAD;
+  }
+  return y;
 }
 
 /** The gap kept between laid-out root-level nodes and the ones the user placed (less than a drop keeps: a node dropped clear of the others moves none). */

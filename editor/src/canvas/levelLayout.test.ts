@@ -4,7 +4,7 @@ import { fileURLToPath } from 'node:url';
 import { CatalogSchema, compose, readModel, type FlatModel } from '@usc/shared-schema';
 import ELK from 'elkjs/lib/elk.bundled.js';
 import { describe, expect, it } from 'vitest';
-import { layoutFlat, type CanvasNode } from './layout';
+import { EDGE_Z, layoutFlat, NODE_Z, portRowY, type BlockNode, type CanvasEdge, type CanvasNode } from './layout';
 import { levelKey, placeLevels, type LevelItem, type LevelPlacement } from './levelLayout';
 
 const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
@@ -96,5 +96,43 @@ describe('placeLevels and layoutFlat', () => {
     const placed = graph.nodes.filter((n) => n.parentId === undefined).map((n) => (n.id in pinned ? { ...n, position: pinned[n.id as 'block:trig'] } : n));
     expect(overlapping(placed)).toEqual([]);
     expect(placed.find((n) => n.id === 'block:trig')?.position).toEqual(controller.position);
+  });
+
+  it('runs a loop back across a subsystem below its whole box, clear of the routes inside it; a node the user placed is where its loops go from', async () => {
+    const flat = await flatOf('robot/robot_cart.usc');
+    const { graph } = await laidOut(flat);
+    const absolute = (id: string): { x: number; y: number; bottom: number } => {
+      const n = graph.nodes.find((m) => m.id === id) as CanvasNode;
+      const p = n.parentId === undefined ? { x: 0, y: 0 } : absolute(n.parentId);
+      return { x: p.x + n.position.x, y: p.y + n.position.y, bottom: p.y + n.position.y + (n.height ?? 0) };
+    };
+    const edge = (label: string): CanvasEdge => graph.edges.find((e) => e.ariaLabel === label) as CanvasEdge;
+    const loop = edge('connection cart_tj.cmd_vel -> basic/kin.cmd_ee_twist');
+    expect(loop.type).toBe('feedback');
+    expect(loop.data?.below).toBeGreaterThan(absolute('group:basic').bottom);
+    // The loop inside basic (kin back to robot_drv) is ELK's, its lowest leg inside the group: 8 px or more apart.
+    const inner = edge('connection basic/kin.cmd_jntvel -> basic/robot_drv.cmd_jntvel');
+    expect(inner.type).toBe('routed');
+    // Its route is relative to its source handle, kin's cmd_jntvel row.
+    const kinNode = graph.nodes.find((n) => n.id === 'block:basic/kin') as BlockNode;
+    const handleY = absolute(kinNode.id).y + portRowY(kinNode.data.outputs.findIndex((p) => p.name === 'cmd_jntvel'));
+    const lowest = handleY + Math.max(...(inner.data?.route ?? []).map((p) => p.y));
+    expect(lowest).toBeLessThan(absolute('group:basic').bottom);
+    expect((loop.data?.below ?? 0) - lowest).toBeGreaterThanOrEqual(8);
+
+    // cart_tj placed by the user above everything, further right: the loop still starts at it and runs below both.
+    const moved = { 'block:cart_tj': { x: 900, y: -300 }, 'block:trig': absolute('block:trig'), 'group:basic': absolute('group:basic') };
+    const again = (await laidOut(flat, moved)).graph.edges.find((e) => e.ariaLabel === loop.ariaLabel) as CanvasEdge;
+    expect(again.type).toBe('feedback');
+    expect(again.data?.below).toBeGreaterThan(absolute('group:basic').bottom);
+  });
+
+  it('stacks subsystems (by depth) under every edge, and every edge under every block', async () => {
+    const { graph } = await laidOut(await flatOf('robot/robot_cart.usc'));
+    const z = (id: string): number | undefined => graph.nodes.find((n) => n.id === id)?.zIndex;
+    expect(z('group:basic')).toBe(0);
+    expect(graph.edges.every((e) => e.zIndex === EDGE_Z)).toBe(true);
+    expect(['block:trig', 'block:cart_tj', 'block:basic/kin', 'block:basic/robot_drv'].map(z)).toEqual([NODE_Z, NODE_Z, NODE_Z, NODE_Z]);
+    expect(EDGE_Z).toBeLessThan(NODE_Z);
   });
 });

@@ -6,7 +6,7 @@
 // the block, or to the collapsed subsystem that hides either end.
 import type { StepOrder } from '@usc/shared-schema';
 import { MarkerType } from '@xyflow/react';
-import { blockNodeId, groupNodeId, type CanvasEdge, type CanvasNode } from './layout';
+import { blockNodeId, EDGE_Z, groupNodeId, type CanvasEdge, type CanvasNode } from './layout';
 
 /** The handles trigger edges attach to (drawn invisible on every block node, and on a collapsed subsystem). */
 export const STEPS_HANDLE = 'steps';
@@ -63,6 +63,7 @@ export function triggerEdges(nodes: readonly CanvasNode[], order: StepOrder, col
       selectable: false,
       deletable: false,
       focusable: false,
+      zIndex: EDGE_Z,
     });
   }
   return out;

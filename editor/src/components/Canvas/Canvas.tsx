@@ -19,7 +19,7 @@ import { stepOrder, type FlatModel } from '@usc/shared-schema';
 import { useEffect, useMemo, useRef, useState, type DragEvent } from 'react';
 import { DRAG_BLOCK_TYPE, DRAG_MOUNT_FILE } from '../../canvas/dragData';
 import { canvasGraph, connectCommand, handlePair, placeNodes } from '../../canvas/gestures';
-import { blockNodeId, groupNodeId, type CanvasEdge, type CanvasGraph, type CanvasNode } from '../../canvas/layout';
+import { blockNodeId, EDGE_Z, groupNodeId, NODE_Z, type CanvasEdge, type CanvasGraph, type CanvasNode } from '../../canvas/layout';
 import { markSteps, triggerEdges } from '../../canvas/triggerMarks';
 import { recentMemo } from '../../canvas/recentMemo';
 import { keepUnchanged } from '../../canvas/unchanged';
@@ -77,7 +77,8 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     const ids = new Set([...selection.blocks.map(blockNodeId), ...selection.groups.map(groupNodeId)]);
     return (shownNodes.current = keepUnchanged(
       shownNodes.current,
-      placed.map((n) => (ids.has(n.id) ? { ...n, selected: true } : n)),
+      // A selected block is drawn over the other blocks (one dragged over another stays on top).
+      placed.map((n) => (ids.has(n.id) ? { ...n, selected: true, ...(n.type === 'subsystem' ? {} : { zIndex: NODE_Z + 1 }) } : n)),
     ));
   }, [placed, selection]);
   const shownEdges = useRef<CanvasEdge[]>([]);
@@ -85,7 +86,9 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     () =>
       (shownEdges.current = keepUnchanged(shownEdges.current, [
         ...graph.edges.map((e) =>
-          e.data !== undefined && isSelected(selection, { kind: 'connection', src: e.data.src, tgt: e.data.tgt }) ? { ...e, selected: true } : e,
+          e.data !== undefined && isSelected(selection, { kind: 'connection', src: e.data.src, tgt: e.data.tgt })
+            ? { ...e, selected: true, zIndex: EDGE_Z + 1 }
+            : e,
         ),
         ...triggers,
       ])),
@@ -188,6 +191,9 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
         nodesConnectable={editable}
         edgesFocusable={false}
         elementsSelectable
+        // The stacking order is the layout's (groups, then edges, then blocks: canvas/layout.ts EDGE_Z, NODE_Z), not
+        // React Flow's, which lifts the edges of a nested or selected block over the blocks around it.
+        zIndexMode="manual"
         deleteKeyCode={null}
         onInit={(instance) => {
           flow.current = instance;

@@ -2,10 +2,8 @@
 // block feeding itself): out of the source to the right, back along the
 // canvas y the layout gave it under both nodes, into the target from the left.
 import { BaseEdge, type EdgeProps } from '@xyflow/react';
-import type { CanvasEdge } from '../../canvas/layout';
+import { FEEDBACK_LEAD as LEAD, type CanvasEdge } from '../../canvas/layout';
 import { RoutedEdge } from './RoutedEdge';
-
-const LEAD = 16; // px the edge runs straight out of and into its handles
 
 export function FeedbackEdge({ sourceX, sourceY, targetX, targetY, data, markerEnd, style, interactionWidth }: EdgeProps<CanvasEdge>) {
   const below = data?.below ?? Math.max(sourceY, targetY) + 40;
