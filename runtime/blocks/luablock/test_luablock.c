@@ -18,6 +18,8 @@ static const char hooks[] = "local ubx = require('ubx')\n"
 			    "  assert(ubx.port_add(b, 'out', 'the value', nil, 1, 'double', 1))\n"
 			    "  assert(ubx.port_add(b, 'ts', 'a struct', nil, 1, 'struct ubx_timespec', 1))\n"
 			    "  assert(ubx.config_add(b, 'gain', 'a gain', 'double', 1))\n"
+			    "  assert(ubx.port_add(b, 'x', 'an input', 'double', 2))\n"
+			    "  assert(ubx.port_add(b, 'tsin', 'a struct input', 'struct ubx_timespec', 1))\n"
 			    "  return true\n"
 			    "end\n"
 			    "function start(b) calls = calls .. 'start,'; gain = ubx.config_get(b, 'gain') or 1 end\n"
@@ -124,6 +126,40 @@ static void test_hooks_and_exec_str(ubx_node_t *nd)
 	while (bt_buffer_read(r.out, "double", &y, 1) > 0)
 		;
 	BT_CHECK(exec(&r, "assert(calls == 'init,start,stop,start,')") == 0);
+}
+
+/* port_read of numbers, arrays and structs; config_set; the log and its level. */
+static void test_values_and_log(ubx_node_t *nd)
+{
+	struct rig r = rig(nd, "lb_val", hooks);
+	ubx_block_t *x = bt_buffer(nd, "lb_val_x", "double", 2, 4);
+	ubx_block_t *tsin = bt_buffer(nd, "lb_val_tsin", "struct ubx_timespec", 1, 4);
+	static const double two[] = { 3.5, -1.0 };
+	struct ubx_timespec ts = { 7, 8 };
+	const double *gain;
+	int level = UBX_LOGLEVEL_ERR;
+
+	BT_OK(ubx_block_stop(r.lb));
+	bt_connect(r.lb, "x", x);
+	bt_connect(r.lb, "tsin", tsin);
+	BT_OK(ubx_block_start(r.lb));
+	BT_CHECK(exec(&r, "local ubx = require('ubx'); assert(ubx.port_read(blk, 'x') == nil)") == 0);
+	bt_buffer_write(x, "double", two, 2);
+	bt_buffer_write(tsin, "struct ubx_timespec", &ts, 1);
+	BT_CHECK(exec(&r, "local ubx = require('ubx')\n"
+			  "local v = ubx.port_read(blk, 'x'); assert(v[1] == 3.5 and v[2] == -1 and #v == 2)\n"
+			  "local t = ubx.port_read(blk, 'tsin'); assert(t.sec == 7 and t.nsec == 8)\n"
+			  "assert(not pcall(ubx.port_read, blk, 'out'))\n"
+			  "assert(ubx.config_set(blk, 'gain', 4))\n"
+			  "ubx.info(blk, 'an info line')") == 0);
+	BT_CHECK(ubx_config_get_double(r.lb, "gain", &gain) == 1 && *gain == 4.0);
+	BT_CHECK(bt_log_contains(nd, "an info line"));
+	/* the block's loglevel drops what is above it */
+	BT_OK(ubx_config_set(r.lb, "loglevel", &level, 1));
+	BT_CHECK(exec(&r, "local ubx = require('ubx'); ubx.info(blk, 'dropped'); ubx.err(blk, 'kept')") == 0);
+	BT_CHECK(!bt_log_contains(nd, "dropped"));
+	BT_CHECK(exec(&r, "local ubx = require('ubx'); ubx.err(blk, 'kept')") == 0);
+	BT_CHECK(bt_log_contains(nd, "kept"));
 }
 
 static void test_step_error(ubx_node_t *nd)
@@ -253,6 +289,7 @@ int main(void)
 	ubx_node_t *nd = bt_node(modules);
 
 	test_hooks_and_exec_str(nd);
+	test_values_and_log(nd);
 	test_step_error(nd);
 	test_exec_str_errors(nd);
 	test_init_errors(nd);
