@@ -251,23 +251,26 @@ typedef struct ubx_proto {
 
 /* ---- blocks: instances ---------------------------------------------------- */
 
+/* The fields a step touches come first, a write's then a read's, so
+ * that a step of a block with an unconnected output reads one cache line
+ * of the port (at 3,000 blocks a step's lines no longer fit in L2). */
 struct ubx_port {
+	const ubx_type_t *out_type; /* NULL: not an output */
+	size_t out_len;
+	/* connections: the iblocks a write copies into and the iblocks a read
+	 * takes from (first with data wins). Arrays change only while the
+	 * owning block is not active. */
+	ubx_block_t **out_iblocks;
+	size_t num_out_iblocks;
+	unsigned long stat_writes;
+	const ubx_type_t *in_type; /* NULL: not an input */
+	size_t in_len;
+	ubx_block_t **in_iblocks;
+	size_t num_in_iblocks;
+	unsigned long stat_reads;
 	char *name;
 	char *doc;
 	ubx_block_t *block;
-	const ubx_type_t *in_type; /* NULL: not an input */
-	size_t in_len;
-	const ubx_type_t *out_type; /* NULL: not an output */
-	size_t out_len;
-	/* connections: the iblocks a read takes from (first with data wins) and
-	 * the iblocks a write copies into. Arrays change only while the owning
-	 * block is not active. */
-	ubx_block_t **in_iblocks;
-	size_t num_in_iblocks;
-	ubx_block_t **out_iblocks;
-	size_t num_out_iblocks;
-	unsigned long stat_reads;
-	unsigned long stat_writes;
 };
 
 struct ubx_config {
@@ -282,19 +285,21 @@ struct ubx_config {
 	int dynamic;      /* added by the block, not its prototype */
 };
 
+/* The fields a step touches first (trigger and block: state,
+ * stat_num_steps, proto, private_data), in the first 32 bytes. */
 struct ubx_block {
-	char *name;
-	const ubx_proto_t *proto;
-	ubx_node_t *node;
-	int kind;
-	uint32_t attrs;
 	int state; /* enum ubx_block_state */
+	int kind;
+	unsigned long stat_num_steps;
+	const ubx_proto_t *proto;
+	void *private_data; /* the block's own */
+	char *name;
+	ubx_node_t *node;
+	uint32_t attrs;
 	ubx_port_t **ports;
 	size_t num_ports;
 	ubx_config_t **configs;
 	size_t num_configs;
-	void *private_data; /* the block's own */
-	unsigned long stat_num_steps;
 	int loglevel; /* messages above this level are dropped */
 };
 
