@@ -75,12 +75,12 @@ test('a ptrig bound in the deploy view runs the exported system with its deploy.
   const run = await launch(['-c', `${system},${deployFile}`, '-t', '2']);
   expect(run.stderr).not.toMatch(/error/i);
   expect(run.status).toBe(0);
-  // The ptrig wrote its statistics on stop: one row, its cycles stopped at autostop_steps.
+  // The ptrig wrote its statistics on stop (microblx's format): one row, its cycles stopped at autostop_steps.
   const csv = path.join(stats, 'ptrig.tstats');
   expect(existsSync(csv)).toBe(true);
   const rows = readFileSync(csv, 'utf8').trim().split('\n');
   expect(rows[0]).toBe('block, cnt, min_us, max_us, avg_us');
-  expect(rows[1]?.split(', ').slice(0, 2)).toEqual(['ptrig', '200']);
+  expect(rows[1]?.split(', ').slice(0, 2)).toEqual(['chain0,#total#', '200']);
 });
 
 /** The editor with `example` opened (without its deploy file) and the Deploy tab shown. */

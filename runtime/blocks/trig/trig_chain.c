@@ -151,8 +151,11 @@ static int chain_configure(struct trig_chains *tc, size_t c)
 		e->step = e->b->proto->step ? e->b->proto->step : step_none;
 		e->num_steps = t[i].num_steps > 1 ? (unsigned int)t[i].num_steps : 1;
 		e->every = t[i].every > 1 ? (unsigned int)t[i].every : 1;
-		if (tc->tstats_mode == TRIG_TSTATS_BLOCK)
+		if (tc->tstats_mode == TRIG_TSTATS_BLOCK) {
 			e->tstat = tstat_row(tc, e->b);
+			e->entry_tstat = &tc->entry_tstats[tc->num_entry_tstats++];
+			trig_tstat_init(e->entry_tstat, e->b->name);
+		}
 	}
 	chain_mark_runs(ch);
 	return 0;
@@ -198,6 +201,13 @@ static int scalars_configure(struct trig_chains *tc, int *num_chains)
 		return r;
 	if (r > 0 && !(tc->profile_path = strdup(path)))
 		return UBX_ENOMEM;
+	if ((r = (int)trig_config_string(b, "tstats_format", path, sizeof(path))) < 0)
+		return r;
+	tc->tstats_microblx = r == 0 || strcmp(path, "microblx") == 0;
+	if (r > 0 && !tc->tstats_microblx && strcmp(path, "ubx") != 0) {
+		ubx_err(b, "config tstats_format: '%s', expected microblx or ubx", path);
+		return UBX_ECONFIG_VALUE;
+	}
 	return 0;
 }
 
@@ -224,7 +234,8 @@ int trig_chains_configure(struct trig_chains *tc, ubx_block_t *b)
 		if (len > 0)
 			max_rows += (size_t)len;
 	}
-	if (!(tc->tstats = calloc(max_rows, sizeof(*tc->tstats))))
+	if (!(tc->tstats = calloc(max_rows, sizeof(*tc->tstats))) ||
+		!(tc->entry_tstats = calloc(max_rows, sizeof(*tc->entry_tstats))))
 		goto fail;
 	for (size_t c = 0; c < tc->num_chains; c++)
 		if ((r = chain_configure(tc, c)) < 0)
@@ -270,6 +281,10 @@ void trig_chains_reset(struct trig_chains *tc)
 			tc->chains[c].entries[i].countdown = 0;
 	for (size_t i = 0; i < tc->num_tstats; i++)
 		trig_tstat_reset(&tc->tstats[i]);
+	for (size_t i = 0; i < tc->num_entry_tstats; i++)
+		trig_tstat_reset(&tc->entry_tstats[i]);
+	for (size_t c = 0; c < tc->num_chains; c++)
+		trig_tstat_init(&tc->chains[c].total, "#total#");
 	ubx_gettime(&now);
 	tc->next_output_ns = ubx_ts_to_ns(&now) + tc->output_period_ns;
 }
@@ -373,6 +388,7 @@ static void chain_run_timed(struct trig_chain *ch, int64_t t0)
 			entry_step(e);
 		t1 = now_ns();
 		trig_tstat_add(e->tstat, t1 - t0);
+		trig_tstat_add(e->entry_tstat, t1 - t0);
 		t0 = t1;
 	}
 }
@@ -404,8 +420,10 @@ static void chains_step(struct trig_chains *tc)
 	else
 		chain_run(ch);
 	t1 = now_ns();
-	if (counted)
+	if (counted) {
 		trig_tstat_add(&tc->tstats[tc->num_tstats - 1], t1 - t0);
+		trig_tstat_add(&ch->total, t1 - t0);
+	}
 	if (tc->output_period_ns > 0 && tc->p_tstats && t1 >= tc->next_output_ns) {
 		tstats_output(tc);
 		tc->next_output_ns += tc->output_period_ns;
@@ -425,6 +443,30 @@ void trig_chains_step(struct trig_chains *tc)
 	tc->stepping = 0;
 }
 
+/* microblx's file: per chain, its entries' rows (mode 2), then its total. */
+static int write_tstats_microblx(const struct trig_chains *tc)
+{
+	size_t n = tc->num_chains + tc->num_entry_tstats, k = 0;
+	struct trig_tstats_row *rows = calloc(n, sizeof(*rows));
+	int r;
+
+	if (!rows) {
+		ubx_err(tc->owner, "tstats: out of memory");
+		return UBX_ENOMEM;
+	}
+	for (size_t c = 0; c < tc->num_chains; c++) {
+		const struct trig_chain *ch = &tc->chains[c];
+
+		for (size_t i = 0; i < ch->num_entries; i++)
+			if (ch->entries[i].entry_tstat)
+				rows[k++] = (struct trig_tstats_row){ c, ch->entries[i].entry_tstat };
+		rows[k++] = (struct trig_tstats_row){ c, &ch->total };
+	}
+	r = trig_tstats_write_microblx(tc->owner, tc->profile_path, tc->owner->name, rows, k);
+	free(rows);
+	return r;
+}
+
 int trig_chains_write_tstats(const struct trig_chains *tc)
 {
 	if (tc->reentered)
@@ -437,6 +479,8 @@ int trig_chains_write_tstats(const struct trig_chains *tc)
 		trig_tstats_log(tc->owner, tc->tstats, tc->num_tstats);
 		return 0;
 	}
+	if (tc->tstats_microblx)
+		return write_tstats_microblx(tc);
 	return trig_tstats_write(tc->owner, tc->profile_path, tc->owner->name, tc->tstats,
 		tc->num_tstats);
 }
@@ -448,6 +492,7 @@ void trig_chains_release(struct trig_chains *tc)
 			free(tc->chains[c].entries);
 	free(tc->chains);
 	free(tc->tstats);
+	free(tc->entry_tstats);
 	free(tc->profile_path);
 	memset(tc, 0, sizeof(*tc));
 }

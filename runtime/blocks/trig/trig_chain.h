@@ -43,6 +43,7 @@ enum trig_tstats_mode {
 		{ .name = "chain", .type_name = TRIG_TRIGGEE_TYPE, .count_config = "num_chains", .checks = UBX_CHECKS(UBX_AT_LEAST(-1, .field = "num_steps"), UBX_AT_LEAST(0, .field = "every")), .doc = "blocks to step in order: { b = \"#blk\", num_steps = 1, every = 1 }" }, \
 		{ .name = "tstats_mode", .type_name = "int", .max = 1, .def = "0", .checks = UBX_CHECKS(UBX_RANGE(TRIG_TSTATS_OFF, TRIG_TSTATS_BLOCK)), .doc = "timing statistics: 0 off (default), 1 whole cycle, 2 per block and cycle" }, \
 		{ .name = "tstats_profile_path", .type_name = "char", .doc = "directory for <block>.tstats (CSV), written on stop" }, \
+		{ .name = "tstats_format", .type_name = "char", .def = "microblx", .checks = UBX_CHECKS(UBX_ONE_OF("microblx", "ubx")), .doc = "the .tstats file: microblx (default: chain<N>,<block> and chain<N>,#total# rows, whole microseconds) or ubx (a row per block and the trigger's, 3 decimals)" }, \
 		{ .name = "tstats_output_rate", .type_name = "double", .max = 1, .checks = UBX_CHECKS({ .kind = UBX_CHECK_RANGE, .flags = UBX_CHECK_MIN | UBX_CHECK_MAX | UBX_CHECK_MAX_OPEN, .min = 0, .max = 1e9 }), .doc = "seconds between writes of the statistics to port tstats (0: never)" }, \
 		{ .name = "tstats_skip_first", .type_name = "unsigned int", .max = 1, .doc = "number of first cycles left out of the statistics" }, \
 	{ \
@@ -68,12 +69,14 @@ struct trig_entry {
 	unsigned int every;           /* >= 1 */
 	unsigned int countdown;       /* cycles to skip before the next step */
 	unsigned int run;
-	struct ubx_tstat *tstat; /* this block's statistics (mode 2) or NULL */
+	struct ubx_tstat *tstat;       /* this block's statistics (mode 2) or NULL */
+	struct ubx_tstat *entry_tstat; /* this entry's own (mode 2, microblx's rows) or NULL */
 };
 
 struct trig_chain {
 	struct trig_entry *entries;
 	size_t num_entries;
+	struct ubx_tstat total; /* the cycles of this chain (microblx's #total# row) */
 };
 
 struct trig_chains {
@@ -87,6 +90,10 @@ struct trig_chains {
 	 * order of first appearance, then the whole cycle (last row). */
 	struct ubx_tstat *tstats;
 	size_t num_tstats;
+	/* Rows of microblx's file (mode 2): one per chain entry, in order. */
+	struct ubx_tstat *entry_tstats;
+	size_t num_entry_tstats;
+	int tstats_microblx; /* tstats_format: 1 microblx (default), 0 ubx */
 	uint64_t skip_first;
 	uint64_t cycles;
 	int64_t output_period_ns; /* 0: no output on the tstats port */
@@ -128,7 +135,7 @@ void trig_chains_reset(struct trig_chains *tc);
 void trig_chains_step(struct trig_chains *tc);
 
 /* Writes the statistics of the run to <tstats_profile_path>/<block>.tstats
- * (or logs them when no path is set). Not step path. Returns 0, or
+ * in the tstats_format (docs/triggers.md), or logs them when no path is set. Not step path. Returns 0, or
  * UBX_ESYSTEM after logging why the file could not be written. */
 int trig_chains_write_tstats(const struct trig_chains *tc);
 

@@ -81,6 +81,42 @@ int trig_tstats_write(const ubx_block_t *b, const char *dir, const char *name,
 	return 0;
 }
 
+int trig_tstats_write_microblx(const ubx_block_t *b, const char *dir, const char *name,
+	const struct trig_tstats_row *rows, size_t num_rows)
+{
+	char path[4096];
+	FILE *f;
+	int ok;
+
+	if (snprintf(path, sizeof(path), "%s/%s.tstats", dir, name) >= (int)sizeof(path)) {
+		ubx_err(b, "tstats: path %s/%s.tstats too long", dir, name);
+		return UBX_ESYSTEM;
+	}
+	for (char *p = path + strlen(dir) + 1; *p; p++)
+		if (*p == '/')
+			*p = '-';
+	if ((f = fopen(path, "w")) == NULL) {
+		ubx_err(b, "tstats: cannot write %s: %s", path, strerror(errno));
+		return UBX_ESYSTEM;
+	}
+	ok = fprintf(f, "block, cnt, min_us, max_us, avg_us\n") > 0;
+	for (size_t i = 0; i < num_rows && ok; i++) {
+		const struct ubx_tstat *s = rows[i].stat;
+		int64_t avg = s->cnt ? s->sum_ns / (int64_t)s->cnt : 0;
+
+		ok = fprintf(f, "chain%zu,%s, %llu, %lld, %lld, %lld\n", rows[i].chain, s->id,
+			     (unsigned long long)s->cnt, (long long)(s->min_ns / 1000),
+			     (long long)(s->max_ns / 1000), (long long)(avg / 1000)) > 0;
+	}
+	if (fclose(f) != 0)
+		ok = 0;
+	if (!ok) {
+		ubx_err(b, "tstats: writing %s failed: %s", path, strerror(errno));
+		return UBX_ESYSTEM;
+	}
+	return 0;
+}
+
 void trig_tstats_log(const ubx_block_t *b, const struct ubx_tstat *rows, size_t num_rows)
 {
 	for (size_t i = 0; i < num_rows; i++) {

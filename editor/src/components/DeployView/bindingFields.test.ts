@@ -21,6 +21,7 @@ describe('bindingFields', () => {
       ['autostop_steps', 'number'],
       ['tstats_mode', 'number'],
       ['tstats_profile_path', 'text'],
+      ['tstats_format', 'choice'],
       ['tstats_output_rate', 'number'],
       ['tstats_skip_first', 'number'],
       ['loglevel', 'number'],

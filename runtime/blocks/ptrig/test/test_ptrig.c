@@ -200,7 +200,7 @@ static void test_other_stop_tstats(const char *dir)
 	snprintf(path, sizeof(path), "%s/pt.tstats", dir);
 	CHECK((f = fopen(path, "r")) != NULL);
 	CHECK(fgets(line, sizeof(line), f) && strcmp(line, "block, cnt, min_us, max_us, avg_us\n") == 0);
-	CHECK(fgets(line, sizeof(line), f) && strncmp(line, "pt, 1, ", 7) == 0);
+	CHECK(fgets(line, sizeof(line), f) && strncmp(line, "chain0,#total#, 1, ", 19) == 0);
 	fclose(f);
 	ubx_node_destroy(nd);
 }

@@ -265,6 +265,7 @@ static void test_tstats_blocks(const char *dir)
 	CHECK_OK(ubx_config_set(t, "tstats_skip_first", &skip, 1));
 	CHECK_OK(ubx_config_set(t, "tstats_output_rate", &rate, 1));
 	tu_set_str(t, "tstats_profile_path", dir);
+	tu_set_str(t, "tstats_format", "ubx");
 	tu_set_str(q, "type_name", "struct ubx_tstat");
 	CHECK_OK(ubx_config_set(q, "buffer_len", &qlen, 1));
 	CHECK_OK(ubx_block_init(q));
@@ -309,6 +310,7 @@ static void test_tstats_chain(const char *dir)
 	CHECK_OK(ubx_config_set(t, "chain0", c0, 1));
 	CHECK_OK(ubx_config_set(t, "tstats_mode", &mode, 1));
 	tu_set_str(t, "tstats_profile_path", dir);
+	tu_set_str(t, "tstats_format", "ubx");
 	ubx_block_t *bs[] = { p1, t };
 	start_all(bs, 2);
 	for (int c = 0; c < 5; c++)
@@ -318,6 +320,77 @@ static void test_tstats_chain(const char *dir)
 	read_file(path, csv, sizeof(csv));
 	check_row(csv, "sub/t", 5);
 	CHECK(strstr(csv, "\np1, ") == NULL);
+	ubx_node_destroy(nd);
+}
+
+/* The row `prefix` of microblx's file: `prefix, cnt, min, max, avg` in
+ * whole microseconds, cnt as expected. */
+static void check_row_microblx(const char *csv, const char *prefix, unsigned long cnt)
+{
+	char key[96];
+	const char *row;
+	unsigned long got;
+	long long min, max, avg;
+	int end = 0;
+
+	snprintf(key, sizeof(key), "\n%s, ", prefix);
+	row = strstr(csv, key);
+	if (!row) {
+		fprintf(stderr, "no row %s in:\n%s", prefix, csv);
+		exit(1);
+	}
+	CHECK(sscanf(row + strlen(key), "%lu, %lld, %lld, %lld\n%n", &got, &min, &max, &avg, &end) == 4 &&
+		end > 0);
+	if (got != cnt) {
+		fprintf(stderr, "row %s: cnt %lu, expected %lu\n", prefix, got, cnt);
+		exit(1);
+	}
+	CHECK(min >= 0 && min <= avg && avg <= max);
+}
+
+/* tstats_format microblx (the default), mode 2: per chain, one row per
+ * entry (a block in two entries has two) as chain<N>,<block>, then the
+ * chain's chain<N>,#total#; the file is <path>/<name, '/' made '-'>.tstats. */
+static void test_tstats_microblx(const char *dir)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p1 = tu_probe(nd, "p1", 1), *p2 = tu_probe(nd, "p2", 2),
+		    *src = tu_probe(nd, "src", 9);
+	ubx_block_t *t = tu_block(nd, "ubx/trig", "sub/mt");
+	ubx_block_t *q = tu_block(nd, "ubx/lfds_cyclic", "q");
+	int mode = 2, two = 2, one = 1;
+	char path[512], csv[4096];
+
+	CHECK_OK(ubx_config_set(t, "num_chains", &two, 1));
+	struct ubx_triggee c0[] = { { p1, 1, 0 }, { p2, 2, 0 }, { p1, 1, 0 } };
+	struct ubx_triggee c1[] = { { p2, 1, 0 } };
+	CHECK_OK(ubx_config_set(t, "chain0", c0, 3));
+	CHECK_OK(ubx_config_set(t, "chain1", c1, 1));
+	CHECK_OK(ubx_config_set(t, "tstats_mode", &mode, 1));
+	tu_set_str(t, "tstats_profile_path", dir);
+	tu_set_str(q, "type_name", "int");
+	CHECK_OK(ubx_block_init(q));
+	CHECK_OK(ubx_block_start(q));
+	CHECK_OK(ubx_ports_connect(ubx_port_get(src, "out"), ubx_port_get(t, "active_chain"), q));
+	ubx_block_t *bs[] = { p1, p2, src, t };
+	start_all(bs, 4);
+	for (int c = 0; c < 4; c++)
+		CHECK_OK(ubx_cblock_step(t));
+	ubx_port_write(ubx_port_get(src, "out"), &one, 1);
+	for (int c = 0; c < 3; c++)
+		CHECK_OK(ubx_cblock_step(t));
+	CHECK_OK(ubx_block_stop(t));
+	snprintf(path, sizeof(path), "%s/sub-mt.tstats", dir);
+	read_file(path, csv, sizeof(csv));
+	CHECK(strncmp(csv, "block, cnt, min_us, max_us, avg_us\n", 35) == 0);
+	check_row_microblx(csv, "chain0,p1", 4);
+	check_row_microblx(csv, "chain0,p2", 4);
+	check_row_microblx(csv, "chain0,#total#", 4);
+	check_row_microblx(csv, "chain1,p2", 3);
+	check_row_microblx(csv, "chain1,#total#", 3);
+	/* both p1 entries have their row, in order; chain0 before chain1 */
+	CHECK(strstr(strstr(csv, "\nchain0,p1, ") + 1, "\nchain0,p1, ") > strstr(csv, "\nchain0,p2, "));
+	CHECK(strstr(csv, "\nchain0,#total#, ") < strstr(csv, "\nchain1,p2, "));
 	ubx_node_destroy(nd);
 }
 
@@ -496,6 +569,7 @@ int main(void)
 	test_chain_switch_limits();
 	test_tstats_blocks(dir);
 	test_tstats_chain(dir);
+	test_tstats_microblx(dir);
 	test_config_errors();
 	test_trigger_cycles();
 	{
