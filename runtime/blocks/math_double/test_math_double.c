@@ -76,6 +76,80 @@ static void test_known_values(ubx_node_t *nd)
 		(const double[]){ 0.0, 0.0, log(6.0) });
 }
 
+/* Every name of func is its own function (a table row pointing at the
+ * neighbour's would pass the tests above): each against libm at a point
+ * inside its domain where it differs from every other function there. */
+static double lgamma_of(double x)
+{
+	int sign;
+
+	return lgamma_r(x, &sign);
+}
+
+static void test_every_function(void)
+{
+	static const char *const mods[] = { "math_double", NULL };
+	ubx_node_t *nd = bt_node(mods); /* its own: math_rig names blocks after func */
+	static const struct {
+		const char *name;
+		double (*fn)(double);
+		double x;
+	} funcs[] = {
+		{ "abs", fabs, -0.7 },
+		{ "acos", acos, 0.3 },
+		{ "acosh", acosh, 1.7 },
+		{ "asin", asin, 0.3 },
+		{ "asinh", asinh, 0.3 },
+		{ "atan", atan, 0.3 },
+		{ "atanh", atanh, 0.3 },
+		{ "cbrt", cbrt, 0.3 },
+		{ "ceil", ceil, 0.3 },
+		{ "cos", cos, 0.3 },
+		{ "cosh", cosh, 0.3 },
+		{ "erf", erf, 0.3 },
+		{ "erfc", erfc, 0.3 },
+		{ "exp", exp, 0.3 },
+		{ "exp2", exp2, 0.3 },
+		{ "expm1", expm1, 0.3 },
+		{ "fabs", fabs, -0.3 },
+		{ "floor", floor, -0.3 },
+		{ "j0", j0, 0.3 },
+		{ "j1", j1, 0.3 },
+		{ "lgamma", lgamma_of, 0.3 },
+		{ "log", log, 0.3 },
+		{ "log10", log10, 0.3 },
+		{ "log1p", log1p, 0.3 },
+		{ "log2", log2, 0.3 },
+		{ "logb", logb, 0.3 },
+		{ "nearbyint", nearbyint, 2.5 },
+		{ "rint", rint, 2.5 },
+		{ "round", round, 2.5 },
+		{ "sin", sin, 0.3 },
+		{ "sinh", sinh, 0.3 },
+		{ "sqrt", sqrt, 0.3 },
+		{ "tan", tan, 0.3 },
+		{ "tanh", tanh, 0.3 },
+		{ "tgamma", tgamma, 0.3 },
+		{ "trunc", trunc, -1.7 },
+		{ "y0", y0, 0.3 },
+		{ "y1", y1, 0.3 },
+	};
+
+	for (size_t k = 0; k < sizeof(funcs) / sizeof(funcs[0]); k++) {
+		ubx_block_t *in, *out;
+		ubx_block_t *m = math_rig(nd, funcs[k].name, 1, NULL, NULL, &in, &out);
+		double y = 0.0, want = funcs[k].fn(funcs[k].x);
+
+		bt_buffer_write(in, "double", &funcs[k].x, 1);
+		BT_OK(ubx_cblock_step(m));
+		BT_CHECK(bt_buffer_read(out, "double", &y, 1) == 1);
+		if (!(y == want))
+			bt_fail(__FILE__, __LINE__, "%s(%g) = %.17g, expected %.17g", funcs[k].name, funcs[k].x, y,
+				want);
+	}
+	ubx_node_destroy(nd);
+}
+
 /* Per-element mul/add and no output without new input. */
 static void test_vectors(ubx_node_t *nd)
 {
@@ -188,6 +262,7 @@ int main(void)
 	ubx_node_t *nd = bt_node(modules);
 
 	test_known_values(nd);
+	test_every_function();
 	test_vectors(nd);
 	test_partial_read(nd);
 	test_unconnected(nd);
