@@ -309,8 +309,29 @@ static void expect_error(int at_init, const char *policy, int prio, int cpu, lon
 	ubx_node_destroy(nd);
 }
 
+/* Settings at the limits of the declared constraints pass init. */
+static void expect_init_ok(const char *policy, int prio, int cpu, long stack)
+{
+	ubx_node_t *nd = tu_node(modules);
+	ubx_block_t *p, *pt = ptrig_new(nd, "pt", 1000, &p);
+
+	tu_set_str(pt, "sched_policy", policy);
+	CHECK_OK(ubx_config_set(pt, "sched_priority", &prio, 1));
+	if (cpu >= 0)
+		CHECK_OK(ubx_config_set(pt, "affinity", &cpu, 1));
+	CHECK_OK(ubx_config_set(pt, "stacksize", &stack, 1));
+	if (ubx_block_init(pt) != 0) {
+		tu_log_has(nd, NULL);
+		fprintf(stderr, "init refused %s prio %d cpu %d stack %ld\n", policy, prio, cpu, stack);
+		exit(1);
+	}
+	ubx_node_destroy(nd);
+}
+
 static void test_setting_errors(void)
 {
+	long minus = -1;
+
 	ubx_node_t *nd = tu_node(modules);
 	ubx_block_t *pt = tu_block(nd, "ubx/ptrig", "pt");
 	const char *name = "a_thread_name_too_long";
@@ -329,6 +350,18 @@ static void test_setting_errors(void)
 	expect_error(1, NULL, 0, -1, -1, 0, "pt: config 'period': at usec: -1, expected >= 0");
 	expect_error(1, NULL, 0, -1, 1000, 100, "pt: config 'stacksize': 100, expected 0 or >= 16384");
 	expect_error(0, NULL, 0, 1000, 1000, 0, "config affinity[1]: CPU 1000 is not on this machine");
+	expect_error(1, NULL, 0, -1, 1000, 16383, "pt: config 'stacksize': 16383, expected 0 or >= 16384");
+	/* both ends of each range pass */
+	expect_init_ok("SCHED_FIFO", 1, 0, 16384);
+	expect_init_ok("SCHED_RR", 99, 1023, 0);
+	expect_init_ok("SCHED_OTHER", 0, -1, 0);
+	{
+		ubx_block_t *p, *st = ptrig_new(nd, "pt_stop", 1000, &p);
+
+		CHECK_OK(ubx_config_set(st, "autostop_steps", &minus, 1));
+		CHECK(ubx_block_init(st) == UBX_ECONFIG_VALUE);
+		CHECK(strcmp(ubx_node_last_error(nd), "pt_stop: config 'autostop_steps': -1, expected >= 0") == 0);
+	}
 	/* the kernel's 15 characters: refused when set */
 	CHECK(ubx_config_set(pt, "thread_name", name, strlen(name) + 1) == UBX_ECONFIG_LEN);
 	ubx_node_destroy(nd);
