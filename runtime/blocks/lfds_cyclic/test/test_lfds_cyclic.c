@@ -197,6 +197,13 @@ static void test_config_errors(void)
 	CHECK_OK(ubx_config_set(q, "buffer_len", &zero, 1));
 	CHECK(ubx_block_init(q) != 0);
 	CHECK(tu_log_has(nd, "config 'buffer_len': 0, expected 1..1073741824"));
+	{
+		long over = (1L << 30) + 1; /* one past the ring's largest */
+
+		CHECK_OK(ubx_config_set(q, "buffer_len", &over, 1));
+		CHECK(ubx_block_init(q) != 0);
+		CHECK(tu_log_has(nd, "config 'buffer_len': 1073741825, expected 1..1073741824"));
+	}
 	CHECK_OK(ubx_config_set(q, "buffer_len", &one, 1));
 	CHECK_OK(ubx_config_set(q, "data_len", &neg, 1));
 	CHECK(ubx_block_init(q) != 0);
