@@ -23,15 +23,17 @@ set_target_properties(joint_sim test_robot_can_steppath test_robot_can_faults PR
 # (runtime/tests/qemu/qemu-run.sh). Not under ASan: the guest has no
 # sanitizer runtime set up, and the step-path check replaces malloc. Its
 # system needs other blocks (cconst, ptrig, mqueue): only in a full build.
-# Its limits (test_qemu.sh -t 300, CTest 330 s) are generous: under TCG on
-# a loaded 2-core host a run took from ~40 s to over 120 s.
+# Its limits (test_qemu.sh -t 900, CTest 960 s) are generous: under TCG on
+# a loaded 2-core host a run took from ~40 s to over 330 s (load 30, beside
+# stress-ng); every wait in the guest is for an event, so a limit only ends
+# a run that hangs.
 ubx_test_tool(UBX_QEMU qemu-system-x86_64 robot_can_qemu)
 if(UBX_QEMU AND NOT UBX_BLOCKS AND TARGET ubx-launch AND TARGET ubx-mq)
   add_test(NAME robot_can_qemu
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_qemu.sh")
   set_tests_properties(robot_can_qemu PROPERTIES
     ENVIRONMENT "UBX_BUILD=${UBX_OUTPUT_DIR};UBX_QEMU_RUN=${CMAKE_SOURCE_DIR}/tests/qemu/qemu-run.sh"
-    LABELS "qemu;no-sanitize" TIMEOUT 330)
+    LABELS "qemu;no-sanitize" TIMEOUT 960)
 endif()
 
 # examples/robot-can (real hardware on can0): -validate accepts it alone and

@@ -13,4 +13,4 @@ files=(
 )
 args=()
 for f in "${files[@]}"; do args+=(-f "$f"); done
-exec bash "$UBX_QEMU_RUN" "${args[@]}" -m vcan -m can_raw -t 300 -- "$here/qemu_guest.sh" "$UBX_BUILD" "$here" "$example"
+exec bash "$UBX_QEMU_RUN" "${args[@]}" -m vcan -m can_raw -t 900 -- "$here/qemu_guest.sh" "$UBX_BUILD" "$here" "$example"
