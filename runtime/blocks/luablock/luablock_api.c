@@ -172,33 +172,27 @@ static void check_number(lua_State *L, int idx, const ubx_type_t *t, void *p, co
 	}
 	{
 		/* the type's range as doubles: [lo, hi) */
-		double bits = 8.0 * (double)t->size;
-		double lo = k == NUM_SIGNED ? -ldexp(1.0, (int)bits - 1) : 0.0;
-		double hi = k == NUM_SIGNED ? ldexp(1.0, (int)bits - 1) : ldexp(1.0, (int)bits);
+		int width = 8 * (int)t->size;
+		double lo = k == NUM_SIGNED ? -ldexp(1.0, width - 1) : 0.0;
+		double hi = k == NUM_SIGNED ? ldexp(1.0, width - 1) : ldexp(1.0, width);
+		uint64_t bits;
+		uint8_t b8;
+		uint16_t b16;
+		uint32_t b32;
 
 		if (x != floor(x) || x < lo || x >= hi)
 			value_error(L, what, lua_pushfstring(L, "%f is not an integer in its range", x), t);
-		if (k == NUM_SIGNED) {
-			int64_t v = (int64_t)x;
-			int8_t v8 = (int8_t)v;
-			int16_t v16 = (int16_t)v;
-			int32_t v32 = (int32_t)v;
+		/* two's complement bits of the value, narrowed to the size
+		 * (modulo, which keeps the bits of a value in range) */
+		bits = k == NUM_SIGNED ? (uint64_t)(int64_t)x : (uint64_t)x;
+		b8 = (uint8_t)bits;
+		b16 = (uint16_t)bits;
+		b32 = (uint32_t)bits;
 
-			memcpy(p, t->size == 1 ? (void *)&v8 : t->size == 2 ? (void *)&v16
-					: t->size == 4                      ? (void *)&v32
-									    : (void *)&v,
-				t->size);
-		} else {
-			uint64_t v = (uint64_t)x;
-			uint8_t v8 = (uint8_t)v;
-			uint16_t v16 = (uint16_t)v;
-			uint32_t v32 = (uint32_t)v;
-
-			memcpy(p, t->size == 1 ? (void *)&v8 : t->size == 2 ? (void *)&v16
-					: t->size == 4                      ? (void *)&v32
-									    : (void *)&v,
-				t->size);
-		}
+		memcpy(p, t->size == 1 ? (void *)&b8 : t->size == 2 ? (void *)&b16
+				: t->size == 4                      ? (void *)&b32
+								    : (void *)&bits,
+			t->size);
 	}
 }
 

@@ -20,6 +20,8 @@ static const char hooks[] = "local ubx = require('ubx')\n"
 			    "  assert(ubx.config_add(b, 'gain', 'a gain', 'double', 1))\n"
 			    "  assert(ubx.port_add(b, 'x', 'an input', 'double', 2))\n"
 			    "  assert(ubx.port_add(b, 'tsin', 'a struct input', 'struct ubx_timespec', 1))\n"
+			    "  assert(ubx.port_add(b, 'i8', 'small integers', nil, 1, 'int8_t', 2))\n"
+			    "  assert(ubx.port_add(b, 'u64', 'a large one', nil, 1, 'uint64_t', 1))\n"
 			    "  return true\n"
 			    "end\n"
 			    "function start(b) calls = calls .. 'start,'; gain = ubx.config_get(b, 'gain') or 1 end\n"
@@ -153,6 +155,25 @@ static void test_values_and_log(ubx_node_t *nd)
 			  "assert(ubx.config_set(blk, 'gain', 4))\n"
 			  "ubx.info(blk, 'an info line')") == 0);
 	BT_CHECK(ubx_config_get_double(r.lb, "gain", &gain) == 1 && *gain == 4.0);
+	/* integers of every width keep their value; out of range is refused */
+	{
+		ubx_block_t *i8 = bt_buffer(nd, "lb_val_i8", "int8_t", 2, 4);
+		ubx_block_t *u64 = bt_buffer(nd, "lb_val_u64", "uint64_t", 1, 4);
+		int8_t v[2];
+		uint64_t w;
+
+		BT_OK(ubx_block_stop(r.lb));
+		bt_connect(r.lb, "i8", i8);
+		bt_connect(r.lb, "u64", u64);
+		BT_OK(ubx_block_start(r.lb));
+		BT_CHECK(exec(&r, "local ubx = require('ubx')\n"
+				  "ubx.port_write(blk, 'i8', { -128, 127 }); ubx.port_write(blk, 'u64', 2^53)\n"
+				  "assert(not pcall(ubx.port_write, blk, 'i8', 128))\n"
+				  "assert(not pcall(ubx.port_write, blk, 'i8', { 1, 2, 3 }))\n"
+				  "assert(not pcall(ubx.port_write, blk, 'u64', -1))") == 0);
+		BT_CHECK(bt_buffer_read(i8, "int8_t", v, 2) == 2 && v[0] == -128 && v[1] == 127);
+		BT_CHECK(bt_buffer_read(u64, "uint64_t", &w, 1) == 1 && w == 9007199254740992ull);
+	}
 	BT_CHECK(bt_log_contains(nd, "an info line"));
 	/* the block's loglevel drops what is above it */
 	BT_OK(ubx_config_set(r.lb, "loglevel", &level, 1));
