@@ -283,13 +283,16 @@ static const char *opt_type(lua_State *L, int idx)
 }
 
 /* ubx.port_add(b, name, doc, in_type, in_len, out_type, out_len): as
- * microblx's; a nil type leaves that direction out, a length defaults to 1. */
+ * microblx's (which passes a trailing state, ignored here); a nil type
+ * leaves that direction out (its length is then not looked at), a length
+ * defaults to 1. */
 static int api_port_add(lua_State *L)
 {
 	ubx_block_t *b = check_block(L);
 	const char *name = luaL_checkstring(L, 2), *doc = luaL_optstring(L, 3, "");
 	const char *in_type = opt_type(L, 4), *out_type = opt_type(L, 6);
-	lua_Number in_len = luaL_optnumber(L, 5, 1), out_len = luaL_optnumber(L, 7, 1);
+	lua_Number in_len = in_type ? luaL_optnumber(L, 5, 1) : 1;
+	lua_Number out_len = out_type ? luaL_optnumber(L, 7, 1) : 1;
 
 	luaL_argcheck(L, in_len >= 1 && in_len <= UINT32_MAX, 5, "a length >= 1 expected");
 	luaL_argcheck(L, out_len >= 1 && out_len <= UINT32_MAX, 7, "a length >= 1 expected");

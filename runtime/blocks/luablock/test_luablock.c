@@ -22,6 +22,7 @@ static const char hooks[] = "local ubx = require('ubx')\n"
 			    "  assert(ubx.port_add(b, 'tsin', 'a struct input', 'struct ubx_timespec', 1))\n"
 			    "  assert(ubx.port_add(b, 'i8', 'small integers', nil, 1, 'int8_t', 2))\n"
 			    "  assert(ubx.port_add(b, 'u64', 'a large one', nil, 1, 'uint64_t', 1))\n"
+			    "  assert(ubx.port_add(b, 'mx', 'as microblx calls it', 'int32_t', 5, nil, 0, 0))\n"
 			    "  return true\n"
 			    "end\n"
 			    "function start(b) calls = calls .. 'start,'; gain = ubx.config_get(b, 'gain') or 1 end\n"
@@ -69,6 +70,7 @@ static struct rig rig(ubx_node_t *nd, const char *name, const char *lua)
 	BT_OK(ubx_block_init(r.lb));
 	/* the port and config init added from Lua */
 	BT_CHECK(ubx_port_get(r.lb, "out") && ubx_config_get(r.lb, "gain"));
+	BT_CHECK(ubx_port_get(r.lb, "mx")->in_len == 5 && !ubx_port_get(r.lb, "mx")->out_type);
 	BT_OK(ubx_config_set(r.lb, "gain", &gain, 1));
 	bt_connect(r.lb, "out", r.out);
 	bt_connect(r.lb, "ts", r.ts);
