@@ -29,6 +29,8 @@ wait_value() {
   end=$(($(uptime_s | cut -d. -f1) + 60))
   while [ "$(uptime_s | cut -d. -f1)" -lt "$end" ]; do
     [ "$(latest "$1")" = "$2" ] && return 0
+    # a launcher that ended will not write it: say so at once
+    [ -z "${L:-}" ] || kill -0 "$L" 2>/dev/null || fail "ubx-launch ended while waiting for $1 = $2"
     sleep 0.1
   done
   fail "$1 is $(latest "$1"), expected $2 (60 s)"
