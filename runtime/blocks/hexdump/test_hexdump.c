@@ -43,6 +43,33 @@ int main(void)
 	BT_CHECK(strstr(text, "dump: 5 x int (20 bytes)\n"));
 	BT_CHECK(strstr(text, "00000000  44 43 42 41 01 00 00 00 ff ff ff ff 00 00 00 00  |DCBA............|\n"));
 	BT_CHECK(strstr(text, "00000010  7e 00 00 00                                      |~...|\n"));
+	/* exactly one row (16 bytes): no empty row after it */
+	{
+		static const int four[] = { 0x30313233, 0, 0, 0 };
+		ubx_block_t *c4 = bt_block(nd, "ubx/cconst", "c4");
+
+		bt_set_str(c4, "type_name", "int");
+		bt_set_int(c4, "data_len", 4);
+		BT_OK(ubx_config_set(c4, "value", four, 4));
+		bt_connect(c4, "out", h);
+		bt_run(c4);
+		cap = tmpfile();
+		BT_CHECK(cap);
+		fflush(stderr);
+		saved = dup(2);
+		BT_CHECK(saved >= 0 && dup2(fileno(cap), 2) == 2);
+		BT_OK(ubx_cblock_step(c4));
+		fflush(stderr);
+		BT_CHECK(dup2(saved, 2) == 2);
+		close(saved);
+		rewind(cap);
+		n = fread(text, 1, sizeof(text) - 1, cap);
+		text[n] = '\0';
+		fclose(cap);
+		fputs(text, stderr);
+		BT_CHECK(strcmp(text, "dump: 4 x int (16 bytes)\n"
+				      "00000000  33 32 31 30 00 00 00 00 00 00 00 00 00 00 00 00  |3210............|\n") == 0);
+	}
 	ubx_node_destroy(nd);
 	return 0;
 }
