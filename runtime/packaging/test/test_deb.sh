@@ -11,13 +11,17 @@ cpack --config "$UBX_BUILD/CPackConfig.cmake" -B "$TMP/pkgs" >"$TMP/cpack.log" 2
 deb="$(ls "$TMP"/pkgs/ubx_*.deb)" && dev="$(ls "$TMP"/pkgs/ubx-dev_*.deb)" || fail "cpack made no ubx and ubx-dev packages: $(ls "$TMP/pkgs")"
 depends="$(dpkg-deb -f "$deb" Depends)"
 [ "$(dpkg-deb -f "$dev" Depends)" = "ubx (= $(dpkg-deb -f "$deb" Version))" ] || fail "ubx-dev Depends: $(dpkg-deb -f "$dev" Depends)"
+# the listings are read whole first: grep -q ending a pipe early would make
+# dpkg-deb die of SIGPIPE, which pipefail reports as a missing file
+dpkg-deb -c "$dev" | awk '{print $6}' >"$TMP/dev.list"
+dpkg-deb -c "$deb" | awk '{print $6}' >"$TMP/deb.list"
 for f in ./usr/include/ubx/ubx.h ./usr/include/ubx/block.h ./usr/lib/libubx.so ./usr/lib/pkgconfig/ubx.pc ./usr/lib/cmake/ubx/ubxConfig.cmake; do
-  dpkg-deb -c "$dev" | awk '{print $6}' | grep -qx "$f" || fail "ubx-dev has no $f"
+  grep -qx "$f" "$TMP/dev.list" || fail "ubx-dev has no $f"
 done
-for f in ./usr/bin/ubx-launch ./usr/bin/ubx-mq ./usr/bin/ubx-log ./usr/bin/ubx-modinfo ./usr/lib/libubx.so.0 \
+for f in ./usr/bin/ubx-launch ./usr/bin/ubx-mq ./usr/bin/ubx-log ./usr/bin/ubx-modinfo ./usr/bin/ubx-genblock ./usr/lib/libubx.so.0 \
   ./usr/lib/ubx/modules/robot_sim.so ./usr/share/ubx/lua/ubx/launcher.lua ./usr/lib/systemd/system/ubx@.service \
   ./usr/share/doc/ubx/examples/robot/robot_cart.usc ./usr/share/ubx/catalog.json; do
-  dpkg-deb -c "$deb" | awk '{print $6}' | grep -qx "$f" || fail "ubx has no $f"
+  grep -qx "$f" "$TMP/deb.list" || fail "ubx has no $f"
 done
 
 root="$TMP/root"
