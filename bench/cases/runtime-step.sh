@@ -5,7 +5,9 @@
 # in the same process right before or after it (alternating) in every
 # round: a plain C loop calling N function pointers that each write 8
 # bytes (runtime/blocks/trig/bench/step_ref.c), the floor of "step N
-# blocks". ROUNDS rounds (default 7) per N, pinned to one CPU;
+# blocks". ROUNDS rounds (default 7) per N, pinned to one CPU; a round
+# takes the fastest of 15 short alternating runs of each side (other tasks
+# only ever add time: on a loaded machine single runs varied 5x);
 # ratio_to_fn_loop_N is the median of the rounds' ours / reference (ns per
 # cycle), with the spread (target: <= 1.5 at every N).
 # Instructions come from callgrind counting only the stepping loop

@@ -5,9 +5,10 @@
  * Usage: trig_step_bench NUM_BLOCKS NUM_CYCLES [ROUNDS]
  * Prints "cycles_total N" (the cycles bench_cycles ran, warm-up included,
  * and as many of bench_ref_cycles; ROUNDS 0: one run of each, unprinted),
- * then per round "round R ours NS ref NS", the ns per cycle of each, the
- * two measured one after the other in the same process (which goes first
- * alternates), so that both see the same load. All of ours happens inside
+ * then per round "round R ours NS ref NS", the ns per cycle of each: the
+ * fastest of SAMPLES short runs of each, the two measured one after the
+ * other in the same process (which goes first alternates), so that both
+ * see the same load. All of ours happens inside
  * bench_cycles(), all of the reference inside bench_ref_cycles(), so that
  * callgrind can count only one (--toggle-collect): the difference between
  * a run with N blocks and one with 0 blocks, divided by N x cycles, is the
@@ -31,6 +32,12 @@ __attribute__((noinline)) void bench_cycles(ubx_block_t *t, long cycles)
 	for (long i = 0; i < cycles; i++)
 		ubx_cblock_step(t);
 }
+
+/* Samples per round: each round is SAMPLES short pairs of ours and the
+ * reference, and takes the fastest of each side: another task preempting
+ * or evicting the caches only ever adds time, so on a shared machine the
+ * least time is the closest to what the code costs, for both alike. */
+#define SAMPLES 15
 
 static double now_ns(void)
 {
@@ -93,13 +100,19 @@ int main(int argc, char **argv)
 		measure(t, ref, (size_t)n, cycles);
 	}
 	for (long r = 0; r < rounds; r++) {
-		double ours, theirs;
-		if (r % 2 == 0) {
-			ours = measure(t, NULL, (size_t)n, cycles);
-			theirs = measure(t, ref, (size_t)n, cycles);
-		} else {
-			theirs = measure(t, ref, (size_t)n, cycles);
-			ours = measure(t, NULL, (size_t)n, cycles);
+		double ours = 1e300, theirs = 1e300;
+		long part = cycles / SAMPLES > 0 ? cycles / SAMPLES : 1;
+		for (int k = 0; k < SAMPLES; k++) {
+			double a, b;
+			if ((r + k) % 2 == 0) {
+				a = measure(t, NULL, (size_t)n, part);
+				b = measure(t, ref, (size_t)n, part);
+			} else {
+				b = measure(t, ref, (size_t)n, part);
+				a = measure(t, NULL, (size_t)n, part);
+			}
+			ours = a < ours ? a : ours;
+			theirs = b < theirs ? b : theirs;
 		}
 		printf("round %ld ours %.3f ref %.3f\n", r + 1, ours, theirs);
 	}
