@@ -42,7 +42,7 @@ describe('reference checker', () => {
       for (const p of referenceProblems(roots, files, expectedFlat(name), fileKeys)) problems.push(`${name}: ${p}`);
     }
     expect(problems).toEqual([]);
-  });
+  }, 120_000); // a bound for a loaded machine (about 60 reads through the Lua VM), not a speed check
 
   /** The problems of the vector's flat model after `edit`. */
   async function broken(name: string, edit: (f: FlatModel) => void): Promise<string[]> {

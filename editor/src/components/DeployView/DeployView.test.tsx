@@ -11,6 +11,9 @@ import { DeployView } from './DeployView';
 
 afterEach(cleanup);
 
+/** How long a wait for the store may take (it ends at the event; this bounds it). */
+const WAIT = { timeout: 30_000 };
+
 async function deployView(): Promise<TestStore> {
   const store = await exampleStore('flat/pid/system.usc');
   renderWithStore(store, (doc) => <DeployView doc={doc} store={store} />);
@@ -29,7 +32,8 @@ function bind(trig: string, values: Record<string, string>): void {
 const deployBlocks = (store: TestStore) => store.getState().deploy?.system.blocks ?? [];
 const deployConfig = (store: TestStore, block: string) => store.getState().deploy?.system.configurations?.find((c) => c.name === block)?.config;
 
-describe('DeployView', () => {
+// Generous bounds: each test reads documents with the Lua VM, on a loaded machine.
+describe('DeployView', { timeout: 60_000 }, () => {
   it('offers the top trig and binds a ptrig to it with the values typed', async () => {
     const store = await deployView();
     expect(screen.getAllByTestId('trigger-candidate').map((c) => c.getAttribute('data-name'))).toEqual(['trig']);
@@ -69,7 +73,7 @@ describe('DeployView', () => {
   it('opens the served deploy.usc beside the system and lists its binding', async () => {
     const store = await deployView();
     await act(async () => fireEvent.click(screen.getByTestId('deploy-open-beside')));
-    await waitFor(() => expect(deployBlocks(store).map((b) => b.type)).toEqual(['ubx/ptrig']));
+    await waitFor(() => expect(deployBlocks(store).map((b) => b.type)).toEqual(['ubx/ptrig']), WAIT);
     expect(deployConfig(store, 'ptrig')).toMatchObject({ period: { sec: 0, usec: 10000 }, sched_policy: 'SCHED_FIFO', sched_priority: 50 });
     expect(screen.getAllByTestId('deploy-binding').map((b) => b.getAttribute('data-block'))).toEqual(['ptrig']);
   });

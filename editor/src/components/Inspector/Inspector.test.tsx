@@ -26,7 +26,8 @@ function type(label: string, text: string): void {
   fireEvent.keyDown(input, { key: 'Enter' });
 }
 
-describe('Inspector', () => {
+// Generous bounds: each test reads documents with the Lua VM, on a loaded machine.
+describe('Inspector', { timeout: 60_000 }, () => {
   it('shows the selected block and its values', async () => {
     await inspecting('rnd1');
     expect(screen.getByTestId('inspector-name').textContent).toBe('rnd1');

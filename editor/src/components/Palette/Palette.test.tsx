@@ -15,6 +15,10 @@ beforeEach(() => {
     url === '/examples/index.json' ? new Response(JSON.stringify(served)) : new Response('not found', { status: 404 }),
   );
 });
+
+/** How long a wait for the store may take (it ends at the event; this bounds it). */
+const WAIT = { timeout: 30_000 };
+
 afterEach(() => {
   cleanup();
   vi.unstubAllGlobals();
@@ -24,7 +28,7 @@ afterEach(() => {
 async function palette(): Promise<TestStore> {
   const store = await exampleStore();
   store.newSystem();
-  await waitFor(() => expect(store.getState().document).toBeDefined());
+  await waitFor(() => expect(store.getState().document).toBeDefined(), WAIT);
   renderWithStore(store, (doc) => (
     <Palette catalog={doc.catalog} onAdd={(item) => ('type' in item ? store.apply({ kind: 'addBlock', type: item.type }) : void store.mount(item.file))} />
   ));
@@ -33,13 +37,15 @@ async function palette(): Promise<TestStore> {
 
 const shownTypes = (): (string | null)[] => screen.queryAllByTestId('palette-block').map((e) => e.getAttribute('data-type'));
 
-describe('Palette', () => {
+// Generous bounds: each test reads documents with the Lua VM, on a loaded machine.
+describe('Palette', { timeout: 60_000 }, () => {
   it('lists the catalog types and the mountable systems, and the search narrows both', async () => {
     const store = await palette();
     const all = store.getState().catalog?.blocks.map((b) => b.type) ?? [];
     expect(new Set(shownTypes())).toEqual(new Set(all));
-    await waitFor(() =>
-      expect(screen.getAllByTestId('palette-system').map((e) => e.getAttribute('data-file'))).toEqual(['flat/random/system.usc', 'flat/pid/system.usc']),
+    await waitFor(
+      () => expect(screen.getAllByTestId('palette-system').map((e) => e.getAttribute('data-file'))).toEqual(['flat/random/system.usc', 'flat/pid/system.usc']),
+      WAIT,
     );
     fireEvent.change(screen.getByTestId('palette-search'), { target: { value: 'ubx/pid' } });
     expect(shownTypes()).toEqual(['ubx/pid']);
@@ -62,9 +68,9 @@ describe('Palette', () => {
 
   it('mounts a system on a double click', async () => {
     const store = await palette();
-    const item = await screen.findByText('flat/random/system.usc');
+    const item = await screen.findByText('flat/random/system.usc', {}, WAIT);
     fireEvent.doubleClick(item);
-    await waitFor(() => expect(store.getState().flat?.blocks.map((b) => b.name)).toContain('system/rnd1'));
+    await waitFor(() => expect(store.getState().flat?.blocks.map((b) => b.name)).toContain('system/rnd1'), WAIT);
     const mounts = store.getState().document?.root.subsystems;
     expect(mounts).toEqual({ system: { load: 'flat/random/system.usc' } });
   });

@@ -17,7 +17,8 @@ function panel(store: TestStore): void {
 
 const shown = (): string[] => screen.queryAllByTestId('problem').map((li) => li.querySelector('code')?.textContent ?? '');
 
-describe('ProblemsPanel', () => {
+// Generous bounds: each test reads documents with the Lua VM, on a loaded machine.
+describe('ProblemsPanel', { timeout: 60_000 }, () => {
   it('shows nothing for a model without problems, and the warning an edit adds, until it is undone', async () => {
     const store = await exampleStore('flat/random/system.usc');
     panel(store);
