@@ -163,8 +163,10 @@ describe('usc writer on the vectors', () => {
         for (const f of Object.values(read.files)) {
           writeFileSync(join(dir, f.path), f.kind === 'usc' ? writeUsc(f.system) : writeJsonModel(f.system));
         }
-        // with the catalog the vectors are made with (it resolves input file paths, rule book 4.9)
-        const r = await flattenFiles(args, nodeFiles(dir), { catalog });
+        // with the catalog the vector is made with (it resolves input file paths, rule book 4.9): its own `catalog` file, else the examples'
+        const own = existsSync(join(src, 'catalog')) ? resolve(src, readFileSync(join(src, 'catalog'), 'utf8').trim()) : undefined;
+        const cat = own === undefined ? catalog : CatalogSchema.parse(JSON.parse(readFileSync(own, 'utf8')));
+        const r = await flattenFiles(args, nodeFiles(dir), { catalog: cat });
         expect(r.flat === undefined ? r.diagnostics : flatToJson(r.flat), name).toEqual(readFileSync(join(src, 'expected.json'), 'utf8'));
         checked++;
       }
