@@ -12,8 +12,8 @@ cd "$root/shared-schema"
 node --expose-gc --input-type=module - <<'JS'
 import { compose, readModel, memoryFiles, flatToJson } from './dist/index.js';
 
-const emit = (metric, value, unit) =>
-  console.log(JSON.stringify({ bench: 'schema-compose', metric, value: Number(value.toPrecision(4)), unit }));
+const emit = (metric, value, unit, reference) =>
+  console.log(JSON.stringify({ bench: 'schema-compose', metric, value: Number(value.toPrecision(4)), unit, reference }));
 
 // A leaf with m blocks in a chain, a mid level mounting k leaves, a root
 // mounting k mids; every level has its trig and a dataflow schedule.
@@ -77,11 +77,11 @@ const sizes = [
 const perBlock = {};
 for (const s of sizes) {
   const r = measure(s.k, s.m, s.runs);
-  emit(`compose_${s.label}_blocks_time`, r.ms, 'ms');
-  emit(`compose_${s.label}_blocks_heap`, r.heap / (1024 * 1024), 'MiB');
+  emit(`compose_${s.label}_blocks_time`, r.ms, 'ms', 'none: median of the runs in one process');
+  emit(`compose_${s.label}_blocks_heap`, r.heap / (1024 * 1024), 'MiB', 'none: heap one compose() keeps');
   perBlock[s.label] = r.ms / r.blocks;
 }
-emit('compose_time_per_block_ratio_10000_vs_100', perBlock['10000'] / perBlock['100'], 'ratio');
+emit('compose_time_per_block_ratio_10000_vs_100', perBlock['10000'] / perBlock['100'], 'ratio', 'compose() time per block at 100 blocks, same run');
 
 // A 1,000-block usc file, read in the sandbox.
 const lines = ['local bd = require("blockdiagram")', 'return bd.system {', '  imports = { "stdtypes", "math_double" },', '  blocks = {'];
@@ -101,5 +101,5 @@ for (let i = 0; i < 5; i++) {
   if (r.diagnostics.length > 0) throw new Error(JSON.stringify(r.diagnostics));
 }
 reads.sort((a, b) => a - b);
-emit('usc_read_1000_blocks_time', reads[2], 'ms');
+emit('usc_read_1000_blocks_time', reads[2], 'ms', 'none: median of 5 reads in the sandbox');
 JS
