@@ -15,7 +15,7 @@ if(TARGET ubx-launch)
   endif()
   # The examples need every block they use, and ubx-mq to read them back.
   if(NOT UBX_BLOCKS AND TARGET ubx-mq)
-    list(APPEND UBX_LAUNCH_TESTS examples faults microblx_examples)
+    list(APPEND UBX_LAUNCH_TESTS examples faults microblx_examples all_uscs)
   endif()
   foreach(t ${UBX_LAUNCH_TESTS})
     add_test(NAME launch_${t}
