@@ -95,7 +95,8 @@ int trig_tstats_write_microblx(const ubx_block_t *b, const char *dir, const char
 	for (char *p = path + strlen(dir) + 1; *p; p++)
 		if (*p == '/')
 			*p = '-';
-	if ((f = fopen(path, "w")) == NULL) {
+	/* The directory is made as for our format (a path not there yet). */
+	if (mkdir_parents(path) != 0 || (f = fopen(path, "w")) == NULL) {
 		ubx_err(b, "tstats: cannot write %s: %s", path, strerror(errno));
 		return UBX_ESYSTEM;
 	}

@@ -367,7 +367,9 @@ static void test_tstats_microblx(const char *dir)
 	CHECK_OK(ubx_config_set(t, "chain0", c0, 3));
 	CHECK_OK(ubx_config_set(t, "chain1", c1, 1));
 	CHECK_OK(ubx_config_set(t, "tstats_mode", &mode, 1));
-	tu_set_str(t, "tstats_profile_path", dir);
+	/* A folder that does not exist yet: made on stop, as for our format. */
+	snprintf(path, sizeof(path), "%s/new/dir", dir);
+	tu_set_str(t, "tstats_profile_path", path);
 	tu_set_str(q, "type_name", "int");
 	CHECK_OK(ubx_block_init(q));
 	CHECK_OK(ubx_block_start(q));
@@ -380,7 +382,7 @@ static void test_tstats_microblx(const char *dir)
 	for (int c = 0; c < 3; c++)
 		CHECK_OK(ubx_cblock_step(t));
 	CHECK_OK(ubx_block_stop(t));
-	snprintf(path, sizeof(path), "%s/sub-mt.tstats", dir);
+	snprintf(path, sizeof(path), "%s/new/dir/sub-mt.tstats", dir);
 	read_file(path, csv, sizeof(csv));
 	CHECK(strncmp(csv, "block, cnt, min_us, max_us, avg_us\n", 35) == 0);
 	check_row_microblx(csv, "chain0,p1", 4);
