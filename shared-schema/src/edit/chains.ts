@@ -57,8 +57,13 @@ export function chainUpdate(items: readonly ChainItem[], at: number, change: { n
 }
 
 /** Whether `name` is a trigger block (the catalog's TRIGGER attribute, else the standard trig types). */
+/** The blocks of a flat model by name, made once per model (a flat model is never changed once composed). */
+const blocksByName = new WeakMap<FlatModel, Map<string, FlatModel['blocks'][number]>>();
+
 export function isTrig(ctx: Pick<EditContext, 'flat' | 'catalog'>, name: string): boolean {
-  const b = ctx.flat.blocks.find((x) => x.name === name);
+  let byName = blocksByName.get(ctx.flat);
+  if (byName === undefined) blocksByName.set(ctx.flat, (byName = new Map(ctx.flat.blocks.map((x) => [x.name, x]))));
+  const b = byName.get(name);
   if (b === undefined) return false;
   const proto = ctx.catalog === undefined ? undefined : findBlockType(ctx.catalog, b.type);
   return proto !== undefined ? hasAttr(proto, 'trigger') : b.type === 'ubx/trig' || b.type === 'ubx/ptrig';

@@ -29,6 +29,7 @@ import { isSelected } from '../../store/selection';
 import { edgeTypes } from './FeedbackEdge';
 import { nodeTypes } from './nodes';
 import { boxesOf, hitTest } from '../../canvas/overviewBoxes';
+import { outsideHidden, viewWindow, type Rect } from '../../canvas/viewWindow';
 import { FAR_ZOOM, Overview, OVERVIEW_NODES } from './Overview';
 import { layoutRunner, useLayoutVersion } from './useLevelLayout';
 
@@ -96,15 +97,38 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
   );
   // Zoomed out over a large system, an overview draws the nodes and edges (React Flow keeps them, hidden).
   const [zoomedOut, setZoomedOut] = useState(false);
-  const overview = zoomedOut && nodes.length > OVERVIEW_NODES;
-  const flowNodes = useMemo(() => (overview ? nodes.map((n) => ({ ...n, hidden: true })) : nodes), [nodes, overview]);
-  const flowEdges = useMemo(() => (overview ? edges.map((e) => ({ ...e, hidden: true })) : edges), [edges, overview]);
-  const boxes = useMemo(() => (overview ? boxesOf(nodes) : []), [nodes, overview]);
   const editable = doc.document !== undefined;
   // Framed once per document, when its layout is first drawn with something to frame; a new system never is (its
   // first drop stays under the pointer instead of being zoomed to, and its blocks are where the user put them).
   const framed = useRef('');
   const frame = settled && graph.nodes.length > 0 && doc.origin !== '' && framed.current !== flowKey;
+  // A large system about to be framed is the overview from its first drawing: React Flow would mount (and measure)
+  // every node of it at the zoom it was left at, to hide them all a frame later.
+  const overview = (zoomedOut || frame) && nodes.length > OVERVIEW_NODES;
+  // Beyond the overview, a large system gives React Flow the nodes in and around the view as of the last pan or zoom
+  // (canvas/viewWindow.ts: it would mount every node it never measured); the edges of the others are hidden too.
+  const large = nodes.length > OVERVIEW_NODES;
+  const pane = useRef<HTMLDivElement>(null);
+  const [around, setAround] = useState<Rect | undefined>(undefined);
+  const follow = (viewport: { x: number; y: number; zoom: number }): void => {
+    const r = pane.current?.getBoundingClientRect();
+    // In the overview React Flow draws nothing: the window waits until it is left.
+    if (large && viewport.zoom >= FAR_ZOOM && r !== undefined && r.width > 0) setAround(viewWindow(viewport, r));
+  };
+  const allHidden = useMemo(() => (large ? nodes.map((n) => ({ ...n, hidden: true })) : nodes), [nodes, large]);
+  const absolute = useMemo(() => (large ? new Map(boxesOf(nodes).map((b) => [b.id, b])) : undefined), [nodes, large]);
+  const windowed = useMemo(
+    () => (absolute === undefined || around === undefined ? allHidden : outsideHidden(nodes, absolute, around)),
+    [nodes, allHidden, absolute, around],
+  );
+  const flowNodes = overview ? allHidden : large ? windowed : nodes;
+  const allEdgesHidden = useMemo(() => edges.map((e) => ({ ...e, hidden: true })), [edges]);
+  const windowedEdges = useMemo(() => {
+    const hidden = new Set(windowed.filter((n) => n.hidden === true).map((n) => n.id));
+    return hidden.size === 0 ? edges : edges.map((e) => (hidden.has(e.source) || hidden.has(e.target) ? { ...e, hidden: true } : e));
+  }, [edges, windowed]);
+  const flowEdges = overview ? allEdgesHidden : large ? windowedEdges : edges;
+  const boxes = useMemo(() => (overview ? boxesOf(nodes) : []), [nodes, overview]);
   // "Fit view" asked for by its control (counted, so each click frames once).
   const [fitAsked, askFit] = useState(0);
   const fitDone = useRef(0);
@@ -118,7 +142,10 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
     if (frame) framed.current = flowKey;
     fitDone.current = fitAsked;
     const instance = flow.current;
-    void instance.fitView(FIT).then(() => setZoomedOut(instance.getZoom() < FAR_ZOOM));
+    void instance.fitView(FIT).then(() => {
+      setZoomedOut(instance.getZoom() < FAR_ZOOM);
+      follow(instance.getViewport());
+    });
   });
   const droppable = editable || doc.status === 'empty';
 
@@ -171,6 +198,7 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
 
   return (
     <div
+      ref={pane}
       className="canvas-drop"
       data-testid="canvas"
       onDragOver={(e) => {
@@ -231,7 +259,12 @@ export function Canvas({ doc, store }: { doc: DocumentState; store: DocumentStor
           else if (hit?.kind === 'subsystem') store.selectGroup(hit.id.slice('group:'.length));
           else store.select(undefined);
         }}
-        onMove={(_, viewport) => setZoomedOut(viewport.zoom < FAR_ZOOM)}
+        onMove={(_, viewport) => {
+          // Out of the overview: React Flow gets the nodes around the view at once.
+          if (zoomedOut && viewport.zoom >= FAR_ZOOM) follow(viewport);
+          setZoomedOut(viewport.zoom < FAR_ZOOM);
+        }}
+        onMoveEnd={(_, viewport) => follow(viewport)}
         onError={reportCanvasError}
         onlyRenderVisibleElements={nodes.length > OVERVIEW_NODES}
         minZoom={MIN_ZOOM}

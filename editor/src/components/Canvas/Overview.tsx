@@ -1,7 +1,8 @@
 // The canvas zoomed out over a large system: below FAR_ZOOM no label can be
 // read, and thousands of DOM nodes would be repainted on every frame of a
 // pan, so the nodes and edges are drawn as boxes and lines on one <canvas>
-// instead (React Flow draws none of them then), redrawn for each viewport;
+// instead (React Flow draws none of them then), redrawn for each viewport
+// (boxes of one look as one path; the minimap's boxes drawn once per graph);
 // a small second canvas stands in for the minimap. A click on a box
 // selects its block or subsystem (the canvas hit-tests it: overviewBoxes.ts).
 import { useStore } from '@xyflow/react';
@@ -15,7 +16,18 @@ export const OVERVIEW_NODES = 300;
 
 type View = { x: number; y: number; zoom: number; width: number; height: number };
 
-/** Draws the boxes and edges in view; answers how many nodes it drew. */
+/** A box's look: its fill, its outline, the outline's width in screen pixels. */
+function styleOf(b: Box): { fill: string; stroke: string; width: number } {
+  if (b.kind === 'subsystem') return { fill: 'rgba(237, 233, 254, 0.35)', stroke: b.selected ? '#2563eb' : '#7c3aed', width: b.selected ? 3 : 1.5 };
+  if (b.kind === 'end') return { fill: '#fefce8', stroke: '#ca8a04', width: 1.5 };
+  return { fill: b.inherited ? '#f8fafc' : '#ffffff', stroke: b.selected ? '#2563eb' : b.overridden ? '#b45309' : '#6b7280', width: b.selected ? 3 : 1.5 };
+}
+
+/**
+ * Draws the boxes and edges in view; answers how many nodes it drew. Boxes of one look are one path, filled and
+ * outlined once (thousands of separate fills and strokes are what made a frame slow), in the order of their first
+ * box: subsystems, drawn first, stay below the blocks in them.
+ */
 function draw(
   ctx: CanvasRenderingContext2D,
   boxes: readonly Box[],
@@ -32,22 +44,24 @@ function draw(
   const bottom = top + view.height / view.zoom;
   const line = 1 / view.zoom;
   let drawn = 0;
+  const groups = new Map<string, { style: { fill: string; stroke: string; width: number }; boxes: Box[] }>();
   for (const b of boxes) {
     if (b.x > right || b.y > bottom || b.x + b.width < left || b.y + b.height < top) continue;
     drawn++;
-    if (b.kind === 'subsystem') {
-      ctx.fillStyle = 'rgba(237, 233, 254, 0.35)';
-      ctx.strokeStyle = b.selected ? '#2563eb' : '#7c3aed';
-    } else if (b.kind === 'end') {
-      ctx.fillStyle = '#fefce8';
-      ctx.strokeStyle = '#ca8a04';
-    } else {
-      ctx.fillStyle = b.inherited ? '#f8fafc' : '#ffffff';
-      ctx.strokeStyle = b.selected ? '#2563eb' : b.overridden ? '#b45309' : '#6b7280';
-    }
-    ctx.lineWidth = (b.selected ? 3 : 1.5) * line;
-    ctx.fillRect(b.x, b.y, b.width, b.height);
-    ctx.strokeRect(b.x, b.y, b.width, b.height);
+    const style = styleOf(b);
+    const key = `${b.kind === 'subsystem' ? 0 : 1}|${style.fill}|${style.stroke}|${style.width}`;
+    const group = groups.get(key);
+    if (group === undefined) groups.set(key, { style, boxes: [b] });
+    else group.boxes.push(b);
+  }
+  for (const { style, boxes: these } of [...groups.entries()].sort((a, b) => (a[0] < b[0] ? -1 : 1)).map(([, g]) => g)) {
+    ctx.beginPath();
+    for (const b of these) ctx.rect(b.x, b.y, b.width, b.height);
+    ctx.fillStyle = style.fill;
+    ctx.fill();
+    ctx.strokeStyle = style.stroke;
+    ctx.lineWidth = style.width * line;
+    ctx.stroke();
   }
   ctx.strokeStyle = '#64748b';
   ctx.lineWidth = line;
@@ -90,30 +104,45 @@ export function Overview({ boxes, edges }: { boxes: readonly Box[]; edges: reado
     const ys = boxes.flatMap((b) => [b.y, b.y + b.height]);
     return { x: Math.min(0, ...xs), y: Math.min(0, ...ys), width: Math.max(1, ...xs) - Math.min(0, ...xs), height: Math.max(1, ...ys) - Math.min(0, ...ys) };
   }, [boxes]);
+  // The minimap's boxes are drawn once per graph (into a canvas of their own); a frame copies them and draws the view.
+  const miniBoxes = useMemo(() => {
+    const scale = window.devicePixelRatio || 1;
+    const c = document.createElement('canvas');
+    c.width = MINIMAP.width * scale;
+    c.height = MINIMAP.height * scale;
+    const z = Math.min(MINIMAP.width / extent.width, MINIMAP.height / extent.height);
+    const view = { x: -extent.x * z, y: -extent.y * z, zoom: z, width: MINIMAP.width, height: MINIMAP.height };
+    const ctx = c.getContext('2d');
+    if (ctx !== null) draw(ctx, boxes, [], view, scale);
+    return { canvas: c, view };
+  }, [boxes, extent]);
   useEffect(() => {
     const scale = window.devicePixelRatio || 1;
     const c = main.current;
     const ctx = c?.getContext('2d');
     if (c !== null && ctx != null) {
-      c.width = Math.round(width * scale);
-      c.height = Math.round(height * scale);
+      // Set only when it changes: setting a canvas's size makes its whole bitmap anew.
+      if (c.width !== Math.round(width * scale)) c.width = Math.round(width * scale);
+      if (c.height !== Math.round(height * scale)) c.height = Math.round(height * scale);
       const drawn = draw(ctx, boxes, lines, { x, y, zoom, width, height }, scale);
       c.dataset.drawn = String(drawn);
     }
     const m = mini.current;
     const mctx = m?.getContext('2d');
     if (m !== null && mctx != null) {
-      m.width = MINIMAP.width * scale;
-      m.height = MINIMAP.height * scale;
-      const z = Math.min(MINIMAP.width / extent.width, MINIMAP.height / extent.height);
-      const view = { x: -extent.x * z, y: -extent.y * z, zoom: z, width: MINIMAP.width, height: MINIMAP.height };
-      draw(mctx, boxes, [], view, scale);
+      if (m.width !== MINIMAP.width * scale) m.width = MINIMAP.width * scale;
+      if (m.height !== MINIMAP.height * scale) m.height = MINIMAP.height * scale;
+      const { canvas, view } = miniBoxes;
+      const z = view.zoom;
+      mctx.setTransform(1, 0, 0, 1, 0, 0);
+      mctx.clearRect(0, 0, m.width, m.height);
+      mctx.drawImage(canvas, 0, 0);
       mctx.setTransform(scale, 0, 0, scale, 0, 0);
       mctx.strokeStyle = '#2563eb';
       mctx.lineWidth = 1.5;
       mctx.strokeRect(view.x + (-x / zoom) * z, view.y + (-y / zoom) * z, (width / zoom) * z, (height / zoom) * z);
     }
-  }, [boxes, lines, x, y, zoom, width, height, extent]);
+  }, [boxes, lines, x, y, zoom, width, height, miniBoxes]);
   return (
     <>
       <canvas ref={main} className="canvas-overview" data-testid="canvas-overview" data-nodes={boxes.length} style={{ width, height }} />
