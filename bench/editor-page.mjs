@@ -48,7 +48,7 @@ const TARGETS = {
   zoom: { 1000: ['>=', 0.8], 4000: ['>=', 0.5] },
 };
 /** Generous bounds per step (ms): a step past it is reported as failed, not waited for. */
-const STEP_BOUNDS = { open: 180_000, gesture: 60_000, click: 30_000, override: 30_000, undo: 30_000 };
+const STEP_BOUNDS = { open: 180_000, gesture: 240_000, click: 30_000, override: 30_000, undo: 30_000 };
 
 let baseline = {};
 /** One row; a figure not measured is null. `kind` and `size` name its target, if it has one. */
@@ -283,19 +283,27 @@ for (const arg of sizeArgs) {
     `${label} blocks: pan ${panFps?.toFixed(1)} fps (${(panFps / emptyPan).toFixed(2)}x), zoom ${zoomFps?.toFixed(1)} fps (${(zoomFps / emptyZoom).toFixed(2)}x)`,
   );
 
-  // Zoomed in about the canvas's centre by the zoom control (each click a step, as fast as the page takes them) until a
-  // block's labels read (zoom >= 1); the ubx/random block nearest to the centre is clicked.
+  // Zoomed in at the canvas's centre until a block's labels read (zoom >= 1) by one wheel turn as large as that takes
+  // (React Flow zooms by 2^(-deltaY * 0.002); in steps, each would draw the hundreds of nodes in view at the zooms
+  // between); the ubx/random block nearest to the centre is clicked.
   const target = await bounded(`${label} blocks: zooming in to a block`, STEP_BOUNDS.gesture, async () => {
     await page.getByRole('button', { name: 'Fit View' }).click();
-    const zoomIn = page.getByRole('button', { name: 'Zoom In' });
-    for (let i = 0; (await zoomOf(page)) < 1; i++) {
-      if (i === 60) throw new Error(`the zoom did not reach 1 (it is ${await zoomOf(page)})`);
-      await zoomIn.click();
-    }
-    await page.getByTestId('canvas-overview').waitFor({ state: 'detached' });
-    await page.locator('[data-testid="block-node"]').first().waitFor();
+    const zoomStart = Date.now();
     const pane = await page.locator('.react-flow__pane').boundingBox();
     const centre = { x: pane.x + pane.width / 2, y: pane.y + pane.height / 2 };
+    await page.mouse.move(centre.x, centre.y);
+    for (let i = 0; ; i++) {
+      const zoom = await zoomOf(page);
+      if (zoom >= 1) break;
+      if (i === 20) throw new Error(`the zoom did not reach 1 (it is ${zoom})`);
+      await page.mouse.wheel(0, -Math.log2(1.1 / zoom) / 0.002);
+      await page.waitForFunction((z) => new DOMMatrix(getComputedStyle(document.querySelector('.react-flow__viewport')).transform).a !== z, zoom, {
+        timeout: STEP_BOUNDS.gesture,
+      });
+    }
+    await page.getByTestId('canvas-overview').waitFor({ state: 'detached', timeout: STEP_BOUNDS.gesture });
+    await page.locator('[data-testid="block-node"]').first().waitFor({ timeout: STEP_BOUNDS.gesture });
+    log(`${label} blocks: zoomed in to block level after ${((Date.now() - zoomStart) / 1000).toFixed(1)} s (not a measured figure)`);
     const name = await page.evaluate(({ x, y }) => {
       let best;
       for (const b of document.querySelectorAll('[data-testid="block-node"]')) {
