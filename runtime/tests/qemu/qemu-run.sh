@@ -153,9 +153,13 @@ boot() {
   # no_timer_check: on a loaded host TCG runs the guest so slowly that the
   # kernel's IO-APIC timer check fails and panics ("IO-APIC + timer doesn't
   # work!"); the emulated timer works, only the check's timing does not.
+  # tsc=reliable: for the same reason the clocksource watchdog may mark the
+  # TSC unstable mid-run and switch to a clocksource the vDSO cannot read;
+  # clock_gettime then becomes a system call, which the step-path test's
+  # seccomp filter traps (syscall 228, seen beside stress-ng).
   qemu-system-x86_64 "${accel_args[@]}" -m 512M -smp 1 -nographic -no-reboot -net none \
     -kernel "$kernel" -initrd "$work/initrd" \
-    -append "console=ttyS0 panic=-1 quiet loglevel=3 mitigations=off no_timer_check rdinit=/init" </dev/null >"$log" 2>&1 &
+    -append "console=ttyS0 panic=-1 quiet loglevel=3 mitigations=off no_timer_check tsc=reliable rdinit=/init" </dev/null >"$log" 2>&1 &
   qemu_pid=$!
   for ((i = 0; i < limit * 10; i++)); do
     if ! kill -0 "$qemu_pid" 2>/dev/null; then break; fi
