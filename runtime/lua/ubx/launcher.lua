@@ -256,7 +256,10 @@ end
 
 -- Removes the log rings of nodes that are no longer running (a crash, a
 -- SIGKILL) and says so; their queues are replaced when a ubx/mqueue of
--- this launch opens them (docs/mqueue.md).
+-- this launch opens them (docs/mqueue.md). Only a launch that runs a node
+-- does it: -flatten and -validate start nothing, so they change nothing
+-- on the host and print nothing but their result (a script comparing
+-- their output never sees another node's leftovers).
 local function report_stale(host)
   if not host.remove_stale then return end
   for _, r in ipairs(host.remove_stale()) do
@@ -282,7 +285,7 @@ function M.main(args)
   if o.version then print("ubx-launch " .. tostring(host.version or "?")) return 0 end
 
   if host.heap_limit then host.heap_limit(o.luamem or 1024) end
-  report_stale(host)
+  if not (o.flatten or o.validate) then report_stale(host) end
 
   local bd = require("blockdiagram")
   -- While the files load and flatten, a signal ends the process at once

@@ -4,8 +4,8 @@
 # and SIGPIPE clean up like SIGTERM; a second instance of a system is
 # refused with the PID that owns its queues, and its exit removes nothing
 # of the first; after a SIGKILL the log ring and the queues stay, ubx-mq
-# read of such a queue ends instead of waiting for ever, and the next start
-# removes them; ubx-mq write refuses non-finite numbers unless told;
+# read of such a queue ends instead of waiting for ever, the next start
+# removes them (-flatten and -validate leave them); ubx-mq write refuses non-finite numbers unless told;
 # forged queue names with huge element counts are not ours.
 set -euo pipefail
 . "$(dirname "$0")/lib.sh"
@@ -91,6 +91,25 @@ expect_rc 0 "the start after a SIGKILL"
 expect_err "removed the log ring /ubx-log-ubx-launch of PID $first, which is no longer running" "start after SIGKILL"
 expect_err "removed queue /ubx:double:1:plant.out, left by an instance that is no longer running" "start after SIGKILL"
 nothing_left "the start after a SIGKILL"
+
+# -flatten and -validate start nothing: they leave a dead node's ring (here
+# a copy of one under another node's name, so that their own node's ring,
+# which replaces a stale one of its name, is not it) and say nothing of it;
+# the next start that runs a node removes it.
+start_bg
+kill -KILL "$BG"
+wait "$BG" 2>/dev/null || true
+cp /dev/shm/ubx-log-ubx-launch /dev/shm/ubx-log-elsewhere
+for mode in -flatten -validate; do
+  capture "$LAUNCH" $mode -c "$pid_sys,$pid_dep"
+  expect_rc 0 "$mode beside a dead node's ring"
+  [ -z "$ERR" ] || fail "$mode beside a dead node's ring printed: $ERR"
+  [ -e /dev/shm/ubx-log-elsewhere ] || fail "$mode removed a dead node's ring"
+done
+launch -t 0 -s -c "$pid_sys,$pid_dep"
+expect_rc 0 "the start after -flatten and -validate"
+expect_err "removed the log ring /ubx-log-elsewhere of PID $BG, which is no longer running" "the start after -flatten and -validate"
+nothing_left "the start after -flatten and -validate"
 
 # A forged name whose element count would overflow a size: not ours.
 capture "$MQ" read '/ubx:double:2305843009213693952:x' -n 1
