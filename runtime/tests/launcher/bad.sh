@@ -10,7 +10,11 @@
 # case with a file `signal` (a signal name, e.g. TERM) gets that signal
 # once its usc printed `ready` (the first stderr line), and its expected
 # line is the second one. Cases without `setup` run in place.
-set -euo pipefail
+set -eEuo pipefail
+# A command failing under set -e ends the script: name it (it once ended
+# after 1.9 s with no message, beside stress-ng).
+# (only under set -e: the launches run with set +e and fail on purpose)
+trap 'rc=$?; [[ $- != *e* ]] || echo "bad.sh: line $LINENO: \"$BASH_COMMAND\" exited $rc" >&2' ERR
 . "$(dirname "$0")/lib.sh"
 corpus="$UBX_ROOT/runtime/tests/bad"
 BAD_SECONDS=60
