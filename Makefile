@@ -74,10 +74,16 @@ format: setup
 	npx prettier --write --log-level warn .
 	@clang-format -i $(C_SOURCES)
 
+# The type checks cover the tests too (shared-schema's build and Vitest
+# and Playwright only strip types): shared-schema's dist is built first,
+# the e2e tests import it.
 lint: setup
 	npx prettier --check --log-level warn .
 	@echo "clang-format --dry-run --Werror (C sources)"; clang-format --dry-run --Werror $(C_SOURCES)
 	npx eslint --max-warnings 0 .
+	npm run --silent typecheck --workspace @usc/shared-schema
+	npm run --silent build --workspace @usc/shared-schema
+	npm run --silent typecheck --workspace @usc/e2e
 
 test-runtime:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { joinFileValue } from './fileConfigs.js';
+import type { System } from './system.js';
 
 // The same cases as runtime/lua/tests/test_compose.lua's "file configs: the path rule".
 describe('the path rule of input files (rule book 4.9)', () => {
@@ -30,7 +31,7 @@ describe('rootInputFiles', () => {
       configurations: [],
       connections: [],
     };
-    const root = {
+    const root: System = {
       configurations: [
         { name: 'basic/kin', config: { model: './models/arm6.urdf', num_joints: 6 } },
         { name: 'k2', config: { model: '/abs/m.urdf' } },

@@ -174,7 +174,9 @@ const KINDS: SingleCommand['kind'][] = [
 ];
 
 /** One step of a sequence: a command (twice when `again`), a batch of two, an undo or a redo. */
-const stepArb = fc.oneof(
+type Kind = (typeof KINDS)[number];
+type Step = { act: 'command'; kind: Kind; n: number; again: boolean } | { act: 'batch'; kinds: [Kind, Kind]; n: number } | { act: 'undo' } | { act: 'redo' };
+const stepArb: fc.Arbitrary<Step> = fc.oneof(
   fc.record({ act: fc.constant('command' as const), kind: fc.constantFrom(...KINDS), n: fc.nat(50), again: fc.boolean() }),
   fc.record({ act: fc.constant('batch' as const), kinds: fc.tuple(fc.constantFrom(...KINDS), fc.constantFrom(...KINDS)), n: fc.nat(50) }),
   fc.record({ act: fc.constantFrom('undo' as const, 'redo' as const) }),
@@ -183,7 +185,7 @@ const stepArb = fc.oneof(
 describe('ComposeCache', () => {
   it('a document composed through the cache equals it composed afresh, over random edits of every kind with undo and redo', () => {
     const applied = new Set<string>();
-    const sequence = (steps: fc.Infer<typeof stepArb>[]): void => {
+    const sequence = (steps: Step[]): void => {
       const cache = new ComposeCache<ComposedDocument>(4);
       let doc: EditDocument = { path: 'top.usc', root: ROOT, files };
       let current = composeDocument(doc, catalog, cache);
