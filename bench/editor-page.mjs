@@ -283,27 +283,36 @@ for (const arg of sizeArgs) {
     `${label} blocks: pan ${panFps?.toFixed(1)} fps (${(panFps / emptyPan).toFixed(2)}x), zoom ${zoomFps?.toFixed(1)} fps (${(zoomFps / emptyZoom).toFixed(2)}x)`,
   );
 
-  // Zoomed in at the canvas's centre until a block's labels read (zoom >= 1) by one wheel turn as large as that takes
-  // (React Flow zooms by 2^(-deltaY * 0.002); in steps, each would draw the hundreds of nodes in view at the zooms
-  // between); the ubx/random block nearest to the centre is clicked.
+  // Zoomed in by one wheel turn as large as it takes (React Flow zooms by 2^(-deltaY * 0.002); in steps, each would draw
+  // the nodes in view at the zooms between): at the canvas's centre to 0.4, where blocks are drawn as such (the centre
+  // itself may lie between them), then at the ubx/random block nearest to the centre until its labels read (zoom >= 1);
+  // that block is clicked.
   const target = await bounded(`${label} blocks: zooming in to a block`, STEP_BOUNDS.gesture, async () => {
     await page.getByRole('button', { name: 'Fit View' }).click();
     const zoomStart = Date.now();
     const pane = await page.locator('.react-flow__pane').boundingBox();
     const centre = { x: pane.x + pane.width / 2, y: pane.y + pane.height / 2 };
-    await page.mouse.move(centre.x, centre.y);
-    for (let i = 0; ; i++) {
-      const zoom = await zoomOf(page);
-      if (zoom >= 1) break;
-      if (i === 20) throw new Error(`the zoom did not reach 1 (it is ${zoom})`);
-      await page.mouse.wheel(0, -Math.log2(1.1 / zoom) / 0.002);
-      await page.waitForFunction((z) => new DOMMatrix(getComputedStyle(document.querySelector('.react-flow__viewport')).transform).a !== z, zoom, {
-        timeout: STEP_BOUNDS.gesture,
-      });
-    }
+    const wheelTo = async (at, least) => {
+      await page.mouse.move(at.x, at.y);
+      for (let i = 0; ; i++) {
+        const zoom = await zoomOf(page);
+        if (zoom >= least) return;
+        if (i === 20) throw new Error(`the zoom did not reach ${least} (it is ${zoom})`);
+        await page.mouse.wheel(0, -Math.log2((least * 1.1) / zoom) / 0.002);
+        await page.waitForFunction((z) => new DOMMatrix(getComputedStyle(document.querySelector('.react-flow__viewport')).transform).a !== z, zoom, {
+          timeout: STEP_BOUNDS.gesture,
+        });
+      }
+    };
+    await wheelTo(centre, 0.4);
     await page.getByTestId('canvas-overview').waitFor({ state: 'detached', timeout: STEP_BOUNDS.gesture });
-    await page.locator('[data-testid="block-node"]').first().waitFor({ timeout: STEP_BOUNDS.gesture });
-    log(`${label} blocks: zoomed in to block level after ${((Date.now() - zoomStart) / 1000).toFixed(1)} s (not a measured figure)`);
+    await page.waitForFunction(
+      () => [...document.querySelectorAll('[data-testid="block-node"]')].some((b) => b.getAttribute('data-name').includes('/r')),
+      undefined,
+      {
+        timeout: STEP_BOUNDS.gesture,
+      },
+    );
     const name = await page.evaluate(({ x, y }) => {
       let best;
       for (const b of document.querySelectorAll('[data-testid="block-node"]')) {
@@ -314,6 +323,9 @@ for (const arg of sizeArgs) {
       return best?.name;
     }, centre);
     if (name === undefined) throw new Error('no ubx/random block drawn near the centre');
+    const r = await page.locator(`[data-testid="block-node"][data-name="${name}"]`).boundingBox();
+    await wheelTo({ x: r.x + r.width / 2, y: r.y + r.height / 2 }, 1);
+    log(`${label} blocks: zoomed in to block level after ${((Date.now() - zoomStart) / 1000).toFixed(1)} s (not a measured figure)`);
     return name;
   });
   const block = target === undefined ? undefined : page.locator(`[data-testid="block-node"][data-name="${target}"]`);
