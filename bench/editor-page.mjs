@@ -306,13 +306,7 @@ for (const arg of sizeArgs) {
     };
     await wheelTo(centre, 0.4);
     await page.getByTestId('canvas-overview').waitFor({ state: 'detached', timeout: STEP_BOUNDS.gesture });
-    await page.waitForFunction(
-      () => [...document.querySelectorAll('[data-testid="block-node"]')].some((b) => b.getAttribute('data-name').includes('/r')),
-      undefined,
-      {
-        timeout: STEP_BOUNDS.gesture,
-      },
-    );
+    await page.locator('[data-testid="block-node"]').first().waitFor({ timeout: STEP_BOUNDS.gesture });
     const name = await page.evaluate(({ x, y }) => {
       let best;
       for (const b of document.querySelectorAll('[data-testid="block-node"]')) {
@@ -322,7 +316,8 @@ for (const arg of sizeArgs) {
       }
       return best?.name;
     }, centre);
-    if (name === undefined) throw new Error('no ubx/random block drawn near the centre');
+    // At 4,000 blocks the view at the centre can hold only subsystems and trigs (the overview's centre is between them).
+    if (name === undefined) throw new Error('no ubx/random block drawn in the view at zoom 0.4 about the centre');
     const r = await page.locator(`[data-testid="block-node"][data-name="${name}"]`).boundingBox();
     await wheelTo({ x: r.x + r.width / 2, y: r.y + r.height / 2 }, 1);
     log(`${label} blocks: zoomed in to block level after ${((Date.now() - zoomStart) / 1000).toFixed(1)} s (not a measured figure)`);
