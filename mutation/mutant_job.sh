@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
 # mutant_job.sh FILE MUTANT BUILD LIMIT TEST...: inside in_overlay.sh,
 # puts the mutated copy MUTANT in place of FILE, builds BUILD (ninja makes
-# only what depends on FILE) and runs the tests one by one (the order
+# only what depends on FILE directly) and runs the tests one by one (the order
 # given: fastest first), each with LIMIT seconds, stopping at the first
 # that fails. Exit: 0 survived, 1 killed, 2 timed out, 3 build failed.
 set -uo pipefail
 file=$1 mutant=$2 build=$3 limit=$4
 shift 4
 cp "$mutant" "$file"
-if ! out=$(cmake --build "$build" -j 1 2>&1); then
+# MUTANT_TARGETS: what depends on FILE directly (runtime_mutants.py asks
+# ninja); empty: the whole build.
+if [ -n "${MUTANT_TARGETS:-}" ]; then
+  # shellcheck disable=SC2086 # a list of ninja targets
+  build_cmd=(ninja -C "$build" $MUTANT_TARGETS)
+else
+  build_cmd=(cmake --build "$build" -j 1)
+fi
+if ! out=$("${build_cmd[@]}" 2>&1); then
   echo "build failed: $(grep -m1 -E 'error' <<<"$out")"
   exit 3
 fi

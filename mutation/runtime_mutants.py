@@ -23,6 +23,7 @@ import os
 import random
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -59,7 +60,7 @@ def area_files(area):
 def area_tests(area, file, all_tests):
     """The tests of the area's rule (no coverage map, or Lua): a block's own
     tests (the CMake folder it is in), the core's unit tests, or every test
-    that runs the Lua layer (all but the C unit tests)."""
+    of the Lua layer and the launcher."""
     if area == "blocks":
         d = os.path.dirname(file)
         cm = open(os.path.join(ROOT, d, "CMakeLists.txt")).read() if os.path.exists(os.path.join(ROOT, d, "CMakeLists.txt")) else ""
@@ -68,8 +69,9 @@ def area_tests(area, file, all_tests):
     if area == "src":
         core = {os.path.basename(f)[:-2] for f in glob.glob(os.path.join(ROOT, "runtime/src/test_*.c"))}
         return [t for t in all_tests if t in core]
-    c_units = {os.path.basename(f)[:-2] for f in glob.glob(os.path.join(ROOT, "runtime/**/test_*.c"), recursive=True)}
-    return [t for t in all_tests if t not in c_units]
+    # Lua: its own tests and the launcher's (the examples, the C unit tests
+    # and the tools' tests run Lua only on the way to what they test).
+    return [t for t in all_tests if t.startswith(("lua_", "launch_"))]
 
 
 def load_equivalent():
@@ -139,24 +141,48 @@ def tests_for(area, m, cov, all_tests):
         if per_line is None and m.line not in set(cov.get("counted", {}).get(m.file, ())):
             per_line = cov["files"].get(m.file, [])
         chosen = [t for t in (per_line or []) if t in all_tests]
+        # A test of the area's rule that failed in the coverage run has no
+        # coverage data: it runs for every mutant it could kill.
+        chosen += [t for t in area_tests(area, m.file, all_tests) if t in cov.get("failed", ()) and t not in chosen]
     else:
         chosen = area_tests(area, m.file, all_tests)
     times = cov["tests"] if cov else {}
     return sorted(chosen, key=lambda t: (times.get(t, 10.0), t))
 
 
-def run_mutant(m, tests, build, snap, times):
+def build_targets(build, file):
+    """What a change of file makes ninja rebuild, no further: its objects and
+    what links them (libubx, a module, a test program), or the files made
+    from it (the Lua byte code). Programs linking libubx load it at run
+    time: they are not relinked. None without ninja (the whole build)."""
+    if not os.path.exists(os.path.join(build, "build.ninja")):
+        return None
+
+    def outputs(node):
+        r = subprocess.run(["ninja", "-C", build, "-t", "query", node], capture_output=True, text=True)
+        text = r.stdout.split("outputs:", 1)
+        return [ln.strip() for ln in text[1].splitlines() if ln.strip()] if len(text) == 2 else []
+
+    targets = []
+    for out in outputs(os.path.join(ROOT, file)):
+        targets += outputs(out) if out.endswith(".o") else [out]
+    return sorted(set(targets))
+
+
+def run_mutant(m, tests, build, snap, times, targets):
     lines = open(os.path.join(ROOT, m.file)).read().splitlines(keepends=True)
     with tempfile.NamedTemporaryFile("w", suffix=os.path.splitext(m.file)[1], delete=False) as f:
         f.writelines(m.apply(lines))
         mutant_path = f.name
     limit = int(max(20, 3 * max([times.get(t, 10.0) for t in tests] or [10.0])))
     budget = 600 + sum(limit + 15 for _ in tests)
+    env = dict(os.environ, MUTANT_TARGETS=" ".join(targets) if targets else "")
     cmd = ["unshare", "--mount", "--pid", "--fork", "--kill-child", "--propagation", "private",
            "bash", os.path.join(HERE, "in_overlay.sh"), ROOT, snap,
            "bash", os.path.join(HERE, "mutant_job.sh"), m.file, mutant_path, build, str(limit)] + tests
     start = time.monotonic()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
+                         env=env)
     try:
         out, _ = p.communicate(timeout=budget)
         status = {0: "survived", 1: "killed", 2: "timeout", 3: "build-error"}.get(p.returncode, "error")
@@ -184,8 +210,12 @@ def cmd_run(a):
           flush=True)
     if not todo:
         return 0
+    # The snapshot's build must be the sources' own: a stale test program
+    # would judge the mutants with older tests.
+    subprocess.run(["cmake", "--build", build], check=True, stdout=subprocess.DEVNULL)
     snap = snapshot(build)
     started = time.monotonic()
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # the finally below removes the snapshot
     try:
         run_all(a, todo, cov, all_tests, build, snap, results)
     finally:
@@ -195,13 +225,16 @@ def cmd_run(a):
 
 
 def run_all(a, todo, cov, all_tests, build, snap, results):
+    targets = {}
     with open(results, "a") as out:
         for i, m in enumerate(todo, 1):
             tests = tests_for(a.area, m, cov, all_tests)
             if not tests:
                 status, detail, took = "no-coverage", [], 0.0
             else:
-                status, detail, took = run_mutant(m, tests, build, snap, cov["tests"] if cov else {})
+                if m.file not in targets:
+                    targets[m.file] = build_targets(build, m.file)
+                status, detail, took = run_mutant(m, tests, build, snap, cov["tests"] if cov else {}, targets[m.file])
             rec = {"id": m.id, "file": m.file, "line": m.line, "op": m.op, "old": m.old, "new": m.new,
                    "status": status, "detail": detail, "tests": len(tests), "seconds": round(took, 1)}
             out.write(json.dumps(rec) + "\n")

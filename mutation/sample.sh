@@ -7,7 +7,9 @@
 # C: N mutants of runtime/src and of runtime/blocks over the build/ that make
 # test built, tested by each area's rule (a block's own tests, the core's
 # unit tests: no coverage build here); TypeScript: Stryker on N code lines
-# of shared-schema/src and of editor/src/store (mutation/ts_sample.py).
+# of shared-schema/src and of editor/src/store (mutation/ts_sample.py), with
+# the tests beside the sampled files. Both rules select fewer tests than
+# make mutation does: the sample's score is a lower bound of the area's.
 #   MUTATION_SAMPLE_C (default 8), MUTATION_SAMPLE_TS (default 6 lines),
 #   MUTATION_SEED (default 13)
 set -uo pipefail
@@ -26,7 +28,10 @@ for area in src blocks; do
 done
 for area in shared-schema editor-store; do
   ranges=$(python3 mutation/ts_sample.py "$area" "$n_ts" "$seed")
-  MUTATION_STRYKER_OUT="$out/stryker" MUTATION_INCREMENTAL=0 \
+  # The tests beside the sampled files (the whole package's when none):
+  # Stryker's first run, of every test it selects, is most of the time.
+  MUTATION_TESTS=$(python3 mutation/ts_sample.py "$area" "$n_ts" "$seed" tests) \
+    MUTATION_STRYKER_OUT="$out/stryker" MUTATION_INCREMENTAL=0 \
     npx stryker run "mutation/stryker/$area.config.mjs" --mutate "$ranges" --reporters json,clear-text \
     >"$out/$area.log" 2>&1 || { tail -20 "$out/$area.log"; echo "mutation sample: Stryker failed on $area" >&2; }
 done

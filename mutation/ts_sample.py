@@ -4,7 +4,10 @@
 (sample.sh) tests the mutants Stryker makes on those lines. Lines that are
 blank, comments, imports or type declarations are not drawn (Stryker makes
 no mutant there).
-  ts_sample.py AREA N SEED"""
+  ts_sample.py AREA N SEED           the ranges
+  ts_sample.py AREA N SEED tests     the test files beside the sampled
+                                     files (relative to the package; for
+                                     MUTATION_TESTS), empty when none"""
 import glob
 import os
 import random
@@ -13,6 +16,7 @@ import sys
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 AREAS = {"shared-schema": "shared-schema/src", "editor-store": "editor/src/store"}
+PACKAGES = {"shared-schema": "shared-schema", "editor-store": "editor"}
 SKIP = re.compile(r"^\s*($|//|/\*|\*|import |export (type|interface) |type |interface |[}\])]+[;,]?$)")
 
 
@@ -32,7 +36,11 @@ def main():
     area, n, seed = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
     lines = code_lines(area)
     chosen = sorted(random.Random(seed).sample(lines, min(n, len(lines))))
-    print(",".join(f"{f}:{ln}-{ln}" for f, ln in chosen))
+    if sys.argv[4:] == ["tests"]:
+        beside = sorted({f[:-3] + ".test.ts" for f, _ in chosen if os.path.exists(os.path.join(ROOT, f[:-3] + ".test.ts"))})
+        print(",".join(os.path.relpath(t, PACKAGES[area]) for t in beside))
+    else:
+        print(",".join(f"{f}:{ln}-{ln}" for f, ln in chosen))
 
 
 if __name__ == "__main__":

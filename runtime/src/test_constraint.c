@@ -104,18 +104,87 @@ static const ubx_proto_config_t bad_when[] = {
 	{ 0 },
 };
 
-/* Declarations naming what does not exist are refused at registration. */
+/* Each malformed declaration with the code and the message that refuse it. */
+static const struct bad_declaration {
+	const ubx_proto_config_t *configs;
+	int code;
+	const char *msg;
+} bad_declarations[] = {
+	{ no_of, UBX_EINVALID_ARG, "config 'v': check of 'nosuch' is not an integer config of the block" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "double", .checks = UBX_CHECKS(UBX_LEN_OF("w")) },
+		  { .name = "w", .type_name = "double" }, { 0 } },
+		UBX_EINVALID_ARG, "config 'v': check of 'w' is not an integer config of the block" },
+	{ bad_def, UBX_EINVALID_ARG, "config 'v': default \"zero\" is not a number" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .def = "" }, { 0 } }, UBX_EINVALID_ARG,
+		"config 'v': default \"\" is not a number" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .def = "1x" }, { 0 } }, UBX_EINVALID_ARG,
+		"config 'v': default \"1x\" is not a number" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "struct test_point", .def = "1" }, { 0 } },
+		UBX_EINVALID_ARG, "config 'v': a default needs a char or number type" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_config = "t", .def = "1" }, { .name = "t", .type_name = "char" }, { 0 } }, UBX_EINVALID_ARG,
+		"config 'v': a default needs a char or number type" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .checks = UBX_CHECKS({ .kind = 6 }) }, { 0 } },
+		UBX_EINVALID_ARG, "config 'v': malformed check (kind 6)" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "char", .checks = UBX_CHECKS({ .kind = UBX_CHECK_ONE_OF }) },
+		  { 0 } },
+		UBX_EINVALID_ARG, "config 'v': malformed check (kind 2)" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .checks = UBX_CHECKS({ .kind = UBX_CHECK_ORDER }) },
+		  { 0 } },
+		UBX_EINVALID_ARG, "config 'v': malformed check (kind 4)" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .checks = UBX_CHECKS(UBX_NOT_ABOVE("hi")) }, { 0 } },
+		UBX_ENOCONFIG, "config 'v': check not_above 'hi' is not a config of the block" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .checks = UBX_CHECKS(UBX_NOT_BELOW("lo")) }, { 0 } },
+		UBX_ENOCONFIG, "config 'v': check not_below 'lo' is not a config of the block" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "struct test_point", .checks = UBX_CHECKS(UBX_NOT_ABOVE("z", .field = "x")) },
+		  { 0 } },
+		UBX_EINVALID_ARG, "config 'v': check not_above 'z' is not a field of struct test_point" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .checks = UBX_CHECKS(UBX_LEN_LIKE("u")) }, { 0 } },
+		UBX_ENOCONFIG, "config 'v': check like 'u' is not a config of the block" },
+	{ bad_when, UBX_EINVALID_ARG, "config 'v': check when 'v' needs a char config of the block and a list" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .checks = UBX_CHECKS(UBX_AT_LEAST(0, .when_config = "mode")) },
+		  { .name = "mode", .type_name = "char" }, { 0 } },
+		UBX_EINVALID_ARG, "config 'v': check when 'mode' needs a char config of the block and a list" },
+	{ (const ubx_proto_config_t[]){ { .name = "v", .type_name = "int", .checks = UBX_CHECKS(UBX_AT_LEAST(0, .when_config = "nosuch", .when_in = UBX_VALUES("x"))) },
+		  { 0 } },
+		UBX_EINVALID_ARG, "config 'v': check when 'nosuch' needs a char config of the block and a list" },
+};
+
+/* The same kinds, well formed. */
+static const ubx_proto_config_t good_checks[] = {
+	{ .name = "n", .type_name = "long", .def = "2" },
+	{ .name = "s", .type_name = "char", .def = "not a number" },
+	{ .name = "mode", .type_name = "char", .checks = UBX_CHECKS(UBX_ONE_OF("a", "b")) },
+	{ .name = "v", .type_name = "double", .def = "-1.5e3", .checks = UBX_CHECKS(UBX_LEN_OF("n"), UBX_NOT_ABOVE("w"), UBX_AT_LEAST(0, .when_config = "mode", .when_in = UBX_VALUES("a"))) },
+	{ .name = "w", .type_name = "double", .checks = UBX_CHECKS(UBX_LEN_LIKE("v"), UBX_NOT_BELOW("v")) },
+	{ .name = "pt", .type_name = "struct test_point", .checks = UBX_CHECKS(UBX_NOT_ABOVE("y", .field = "x")) },
+	{ 0 },
+};
+
+/* Declarations naming what does not exist, or malformed, are refused at
+ * registration with the reason; well-formed ones of the same kinds register. */
 static void test_declarations(ubx_node_t *nd)
 {
-	ubx_proto_t p = { .name = "test/bad_checks", .kind = UBX_BLOCK_CBLOCK, .configs = no_of };
+	ubx_proto_t p = { .name = "test/bad_checks", .kind = UBX_BLOCK_CBLOCK };
+	char expected[256];
 
-	CHECK(ubx_proto_register(nd, &p) == UBX_EINVALID_ARG);
-	p.configs = bad_def;
-	CHECK(ubx_proto_register(nd, &p) == UBX_EINVALID_ARG);
-	CHECK(strstr(ubx_node_last_error(nd), "default \"zero\" is not a number"));
-	p.configs = bad_when;
-	CHECK(ubx_proto_register(nd, &p) == UBX_EINVALID_ARG);
-	CHECK(!ubx_proto_get(nd, "test/bad_checks"));
+	for (size_t i = 0; i < sizeof(bad_declarations) / sizeof(bad_declarations[0]); i++) {
+		const struct bad_declaration *bad = &bad_declarations[i];
+		int ret;
+
+		p.configs = bad->configs;
+		ret = ubx_proto_register(nd, &p);
+		snprintf(expected, sizeof(expected), "%s: %s", p.name, bad->msg);
+		if (ret != bad->code || strcmp(ubx_node_last_error(nd), expected) != 0) {
+			fprintf(stderr, "declaration %zu: %d \"%s\", expected %d \"%s\"\n", i, ret,
+				ubx_node_last_error(nd), bad->code, expected);
+			CHECK(0);
+		}
+		CHECK(!ubx_proto_get(nd, "test/bad_checks"));
+	}
+	p.name = "test/good_checks";
+	p.configs = good_checks;
+	CHECK_OK(ubx_proto_register(nd, &p));
+	CHECK(ubx_proto_get(nd, "test/good_checks"));
 }
 
 int main(void)
