@@ -17,7 +17,7 @@ else
   build_cmd=(cmake --build "$build" -j 1)
 fi
 if ! out=$("${build_cmd[@]}" 2>&1); then
-  echo "build failed: $(grep -m1 -E 'error' <<<"$out")"
+  echo "build failed: $(grep -m1 -E 'error:' <<<"$out" || grep -m1 -E 'error' <<<"$out")"
   exit 3
 fi
 for t in "$@"; do

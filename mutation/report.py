@@ -45,7 +45,7 @@ def main():
         if not os.path.exists(path):
             text.append(f"runtime/{area}: not run (no {os.path.relpath(path, ROOT)})")
             continue
-        recs = [json.loads(line) for line in open(path) if line.strip()]
+        recs = runtime_mutants.latest([json.loads(line) for line in open(path) if line.strip()])
         s, detected, n = runtime_mutants.score(recs)
         total = len(runtime_mutants.mutants(area))
         target = runtime_mutants.TARGETS[area]

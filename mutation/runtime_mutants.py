@@ -10,11 +10,11 @@ map of coverage_map.py (the tests that ran the line; for a line gcov does
 not count, such as a block's config table, the tests that ran the file);
 without a map, or for Lua, the tests of the area's rule (AREA_TESTS).
 Results go to build-mut/results/AREA.jsonl, one line per mutant, so a run
-can be split in slices and resumed; `report` summarises them.
+can be split in slices and resumed; report.py summarises them.
 
   runtime_mutants.py run AREA [--sample N] [--seed S] [--slice K/M]
-                     [--build DIR] [--map FILE] [--results FILE]
-  runtime_mutants.py report [--results FILE...] [--out FILE]
+                     [--build DIR] [--map FILE|none] [--results FILE]
+                     [--retest-survivors]
   runtime_mutants.py list AREA"""
 import argparse
 import glob
@@ -99,10 +99,12 @@ def mutants(area):
 
 
 def select(area, all_mutants, sample, seed, slice_):
+    """The mutants to run, in order. With a sample: all of them in a seeded
+    random order; cmd_run stops when `sample` of them have counted (built
+    and run), so a sample of N is N mutants that say something."""
     chosen = all_mutants
     if sample:
-        chosen = random.Random(seed).sample(all_mutants, min(sample, len(all_mutants)))
-        chosen.sort(key=lambda m: (m.file, m.line, m.col, m.op))
+        chosen = random.Random(seed).sample(all_mutants, len(all_mutants))
     if slice_:
         k, n = (int(x) for x in slice_.split("/"))
         chosen = [m for i, m in enumerate(chosen) if i % n == k - 1]
@@ -198,18 +200,31 @@ def cmd_run(a):
     build = os.path.abspath(a.build)
     results = a.results or os.path.join(MUT, "results", f"{a.area}.jsonl")
     os.makedirs(os.path.dirname(results), exist_ok=True)
-    done = set()
+    done = {}
     if os.path.exists(results):
-        done = {json.loads(line)["id"] for line in open(results) if line.strip()}
+        done = {r["id"]: r["status"] for r in map(json.loads, filter(str.strip, open(results)))}
     cov = json.load(open(a.map)) if a.map != "none" and os.path.exists(a.map) else None
     if a.map != "none" and not cov:
         print(f"runtime_mutants: no coverage map at {a.map}: the area's test rule selects", file=sys.stderr)
     all_tests = ctest_names(build)
-    todo = [m for m in select(a.area, mutants(a.area), a.sample, a.seed, a.slice) if m.id not in done]
-    print(f"runtime_mutants: {a.area}: {len(todo)} mutants to run ({len(done)} already in {os.path.relpath(results, ROOT)})",
-          flush=True)
+    order = select(a.area, mutants(a.area), a.sample, a.seed, a.slice)
+    if a.retest_survivors:
+        # Survivors again, with the tests as they are now (the last record of
+        # a mutant is the one reports read).
+        retest = [m for m in order if done.get(m.id) == "survived"]
+        for m in retest:
+            del done[m.id]
+        order = retest
+        a.sample = 0
+    counted = sum(done.get(m.id) in COUNTED for m in order)
+    todo = [m for m in order if m.id not in done]
+    if a.sample:
+        todo = todo if counted < a.sample else []
+    print(f"runtime_mutants: {a.area}: {len(todo) if not a.sample else max(0, a.sample - counted)} mutants to run "
+          f"({len(done)} already in {os.path.relpath(results, ROOT)})", flush=True)
     if not todo:
         return 0
+    a.counted_before = counted if a.sample else 0
     # The snapshot's build must be the sources' own: a stale test program
     # would judge the mutants with older tests.
     subprocess.run(["cmake", "--build", build], check=True, stdout=subprocess.DEVNULL)
@@ -220,14 +235,16 @@ def cmd_run(a):
         run_all(a, todo, cov, all_tests, build, snap, results)
     finally:
         shutil.rmtree(snap, ignore_errors=True)
-    print(f"runtime_mutants: {a.area}: {len(todo)} mutants in {time.monotonic() - started:.0f} s")
+    print(f"runtime_mutants: {a.area}: done in {time.monotonic() - started:.0f} s")
     return 0
 
 
 def run_all(a, todo, cov, all_tests, build, snap, results):
-    targets = {}
+    targets, counted = {}, a.counted_before
     with open(results, "a") as out:
         for i, m in enumerate(todo, 1):
+            if a.sample and counted >= a.sample:
+                break
             tests = tests_for(a.area, m, cov, all_tests)
             if not tests:
                 status, detail, took = "no-coverage", [], 0.0
@@ -237,50 +254,24 @@ def run_all(a, todo, cov, all_tests, build, snap, results):
                 status, detail, took = run_mutant(m, tests, build, snap, cov["tests"] if cov else {}, targets[m.file])
             rec = {"id": m.id, "file": m.file, "line": m.line, "op": m.op, "old": m.old, "new": m.new,
                    "status": status, "detail": detail, "tests": len(tests), "seconds": round(took, 1)}
+            counted += status in COUNTED
             out.write(json.dumps(rec) + "\n")
             out.flush()
-            print(f"[{i}/{len(todo)}] {status:11} {m.id} {m.old.strip()!r} -> {m.new.strip()!r} ({took:.0f} s)", flush=True)
+            print(f"[{i}] {status:11} {m.id} {m.old.strip()!r} -> {m.new.strip()!r} ({took:.0f} s)", flush=True)
+
+
+COUNTED = ("killed", "timeout", "survived", "no-coverage")
+
+
+def latest(recs):
+    """One record per mutant: its last (a re-test replaces the first)."""
+    return list({r["id"]: r for r in recs}.values())
 
 
 def score(recs):
-    counted = [r for r in recs if r["status"] in ("killed", "timeout", "survived", "no-coverage")]
+    counted = [r for r in recs if r["status"] in COUNTED]
     detected = sum(r["status"] in ("killed", "timeout") for r in counted)
     return (100.0 * detected / len(counted) if counted else 0.0), detected, len(counted)
-
-
-def cmd_report(a):
-    paths = a.results or sorted(glob.glob(os.path.join(MUT, "results", "*.jsonl")))
-    lines = []
-    summary = {}
-    for path in paths:
-        area = os.path.basename(path).split(".")[0]
-        recs = [json.loads(line) for line in open(path) if line.strip()]
-        s, detected, n = score(recs)
-        counts = {k: sum(r["status"] == k for r in recs)
-                  for k in ("killed", "timeout", "survived", "no-coverage", "build-error", "error")}
-        target = TARGETS.get(area)
-        verdict = "" if target is None else f"  target >= {target:.0f} %: {'met' if s >= target else 'MISSED'}"
-        total = len(mutants(area)) if area in TARGETS else 0
-        lines.append(f"runtime/{area}: score {s:.1f} % ({detected}/{n} detected; {len(recs)} of {total} mutants run)"
-                     f"{verdict}")
-        lines.append("    " + ", ".join(f"{k} {v}" for k, v in counts.items()))
-        lines.append(f"    {sum(r['seconds'] for r in recs):.0f} s of mutant runs")
-        for r in recs:
-            if r["status"] in ("survived", "no-coverage"):
-                lines.append(f"    {r['status']}: {r['file']}:{r['line']} {r['op']} {r['old'].strip()!r} -> {r['new'].strip()!r}")
-        summary[area] = {"score": round(s, 2), "detected": detected, "counted": n, "run": len(recs),
-                         "mutants": total, "counts": counts, "target": target,
-                         "met": None if target is None else s >= target}
-    text = "\n".join(lines) + "\n"
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
-        with open(os.path.splitext(a.out)[0] + ".json", "w") as f:
-            json.dump(summary, f, indent=2, sort_keys=True)
-            f.write("\n")
-    print(text, end="")
-    missed = [k for k, v in summary.items() if v["met"] is False]
-    return 1 if (a.fail_below and missed) else 0
 
 
 def main():
@@ -294,17 +285,12 @@ def main():
     r.add_argument("--build", default=os.path.join(ROOT, "build"))
     r.add_argument("--map", default=os.path.join(ROOT, "build-cov", "mutation-map.json"))
     r.add_argument("--results")
-    rep = sub.add_parser("report")
-    rep.add_argument("--results", nargs="*")
-    rep.add_argument("--out")
-    rep.add_argument("--fail-below", action="store_true")
+    r.add_argument("--retest-survivors", action="store_true")
     ls = sub.add_parser("list")
     ls.add_argument("area")
     a = p.parse_args()
     if a.cmd == "run":
         return cmd_run(a)
-    if a.cmd == "report":
-        return cmd_report(a)
     for m in mutants(a.area):
         print(f"{m.id}\t{m.old.strip()!r} -> {m.new.strip()!r}")
     return 0

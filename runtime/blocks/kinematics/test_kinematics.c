@@ -515,6 +515,16 @@ static void test_urdf_errors(ubx_node_t *nd)
 					 " <joint name=\"j1\" type=\"revolute\"><parent link=\"a\"/>\n"
 					 "  <child link=\"nolink\"/></joint>\n</robot>\n"),
 		1, NULL, NULL, "%s:5: joint 'j1': child link 'nolink' is not defined", __LINE__);
+	/* A name defined twice, the first of its kind included (index 0). */
+	expect_error(nd,
+		urdf_file("dup_joint.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n"
+					    " <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+					    " <joint name=\"j\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/></joint>\n"
+					    "</robot>\n"),
+		1, NULL, NULL, "%s:4: joint 'j' defined twice (first on line 3)", __LINE__);
+	expect_error(nd,
+		urdf_file("dup_link.urdf", "<robot>\n <link name=\"a\"/>\n <link name=\"b\"/>\n <link name=\"a\"/>\n</robot>\n"),
+		1, NULL, NULL, "%s:4: link 'a' defined twice (first on line 2)", __LINE__);
 	expect_error(nd,
 		urdf_file("type.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
 				       " <joint name=\"f\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"

@@ -55,6 +55,12 @@ static void test_names(void)
 	memset(longid, 'a', sizeof(longid) - 1);
 	longid[sizeof(longid) - 1] = '\0';
 	BT_CHECK(mq_name_format(buf, sizeof(buf), "double", 1, longid) == -1);
+	/* data_len within 1 .. MQ_NAME_MAX_MSG_SIZE */
+	BT_CHECK(mq_name_format(buf, sizeof(buf), "double", 0, "a") == -1);
+	BT_CHECK(mq_name_format(buf, sizeof(buf), "double", -1, "a") == -1);
+	BT_CHECK(mq_name_format(buf, sizeof(buf), "double", MQ_NAME_MAX_MSG_SIZE + 1L, "a") == -1);
+	BT_OK(mq_name_format(buf, sizeof(buf), "double", MQ_NAME_MAX_MSG_SIZE, "a"));
+	BT_CHECK(strcmp(buf, "/ubx:double:16777216:a") == 0);
 
 	/* microblx's: md5 of the type name ("double": e8cd7da0...) */
 	{

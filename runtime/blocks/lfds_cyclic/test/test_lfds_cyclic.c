@@ -171,10 +171,14 @@ static void test_partial(void)
 	ring_write(qp, "int", a, 5); /* more than a sample: never fits */
 	CHECK(ring_read(qp, "int", b, 4) == 0);
 
-	/* Byte-sized samples of every length up to 20 (the small-copy paths). */
+	/* Byte-sized samples of every length up to 20 (the small-copy paths),
+	 * each with other bytes than the one before, so a byte left unwritten
+	 * shows (the slots are reused). */
 	ubx_block_t *qc = ring_new(nd, "qc", "char", 20, 2, 1);
 	for (size_t n = 1; n <= 20; n++) {
-		char in[21] = "abcdefghijklmnopqrst", got[21] = { 0 };
+		char in[21] = { 0 }, got[21] = { 0 };
+		for (size_t i = 0; i < n; i++)
+			in[i] = (char)('a' + (i * 7 + n) % 26);
 		ring_write(qc, "char", in, n);
 		CHECK(ring_read(qc, "char", got, 20) == (long)n);
 		CHECK(memcmp(in, got, n) == 0 && got[n] == 0);
