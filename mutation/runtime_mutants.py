@@ -18,9 +18,10 @@ can be split in slices and resumed; report.py summarises them.
   runtime_mutants.py list AREA"""
 import argparse
 import glob
+import hashlib
 import json
+import linecache
 import os
-import random
 import re
 import shutil
 import signal
@@ -48,7 +49,7 @@ def area_files(area):
         files = [f for f in files if not re.search(r"/(test_[^/]*|testutil|bench_[^/]*|ffi_layout)\.c$", f)]
     elif area == "blocks":
         files = glob.glob(os.path.join(ROOT, "runtime/blocks/*/*.c"))
-        files = [f for f in files if not re.search(r"/(test_[^/]*|blocktest|fuzz_[^/]*)\.c$", f)]
+        files = [f for f in files if not re.search(r"/(test_[^/]*|blocktest|fuzz_[^/]*|bench_[^/]*)\.c$", f)]
     elif area == "lua":
         files = glob.glob(os.path.join(ROOT, "runtime/lua/*.lua")) + glob.glob(os.path.join(ROOT, "runtime/lua/*/*.lua"))
         files = [f for f in files if "/tests/" not in f]
@@ -59,12 +60,15 @@ def area_files(area):
 
 def area_tests(area, file, all_tests):
     """The tests of the area's rule (no coverage map, or Lua): a block's own
-    tests (the CMake folder it is in), the core's unit tests, or every test
-    of the Lua layer and the launcher."""
+    tests (the CMake folder it is in; for common/ every block's), the core's
+    unit tests, or the tests of the Lua layer and the launcher."""
     if area == "blocks":
-        d = os.path.dirname(file)
-        cm = open(os.path.join(ROOT, d, "CMakeLists.txt")).read() if os.path.exists(os.path.join(ROOT, d, "CMakeLists.txt")) else ""
-        own = set(re.findall(r"(?:ubx_add_c_test|add_test)\(\s*(?:NAME\s+)?(\w+)", cm))
+        # A folder without a CMakeLists.txt (common/) serves every block.
+        own_dir = os.path.join(ROOT, os.path.dirname(file), "CMakeLists.txt")
+        lists = [own_dir] if os.path.exists(own_dir) else glob.glob(os.path.join(ROOT, "runtime/blocks/*/CMakeLists.txt"))
+        own = set()
+        for cm in lists:
+            own.update(re.findall(r"(?:ubx_add_c_test|add_test)\(\s*(?:NAME\s+)?(\w+)", open(cm).read()))
         return [t for t in all_tests if t in own]
     if area == "src":
         core = {os.path.basename(f)[:-2] for f in glob.glob(os.path.join(ROOT, "runtime/src/test_*.c"))}
@@ -104,7 +108,14 @@ def select(area, all_mutants, sample, seed, slice_):
     and run), so a sample of N is N mutants that say something."""
     chosen = all_mutants
     if sample:
-        chosen = random.Random(seed).sample(all_mutants, len(all_mutants))
+        # Ordered by a seeded hash of what the mutant is (file, line text,
+        # column, change), not of its place in the list: a change elsewhere
+        # leaves the sample as it was.
+        def key(m):
+            text = linecache.getline(os.path.join(ROOT, m.file), m.line).strip()
+            return hashlib.sha256(f"{seed}|{m.file}|{text}|{m.col}|{m.op}|{m.new}".encode()).hexdigest()
+
+        chosen = sorted(all_mutants, key=key)
     if slice_:
         k, n = (int(x) for x in slice_.split("/"))
         chosen = [m for i, m in enumerate(chosen) if i % n == k - 1]
@@ -154,7 +165,7 @@ def tests_for(area, m, cov, all_tests):
 
 def build_targets(build, file):
     """What a change of file makes ninja rebuild, no further: its objects and
-    what links them (libubx, a module, a test program), or the files made
+    what links them, through static libraries (libubx, a module, a test program), or the files made
     from it (the Lua byte code). Programs linking libubx load it at run
     time: they are not relinked. None without ninja (the whole build)."""
     if not os.path.exists(os.path.join(build, "build.ninja")):
@@ -165,10 +176,30 @@ def build_targets(build, file):
         text = r.stdout.split("outputs:", 1)
         return [ln.strip() for ln in text[1].splitlines() if ln.strip()] if len(text) == 2 else []
 
-    targets = []
-    for out in outputs(os.path.join(ROOT, file)):
-        targets += outputs(out) if out.endswith(".o") else [out]
-    return sorted(set(targets))
+    # Objects and static libraries lead on to what links them; a shared
+    # library, a module, a program or a generated file is a target.
+    targets, todo = set(), outputs(os.path.join(ROOT, file))
+    while todo:
+        out = todo.pop()
+        if out.endswith((".o", ".a")):
+            todo += outputs(out)
+        elif not (out == "all" or out.endswith("/all")):  # a folder's every target: not needed
+            targets.add(out)
+    return sorted(targets)
+
+
+RUNNING = []  # the mutant's namespace being run
+
+
+def stop(*_):
+    """SIGTERM: the running mutant's namespace goes (unshare --kill-child
+    takes its processes along), then cmd_run's finally removes the snapshot."""
+    for p in RUNNING:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    sys.exit(143)
 
 
 def run_mutant(m, tests, build, snap, times, targets):
@@ -185,6 +216,7 @@ def run_mutant(m, tests, build, snap, times, targets):
     start = time.monotonic()
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
                          env=env)
+    RUNNING[:] = [p]
     try:
         out, _ = p.communicate(timeout=budget)
         status = {0: "survived", 1: "killed", 2: "timeout", 3: "build-error"}.get(p.returncode, "error")
@@ -230,7 +262,7 @@ def cmd_run(a):
     subprocess.run(["cmake", "--build", build], check=True, stdout=subprocess.DEVNULL)
     snap = snapshot(build)
     started = time.monotonic()
-    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # the finally below removes the snapshot
+    signal.signal(signal.SIGTERM, stop)
     try:
         run_all(a, todo, cov, all_tests, build, snap, results)
     finally:

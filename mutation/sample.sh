@@ -10,11 +10,11 @@
 # of shared-schema/src and of editor/src/store (mutation/ts_sample.py), with
 # the tests beside the sampled files. Both rules select fewer tests than
 # make mutation does: the sample's score is a lower bound of the area's.
-#   MUTATION_SAMPLE_C (default 8), MUTATION_SAMPLE_TS (default 6 lines),
+#   MUTATION_SAMPLE_C (default 12), MUTATION_SAMPLE_TS (default 6 lines),
 #   MUTATION_SEED (default 13)
 set -uo pipefail
 cd "$(dirname "$0")/.."
-n_c=${MUTATION_SAMPLE_C:-8}
+n_c=${MUTATION_SAMPLE_C:-12}
 n_ts=${MUTATION_SAMPLE_TS:-6}
 seed=${MUTATION_SEED:-13}
 out=build/mutation-sample

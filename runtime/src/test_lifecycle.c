@@ -21,6 +21,79 @@ static void check_refused_except(ubx_node_t *nd, ubx_block_t *b, const char *ok)
 	CHECK(b->state == state);
 }
 
+/* ---- ubx_node_destroy's order: a proto of this test records its hooks ---- */
+
+static char order[64];
+
+static void note(ubx_block_t *b, char what)
+{
+	size_t n = strlen(order);
+
+	if (n + 3 < sizeof(order)) {
+		order[n] = what;
+		order[n + 1] = b->name[0];
+		order[n + 2] = '\0';
+	}
+}
+static int rec_start(ubx_block_t *b)
+{
+	return 0;
+}
+static void rec_stop(ubx_block_t *b)
+{
+	note(b, 's');
+}
+static void rec_cleanup(ubx_block_t *b)
+{
+	note(b, 'c');
+}
+static const ubx_proto_t rec_plain = { .name = "lifecycle/plain", .kind = UBX_BLOCK_CBLOCK, .start = rec_start, .stop = rec_stop, .cleanup = rec_cleanup };
+static const ubx_proto_t rec_active = { .name = "lifecycle/active", .kind = UBX_BLOCK_CBLOCK, .attrs = UBX_BLOCK_ATTR_ACTIVE, .start = rec_start, .stop = rec_stop, .cleanup = rec_cleanup };
+
+struct made {
+	const ubx_proto_t *proto;
+	const char *name;
+	int start;
+};
+
+/* Makes the blocks (each initialised, started if asked), destroys the node
+ * and compares the hooks' order with expected. */
+static void destroy_order(const char *node, const struct made *made, size_t n, const char *expected)
+{
+	ubx_node_t *nd = test_node(node, 0);
+
+	CHECK_RET(nd, ubx_proto_register(nd, &rec_plain), UBX_OK);
+	CHECK_RET(nd, ubx_proto_register(nd, &rec_active), UBX_OK);
+	for (size_t i = 0; i < n; i++) {
+		ubx_block_t *b = ubx_block_create(nd, made[i].proto->name, made[i].name, NULL);
+
+		CHECK(b);
+		CHECK_RET(nd, ubx_block_init(b), UBX_OK);
+		if (made[i].start)
+			CHECK_RET(nd, ubx_block_start(b), UBX_OK);
+	}
+	order[0] = '\0';
+	ubx_node_destroy(nd);
+	if (strcmp(order, expected) != 0) {
+		fprintf(stderr, "ubx_node_destroy: hooks %s, expected %s\n", order, expected);
+		CHECK(0);
+	}
+}
+
+/* Every block is stopped, active-attribute blocks (threads) first, then
+ * every block cleaned up, each once, in the order they were made; a block
+ * only initialised is cleaned up, not stopped. */
+static void test_destroy_order(void)
+{
+	static const struct made threads_first[] = {
+		{ &rec_active, "A", 1 }, { &rec_active, "B", 1 }, { &rec_plain, "C", 1 }, { &rec_plain, "D", 0 }
+	};
+	static const struct made plain_first[] = { { &rec_plain, "C", 1 }, { &rec_active, "A", 1 } };
+
+	destroy_order("lifecycle_threads_first", threads_first, 4, "sAsBsCcAcBcCcD");
+	destroy_order("lifecycle_plain_first", plain_first, 2, "sAsCcCcA");
+}
+
 int main(void)
 {
 	ubx_node_t *nd = test_node("lifecycle", 1);
@@ -117,5 +190,6 @@ int main(void)
 	CHECK_RET(nd, ubx_block_init(b), UBX_OK);
 	CHECK_RET(nd, ubx_block_start(b), UBX_OK);
 	ubx_node_destroy(nd);
+	test_destroy_order();
 	return 0;
 }

@@ -211,6 +211,22 @@ static void test_config_errors(ubx_node_t *nd)
 		bt_run(g);
 		BT_CHECK(bt_log_contains(nd, "config gain: gain * dt = 0.3; above 0.148"));
 	}
+	{
+		/* each scalar config takes one value (docs/std-blocks: cart_trajgen) */
+		static const char *const scalars[] = { "max_vel", "max_rot_vel", "max_acc", "tolerance",
+			"rot_tolerance", "gain", "dt" };
+		static const double two[2] = { 0.5, 0.5 };
+		static const uint32_t two_flags[2] = { 0, 1 };
+		char msg[96];
+
+		for (size_t i = 0; i < sizeof(scalars) / sizeof(scalars[0]); i++) {
+			BT_ERR(ubx_config_set(b, scalars[i], two, 2), UBX_ECONFIG_LEN);
+			snprintf(msg, sizeof(msg), "config '%s': 2 elements, expected 0..1", scalars[i]);
+			BT_CHECK(bt_log_contains(nd, msg));
+		}
+		BT_ERR(ubx_config_set(b, "loop", two_flags, 2), UBX_ECONFIG_LEN);
+		BT_CHECK(bt_log_contains(nd, "config 'loop': 2 elements, expected 0..1"));
+	}
 	bt_set_doubles(b, "max_vel", &neg, 1);
 	BT_ERR(ubx_block_init(b), UBX_ECONFIG_VALUE);
 	BT_CHECK(bt_log_contains(nd, "config 'max_vel': -0.1, expected > 0"));

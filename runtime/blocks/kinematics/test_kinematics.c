@@ -515,6 +515,11 @@ static void test_urdf_errors(ubx_node_t *nd)
 					 " <joint name=\"j1\" type=\"revolute\"><parent link=\"a\"/>\n"
 					 "  <child link=\"nolink\"/></joint>\n</robot>\n"),
 		1, NULL, NULL, "%s:5: joint 'j1': child link 'nolink' is not defined", __LINE__);
+	expect_error(nd,
+		urdf_file("noparent.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/>\n"
+					   " <joint name=\"j\" type=\"revolute\"><parent/><child link=\"b\"/></joint>\n"
+					   "</robot>\n"),
+		1, NULL, NULL, "%s:3: joint 'j': <parent> without a link", __LINE__);
 	/* A name defined twice, the first of its kind included (index 0). */
 	expect_error(nd,
 		urdf_file("dup_joint.urdf", "<robot>\n <link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n"
