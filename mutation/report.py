@@ -59,6 +59,8 @@ def main():
         verdict = "" if target is None else f"  target >= {target:.0f} %: {'met' if met else 'MISSED'}"
         sampled = "" if len(recs) >= total else f" (a seeded random sample: {len(recs)} of {total} mutants)"
         text.append(f"runtime/{area}: score {s:.1f} % ({detected}/{n} detected){sampled}{verdict}")
+        if area == "blocks":
+            text.append("    left out (tested only in the qemu guest): " + ", ".join(runtime_mutants.QEMU_ONLY))
         text.append("    " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
                     + f"; {sum(r['seconds'] for r in recs):.0f} s of mutant runs")
         for r in sorted(recs, key=lambda r: (r["file"], r["line"])):

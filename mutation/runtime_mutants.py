@@ -43,13 +43,21 @@ EQUIVALENT = os.path.join(HERE, "equivalent.txt")
 NEVER = re.compile(r"^(robot_can_qemu|packaging_.*|lua51_.*)$")
 
 
+# Left out of the blocks' mutants: their tests run only in the qemu guest
+# (robot_can_qemu: a vcan bus, the simulated joints), whose own build of the
+# runtime a mutant's build does not reach, in minutes per run. can_pdo.c,
+# tested on the host (test_can_pdo), stays in.
+QEMU_ONLY = ("runtime/blocks/robot_can/robot_can.c", "runtime/blocks/robot_can/joint_sim.c")
+
+
 def area_files(area):
     if area == "src":
         files = glob.glob(os.path.join(ROOT, "runtime/src/*.c"))
         files = [f for f in files if not re.search(r"/(test_[^/]*|testutil|bench_[^/]*|ffi_layout)\.c$", f)]
     elif area == "blocks":
         files = glob.glob(os.path.join(ROOT, "runtime/blocks/*/*.c"))
-        files = [f for f in files if not re.search(r"/(test_[^/]*|blocktest|fuzz_[^/]*|bench_[^/]*)\.c$", f)]
+        files = [f for f in files if not re.search(r"/(test_[^/]*|blocktest|fuzz_[^/]*|bench_[^/]*)\.c$", f)
+                 and os.path.relpath(f, ROOT) not in QEMU_ONLY]
     elif area == "lua":
         files = glob.glob(os.path.join(ROOT, "runtime/lua/*.lua")) + glob.glob(os.path.join(ROOT, "runtime/lua/*/*.lua"))
         files = [f for f in files if "/tests/" not in f]

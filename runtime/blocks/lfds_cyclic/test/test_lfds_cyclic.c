@@ -1,4 +1,5 @@
 /* test_lfds_cyclic.c: ubx/lfds_cyclic: order, overwrite and drop counting, partial policy, two-thread stress. */
+#include <limits.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdint.h>
@@ -191,7 +192,7 @@ static void test_config_errors(void)
 {
 	ubx_node_t *nd = tu_node(modules);
 	ubx_block_t *q = tu_block(nd, "ubx/lfds_cyclic", "q");
-	long zero = 0, neg = -3, one = 1;
+	long zero = 0, neg = -3, one = 1, huge = LONG_MAX;
 
 	CHECK(ubx_block_init(q) != 0); /* type_name is required */
 	tu_set_str(q, "type_name", "struct nonesuch");
@@ -212,6 +213,10 @@ static void test_config_errors(void)
 	CHECK_OK(ubx_config_set(q, "data_len", &neg, 1));
 	CHECK(ubx_block_init(q) != 0);
 	CHECK(tu_log_has(nd, "config 'data_len': -3, expected >= 1"));
+	/* more elements than a sample's bytes can count: the block's own bound */
+	CHECK_OK(ubx_config_set(q, "data_len", &huge, 1));
+	CHECK(ubx_block_init(q) != 0);
+	CHECK(tu_log_has(nd, "config 'data_len': 9223372036854775807, expected 1..1152921504606846975"));
 	CHECK(q->state == UBX_STATE_PREINIT);
 	CHECK_OK(ubx_config_set(q, "data_len", &one, 1));
 	CHECK_OK(ubx_block_init(q));
