@@ -29,12 +29,12 @@ def main():
     a = p.parse_args()
     mut = os.path.abspath(a.mut_dir)
     summary, text = {}, []
-    for area, package in (("shared-schema", "shared-schema"), ("editor-store", "editor")):
+    for area in ("shared-schema", "editor-store"):
         report = os.path.join(mut, "stryker", f"{area}.json")
         if not os.path.exists(report):
             text.append(f"{area}: not run (no {os.path.relpath(report, ROOT)})")
             continue
-        s, survivors = stryker_report.summarize(area, report, os.path.join(ROOT, package))
+        s, survivors = stryker_report.summarize(area, report)
         summary[area] = s
         verdict = f"  target >= {s['target']:.0f} %: {'met' if s['met'] else 'MISSED'}"
         text.append(f"{area}: score {s['score']:.1f} % ({s['detected']}/{s['counted']} detected){verdict}")

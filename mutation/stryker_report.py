@@ -3,7 +3,7 @@
 schema) the way runtime_mutants.py counts: detected (Killed, Timeout) over
 detected + Survived + NoCoverage; Ignored (static code), CompileError and
 RuntimeError are not counted, nor a mutant listed in equivalent.txt.
-  stryker_report.py AREA REPORT.json PACKAGE_DIR [--lines]
+  stryker_report.py AREA REPORT.json [--lines]
 prints a summary as JSON on stdout (with --lines, the survivors too)."""
 import json
 import os
@@ -16,12 +16,13 @@ TARGETS = {"shared-schema": 85.0, "editor-store": 85.0}
 COUNTED = {"Killed", "Timeout", "Survived", "NoCoverage"}
 
 
-def summarize(area, report, package):
+def summarize(area, report):
     data = json.load(open(report))
     equivalent = load_equivalent()
     counts, survivors, excluded = {}, [], 0
     for name, f in sorted(data["files"].items()):
-        rel = os.path.relpath(os.path.join(package, name), ROOT)
+        # Stryker runs from the root (mutation/stryker/shared.mjs): names are root-relative.
+        rel = os.path.relpath(os.path.join(ROOT, name), ROOT)
         lines = f["source"].splitlines()
         for m in f["mutants"]:
             start = m["location"]["start"]
@@ -43,8 +44,8 @@ def summarize(area, report, package):
 
 
 def main():
-    area, report, package = sys.argv[1:4]
-    summary, survivors = summarize(area, report, os.path.abspath(package))
+    area, report = sys.argv[1:3]
+    summary, survivors = summarize(area, report)
     if "--lines" in sys.argv:
         summary["survivors"] = survivors
     json.dump(summary, sys.stdout, indent=2, sort_keys=True)

@@ -111,4 +111,24 @@ describe('serveRead', () => {
     const answer = missing[missing.length - 1];
     expect(answer?.kind === 'done' && answer.asked).toEqual(['c.usc']);
   });
+
+  it("posts the usc files' print lines and each file it reads, between started and done", async () => {
+    const posted: ReadMessage[] = [];
+    await serveRead(
+      {
+        roots: ['a.usc'],
+        files: { 'a.usc': 'print("from a")\nreturn bd.system { subsystems = { b = bd.load("b.usc") } }', 'b.usc': 'print("from b", 2)\nreturn bd.system {}' },
+        options: {},
+      },
+      undefined,
+      (m) => posted.push(m),
+    );
+    const progress = posted.filter((m) => m.kind === 'print' || m.kind === 'file').map((m) => (m.kind === 'print' ? `print ${m.line}` : `file ${m.path}`));
+    expect(progress).toContain('print from a');
+    expect(progress).toContain('print from b\t2');
+    expect(progress.indexOf('print from a')).toBeLessThan(progress.indexOf('print from b\t2'));
+    expect(progress.some((p) => p.startsWith('file ') && p.endsWith('b.usc'))).toBe(true);
+    expect(posted[0]).toEqual({ kind: 'started' });
+    expect(posted[posted.length - 1]?.kind).toBe('done');
+  });
 });
