@@ -45,9 +45,13 @@ def main():
         if not os.path.exists(path):
             text.append(f"runtime/{area}: not run (no {os.path.relpath(path, ROOT)})")
             continue
-        recs = runtime_mutants.latest([json.loads(line) for line in open(path) if line.strip()])
+        current = runtime_mutants.mutants(area)
+        # Only mutants of the area as it is: a file left out since, or a
+        # mutant listed as equivalent since, does not count.
+        ids = {m.id for m in current}
+        recs = [r for r in runtime_mutants.latest([json.loads(line) for line in open(path) if line.strip()]) if r["id"] in ids]
         s, detected, n = runtime_mutants.score(recs)
-        total = len(runtime_mutants.mutants(area))
+        total = len(current)
         target = runtime_mutants.TARGETS[area]
         counts = {}
         for r in recs:

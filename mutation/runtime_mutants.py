@@ -249,9 +249,10 @@ def cmd_run(a):
     all_tests = ctest_names(build)
     order = select(a.area, mutants(a.area), a.sample, a.seed, a.slice)
     if a.retest_survivors:
-        # Survivors again, with the tests as they are now (the last record of
+        # Survivors (and uncovered ones) again, with the tests and the
+        # coverage map as they are now (the last record of
         # a mutant is the one reports read).
-        retest = [m for m in order if done.get(m.id) == "survived"]
+        retest = [m for m in order if done.get(m.id) in ("survived", "no-coverage")]
         for m in retest:
             del done[m.id]
         order = retest

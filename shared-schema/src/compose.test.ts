@@ -57,6 +57,18 @@ describe('compose', () => {
     ]);
     expect(texts([])[0]).toMatch(/expected an object of chains$/);
     expect(texts({ order: [] })[0]).toMatch(/unexpected key 'order'$/);
+    // Every other way an answer is not a schedule, each named with where it is.
+    const why = (answer: unknown): string | undefined => texts(answer)[0]?.replace(/^.*answered an invalid schedule: /, '');
+    expect(why({ chain0: 'x' })).toBe('chain0: expected a list');
+    expect(why({ chain0: {} })).toBeUndefined(); // an empty table is an empty list
+    expect(why({ chain0: [3] })).toBe('chain0[0]: expected an object');
+    expect(why({ chain0: [{ b: '#f', steps: 1 }] })).toBe("chain0[0]: unexpected key 'steps'");
+    expect(why({ chain0: [{ b: '#f' }, { num_steps: 1 }] })).toBe("chain0[1]: missing key 'b'");
+    expect(why({ chain0: [{ b: 'f' }] })).toBe('chain0[0].b: expected "#block"');
+    expect(why({ chain0: [{ b: 7 }] })).toBe('chain0[0].b: expected "#block"');
+    expect(why({ chain0: [{ b: '#f', num_steps: '2' }] })).toBe('chain0[0].num_steps: expected a number');
+    expect(why({ chain0: [{ b: '#f', every: true }] })).toBe('chain0[0].every: expected a number');
+    expect(why({ chain0: [{ b: '#f', num_steps: 2, every: 3 }], chain1: [] })).toBeUndefined();
     expect(
       compose('stage.json', files({ 'stage.json': stage }), {
         plugins: {
