@@ -21,10 +21,11 @@ out=build/mutation-sample
 rm -rf "$out"
 mkdir -p "$out/results"
 start=$(date +%s)
+status=0
 
 for area in src blocks; do
   python3 mutation/runtime_mutants.py run "$area" --sample "$n_c" --seed "$seed" --map none \
-    --results "$out/results/$area.jsonl" || echo "mutation sample: runtime/$area did not run" >&2
+    --results "$out/results/$area.jsonl" || { echo "mutation sample: runtime/$area did not run" >&2; status=1; }
 done
 for area in shared-schema editor-store; do
   ranges=$(python3 mutation/ts_sample.py "$area" "$n_ts" "$seed")
@@ -33,11 +34,10 @@ for area in shared-schema editor-store; do
   MUTATION_TESTS=$(python3 mutation/ts_sample.py "$area" "$n_ts" "$seed" tests) \
     MUTATION_STRYKER_OUT="$out/stryker" MUTATION_INCREMENTAL=0 \
     npx stryker run "mutation/stryker/$area.config.mjs" --mutate "$ranges" --reporters json,clear-text \
-    >"$out/$area.log" 2>&1 || { tail -20 "$out/$area.log"; echo "mutation sample: Stryker failed on $area" >&2; }
+    >"$out/$area.log" 2>&1 || { tail -20 "$out/$area.log"; echo "mutation sample: Stryker failed on $area" >&2; status=1; }
 done
 
-python3 mutation/report.py --mut-dir "$out" --out-dir "$out" --fail-below
-status=$?
+python3 mutation/report.py --mut-dir "$out" --out-dir "$out" --fail-below || status=1
 echo "mutation sample: $(python3 mutation/report.py --mut-dir "$out" --out-dir "$out" --one-line)" \
   "in $(($(date +%s) - start)) s"
 exit $status

@@ -11,8 +11,22 @@ export function strykerConfig(area, { vitestConfig, mutate }) {
     testRunner: 'vitest',
     plugins: ['@stryker-mutator/vitest-runner'],
     vitest: { configFile: vitestConfig, related: true },
-    // Not copied into the sandbox: build folders and what no unit test reads.
-    ignorePatterns: ['/build', '/build-*', '/e2e', '/bench', '**/dist', '**/.stryker-tmp'],
+    // Not copied into the sandbox: build folders and what no unit test
+    // reads (of the runtime, the tests run only its Lua code).
+    ignorePatterns: [
+      '/build',
+      '/build-*',
+      '/e2e',
+      '/bench',
+      '/coverage',
+      '/mutation',
+      '/runtime/*',
+      '!/runtime/lua',
+      '!/runtime/lua/**',
+      '!/runtime/CMakeLists.txt',
+      '**/dist',
+      '**/.stryker-tmp',
+    ],
     coverageAnalysis: 'perTest',
     mutate,
     ignoreStatic: true,

@@ -188,8 +188,11 @@ describe('editing the document', () => {
     expect(s.apply({ kind: 'renameMount', name: 'pipe', to: 'p' })).toBeUndefined();
     expect([s.getState().selectedGroup, s.getState().layout]).toEqual(['p', { 'group:p': { x: 5, y: 6 } }]);
     s.select('trig');
+    s.moveNode('block:trig', { x: 7, y: 8 });
     expect(s.apply({ kind: 'renameBlock', name: 'trig', to: 'top' })).toBeUndefined();
     expect(s.getState().selected).toBe('top');
+    // the block keeps its place under its new name; the subsystem keeps its own
+    expect(s.getState().layout).toEqual({ 'group:p': { x: 5, y: 6 }, 'block:top': { x: 7, y: 8 } });
     expect(s.getState().document?.root.configurations?.find((c) => c.name === 'top')?.config['chain0']).toEqual([{ b: '#p/trig', num_steps: 1 }]);
   });
 

@@ -7,7 +7,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { createDocumentStore } from './documentStore';
-import { selectionDeleteCommands, withChanges } from './selection';
+import { mountPaths, selectionDeleteCommands, withChanges } from './selection';
 import { NO_SELECTION } from './state';
 
 const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
@@ -83,6 +83,12 @@ describe('the selection', () => {
 });
 
 describe('selection helpers', () => {
+  it('lists every mount path once, parents first and sorted, whatever order the blocks come in', () => {
+    const block = (name: string) => ({ name, type: 't', from: '' });
+    const flat = { version: 1 as const, blocks: [block('z/b'), block('top'), block('m/n/x'), block('m/y'), block('a/c')], connections: [], configurations: [] };
+    expect(mountPaths(flat)).toEqual(['a', 'm', 'm/n', 'z']);
+  });
+
   it('leaves a selection as it is when nothing changes, and deletes a subsystem without its own blocks and connections', () => {
     const one = withChanges(NO_SELECTION, [{ element: { kind: 'block', name: 'a' }, selected: true }]);
     expect(withChanges(one, [{ element: { kind: 'block', name: 'a' }, selected: true }])).toBe(one);
