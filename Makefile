@@ -54,7 +54,7 @@ run: build
 # skipped and why, and what was left out at configure time (under CI=true
 # a skip or a test left out is a failure).
 TEST_LOGS := $(BUILD)/test-logs
-TEST_SUITES := lint test-runtime test-asan test-shared-schema test-editor test-e2e
+TEST_SUITES := lint test-runtime test-asan test-shared-schema test-editor test-e2e test-mutation-sample
 
 test: build build-asan
 	@mkdir -p $(TEST_LOGS); rm -f $(TEST_LOGS)/*.log; status=0; \
@@ -152,7 +152,7 @@ mutation: setup build build-ts
 	@nice -n 10 bash mutation/run.sh
 
 # A fixed seeded sample of mutants of every area, a few minutes: fails when
-# its score is below the area's target.
+# its score is below the area's target (a suite of make test).
 test-mutation-sample:
 	@nice -n 10 bash mutation/sample.sh
 

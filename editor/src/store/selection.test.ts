@@ -7,7 +7,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { createDocumentStore } from './documentStore';
-import { mountPaths, selectionDeleteCommands, withChanges } from './selection';
+import { allOf, mountPaths, selectionDeleteCommands, withChanges } from './selection';
 import { NO_SELECTION } from './state';
 
 const examples = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../../examples');
@@ -87,6 +87,19 @@ describe('selection helpers', () => {
     const block = (name: string) => ({ name, type: 't', from: '' });
     const flat = { version: 1 as const, blocks: [block('z/b'), block('top'), block('m/n/x'), block('m/y'), block('a/c')], connections: [], configurations: [] };
     expect(mountPaths(flat)).toEqual(['a', 'm', 'm/n', 'z']);
+  });
+
+  it('selects all that the canvas draws: no block of a collapsed subsystem, every subsystem and connection', () => {
+    const block = (name: string) => ({ name, type: 't', from: '' });
+    const flat = {
+      version: 1 as const,
+      blocks: [block('a'), block('m/x'), block('m/n/y'), block('mm')],
+      connections: [{ src: 'a.o', tgt: 'm/x.i' }],
+      configurations: [],
+    };
+    expect(allOf(flat)).toEqual({ blocks: ['a', 'm/x', 'm/n/y', 'mm'], groups: ['m', 'm/n'], connections: [{ src: 'a.o', tgt: 'm/x.i' }] });
+    // collapsing m hides its blocks, not mm (a name that only starts like it)
+    expect(allOf(flat, ['m'])).toEqual({ blocks: ['a', 'mm'], groups: ['m', 'm/n'], connections: [{ src: 'a.o', tgt: 'm/x.i' }] });
   });
 
   it('leaves a selection as it is when nothing changes, and deletes a subsystem without its own blocks and connections', () => {
