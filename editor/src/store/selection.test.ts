@@ -85,7 +85,14 @@ describe('the selection', () => {
 describe('selection helpers', () => {
   it('lists every mount path once, parents first and sorted, whatever order the blocks come in', () => {
     const block = (name: string) => ({ name, type: 't', from: '' });
-    const flat = { version: 1 as const, blocks: [block('z/b'), block('top'), block('m/n/x'), block('m/y'), block('a/c')], connections: [], configurations: [] };
+    const flat = {
+      version: 1 as const,
+      imports: [],
+      blocks: [block('z/b'), block('top'), block('m/n/x'), block('m/y'), block('a/c')],
+      connections: [],
+      configurations: [],
+      node_configurations: {},
+    };
     expect(mountPaths(flat)).toEqual(['a', 'm', 'm/n', 'z']);
   });
 
@@ -96,6 +103,8 @@ describe('selection helpers', () => {
       blocks: [block('a'), block('m/x'), block('m/n/y'), block('mm')],
       connections: [{ src: 'a.o', tgt: 'm/x.i' }],
       configurations: [],
+      imports: [],
+      node_configurations: {},
     };
     expect(allOf(flat)).toEqual({ blocks: ['a', 'm/x', 'm/n/y', 'mm'], groups: ['m', 'm/n'], connections: [{ src: 'a.o', tgt: 'm/x.i' }] });
     // collapsing m hides its blocks, not mm (a name that only starts like it)
