@@ -101,7 +101,7 @@ describe('selection helpers', () => {
     const flat = {
       version: 1 as const,
       blocks: [block('a'), block('m/x'), block('m/n/y'), block('mm')],
-      connections: [{ src: 'a.o', tgt: 'm/x.i' }],
+      connections: [{ src: 'a.o', tgt: 'm/x.i', config: {}, from: '' }],
       configurations: [],
       imports: [],
       node_configurations: {},
