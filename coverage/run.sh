@@ -26,7 +26,12 @@ if [[ " $parts " == *" c "* || " $parts " == *" build "* ]]; then
       -DCMAKE_C_FLAGS="--coverage -fprofile-update=atomic -O0" -DCMAKE_EXE_LINKER_FLAGS=--coverage \
       -DCMAKE_SHARED_LINKER_FLAGS=--coverage -DCMAKE_MODULE_LINKER_FLAGS=--coverage >/dev/null
   fi
+  cmake -S runtime -B "$cov" -DUBX_C_TEST_TIMEOUT=600 >/dev/null
   cmake --build "$cov" -j "$(nproc)"
+  # What a renamed or removed target left (its objects, their notes files)
+  # would be read as sources that no longer build.
+  if [ -f "$cov/build.ninja" ]; then ninja -C "$cov" -t cleandead >/dev/null; fi
+  find "$cov" -name '*.gcno' | while read -r g; do [ -f "${g%.gcno}.o" ] || rm -f "$g"; done
 fi
 [ "$parts" = build ] && exit 0
 
@@ -58,12 +63,13 @@ if [[ " $parts " == *" ts "* ]]; then
       --coverage.include="$2" --coverage.exclude='**/*.test.ts' --coverage.exclude='**/*.test.tsx' \
       --coverage.reporter=json-summary --coverage.reporter=html --coverage.reporter=text-summary --coverage.reportOnFailure \
       --coverage.reportsDirectory="$cov/reports/ts-$3") >"$cov/reports/ts-$3.log" 2>&1 ||
-      { tail -20 "$cov/reports/ts-$3.log"; echo "coverage: the $3 tests failed"; return 1; }
+      { tail -20 "$cov/reports/ts-$3.log"; echo "coverage: the $3 tests failed"; ts_status=1; }
     grep -A5 'Coverage summary' "$cov/reports/ts-$3.log" | sed 's/\x1b\[[0-9;]*m//g' || true
   }
   v8 shared-schema 'src/**/*.ts' shared-schema
   v8 editor 'src/store/**/*.ts' editor-store
 fi
 
-python3 coverage/summarize.py "$cov/reports" coverage
-[ "${ctest_status:-0}" -eq 0 ]
+summary_status=0
+python3 coverage/summarize.py "$cov/reports" coverage || summary_status=$?
+[ "${ctest_status:-0}" -eq 0 ] && [ "${ts_status:-0}" -eq 0 ] && [ "$summary_status" -eq 0 ]

@@ -48,6 +48,10 @@ function(ubx_add_module name)
   install(TARGETS ${name} LIBRARY DESTINATION lib/ubx/modules)
 endfunction()
 
+# The C tests' time limit: a coverage build (coverage/run.sh: atomic
+# counters on every line) runs the threaded tests several times slower.
+set(UBX_C_TEST_TIMEOUT 120 CACHE STRING "Seconds each C unit test may take")
+
 function(ubx_add_c_test name)
   cmake_parse_arguments(T "ISOLATED" "" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -60,7 +64,7 @@ function(ubx_add_c_test name)
   endif()
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "UBX_MODULES=${UBX_MODULE_DIR};${T_ENV}"
-    TIMEOUT 120)
+    TIMEOUT ${UBX_C_TEST_TIMEOUT})
   if(T_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
   endif()
