@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""A seeded random sample of code lines of a TypeScript area, as Stryker's
+"""A seeded sample of code lines of a TypeScript area, as Stryker's
 --mutate ranges (file:LINE-LINE, comma-separated): the CI sample
 (sample.sh) tests the mutants Stryker makes on those lines. Lines that are
 blank, comments, imports or type declarations are not drawn (Stryker makes
@@ -9,8 +9,9 @@ no mutant there).
                                      files (relative to the package; for
                                      MUTATION_TESTS), empty when none"""
 import glob
+import hashlib
+import linecache
 import os
-import random
 import re
 import sys
 
@@ -35,7 +36,13 @@ def code_lines(area):
 def main():
     area, n, seed = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
     lines = code_lines(area)
-    chosen = sorted(random.Random(seed).sample(lines, min(n, len(lines))))
+    # The lines with the smallest seeded hashes of their file and text: an
+    # edit elsewhere (lines moved, others added) leaves the sample as it was.
+    def key(fl):
+        text = linecache.getline(os.path.join(ROOT, fl[0]), fl[1]).strip()
+        return hashlib.sha256(f"{seed}|{fl[0]}|{text}".encode()).hexdigest()
+
+    chosen = sorted(sorted(lines, key=key)[:n])
     if sys.argv[4:] == ["tests"]:
         beside = sorted({f[:-3] + ".test.ts" for f, _ in chosen if os.path.exists(os.path.join(ROOT, f[:-3] + ".test.ts"))})
         print(",".join(os.path.relpath(t, PACKAGES[area]) for t in beside))
