@@ -180,6 +180,36 @@ describe('editing the document', () => {
     expect(failing.getState().refusal?.command).toBe('mount');
   });
 
+  it('refuses an edit while no system is open, saying so, and records the refusal', () => {
+    const s = store();
+    expect(s.apply({ kind: 'deleteBlock', name: 'x' })).toEqual({ reason: 'no system is open: open one or start a new system', path: '$' });
+    expect(s.getState().refusal).toEqual({ reason: 'no system is open: open one or start a new system', path: '$', command: 'deleteBlock' });
+  });
+
+  it('records a move as an undo step only when a place changes', async () => {
+    const s = store();
+    await s.open('composition/removal.usc');
+    expect(s.getState().canUndo).toBe(false);
+    // a node with no place yet (the layout computes it) gets one: a move
+    s.moveNode('block:trig', { x: 1, y: 2 });
+    expect([s.getState().canUndo, s.getState().layout['block:trig']]).toEqual([true, { x: 1, y: 2 }]);
+    s.undo();
+    expect([s.getState().canUndo, s.getState().layout['block:trig']]).toEqual([false, undefined]);
+    s.moveNodes({ 'block:trig': { x: 1, y: 2 }, 'group:pipe': { x: 3, y: 4 } });
+    expect(s.getState().canUndo).toBe(true);
+    s.undo();
+    s.moveNodes({ 'block:trig': { x: 1, y: 2 }, 'group:pipe': { x: 3, y: 4 } });
+    // put back where they are: no step; one of them moved (only y): a step
+    s.moveNodes({ 'block:trig': { x: 1, y: 2 }, 'group:pipe': { x: 3, y: 4 } });
+    s.undo();
+    expect(s.getState().canUndo).toBe(false);
+    s.moveNodes({ 'block:trig': { x: 1, y: 2 }, 'group:pipe': { x: 3, y: 4 } });
+    s.moveNodes({ 'block:trig': { x: 1, y: 2 }, 'group:pipe': { x: 3, y: 5 } });
+    expect(s.getState().layout['group:pipe']).toEqual({ x: 3, y: 5 });
+    s.undo();
+    expect([s.getState().canUndo, s.getState().layout['group:pipe']]).toEqual([true, { x: 3, y: 4 }]);
+  });
+
   it('keeps a renamed block or subsystem selected, and its place', async () => {
     const s = store();
     await s.open('composition/removal.usc');
