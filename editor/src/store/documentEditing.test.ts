@@ -208,6 +208,11 @@ describe('editing the document', () => {
     expect(s.getState().layout['group:pipe']).toEqual({ x: 3, y: 5 });
     s.undo();
     expect([s.getState().canUndo, s.getState().layout['group:pipe']]).toEqual([true, { x: 3, y: 4 }]);
+    // only x: a step as well
+    s.moveNodes({ 'block:trig': { x: 9, y: 2 } });
+    s.undo();
+    expect(s.getState().layout['block:trig']).toEqual({ x: 1, y: 2 });
+    expect(s.getState().canUndo).toBe(true);
   });
 
   it('keeps a renamed block or subsystem selected, and its place', async () => {
