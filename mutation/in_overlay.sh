@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# in_overlay.sh ROOT LOWER COMMAND...: runs COMMAND in a mount namespace of
+# in_overlay.sh ROOT LOWER SCRATCH COMMAND...: runs COMMAND in a mount namespace of
 # its own where ROOT is an overlay: LOWER (a snapshot of the work tree and
 # its build folder) over ROOT itself, with the writable layer on a tmpfs.
 # A mutant written there, the objects its build makes and whatever its
 # tests write vanish with the namespace; nothing outside sees them.
 # runtime_mutants.py starts it as: unshare --mount --pid --fork --kill-child.
+# SCRATCH: an empty folder for the tmpfs (runtime_mutants.py makes it and
+# removes it after, also when the namespace was killed).
 set -euo pipefail
-root=$1 lower=$2
-shift 2
-scratch=$(mktemp -d /tmp/ubx-mutant.XXXXXX)
+root=$1 lower=$2 scratch=$3
+shift 3
 mount -t tmpfs -o size=2g tmpfs "$scratch"
 mkdir "$scratch/upper" "$scratch/work"
 mount -t overlay overlay -o "lowerdir=$lower:$root,upperdir=$scratch/upper,workdir=$scratch/work" "$root"
@@ -17,5 +18,4 @@ status=0
 "$@" || status=$?
 cd /
 umount -l "$root" "$scratch" 2>/dev/null || true
-rmdir "$scratch" 2>/dev/null || true
 exit $status

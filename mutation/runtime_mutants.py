@@ -218,8 +218,9 @@ def run_mutant(m, tests, build, snap, times, targets):
     limit = int(max(20, 3 * max([times.get(t, 10.0) for t in tests] or [10.0])))
     budget = 600 + sum(limit + 15 for _ in tests)
     env = dict(os.environ, MUTANT_TARGETS=" ".join(targets) if targets else "")
+    scratch = tempfile.mkdtemp(prefix="ubx-mutant.")
     cmd = ["unshare", "--mount", "--pid", "--fork", "--kill-child", "--propagation", "private",
-           "bash", os.path.join(HERE, "in_overlay.sh"), ROOT, snap,
+           "bash", os.path.join(HERE, "in_overlay.sh"), ROOT, snap, scratch,
            "bash", os.path.join(HERE, "mutant_job.sh"), m.file, mutant_path, build, str(limit)] + tests
     start = time.monotonic()
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
@@ -227,12 +228,13 @@ def run_mutant(m, tests, build, snap, times, targets):
     RUNNING[:] = [p]
     try:
         out, _ = p.communicate(timeout=budget)
-        status = {0: "survived", 1: "killed", 2: "timeout", 3: "build-error"}.get(p.returncode, "error")
+        status = {0: "survived", 10: "killed", 11: "timeout", 12: "build-error"}.get(p.returncode, "error")
     except subprocess.TimeoutExpired:
         os.killpg(p.pid, 9)
         out, _ = p.communicate()
         status = "timeout"
     os.unlink(mutant_path)
+    os.rmdir(scratch)  # the tmpfs on it went with the namespace
     return status, out.strip().splitlines()[-1:] if out.strip() else [], time.monotonic() - start
 
 
