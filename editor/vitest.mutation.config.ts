@@ -4,8 +4,10 @@
 // mutants are the store tests' to kill). MUTATION_TESTS (comma-separated
 // globs) narrows the tests further: make test's sample runs the tests
 // beside the sampled files (mutation/sample.sh).
+import type { ViteUserConfig } from 'vitest/config';
 import base from './vite.config';
 
 const only = process.env['MUTATION_TESTS'];
 
-export default { ...base, test: { ...base.test, include: only ? only.split(',') : ['src/**/*.test.ts', '*.test.ts'] } };
+const config: ViteUserConfig = { ...base, test: { ...base.test, include: only ? only.split(',') : ['src/**/*.test.ts', '*.test.ts'] } };
+export default config;
