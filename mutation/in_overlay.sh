@@ -4,7 +4,8 @@
 # its build folder) over ROOT itself, with the writable layer on a tmpfs.
 # A mutant written there, the objects its build makes and whatever its
 # tests write vanish with the namespace; nothing outside sees them.
-# runtime_mutants.py starts it as: unshare --mount --pid --fork --kill-child.
+# runtime_mutants.py starts it under runtime/tests/isolated.sh (its own PID,
+# IPC and mount namespaces, a fresh /dev/shm and /dev/mqueue).
 # SCRATCH: an empty folder for the tmpfs (runtime_mutants.py makes it and
 # removes it after, also when the namespace was killed).
 set -euo pipefail

@@ -219,7 +219,10 @@ def run_mutant(m, tests, build, snap, times, targets):
     budget = 600 + sum(limit + 15 for _ in tests)
     env = dict(os.environ, MUTANT_TARGETS=" ".join(targets) if targets else "")
     scratch = tempfile.mkdtemp(prefix="ubx-mutant.")
-    cmd = ["unshare", "--mount", "--pid", "--fork", "--kill-child", "--propagation", "private",
+    # isolated.sh: PID, IPC and mount namespaces with a fresh /dev/shm and
+    # /dev/mqueue, so a test killed at its limit leaves no log ring or queue
+    # on the host (a later run would find it and say so).
+    cmd = ["bash", os.path.join(ROOT, "runtime/tests/isolated.sh"),
            "bash", os.path.join(HERE, "in_overlay.sh"), ROOT, snap, scratch,
            "bash", os.path.join(HERE, "mutant_job.sh"), m.file, mutant_path, build, str(limit)] + tests
     start = time.monotonic()

@@ -19,7 +19,12 @@ fail() {
   exit 1
 }
 
-if [ -z "${UBX_TEST_ISOLATED:-}" ]; then
+# UBX_ISOLATED_INSIDE marks only this script's own re-run inside the new
+# namespaces; a call from inside another isolation (a test run under the
+# mutation driver's) makes namespaces of its own again, nested.
+# UBX_TEST_ISOLATED tells the test scripts (launcher/lib.sh) that they
+# already run isolated.
+if [ -z "${UBX_ISOLATED_INSIDE:-}" ]; then
   grep -qw mqueue /proc/filesystems ||
     fail "the kernel has no mqueue file system (CONFIG_POSIX_MQUEUE); the message-queue tests need it"
   command -v unshare >/dev/null || fail "unshare not found (make setup installs util-linux)"
@@ -28,8 +33,9 @@ if [ -z "${UBX_TEST_ISOLATED:-}" ]; then
   # --kill-child: when CTest ends unshare (a timeout), the namespace's init
   # and so every process of the test go with it.
   exec unshare --ipc --mount --pid --fork --kill-child --mount-proc --propagation private \
-    env UBX_TEST_ISOLATED=1 bash "$0" "$@"
+    env UBX_ISOLATED_INSIDE=1 UBX_TEST_ISOLATED=1 bash "$0" "$@"
 fi
+unset UBX_ISOLATED_INSIDE
 
 # Inside the namespaces (PID 1 is this shell, which reaps what the test
 # leaves): the mount points may not exist on a fresh machine.
